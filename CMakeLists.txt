@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.20)
+project(crustfill VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CRUSTFILL_BUILD_TESTS "Build the C++ tests (native only)" ON)
+option(CRUSTFILL_BUILD_CLI "Build the crustfill command-line tool (native only)" ON)
+option(CRUSTFILL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CRUSTFILL_DEBUG_ASSERTS "Enable internal invariant checks (CRUSTFILL_DEBUG_ASSERT)" OFF)
+
+if(CRUSTFILL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
+if(EMSCRIPTEN)
+  # Emscripten's toolchain confines find_package to its sysroot (TOOLCHAIN.md #7).
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE PATHS /usr/share/eigen3/cmake NO_CMAKE_FIND_ROOT_PATH)
+else()
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+endif()
+
+add_subdirectory(core)
+
+if(EMSCRIPTEN)
+  add_subdirectory(wasm)
+else()
+  if(CRUSTFILL_BUILD_CLI)
+    add_subdirectory(cli)
+  endif()
+  if(CRUSTFILL_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
+endif()

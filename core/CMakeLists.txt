@@ -1,0 +1,30 @@
+# The crustfill core: a static library with one public header. No Emscripten
+# flags here; wasm/CMakeLists.txt adds them to its own target.
+
+set(CRUSTFILL_SRCS
+  src/status.cpp
+  src/unbuilt_stages.cpp
+  src/halfedge.cpp
+
+  # --- I/O, mesh structure, inspection ---
+
+  # --- predicates and Delaunay ---
+
+  # --- reconstruction ---
+
+  # --- hole tracing and filling ---
+
+)
+
+add_library(crustfill STATIC ${CRUSTFILL_SRCS})
+target_include_directories(crustfill
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(crustfill PRIVATE Eigen3::Eigen)
+target_compile_options(crustfill PRIVATE -Wall -Wextra)
+if(CRUSTFILL_DEBUG_ASSERTS OR CMAKE_BUILD_TYPE STREQUAL "Debug")
+  target_compile_definitions(crustfill PRIVATE CRUSTFILL_DEBUG=1)
+endif()
+# The predicates need IEEE double rounding with no fused multiply-add
+# contraction: the error bounds assume it.
+target_compile_options(crustfill PRIVATE -ffp-contract=off)

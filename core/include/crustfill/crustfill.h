@@ -1,0 +1,353 @@
+// crustfill: point cloud -> triangle mesh -> filled holes.
+//
+// This is the only public header of the core library. Everything that crosses
+// into the core is a flat array (`const double* xyz, size_t numPoints`), and
+// everything that comes out is a struct of std::vectors. The core knows
+// nothing of Emscripten, JavaScript or three.js.
+//
+// Shape notation (libigl): `xyz: #V*3` means 3 doubles per vertex, vertex v at
+// xyz[3v..3v+2]; `tri: #F*3` means 3 vertex indices per triangle,
+// counter-clockwise seen from outside. Conventions for tetrahedra, triangles
+// and halfedges are written down once in docs/data-structures.md.
+//
+// Errors are values: every entry point returns a Result; on failure the
+// output arguments are left empty (or, for in-place edits, unchanged) and
+// Result::message names the problem (file, line or byte offset, and what was
+// expected). No entry point throws.
+//
+// Pipeline (see docs/pipeline.md):
+//   read*  ->  delaunay3d  ->  reconstruct (poles, cocone, manifold extraction,
+//   boundary filtering)  ->  fillHoles (tracing, classification, ear cutting)
+//   ->  write*
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace crustfill {
+
+// ---------------------------------------------------------------------------
+// Status
+// ---------------------------------------------------------------------------
+
+enum class Status : int {
+  Ok = 0,
+  InvalidArgument,  // a precondition on the arguments does not hold
+  IoError,          // a file could not be opened, read or written
+  UnknownFormat,    // the file extension names no supported format
+  ParseError,       // the file content does not follow its format
+  EmptyInput,       // nothing to work on (empty file, zero points)
+  NonFiniteInput,   // NaN or infinite coordinates
+  TooFewPoints,     // fewer than 4 distinct points: no tetrahedralization
+  AllCollinear,     // all points on one line: no tetrahedralization
+  AllCoplanar,      // all points in one plane: no tetrahedralization
+  NotManifold,      // the input mesh violates a requirement of the stage
+  InvalidMesh,      // a validator found a broken invariant
+  Cancelled,        // the progress callback asked to stop
+  OutOfMemory,      // an allocation failed
+  NotImplemented,   // the stage is not built yet
+};
+
+// Short stable name of a status ("ok", "parse-error", ...).
+const char* statusName(Status s);
+
+struct Result {
+  Status status = Status::Ok;
+  std::string message;  // empty when ok; otherwise names the problem
+  bool ok() const { return status == Status::Ok; }
+  static Result success() { return {}; }
+  static Result failure(Status s, std::string msg) { return {s, std::move(msg)}; }
+};
+
+// Progress callback: stage name ("delaunay", "poles", ...) and a fraction in
+// [0, 1] of that stage. Returning false cancels the run (Status::Cancelled).
+// Called at most a few hundred times per stage. May be empty.
+using ProgressFn = std::function<bool(const char* stage, double fraction)>;
+
+// ---------------------------------------------------------------------------
+// Meshes and point clouds
+// ---------------------------------------------------------------------------
+
+// An indexed triangle mesh; a point cloud is a Mesh without triangles.
+struct Mesh {
+  std::vector<double> xyz;    // #V*3 vertex positions
+  std::vector<uint32_t> tri;  // #F*3 vertex indices, CCW seen from outside
+  size_t numVertices() const { return xyz.size() / 3; }
+  size_t numTriangles() const { return tri.size() / 3; }
+};
+
+// ---------------------------------------------------------------------------
+// Reading and writing (core/src/io_*.cpp)
+// ---------------------------------------------------------------------------
+
+enum class FileFormat { Unknown, Xyz, Ply, Obj, Off, Stl };
+
+// Format from the file extension (case-insensitive): .xyz .txt .csv .pts ->
+// Xyz; .ply; .obj; .off; .stl. Unknown otherwise.
+FileFormat formatFromPath(const std::string& path);
+const char* formatName(FileFormat f);
+
+struct ReadOptions {
+  // Keep faces (read as a mesh) or keep only the vertices (read as a cloud).
+  bool readFaces = true;
+  // Drop vertices with non-finite coordinates instead of failing with
+  // Status::NonFiniteInput. Faces that use a dropped vertex are dropped too.
+  bool dropNonFinite = false;
+  // Merge vertices with bit-identical coordinates (faces are re-indexed; a
+  // face that becomes degenerate is removed and counted).
+  bool mergeDuplicates = true;
+};
+
+struct ReadReport {
+  FileFormat format = FileFormat::Unknown;
+  size_t pointsRead = 0;         // vertex records in the file
+  size_t facesRead = 0;          // face records in the file (polygons)
+  size_t trianglesCreated = 0;   // triangles after fan triangulation
+  size_t duplicatesMerged = 0;   // vertices removed by mergeDuplicates
+  size_t nonFinite = 0;          // vertices with NaN/inf (dropped or fatal)
+  size_t degenerateFacesRemoved = 0;  // faces collapsed by merging
+};
+
+// Parse a file held in memory. `name` is used in messages only. Complexity
+// O(size). Never reads outside [data, data+size).
+Result readMesh(const uint8_t* data, size_t size, FileFormat format,
+                const std::string& name, const ReadOptions& options, Mesh& out,
+                ReadReport* report = nullptr);
+// Read a file from disk; the format follows the extension.
+Result readMeshFile(const std::string& path, const ReadOptions& options,
+                    Mesh& out, ReadReport* report = nullptr);
+
+struct WriteOptions {
+  bool asciiPly = false;  // PLY is binary little endian unless set
+};
+
+// Serialize. Xyz writes only the vertices. Stl writes only triangles.
+Result writeMesh(const Mesh& mesh, FileFormat format,
+                 const WriteOptions& options, std::vector<uint8_t>& out);
+Result writeMeshFile(const std::string& path, const Mesh& mesh,
+                     const WriteOptions& options);
+
+// ---------------------------------------------------------------------------
+// Surface inspection and validation (core/src/inspect.cpp)
+// ---------------------------------------------------------------------------
+
+struct SurfaceReport {
+  size_t vertices = 0;            // vertex records
+  size_t usedVertices = 0;        // vertices referenced by a face
+  size_t faces = 0;
+  size_t edges = 0;               // distinct undirected edges
+  size_t components = 0;          // face-connected through shared edges
+  std::vector<uint32_t> boundaryLoopSizes;  // edges per loop
+  size_t boundaryEdges = 0;
+  size_t nonManifoldEdges = 0;    // edges with more than 2 faces
+  size_t nonManifoldVertices = 0; // vertices whose faces form > 1 fan
+  size_t degenerateFaces = 0;     // repeated index or zero area (exact)
+  size_t duplicateFaces = 0;      // same vertex set as an earlier face
+  bool edgeManifold = false;      // no edge with more than 2 faces
+  bool manifold = false;          // edge- and vertex-manifold
+  bool oriented = false;          // every interior edge used once each way
+  bool closed = false;            // manifold with no boundary edge
+  long long eulerCharacteristic = 0;  // V_used - E + F
+  // Genus from chi = 2c - 2g - b, only for an oriented manifold; -1 otherwise.
+  long long genus = -1;
+};
+
+// O(V + F log F). Works on any index soup (indices are range-checked:
+// an out-of-range index gives Status::InvalidArgument).
+Result inspectSurface(const double* xyz, size_t numVertices,
+                      const uint32_t* tri, size_t numTriangles,
+                      SurfaceReport& report);
+
+// Requirements that validateSurface checks; each failure is named.
+struct SurfaceRequirements {
+  bool manifold = true;
+  bool oriented = true;
+  bool closed = false;
+  bool noDegenerate = true;
+  bool noDuplicate = true;
+  bool noSelfIntersections = false;  // exact triangle-triangle tests
+};
+
+// Status::InvalidMesh with a message listing every violated requirement.
+Result validateSurface(const double* xyz, size_t numVertices,
+                       const uint32_t* tri, size_t numTriangles,
+                       const SurfaceRequirements& req);
+
+// Pairs of faces that intersect other than in a shared vertex or edge, by
+// exact predicates. Uses a spatial grid; about O(F log F) on meshes.
+size_t countSelfIntersections(const double* xyz, size_t numVertices,
+                              const uint32_t* tri, size_t numTriangles,
+                              std::vector<uint32_t>* pairs = nullptr);
+
+// ---------------------------------------------------------------------------
+// Delaunay tetrahedralization (core/src/delaunay3d.cpp)
+// ---------------------------------------------------------------------------
+
+// The vertex index standing for the point at infinity in TetMesh::tetVerts.
+constexpr uint32_t kInfiniteVertex = 0xFFFFFFFFu;
+constexpr uint32_t kNoTet = 0xFFFFFFFFu;
+
+// The Delaunay tetrahedralization of the distinct input points, closed by
+// infinite tetrahedra (one per convex hull facet) so every facet has a
+// tetrahedron on both sides.
+struct TetMesh {
+  // #T*4 vertex indices into the input points; finite tetrahedra have
+  // orient3d(v0,v1,v2,v3) > 0. An infinite tetrahedron has kInfiniteVertex
+  // at exactly one position.
+  std::vector<uint32_t> tetVerts;
+  // #T*4: tetNeighbors[4t+i] is the tetrahedron across the face opposite
+  // local vertex i. Never kNoTet in a valid mesh.
+  std::vector<uint32_t> tetNeighbors;
+  // #P: for each input point, the input index of the first point with the
+  // same coordinates (itself when unique). Duplicates appear in no tet.
+  std::vector<uint32_t> representative;
+  size_t numPoints = 0;
+  size_t numTets() const { return tetVerts.size() / 4; }
+  bool isInfinite(size_t t) const;
+};
+
+struct DelaunayOptions {
+  // Points are inserted in BRIO rounds sorted along a Hilbert curve; the
+  // seed makes the randomization reproducible (the output never depends on
+  // it: the perturbed DT is unique).
+  uint64_t seed = 0x9e3779b97f4a7c15ull;
+  ProgressFn progress;
+};
+
+struct DelaunayStats {
+  size_t points = 0;
+  size_t duplicatesMerged = 0;
+  size_t finiteTets = 0;
+  size_t infiniteTets = 0;
+  // Predicate counters: how often each filter stage decided.
+  uint64_t orientCalls = 0, orientExact = 0;
+  uint64_t insphereCalls = 0, insphereExact = 0, insphereSymbolic = 0;
+  double ms = 0;
+};
+
+// Expected O(n log n) for well-distributed points. Fails with TooFewPoints,
+// AllCollinear, AllCoplanar, NonFiniteInput or InvalidArgument; never crashes.
+Result delaunay3d(const double* xyz, size_t numPoints,
+                  const DelaunayOptions& options, TetMesh& out,
+                  DelaunayStats* stats = nullptr);
+
+// Neighbour symmetry, positive orientation of finite tets, one infinite tet
+// per hull facet and a convex hull, every input point a vertex or a merged
+// duplicate, and (when checkDelaunay) each interior facet locally Delaunay
+// by the exact perturbed insphere. O(T).
+Result validateTetMesh(const double* xyz, size_t numPoints, const TetMesh& tets,
+                       bool checkDelaunay = true);
+
+// Circumcentre of every tetrahedron (#T*3). For infinite tetrahedra the
+// entry is the unit outward normal of the hull facet (a direction), so the
+// Voronoi edge dual to a hull facet is a ray. Accurate to a few ulps of the
+// coordinates relative to the tetrahedron's size even for flat slivers.
+void tetCircumcenters(const double* xyz, const TetMesh& tets,
+                      std::vector<double>& centers);
+
+// ---------------------------------------------------------------------------
+// Surface reconstruction (core/src/reconstruct.cpp and its stages)
+// ---------------------------------------------------------------------------
+
+struct ReconstructOptions {
+  // Cocone half-opening: a Delaunay triangle is a candidate when its dual
+  // Voronoi edge meets, at each of its vertices, the cone of directions at
+  // an angle within pi/2 +- coconeAngle of the pole vector.
+  double coconeAngle = 3.14159265358979323846 / 8;
+  // Boundary filtering (Dey-Giesen-Leekha-Wenger): a sample is a boundary or
+  // undersampled sample when its Voronoi cell is not long and thin:
+  // radius(cocone) > boundaryRatio * height(pole).
+  double boundaryRatio = 1.3;
+  bool filterBoundaries = true;
+  ProgressFn progress;
+};
+
+enum class LeftOutReason : uint8_t {
+  Duplicate = 1,     // merged with an identical point
+  Boundary = 2,      // boundary/undersampled cell, kept from making faces
+  Pruned = 3,        // its candidate triangles were pruned as non-manifold
+  NoCandidate = 4,   // no Delaunay triangle passed the cocone test
+};
+
+struct ReconstructResult {
+  Mesh mesh;  // input points as vertices (interpolating), oriented triangles
+  std::vector<float> poleNormals;          // #P*3 unit pole vectors
+  std::vector<uint32_t> leftOut;           // samples used by no triangle
+  std::vector<LeftOutReason> leftOutReason;  // one per leftOut entry
+  DelaunayStats delaunay;
+  size_t candidateTriangles = 0;
+  size_t boundarySamples = 0;
+  double msPoles = 0, msCocone = 0, msManifold = 0, msTotal = 0;
+};
+
+Result reconstruct(const double* xyz, size_t numPoints,
+                   const ReconstructOptions& options, ReconstructResult& out);
+
+// ---------------------------------------------------------------------------
+// Hole tracing and filling (core/src/fill_holes.cpp and its stages)
+// ---------------------------------------------------------------------------
+
+enum class FillStrategy {
+  Angle,       // paper: smallest angle at v_i
+  Length,      // paper: smallest sum of the ear's edge lengths
+  Neighbours,  // paper: smallest product of normal angles to the neighbours
+  MinWeight,   // Liepa's minimum-weight triangulation (small holes)
+  None,        // trace and classify only
+};
+const char* fillStrategyName(FillStrategy s);
+bool parseFillStrategy(const std::string& name, FillStrategy& out);
+
+struct FillOptions {
+  FillStrategy strategy = FillStrategy::Neighbours;
+  // Loops with at most this many edges are holes and get filled; longer
+  // loops are boundaries and only get shape improvement.
+  uint32_t maxHoleEdges = 50;
+  // An ear is correct only if its normal makes at most this angle (radians)
+  // with the normals of the triangles next to it.
+  double holeAngleLimit = 2.0943951023931953;       // 120 degrees
+  double boundaryAngleLimit = 0.52359877559829882;  // 30 degrees
+  bool improveBoundaries = true;
+  // Optional refinement and fairing of the filled patches.
+  bool refine = false;
+  bool fair = false;
+  // MinWeight above this many edges falls back to ear cutting.
+  uint32_t minWeightMaxEdges = 200;
+  ProgressFn progress;
+};
+
+enum class HoleOutcome : uint8_t { Filled, Partial, Boundary, Failed };
+
+struct HoleReport {
+  uint32_t edges = 0;
+  FillStrategy strategy = FillStrategy::None;  // the one that produced it
+  HoleOutcome outcome = HoleOutcome::Failed;
+  uint32_t trianglesAdded = 0;
+  double ms = 0;
+};
+
+struct FillResult {
+  Mesh mesh;                         // input mesh plus patches (+ new verts)
+  std::vector<uint32_t> patchOf;     // #F: 0 for input faces, else hole id+1
+  std::vector<std::vector<uint32_t>> loops;  // traced loops (vertex ids)
+  std::vector<HoleReport> holes;     // one per traced loop
+  size_t found = 0, filled = 0, partial = 0, boundary = 0;
+  double ms = 0;
+};
+
+// Trace the boundary loops of a triangle mesh (paper 3.1). Every boundary
+// edge ends up in exactly one loop, loops ordered along the boundary
+// halfedges (so the hole is on their left seen from outside).
+Result traceHoles(const double* xyz, size_t numVertices, const uint32_t* tri,
+                  size_t numTriangles,
+                  std::vector<std::vector<uint32_t>>& loops);
+
+// Trace, classify and fill (paper 3.2, Fig. 3.3). Atomic per hole: a hole
+// that cannot be filled correctly leaves the mesh as it was around it.
+Result fillHoles(const double* xyz, size_t numVertices, const uint32_t* tri,
+                 size_t numTriangles, const FillOptions& options,
+                 FillResult& out);
+
+}  // namespace crustfill

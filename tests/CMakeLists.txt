@@ -1,0 +1,25 @@
+# C++ tests: one GoogleTest executable per area, registered with CTest.
+# Tests may include the core's private headers (core/src) to test a stage
+# directly; the invariant checkers they use ship in the library itself.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(crustfill_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE crustfill GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/core/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE -ffp-contract=off)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+crustfill_add_test(status_test status_test.cpp)
+
+# --- I/O, mesh structure, inspection ---
+
+# --- predicates and Delaunay ---
+
+# --- reconstruction ---
+
+# --- hole tracing and filling ---
+
+# --- command-line tool ---
