@@ -7,6 +7,14 @@ set(CRUSTFILL_SRCS
   src/halfedge.cpp
 
   # --- I/O, mesh structure, inspection ---
+  src/io_text.cpp
+  src/io_xyz.cpp
+  src/io_ply.cpp
+  src/io_obj.cpp
+  src/io_off.cpp
+  src/io_stl.cpp
+  src/mesh_io.cpp
+  src/inspect.cpp
 
   # --- predicates and Delaunay ---
 

@@ -11,27 +11,6 @@ Result notBuilt(const char* what) {
 }  // namespace
 
 // --- I/O, mesh structure, inspection ---
-FileFormat formatFromPath(const std::string&) { return FileFormat::Unknown; }
-const char* formatName(FileFormat) { return "unknown"; }
-Result readMesh(const uint8_t*, size_t, FileFormat, const std::string&, const ReadOptions&, Mesh&,
-                ReadReport*) {
-  return notBuilt("reading meshes");
-}
-Result readMeshFile(const std::string&, const ReadOptions&, Mesh&, ReadReport*) {
-  return notBuilt("reading meshes");
-}
-Result writeMesh(const Mesh&, FileFormat, const WriteOptions&, std::vector<uint8_t>&) {
-  return notBuilt("writing meshes");
-}
-Result writeMeshFile(const std::string&, const Mesh&, const WriteOptions&) {
-  return notBuilt("writing meshes");
-}
-Result inspectSurface(const double*, size_t, const uint32_t*, size_t, SurfaceReport&) {
-  return notBuilt("inspection");
-}
-Result validateSurface(const double*, size_t, const uint32_t*, size_t, const SurfaceRequirements&) {
-  return notBuilt("surface validation");
-}
 size_t countSelfIntersections(const double*, size_t, const uint32_t*, size_t,
                               std::vector<uint32_t>*) {
   return 0;

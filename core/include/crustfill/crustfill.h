@@ -108,7 +108,12 @@ struct ReadReport {
   size_t trianglesCreated = 0;   // triangles after fan triangulation
   size_t duplicatesMerged = 0;   // vertices removed by mergeDuplicates
   size_t nonFinite = 0;          // vertices with NaN/inf (dropped or fatal)
-  size_t degenerateFacesRemoved = 0;  // faces collapsed by merging
+  size_t degenerateFacesRemoved = 0;  // faces collapsed by merging (or STL welding)
+  size_t nonFiniteFacesDropped = 0;   // faces that used a dropped vertex
+  // STL only: facet corners are welded into shared vertices when their
+  // coordinates are bit-identical (STL has no indices); pointsRead counts the
+  // corners, this the corners that welding merged.
+  size_t cornersWelded = 0;
 };
 
 // Parse a file held in memory. `name` is used in messages only. Complexity
