@@ -15,6 +15,7 @@ endfunction()
 crustfill_add_test(status_test status_test.cpp)
 
 # --- I/O, mesh structure, inspection ---
+crustfill_add_test(io_test io_test.cpp)
 
 # --- predicates and Delaunay ---
 
