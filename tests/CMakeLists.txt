@@ -16,6 +16,7 @@ crustfill_add_test(status_test status_test.cpp)
 
 # --- I/O, mesh structure, inspection ---
 crustfill_add_test(io_test io_test.cpp)
+crustfill_add_test(inspect_test inspect_test.cpp)
 
 # --- predicates and Delaunay ---
 

@@ -88,17 +88,19 @@ std::vector<uint32_t> boundaryLoopSizes(const Halfedges& he) {
       ++size;
       const uint32_t b = he.target(e);
       int64_t next = -1;
+      bool blocked = true;
       uint32_t h = nextHalfedge(e);
       for (size_t steps = 0; steps < numHalfedges; ++steps) {
         if (he.isBorder(h)) {
-          if (!used[h]) next = h;
+          blocked = false;
+          if (!used[h]) next = h;  // else the loop is closed
           break;
         }
         const int32_t t = he.twin[h];
         if (t < 0 || he.origin(uint32_t(t)) == b) break;  // non-manifold or inconsistent
         h = nextHalfedge(uint32_t(t));
       }
-      if (next < 0)
+      if (blocked)
         for (uint32_t i = he.outOffset[b]; i < he.outOffset[b + 1]; ++i) {
           const uint32_t o = he.outgoing[i];
           if (he.isBorder(o) && !used[o]) {
