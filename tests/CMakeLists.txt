@@ -17,6 +17,11 @@ crustfill_add_test(status_test status_test.cpp)
 # --- I/O, mesh structure, inspection ---
 crustfill_add_test(io_test io_test.cpp)
 crustfill_add_test(inspect_test inspect_test.cpp)
+if(TARGET crustfill_cli)
+  crustfill_add_test(cli_test cli_test.cpp)
+  target_compile_definitions(cli_test PRIVATE CRUSTFILL_CLI="$<TARGET_FILE:crustfill_cli>")
+  add_dependencies(cli_test crustfill_cli)
+endif()
 
 # --- predicates and Delaunay ---
 
