@@ -16,6 +16,7 @@ crustfill_add_test(status_test status_test.cpp)
 
 # --- I/O, mesh structure, inspection ---
 crustfill_add_test(io_test io_test.cpp)
+crustfill_add_test(io_fuzz_test io_fuzz_test.cpp)
 crustfill_add_test(inspect_test inspect_test.cpp)
 if(TARGET crustfill_cli)
   crustfill_add_test(cli_test cli_test.cpp)
