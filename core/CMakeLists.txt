@@ -9,6 +9,7 @@ set(CRUSTFILL_SRCS
   # --- I/O, mesh structure, inspection ---
 
   # --- predicates and Delaunay ---
+  src/predicates.cpp
 
   # --- reconstruction ---
 

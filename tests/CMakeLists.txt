@@ -17,6 +17,7 @@ crustfill_add_test(status_test status_test.cpp)
 # --- I/O, mesh structure, inspection ---
 
 # --- predicates and Delaunay ---
+crustfill_add_test(predicates_test predicates_test.cpp)
 
 # --- reconstruction ---
 

@@ -11,33 +11,59 @@
 //                              a,b,c,d, for orient3d(a,b,c,d) > 0.
 // Return values are -1, 0 or +1.
 //
-// Symbolic perturbation (the *SoS variants): ties (0) are broken by a
-// simulation of simplicity that depends only on the points' indices, never on
-// the order of the arguments' evaluation, so the Delaunay tetrahedralization
-// of any point set is unique. The rule is documented in predicates.cpp.
+// Supported range: exactness holds while no intermediate product underflows
+// or overflows, which is guaranteed for finite coordinates that are 0 or of
+// magnitude in [kMinCoordinate, kMaxCoordinate]. delaunay3d checks this at
+// entry.
+//
+// Symbolic perturbation (insphereSoS): ties (0) are broken by a simulation of
+// simplicity that depends only on the points' coordinates (their
+// lexicographic order), never on the order of the arguments or on input
+// indices, so the Delaunay tetrahedralization of any point set is unique and
+// independent of the input order. The rule is documented in predicates.cpp.
 #pragma once
 
 #include <cstdint>
 
 namespace crustfill {
 
+constexpr double kMinCoordinate = 1e-30;
+constexpr double kMaxCoordinate = 1e30;
+
 int orient2d(const double* a, const double* b, const double* c);
 int orient3d(const double* a, const double* b, const double* c, const double* d);
-int insphere(const double* a, const double* b, const double* c, const double* d,
-             const double* e);
+int insphere(const double* a, const double* b, const double* c, const double* d, const double* e);
 
 // Orientation in the plane obtained by dropping coordinate `axis` (0, 1 or 2):
 // the exact sign of the 2D orientation of the projected points, with the
 // remaining coordinates taken in cyclic order (axis+1, axis+2).
 int orient2dProjected(const double* a, const double* b, const double* c, int axis);
 
-// Perturbed insphere: never 0 for five distinct points in general or
-// degenerate position. ia..ie are the points' global indices.
+// Perturbed insphere: the sign of insphere for the lifted points
+// (p, |p|^2 + eps_p) with infinitesimal eps_p ordered by the lexicographic
+// (x, y, z) order of the points (the lexicographically larger point gets the
+// much larger eps). Never 0 unless all five points are coplanar, or two of
+// them are equal. Antisymmetric in (a, b, c, d) like insphere.
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
-                const double* e, uint32_t ia, uint32_t ib, uint32_t ic, uint32_t id,
-                uint32_t ie);
+                const double* e);
 
 // Non-robust float evaluation of orient3d's determinant (not a sign decision).
 double orient3dFast(const double* a, const double* b, const double* c, const double* d);
+
+// ((b-a) x (c-a)) . (d-a) evaluated exactly and rounded to the nearest double
+// (up to a relative error of a few ulps). Nonzero whenever orient3d is.
+// For circumcentres: a value, not a sign decision for topology.
+double orient3dAccurate(const double* a, const double* b, const double* c, const double* d);
+
+// How often each filter stage decided, per thread, since the last reset.
+// staticFilter: semi-static bound from the coordinate extents.
+// dynamicFilter: Shewchuk's permanent-based bound of the same evaluation.
+// exact: expansion arithmetic. symbolic: insphereSoS ties resolved by SoS.
+struct PredicateCounters {
+  uint64_t orientCalls = 0, orientStatic = 0, orientDynamic = 0, orientExact = 0;
+  uint64_t insphereCalls = 0, insphereStatic = 0, insphereDynamic = 0, insphereExact = 0;
+  uint64_t insphereSymbolic = 0;
+};
+PredicateCounters& predicateCounters();
 
 }  // namespace crustfill

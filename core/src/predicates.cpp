@@ -1,0 +1,448 @@
+// Exact geometric predicates: orient2d, orient3d, insphere and the
+// symbolically perturbed insphereSoS.
+//
+// Sources:
+//   J. R. Shewchuk, "Adaptive Precision Floating-Point Arithmetic and Fast
+//   Robust Geometric Predicates", Discrete Comput. Geom. 18 (1997) 305-363:
+//   the expansion arithmetic (two-sum, two-product by Dekker splitting,
+//   zero-eliminating expansion sum and scaling) and the stage-A error bounds
+//   of the determinant evaluations used below.
+//   H. Edelsbrunner, E. P. Muecke, "Simulation of Simplicity", ACM TOG 9
+//   (1990); O. Devillers, M. Teillaud, "Perturbations for Delaunay and
+//   weighted Delaunay 3D triangulations", CGTA 44 (2011): the perturbation of
+//   the lifted coordinate used by insphereSoS.
+//
+// Every sign is decided in three stages, each counted in predicateCounters():
+//   1. static filter: the determinant is evaluated in doubles and compared
+//      with a bound built from the largest coordinate differences only
+//      (K * mx * my * mz, times the largest squared length for insphere);
+//   2. dynamic filter: the same evaluation compared with Shewchuk's stage-A
+//      bound on the permanent (sum of absolute values of the terms), which is
+//      tighter when the terms are unbalanced;
+//   3. exact: the determinant of the exact differences (each a two-component
+//      expansion) as a zero-eliminated expansion; its sign is the sign of the
+//      largest component. Zero elimination keeps expansions short for
+//      integer or otherwise "nice" inputs (lattices), where exact zeros are
+//      common.
+// The static constants are Shewchuk's stage-A bounds times the number of
+// terms of the permanent (6 for orient3d, 24 for insphere), rounded up with a
+// margin (> 1e-3 relative) that covers the rounding of the bound itself.
+//
+// Tie-breaking rule of insphereSoS. The lifted point of p is
+// (p, |p|^2 + eps_p), eps_p > 0 infinitesimal, eps_p >> eps_q whenever p is
+// lexicographically larger than q in (x, y, z). The perturbed 5x5 lifted
+// determinant equals insphere + sum_r eps_r * C_r, where C_r is the cofactor
+// of point r in the lift column: C_r = (-1)^(r+1) orient3d(the four other
+// points in argument order), r = 0..4 for (a, b, c, d, e). When insphere is
+// 0, the first nonzero C_r in decreasing lexicographic order of the points
+// gives the sign. C_4 = -orient3d(a,b,c,d) is nonzero for a proper
+// tetrahedron, so the answer is never 0 there. The rule uses only the
+// coordinates, so the perturbed Delaunay tetrahedralization (a regular
+// triangulation with infinitesimal weights -eps_p, in which every point is a
+// vertex) is unique and independent of input order and index.
+//
+// Not supported: coordinates outside {0} U [1e-30, 1e30] in magnitude
+// (intermediate products could underflow or overflow and the error bounds
+// would not hold); non-finite values. Callers validate this.
+#include "predicates.h"
+
+#include <cmath>
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+#include "debug_assert.h"
+
+namespace crustfill {
+namespace {
+
+// Unit roundoff of IEEE double (half an ulp of 1).
+constexpr double kEps = 1.1102230246251565e-16;
+constexpr double kSplitter = 134217729.0;  // 2^27 + 1
+
+constexpr double kCcwBoundA = (3.0 + 16.0 * kEps) * kEps;
+constexpr double kO3dBoundA = (7.0 + 56.0 * kEps) * kEps;
+constexpr double kIspBoundA = (16.0 + 224.0 * kEps) * kEps;
+// 6 * kO3dBoundA = 4.66294e-15 and 24 * kIspBoundA = 4.26326e-14, rounded up.
+constexpr double kO3dStatic = 4.67e-15;
+constexpr double kIspStatic = 4.27e-14;
+
+thread_local PredicateCounters tCounters;
+
+// --- error-free transformations -------------------------------------------
+
+inline void fastTwoSum(double a, double b, double& x, double& y) {
+  x = a + b;
+  double bv = x - a;
+  y = b - bv;
+}
+
+inline void twoSum(double a, double b, double& x, double& y) {
+  x = a + b;
+  double bv = x - a;
+  double av = x - bv;
+  double br = b - bv;
+  double ar = a - av;
+  y = ar + br;
+}
+
+inline void twoDiff(double a, double b, double& x, double& y) {
+  x = a - b;
+  double bv = a - x;
+  double av = x + bv;
+  double br = bv - b;
+  double ar = a - av;
+  y = ar + br;
+}
+
+inline void split(double a, double& hi, double& lo) {
+  double c = kSplitter * a;
+  double abig = c - a;
+  hi = c - abig;
+  lo = a - hi;
+}
+
+inline void twoProductPresplit(double a, double b, double bhi, double blo, double& x, double& y) {
+  x = a * b;
+  double ahi, alo;
+  split(a, ahi, alo);
+  double err1 = x - ahi * bhi;
+  double err2 = err1 - alo * bhi;
+  double err3 = err2 - ahi * blo;
+  y = alo * blo - err3;
+}
+
+// --- expansions ------------------------------------------------------------
+// An expansion is a sum of nonoverlapping doubles stored by increasing
+// magnitude; zero components are eliminated, except that the zero expansion
+// is the single component 0.
+
+struct Exp {
+  const double* v;
+  int n;
+};
+
+// Scratch memory for the exact stage: a bump allocator reset per predicate
+// call. The largest need (exact insphere) is about 150k doubles.
+class Arena {
+ public:
+  static constexpr size_t kSize = size_t(1) << 18;
+  Arena() : buf_(kSize) {}
+  double* alloc(size_t n) {
+    CRUSTFILL_DEBUG_ASSERT(used_ + n <= kSize);
+    double* p = buf_.data() + used_;
+    used_ += n;
+    return p;
+  }
+  void reset() { used_ = 0; }
+
+ private:
+  std::vector<double> buf_;
+  size_t used_ = 0;
+};
+
+Arena& arena() {
+  thread_local Arena a;
+  a.reset();
+  return a;
+}
+
+// h = e * b. h has room for 2 * e.n components.
+int scaleExpansion(Exp e, double b, double* h) {
+  double bhi, blo;
+  split(b, bhi, blo);
+  double q, hh;
+  twoProductPresplit(e.v[0], b, bhi, blo, q, hh);
+  int k = 0;
+  if (hh != 0.0) h[k++] = hh;
+  for (int i = 1; i < e.n; ++i) {
+    double p1, p0, sum;
+    twoProductPresplit(e.v[i], b, bhi, blo, p1, p0);
+    twoSum(q, p0, sum, hh);
+    if (hh != 0.0) h[k++] = hh;
+    fastTwoSum(p1, sum, q, hh);
+    if (hh != 0.0) h[k++] = hh;
+  }
+  if (q != 0.0 || k == 0) h[k++] = q;
+  return k;
+}
+
+// h = e + f (Shewchuk's fast expansion sum: merge by magnitude, then a chain
+// of two-sums). h has room for e.n + f.n components.
+int sumExpansions(Exp e, Exp f, double* h) {
+  int i = 0, j = 0;
+  auto nextSmallest = [&]() {
+    if (j >= f.n || (i < e.n && std::fabs(e.v[i]) < std::fabs(f.v[j]))) return e.v[i++];
+    return f.v[j++];
+  };
+  double q = nextSmallest();
+  int k = 0;
+  while (i < e.n || j < f.n) {
+    double g = nextSmallest();
+    double qNew, hh;
+    twoSum(q, g, qNew, hh);
+    q = qNew;
+    if (hh != 0.0) h[k++] = hh;
+  }
+  if (q != 0.0 || k == 0) h[k++] = q;
+  return k;
+}
+
+Exp add(Arena& ar, Exp e, Exp f) {
+  double* h = ar.alloc(size_t(e.n) + size_t(f.n));
+  return {h, sumExpansions(e, f, h)};
+}
+
+Exp negate(Arena& ar, Exp e) {
+  double* h = ar.alloc(size_t(e.n));
+  for (int i = 0; i < e.n; ++i) h[i] = -e.v[i];
+  return {h, e.n};
+}
+
+Exp sub(Arena& ar, Exp e, Exp f) {
+  return add(ar, e, negate(ar, f));
+}
+
+// e * f: scale the longer one by each component of the shorter and sum.
+Exp mul(Arena& ar, Exp e, Exp f) {
+  if (e.n < f.n) std::swap(e, f);
+  size_t cap = 2 * size_t(e.n) * size_t(f.n);
+  double* acc = ar.alloc(cap);
+  double* other = ar.alloc(cap);
+  double* scaled = ar.alloc(2 * size_t(e.n));
+  int n = scaleExpansion(e, f.v[0], acc);
+  for (int j = 1; j < f.n; ++j) {
+    int m = scaleExpansion(e, f.v[j], scaled);
+    n = sumExpansions({acc, n}, {scaled, m}, other);
+    std::swap(acc, other);
+  }
+  return {acc, n};
+}
+
+// The exact difference a - b as a two-component expansion.
+Exp diff(Arena& ar, double a, double b) {
+  double* h = ar.alloc(2);
+  double x, y;
+  twoDiff(a, b, x, y);
+  if (y != 0.0) {
+    h[0] = y;
+    h[1] = x;
+    return {h, 2};
+  }
+  h[0] = x;
+  return {h, 1};
+}
+
+int signOf(Exp e) {
+  double top = e.v[e.n - 1];
+  return top > 0.0 ? 1 : (top < 0.0 ? -1 : 0);
+}
+
+double estimate(Exp e) {
+  double s = 0.0;
+  for (int i = 0; i < e.n; ++i) s += e.v[i];
+  return s;
+}
+
+// --- exact determinants ----------------------------------------------------
+
+// Shewchuk's orient3d determinant (positive when d is below abc), exactly:
+// adz (bdx cdy - cdx bdy) + bdz (cdx ady - adx cdy) + cdz (adx bdy - bdx ady).
+Exp orient3dExactShewchuk(Arena& ar, const double* a, const double* b, const double* c,
+                          const double* d) {
+  Exp adx = diff(ar, a[0], d[0]), ady = diff(ar, a[1], d[1]), adz = diff(ar, a[2], d[2]);
+  Exp bdx = diff(ar, b[0], d[0]), bdy = diff(ar, b[1], d[1]), bdz = diff(ar, b[2], d[2]);
+  Exp cdx = diff(ar, c[0], d[0]), cdy = diff(ar, c[1], d[1]), cdz = diff(ar, c[2], d[2]);
+  Exp bc = sub(ar, mul(ar, bdx, cdy), mul(ar, cdx, bdy));
+  Exp ca = sub(ar, mul(ar, cdx, ady), mul(ar, adx, cdy));
+  Exp ab = sub(ar, mul(ar, adx, bdy), mul(ar, bdx, ady));
+  return add(ar, add(ar, mul(ar, adz, bc), mul(ar, bdz, ca)), mul(ar, cdz, ab));
+}
+
+// Shewchuk's insphere determinant (positive when e is inside for a Shewchuk-
+// positive abcd), exactly, on the differences to e.
+Exp insphereExactShewchuk(Arena& ar, const double* a, const double* b, const double* c,
+                          const double* d, const double* e) {
+  const double* p[4] = {a, b, c, d};
+  Exp x[4], y[4], z[4], lift[4];
+  for (int i = 0; i < 4; ++i) {
+    x[i] = diff(ar, p[i][0], e[0]);
+    y[i] = diff(ar, p[i][1], e[1]);
+    z[i] = diff(ar, p[i][2], e[2]);
+    lift[i] = add(ar, add(ar, mul(ar, x[i], x[i]), mul(ar, y[i], y[i])), mul(ar, z[i], z[i]));
+  }
+  // m(i, j) = x_i y_j - x_j y_i
+  auto m = [&](int i, int j) { return sub(ar, mul(ar, x[i], y[j]), mul(ar, x[j], y[i])); };
+  Exp ab = m(0, 1), bc = m(1, 2), cd = m(2, 3), da = m(3, 0), ac = m(0, 2), bd = m(1, 3);
+  // abc = aez bc - bez ac + cez ab, and so on, as in Shewchuk's insphere.
+  Exp abc = add(ar, sub(ar, mul(ar, z[0], bc), mul(ar, z[1], ac)), mul(ar, z[2], ab));
+  Exp bcd = add(ar, sub(ar, mul(ar, z[1], cd), mul(ar, z[2], bd)), mul(ar, z[3], bc));
+  Exp cda = add(ar, add(ar, mul(ar, z[2], da), mul(ar, z[3], ac)), mul(ar, z[0], cd));
+  Exp dab = add(ar, add(ar, mul(ar, z[3], ab), mul(ar, z[0], bd)), mul(ar, z[1], da));
+  // det = (dlift abc - clift dab) + (blift cda - alift bcd)
+  Exp left = sub(ar, mul(ar, lift[3], abc), mul(ar, lift[2], dab));
+  Exp right = sub(ar, mul(ar, lift[1], cda), mul(ar, lift[0], bcd));
+  return add(ar, left, right);
+}
+
+inline double max3(double a, double b, double c) {
+  double m = a > b ? a : b;
+  return m > c ? m : c;
+}
+
+}  // namespace
+
+PredicateCounters& predicateCounters() {
+  return tCounters;
+}
+
+int orient2d(const double* a, const double* b, const double* c) {
+  double acx = a[0] - c[0], bcx = b[0] - c[0];
+  double acy = a[1] - c[1], bcy = b[1] - c[1];
+  double detLeft = acx * bcy;
+  double detRight = acy * bcx;
+  double det = detLeft - detRight;
+  double bound = kCcwBoundA * (std::fabs(detLeft) + std::fabs(detRight));
+  if (det > bound) return 1;
+  if (-det > bound) return -1;
+  Arena& ar = arena();
+  Exp ex = sub(ar, mul(ar, diff(ar, a[0], c[0]), diff(ar, b[1], c[1])),
+               mul(ar, diff(ar, a[1], c[1]), diff(ar, b[0], c[0])));
+  return signOf(ex);
+}
+
+int orient2dProjected(const double* a, const double* b, const double* c, int axis) {
+  int i = (axis + 1) % 3, j = (axis + 2) % 3;
+  double pa[2] = {a[i], a[j]}, pb[2] = {b[i], b[j]}, pc[2] = {c[i], c[j]};
+  return orient2d(pa, pb, pc);
+}
+
+int orient3d(const double* a, const double* b, const double* c, const double* d) {
+  PredicateCounters& cnt = tCounters;
+  ++cnt.orientCalls;
+  double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
+  double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
+  double adz = a[2] - d[2], bdz = b[2] - d[2], cdz = c[2] - d[2];
+  double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+  double cdxady = cdx * ady, adxcdy = adx * cdy;
+  double adxbdy = adx * bdy, bdxady = bdx * ady;
+  // Shewchuk's sign: positive when d is below abc, the opposite of ours.
+  double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+  double mx = max3(std::fabs(adx), std::fabs(bdx), std::fabs(cdx));
+  double my = max3(std::fabs(ady), std::fabs(bdy), std::fabs(cdy));
+  double mz = max3(std::fabs(adz), std::fabs(bdz), std::fabs(cdz));
+  double staticBound = kO3dStatic * (mx * my * mz);
+  if (det > staticBound) return ++cnt.orientStatic, -1;
+  if (-det > staticBound) return ++cnt.orientStatic, 1;
+  double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * std::fabs(adz) +
+                     (std::fabs(cdxady) + std::fabs(adxcdy)) * std::fabs(bdz) +
+                     (std::fabs(adxbdy) + std::fabs(bdxady)) * std::fabs(cdz);
+  double bound = kO3dBoundA * permanent;
+  if (det > bound) return ++cnt.orientDynamic, -1;
+  if (-det > bound) return ++cnt.orientDynamic, 1;
+  ++cnt.orientExact;
+  Arena& ar = arena();
+  return -signOf(orient3dExactShewchuk(ar, a, b, c, d));
+}
+
+int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
+  PredicateCounters& cnt = tCounters;
+  ++cnt.insphereCalls;
+  double aex = a[0] - e[0], bex = b[0] - e[0], cex = c[0] - e[0], dex = d[0] - e[0];
+  double aey = a[1] - e[1], bey = b[1] - e[1], cey = c[1] - e[1], dey = d[1] - e[1];
+  double aez = a[2] - e[2], bez = b[2] - e[2], cez = c[2] - e[2], dez = d[2] - e[2];
+  double aexbey = aex * bey, bexaey = bex * aey, ab = aexbey - bexaey;
+  double bexcey = bex * cey, cexbey = cex * bey, bc = bexcey - cexbey;
+  double cexdey = cex * dey, dexcey = dex * cey, cd = cexdey - dexcey;
+  double dexaey = dex * aey, aexdey = aex * dey, da = dexaey - aexdey;
+  double aexcey = aex * cey, cexaey = cex * aey, ac = aexcey - cexaey;
+  double bexdey = bex * dey, dexbey = dex * bey, bd = bexdey - dexbey;
+  double abc = aez * bc - bez * ac + cez * ab;
+  double bcd = bez * cd - cez * bd + dez * bc;
+  double cda = cez * da + dez * ac + aez * cd;
+  double dab = dez * ab + aez * bd + bez * da;
+  double alift = aex * aex + aey * aey + aez * aez;
+  double blift = bex * bex + bey * bey + bez * bez;
+  double clift = cex * cex + cey * cey + cez * cez;
+  double dlift = dex * dex + dey * dey + dez * dez;
+  // Shewchuk's sign: positive when e is inside for his positive orientation,
+  // which is our negative one.
+  double det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+  double mx = std::fmax(std::fmax(std::fabs(aex), std::fabs(bex)),
+                        std::fmax(std::fabs(cex), std::fabs(dex)));
+  double my = std::fmax(std::fmax(std::fabs(aey), std::fabs(bey)),
+                        std::fmax(std::fabs(cey), std::fabs(dey)));
+  double mz = std::fmax(std::fmax(std::fabs(aez), std::fabs(bez)),
+                        std::fmax(std::fabs(cez), std::fabs(dez)));
+  double maxLift = mx * mx + my * my + mz * mz;
+  double staticBound = kIspStatic * (mx * my * mz * maxLift);
+  if (det > staticBound) return ++cnt.insphereStatic, -1;
+  if (-det > staticBound) return ++cnt.insphereStatic, 1;
+  double aezp = std::fabs(aez), bezp = std::fabs(bez), cezp = std::fabs(cez), dezp = std::fabs(dez);
+  double aexbeyp = std::fabs(aexbey), bexaeyp = std::fabs(bexaey);
+  double bexceyp = std::fabs(bexcey), cexbeyp = std::fabs(cexbey);
+  double cexdeyp = std::fabs(cexdey), dexceyp = std::fabs(dexcey);
+  double dexaeyp = std::fabs(dexaey), aexdeyp = std::fabs(aexdey);
+  double aexceyp = std::fabs(aexcey), cexaeyp = std::fabs(cexaey);
+  double bexdeyp = std::fabs(bexdey), dexbeyp = std::fabs(dexbey);
+  double permanent =
+      ((cexdeyp + dexceyp) * bezp + (dexbeyp + bexdeyp) * cezp + (bexceyp + cexbeyp) * dezp) *
+          alift +
+      ((dexaeyp + aexdeyp) * cezp + (aexceyp + cexaeyp) * dezp + (cexdeyp + dexceyp) * aezp) *
+          blift +
+      ((aexbeyp + bexaeyp) * dezp + (bexdeyp + dexbeyp) * aezp + (dexaeyp + aexdeyp) * bezp) *
+          clift +
+      ((bexceyp + cexbeyp) * aezp + (cexaeyp + aexceyp) * bezp + (aexbeyp + bexaeyp) * cezp) *
+          dlift;
+  double bound = kIspBoundA * permanent;
+  if (det > bound) return ++cnt.insphereDynamic, -1;
+  if (-det > bound) return ++cnt.insphereDynamic, 1;
+  ++cnt.insphereExact;
+  Arena& ar = arena();
+  return -signOf(insphereExactShewchuk(ar, a, b, c, d, e));
+}
+
+int insphereSoS(const double* a, const double* b, const double* c, const double* d,
+                const double* e) {
+  int s = insphere(a, b, c, d, e);
+  if (s != 0) return s;
+  ++tCounters.insphereSymbolic;
+  const double* p[5] = {a, b, c, d, e};
+  int order[5] = {0, 1, 2, 3, 4};
+  auto lexLess = [](const double* u, const double* v) {
+    if (u[0] != v[0]) return u[0] < v[0];
+    if (u[1] != v[1]) return u[1] < v[1];
+    return u[2] < v[2];
+  };
+  // Decreasing lexicographic order (insertion sort of 5).
+  for (int i = 1; i < 5; ++i) {
+    for (int k = i; k > 0 && lexLess(p[order[k - 1]], p[order[k]]); --k) {
+      std::swap(order[k - 1], order[k]);
+    }
+  }
+  for (int r : order) {
+    const double* q[4];
+    int k = 0;
+    for (int i = 0; i < 5; ++i) {
+      if (i != r) q[k++] = p[i];
+    }
+    int o = orient3d(q[0], q[1], q[2], q[3]);
+    if (o != 0) return (r % 2 == 1) ? o : -o;  // (-1)^(r+1)
+  }
+  return 0;
+}
+
+double orient3dFast(const double* a, const double* b, const double* c, const double* d) {
+  double bax = b[0] - a[0], bay = b[1] - a[1], baz = b[2] - a[2];
+  double cax = c[0] - a[0], cay = c[1] - a[1], caz = c[2] - a[2];
+  double dax = d[0] - a[0], day = d[1] - a[1], daz = d[2] - a[2];
+  return (bay * caz - baz * cay) * dax + (baz * cax - bax * caz) * day +
+         (bax * cay - bay * cax) * daz;
+}
+
+double orient3dAccurate(const double* a, const double* b, const double* c, const double* d) {
+  Arena& ar = arena();
+  return -estimate(orient3dExactShewchuk(ar, a, b, c, d));
+}
+
+}  // namespace crustfill

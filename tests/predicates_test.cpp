@@ -1,0 +1,325 @@
+// Exact predicates against an independent exact evaluation (__int128 on
+// integer-valued or dyadic inputs), with inputs where plain double arithmetic
+// gets the sign wrong, ties, permutation antisymmetry and the perturbation.
+#include "predicates.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+using namespace crustfill;
+
+namespace {
+
+using I128 = __int128;
+
+int sign128(I128 v) {
+  return v > 0 ? 1 : (v < 0 ? -1 : 0);
+}
+int signD(double v) {
+  return v > 0 ? 1 : (v < 0 ? -1 : 0);
+}
+
+// ((b-a) x (c-a)) . (d-a) on integer coordinates (|coord| < 2^40).
+I128 orient3dInt(const double* a, const double* b, const double* c, const double* d) {
+  I128 ba[3], ca[3], da[3];
+  for (int k = 0; k < 3; ++k) {
+    ba[k] = I128(int64_t(b[k]) - int64_t(a[k]));
+    ca[k] = I128(int64_t(c[k]) - int64_t(a[k]));
+    da[k] = I128(int64_t(d[k]) - int64_t(a[k]));
+  }
+  return (ba[1] * ca[2] - ba[2] * ca[1]) * da[0] + (ba[2] * ca[0] - ba[0] * ca[2]) * da[1] +
+         (ba[0] * ca[1] - ba[1] * ca[0]) * da[2];
+}
+
+// det [[|q|^2, qx, qy, qz]] over q = p - e, p in (a, b, c, d): positive when e
+// is inside the sphere of a positively oriented abcd (|diff| < 2^22).
+I128 insphereInt(const double* a, const double* b, const double* c, const double* d,
+                 const double* e) {
+  const double* p[4] = {a, b, c, d};
+  I128 m[4][4];
+  for (int i = 0; i < 4; ++i) {
+    I128 q[3];
+    for (int k = 0; k < 3; ++k) q[k] = I128(int64_t(p[i][k]) - int64_t(e[k]));
+    m[i][0] = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
+    m[i][1] = q[0];
+    m[i][2] = q[1];
+    m[i][3] = q[2];
+  }
+  auto det3 = [&](int r0, int r1, int r2) {
+    return m[r0][1] * (m[r1][2] * m[r2][3] - m[r1][3] * m[r2][2]) -
+           m[r0][2] * (m[r1][1] * m[r2][3] - m[r1][3] * m[r2][1]) +
+           m[r0][3] * (m[r1][1] * m[r2][2] - m[r1][2] * m[r2][1]);
+  };
+  return m[0][0] * det3(1, 2, 3) - m[1][0] * det3(0, 2, 3) + m[2][0] * det3(0, 1, 3) -
+         m[3][0] * det3(0, 1, 2);
+}
+
+// Plain double evaluation of the same determinants: what a non-robust code
+// would compute.
+double insphereNaive(const double* a, const double* b, const double* c, const double* d,
+                     const double* e) {
+  const double* p[4] = {a, b, c, d};
+  double m[4][4];
+  for (int i = 0; i < 4; ++i) {
+    double q[3] = {p[i][0] - e[0], p[i][1] - e[1], p[i][2] - e[2]};
+    m[i][0] = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
+    m[i][1] = q[0];
+    m[i][2] = q[1];
+    m[i][3] = q[2];
+  }
+  auto det3 = [&](int r0, int r1, int r2) {
+    return m[r0][1] * (m[r1][2] * m[r2][3] - m[r1][3] * m[r2][2]) -
+           m[r0][2] * (m[r1][1] * m[r2][3] - m[r1][3] * m[r2][1]) +
+           m[r0][3] * (m[r1][1] * m[r2][2] - m[r1][2] * m[r2][1]);
+  };
+  return m[0][0] * det3(1, 2, 3) - m[1][0] * det3(0, 2, 3) + m[2][0] * det3(0, 1, 3) -
+         m[3][0] * det3(0, 1, 2);
+}
+
+using P3 = std::array<double, 3>;
+
+}  // namespace
+
+TEST(Predicates, BasicSigns) {
+  double a[3] = {0, 0, 0}, b[3] = {1, 0, 0}, c[3] = {0, 1, 0}, d[3] = {0, 0, 1};
+  double below[3] = {0.2, 0.2, -1};
+  EXPECT_EQ(orient3d(a, b, c, d), 1);
+  EXPECT_EQ(orient3d(a, b, c, below), -1);
+  EXPECT_EQ(orient2d(a, b, c), 1);
+  EXPECT_EQ(orient2d(a, c, b), -1);
+  double inside[3] = {0.5, 0.5, 0.5}, outside[3] = {2, 2, 2}, on[3] = {1, 1, 1};
+  EXPECT_EQ(insphere(a, b, c, d, inside), 1);
+  EXPECT_EQ(insphere(a, b, c, d, outside), -1);
+  EXPECT_EQ(insphere(a, b, c, d, on), 0);  // the unit cube's corners are cospherical
+  EXPECT_EQ(insphere(b, a, c, d, inside), -1);
+}
+
+TEST(Predicates, Orient2dProjectedDropsOneAxis) {
+  // The triangle (0,0,0), (0,1,0), (0,0,1) lies in the plane x = 0.
+  double a[3] = {0, 0, 0}, b[3] = {0, 1, 0}, c[3] = {0, 0, 1};
+  EXPECT_EQ(orient2dProjected(a, b, c, 0), 1);  // (y, z): CCW
+  EXPECT_EQ(orient2dProjected(a, c, b, 0), -1);
+  EXPECT_EQ(orient2dProjected(a, b, c, 1), 0);  // (z, x): collinear projection
+  EXPECT_EQ(orient2dProjected(a, b, c, 2), 0);  // (x, y): collinear projection
+  double d[3] = {1, 0, 0}, e[3] = {0, 1, 0}, f[3] = {0, 0, 0};
+  EXPECT_EQ(orient2dProjected(f, d, e, 2), 1);  // xy plane
+  EXPECT_EQ(orient2dProjected(e, f, d, 1), orient2d(std::array<double, 2>{e[2], e[0]}.data(),
+                                                    std::array<double, 2>{f[2], f[0]}.data(),
+                                                    std::array<double, 2>{d[2], d[0]}.data()));
+}
+
+// Shewchuk's classic grid: a = (0.5 + i ulp, 0.5 + j ulp), b = (12, 12),
+// c = (24, 24). Naive double evaluation gives a wrong, noisy sign on many of
+// these; the exact value comes from the integers 2^53 * coordinates.
+TEST(Predicates, Orient2dNearDegenerateGridMatchesExact) {
+  const double ulp = std::ldexp(1.0, -53);
+  int naiveWrong = 0;
+  for (int i = 0; i < 64; ++i) {
+    for (int j = 0; j < 64; ++j) {
+      double a[2] = {0.5 + i * ulp, 0.5 + j * ulp}, b[2] = {12, 12}, c[2] = {24, 24};
+      I128 s = I128(1) << 53;
+      I128 ax = I128(int64_t(std::ldexp(a[0], 53))), ay = I128(int64_t(std::ldexp(a[1], 53)));
+      I128 bx = 12 * s, by = 12 * s, cx = 24 * s, cy = 24 * s;
+      int exact = sign128((ax - cx) * (by - cy) - (ay - cy) * (bx - cx));
+      ASSERT_EQ(orient2d(a, b, c), exact) << i << " " << j;
+      double naive = (a[0] - c[0]) * (b[1] - c[1]) - (a[1] - c[1]) * (b[0] - c[0]);
+      naiveWrong += signD(naive) != exact;
+    }
+  }
+  EXPECT_GT(naiveWrong, 0) << "the grid should defeat plain double arithmetic";
+}
+
+// Points on, or one unit off, the plane through three large integer points
+// (d = a + s (b - a) + t (c - a) with small integers s, t): products reach
+// 2^78, so plain doubles round and report nonzero signs for exactly coplanar
+// points, while the exact value comes from __int128.
+TEST(Predicates, Orient3dNearCoplanarMatchesExact) {
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int64_t> big(-(int64_t(1) << 25), int64_t(1) << 25);
+  std::uniform_int_distribution<int> small(-3, 3);
+  int naiveWrong = 0, zeros = 0;
+  for (int iter = 0; iter < 20000; ++iter) {
+    double a[3], b[3], c[3], d[3];
+    for (int k = 0; k < 3; ++k) {
+      a[k] = double(big(rng));
+      b[k] = double(big(rng));
+      c[k] = double(big(rng));
+    }
+    double s = small(rng), t = small(rng);
+    for (int k = 0; k < 3; ++k) d[k] = a[k] + s * (b[k] - a[k]) + t * (c[k] - a[k]);
+    if (iter % 2) d[iter % 3] += double(small(rng));
+    int exact = sign128(orient3dInt(a, b, c, d));
+    ASSERT_EQ(orient3d(a, b, c, d), exact) << iter;
+    ASSERT_EQ(orient3d(d, a, b, c), -exact) << iter;
+    zeros += exact == 0;
+    naiveWrong += signD(orient3dFast(a, b, c, d)) != exact;
+  }
+  EXPECT_GT(naiveWrong, 100);
+  EXPECT_GT(zeros, 1000);
+}
+
+// Flat, nearly cocircular slivers: four integer points on a circle of radius
+// 5k in the plane z = 0 (Pythagorean triples), one lifted by 1, and a fifth
+// point on or next to the circle.
+TEST(Predicates, InsphereNearCosphericalSliversMatchExact) {
+  std::mt19937_64 rng(11);
+  const int kCircle[12][2] = {{5, 0},  {4, 3},   {3, 4},   {0, 5},  {-3, 4}, {-4, 3},
+                              {-5, 0}, {-4, -3}, {-3, -4}, {0, -5}, {3, -4}, {4, -3}};
+  std::uniform_int_distribution<int> pick(0, 11), off(-1, 1);
+  std::uniform_int_distribution<int64_t> scale(1000, 30000), shift(-100000, 100000);
+  int naiveWrong = 0, zeros = 0;
+  for (int iter = 0; iter < 20000; ++iter) {
+    int64_t k = scale(rng);
+    double o[3] = {double(shift(rng)), double(shift(rng)), double(shift(rng))};
+    double p[5][3];
+    for (int i = 0; i < 5; ++i) {
+      int w = pick(rng);
+      p[i][0] = o[0] + double(kCircle[w][0] * k) + (i == 4 ? off(rng) : 0);
+      p[i][1] = o[1] + double(kCircle[w][1] * k);
+      p[i][2] = o[2] + (i == 3 ? off(rng) : 0) + (i == 4 ? off(rng) : 0);
+    }
+    int exact = sign128(insphereInt(p[0], p[1], p[2], p[3], p[4]));
+    ASSERT_EQ(insphere(p[0], p[1], p[2], p[3], p[4]), exact) << iter;
+    zeros += exact == 0;
+    naiveWrong += signD(insphereNaive(p[0], p[1], p[2], p[3], p[4])) != exact;
+  }
+  EXPECT_GT(naiveWrong, 0);
+  EXPECT_GT(zeros, 0);
+}
+
+TEST(Predicates, RandomIntegerInputsMatchExact) {
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<int64_t> coord(-(1 << 19), 1 << 19);
+  for (int iter = 0; iter < 20000; ++iter) {
+    double p[5][3];
+    for (auto& q : p)
+      for (double& v : q) v = double(coord(rng) >> (iter % 17));  // small ranges force ties
+    ASSERT_EQ(orient3d(p[0], p[1], p[2], p[3]), sign128(orient3dInt(p[0], p[1], p[2], p[3])));
+    ASSERT_EQ(insphere(p[0], p[1], p[2], p[3], p[4]),
+              sign128(insphereInt(p[0], p[1], p[2], p[3], p[4])));
+  }
+}
+
+TEST(Predicates, SwapsFlipTheSign) {
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int> coord(-3, 3);  // many exact ties
+  for (int iter = 0; iter < 5000; ++iter) {
+    double p[5][3];
+    for (auto& q : p)
+      for (double& v : q) v = coord(rng) * 0.375;
+    int o = orient3d(p[0], p[1], p[2], p[3]);
+    EXPECT_EQ(orient3d(p[1], p[0], p[2], p[3]), -o);
+    EXPECT_EQ(orient3d(p[0], p[2], p[1], p[3]), -o);
+    EXPECT_EQ(orient3d(p[3], p[1], p[2], p[0]), -o);
+    EXPECT_EQ(orient3d(p[1], p[2], p[0], p[3]), o);  // even permutation
+    int s = insphere(p[0], p[1], p[2], p[3], p[4]);
+    EXPECT_EQ(insphere(p[1], p[0], p[2], p[3], p[4]), -s);
+    EXPECT_EQ(insphere(p[0], p[1], p[3], p[2], p[4]), -s);
+    EXPECT_EQ(insphere(p[0], p[1], p[2], p[4], p[3]), -s);  // e swapped with d
+  }
+}
+
+// The perturbed lifted determinant is one 5x5 determinant of fixed lifted
+// points, so every permutation of the five arguments multiplies it by the
+// permutation's sign, and it is never 0 for a proper tetrahedron.
+TEST(Predicates, InsphereSoSIsAConsistentDeterminantOnTies) {
+  // Corners of a cube: every 5 of them are cospherical.
+  std::vector<P3> cube;
+  for (int i = 0; i < 8; ++i) cube.push_back({double(i & 1), double((i >> 1) & 1), double(i >> 2)});
+  std::vector<std::array<int, 5>> sets;
+  for (int a = 0; a < 8; ++a)
+    for (int b = a + 1; b < 8; ++b)
+      for (int c = b + 1; c < 8; ++c)
+        for (int d = c + 1; d < 8; ++d)
+          for (int e = d + 1; e < 8; ++e) sets.push_back({a, b, c, d, e});
+  int checkedNonzero = 0;
+  for (const auto& s : sets) {
+    std::array<int, 5> perm = {0, 1, 2, 3, 4};
+    int reference = 0;
+    bool coplanarAll = true;
+    do {
+      const double* q[5];
+      for (int i = 0; i < 5; ++i) q[i] = cube[s[perm[i]]].data();
+      ASSERT_EQ(insphere(q[0], q[1], q[2], q[3], q[4]), 0);
+      int parity = 1;
+      for (int i = 0; i < 5; ++i)
+        for (int j = i + 1; j < 5; ++j)
+          if (perm[i] > perm[j]) parity = -parity;
+      int v = insphereSoS(q[0], q[1], q[2], q[3], q[4]) * parity;
+      if (orient3d(q[0], q[1], q[2], q[3]) != 0) {
+        coplanarAll = false;
+        EXPECT_NE(v, 0);
+      }
+      if (reference == 0) reference = v;
+      EXPECT_EQ(v, reference);
+    } while (std::next_permutation(perm.begin(), perm.end()));
+    if (!coplanarAll) ++checkedNonzero;
+  }
+  EXPECT_GT(checkedNonzero, 0);
+}
+
+// The perturbation depends on coordinates only: a translation by an exact
+// amount or a relabelling of points cannot change the answer, and it agrees
+// with the exact sign whenever that is nonzero.
+TEST(Predicates, InsphereSoSAgreesWithExactAndIsTranslationInvariant) {
+  std::mt19937_64 rng(9);
+  std::uniform_int_distribution<int> coord(-2, 2);
+  for (int iter = 0; iter < 5000; ++iter) {
+    double p[5][3], t[5][3];
+    for (int i = 0; i < 5; ++i)
+      for (int k = 0; k < 3; ++k) {
+        p[i][k] = coord(rng);
+        t[i][k] = p[i][k] + 1024.0;
+      }
+    if (orient3d(p[0], p[1], p[2], p[3]) == 0) continue;
+    int s = insphere(p[0], p[1], p[2], p[3], p[4]);
+    int sos = insphereSoS(p[0], p[1], p[2], p[3], p[4]);
+    ASSERT_NE(sos, 0);
+    if (s != 0) EXPECT_EQ(sos, s);
+    EXPECT_EQ(insphereSoS(t[0], t[1], t[2], t[3], t[4]), sos);
+  }
+}
+
+TEST(Predicates, Orient3dAccurateIsExactOnSmallIntegers) {
+  std::mt19937_64 rng(13);
+  std::uniform_int_distribution<int64_t> coord(-(1 << 16), 1 << 16);
+  for (int iter = 0; iter < 2000; ++iter) {
+    double p[4][3];
+    for (auto& q : p)
+      for (double& v : q) v = double(coord(rng));
+    I128 exact = orient3dInt(p[0], p[1], p[2], p[3]);
+    double value = orient3dAccurate(p[0], p[1], p[2], p[3]);
+    EXPECT_EQ(signD(value), orient3d(p[0], p[1], p[2], p[3]));
+    EXPECT_NEAR(value, double(exact), std::fabs(double(exact)) * 1e-15);
+  }
+  // A sliver whose plain evaluation cancels to nothing.
+  double a[3] = {0, 0, 0}, b[3] = {1e8, 1, 0}, c[3] = {2e8, 2, 1e-9}, d[3] = {3e8, 3.0000000001, 0};
+  EXPECT_NE(orient3dAccurate(a, b, c, d), 0.0);
+  EXPECT_EQ(signD(orient3dAccurate(a, b, c, d)), orient3d(a, b, c, d));
+}
+
+TEST(Predicates, CountersRecordTheDecidingStage) {
+  PredicateCounters before = predicateCounters();
+  double a[3] = {0, 0, 0}, b[3] = {1, 0, 0}, c[3] = {0, 1, 0}, d[3] = {0, 0, 1};
+  double coplanar[3] = {0.25, 0.25, 0};
+  double on[3] = {1, 1, 1};
+  orient3d(a, b, c, d);
+  orient3d(a, b, c, coplanar);
+  insphere(a, b, c, d, on);
+  insphereSoS(a, b, c, d, on);
+  const PredicateCounters& after = predicateCounters();
+  EXPECT_GE(after.orientStatic - before.orientStatic, 1u);
+  EXPECT_GE(after.orientExact - before.orientExact, 1u);
+  EXPECT_GE(after.insphereExact - before.insphereExact, 2u);
+  EXPECT_EQ(after.insphereSymbolic - before.insphereSymbolic, 1u);
+  EXPECT_EQ(after.orientCalls - before.orientCalls,
+            (after.orientStatic - before.orientStatic) +
+                (after.orientDynamic - before.orientDynamic) +
+                (after.orientExact - before.orientExact));
+}
