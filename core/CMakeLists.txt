@@ -10,6 +10,10 @@ set(CRUSTFILL_SRCS
 
   # --- predicates and Delaunay ---
   src/predicates.cpp
+  src/spatial_sort.cpp
+  src/delaunay3d.cpp
+  src/validate_tets.cpp
+  src/circumcenter.cpp
 
   # --- reconstruction ---
 

@@ -18,6 +18,7 @@ crustfill_add_test(status_test status_test.cpp)
 
 # --- predicates and Delaunay ---
 crustfill_add_test(predicates_test predicates_test.cpp)
+crustfill_add_test(delaunay3d_test delaunay3d_test.cpp)
 
 # --- reconstruction ---
 

@@ -38,20 +38,6 @@ size_t countSelfIntersections(const double*, size_t, const uint32_t*, size_t,
 }
 
 // --- predicates and Delaunay ---
-bool TetMesh::isInfinite(size_t t) const {
-  const uint32_t* v = &tetVerts[4 * t];
-  return v[0] == kInfiniteVertex || v[1] == kInfiniteVertex || v[2] == kInfiniteVertex ||
-         v[3] == kInfiniteVertex;
-}
-Result delaunay3d(const double*, size_t, const DelaunayOptions&, TetMesh&, DelaunayStats*) {
-  return notBuilt("the Delaunay tetrahedralization");
-}
-Result validateTetMesh(const double*, size_t, const TetMesh&, bool) {
-  return notBuilt("tetrahedral mesh validation");
-}
-void tetCircumcenters(const double*, const TetMesh&, std::vector<double>& centers) {
-  centers.clear();
-}
 
 // --- reconstruction ---
 Result reconstruct(const double*, size_t, const ReconstructOptions&, ReconstructResult&) {

@@ -1,0 +1,516 @@
+// 3D Delaunay tetrahedralization by incremental Bowyer-Watson insertion.
+//
+// Sources: A. Bowyer, "Computing Dirichlet tessellations", Comput. J. 24
+// (1981); D. F. Watson, "Computing the n-dimensional Delaunay tessellation",
+// Comput. J. 24 (1981); N. Amenta, S. Choi, G. Rote, "Incremental
+// constructions con BRIO", SoCG 2003 (insertion order); O. Devillers,
+// S. Pion, M. Teillaud, "Walking in a triangulation", IJFCS 13 (2002)
+// (visibility walk); O. Devillers, M. Teillaud, "Perturbations for Delaunay
+// and weighted Delaunay 3D triangulations", CGTA 44 (2011) (symbolic
+// perturbation, which makes the output unique). The flat array layout
+// follows B. Levy's geogram Delaunay3d and CGAL's Triangulation_3 infinite
+// vertex convention.
+//
+// What it does: merges exact duplicates (first input index wins), orders the
+// distinct points by BRIO rounds on a Hilbert curve, builds a first
+// tetrahedron and four infinite ones, then inserts each point: a visibility
+// walk from the last created tetrahedron finds one tetrahedron in conflict,
+// the cavity (all tetrahedra whose perturbed circumsphere contains the
+// point) grows through adjacency, and is replaced by the star of the point:
+//
+//      cavity boundary face F = (a, b, c), old outside neighbour N:
+//
+//          a-------c              a-------c
+//           \  old / \             \ \   / \       each boundary face gets a
+//            \tets/   \     ->      \  p    \      new tet (F, p); new tets
+//             \  /  N  \             \ | /  N \     are linked to N across F
+//              b--------             b--------     and to each other across
+//                                                  the edges of F (p, edge)
+//
+// An infinite tetrahedron (a, b, c, inf) is in conflict with p when p is
+// strictly beyond its hull facet; when p is on the facet's plane it is in
+// conflict exactly when the finite tetrahedron across the facet is (the
+// limit of its circumsphere), which keeps the perturbed triangulation
+// consistent on coplanar hull facets.
+//
+// Not supported: more than kMaxPoints points; coordinates outside the range
+// of predicates.h (rejected with InvalidArgument); inputs with no
+// tetrahedralization (all collinear or coplanar, fewer than 4 distinct
+// points) give their status. Single-threaded.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "crustfill/crustfill.h"
+#include "debug_assert.h"
+#include "predicates.h"
+#include "spatial_sort.h"
+#include "tet_mesh.h"
+
+namespace crustfill {
+
+bool TetMesh::isInfinite(size_t t) const {
+  return tet::infinitePosition(&tetVerts[4 * t]) >= 0;
+}
+
+namespace {
+
+using tet::faceRef;
+using tet::kFaceVertex;
+using tet::tetOfRef;
+
+// Face references are 4 * t + f in uint32: at most 2^30 tetrahedra, about
+// 6.7 per point for uniform points, plus a margin.
+constexpr size_t kMaxPoints = 100000000;
+
+enum TetState : uint8_t { kUntested = 0, kInCavity = 1, kOutside = 2, kFree = 3 };
+
+std::string pointName(size_t i) {
+  return "point " + std::to_string(i);
+}
+
+// Index of the first point with the same coordinates (-0 equals +0), by an
+// open-addressing hash table. O(n) expected.
+size_t mergeDuplicates(const double* xyz, size_t n, std::vector<uint32_t>& rep) {
+  rep.resize(n);
+  size_t cap = 16;
+  while (cap < 2 * n) cap *= 2;
+  std::vector<uint32_t> table(cap, kInfiniteVertex);
+  size_t merged = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double* p = xyz + 3 * i;
+    uint64_t h = 0x243f6a8885a308d3ull;
+    for (int k = 0; k < 3; ++k) {
+      double v = p[k] + 0.0;  // -0 -> +0
+      uint64_t bits;
+      std::memcpy(&bits, &v, sizeof bits);
+      h = (h ^ bits) * 0x9e3779b97f4a7c15ull;
+      h ^= h >> 29;
+    }
+    size_t slot = size_t(h) & (cap - 1);
+    for (;;) {
+      uint32_t j = table[slot];
+      if (j == kInfiniteVertex) {
+        table[slot] = uint32_t(i);
+        rep[i] = uint32_t(i);
+        break;
+      }
+      const double* q = xyz + 3 * size_t(j);
+      if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) {
+        rep[i] = j;
+        ++merged;
+        break;
+      }
+      slot = (slot + 1) & (cap - 1);
+    }
+  }
+  return merged;
+}
+
+bool collinear(const double* a, const double* b, const double* c) {
+  return orient2dProjected(a, b, c, 0) == 0 && orient2dProjected(a, b, c, 1) == 0 &&
+         orient2dProjected(a, b, c, 2) == 0;
+}
+
+class Builder {
+ public:
+  Builder(const double* xyz, std::vector<uint32_t>& verts, std::vector<uint32_t>& nbrs)
+      : xyz_(xyz), verts_(verts), nbrs_(nbrs) {}
+
+  void reserve(size_t numPoints) {
+    size_t tets = numPoints * 7 + 64;
+    verts_.reserve(4 * tets);
+    nbrs_.reserve(4 * tets);
+    state_.reserve(tets);
+  }
+
+  // The first tetrahedron (a, b, c, d), orient3d > 0, and its four infinite
+  // neighbours.
+  void start(uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+    uint32_t t0 = newTet();
+    uint32_t* v = &verts_[4 * t0];
+    v[0] = a, v[1] = b, v[2] = c, v[3] = d;
+    uint32_t inf[4];
+    for (int f = 0; f < 4; ++f) {
+      inf[f] = newTet();
+      uint32_t* w = &verts_[4 * inf[f]];
+      for (int i = 0; i < 4; ++i) w[i] = verts_[4 * t0 + i];
+      w[f] = kInfiniteVertex;
+      // Swapping two facet vertices flips the facet: outside is positive.
+      std::swap(w[kFaceVertex[f][0]], w[kFaceVertex[f][1]]);
+    }
+    // Link the five tetrahedra by matching their faces (20 faces, once).
+    uint32_t all[5] = {t0, inf[0], inf[1], inf[2], inf[3]};
+    for (uint32_t s : all) {
+      for (int fs = 0; fs < 4; ++fs) {
+        for (uint32_t u : all) {
+          if (u == s) continue;
+          for (int fu = 0; fu < 4; ++fu) {
+            if (sameFace(s, fs, u, fu)) nbrs_[faceRef(s, fs)] = faceRef(u, fu);
+          }
+        }
+      }
+    }
+    last_ = t0;
+  }
+
+  void insert(uint32_t pi) {
+    const double* p = tet::point(xyz_, pi);
+    uint32_t t0 = locate(p);
+    CRUSTFILL_DEBUG_ASSERT(inConflict(t0, p));
+    cavity_.clear();
+    boundary_.clear();
+    touched_.clear();
+    cavity_.push_back(t0);
+    state_[t0] = kInCavity;
+    for (size_t i = 0; i < cavity_.size(); ++i) {
+      uint32_t t = cavity_[i];
+      for (int f = 0; f < 4; ++f) {
+        uint32_t u = tetOfRef(nbrs_[faceRef(t, f)]);
+        uint8_t s = state_[u];
+        if (s == kInCavity) continue;
+        if (s == kUntested) {
+          if (inConflict(u, p)) {
+            state_[u] = kInCavity;
+            cavity_.push_back(u);
+            continue;
+          }
+          state_[u] = kOutside;
+          touched_.push_back(u);
+        }
+        BoundaryFace b;
+        const uint32_t* v = &verts_[4 * t];
+        for (int i = 0; i < 4; ++i) b.v[i] = v[i];
+        b.v[f] = pi;
+        b.f = uint8_t(f);
+        b.outside = nbrs_[faceRef(t, f)];
+        boundary_.push_back(b);
+      }
+    }
+    for (uint32_t u : touched_) state_[u] = kUntested;
+    for (uint32_t t : cavity_) {
+      state_[t] = kFree;
+      free_.push_back(t);
+    }
+    prepareEdgeTable(boundary_.size());
+    uint32_t lastFinite = kNoTet;
+    for (const BoundaryFace& b : boundary_) {
+      uint32_t n = newTet();
+      uint32_t* v = &verts_[4 * n];
+      for (int i = 0; i < 4; ++i) v[i] = b.v[i];
+      nbrs_[faceRef(n, b.f)] = b.outside;
+      nbrs_[b.outside] = faceRef(n, b.f);
+      for (int k = 0; k < 4; ++k) {
+        if (k == b.f) continue;
+        // Face k holds p and the edge of F without v[k].
+        uint32_t e[2];
+        int m = 0;
+        for (int j = 0; j < 4; ++j) {
+          if (j != k && j != b.f) e[m++] = v[j];
+        }
+        linkAcrossEdge(e[0], e[1], faceRef(n, k));
+      }
+      if (lastFinite == kNoTet && tet::infinitePosition(v) < 0) lastFinite = n;
+    }
+    clearEdgeTable();
+    last_ = lastFinite != kNoTet ? lastFinite : tetOfRef(boundary_.back().outside);
+    maxCavity_ = std::max(maxCavity_, cavity_.size());
+  }
+
+  size_t numTetSlots() const { return state_.size(); }
+  size_t maxCavity() const { return maxCavity_; }
+
+  // Moves the live tetrahedra to the front, then turns face references into
+  // tetrahedron indices. In place: no second copy of the mesh at the peak.
+  void compact() {
+    size_t live = state_.size();
+    size_t hole = 0;
+    for (;;) {
+      while (hole < live && state_[hole] != kFree) ++hole;
+      while (live > hole && state_[live - 1] == kFree) --live;
+      if (hole >= live) break;
+      uint32_t from = uint32_t(live - 1), to = uint32_t(hole);
+      for (int f = 0; f < 4; ++f) {
+        verts_[faceRef(to, f)] = verts_[faceRef(from, f)];
+        uint32_t r = nbrs_[faceRef(from, f)];
+        nbrs_[faceRef(to, f)] = r;
+        nbrs_[r] = faceRef(to, f);
+      }
+      state_[to] = kUntested;
+      state_[from] = kFree;
+      --live;
+    }
+    verts_.resize(4 * live);
+    nbrs_.resize(4 * live);
+    for (uint32_t& r : nbrs_) r = tetOfRef(r);
+    std::vector<uint8_t>().swap(state_);
+  }
+
+ private:
+  struct BoundaryFace {
+    uint32_t v[4];     // the new tetrahedron: the cavity tet with p at f
+    uint32_t outside;  // face reference of the neighbour outside the cavity
+    uint8_t f;
+  };
+
+  uint32_t newTet() {
+    if (!free_.empty()) {
+      uint32_t t = free_.back();
+      free_.pop_back();
+      state_[t] = kUntested;
+      return t;
+    }
+    uint32_t t = uint32_t(state_.size());
+    verts_.resize(verts_.size() + 4);
+    nbrs_.resize(nbrs_.size() + 4, kNoTet);
+    state_.push_back(kUntested);
+    return t;
+  }
+
+  bool sameFace(uint32_t s, int fs, uint32_t u, int fu) const {
+    uint32_t a[3], b[3];
+    for (int i = 0; i < 3; ++i) {
+      a[i] = verts_[4 * s + kFaceVertex[fs][i]];
+      b[i] = verts_[4 * u + kFaceVertex[fu][i]];
+    }
+    std::sort(a, a + 3);
+    std::sort(b, b + 3);
+    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+  }
+
+  const double* pt(uint32_t v) const { return tet::point(xyz_, v); }
+
+  int orientFace(uint32_t t, int f, const double* p) const {
+    const uint32_t* v = &verts_[4 * t];
+    return orient3d(pt(v[kFaceVertex[f][0]]), pt(v[kFaceVertex[f][1]]), pt(v[kFaceVertex[f][2]]),
+                    p);
+  }
+
+  bool finiteInConflict(uint32_t t, const double* p) const {
+    const uint32_t* v = &verts_[4 * t];
+    return insphereSoS(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p) > 0;
+  }
+
+  bool inConflict(uint32_t t, const double* p) const {
+    int k = tet::infinitePosition(&verts_[4 * t]);
+    if (k < 0) return finiteInConflict(t, p);
+    int o = orientFace(t, k, p);
+    if (o != 0) return o > 0;
+    return finiteInConflict(tetOfRef(nbrs_[faceRef(t, k)]), p);
+  }
+
+  // Visibility walk: cross a face only when p is strictly beyond it. Ends in
+  // a finite tetrahedron containing p (closed), which is in conflict since p
+  // is not one of its vertices, or in an infinite one whose facet sees p.
+  uint32_t locate(const double* p) {
+    uint32_t t = last_, prev = kNoTet;
+    for (;;) {
+      int k = tet::infinitePosition(&verts_[4 * t]);
+      if (k >= 0) {
+        if (orientFace(t, k, p) > 0) return t;
+        prev = t;
+        t = tetOfRef(nbrs_[faceRef(t, k)]);
+        continue;
+      }
+      rng_ = rng_ * 6364136223846793005ull + 1442695040888963407ull;
+      int first = int(rng_ >> 62);
+      bool moved = false;
+      for (int j = 0; j < 4; ++j) {
+        int f = (first + j) & 3;
+        uint32_t u = tetOfRef(nbrs_[faceRef(t, f)]);
+        if (u == prev) continue;
+        if (orientFace(t, f, p) < 0) {
+          prev = t;
+          t = u;
+          moved = true;
+          break;
+        }
+      }
+      if (!moved) return t;
+    }
+  }
+
+  // Edge table for linking the new tetrahedra around p: each edge of the
+  // cavity boundary is met by exactly two new faces.
+  void prepareEdgeTable(size_t numFaces) {
+    size_t want = 16;
+    while (want < 4 * numFaces) want *= 2;
+    if (edgeKeys_.size() < want) {
+      edgeKeys_.assign(want, kEmptyKey);
+      edgeRefs_.resize(want);
+    }
+    edgeMask_ = want - 1;
+  }
+
+  void linkAcrossEdge(uint32_t a, uint32_t b, uint32_t ref) {
+    uint64_t key = a < b ? (uint64_t(a) << 32 | b) : (uint64_t(b) << 32 | a);
+    size_t slot = size_t((key * 0x9e3779b97f4a7c15ull) >> 40) & edgeMask_;
+    for (;;) {
+      uint64_t k = edgeKeys_[slot];
+      if (k == kEmptyKey) {
+        edgeKeys_[slot] = key;
+        edgeRefs_[slot] = ref;
+        usedSlots_.push_back(slot);
+        return;
+      }
+      if (k == key) {
+        uint32_t other = edgeRefs_[slot];
+        nbrs_[ref] = other;
+        nbrs_[other] = ref;
+        return;
+      }
+      slot = (slot + 1) & edgeMask_;
+    }
+  }
+
+  void clearEdgeTable() {
+    for (size_t s : usedSlots_) edgeKeys_[s] = kEmptyKey;
+    usedSlots_.clear();
+  }
+
+  static constexpr uint64_t kEmptyKey = ~uint64_t(0);
+
+  const double* xyz_;
+  std::vector<uint32_t>& verts_;
+  std::vector<uint32_t>& nbrs_;
+  std::vector<uint8_t> state_;
+  std::vector<uint32_t> free_;
+  std::vector<uint32_t> cavity_, touched_;
+  std::vector<BoundaryFace> boundary_;
+  std::vector<uint64_t> edgeKeys_;
+  std::vector<uint32_t> edgeRefs_;
+  std::vector<size_t> usedSlots_;
+  size_t edgeMask_ = 0;
+  uint32_t last_ = 0;
+  uint64_t rng_ = 0x853c49e6748fea9bull;
+  size_t maxCavity_ = 0;
+};
+
+Result fail(TetMesh& out, Status s, std::string msg) {
+  out = TetMesh();
+  return Result::failure(s, std::move(msg));
+}
+
+}  // namespace
+
+Result delaunay3d(const double* xyz, size_t numPoints, const DelaunayOptions& options, TetMesh& out,
+                  DelaunayStats* stats) {
+  auto startTime = std::chrono::steady_clock::now();
+  out = TetMesh();
+  if (numPoints > 0 && xyz == nullptr) {
+    return fail(out, Status::InvalidArgument,
+                "delaunay3d: xyz is null for " + std::to_string(numPoints) + " points");
+  }
+  if (numPoints > kMaxPoints) {
+    return fail(out, Status::InvalidArgument,
+                "delaunay3d: " + std::to_string(numPoints) + " points exceed the maximum of " +
+                    std::to_string(kMaxPoints));
+  }
+  for (size_t i = 0; i < numPoints; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      double v = xyz[3 * i + k];
+      if (!std::isfinite(v)) {
+        return fail(out, Status::NonFiniteInput,
+                    "delaunay3d: " + pointName(i) + " has a non-finite coordinate (" +
+                        std::string("xyz").substr(size_t(k), 1) + " = " + std::to_string(v) + ")");
+      }
+      double a = std::fabs(v);
+      if (a != 0.0 && (a < kMinCoordinate || a > kMaxCoordinate)) {
+        return fail(out, Status::InvalidArgument,
+                    "delaunay3d: " + pointName(i) + " has a coordinate of magnitude " +
+                        std::to_string(a) +
+                        ", outside the supported range [1e-30, 1e30] (rescale the input)");
+      }
+    }
+  }
+  PredicateCounters countersBefore = predicateCounters();
+
+  std::vector<uint32_t> rep;
+  size_t merged = mergeDuplicates(xyz, numPoints, rep);
+  std::vector<uint32_t> order;
+  order.reserve(numPoints - merged);
+  for (size_t i = 0; i < numPoints; ++i) {
+    if (rep[i] == i) order.push_back(uint32_t(i));
+  }
+  const size_t numDistinct = order.size();
+  if (numDistinct < 4) {
+    return fail(out, Status::TooFewPoints,
+                "delaunay3d: " + std::to_string(numDistinct) + " distinct points (of " +
+                    std::to_string(numPoints) + "); a tetrahedralization needs at least 4");
+  }
+  brioSort(xyz, order, options.seed);
+
+  // A first non-degenerate tetrahedron from the front of the order.
+  const double* p0 = tet::point(xyz, order[0]);
+  const double* p1 = tet::point(xyz, order[1]);
+  size_t k2 = 2;
+  while (k2 < numDistinct && collinear(p0, p1, tet::point(xyz, order[k2]))) ++k2;
+  if (k2 == numDistinct) {
+    return fail(out, Status::AllCollinear,
+                "delaunay3d: all " + std::to_string(numDistinct) +
+                    " distinct points lie on one line; no tetrahedralization exists");
+  }
+  std::swap(order[2], order[k2]);
+  const double* p2 = tet::point(xyz, order[2]);
+  size_t k3 = 3;
+  int o = 0;
+  while (k3 < numDistinct && (o = orient3d(p0, p1, p2, tet::point(xyz, order[k3]))) == 0) ++k3;
+  if (k3 == numDistinct) {
+    return fail(out, Status::AllCoplanar,
+                "delaunay3d: all " + std::to_string(numDistinct) +
+                    " distinct points lie in one plane; no tetrahedralization exists");
+  }
+  std::swap(order[3], order[k3]);
+  if (o < 0) std::swap(order[0], order[1]);
+
+  Builder builder(xyz, out.tetVerts, out.tetNeighbors);
+  builder.reserve(numDistinct);
+  builder.start(order[0], order[1], order[2], order[3]);
+  const size_t progressStep = std::max<size_t>(numDistinct / 200, 4096);
+  for (size_t i = 4; i < numDistinct; ++i) {
+    if (options.progress && i % progressStep == 0) {
+      if (!options.progress("delaunay", double(i) / double(numDistinct))) {
+        return fail(out, Status::Cancelled, "delaunay3d: cancelled by the progress callback");
+      }
+    }
+    builder.insert(order[i]);
+  }
+  std::vector<uint32_t>().swap(order);
+  builder.compact();
+  out.representative = std::move(rep);
+  out.numPoints = numPoints;
+  if (options.progress) options.progress("delaunay", 1.0);
+
+  if (stats) {
+    const PredicateCounters& c = predicateCounters();
+    *stats = DelaunayStats();
+    stats->points = numPoints;
+    stats->duplicatesMerged = merged;
+    for (size_t t = 0; t < out.numTets(); ++t) {
+      if (out.isInfinite(t)) {
+        ++stats->infiniteTets;
+      } else {
+        ++stats->finiteTets;
+      }
+    }
+    stats->orientCalls = c.orientCalls - countersBefore.orientCalls;
+    stats->orientStatic = c.orientStatic - countersBefore.orientStatic;
+    stats->orientDynamic = c.orientDynamic - countersBefore.orientDynamic;
+    stats->orientExact = c.orientExact - countersBefore.orientExact;
+    stats->insphereCalls = c.insphereCalls - countersBefore.insphereCalls;
+    stats->insphereStatic = c.insphereStatic - countersBefore.insphereStatic;
+    stats->insphereDynamic = c.insphereDynamic - countersBefore.insphereDynamic;
+    stats->insphereExact = c.insphereExact - countersBefore.insphereExact;
+    stats->insphereSymbolic = c.insphereSymbolic - countersBefore.insphereSymbolic;
+    stats->maxCavity = builder.maxCavity();
+    stats->ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - startTime)
+            .count();
+  }
+  return Result::success();
+}
+
+}  // namespace crustfill

@@ -1,0 +1,441 @@
+// delaunay3d, validateTetMesh and tetCircumcenters: exact validation on
+// random, degenerate and adversarial inputs; statuses for inputs with no
+// tetrahedralization; uniqueness under input permutation.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "crustfill/crustfill.h"
+#include "predicates.h"
+
+using namespace crustfill;
+
+namespace {
+
+using Tet = std::array<uint32_t, 4>;
+
+// Runs the DT and its exact validation; returns the stats.
+DelaunayStats triangulateAndValidate(const std::vector<double>& xyz, TetMesh& tets) {
+  DelaunayStats stats;
+  Result r = delaunay3d(xyz.data(), xyz.size() / 3, DelaunayOptions(), tets, &stats);
+  EXPECT_TRUE(r.ok()) << r.message;
+  if (!r.ok()) return stats;
+  Result v = validateTetMesh(xyz.data(), xyz.size() / 3, tets, true);
+  EXPECT_TRUE(v.ok()) << v.message;
+  EXPECT_EQ(stats.finiteTets + stats.infiniteTets, tets.numTets());
+  return stats;
+}
+
+// Finite tets as sorted vertex tuples, in a set: order-independent identity.
+std::set<Tet> finiteTetSet(const TetMesh& tets, const std::vector<uint32_t>& relabel) {
+  std::set<Tet> out;
+  for (size_t t = 0; t < tets.numTets(); ++t) {
+    if (tets.isInfinite(t)) continue;
+    Tet k;
+    for (int i = 0; i < 4; ++i) k[i] = relabel[tets.tetVerts[4 * t + i]];
+    std::sort(k.begin(), k.end());
+    out.insert(k);
+  }
+  return out;
+}
+
+// The finite part is a triangulated ball whose boundary is a triangulated
+// sphere: H = 2 Vh - 4 hull facets, and T = E - V - H/2 + 1 (Euler).
+void expectEulerRelations(const TetMesh& tets) {
+  std::set<std::pair<uint32_t, uint32_t>> edges;
+  std::set<uint32_t> vertices, hullVertices;
+  size_t finite = 0, hull = 0;
+  for (size_t t = 0; t < tets.numTets(); ++t) {
+    const uint32_t* v = &tets.tetVerts[4 * t];
+    if (tets.isInfinite(t)) {
+      ++hull;
+      for (int i = 0; i < 4; ++i)
+        if (v[i] != kInfiniteVertex) hullVertices.insert(v[i]);
+      continue;
+    }
+    ++finite;
+    for (int i = 0; i < 4; ++i) {
+      vertices.insert(v[i]);
+      for (int j = i + 1; j < 4; ++j) edges.insert({std::min(v[i], v[j]), std::max(v[i], v[j])});
+    }
+  }
+  EXPECT_EQ(hull, 2 * hullVertices.size() - 4);
+  EXPECT_EQ((long long)finite,
+            (long long)edges.size() - (long long)vertices.size() - (long long)hull / 2 + 1);
+}
+
+std::vector<double> uniformCube(size_t n, uint32_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> xyz(3 * n);
+  for (double& v : xyz) v = u(rng);
+  return xyz;
+}
+
+std::vector<double> onSphere(size_t n, uint32_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<double> xyz;
+  for (size_t i = 0; i < n; ++i) {
+    double p[3] = {g(rng), g(rng), g(rng)};
+    double len = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    for (double c : p) xyz.push_back(c / len);
+  }
+  return xyz;
+}
+
+std::vector<double> lattice(int n, double spacing = 1.0, double offset = 0.0) {
+  std::vector<double> xyz;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        xyz.push_back(offset + i * spacing);
+        xyz.push_back(offset + j * spacing);
+        xyz.push_back(offset + k * spacing);
+      }
+  return xyz;
+}
+
+}  // namespace
+
+TEST(Delaunay3d, UniformCube) {
+  TetMesh tets;
+  std::vector<double> xyz = uniformCube(20000, 1);
+  DelaunayStats s = triangulateAndValidate(xyz, tets);
+  EXPECT_EQ(s.duplicatesMerged, 0u);
+  // About 6.5 tetrahedra per point for uniform points in a cube.
+  EXPECT_GT(s.finiteTets, 6 * xyz.size() / 3);
+  EXPECT_LT(s.finiteTets, 7 * xyz.size() / 3);
+  EXPECT_EQ(s.orientCalls, s.orientStatic + s.orientDynamic + s.orientExact);
+  EXPECT_EQ(s.insphereCalls, s.insphereStatic + s.insphereDynamic + s.insphereExact);
+  expectEulerRelations(tets);
+}
+
+TEST(Delaunay3d, SphereSurface) {
+  TetMesh tets;
+  std::vector<double> xyz = onSphere(10000, 2);
+  triangulateAndValidate(xyz, tets);
+  expectEulerRelations(tets);
+  // Every point of a sphere is on the hull: 2n - 4 hull facets.
+  size_t hull = 0;
+  for (size_t t = 0; t < tets.numTets(); ++t) hull += tets.isInfinite(t);
+  EXPECT_EQ(hull, 2 * (xyz.size() / 3) - 4);
+}
+
+TEST(Delaunay3d, GaussianClusters) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(-100.0, 100.0);
+  std::vector<double> xyz;
+  for (int c = 0; c < 10; ++c) {
+    double center[3] = {u(rng), u(rng), u(rng)};
+    double sigma = std::pow(10.0, -double(c % 5));  // from 1 down to 1e-4
+    for (int i = 0; i < 1000; ++i)
+      for (double m : center) xyz.push_back(m + sigma * g(rng));
+  }
+  TetMesh tets;
+  triangulateAndValidate(xyz, tets);
+  expectEulerRelations(tets);
+}
+
+// Every unit cube of the lattice has 8 cospherical corners and every face
+// 4 coplanar ones: only the perturbation makes the DT unique.
+TEST(Delaunay3d, IntegerLattice30) {
+  std::vector<double> xyz = lattice(30);
+  TetMesh tets;
+  DelaunayStats s = triangulateAndValidate(xyz, tets);
+  EXPECT_GT(s.insphereSymbolic, 0u);
+  expectEulerRelations(tets);
+}
+
+TEST(Delaunay3d, FarFromOriginMillimetreSpacing) {
+  // A 20^3 grid of 1 mm spacing around (1e6, 1e6, 1e6) plus 2000 points
+  // jittered by whole micrometres.
+  std::vector<double> xyz = lattice(20, 0.001, 1e6);
+  std::mt19937_64 rng(4);
+  std::uniform_int_distribution<int> um(0, 19000);
+  for (int i = 0; i < 2000; ++i)
+    for (int k = 0; k < 3; ++k) xyz.push_back(1e6 + um(rng) * 1e-6);
+  TetMesh tets;
+  triangulateAndValidate(xyz, tets);
+  expectEulerRelations(tets);
+}
+
+TEST(Delaunay3d, ExactSpherePoints) {
+  // All integer points with x^2 + y^2 + z^2 = 65^2 = 4225: exactly cospherical,
+  // with many coplanar circles among them.
+  std::vector<double> xyz;
+  for (int x = -65; x <= 65; ++x)
+    for (int y = -65; y <= 65; ++y)
+      for (int z = -65; z <= 65; ++z)
+        if (x * x + y * y + z * z == 4225) xyz.insert(xyz.end(), {double(x), double(y), double(z)});
+  ASSERT_EQ(xyz.size() / 3, 390u);
+  TetMesh tets;
+  DelaunayStats s = triangulateAndValidate(xyz, tets);
+  EXPECT_GT(s.insphereSymbolic, 0u);
+  expectEulerRelations(tets);
+}
+
+TEST(Delaunay3d, DuplicatesAreMergedIntoTheFirst) {
+  std::vector<double> xyz = uniformCube(3000, 5);
+  std::mt19937_64 rng(6);
+  std::uniform_int_distribution<size_t> pick(0, 2999);
+  std::vector<size_t> copied;
+  for (int i = 0; i < 1000; ++i) {
+    size_t j = pick(rng);
+    copied.push_back(j);
+    for (int k = 0; k < 3; ++k) xyz.push_back(xyz[3 * j + k]);
+  }
+  // -0 and +0 are the same point.
+  xyz.insert(xyz.end(), {0.0, 0.0, 0.0, -0.0, 0.0, -0.0});
+  TetMesh tets;
+  DelaunayStats s = triangulateAndValidate(xyz, tets);
+  EXPECT_EQ(s.duplicatesMerged, 1001u);
+  for (int i = 0; i < 1000; ++i) EXPECT_EQ(tets.representative[3000 + i], copied[i]);
+  EXPECT_EQ(tets.representative[4001], 4000u);
+}
+
+TEST(Delaunay3d, TinyInputs) {
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int> c(0, 3);  // small range: many ties
+  int valid = 0;
+  for (int n = 4; n <= 10; ++n) {
+    for (int rep = 0; rep < 200; ++rep) {
+      std::vector<double> xyz;
+      for (int i = 0; i < 3 * n; ++i) xyz.push_back(c(rng));
+      TetMesh tets;
+      Result r = delaunay3d(xyz.data(), n, DelaunayOptions(), tets);
+      if (!r.ok()) {
+        EXPECT_TRUE(r.status == Status::TooFewPoints || r.status == Status::AllCoplanar ||
+                    r.status == Status::AllCollinear)
+            << r.message;
+        EXPECT_TRUE(tets.tetVerts.empty());
+        continue;
+      }
+      ++valid;
+      Result v = validateTetMesh(xyz.data(), n, tets, true);
+      ASSERT_TRUE(v.ok()) << v.message;
+    }
+  }
+  EXPECT_GT(valid, 1000);
+  // One tetrahedron: 1 finite + 4 infinite.
+  std::vector<double> one = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  TetMesh tets;
+  DelaunayStats s = triangulateAndValidate(one, tets);
+  EXPECT_EQ(s.finiteTets, 1u);
+  EXPECT_EQ(s.infiniteTets, 4u);
+}
+
+TEST(Delaunay3d, AdversarialNearDegenerate) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> ulps(-2, 2);
+  std::vector<double> xyz;
+  // Points on the plane z = 0.3 x + 0.2 y off by a few ulps.
+  for (int i = 0; i < 2000; ++i) {
+    double x = u(rng), y = u(rng), z = 0.3 * x + 0.2 * y;
+    for (int k = ulps(rng); k != 0; k += k > 0 ? -1 : 1) z = std::nextafter(z, k > 0 ? 2.0 : -2.0);
+    xyz.insert(xyz.end(), {x, y, z});
+  }
+  // Points a few ulps off the unit sphere, and a nearly collinear run.
+  std::vector<double> s = onSphere(2000, 9);
+  for (double& v : s)
+    for (int k = ulps(rng); k != 0; k += k > 0 ? -1 : 1) v = std::nextafter(v, k > 0 ? 2.0 : -2.0);
+  xyz.insert(xyz.end(), s.begin(), s.end());
+  for (int i = 0; i < 500; ++i) {
+    double t = u(rng);
+    xyz.insert(xyz.end(), {t, 2 * t, std::nextafter(3 * t, 10.0 * ulps(rng))});
+  }
+  TetMesh tets;
+  triangulateAndValidate(xyz, tets);
+  // The plane alone: nearly but not exactly coplanar, so a DT exists.
+  std::vector<double> plane(xyz.begin(), xyz.begin() + 6000);
+  TetMesh planeTets;
+  Result r = delaunay3d(plane.data(), 2000, DelaunayOptions(), planeTets);
+  if (r.ok()) {
+    EXPECT_TRUE(validateTetMesh(plane.data(), 2000, planeTets).ok());
+  } else {
+    EXPECT_EQ(r.status, Status::AllCoplanar);
+  }
+}
+
+TEST(Delaunay3d, StatusesForInputsWithoutTetrahedralization) {
+  TetMesh tets;
+  std::vector<double> coplanar, collinear;
+  for (int i = 0; i < 50; ++i) {
+    coplanar.insert(coplanar.end(), {double(i % 7), double(i / 7), 0.0});
+    collinear.insert(collinear.end(), {double(i), 2.0 * i, -1.0 * i});
+  }
+  Result r = delaunay3d(coplanar.data(), 50, DelaunayOptions(), tets);
+  EXPECT_EQ(r.status, Status::AllCoplanar);
+  EXPECT_NE(r.message.find("plane"), std::string::npos);
+  r = delaunay3d(collinear.data(), 50, DelaunayOptions(), tets);
+  EXPECT_EQ(r.status, Status::AllCollinear);
+  EXPECT_NE(r.message.find("line"), std::string::npos);
+  std::vector<double> three = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 0, 0, 0, 0, 0};
+  r = delaunay3d(three.data(), 5, DelaunayOptions(), tets);
+  EXPECT_EQ(r.status, Status::TooFewPoints);
+  EXPECT_NE(r.message.find("3 distinct"), std::string::npos);
+  r = delaunay3d(nullptr, 0, DelaunayOptions(), tets);
+  EXPECT_EQ(r.status, Status::TooFewPoints);
+  r = delaunay3d(nullptr, 10, DelaunayOptions(), tets);
+  EXPECT_EQ(r.status, Status::InvalidArgument);
+  std::vector<double> bad = uniformCube(10, 10);
+  bad[3 * 4 + 1] = std::nan("");
+  r = delaunay3d(bad.data(), 10, DelaunayOptions(), tets);
+  EXPECT_EQ(r.status, Status::NonFiniteInput);
+  EXPECT_NE(r.message.find("point 4"), std::string::npos);
+  bad[3 * 4 + 1] = INFINITY;
+  EXPECT_EQ(delaunay3d(bad.data(), 10, DelaunayOptions(), tets).status, Status::NonFiniteInput);
+  bad[3 * 4 + 1] = 1e200;
+  EXPECT_EQ(delaunay3d(bad.data(), 10, DelaunayOptions(), tets).status, Status::InvalidArgument);
+  EXPECT_TRUE(tets.tetVerts.empty());
+}
+
+// The perturbed DT is unique: any input order and any BRIO seed give the
+// same tetrahedra, also on the fully degenerate lattice.
+TEST(Delaunay3d, SameTetrahedraForAnyOrderAndSeed) {
+  std::vector<double> base = lattice(9);
+  std::vector<double> cloud = uniformCube(2000, 11);
+  base.insert(base.end(), cloud.begin(), cloud.end());
+  const size_t n = base.size() / 3;
+  std::vector<uint32_t> identity(n);
+  for (size_t i = 0; i < n; ++i) identity[i] = uint32_t(i);
+  TetMesh reference;
+  triangulateAndValidate(base, reference);
+  std::set<Tet> expected = finiteTetSet(reference, identity);
+
+  std::mt19937_64 rng(12);
+  for (int trial = 0; trial < 3; ++trial) {
+    std::vector<uint32_t> perm = identity;
+    std::shuffle(perm.begin(), perm.end(), rng);
+    std::vector<double> permuted(3 * n);
+    std::vector<uint32_t> back(n);  // permuted index -> original index
+    for (size_t i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k) permuted[3 * i + k] = base[3 * perm[i] + k];
+      back[i] = perm[i];
+    }
+    DelaunayOptions options;
+    options.seed = 1000 + trial;
+    TetMesh tets;
+    ASSERT_TRUE(delaunay3d(permuted.data(), n, options, tets).ok());
+    EXPECT_EQ(finiteTetSet(tets, back), expected) << "trial " << trial;
+  }
+}
+
+TEST(Delaunay3d, ProgressIsReportedAndCanCancel) {
+  std::vector<double> xyz = uniformCube(20000, 13);
+  int calls = 0;
+  DelaunayOptions options;
+  options.progress = [&](const char* stage, double f) {
+    EXPECT_STREQ(stage, "delaunay");
+    EXPECT_GE(f, 0.0);
+    EXPECT_LE(f, 1.0);
+    ++calls;
+    return true;
+  };
+  TetMesh tets;
+  ASSERT_TRUE(delaunay3d(xyz.data(), 20000, options, tets).ok());
+  EXPECT_GT(calls, 1);
+  EXPECT_LT(calls, 400);
+  options.progress = [](const char*, double f) { return f < 0.3; };
+  Result r = delaunay3d(xyz.data(), 20000, options, tets);
+  EXPECT_EQ(r.status, Status::Cancelled);
+  EXPECT_TRUE(tets.tetVerts.empty());
+}
+
+TEST(ValidateTetMesh, DetectsBrokenMeshes) {
+  std::vector<double> xyz = uniformCube(500, 14);
+  TetMesh good;
+  triangulateAndValidate(xyz, good);
+  size_t finite = 0;
+  while (good.isInfinite(finite)) ++finite;
+
+  TetMesh flipped = good;  // swap two vertices: negative orientation
+  std::swap(flipped.tetVerts[4 * finite], flipped.tetVerts[4 * finite + 1]);
+  EXPECT_EQ(validateTetMesh(xyz.data(), 500, flipped).status, Status::InvalidMesh);
+
+  TetMesh asym = good;  // a neighbour that does not point back
+  asym.tetNeighbors[4 * finite] = asym.tetNeighbors[4 * finite + 1];
+  EXPECT_EQ(validateTetMesh(xyz.data(), 500, asym).status, Status::InvalidMesh);
+
+  TetMesh lost = good;  // a point claimed merged that is not a duplicate
+  lost.representative[7] = 3;
+  EXPECT_EQ(validateTetMesh(xyz.data(), 500, lost).status, Status::InvalidMesh);
+
+  // Moving one vertex breaks the empty-sphere property but keeps the
+  // combinatorics: only the Delaunay check fails.
+  std::vector<double> moved = xyz;
+  uint32_t v = good.tetVerts[4 * finite];
+  const uint32_t* w = &good.tetVerts[4 * finite];
+  for (int k = 0; k < 3; ++k) {
+    moved[3 * v + k] = 0.9 * xyz[3 * v + k] +
+                       0.1 * (xyz[3 * w[1] + k] + xyz[3 * w[2] + k] + xyz[3 * w[3] + k]) / 3.0;
+  }
+  Result r = validateTetMesh(moved.data(), 500, good, true);
+  if (r.ok()) {
+    ADD_FAILURE() << "moving a vertex should break the Delaunay property somewhere";
+  } else {
+    EXPECT_EQ(r.status, Status::InvalidMesh);
+  }
+}
+
+TEST(TetCircumcenters, EquidistantAndEmptyAndHullNormalsPointOut) {
+  std::vector<double> xyz = uniformCube(300, 15);
+  TetMesh tets;
+  triangulateAndValidate(xyz, tets);
+  std::vector<double> centers;
+  tetCircumcenters(xyz.data(), tets, centers);
+  ASSERT_EQ(centers.size(), 3 * tets.numTets());
+  for (size_t t = 0; t < tets.numTets(); ++t) {
+    const double* c = &centers[3 * t];
+    const uint32_t* v = &tets.tetVerts[4 * t];
+    if (tets.isInfinite(t)) {
+      EXPECT_NEAR(std::hypot(c[0], c[1], c[2]), 1.0, 1e-12);
+      int k = 0;
+      while (v[k] != kInfiniteVertex) ++k;
+      const double* a = &xyz[3 * v[(k + 1) % 4]];
+      for (size_t p = 0; p < 300; ++p) {
+        double d = (xyz[3 * p] - a[0]) * c[0] + (xyz[3 * p + 1] - a[1]) * c[1] +
+                   (xyz[3 * p + 2] - a[2]) * c[2];
+        EXPECT_LE(d, 1e-12);
+      }
+      continue;
+    }
+    double r[4];
+    for (int i = 0; i < 4; ++i) {
+      const double* p = &xyz[3 * v[i]];
+      r[i] = std::hypot(p[0] - c[0], p[1] - c[1], p[2] - c[2]);
+    }
+    for (int i = 1; i < 4; ++i) EXPECT_NEAR(r[i], r[0], 1e-9 * (1 + r[0]));
+    for (size_t p = 0; p < 300; ++p) {
+      double d = std::hypot(xyz[3 * p] - c[0], xyz[3 * p + 1] - c[1], xyz[3 * p + 2] - c[2]);
+      EXPECT_GE(d, r[0] * (1 - 1e-9));
+    }
+  }
+}
+
+// Four points on the unit circle in z = 0, one lifted by h: the
+// circumcentre is (0, 0, h/2). The denominator (6 volume, about 2h) comes
+// from the exact determinant, so the centre is finite; its error is the
+// float numerator's, about u L^4 / (6 V) with L the longest edge.
+TEST(TetCircumcenters, FlatSliverHasAFiniteCentreWithinItsErrorBound) {
+  for (double h : {1e-3, 1e-6, 1e-9, 1e-12}) {
+    std::vector<double> xyz = {1, 0, 0, 0, 1, 0, -1, 0, 0, 0.6, -0.8, h};
+    ASSERT_EQ(orient3d(&xyz[0], &xyz[3], &xyz[6], &xyz[9]), 1);
+    TetMesh tets;
+    tets.tetVerts = {0, 1, 2, 3};
+    tets.tetNeighbors = {0, 0, 0, 0};
+    std::vector<double> centers;
+    tetCircumcenters(xyz.data(), tets, centers);
+    double bound = 8 * 1.1e-16 * 16 / (2 * h);
+    EXPECT_NEAR(centers[0], 0.0, bound) << h;
+    EXPECT_NEAR(centers[1], 0.0, bound) << h;
+    EXPECT_NEAR(centers[2], h / 2, bound) << h;
+  }
+}
