@@ -97,8 +97,11 @@ struct UsageError {
 };
 
 // Which subcommands take an option: bits of (1 << Command).
-constexpr unsigned bit(Command c) { return 1u << unsigned(c); }
-constexpr unsigned kWithOutput = bit(Command::Reconstruct) | bit(Command::Fill) | bit(Command::Convert);
+constexpr unsigned bit(Command c) {
+  return 1u << unsigned(c);
+}
+constexpr unsigned kWithOutput =
+    bit(Command::Reconstruct) | bit(Command::Fill) | bit(Command::Convert);
 constexpr unsigned kWithFill = bit(Command::Reconstruct) | bit(Command::Fill);
 constexpr unsigned kWithStats = kWithFill | bit(Command::Delaunay);
 constexpr unsigned kAll = 0x1Fu;
@@ -277,7 +280,9 @@ void say(const Args& a, const std::string& line) {
 
 Result writeText(const std::string& path, const std::string& text) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) return Result::failure(Status::IoError, path + ": cannot open for writing: " + std::strerror(errno));
+  if (!f)
+    return Result::failure(Status::IoError,
+                           path + ": cannot open for writing: " + std::strerror(errno));
   bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
   ok = std::fclose(f) == 0 && ok;
   return ok ? Result::success() : Result::failure(Status::IoError, path + ": write failed");
@@ -298,10 +303,14 @@ void writeInputStats(JsonWriter& j, const ReadReport& rr, const Mesh& m) {
 
 const char* outcomeName(HoleOutcome o) {
   switch (o) {
-    case HoleOutcome::Filled: return "filled";
-    case HoleOutcome::Partial: return "partial";
-    case HoleOutcome::Boundary: return "boundary";
-    case HoleOutcome::Failed: return "failed";
+    case HoleOutcome::Filled:
+      return "filled";
+    case HoleOutcome::Partial:
+      return "partial";
+    case HoleOutcome::Boundary:
+      return "boundary";
+    case HoleOutcome::Failed:
+      return "failed";
   }
   return "unknown";
 }
@@ -355,7 +364,8 @@ Result readInput(const Args& a, bool faces, Mesh& mesh, ReadReport& report) {
   std::string line = "read " + std::to_string(mesh.numVertices()) + " vertices";
   if (faces) line += ", " + std::to_string(mesh.numTriangles()) + " triangles";
   line += " from " + a.input;
-  if (report.duplicatesMerged) line += " (" + std::to_string(report.duplicatesMerged) + " duplicates merged)";
+  if (report.duplicatesMerged)
+    line += " (" + std::to_string(report.duplicatesMerged) + " duplicates merged)";
   if (report.nonFinite) line += " (" + std::to_string(report.nonFinite) + " non-finite dropped)";
   say(a, line);
   return r;
@@ -580,11 +590,15 @@ int run(int argc, char** argv) {
     return kExitUsage;
   }
   switch (a.command) {
-    case Command::Convert: return runConvert(a);
-    case Command::Inspect: return runInspect(a);
-    case Command::Delaunay: return runDelaunay(a);
+    case Command::Convert:
+      return runConvert(a);
+    case Command::Inspect:
+      return runInspect(a);
+    case Command::Delaunay:
+      return runDelaunay(a);
     case Command::Reconstruct:
-    case Command::Fill: return runSurface(a);
+    case Command::Fill:
+      return runSurface(a);
   }
   return kExitUsage;
 }

@@ -45,7 +45,9 @@ std::string dir() {
   return d.path;
 }
 
-std::string path(const std::string& name) { return dir() + "/" + name; }
+std::string path(const std::string& name) {
+  return dir() + "/" + name;
+}
 
 std::string slurp(const std::string& p) {
   std::ifstream in(p, std::ios::binary);
@@ -54,13 +56,15 @@ std::string slurp(const std::string& p) {
   return ss.str();
 }
 
-bool exists(const std::string& p) { return std::ifstream(p).good(); }
+bool exists(const std::string& p) {
+  return std::ifstream(p).good();
+}
 
 CliRun cli(const std::string& args) {
   CliRun r;
   const std::string out = path("stdout.txt"), err = path("stderr.txt");
-  const std::string cmd = std::string("'") + CRUSTFILL_CLI + "' " + args + " >'" + out + "' 2>'" +
-                          err + "' </dev/null";
+  const std::string cmd =
+      std::string("'") + CRUSTFILL_CLI + "' " + args + " >'" + out + "' 2>'" + err + "' </dev/null";
   const int raw = std::system(cmd.c_str());
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   r.out = slurp(out);
@@ -129,10 +133,10 @@ TEST(Cli, InspectPrintsTheReportAsJson) {
   ASSERT_TRUE(writeMeshFile(path("torus.off"), makeTorus(24, 12), {}).ok());
   CliRun r = cli("inspect '" + path("torus.off") + "'");
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* field : {"\"vertices\":288", "\"faces\":576", "\"edges\":864",
-                            "\"components\":1", "\"boundary_loops\":0", "\"closed\":true",
-                            "\"oriented\":true", "\"manifold\":true",
-                            "\"euler_characteristic\":0", "\"genus\":1", "\"format\":\"off\""})
+  for (const char* field :
+       {"\"vertices\":288", "\"faces\":576", "\"edges\":864", "\"components\":1",
+        "\"boundary_loops\":0", "\"closed\":true", "\"oriented\":true", "\"manifold\":true",
+        "\"euler_characteristic\":0", "\"genus\":1", "\"format\":\"off\""})
     EXPECT_NE(r.out.find(field), std::string::npos) << field << " in " << r.out;
   EXPECT_EQ(r.out.front(), '{');
   EXPECT_EQ(r.out.substr(r.out.size() - 2), "}\n");
@@ -165,8 +169,7 @@ TEST(Cli, BadInputExitsOneWithTheProblemNamed) {
   writeText(path("nan.xyz"), "0 0 0\nnan 1 1\n1 1 1\n");
   r = cli("convert '" + path("nan.xyz") + "' -o '" + path("nan.ply") + "'");
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("1 of 3 vertices have non-finite coordinates"), std::string::npos)
-      << r.err;
+  EXPECT_NE(r.err.find("1 of 3 vertices have non-finite coordinates"), std::string::npos) << r.err;
   r = cli("convert '" + path("nan.xyz") + "' -o '" + path("nan.ply") + "' --drop-nonfinite");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(readBack(path("nan.ply")).numVertices(), 2u);
@@ -197,8 +200,7 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_NE(r.err.find("p.vtk': unknown extension"), std::string::npos) << r.err;
   r = cli("reconstruct '" + path("p.xyz") + "' -o '" + path("o.ply") + "' --fill sideways");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("--fill expects angle|length|neighbours|minweight|none"),
-            std::string::npos)
+  EXPECT_NE(r.err.find("--fill expects angle|length|neighbours|minweight|none"), std::string::npos)
       << r.err;
   r = cli("fill '" + path("p.xyz") + "' -o '" + path("o.ply") + "' --max-hole-edges -3");
   EXPECT_EQ(r.status, 2);
@@ -226,11 +228,10 @@ TEST(Cli, StagesReportWhetherTheyAreBuilt) {
   ASSERT_TRUE(writeMeshFile(path("holed.ply"), holed, {}).ok());
 
   TetMesh tets;
-  const bool delaunayBuilt =
-      delaunay3d(sphere.xyz.data(), sphere.numVertices(), {}, tets).status !=
-      Status::NotImplemented;
+  const bool delaunayBuilt = delaunay3d(sphere.xyz.data(), sphere.numVertices(), {}, tets).status !=
+                             Status::NotImplemented;
   CliRun r = cli("delaunay '" + path("sphere.xyz") + "' --validate --quiet --stats '" +
-              path("dt.json") + "'");
+                 path("dt.json") + "'");
   if (!delaunayBuilt) {
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.err.find("not built yet"), std::string::npos) << r.err;
@@ -264,8 +265,8 @@ TEST(Cli, StagesReportWhetherTheyAreBuilt) {
   }
 
   ReconstructResult rr;
-  const bool reconBuilt = reconstruct(sphere.xyz.data(), sphere.numVertices(), {}, rr).status !=
-                          Status::NotImplemented;
+  const bool reconBuilt =
+      reconstruct(sphere.xyz.data(), sphere.numVertices(), {}, rr).status != Status::NotImplemented;
   r = cli("reconstruct '" + path("sphere.xyz") + "' -o '" + path("recon.ply") +
           "' --fill none --quiet --stats '" + path("recon.json") + "'");
   if (!reconBuilt) {

@@ -260,7 +260,8 @@ TEST(Inspect, TwoSpheresAndUnusedVertices) {
   Mesh m = makeIcosphere(1);
   Mesh s = makeIcosphere(1);
   const uint32_t offset = uint32_t(m.numVertices());
-  for (size_t i = 0; i < s.xyz.size(); i += 3) m.xyz.insert(m.xyz.end(), {s.xyz[i] + 3, s.xyz[i + 1], s.xyz[i + 2]});
+  for (size_t i = 0; i < s.xyz.size(); i += 3)
+    m.xyz.insert(m.xyz.end(), {s.xyz[i] + 3, s.xyz[i + 1], s.xyz[i + 2]});
   for (uint32_t i : s.tri) m.tri.push_back(i + offset);
   m.xyz.insert(m.xyz.end(), {9, 9, 9});  // unused
   SurfaceReport r = inspect(m);

@@ -26,7 +26,9 @@ struct Seed {
   std::vector<uint8_t> bytes;
 };
 
-std::vector<uint8_t> bytesOf(const std::string& s) { return {s.begin(), s.end()}; }
+std::vector<uint8_t> bytesOf(const std::string& s) {
+  return {s.begin(), s.end()};
+}
 
 std::vector<Seed> seeds() {
   Mesh m = crustfill::testing::makeIcosphere(0);
@@ -47,7 +49,8 @@ std::vector<Seed> seeds() {
   written("xyz", FileFormat::Xyz, false);
   s.push_back({"csv", FileFormat::Xyz,
                bytesOf("x,y,z,r,g,b\n1,2,3,255,0,0\n-1.5e3,2,.5,0,0,0\n# c\n4;5;6\n")});
-  s.push_back({"pts", FileFormat::Xyz, bytesOf("3\n1 2 3 -1200 8 8 8\n4 5 6 7 8 8 8\n7 8 9 0 1 2 3\n")});
+  s.push_back(
+      {"pts", FileFormat::Xyz, bytesOf("3\n1 2 3 -1200 8 8 8\n4 5 6 7 8 8 8\n7 8 9 0 1 2 3\n")});
   s.push_back({"stl-ascii", FileFormat::Stl,
                bytesOf("solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
                        "vertex 0 1 0\nendloop\nendfacet\nfacet normal 0 0 1\nouter loop\n"
@@ -106,7 +109,8 @@ void checkRead(const std::vector<uint8_t>& bytes, FileFormat f, const ReadOption
   for (double c : m.xyz) ASSERT_TRUE(std::isfinite(c)) << what;
   if (!opt.readFaces) ASSERT_TRUE(m.tri.empty()) << what;
   SurfaceReport sr;
-  ASSERT_TRUE(inspectSurface(m.xyz.data(), m.numVertices(), m.tri.data(), m.numTriangles(), sr).ok())
+  ASSERT_TRUE(
+      inspectSurface(m.xyz.data(), m.numVertices(), m.tri.data(), m.numTriangles(), sr).ok())
       << what;
 }
 
@@ -154,9 +158,26 @@ TEST(IoFuzz, BitFlips) {
 TEST(IoFuzz, Mutations) {
   // Splices of bytes that matter to the parsers: separators, signs, digits
   // and the counts that make readers allocate.
-  const std::vector<std::string> tokens = {"\n", "\r", " ", ",", "-", "+", ".", "e", "#", "/",
-                                           "0", "9", "nan", "inf", "4000000000", "-1",
-                                           "99999999999999999999", "1e400", "\xff", std::string(1, '\0')};
+  const std::vector<std::string> tokens = {"\n",
+                                           "\r",
+                                           " ",
+                                           ",",
+                                           "-",
+                                           "+",
+                                           ".",
+                                           "e",
+                                           "#",
+                                           "/",
+                                           "0",
+                                           "9",
+                                           "nan",
+                                           "inf",
+                                           "4000000000",
+                                           "-1",
+                                           "99999999999999999999",
+                                           "1e400",
+                                           "\xff",
+                                           std::string(1, '\0')};
   std::mt19937_64 rng(42);
   for (const Seed& s : seeds())
     for (int trial = 0; trial < 1500; ++trial) {
@@ -171,7 +192,9 @@ TEST(IoFuzz, Mutations) {
             break;
           }
           case 1:  // delete a run
-            if (at < b.size()) b.erase(b.begin() + long(at), b.begin() + long(std::min(b.size(), at + 1 + rng() % 8)));
+            if (at < b.size())
+              b.erase(b.begin() + long(at),
+                      b.begin() + long(std::min(b.size(), at + 1 + rng() % 8)));
             break;
           case 2:  // overwrite with a random byte
             if (at < b.size()) b[at] = uint8_t(rng());
@@ -229,13 +252,14 @@ TEST(IoFuzz, Garbage) {
   for (int trial = 0; trial < 3000; ++trial) {
     std::vector<uint8_t> b(size_t(rng() % 300));
     const bool text = trial % 2 == 0;
-    for (uint8_t& c : b) c = text ? uint8_t("0123456789 .-+eE\n,#vf/\tsolidfacetplyOFF"[rng() % 40]) : uint8_t(rng());
+    for (uint8_t& c : b)
+      c = text ? uint8_t("0123456789 .-+eE\n,#vf/\tsolidfacetplyOFF"[rng() % 40]) : uint8_t(rng());
     if (trial % 7 == 0 && b.size() > 84) {  // a plausible binary STL count
       const uint32_t n = uint32_t((b.size() - 84) / 50);
       std::memcpy(b.data() + 80, &n, 4);
     }
-    for (FileFormat f : {FileFormat::Xyz, FileFormat::Ply, FileFormat::Obj, FileFormat::Off,
-                         FileFormat::Stl}) {
+    for (FileFormat f :
+         {FileFormat::Xyz, FileFormat::Ply, FileFormat::Obj, FileFormat::Off, FileFormat::Stl}) {
       checkRead(b, f, optionsFor(size_t(trial)), "garbage trial " + std::to_string(trial));
       if (::testing::Test::HasFatalFailure()) return;
     }

@@ -22,7 +22,9 @@ using crustfill::testing::makeTorus;
 
 namespace {
 
-std::vector<uint8_t> bytesOf(const std::string& s) { return {s.begin(), s.end()}; }
+std::vector<uint8_t> bytesOf(const std::string& s) {
+  return {s.begin(), s.end()};
+}
 
 Result readText(const std::string& text, FileFormat f, Mesh& m, ReadReport* rep = nullptr,
                 ReadOptions opt = {}) {
@@ -30,7 +32,9 @@ Result readText(const std::string& text, FileFormat f, Mesh& m, ReadReport* rep 
   return readMesh(b.data(), b.size(), f, "test.in", opt, m, rep);
 }
 
-bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+bool sameBits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof(double)) == 0;
+}
 
 // A torus whose coordinates use all 53 significand bits, plus a few
 // extreme values, so that ascii round trips must print enough digits.
@@ -40,8 +44,8 @@ Mesh hardMesh() {
   std::uniform_real_distribution<double> jitter(-1e-3, 1e-3);
   for (double& c : m.xyz) c += jitter(rng);
   // Extreme magnitudes on a few vertices (topology does not care).
-  const double extremes[] = {5e-324, 1.7976931348623157e308, -2.2250738585072014e-308,
-                             -0.0, 1e23, 0.1, 123456789012345678.0, 4.9406564584124654e-320};
+  const double extremes[] = {5e-324, 1.7976931348623157e308, -2.2250738585072014e-308, -0.0, 1e23,
+                             0.1,    123456789012345678.0,   4.9406564584124654e-320};
   for (size_t i = 0; i < sizeof(extremes) / sizeof(double); ++i) m.xyz[3 * i + 1] = extremes[i];
   return m;
 }
@@ -50,8 +54,8 @@ void expectSameMesh(const Mesh& a, const Mesh& b) {
   ASSERT_EQ(a.xyz.size(), b.xyz.size());
   ASSERT_EQ(a.tri, b.tri);
   for (size_t i = 0; i < a.xyz.size(); ++i)
-    ASSERT_TRUE(sameBits(a.xyz[i], b.xyz[i])) << "coordinate " << i << ": " << a.xyz[i] << " vs "
-                                              << b.xyz[i];
+    ASSERT_TRUE(sameBits(a.xyz[i], b.xyz[i]))
+        << "coordinate " << i << ": " << a.xyz[i] << " vs " << b.xyz[i];
 }
 
 Mesh roundTrip(const Mesh& m, FileFormat f, bool ascii = false) {
@@ -110,8 +114,8 @@ TEST(IoRoundTrip, StlStoresFloatsAndRoundTripsThemBitExactly) {
   for (size_t f = 0; f < m.numTriangles(); ++f)
     for (int c = 0; c < 3; ++c)
       for (int k = 0; k < 3; ++k)
-        ASSERT_TRUE(sameBits(back.xyz[3 * back.tri[3 * f + c] + k],
-                             rounded.xyz[3 * m.tri[3 * f + c] + k]));
+        ASSERT_TRUE(
+            sameBits(back.xyz[3 * back.tri[3 * f + c] + k], rounded.xyz[3 * m.tri[3 * f + c] + k]));
   std::vector<uint8_t> a, b;
   ASSERT_TRUE(writeMesh(back, FileFormat::Stl, {}, a).ok());
   Mesh again = roundTrip(back, FileFormat::Stl);
@@ -162,16 +166,36 @@ TEST(IoNumbers, MatchesCorrectlyRoundedStrtod) {
     if (!std::isfinite(v)) continue;
     const char* fmts[] = {"%.17g", "%.6g", "%.3f", "%.15e", "%.1e", "%.20g"};
     for (const char* fmt : fmts) {
-      std::snprintf(buf, sizeof(buf), fmt, (i % 3 == 0) ? v : std::ldexp(double(bits % 100000), -int(i % 40)));
+      std::snprintf(buf, sizeof(buf), fmt,
+                    (i % 3 == 0) ? v : std::ldexp(double(bits % 100000), -int(i % 40)));
       double expected = std::strtod(buf, nullptr), got;
       ASSERT_TRUE(io::parseDouble(buf, got)) << buf;
       ASSERT_TRUE(sameBits(expected, got)) << buf;
     }
   }
-  const char* tricky[] = {"1e23", "9007199254740993", "9007199254740992", "0.1", "-0",
-                          "2.2250738585072011e-308", "4.9e-324", "1e-400", "1e400", ".5", "5.",
-                          "-.5e-3", "+7", "00012.5000", "123456789012345678901234567890",
-                          "0.000000000000000000000000000001", "1E+2", "179769313486231580793728971405303415079934132710037826936173778980444968292764750946649017977587207096330286416692887910946555547851940402630657488671505820681908902000708383676273854845817711531764475730270069855571366959622842914819860834936475292719074168444365510704342711559699508093042880177904174497791.9999999999999999999999999999999999999999999999999999999999999999999999"};
+  const char* tricky[] = {
+      "1e23",
+      "9007199254740993",
+      "9007199254740992",
+      "0.1",
+      "-0",
+      "2.2250738585072011e-308",
+      "4.9e-324",
+      "1e-400",
+      "1e400",
+      ".5",
+      "5.",
+      "-.5e-3",
+      "+7",
+      "00012.5000",
+      "123456789012345678901234567890",
+      "0.000000000000000000000000000001",
+      "1E+2",
+      "17976931348623158079372897140530341507993413271003782693617377898044496829276475094664901797"
+      "75872070963302864166928879109465555478519404026306574886715058206819089020007083836762738548"
+      "45817711531764475730270069855571366959622842914819860834936475292719074168444365510704342711"
+      "559699508093042880177904174497791."
+      "9999999999999999999999999999999999999999999999999999999999999999999999"};
   for (const char* t : tricky) {
     double got;
     ASSERT_TRUE(io::parseDouble(t, got)) << t;
@@ -215,7 +239,8 @@ TEST(IoXyz, SeparatorsCommentsExtraColumnsAndLineEnds) {
 
 TEST(IoXyz, PtsCountLinesAndCsvHeader) {
   Mesh m;
-  ASSERT_TRUE(readText("2\n0 0 0 10 255 0 0\n1 1 1 10 255 0 0\n1\n2 2 2\n", FileFormat::Xyz, m).ok());
+  ASSERT_TRUE(
+      readText("2\n0 0 0 10 255 0 0\n1 1 1 10 255 0 0\n1\n2 2 2\n", FileFormat::Xyz, m).ok());
   EXPECT_EQ(m.numVertices(), 3u);
   ASSERT_TRUE(readText("x,y,z,nx,ny,nz\n1,2,3,0,0,1\n", FileFormat::Xyz, m).ok());
   EXPECT_EQ(m.xyz, (std::vector<double>{1, 2, 3}));
@@ -329,8 +354,7 @@ TEST(IoPly, ErrorsNameLineOrOffset) {
   EXPECT_NE(r.message.find("unexpected end of file in vertex 2 of 3"), std::string::npos)
       << r.message;
   r = readText(head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n5 5 5\n", FileFormat::Ply, m);
-  EXPECT_NE(r.message.find("test.in:14: data continues after the last element"),
-            std::string::npos)
+  EXPECT_NE(r.message.find("test.in:14: data continues after the last element"), std::string::npos)
       << r.message;
   r = readText(head + "0 0 0\n1 zz 0\n", FileFormat::Ply, m);
   EXPECT_NE(r.message.find("test.in:11: expected a number for property 'y' of vertex 1 of 3"),
@@ -393,8 +417,7 @@ TEST(IoObj, IndexErrors) {
             std::string::npos)
       << r.message;
   r = readText("v 0 0 0\nf -1 -2 -3\n", FileFormat::Obj, m);
-  EXPECT_NE(r.message.find("test.in:2: relative vertex index -2"), std::string::npos)
-      << r.message;
+  EXPECT_NE(r.message.find("test.in:2: relative vertex index -2"), std::string::npos) << r.message;
   r = readText("v 0 0 0\nv 1 0 0\nf 1 2\n", FileFormat::Obj, m);
   EXPECT_NE(r.message.find("at least 3 vertices"), std::string::npos) << r.message;
   r = readText("v 0 0 0\nv 1 x 0\n", FileFormat::Obj, m);
@@ -415,9 +438,9 @@ TEST(IoOff, HeaderVariantsExtraColumnsAndComments) {
                   .ok());
   EXPECT_EQ(m.numVertices(), 4u);
   EXPECT_EQ(m.tri, (std::vector<uint32_t>{0, 1, 2, 0, 2, 3, 0, 2, 1}));
-  ASSERT_TRUE(readText("NOFF 3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n",
-                       FileFormat::Off, m)
-                  .ok());
+  ASSERT_TRUE(
+      readText("NOFF 3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n", FileFormat::Off, m)
+          .ok());
   EXPECT_EQ(m.numTriangles(), 1u);
   ASSERT_TRUE(readText("3 1 3\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", FileFormat::Off, m).ok());
 }
@@ -434,8 +457,7 @@ TEST(IoOff, CountMismatchesAndBadIndices) {
   EXPECT_NE(r.message.find("test.in:6: vertex index -1 out of range"), std::string::npos)
       << r.message;
   r = readText("OFF\n2000000000 1 0\n0 0 0\n", FileFormat::Off, m);
-  EXPECT_NE(r.message.find("test.in:2: the header declares 2000000000 vertices"),
-            std::string::npos)
+  EXPECT_NE(r.message.find("test.in:2: the header declares 2000000000 vertices"), std::string::npos)
       << r.message;
   r = readText("OFF BINARY\n", FileFormat::Off, m);
   EXPECT_NE(r.message.find("binary OFF is not supported"), std::string::npos) << r.message;
@@ -464,8 +486,7 @@ TEST(IoStl, AsciiWeldsCornersAndDropsCollapsedFacets) {
   EXPECT_EQ(rep.pointsRead, 9u);
   EXPECT_EQ(rep.cornersWelded, 5u);
   EXPECT_EQ(rep.degenerateFacesRemoved, 1u);
-  r = readText("solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n", FileFormat::Stl,
-               m);
+  r = readText("solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n", FileFormat::Stl, m);
   EXPECT_EQ(r.status, Status::ParseError);
   EXPECT_NE(r.message.find("test.in:5: expected 'vertex' or 'endloop', found the end of the file"),
             std::string::npos)
@@ -496,8 +517,8 @@ TEST(IoStl, BinaryDetectedByContentEvenWithSolidHeader) {
 
 TEST(IoRules, EmptyAndUnknown) {
   Mesh m;
-  for (FileFormat f : {FileFormat::Xyz, FileFormat::Ply, FileFormat::Obj, FileFormat::Off,
-                       FileFormat::Stl}) {
+  for (FileFormat f :
+       {FileFormat::Xyz, FileFormat::Ply, FileFormat::Obj, FileFormat::Off, FileFormat::Stl}) {
     Result r = readText("", f, m);
     EXPECT_EQ(r.status, Status::EmptyInput) << formatName(f);
     EXPECT_NE(r.message.find("test.in"), std::string::npos);
@@ -506,8 +527,7 @@ TEST(IoRules, EmptyAndUnknown) {
   EXPECT_EQ(r.status, Status::EmptyInput);
   r = readMeshFile("points.las", {}, m);
   EXPECT_EQ(r.status, Status::UnknownFormat);
-  EXPECT_NE(r.message.find("points.las: unknown extension '.las'"), std::string::npos)
-      << r.message;
+  EXPECT_NE(r.message.find("points.las: unknown extension '.las'"), std::string::npos) << r.message;
   r = readMeshFile(::testing::TempDir() + "/does-not-exist.xyz", {}, m);
   EXPECT_EQ(r.status, Status::IoError);
   EXPECT_NE(r.message.find("does-not-exist.xyz: cannot open"), std::string::npos) << r.message;
@@ -560,6 +580,7 @@ TEST(IoRules, ExactDuplicatesMergedAndCounted) {
   EXPECT_EQ(m.numTriangles(), 3u);
   EXPECT_EQ(rep.duplicatesMerged, 0u);
   // Faces degenerate in the file itself are kept for inspection to see.
-  ASSERT_TRUE(readText("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 0 1\n", FileFormat::Off, m, &rep).ok());
+  ASSERT_TRUE(
+      readText("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 0 1\n", FileFormat::Off, m, &rep).ok());
   EXPECT_EQ(m.numTriangles(), 1u);
 }

@@ -46,7 +46,9 @@ class UnionFind {
   std::vector<uint32_t> parent_;
 };
 
-bool hasRepeatedIndex(const uint32_t* t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
+bool hasRepeatedIndex(const uint32_t* t) {
+  return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+}
 
 // The halfedge of face(h) that leaves v, for h an edge of that face with v as
 // one of its endpoints: the corner of the face at v.
@@ -125,7 +127,7 @@ Result inspectSurface(const double* xyz, size_t numVertices, const uint32_t* tri
     return Result::failure(Status::InvalidArgument, "tri is null but numTriangles > 0");
   if (numVertices > 0 && xyz == nullptr)
     return Result::failure(Status::InvalidArgument, "xyz is null but numVertices > 0");
-  if (numVertices >= 0xFFFFFFFFull || numTriangles > 0x55555555ull)
+  if (numVertices >= 0xFFFFFFFFull || numTriangles > 0x2AAAAAAAull)
     return Result::failure(Status::InvalidArgument, "mesh too large for 32-bit indices");
   for (size_t i = 0; i < 3 * numTriangles; ++i)
     if (tri[i] >= numVertices)
@@ -153,7 +155,9 @@ Result inspectSurface(const double* xyz, size_t numVertices, const uint32_t* tri
   {
     struct Sorted {
       uint32_t v[3];
-      bool operator<(const Sorted& o) const { return std::lexicographical_compare(v, v + 3, o.v, o.v + 3); }
+      bool operator<(const Sorted& o) const {
+        return std::lexicographical_compare(v, v + 3, o.v, o.v + 3);
+      }
       bool operator==(const Sorted& o) const { return std::equal(v, v + 3, o.v); }
     };
     std::vector<Sorted> keys(numTriangles);

@@ -34,13 +34,13 @@ Result readObj(const uint8_t* data, size_t size, const std::string& name, Parsed
       for (int k = 0; k < 3; ++k) {
         std::string_view t = in.token();
         if (t.empty())
-          return textError(name, line,
-                           std::string("expected 3 coordinates after 'v', found ") +
-                               std::to_string(k));
+          return textError(
+              name, line,
+              std::string("expected 3 coordinates after 'v', found ") + std::to_string(k));
         if (!parseDouble(t, p[k]))
-          return textError(name, line,
-                           std::string("expected a number for ") + "xyz"[k] + ", found " +
-                               quoteToken(t));
+          return textError(
+              name, line,
+              std::string("expected a number for ") + "xyz"[k] + ", found " + quoteToken(t));
       }
       xyz.insert(xyz.end(), p, p + 3);
     } else if (key == "f") {
@@ -87,9 +87,9 @@ Result readObj(const uint8_t* data, size_t size, const std::string& name, Parsed
         polygon.push_back(uint32_t(index));
       }
       if (polygon.size() < 3)
-        return textError(name, line,
-                         "a face needs at least 3 vertices, found " +
-                             std::to_string(polygon.size()));
+        return textError(
+            name, line,
+            "a face needs at least 3 vertices, found " + std::to_string(polygon.size()));
       appendFan(polygon.data(), polygon.size(), tri);
       ++out.facesRead;
     }

@@ -111,8 +111,9 @@ Result readOff(const uint8_t* data, size_t size, const std::string& name, Parsed
                        "expected the vertex count (>= 3) of face " + std::to_string(f) +
                            ", found " + quoteToken(c));
     if (uint64_t(n) > size)
-      return textError(name, line, "face " + std::to_string(f) + " declares " +
-                                       std::to_string(n) + " vertices, more than the file holds");
+      return textError(name, line,
+                       "face " + std::to_string(f) + " declares " + std::to_string(n) +
+                           " vertices, more than the file holds");
     polygon.resize(size_t(n));
     for (int64_t q = 0; q < n; ++q) {
       std::string_view it = in.token();

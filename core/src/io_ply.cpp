@@ -29,11 +29,11 @@ bool parsePlyType(std::string_view s, PlyType& t) {
     PlyType type;
   };
   static const Named kTypes[] = {
-      {"char", PlyType::Int8},     {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
-      {"uint8", PlyType::UInt8},   {"short", PlyType::Int16},     {"int16", PlyType::Int16},
-      {"ushort", PlyType::UInt16}, {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
-      {"int32", PlyType::Int32},   {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
-      {"float", PlyType::Float32}, {"float32", PlyType::Float32}, {"double", PlyType::Float64},
+      {"char", PlyType::Int8},      {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
+      {"uint8", PlyType::UInt8},    {"short", PlyType::Int16},     {"int16", PlyType::Int16},
+      {"ushort", PlyType::UInt16},  {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
+      {"int32", PlyType::Int32},    {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
+      {"float", PlyType::Float32},  {"float32", PlyType::Float32}, {"double", PlyType::Float64},
       {"float64", PlyType::Float64}};
   for (const Named& n : kTypes)
     if (s == n.name) {
@@ -46,50 +46,71 @@ bool parsePlyType(std::string_view s, PlyType& t) {
 size_t typeSize(PlyType t) {
   switch (t) {
     case PlyType::Int8:
-    case PlyType::UInt8: return 1;
+    case PlyType::UInt8:
+      return 1;
     case PlyType::Int16:
-    case PlyType::UInt16: return 2;
+    case PlyType::UInt16:
+      return 2;
     case PlyType::Int32:
     case PlyType::UInt32:
-    case PlyType::Float32: return 4;
-    case PlyType::Float64: return 8;
+    case PlyType::Float32:
+      return 4;
+    case PlyType::Float64:
+      return 8;
   }
   return 0;
 }
 
-bool isInteger(PlyType t) { return t != PlyType::Float32 && t != PlyType::Float64; }
+bool isInteger(PlyType t) {
+  return t != PlyType::Float32 && t != PlyType::Float64;
+}
 
 double loadAsDouble(const uint8_t* p, PlyType t, bool big) {
   switch (t) {
-    case PlyType::Int8: return double(int8_t(p[0]));
-    case PlyType::UInt8: return double(p[0]);
-    case PlyType::Int16: return double(load<int16_t>(p, big));
-    case PlyType::UInt16: return double(load<uint16_t>(p, big));
-    case PlyType::Int32: return double(load<int32_t>(p, big));
-    case PlyType::UInt32: return double(load<uint32_t>(p, big));
-    case PlyType::Float32: return double(load<float>(p, big));
-    case PlyType::Float64: return load<double>(p, big);
+    case PlyType::Int8:
+      return double(int8_t(p[0]));
+    case PlyType::UInt8:
+      return double(p[0]);
+    case PlyType::Int16:
+      return double(load<int16_t>(p, big));
+    case PlyType::UInt16:
+      return double(load<uint16_t>(p, big));
+    case PlyType::Int32:
+      return double(load<int32_t>(p, big));
+    case PlyType::UInt32:
+      return double(load<uint32_t>(p, big));
+    case PlyType::Float32:
+      return double(load<float>(p, big));
+    case PlyType::Float64:
+      return load<double>(p, big);
   }
   return 0;
 }
 
 int64_t loadAsInteger(const uint8_t* p, PlyType t, bool big) {
   switch (t) {
-    case PlyType::Int8: return int8_t(p[0]);
-    case PlyType::UInt8: return p[0];
-    case PlyType::Int16: return load<int16_t>(p, big);
-    case PlyType::UInt16: return load<uint16_t>(p, big);
-    case PlyType::Int32: return load<int32_t>(p, big);
-    case PlyType::UInt32: return load<uint32_t>(p, big);
-    default: return 0;  // not an integer type; rejected by the header check
+    case PlyType::Int8:
+      return int8_t(p[0]);
+    case PlyType::UInt8:
+      return p[0];
+    case PlyType::Int16:
+      return load<int16_t>(p, big);
+    case PlyType::UInt16:
+      return load<uint16_t>(p, big);
+    case PlyType::Int32:
+      return load<int32_t>(p, big);
+    case PlyType::UInt32:
+      return load<uint32_t>(p, big);
+    default:
+      return 0;  // not an integer type; rejected by the header check
   }
 }
 
 struct PlyProperty {
   std::string name;
   bool isList = false;
-  PlyType type = PlyType::Float32;       // scalar type, or list entry type
-  PlyType countType = PlyType::UInt8;    // list count type
+  PlyType type = PlyType::Float32;     // scalar type, or list entry type
+  PlyType countType = PlyType::UInt8;  // list count type
 };
 
 struct PlyElement {
@@ -148,9 +169,9 @@ Result parseHeader(const uint8_t* data, size_t size, const std::string& name, Pl
       std::string_view ename = in.token(), count = in.token();
       int64_t c;
       if (ename.empty() || !parseInt64(count, c) || c < 0)
-        return textError(name, line,
-                         "expected 'element NAME COUNT' with a count >= 0, found count " +
-                             quoteToken(count));
+        return textError(
+            name, line,
+            "expected 'element NAME COUNT' with a count >= 0, found count " + quoteToken(count));
       e.name = std::string(ename);
       e.count = uint64_t(c);
       e.line = line;
@@ -315,8 +336,8 @@ Result readBinary(const uint8_t* data, size_t size, const std::string& name, con
           const size_t s = typeSize(prop.type);
           if (size - at < s)
             return binaryError(name, at,
-                               "truncated: the file ends in " + recordName(e, i) +
-                                   " (property '" + prop.name + "')");
+                               "truncated: the file ends in " + recordName(e, i) + " (property '" +
+                                   prop.name + "')");
           if (isVertex)
             for (int k = 0; k < 3; ++k)
               if (int(j) == lay.xyzProp[k]) p[k] = loadAsDouble(data + at, prop.type, big);
@@ -330,9 +351,8 @@ Result readBinary(const uint8_t* data, size_t size, const std::string& name, con
                                  " (count of list '" + prop.name + "')");
         const int64_t n = loadAsInteger(data + at, prop.countType, big);
         if (n < 0)
-          return binaryError(name, at,
-                             "negative list count " + std::to_string(n) + " in " +
-                                 recordName(e, i));
+          return binaryError(
+              name, at, "negative list count " + std::to_string(n) + " in " + recordName(e, i));
         const size_t countAt = at;
         at += cs;
         if (uint64_t(n) > (size - at) / es)
@@ -351,8 +371,8 @@ Result readBinary(const uint8_t* data, size_t size, const std::string& name, con
             if (idx < 0 || uint64_t(idx) >= numVertices)
               return binaryError(name, at,
                                  recordName(e, i) + ": vertex index " + std::to_string(idx) +
-                                     " out of range (the file has " +
-                                     std::to_string(numVertices) + " vertices)");
+                                     " out of range (the file has " + std::to_string(numVertices) +
+                                     " vertices)");
             polygon[size_t(q)] = uint32_t(idx);
           }
           appendFan(polygon.data(), polygon.size(), tri);

@@ -53,7 +53,9 @@ void weldCorners(const std::vector<double>& corners, ParsedMesh& out) {
   }
 }
 
-bool isTextByte(uint8_t c) { return (c >= 0x20 && c < 0x7f) || c == '\n' || c == '\r' || c == '\t' || c == '\f' || c == '\v'; }
+bool isTextByte(uint8_t c) {
+  return (c >= 0x20 && c < 0x7f) || c == '\n' || c == '\r' || c == '\t' || c == '\f' || c == '\v';
+}
 
 bool looksAscii(const uint8_t* data, size_t size) {
   size_t i = 0;
@@ -64,8 +66,7 @@ bool looksAscii(const uint8_t* data, size_t size) {
   return true;
 }
 
-Result readBinaryStl(const uint8_t* data, size_t size, const std::string& name,
-                     ParsedMesh& out) {
+Result readBinaryStl(const uint8_t* data, size_t size, const std::string& name, ParsedMesh& out) {
   if (size < kHeaderBytes)
     return binaryError(name, size,
                        "the file is " + std::to_string(size) +
@@ -180,7 +181,8 @@ void writeStl(const Mesh& mesh, std::vector<uint8_t>& out) {
     }
     double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
     const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    for (int k = 0; k < 3; ++k) storeLittle(out, float(len > 0 && std::isfinite(len) ? n[k] / len : 0.0));
+    for (int k = 0; k < 3; ++k)
+      storeLittle(out, float(len > 0 && std::isfinite(len) ? n[k] / len : 0.0));
     for (int c = 0; c < 3; ++c)
       for (int k = 0; k < 3; ++k) storeLittle(out, p[c][k]);
     storeLittle(out, uint16_t(0));

@@ -60,15 +60,14 @@ Result readXyz(const uint8_t* data, size_t size, const std::string& name, Parsed
       }
     }
     firstLine = false;
-    if (t2.empty())
-      return textError(name, line, "expected 3 coordinates x y z, found 2 values");
+    if (t2.empty()) return textError(name, line, "expected 3 coordinates x y z, found 2 values");
     double p[3];
     const std::string_view tokens[3] = {t0, t1, t2};
     for (int k = 0; k < 3; ++k)
       if (!parseDouble(tokens[k], p[k]))
-        return textError(name, line,
-                         std::string("expected a number for ") + "xyz"[k] + ", found " +
-                             quoteToken(tokens[k]));
+        return textError(
+            name, line,
+            std::string("expected a number for ") + "xyz"[k] + ", found " + quoteToken(tokens[k]));
     xyz.insert(xyz.end(), p, p + 3);
   } while (in.nextLine());
   out.pointsRead = xyz.size() / 3;

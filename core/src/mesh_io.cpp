@@ -101,7 +101,9 @@ std::vector<uint32_t> exactRepresentatives(const double* xyz, size_t n) {
 
 namespace {
 
-bool hasRepeatedIndex(const uint32_t* t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
+bool hasRepeatedIndex(const uint32_t* t) {
+  return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+}
 
 // Keeps the vertices with keep[v] (in order) and re-indexes faces through
 // `target` (old vertex -> old representative); a face is dropped when
@@ -196,9 +198,9 @@ Result finishRead(io::ParsedMesh& parsed, const std::string& name, const ReadOpt
 
   if (mesh.numVertices() == 0) {
     if (report.nonFinite > 0)
-      return Result::failure(Status::EmptyInput,
-                             name + ": no vertices left: all " + std::to_string(report.nonFinite) +
-                                 " were non-finite and dropped");
+      return Result::failure(Status::EmptyInput, name + ": no vertices left: all " +
+                                                     std::to_string(report.nonFinite) +
+                                                     " were non-finite and dropped");
     return Result::failure(Status::EmptyInput, name + ": the file holds no vertices");
   }
   out = std::move(mesh);
@@ -219,7 +221,8 @@ Result unknownFormat(const std::string& path) {
   std::string ext = lowerExtension(path);
   return Result::failure(
       Status::UnknownFormat,
-      path + ": " + (ext.empty() ? std::string("no file extension") : "unknown extension '" + ext + "'") +
+      path + ": " +
+          (ext.empty() ? std::string("no file extension") : "unknown extension '" + ext + "'") +
           " (expected .xyz, .txt, .csv, .pts, .ply, .obj, .off or .stl)");
 }
 
@@ -237,12 +240,18 @@ FileFormat formatFromPath(const std::string& path) {
 
 const char* formatName(FileFormat f) {
   switch (f) {
-    case FileFormat::Xyz: return "xyz";
-    case FileFormat::Ply: return "ply";
-    case FileFormat::Obj: return "obj";
-    case FileFormat::Off: return "off";
-    case FileFormat::Stl: return "stl";
-    case FileFormat::Unknown: break;
+    case FileFormat::Xyz:
+      return "xyz";
+    case FileFormat::Ply:
+      return "ply";
+    case FileFormat::Obj:
+      return "obj";
+    case FileFormat::Off:
+      return "off";
+    case FileFormat::Stl:
+      return "stl";
+    case FileFormat::Unknown:
+      break;
   }
   return "unknown";
 }
@@ -263,12 +272,23 @@ Result readMesh(const uint8_t* data, size_t size, FileFormat format, const std::
     io::ParsedMesh parsed;
     Result r;
     switch (format) {
-      case FileFormat::Xyz: r = io::readXyz(data, size, name, parsed); break;
-      case FileFormat::Ply: r = io::readPly(data, size, name, parsed); break;
-      case FileFormat::Obj: r = io::readObj(data, size, name, parsed); break;
-      case FileFormat::Off: r = io::readOff(data, size, name, parsed); break;
-      case FileFormat::Stl: r = io::readStl(data, size, name, parsed); break;
-      case FileFormat::Unknown: break;
+      case FileFormat::Xyz:
+        r = io::readXyz(data, size, name, parsed);
+        break;
+      case FileFormat::Ply:
+        r = io::readPly(data, size, name, parsed);
+        break;
+      case FileFormat::Obj:
+        r = io::readObj(data, size, name, parsed);
+        break;
+      case FileFormat::Off:
+        r = io::readOff(data, size, name, parsed);
+        break;
+      case FileFormat::Stl:
+        r = io::readStl(data, size, name, parsed);
+        break;
+      case FileFormat::Unknown:
+        break;
     }
     if (!r.ok()) return r;
     return finishRead(parsed, name, options, out, rep);
@@ -313,13 +333,13 @@ Result writeMesh(const Mesh& mesh, FileFormat format, const WriteOptions& option
                  std::vector<uint8_t>& out) {
   out.clear();
   if (mesh.xyz.size() % 3 != 0)
-    return Result::failure(Status::InvalidArgument,
-                           "mesh.xyz has " + std::to_string(mesh.xyz.size()) +
-                               " entries, not a multiple of 3");
+    return Result::failure(
+        Status::InvalidArgument,
+        "mesh.xyz has " + std::to_string(mesh.xyz.size()) + " entries, not a multiple of 3");
   if (mesh.tri.size() % 3 != 0)
-    return Result::failure(Status::InvalidArgument,
-                           "mesh.tri has " + std::to_string(mesh.tri.size()) +
-                               " entries, not a multiple of 3");
+    return Result::failure(
+        Status::InvalidArgument,
+        "mesh.tri has " + std::to_string(mesh.tri.size()) + " entries, not a multiple of 3");
   const size_t nv = mesh.numVertices();
   for (size_t i = 0; i < mesh.tri.size(); ++i)
     if (mesh.tri[i] >= nv)
@@ -333,11 +353,21 @@ Result writeMesh(const Mesh& mesh, FileFormat format, const WriteOptions& option
                            "write .ply, .xyz, .obj or .off instead");
   try {
     switch (format) {
-      case FileFormat::Xyz: io::writeXyz(mesh, out); break;
-      case FileFormat::Ply: io::writePly(mesh, options.asciiPly, out); break;
-      case FileFormat::Obj: io::writeObj(mesh, out); break;
-      case FileFormat::Off: io::writeOff(mesh, out); break;
-      case FileFormat::Stl: io::writeStl(mesh, out); break;
+      case FileFormat::Xyz:
+        io::writeXyz(mesh, out);
+        break;
+      case FileFormat::Ply:
+        io::writePly(mesh, options.asciiPly, out);
+        break;
+      case FileFormat::Obj:
+        io::writeObj(mesh, out);
+        break;
+      case FileFormat::Off:
+        io::writeOff(mesh, out);
+        break;
+      case FileFormat::Stl:
+        io::writeStl(mesh, out);
+        break;
       case FileFormat::Unknown:
         return Result::failure(Status::UnknownFormat, "cannot write an unknown file format");
     }

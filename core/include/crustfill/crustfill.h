@@ -139,23 +139,34 @@ Result writeMeshFile(const std::string& path, const Mesh& mesh,
 // Surface inspection and validation (core/src/inspect.cpp)
 // ---------------------------------------------------------------------------
 
+// Faces with a repeated vertex index count as degenerate and take no part in
+// the topology (edges, components, fans, boundary, Euler characteristic);
+// every other face does, duplicates included.
 struct SurfaceReport {
   size_t vertices = 0;            // vertex records
   size_t usedVertices = 0;        // vertices referenced by a face
   size_t faces = 0;
   size_t edges = 0;               // distinct undirected edges
   size_t components = 0;          // face-connected through shared edges
-  std::vector<uint32_t> boundaryLoopSizes;  // edges per loop
+  // Edges per loop, loops in order of their first border halfedge. A loop
+  // follows the border around each vertex's fan, so two loops touching at a
+  // vertex stay two loops.
+  std::vector<uint32_t> boundaryLoopSizes;
   size_t boundaryEdges = 0;
   size_t nonManifoldEdges = 0;    // edges with more than 2 faces
-  size_t nonManifoldVertices = 0; // vertices whose faces form > 1 fan
-  size_t degenerateFaces = 0;     // repeated index or zero area (exact)
+  // Vertices whose faces form more than one fan (faces joined around the
+  // vertex through shared edges, non-manifold edges included).
+  size_t nonManifoldVertices = 0;
+  // Repeated index. TODO(predicates): also zero area (three distinct but
+  // collinear vertices, exact) once the exact predicates are built.
+  size_t degenerateFaces = 0;
   size_t duplicateFaces = 0;      // same vertex set as an earlier face
   bool edgeManifold = false;      // no edge with more than 2 faces
   bool manifold = false;          // edge- and vertex-manifold
-  bool oriented = false;          // every interior edge used once each way
-  bool closed = false;            // manifold with no boundary edge
-  long long eulerCharacteristic = 0;  // V_used - E + F
+  // Edge-manifold and every edge of two faces used once in each direction.
+  bool oriented = false;
+  bool closed = false;            // manifold, at least one face, no boundary edge
+  long long eulerCharacteristic = 0;  // V - E + F over the non-degenerate faces
   // Genus from chi = 2c - 2g - b, only for an oriented manifold; -1 otherwise.
   long long genus = -1;
 };
