@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <functional>
 #include <random>
 #include <string>
@@ -19,16 +20,31 @@ using namespace crustfill;
 
 namespace {
 
-double medianMs(int runs, const std::function<void()>& f) {
-  std::vector<double> t;
+double cpuMs() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+struct Timing {
+  double wallMs, cpuMs;
+};
+
+// Median wall-clock and CPU time (user + system) of `runs` calls. On a busy
+// machine the CPU time is the steadier figure.
+Timing median(int runs, const std::function<void()>& f) {
+  std::vector<double> wall, cpu;
   for (int i = 0; i < runs; ++i) {
     auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpuMs();
     f();
-    t.push_back(
+    cpu.push_back(cpuMs() - c0);
+    wall.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  std::sort(wall.begin(), wall.end());
+  std::sort(cpu.begin(), cpu.end());
+  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
 }
 
 long fileBytes(const std::string& path) {
@@ -46,12 +62,12 @@ void benchFile(const std::string& label, const std::string& path, bool faces) {
   ro.readFaces = faces;
   Result r = readMeshFile(path, ro, m);
   if (!r.ok()) {
-    std::printf("| %s | read failed: %s | | |\n", label.c_str(), r.message.c_str());
+    std::printf("| %s | read failed: %s | | | |\n", label.c_str(), r.message.c_str());
     return;
   }
-  double ms = medianMs(5, [&] { readMeshFile(path, ro, m); });
-  std::printf("| read %s | %zu | %zu | %.1f MB | %.1f |\n", label.c_str(), m.numVertices(),
-              m.numTriangles(), fileBytes(path) / 1e6, ms);
+  Timing t = median(3, [&] { readMeshFile(path, ro, m); });
+  std::printf("| read %s | %zu | %zu | %.1f MB | %.1f | %.1f |\n", label.c_str(), m.numVertices(),
+              m.numTriangles(), fileBytes(path) / 1e6, t.wallMs, t.cpuMs);
 }
 
 }  // namespace
@@ -77,7 +93,9 @@ int main(int argc, char** argv) {
       grid.tri.insert(grid.tri.end(), {a, b, c, a, c, d});
     }
 
-  std::printf("| case | vertices | triangles | size | median ms |\n|---|---|---|---|---|\n");
+  std::printf(
+      "| case | vertices | triangles | size | median wall ms | median CPU ms |\n"
+      "|---|---|---|---|---|---|\n");
   struct Case {
     const char* label;
     const Mesh* mesh;
@@ -96,9 +114,10 @@ int main(int argc, char** argv) {
     const std::string path = tmp + "/crustfill_io_bench_" + std::to_string(k++) + c.ext;
     WriteOptions wo;
     wo.asciiPly = c.ascii;
-    double wms = medianMs(3, [&] { writeMeshFile(path, *c.mesh, wo); });
-    std::printf("| write %s | %zu | %zu | %.1f MB | %.1f |\n", c.label, c.mesh->numVertices(),
-                c.mesh->numTriangles(), fileBytes(path) / 1e6, wms);
+    Timing w = median(3, [&] { writeMeshFile(path, *c.mesh, wo); });
+    std::printf("| write %s | %zu | %zu | %.1f MB | %.1f | %.1f |\n", c.label,
+                c.mesh->numVertices(), c.mesh->numTriangles(), fileBytes(path) / 1e6, w.wallMs,
+                w.cpuMs);
     benchFile(c.label, path, c.mesh->numTriangles() > 0);
     std::remove(path.c_str());
   }

@@ -309,20 +309,20 @@ Result readBinary(const uint8_t* data, size_t size, const std::string& name, con
         offset[k] = o;
         type[k] = e.props[lay.xyzProp[k]].type;
       }
-      xyz.resize(3 * e.count);
-      double* dst = xyz.data();
+      // reserve + push_back rather than resize: no zero-filling pass.
+      xyz.reserve(3 * e.count);
       const uint8_t* src = data + at;
       if (type[0] == PlyType::Float64 && type[1] == PlyType::Float64 &&
           type[2] == PlyType::Float64) {
-        for (uint64_t i = 0; i < e.count; ++i, src += stride, dst += 3)
-          for (int k = 0; k < 3; ++k) dst[k] = load<double>(src + offset[k], big);
+        for (uint64_t i = 0; i < e.count; ++i, src += stride)
+          for (int k = 0; k < 3; ++k) xyz.push_back(load<double>(src + offset[k], big));
       } else if (type[0] == PlyType::Float32 && type[1] == PlyType::Float32 &&
                  type[2] == PlyType::Float32) {
-        for (uint64_t i = 0; i < e.count; ++i, src += stride, dst += 3)
-          for (int k = 0; k < 3; ++k) dst[k] = double(load<float>(src + offset[k], big));
+        for (uint64_t i = 0; i < e.count; ++i, src += stride)
+          for (int k = 0; k < 3; ++k) xyz.push_back(double(load<float>(src + offset[k], big)));
       } else {
-        for (uint64_t i = 0; i < e.count; ++i, src += stride, dst += 3)
-          for (int k = 0; k < 3; ++k) dst[k] = loadAsDouble(src + offset[k], type[k], big);
+        for (uint64_t i = 0; i < e.count; ++i, src += stride)
+          for (int k = 0; k < 3; ++k) xyz.push_back(loadAsDouble(src + offset[k], type[k], big));
       }
       at += stride * e.count;
       continue;

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <new>
 #include <string>
 
@@ -308,25 +309,40 @@ Result readMeshFile(const std::string& path, const ReadOptions& options, Mesh& o
   if (!file)
     return Result::failure(Status::IoError,
                            path + ": cannot open for reading: " + std::strerror(errno));
-  std::vector<uint8_t> bytes;
+  // The buffer is not zero-filled first: for a file of tens of megabytes
+  // that pass costs as much as parsing it.
+  std::unique_ptr<uint8_t[]> bytes;
+  size_t size = 0, capacity = 0;
   Result r;
   try {
-    uint8_t chunk[1 << 16];
+    // Room for the whole file plus one byte when its size is known (a regular
+    // file), so one fread reads it and the next one sees the end; doubling
+    // for whatever else (pipes, files that grow).
     if (std::fseek(file, 0, SEEK_END) == 0) {
-      long end = std::ftell(file);
-      if (end > 0) bytes.reserve(size_t(end));
+      const long end = std::ftell(file);
+      if (end > 0) capacity = size_t(end) + 1;
       std::rewind(file);
     }
-    size_t got;
-    while ((got = std::fread(chunk, 1, sizeof(chunk), file)) > 0)
-      bytes.insert(bytes.end(), chunk, chunk + got);
+    capacity = std::max<size_t>(capacity, 1 << 16);
+    bytes.reset(new uint8_t[capacity]);
+    for (;;) {
+      if (size == capacity) {
+        std::unique_ptr<uint8_t[]> grown(new uint8_t[2 * capacity]);
+        std::memcpy(grown.get(), bytes.get(), size);
+        bytes = std::move(grown);
+        capacity *= 2;
+      }
+      const size_t got = std::fread(bytes.get() + size, 1, capacity - size, file);
+      if (got == 0) break;
+      size += got;
+    }
     if (std::ferror(file)) r = Result::failure(Status::IoError, path + ": read error");
   } catch (const std::bad_alloc&) {
     r = Result::failure(Status::OutOfMemory, path + ": out of memory while reading the file");
   }
   std::fclose(file);
   if (!r.ok()) return r;
-  return readMesh(bytes.data(), bytes.size(), format, path, options, out, report);
+  return readMesh(bytes.get(), size, format, path, options, out, report);
 }
 
 Result writeMesh(const Mesh& mesh, FileFormat format, const WriteOptions& options,
