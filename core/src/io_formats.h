@@ -59,6 +59,13 @@ void appendDouble(std::vector<uint8_t>& out, double v);
 void appendText(std::vector<uint8_t>& out, std::string_view text);
 void appendUnsigned(std::vector<uint8_t>& out, uint64_t v);
 
+// The ascii body shared by xyz, OBJ, OFF and ascii PLY: one line per vertex,
+// `prefix` then " x y z" (the leading blank dropped when prefix is empty),
+// and one line per triangle, `prefix` then " a b c" with indices + base.
+void appendVertexLines(std::vector<uint8_t>& out, const Mesh& mesh, std::string_view prefix);
+void appendTriangleLines(std::vector<uint8_t>& out, const Mesh& mesh, std::string_view prefix,
+                         uint32_t base);
+
 // For every point, the index of the first point whose three coordinates are
 // bit-identical to its own (itself when it is the first). O(n) expected.
 std::vector<uint32_t> exactRepresentatives(const double* xyz, size_t n);

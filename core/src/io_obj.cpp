@@ -104,24 +104,9 @@ Result readObj(const uint8_t* data, size_t size, const std::string& name, Parsed
 }
 
 void writeObj(const Mesh& mesh, std::vector<uint8_t>& out) {
-  out.reserve(mesh.xyz.size() * 20 + mesh.tri.size() * 8);
   appendText(out, "# written by crustfill\n");
-  for (size_t v = 0; v < mesh.numVertices(); ++v) {
-    appendText(out, "v");
-    for (int k = 0; k < 3; ++k) {
-      out.push_back(' ');
-      appendDouble(out, mesh.xyz[3 * v + k]);
-    }
-    out.push_back('\n');
-  }
-  for (size_t f = 0; f < mesh.numTriangles(); ++f) {
-    appendText(out, "f");
-    for (int k = 0; k < 3; ++k) {
-      out.push_back(' ');
-      appendUnsigned(out, uint64_t(mesh.tri[3 * f + k]) + 1);
-    }
-    out.push_back('\n');
-  }
+  appendVertexLines(out, mesh, "v");
+  appendTriangleLines(out, mesh, "f", 1);
 }
 
 }  // namespace crustfill::io

@@ -145,27 +145,13 @@ Result readOff(const uint8_t* data, size_t size, const std::string& name, Parsed
 }
 
 void writeOff(const Mesh& mesh, std::vector<uint8_t>& out) {
-  out.reserve(mesh.xyz.size() * 20 + mesh.tri.size() * 8);
   appendText(out, "OFF\n");
   appendUnsigned(out, mesh.numVertices());
   out.push_back(' ');
   appendUnsigned(out, mesh.numTriangles());
   appendText(out, " 0\n");
-  for (size_t v = 0; v < mesh.numVertices(); ++v) {
-    for (int k = 0; k < 3; ++k) {
-      if (k) out.push_back(' ');
-      appendDouble(out, mesh.xyz[3 * v + k]);
-    }
-    out.push_back('\n');
-  }
-  for (size_t f = 0; f < mesh.numTriangles(); ++f) {
-    appendText(out, "3");
-    for (int k = 0; k < 3; ++k) {
-      out.push_back(' ');
-      appendUnsigned(out, mesh.tri[3 * f + k]);
-    }
-    out.push_back('\n');
-  }
+  appendVertexLines(out, mesh, "");
+  appendTriangleLines(out, mesh, "3", 0);
 }
 
 }  // namespace crustfill::io

@@ -521,21 +521,8 @@ void writePly(const Mesh& mesh, bool ascii, std::vector<uint8_t>& out) {
   }
   appendText(out, "end_header\n");
   if (ascii) {
-    for (size_t v = 0; v < nv; ++v) {
-      for (int k = 0; k < 3; ++k) {
-        if (k) out.push_back(' ');
-        appendDouble(out, mesh.xyz[3 * v + k]);
-      }
-      out.push_back('\n');
-    }
-    for (size_t f = 0; f < nf; ++f) {
-      appendText(out, "3");
-      for (int k = 0; k < 3; ++k) {
-        out.push_back(' ');
-        appendUnsigned(out, mesh.tri[3 * f + k]);
-      }
-      out.push_back('\n');
-    }
+    appendVertexLines(out, mesh, "");
+    appendTriangleLines(out, mesh, "3", 0);
     return;
   }
   out.reserve(out.size() + nv * 24 + nf * 13);

@@ -40,6 +40,12 @@ bool equalsLower(std::string_view s, const char* word) {
   return true;
 }
 
+// Moves p past an optional sign; true when it was '-'.
+bool takeSign(const char*& p, const char* end) {
+  if (p != end && (*p == '+' || *p == '-')) return *p++ == '-';
+  return false;
+}
+
 double slowParse(std::string_view token) {
   char local[64];
   std::string heap;
@@ -62,12 +68,7 @@ double slowParse(std::string_view token) {
 bool parseDouble(std::string_view token, double& out) {
   const char* p = token.data();
   const char* end = p + token.size();
-  if (p == end) return false;
-  bool negative = false;
-  if (*p == '+' || *p == '-') {
-    negative = *p == '-';
-    ++p;
-  }
+  const bool negative = takeSign(p, end);
   if (p == end) return false;
   if (!isDigit(*p) && *p != '.') {
     std::string_view word(p, size_t(end - p));
@@ -144,12 +145,7 @@ bool parseDouble(std::string_view token, double& out) {
 bool parseInt64(std::string_view token, int64_t& out) {
   const char* p = token.data();
   const char* end = p + token.size();
-  if (p == end) return false;
-  bool negative = false;
-  if (*p == '+' || *p == '-') {
-    negative = *p == '-';
-    ++p;
-  }
+  const bool negative = takeSign(p, end);
   if (p == end) return false;
   uint64_t v = 0;
   const uint64_t limit = negative ? uint64_t(INT64_MAX) + 1 : uint64_t(INT64_MAX);

@@ -79,15 +79,7 @@ Result readXyz(const uint8_t* data, size_t size, const std::string& name, Parsed
 }
 
 void writeXyz(const Mesh& mesh, std::vector<uint8_t>& out) {
-  out.reserve(mesh.xyz.size() * 20);
-  for (size_t v = 0; v < mesh.numVertices(); ++v) {
-    appendDouble(out, mesh.xyz[3 * v]);
-    out.push_back(' ');
-    appendDouble(out, mesh.xyz[3 * v + 1]);
-    out.push_back(' ');
-    appendDouble(out, mesh.xyz[3 * v + 2]);
-    out.push_back('\n');
-  }
+  appendVertexLines(out, mesh, "");
 }
 
 }  // namespace crustfill::io

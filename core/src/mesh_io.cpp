@@ -66,6 +66,31 @@ void appendDouble(std::vector<uint8_t>& out, double v) {
 #endif
 }
 
+void appendVertexLines(std::vector<uint8_t>& out, const Mesh& mesh, std::string_view prefix) {
+  out.reserve(out.size() + mesh.xyz.size() * 20);
+  for (size_t v = 0; v < mesh.numVertices(); ++v) {
+    appendText(out, prefix);
+    for (int k = 0; k < 3; ++k) {
+      if (k > 0 || !prefix.empty()) out.push_back(' ');
+      appendDouble(out, mesh.xyz[3 * v + k]);
+    }
+    out.push_back('\n');
+  }
+}
+
+void appendTriangleLines(std::vector<uint8_t>& out, const Mesh& mesh, std::string_view prefix,
+                         uint32_t base) {
+  out.reserve(out.size() + mesh.tri.size() * 8);
+  for (size_t f = 0; f < mesh.numTriangles(); ++f) {
+    appendText(out, prefix);
+    for (int k = 0; k < 3; ++k) {
+      out.push_back(' ');
+      appendUnsigned(out, uint64_t(mesh.tri[3 * f + k]) + base);
+    }
+    out.push_back('\n');
+  }
+}
+
 // Open addressing over the coordinates' bit patterns; the table holds point
 // indices, so no key is copied.
 std::vector<uint32_t> exactRepresentatives(const double* xyz, size_t n) {
