@@ -341,12 +341,8 @@ void writeHoleStats(JsonWriter& j, const FillResult* fr) {
   j.endObject();
 }
 
-void writeDelaunayStats(JsonWriter& j, const DelaunayStats& d) {
-  j.field("finite_tets", uint64_t(d.finiteTets));
-  j.field("ms", d.ms);
-  j.field("points", uint64_t(d.points));
-  j.field("duplicates_merged", uint64_t(d.duplicatesMerged));
-  j.field("infinite_tets", uint64_t(d.infiniteTets));
+// How often each predicate filter stage decided.
+void writePredicateStats(JsonWriter& j, const DelaunayStats& d) {
   j.key("predicates").beginObject();
   j.field("orient_calls", uint64_t(d.orientCalls));
   j.field("orient_exact", uint64_t(d.orientExact));
@@ -354,6 +350,15 @@ void writeDelaunayStats(JsonWriter& j, const DelaunayStats& d) {
   j.field("insphere_exact", uint64_t(d.insphereExact));
   j.field("insphere_symbolic", uint64_t(d.insphereSymbolic));
   j.endObject();
+}
+
+void writeDelaunayStats(JsonWriter& j, const DelaunayStats& d) {
+  j.field("finite_tets", uint64_t(d.finiteTets));
+  j.field("ms", d.ms);
+  j.field("points", uint64_t(d.points));
+  j.field("duplicates_merged", uint64_t(d.duplicatesMerged));
+  j.field("infinite_tets", uint64_t(d.infiniteTets));
+  writePredicateStats(j, d);
 }
 
 Result readInput(const Args& a, bool faces, Mesh& mesh, ReadReport& report) {
@@ -470,13 +475,7 @@ int runDelaunay(const Args& a) {
     j.field("input_points", uint64_t(cloud.numVertices()));
     j.field("duplicates_merged", uint64_t(rr.duplicatesMerged + ds.duplicatesMerged));
     j.field("infinite_tets", uint64_t(ds.infiniteTets));
-    j.key("predicates").beginObject();
-    j.field("orient_calls", uint64_t(ds.orientCalls));
-    j.field("orient_exact", uint64_t(ds.orientExact));
-    j.field("insphere_calls", uint64_t(ds.insphereCalls));
-    j.field("insphere_exact", uint64_t(ds.insphereExact));
-    j.field("insphere_symbolic", uint64_t(ds.insphereSymbolic));
-    j.endObject();
+    writePredicateStats(j, ds);
     j.endObject();
     Result w = writeText(a.statsPath, j.str() + "\n");
     if (!w.ok()) return fail(w);
