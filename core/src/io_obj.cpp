@@ -34,13 +34,13 @@ Result readObj(const uint8_t* data, size_t size, const std::string& name, Parsed
       for (int k = 0; k < 3; ++k) {
         std::string_view t = in.token();
         if (t.empty())
-          return textError(name, line,
-                           std::string("expected 3 coordinates after 'v', found ") +
-                               std::to_string(k));
+          return textError(
+              name, line,
+              std::string("expected 3 coordinates after 'v', found ") + std::to_string(k));
         if (!parseDouble(t, p[k]))
-          return textError(name, line,
-                           std::string("expected a number for ") + "xyz"[k] + ", found " +
-                               quoteToken(t));
+          return textError(
+              name, line,
+              std::string("expected a number for ") + "xyz"[k] + ", found " + quoteToken(t));
       }
       xyz.insert(xyz.end(), p, p + 3);
     } else if (key == "f") {
@@ -87,9 +87,9 @@ Result readObj(const uint8_t* data, size_t size, const std::string& name, Parsed
         polygon.push_back(uint32_t(index));
       }
       if (polygon.size() < 3)
-        return textError(name, line,
-                         "a face needs at least 3 vertices, found " +
-                             std::to_string(polygon.size()));
+        return textError(
+            name, line,
+            "a face needs at least 3 vertices, found " + std::to_string(polygon.size()));
       appendFan(polygon.data(), polygon.size(), tri);
       ++out.facesRead;
     }
@@ -104,24 +104,9 @@ Result readObj(const uint8_t* data, size_t size, const std::string& name, Parsed
 }
 
 void writeObj(const Mesh& mesh, std::vector<uint8_t>& out) {
-  out.reserve(mesh.xyz.size() * 20 + mesh.tri.size() * 8);
   appendText(out, "# written by crustfill\n");
-  for (size_t v = 0; v < mesh.numVertices(); ++v) {
-    appendText(out, "v");
-    for (int k = 0; k < 3; ++k) {
-      out.push_back(' ');
-      appendDouble(out, mesh.xyz[3 * v + k]);
-    }
-    out.push_back('\n');
-  }
-  for (size_t f = 0; f < mesh.numTriangles(); ++f) {
-    appendText(out, "f");
-    for (int k = 0; k < 3; ++k) {
-      out.push_back(' ');
-      appendUnsigned(out, uint64_t(mesh.tri[3 * f + k]) + 1);
-    }
-    out.push_back('\n');
-  }
+  appendVertexLines(out, mesh, "v");
+  appendTriangleLines(out, mesh, "f", 1);
 }
 
 }  // namespace crustfill::io

@@ -21,13 +21,16 @@
 namespace crustfill::io {
 namespace {
 
-constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                             1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-                             1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                             1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
-bool isDigit(char c) { return c >= '0' && c <= '9'; }
+bool isDigit(char c) {
+  return c >= '0' && c <= '9';
+}
 
-char lower(char c) { return c >= 'A' && c <= 'Z' ? char(c - 'A' + 'a') : c; }
+char lower(char c) {
+  return c >= 'A' && c <= 'Z' ? char(c - 'A' + 'a') : c;
+}
 
 bool equalsLower(std::string_view s, const char* word) {
   size_t n = std::strlen(word);
@@ -35,6 +38,12 @@ bool equalsLower(std::string_view s, const char* word) {
   for (size_t i = 0; i < n; ++i)
     if (lower(s[i]) != word[i]) return false;
   return true;
+}
+
+// Moves p past an optional sign; true when it was '-'.
+bool takeSign(const char*& p, const char* end) {
+  if (p != end && (*p == '+' || *p == '-')) return *p++ == '-';
+  return false;
 }
 
 double slowParse(std::string_view token) {
@@ -59,12 +68,7 @@ double slowParse(std::string_view token) {
 bool parseDouble(std::string_view token, double& out) {
   const char* p = token.data();
   const char* end = p + token.size();
-  if (p == end) return false;
-  bool negative = false;
-  if (*p == '+' || *p == '-') {
-    negative = *p == '-';
-    ++p;
-  }
+  const bool negative = takeSign(p, end);
   if (p == end) return false;
   if (!isDigit(*p) && *p != '.') {
     std::string_view word(p, size_t(end - p));
@@ -141,12 +145,7 @@ bool parseDouble(std::string_view token, double& out) {
 bool parseInt64(std::string_view token, int64_t& out) {
   const char* p = token.data();
   const char* end = p + token.size();
-  if (p == end) return false;
-  bool negative = false;
-  if (*p == '+' || *p == '-') {
-    negative = *p == '-';
-    ++p;
-  }
+  const bool negative = takeSign(p, end);
   if (p == end) return false;
   uint64_t v = 0;
   const uint64_t limit = negative ? uint64_t(INT64_MAX) + 1 : uint64_t(INT64_MAX);
