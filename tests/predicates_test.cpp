@@ -206,6 +206,37 @@ TEST(Predicates, RandomIntegerInputsMatchExact) {
   }
 }
 
+// Both exact evaluations behind insphere, each against __int128; dyadic
+// scalings (exact) must not change the sign, and wide binade spans must fall
+// back from the integer path to the expansions.
+TEST(Predicates, BothExactInsphereEvaluationsMatchExact) {
+  std::mt19937_64 rng(4);
+  std::uniform_int_distribution<int64_t> coord(-(1 << 19), 1 << 19);
+  int integerUsed = 0;
+  for (int iter = 0; iter < 5000; ++iter) {
+    double p[5][3];
+    for (auto& q : p)
+      for (double& v : q) v = double(coord(rng) >> (iter % 13));
+    int exact = sign128(insphereInt(p[0], p[1], p[2], p[3], p[4]));
+    ASSERT_EQ(insphereExactExpansion(p[0], p[1], p[2], p[3], p[4]), exact);
+    int viaInteger = insphereExactInteger(p[0], p[1], p[2], p[3], p[4]);
+    if (viaInteger != 2) {
+      ++integerUsed;
+      ASSERT_EQ(viaInteger, exact);
+    }
+    double s[5][3];
+    for (int i = 0; i < 5; ++i)
+      for (int k = 0; k < 3; ++k) s[i][k] = std::ldexp(p[i][k], -70);
+    ASSERT_EQ(insphere(s[0], s[1], s[2], s[3], s[4]), exact);
+    ASSERT_EQ(insphereExactExpansion(s[0], s[1], s[2], s[3], s[4]), exact);
+  }
+  EXPECT_GT(integerUsed, 1000);
+  double a[3] = {1, 0, 0}, b[3] = {0, 1, 0}, c[3] = {0, 0, 1}, d[3] = {-1, 0, 0};
+  double tiny[3] = {std::ldexp(1.0, -40), 0, 0};  // 40 binades below the rest
+  EXPECT_EQ(insphereExactInteger(a, b, c, d, tiny), 2);
+  EXPECT_EQ(insphereExactExpansion(a, b, c, d, tiny), insphere(a, b, c, d, tiny));
+}
+
 TEST(Predicates, SwapsFlipTheSign) {
   std::mt19937_64 rng(5);
   std::uniform_int_distribution<int> coord(-3, 3);  // many exact ties

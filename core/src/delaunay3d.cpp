@@ -466,9 +466,16 @@ Result delaunay3d(const double* xyz, size_t numPoints, const DelaunayOptions& op
   std::swap(order[3], order[k3]);
   if (o < 0) std::swap(order[0], order[1]);
 
-  Builder builder(xyz, out.tetVerts, out.tetNeighbors);
+  // The builder works on a copy of the points in insertion order, so that
+  // spatially close points are close in memory (the input order is often
+  // random); vertex i of the builder is input point order[i].
+  std::vector<double> sorted(3 * numDistinct);
+  for (size_t i = 0; i < numDistinct; ++i) {
+    std::memcpy(&sorted[3 * i], tet::point(xyz, order[i]), 3 * sizeof(double));
+  }
+  Builder builder(sorted.data(), out.tetVerts, out.tetNeighbors);
   builder.reserve(numDistinct);
-  builder.start(order[0], order[1], order[2], order[3]);
+  builder.start(0, 1, 2, 3);
   const size_t progressStep = std::max<size_t>(numDistinct / 200, 4096);
   for (size_t i = 4; i < numDistinct; ++i) {
     if (options.progress && i % progressStep == 0) {
@@ -476,10 +483,14 @@ Result delaunay3d(const double* xyz, size_t numPoints, const DelaunayOptions& op
         return fail(out, Status::Cancelled, "delaunay3d: cancelled by the progress callback");
       }
     }
-    builder.insert(order[i]);
+    builder.insert(uint32_t(i));
+  }
+  std::vector<double>().swap(sorted);
+  builder.compact();
+  for (uint32_t& v : out.tetVerts) {
+    if (v != kInfiniteVertex) v = order[v];
   }
   std::vector<uint32_t>().swap(order);
-  builder.compact();
   out.representative = std::move(rep);
   out.numPoints = numPoints;
   if (options.progress) options.progress("delaunay", 1.0);

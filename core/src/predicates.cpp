@@ -285,9 +285,169 @@ Exp insphereExactShewchuk(Arena& ar, const double* a, const double* b, const dou
   return add(ar, left, right);
 }
 
+// --- exact insphere on integers ---------------------------------------------
+// When the 12 differences to e are exact doubles (two-diff tails 0) whose
+// lowest set bits span a small enough range, they are integers times a common
+// power of two 2^k, and the determinant is 2^(5k) times an integer
+// determinant of at most about 320 bits, computed here with 64-bit limbs.
+// This is an exact evaluation like the expansion one, only cheaper: it covers
+// lattices and points whose coordinates share a binade range (most surface
+// samples); the rest goes to the expansions.
+
+using U128 = unsigned __int128;
+using I128 = __int128;
+
+// 384-bit two's complement integer.
+struct Wide {
+  uint64_t w[6];
+};
+
+Wide wideFrom(I128 v) {
+  Wide r;
+  r.w[0] = uint64_t(U128(v));
+  r.w[1] = uint64_t(U128(v) >> 64);
+  uint64_t ext = v < 0 ? ~uint64_t(0) : 0;
+  for (int i = 2; i < 6; ++i) r.w[i] = ext;
+  return r;
+}
+
+Wide wideAdd(const Wide& a, const Wide& b) {
+  Wide r;
+  uint64_t carry = 0;
+  for (int i = 0; i < 6; ++i) {
+    U128 s = U128(a.w[i]) + b.w[i] + carry;
+    r.w[i] = uint64_t(s);
+    carry = uint64_t(s >> 64);
+  }
+  return r;
+}
+
+Wide wideNeg(const Wide& a) {
+  Wide r;
+  uint64_t carry = 1;
+  for (int i = 0; i < 6; ++i) {
+    U128 s = U128(~a.w[i]) + carry;
+    r.w[i] = uint64_t(s);
+    carry = uint64_t(s >> 64);
+  }
+  return r;
+}
+
+bool wideNegative(const Wide& a) {
+  return (a.w[5] >> 63) != 0;
+}
+
+// a * v, exact while the product stays below 2^383 in magnitude.
+Wide wideMul(const Wide& a, I128 v) {
+  bool neg = wideNegative(a) != (v < 0);
+  Wide m = wideNegative(a) ? wideNeg(a) : a;
+  U128 uv = v < 0 ? U128(0) - U128(v) : U128(v);
+  uint64_t b[2] = {uint64_t(uv), uint64_t(uv >> 64)};
+  int used = 6;  // limbs of |a| below the top zero ones
+  while (used > 0 && m.w[used - 1] == 0) --used;
+  uint64_t r[6] = {0, 0, 0, 0, 0, 0};
+  for (int j = 0; j < 2; ++j) {
+    if (b[j] == 0) continue;
+    uint64_t carry = 0;
+    for (int i = 0; i < used && i + j < 6; ++i) {
+      U128 t = U128(m.w[i]) * b[j] + r[i + j] + carry;
+      r[i + j] = uint64_t(t);
+      carry = uint64_t(t >> 64);
+    }
+    if (used + j < 6) r[used + j] = carry;  // that limb was still 0
+  }
+  Wide out;
+  for (int i = 0; i < 6; ++i) out.w[i] = r[i];
+  return neg ? wideNeg(out) : out;
+}
+
+int wideSign(const Wide& a) {
+  if (wideNegative(a)) return -1;
+  for (uint64_t w : a.w) {
+    if (w != 0) return 1;
+  }
+  return 0;
+}
+
+// d = mant * 2^exp with odd mant (or d = 0). Exact.
+void oddMantissa(double d, int64_t& mant, int& exp) {
+  if (d == 0.0) {
+    mant = 0;
+    exp = 1 << 20;
+    return;
+  }
+  int e;
+  double f = std::frexp(d, &e);
+  mant = int64_t(std::ldexp(f, 53));
+  exp = e - 53;
+  while ((mant & 1) == 0) {
+    mant /= 2;
+    ++exp;
+  }
+}
+
+// Sign of Shewchuk's insphere determinant, or false when the inputs do not
+// fit the integer path.
+bool insphereExactInteger(const double* a, const double* b, const double* c, const double* d,
+                          const double* e, int& sign) {
+  const double* p[4] = {a, b, c, d};
+  int64_t mant[4][3];
+  int exps[4][3];
+  int minExp = 1 << 20;
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      double x, y;
+      twoDiff(p[i][k], e[k], x, y);
+      if (y != 0.0) return false;
+      oddMantissa(x, mant[i][k], exps[i][k]);
+      if (mant[i][k] != 0 && exps[i][k] < minExp) minExp = exps[i][k];
+    }
+  }
+  // Coordinates as integers below 2^62 in units of 2^minExp; then lifts are
+  // below 2^126, 2x2 minors below 2^125, 3x3 minors below 2^189 and the
+  // determinant below 2^317, within the 384 bits of Wide.
+  I128 q[4][3];
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      int64_t m = mant[i][k];
+      if (m == 0) {
+        q[i][k] = 0;
+        continue;
+      }
+      int shift = exps[i][k] - minExp;
+      if (shift > 9) return false;  // |m| < 2^53, so |q| < 2^62
+      q[i][k] = I128(m) * (int64_t(1) << shift);
+    }
+  }
+  I128 lift[4];
+  for (int i = 0; i < 4; ++i) {
+    lift[i] = q[i][0] * q[i][0] + q[i][1] * q[i][1] + q[i][2] * q[i][2];
+  }
+  // m(i, j) = x_i y_j - x_j y_i
+  auto minor2 = [&](int i, int j) { return q[i][0] * q[j][1] - q[j][0] * q[i][1]; };
+  I128 ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0),
+       ac = minor2(0, 2), bd = minor2(1, 3);
+  auto zTimes = [&](int i, I128 m) { return wideMul(wideFrom(q[i][2]), m); };
+  // The same expansion as Shewchuk's insphere (see insphereExactShewchuk).
+  Wide abc = wideAdd(wideAdd(zTimes(0, bc), wideNeg(zTimes(1, ac))), zTimes(2, ab));
+  Wide bcd = wideAdd(wideAdd(zTimes(1, cd), wideNeg(zTimes(2, bd))), zTimes(3, bc));
+  Wide cda = wideAdd(wideAdd(zTimes(2, da), zTimes(3, ac)), zTimes(0, cd));
+  Wide dab = wideAdd(wideAdd(zTimes(3, ab), zTimes(0, bd)), zTimes(1, da));
+  Wide det = wideAdd(wideAdd(wideMul(abc, lift[3]), wideNeg(wideMul(dab, lift[2]))),
+                     wideAdd(wideMul(cda, lift[1]), wideNeg(wideMul(bcd, lift[0]))));
+  sign = wideSign(det);
+  return true;
+}
+
 inline double max3(double a, double b, double c) {
   double m = a > b ? a : b;
   return m > c ? m : c;
+}
+
+inline double max4(double a, double b, double c, double d) {
+  double m = a > b ? a : b;
+  double n = c > d ? c : d;
+  return m > n ? m : n;
 }
 
 }  // namespace
@@ -368,12 +528,9 @@ int insphere(const double* a, const double* b, const double* c, const double* d,
   // Shewchuk's sign: positive when e is inside for his positive orientation,
   // which is our negative one.
   double det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
-  double mx = std::fmax(std::fmax(std::fabs(aex), std::fabs(bex)),
-                        std::fmax(std::fabs(cex), std::fabs(dex)));
-  double my = std::fmax(std::fmax(std::fabs(aey), std::fabs(bey)),
-                        std::fmax(std::fabs(cey), std::fabs(dey)));
-  double mz = std::fmax(std::fmax(std::fabs(aez), std::fabs(bez)),
-                        std::fmax(std::fabs(cez), std::fabs(dez)));
+  double mx = max4(std::fabs(aex), std::fabs(bex), std::fabs(cex), std::fabs(dex));
+  double my = max4(std::fabs(aey), std::fabs(bey), std::fabs(cey), std::fabs(dey));
+  double mz = max4(std::fabs(aez), std::fabs(bez), std::fabs(cez), std::fabs(dez));
   double maxLift = mx * mx + my * my + mz * mz;
   double staticBound = kIspStatic * (mx * my * mz * maxLift);
   if (det > staticBound) return ++cnt.insphereStatic, -1;
@@ -398,6 +555,8 @@ int insphere(const double* a, const double* b, const double* c, const double* d,
   if (det > bound) return ++cnt.insphereDynamic, -1;
   if (-det > bound) return ++cnt.insphereDynamic, 1;
   ++cnt.insphereExact;
+  int integerSign;
+  if (insphereExactInteger(a, b, c, d, e, integerSign)) return -integerSign;
   Arena& ar = arena();
   return -signOf(insphereExactShewchuk(ar, a, b, c, d, e));
 }
@@ -438,6 +597,19 @@ double orient3dFast(const double* a, const double* b, const double* c, const dou
   double dax = d[0] - a[0], day = d[1] - a[1], daz = d[2] - a[2];
   return (bay * caz - baz * cay) * dax + (baz * cax - bax * caz) * day +
          (bax * cay - bay * cax) * daz;
+}
+
+int insphereExactExpansion(const double* a, const double* b, const double* c, const double* d,
+                           const double* e) {
+  Arena& ar = arena();
+  return -signOf(insphereExactShewchuk(ar, a, b, c, d, e));
+}
+
+int insphereExactInteger(const double* a, const double* b, const double* c, const double* d,
+                         const double* e) {
+  int sign;
+  if (!insphereExactInteger(a, b, c, d, e, sign)) return 2;
+  return -sign;
 }
 
 double orient3dAccurate(const double* a, const double* b, const double* c, const double* d) {

@@ -55,6 +55,14 @@ double orient3dFast(const double* a, const double* b, const double* c, const dou
 // For circumcentres: a value, not a sign decision for topology.
 double orient3dAccurate(const double* a, const double* b, const double* c, const double* d);
 
+// The two exact evaluations behind insphere, for tests: the expansion
+// arithmetic (always applicable) and the integer one (returns 2 when the
+// differences to e are not exact or span too many binades).
+int insphereExactExpansion(const double* a, const double* b, const double* c, const double* d,
+                           const double* e);
+int insphereExactInteger(const double* a, const double* b, const double* c, const double* d,
+                         const double* e);
+
 // How often each filter stage decided, per thread, since the last reset.
 // staticFilter: semi-static bound from the coordinate extents.
 // dynamicFilter: Shewchuk's permanent-based bound of the same evaluation.

@@ -1,0 +1,165 @@
+// Delaunay benchmark driver (ours). The same source builds natively (g++ -O3
+// against libcrustfill.a) and with em++ for Node (see bench/run-delaunay.sh).
+//
+//   delaunay_bench generate cube|sphere N out.bin   fixed-seed input file
+//   delaunay_bench convert in.xyz|in.off out.bin    vertices of a data file
+//   delaunay_bench run in.bin                       triangulate, print one line
+//
+// .bin: uint64 n, then n*3 little-endian doubles. `run` prints key=value
+// pairs: n, ms (triangulation only), finite and infinite tets, predicate
+// stage counts, and peak memory (native: getrusage maxrss; wasm: heap size).
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "crustfill/crustfill.h"
+
+#ifdef __EMSCRIPTEN__
+#include <emscripten/heap.h>
+#endif
+
+namespace {
+
+uint64_t splitMix(uint64_t& s) {
+  uint64_t z = (s += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+double unit(uint64_t& s) {
+  return double(splitMix(s) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+bool writeBin(const char* path, const std::vector<double>& xyz) {
+  FILE* f = std::fopen(path, "wb");
+  if (!f) return false;
+  uint64_t n = xyz.size() / 3;
+  bool ok =
+      std::fwrite(&n, 8, 1, f) == 1 && std::fwrite(xyz.data(), 8, xyz.size(), f) == xyz.size();
+  return std::fclose(f) == 0 && ok;
+}
+
+bool readBin(const char* path, std::vector<double>& xyz) {
+  FILE* f = std::fopen(path, "rb");
+  if (!f) return false;
+  uint64_t n = 0;
+  bool ok = std::fread(&n, 8, 1, f) == 1;
+  if (ok) {
+    xyz.resize(3 * n);
+    ok = std::fread(xyz.data(), 8, xyz.size(), f) == xyz.size();
+  }
+  std::fclose(f);
+  return ok;
+}
+
+// Vertices of an ASCII .off or the first three numbers of each .xyz line.
+bool readText(const std::string& path, std::vector<double>& xyz) {
+  std::ifstream in(path);
+  if (!in) return false;
+  std::string line;
+  bool off = path.size() > 4 && path.substr(path.size() - 4) == ".off";
+  if (off) {
+    size_t nv = 0, nf = 0, ne = 0;
+    std::string head;
+    in >> head;
+    if (head != "OFF") return false;
+    in >> nv >> nf >> ne;
+    xyz.resize(3 * nv);
+    for (double& v : xyz) in >> v;
+    return bool(in);
+  }
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    double p[3];
+    if (ls >> p[0] >> p[1] >> p[2]) xyz.insert(xyz.end(), p, p + 3);
+  }
+  return !xyz.empty();
+}
+
+long peakBytes() {
+#ifdef __EMSCRIPTEN__
+  return long(emscripten_get_heap_size());
+#else
+  rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss * 1024L;
+#endif
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 5 && std::strcmp(argv[1], "generate") == 0) {
+    size_t n = std::strtoull(argv[3], nullptr, 10);
+    bool sphere = std::strcmp(argv[2], "sphere") == 0;
+    uint64_t s = sphere ? 0x5eed5eedull : 0xc0bec0beull;
+    std::vector<double> xyz;
+    xyz.reserve(3 * n);
+    for (size_t i = 0; i < n; ++i) {
+      if (sphere) {
+        // Uniform on the unit sphere (Archimedes: z uniform, angle uniform).
+        double z = 2 * unit(s) - 1, a = 2 * 3.14159265358979323846 * unit(s);
+        double r = std::sqrt(std::fmax(0.0, 1 - z * z));
+        xyz.insert(xyz.end(), {r * std::cos(a), r * std::sin(a), z});
+      } else {
+        xyz.insert(xyz.end(), {unit(s), unit(s), unit(s)});
+      }
+    }
+    return writeBin(argv[4], xyz) ? 0 : 1;
+  }
+  if (argc >= 4 && std::strcmp(argv[1], "convert") == 0) {
+    std::vector<double> xyz;
+    if (!readText(argv[2], xyz)) {
+      std::fprintf(stderr, "cannot read %s\n", argv[2]);
+      return 1;
+    }
+    return writeBin(argv[3], xyz) ? 0 : 1;
+  }
+  if (argc >= 3 && std::strcmp(argv[1], "run") == 0) {
+    std::vector<double> xyz;
+    if (!readBin(argv[2], xyz)) {
+      std::fprintf(stderr, "cannot read %s\n", argv[2]);
+      return 1;
+    }
+    long before = peakBytes();
+    crustfill::TetMesh tets;
+    crustfill::DelaunayStats st;
+    std::clock_t c0 = std::clock();
+    auto t0 = std::chrono::steady_clock::now();
+    crustfill::Result r =
+        crustfill::delaunay3d(xyz.data(), xyz.size() / 3, crustfill::DelaunayOptions(), tets, &st);
+    double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    double cpuMs = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC;
+    if (!r.ok()) {
+      std::fprintf(stderr, "delaunay3d failed: %s\n", r.message.c_str());
+      return 1;
+    }
+    long peak = peakBytes();
+    std::printf(
+        "n=%zu ms=%.1f cpums=%.1f finite=%zu infinite=%zu peak=%ld before=%ld "
+        "orient=%llu/%llu/%llu/%llu "
+        "insphere=%llu/%llu/%llu/%llu sos=%llu maxcavity=%zu\n",
+        xyz.size() / 3, ms, cpuMs, st.finiteTets, st.infiniteTets, peak, before,
+        (unsigned long long)st.orientCalls, (unsigned long long)st.orientStatic,
+        (unsigned long long)st.orientDynamic, (unsigned long long)st.orientExact,
+        (unsigned long long)st.insphereCalls, (unsigned long long)st.insphereStatic,
+        (unsigned long long)st.insphereDynamic, (unsigned long long)st.insphereExact,
+        (unsigned long long)st.insphereSymbolic, st.maxCavity);
+    return 0;
+  }
+  std::fprintf(stderr,
+               "usage: delaunay_bench generate cube|sphere N out.bin | convert in out.bin | run "
+               "in.bin\n");
+  return 2;
+}
