@@ -69,14 +69,31 @@ bool readText(const std::string& path, std::vector<double>& xyz) {
   std::string line;
   bool off = path.size() > 4 && path.substr(path.size() - 4) == ".off";
   if (off) {
-    size_t nv = 0, nf = 0, ne = 0;
-    std::string head;
-    in >> head;
-    if (head != "OFF") return false;
-    in >> nv >> nf >> ne;
-    xyz.resize(3 * nv);
-    for (double& v : xyz) in >> v;
-    return bool(in);
+    // Header "OFF", then "nv nf ne", then nv vertex lines; '#' lines skipped.
+    std::vector<double> numbers;
+    bool header = false;
+    size_t nv = 0;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream ls(line);
+      if (!header) {
+        std::string tag;
+        ls >> tag;
+        if (tag != "OFF") return false;
+        header = true;
+        if (!(ls >> nv)) continue;
+      } else if (nv == 0) {
+        ls >> nv;
+        continue;
+      } else {
+        double v;
+        while (ls >> v) numbers.push_back(v);
+        if (numbers.size() >= 3 * nv) break;
+      }
+    }
+    if (nv == 0 || numbers.size() < 3 * nv) return false;
+    xyz.assign(numbers.begin(), numbers.begin() + 3 * nv);
+    return true;
   }
   while (std::getline(in, line)) {
     std::istringstream ls(line);

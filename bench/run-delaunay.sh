@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# Delaunay benchmark: ours (native g++ -O3 and em++ -O3 under Node) against
+# CGAL's Delaunay_triangulation_3 (Epick, range insertion) on the same files.
+# Prints one Markdown table. Called by scripts/bench.sh; runnable alone after
+# `scripts/build.sh native`.
+#   CRUSTFILL_BENCH_SIZES="100000 1000000 2000000"  point counts (default)
+#   CRUSTFILL_BENCH_WASM=0                          skip the wasm runs
+#   CRUSTFILL_DATA=path                             real scans (default ../shared/data)
+# Times: CPU seconds of the triangulation only (clock(); the machine is
+# shared, so wall time is noisier), wasm: wall seconds under Node.
+# Memory: peak resident bytes of the whole process per input point (native,
+# getrusage maxrss, input included), wasm heap size per point.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/env.sh
+out=bench/out
+mkdir -p "$out"
+sizes="${CRUSTFILL_BENCH_SIZES:-100000 1000000 2000000}"
+data="${CRUSTFILL_DATA:-../shared/data}"
+
+lib=build/native/core/libcrustfill.a
+[ -f "$lib" ] || bash scripts/build.sh native >/dev/null
+g++ -O3 -std=c++17 -ffp-contract=off -Icore/include bench/delaunay_bench.cpp "$lib" \
+  -o "$out/delaunay_bench"
+
+if [ ! -x "$out/cgal_delaunay" ] || [ bench/cgal_delaunay.cpp -nt "$out/cgal_delaunay" ]; then
+  if ! dpkg-query -W -f='${Status}' libcgal-dev 2>/dev/null | grep -q "install ok installed"; then
+    bash scripts/setup.sh --cgal >&2
+  fi
+  g++ -O3 -DNDEBUG -std=c++17 bench/cgal_delaunay.cpp -o "$out/cgal_delaunay" -lgmp -lmpfr
+fi
+
+wasm=0
+if [ "${CRUSTFILL_BENCH_WASM:-1}" = 1 ] && command -v em++ >/dev/null 2>&1; then
+  # The same driver and the Delaunay sources, compiled by Emscripten for Node
+  # (TOOLCHAIN.md: -std=c++17, NODE_PATH from env.sh, no global fetch).
+  # The repo's package.json says "type": "module"; this output is CommonJS.
+  echo '{"type":"commonjs"}' >"$out/package.json"
+  em++ -O3 -std=c++17 -ffp-contract=off -Icore/include -Icore/src \
+    core/src/predicates.cpp core/src/spatial_sort.cpp core/src/delaunay3d.cpp \
+    bench/delaunay_bench.cpp -o "$out/delaunay_bench_wasm.js" \
+    -sENVIRONMENT=node -sNODERAWFS=1 -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB
+  wasm=1
+fi
+
+inputs=()
+for n in $sizes; do
+  for kind in cube sphere; do
+    f="$out/$kind-$n.bin"
+    [ -f "$f" ] || "$out/delaunay_bench" generate "$kind" "$n" "$f"
+    inputs+=("$f")
+  done
+done
+if [ -d "$data" ]; then
+  for f in "$data"/points/*.xyz; do
+    [ -e "$f" ] || continue
+    b="$out/scan-$(basename "${f%.*}").bin"
+    [ -f "$b" ] || "$out/delaunay_bench" convert "$f" "$b" || continue
+    inputs+=("$b")
+  done
+fi
+
+field() { sed -n "s/.* $1=\([^ ]*\).*/\1/p; s/^$1=\([^ ]*\).*/\1/p" <<<"$2" | head -1; }
+
+echo "| input | points | ours native (CPU s) | Mpts/s | bytes/pt | ours wasm (s) | wasm/native | CGAL (CPU s) | CGAL bytes/pt | ours/CGAL throughput | finite tets ours / CGAL | orient static/dynamic/exact | insphere static/dynamic/exact (SoS) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+for f in "${inputs[@]}"; do
+  name="$(basename "${f%.bin}")"
+  ours="$("$out/delaunay_bench" run "$f")"
+  cgal="$("$out/cgal_delaunay" "$f")"
+  n="$(field n "$ours")"
+  oc="$(field cpums "$ours")"
+  cc="$(field cpums "$cgal")"
+  of="$(field finite "$ours")"
+  cf="$(field finite "$cgal")"
+  obp="$(awk -v p="$(field peak "$ours")" -v n="$n" 'BEGIN{printf "%.0f", p/n}')"
+  cbp="$(awk -v p="$(field peak "$cgal")" -v n="$n" 'BEGIN{printf "%.0f", p/n}')"
+  wcol="-"
+  wrat="-"
+  if [ "$wasm" = 1 ]; then
+    if w="$(node --no-experimental-fetch "$out/delaunay_bench_wasm.js" run "$f" 2>&1)"; then
+      wms="$(field ms "$w")"
+      wbp="$(awk -v p="$(field peak "$w")" -v n="$n" 'BEGIN{printf "%.0f", p/n}')"
+      wcol="$(awk -v m="$wms" -v b="$wbp" 'BEGIN{printf "%.2f (heap %s B/pt)", m/1000, b}')"
+      wrat="$(awk -v w="$wms" -v o="$(field ms "$ours")" 'BEGIN{printf "%.2fx", o/w}')"
+    else
+      wcol="failed ($(grep -o 'Aborted([^)]*)\|RuntimeError[^.]*' <<<"$w" | head -1))"
+    fi
+  fi
+  IFS=/ read -r oCalls oS oD oE <<<"$(field orient "$ours")"
+  IFS=/ read -r iCalls iS iD iE <<<"$(field insphere "$ours")"
+  sos="$(field sos "$ours")"
+  pct() { awk -v a="$1" -v b="$2" 'BEGIN{ if (b > 0) printf "%.1f%%", 100*a/b; else printf "-" }'; }
+  agree="$of / $cf"
+  [ "$of" = "$cf" ] || agree="$agree (differ)"
+  printf "| %s | %s | %.2f | %.2f | %s | %s | %s | %.2f | %s | %.2fx | %s | %s / %s / %s | %s / %s / %s (%s) |\n" \
+    "$name" "$n" "$(awk -v m="$oc" 'BEGIN{print m/1000}')" \
+    "$(awk -v m="$oc" -v n="$n" 'BEGIN{print n/m/1000}')" "$obp" "$wcol" "$wrat" \
+    "$(awk -v m="$cc" 'BEGIN{print m/1000}')" "$cbp" \
+    "$(awk -v a="$cc" -v b="$oc" 'BEGIN{print a/b}')" "$agree" \
+    "$(pct "$oS" "$oCalls")" "$(pct "$oD" "$oCalls")" "$(pct "$oE" "$oCalls")" \
+    "$(pct "$iS" "$iCalls")" "$(pct "$iD" "$iCalls")" "$(pct "$iE" "$iCalls")" "$sos"
+done
