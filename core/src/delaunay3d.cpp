@@ -220,13 +220,12 @@ class Builder {
     maxCavity_ = std::max(maxCavity_, cavity_.size());
   }
 
-  size_t numTetSlots() const { return state_.size(); }
   size_t maxCavity() const { return maxCavity_; }
 
   // Moves the live tetrahedra to the front, then turns face references into
   // tetrahedron indices. In place: no second copy of the mesh at the peak.
   void compact() {
-    size_t live = state_.size();
+    size_t live = numSlots_;
     size_t hole = 0;
     for (;;) {
       while (hole < live && state_[hole] != kFree) ++hole;
@@ -263,10 +262,19 @@ class Builder {
       state_[t] = kUntested;
       return t;
     }
-    uint32_t t = uint32_t(state_.size());
-    verts_.resize(verts_.size() + 4);
-    nbrs_.resize(nbrs_.size() + 4, kNoTet);
-    state_.push_back(kUntested);
+    if (numSlots_ == state_.size()) {
+      // Grow in chunks (no per-tet vector bookkeeping); reserve() made room.
+      size_t grown = numSlots_ + std::max<size_t>(4096, numSlots_ / 8);
+      // Stay within the reservation while it lasts: a reallocation would
+      // hold two copies of the mesh at once.
+      size_t reserved = state_.capacity();
+      if (numSlots_ < reserved) grown = std::min(grown, reserved);
+      verts_.resize(4 * grown);
+      nbrs_.resize(4 * grown, kNoTet);
+      state_.resize(grown, kFree);
+    }
+    uint32_t t = uint32_t(numSlots_++);
+    state_[t] = kUntested;
     return t;
   }
 
@@ -387,6 +395,7 @@ class Builder {
   uint32_t last_ = 0;
   uint64_t rng_ = 0x853c49e6748fea9bull;
   size_t maxCavity_ = 0;
+  size_t numSlots_ = 0;  // tetrahedra allocated; state_ may be longer (kFree)
 };
 
 Result fail(TetMesh& out, Status s, std::string msg) {
@@ -466,16 +475,9 @@ Result delaunay3d(const double* xyz, size_t numPoints, const DelaunayOptions& op
   std::swap(order[3], order[k3]);
   if (o < 0) std::swap(order[0], order[1]);
 
-  // The builder works on a copy of the points in insertion order, so that
-  // spatially close points are close in memory (the input order is often
-  // random); vertex i of the builder is input point order[i].
-  std::vector<double> sorted(3 * numDistinct);
-  for (size_t i = 0; i < numDistinct; ++i) {
-    std::memcpy(&sorted[3 * i], tet::point(xyz, order[i]), 3 * sizeof(double));
-  }
-  Builder builder(sorted.data(), out.tetVerts, out.tetNeighbors);
+  Builder builder(xyz, out.tetVerts, out.tetNeighbors);
   builder.reserve(numDistinct);
-  builder.start(0, 1, 2, 3);
+  builder.start(order[0], order[1], order[2], order[3]);
   const size_t progressStep = std::max<size_t>(numDistinct / 200, 4096);
   for (size_t i = 4; i < numDistinct; ++i) {
     if (options.progress && i % progressStep == 0) {
@@ -483,13 +485,9 @@ Result delaunay3d(const double* xyz, size_t numPoints, const DelaunayOptions& op
         return fail(out, Status::Cancelled, "delaunay3d: cancelled by the progress callback");
       }
     }
-    builder.insert(uint32_t(i));
+    builder.insert(order[i]);
   }
-  std::vector<double>().swap(sorted);
   builder.compact();
-  for (uint32_t& v : out.tetVerts) {
-    if (v != kInfiniteVertex) v = order[v];
-  }
   std::vector<uint32_t>().swap(order);
   out.representative = std::move(rep);
   out.numPoints = numPoints;
