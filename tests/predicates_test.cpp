@@ -224,17 +224,34 @@ TEST(Predicates, BothExactInsphereEvaluationsMatchExact) {
       ++integerUsed;
       ASSERT_EQ(viaInteger, exact);
     }
+    ASSERT_EQ(insphereExactWideInteger(p[0], p[1], p[2], p[3], p[4]), exact);
     double s[5][3];
     for (int i = 0; i < 5; ++i)
       for (int k = 0; k < 3; ++k) s[i][k] = std::ldexp(p[i][k], -70);
     ASSERT_EQ(insphere(s[0], s[1], s[2], s[3], s[4]), exact);
     ASSERT_EQ(insphereExactExpansion(s[0], s[1], s[2], s[3], s[4]), exact);
+    ASSERT_EQ(insphereExactWideInteger(s[0], s[1], s[2], s[3], s[4]), exact);
+    // Offsets by 1 + 2^-30 make most differences inexact for the 384-bit
+    // path; all three exact evaluations must still agree.
+    double t[5][3];
+    for (int i = 0; i < 5; ++i)
+      for (int k = 0; k < 3; ++k) t[i][k] = s[i][k] + (1.0 + std::ldexp(1.0, -30));
+    int expansion = insphereExactExpansion(t[0], t[1], t[2], t[3], t[4]);
+    int wide = insphereExactWideInteger(t[0], t[1], t[2], t[3], t[4]);
+    if (wide != 2) ASSERT_EQ(wide, expansion);
+    int small = insphereExactInteger(t[0], t[1], t[2], t[3], t[4]);
+    if (small != 2) ASSERT_EQ(small, expansion);
+    ASSERT_EQ(insphere(t[0], t[1], t[2], t[3], t[4]), expansion);
   }
   EXPECT_GT(integerUsed, 1000);
   double a[3] = {1, 0, 0}, b[3] = {0, 1, 0}, c[3] = {0, 0, 1}, d[3] = {-1, 0, 0};
   double tiny[3] = {std::ldexp(1.0, -40), 0, 0};  // 40 binades below the rest
   EXPECT_EQ(insphereExactInteger(a, b, c, d, tiny), 2);
+  EXPECT_EQ(insphereExactWideInteger(a, b, c, d, tiny), insphere(a, b, c, d, tiny));
   EXPECT_EQ(insphereExactExpansion(a, b, c, d, tiny), insphere(a, b, c, d, tiny));
+  double tinier[3] = {std::ldexp(1.0, -80), 0, 0};  // beyond the 768-bit path
+  EXPECT_EQ(insphereExactWideInteger(a, b, c, d, tinier), 2);
+  EXPECT_EQ(insphereExactExpansion(a, b, c, d, tinier), insphere(a, b, c, d, tinier));
 }
 
 TEST(Predicates, SwapsFlipTheSign) {

@@ -48,6 +48,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <utility>
 #include <vector>
 
@@ -302,15 +303,6 @@ struct Wide {
   uint64_t w[6];
 };
 
-Wide wideFrom(I128 v) {
-  Wide r;
-  r.w[0] = uint64_t(U128(v));
-  r.w[1] = uint64_t(U128(v) >> 64);
-  uint64_t ext = v < 0 ? ~uint64_t(0) : 0;
-  for (int i = 2; i < 6; ++i) r.w[i] = ext;
-  return r;
-}
-
 Wide wideAdd(const Wide& a, const Wide& b) {
   Wide r;
   uint64_t carry = 0;
@@ -337,30 +329,6 @@ bool wideNegative(const Wide& a) {
   return (a.w[5] >> 63) != 0;
 }
 
-// a * v, exact while the product stays below 2^383 in magnitude.
-Wide wideMul(const Wide& a, I128 v) {
-  bool neg = wideNegative(a) != (v < 0);
-  Wide m = wideNegative(a) ? wideNeg(a) : a;
-  U128 uv = v < 0 ? U128(0) - U128(v) : U128(v);
-  uint64_t b[2] = {uint64_t(uv), uint64_t(uv >> 64)};
-  int used = 6;  // limbs of |a| below the top zero ones
-  while (used > 0 && m.w[used - 1] == 0) --used;
-  uint64_t r[6] = {0, 0, 0, 0, 0, 0};
-  for (int j = 0; j < 2; ++j) {
-    if (b[j] == 0) continue;
-    uint64_t carry = 0;
-    for (int i = 0; i < used && i + j < 6; ++i) {
-      U128 t = U128(m.w[i]) * b[j] + r[i + j] + carry;
-      r[i + j] = uint64_t(t);
-      carry = uint64_t(t >> 64);
-    }
-    if (used + j < 6) r[used + j] = carry;  // that limb was still 0
-  }
-  Wide out;
-  for (int i = 0; i < 6; ++i) out.w[i] = r[i];
-  return neg ? wideNeg(out) : out;
-}
-
 int wideSign(const Wide& a) {
   if (wideNegative(a)) return -1;
   for (uint64_t w : a.w) {
@@ -369,21 +337,88 @@ int wideSign(const Wide& a) {
   return 0;
 }
 
+// 256-bit two's complement: the 3x3 minors (below 2^189).
+struct Wide4 {
+  uint64_t w[4];
+};
+
+// z * m for |z| < 2^63, |m| < 2^127 (|z m| < 2^190).
+Wide4 mulSmall(int64_t z, I128 m) {
+  bool neg = (z < 0) != (m < 0);
+  uint64_t uz = z < 0 ? uint64_t(0) - uint64_t(z) : uint64_t(z);
+  U128 um = m < 0 ? U128(0) - U128(m) : U128(m);
+  U128 lo = U128(uz) * uint64_t(um);
+  U128 hi = U128(uz) * uint64_t(um >> 64);
+  U128 mid = (lo >> 64) + uint64_t(hi);
+  Wide4 r = {{uint64_t(lo), uint64_t(mid), uint64_t(hi >> 64) + uint64_t(mid >> 64), 0}};
+  if (neg) {
+    uint64_t carry = 1;
+    for (uint64_t& w : r.w) {
+      U128 t = U128(~w) + carry;
+      w = uint64_t(t);
+      carry = uint64_t(t >> 64);
+    }
+  }
+  return r;
+}
+
+Wide4 add4(const Wide4& a, const Wide4& b, bool subtract) {
+  Wide4 r;
+  uint64_t carry = subtract ? 1 : 0;
+  for (int i = 0; i < 4; ++i) {
+    uint64_t bw = subtract ? ~b.w[i] : b.w[i];
+    U128 t = U128(a.w[i]) + bw + carry;
+    r.w[i] = uint64_t(t);
+    carry = uint64_t(t >> 64);
+  }
+  return r;
+}
+
+// a * lift for |a| < 2^190, 0 <= lift < 2^127, as a 384-bit Wide.
+Wide mulLift(const Wide4& a, U128 lift) {
+  bool neg = (a.w[3] >> 63) != 0;
+  uint64_t m[4];
+  uint64_t carry = neg ? 1 : 0;
+  for (int i = 0; i < 4; ++i) {
+    uint64_t w = neg ? ~a.w[i] : a.w[i];
+    U128 t = U128(w) + carry;
+    m[i] = uint64_t(t);
+    carry = uint64_t(t >> 64);
+  }
+  uint64_t b[2] = {uint64_t(lift), uint64_t(lift >> 64)};
+  uint64_t r[6] = {0, 0, 0, 0, 0, 0};
+  for (int j = 0; j < 2; ++j) {
+    uint64_t c = 0;
+    for (int i = 0; i < 3; ++i) {
+      U128 t = U128(m[i]) * b[j] + r[i + j] + c;
+      r[i + j] = uint64_t(t);
+      c = uint64_t(t >> 64);
+    }
+    r[3 + j] = c;
+  }
+  Wide out;
+  for (int i = 0; i < 6; ++i) out.w[i] = r[i];
+  return neg ? wideNeg(out) : out;
+}
+
 // d = mant * 2^exp with odd mant (or d = 0). Exact.
 void oddMantissa(double d, int64_t& mant, int& exp) {
-  if (d == 0.0) {
+  uint64_t bits;
+  std::memcpy(&bits, &d, sizeof bits);
+  int biased = int((bits >> 52) & 0x7ff);
+  uint64_t m = bits & ((uint64_t(1) << 52) - 1);
+  if (biased == 0 && m == 0) {
     mant = 0;
     exp = 1 << 20;
     return;
   }
-  int e;
-  double f = std::frexp(d, &e);
-  mant = int64_t(std::ldexp(f, 53));
-  exp = e - 53;
-  while ((mant & 1) == 0) {
-    mant /= 2;
-    ++exp;
-  }
+  // Normal numbers only in the supported range: the implicit bit is set.
+  m |= uint64_t(1) << 52;
+  exp = biased - 1075;
+  int tz = __builtin_ctzll(m);
+  m >>= tz;
+  exp += tz;
+  mant = (bits >> 63) ? -int64_t(m) : int64_t(m);
 }
 
 // Sign of Shewchuk's insphere determinant, or false when the inputs do not
@@ -427,15 +462,137 @@ bool insphereExactInteger(const double* a, const double* b, const double* c, con
   auto minor2 = [&](int i, int j) { return q[i][0] * q[j][1] - q[j][0] * q[i][1]; };
   I128 ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0),
        ac = minor2(0, 2), bd = minor2(1, 3);
-  auto zTimes = [&](int i, I128 m) { return wideMul(wideFrom(q[i][2]), m); };
+  auto z = [&](int i, I128 m) { return mulSmall(int64_t(q[i][2]), m); };
   // The same expansion as Shewchuk's insphere (see insphereExactShewchuk).
-  Wide abc = wideAdd(wideAdd(zTimes(0, bc), wideNeg(zTimes(1, ac))), zTimes(2, ab));
-  Wide bcd = wideAdd(wideAdd(zTimes(1, cd), wideNeg(zTimes(2, bd))), zTimes(3, bc));
-  Wide cda = wideAdd(wideAdd(zTimes(2, da), zTimes(3, ac)), zTimes(0, cd));
-  Wide dab = wideAdd(wideAdd(zTimes(3, ab), zTimes(0, bd)), zTimes(1, da));
-  Wide det = wideAdd(wideAdd(wideMul(abc, lift[3]), wideNeg(wideMul(dab, lift[2]))),
-                     wideAdd(wideMul(cda, lift[1]), wideNeg(wideMul(bcd, lift[0]))));
+  Wide4 abc = add4(add4(z(0, bc), z(1, ac), true), z(2, ab), false);
+  Wide4 bcd = add4(add4(z(1, cd), z(2, bd), true), z(3, bc), false);
+  Wide4 cda = add4(add4(z(2, da), z(3, ac), false), z(0, cd), false);
+  Wide4 dab = add4(add4(z(3, ab), z(0, bd), false), z(1, da), false);
+  Wide det = wideAdd(wideAdd(mulLift(abc, U128(lift[3])), wideNeg(mulLift(dab, U128(lift[2])))),
+                     wideAdd(mulLift(cda, U128(lift[1])), wideNeg(mulLift(bcd, U128(lift[0])))));
   sign = wideSign(det);
+  return true;
+}
+
+// The same determinant for inputs the path above declines (differences not
+// exact, or up to 71 binades between the coordinates' lowest bits): the 15
+// coordinates become integers below 2^124 in units of their common lowest
+// bit, and every product is taken in 768-bit integers (the determinant is
+// below 2^632). Slower than the 384-bit path, much faster than expansions.
+struct Big {
+  static constexpr int kLimbs = 12;
+  uint64_t w[kLimbs];
+};
+
+Big bigFrom(I128 v) {
+  Big r;
+  r.w[0] = uint64_t(U128(v));
+  r.w[1] = uint64_t(U128(v) >> 64);
+  uint64_t ext = v < 0 ? ~uint64_t(0) : 0;
+  for (int i = 2; i < Big::kLimbs; ++i) r.w[i] = ext;
+  return r;
+}
+
+Big bigAdd(const Big& a, const Big& b) {
+  Big r;
+  uint64_t carry = 0;
+  for (int i = 0; i < Big::kLimbs; ++i) {
+    U128 t = U128(a.w[i]) + b.w[i] + carry;
+    r.w[i] = uint64_t(t);
+    carry = uint64_t(t >> 64);
+  }
+  return r;
+}
+
+Big bigNeg(const Big& a) {
+  Big r;
+  uint64_t carry = 1;
+  for (int i = 0; i < Big::kLimbs; ++i) {
+    U128 t = U128(~a.w[i]) + carry;
+    r.w[i] = uint64_t(t);
+    carry = uint64_t(t >> 64);
+  }
+  return r;
+}
+
+Big bigSub(const Big& a, const Big& b) { return bigAdd(a, bigNeg(b)); }
+
+bool bigNegative(const Big& a) { return (a.w[Big::kLimbs - 1] >> 63) != 0; }
+
+int usedLimbs(const Big& a) {
+  int n = Big::kLimbs;
+  while (n > 0 && a.w[n - 1] == 0) --n;
+  return n;
+}
+
+// Exact while |a b| < 2^767.
+Big bigMul(const Big& a, const Big& b) {
+  bool neg = bigNegative(a) != bigNegative(b);
+  Big x = bigNegative(a) ? bigNeg(a) : a;
+  Big y = bigNegative(b) ? bigNeg(b) : b;
+  int nx = usedLimbs(x), ny = usedLimbs(y);
+  Big r{};
+  for (int j = 0; j < ny; ++j) {
+    uint64_t carry = 0;
+    int i = 0;
+    for (; i < nx && i + j < Big::kLimbs; ++i) {
+      U128 t = U128(x.w[i]) * y.w[j] + r.w[i + j] + carry;
+      r.w[i + j] = uint64_t(t);
+      carry = uint64_t(t >> 64);
+    }
+    if (i + j < Big::kLimbs) r.w[i + j] = carry;
+  }
+  return neg ? bigNeg(r) : r;
+}
+
+int bigSign(const Big& a) {
+  if (bigNegative(a)) return -1;
+  return usedLimbs(a) > 0 ? 1 : 0;
+}
+
+bool insphereExactBig(const double* a, const double* b, const double* c, const double* d,
+                      const double* e, int& sign) {
+  const double* p[5] = {a, b, c, d, e};
+  int64_t mant[5][3];
+  int exps[5][3];
+  int minExp = 1 << 20;
+  for (int i = 0; i < 5; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      oddMantissa(p[i][k], mant[i][k], exps[i][k]);
+      if (mant[i][k] != 0 && exps[i][k] < minExp) minExp = exps[i][k];
+    }
+  }
+  Big coord[5][3];
+  for (int i = 0; i < 5; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      if (mant[i][k] == 0) {
+        coord[i][k] = bigFrom(0);
+        continue;
+      }
+      int shift = exps[i][k] - minExp;
+      if (shift > 71) return false;  // |mant| < 2^53: below 2^124
+      coord[i][k] = bigFrom(I128(mant[i][k]) << shift);
+    }
+  }
+  Big q[4][3], lift[4];
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) q[i][k] = bigSub(coord[i][k], coord[4][k]);
+    lift[i] = bigAdd(bigAdd(bigMul(q[i][0], q[i][0]), bigMul(q[i][1], q[i][1])),
+                     bigMul(q[i][2], q[i][2]));
+  }
+  auto minor2 = [&](int i, int j) {
+    return bigSub(bigMul(q[i][0], q[j][1]), bigMul(q[j][0], q[i][1]));
+  };
+  Big ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0),
+      ac = minor2(0, 2), bd = minor2(1, 3);
+  auto z = [&](int i, const Big& m) { return bigMul(q[i][2], m); };
+  Big abc = bigAdd(bigSub(z(0, bc), z(1, ac)), z(2, ab));
+  Big bcd = bigAdd(bigSub(z(1, cd), z(2, bd)), z(3, bc));
+  Big cda = bigAdd(bigAdd(z(2, da), z(3, ac)), z(0, cd));
+  Big dab = bigAdd(bigAdd(z(3, ab), z(0, bd)), z(1, da));
+  Big det = bigAdd(bigSub(bigMul(lift[3], abc), bigMul(lift[2], dab)),
+                   bigSub(bigMul(lift[1], cda), bigMul(lift[0], bcd)));
+  sign = bigSign(det);
   return true;
 }
 
@@ -557,6 +714,7 @@ int insphere(const double* a, const double* b, const double* c, const double* d,
   ++cnt.insphereExact;
   int integerSign;
   if (insphereExactInteger(a, b, c, d, e, integerSign)) return -integerSign;
+  if (insphereExactBig(a, b, c, d, e, integerSign)) return -integerSign;
   Arena& ar = arena();
   return -signOf(insphereExactShewchuk(ar, a, b, c, d, e));
 }
@@ -609,6 +767,13 @@ int insphereExactInteger(const double* a, const double* b, const double* c, cons
                          const double* e) {
   int sign;
   if (!insphereExactInteger(a, b, c, d, e, sign)) return 2;
+  return -sign;
+}
+
+int insphereExactWideInteger(const double* a, const double* b, const double* c, const double* d,
+                             const double* e) {
+  int sign;
+  if (!insphereExactBig(a, b, c, d, e, sign)) return 2;
   return -sign;
 }
 

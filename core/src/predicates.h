@@ -55,13 +55,16 @@ double orient3dFast(const double* a, const double* b, const double* c, const dou
 // For circumcentres: a value, not a sign decision for topology.
 double orient3dAccurate(const double* a, const double* b, const double* c, const double* d);
 
-// The two exact evaluations behind insphere, for tests: the expansion
-// arithmetic (always applicable) and the integer one (returns 2 when the
-// differences to e are not exact or span too many binades).
+// The exact evaluations behind insphere, for tests: the expansion arithmetic
+// (always applicable), the 384-bit integer one (returns 2 when the
+// differences to e are not exact or span more than 9 binades) and the
+// 768-bit one (returns 2 when the coordinates span more than 71 binades).
 int insphereExactExpansion(const double* a, const double* b, const double* c, const double* d,
                            const double* e);
 int insphereExactInteger(const double* a, const double* b, const double* c, const double* d,
                          const double* e);
+int insphereExactWideInteger(const double* a, const double* b, const double* c, const double* d,
+                             const double* e);
 
 // How often each filter stage decided, per thread, since the last reset.
 // staticFilter: semi-static bound from the coordinate extents.
