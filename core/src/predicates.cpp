@@ -48,6 +48,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <utility>
 #include <vector>
 
@@ -285,9 +286,325 @@ Exp insphereExactShewchuk(Arena& ar, const double* a, const double* b, const dou
   return add(ar, left, right);
 }
 
+// --- exact insphere on integers ---------------------------------------------
+// When the 12 differences to e are exact doubles (two-diff tails 0) whose
+// lowest set bits span a small enough range, they are integers times a common
+// power of two 2^k, and the determinant is 2^(5k) times an integer
+// determinant of at most about 320 bits, computed here with 64-bit limbs.
+// This is an exact evaluation like the expansion one, only cheaper: it covers
+// lattices and points whose coordinates share a binade range (most surface
+// samples); the rest goes to the expansions.
+
+using U128 = unsigned __int128;
+using I128 = __int128;
+
+// 384-bit two's complement integer.
+struct Wide {
+  uint64_t w[6];
+};
+
+Wide wideAdd(const Wide& a, const Wide& b) {
+  Wide r;
+  uint64_t carry = 0;
+  for (int i = 0; i < 6; ++i) {
+    U128 s = U128(a.w[i]) + b.w[i] + carry;
+    r.w[i] = uint64_t(s);
+    carry = uint64_t(s >> 64);
+  }
+  return r;
+}
+
+Wide wideNeg(const Wide& a) {
+  Wide r;
+  uint64_t carry = 1;
+  for (int i = 0; i < 6; ++i) {
+    U128 s = U128(~a.w[i]) + carry;
+    r.w[i] = uint64_t(s);
+    carry = uint64_t(s >> 64);
+  }
+  return r;
+}
+
+bool wideNegative(const Wide& a) {
+  return (a.w[5] >> 63) != 0;
+}
+
+int wideSign(const Wide& a) {
+  if (wideNegative(a)) return -1;
+  for (uint64_t w : a.w) {
+    if (w != 0) return 1;
+  }
+  return 0;
+}
+
+// 256-bit two's complement: the 3x3 minors (below 2^189).
+struct Wide4 {
+  uint64_t w[4];
+};
+
+// z * m for |z| < 2^63, |m| < 2^127 (|z m| < 2^190).
+Wide4 mulSmall(int64_t z, I128 m) {
+  bool neg = (z < 0) != (m < 0);
+  uint64_t uz = z < 0 ? uint64_t(0) - uint64_t(z) : uint64_t(z);
+  U128 um = m < 0 ? U128(0) - U128(m) : U128(m);
+  U128 lo = U128(uz) * uint64_t(um);
+  U128 hi = U128(uz) * uint64_t(um >> 64);
+  U128 mid = (lo >> 64) + uint64_t(hi);
+  Wide4 r = {{uint64_t(lo), uint64_t(mid), uint64_t(hi >> 64) + uint64_t(mid >> 64), 0}};
+  if (neg) {
+    uint64_t carry = 1;
+    for (uint64_t& w : r.w) {
+      U128 t = U128(~w) + carry;
+      w = uint64_t(t);
+      carry = uint64_t(t >> 64);
+    }
+  }
+  return r;
+}
+
+Wide4 add4(const Wide4& a, const Wide4& b, bool subtract) {
+  Wide4 r;
+  uint64_t carry = subtract ? 1 : 0;
+  for (int i = 0; i < 4; ++i) {
+    uint64_t bw = subtract ? ~b.w[i] : b.w[i];
+    U128 t = U128(a.w[i]) + bw + carry;
+    r.w[i] = uint64_t(t);
+    carry = uint64_t(t >> 64);
+  }
+  return r;
+}
+
+// a * lift for |a| < 2^190, 0 <= lift < 2^127, as a 384-bit Wide.
+Wide mulLift(const Wide4& a, U128 lift) {
+  bool neg = (a.w[3] >> 63) != 0;
+  uint64_t m[4];
+  uint64_t carry = neg ? 1 : 0;
+  for (int i = 0; i < 4; ++i) {
+    uint64_t w = neg ? ~a.w[i] : a.w[i];
+    U128 t = U128(w) + carry;
+    m[i] = uint64_t(t);
+    carry = uint64_t(t >> 64);
+  }
+  uint64_t b[2] = {uint64_t(lift), uint64_t(lift >> 64)};
+  uint64_t r[6] = {0, 0, 0, 0, 0, 0};
+  for (int j = 0; j < 2; ++j) {
+    uint64_t c = 0;
+    for (int i = 0; i < 3; ++i) {
+      U128 t = U128(m[i]) * b[j] + r[i + j] + c;
+      r[i + j] = uint64_t(t);
+      c = uint64_t(t >> 64);
+    }
+    r[3 + j] = c;
+  }
+  Wide out;
+  for (int i = 0; i < 6; ++i) out.w[i] = r[i];
+  return neg ? wideNeg(out) : out;
+}
+
+// d = mant * 2^exp with odd mant (or d = 0). Exact.
+void oddMantissa(double d, int64_t& mant, int& exp) {
+  uint64_t bits;
+  std::memcpy(&bits, &d, sizeof bits);
+  int biased = int((bits >> 52) & 0x7ff);
+  uint64_t m = bits & ((uint64_t(1) << 52) - 1);
+  if (biased == 0 && m == 0) {
+    mant = 0;
+    exp = 1 << 20;
+    return;
+  }
+  // Normal numbers only in the supported range: the implicit bit is set.
+  m |= uint64_t(1) << 52;
+  exp = biased - 1075;
+  int tz = __builtin_ctzll(m);
+  m >>= tz;
+  exp += tz;
+  mant = (bits >> 63) ? -int64_t(m) : int64_t(m);
+}
+
+// Sign of Shewchuk's insphere determinant, or false when the inputs do not
+// fit the integer path.
+bool insphereExactInteger(const double* a, const double* b, const double* c, const double* d,
+                          const double* e, int& sign) {
+  const double* p[4] = {a, b, c, d};
+  int64_t mant[4][3];
+  int exps[4][3];
+  int minExp = 1 << 20;
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      double x, y;
+      twoDiff(p[i][k], e[k], x, y);
+      if (y != 0.0) return false;
+      oddMantissa(x, mant[i][k], exps[i][k]);
+      if (mant[i][k] != 0 && exps[i][k] < minExp) minExp = exps[i][k];
+    }
+  }
+  // Coordinates as integers below 2^62 in units of 2^minExp; then lifts are
+  // below 2^126, 2x2 minors below 2^125, 3x3 minors below 2^189 and the
+  // determinant below 2^317, within the 384 bits of Wide.
+  I128 q[4][3];
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      int64_t m = mant[i][k];
+      if (m == 0) {
+        q[i][k] = 0;
+        continue;
+      }
+      int shift = exps[i][k] - minExp;
+      if (shift > 9) return false;  // |m| < 2^53, so |q| < 2^62
+      q[i][k] = I128(m) * (int64_t(1) << shift);
+    }
+  }
+  I128 lift[4];
+  for (int i = 0; i < 4; ++i) {
+    lift[i] = q[i][0] * q[i][0] + q[i][1] * q[i][1] + q[i][2] * q[i][2];
+  }
+  // m(i, j) = x_i y_j - x_j y_i
+  auto minor2 = [&](int i, int j) { return q[i][0] * q[j][1] - q[j][0] * q[i][1]; };
+  I128 ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0),
+       ac = minor2(0, 2), bd = minor2(1, 3);
+  auto z = [&](int i, I128 m) { return mulSmall(int64_t(q[i][2]), m); };
+  // The same expansion as Shewchuk's insphere (see insphereExactShewchuk).
+  Wide4 abc = add4(add4(z(0, bc), z(1, ac), true), z(2, ab), false);
+  Wide4 bcd = add4(add4(z(1, cd), z(2, bd), true), z(3, bc), false);
+  Wide4 cda = add4(add4(z(2, da), z(3, ac), false), z(0, cd), false);
+  Wide4 dab = add4(add4(z(3, ab), z(0, bd), false), z(1, da), false);
+  Wide det = wideAdd(wideAdd(mulLift(abc, U128(lift[3])), wideNeg(mulLift(dab, U128(lift[2])))),
+                     wideAdd(mulLift(cda, U128(lift[1])), wideNeg(mulLift(bcd, U128(lift[0])))));
+  sign = wideSign(det);
+  return true;
+}
+
+// The same determinant for inputs the path above declines (differences not
+// exact, or up to 71 binades between the coordinates' lowest bits): the 15
+// coordinates become integers below 2^124 in units of their common lowest
+// bit, and every product is taken in 768-bit integers (the determinant is
+// below 2^632). Slower than the 384-bit path, much faster than expansions.
+struct Big {
+  static constexpr int kLimbs = 12;
+  uint64_t w[kLimbs];
+};
+
+Big bigFrom(I128 v) {
+  Big r;
+  r.w[0] = uint64_t(U128(v));
+  r.w[1] = uint64_t(U128(v) >> 64);
+  uint64_t ext = v < 0 ? ~uint64_t(0) : 0;
+  for (int i = 2; i < Big::kLimbs; ++i) r.w[i] = ext;
+  return r;
+}
+
+Big bigAdd(const Big& a, const Big& b) {
+  Big r;
+  uint64_t carry = 0;
+  for (int i = 0; i < Big::kLimbs; ++i) {
+    U128 t = U128(a.w[i]) + b.w[i] + carry;
+    r.w[i] = uint64_t(t);
+    carry = uint64_t(t >> 64);
+  }
+  return r;
+}
+
+Big bigNeg(const Big& a) {
+  Big r;
+  uint64_t carry = 1;
+  for (int i = 0; i < Big::kLimbs; ++i) {
+    U128 t = U128(~a.w[i]) + carry;
+    r.w[i] = uint64_t(t);
+    carry = uint64_t(t >> 64);
+  }
+  return r;
+}
+
+Big bigSub(const Big& a, const Big& b) { return bigAdd(a, bigNeg(b)); }
+
+bool bigNegative(const Big& a) { return (a.w[Big::kLimbs - 1] >> 63) != 0; }
+
+int usedLimbs(const Big& a) {
+  int n = Big::kLimbs;
+  while (n > 0 && a.w[n - 1] == 0) --n;
+  return n;
+}
+
+// Exact while |a b| < 2^767.
+Big bigMul(const Big& a, const Big& b) {
+  bool neg = bigNegative(a) != bigNegative(b);
+  Big x = bigNegative(a) ? bigNeg(a) : a;
+  Big y = bigNegative(b) ? bigNeg(b) : b;
+  int nx = usedLimbs(x), ny = usedLimbs(y);
+  Big r{};
+  for (int j = 0; j < ny; ++j) {
+    uint64_t carry = 0;
+    int i = 0;
+    for (; i < nx && i + j < Big::kLimbs; ++i) {
+      U128 t = U128(x.w[i]) * y.w[j] + r.w[i + j] + carry;
+      r.w[i + j] = uint64_t(t);
+      carry = uint64_t(t >> 64);
+    }
+    if (i + j < Big::kLimbs) r.w[i + j] = carry;
+  }
+  return neg ? bigNeg(r) : r;
+}
+
+int bigSign(const Big& a) {
+  if (bigNegative(a)) return -1;
+  return usedLimbs(a) > 0 ? 1 : 0;
+}
+
+bool insphereExactBig(const double* a, const double* b, const double* c, const double* d,
+                      const double* e, int& sign) {
+  const double* p[5] = {a, b, c, d, e};
+  int64_t mant[5][3];
+  int exps[5][3];
+  int minExp = 1 << 20;
+  for (int i = 0; i < 5; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      oddMantissa(p[i][k], mant[i][k], exps[i][k]);
+      if (mant[i][k] != 0 && exps[i][k] < minExp) minExp = exps[i][k];
+    }
+  }
+  Big coord[5][3];
+  for (int i = 0; i < 5; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      if (mant[i][k] == 0) {
+        coord[i][k] = bigFrom(0);
+        continue;
+      }
+      int shift = exps[i][k] - minExp;
+      if (shift > 71) return false;  // |mant| < 2^53: below 2^124
+      coord[i][k] = bigFrom(I128(mant[i][k]) << shift);
+    }
+  }
+  Big q[4][3], lift[4];
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) q[i][k] = bigSub(coord[i][k], coord[4][k]);
+    lift[i] = bigAdd(bigAdd(bigMul(q[i][0], q[i][0]), bigMul(q[i][1], q[i][1])),
+                     bigMul(q[i][2], q[i][2]));
+  }
+  auto minor2 = [&](int i, int j) {
+    return bigSub(bigMul(q[i][0], q[j][1]), bigMul(q[j][0], q[i][1]));
+  };
+  Big ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0),
+      ac = minor2(0, 2), bd = minor2(1, 3);
+  auto z = [&](int i, const Big& m) { return bigMul(q[i][2], m); };
+  Big abc = bigAdd(bigSub(z(0, bc), z(1, ac)), z(2, ab));
+  Big bcd = bigAdd(bigSub(z(1, cd), z(2, bd)), z(3, bc));
+  Big cda = bigAdd(bigAdd(z(2, da), z(3, ac)), z(0, cd));
+  Big dab = bigAdd(bigAdd(z(3, ab), z(0, bd)), z(1, da));
+  Big det = bigAdd(bigSub(bigMul(lift[3], abc), bigMul(lift[2], dab)),
+                   bigSub(bigMul(lift[1], cda), bigMul(lift[0], bcd)));
+  sign = bigSign(det);
+  return true;
+}
+
 inline double max3(double a, double b, double c) {
   double m = a > b ? a : b;
   return m > c ? m : c;
+}
+
+inline double max4(double a, double b, double c, double d) {
+  double m = a > b ? a : b;
+  double n = c > d ? c : d;
+  return m > n ? m : n;
 }
 
 }  // namespace
@@ -368,12 +685,9 @@ int insphere(const double* a, const double* b, const double* c, const double* d,
   // Shewchuk's sign: positive when e is inside for his positive orientation,
   // which is our negative one.
   double det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
-  double mx = std::fmax(std::fmax(std::fabs(aex), std::fabs(bex)),
-                        std::fmax(std::fabs(cex), std::fabs(dex)));
-  double my = std::fmax(std::fmax(std::fabs(aey), std::fabs(bey)),
-                        std::fmax(std::fabs(cey), std::fabs(dey)));
-  double mz = std::fmax(std::fmax(std::fabs(aez), std::fabs(bez)),
-                        std::fmax(std::fabs(cez), std::fabs(dez)));
+  double mx = max4(std::fabs(aex), std::fabs(bex), std::fabs(cex), std::fabs(dex));
+  double my = max4(std::fabs(aey), std::fabs(bey), std::fabs(cey), std::fabs(dey));
+  double mz = max4(std::fabs(aez), std::fabs(bez), std::fabs(cez), std::fabs(dez));
   double maxLift = mx * mx + my * my + mz * mz;
   double staticBound = kIspStatic * (mx * my * mz * maxLift);
   if (det > staticBound) return ++cnt.insphereStatic, -1;
@@ -398,6 +712,9 @@ int insphere(const double* a, const double* b, const double* c, const double* d,
   if (det > bound) return ++cnt.insphereDynamic, -1;
   if (-det > bound) return ++cnt.insphereDynamic, 1;
   ++cnt.insphereExact;
+  int integerSign;
+  if (insphereExactInteger(a, b, c, d, e, integerSign)) return -integerSign;
+  if (insphereExactBig(a, b, c, d, e, integerSign)) return -integerSign;
   Arena& ar = arena();
   return -signOf(insphereExactShewchuk(ar, a, b, c, d, e));
 }
@@ -438,6 +755,26 @@ double orient3dFast(const double* a, const double* b, const double* c, const dou
   double dax = d[0] - a[0], day = d[1] - a[1], daz = d[2] - a[2];
   return (bay * caz - baz * cay) * dax + (baz * cax - bax * caz) * day +
          (bax * cay - bay * cax) * daz;
+}
+
+int insphereExactExpansion(const double* a, const double* b, const double* c, const double* d,
+                           const double* e) {
+  Arena& ar = arena();
+  return -signOf(insphereExactShewchuk(ar, a, b, c, d, e));
+}
+
+int insphereExactInteger(const double* a, const double* b, const double* c, const double* d,
+                         const double* e) {
+  int sign;
+  if (!insphereExactInteger(a, b, c, d, e, sign)) return 2;
+  return -sign;
+}
+
+int insphereExactWideInteger(const double* a, const double* b, const double* c, const double* d,
+                             const double* e) {
+  int sign;
+  if (!insphereExactBig(a, b, c, d, e, sign)) return 2;
+  return -sign;
 }
 
 double orient3dAccurate(const double* a, const double* b, const double* c, const double* d) {
