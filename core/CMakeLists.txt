@@ -14,6 +14,13 @@ set(CRUSTFILL_SRCS
   # --- reconstruction ---
 
   # --- hole tracing and filling ---
+  src/intersect.cpp
+  src/patch_mesh.cpp
+  src/boundary_loops.cpp
+  src/ear_fill3d.cpp
+  src/min_weight.cpp
+  src/refine_fair.cpp
+  src/fill_holes.cpp
 
 )
 

@@ -22,5 +22,7 @@ crustfill_add_test(predicates_test predicates_test.cpp)
 # --- reconstruction ---
 
 # --- hole tracing and filling ---
+crustfill_add_test(intersect_test intersect_test.cpp)
+crustfill_add_test(hole_fill_test hole_fill_test.cpp)
 
 # --- command-line tool ---

@@ -32,10 +32,6 @@ Result inspectSurface(const double*, size_t, const uint32_t*, size_t, SurfaceRep
 Result validateSurface(const double*, size_t, const uint32_t*, size_t, const SurfaceRequirements&) {
   return notBuilt("surface validation");
 }
-size_t countSelfIntersections(const double*, size_t, const uint32_t*, size_t,
-                              std::vector<uint32_t>*) {
-  return 0;
-}
 
 // --- predicates and Delaunay ---
 bool TetMesh::isInfinite(size_t t) const {
@@ -59,12 +55,5 @@ Result reconstruct(const double*, size_t, const ReconstructOptions&, Reconstruct
 }
 
 // --- hole tracing and filling ---
-Result traceHoles(const double*, size_t, const uint32_t*, size_t,
-                  std::vector<std::vector<uint32_t>>&) {
-  return notBuilt("hole tracing");
-}
-Result fillHoles(const double*, size_t, const uint32_t*, size_t, const FillOptions&, FillResult&) {
-  return notBuilt("hole filling");
-}
 
 }  // namespace crustfill

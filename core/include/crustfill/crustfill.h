@@ -300,6 +300,9 @@ enum class FillStrategy {
 const char* fillStrategyName(FillStrategy s);
 bool parseFillStrategy(const std::string& name, FillStrategy& out);
 
+// Weights of the discrete Laplacian used by fairing.
+enum class FairWeights { Uniform, Cotangent };
+
 struct FillOptions {
   FillStrategy strategy = FillStrategy::Neighbours;
   // Loops with at most this many edges are holes and get filled; longer
@@ -310,15 +313,22 @@ struct FillOptions {
   double holeAngleLimit = 2.0943951023931953;       // 120 degrees
   double boundaryAngleLimit = 0.52359877559829882;  // 30 degrees
   bool improveBoundaries = true;
-  // Optional refinement and fairing of the filled patches.
+  // Boundary shape improvement only cuts ears whose angle at their middle
+  // vertex is at most this (radians): it closes sharp notches, nothing more.
+  double notchAngleLimit = 1.5707963267948966;  // 90 degrees
+  // Optional refinement (Liepa: split patch faces to the edge length around
+  // the hole, swap edges) and fairing (new vertices minimise a discrete
+  // bi-Laplacian energy, hole boundary and its ring fixed) of filled holes.
   bool refine = false;
   bool fair = false;
+  FairWeights fairWeights = FairWeights::Cotangent;
   // MinWeight above this many edges falls back to ear cutting.
   uint32_t minWeightMaxEdges = 200;
   ProgressFn progress;
 };
 
-enum class HoleOutcome : uint8_t { Filled, Partial, Boundary, Failed };
+// Skipped: a hole (not a boundary) left alone because the strategy is None.
+enum class HoleOutcome : uint8_t { Filled, Partial, Boundary, Failed, Skipped };
 
 struct HoleReport {
   uint32_t edges = 0;

@@ -1,0 +1,206 @@
+// Ear cutting of a hole in 3D.
+//
+// Source: M. Varnuska, I. Kolingerova, "Simple holes triangulation in surface
+// reconstruction", section 3.2 and Fig. 3.3 (ear evaluation by smallest angle,
+// smallest edge-length sum or smallest product of the normal angles to the two
+// neighbouring triangles; cut the best correct ear, re-evaluate its two
+// neighbours, stop when closed or when no ear is correct).
+//
+// Ear at v_i of the open polygon ... v(i-1) v(i) v(i+1) ... (filled side on
+// the left of each edge) is the face (v(i+1), v(i), v(i-1)):
+//
+//      v(i-1) ------ v(i+1)      new edge v(i-1) v(i+1); the polygon loses
+//          \  ear   /            v(i), and the ears at v(i-1) and v(i+1)
+//           \      /             are re-evaluated
+//            v(i)
+//
+// An ear is correct when (1) its three vertices are distinct and not
+// collinear (exact), (2) its normal makes at most `angleLimit` with the
+// normals of its neighbours across the polygon edges, (3) its new edge does
+// not exist yet (it would become non-manifold), (4) with a notch limit, its
+// angle at v(i) is at most that, (5) it intersects no face of the mesh or of
+// the patch beyond the shared vertices and edges (exact, faces found with the
+// grid). Adding faces only makes (3) and (5) stricter and (2) changes only
+// for the two neighbours, so an incorrect ear stays incorrect until its
+// neighbour is cut: a priority queue with lazy deletion gives O(n log n)
+// evaluations plus the intersection tests. With four vertices left, an ear is
+// cut only if the last triangle after it is correct too.
+//
+// Not supported: polygons that need a new vertex to be closed (the ear rule
+// never adds vertices), and polygons with a zero-length edge (every ear on it
+// is degenerate, so it is filled only partially).
+#include <cmath>
+#include <queue>
+
+#include "hole_fill.h"
+
+namespace crustfill {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Ear {
+  double key[3];
+  uint32_t node, version;
+};
+
+struct WorseEar {
+  bool operator()(const Ear& x, const Ear& y) const {
+    for (int i = 0; i < 3; ++i)
+      if (x.key[i] != y.key[i]) return x.key[i] > y.key[i];
+    return x.node > y.node;
+  }
+};
+
+double distance(const double* a, const double* b) {
+  const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
+  return std::sqrt(x * x + y * y + z * z);
+}
+
+class EarCutter {
+ public:
+  EarCutter(PatchMesh& mesh, const HolePolygon& polygon, const EarCutParams& params)
+      : m_(mesh), params_(params) {
+    const size_t n = polygon.verts.size();
+    vert_ = polygon.verts;
+    across_ = polygon.across;
+    next_.resize(n);
+    prev_.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      next_[i] = uint32_t((i + 1) % n);
+      prev_[i] = uint32_t((i + n - 1) % n);
+    }
+    version_.assign(n, 0);
+    alive_.assign(n, 1);
+    count_ = n;
+  }
+
+  bool run() {
+    if (count_ < 3) return false;
+    for (uint32_t k = 0; k < count_; ++k) push(k);
+    uint32_t some = 0;
+    while (count_ > 3 && !heap_.empty()) {
+      const Ear top = heap_.top();
+      heap_.pop();
+      const uint32_t k = top.node;
+      if (!alive_[k] || top.version != version_[k] || !correct(k)) continue;
+      const uint32_t p = prev_[k], q = next_[k];
+      const size_t faces = m_.numFaces();
+      cut(k);
+      if (count_ == 3 && !correct(q)) {  // the last triangle would be wrong
+        uncut(k, faces);
+        continue;
+      }
+      ++version_[p];
+      ++version_[q];
+      push(p);
+      push(q);
+      some = q;
+    }
+    if (count_ == 3 && correct(some)) cut(some);
+    return count_ == 2;
+  }
+
+ private:
+  const double* P(uint32_t k) const { return m_.point(vert_[k]); }
+
+  void push(uint32_t k) {
+    Ear ear;
+    ear.node = k;
+    ear.version = version_[k];
+    const uint32_t p = prev_[k], q = next_[k];
+    double e1[3], e2[3];
+    for (int i = 0; i < 3; ++i) {
+      e1[i] = P(p)[i] - P(k)[i];
+      e2[i] = P(q)[i] - P(k)[i];
+    }
+    const double angle = angleBetween(e1, e2);
+    const double length = distance(P(p), P(k)) + distance(P(k), P(q)) + distance(P(q), P(p));
+    switch (params_.rule) {
+      case EarRule::Angle:
+        ear.key[0] = angle, ear.key[1] = length, ear.key[2] = 0;
+        break;
+      case EarRule::Length:
+        ear.key[0] = length, ear.key[1] = angle, ear.key[2] = 0;
+        break;
+      case EarRule::Neighbours: {
+        double n[3], n1[3], n2[3];
+        m_.triangleNormal(vert_[q], vert_[k], vert_[p], n);
+        m_.faceNormal(across_[k], n1);  // face on edge v(i) v(i+1)
+        m_.faceNormal(across_[p], n2);  // face on edge v(i-1) v(i)
+        const double a1 = angleBetween(n, n1), a2 = angleBetween(n, n2);
+        // The paper's product; its sum and the length break the ties of
+        // flat holes, where every product is 0.
+        ear.key[0] = a1 * a2, ear.key[1] = a1 + a2, ear.key[2] = length;
+        break;
+      }
+    }
+    heap_.push(ear);
+  }
+
+  bool normalWithinLimit(const double* n, uint32_t face) const {
+    double nf[3];
+    m_.faceNormal(face, nf);
+    if (nf[0] == 0 && nf[1] == 0 && nf[2] == 0) return true;  // degenerate: no normal
+    return angleBetween(n, nf) <= params_.angleLimit;
+  }
+
+  bool correct(uint32_t k) const {
+    const uint32_t p = prev_[k], q = next_[k];
+    const uint32_t a = vert_[q], b = vert_[k], c = vert_[p];
+    if (a == b || b == c || a == c) return false;
+    if (isCollinear(m_.point(a), m_.point(b), m_.point(c))) return false;
+    double n[3];
+    m_.triangleNormal(a, b, c, n);
+    if (!normalWithinLimit(n, across_[k]) || !normalWithinLimit(n, across_[p])) return false;
+    if (count_ == 3 && !normalWithinLimit(n, across_[q])) return false;
+    if (params_.notchLimit < kPi) {
+      double e1[3], e2[3];
+      for (int i = 0; i < 3; ++i) {
+        e1[i] = m_.point(c)[i] - m_.point(b)[i];
+        e2[i] = m_.point(a)[i] - m_.point(b)[i];
+      }
+      if (angleBetween(e1, e2) > params_.notchLimit) return false;
+    }
+    if (count_ > 3 && m_.edgeExists(a, c)) return false;
+    return m_.faceIsFree(a, b, c);
+  }
+
+  void cut(uint32_t k) {
+    const uint32_t p = prev_[k], q = next_[k];
+    const uint32_t id = m_.addFace(vert_[q], vert_[k], vert_[p]);
+    savedAcross_ = across_[p];
+    next_[p] = q;
+    prev_[q] = p;
+    across_[p] = id;
+    alive_[k] = 0;
+    --count_;
+  }
+
+  void uncut(uint32_t k, size_t faces) {
+    const uint32_t p = prev_[k], q = next_[k];
+    m_.truncate(faces, m_.numVertices());
+    next_[p] = k;
+    prev_[q] = k;
+    across_[p] = savedAcross_;
+    alive_[k] = 1;
+    ++count_;
+  }
+
+  PatchMesh& m_;
+  const EarCutParams& params_;
+  std::vector<uint32_t> vert_, across_, next_, prev_, version_;
+  std::vector<uint8_t> alive_;
+  size_t count_ = 0;
+  uint32_t savedAcross_ = 0;
+  std::priority_queue<Ear, std::vector<Ear>, WorseEar> heap_;
+};
+
+}  // namespace
+
+bool earCut3d(PatchMesh& mesh, const HolePolygon& polygon, const EarCutParams& params) {
+  EarCutter cutter(mesh, polygon, params);
+  return cutter.run();
+}
+
+}  // namespace crustfill

@@ -1,0 +1,218 @@
+// Hole tracing, classification and filling: the public entry points.
+//
+// Source: M. Varnuska, I. Kolingerova, "Simple holes triangulation in surface
+// reconstruction", section 3 (tracing 3.1; classification by edge count and
+// ear cutting 3.2), with Liepa's minimum-weight triangulation, refinement and
+// fairing ("Filling holes in meshes", SGP 2003) as further strategies.
+//
+// Each traced loop with at most maxHoleEdges edges is a hole and is filled by
+// the chosen strategy; longer loops are boundaries and only get ears that
+// close sharp notches (boundaryAngleLimit, notchAngleLimit). Every face added
+// has passed the ear checks against the whole mesh built so far (input plus
+// earlier patches), so a hole is either closed, partially filled with correct
+// faces, or left exactly as it was. MinWeight falls back to Neighbours ear
+// cutting when the hole has more than minWeightMaxEdges edges, visits a vertex
+// twice, or its optimum fails a check. Refinement and fairing are applied to
+// closed holes only and are undone when they would intersect anything.
+//
+// Not supported: islands inside a hole are not bridged to it (the hole is
+// filled around them as far as correct ears allow, usually partially);
+// faces with a repeated vertex index are kept in the output but ignored for
+// tracing, edge and intersection checks.
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "crustfill/crustfill.h"
+#include "hole_fill.h"
+
+namespace crustfill {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+Result validateMesh(const double* xyz, size_t numVertices, const uint32_t* tri,
+                    size_t numTriangles) {
+  if (numVertices > 0 && !xyz)
+    return Result::failure(Status::InvalidArgument,
+                           "xyz is null but numVertices is " + std::to_string(numVertices));
+  if (numTriangles > 0 && !tri)
+    return Result::failure(Status::InvalidArgument,
+                           "tri is null but numTriangles is " + std::to_string(numTriangles));
+  if (numVertices >= 0xFFFFFFFFull)
+    return Result::failure(Status::InvalidArgument, "too many vertices for 32-bit indices");
+  if (numTriangles >= 0x55555555ull)
+    return Result::failure(Status::InvalidArgument, "too many triangles for 32-bit halfedges");
+  for (size_t i = 0; i < 3 * numVertices; ++i)
+    if (!std::isfinite(xyz[i]))
+      return Result::failure(Status::NonFiniteInput,
+                             "vertex " + std::to_string(i / 3) + " has a non-finite coordinate");
+  for (size_t i = 0; i < 3 * numTriangles; ++i)
+    if (tri[i] >= numVertices)
+      return Result::failure(Status::InvalidArgument,
+                             "triangle " + std::to_string(i / 3) + " uses vertex " +
+                                 std::to_string(tri[i]) + " but there are " +
+                                 std::to_string(numVertices) + " vertices");
+  return Result::success();
+}
+
+// Halfedges of the faces without a repeated index; faceId maps them back.
+struct Prepared {
+  std::vector<uint32_t> tri;
+  std::vector<uint32_t> faceId;
+  Halfedges he;
+};
+
+void prepare(const uint32_t* tri, size_t numTriangles, size_t numVertices, Prepared& out) {
+  out.tri.clear();
+  out.faceId.clear();
+  for (size_t f = 0; f < numTriangles; ++f) {
+    const uint32_t* t = tri + 3 * f;
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+    out.tri.insert(out.tri.end(), t, t + 3);
+    out.faceId.push_back(uint32_t(f));
+  }
+  buildHalfedges(out.tri.data(), out.faceId.size(), numVertices, out.he);
+}
+
+EarRule earRuleOf(FillStrategy s) {
+  switch (s) {
+    case FillStrategy::Angle:
+      return EarRule::Angle;
+    case FillStrategy::Length:
+      return EarRule::Length;
+    default:
+      return EarRule::Neighbours;
+  }
+}
+
+bool validAngle(double a) {
+  return std::isfinite(a) && a >= 0;
+}
+
+}  // namespace
+
+Result traceHoles(const double* xyz, size_t numVertices, const uint32_t* tri, size_t numTriangles,
+                  std::vector<std::vector<uint32_t>>& loops) {
+  loops.clear();
+  Result r = validateMesh(xyz, numVertices, tri, numTriangles);
+  if (!r.ok()) return r;
+  Prepared prep;
+  prepare(tri, numTriangles, numVertices, prep);
+  std::vector<TracedLoop> traced;
+  traceBoundaryLoops(xyz, prep.he, traced);
+  for (TracedLoop& t : traced) loops.push_back(std::move(t.verts));
+  return Result::success();
+}
+
+Result fillHoles(const double* xyz, size_t numVertices, const uint32_t* tri, size_t numTriangles,
+                 const FillOptions& options, FillResult& out) {
+  out = FillResult{};
+  const Clock::time_point start = Clock::now();
+  Result r = validateMesh(xyz, numVertices, tri, numTriangles);
+  if (!r.ok()) return r;
+  if (!validAngle(options.holeAngleLimit) || !validAngle(options.boundaryAngleLimit) ||
+      !validAngle(options.notchAngleLimit))
+    return Result::failure(Status::InvalidArgument,
+                           "holeAngleLimit, boundaryAngleLimit and notchAngleLimit must be finite "
+                           "and non-negative (radians)");
+  switch (options.strategy) {
+    case FillStrategy::Angle:
+    case FillStrategy::Length:
+    case FillStrategy::Neighbours:
+    case FillStrategy::MinWeight:
+    case FillStrategy::None:
+      break;
+    default:
+      return Result::failure(Status::InvalidArgument, "unknown fill strategy");
+  }
+
+  FillResult res;
+  res.mesh.xyz.assign(xyz, xyz + 3 * numVertices);
+  res.mesh.tri.assign(tri, tri + 3 * numTriangles);
+  Prepared prep;
+  prepare(tri, numTriangles, numVertices, prep);
+  std::vector<TracedLoop> traced;
+  traceBoundaryLoops(xyz, prep.he, traced);
+  res.found = traced.size();
+  res.patchOf.assign(numTriangles, 0);
+
+  PatchMesh mesh(res.mesh.xyz, res.mesh.tri, prep.he, prep.faceId);
+  RefineFairParams rf;
+  rf.refine = options.refine;
+  rf.fair = options.fair;
+  rf.weights = options.fairWeights;
+
+  for (size_t h = 0; h < traced.size(); ++h) {
+    if (options.progress && !options.progress("fill", double(h) / double(traced.size())))
+      return Result::failure(Status::Cancelled, "hole filling cancelled by the progress callback");
+    const Clock::time_point holeStart = Clock::now();
+    const TracedLoop& loop = traced[h];
+    HoleReport rep;
+    rep.edges = uint32_t(loop.verts.size());
+    HolePolygon polygon;
+    polygon.verts = loop.verts;
+    for (uint32_t e : loop.halfedges) polygon.across.push_back(prep.faceId[faceOf(e)]);
+    const bool isHole = rep.edges <= options.maxHoleEdges;
+    const size_t firstFace = mesh.numFaces();
+
+    if (!isHole) {
+      rep.outcome = HoleOutcome::Boundary;
+      if (loop.closed && options.improveBoundaries && options.strategy != FillStrategy::None) {
+        EarCutParams p;
+        p.rule = earRuleOf(options.strategy);
+        p.angleLimit = options.boundaryAngleLimit;
+        p.notchLimit = options.notchAngleLimit;
+        earCut3d(mesh, polygon, p);
+        rep.strategy = mesh.numFaces() > firstFace ? options.strategy : FillStrategy::None;
+        if (rep.strategy == FillStrategy::MinWeight) rep.strategy = FillStrategy::Neighbours;
+      }
+      ++res.boundary;
+    } else if (options.strategy == FillStrategy::None) {
+      rep.outcome = HoleOutcome::Skipped;
+    } else if (!loop.closed) {
+      rep.outcome = HoleOutcome::Failed;
+    } else {
+      bool closed = false;
+      FillStrategy used = options.strategy;
+      if (used == FillStrategy::MinWeight) {
+        if (rep.edges <= options.minWeightMaxEdges)
+          closed = minWeightFill(mesh, polygon, options.holeAngleLimit);
+        if (!closed) used = FillStrategy::Neighbours;
+      }
+      if (!closed) {
+        EarCutParams p;
+        p.rule = earRuleOf(used);
+        p.angleLimit = options.holeAngleLimit;
+        closed = earCut3d(mesh, polygon, p);
+      }
+      if (closed && (options.refine || options.fair)) refineAndFair(mesh, polygon, firstFace, rf);
+      rep.strategy = used;
+      if (closed) {
+        rep.outcome = HoleOutcome::Filled;
+        ++res.filled;
+      } else if (mesh.numFaces() > firstFace) {
+        rep.outcome = HoleOutcome::Partial;
+        ++res.partial;
+      } else {
+        rep.outcome = HoleOutcome::Failed;
+      }
+    }
+    rep.trianglesAdded = uint32_t(mesh.numFaces() - firstFace);
+    res.patchOf.resize(mesh.numFaces(), uint32_t(h + 1));
+    rep.ms = msSince(holeStart);
+    res.holes.push_back(rep);
+    res.loops.push_back(loop.verts);
+  }
+  if (options.progress && !options.progress("fill", 1.0))
+    return Result::failure(Status::Cancelled, "hole filling cancelled by the progress callback");
+  res.ms = msSince(start);
+  out = std::move(res);
+  return Result::success();
+}
+
+}  // namespace crustfill

@@ -1,0 +1,119 @@
+// Internal interface of the hole stages (boundary_loops.cpp, ear_fill3d.cpp,
+// min_weight.cpp, refine_fair.cpp), composed by fill_holes.cpp.
+//
+// Every stage works on a PatchMesh: the output mesh growing by patches, the
+// halfedges of the input, the edges the patches added and a grid over all
+// faces, so a candidate triangle can be checked (no existing edge, no
+// intersection with anything near it) before it is added, and a tentative
+// patch can be undone exactly.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "crustfill/crustfill.h"
+#include "halfedge.h"
+#include "intersect.h"
+
+namespace crustfill {
+
+// A traced boundary loop: verts[i] -> verts[i+1] is the border halfedge
+// halfedges[i] (indices into the Halfedges it was traced on). `closed` is
+// false when the border halfedges did not chain back to the start (an
+// inconsistently oriented mesh): such a chain cannot be filled.
+struct TracedLoop {
+  std::vector<uint32_t> verts;
+  std::vector<uint32_t> halfedges;
+  bool closed = true;
+};
+
+// Paper section 3.1 on prepared halfedges. Every border halfedge (twin ==
+// kBorderHalfedge, origin != target) is in exactly one loop.
+void traceBoundaryLoops(const double* xyz, const Halfedges& he, std::vector<TracedLoop>& loops);
+
+class PatchMesh {
+ public:
+  // `inputHe` is built on the faces of `tri` without repeated indices;
+  // faceId maps its faces to faces of `tri`. xyz and tri are the output
+  // mesh, initially the input, and grow with the patches.
+  PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const Halfedges& inputHe,
+            const std::vector<uint32_t>& faceId);
+
+  const double* point(uint32_t v) const { return xyz_.data() + 3 * size_t(v); }
+  size_t numFaces() const { return tri_.size() / 3; }
+  size_t numVertices() const { return xyz_.size() / 3; }
+  const uint32_t* face(size_t f) const { return tri_.data() + 3 * f; }
+  const Halfedges& input() const { return he_; }
+  uint32_t outputFace(uint32_t inputFace) const { return faceId_[inputFace]; }
+
+  // The undirected edge ab is used by an input face or by a patch face.
+  bool edgeExists(uint32_t a, uint32_t b) const;
+  // How many patch faces use the undirected edge ab.
+  uint32_t patchEdgeCount(uint32_t a, uint32_t b) const;
+  // The face (a, b, c) would intersect no face of the mesh (facesIntersect).
+  // `ignoreFrom`: faces with id >= ignoreFrom are not tested.
+  bool faceIsFree(uint32_t a, uint32_t b, uint32_t c, size_t ignoreFrom = SIZE_MAX);
+  // Unit normal of face f (zero for a degenerate face).
+  void faceNormal(size_t f, double* n) const;
+  void triangleNormal(uint32_t a, uint32_t b, uint32_t c, double* n) const;
+
+  uint32_t addFace(uint32_t a, uint32_t b, uint32_t c);
+  uint32_t addVertex(const double* p);
+  void setVertex(uint32_t v, const double* p);
+  // Undo: remove faces (and then vertices) down to the given counts. Faces
+  // must be removed before the vertices they use move.
+  void truncate(size_t numFaces, size_t numVertices);
+
+ private:
+  std::vector<double>& xyz_;
+  std::vector<uint32_t>& tri_;
+  const Halfedges& he_;
+  const std::vector<uint32_t>& faceId_;
+  std::unordered_map<uint64_t, uint32_t> patchEdges_;
+  FaceGrid grid_;
+};
+
+// Angle in [0, pi] between unit vectors (robust near 0 and pi).
+double angleBetween(const double* a, const double* b);
+
+// The polygon still open in a hole: verts[i] -> verts[i+1] (cyclic) runs with
+// the filled side on its left; across[i] is the face on that side.
+struct HolePolygon {
+  std::vector<uint32_t> verts;
+  std::vector<uint32_t> across;
+};
+
+enum class EarRule { Angle, Length, Neighbours };
+
+struct EarCutParams {
+  EarRule rule = EarRule::Neighbours;
+  double angleLimit = 2.0943951023931953;  // ear normal vs. its neighbours
+  // Ears whose angle at v_i exceeds this are not correct (boundary shape
+  // improvement only closes sharp notches); >= pi disables the test.
+  double notchLimit = 4.0;
+};
+
+// Paper Fig. 3.3 with a priority queue. Adds the ears to `mesh`; returns true
+// when the polygon was closed. When no correct ear remains the ears cut so
+// far stay (a partial fill: each was correct when it was added).
+bool earCut3d(PatchMesh& mesh, const HolePolygon& polygon, const EarCutParams& params);
+
+// Liepa's minimum-weight triangulation. Adds the patch and returns true when
+// it exists and passes the ear correctness checks; otherwise adds nothing.
+bool minWeightFill(PatchMesh& mesh, const HolePolygon& polygon, double angleLimit);
+
+struct RefineFairParams {
+  bool refine = true;
+  bool fair = true;
+  FairWeights weights = FairWeights::Cotangent;
+};
+
+// Replaces the closed patch faces [firstFace, numFaces) filling `polygon` by
+// a refined and/or faired one when that is free of intersections; keeps the
+// original patch otherwise. Returns the number of vertices added.
+size_t refineAndFair(PatchMesh& mesh, const HolePolygon& polygon, size_t firstFace,
+                     const RefineFairParams& params);
+
+}  // namespace crustfill

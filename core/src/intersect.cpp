@@ -1,0 +1,327 @@
+// Exact triangle-triangle intersection tests and the face grid behind
+// countSelfIntersections.
+//
+// Sources: the reduction of a triangle pair to six segment-triangle tests and
+// the orientation-only segment/triangle test follow the classic treatment of
+// O. Devillers and P. Guigue, "Faster triangle-triangle intersection tests"
+// (INRIA RR-4488, 2002), here without their case tables: two closed triangles
+// meet iff an edge of one meets the other (the ends of their common set lie on
+// edges). Coplanar configurations are decided in a coordinate projection that
+// is injective on the common plane, chosen by an exact orient2dProjected.
+//
+// Not supported: faces with a repeated vertex index (countSelfIntersections
+// skips them; they are degenerate, not intersecting), and a collinear face
+// sharing a vertex or an edge with another face (see intersect.h).
+#include "intersect.h"
+
+#include <cmath>
+
+#include "crustfill/crustfill.h"
+#include "debug_assert.h"
+#include "predicates.h"
+
+namespace crustfill {
+namespace {
+
+bool within(double v, double a, double b) {
+  return a <= b ? (a <= v && v <= b) : (b <= v && v <= a);
+}
+
+// Point r on the closed segment pq, given that the three are collinear in the
+// projection dropping `axis`.
+bool onSegment2(const double* p, const double* q, const double* r, int axis) {
+  const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+  return within(r[u], p[u], q[u]) && within(r[w], p[w], q[w]);
+}
+
+// Closed segments pq and ab meet in the projection dropping `axis`.
+bool segmentsIntersect2(const double* p, const double* q, const double* a, const double* b,
+                        int axis) {
+  const int d1 = orient2dProjected(p, q, a, axis), d2 = orient2dProjected(p, q, b, axis);
+  const int d3 = orient2dProjected(a, b, p, axis), d4 = orient2dProjected(a, b, q, axis);
+  if (d1 * d2 < 0 && d3 * d4 < 0) return true;
+  if (d1 == 0 && onSegment2(p, q, a, axis)) return true;
+  if (d2 == 0 && onSegment2(p, q, b, axis)) return true;
+  if (d3 == 0 && onSegment2(a, b, p, axis)) return true;
+  if (d4 == 0 && onSegment2(a, b, q, axis)) return true;
+  return false;
+}
+
+// Closed segments in 3D. When the four points are coplanar, some axis
+// projection is injective on their plane (or line), and a projection never
+// separates points that meet; so they meet iff they meet in all three.
+bool segmentsIntersect3(const double* p, const double* q, const double* a, const double* b) {
+  if (orient3d(p, q, a, b) != 0) return false;
+  for (int k = 0; k < 3; ++k)
+    if (!segmentsIntersect2(p, q, a, b, k)) return false;
+  return true;
+}
+
+// An axis whose projection keeps the non-collinear triangle abc
+// non-degenerate (hence is injective on its plane); -1 if none (collinear).
+int projectionAxis(const double* a, const double* b, const double* c) {
+  // Try the dominant component of the float normal first: it almost always
+  // works, and the exact predicate confirms it.
+  const double n0 = (b[1] - a[1]) * (c[2] - a[2]) - (b[2] - a[2]) * (c[1] - a[1]);
+  const double n1 = (b[2] - a[2]) * (c[0] - a[0]) - (b[0] - a[0]) * (c[2] - a[2]);
+  const double n2 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+  const double m[3] = {std::fabs(n0), std::fabs(n1), std::fabs(n2)};
+  const int first = m[0] >= m[1] ? (m[0] >= m[2] ? 0 : 2) : (m[1] >= m[2] ? 1 : 2);
+  for (int i = 0; i < 3; ++i) {
+    const int k = (first + i) % 3;
+    if (orient2dProjected(a, b, c, k) != 0) return k;
+  }
+  return -1;
+}
+
+}  // namespace
+
+bool isCollinear(const double* a, const double* b, const double* c) {
+  return projectionAxis(a, b, c) < 0;
+}
+
+bool segmentTriangleIntersect(const double* p, const double* q, const double* a, const double* b,
+                              const double* c) {
+  const int axis = projectionAxis(a, b, c);
+  if (axis < 0)  // the triangle is the union of its edges
+    return segmentsIntersect3(p, q, a, b) || segmentsIntersect3(p, q, b, c) ||
+           segmentsIntersect3(p, q, c, a);
+  const int s1 = orient3d(a, b, c, p), s2 = orient3d(a, b, c, q);
+  if (s1 == s2 && s1 != 0) return false;
+  if (s1 == 0 && s2 == 0) {
+    const int o = orient2dProjected(a, b, c, axis);
+    auto inside = [&](const double* r) {
+      const int x = orient2dProjected(a, b, r, axis), y = orient2dProjected(b, c, r, axis),
+                z = orient2dProjected(c, a, r, axis);
+      return (x == 0 || x == o) && (y == 0 || y == o) && (z == 0 || z == o);
+    };
+    return inside(p) || inside(q) || segmentsIntersect2(p, q, a, b, axis) ||
+           segmentsIntersect2(p, q, b, c, axis) || segmentsIntersect2(p, q, c, a, axis);
+  }
+  // pq crosses (or touches) the plane in exactly one point; it lies in the
+  // closed triangle iff the line pq does not pass strictly outside an edge.
+  const int x = orient3d(p, q, a, b), y = orient3d(p, q, b, c), z = orient3d(p, q, c, a);
+  const bool pos = x > 0 || y > 0 || z > 0, neg = x < 0 || y < 0 || z < 0;
+  return !(pos && neg);
+}
+
+bool trianglesIntersect(const double* a, const double* b, const double* c, const double* d,
+                        const double* e, const double* f) {
+  {
+    const int sd = orient3d(a, b, c, d), se = orient3d(a, b, c, e), sf = orient3d(a, b, c, f);
+    if (sd != 0 && sd == se && se == sf) return false;
+    const int sa = orient3d(d, e, f, a), sb = orient3d(d, e, f, b), sc = orient3d(d, e, f, c);
+    if (sa != 0 && sa == sb && sb == sc) return false;
+  }
+  return segmentTriangleIntersect(d, e, a, b, c) || segmentTriangleIntersect(e, f, a, b, c) ||
+         segmentTriangleIntersect(f, d, a, b, c) || segmentTriangleIntersect(a, b, d, e, f) ||
+         segmentTriangleIntersect(b, c, d, e, f) || segmentTriangleIntersect(c, a, d, e, f);
+}
+
+bool facesIntersect(const double* xyz, const uint32_t* s, const uint32_t* t) {
+  CRUSTFILL_DEBUG_ASSERT(s[0] != s[1] && s[1] != s[2] && s[0] != s[2]);
+  CRUSTFILL_DEBUG_ASSERT(t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
+  int shared = 0, si[3], ti[3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (s[i] == t[j]) {
+        si[shared] = i;
+        ti[shared] = j;
+        ++shared;
+      }
+  auto P = [&](uint32_t v) { return xyz + 3 * size_t(v); };
+  if (shared == 0) return trianglesIntersect(P(s[0]), P(s[1]), P(s[2]), P(t[0]), P(t[1]), P(t[2]));
+  if (shared == 3) return true;
+  if (isCollinear(P(s[0]), P(s[1]), P(s[2])) || isCollinear(P(t[0]), P(t[1]), P(t[2])))
+    return false;
+  if (shared == 2) {
+    // Planes through a common edge meet only in its line, which each face
+    // meets only in the edge; so they overlap iff coplanar and on one side.
+    const double* a = P(s[si[0]]);
+    const double* b = P(s[si[1]]);
+    const double* c = P(s[3 - si[0] - si[1]]);
+    const double* d = P(t[3 - ti[0] - ti[1]]);
+    if (orient3d(a, b, c, d) != 0) return false;
+    const int axis = projectionAxis(a, b, c);
+    return orient2dProjected(a, b, c, axis) == orient2dProjected(a, b, d, axis);
+  }
+  // One shared vertex v: the common set is convex and contains v; it has
+  // another point iff the edge of one face opposite v meets the other face
+  // (walk from v through the common set: it leaves a face on that edge).
+  const int i = si[0], j = ti[0];
+  const double* s0 = P(s[i]);
+  const double* s1 = P(s[(i + 1) % 3]);
+  const double* s2 = P(s[(i + 2) % 3]);
+  const double* t1 = P(t[(j + 1) % 3]);
+  const double* t2 = P(t[(j + 2) % 3]);
+  return segmentTriangleIntersect(s1, s2, s0, t1, t2) ||
+         segmentTriangleIntersect(t1, t2, s0, s1, s2);
+}
+
+Box3 faceBox(const double* xyz, const uint32_t* f) {
+  Box3 b;
+  for (int k = 0; k < 3; ++k) {
+    const double x = xyz[3 * size_t(f[0]) + k], y = xyz[3 * size_t(f[1]) + k],
+                 z = xyz[3 * size_t(f[2]) + k];
+    b.lo[k] = std::min(x, std::min(y, z));
+    b.hi[k] = std::max(x, std::max(y, z));
+  }
+  return b;
+}
+
+// --- FaceGrid ---------------------------------------------------------------
+
+FaceGrid::CellRange FaceGrid::cellsOf(const Box3& b) const {
+  constexpr double kLimit = 1099511627776.0;  // 2^40 cells each way
+  CellRange r;
+  for (int k = 0; k < 3; ++k) {
+    const double lo = std::floor((b.lo[k] - origin_[k]) / cell_);
+    const double hi = std::floor((b.hi[k] - origin_[k]) / cell_);
+    r.lo[k] = int64_t(std::max(-kLimit, std::min(kLimit, lo)));
+    r.hi[k] = int64_t(std::max(-kLimit, std::min(kLimit, hi)));
+  }
+  return r;
+}
+
+size_t FaceGrid::numCells(const CellRange& r) const {
+  double n = 1;
+  for (int k = 0; k < 3; ++k) n *= double(r.hi[k] - r.lo[k] + 1);
+  return n > 1e18 ? size_t(-1) : size_t(n);
+}
+
+uint32_t FaceGrid::bucketOf(int64_t x, int64_t y, int64_t z) const {
+  const uint64_t h =
+      uint64_t(x) * 73856093ull ^ uint64_t(y) * 19349663ull ^ uint64_t(z) * 83492791ull;
+  return uint32_t((h ^ (h >> 29)) & mask_);
+}
+
+bool FaceGrid::markVisited(uint32_t id) {
+  if (stamp_[id] == query_) return false;
+  stamp_[id] = query_;
+  return true;
+}
+
+void FaceGrid::build(const double* xyz, const uint32_t* tri, size_t numFaces, double cellSize) {
+  std::vector<Box3> boxes(numFaces);
+  double extent = 0;
+  for (size_t k = 0; k < 3; ++k) origin_[k] = 0;
+  for (size_t f = 0; f < numFaces; ++f) {
+    boxes[f] = faceBox(xyz, tri + 3 * f);
+    extent += std::max(boxes[f].hi[0] - boxes[f].lo[0],
+                       std::max(boxes[f].hi[1] - boxes[f].lo[1], boxes[f].hi[2] - boxes[f].lo[2]));
+    for (int k = 0; k < 3; ++k)
+      origin_[k] = f == 0 ? boxes[f].lo[k] : std::min(origin_[k], boxes[f].lo[k]);
+  }
+  cell_ = cellSize > 0 ? cellSize : (numFaces ? 1.5 * extent / double(numFaces) : 1.0);
+  if (!(cell_ > 0) || !std::isfinite(cell_)) cell_ = 1.0;
+  size_t buckets = 1024;
+  while (buckets < 2 * numFaces && buckets < (size_t(1) << 31)) buckets *= 2;
+  mask_ = uint32_t(buckets - 1);
+  offset_.assign(buckets + 1, 0);
+  overflow_.clear();
+  big_.clear();
+  stamp_.assign(numFaces, 0);
+  query_ = 0;
+  std::vector<uint8_t> isBig(numFaces, 0);
+  for (size_t f = 0; f < numFaces; ++f) {
+    const uint32_t* t = tri + 3 * f;
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+      isBig[f] = 2;  // a repeated index: degenerate, never a candidate
+      continue;
+    }
+    const CellRange r = cellsOf(boxes[f]);
+    if (numCells(r) > kMaxCellsPerFace) {
+      isBig[f] = 1;
+      big_.push_back(uint32_t(f));
+      continue;
+    }
+    for (int64_t z = r.lo[2]; z <= r.hi[2]; ++z)
+      for (int64_t y = r.lo[1]; y <= r.hi[1]; ++y)
+        for (int64_t x = r.lo[0]; x <= r.hi[0]; ++x) ++offset_[bucketOf(x, y, z) + 1];
+  }
+  for (size_t b = 0; b < buckets; ++b) offset_[b + 1] += offset_[b];
+  items_.resize(offset_[buckets]);
+  std::vector<uint32_t> fill(offset_.begin(), offset_.end() - 1);
+  for (size_t f = 0; f < numFaces; ++f) {
+    if (isBig[f]) continue;
+    const CellRange r = cellsOf(boxes[f]);
+    for (int64_t z = r.lo[2]; z <= r.hi[2]; ++z)
+      for (int64_t y = r.lo[1]; y <= r.hi[1]; ++y)
+        for (int64_t x = r.lo[0]; x <= r.hi[0]; ++x)
+          items_[fill[bucketOf(x, y, z)]++] = uint32_t(f);
+  }
+}
+
+void FaceGrid::insert(const double* xyz, const uint32_t* tri, uint32_t id) {
+  if (stamp_.size() <= id) stamp_.resize(size_t(id) + 1, 0);
+  const CellRange r = cellsOf(faceBox(xyz, tri + 3 * size_t(id)));
+  if (numCells(r) > kMaxCellsPerFace) {
+    big_.push_back(id);
+    return;
+  }
+  if (overflow_.empty()) overflow_.resize(size_t(mask_) + 1);
+  for (int64_t z = r.lo[2]; z <= r.hi[2]; ++z)
+    for (int64_t y = r.lo[1]; y <= r.hi[1]; ++y)
+      for (int64_t x = r.lo[0]; x <= r.hi[0]; ++x) overflow_[bucketOf(x, y, z)].push_back(id);
+}
+
+void FaceGrid::removeLast(const double* xyz, const uint32_t* tri, uint32_t id) {
+  const CellRange r = cellsOf(faceBox(xyz, tri + 3 * size_t(id)));
+  if (numCells(r) > kMaxCellsPerFace) {
+    CRUSTFILL_DEBUG_ASSERT(!big_.empty() && big_.back() == id);
+    big_.pop_back();
+    return;
+  }
+  for (int64_t z = r.lo[2]; z <= r.hi[2]; ++z)
+    for (int64_t y = r.lo[1]; y <= r.hi[1]; ++y)
+      for (int64_t x = r.lo[0]; x <= r.hi[0]; ++x) {
+        std::vector<uint32_t>& list = overflow_[bucketOf(x, y, z)];
+        CRUSTFILL_DEBUG_ASSERT(!list.empty() && list.back() == id);
+        list.pop_back();
+      }
+}
+
+// --- public -------------------------------------------------------------------
+
+size_t countSelfIntersections(const double* xyz, size_t numVertices, const uint32_t* tri,
+                              size_t numTriangles, std::vector<uint32_t>* pairs) {
+  if (pairs) pairs->clear();
+  if (!xyz || !tri || numTriangles == 0) return 0;
+  // Faces that cannot be tested (bad index, repeated index, non-finite
+  // vertex) are left out; inspection reports them.
+  std::vector<uint8_t> usable(numTriangles, 1);
+  for (size_t f = 0; f < numTriangles; ++f) {
+    const uint32_t* t = tri + 3 * f;
+    bool ok = t[0] < numVertices && t[1] < numVertices && t[2] < numVertices && t[0] != t[1] &&
+              t[1] != t[2] && t[0] != t[2];
+    for (int i = 0; ok && i < 3; ++i)
+      for (int k = 0; k < 3; ++k) ok = ok && std::isfinite(xyz[3 * size_t(t[i]) + k]);
+    usable[f] = ok;
+  }
+  std::vector<uint32_t> kept;
+  std::vector<uint32_t> keptId;
+  for (size_t f = 0; f < numTriangles; ++f)
+    if (usable[f]) {
+      kept.insert(kept.end(), tri + 3 * f, tri + 3 * f + 3);
+      keptId.push_back(uint32_t(f));
+    }
+  FaceGrid grid;
+  grid.build(xyz, kept.data(), keptId.size());
+  size_t count = 0;
+  for (uint32_t i = 0; i < keptId.size(); ++i) {
+    const Box3 bi = faceBox(xyz, &kept[3 * size_t(i)]);
+    grid.query(bi, [&](uint32_t j) {
+      if (j <= i) return;
+      if (!boxesOverlap(bi, faceBox(xyz, &kept[3 * size_t(j)]))) return;
+      if (!facesIntersect(xyz, &kept[3 * size_t(i)], &kept[3 * size_t(j)])) return;
+      ++count;
+      if (pairs) {
+        pairs->push_back(keptId[i]);
+        pairs->push_back(keptId[j]);
+      }
+    });
+  }
+  return count;
+}
+
+}  // namespace crustfill

@@ -1,0 +1,295 @@
+// Refinement and fairing of a closed hole patch.
+//
+// Source: P. Liepa, "Filling holes in meshes", SGP 2003, sections 4 and 5.
+// Refinement: every hole vertex gets a scale sigma, the mean length of its
+// mesh edges; a patch face with centroid c is split at c when, for each of its
+// vertices v, sqrt(2) |c - v| exceeds both sigma(c) (the mean of its vertices')
+// and sigma(v); after each round of splits the interior patch edges are
+// relaxed by swaps until every one is locally Delaunay (opposite angles sum to
+// at most pi). Fairing: the new vertices move to minimise the discrete
+// bi-Laplacian (thin-plate) energy sum_i |L x_i|^2 over the new vertices and
+// the hole vertices, with the hole vertices and their mesh ring fixed, so the
+// patch meets the mesh with matching tangent planes (Eigen SimplicialLDLT on
+// the normal equations). L uses uniform or cotangent weights (clamped to be
+// positive, normalised per row).
+//
+//   split abe at its centroid c        relax ab (angles at c and d > pi)
+//          a                           a            a
+//         /|\    abc, bec, eac        /|\          / \    abc, bad
+//        / c \   replace abe         c | d   ->   c---d   become dbc, dca
+//       b-----e                        \|/          \ /    (flip to cd)
+//                                      b            b
+//
+// Nothing here may make the mesh worse: the refined, then the refined and
+// faired patch is checked face by face (no collinear face, no intersection
+// with the mesh or the rest of the patch); a failing version is dropped for
+// the previous one, down to the unrefined patch.
+//
+// Not supported: fairing without refinement moves nothing (the plain patch
+// has no interior vertex); holes that visit a vertex twice are refined but the
+// fairing treats them like any other.
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <array>
+#include <cmath>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "hole_fill.h"
+
+namespace crustfill {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+using Face = std::array<uint32_t, 3>;
+
+uint64_t directedKey(uint32_t a, uint32_t b) {
+  return uint64_t(a) << 32 | b;
+}
+uint64_t undirectedKey(uint32_t a, uint32_t b) {
+  return a < b ? directedKey(a, b) : directedKey(b, a);
+}
+
+double dist(const double* a, const double* b) {
+  const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
+  return std::sqrt(x * x + y * y + z * z);
+}
+
+// Angle at b of the triangle abc.
+double cornerAngle(const double* a, const double* b, const double* c) {
+  double u[3], v[3];
+  for (int k = 0; k < 3; ++k) {
+    u[k] = a[k] - b[k];
+    v[k] = c[k] - b[k];
+  }
+  return angleBetween(u, v);
+}
+
+class PatchRefiner {
+ public:
+  PatchRefiner(PatchMesh& mesh, std::vector<Face>& faces,
+               std::unordered_map<uint32_t, double>& sigma)
+      : m_(mesh), faces_(faces), sigma_(sigma) {}
+
+  void run(size_t maxNewVertices) {
+    for (int round = 0; round < 64; ++round) {
+      bool split = false;
+      const size_t numFaces = faces_.size();
+      for (size_t f = 0; f < numFaces && added_ < maxNewVertices; ++f) split |= splitIfLarge(f);
+      relaxAll();
+      if (!split) break;
+    }
+  }
+
+ private:
+  bool splitIfLarge(size_t f) {
+    const Face t = faces_[f];
+    double c[3];
+    for (int k = 0; k < 3; ++k)
+      c[k] = (m_.point(t[0])[k] + m_.point(t[1])[k] + m_.point(t[2])[k]) / 3.0;
+    const double sc = (sigma_[t[0]] + sigma_[t[1]] + sigma_[t[2]]) / 3.0;
+    for (int i = 0; i < 3; ++i) {
+      const double d = std::sqrt(2.0) * dist(c, m_.point(t[i]));
+      if (d <= sc || d <= sigma_[t[i]]) return false;
+    }
+    const uint32_t p = m_.addVertex(c);
+    sigma_[p] = sc;
+    ++added_;
+    faces_[f] = {t[0], t[1], p};
+    faces_.push_back({t[1], t[2], p});
+    faces_.push_back({t[2], t[0], p});
+    return true;
+  }
+
+  // Swap interior edges that are not locally Delaunay, until none is left
+  // (bounded: each pass is O(F), and the count of passes is capped).
+  void relaxAll() {
+    for (int pass = 0; pass < 32; ++pass) {
+      std::unordered_map<uint64_t, uint32_t> faceOfHalfedge;
+      for (uint32_t f = 0; f < faces_.size(); ++f)
+        for (int i = 0; i < 3; ++i)
+          faceOfHalfedge[directedKey(faces_[f][i], faces_[f][(i + 1) % 3])] = f;
+      std::unordered_set<uint64_t> edges;
+      for (const Face& t : faces_)
+        for (int i = 0; i < 3; ++i) edges.insert(undirectedKey(t[i], t[(i + 1) % 3]));
+      std::vector<uint8_t> touched(faces_.size(), 0);
+      bool swapped = false;
+      for (uint32_t f = 0; f < faces_.size(); ++f) {
+        for (int i = 0; i < 3 && !touched[f]; ++i) {
+          const uint32_t a = faces_[f][i], b = faces_[f][(i + 1) % 3], c = faces_[f][(i + 2) % 3];
+          auto it = faceOfHalfedge.find(directedKey(b, a));
+          if (it == faceOfHalfedge.end() || touched[it->second]) continue;
+          const uint32_t g = it->second;
+          uint32_t d = faces_[g][0] + faces_[g][1] + faces_[g][2] - a - b;
+          if (d == c) continue;
+          const double sum = cornerAngle(m_.point(a), m_.point(c), m_.point(b)) +
+                             cornerAngle(m_.point(a), m_.point(d), m_.point(b));
+          if (sum <= kPi + 1e-9) continue;
+          if (edges.count(undirectedKey(c, d)) || m_.edgeExists(c, d)) continue;
+          if (isCollinear(m_.point(d), m_.point(b), m_.point(c)) ||
+              isCollinear(m_.point(d), m_.point(c), m_.point(a)))
+            continue;
+          // Keep the orientation: both new faces must agree with the old pair.
+          double n1[3], n2[3], na[3], nb[3];
+          m_.triangleNormal(a, b, c, n1);
+          m_.triangleNormal(b, a, d, n2);
+          m_.triangleNormal(d, b, c, na);
+          m_.triangleNormal(d, c, a, nb);
+          const double s[3] = {n1[0] + n2[0], n1[1] + n2[1], n1[2] + n2[2]};
+          if (na[0] * s[0] + na[1] * s[1] + na[2] * s[2] <= 0 ||
+              nb[0] * s[0] + nb[1] * s[1] + nb[2] * s[2] <= 0)
+            continue;
+          faces_[f] = {d, b, c};
+          faces_[g] = {d, c, a};
+          touched[f] = touched[g] = 1;
+          edges.insert(undirectedKey(c, d));
+          swapped = true;
+        }
+      }
+      if (!swapped) break;
+    }
+  }
+
+  PatchMesh& m_;
+  std::vector<Face>& faces_;
+  std::unordered_map<uint32_t, double>& sigma_;
+  size_t added_ = 0;
+};
+
+// Moves the vertices >= firstNew. Returns false (moving nothing) when the
+// system cannot be solved.
+bool fairPatch(PatchMesh& m, const std::vector<Face>& patch, const HolePolygon& polygon,
+               uint32_t firstNew, FairWeights weights) {
+  if (m.numVertices() <= firstNew) return true;
+  // Local mesh: the patch and the input faces around the hole vertices.
+  std::vector<Face> local(patch);
+  const Halfedges& he = m.input();
+  std::unordered_set<uint32_t> ring;
+  for (uint32_t v : polygon.verts) {
+    if (v >= he.numVertices) continue;
+    for (uint32_t i = he.outOffset[v]; i < he.outOffset[v + 1]; ++i) {
+      const uint32_t f = faceOf(he.outgoing[i]);
+      if (ring.insert(f).second)
+        local.push_back({he.tri[3 * f], he.tri[3 * f + 1], he.tri[3 * f + 2]});
+    }
+  }
+  // Weighted adjacency.
+  std::unordered_map<uint64_t, double> w;
+  for (const Face& t : local)
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t a = t[i], b = t[(i + 1) % 3], c = t[(i + 2) % 3];
+      double wt = 1.0;
+      if (weights == FairWeights::Cotangent) {
+        const double ang = cornerAngle(m.point(a), m.point(c), m.point(b));
+        wt = 0.5 * std::cos(ang) / std::max(std::sin(ang), 1e-12);
+      }
+      w[directedKey(a, b)] += wt;
+      w[directedKey(b, a)] += wt;
+    }
+  // Neighbour lists with clamped, row-normalised weights (each undirected
+  // edge was counted from both of its faces, twice per direction).
+  std::unordered_map<uint32_t, std::vector<std::pair<uint32_t, double>>> nbr;
+  for (const auto& [key, wt] : w) {
+    const uint32_t a = uint32_t(key >> 32), b = uint32_t(key & 0xFFFFFFFFu);
+    const double v = weights == FairWeights::Uniform ? 1.0 : std::max(wt, 1e-3);
+    nbr[a].push_back({b, v});
+  }
+  std::vector<uint32_t> rows;
+  for (uint32_t v = firstNew; v < m.numVertices(); ++v) rows.push_back(v);
+  for (uint32_t v : polygon.verts) rows.push_back(v);
+  const int numUnknowns = int(m.numVertices() - firstNew);
+  std::vector<Eigen::Triplet<double>> trip;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(Eigen::Index(rows.size()), 3);
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const uint32_t i = rows[r];
+    const auto& list = nbr[i];
+    double total = 0;
+    for (const auto& [j, wt] : list) total += wt;
+    if (total <= 0) continue;
+    auto addTerm = [&](uint32_t v, double coef) {
+      if (v >= firstNew)
+        trip.emplace_back(int(r), int(v - firstNew), coef);
+      else
+        for (int k = 0; k < 3; ++k) rhs(Eigen::Index(r), k) -= coef * m.point(v)[k];
+    };
+    addTerm(i, -1.0);
+    for (const auto& [j, wt] : list) addTerm(j, wt / total);
+  }
+  Eigen::SparseMatrix<double> L(Eigen::Index(rows.size()), numUnknowns);
+  L.setFromTriplets(trip.begin(), trip.end());
+  const Eigen::SparseMatrix<double> A = L.transpose() * L;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+  if (solver.info() != Eigen::Success) return false;
+  const Eigen::MatrixXd x = solver.solve(L.transpose() * rhs);
+  if (solver.info() != Eigen::Success || !x.allFinite()) return false;
+  for (int u = 0; u < numUnknowns; ++u) {
+    const double p[3] = {x(u, 0), x(u, 1), x(u, 2)};
+    m.setVertex(firstNew + uint32_t(u), p);
+  }
+  return true;
+}
+
+// Adds the faces if each is non-degenerate and free; otherwise adds nothing.
+bool tryAdd(PatchMesh& m, const std::vector<Face>& faces) {
+  const size_t first = m.numFaces();
+  for (const Face& t : faces) {
+    if (isCollinear(m.point(t[0]), m.point(t[1]), m.point(t[2])) ||
+        !m.faceIsFree(t[0], t[1], t[2])) {
+      m.truncate(first, m.numVertices());
+      return false;
+    }
+    m.addFace(t[0], t[1], t[2]);
+  }
+  return true;
+}
+
+}  // namespace
+
+size_t refineAndFair(PatchMesh& mesh, const HolePolygon& polygon, size_t firstFace,
+                     const RefineFairParams& params) {
+  if (!params.refine && !params.fair) return 0;
+  std::vector<Face> original;
+  for (size_t f = firstFace; f < mesh.numFaces(); ++f)
+    original.push_back({mesh.face(f)[0], mesh.face(f)[1], mesh.face(f)[2]});
+  const uint32_t firstNew = uint32_t(mesh.numVertices());
+  // Scale of each hole vertex: mean length of its input edges.
+  std::unordered_map<uint32_t, double> sigma;
+  const Halfedges& he = mesh.input();
+  double loopMean = 0;
+  for (size_t i = 0; i < polygon.verts.size(); ++i)
+    loopMean += dist(mesh.point(polygon.verts[i]),
+                     mesh.point(polygon.verts[(i + 1) % polygon.verts.size()]));
+  loopMean /= double(polygon.verts.size());
+  for (uint32_t v : polygon.verts) {
+    double sum = 0;
+    int count = 0;
+    if (v < he.numVertices)
+      for (uint32_t i = he.outOffset[v]; i < he.outOffset[v + 1]; ++i) {
+        const uint32_t e = he.outgoing[i];
+        sum += dist(mesh.point(v), mesh.point(he.target(e)));
+        sum += dist(mesh.point(v), mesh.point(he.origin(prevHalfedge(e))));
+        count += 2;
+      }
+    sigma[v] = count ? sum / count : loopMean;
+  }
+  mesh.truncate(firstFace, firstNew);
+  std::vector<Face> faces = original;
+  if (params.refine) {
+    PatchRefiner refiner(mesh, faces, sigma);
+    refiner.run(64 * polygon.verts.size() + 256);
+  }
+  if (params.fair && mesh.numVertices() > firstNew) {
+    std::vector<double> refined(mesh.numVertices() * 3 - size_t(firstNew) * 3);
+    for (size_t i = 0; i < refined.size(); ++i) refined[i] = mesh.point(firstNew)[i];
+    if (fairPatch(mesh, faces, polygon, firstNew, params.weights) && tryAdd(mesh, faces))
+      return mesh.numVertices() - firstNew;
+    for (uint32_t v = firstNew; v < mesh.numVertices(); ++v)
+      mesh.setVertex(v, &refined[3 * size_t(v - firstNew)]);
+  }
+  if (mesh.numVertices() > firstNew && tryAdd(mesh, faces)) return mesh.numVertices() - firstNew;
+  mesh.truncate(firstFace, firstNew);
+  for (const Face& t : original) mesh.addFace(t[0], t[1], t[2]);
+  return 0;
+}
+
+}  // namespace crustfill
