@@ -12,7 +12,10 @@
 // earlier patches), so a hole is either closed, partially filled with correct
 // faces, or left exactly as it was. MinWeight falls back to Neighbours ear
 // cutting when the hole has more than minWeightMaxEdges edges, visits a vertex
-// twice, or its optimum fails a check. Refinement and fairing are applied to
+// twice, or its optimum fails a check. The ear rules fall back to MinWeight
+// when they leave a hole of at most minWeightMaxEdges edges partial (greedy
+// ears can leave a last quad that folds); the report names the strategy that
+// produced the patch. Refinement and fairing are applied to
 // closed holes only and are undone when they would intersect anything.
 //
 // Not supported: islands inside a hole are not bridged to it (the hole is
@@ -189,6 +192,23 @@ Result fillHoles(const double* xyz, size_t numVertices, const uint32_t* tri, siz
         p.rule = earRuleOf(used);
         p.angleLimit = options.holeAngleLimit;
         closed = earCut3d(mesh, polygon, p);
+        // Greedy ears can paint themselves into a corner (a last quad that
+        // folds); the global optimum may still exist. Keep the partial fill
+        // only if minweight cannot close the hole either.
+        if (!closed && options.strategy != FillStrategy::MinWeight &&
+            rep.edges <= options.minWeightMaxEdges) {
+          const size_t partialFaces = mesh.numFaces();
+          std::vector<uint32_t> partial(mesh.face(firstFace),
+                                        mesh.face(firstFace) + 3 * (partialFaces - firstFace));
+          mesh.truncate(firstFace, mesh.numVertices());
+          closed = minWeightFill(mesh, polygon, options.holeAngleLimit);
+          if (closed) {
+            used = FillStrategy::MinWeight;
+          } else {
+            for (size_t i = 0; i < partial.size(); i += 3)
+              mesh.addFace(partial[i], partial[i + 1], partial[i + 2]);
+          }
+        }
       }
       if (closed && (options.refine || options.fair)) refineAndFair(mesh, polygon, firstFace, rf);
       rep.strategy = used;
