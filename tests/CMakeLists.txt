@@ -31,5 +31,7 @@ crustfill_add_test(delaunay3d_test delaunay3d_test.cpp)
 # --- reconstruction ---
 
 # --- hole tracing and filling ---
+crustfill_add_test(intersect_test intersect_test.cpp)
+crustfill_add_test(hole_fill_test hole_fill_test.cpp)
 
 # --- command-line tool ---

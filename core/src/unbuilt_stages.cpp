@@ -11,10 +11,6 @@ Result notBuilt(const char* what) {
 }  // namespace
 
 // --- I/O, mesh structure, inspection ---
-size_t countSelfIntersections(const double*, size_t, const uint32_t*, size_t,
-                              std::vector<uint32_t>*) {
-  return 0;
-}
 
 // --- predicates and Delaunay ---
 
@@ -24,12 +20,5 @@ Result reconstruct(const double*, size_t, const ReconstructOptions&, Reconstruct
 }
 
 // --- hole tracing and filling ---
-Result traceHoles(const double*, size_t, const uint32_t*, size_t,
-                  std::vector<std::vector<uint32_t>>&) {
-  return notBuilt("hole tracing");
-}
-Result fillHoles(const double*, size_t, const uint32_t*, size_t, const FillOptions&, FillResult&) {
-  return notBuilt("hole filling");
-}
 
 }  // namespace crustfill
