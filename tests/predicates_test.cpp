@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 using namespace crustfill;
@@ -38,14 +39,22 @@ I128 orient3dInt(const double* a, const double* b, const double* c, const double
 }
 
 // det [[|q|^2, qx, qy, qz]] over q = p - e, p in (a, b, c, d): positive when e
-// is inside the sphere of a positively oriented abcd (|diff| < 2^22).
-I128 insphereInt(const double* a, const double* b, const double* c, const double* d,
-                 const double* e) {
+// is inside the sphere of a positively oriented abcd. With T = __int128 on
+// integer coordinates (|diff| < 2^22) it is exact; with T = double it is what
+// a non-robust code computes.
+template <typename T>
+T insphereDet(const double* a, const double* b, const double* c, const double* d, const double* e) {
   const double* p[4] = {a, b, c, d};
-  I128 m[4][4];
+  T m[4][4];
   for (int i = 0; i < 4; ++i) {
-    I128 q[3];
-    for (int k = 0; k < 3; ++k) q[k] = I128(int64_t(p[i][k]) - int64_t(e[k]));
+    T q[3];
+    for (int k = 0; k < 3; ++k) {
+      if constexpr (std::is_same_v<T, double>) {
+        q[k] = p[i][k] - e[k];
+      } else {
+        q[k] = T(int64_t(p[i][k]) - int64_t(e[k]));
+      }
+    }
     m[i][0] = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
     m[i][1] = q[0];
     m[i][2] = q[1];
@@ -60,26 +69,14 @@ I128 insphereInt(const double* a, const double* b, const double* c, const double
          m[3][0] * det3(0, 1, 2);
 }
 
-// Plain double evaluation of the same determinants: what a non-robust code
-// would compute.
+I128 insphereInt(const double* a, const double* b, const double* c, const double* d,
+                 const double* e) {
+  return insphereDet<I128>(a, b, c, d, e);
+}
+
 double insphereNaive(const double* a, const double* b, const double* c, const double* d,
                      const double* e) {
-  const double* p[4] = {a, b, c, d};
-  double m[4][4];
-  for (int i = 0; i < 4; ++i) {
-    double q[3] = {p[i][0] - e[0], p[i][1] - e[1], p[i][2] - e[2]};
-    m[i][0] = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
-    m[i][1] = q[0];
-    m[i][2] = q[1];
-    m[i][3] = q[2];
-  }
-  auto det3 = [&](int r0, int r1, int r2) {
-    return m[r0][1] * (m[r1][2] * m[r2][3] - m[r1][3] * m[r2][2]) -
-           m[r0][2] * (m[r1][1] * m[r2][3] - m[r1][3] * m[r2][1]) +
-           m[r0][3] * (m[r1][1] * m[r2][2] - m[r1][2] * m[r2][1]);
-  };
-  return m[0][0] * det3(1, 2, 3) - m[1][0] * det3(0, 2, 3) + m[2][0] * det3(0, 1, 3) -
-         m[3][0] * det3(0, 1, 2);
+  return insphereDet<double>(a, b, c, d, e);
 }
 
 using P3 = std::array<double, 3>;

@@ -298,51 +298,83 @@ Exp insphereExactShewchuk(Arena& ar, const double* a, const double* b, const dou
 using U128 = unsigned __int128;
 using I128 = __int128;
 
-// 384-bit two's complement integer.
-struct Wide {
-  uint64_t w[6];
+// N-limb two's complement integers (64-bit limbs, least significant first).
+template <int N>
+struct Int {
+  uint64_t w[N];
 };
+using Wide4 = Int<4>;  // the 3x3 minors of the 384-bit path (below 2^189)
+using Wide = Int<6>;   // its determinant (below 2^317)
+using Big = Int<12>;   // every quantity of the 768-bit path (below 2^632)
 
-Wide wideAdd(const Wide& a, const Wide& b) {
-  Wide r;
-  uint64_t carry = 0;
-  for (int i = 0; i < 6; ++i) {
-    U128 s = U128(a.w[i]) + b.w[i] + carry;
-    r.w[i] = uint64_t(s);
-    carry = uint64_t(s >> 64);
+template <int N>
+Int<N> intFrom(I128 v) {
+  Int<N> r;
+  r.w[0] = uint64_t(U128(v));
+  r.w[1] = uint64_t(U128(v) >> 64);
+  uint64_t ext = v < 0 ? ~uint64_t(0) : 0;
+  for (int i = 2; i < N; ++i) r.w[i] = ext;
+  return r;
+}
+
+// a + b, or a - b (a + ~b + 1).
+template <int N>
+Int<N> intAdd(const Int<N>& a, const Int<N>& b, bool subtract = false) {
+  Int<N> r;
+  uint64_t carry = subtract ? 1 : 0;
+  for (int i = 0; i < N; ++i) {
+    U128 t = U128(a.w[i]) + (subtract ? ~b.w[i] : b.w[i]) + carry;
+    r.w[i] = uint64_t(t);
+    carry = uint64_t(t >> 64);
   }
   return r;
 }
 
-Wide wideNeg(const Wide& a) {
-  Wide r;
-  uint64_t carry = 1;
-  for (int i = 0; i < 6; ++i) {
-    U128 s = U128(~a.w[i]) + carry;
-    r.w[i] = uint64_t(s);
-    carry = uint64_t(s >> 64);
+template <int N>
+Int<N> intNeg(const Int<N>& a) {
+  return intAdd(Int<N>{}, a, true);
+}
+
+template <int N>
+bool intNegative(const Int<N>& a) {
+  return (a.w[N - 1] >> 63) != 0;
+}
+
+template <int N>
+int usedLimbs(const Int<N>& a) {
+  int n = N;
+  while (n > 0 && a.w[n - 1] == 0) --n;
+  return n;
+}
+
+template <int N>
+int intSign(const Int<N>& a) {
+  if (intNegative(a)) return -1;
+  return usedLimbs(a) > 0 ? 1 : 0;
+}
+
+// a * b truncated to N limbs; exact while |a b| < 2^(64 N - 1).
+template <int N, int M>
+Int<N> intMul(const Int<M>& a, const Int<N>& b) {
+  bool neg = intNegative(a) != intNegative(b);
+  Int<M> x = intNegative(a) ? intNeg(a) : a;
+  Int<N> y = intNegative(b) ? intNeg(b) : b;
+  int nx = usedLimbs(x), ny = usedLimbs(y);
+  Int<N> r{};
+  for (int j = 0; j < ny; ++j) {
+    uint64_t carry = 0;
+    int i = 0;
+    for (; i < nx && i + j < N; ++i) {
+      U128 t = U128(x.w[i]) * y.w[j] + r.w[i + j] + carry;
+      r.w[i + j] = uint64_t(t);
+      carry = uint64_t(t >> 64);
+    }
+    if (i + j < N) r.w[i + j] = carry;
   }
-  return r;
+  return neg ? intNeg(r) : r;
 }
 
-bool wideNegative(const Wide& a) {
-  return (a.w[5] >> 63) != 0;
-}
-
-int wideSign(const Wide& a) {
-  if (wideNegative(a)) return -1;
-  for (uint64_t w : a.w) {
-    if (w != 0) return 1;
-  }
-  return 0;
-}
-
-// 256-bit two's complement: the 3x3 minors (below 2^189).
-struct Wide4 {
-  uint64_t w[4];
-};
-
-// z * m for |z| < 2^63, |m| < 2^127 (|z m| < 2^190).
+// z * m for |z| < 2^63, |m| < 2^127 (|z m| < 2^190), by two 64x64 products.
 Wide4 mulSmall(int64_t z, I128 m) {
   bool neg = (z < 0) != (m < 0);
   uint64_t uz = z < 0 ? uint64_t(0) - uint64_t(z) : uint64_t(z);
@@ -351,54 +383,25 @@ Wide4 mulSmall(int64_t z, I128 m) {
   U128 hi = U128(uz) * uint64_t(um >> 64);
   U128 mid = (lo >> 64) + uint64_t(hi);
   Wide4 r = {{uint64_t(lo), uint64_t(mid), uint64_t(hi >> 64) + uint64_t(mid >> 64), 0}};
-  if (neg) {
-    uint64_t carry = 1;
-    for (uint64_t& w : r.w) {
-      U128 t = U128(~w) + carry;
-      w = uint64_t(t);
-      carry = uint64_t(t >> 64);
-    }
-  }
-  return r;
+  return neg ? intNeg(r) : r;
 }
 
-Wide4 add4(const Wide4& a, const Wide4& b, bool subtract) {
-  Wide4 r;
-  uint64_t carry = subtract ? 1 : 0;
-  for (int i = 0; i < 4; ++i) {
-    uint64_t bw = subtract ? ~b.w[i] : b.w[i];
-    U128 t = U128(a.w[i]) + bw + carry;
-    r.w[i] = uint64_t(t);
-    carry = uint64_t(t >> 64);
-  }
-  return r;
-}
-
-// a * lift for |a| < 2^190, 0 <= lift < 2^127, as a 384-bit Wide.
+// a * lift for |a| < 2^190, 0 <= lift < 2^127: three limbs by two.
 Wide mulLift(const Wide4& a, U128 lift) {
-  bool neg = (a.w[3] >> 63) != 0;
-  uint64_t m[4];
-  uint64_t carry = neg ? 1 : 0;
-  for (int i = 0; i < 4; ++i) {
-    uint64_t w = neg ? ~a.w[i] : a.w[i];
-    U128 t = U128(w) + carry;
-    m[i] = uint64_t(t);
-    carry = uint64_t(t >> 64);
-  }
+  bool neg = intNegative(a);
+  Wide4 m = neg ? intNeg(a) : a;
   uint64_t b[2] = {uint64_t(lift), uint64_t(lift >> 64)};
-  uint64_t r[6] = {0, 0, 0, 0, 0, 0};
+  Wide r{};
   for (int j = 0; j < 2; ++j) {
     uint64_t c = 0;
     for (int i = 0; i < 3; ++i) {
-      U128 t = U128(m[i]) * b[j] + r[i + j] + c;
-      r[i + j] = uint64_t(t);
+      U128 t = U128(m.w[i]) * b[j] + r.w[i + j] + c;
+      r.w[i + j] = uint64_t(t);
       c = uint64_t(t >> 64);
     }
-    r[3 + j] = c;
+    r.w[3 + j] = c;
   }
-  Wide out;
-  for (int i = 0; i < 6; ++i) out.w[i] = r[i];
-  return neg ? wideNeg(out) : out;
+  return neg ? intNeg(r) : r;
 }
 
 // d = mant * 2^exp with odd mant (or d = 0). Exact.
@@ -464,13 +467,13 @@ bool insphereExactInteger(const double* a, const double* b, const double* c, con
        ac = minor2(0, 2), bd = minor2(1, 3);
   auto z = [&](int i, I128 m) { return mulSmall(int64_t(q[i][2]), m); };
   // The same expansion as Shewchuk's insphere (see insphereExactShewchuk).
-  Wide4 abc = add4(add4(z(0, bc), z(1, ac), true), z(2, ab), false);
-  Wide4 bcd = add4(add4(z(1, cd), z(2, bd), true), z(3, bc), false);
-  Wide4 cda = add4(add4(z(2, da), z(3, ac), false), z(0, cd), false);
-  Wide4 dab = add4(add4(z(3, ab), z(0, bd), false), z(1, da), false);
-  Wide det = wideAdd(wideAdd(mulLift(abc, U128(lift[3])), wideNeg(mulLift(dab, U128(lift[2])))),
-                     wideAdd(mulLift(cda, U128(lift[1])), wideNeg(mulLift(bcd, U128(lift[0])))));
-  sign = wideSign(det);
+  Wide4 abc = intAdd(intAdd(z(0, bc), z(1, ac), true), z(2, ab));
+  Wide4 bcd = intAdd(intAdd(z(1, cd), z(2, bd), true), z(3, bc));
+  Wide4 cda = intAdd(intAdd(z(2, da), z(3, ac)), z(0, cd));
+  Wide4 dab = intAdd(intAdd(z(3, ab), z(0, bd)), z(1, da));
+  Wide det = intAdd(intAdd(mulLift(abc, U128(lift[3])), mulLift(dab, U128(lift[2])), true),
+                    intAdd(mulLift(cda, U128(lift[1])), mulLift(bcd, U128(lift[0])), true));
+  sign = intSign(det);
   return true;
 }
 
@@ -479,75 +482,14 @@ bool insphereExactInteger(const double* a, const double* b, const double* c, con
 // coordinates become integers below 2^124 in units of their common lowest
 // bit, and every product is taken in 768-bit integers (the determinant is
 // below 2^632). Slower than the 384-bit path, much faster than expansions.
-struct Big {
-  static constexpr int kLimbs = 12;
-  uint64_t w[kLimbs];
-};
-
-Big bigFrom(I128 v) {
-  Big r;
-  r.w[0] = uint64_t(U128(v));
-  r.w[1] = uint64_t(U128(v) >> 64);
-  uint64_t ext = v < 0 ? ~uint64_t(0) : 0;
-  for (int i = 2; i < Big::kLimbs; ++i) r.w[i] = ext;
-  return r;
-}
-
-Big bigAdd(const Big& a, const Big& b) {
-  Big r;
-  uint64_t carry = 0;
-  for (int i = 0; i < Big::kLimbs; ++i) {
-    U128 t = U128(a.w[i]) + b.w[i] + carry;
-    r.w[i] = uint64_t(t);
-    carry = uint64_t(t >> 64);
-  }
-  return r;
-}
-
-Big bigNeg(const Big& a) {
-  Big r;
-  uint64_t carry = 1;
-  for (int i = 0; i < Big::kLimbs; ++i) {
-    U128 t = U128(~a.w[i]) + carry;
-    r.w[i] = uint64_t(t);
-    carry = uint64_t(t >> 64);
-  }
-  return r;
-}
-
-Big bigSub(const Big& a, const Big& b) { return bigAdd(a, bigNeg(b)); }
-
-bool bigNegative(const Big& a) { return (a.w[Big::kLimbs - 1] >> 63) != 0; }
-
-int usedLimbs(const Big& a) {
-  int n = Big::kLimbs;
-  while (n > 0 && a.w[n - 1] == 0) --n;
-  return n;
-}
-
-// Exact while |a b| < 2^767.
 Big bigMul(const Big& a, const Big& b) {
-  bool neg = bigNegative(a) != bigNegative(b);
-  Big x = bigNegative(a) ? bigNeg(a) : a;
-  Big y = bigNegative(b) ? bigNeg(b) : b;
-  int nx = usedLimbs(x), ny = usedLimbs(y);
-  Big r{};
-  for (int j = 0; j < ny; ++j) {
-    uint64_t carry = 0;
-    int i = 0;
-    for (; i < nx && i + j < Big::kLimbs; ++i) {
-      U128 t = U128(x.w[i]) * y.w[j] + r.w[i + j] + carry;
-      r.w[i + j] = uint64_t(t);
-      carry = uint64_t(t >> 64);
-    }
-    if (i + j < Big::kLimbs) r.w[i + j] = carry;
-  }
-  return neg ? bigNeg(r) : r;
+  return intMul(a, b);
 }
-
-int bigSign(const Big& a) {
-  if (bigNegative(a)) return -1;
-  return usedLimbs(a) > 0 ? 1 : 0;
+Big bigAdd(const Big& a, const Big& b) {
+  return intAdd(a, b);
+}
+Big bigSub(const Big& a, const Big& b) {
+  return intAdd(a, b, true);
 }
 
 bool insphereExactBig(const double* a, const double* b, const double* c, const double* d,
@@ -566,12 +508,12 @@ bool insphereExactBig(const double* a, const double* b, const double* c, const d
   for (int i = 0; i < 5; ++i) {
     for (int k = 0; k < 3; ++k) {
       if (mant[i][k] == 0) {
-        coord[i][k] = bigFrom(0);
+        coord[i][k] = intFrom<12>(0);
         continue;
       }
       int shift = exps[i][k] - minExp;
       if (shift > 71) return false;  // |mant| < 2^53: below 2^124
-      coord[i][k] = bigFrom(I128(mant[i][k]) << shift);
+      coord[i][k] = intFrom<12>(I128(mant[i][k]) << shift);
     }
   }
   Big q[4][3], lift[4];
@@ -583,8 +525,8 @@ bool insphereExactBig(const double* a, const double* b, const double* c, const d
   auto minor2 = [&](int i, int j) {
     return bigSub(bigMul(q[i][0], q[j][1]), bigMul(q[j][0], q[i][1]));
   };
-  Big ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0),
-      ac = minor2(0, 2), bd = minor2(1, 3);
+  Big ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0), ac = minor2(0, 2),
+      bd = minor2(1, 3);
   auto z = [&](int i, const Big& m) { return bigMul(q[i][2], m); };
   Big abc = bigAdd(bigSub(z(0, bc), z(1, ac)), z(2, ab));
   Big bcd = bigAdd(bigSub(z(1, cd), z(2, bd)), z(3, bc));
@@ -592,7 +534,7 @@ bool insphereExactBig(const double* a, const double* b, const double* c, const d
   Big dab = bigAdd(bigAdd(z(3, ab), z(0, bd)), z(1, da));
   Big det = bigAdd(bigSub(bigMul(lift[3], abc), bigMul(lift[2], dab)),
                    bigSub(bigMul(lift[1], cda), bigMul(lift[0], bcd)));
-  sign = bigSign(det);
+  sign = intSign(det);
   return true;
 }
 
