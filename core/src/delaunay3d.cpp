@@ -41,6 +41,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -66,7 +67,15 @@ using tet::tetOfRef;
 // 6.7 per point for uniform points, plus a margin.
 constexpr size_t kMaxPoints = 100000000;
 
-enum TetState : uint8_t { kUntested = 0, kInCavity = 1, kOutside = 2, kFree = 3 };
+// Inside the builder the top bit of a vertex entry is a flag, so the state of
+// a tetrahedron costs no memory and shares the cache line of its vertices:
+// bit 31 of vertex 0 = in the cavity, of vertex 1 = tested, not in conflict,
+// of vertex 2 = free slot. Vertex ids are below 2^31 - 1 (kMaxPoints) and the
+// infinite vertex is kBuilderInfinite until compaction.
+constexpr uint32_t kFlag = 0x80000000u;
+constexpr uint32_t kVertexMask = 0x7FFFFFFFu;
+constexpr uint32_t kBuilderInfinite = 0x7FFFFFFFu;
+enum FlagSlot : int { kInCavity = 0, kOutside = 1, kFree = 2 };
 
 std::string pointName(size_t i) {
   return "point " + std::to_string(i);
@@ -124,7 +133,6 @@ class Builder {
     size_t tets = numPoints * 7 + 64;
     verts_.reserve(4 * tets);
     nbrs_.reserve(4 * tets);
-    state_.reserve(tets);
   }
 
   // The first tetrahedron (a, b, c, d), orient3d > 0, and its four infinite
@@ -138,7 +146,7 @@ class Builder {
       inf[f] = newTet();
       uint32_t* w = &verts_[4 * inf[f]];
       for (int i = 0; i < 4; ++i) w[i] = verts_[4 * t0 + i];
-      w[f] = kInfiniteVertex;
+      w[f] = kBuilderInfinite;
       // Swapping two facet vertices flips the facet: outside is positive.
       std::swap(w[kFaceVertex[f][0]], w[kFaceVertex[f][1]]);
     }
@@ -165,34 +173,33 @@ class Builder {
     boundary_.clear();
     touched_.clear();
     cavity_.push_back(t0);
-    state_[t0] = kInCavity;
+    setFlag(t0, kInCavity);
     for (size_t i = 0; i < cavity_.size(); ++i) {
       uint32_t t = cavity_[i];
       for (int f = 0; f < 4; ++f) {
         uint32_t u = tetOfRef(nbrs_[faceRef(t, f)]);
-        uint8_t s = state_[u];
-        if (s == kInCavity) continue;
-        if (s == kUntested) {
+        if (hasFlag(u, kInCavity)) continue;
+        if (!hasFlag(u, kOutside)) {
           if (inConflict(u, p)) {
-            state_[u] = kInCavity;
+            setFlag(u, kInCavity);
             cavity_.push_back(u);
             continue;
           }
-          state_[u] = kOutside;
+          setFlag(u, kOutside);
           touched_.push_back(u);
         }
         BoundaryFace b;
         const uint32_t* v = &verts_[4 * t];
-        for (int i = 0; i < 4; ++i) b.v[i] = v[i];
+        for (int i = 0; i < 4; ++i) b.v[i] = v[i] & kVertexMask;
         b.v[f] = pi;
         b.f = uint8_t(f);
         b.outside = nbrs_[faceRef(t, f)];
         boundary_.push_back(b);
       }
     }
-    for (uint32_t u : touched_) state_[u] = kUntested;
+    for (uint32_t u : touched_) verts_[4 * size_t(u) + kOutside] &= kVertexMask;
     for (uint32_t t : cavity_) {
-      state_[t] = kFree;
+      setFlag(t, kFree);
       free_.push_back(t);
     }
     prepareEdgeTable(boundary_.size());
@@ -213,7 +220,7 @@ class Builder {
         }
         linkAcrossEdge(e[0], e[1], faceRef(n, k));
       }
-      if (lastFinite == kNoTet && tet::infinitePosition(v) < 0) lastFinite = n;
+      if (lastFinite == kNoTet && infiniteAt(n) < 0) lastFinite = n;
     }
     clearEdgeTable();
     last_ = lastFinite != kNoTet ? lastFinite : tetOfRef(boundary_.back().outside);
@@ -228,8 +235,8 @@ class Builder {
     size_t live = numSlots_;
     size_t hole = 0;
     for (;;) {
-      while (hole < live && state_[hole] != kFree) ++hole;
-      while (live > hole && state_[live - 1] == kFree) --live;
+      while (hole < live && !hasFlag(uint32_t(hole), kFree)) ++hole;
+      while (live > hole && hasFlag(uint32_t(live - 1), kFree)) --live;
       if (hole >= live) break;
       uint32_t from = uint32_t(live - 1), to = uint32_t(hole);
       for (int f = 0; f < 4; ++f) {
@@ -238,14 +245,16 @@ class Builder {
         nbrs_[faceRef(to, f)] = r;
         nbrs_[r] = faceRef(to, f);
       }
-      state_[to] = kUntested;
-      state_[from] = kFree;
+      setFlag(from, kFree);
       --live;
     }
     verts_.resize(4 * live);
     nbrs_.resize(4 * live);
     for (uint32_t& r : nbrs_) r = tetOfRef(r);
-    std::vector<uint8_t>().swap(state_);
+    for (uint32_t& v : verts_) {
+      CRUSTFILL_DEBUG_ASSERT((v & kFlag) == 0 || v == kBuilderInfinite);
+      if (v == kBuilderInfinite) v = kInfiniteVertex;
+    }
   }
 
  private:
@@ -259,23 +268,19 @@ class Builder {
     if (!free_.empty()) {
       uint32_t t = free_.back();
       free_.pop_back();
-      state_[t] = kUntested;
-      return t;
+      return t;  // the caller overwrites the vertices, clearing the flags
     }
-    if (numSlots_ == state_.size()) {
+    if (4 * numSlots_ == verts_.size()) {
       // Grow in chunks (no per-tet vector bookkeeping); reserve() made room.
       size_t grown = numSlots_ + std::max<size_t>(4096, numSlots_ / 8);
       // Stay within the reservation while it lasts: a reallocation would
       // hold two copies of the mesh at once.
-      size_t reserved = state_.capacity();
+      size_t reserved = verts_.capacity() / 4;
       if (numSlots_ < reserved) grown = std::min(grown, reserved);
       verts_.resize(4 * grown);
       nbrs_.resize(4 * grown, kNoTet);
-      state_.resize(grown, kFree);
     }
-    uint32_t t = uint32_t(numSlots_++);
-    state_[t] = kUntested;
-    return t;
+    return uint32_t(numSlots_++);
   }
 
   bool sameFace(uint32_t s, int fs, uint32_t u, int fu) const {
@@ -289,7 +294,21 @@ class Builder {
     return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
   }
 
-  const double* pt(uint32_t v) const { return tet::point(xyz_, v); }
+  const double* pt(uint32_t v) const { return tet::point(xyz_, v & kVertexMask); }
+
+  bool hasFlag(uint32_t t, FlagSlot slot) const {
+    return (verts_[4 * size_t(t) + slot] & kFlag) != 0;
+  }
+  void setFlag(uint32_t t, FlagSlot slot) { verts_[4 * size_t(t) + slot] |= kFlag; }
+
+  // Local position of the infinite vertex in t, or -1.
+  int infiniteAt(uint32_t t) const {
+    const uint32_t* v = &verts_[4 * size_t(t)];
+    for (int i = 0; i < 4; ++i) {
+      if ((v[i] & kVertexMask) == kBuilderInfinite) return i;
+    }
+    return -1;
+  }
 
   int orientFace(uint32_t t, int f, const double* p) const {
     const uint32_t* v = &verts_[4 * t];
@@ -303,7 +322,7 @@ class Builder {
   }
 
   bool inConflict(uint32_t t, const double* p) const {
-    int k = tet::infinitePosition(&verts_[4 * t]);
+    int k = infiniteAt(t);
     if (k < 0) return finiteInConflict(t, p);
     int o = orientFace(t, k, p);
     if (o != 0) return o > 0;
@@ -316,7 +335,7 @@ class Builder {
   uint32_t locate(const double* p) {
     uint32_t t = last_, prev = kNoTet;
     for (;;) {
-      int k = tet::infinitePosition(&verts_[4 * t]);
+      int k = infiniteAt(t);
       if (k >= 0) {
         if (orientFace(t, k, p) > 0) return t;
         prev = t;
@@ -384,7 +403,6 @@ class Builder {
   const double* xyz_;
   std::vector<uint32_t>& verts_;
   std::vector<uint32_t>& nbrs_;
-  std::vector<uint8_t> state_;
   std::vector<uint32_t> free_;
   std::vector<uint32_t> cavity_, touched_;
   std::vector<BoundaryFace> boundary_;
@@ -395,7 +413,7 @@ class Builder {
   uint32_t last_ = 0;
   uint64_t rng_ = 0x853c49e6748fea9bull;
   size_t maxCavity_ = 0;
-  size_t numSlots_ = 0;  // tetrahedra allocated; state_ may be longer (kFree)
+  size_t numSlots_ = 0;  // tetrahedra allocated; the arrays may be longer
 };
 
 Result fail(TetMesh& out, Status s, std::string msg) {
@@ -405,8 +423,8 @@ Result fail(TetMesh& out, Status s, std::string msg) {
 
 }  // namespace
 
-Result delaunay3d(const double* xyz, size_t numPoints, const DelaunayOptions& options, TetMesh& out,
-                  DelaunayStats* stats) {
+static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOptions& options,
+                          TetMesh& out, DelaunayStats* stats) {
   auto startTime = std::chrono::steady_clock::now();
   out = TetMesh();
   if (numPoints > 0 && xyz == nullptr) {
@@ -520,6 +538,18 @@ Result delaunay3d(const double* xyz, size_t numPoints, const DelaunayOptions& op
             .count();
   }
   return Result::success();
+}
+
+// std::vector reports allocation failure by throwing; nothing leaves the
+// core as an exception.
+Result delaunay3d(const double* xyz, size_t numPoints, const DelaunayOptions& options, TetMesh& out,
+                  DelaunayStats* stats) {
+  try {
+    return triangulate(xyz, numPoints, options, out, stats);
+  } catch (const std::bad_alloc&) {
+    return fail(out, Status::OutOfMemory,
+                "delaunay3d: out of memory for " + std::to_string(numPoints) + " points");
+  }
 }
 
 }  // namespace crustfill
