@@ -287,9 +287,8 @@ Exp insphereExactShewchuk(Arena& ar, const double* a, const double* b, const dou
 }
 
 // --- exact insphere on integers ---------------------------------------------
-// When the 12 differences to e are exact doubles (two-diff tails 0) whose
-// lowest set bits span a small enough range, they are integers times a common
-// power of two 2^k, and the determinant is 2^(5k) times an integer
+// When the 12 differences to e are integers times a common power of two 2^k
+// (see integerDifferences), the determinant is 2^(5k) times an integer
 // determinant of at most about 320 bits, computed here with 64-bit limbs.
 // This is an exact evaluation like the expansion one, only cheaper: it covers
 // lattices and points whose coordinates share a binade range (most surface
@@ -426,37 +425,74 @@ void oddMantissa(double d, int64_t& mant, int& exp) {
 
 // Sign of Shewchuk's insphere determinant, or false when the inputs do not
 // fit the integer path.
-bool insphereExactInteger(const double* a, const double* b, const double* c, const double* d,
-                          const double* e, int& sign) {
-  const double* p[4] = {a, b, c, d};
-  int64_t mant[4][3];
-  int exps[4][3];
+// The differences p_i - e as integers below 2^62 in units of a common power
+// of two, or false. First from the exact differences (their lowest bits may
+// span 9 binades), else from the 15 coordinates themselves (integers below
+// 2^61, their lowest bits within 8 binades; the differences then subtract
+// exactly in 64 bits): big tetrahedra whose vertices straddle the origin give
+// inexact differences but coordinates of similar binades.
+bool integerDifferences(const double* const p[4], const double* e, I128 q[4][3]) {
+  int64_t mant[5][3];
+  int exps[5][3];
   int minExp = 1 << 20;
-  for (int i = 0; i < 4; ++i) {
+  bool exactDiffs = true;
+  for (int i = 0; i < 4 && exactDiffs; ++i) {
     for (int k = 0; k < 3; ++k) {
       double x, y;
       twoDiff(p[i][k], e[k], x, y);
-      if (y != 0.0) return false;
+      if (y != 0.0) {
+        exactDiffs = false;
+        break;
+      }
       oddMantissa(x, mant[i][k], exps[i][k]);
       if (mant[i][k] != 0 && exps[i][k] < minExp) minExp = exps[i][k];
     }
   }
-  // Coordinates as integers below 2^62 in units of 2^minExp; then lifts are
-  // below 2^126, 2x2 minors below 2^125, 3x3 minors below 2^189 and the
-  // determinant below 2^317, within the 384 bits of Wide.
-  I128 q[4][3];
-  for (int i = 0; i < 4; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      int64_t m = mant[i][k];
-      if (m == 0) {
-        q[i][k] = 0;
-        continue;
+  if (exactDiffs) {
+    bool fits = true;
+    for (int i = 0; i < 4 && fits; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        int64_t m = mant[i][k];
+        int shift = exps[i][k] - minExp;
+        if (m != 0 && shift > 9) {  // |m| < 2^53, so |q| < 2^62
+          fits = false;
+          break;
+        }
+        q[i][k] = m == 0 ? 0 : I128(m) * (int64_t(1) << shift);
       }
-      int shift = exps[i][k] - minExp;
-      if (shift > 9) return false;  // |m| < 2^53, so |q| < 2^62
-      q[i][k] = I128(m) * (int64_t(1) << shift);
+    }
+    if (fits) return true;
+  }
+  minExp = 1 << 20;
+  for (int i = 0; i < 5; ++i) {
+    const double* pi = i < 4 ? p[i] : e;
+    for (int k = 0; k < 3; ++k) {
+      oddMantissa(pi[k], mant[i][k], exps[i][k]);
+      if (mant[i][k] != 0 && exps[i][k] < minExp) minExp = exps[i][k];
     }
   }
+  int64_t coord[5][3];
+  for (int i = 0; i < 5; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      int64_t m = mant[i][k];
+      int shift = exps[i][k] - minExp;
+      if (m != 0 && shift > 8) return false;  // |coord| < 2^61
+      coord[i][k] = m == 0 ? 0 : m * (int64_t(1) << shift);
+    }
+  }
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) q[i][k] = I128(coord[i][k] - coord[4][k]);
+  }
+  return true;
+}
+
+bool insphereExactInteger(const double* a, const double* b, const double* c, const double* d,
+                          const double* e, int& sign) {
+  const double* p[4] = {a, b, c, d};
+  // |q| < 2^62: lifts are below 2^126, 2x2 minors below 2^125, 3x3 minors
+  // below 2^189 and the determinant below 2^317, within the 384 bits of Wide.
+  I128 q[4][3];
+  if (!integerDifferences(p, e, q)) return false;
   I128 lift[4];
   for (int i = 0; i < 4; ++i) {
     lift[i] = q[i][0] * q[i][0] + q[i][1] * q[i][1] + q[i][2] * q[i][2];

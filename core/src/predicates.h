@@ -56,8 +56,8 @@ double orient3dFast(const double* a, const double* b, const double* c, const dou
 double orient3dAccurate(const double* a, const double* b, const double* c, const double* d);
 
 // The exact evaluations behind insphere, for tests: the expansion arithmetic
-// (always applicable), the 384-bit integer one (returns 2 when the
-// differences to e are not exact or span more than 9 binades) and the
+// (always applicable), the 384-bit integer one (returns 2 when neither the
+// differences to e nor the coordinates fit 62-bit integers) and the
 // 768-bit one (returns 2 when the coordinates span more than 71 binades).
 int insphereExactExpansion(const double* a, const double* b, const double* c, const double* d,
                            const double* e);
