@@ -549,7 +549,7 @@ bool insphereExactBig(const double* a, const double* b, const double* c, const d
       }
       int shift = exps[i][k] - minExp;
       if (shift > 71) return false;  // |mant| < 2^53: below 2^124
-      coord[i][k] = intFrom<12>(I128(mant[i][k]) << shift);
+      coord[i][k] = intFrom<12>(I128(mant[i][k]) * (I128(1) << shift));
     }
   }
   Big q[4][3], lift[4];

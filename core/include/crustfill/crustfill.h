@@ -249,8 +249,12 @@ Result validateTetMesh(const double* xyz, size_t numPoints, const TetMesh& tets,
 
 // Circumcentre of every tetrahedron (#T*3). For infinite tetrahedra the
 // entry is the unit outward normal of the hull facet (a direction), so the
-// Voronoi edge dual to a hull facet is a ray. Accurate to a few ulps of the
-// coordinates relative to the tetrahedron's size even for flat slivers.
+// Voronoi edge dual to a hull facet is a ray. Computed relative to the first
+// vertex with the determinant (6 x volume) evaluated exactly, then rounded:
+// finite for every positively oriented tetrahedron, flat slivers included.
+// Absolute error about 1e-16 * L^4 / |6V| (L the longest edge): a few ulps of
+// L for well-shaped tetrahedra, more for slivers, whose centres are far away
+// and ill-conditioned in their input anyway.
 void tetCircumcenters(const double* xyz, const TetMesh& tets,
                       std::vector<double>& centers);
 
