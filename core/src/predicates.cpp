@@ -19,11 +19,15 @@
 //   2. dynamic filter: the same evaluation compared with Shewchuk's stage-A
 //      bound on the permanent (sum of absolute values of the terms), which is
 //      tighter when the terms are unbalanced;
-//   3. exact: the determinant of the exact differences (each a two-component
-//      expansion) as a zero-eliminated expansion; its sign is the sign of the
-//      largest component. Zero elimination keeps expansions short for
-//      integer or otherwise "nice" inputs (lattices), where exact zeros are
-//      common.
+//   3. exact. For insphere, first in integer arithmetic: the differences
+//      to e (or the coordinates) as integers times a common power of two,
+//      the determinant in 384-bit (coordinates below 2^62) or 768-bit
+//      (below 2^124) two's complement limbs; this answers nearly every exact
+//      call on surface samples and lattices in a few hundred nanoseconds.
+//      Otherwise (and always for orient2d/orient3d): the determinant of the
+//      exact differences (each a two-component expansion) as a
+//      zero-eliminated expansion, whose sign is that of its largest
+//      component.
 // The static constants are Shewchuk's stage-A bounds times the number of
 // terms of the permanent (6 for orient3d, 24 for insphere), rounded up with a
 // margin (> 1e-3 relative) that covers the rounding of the bound itself.
