@@ -17,6 +17,11 @@ set(CRUSTFILL_SRCS
   src/inspect.cpp
 
   # --- predicates and Delaunay ---
+  src/predicates.cpp
+  src/spatial_sort.cpp
+  src/delaunay3d.cpp
+  src/validate_tets.cpp
+  src/circumcenter.cpp
 
   # --- reconstruction ---
 

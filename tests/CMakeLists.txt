@@ -25,6 +25,8 @@ if(TARGET crustfill_cli)
 endif()
 
 # --- predicates and Delaunay ---
+crustfill_add_test(predicates_test predicates_test.cpp)
+crustfill_add_test(delaunay3d_test delaunay3d_test.cpp)
 
 # --- reconstruction ---
 

@@ -284,3 +284,18 @@ TEST(Inspect, RejectsOutOfRangeIndices) {
   EXPECT_EQ(r.faces, 0u);
   EXPECT_FALSE(r.closed);
 }
+
+TEST(Inspect, ZeroAreaFacesAreDegenerateExactly) {
+  // (0,0,0), (1,2,3), (2,4,6) are collinear exactly; moving the last point by
+  // one ulp in z gives a sliver of positive area, which is not degenerate.
+  Mesh m;
+  m.xyz = {0, 0, 0, 1, 2, 3, 2, 4, 6, 2, 4, std::nextafter(6.0, 7.0), -3, -6, -9};
+  m.tri = {0, 1, 2, 0, 1, 3, 0, 1, 4};
+  SurfaceReport r = inspect(m);
+  EXPECT_EQ(r.degenerateFaces, 2u);  // faces 0 and 2: (-3, -6, -9) is on the line too
+  // Zero-area faces keep their place in the topology: three faces on edge (0,1).
+  EXPECT_EQ(r.nonManifoldEdges, 1u);
+  EXPECT_EQ(r.edges, 7u);
+  Result v = validate(m, SurfaceRequirements());
+  EXPECT_NE(v.message.find("2 degenerate faces"), std::string::npos) << v.message;
+}

@@ -141,7 +141,7 @@ Result writeMeshFile(const std::string& path, const Mesh& mesh,
 
 // Faces with a repeated vertex index count as degenerate and take no part in
 // the topology (edges, components, fans, boundary, Euler characteristic);
-// every other face does, duplicates included.
+// every other face does, zero-area faces and duplicates included.
 struct SurfaceReport {
   size_t vertices = 0;            // vertex records
   size_t usedVertices = 0;        // vertices referenced by a face
@@ -157,8 +157,8 @@ struct SurfaceReport {
   // Vertices whose faces form more than one fan (faces joined around the
   // vertex through shared edges, non-manifold edges included).
   size_t nonManifoldVertices = 0;
-  // Repeated index. TODO(predicates): also zero area (three distinct but
-  // collinear vertices, exact) once the exact predicates are built.
+  // Repeated index, or zero area: three distinct but collinear vertices
+  // (exact predicates).
   size_t degenerateFaces = 0;
   size_t duplicateFaces = 0;      // same vertex set as an earlier face
   bool edgeManifold = false;      // no edge with more than 2 faces
@@ -238,9 +238,15 @@ struct DelaunayStats {
   size_t duplicatesMerged = 0;
   size_t finiteTets = 0;
   size_t infiniteTets = 0;
-  // Predicate counters: how often each filter stage decided.
+  // Predicate counters: how often each filter stage decided. Calls =
+  // Static (bound from coordinate extents) + Dynamic (permanent bound) +
+  // Exact (expansion arithmetic); Symbolic counts insphere ties broken by the
+  // perturbation (each also counted as Exact).
   uint64_t orientCalls = 0, orientExact = 0;
   uint64_t insphereCalls = 0, insphereExact = 0, insphereSymbolic = 0;
+  uint64_t orientStatic = 0, orientDynamic = 0;
+  uint64_t insphereStatic = 0, insphereDynamic = 0;
+  size_t maxCavity = 0;  // largest number of tetrahedra removed by one insertion
   double ms = 0;
 };
 
