@@ -274,6 +274,12 @@ ProgressFn makeProgress(bool quiet) {
   };
 }
 
+std::string formatMs(double ms) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.1f ms", ms);
+  return buf;
+}
+
 void say(const Args& a, const std::string& line) {
   if (!a.quiet) std::fprintf(stderr, "crustfill: %s\n", line.c_str());
 }
@@ -454,7 +460,7 @@ int runDelaunay(const Args& a) {
   DelaunayStats ds;
   r = delaunay3d(cloud.xyz.data(), cloud.numVertices(), opt, tets, &ds);
   if (!r.ok()) return fail(r);
-  say(a, std::to_string(ds.finiteTets) + " finite tetrahedra in " + std::to_string(ds.ms) + " ms");
+  say(a, std::to_string(ds.finiteTets) + " finite tetrahedra in " + formatMs(ds.ms));
   Result valid;
   if (a.validate) {
     valid = validateTetMesh(cloud.xyz.data(), cloud.numVertices(), tets, true);
