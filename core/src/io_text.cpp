@@ -5,12 +5,24 @@
 // at most 2^53 and whose decimal exponent e has |e| <= 22 is exactly m * 10^e
 // or m / 10^-e, where both operands are exact doubles, so one IEEE operation
 // rounds it correctly. Everything else (long significands such as the 17
-// digits of "%.17g", large exponents) goes to strtod on a NUL-terminated copy
-// of the already validated token; glibc's and musl's strtod round correctly.
+// digits of "%.17g", large exponents) goes to std::from_chars where the
+// standard library has it for double, else to strtod on a NUL-terminated copy
+// of the already validated token; all of these round correctly.
 // strtod is only ever given tokens that match the grammar of io_text.h, so
 // the locale's decimal point cannot matter for programs that keep the "C"
 // locale (the CLI and the wasm module do).
 #include "io_text.h"
+
+#if __has_include(<version>)
+#include <version>  // __cpp_lib_to_chars
+#endif
+// libstdc++ 11+ has a correctly rounded floating-point from_chars (fast_float);
+// Emscripten 3.1.6's libc++ has none, and uses strtod alone.
+#if defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L
+#include <charconv>
+#include <system_error>
+#define CRUSTFILL_HAVE_DOUBLE_FROM_CHARS 1
+#endif
 
 #include <cerrno>
 #include <cstdio>
@@ -47,6 +59,16 @@ bool takeSign(const char*& p, const char* end) {
 }
 
 double slowParse(std::string_view token) {
+#ifdef CRUSTFILL_HAVE_DOUBLE_FROM_CHARS
+  // from_chars takes no '+' sign; the token's grammar is already checked.
+  const char* p = token.data();
+  const char* end = p + token.size();
+  const bool negative = takeSign(p, end);
+  double v;
+  const std::from_chars_result r = std::from_chars(p, end, v, std::chars_format::general);
+  if (r.ec == std::errc() && r.ptr == end) return negative ? -v : v;
+    // Out of range: strtod below gives the infinity or the subnormal.
+#endif
   char local[64];
   std::string heap;
   const char* text;

@@ -20,6 +20,9 @@
 #include "crustfill/crustfill.h"
 #include "io_formats.h"
 
+#if __has_include(<version>)
+#include <version>  // __cpp_lib_to_chars
+#endif
 #if defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L
 #include <charconv>
 #define CRUSTFILL_HAVE_DOUBLE_TO_CHARS 1
