@@ -141,6 +141,13 @@ TEST(Cli, InspectPrintsTheReportAsJson) {
   EXPECT_EQ(r.out.front(), '{');
   EXPECT_EQ(r.out.substr(r.out.size() - 2), "}\n");
 
+  // The file name is a JSON string: quotes, backslashes and tabs are escaped.
+  const std::string odd = path("we\"ird\\na\tme.off");
+  ASSERT_TRUE(writeMeshFile(odd, makeIcosphere(0), {}).ok());
+  r = cli("inspect '" + odd + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("we\\\"ird\\\\na\\tme.off\","), std::string::npos) << r.out;
+
   const Mesh sphere = makeIcosphere(1);
   Mesh holed = removeFaces(sphere, [](size_t f) { return f == 0; });
   std::swap(holed.tri[3], holed.tri[4]);  // and one flipped face
