@@ -531,6 +531,12 @@ TEST(IoRules, EmptyAndUnknown) {
   r = readMeshFile(::testing::TempDir() + "/does-not-exist.xyz", {}, m);
   EXPECT_EQ(r.status, Status::IoError);
   EXPECT_NE(r.message.find("does-not-exist.xyz: cannot open"), std::string::npos) << r.message;
+  const std::string dir = ::testing::TempDir() + "/crustfill_io_test_dir.ply";
+  ASSERT_EQ(std::system(("mkdir -p '" + dir + "'").c_str()), 0);
+  r = readMeshFile(dir, {}, m);
+  EXPECT_EQ(r.status, Status::IoError);
+  EXPECT_NE(r.message.find("crustfill_io_test_dir.ply: "), std::string::npos) << r.message;
+  std::remove(dir.c_str());
   EXPECT_EQ(formatFromPath("a/b.c/D.Pts"), FileFormat::Xyz);
   EXPECT_EQ(formatFromPath("a.d/noext"), FileFormat::Unknown);
   std::vector<uint8_t> out;

@@ -8,6 +8,8 @@
 //   3. faces dropped when the file is read as a point cloud.
 // Faces that are degenerate in the file itself are kept: inspection reports
 // them.
+#include <sys/stat.h>  // fstat (POSIX; Emscripten has it too)
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -346,10 +348,13 @@ Result readMeshFile(const std::string& path, const ReadOptions& options, Mesh& o
     // Room for the whole file plus one byte when its size is known (a regular
     // file), so one fread reads it and the next one sees the end; doubling
     // for whatever else (pipes, files that grow).
-    if (std::fseek(file, 0, SEEK_END) == 0) {
-      const long end = std::ftell(file);
-      if (end > 0) capacity = size_t(end) + 1;
-      std::rewind(file);
+    struct stat info;
+    if (fstat(fileno(file), &info) == 0) {
+      if (S_ISDIR(info.st_mode)) {
+        std::fclose(file);
+        return Result::failure(Status::IoError, path + ": is a directory, not a file");
+      }
+      if (S_ISREG(info.st_mode) && info.st_size > 0) capacity = size_t(info.st_size) + 1;
     }
     capacity = std::max<size_t>(capacity, 1 << 16);
     bytes.reset(new uint8_t[capacity]);
@@ -364,7 +369,8 @@ Result readMeshFile(const std::string& path, const ReadOptions& options, Mesh& o
       if (got == 0) break;
       size += got;
     }
-    if (std::ferror(file)) r = Result::failure(Status::IoError, path + ": read error");
+    if (std::ferror(file))
+      r = Result::failure(Status::IoError, path + ": read error: " + std::strerror(errno));
   } catch (const std::bad_alloc&) {
     r = Result::failure(Status::OutOfMemory, path + ": out of memory while reading the file");
   }
