@@ -47,7 +47,10 @@ const char* kHelp =
     "General options:\n"
     "  -o, --output FILE          output file (reconstruct, fill, convert)\n"
     "  --stats FILE               write run statistics as one JSON object (reconstruct, fill,\n"
-    "                             delaunay)\n"
+    "                             delaunay). reconstruct/fill: input, delaunay, reconstruct,\n"
+    "                             holes (with a per-hole list), output, total_ms; a stage that\n"
+    "                             did not run is null. delaunay: points, finite_tets, ms,\n"
+    "                             valid (null without --validate), predicate counters\n"
     "  --quiet                    no progress or summary on stderr\n"
     "  --validate                 delaunay: run the exact checks (exit 1 when they fail);\n"
     "                             reconstruct, fill: check that the output is a manifold,\n"
@@ -274,6 +277,12 @@ ProgressFn makeProgress(bool quiet) {
   };
 }
 
+std::string formatMs(double ms) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.1f ms", ms);
+  return buf;
+}
+
 void say(const Args& a, const std::string& line) {
   if (!a.quiet) std::fprintf(stderr, "crustfill: %s\n", line.c_str());
 }
@@ -454,7 +463,7 @@ int runDelaunay(const Args& a) {
   DelaunayStats ds;
   r = delaunay3d(cloud.xyz.data(), cloud.numVertices(), opt, tets, &ds);
   if (!r.ok()) return fail(r);
-  say(a, std::to_string(ds.finiteTets) + " finite tetrahedra in " + std::to_string(ds.ms) + " ms");
+  say(a, std::to_string(ds.finiteTets) + " finite tetrahedra in " + formatMs(ds.ms));
   Result valid;
   if (a.validate) {
     valid = validateTetMesh(cloud.xyz.data(), cloud.numVertices(), tets, true);

@@ -9,12 +9,13 @@
 // direction. For a consistently oriented manifold with c components and b
 // boundary loops, chi = V - E + F = 2c - 2g - b gives the genus g.
 //
-// Faces with a repeated vertex index are counted as degenerate and take no
-// part in the topology (edges, components, fans, boundary, Euler
-// characteristic); every other face, including duplicates, does.
-// Not supported yet: zero-area faces with three distinct but collinear
-// vertices are not counted as degenerate until the exact predicates land
-// (TODO(predicates): test with orient2dProjected on the three axes).
+// Degenerate faces: a repeated vertex index, or three distinct vertices that
+// are collinear (zero area), decided exactly: the three points are collinear
+// iff their projections on the three coordinate planes are, i.e. iff every
+// component of (b - a) x (c - a) is zero (orient2dProjected, predicates.cpp).
+// Faces with a repeated index take no part in the topology (edges,
+// components, fans, boundary, Euler characteristic); every other face does,
+// zero-area faces and duplicates included.
 #include <algorithm>
 #include <numeric>
 #include <string>
@@ -22,6 +23,7 @@
 
 #include "crustfill/crustfill.h"
 #include "halfedge.h"
+#include "predicates.h"
 
 namespace crustfill {
 namespace {
@@ -48,6 +50,11 @@ class UnionFind {
 
 bool hasRepeatedIndex(const uint32_t* t) {
   return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+}
+
+bool isCollinear(const double* a, const double* b, const double* c) {
+  return orient2dProjected(a, b, c, 0) == 0 && orient2dProjected(a, b, c, 1) == 0 &&
+         orient2dProjected(a, b, c, 2) == 0;
 }
 
 // The halfedge of face(h) that leaves v, for h an edge of that face with v as
@@ -149,6 +156,8 @@ Result inspectSurface(const double* xyz, size_t numVertices, const uint32_t* tri
       ++report.degenerateFaces;
       continue;
     }
+    if (isCollinear(xyz + 3 * size_t(t[0]), xyz + 3 * size_t(t[1]), xyz + 3 * size_t(t[2])))
+      ++report.degenerateFaces;
     proper.insert(proper.end(), t, t + 3);
   }
   report.usedVertices = size_t(std::count(used.begin(), used.end(), true));

@@ -141,7 +141,7 @@ Result writeMeshFile(const std::string& path, const Mesh& mesh,
 
 // Faces with a repeated vertex index count as degenerate and take no part in
 // the topology (edges, components, fans, boundary, Euler characteristic);
-// every other face does, duplicates included.
+// every other face does, zero-area faces and duplicates included.
 struct SurfaceReport {
   size_t vertices = 0;            // vertex records
   size_t usedVertices = 0;        // vertices referenced by a face
@@ -157,8 +157,8 @@ struct SurfaceReport {
   // Vertices whose faces form more than one fan (faces joined around the
   // vertex through shared edges, non-manifold edges included).
   size_t nonManifoldVertices = 0;
-  // Repeated index. TODO(predicates): also zero area (three distinct but
-  // collinear vertices, exact) once the exact predicates are built.
+  // Repeated index, or zero area: three distinct but collinear vertices
+  // (exact predicates).
   size_t degenerateFaces = 0;
   size_t duplicateFaces = 0;      // same vertex set as an earlier face
   bool edgeManifold = false;      // no edge with more than 2 faces
