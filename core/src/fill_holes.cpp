@@ -63,20 +63,31 @@ Result validateMesh(const double* xyz, size_t numVertices, const uint32_t* tri,
   return Result::success();
 }
 
-// Halfedges of the faces without a repeated index; faceId maps them back.
+// Halfedges of the faces without a repeated index; faceId maps them back
+// (empty when every face is kept: the input is used as it is, no copy).
 struct Prepared {
   std::vector<uint32_t> tri;
   std::vector<uint32_t> faceId;
   Halfedges he;
+  uint32_t outputFace(uint32_t f) const { return faceId.empty() ? f : faceId[f]; }
 };
 
 void prepare(const uint32_t* tri, size_t numTriangles, size_t numVertices, Prepared& out) {
   out.tri.clear();
   out.faceId.clear();
-  for (size_t f = 0; f < numTriangles; ++f) {
+  auto repeated = [&](size_t f) {
     const uint32_t* t = tri + 3 * f;
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
-    out.tri.insert(out.tri.end(), t, t + 3);
+    return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+  };
+  size_t numKept = 0;
+  for (size_t f = 0; f < numTriangles; ++f) numKept += !repeated(f);
+  if (numKept == numTriangles) {
+    buildHalfedges(tri, numTriangles, numVertices, out.he);
+    return;
+  }
+  for (size_t f = 0; f < numTriangles; ++f) {
+    if (repeated(f)) continue;
+    out.tri.insert(out.tri.end(), tri + 3 * f, tri + 3 * f + 3);
     out.faceId.push_back(uint32_t(f));
   }
   buildHalfedges(out.tri.data(), out.faceId.size(), numVertices, out.he);
@@ -143,8 +154,17 @@ Result fillHoles(const double* xyz, size_t numVertices, const uint32_t* tri, siz
   traceBoundaryLoops(xyz, prep.he, traced);
   res.found = traced.size();
   res.patchOf.assign(numTriangles, 0);
+  {
+    // A closed disc patch of a loop of n edges has n - 2 faces; reserve so
+    // the output arrays grow once (refinement may still add more).
+    size_t patchFaces = 0;
+    for (const TracedLoop& l : traced) patchFaces += l.verts.size();
+    res.mesh.tri.reserve(res.mesh.tri.size() + 3 * patchFaces);
+    res.patchOf.reserve(numTriangles + patchFaces);
+  }
 
   PatchMesh mesh(res.mesh.xyz, res.mesh.tri, prep.he, prep.faceId);
+  mesh.reserveFaces(res.patchOf.capacity() - numTriangles);
   RefineFairParams rf;
   rf.refine = options.refine;
   rf.fair = options.fair;
@@ -159,7 +179,7 @@ Result fillHoles(const double* xyz, size_t numVertices, const uint32_t* tri, siz
     rep.edges = uint32_t(loop.verts.size());
     HolePolygon polygon;
     polygon.verts = loop.verts;
-    for (uint32_t e : loop.halfedges) polygon.across.push_back(prep.faceId[faceOf(e)]);
+    for (uint32_t e : loop.halfedges) polygon.across.push_back(prep.outputFace(faceOf(e)));
     const bool isHole = rep.edges <= options.maxHoleEdges;
     const size_t firstFace = mesh.numFaces();
 

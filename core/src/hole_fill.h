@@ -36,7 +36,7 @@ void traceBoundaryLoops(const double* xyz, const Halfedges& he, std::vector<Trac
 class PatchMesh {
  public:
   // `inputHe` is built on the faces of `tri` without repeated indices;
-  // faceId maps its faces to faces of `tri`. xyz and tri are the output
+  // faceId maps its faces to faces of `tri` (empty: the identity). xyz and tri are the output
   // mesh, initially the input, and grow with the patches.
   PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const Halfedges& inputHe,
             const std::vector<uint32_t>& faceId);
@@ -46,7 +46,9 @@ class PatchMesh {
   size_t numVertices() const { return xyz_.size() / 3; }
   const uint32_t* face(size_t f) const { return tri_.data() + 3 * f; }
   const Halfedges& input() const { return he_; }
-  uint32_t outputFace(uint32_t inputFace) const { return faceId_[inputFace]; }
+  uint32_t outputFace(uint32_t inputFace) const {
+    return faceId_.empty() ? inputFace : faceId_[inputFace];
+  }
 
   // The undirected edge ab is used by an input face or by a patch face.
   bool edgeExists(uint32_t a, uint32_t b) const;
@@ -59,6 +61,8 @@ class PatchMesh {
   void faceNormal(size_t f, double* n) const;
   void triangleNormal(uint32_t a, uint32_t b, uint32_t c, double* n) const;
 
+  // Expect about this many patch faces in total (sizes the edge table).
+  void reserveFaces(size_t numPatchFaces) { patchEdges_.reserve(3 * numPatchFaces); }
   uint32_t addFace(uint32_t a, uint32_t b, uint32_t c);
   uint32_t addVertex(const double* p);
   void setVertex(uint32_t v, const double* p);

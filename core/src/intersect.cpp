@@ -202,54 +202,52 @@ bool FaceGrid::markVisited(uint32_t id) {
 }
 
 void FaceGrid::build(const double* xyz, const uint32_t* tri, size_t numFaces, double cellSize) {
-  std::vector<Box3> boxes(numFaces);
+  // Boxes are recomputed in each pass rather than stored: for large meshes
+  // the memory traffic costs more than the arithmetic.
+  auto usable = [&](size_t f) {
+    const uint32_t* t = tri + 3 * f;
+    return t[0] != t[1] && t[1] != t[2] && t[0] != t[2];  // else never a candidate
+  };
   double extent = 0;
-  for (size_t k = 0; k < 3; ++k) origin_[k] = 0;
+  size_t numUsable = 0;
+  for (int k = 0; k < 3; ++k) origin_[k] = 0;
   for (size_t f = 0; f < numFaces; ++f) {
-    boxes[f] = faceBox(xyz, tri + 3 * f);
-    extent += std::max(boxes[f].hi[0] - boxes[f].lo[0],
-                       std::max(boxes[f].hi[1] - boxes[f].lo[1], boxes[f].hi[2] - boxes[f].lo[2]));
+    if (!usable(f)) continue;
+    const Box3 b = faceBox(xyz, tri + 3 * f);
+    extent += std::max(b.hi[0] - b.lo[0], std::max(b.hi[1] - b.lo[1], b.hi[2] - b.lo[2]));
     for (int k = 0; k < 3; ++k)
-      origin_[k] = f == 0 ? boxes[f].lo[k] : std::min(origin_[k], boxes[f].lo[k]);
+      origin_[k] = numUsable == 0 ? b.lo[k] : std::min(origin_[k], b.lo[k]);
+    ++numUsable;
   }
-  cell_ = cellSize > 0 ? cellSize : (numFaces ? 1.5 * extent / double(numFaces) : 1.0);
+  // About two cells per face box and axis keeps the lists short while a
+  // face is listed in few cells.
+  cell_ = cellSize > 0 ? cellSize : (numUsable ? 2.0 * extent / double(numUsable) : 1.0);
   if (!(cell_ > 0) || !std::isfinite(cell_)) cell_ = 1.0;
   size_t buckets = 1024;
-  while (buckets < 2 * numFaces && buckets < (size_t(1) << 31)) buckets *= 2;
+  while (buckets < numUsable && buckets < (size_t(1) << 31)) buckets *= 2;
   mask_ = uint32_t(buckets - 1);
   offset_.assign(buckets + 1, 0);
-  overflow_.clear();
+  overflowHead_.clear();
+  overflowNodes_.clear();
   big_.clear();
   stamp_.assign(numFaces, 0);
   query_ = 0;
-  std::vector<uint8_t> isBig(numFaces, 0);
-  for (size_t f = 0; f < numFaces; ++f) {
-    const uint32_t* t = tri + 3 * f;
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
-      isBig[f] = 2;  // a repeated index: degenerate, never a candidate
-      continue;
-    }
-    const CellRange r = cellsOf(boxes[f]);
-    if (numCells(r) > kMaxCellsPerFace) {
-      isBig[f] = 1;
-      big_.push_back(uint32_t(f));
-      continue;
-    }
+  auto forCells = [&](size_t f, auto&& fn) {
+    const CellRange r = cellsOf(faceBox(xyz, tri + 3 * f));
+    if (numCells(r) > kMaxCellsPerFace) return false;
     for (int64_t z = r.lo[2]; z <= r.hi[2]; ++z)
       for (int64_t y = r.lo[1]; y <= r.hi[1]; ++y)
-        for (int64_t x = r.lo[0]; x <= r.hi[0]; ++x) ++offset_[bucketOf(x, y, z) + 1];
-  }
+        for (int64_t x = r.lo[0]; x <= r.hi[0]; ++x) fn(bucketOf(x, y, z));
+    return true;
+  };
+  for (size_t f = 0; f < numFaces; ++f)
+    if (usable(f) && !forCells(f, [&](uint32_t bkt) { ++offset_[bkt + 1]; }))
+      big_.push_back(uint32_t(f));
   for (size_t b = 0; b < buckets; ++b) offset_[b + 1] += offset_[b];
   items_.resize(offset_[buckets]);
   std::vector<uint32_t> fill(offset_.begin(), offset_.end() - 1);
-  for (size_t f = 0; f < numFaces; ++f) {
-    if (isBig[f]) continue;
-    const CellRange r = cellsOf(boxes[f]);
-    for (int64_t z = r.lo[2]; z <= r.hi[2]; ++z)
-      for (int64_t y = r.lo[1]; y <= r.hi[1]; ++y)
-        for (int64_t x = r.lo[0]; x <= r.hi[0]; ++x)
-          items_[fill[bucketOf(x, y, z)]++] = uint32_t(f);
-  }
+  for (size_t f = 0; f < numFaces; ++f)
+    if (usable(f)) forCells(f, [&](uint32_t bkt) { items_[fill[bkt]++] = uint32_t(f); });
 }
 
 void FaceGrid::insert(const double* xyz, const uint32_t* tri, uint32_t id) {
@@ -259,10 +257,14 @@ void FaceGrid::insert(const double* xyz, const uint32_t* tri, uint32_t id) {
     big_.push_back(id);
     return;
   }
-  if (overflow_.empty()) overflow_.resize(size_t(mask_) + 1);
+  if (overflowHead_.empty()) overflowHead_.assign(size_t(mask_) + 1, kEnd);
   for (int64_t z = r.lo[2]; z <= r.hi[2]; ++z)
     for (int64_t y = r.lo[1]; y <= r.hi[1]; ++y)
-      for (int64_t x = r.lo[0]; x <= r.hi[0]; ++x) overflow_[bucketOf(x, y, z)].push_back(id);
+      for (int64_t x = r.lo[0]; x <= r.hi[0]; ++x) {
+        const uint32_t bkt = bucketOf(x, y, z);
+        overflowNodes_.push_back({id, overflowHead_[bkt]});
+        overflowHead_[bkt] = uint32_t(overflowNodes_.size() - 1);
+      }
 }
 
 void FaceGrid::removeLast(const double* xyz, const uint32_t* tri, uint32_t id) {
@@ -272,12 +274,16 @@ void FaceGrid::removeLast(const double* xyz, const uint32_t* tri, uint32_t id) {
     big_.pop_back();
     return;
   }
-  for (int64_t z = r.lo[2]; z <= r.hi[2]; ++z)
-    for (int64_t y = r.lo[1]; y <= r.hi[1]; ++y)
-      for (int64_t x = r.lo[0]; x <= r.hi[0]; ++x) {
-        std::vector<uint32_t>& list = overflow_[bucketOf(x, y, z)];
-        CRUSTFILL_DEBUG_ASSERT(!list.empty() && list.back() == id);
-        list.pop_back();
+  // Its nodes are the newest ones, pushed in cell order: pop them in reverse.
+  for (int64_t z = r.hi[2]; z >= r.lo[2]; --z)
+    for (int64_t y = r.hi[1]; y >= r.lo[1]; --y)
+      for (int64_t x = r.hi[0]; x >= r.lo[0]; --x) {
+        const uint32_t bkt = bucketOf(x, y, z);
+        CRUSTFILL_DEBUG_ASSERT(!overflowNodes_.empty() &&
+                               overflowHead_[bkt] == overflowNodes_.size() - 1 &&
+                               overflowNodes_.back().id == id);
+        overflowHead_[bkt] = overflowNodes_.back().next;
+        overflowNodes_.pop_back();
       }
 }
 

@@ -76,15 +76,24 @@ class FaceGrid {
   size_t numCells(const CellRange& r) const;
   uint32_t bucketOf(int64_t x, int64_t y, int64_t z) const;
   bool markVisited(uint32_t id);
+  template <class Visit>
+  void visitOverflow(uint32_t bkt, Visit& visit);
 
   double origin_[3] = {0, 0, 0};
   double cell_ = 1;
   uint32_t mask_ = 0;
   std::vector<uint32_t> offset_;  // #buckets+1 (CSR of build-time faces)
   std::vector<uint32_t> items_;
-  std::vector<std::vector<uint32_t>> overflow_;  // #buckets, lazily sized
-  std::vector<uint32_t> big_;                    // faces spanning many cells
-  std::vector<uint32_t> stamp_;                  // per face id: last query
+  // Faces inserted after build(): per bucket a singly linked list through
+  // overflowNodes_ (newest first), so the newest face is removed in O(1).
+  struct OverflowNode {
+    uint32_t id, next;
+  };
+  static constexpr uint32_t kEnd = 0xFFFFFFFFu;
+  std::vector<uint32_t> overflowHead_;  // #buckets, lazily sized
+  std::vector<OverflowNode> overflowNodes_;
+  std::vector<uint32_t> big_;    // faces spanning many cells
+  std::vector<uint32_t> stamp_;  // per face id: last query
   uint32_t query_ = 0;
 };
 
@@ -102,9 +111,7 @@ void FaceGrid::query(const Box3& box, Visit&& visit) {
     for (uint32_t bkt = 0; bkt <= mask_; ++bkt) {
       for (uint32_t i = offset_[bkt]; i < offset_[bkt + 1]; ++i)
         if (markVisited(items_[i])) visit(items_[i]);
-      if (!overflow_.empty())
-        for (uint32_t id : overflow_[bkt])
-          if (markVisited(id)) visit(id);
+      visitOverflow(bkt, visit);
     }
     return;
   }
@@ -114,10 +121,15 @@ void FaceGrid::query(const Box3& box, Visit&& visit) {
         const uint32_t bkt = bucketOf(x, y, z);
         for (uint32_t i = offset_[bkt]; i < offset_[bkt + 1]; ++i)
           if (markVisited(items_[i])) visit(items_[i]);
-        if (!overflow_.empty())
-          for (uint32_t id : overflow_[bkt])
-            if (markVisited(id)) visit(id);
+        visitOverflow(bkt, visit);
       }
+}
+
+template <class Visit>
+void FaceGrid::visitOverflow(uint32_t bkt, Visit& visit) {
+  if (overflowHead_.empty()) return;
+  for (uint32_t n = overflowHead_[bkt]; n != kEnd; n = overflowNodes_[n].next)
+    if (markVisited(overflowNodes_[n].id)) visit(overflowNodes_[n].id);
 }
 
 }  // namespace crustfill
