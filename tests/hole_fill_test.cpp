@@ -536,3 +536,24 @@ TEST(FillHoles, NoneOnlyTracesAndClassifies) {
   EXPECT_EQ(r.holes[0].outcome, HoleOutcome::Skipped);
   EXPECT_EQ(r.mesh.tri, m.tri);
 }
+
+// Regression (elephant-with-holes left 18 loops partial): greedy ears can
+// leave a last quad whose both diagonals fold beyond the angle limit. The ear
+// rules then fall back to minweight, which closes the hole correctly.
+TEST(FillHoles, GreedyEarsFoldedLastQuadFallsBackToMinWeight) {
+  Mesh torus = makeTorus(48, 24);
+  jitterVertices(torus, 0.02, 15);
+  const double c[3] = {1.35, 0, 0};
+  const Mesh m = cutDisc(torus, c, 0.3);
+  FillOptions greedy;
+  greedy.minWeightMaxEdges = 0;  // no fallback: the greedy ears alone
+  FillResult stuck = fill(m, greedy);
+  ASSERT_EQ(stuck.found, 1u);
+  EXPECT_EQ(stuck.holes[0].outcome, HoleOutcome::Partial);  // the failure being fixed
+  expectInputKept(m, stuck);
+  EXPECT_EQ(selfIntersections(stuck.mesh), 0u);  // what was kept is correct
+  FillResult r = fill(m, FillOptions{});
+  EXPECT_EQ(r.holes[0].outcome, HoleOutcome::Filled);
+  EXPECT_EQ(r.holes[0].strategy, FillStrategy::MinWeight);
+  expectClosedManifold(r.mesh, 0);
+}

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <random>
 #include <utility>
 #include <vector>
 
@@ -143,6 +144,17 @@ inline void faceCentroid(const Mesh& m, size_t f, double* c) {
     c[k] = (m.xyz[3 * m.tri[3 * f] + k] + m.xyz[3 * m.tri[3 * f + 1] + k] +
             m.xyz[3 * m.tri[3 * f + 2] + k]) /
            3.0;
+}
+
+}  // namespace crustfill::testing
+
+namespace crustfill::testing {
+
+// Moves every vertex by up to `amplitude` per coordinate, reproducibly (raw
+// mt19937 output, which the standard fixes, mapped to [-1, 1]).
+inline void jitterVertices(Mesh& m, double amplitude, uint32_t seed) {
+  std::mt19937 rng(seed);
+  for (double& x : m.xyz) x += amplitude * (2.0 * (double(rng()) / 4294967295.0) - 1.0);
 }
 
 }  // namespace crustfill::testing

@@ -28,6 +28,7 @@
 
 #include "crustfill/crustfill.h"
 #include "hole_fill.h"
+#include "predicates.h"
 
 namespace crustfill {
 namespace {
@@ -54,6 +55,13 @@ Result validateMesh(const double* xyz, size_t numVertices, const uint32_t* tri,
     if (!std::isfinite(xyz[i]))
       return Result::failure(Status::NonFiniteInput,
                              "vertex " + std::to_string(i / 3) + " has a non-finite coordinate");
+  for (size_t i = 0; i < 3 * numVertices; ++i)
+    if (xyz[i] != 0 &&
+        !(std::fabs(xyz[i]) >= kMinCoordinate && std::fabs(xyz[i]) <= kMaxCoordinate))
+      return Result::failure(Status::InvalidArgument,
+                             "vertex " + std::to_string(i / 3) +
+                                 " has a coordinate outside the "
+                                 "exact range of the predicates (0 or magnitude in [1e-30, 1e30])");
   for (size_t i = 0; i < 3 * numTriangles; ++i)
     if (tri[i] >= numVertices)
       return Result::failure(Status::InvalidArgument,
