@@ -42,16 +42,9 @@ uint32_t chooseNext(const double* xyz, const Halfedges& he, uint32_t cur,
   const double* u = P(he.origin(cur));
   const double* v = P(he.target(cur));
   const double* w = P(he.tri[prevHalfedge(cur)]);
-  double e[3], f[3], n[3];
-  for (int k = 0; k < 3; ++k) {
-    e[k] = v[k] - u[k];
-    f[k] = w[k] - u[k];
-  }
-  n[0] = e[1] * f[2] - e[2] * f[1];
-  n[1] = e[2] * f[0] - e[0] * f[2];
-  n[2] = e[0] * f[1] - e[1] * f[0];
-  const double nl = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  const double el = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+  double n[3];
+  const double nl = crossAt(u, v, w, n);
+  const double el = distance(u, v);
   // A point off the edge in the direction of n_t: the plane (u, v, p) is the
   // paper's separating plane; its sides are decided by the exact orient3d.
   int holeSide = 0;
@@ -60,18 +53,7 @@ uint32_t chooseNext(const double* xyz, const Halfedges& he, uint32_t cur,
     for (int k = 0; k < 3; ++k) p[k] = u[k] + n[k] * (el / nl);
     holeSide = -orient3d(u, v, p, w);
   }
-  auto angleTo = [&](uint32_t c) {
-    const double* x = P(he.target(c));
-    double a[3], b[3];
-    for (int k = 0; k < 3; ++k) {
-      a[k] = u[k] - v[k];
-      b[k] = x[k] - v[k];
-    }
-    const double cx = a[1] * b[2] - a[2] * b[1], cy = a[2] * b[0] - a[0] * b[2],
-                 cz = a[0] * b[1] - a[1] * b[0];
-    return std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz),
-                      a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
-  };
+  auto angleTo = [&](uint32_t c) { return angleAt(u, v, P(he.target(c))); };
   uint32_t best = kNone;
   double bestAngle = 0;
   if (holeSide != 0)

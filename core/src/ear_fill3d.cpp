@@ -52,11 +52,6 @@ struct WorseEar {
   }
 };
 
-double distance(const double* a, const double* b) {
-  const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
-  return std::sqrt(x * x + y * y + z * z);
-}
-
 class EarCutter {
  public:
   EarCutter(PatchMesh& mesh, const HolePolygon& polygon, const EarCutParams& params)
@@ -109,12 +104,7 @@ class EarCutter {
     ear.node = k;
     ear.version = version_[k];
     const uint32_t p = prev_[k], q = next_[k];
-    double e1[3], e2[3];
-    for (int i = 0; i < 3; ++i) {
-      e1[i] = P(p)[i] - P(k)[i];
-      e2[i] = P(q)[i] - P(k)[i];
-    }
-    const double angle = angleBetween(e1, e2);
+    const double angle = angleAt(P(p), P(k), P(q));
     const double length = distance(P(p), P(k)) + distance(P(k), P(q)) + distance(P(q), P(p));
     switch (params_.rule) {
       case EarRule::Angle:
@@ -154,14 +144,9 @@ class EarCutter {
     m_.triangleNormal(a, b, c, n);
     if (!normalWithinLimit(n, across_[k]) || !normalWithinLimit(n, across_[p])) return false;
     if (count_ == 3 && !normalWithinLimit(n, across_[q])) return false;
-    if (params_.notchLimit < kPi) {
-      double e1[3], e2[3];
-      for (int i = 0; i < 3; ++i) {
-        e1[i] = m_.point(c)[i] - m_.point(b)[i];
-        e2[i] = m_.point(a)[i] - m_.point(b)[i];
-      }
-      if (angleBetween(e1, e2) > params_.notchLimit) return false;
-    }
+    if (params_.notchLimit < kPi &&
+        angleAt(m_.point(c), m_.point(b), m_.point(a)) > params_.notchLimit)
+      return false;
     if (count_ > 3 && m_.edgeExists(a, c)) return false;
     return m_.faceIsFree(a, b, c);
   }

@@ -79,8 +79,14 @@ class PatchMesh {
   FaceGrid grid_;
 };
 
-// Angle in [0, pi] between unit vectors (robust near 0 and pi).
+// Vector measures of the hole stages (values for scores and limits, never
+// sign decisions). angleBetween: angle in [0, pi] between two vectors
+// (robust near 0 and pi). angleAt: the angle at b of the triangle abc.
+// crossAt: n = (b - a) x (c - a); returns |n| (twice the area of abc).
 double angleBetween(const double* a, const double* b);
+double angleAt(const double* a, const double* b, const double* c);
+double crossAt(const double* a, const double* b, const double* c, double* n);
+double distance(const double* a, const double* b);
 
 // The polygon still open in a hole: verts[i] -> verts[i+1] (cyclic) runs with
 // the filled side on its left; across[i] is the face on that side.

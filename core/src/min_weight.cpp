@@ -95,14 +95,8 @@ bool minWeightFill(PatchMesh& mesh, const HolePolygon& polygon, double angleLimi
         cand.angle =
             std::max({left.angle, right.angle, angleBetween(nf, nl), angleBetween(nf, nr)});
         if (top) cand.angle = std::max(cand.angle, angleBetween(nf, nOuter));
-        double e[3], f[3];
-        for (int d = 0; d < 3; ++d) {
-          e[d] = b[d] - a[d];
-          f[d] = c[d] - a[d];
-        }
-        const double cx = e[1] * f[2] - e[2] * f[1], cy = e[2] * f[0] - e[0] * f[2],
-                     cz = e[0] * f[1] - e[1] * f[0];
-        cand.area = left.area + right.area + 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
+        double cr[3];
+        cand.area = left.area + right.area + 0.5 * crossAt(a, b, c, cr);
         if (cand < w) {
           w = cand;
           split[at(i, k)] = uint32_t(m);

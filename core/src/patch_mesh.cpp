@@ -19,6 +19,26 @@ double angleBetween(const double* a, const double* b) {
                     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
 }
 
+double angleAt(const double* a, const double* b, const double* c) {
+  const double u[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  const double v[3] = {c[0] - b[0], c[1] - b[1], c[2] - b[2]};
+  return angleBetween(u, v);
+}
+
+double crossAt(const double* a, const double* b, const double* c, double* n) {
+  const double e[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const double f[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  n[0] = e[1] * f[2] - e[2] * f[1];
+  n[1] = e[2] * f[0] - e[0] * f[2];
+  n[2] = e[0] * f[1] - e[1] * f[0];
+  return std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+double distance(const double* a, const double* b) {
+  const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
+  return std::sqrt(x * x + y * y + z * z);
+}
+
 PatchMesh::PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const Halfedges& inputHe,
                      const std::vector<uint32_t>& faceId)
     : xyz_(xyz), tri_(tri), he_(inputHe), faceId_(faceId) {
@@ -55,16 +75,7 @@ bool PatchMesh::faceIsFree(uint32_t a, uint32_t b, uint32_t c, size_t ignoreFrom
 }
 
 void PatchMesh::triangleNormal(uint32_t a, uint32_t b, uint32_t c, double* n) const {
-  const double *p = point(a), *q = point(b), *r = point(c);
-  double e[3], f[3];
-  for (int k = 0; k < 3; ++k) {
-    e[k] = q[k] - p[k];
-    f[k] = r[k] - p[k];
-  }
-  n[0] = e[1] * f[2] - e[2] * f[1];
-  n[1] = e[2] * f[0] - e[0] * f[2];
-  n[2] = e[0] * f[1] - e[1] * f[0];
-  const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  const double l = crossAt(point(a), point(b), point(c), n);
   for (int k = 0; k < 3; ++k) n[k] = l > 0 ? n[k] / l : 0.0;
 }
 

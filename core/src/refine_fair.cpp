@@ -50,21 +50,6 @@ uint64_t undirectedKey(uint32_t a, uint32_t b) {
   return a < b ? directedKey(a, b) : directedKey(b, a);
 }
 
-double dist(const double* a, const double* b) {
-  const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
-  return std::sqrt(x * x + y * y + z * z);
-}
-
-// Angle at b of the triangle abc.
-double cornerAngle(const double* a, const double* b, const double* c) {
-  double u[3], v[3];
-  for (int k = 0; k < 3; ++k) {
-    u[k] = a[k] - b[k];
-    v[k] = c[k] - b[k];
-  }
-  return angleBetween(u, v);
-}
-
 class PatchRefiner {
  public:
   PatchRefiner(PatchMesh& mesh, std::vector<Face>& faces,
@@ -89,7 +74,7 @@ class PatchRefiner {
       c[k] = (m_.point(t[0])[k] + m_.point(t[1])[k] + m_.point(t[2])[k]) / 3.0;
     const double sc = (sigma_[t[0]] + sigma_[t[1]] + sigma_[t[2]]) / 3.0;
     for (int i = 0; i < 3; ++i) {
-      const double d = std::sqrt(2.0) * dist(c, m_.point(t[i]));
+      const double d = std::sqrt(2.0) * distance(c, m_.point(t[i]));
       if (d <= sc || d <= sigma_[t[i]]) return false;
     }
     const uint32_t p = m_.addVertex(c);
@@ -122,8 +107,8 @@ class PatchRefiner {
           const uint32_t g = it->second;
           uint32_t d = faces_[g][0] + faces_[g][1] + faces_[g][2] - a - b;
           if (d == c) continue;
-          const double sum = cornerAngle(m_.point(a), m_.point(c), m_.point(b)) +
-                             cornerAngle(m_.point(a), m_.point(d), m_.point(b));
+          const double sum = angleAt(m_.point(a), m_.point(c), m_.point(b)) +
+                             angleAt(m_.point(a), m_.point(d), m_.point(b));
           if (sum <= kPi + 1e-9) continue;
           if (edges.count(undirectedKey(c, d)) || m_.edgeExists(c, d)) continue;
           if (isCollinear(m_.point(d), m_.point(b), m_.point(c)) ||
@@ -180,7 +165,7 @@ bool fairPatch(PatchMesh& m, const std::vector<Face>& patch, const HolePolygon& 
       const uint32_t a = t[i], b = t[(i + 1) % 3], c = t[(i + 2) % 3];
       double wt = 1.0;
       if (weights == FairWeights::Cotangent) {
-        const double ang = cornerAngle(m.point(a), m.point(c), m.point(b));
+        const double ang = angleAt(m.point(a), m.point(c), m.point(b));
         wt = 0.5 * std::cos(ang) / std::max(std::sin(ang), 1e-12);
       }
       w[directedKey(a, b)] += wt;
@@ -257,8 +242,8 @@ size_t refineAndFair(PatchMesh& mesh, const HolePolygon& polygon, size_t firstFa
   const Halfedges& he = mesh.input();
   double loopMean = 0;
   for (size_t i = 0; i < polygon.verts.size(); ++i)
-    loopMean += dist(mesh.point(polygon.verts[i]),
-                     mesh.point(polygon.verts[(i + 1) % polygon.verts.size()]));
+    loopMean += distance(mesh.point(polygon.verts[i]),
+                         mesh.point(polygon.verts[(i + 1) % polygon.verts.size()]));
   loopMean /= double(polygon.verts.size());
   for (uint32_t v : polygon.verts) {
     double sum = 0;
@@ -266,8 +251,8 @@ size_t refineAndFair(PatchMesh& mesh, const HolePolygon& polygon, size_t firstFa
     if (v < he.numVertices)
       for (uint32_t i = he.outOffset[v]; i < he.outOffset[v + 1]; ++i) {
         const uint32_t e = he.outgoing[i];
-        sum += dist(mesh.point(v), mesh.point(he.target(e)));
-        sum += dist(mesh.point(v), mesh.point(he.origin(prevHalfedge(e))));
+        sum += distance(mesh.point(v), mesh.point(he.target(e)));
+        sum += distance(mesh.point(v), mesh.point(he.origin(prevHalfedge(e))));
         count += 2;
       }
     sigma[v] = count ? sum / count : loopMean;
