@@ -202,7 +202,7 @@ Score score(const std::string& method, const Mesh& truth, size_t baseIntersectio
 }
 
 void printRow(const std::string& name, const Score& s) {
-  std::printf("| %s | %s | %zu / %zu | %lld | %zu | %zu | %.5f | %.1f |\n", name.c_str(),
+  std::printf("| %s | %s | %zu / %zu | %lld | %zu | %zu | %.2e | %.1f |\n", name.c_str(),
               s.method.c_str(), s.closed, s.loops, s.newIntersections, s.nonManifoldEdges,
               s.boundaryEdges, s.distance, s.ms);
 }

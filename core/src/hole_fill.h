@@ -76,7 +76,14 @@ class PatchMesh {
   const Halfedges& he_;
   const std::vector<uint32_t>& faceId_;
   std::unordered_map<uint64_t, uint32_t> patchEdges_;
-  FaceGrid grid_;
+  // Two grid levels: a query box spanning many fine cells (a large ear among
+  // small faces) would probe them all, so it goes to the coarse level.
+  static constexpr size_t kMaxFineCells = 256;
+  static constexpr double kCoarseFactor = 8;
+  // The coarse level is built on first use only.
+  FaceGrid grid_, coarse_;
+  bool coarseBuilt_ = false;
+  size_t numInputFaces_ = 0;
 };
 
 // Vector measures of the hole stages (values for scores and limits, never

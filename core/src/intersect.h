@@ -63,6 +63,9 @@ class FaceGrid {
   void insert(const double* xyz, const uint32_t* tri, uint32_t id);
   // Removes the most recently inserted face, which must be `id`.
   void removeLast(const double* xyz, const uint32_t* tri, uint32_t id);
+  double cellSize() const { return cell_; }
+  // How many grid cells the box spans (saturating).
+  size_t cellsSpanned(const Box3& box) const { return numCells(cellsOf(box)); }
   // Calls visit(id) once for every face whose cells meet the box (a superset
   // of the faces whose boxes overlap it).
   template <class Visit>

@@ -42,7 +42,8 @@ double distance(const double* a, const double* b) {
 PatchMesh::PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const Halfedges& inputHe,
                      const std::vector<uint32_t>& faceId)
     : xyz_(xyz), tri_(tri), he_(inputHe), faceId_(faceId) {
-  grid_.build(xyz_.data(), tri_.data(), tri_.size() / 3);
+  numInputFaces_ = tri_.size() / 3;
+  grid_.build(xyz_.data(), tri_.data(), numInputFaces_);
 }
 
 bool PatchMesh::edgeExists(uint32_t a, uint32_t b) const {
@@ -65,7 +66,16 @@ bool PatchMesh::faceIsFree(uint32_t a, uint32_t b, uint32_t c, size_t ignoreFrom
   const double* xyz = xyz_.data();
   const Box3 box = faceBox(xyz, f);
   bool free = true;
-  grid_.query(box, [&](uint32_t g) {
+  const bool coarse = grid_.cellsSpanned(box) > kMaxFineCells;
+  if (coarse && !coarseBuilt_) {
+    // Same content as the fine level: input faces in CSR, patches inserted.
+    coarse_.build(xyz, tri_.data(), numInputFaces_, kCoarseFactor * grid_.cellSize());
+    for (size_t g = numInputFaces_; g < numFaces(); ++g)
+      coarse_.insert(xyz, tri_.data(), uint32_t(g));
+    coarseBuilt_ = true;
+  }
+  FaceGrid& grid = coarse ? coarse_ : grid_;
+  grid.query(box, [&](uint32_t g) {
     if (!free || g >= ignoreFrom) return;
     const uint32_t* t = tri_.data() + 3 * size_t(g);
     if (!boxesOverlap(box, faceBox(xyz, t))) return;
@@ -91,6 +101,7 @@ uint32_t PatchMesh::addFace(uint32_t a, uint32_t b, uint32_t c) {
   ++patchEdges_[edgeKey(b, c)];
   ++patchEdges_[edgeKey(c, a)];
   grid_.insert(xyz_.data(), tri_.data(), id);
+  if (coarseBuilt_) coarse_.insert(xyz_.data(), tri_.data(), id);
   return id;
 }
 
@@ -109,6 +120,7 @@ void PatchMesh::truncate(size_t numFacesKept, size_t numVerticesKept) {
   while (numFaces() > numFacesKept) {
     const uint32_t id = uint32_t(numFaces() - 1);
     grid_.removeLast(xyz_.data(), tri_.data(), id);
+    if (coarseBuilt_) coarse_.removeLast(xyz_.data(), tri_.data(), id);
     const uint32_t* t = face(id);
     for (int i = 0; i < 3; ++i) {
       auto it = patchEdges_.find(edgeKey(t[i], t[(i + 1) % 3]));
