@@ -327,7 +327,8 @@ struct FillOptions {
   bool refine = false;
   bool fair = false;
   FairWeights fairWeights = FairWeights::Cotangent;
-  // MinWeight above this many edges falls back to ear cutting.
+  // MinWeight above this many edges falls back to ear cutting (it is
+  // O(n^3)); ear rules fall back to MinWeight up to this many edges.
   uint32_t minWeightMaxEdges = 200;
   ProgressFn progress;
 };
@@ -353,14 +354,27 @@ struct FillResult {
 };
 
 // Trace the boundary loops of a triangle mesh (paper 3.1). Every boundary
-// edge ends up in exactly one loop, loops ordered along the boundary
-// halfedges (so the hole is on their left seen from outside).
+// edge ends up in exactly one loop; a loop runs along the border halfedges,
+// so the mesh is on its left and the hole on its right seen from outside
+// (docs/data-structures.md). Where several boundary edges meet at a vertex,
+// the paper's halfspace rule keeps each loop as small as possible. Faces with
+// a repeated index are ignored. O(F log F). InvalidArgument for a null array
+// or an index out of range, NonFiniteInput for NaN/inf coordinates.
 Result traceHoles(const double* xyz, size_t numVertices, const uint32_t* tri,
                   size_t numTriangles,
                   std::vector<std::vector<uint32_t>>& loops);
 
-// Trace, classify and fill (paper 3.2, Fig. 3.3). Atomic per hole: a hole
-// that cannot be filled correctly leaves the mesh as it was around it.
+// Trace, classify and fill (paper 3.2, Fig. 3.3). Every face added passes
+// exact checks against the mesh built so far: no new non-manifold edge, no
+// intersection, normals within the angle limit; so a hole ends Filled,
+// Partial (only correct faces kept) or Failed with the mesh exactly as it
+// was. The input is a bit-identical prefix of out.mesh. Strategies fall back
+// (reported in HoleReport::strategy): MinWeight -> Neighbours above
+// minWeightMaxEdges or when its optimum fails a check; the ear rules ->
+// MinWeight when they leave a hole of at most minWeightMaxEdges partial.
+// Methods and limits: docs/hole-filling.md. Errors as traceHoles, plus
+// InvalidArgument for bad angle limits and Cancelled by the progress
+// callback (stage "fill", called once per loop and at the end).
 Result fillHoles(const double* xyz, size_t numVertices, const uint32_t* tri,
                  size_t numTriangles, const FillOptions& options,
                  FillResult& out);
