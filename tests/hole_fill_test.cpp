@@ -557,3 +557,34 @@ TEST(FillHoles, GreedyEarsFoldedLastQuadFallsBackToMinWeight) {
   EXPECT_EQ(r.holes[0].strategy, FillStrategy::MinWeight);
   expectClosedManifold(r.mesh, 0);
 }
+
+// One face flipped next to a hole: its border halfedges no longer chain head
+// to tail. Tracing still puts every border edge in one chain, and filling
+// adds nothing that breaks the mesh further.
+TEST(FillHoles, InconsistentOrientationNextToHoleIsSafe) {
+  const Mesh sphere = makeIcosphere(3);
+  const double c[3] = {0, 0, 1};
+  Mesh m = cutDisc(sphere, c, 0.25);
+  // Flip a face that has a border edge.
+  Halfedges he;
+  buildHalfedges(m.tri.data(), m.numTriangles(), m.numVertices(), he);
+  size_t flip = 0;
+  while (flip < m.numTriangles() && !he.isBorder(uint32_t(3 * flip)) &&
+         !he.isBorder(uint32_t(3 * flip + 1)) && !he.isBorder(uint32_t(3 * flip + 2)))
+    ++flip;
+  ASSERT_LT(flip, m.numTriangles());
+  std::swap(m.tri[3 * flip + 1], m.tri[3 * flip + 2]);
+  std::vector<std::vector<uint32_t>> loops;
+  ASSERT_TRUE(
+      traceHoles(m.xyz.data(), m.numVertices(), m.tri.data(), m.numTriangles(), loops).ok());
+  size_t traced = 0;
+  for (const auto& l : loops) traced += l.size();
+  size_t border = 0;
+  buildHalfedges(m.tri.data(), m.numTriangles(), m.numVertices(), he);
+  for (uint32_t e = 0; e < he.twin.size(); ++e) border += he.isBorder(e);
+  EXPECT_EQ(traced, border);
+  FillResult r = fill(m, FillOptions{});
+  expectInputKept(m, r);
+  EXPECT_EQ(topologyOf(r.mesh).nonManifoldEdges, 0u);
+  EXPECT_EQ(selfIntersections(r.mesh), 0u);
+}

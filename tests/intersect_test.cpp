@@ -194,3 +194,24 @@ TEST(FaceGrid, InsertAndRemoveRestoreQueries) {
   grid.removeLast(m.xyz.data(), m.tri.data(), uint32_t(m.numTriangles() - 1));
   EXPECT_EQ(countNear(box), before);
 }
+
+// A query box much larger than the cells (a coarse grid, or the "visit every
+// bucket" path) must find exactly the faces a brute-force scan finds.
+TEST(FaceGrid, LargeQueriesMatchBruteForce) {
+  Mesh m = makeTorus(64, 32);
+  for (double cell : {0.0, 0.5, 0.01}) {
+    FaceGrid grid;
+    grid.build(m.xyz.data(), m.tri.data(), m.numTriangles(), cell);
+    for (double half : {0.05, 0.4, 3.0}) {
+      Box3 box;
+      for (int k = 0; k < 3; ++k) box.lo[k] = 0.3 - half, box.hi[k] = 0.3 + half;
+      size_t found = 0, brute = 0;
+      grid.query(box, [&](uint32_t f) {
+        found += boxesOverlap(box, faceBox(m.xyz.data(), &m.tri[3 * size_t(f)]));
+      });
+      for (size_t f = 0; f < m.numTriangles(); ++f)
+        brute += boxesOverlap(box, faceBox(m.xyz.data(), &m.tri[3 * f]));
+      EXPECT_EQ(found, brute) << "cell " << cell << " half " << half;
+    }
+  }
+}
