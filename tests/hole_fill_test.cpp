@@ -114,6 +114,12 @@ void expectClosedManifold(const Mesh& m, long long euler) {
   EXPECT_EQ(selfIntersections(m), 0u);
 }
 
+FillOptions withStrategy(FillStrategy s) {
+  FillOptions o;
+  o.strategy = s;
+  return o;
+}
+
 constexpr FillStrategy kFillingStrategies[] = {FillStrategy::Angle, FillStrategy::Length,
                                                FillStrategy::Neighbours, FillStrategy::MinWeight};
 
@@ -224,9 +230,7 @@ TEST(FillHoles, SphereHolesEveryStrategy) {
   }
   for (FillStrategy s : kFillingStrategies) {
     SCOPED_TRACE(fillStrategyName(s));
-    FillOptions o;
-    o.strategy = s;
-    FillResult r = fill(m, o);
+    FillResult r = fill(m, withStrategy(s));
     EXPECT_EQ(r.found, 5u);
     EXPECT_EQ(r.filled, 5u);
     size_t maxEdges = 0, minEdges = 1000;
@@ -258,9 +262,7 @@ TEST(FillHoles, CubeHolesAcrossSharpEdges) {
   Mesh m = cutDisc(cutDisc(cutDisc(cube, edgeMid, 0.45), corner, 0.5), face, 0.3);
   for (FillStrategy s : kFillingStrategies) {
     SCOPED_TRACE(fillStrategyName(s));
-    FillOptions o;
-    o.strategy = s;
-    FillResult r = fill(m, o);
+    FillResult r = fill(m, withStrategy(s));
     EXPECT_EQ(r.found, 3u);
     EXPECT_EQ(r.filled, 3u);
     expectInputKept(m, r);
@@ -391,9 +393,7 @@ TEST(FillHoles, UnfillableHoleLeavesMeshUnchanged) {
   m.tri.insert(m.tri.end(), {base, base + 1, base + 2});
   for (FillStrategy s : kFillingStrategies) {
     SCOPED_TRACE(fillStrategyName(s));
-    FillOptions o;
-    o.strategy = s;
-    FillResult r = fill(m, o);
+    FillResult r = fill(m, withStrategy(s));
     ASSERT_EQ(r.found, 2u);  // the hole and the needle's own boundary
     EXPECT_EQ(r.filled, 0u);
     EXPECT_EQ(r.mesh.xyz, m.xyz);
@@ -467,9 +467,7 @@ TEST(FillHoles, IslandAndNonManifoldVertexAndSliver) {
   m.tri.insert(m.tri.end(), {a, b, x});  // pairs with the border halfedge b -> a
   for (FillStrategy s : kFillingStrategies) {
     SCOPED_TRACE(fillStrategyName(s));
-    FillOptions o;
-    o.strategy = s;
-    FillResult r = fill(m, o);
+    FillResult r = fill(m, withStrategy(s));
     EXPECT_GE(r.found, 3u);
     expectInputKept(m, r);
     const Topology t = topologyOf(r.mesh);
