@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <functional>
 #include <map>
-#include <random>
 #include <utility>
 #include <vector>
 
@@ -147,6 +146,8 @@ inline void faceCentroid(const Mesh& m, size_t f, double* c) {
 }
 
 }  // namespace crustfill::testing
+
+#include <random>
 
 namespace crustfill::testing {
 
