@@ -146,3 +146,16 @@ inline void faceCentroid(const Mesh& m, size_t f, double* c) {
 }
 
 }  // namespace crustfill::testing
+
+#include <random>
+
+namespace crustfill::testing {
+
+// Moves every vertex by up to `amplitude` per coordinate, reproducibly (raw
+// mt19937 output, which the standard fixes, mapped to [-1, 1]).
+inline void jitterVertices(Mesh& m, double amplitude, uint32_t seed) {
+  std::mt19937 rng(seed);
+  for (double& x : m.xyz) x += amplitude * (2.0 * (double(rng()) / 4294967295.0) - 1.0);
+}
+
+}  // namespace crustfill::testing

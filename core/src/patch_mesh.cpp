@@ -19,10 +19,31 @@ double angleBetween(const double* a, const double* b) {
                     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
 }
 
+double angleAt(const double* a, const double* b, const double* c) {
+  const double u[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  const double v[3] = {c[0] - b[0], c[1] - b[1], c[2] - b[2]};
+  return angleBetween(u, v);
+}
+
+double crossAt(const double* a, const double* b, const double* c, double* n) {
+  const double e[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const double f[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  n[0] = e[1] * f[2] - e[2] * f[1];
+  n[1] = e[2] * f[0] - e[0] * f[2];
+  n[2] = e[0] * f[1] - e[1] * f[0];
+  return std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+double distance(const double* a, const double* b) {
+  const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
+  return std::sqrt(x * x + y * y + z * z);
+}
+
 PatchMesh::PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const Halfedges& inputHe,
                      const std::vector<uint32_t>& faceId)
     : xyz_(xyz), tri_(tri), he_(inputHe), faceId_(faceId) {
-  grid_.build(xyz_.data(), tri_.data(), tri_.size() / 3);
+  numInputFaces_ = tri_.size() / 3;
+  grid_.build(xyz_.data(), tri_.data(), numInputFaces_);
 }
 
 bool PatchMesh::edgeExists(uint32_t a, uint32_t b) const {
@@ -45,7 +66,16 @@ bool PatchMesh::faceIsFree(uint32_t a, uint32_t b, uint32_t c, size_t ignoreFrom
   const double* xyz = xyz_.data();
   const Box3 box = faceBox(xyz, f);
   bool free = true;
-  grid_.query(box, [&](uint32_t g) {
+  const bool coarse = grid_.cellsSpanned(box) > kMaxFineCells;
+  if (coarse && !coarseBuilt_) {
+    // Same content as the fine level: input faces in CSR, patches inserted.
+    coarse_.build(xyz, tri_.data(), numInputFaces_, kCoarseFactor * grid_.cellSize());
+    for (size_t g = numInputFaces_; g < numFaces(); ++g)
+      coarse_.insert(xyz, tri_.data(), uint32_t(g));
+    coarseBuilt_ = true;
+  }
+  FaceGrid& grid = coarse ? coarse_ : grid_;
+  grid.query(box, [&](uint32_t g) {
     if (!free || g >= ignoreFrom) return;
     const uint32_t* t = tri_.data() + 3 * size_t(g);
     if (!boxesOverlap(box, faceBox(xyz, t))) return;
@@ -55,16 +85,7 @@ bool PatchMesh::faceIsFree(uint32_t a, uint32_t b, uint32_t c, size_t ignoreFrom
 }
 
 void PatchMesh::triangleNormal(uint32_t a, uint32_t b, uint32_t c, double* n) const {
-  const double *p = point(a), *q = point(b), *r = point(c);
-  double e[3], f[3];
-  for (int k = 0; k < 3; ++k) {
-    e[k] = q[k] - p[k];
-    f[k] = r[k] - p[k];
-  }
-  n[0] = e[1] * f[2] - e[2] * f[1];
-  n[1] = e[2] * f[0] - e[0] * f[2];
-  n[2] = e[0] * f[1] - e[1] * f[0];
-  const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  const double l = crossAt(point(a), point(b), point(c), n);
   for (int k = 0; k < 3; ++k) n[k] = l > 0 ? n[k] / l : 0.0;
 }
 
@@ -80,6 +101,7 @@ uint32_t PatchMesh::addFace(uint32_t a, uint32_t b, uint32_t c) {
   ++patchEdges_[edgeKey(b, c)];
   ++patchEdges_[edgeKey(c, a)];
   grid_.insert(xyz_.data(), tri_.data(), id);
+  if (coarseBuilt_) coarse_.insert(xyz_.data(), tri_.data(), id);
   return id;
 }
 
@@ -98,6 +120,7 @@ void PatchMesh::truncate(size_t numFacesKept, size_t numVerticesKept) {
   while (numFaces() > numFacesKept) {
     const uint32_t id = uint32_t(numFaces() - 1);
     grid_.removeLast(xyz_.data(), tri_.data(), id);
+    if (coarseBuilt_) coarse_.removeLast(xyz_.data(), tri_.data(), id);
     const uint32_t* t = face(id);
     for (int i = 0; i < 3; ++i) {
       auto it = patchEdges_.find(edgeKey(t[i], t[(i + 1) % 3]));
