@@ -310,19 +310,6 @@ void writeInputStats(JsonWriter& j, const ReadReport& rr, const Mesh& m) {
   j.endObject();
 }
 
-const char* outcomeName(HoleOutcome o) {
-  switch (o) {
-    case HoleOutcome::Filled:
-      return "filled";
-    case HoleOutcome::Partial:
-      return "partial";
-    case HoleOutcome::Boundary:
-      return "boundary";
-    case HoleOutcome::Failed:
-      return "failed";
-  }
-  return "unknown";
-}
 
 void writeHoleStats(JsonWriter& j, const FillResult* fr) {
   j.key("holes");
@@ -341,7 +328,7 @@ void writeHoleStats(JsonWriter& j, const FillResult* fr) {
     j.beginObject();
     j.field("edges", h.edges);
     j.field("strategy", fillStrategyName(h.strategy));
-    j.field("outcome", outcomeName(h.outcome));
+    j.field("outcome", holeOutcomeName(h.outcome));
     j.field("triangles_added", h.trianglesAdded);
     j.field("ms", h.ms);
     j.endObject();

@@ -37,6 +37,17 @@ const char* fillStrategyName(FillStrategy s) {
   return "unknown";
 }
 
+const char* holeOutcomeName(HoleOutcome o) {
+  switch (o) {
+    case HoleOutcome::Filled: return "filled";
+    case HoleOutcome::Partial: return "partial";
+    case HoleOutcome::Boundary: return "boundary";
+    case HoleOutcome::Failed: return "failed";
+    case HoleOutcome::Skipped: return "skipped";
+  }
+  return "unknown";
+}
+
 bool parseFillStrategy(const std::string& name, FillStrategy& out) {
   for (FillStrategy s : {FillStrategy::Angle, FillStrategy::Length, FillStrategy::Neighbours,
                          FillStrategy::MinWeight, FillStrategy::None}) {

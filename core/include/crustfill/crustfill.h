@@ -356,6 +356,7 @@ struct FillOptions {
 
 // Skipped: a hole (not a boundary) left alone because the strategy is None.
 enum class HoleOutcome : uint8_t { Filled, Partial, Boundary, Failed, Skipped };
+const char* holeOutcomeName(HoleOutcome o);  // "filled", "partial", ...
 
 struct HoleReport {
   uint32_t edges = 0;
