@@ -11,6 +11,11 @@ set(CRUSTFILL_SRCS
   # --- predicates and Delaunay ---
 
   # --- reconstruction ---
+  src/voronoi_poles.cpp
+  src/cocone.cpp
+  src/boundary_filter.cpp
+  src/manifold_extract.cpp
+  src/reconstruct.cpp
 
   # --- hole tracing and filling ---
 

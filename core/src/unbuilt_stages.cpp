@@ -54,9 +54,6 @@ void tetCircumcenters(const double*, const TetMesh&, std::vector<double>& center
 }
 
 // --- reconstruction ---
-Result reconstruct(const double*, size_t, const ReconstructOptions&, ReconstructResult&) {
-  return notBuilt("surface reconstruction");
-}
 
 // --- hole tracing and filling ---
 Result traceHoles(const double*, size_t, const uint32_t*, size_t,

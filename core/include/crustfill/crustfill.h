@@ -261,7 +261,12 @@ struct ReconstructOptions {
   // undersampled sample when its Voronoi cell is not long and thin:
   // radius(cocone) > boundaryRatio * height(pole).
   double boundaryRatio = 1.3;
+  // Normal test of the boundary detection: a sample whose pole line makes an
+  // angle above this (radians, in (0, pi/2]) with the pole lines of most of
+  // its well-shaped neighbours is also a boundary/undersampled sample.
+  double boundaryNormalAngle = 3.14159265358979323846 / 4;
   bool filterBoundaries = true;
+  // Stages reported: "delaunay", "poles", "cocone", "boundary", "manifold".
   ProgressFn progress;
 };
 
@@ -278,9 +283,14 @@ struct ReconstructResult {
   std::vector<uint32_t> leftOut;           // samples used by no triangle
   std::vector<LeftOutReason> leftOutReason;  // one per leftOut entry
   DelaunayStats delaunay;
-  size_t candidateTriangles = 0;
-  size_t boundarySamples = 0;
-  double msPoles = 0, msCocone = 0, msManifold = 0, msTotal = 0;
+  size_t candidateTriangles = 0;     // facets that passed the cocone test
+  size_t boundarySamples = 0;        // samples flagged by boundary filtering
+  size_t boundaryFacetsDropped = 0;  // candidates with three boundary samples
+  size_t prunedTriangles = 0;        // candidates removed at sharp edges
+  size_t rejectedTriangles = 0;      // candidates the manifold walk left out
+  // Stage times; the Delaunay time is delaunay.ms. msPoles includes the
+  // circumcentres.
+  double msPoles = 0, msCocone = 0, msBoundary = 0, msManifold = 0, msTotal = 0;
 };
 
 Result reconstruct(const double* xyz, size_t numPoints,

@@ -1,0 +1,139 @@
+// Cocone candidate triangles.
+//
+// Sources: N. Amenta, S. Choi, T. K. Dey, N. Leekha, "A simple algorithm for
+// homeomorphic surface reconstruction", SoCG 2000 (the cocone test); T. K.
+// Dey, J. Giesen, N. Leekha, R. Wenger, "Detecting boundaries for surface
+// reconstruction using co-cones", 2001 (the cocone radius).
+//
+// The cocone of a sample p is the set of points x with
+//   |angle(x - p, v_p) - pi/2| <= theta,
+// v_p its pole vector. A Delaunay facet is a candidate when its dual Voronoi
+// edge (the segment between the circumcentres of its two tetrahedra, or for a
+// hull facet the ray from the finite circumcentre along the outward normal)
+// meets the cocone of each of its three vertices. The cocone radius of p is
+// the largest distance from p of a point where a dual edge of one of its
+// facets lies in its cocone.
+//
+// The test is a threshold on floating-point angles, not a sign decision:
+// nothing topological follows from it except which facets are offered to the
+// manifold extraction, which itself uses only the tetrahedral topology.
+//
+// Not supported: the tight-cocone (watertight) variant; facets with a vertex
+// that is a merged duplicate (they do not exist in the TetMesh).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "reconstruct_stages.h"
+
+namespace crustfill {
+
+namespace {
+inline double dot(const double* a, const double* b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+}  // namespace
+
+bool segmentMeetsCocone(const double* p, const double* n, double sin2, const double* c,
+                        const double* d, bool isRay, double& farthest2) {
+  // With u = c - p, the point c + t d is in the band iff
+  //   f(t) = ((u + t d).n)^2 - sin2 |u + t d|^2 <= 0,
+  // f(t) = A t^2 + 2 B t + C. The squared distance to p is convex in t, so its
+  // maximum over {f <= 0} within the domain is at an end of an interval: a
+  // domain end inside the band or a root of f.
+  const double u[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
+  const double un = dot(u, n), dn = dot(d, n), uu = dot(u, u), dd = dot(d, d), ud = dot(u, d);
+  const double a = dn * dn - sin2 * dd, b = un * dn - sin2 * ud, cc = un * un - sin2 * uu;
+  const double tMax = isRay ? std::numeric_limits<double>::infinity() : 1.0;
+  auto dist2 = [&](double t) { return uu + 2 * t * ud + t * t * dd; };
+  bool hit = false;
+  farthest2 = 0;
+  auto take = [&](double t) {
+    hit = true;
+    farthest2 = std::max(farthest2, dist2(t));
+  };
+  if (cc <= 0) take(0.0);
+  if (isRay) {
+    // Unbounded part: the direction d itself lies in the band (a < 0), or
+    // on its border with f decreasing.
+    if (a < 0 || (a == 0 && (b < 0 || (b == 0 && cc <= 0)))) {
+      farthest2 = std::numeric_limits<double>::infinity();
+      return true;
+    }
+  } else if (a + 2 * b + cc <= 0) {
+    take(1.0);
+  }
+  const double scale = std::abs(a) + std::abs(b) + std::abs(cc);
+  if (!(scale > 0)) return hit;
+  if (std::abs(a) <= 1e-14 * scale) {
+    if (b != 0) {
+      double t = -cc / (2 * b);
+      if (t >= 0 && t <= tMax) take(t);
+    }
+    return hit;
+  }
+  const double disc = b * b - a * cc;
+  if (disc < 0) return hit;
+  const double s = std::sqrt(disc);
+  const double q = -(b + (b >= 0 ? s : -s));
+  if (q != 0) {
+    double t1 = q / a, t2 = cc / q;
+    if (t1 >= 0 && t1 <= tMax) take(t1);
+    if (t2 >= 0 && t2 <= tMax) take(t2);
+  } else {
+    // b == 0 and disc == 0: a double root at t = 0.
+    if (0 <= tMax) take(0.0);
+  }
+  return hit;
+}
+
+bool selectCoconeTriangles(const double* xyz, const TetMesh& tets,
+                           const std::vector<double>& centers, const Poles& poles,
+                           double coconeAngle, const StageProgress& progress,
+                           CoconeCandidates& out) {
+  const size_t numTets = tets.numTets();
+  const double sin2 = std::sin(coconeAngle) * std::sin(coconeAngle);
+  out.facets.clear();
+  out.radius.assign(tets.numPoints, 0.0);
+  const size_t tick = std::max<size_t>(numTets / 100, 4096);
+  for (size_t t = 0; t < numTets; ++t) {
+    if (progress && t % tick == 0 && !progress(double(t) / double(numTets))) return false;
+    if (tets.isInfinite(t)) continue;  // its finite facet is seen from the other side
+    const uint32_t* tv = &tets.tetVerts[4 * t];
+    for (uint32_t lv = 0; lv < 4; ++lv) {
+      const uint32_t key = uint32_t(4 * t + lv);
+      const uint32_t other = oppositeFacetKey(tets, key);
+      const uint32_t nb = other / 4;
+      const bool nbInf = tets.isInfinite(nb);
+      // Each finite facet once: from its finite side when it is a hull
+      // facet, else from its smaller key.
+      if (!nbInf && other < key) continue;
+      // Dual Voronoi edge: c + s d, s in [0, 1], or a ray for a hull facet.
+      const double* c = &centers[3 * t];
+      double d[3];
+      if (nbInf) {
+        for (int i = 0; i < 3; ++i) d[i] = centers[3 * size_t(nb) + i];
+      } else {
+        for (int i = 0; i < 3; ++i) d[i] = centers[3 * size_t(nb) + i] - c[i];
+      }
+      bool all = true;
+      for (uint32_t i = 0; i < 4; ++i) {
+        if (i == lv) continue;
+        const uint32_t v = tv[i];
+        double far2;
+        if (segmentMeetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c,
+                               d, nbInf, far2)) {
+          out.radius[v] = std::max(out.radius[v], std::sqrt(far2));
+        } else {
+          all = false;
+        }
+      }
+      if (all) out.facets.push_back(std::min(key, other));
+    }
+  }
+  std::sort(out.facets.begin(), out.facets.end());
+  if (progress && !progress(1.0)) return false;
+  return true;
+}
+
+}  // namespace crustfill

@@ -1,0 +1,204 @@
+// Surface reconstruction: composes the stages (the only file that knows the
+// pipeline). docs/reconstruction.md describes the method and its parameters.
+//
+// Sources: the one-pass CRUST of the paper "Simple holes triangulation in
+// surface reconstruction" (section 2), that is N. Amenta, S. Choi, T. K. Dey,
+// N. Leekha, "A simple algorithm for homeomorphic surface reconstruction"
+// (Cocone) with the boundary detection of T. K. Dey, J. Giesen, N. Leekha,
+// R. Wenger, "Detecting boundaries for surface reconstruction using co-cones".
+//
+//   points -> delaunay3d -> tetCircumcenters -> computeVoronoiPoles
+//          -> selectCoconeTriangles -> detectBoundarySamples/dropBoundaryFacets
+//          -> extractManifold -> oriented mesh over the input points
+//
+// Not supported: normals given with the input (the pole vectors are used);
+// adding vertices (the mesh interpolates the samples); closing the holes
+// (fillHoles does that).
+#include <chrono>
+#include <cmath>
+#include <new>
+#include <string>
+
+#include "reconstruct_stages.h"
+
+namespace crustfill {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+Result validateInput(const double* xyz, size_t numPoints, const ReconstructOptions& options) {
+  if (numPoints == 0) return Result::failure(Status::EmptyInput, "reconstruct: no points");
+  if (xyz == nullptr)
+    return Result::failure(Status::InvalidArgument, "reconstruct: xyz is null for " +
+                                                        std::to_string(numPoints) + " points");
+  // 4 facet keys per tetrahedron must fit in 32 bits (about 6.5 tets per point).
+  if (numPoints > (size_t(1) << 27))
+    return Result::failure(Status::InvalidArgument,
+                           "reconstruct: " + std::to_string(numPoints) +
+                               " points is more than the supported 134217728");
+  for (size_t i = 0; i < 3 * numPoints; ++i)
+    if (!std::isfinite(xyz[i]))
+      return Result::failure(Status::NonFiniteInput,
+                             "reconstruct: point " + std::to_string(i / 3) + " coordinate " +
+                                 std::to_string(i % 3) + " is not finite");
+  const double halfPi = 1.57079632679489661923;
+  if (!(options.coconeAngle > 0 && options.coconeAngle < halfPi))
+    return Result::failure(Status::InvalidArgument,
+                           "reconstruct: coconeAngle must be in (0, pi/2), got " +
+                               std::to_string(options.coconeAngle));
+  if (!(options.boundaryRatio > 0) || !std::isfinite(options.boundaryRatio))
+    return Result::failure(Status::InvalidArgument,
+                           "reconstruct: boundaryRatio must be a positive number, got " +
+                               std::to_string(options.boundaryRatio));
+  if (!(options.boundaryNormalAngle > 0 && options.boundaryNormalAngle <= halfPi))
+    return Result::failure(Status::InvalidArgument,
+                           "reconstruct: boundaryNormalAngle must be in (0, pi/2], got " +
+                               std::to_string(options.boundaryNormalAngle));
+  return Result::success();
+}
+
+Result cancelled(const char* stage) {
+  return Result::failure(Status::Cancelled, std::string("reconstruct: cancelled during ") + stage);
+}
+
+Result run(const double* xyz, size_t numPoints, const ReconstructOptions& options,
+           ReconstructResult& out) {
+  const auto tStart = Clock::now();
+  const ProgressFn& progress = options.progress;
+
+  TetMesh tets;
+  DelaunayOptions dOptions;
+  dOptions.progress = options.progress;
+  Result r = delaunay3d(xyz, numPoints, dOptions, tets, &out.delaunay);
+  if (!r.ok()) return r;
+  auto t0 = Clock::now();
+  if (progress && !progress("poles", 0.0)) return cancelled("poles");
+  std::vector<double> centers;
+  tetCircumcenters(xyz, tets, centers);
+  const double msCenters = msSince(t0);
+  r = reconstructFromTets(xyz, numPoints, tets, centers, options, out);
+  out.msPoles += msCenters;
+  out.msTotal = msSince(tStart);
+  return r;
+}
+
+}  // namespace
+
+Result reconstructFromTets(const double* xyz, size_t numPoints, const TetMesh& tets,
+                           std::vector<double>& centers, const ReconstructOptions& options,
+                           ReconstructResult& out) {
+  const auto tStart = Clock::now();
+  const ProgressFn& progress = options.progress;
+  auto stageProgress = [&](const char* stage) -> StageProgress {
+    if (!progress) return StageProgress();
+    return [&progress, stage](double f) { return progress(stage, f); };
+  };
+  if (tets.numTets() > (size_t(1) << 30))
+    return Result::failure(Status::InvalidArgument, "reconstruct: too many tetrahedra");
+  auto t0 = Clock::now();
+  Poles poles;
+  {
+    IncidentTets incident;
+    buildIncidentTets(tets, incident);
+    computeVoronoiPoles(xyz, tets, centers, incident, poles);
+  }
+  out.msPoles = msSince(t0);
+  if (progress && !progress("poles", 1.0)) return cancelled("poles");
+
+  t0 = Clock::now();
+  CoconeCandidates cands;
+  if (!selectCoconeTriangles(xyz, tets, centers, poles, options.coconeAngle,
+                             stageProgress("cocone"), cands))
+    return cancelled("cocone");
+  std::vector<double>().swap(centers);
+  out.candidateTriangles = cands.facets.size();
+  out.msCocone = msSince(t0);
+
+  t0 = Clock::now();
+  if (progress && !progress("boundary", 0.0)) return cancelled("boundary");
+  std::vector<uint8_t> boundary(numPoints, 0);
+  if (options.filterBoundaries) {
+    BoundaryOptions bOptions;
+    bOptions.ratio = options.boundaryRatio;
+    bOptions.normalAngle = options.boundaryNormalAngle;
+    detectBoundarySamples(xyz, tets, poles, cands, bOptions, boundary);
+    out.boundaryFacetsDropped = dropBoundaryFacets(tets, boundary, cands.facets);
+  }
+  for (uint8_t b : boundary) out.boundarySamples += b;
+  out.msBoundary = msSince(t0);
+  if (progress && !progress("boundary", 1.0)) return cancelled("boundary");
+
+  t0 = Clock::now();
+  ManifoldSurface surface;
+  if (!extractManifold(xyz, tets, cands.facets, boundary, stageProgress("manifold"), surface))
+    return cancelled("manifold");
+  out.prunedTriangles = surface.pruned;
+  out.rejectedTriangles = surface.rejected;
+  out.msManifold = msSince(t0);
+
+  // Result: the input points as vertices, pole vectors turned to agree with
+  // the surface normals where the sample is used.
+  out.mesh.xyz.assign(xyz, xyz + 3 * numPoints);
+  out.mesh.tri = std::move(surface.tri);
+  std::vector<double> normalSum(3 * numPoints, 0.0);
+  std::vector<uint8_t> used(numPoints, 0);
+  for (size_t f = 0; f < out.mesh.numTriangles(); ++f) {
+    const uint32_t* v = &out.mesh.tri[3 * f];
+    const double* a = xyz + 3 * size_t(v[0]);
+    const double* b = xyz + 3 * size_t(v[1]);
+    const double* c = xyz + 3 * size_t(v[2]);
+    const double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                         e1[0] * e2[1] - e1[1] * e2[0]};
+    for (int i = 0; i < 3; ++i) {
+      used[v[i]] = 1;
+      for (int k = 0; k < 3; ++k) normalSum[3 * size_t(v[i]) + k] += n[k];
+    }
+  }
+  out.poleNormals.resize(3 * numPoints);
+  for (size_t p = 0; p < numPoints; ++p) {
+    const uint32_t rep = tets.representative.empty() ? uint32_t(p) : tets.representative[p];
+    const double* d = &poles.direction[3 * size_t(rep)];
+    const double* s = &normalSum[3 * size_t(rep)];
+    const double sign = (d[0] * s[0] + d[1] * s[1] + d[2] * s[2] < 0) ? -1.0 : 1.0;
+    for (int k = 0; k < 3; ++k) out.poleNormals[3 * p + k] = float(sign * d[k]);
+  }
+  for (size_t p = 0; p < numPoints; ++p) {
+    if (used[p]) continue;
+    LeftOutReason why;
+    if (!tets.representative.empty() && tets.representative[p] != p)
+      why = LeftOutReason::Duplicate;
+    else if (boundary[p])
+      why = LeftOutReason::Boundary;
+    else if (surface.hadCandidate[p])
+      why = LeftOutReason::Pruned;
+    else
+      why = LeftOutReason::NoCandidate;
+    out.leftOut.push_back(uint32_t(p));
+    out.leftOutReason.push_back(why);
+  }
+  out.msTotal = msSince(tStart);
+  return Result::success();
+}
+
+Result reconstruct(const double* xyz, size_t numPoints, const ReconstructOptions& options,
+                   ReconstructResult& out) {
+  out = ReconstructResult();
+  Result r = validateInput(xyz, numPoints, options);
+  if (!r.ok()) return r;
+  try {
+    r = run(xyz, numPoints, options, out);
+  } catch (const std::bad_alloc&) {
+    r = Result::failure(Status::OutOfMemory, "reconstruct: out of memory for " +
+                                                 std::to_string(numPoints) + " points");
+  }
+  if (!r.ok()) out = ReconstructResult();
+  return r;
+}
+
+}  // namespace crustfill

@@ -1,0 +1,144 @@
+// Stages of the surface reconstruction (docs/reconstruction.md). Each stage
+// is a free function from plain inputs to plain outputs; reconstruct.cpp is
+// the only place that composes them. All stages work on one Delaunay
+// tetrahedralization (TetMesh) and its circumcentres (tetCircumcenters).
+//
+// Facets are named by the pair (tet, local vertex opposite the facet); the
+// facet key is 4*tet + local. Every facet has two keys, one per side; the
+// canonical key is the smaller one.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "crustfill/crustfill.h"
+
+namespace crustfill {
+
+// Called with a fraction in [0, 1] of the running stage; false cancels.
+// May be empty.
+using StageProgress = std::function<bool(double)>;
+
+// --- voronoi_poles.cpp ------------------------------------------------------
+
+// Incident tetrahedra (finite and infinite) of every input point, CSR:
+// tets of point p are tets[offset[p] .. offset[p+1]). O(T).
+struct IncidentTets {
+  std::vector<uint32_t> offset;  // #P+1
+  std::vector<uint32_t> tets;    // 4 * #T minus the infinite vertex slots
+};
+void buildIncidentTets(const TetMesh& tets, IncidentTets& out);
+
+struct Poles {
+  // #P*3 unit pole vector: towards the positive pole p+ (the farthest Voronoi
+  // vertex), or for a hull sample the mean outward normal of its hull facets.
+  // Zero for points that are in no tetrahedron (merged duplicates).
+  std::vector<double> direction;
+  // #P distance |p- - p| to the negative pole; 0 when there is none.
+  std::vector<double> height;
+  std::vector<uint8_t> onHull;  // #P, 1 for samples on the convex hull
+};
+// `centers` from tetCircumcenters. O(T).
+void computeVoronoiPoles(const double* xyz, const TetMesh& tets,
+                         const std::vector<double>& centers, const IncidentTets& incident,
+                         Poles& out);
+
+// --- cocone.cpp -------------------------------------------------------------
+
+struct CoconeCandidates {
+  std::vector<uint32_t> facets;  // canonical facet keys, sorted, that pass the cocone test
+  // #P distance from the sample to the farthest point of its cocone met by a
+  // dual Voronoi edge of an incident facet (the DGLW cocone radius); +inf
+  // when a Voronoi ray stays inside the cocone; 0 when no edge meets it.
+  std::vector<double> radius;
+};
+// `coconeAngle` in (0, pi/2). Returns false when `progress` cancelled.
+bool selectCoconeTriangles(const double* xyz, const TetMesh& tets,
+                           const std::vector<double>& centers, const Poles& poles,
+                           double coconeAngle, const StageProgress& progress,
+                           CoconeCandidates& out);
+
+// Interval test behind the cocone: does the segment (or ray when `isRay`)
+// from `c` along `d` (t in [0, 1] for a segment c + t*d, t >= 0 for a ray
+// with unit d) meet the double cone band around axis `n` (unit) at apex `p`
+// of directions within pi/2 +- asin(sqrt(sin2)) of n? On a hit, `farthest2`
+// is the largest squared distance from p of a point of the intersection
+// (+inf when unbounded).
+bool segmentMeetsCocone(const double* p, const double* n, double sin2, const double* c,
+                        const double* d, bool isRay, double& farthest2);
+
+// --- boundary_filter.cpp ----------------------------------------------------
+
+struct BoundaryOptions {
+  double ratio = 1.3;          // radius > ratio * height: not long and thin
+  double normalAngle = 0.785;  // pole lines further apart than this disagree
+};
+// #P flags, 1 for boundary/undersampled samples. A sample is flagged when its
+// Voronoi cell fails the ratio test, or when its pole line disagrees with the
+// majority of its ratio-passing neighbours along candidate facets.
+void detectBoundarySamples(const double* xyz, const TetMesh& tets, const Poles& poles,
+                           const CoconeCandidates& candidates, const BoundaryOptions& options,
+                           std::vector<uint8_t>& boundary);
+// Removes the candidates whose three vertices are all boundary samples.
+// Returns how many were removed.
+size_t dropBoundaryFacets(const TetMesh& tets, const std::vector<uint8_t>& boundary,
+                          std::vector<uint32_t>& facets);
+
+// --- manifold_extract.cpp ---------------------------------------------------
+
+struct ManifoldSurface {
+  std::vector<uint32_t> tri;        // #F*3 oriented triangles
+  std::vector<uint8_t> hadCandidate;  // #P, 1 when a candidate used the sample
+  size_t pruned = 0;                // candidates removed at sharp edges
+  size_t rejected = 0;              // candidates the walk could not add
+};
+// Sharp-edge pruning (an edge whose consecutive candidates leave a gap above
+// 3pi/2), then a walk from the convex hull that adds, across each surface
+// edge, the first candidate met when turning around the edge through the
+// outside; then vertex repair. `boundary` (#P flags) is kept for the
+// boundary-aware rules. Returns false when `progress` cancelled.
+bool extractManifold(const double* xyz, const TetMesh& tets,
+                     const std::vector<uint32_t>& facets, const std::vector<uint8_t>& boundary,
+                     const StageProgress& progress, ManifoldSurface& out);
+
+// --- reconstruct.cpp ----------------------------------------------------------
+
+// The stages after the Delaunay tetrahedralization: `tets` and `centers`
+// (tetCircumcenters; released on the way) of the validated points. Fills
+// everything in `out` except `delaunay`.
+Result reconstructFromTets(const double* xyz, size_t numPoints, const TetMesh& tets,
+                           std::vector<double>& centers, const ReconstructOptions& options,
+                           ReconstructResult& out);
+
+// --- shared facet helpers (manifold_extract.cpp) -----------------------------
+
+// Local index in tet t of vertex v, or 4 when absent.
+inline int localIndex(const TetMesh& tets, uint32_t t, uint32_t v) {
+  const uint32_t* tv = &tets.tetVerts[4 * size_t(t)];
+  for (int i = 0; i < 4; ++i)
+    if (tv[i] == v) return i;
+  return 4;
+}
+// The key of the same facet seen from the neighbouring tet.
+inline uint32_t oppositeFacetKey(const TetMesh& tets, uint32_t key) {
+  uint32_t t = key / 4, lv = key % 4;
+  uint32_t nb = tets.tetNeighbors[key];
+  // The neighbour's vertex that is not on the shared facet.
+  const uint32_t* tv = &tets.tetVerts[4 * size_t(t)];
+  const uint32_t* nv = &tets.tetVerts[4 * size_t(nb)];
+  for (int j = 0; j < 4; ++j) {
+    uint32_t v = nv[j];
+    bool shared = false;
+    for (int i = 0; i < 4; ++i)
+      if (uint32_t(i) != lv && tv[i] == v) shared = true;
+    if (!shared) return 4 * nb + uint32_t(j);
+  }
+  return key;  // unreachable in a valid TetMesh
+}
+inline uint32_t canonicalFacetKey(const TetMesh& tets, uint32_t key) {
+  uint32_t other = oppositeFacetKey(tets, key);
+  return other < key ? other : key;
+}
+
+}  // namespace crustfill
