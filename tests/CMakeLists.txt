@@ -19,6 +19,7 @@ crustfill_add_test(status_test status_test.cpp)
 # --- predicates and Delaunay ---
 
 # --- reconstruction ---
+crustfill_add_test(reconstruct_test reconstruct_test.cpp)
 
 # --- hole tracing and filling ---
 

@@ -15,14 +15,18 @@
 //                pole lines of most of its ratio-passing neighbours along
 //                candidate facets (a majority vote, so that samples next to a
 //                sharp edge, with neighbours on both sides, are not flagged).
-// Candidate facets whose three vertices are all flagged are removed: those
-// are the large triangles that would span an opening or an undersampled
-// region. What remains there becomes a hole or boundary of the surface.
+// Candidate facets whose three vertices are all flagged are removed, and so
+// are those with a flagged vertex whose longest edge exceeds maxEdgeFactor
+// times the largest nearest-neighbour distance of their vertices: those are
+// the large triangles that would span an opening or an undersampled region.
+// What remains there becomes a hole or boundary of the surface.
 //
 // Not supported: growing the interior region iteratively from seeds as in
 // DGLW's full algorithm (one pass of the two tests is used); noise beyond
 // what the ratio test tolerates (such samples are flagged and left out).
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "reconstruct_stages.h"
 
@@ -68,15 +72,45 @@ void detectBoundarySamples(const double* /*xyz*/, const TetMesh& tets, const Pol
   }
 }
 
-size_t dropBoundaryFacets(const TetMesh& tets, const std::vector<uint8_t>& boundary,
+size_t dropBoundaryFacets(const double* xyz, const TetMesh& tets,
+                          const std::vector<uint8_t>& boundary, double maxEdgeFactor,
                           std::vector<uint32_t>& facets) {
+  // Nearest-neighbour distance of every sample along Delaunay edges: the
+  // local sampling density.
+  const size_t numPoints = tets.numPoints;
+  std::vector<double> nearest2(numPoints, std::numeric_limits<double>::infinity());
+  auto dist2 = [&](uint32_t a, uint32_t b) {
+    const double* p = xyz + 3 * size_t(a);
+    const double* q = xyz + 3 * size_t(b);
+    return (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+           (p[2] - q[2]) * (p[2] - q[2]);
+  };
+  for (size_t t = 0; t < tets.numTets(); ++t) {
+    if (tets.isInfinite(t)) continue;
+    const uint32_t* v = &tets.tetVerts[4 * t];
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        const double d2 = dist2(v[i], v[j]);
+        nearest2[v[i]] = std::min(nearest2[v[i]], d2);
+        nearest2[v[j]] = std::min(nearest2[v[j]], d2);
+      }
+  }
+  const double factor2 = maxEdgeFactor * maxEdgeFactor;
   size_t kept = 0;
   for (uint32_t key : facets) {
     const uint32_t t = key / 4, lv = key % 4;
-    bool allBoundary = true;
+    uint32_t v[3], k = 0;
     for (uint32_t i = 0; i < 4; ++i)
-      if (i != lv && !boundary[tets.tetVerts[4 * size_t(t) + i]]) allBoundary = false;
-    if (!allBoundary) facets[kept++] = key;
+      if (i != lv) v[k++] = tets.tetVerts[4 * size_t(t) + i];
+    const int numBoundary = boundary[v[0]] + boundary[v[1]] + boundary[v[2]];
+    bool drop = numBoundary == 3;
+    if (!drop && numBoundary > 0) {
+      // Large against the local spacing: spans an opening.
+      const double scale2 = std::max({nearest2[v[0]], nearest2[v[1]], nearest2[v[2]]});
+      const double longest2 = std::max({dist2(v[0], v[1]), dist2(v[1], v[2]), dist2(v[2], v[0])});
+      drop = longest2 > factor2 * scale2;
+    }
+    if (!drop) facets[kept++] = key;
   }
   const size_t removed = facets.size() - kept;
   facets.resize(kept);

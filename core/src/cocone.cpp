@@ -121,8 +121,8 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets,
         if (i == lv) continue;
         const uint32_t v = tv[i];
         double far2;
-        if (segmentMeetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c,
-                               d, nbInf, far2)) {
+        if (segmentMeetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d,
+                               nbInf, far2)) {
           out.radius[v] = std::max(out.radius[v], std::sqrt(far2));
         } else {
           all = false;

@@ -31,10 +31,13 @@
 //           \ /  T
 //            c
 //
-//    The turn uses only the tetrahedral adjacency: no floating-point
-//    decision. F is added unless it is in the surface already or one of its
-//    other edges already has two triangles or a triangle of the same
-//    direction there; such edges become boundary edges.
+//    The turn uses only the tetrahedral adjacency. F is passed when it is in
+//    the surface already, when one of its other edges already has two
+//    triangles or one of the same direction, or when its normal turns by
+//    more than walkMaxTurn from T's (a floating-point threshold that keeps
+//    the walk from wrapping around the rim of a sheet onto a close parallel
+//    sheet); the next candidate around the edge is tried, and an edge with
+//    none becomes a boundary edge.
 // 3. Vertex repair. A vertex whose triangles form several fans keeps its
 //    largest fan; the others are removed (repeated until none is left).
 // 4. Components without a hull facet are oriented by the sign of their
@@ -50,6 +53,7 @@
 #include <array>
 #include <cmath>
 #include <deque>
+#include <unordered_map>
 
 #include "debug_assert.h"
 #include "halfedge.h"
@@ -75,19 +79,20 @@ struct Extractor {
   const std::vector<uint8_t>& boundary;
 
   size_t numCand = 0;
-  std::vector<uint32_t> candVerts;  // #C*3, unordered
-  std::vector<uint8_t> alive;       // #C
-  std::vector<uint8_t> aliveMask;   // #T, bit i: facet opposite local i is alive
+  std::vector<uint32_t> candVerts;        // #C*3, unordered
+  std::vector<uint8_t> alive;             // #C
+  std::vector<uint8_t> aliveMask;         // #T, bit i: facet opposite local i is alive
   std::vector<uint32_t> vOffset, vCands;  // candidates per vertex, CSR
-  std::vector<uint32_t> rank;       // #P lexicographic rank of the point
+  std::vector<uint32_t> rank;             // #P lexicographic rank of the point
 
   // Surface state.
-  std::vector<uint8_t> inSurf;     // #C
-  std::vector<uint32_t> surfTri;   // #C*3, ordered when inSurf
-  std::vector<uint32_t> front;     // #C, tet the normal points into
-  std::vector<uint32_t> comp;      // #C, component (seed) id
+  std::vector<uint8_t> inSurf;      // #C
+  std::vector<uint32_t> surfTri;    // #C*3, ordered when inSurf
+  std::vector<uint32_t> front;      // #C, tet the normal points into
+  std::vector<uint32_t> comp;       // #C, component (seed) id
   std::vector<uint8_t> vertexUsed;  // #P
   std::vector<uint8_t> compFromHull;
+  double walkTurnCos = -1;  // cos(ExtractOptions::walkMaxTurn)
 
   Extractor(const double* x, const TetMesh& t, const std::vector<uint32_t>& f,
             const std::vector<uint8_t>& b)
@@ -147,8 +152,7 @@ struct Extractor {
     std::vector<uint32_t> order;
     order.reserve(numPoints);
     for (size_t p = 0; p < numPoints; ++p)
-      if (tets.representative.empty() || tets.representative[p] == p)
-        order.push_back(uint32_t(p));
+      if (tets.representative.empty() || tets.representative[p] == p) order.push_back(uint32_t(p));
     std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
       return std::lexicographical_compare(xyz + 3 * size_t(a), xyz + 3 * size_t(a) + 3,
                                           xyz + 3 * size_t(b), xyz + 3 * size_t(b) + 3);
@@ -164,6 +168,25 @@ struct Extractor {
       uint32_t c = vCands[k];
       if (alive[c] && contains(c, b)) out.push_back(c);
     }
+  }
+
+  // Cosine of the angle between the normals of (a, b, x) and (b, a, w).
+  double turnCos(uint32_t a, uint32_t b, uint32_t x, uint32_t w) const {
+    const double* pa = xyz + 3 * size_t(a);
+    const double* pb = xyz + 3 * size_t(b);
+    const double* px = xyz + 3 * size_t(x);
+    const double* pw = xyz + 3 * size_t(w);
+    const double u[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+    const double s[3] = {px[0] - pa[0], px[1] - pa[1], px[2] - pa[2]};
+    const double t[3] = {pw[0] - pa[0], pw[1] - pa[1], pw[2] - pa[2]};
+    // n1 = u x s, n2 = (a - b) x (w - b) = t x u.
+    const double n1[3] = {u[1] * s[2] - u[2] * s[1], u[2] * s[0] - u[0] * s[2],
+                          u[0] * s[1] - u[1] * s[0]};
+    const double n2[3] = {t[1] * u[2] - t[2] * u[1], t[2] * u[0] - t[0] * u[2],
+                          t[0] * u[1] - t[1] * u[0]};
+    const double l = std::sqrt((n1[0] * n1[0] + n1[1] * n1[1] + n1[2] * n1[2]) *
+                               (n2[0] * n2[0] + n2[1] * n2[1] + n2[2] * n2[2]));
+    return l > 0 ? (n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2]) / l : -1;
   }
 
   uint32_t thirdVertex(uint32_t c, uint32_t a, uint32_t b) const {
@@ -310,11 +333,14 @@ struct Extractor {
       // Turn around ab through the tets on T's front side.
       uint32_t cur = front[c];
       int exitLv = localIndex(tets, cur, x);
-      // The first candidate met wins, except that a fin (a candidate whose
-      // two other edges have no other candidate) only wins when nothing
-      // else is met before coming back to T.
+      // The first candidate met that can join wins, except that a fin (a
+      // candidate whose two other edges have no other candidate) only wins
+      // when nothing else is met before coming back to T. A candidate that
+      // cannot join (one of its other edges already has two surface
+      // triangles, or one of the same direction) is passed.
       uint32_t found = kNone, foundTet = kNone, foundW = kNone;
       uint32_t fin = kNone, finTet = kNone, finW = kNone;
+      bool passed = false;
       for (size_t guard = 0; guard < tets.numTets() + 1; ++guard) {
         const uint32_t* tv = &tets.tetVerts[4 * size_t(cur)];
         uint32_t w = kNone;
@@ -324,13 +350,22 @@ struct Extractor {
         if (aliveMask[cur] >> exitLv & 1) {
           const uint32_t id = findCandidate(uint32_t(4 * cur + exitLv));
           if (id == c) break;  // a full turn
-          candidatesAtEdge(a, w, scratch1);
-          candidatesAtEdge(w, b, scratch2);
-          if (scratch1.size() > 1 || scratch2.size() > 1) {
-            found = id, foundTet = cur, foundW = w;
-            break;
+          // New triangle (b, a, w): halfedges b->a, a->w, w->b.
+          bool dir1, dir2;
+          const int n1 = surfaceAtEdge(a, w, dir1), n2 = surfaceAtEdge(w, b, dir2);
+          const bool fits = !inSurf[id] && n1 < 2 && n2 < 2 && !(n1 == 1 && dir1) &&
+                            !(n2 == 1 && dir2) && turnCos(a, b, x, w) >= walkTurnCos;
+          if (fits) {
+            candidatesAtEdge(a, w, scratch1);
+            candidatesAtEdge(w, b, scratch2);
+            if (scratch1.size() > 1 || scratch2.size() > 1) {
+              found = id, foundTet = cur, foundW = w;
+              break;
+            }
+            if (fin == kNone) fin = id, finTet = cur, finW = w;
+          } else {
+            passed = true;
           }
-          if (fin == kNone) fin = id, finTet = cur, finW = w;
         }
         const uint32_t nb = tets.tetNeighbors[4 * size_t(cur) + exitLv];
         exitLv = localIndex(tets, nb, w);
@@ -338,16 +373,10 @@ struct Extractor {
         CRUSTFILL_DEBUG_ASSERT(exitLv < 4);
       }
       if (found == kNone) found = fin, foundTet = finTet, foundW = finW;
+      if (passed) ++rejected;
+      if (found == kNone) continue;
       const uint32_t w = foundW;
       cur = foundTet;
-      if (found == kNone || found == c || inSurf[found]) continue;
-      // New triangle (b, a, w): halfedges b->a, a->w, w->b.
-      bool dir1, dir2;
-      const int n1 = surfaceAtEdge(a, w, dir1), n2 = surfaceAtEdge(w, b, dir2);
-      if (n1 >= 2 || n2 >= 2 || (n1 == 1 && dir1) || (n2 == 1 && dir2)) {
-        ++rejected;
-        continue;
-      }
       addToSurface(found, b, a, w, cur, comp[c]);
       queue.emplace_back(found, 1);
       queue.emplace_back(found, 2);
@@ -357,8 +386,8 @@ struct Extractor {
 
 // Removes every fan but the largest at each vertex (ties: the fan holding the
 // triangle of smallest rank key). Returns the number of triangles removed.
-size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri,
-                      std::vector<uint32_t>& triComp, const std::vector<uint32_t>& rank) {
+size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<uint32_t>& triComp,
+                      std::vector<uint32_t>& triFront, const std::vector<uint32_t>& rank) {
   size_t removedTotal = 0;
   for (int round = 0; round < 64; ++round) {
     const size_t numFaces = tri.size() / 3;
@@ -429,20 +458,172 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri,
       }
       for (int i = 0; i < 3; ++i) tri[3 * kept + i] = tri[3 * f + i];
       triComp[kept] = triComp[f];
+      triFront[kept] = triFront[f];
       ++kept;
     }
     tri.resize(3 * kept);
     triComp.resize(kept);
+    triFront.resize(kept);
   }
   return removedTotal;
 }
 
+// Gap closing: the candidate set has holes where the sampling is sparse or
+// noisy. Across a border edge ab of triangle T whose ends are not both
+// boundary samples, any Delaunay facet F = (b, a, w) may continue the
+// surface when it fits (same edge and vertex rules as the walk, and w either
+// unused or reached through an edge of its fan), its normal is within
+// `maxTurn` of T's, and its longest edge is at most `maxGrowth` times T's.
+// Among the facets around ab, the flattest continuation wins. Border edges
+// are visited in rank order, new border edges after them.
+size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
+                 const std::vector<uint32_t>& rank, const ExtractOptions& options,
+                 std::vector<uint32_t>& tri, std::vector<uint32_t>& triComp,
+                 std::vector<uint32_t>& triFront) {
+  const size_t numPoints = tets.numPoints;
+  // Triangles per vertex: CSR for the initial ones, lists for added ones.
+  std::vector<uint32_t> offset(numPoints + 1, 0), around;
+  for (uint32_t v : tri) ++offset[v + 1];
+  for (size_t p = 0; p < numPoints; ++p) offset[p + 1] += offset[p];
+  around.resize(offset[numPoints]);
+  {
+    std::vector<uint32_t> fill(offset.begin(), offset.end() - 1);
+    for (size_t k = 0; k < tri.size(); ++k) around[fill[tri[k]]++] = uint32_t(k / 3);
+  }
+  std::unordered_map<uint32_t, std::vector<uint32_t>> added;
+  auto forEachTri = [&](uint32_t v, auto&& fn) {
+    for (uint32_t k = offset[v]; k < offset[v + 1]; ++k) fn(around[k]);
+    auto it = added.find(v);
+    if (it != added.end())
+      for (uint32_t f : it->second) fn(f);
+  };
+  // Triangles on edge {a, b}; sameDir when one runs a -> b.
+  auto atEdge = [&](uint32_t a, uint32_t b, bool& sameDir) {
+    int count = 0;
+    sameDir = false;
+    forEachTri(a, [&](uint32_t f) {
+      const uint32_t* t = &tri[3 * size_t(f)];
+      for (int i = 0; i < 3; ++i) {
+        if (t[i] == a && t[(i + 1) % 3] == b) {
+          ++count;
+          sameDir = true;
+        } else if (t[i] == b && t[(i + 1) % 3] == a) {
+          ++count;
+        }
+      }
+    });
+    return count;
+  };
+  auto used = [&](uint32_t v) {
+    bool any = false;
+    forEachTri(v, [&](uint32_t) { any = true; });
+    return any;
+  };
+  auto normal = [&](uint32_t a, uint32_t b, uint32_t c, double* n) {
+    const double* pa = xyz + 3 * size_t(a);
+    const double* pb = xyz + 3 * size_t(b);
+    const double* pc = xyz + 3 * size_t(c);
+    const double e1[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+    const double e2[3] = {pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2]};
+    n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+    const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (l > 0)
+      for (int k = 0; k < 3; ++k) n[k] /= l;
+    return l > 0;
+  };
+  auto longestEdge2 = [&](uint32_t a, uint32_t b, uint32_t c) {
+    const uint32_t v[3] = {a, b, c};
+    double best = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double* p = xyz + 3 * size_t(v[i]);
+      const double* q = xyz + 3 * size_t(v[(i + 1) % 3]);
+      best = std::max(best, (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                                (p[2] - q[2]) * (p[2] - q[2]));
+    }
+    return best;
+  };
+  const double cosTurn = std::cos(options.maxTurn);
+  const double growth2 = options.maxGrowth * options.maxGrowth;
+
+  // Work list of halfedges (3f + i), border ones first in rank order.
+  std::vector<uint32_t> work;
+  for (uint32_t f = 0; f < tri.size() / 3; ++f)
+    for (int i = 0; i < 3; ++i) {
+      bool same;
+      if (atEdge(tri[3 * f + i], tri[3 * f + (i + 1) % 3], same) == 1) work.push_back(3 * f + i);
+    }
+  std::sort(work.begin(), work.end(), [&](uint32_t x, uint32_t y) {
+    auto key = [&](uint32_t e) {
+      uint32_t a = rank[tri[e]], b = rank[tri[3 * (e / 3) + (e % 3 + 1) % 3]];
+      return std::make_pair(std::min(a, b), std::max(a, b));
+    };
+    return key(x) < key(y);
+  });
+  size_t numAdded = 0;
+  for (size_t k = 0; k < work.size(); ++k) {
+    const uint32_t e = work[k], f = e / 3;
+    const uint32_t a = tri[e], b = tri[3 * f + (e % 3 + 1) % 3], x = tri[3 * f + (e % 3 + 2) % 3];
+    if (boundary[a] && boundary[b]) continue;
+    bool same;
+    if (atEdge(a, b, same) != 1) continue;
+    double nT[3];
+    if (!normal(a, b, x, nT)) continue;
+    const double limit2 = growth2 * longestEdge2(a, b, x);
+    // Turn around ab through all tets, starting on T's front side.
+    uint32_t cur = triFront[f];
+    int exitLv = localIndex(tets, cur, x);
+    if (exitLv == 4) continue;
+    uint32_t bestW = kNone, bestTet = kNone;
+    double bestCos = cosTurn;
+    for (size_t guard = 0; guard < 4096; ++guard) {
+      const uint32_t* tv = &tets.tetVerts[4 * size_t(cur)];
+      uint32_t w = kNone;
+      for (int i = 0; i < 4; ++i)
+        if (i != exitLv && tv[i] != a && tv[i] != b) w = tv[i];
+      if (w == x) break;  // back at T
+      if (w != kInfiniteVertex && w != kNone) {
+        double nF[3];
+        if (normal(b, a, w, nF)) {
+          const double c = nT[0] * nF[0] + nT[1] * nF[1] + nT[2] * nF[2];
+          if (c > bestCos && longestEdge2(a, b, w) <= limit2) {
+            bool d1, d2;
+            const int n1 = atEdge(a, w, d1), n2 = atEdge(w, b, d2);
+            const bool fits = n1 < 2 && n2 < 2 && !(n1 == 1 && d1) && !(n2 == 1 && d2) &&
+                              (n1 + n2 > 0 || !used(w));
+            if (fits) {
+              bestCos = c;
+              bestW = w;
+              bestTet = cur;
+            }
+          }
+        }
+      }
+      const uint32_t nb = tets.tetNeighbors[4 * size_t(cur) + exitLv];
+      exitLv = localIndex(tets, nb, w);
+      cur = nb;
+      if (exitLv == 4) break;
+    }
+    if (bestW == kNone) continue;
+    const uint32_t nf = uint32_t(tri.size() / 3);
+    tri.insert(tri.end(), {b, a, bestW});
+    triComp.push_back(triComp[f]);
+    triFront.push_back(bestTet);
+    for (uint32_t v : {a, b, bestW}) added[v].push_back(nf);
+    ++numAdded;
+    work.push_back(3 * nf + 1);
+    work.push_back(3 * nf + 2);
+  }
+  return numAdded;
+}
 }  // namespace
 
 bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<uint32_t>& facets,
-                     const std::vector<uint8_t>& boundary, const StageProgress& progress,
-                     ManifoldSurface& out) {
+                     const std::vector<uint8_t>& boundary, const ExtractOptions& options,
+                     const StageProgress& progress, ManifoldSurface& out) {
   Extractor ex(xyz, tets, facets, boundary);
+  ex.walkTurnCos = std::cos(options.walkMaxTurn);
   ex.build();
   out = ManifoldSurface();
   out.hadCandidate.assign(tets.numPoints, 0);
@@ -467,7 +648,8 @@ bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<u
   size_t done = 0;
   for (int pass = 0; pass < 2; ++pass) {
     for (uint32_t c : order) {
-      if (progress && ++done % 65536 == 0 && !progress(0.5 + 0.25 * double(done) / (2.0 * order.size())))
+      if (progress && ++done % 65536 == 0 &&
+          !progress(0.5 + 0.25 * double(done) / (2.0 * order.size())))
         return false;
       if (ex.inSurf[c]) continue;
       const uint32_t* v = &ex.candVerts[3 * size_t(c)];
@@ -490,13 +672,19 @@ bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<u
   }
   if (progress && !progress(0.8)) return false;
 
-  std::vector<uint32_t> triComp;
+  std::vector<uint32_t> triComp, triFront;
   for (uint32_t c : order)
     if (ex.inSurf[c]) {
       out.tri.insert(out.tri.end(), &ex.surfTri[3 * size_t(c)], &ex.surfTri[3 * size_t(c)] + 3);
       triComp.push_back(ex.comp[c]);
+      triFront.push_back(ex.front[c]);
     }
-  out.rejected += repairVertices(tets.numPoints, out.tri, triComp, ex.rank);
+  out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, ex.rank);
+  if (options.closeGaps) {
+    out.gapTriangles = closeGaps(xyz, tets, boundary, ex.rank, options, out.tri, triComp, triFront);
+    if (out.gapTriangles > 0)
+      out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, ex.rank);
+  }
 
   // Orientation of the face-connected components that no hull facet
   // seeded. Walks keep every shared edge consistently oriented, so turning a

@@ -33,8 +33,8 @@ double msSince(Clock::time_point t0) {
 Result validateInput(const double* xyz, size_t numPoints, const ReconstructOptions& options) {
   if (numPoints == 0) return Result::failure(Status::EmptyInput, "reconstruct: no points");
   if (xyz == nullptr)
-    return Result::failure(Status::InvalidArgument, "reconstruct: xyz is null for " +
-                                                        std::to_string(numPoints) + " points");
+    return Result::failure(Status::InvalidArgument,
+                           "reconstruct: xyz is null for " + std::to_string(numPoints) + " points");
   // 4 facet keys per tetrahedron must fit in 32 bits (about 6.5 tets per point).
   if (numPoints > (size_t(1) << 27))
     return Result::failure(Status::InvalidArgument,
@@ -42,9 +42,9 @@ Result validateInput(const double* xyz, size_t numPoints, const ReconstructOptio
                                " points is more than the supported 134217728");
   for (size_t i = 0; i < 3 * numPoints; ++i)
     if (!std::isfinite(xyz[i]))
-      return Result::failure(Status::NonFiniteInput,
-                             "reconstruct: point " + std::to_string(i / 3) + " coordinate " +
-                                 std::to_string(i % 3) + " is not finite");
+      return Result::failure(Status::NonFiniteInput, "reconstruct: point " + std::to_string(i / 3) +
+                                                         " coordinate " + std::to_string(i % 3) +
+                                                         " is not finite");
   const double halfPi = 1.57079632679489661923;
   if (!(options.coconeAngle > 0 && options.coconeAngle < halfPi))
     return Result::failure(Status::InvalidArgument,
@@ -126,7 +126,8 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, const TetMesh& t
     bOptions.ratio = options.boundaryRatio;
     bOptions.normalAngle = options.boundaryNormalAngle;
     detectBoundarySamples(xyz, tets, poles, cands, bOptions, boundary);
-    out.boundaryFacetsDropped = dropBoundaryFacets(tets, boundary, cands.facets);
+    out.boundaryFacetsDropped =
+        dropBoundaryFacets(xyz, tets, boundary, bOptions.maxEdgeFactor, cands.facets);
   }
   for (uint8_t b : boundary) out.boundarySamples += b;
   out.msBoundary = msSince(t0);
@@ -134,10 +135,14 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, const TetMesh& t
 
   t0 = Clock::now();
   ManifoldSurface surface;
-  if (!extractManifold(xyz, tets, cands.facets, boundary, stageProgress("manifold"), surface))
+  ExtractOptions eOptions;
+  eOptions.closeGaps = options.closeGaps;
+  if (!extractManifold(xyz, tets, cands.facets, boundary, eOptions, stageProgress("manifold"),
+                       surface))
     return cancelled("manifold");
   out.prunedTriangles = surface.pruned;
   out.rejectedTriangles = surface.rejected;
+  out.gapTriangles = surface.gapTriangles;
   out.msManifold = msSince(t0);
 
   // Result: the input points as vertices, pole vectors turned to agree with
@@ -194,8 +199,8 @@ Result reconstruct(const double* xyz, size_t numPoints, const ReconstructOptions
   try {
     r = run(xyz, numPoints, options, out);
   } catch (const std::bad_alloc&) {
-    r = Result::failure(Status::OutOfMemory, "reconstruct: out of memory for " +
-                                                 std::to_string(numPoints) + " points");
+    r = Result::failure(Status::OutOfMemory,
+                        "reconstruct: out of memory for " + std::to_string(numPoints) + " points");
   }
   if (!r.ok()) out = ReconstructResult();
   return r;

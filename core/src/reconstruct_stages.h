@@ -40,9 +40,8 @@ struct Poles {
   std::vector<uint8_t> onHull;  // #P, 1 for samples on the convex hull
 };
 // `centers` from tetCircumcenters. O(T).
-void computeVoronoiPoles(const double* xyz, const TetMesh& tets,
-                         const std::vector<double>& centers, const IncidentTets& incident,
-                         Poles& out);
+void computeVoronoiPoles(const double* xyz, const TetMesh& tets, const std::vector<double>& centers,
+                         const IncidentTets& incident, Poles& out);
 
 // --- cocone.cpp -------------------------------------------------------------
 
@@ -73,6 +72,7 @@ bool segmentMeetsCocone(const double* p, const double* n, double sin2, const dou
 struct BoundaryOptions {
   double ratio = 1.3;          // radius > ratio * height: not long and thin
   double normalAngle = 0.785;  // pole lines further apart than this disagree
+  double maxEdgeFactor = 3.0;  // see dropBoundaryFacets
 };
 // #P flags, 1 for boundary/undersampled samples. A sample is flagged when its
 // Voronoi cell fails the ratio test, or when its pole line disagrees with the
@@ -80,26 +80,43 @@ struct BoundaryOptions {
 void detectBoundarySamples(const double* xyz, const TetMesh& tets, const Poles& poles,
                            const CoconeCandidates& candidates, const BoundaryOptions& options,
                            std::vector<uint8_t>& boundary);
-// Removes the candidates whose three vertices are all boundary samples.
-// Returns how many were removed.
-size_t dropBoundaryFacets(const TetMesh& tets, const std::vector<uint8_t>& boundary,
+// Removes the candidates whose three vertices are all boundary samples, and
+// those with a boundary vertex whose longest edge is above `maxEdgeFactor`
+// times the largest nearest-neighbour distance of their vertices. Returns
+// how many were removed. O(T).
+size_t dropBoundaryFacets(const double* xyz, const TetMesh& tets,
+                          const std::vector<uint8_t>& boundary, double maxEdgeFactor,
                           std::vector<uint32_t>& facets);
 
 // --- manifold_extract.cpp ---------------------------------------------------
 
+struct ExtractOptions {
+  // The walk passes a candidate whose normal turns by more than this
+  // (radians) from the triangle it continues.
+  double walkMaxTurn = 1.3;
+  // Gap closing across border edges whose ends are not both boundary
+  // samples: any Delaunay facet may continue the surface when its normal
+  // turns by at most maxTurn from its neighbour's and its longest edge is at
+  // most maxGrowth times the neighbour's.
+  bool closeGaps = true;
+  double maxTurn = 1.0471975511965976;  // pi/3
+  double maxGrowth = 2.0;
+};
+
 struct ManifoldSurface {
-  std::vector<uint32_t> tri;        // #F*3 oriented triangles
+  std::vector<uint32_t> tri;          // #F*3 oriented triangles
   std::vector<uint8_t> hadCandidate;  // #P, 1 when a candidate used the sample
-  size_t pruned = 0;                // candidates removed at sharp edges
-  size_t rejected = 0;              // candidates the walk could not add
+  size_t pruned = 0;                  // candidates removed at sharp edges
+  size_t rejected = 0;                // candidates the walk could not add
+  size_t gapTriangles = 0;            // Delaunay facets added by gap closing
 };
 // Sharp-edge pruning (an edge whose consecutive candidates leave a gap above
 // 3pi/2), then a walk from the convex hull that adds, across each surface
 // edge, the first candidate met when turning around the edge through the
 // outside; then vertex repair. `boundary` (#P flags) is kept for the
 // boundary-aware rules. Returns false when `progress` cancelled.
-bool extractManifold(const double* xyz, const TetMesh& tets,
-                     const std::vector<uint32_t>& facets, const std::vector<uint8_t>& boundary,
+bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<uint32_t>& facets,
+                     const std::vector<uint8_t>& boundary, const ExtractOptions& options,
                      const StageProgress& progress, ManifoldSurface& out);
 
 // --- reconstruct.cpp ----------------------------------------------------------

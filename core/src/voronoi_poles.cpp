@@ -39,9 +39,8 @@ void buildIncidentTets(const TetMesh& tets, IncidentTets& out) {
   }
 }
 
-void computeVoronoiPoles(const double* xyz, const TetMesh& tets,
-                         const std::vector<double>& centers, const IncidentTets& incident,
-                         Poles& out) {
+void computeVoronoiPoles(const double* xyz, const TetMesh& tets, const std::vector<double>& centers,
+                         const IncidentTets& incident, Poles& out) {
   const size_t numPoints = tets.numPoints;
   out.direction.assign(3 * numPoints, 0.0);
   out.height.assign(numPoints, 0.0);
