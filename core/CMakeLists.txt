@@ -9,6 +9,11 @@ set(CRUSTFILL_SRCS
   # --- I/O, mesh structure, inspection ---
 
   # --- predicates and Delaunay ---
+  src/predicates.cpp
+  src/spatial_sort.cpp
+  src/delaunay3d.cpp
+  src/validate_tets.cpp
+  src/circumcenter.cpp
 
   # --- reconstruction ---
   src/voronoi_poles.cpp

@@ -17,6 +17,8 @@ crustfill_add_test(status_test status_test.cpp)
 # --- I/O, mesh structure, inspection ---
 
 # --- predicates and Delaunay ---
+crustfill_add_test(predicates_test predicates_test.cpp)
+crustfill_add_test(delaunay3d_test delaunay3d_test.cpp)
 
 # --- reconstruction ---
 crustfill_add_test(reconstruct_test reconstruct_test.cpp)
