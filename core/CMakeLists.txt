@@ -7,6 +7,14 @@ set(CRUSTFILL_SRCS
   src/halfedge.cpp
 
   # --- I/O, mesh structure, inspection ---
+  src/io_text.cpp
+  src/io_xyz.cpp
+  src/io_ply.cpp
+  src/io_obj.cpp
+  src/io_off.cpp
+  src/io_stl.cpp
+  src/mesh_io.cpp
+  src/inspect.cpp
 
   # --- predicates and Delaunay ---
   src/predicates.cpp
@@ -23,6 +31,13 @@ set(CRUSTFILL_SRCS
   src/reconstruct.cpp
 
   # --- hole tracing and filling ---
+  src/intersect.cpp
+  src/patch_mesh.cpp
+  src/boundary_loops.cpp
+  src/ear_fill3d.cpp
+  src/min_weight.cpp
+  src/refine_fair.cpp
+  src/fill_holes.cpp
 
 )
 

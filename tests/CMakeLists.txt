@@ -15,6 +15,14 @@ endfunction()
 crustfill_add_test(status_test status_test.cpp)
 
 # --- I/O, mesh structure, inspection ---
+crustfill_add_test(io_test io_test.cpp)
+crustfill_add_test(io_fuzz_test io_fuzz_test.cpp)
+crustfill_add_test(inspect_test inspect_test.cpp)
+if(TARGET crustfill_cli)
+  crustfill_add_test(cli_test cli_test.cpp)
+  target_compile_definitions(cli_test PRIVATE CRUSTFILL_CLI="$<TARGET_FILE:crustfill_cli>")
+  add_dependencies(cli_test crustfill_cli)
+endif()
 
 # --- predicates and Delaunay ---
 crustfill_add_test(predicates_test predicates_test.cpp)
@@ -24,5 +32,7 @@ crustfill_add_test(delaunay3d_test delaunay3d_test.cpp)
 crustfill_add_test(reconstruct_test reconstruct_test.cpp)
 
 # --- hole tracing and filling ---
+crustfill_add_test(intersect_test intersect_test.cpp)
+crustfill_add_test(hole_fill_test hole_fill_test.cpp)
 
 # --- command-line tool ---
