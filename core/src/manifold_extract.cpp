@@ -40,8 +40,11 @@
 //    none becomes a boundary edge.
 // 3. Vertex repair. A vertex whose triangles form several fans keeps its
 //    largest fan; the others are removed (repeated until none is left).
-// 4. Components without a hull facet are oriented by the sign of their
-//    floating-point enclosed volume (orientation only, not topology).
+// 4. Gap closing with other Delaunay facets (closeGaps below).
+// 5. Components of fewer than minComponentTriangles triangles are dropped
+//    (debris of noisy regions); components without a hull facet are
+//    oriented by the sign of their floating-point enclosed volume
+//    (orientation only, not topology).
 //
 // Every candidate is a Delaunay facet, so no two output triangles overlap or
 // intersect other than in a shared vertex or edge.
@@ -561,11 +564,34 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
     };
     return key(x) < key(y);
   });
+  // Length of the boundary loop of every border halfedge: short loops are
+  // holes and get closed even between boundary samples.
+  std::unordered_map<uint32_t, uint32_t> loopLength;
+  {
+    std::unordered_map<uint32_t, uint32_t> borderFrom;  // origin -> halfedge
+    for (uint32_t e : work) borderFrom[tri[e]] = e;
+    std::vector<uint32_t> loop;
+    for (uint32_t e0 : work) {
+      if (loopLength.count(e0)) continue;
+      loop.clear();
+      // The next border halfedge of the loop starts where this one ends.
+      for (uint32_t e = e0;;) {
+        loop.push_back(e);
+        loopLength[e] = 0;
+        auto it = borderFrom.find(tri[3 * (e / 3) + (e % 3 + 1) % 3]);
+        if (it == borderFrom.end() || loopLength.count(it->second)) break;
+        e = it->second;
+      }
+      for (uint32_t e : loop) loopLength[e] = uint32_t(loop.size());
+    }
+  }
+  std::vector<uint32_t> workLoop(work.size());
+  for (size_t k = 0; k < work.size(); ++k) workLoop[k] = loopLength[work[k]];
   size_t numAdded = 0;
   for (size_t k = 0; k < work.size(); ++k) {
     const uint32_t e = work[k], f = e / 3;
     const uint32_t a = tri[e], b = tri[3 * f + (e % 3 + 1) % 3], x = tri[3 * f + (e % 3 + 2) % 3];
-    if (boundary[a] && boundary[b]) continue;
+    if (boundary[a] && boundary[b] && workLoop[k] > options.smallLoop) continue;
     bool same;
     if (atEdge(a, b, same) != 1) continue;
     double nT[3];
@@ -614,6 +640,8 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
     ++numAdded;
     work.push_back(3 * nf + 1);
     work.push_back(3 * nf + 2);
+    workLoop.push_back(workLoop[k]);
+    workLoop.push_back(workLoop[k]);
   }
   return numAdded;
 }
@@ -694,6 +722,7 @@ bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<u
     Halfedges he;
     buildHalfedges(out.tri.data(), numFaces, tets.numPoints, he);
     std::vector<uint32_t> label(numFaces, kNone), stack;
+    std::vector<uint8_t> dropFace(numFaces, 0);
     for (size_t f0 = 0; f0 < numFaces; ++f0) {
       if (label[f0] != kNone) continue;
       std::vector<uint32_t> members;
@@ -713,6 +742,11 @@ bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<u
           }
         }
       }
+      if (members.size() < options.minComponentTriangles) {
+        for (uint32_t f : members) dropFace[f] = 1;
+        out.rejected += members.size();
+        continue;
+      }
       if (fromHull) continue;
       double volume = 0;
       for (uint32_t f : members) {
@@ -725,6 +759,13 @@ bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<u
       if (volume < 0)
         for (uint32_t f : members) std::swap(out.tri[3 * f + 1], out.tri[3 * f + 2]);
     }
+    size_t kept = 0;
+    for (size_t f = 0; f < numFaces; ++f) {
+      if (dropFace[f]) continue;
+      for (int i = 0; i < 3; ++i) out.tri[3 * kept + i] = out.tri[3 * f + i];
+      ++kept;
+    }
+    out.tri.resize(3 * kept);
   }
   if (progress && !progress(1.0)) return false;
   return true;

@@ -101,6 +101,11 @@ struct ExtractOptions {
   bool closeGaps = true;
   double maxTurn = 1.0471975511965976;  // pi/3
   double maxGrowth = 2.0;
+  // Loops of at most this many edges are closed even between two boundary
+  // samples (they are holes, not the border of an open surface).
+  uint32_t smallLoop = 12;
+  // Face-connected components with fewer triangles are dropped.
+  size_t minComponentTriangles = 8;
 };
 
 struct ManifoldSurface {

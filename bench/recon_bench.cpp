@@ -1,0 +1,167 @@
+// Surface reconstruction benchmark driver (ours), see bench/run-recon.sh.
+//
+//   recon_bench generate sphere|torus|noisy-sphere N out.xyz   fixed-seed sample
+//   recon_bench run in.xyz|in.ply [truth]   reconstruct, print one line
+//   recon_bench inspect mesh.off [truth]    statistics of another tool's mesh
+//
+// `truth` names the analytic surface a generated file was sampled from
+// (sphere, torus, noisy-sphere); the line then includes the largest distance
+// from a triangle centroid to it, relative to the bounding-box diagonal.
+// Printed key=value pairs: n, cpu_ms and wall_ms (whole reconstruction,
+// Delaunay included), triangles, loops, components, manifold, closed, genus,
+// used (fraction of the points used as vertices), dist, and peak memory
+// (getrusage maxrss of the whole process, input included) in bytes per point.
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "crustfill/crustfill.h"
+
+namespace {
+
+uint64_t splitMix(uint64_t& s) {
+  uint64_t z = (s += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+double unit(uint64_t& s) {
+  return double(splitMix(s) >> 11) * (1.0 / 9007199254740992.0);
+}
+constexpr double kPi = 3.14159265358979323846;
+
+// Uniform random samples (by area) of the analytic surfaces.
+std::vector<double> generate(const std::string& what, size_t n) {
+  uint64_t s = 0x1234567ull;
+  std::vector<double> xyz;
+  xyz.reserve(3 * n);
+  while (xyz.size() < 3 * n) {
+    if (what == "sphere" || what == "noisy-sphere") {
+      double z = 2 * unit(s) - 1, phi = 2 * kPi * unit(s), r = std::sqrt(1 - z * z);
+      double f = what == "noisy-sphere" ? 1 + 0.005 * (2 * unit(s) - 1) : 1.0;
+      xyz.insert(xyz.end(), {f * r * std::cos(phi), f * r * std::sin(phi), f * z});
+    } else {  // torus R = 1, r = 0.35, area-uniform by rejection
+      double u = 2 * kPi * unit(s), v = 2 * kPi * unit(s);
+      if (unit(s) * 1.35 > 1 + 0.35 * std::cos(v)) continue;
+      xyz.insert(xyz.end(), {(1 + 0.35 * std::cos(v)) * std::cos(u),
+                             (1 + 0.35 * std::cos(v)) * std::sin(u), 0.35 * std::sin(v)});
+    }
+  }
+  return xyz;
+}
+
+std::function<double(const double*)> truthDistance(const std::string& truth) {
+  if (truth == "sphere" || truth == "noisy-sphere")
+    return [](const double* p) {
+      return std::abs(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - 1);
+    };
+  if (truth == "torus")
+    return [](const double* p) {
+      double q = std::sqrt(p[0] * p[0] + p[1] * p[1]) - 1;
+      return std::abs(std::sqrt(q * q + p[2] * p[2]) - 0.35);
+    };
+  return nullptr;
+}
+
+long peakBytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss * 1024L;
+}
+
+void printSurface(const crustfill::Mesh& m, const std::string& truth) {
+  crustfill::SurfaceReport rep;
+  crustfill::Result r =
+      crustfill::inspectSurface(m.xyz.data(), m.numVertices(), m.tri.data(), m.numTriangles(), rep);
+  if (!r.ok()) {
+    std::printf(" inspect_error=\"%s\"", r.message.c_str());
+    return;
+  }
+  std::printf(" triangles=%zu loops=%zu components=%zu manifold=%d closed=%d genus=%lld used=%.4f",
+              rep.faces, rep.boundaryLoopSizes.size(), rep.components, rep.manifold ? 1 : 0,
+              rep.closed ? 1 : 0, rep.genus,
+              m.numVertices() ? double(rep.usedVertices) / double(m.numVertices()) : 0.0);
+  auto dist = truthDistance(truth);
+  if (dist) {
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, worst = 0;
+    for (size_t v = 0; v < m.numVertices(); ++v)
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], m.xyz[3 * v + a]);
+        hi[a] = std::max(hi[a], m.xyz[3 * v + a]);
+      }
+    for (size_t f = 0; f < m.numTriangles(); ++f) {
+      double c[3] = {0, 0, 0};
+      for (int i = 0; i < 3; ++i)
+        for (int a = 0; a < 3; ++a) c[a] += m.xyz[3 * size_t(m.tri[3 * f + i]) + a] / 3;
+      worst = std::max(worst, dist(c));
+    }
+    const double diag =
+        std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                  (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    std::printf(" dist=%.5f", worst / diag);
+  }
+}
+
+bool readPoints(const char* path, crustfill::Mesh& m, bool faces) {
+  crustfill::ReadOptions ro;
+  ro.readFaces = faces;
+  crustfill::Result r = crustfill::readMeshFile(path, ro, m);
+  if (!r.ok()) std::fprintf(stderr, "recon_bench: %s\n", r.message.c_str());
+  return r.ok();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 5 && std::strcmp(argv[1], "generate") == 0) {
+    std::vector<double> xyz = generate(argv[2], std::strtoull(argv[3], nullptr, 10));
+    FILE* f = std::fopen(argv[4], "w");
+    if (!f) return 1;
+    for (size_t i = 0; i < xyz.size(); i += 3)
+      std::fprintf(f, "%.17g %.17g %.17g\n", xyz[i], xyz[i + 1], xyz[i + 2]);
+    return std::fclose(f) == 0 ? 0 : 1;
+  }
+  if (argc >= 3 && std::strcmp(argv[1], "run") == 0) {
+    crustfill::Mesh in;
+    if (!readPoints(argv[2], in, false)) return 1;
+    const std::string truth = argc >= 4 ? argv[3] : "";
+    crustfill::ReconstructResult res;
+    std::clock_t c0 = std::clock();
+    auto t0 = std::chrono::steady_clock::now();
+    crustfill::Result r = crustfill::reconstruct(in.xyz.data(), in.numVertices(),
+                                                 crustfill::ReconstructOptions(), res);
+    const double wallMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double cpuMs = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC;
+    if (!r.ok()) {
+      std::printf("error=\"%s\"\n", r.message.c_str());
+      return 1;
+    }
+    const long peak = peakBytes();
+    std::printf("n=%zu cpu_ms=%.1f wall_ms=%.1f delaunay_ms=%.1f", in.numVertices(), cpuMs, wallMs,
+                res.delaunay.ms);
+    printSurface(res.mesh, truth);
+    std::printf(" bytes_per_point=%.0f\n", double(peak) / double(in.numVertices()));
+    return 0;
+  }
+  if (argc >= 3 && std::strcmp(argv[1], "inspect") == 0) {
+    crustfill::Mesh m;
+    if (!readPoints(argv[2], m, true)) return 1;
+    std::printf("n=%zu", m.numVertices());
+    printSurface(m, argc >= 4 ? argv[3] : "");
+    std::printf("\n");
+    return 0;
+  }
+  std::fprintf(stderr,
+               "usage: recon_bench generate sphere|torus|noisy-sphere N out.xyz\n"
+               "       recon_bench run in.xyz [truth]\n"
+               "       recon_bench inspect mesh.off [truth]\n");
+  return 2;
+}

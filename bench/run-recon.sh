@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Surface reconstruction benchmark: ours (native, g++ -O3 against
+# libcrustfill.a) against CGAL's Advancing Front Surface Reconstruction
+# (Debian libcgal-dev, g++ -O3) on the same files, in the same run. Prints one
+# Markdown table. Called by scripts/bench.sh; runnable alone after
+# `scripts/build.sh native`.
+#   CRUSTFILL_DATA=path          real scans (default ../shared/data; skipped when absent)
+#   CRUSTFILL_BENCH_BIG=1000000  size of the large generated set (0 skips it)
+# Times: CPU milliseconds of the whole reconstruction (ours: Delaunay
+# included; AFSR: its own Delaunay included), as clock() reports them (the
+# machine is shared, so wall time is noisier). Memory: peak resident bytes of
+# the whole process per input point (getrusage maxrss, input included).
+# Both meshes are inspected by crustfill's inspectSurface, so the columns mean
+# the same for both; dist is the largest centroid distance to the true
+# surface over the bounding-box diagonal, for generated sets.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/env.sh
+out=bench/out
+mkdir -p "$out"
+data="${CRUSTFILL_DATA:-../shared/data}"
+big="${CRUSTFILL_BENCH_BIG:-1000000}"
+
+lib=build/native/core/libcrustfill.a
+[ -f "$lib" ] || bash scripts/build.sh native >/dev/null
+g++ -O3 -std=c++17 -ffp-contract=off -Icore/include bench/recon_bench.cpp "$lib" \
+  -o "$out/recon_bench"
+if [ ! -x "$out/cgal_afsr" ] || [ bench/cgal_afsr.cpp -nt "$out/cgal_afsr" ]; then
+  if ! dpkg-query -W -f='${Status}' libcgal-dev 2>/dev/null | grep -q "install ok installed"; then
+    bash scripts/setup.sh --cgal >&2
+  fi
+  g++ -O3 -DNDEBUG -std=c++17 bench/cgal_afsr.cpp -o "$out/cgal_afsr" -lgmp -lmpfr
+fi
+
+field() { sed -n "s/.*\\b$1=\\([^ ]*\\).*/\\1/p" <<<"$2"; }
+
+echo "| input | points | tool | cpu s | loops | components | manifold | closed | genus | used | dist/diag | bytes/point |"
+echo "|---|---:|---|---:|---:|---:|---|---|---:|---:|---:|---:|"
+row() {  # name file truth
+  local name="$1" file="$2" truth="$3" ours afsr stats
+  ours="$("$out/recon_bench" run "$file" $truth 2>&1 || true)"
+  if [ -n "$(field error "$ours")" ] || [ -z "$(field n "$ours")" ]; then
+    echo "| $name | | crustfill | error: ${ours//|/ } | | | | | | | | |"
+  else
+    printf "| %s | %s | crustfill | %.3f | %s | %s | %s | %s | %s | %s | %s | %s |\n" "$name" \
+      "$(field n "$ours")" "$(bc -l <<<"$(field cpu_ms "$ours") / 1000")" "$(field loops "$ours")" \
+      "$(field components "$ours")" "$(field manifold "$ours")" "$(field closed "$ours")" \
+      "$(field genus "$ours")" "$(field used "$ours")" "$(field dist "$ours")" \
+      "$(field bytes_per_point "$ours")"
+  fi
+  [ "${4:-}" = "ours-only" ] && return 0
+  afsr="$("$out/cgal_afsr" "$file" "$out/afsr.off" 2>&1 || true)"
+  if [ -z "$(field cpu_ms "$afsr")" ]; then
+    echo "| $name | | CGAL AFSR | error | | | | | | | | |"
+    return 0
+  fi
+  stats="$("$out/recon_bench" inspect "$out/afsr.off" $truth 2>&1 || true)"
+  printf "| %s | %s | CGAL AFSR | %.3f | %s | %s | %s | %s | %s | %s | %s | %s |\n" "$name" \
+    "$(field n "$afsr")" "$(bc -l <<<"$(field cpu_ms "$afsr") / 1000")" "$(field loops "$stats")" \
+    "$(field components "$stats")" "$(field manifold "$stats")" "$(field closed "$stats")" \
+    "$(field genus "$stats")" "$(field used "$stats")" "$(field dist "$stats")" \
+    "$(field bytes_per_point "$afsr")"
+}
+
+for set in "sphere 20000" "torus 20000" "noisy-sphere 20000"; do
+  read -r kind n <<<"$set"
+  f="$out/gen-$kind-$n.xyz"
+  [ -f "$f" ] || "$out/recon_bench" generate "$kind" "$n" "$f"
+  row "$kind (generated)" "$f" "$kind"
+done
+if [ -d "$data/points" ]; then
+  for f in kitten.xyz sphere_20k.xyz blobby.xyz half.xyz radar.xyz hippo2.ply v-elephant.xyz \
+    v-fandisk.xyz; do
+    [ -f "$data/points/$f" ] && row "$f" "$data/points/$f" ""
+  done
+fi
+if [ "$big" -gt 0 ]; then
+  f="$out/gen-torus-$big.xyz"
+  [ -f "$f" ] || "$out/recon_bench" generate torus "$big" "$f"
+  row "torus (generated)" "$f" torus ours-only
+fi
