@@ -23,33 +23,25 @@
 #include <vector>
 
 #include "crustfill/crustfill.h"
+#include "surface_samplers.h"
 
 namespace {
 
-uint64_t splitMix(uint64_t& s) {
-  uint64_t z = (s += 0x9e3779b97f4a7c15ull);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
-double unit(uint64_t& s) {
-  return double(splitMix(s) >> 11) * (1.0 / 9007199254740992.0);
-}
 constexpr double kPi = 3.14159265358979323846;
 
 // Uniform random samples (by area) of the analytic surfaces.
 std::vector<double> generate(const std::string& what, size_t n) {
-  uint64_t s = 0x1234567ull;
+  crustfill::testing::SampleRng rng(0x1234567ull);
   std::vector<double> xyz;
   xyz.reserve(3 * n);
   while (xyz.size() < 3 * n) {
     if (what == "sphere" || what == "noisy-sphere") {
-      double z = 2 * unit(s) - 1, phi = 2 * kPi * unit(s), r = std::sqrt(1 - z * z);
-      double f = what == "noisy-sphere" ? 1 + 0.005 * (2 * unit(s) - 1) : 1.0;
+      double z = 2 * rng.uniform() - 1, phi = 2 * kPi * rng.uniform(), r = std::sqrt(1 - z * z);
+      double f = what == "noisy-sphere" ? 1 + 0.005 * (2 * rng.uniform() - 1) : 1.0;
       xyz.insert(xyz.end(), {f * r * std::cos(phi), f * r * std::sin(phi), f * z});
     } else {  // torus R = 1, r = 0.35, area-uniform by rejection
-      double u = 2 * kPi * unit(s), v = 2 * kPi * unit(s);
-      if (unit(s) * 1.35 > 1 + 0.35 * std::cos(v)) continue;
+      double u = 2 * kPi * rng.uniform(), v = 2 * kPi * rng.uniform();
+      if (rng.uniform() * 1.35 > 1 + 0.35 * std::cos(v)) continue;
       xyz.insert(xyz.end(), {(1 + 0.35 * std::cos(v)) * std::cos(u),
                              (1 + 0.35 * std::cos(v)) * std::sin(u), 0.35 * std::sin(v)});
     }

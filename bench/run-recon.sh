@@ -23,7 +23,7 @@ big="${CRUSTFILL_BENCH_BIG:-1000000}"
 
 lib=build/native/core/libcrustfill.a
 [ -f "$lib" ] || bash scripts/build.sh native >/dev/null
-g++ -O3 -std=c++17 -ffp-contract=off -Icore/include bench/recon_bench.cpp "$lib" \
+g++ -O3 -std=c++17 -ffp-contract=off -Icore/include -Itests bench/recon_bench.cpp "$lib" \
   -o "$out/recon_bench"
 if [ ! -x "$out/cgal_afsr" ] || [ bench/cgal_afsr.cpp -nt "$out/cgal_afsr" ]; then
   if ! dpkg-query -W -f='${Status}' libcgal-dev 2>/dev/null | grep -q "install ok installed"; then

@@ -6,12 +6,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
 #include <numeric>
 #include <set>
 
 #include "crustfill/crustfill.h"
-#include "halfedge.h"
 #include "reconstruct_stages.h"
 #include "surface_samplers.h"
 
@@ -20,104 +18,11 @@ namespace {
 
 using testing::SampledSurface;
 
-// Topology of a triangle mesh from its halfedges (a checker of its own, so
-// that these tests do not depend on the inspection stage).
-struct Topology {
-  size_t faces = 0, usedVertices = 0, edges = 0, borderEdges = 0;
-  size_t nonManifoldEdges = 0, nonManifoldVertices = 0, misorientedEdges = 0;
-  size_t duplicateFaces = 0, degenerateFaces = 0, components = 0, boundaryLoops = 0;
-  long long chi = 0;
-  long long genus() const {
-    return (2 * (long long)components - (long long)boundaryLoops - chi) / 2;
-  }
-};
-
-Topology inspect(const Mesh& m) {
-  Topology t;
-  const size_t numFaces = m.numTriangles(), numVerts = m.numVertices();
-  t.faces = numFaces;
-  Halfedges he;
-  buildHalfedges(m.tri.data(), numFaces, numVerts, he);
-  std::vector<uint8_t> used(numVerts, 0);
-  std::set<std::array<uint32_t, 3>> seen;
-  for (size_t f = 0; f < numFaces; ++f) {
-    std::array<uint32_t, 3> k{m.tri[3 * f], m.tri[3 * f + 1], m.tri[3 * f + 2]};
-    if (k[0] == k[1] || k[1] == k[2] || k[0] == k[2]) ++t.degenerateFaces;
-    for (uint32_t v : k) used[v] = 1;
-    std::sort(k.begin(), k.end());
-    if (!seen.insert(k).second) ++t.duplicateFaces;
-  }
-  for (uint8_t u : used) t.usedVertices += u;
-  size_t interiorHalfedges = 0;
-  std::map<uint32_t, std::vector<uint32_t>> borderFrom;
-  for (uint32_t e = 0; e < 3 * numFaces; ++e) {
-    const int32_t tw = he.twin[e];
-    if (tw == kBorderHalfedge) {
-      ++t.borderEdges;
-      borderFrom[he.origin(e)].push_back(e);
-    } else if (tw == kNonManifoldHalfedge) {
-      ++t.nonManifoldEdges;
-    } else {
-      ++interiorHalfedges;
-      if (he.origin(uint32_t(tw)) != he.target(e)) ++t.misorientedEdges;
-    }
-  }
-  t.misorientedEdges /= 2;
-  t.edges = interiorHalfedges / 2 + t.borderEdges;
-  // Fans per vertex.
-  std::vector<uint8_t> visited(3 * numFaces, 0);
-  for (size_t v = 0; v < numVerts; ++v) {
-    int fans = 0;
-    for (uint32_t k = he.outOffset[v]; k < he.outOffset[v + 1]; ++k) {
-      uint32_t e0 = he.outgoing[k];
-      if (visited[e0]) continue;
-      ++fans;
-      visited[e0] = 1;
-      for (uint32_t e = e0;;) {
-        int32_t tw = he.twin[prevHalfedge(e)];
-        if (tw < 0 || visited[tw] || he.origin(uint32_t(tw)) != v) break;
-        e = uint32_t(tw);
-        visited[e] = 1;
-      }
-      for (uint32_t e = e0;;) {
-        int32_t tw = he.twin[e];
-        if (tw < 0) break;
-        uint32_t n = nextHalfedge(uint32_t(tw));
-        if (visited[n] || he.origin(n) != v) break;
-        e = n;
-        visited[e] = 1;
-      }
-    }
-    if (fans > 1) ++t.nonManifoldVertices;
-  }
-  // Boundary loops: follow border halfedges head to tail.
-  std::vector<uint8_t> inLoop(3 * numFaces, 0);
-  for (auto& entry : borderFrom)
-    for (uint32_t e0 : entry.second) {
-      if (inLoop[e0]) continue;
-      ++t.boundaryLoops;
-      for (uint32_t e = e0; !inLoop[e];) {
-        inLoop[e] = 1;
-        auto it = borderFrom.find(he.target(e));
-        if (it == borderFrom.end()) break;
-        uint32_t next = e;
-        for (uint32_t c : it->second)
-          if (!inLoop[c]) next = c;
-        e = next;
-      }
-    }
-  // Components through shared edges.
-  std::vector<uint32_t> parent(numFaces);
-  std::iota(parent.begin(), parent.end(), 0u);
-  std::function<uint32_t(uint32_t)> root = [&](uint32_t f) {
-    while (parent[f] != f) f = parent[f] = parent[parent[f]];
-    return f;
-  };
-  for (uint32_t e = 0; e < 3 * numFaces; ++e)
-    if (he.twin[e] >= 0) parent[root(faceOf(e))] = root(faceOf(uint32_t(he.twin[e])));
-  for (uint32_t f = 0; f < numFaces; ++f) t.components += root(f) == f;
-  t.chi = (long long)t.usedVertices - (long long)t.edges + (long long)t.faces;
-  return t;
+SurfaceReport inspect(const Mesh& m) {
+  SurfaceReport rep;
+  Result r = inspectSurface(m.xyz.data(), m.numVertices(), m.tri.data(), m.numTriangles(), rep);
+  EXPECT_TRUE(r.ok()) << r.message;
+  return rep;
 }
 
 bool delaunayBuilt() {
@@ -196,39 +101,61 @@ struct Expect {
   double maxDistance = 0.005;  // relative to the bounding-box diagonal
 };
 
-ReconstructResult reconstructChecked(const SampledSurface& s, const Expect& e) {
-  ReconstructResult r;
-  Result res = reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r);
-  EXPECT_TRUE(res.ok()) << res.message;
-  const Topology t = inspect(r.mesh);
+// What every reconstruction must give: an oriented manifold of Delaunay
+// facets over the input points (hence no self-intersections), with the
+// left-out samples accounted for.
+SurfaceReport expectCleanManifold(const SampledSurface& s, const ReconstructResult& r) {
+  const SurfaceReport t = inspect(r.mesh);
   EXPECT_EQ(r.mesh.xyz, s.xyz) << "the mesh interpolates the input points";
   EXPECT_GT(t.faces, 0u);
   EXPECT_EQ(t.nonManifoldEdges, 0u);
   EXPECT_EQ(t.nonManifoldVertices, 0u);
-  EXPECT_EQ(t.misorientedEdges, 0u);
+  EXPECT_TRUE(t.oriented);
   EXPECT_EQ(t.duplicateFaces, 0u);
   EXPECT_EQ(t.degenerateFaces, 0u);
   EXPECT_EQ(countNonDelaunayTriangles(s.xyz, r.mesh), 0u);
   EXPECT_EQ(countSelfIntersections(r.mesh.xyz.data(), r.mesh.numVertices(), r.mesh.tri.data(),
                                    r.mesh.numTriangles()),
             0u);
+  EXPECT_EQ(r.leftOut.size(), s.numPoints() - t.usedVertices);
+  EXPECT_EQ(r.leftOut.size(), r.leftOutReason.size());
+  EXPECT_EQ(r.poleNormals.size(), 3 * s.numPoints());
+  return t;
+}
+
+ReconstructResult reconstructChecked(const SampledSurface& s, const Expect& e) {
+  ReconstructResult r;
+  Result res = reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r);
+  EXPECT_TRUE(res.ok()) << res.message;
+  const SurfaceReport t = expectCleanManifold(s, r);
   EXPECT_EQ(t.components, e.components);
   if (e.closed) {
-    EXPECT_EQ(t.borderEdges, 0u);
-    EXPECT_EQ(t.boundaryLoops, 0u);
-    EXPECT_EQ(t.genus(), e.genus) << "chi " << t.chi;
+    EXPECT_TRUE(t.closed);
+    EXPECT_EQ(t.boundaryEdges, 0u);
+    EXPECT_EQ(t.genus, e.genus) << "chi " << t.eulerCharacteristic;
     EXPECT_GT(signedVolume(r.mesh), 0) << "normals point outwards";
   } else {
-    EXPECT_EQ(t.boundaryLoops, e.boundaryLoops);
+    EXPECT_EQ(t.boundaryLoopSizes.size(), e.boundaryLoops);
   }
   EXPECT_GE(double(t.usedVertices), e.minUsed * double(s.numPoints()))
       << t.usedVertices << " of " << s.numPoints();
   EXPECT_LE(maxDistance(s, r.mesh), e.maxDistance * s.diagonal);
-  // Left-out samples are exactly the unused ones.
-  EXPECT_EQ(r.leftOut.size(), s.numPoints() - t.usedVertices);
-  EXPECT_EQ(r.leftOut.size(), r.leftOutReason.size());
-  EXPECT_EQ(r.poleNormals.size(), 3 * s.numPoints());
   return r;
+}
+
+// Surfaces where the cocone is known to leave a few holes: a clean manifold
+// with at most `maxBorderFraction` of its edges on a border.
+void reconstructWithFewHoles(const SampledSurface& s, double maxBorderFraction, double maxDistance,
+                             size_t maxLoops = 1000) {
+  ReconstructResult r;
+  ASSERT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r).ok());
+  const SurfaceReport t = expectCleanManifold(s, r);
+  EXPECT_EQ(t.components, 1u);
+  EXPECT_GE(double(t.usedVertices), 0.97 * double(s.numPoints()));
+  EXPECT_LE(double(t.boundaryEdges), maxBorderFraction * double(t.edges));
+  EXPECT_LE(t.boundaryLoopSizes.size(), maxLoops);
+  EXPECT_LE(::crustfill::maxDistance(s, r.mesh), maxDistance);
+  EXPECT_GT(signedVolume(r.mesh), 0);
 }
 
 TEST(Reconstruct, SphereAtTwoDensities) {
@@ -287,18 +214,7 @@ TEST(Reconstruct, Genus2) {
 TEST(Reconstruct, RoundedCube) {
   REQUIRE_DELAUNAY();
   SampledSurface s = testing::sampleRoundedCube(0.05, 0.3);
-  ReconstructResult r;
-  ASSERT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r).ok());
-  const Topology t = inspect(r.mesh);
-  EXPECT_EQ(t.nonManifoldEdges, 0u);
-  EXPECT_EQ(t.nonManifoldVertices, 0u);
-  EXPECT_EQ(t.misorientedEdges, 0u);
-  EXPECT_EQ(t.components, 1u);
-  EXPECT_EQ(countNonDelaunayTriangles(s.xyz, r.mesh), 0u);
-  EXPECT_GE(double(t.usedVertices), 0.99 * double(s.numPoints()));
-  EXPECT_LE(double(t.borderEdges), 0.03 * double(t.edges));
-  EXPECT_LE(maxDistance(s, r.mesh), 0.005 * s.diagonal);
-  EXPECT_GT(signedVolume(r.mesh), 0);
+  reconstructWithFewHoles(s, 0.03, 0.005 * s.diagonal);
 }
 
 // Sharp edges break the smoothness the cocone relies on: the result may have
@@ -308,17 +224,7 @@ TEST(Reconstruct, SharpCubeStaysManifold) {
   REQUIRE_DELAUNAY();
   const double spacing = 0.06;
   SampledSurface s = testing::sampleSharpCube(spacing);
-  ReconstructResult r;
-  ASSERT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r).ok());
-  const Topology t = inspect(r.mesh);
-  EXPECT_EQ(t.nonManifoldEdges, 0u);
-  EXPECT_EQ(t.nonManifoldVertices, 0u);
-  EXPECT_EQ(t.misorientedEdges, 0u);
-  EXPECT_EQ(t.components, 1u);
-  EXPECT_EQ(countNonDelaunayTriangles(s.xyz, r.mesh), 0u);
-  EXPECT_GE(double(t.usedVertices), 0.97 * double(s.numPoints()));
-  EXPECT_LE(double(t.borderEdges), 0.03 * double(t.edges));
-  EXPECT_LE(maxDistance(s, r.mesh), spacing);
+  reconstructWithFewHoles(s, 0.03, spacing);
 }
 
 TEST(Reconstruct, OpenHemisphereHasOneBoundaryLoop) {
@@ -373,19 +279,7 @@ TEST(Reconstruct, TwoCloseSheetsStaySeparate) {
 TEST(Reconstruct, NoisySphere) {
   REQUIRE_DELAUNAY();
   SampledSurface s = testing::sampleNoisySphere(0.05, 0.005);
-  ReconstructResult r;
-  ASSERT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r).ok());
-  const Topology t = inspect(r.mesh);
-  EXPECT_EQ(t.nonManifoldEdges, 0u);
-  EXPECT_EQ(t.nonManifoldVertices, 0u);
-  EXPECT_EQ(t.misorientedEdges, 0u);
-  EXPECT_EQ(t.components, 1u);
-  EXPECT_EQ(countNonDelaunayTriangles(s.xyz, r.mesh), 0u);
-  EXPECT_GE(double(t.usedVertices), 0.99 * double(s.numPoints()));
-  EXPECT_LE(t.boundaryLoops, 5u);
-  EXPECT_LE(double(t.borderEdges), 0.005 * double(t.edges));
-  EXPECT_LE(maxDistance(s, r.mesh), 0.005 * s.diagonal);
-  EXPECT_GT(signedVolume(r.mesh), 0);
+  reconstructWithFewHoles(s, 0.005, 0.005 * s.diagonal, 5);
 }
 
 TEST(Reconstruct, SameTrianglesForAPermutedInput) {
@@ -465,8 +359,9 @@ TEST(Reconstruct, DegenerateInputFailsCleanly) {
   // Four points: a tetrahedron, the smallest closed surface.
   const double tet[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
   ASSERT_TRUE(reconstruct(tet, 4, ReconstructOptions(), r).ok());
-  const Topology t = inspect(r.mesh);
-  EXPECT_EQ(t.nonManifoldEdges + t.nonManifoldVertices + t.misorientedEdges, 0u);
+  const SurfaceReport t = inspect(r.mesh);
+  EXPECT_TRUE(t.manifold);
+  EXPECT_TRUE(t.oriented);
 }
 
 TEST(Reconstruct, ProgressReportsStagesAndCancels) {

@@ -218,19 +218,22 @@ inline SampledSurface sampleGenus2(double spacing, uint64_t seed = 4) {
   return s;
 }
 
+// Signed distance to the box [-h, h]^3.
+inline double boxDistance(const double* p, double h) {
+  double outside = 0, inside = -1e300;
+  for (int a = 0; a < 3; ++a) {
+    const double q = std::abs(p[a]) - h;
+    outside += std::max(q, 0.0) * std::max(q, 0.0);
+    inside = std::max(inside, q);
+  }
+  return std::sqrt(outside) + std::min(inside, 0.0);
+}
+
 // Box [-1, 1]^3 with edges rounded by `round` (exact signed distance).
 inline SampledSurface sampleRoundedCube(double spacing, double round, uint64_t seed = 5) {
   SampledSurface s;
   const double b = 1 - round;
-  auto f = [b, round](const double* p) {
-    double q[3], outside = 0, inside = -1e300;
-    for (int a = 0; a < 3; ++a) {
-      q[a] = std::abs(p[a]) - b;
-      outside += std::max(q[a], 0.0) * std::max(q[a], 0.0);
-      inside = std::max(inside, q[a]);
-    }
-    return std::sqrt(outside) + std::min(inside, 0.0) - round;
-  };
+  auto f = [b, round](const double* p) { return boxDistance(p, b) - round; };
   const double lo[3] = {-1.01, -1.01, -1.01}, hi[3] = {1.01, 1.01, 1.01};
   s.xyz = sampleImplicit(f, lo, hi, size_t(60 / (spacing * spacing)), spacing, seed);
   s.distance = [f](const double* p) { return std::abs(f(p)); };
@@ -253,15 +256,7 @@ inline SampledSurface sampleSharpCube(double spacing, uint64_t seed = 6) {
     pts.insert(pts.end(), p, p + 3);
   }
   s.xyz = thinPoints(pts, spacing);
-  s.distance = [](const double* p) {
-    double outside = 0, inside = -1e300;
-    for (int a = 0; a < 3; ++a) {
-      double q = std::abs(p[a]) - 1;
-      outside += std::max(q, 0.0) * std::max(q, 0.0);
-      inside = std::max(inside, q);
-    }
-    return std::abs(std::sqrt(outside) + std::min(inside, 0.0));
-  };
+  s.distance = [](const double* p) { return std::abs(boxDistance(p, 1.0)); };
   s.diagonal = 2 * std::sqrt(3.0);
   return s;
 }
