@@ -97,8 +97,11 @@ struct UsageError {
 };
 
 // Which subcommands take an option: bits of (1 << Command).
-constexpr unsigned bit(Command c) { return 1u << unsigned(c); }
-constexpr unsigned kWithOutput = bit(Command::Reconstruct) | bit(Command::Fill) | bit(Command::Convert);
+constexpr unsigned bit(Command c) {
+  return 1u << unsigned(c);
+}
+constexpr unsigned kWithOutput =
+    bit(Command::Reconstruct) | bit(Command::Fill) | bit(Command::Convert);
 constexpr unsigned kWithFill = bit(Command::Reconstruct) | bit(Command::Fill);
 constexpr unsigned kWithStats = kWithFill | bit(Command::Delaunay);
 constexpr unsigned kAll = 0x1Fu;
@@ -271,13 +274,21 @@ ProgressFn makeProgress(bool quiet) {
   };
 }
 
+std::string formatMs(double ms) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.1f ms", ms);
+  return buf;
+}
+
 void say(const Args& a, const std::string& line) {
   if (!a.quiet) std::fprintf(stderr, "crustfill: %s\n", line.c_str());
 }
 
 Result writeText(const std::string& path, const std::string& text) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) return Result::failure(Status::IoError, path + ": cannot open for writing: " + std::strerror(errno));
+  if (!f)
+    return Result::failure(Status::IoError,
+                           path + ": cannot open for writing: " + std::strerror(errno));
   bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
   ok = std::fclose(f) == 0 && ok;
   return ok ? Result::success() : Result::failure(Status::IoError, path + ": write failed");
@@ -298,10 +309,14 @@ void writeInputStats(JsonWriter& j, const ReadReport& rr, const Mesh& m) {
 
 const char* outcomeName(HoleOutcome o) {
   switch (o) {
-    case HoleOutcome::Filled: return "filled";
-    case HoleOutcome::Partial: return "partial";
-    case HoleOutcome::Boundary: return "boundary";
-    case HoleOutcome::Failed: return "failed";
+    case HoleOutcome::Filled:
+      return "filled";
+    case HoleOutcome::Partial:
+      return "partial";
+    case HoleOutcome::Boundary:
+      return "boundary";
+    case HoleOutcome::Failed:
+      return "failed";
   }
   return "unknown";
 }
@@ -332,12 +347,8 @@ void writeHoleStats(JsonWriter& j, const FillResult* fr) {
   j.endObject();
 }
 
-void writeDelaunayStats(JsonWriter& j, const DelaunayStats& d) {
-  j.field("finite_tets", uint64_t(d.finiteTets));
-  j.field("ms", d.ms);
-  j.field("points", uint64_t(d.points));
-  j.field("duplicates_merged", uint64_t(d.duplicatesMerged));
-  j.field("infinite_tets", uint64_t(d.infiniteTets));
+// How often each predicate filter stage decided.
+void writePredicateStats(JsonWriter& j, const DelaunayStats& d) {
   j.key("predicates").beginObject();
   j.field("orient_calls", uint64_t(d.orientCalls));
   j.field("orient_exact", uint64_t(d.orientExact));
@@ -345,6 +356,15 @@ void writeDelaunayStats(JsonWriter& j, const DelaunayStats& d) {
   j.field("insphere_exact", uint64_t(d.insphereExact));
   j.field("insphere_symbolic", uint64_t(d.insphereSymbolic));
   j.endObject();
+}
+
+void writeDelaunayStats(JsonWriter& j, const DelaunayStats& d) {
+  j.field("finite_tets", uint64_t(d.finiteTets));
+  j.field("ms", d.ms);
+  j.field("points", uint64_t(d.points));
+  j.field("duplicates_merged", uint64_t(d.duplicatesMerged));
+  j.field("infinite_tets", uint64_t(d.infiniteTets));
+  writePredicateStats(j, d);
 }
 
 Result readInput(const Args& a, bool faces, Mesh& mesh, ReadReport& report) {
@@ -355,7 +375,8 @@ Result readInput(const Args& a, bool faces, Mesh& mesh, ReadReport& report) {
   std::string line = "read " + std::to_string(mesh.numVertices()) + " vertices";
   if (faces) line += ", " + std::to_string(mesh.numTriangles()) + " triangles";
   line += " from " + a.input;
-  if (report.duplicatesMerged) line += " (" + std::to_string(report.duplicatesMerged) + " duplicates merged)";
+  if (report.duplicatesMerged)
+    line += " (" + std::to_string(report.duplicatesMerged) + " duplicates merged)";
   if (report.nonFinite) line += " (" + std::to_string(report.nonFinite) + " non-finite dropped)";
   say(a, line);
   return r;
@@ -439,7 +460,7 @@ int runDelaunay(const Args& a) {
   DelaunayStats ds;
   r = delaunay3d(cloud.xyz.data(), cloud.numVertices(), opt, tets, &ds);
   if (!r.ok()) return fail(r);
-  say(a, std::to_string(ds.finiteTets) + " finite tetrahedra in " + std::to_string(ds.ms) + " ms");
+  say(a, std::to_string(ds.finiteTets) + " finite tetrahedra in " + formatMs(ds.ms));
   Result valid;
   if (a.validate) {
     valid = validateTetMesh(cloud.xyz.data(), cloud.numVertices(), tets, true);
@@ -460,13 +481,7 @@ int runDelaunay(const Args& a) {
     j.field("input_points", uint64_t(cloud.numVertices()));
     j.field("duplicates_merged", uint64_t(rr.duplicatesMerged + ds.duplicatesMerged));
     j.field("infinite_tets", uint64_t(ds.infiniteTets));
-    j.key("predicates").beginObject();
-    j.field("orient_calls", uint64_t(ds.orientCalls));
-    j.field("orient_exact", uint64_t(ds.orientExact));
-    j.field("insphere_calls", uint64_t(ds.insphereCalls));
-    j.field("insphere_exact", uint64_t(ds.insphereExact));
-    j.field("insphere_symbolic", uint64_t(ds.insphereSymbolic));
-    j.endObject();
+    writePredicateStats(j, ds);
     j.endObject();
     Result w = writeText(a.statsPath, j.str() + "\n");
     if (!w.ok()) return fail(w);
@@ -580,11 +595,15 @@ int run(int argc, char** argv) {
     return kExitUsage;
   }
   switch (a.command) {
-    case Command::Convert: return runConvert(a);
-    case Command::Inspect: return runInspect(a);
-    case Command::Delaunay: return runDelaunay(a);
+    case Command::Convert:
+      return runConvert(a);
+    case Command::Inspect:
+      return runInspect(a);
+    case Command::Delaunay:
+      return runDelaunay(a);
     case Command::Reconstruct:
-    case Command::Fill: return runSurface(a);
+    case Command::Fill:
+      return runSurface(a);
   }
   return kExitUsage;
 }

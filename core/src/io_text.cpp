@@ -5,12 +5,24 @@
 // at most 2^53 and whose decimal exponent e has |e| <= 22 is exactly m * 10^e
 // or m / 10^-e, where both operands are exact doubles, so one IEEE operation
 // rounds it correctly. Everything else (long significands such as the 17
-// digits of "%.17g", large exponents) goes to strtod on a NUL-terminated copy
-// of the already validated token; glibc's and musl's strtod round correctly.
+// digits of "%.17g", large exponents) goes to std::from_chars where the
+// standard library has it for double, else to strtod on a NUL-terminated copy
+// of the already validated token; all of these round correctly.
 // strtod is only ever given tokens that match the grammar of io_text.h, so
 // the locale's decimal point cannot matter for programs that keep the "C"
 // locale (the CLI and the wasm module do).
 #include "io_text.h"
+
+#if __has_include(<version>)
+#include <version>  // __cpp_lib_to_chars
+#endif
+// libstdc++ 11+ has a correctly rounded floating-point from_chars (fast_float);
+// Emscripten 3.1.6's libc++ has none, and uses strtod alone.
+#if defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L
+#include <charconv>
+#include <system_error>
+#define CRUSTFILL_HAVE_DOUBLE_FROM_CHARS 1
+#endif
 
 #include <cerrno>
 #include <cstdio>
@@ -21,13 +33,16 @@
 namespace crustfill::io {
 namespace {
 
-constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                             1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-                             1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                             1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
-bool isDigit(char c) { return c >= '0' && c <= '9'; }
+bool isDigit(char c) {
+  return c >= '0' && c <= '9';
+}
 
-char lower(char c) { return c >= 'A' && c <= 'Z' ? char(c - 'A' + 'a') : c; }
+char lower(char c) {
+  return c >= 'A' && c <= 'Z' ? char(c - 'A' + 'a') : c;
+}
 
 bool equalsLower(std::string_view s, const char* word) {
   size_t n = std::strlen(word);
@@ -37,7 +52,23 @@ bool equalsLower(std::string_view s, const char* word) {
   return true;
 }
 
+// Moves p past an optional sign; true when it was '-'.
+bool takeSign(const char*& p, const char* end) {
+  if (p != end && (*p == '+' || *p == '-')) return *p++ == '-';
+  return false;
+}
+
 double slowParse(std::string_view token) {
+#ifdef CRUSTFILL_HAVE_DOUBLE_FROM_CHARS
+  // from_chars takes no '+' sign; the token's grammar is already checked.
+  const char* p = token.data();
+  const char* end = p + token.size();
+  const bool negative = takeSign(p, end);
+  double v;
+  const std::from_chars_result r = std::from_chars(p, end, v, std::chars_format::general);
+  if (r.ec == std::errc() && r.ptr == end) return negative ? -v : v;
+    // Out of range: strtod below gives the infinity or the subnormal.
+#endif
   char local[64];
   std::string heap;
   const char* text;
@@ -59,12 +90,7 @@ double slowParse(std::string_view token) {
 bool parseDouble(std::string_view token, double& out) {
   const char* p = token.data();
   const char* end = p + token.size();
-  if (p == end) return false;
-  bool negative = false;
-  if (*p == '+' || *p == '-') {
-    negative = *p == '-';
-    ++p;
-  }
+  const bool negative = takeSign(p, end);
   if (p == end) return false;
   if (!isDigit(*p) && *p != '.') {
     std::string_view word(p, size_t(end - p));
@@ -141,12 +167,7 @@ bool parseDouble(std::string_view token, double& out) {
 bool parseInt64(std::string_view token, int64_t& out) {
   const char* p = token.data();
   const char* end = p + token.size();
-  if (p == end) return false;
-  bool negative = false;
-  if (*p == '+' || *p == '-') {
-    negative = *p == '-';
-    ++p;
-  }
+  const bool negative = takeSign(p, end);
   if (p == end) return false;
   uint64_t v = 0;
   const uint64_t limit = negative ? uint64_t(INT64_MAX) + 1 : uint64_t(INT64_MAX);

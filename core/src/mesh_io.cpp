@@ -8,17 +8,23 @@
 //   3. faces dropped when the file is read as a point cloud.
 // Faces that are degenerate in the file itself are kept: inspection reports
 // them.
+#include <sys/stat.h>  // fstat (POSIX; Emscripten has it too)
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <new>
 #include <string>
 
 #include "crustfill/crustfill.h"
 #include "io_formats.h"
 
+#if __has_include(<version>)
+#include <version>  // __cpp_lib_to_chars
+#endif
 #if defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L
 #include <charconv>
 #define CRUSTFILL_HAVE_DOUBLE_TO_CHARS 1
@@ -65,6 +71,31 @@ void appendDouble(std::vector<uint8_t>& out, double v) {
 #endif
 }
 
+void appendVertexLines(std::vector<uint8_t>& out, const Mesh& mesh, std::string_view prefix) {
+  out.reserve(out.size() + mesh.xyz.size() * 20);
+  for (size_t v = 0; v < mesh.numVertices(); ++v) {
+    appendText(out, prefix);
+    for (int k = 0; k < 3; ++k) {
+      if (k > 0 || !prefix.empty()) out.push_back(' ');
+      appendDouble(out, mesh.xyz[3 * v + k]);
+    }
+    out.push_back('\n');
+  }
+}
+
+void appendTriangleLines(std::vector<uint8_t>& out, const Mesh& mesh, std::string_view prefix,
+                         uint32_t base) {
+  out.reserve(out.size() + mesh.tri.size() * 8);
+  for (size_t f = 0; f < mesh.numTriangles(); ++f) {
+    appendText(out, prefix);
+    for (int k = 0; k < 3; ++k) {
+      out.push_back(' ');
+      appendUnsigned(out, uint64_t(mesh.tri[3 * f + k]) + base);
+    }
+    out.push_back('\n');
+  }
+}
+
 // Open addressing over the coordinates' bit patterns; the table holds point
 // indices, so no key is copied.
 std::vector<uint32_t> exactRepresentatives(const double* xyz, size_t n) {
@@ -101,7 +132,9 @@ std::vector<uint32_t> exactRepresentatives(const double* xyz, size_t n) {
 
 namespace {
 
-bool hasRepeatedIndex(const uint32_t* t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
+bool hasRepeatedIndex(const uint32_t* t) {
+  return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+}
 
 // Keeps the vertices with keep[v] (in order) and re-indexes faces through
 // `target` (old vertex -> old representative); a face is dropped when
@@ -196,9 +229,9 @@ Result finishRead(io::ParsedMesh& parsed, const std::string& name, const ReadOpt
 
   if (mesh.numVertices() == 0) {
     if (report.nonFinite > 0)
-      return Result::failure(Status::EmptyInput,
-                             name + ": no vertices left: all " + std::to_string(report.nonFinite) +
-                                 " were non-finite and dropped");
+      return Result::failure(Status::EmptyInput, name + ": no vertices left: all " +
+                                                     std::to_string(report.nonFinite) +
+                                                     " were non-finite and dropped");
     return Result::failure(Status::EmptyInput, name + ": the file holds no vertices");
   }
   out = std::move(mesh);
@@ -219,7 +252,8 @@ Result unknownFormat(const std::string& path) {
   std::string ext = lowerExtension(path);
   return Result::failure(
       Status::UnknownFormat,
-      path + ": " + (ext.empty() ? std::string("no file extension") : "unknown extension '" + ext + "'") +
+      path + ": " +
+          (ext.empty() ? std::string("no file extension") : "unknown extension '" + ext + "'") +
           " (expected .xyz, .txt, .csv, .pts, .ply, .obj, .off or .stl)");
 }
 
@@ -237,12 +271,18 @@ FileFormat formatFromPath(const std::string& path) {
 
 const char* formatName(FileFormat f) {
   switch (f) {
-    case FileFormat::Xyz: return "xyz";
-    case FileFormat::Ply: return "ply";
-    case FileFormat::Obj: return "obj";
-    case FileFormat::Off: return "off";
-    case FileFormat::Stl: return "stl";
-    case FileFormat::Unknown: break;
+    case FileFormat::Xyz:
+      return "xyz";
+    case FileFormat::Ply:
+      return "ply";
+    case FileFormat::Obj:
+      return "obj";
+    case FileFormat::Off:
+      return "off";
+    case FileFormat::Stl:
+      return "stl";
+    case FileFormat::Unknown:
+      break;
   }
   return "unknown";
 }
@@ -263,12 +303,23 @@ Result readMesh(const uint8_t* data, size_t size, FileFormat format, const std::
     io::ParsedMesh parsed;
     Result r;
     switch (format) {
-      case FileFormat::Xyz: r = io::readXyz(data, size, name, parsed); break;
-      case FileFormat::Ply: r = io::readPly(data, size, name, parsed); break;
-      case FileFormat::Obj: r = io::readObj(data, size, name, parsed); break;
-      case FileFormat::Off: r = io::readOff(data, size, name, parsed); break;
-      case FileFormat::Stl: r = io::readStl(data, size, name, parsed); break;
-      case FileFormat::Unknown: break;
+      case FileFormat::Xyz:
+        r = io::readXyz(data, size, name, parsed);
+        break;
+      case FileFormat::Ply:
+        r = io::readPly(data, size, name, parsed);
+        break;
+      case FileFormat::Obj:
+        r = io::readObj(data, size, name, parsed);
+        break;
+      case FileFormat::Off:
+        r = io::readOff(data, size, name, parsed);
+        break;
+      case FileFormat::Stl:
+        r = io::readStl(data, size, name, parsed);
+        break;
+      case FileFormat::Unknown:
+        break;
     }
     if (!r.ok()) return r;
     return finishRead(parsed, name, options, out, rep);
@@ -288,38 +339,57 @@ Result readMeshFile(const std::string& path, const ReadOptions& options, Mesh& o
   if (!file)
     return Result::failure(Status::IoError,
                            path + ": cannot open for reading: " + std::strerror(errno));
-  std::vector<uint8_t> bytes;
+  // The buffer is not zero-filled first: for a file of tens of megabytes
+  // that pass costs as much as parsing it.
+  std::unique_ptr<uint8_t[]> bytes;
+  size_t size = 0, capacity = 0;
   Result r;
   try {
-    uint8_t chunk[1 << 16];
-    if (std::fseek(file, 0, SEEK_END) == 0) {
-      long end = std::ftell(file);
-      if (end > 0) bytes.reserve(size_t(end));
-      std::rewind(file);
+    // Room for the whole file plus one byte when its size is known (a regular
+    // file), so one fread reads it and the next one sees the end; doubling
+    // for whatever else (pipes, files that grow).
+    struct stat info;
+    if (fstat(fileno(file), &info) == 0) {
+      if (S_ISDIR(info.st_mode)) {
+        std::fclose(file);
+        return Result::failure(Status::IoError, path + ": is a directory, not a file");
+      }
+      if (S_ISREG(info.st_mode) && info.st_size > 0) capacity = size_t(info.st_size) + 1;
     }
-    size_t got;
-    while ((got = std::fread(chunk, 1, sizeof(chunk), file)) > 0)
-      bytes.insert(bytes.end(), chunk, chunk + got);
-    if (std::ferror(file)) r = Result::failure(Status::IoError, path + ": read error");
+    capacity = std::max<size_t>(capacity, 1 << 16);
+    bytes.reset(new uint8_t[capacity]);
+    for (;;) {
+      if (size == capacity) {
+        std::unique_ptr<uint8_t[]> grown(new uint8_t[2 * capacity]);
+        std::memcpy(grown.get(), bytes.get(), size);
+        bytes = std::move(grown);
+        capacity *= 2;
+      }
+      const size_t got = std::fread(bytes.get() + size, 1, capacity - size, file);
+      if (got == 0) break;
+      size += got;
+    }
+    if (std::ferror(file))
+      r = Result::failure(Status::IoError, path + ": read error: " + std::strerror(errno));
   } catch (const std::bad_alloc&) {
     r = Result::failure(Status::OutOfMemory, path + ": out of memory while reading the file");
   }
   std::fclose(file);
   if (!r.ok()) return r;
-  return readMesh(bytes.data(), bytes.size(), format, path, options, out, report);
+  return readMesh(bytes.get(), size, format, path, options, out, report);
 }
 
 Result writeMesh(const Mesh& mesh, FileFormat format, const WriteOptions& options,
                  std::vector<uint8_t>& out) {
   out.clear();
   if (mesh.xyz.size() % 3 != 0)
-    return Result::failure(Status::InvalidArgument,
-                           "mesh.xyz has " + std::to_string(mesh.xyz.size()) +
-                               " entries, not a multiple of 3");
+    return Result::failure(
+        Status::InvalidArgument,
+        "mesh.xyz has " + std::to_string(mesh.xyz.size()) + " entries, not a multiple of 3");
   if (mesh.tri.size() % 3 != 0)
-    return Result::failure(Status::InvalidArgument,
-                           "mesh.tri has " + std::to_string(mesh.tri.size()) +
-                               " entries, not a multiple of 3");
+    return Result::failure(
+        Status::InvalidArgument,
+        "mesh.tri has " + std::to_string(mesh.tri.size()) + " entries, not a multiple of 3");
   const size_t nv = mesh.numVertices();
   for (size_t i = 0; i < mesh.tri.size(); ++i)
     if (mesh.tri[i] >= nv)
@@ -333,11 +403,21 @@ Result writeMesh(const Mesh& mesh, FileFormat format, const WriteOptions& option
                            "write .ply, .xyz, .obj or .off instead");
   try {
     switch (format) {
-      case FileFormat::Xyz: io::writeXyz(mesh, out); break;
-      case FileFormat::Ply: io::writePly(mesh, options.asciiPly, out); break;
-      case FileFormat::Obj: io::writeObj(mesh, out); break;
-      case FileFormat::Off: io::writeOff(mesh, out); break;
-      case FileFormat::Stl: io::writeStl(mesh, out); break;
+      case FileFormat::Xyz:
+        io::writeXyz(mesh, out);
+        break;
+      case FileFormat::Ply:
+        io::writePly(mesh, options.asciiPly, out);
+        break;
+      case FileFormat::Obj:
+        io::writeObj(mesh, out);
+        break;
+      case FileFormat::Off:
+        io::writeOff(mesh, out);
+        break;
+      case FileFormat::Stl:
+        io::writeStl(mesh, out);
+        break;
       case FileFormat::Unknown:
         return Result::failure(Status::UnknownFormat, "cannot write an unknown file format");
     }
