@@ -141,18 +141,23 @@ inline double norm3(const double* p) {
   return std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
 }
 
-// Sphere of radius 1 at the origin, `spacing` apart.
-inline SampledSurface sampleSphere(double spacing, uint64_t seed = 1) {
-  SampledSurface s;
+// Unit sphere points with z >= zMin, uniform by area, thinned to `spacing`.
+inline std::vector<double> sampleSphereZone(double spacing, double zMin, uint64_t seed) {
   SampleRng rng(seed);
-  const size_t tries = size_t(4 * 4 * 3.14159265358979 / (spacing * spacing));
+  const size_t tries = size_t(4 * 2 * 3.14159265358979 * (1 - zMin) / (spacing * spacing));
   std::vector<double> pts;
   for (size_t t = 0; t < tries; ++t) {
-    double z = rng.uniform(-1, 1), phi = rng.uniform(0, 2 * 3.14159265358979323846);
+    double z = rng.uniform(zMin, 1), phi = rng.uniform(0, 2 * 3.14159265358979323846);
     double r = std::sqrt(std::max(0.0, 1 - z * z));
     pts.insert(pts.end(), {r * std::cos(phi), r * std::sin(phi), z});
   }
-  s.xyz = thinPoints(pts, spacing);
+  return thinPoints(pts, spacing);
+}
+
+// Sphere of radius 1 at the origin, `spacing` apart.
+inline SampledSurface sampleSphere(double spacing, uint64_t seed = 1) {
+  SampledSurface s;
+  s.xyz = sampleSphereZone(spacing, -1, seed);
   s.distance = [](const double* p) { return std::abs(norm3(p) - 1); };
   s.diagonal = 2 * std::sqrt(3.0);
   return s;
@@ -264,15 +269,7 @@ inline SampledSurface sampleSharpCube(double spacing, uint64_t seed = 6) {
 // Upper unit hemisphere z >= 0: open, one boundary loop.
 inline SampledSurface sampleHemisphere(double spacing, uint64_t seed = 8) {
   SampledSurface s;
-  SampleRng rng(seed);
-  std::vector<double> pts;
-  const size_t tries = size_t(4 * 2 * 3.14159265358979 / (spacing * spacing));
-  for (size_t t = 0; t < tries; ++t) {
-    double z = rng.uniform(0, 1), phi = rng.uniform(0, 2 * 3.14159265358979323846);
-    double r = std::sqrt(std::max(0.0, 1 - z * z));
-    pts.insert(pts.end(), {r * std::cos(phi), r * std::sin(phi), z});
-  }
-  s.xyz = thinPoints(pts, spacing);
+  s.xyz = sampleSphereZone(spacing, 0, seed);
   s.distance = [](const double* p) {
     if (p[2] >= 0) return std::abs(norm3(p) - 1);
     double r = std::sqrt(p[0] * p[0] + p[1] * p[1]);
