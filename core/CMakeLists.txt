@@ -24,6 +24,11 @@ set(CRUSTFILL_SRCS
   src/circumcenter.cpp
 
   # --- reconstruction ---
+  src/voronoi_poles.cpp
+  src/cocone.cpp
+  src/boundary_filter.cpp
+  src/manifold_extract.cpp
+  src/reconstruct.cpp
 
   # --- hole tracing and filling ---
   src/intersect.cpp

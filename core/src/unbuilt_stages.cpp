@@ -15,9 +15,6 @@ Result notBuilt(const char* what) {
 // --- predicates and Delaunay ---
 
 // --- reconstruction ---
-Result reconstruct(const double*, size_t, const ReconstructOptions&, ReconstructResult&) {
-  return notBuilt("surface reconstruction");
-}
 
 // --- hole tracing and filling ---
 

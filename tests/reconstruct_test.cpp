@@ -1,0 +1,416 @@
+// Surface reconstruction on samples of analytic surfaces (tests/surface_samplers.h):
+// manifoldness, orientation, genus, boundary loops, distance to the true
+// surface, use of the samples, and independence of the input order.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <set>
+
+#include "crustfill/crustfill.h"
+#include "reconstruct_stages.h"
+#include "surface_samplers.h"
+
+namespace crustfill {
+namespace {
+
+using testing::SampledSurface;
+
+SurfaceReport inspect(const Mesh& m) {
+  SurfaceReport rep;
+  Result r = inspectSurface(m.xyz.data(), m.numVertices(), m.tri.data(), m.numTriangles(), rep);
+  EXPECT_TRUE(r.ok()) << r.message;
+  return rep;
+}
+
+bool delaunayBuilt() {
+  const double xyz[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1};
+  TetMesh tets;
+  return delaunay3d(xyz, 5, DelaunayOptions(), tets).status != Status::NotImplemented;
+}
+
+#define REQUIRE_DELAUNAY() \
+  if (!delaunayBuilt()) GTEST_SKIP() << "delaunay3d is not built in this branch yet"
+
+// Every output triangle is a facet of the Delaunay tetrahedralization, which
+// is what rules out overlaps and intersections between output triangles.
+size_t countNonDelaunayTriangles(const std::vector<double>& xyz, const Mesh& m) {
+  TetMesh tets;
+  if (!delaunay3d(xyz.data(), xyz.size() / 3, DelaunayOptions(), tets).ok())
+    return m.numTriangles();
+  std::set<std::array<uint32_t, 3>> facets;
+  for (size_t t = 0; t < tets.numTets(); ++t) {
+    if (tets.isInfinite(t)) continue;
+    for (int lv = 0; lv < 4; ++lv) {
+      std::array<uint32_t, 3> k;
+      int n = 0;
+      for (int i = 0; i < 4; ++i)
+        if (i != lv) k[n++] = tets.tetVerts[4 * t + i];
+      std::sort(k.begin(), k.end());
+      facets.insert(k);
+    }
+  }
+  size_t bad = 0;
+  for (size_t f = 0; f < m.numTriangles(); ++f) {
+    std::array<uint32_t, 3> k{m.tri[3 * f], m.tri[3 * f + 1], m.tri[3 * f + 2]};
+    std::sort(k.begin(), k.end());
+    bad += facets.count(k) == 0;
+  }
+  return bad;
+}
+
+// Largest distance to the true surface over the vertices, edge midpoints and
+// centroids of the triangles.
+double maxDistance(const SampledSurface& s, const Mesh& m) {
+  double worst = 0;
+  for (size_t f = 0; f < m.numTriangles(); ++f) {
+    const double* v[3];
+    for (int i = 0; i < 3; ++i) v[i] = &m.xyz[3 * size_t(m.tri[3 * f + i])];
+    double q[3];
+    for (int i = 0; i < 3; ++i) {
+      for (int a = 0; a < 3; ++a) q[a] = 0.5 * (v[i][a] + v[(i + 1) % 3][a]);
+      worst = std::max(worst, s.distance(q));
+    }
+    for (int a = 0; a < 3; ++a) q[a] = (v[0][a] + v[1][a] + v[2][a]) / 3;
+    worst = std::max(worst, s.distance(q));
+  }
+  return worst;
+}
+
+// Outward orientation of a closed mesh: positive enclosed volume.
+double signedVolume(const Mesh& m) {
+  double v = 0;
+  for (size_t f = 0; f < m.numTriangles(); ++f) {
+    const double* a = &m.xyz[3 * size_t(m.tri[3 * f])];
+    const double* b = &m.xyz[3 * size_t(m.tri[3 * f + 1])];
+    const double* c = &m.xyz[3 * size_t(m.tri[3 * f + 2])];
+    v += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+         a[2] * (b[0] * c[1] - b[1] * c[0]);
+  }
+  return v / 6;
+}
+
+struct Expect {
+  bool closed = true;
+  int genus = 0;
+  size_t boundaryLoops = 0;  // when not closed
+  size_t components = 1;
+  double minUsed = 0.99;       // fraction of samples used as vertices
+  double maxDistance = 0.005;  // relative to the bounding-box diagonal
+};
+
+// What every reconstruction must give: an oriented manifold of Delaunay
+// facets over the input points (hence no self-intersections), with the
+// left-out samples accounted for.
+SurfaceReport expectCleanManifold(const SampledSurface& s, const ReconstructResult& r) {
+  const SurfaceReport t = inspect(r.mesh);
+  EXPECT_EQ(r.mesh.xyz, s.xyz) << "the mesh interpolates the input points";
+  EXPECT_GT(t.faces, 0u);
+  EXPECT_EQ(t.nonManifoldEdges, 0u);
+  EXPECT_EQ(t.nonManifoldVertices, 0u);
+  EXPECT_TRUE(t.oriented);
+  EXPECT_EQ(t.duplicateFaces, 0u);
+  EXPECT_EQ(t.degenerateFaces, 0u);
+  EXPECT_EQ(countNonDelaunayTriangles(s.xyz, r.mesh), 0u);
+  EXPECT_EQ(countSelfIntersections(r.mesh.xyz.data(), r.mesh.numVertices(), r.mesh.tri.data(),
+                                   r.mesh.numTriangles()),
+            0u);
+  EXPECT_EQ(r.leftOut.size(), s.numPoints() - t.usedVertices);
+  EXPECT_EQ(r.leftOut.size(), r.leftOutReason.size());
+  EXPECT_EQ(r.poleNormals.size(), 3 * s.numPoints());
+  return t;
+}
+
+ReconstructResult reconstructChecked(const SampledSurface& s, const Expect& e) {
+  ReconstructResult r;
+  Result res = reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r);
+  EXPECT_TRUE(res.ok()) << res.message;
+  const SurfaceReport t = expectCleanManifold(s, r);
+  EXPECT_EQ(t.components, e.components);
+  if (e.closed) {
+    EXPECT_TRUE(t.closed);
+    EXPECT_EQ(t.boundaryEdges, 0u);
+    EXPECT_EQ(t.genus, e.genus) << "chi " << t.eulerCharacteristic;
+    EXPECT_GT(signedVolume(r.mesh), 0) << "normals point outwards";
+  } else {
+    EXPECT_EQ(t.boundaryLoopSizes.size(), e.boundaryLoops);
+  }
+  EXPECT_GE(double(t.usedVertices), e.minUsed * double(s.numPoints()))
+      << t.usedVertices << " of " << s.numPoints();
+  EXPECT_LE(maxDistance(s, r.mesh), e.maxDistance * s.diagonal);
+  return r;
+}
+
+// Surfaces where the cocone is known to leave a few holes: a clean manifold
+// with at most `maxBorderFraction` of its edges on a border.
+void reconstructWithFewHoles(const SampledSurface& s, double maxBorderFraction, double maxDistance,
+                             size_t maxLoops = 1000) {
+  ReconstructResult r;
+  ASSERT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r).ok());
+  const SurfaceReport t = expectCleanManifold(s, r);
+  EXPECT_EQ(t.components, 1u);
+  EXPECT_GE(double(t.usedVertices), 0.97 * double(s.numPoints()));
+  EXPECT_LE(double(t.boundaryEdges), maxBorderFraction * double(t.edges));
+  EXPECT_LE(t.boundaryLoopSizes.size(), maxLoops);
+  EXPECT_LE(::crustfill::maxDistance(s, r.mesh), maxDistance);
+  EXPECT_GT(signedVolume(r.mesh), 0);
+}
+
+TEST(Reconstruct, SphereAtTwoDensities) {
+  REQUIRE_DELAUNAY();
+  for (double spacing : {0.065, 0.04}) {
+    SCOPED_TRACE(spacing);
+    SampledSurface s = testing::sampleSphere(spacing);
+    ASSERT_GT(s.numPoints(), 1500u);
+    reconstructChecked(s, Expect());
+  }
+}
+
+TEST(Reconstruct, PoleNormalsFollowTheSurfaceNormal) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleSphere(0.05);
+  ReconstructResult r = reconstructChecked(s, Expect());
+  size_t good = 0;
+  for (size_t p = 0; p < s.numPoints(); ++p) {
+    const double* q = &s.xyz[3 * p];
+    const float* n = &r.poleNormals[3 * p];
+    const double c = (q[0] * n[0] + q[1] * n[1] + q[2] * n[2]) / testing::norm3(q);
+    good += c > std::cos(0.2);  // outward, within about 11 degrees
+  }
+  EXPECT_GE(double(good), 0.99 * double(s.numPoints()));
+}
+
+TEST(Reconstruct, Ellipsoid124) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleEllipsoid(0.03);
+  ASSERT_GT(s.numPoints(), 2000u);
+  reconstructChecked(s, Expect());
+}
+
+TEST(Reconstruct, TorusAtTwoDensities) {
+  REQUIRE_DELAUNAY();
+  for (double spacing : {0.06, 0.04}) {
+    SCOPED_TRACE(spacing);
+    SampledSurface s = testing::sampleTorus(spacing);
+    Expect e;
+    e.genus = 1;
+    reconstructChecked(s, e);
+  }
+}
+
+TEST(Reconstruct, Genus2) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleGenus2(0.035);
+  Expect e;
+  e.genus = 2;
+  reconstructChecked(s, e);
+}
+
+// The flat faces of a rounded box are a known weak spot of the cocone (the
+// Voronoi cells of nearly coplanar samples are degenerate): a few small holes
+// may stay there, for the hole filling to close.
+TEST(Reconstruct, RoundedCube) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleRoundedCube(0.05, 0.3);
+  reconstructWithFewHoles(s, 0.03, 0.005 * s.diagonal);
+}
+
+// Sharp edges break the smoothness the cocone relies on: the result may have
+// holes near the edges, but stays a clean oriented manifold over the samples
+// and cuts the edges by less than the sample spacing.
+TEST(Reconstruct, SharpCubeStaysManifold) {
+  REQUIRE_DELAUNAY();
+  const double spacing = 0.06;
+  SampledSurface s = testing::sampleSharpCube(spacing);
+  reconstructWithFewHoles(s, 0.03, spacing);
+}
+
+TEST(Reconstruct, OpenHemisphereHasOneBoundaryLoop) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleHemisphere(0.05);
+  Expect e;
+  e.closed = false;
+  e.boundaryLoops = 1;
+  e.minUsed = 0.97;      // a few rim samples may be left out as boundary samples
+  e.maxDistance = 0.01;  // chords along the rim
+  reconstructChecked(s, e);
+}
+
+TEST(Reconstruct, TerrainHasOneBoundaryLoop) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleTerrain(0.04);
+  Expect e;
+  e.closed = false;
+  e.boundaryLoops = 1;
+  e.minUsed = 0.97;
+  e.maxDistance = 0.01;  // chords along the border
+  reconstructChecked(s, e);
+}
+
+TEST(Reconstruct, TwoCloseSheetsStaySeparate) {
+  REQUIRE_DELAUNAY();
+  const double spacing = 0.04;
+  SampledSurface lower = testing::sampleTerrain(spacing, 0.0, 9);
+  SampledSurface upper = testing::sampleTerrain(spacing, 0.1, 10);
+  SampledSurface both = lower;
+  both.xyz.insert(both.xyz.end(), upper.xyz.begin(), upper.xyz.end());
+  both.distance = [&](const double* p) { return std::min(lower.distance(p), upper.distance(p)); };
+  Expect e;
+  e.closed = false;
+  e.boundaryLoops = 2;
+  e.components = 2;
+  e.minUsed = 0.97;
+  e.maxDistance = 0.015;  // chords along the borders
+  ReconstructResult r = reconstructChecked(both, e);
+  const uint32_t split = uint32_t(lower.numPoints());
+  size_t bridging = 0;
+  for (size_t f = 0; f < r.mesh.numTriangles(); ++f) {
+    int upperCount = 0;
+    for (int i = 0; i < 3; ++i) upperCount += r.mesh.tri[3 * f + i] >= split;
+    bridging += upperCount != 0 && upperCount != 3;
+  }
+  EXPECT_EQ(bridging, 0u) << "triangles joining the two sheets";
+}
+
+// Noise of 10% of the spacing: the cocone misses a few triangles; what is
+// left is a clean manifold with at most a few small holes.
+TEST(Reconstruct, NoisySphere) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleNoisySphere(0.05, 0.005);
+  reconstructWithFewHoles(s, 0.005, 0.005 * s.diagonal, 5);
+}
+
+TEST(Reconstruct, SameTrianglesForAPermutedInput) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleTorus(0.06, 11);
+  const size_t n = s.numPoints();
+  std::vector<uint32_t> perm(n);
+  std::iota(perm.begin(), perm.end(), 0u);
+  testing::SampleRng rng(99);
+  for (size_t i = n - 1; i > 0; --i) std::swap(perm[i], perm[rng.next() % (i + 1)]);
+  std::vector<double> permuted(3 * n);
+  for (size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) permuted[3 * i + a] = s.xyz[3 * size_t(perm[i]) + a];
+  ReconstructResult r1, r2;
+  ASSERT_TRUE(reconstruct(s.xyz.data(), n, ReconstructOptions(), r1).ok());
+  ASSERT_TRUE(reconstruct(permuted.data(), n, ReconstructOptions(), r2).ok());
+  // Oriented triangles in original indices, rotated to start at the smallest.
+  auto canonical = [](uint32_t a, uint32_t b, uint32_t c) {
+    std::array<uint32_t, 3> t{a, b, c};
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    return t;
+  };
+  std::set<std::array<uint32_t, 3>> t1, t2;
+  for (size_t f = 0; f < r1.mesh.numTriangles(); ++f)
+    t1.insert(canonical(r1.mesh.tri[3 * f], r1.mesh.tri[3 * f + 1], r1.mesh.tri[3 * f + 2]));
+  for (size_t f = 0; f < r2.mesh.numTriangles(); ++f)
+    t2.insert(canonical(perm[r2.mesh.tri[3 * f]], perm[r2.mesh.tri[3 * f + 1]],
+                        perm[r2.mesh.tri[3 * f + 2]]));
+  EXPECT_GT(t1.size(), 0u);
+  EXPECT_EQ(t1, t2);
+}
+
+TEST(Reconstruct, DuplicatesAreLeftOutAsDuplicates) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleSphere(0.08);
+  const size_t n = s.numPoints();
+  std::vector<double> xyz = s.xyz;
+  xyz.insert(xyz.end(), s.xyz.begin(), s.xyz.begin() + 30);  // points 0..9 again
+  ReconstructResult r;
+  ASSERT_TRUE(reconstruct(xyz.data(), n + 10, ReconstructOptions(), r).ok());
+  EXPECT_EQ(r.delaunay.duplicatesMerged, 10u);
+  for (uint32_t p = uint32_t(n); p < n + 10; ++p) {
+    auto it = std::find(r.leftOut.begin(), r.leftOut.end(), p);
+    ASSERT_NE(it, r.leftOut.end());
+    EXPECT_EQ(r.leftOutReason[size_t(it - r.leftOut.begin())], LeftOutReason::Duplicate);
+  }
+}
+
+TEST(Reconstruct, RejectsBadInputWithANamedError) {
+  ReconstructResult r;
+  ReconstructOptions o;
+  EXPECT_EQ(reconstruct(nullptr, 0, o, r).status, Status::EmptyInput);
+  EXPECT_EQ(reconstruct(nullptr, 4, o, r).status, Status::InvalidArgument);
+  std::vector<double> xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1};
+  xyz[7] = std::nan("");
+  Result res = reconstruct(xyz.data(), 5, o, r);
+  EXPECT_EQ(res.status, Status::NonFiniteInput);
+  EXPECT_NE(res.message.find("point 2"), std::string::npos) << res.message;
+  xyz[7] = 1;
+  o.coconeAngle = 2;
+  EXPECT_EQ(reconstruct(xyz.data(), 5, o, r).status, Status::InvalidArgument);
+  o = ReconstructOptions();
+  o.boundaryRatio = -1;
+  EXPECT_EQ(reconstruct(xyz.data(), 5, o, r).status, Status::InvalidArgument);
+  EXPECT_TRUE(r.mesh.xyz.empty());
+}
+
+TEST(Reconstruct, DegenerateInputFailsCleanly) {
+  REQUIRE_DELAUNAY();
+  ReconstructResult r;
+  std::vector<double> plane;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j) plane.insert(plane.end(), {double(i), double(j), 0.0});
+  EXPECT_EQ(reconstruct(plane.data(), 100, ReconstructOptions(), r).status, Status::AllCoplanar);
+  const double few[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  EXPECT_EQ(reconstruct(few, 3, ReconstructOptions(), r).status, Status::TooFewPoints);
+  // Four points: a tetrahedron, the smallest closed surface.
+  const double tet[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  ASSERT_TRUE(reconstruct(tet, 4, ReconstructOptions(), r).ok());
+  const SurfaceReport t = inspect(r.mesh);
+  EXPECT_TRUE(t.manifold);
+  EXPECT_TRUE(t.oriented);
+}
+
+TEST(Reconstruct, ProgressReportsStagesAndCancels) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleSphere(0.08);
+  std::set<std::string> stages;
+  ReconstructOptions o;
+  o.progress = [&](const char* stage, double f) {
+    EXPECT_GE(f, 0.0);
+    EXPECT_LE(f, 1.0);
+    stages.insert(stage);
+    return true;
+  };
+  ReconstructResult r;
+  ASSERT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), o, r).ok());
+  for (const char* st : {"poles", "cocone", "boundary", "manifold"})
+    EXPECT_EQ(stages.count(st), 1u);
+  o.progress = [](const char* stage, double) { return std::string(stage) != "cocone"; };
+  Result res = reconstruct(s.xyz.data(), s.numPoints(), o, r);
+  EXPECT_EQ(res.status, Status::Cancelled);
+  EXPECT_TRUE(r.mesh.tri.empty());
+}
+
+// The interval test behind the cocone, against cases worked by hand.
+TEST(CoconeStage, SegmentMeetsCocone) {
+  const double p[3] = {0, 0, 0}, n[3] = {0, 0, 1};
+  const double sin2 = std::pow(std::sin(3.14159265358979 / 8), 2);
+  double far2;
+  // A horizontal segment through the apex plane: inside, farthest at an end.
+  const double c1[3] = {1, 0, 0}, d1[3] = {1, 0, 0};
+  EXPECT_TRUE(segmentMeetsCocone(p, n, sin2, c1, d1, false, far2));
+  EXPECT_NEAR(far2, 4.0, 1e-12);
+  // A vertical segment far above: outside (angle to n below pi/2 - theta).
+  const double c2[3] = {0.1, 0, 1}, d2[3] = {0, 0, 1};
+  EXPECT_FALSE(segmentMeetsCocone(p, n, sin2, c2, d2, false, far2));
+  // A vertical segment crossing the band: enters at z = tan(theta) * x.
+  const double c3[3] = {1, 0, -1}, d3[3] = {0, 0, 2};
+  ASSERT_TRUE(segmentMeetsCocone(p, n, sin2, c3, d3, false, far2));
+  const double zEdge = std::tan(3.14159265358979 / 8);
+  EXPECT_NEAR(far2, 1 + zEdge * zEdge, 1e-12);
+  // A horizontal ray stays in the band forever.
+  const double d4[3] = {0, 1, 0};
+  ASSERT_TRUE(segmentMeetsCocone(p, n, sin2, c1, d4, true, far2));
+  EXPECT_TRUE(std::isinf(far2));
+  // A ray going up leaves the band: bounded.
+  const double c5[3] = {1, 0, 0}, d5[3] = {0, 0, 1};
+  ASSERT_TRUE(segmentMeetsCocone(p, n, sin2, c5, d5, true, far2));
+  EXPECT_NEAR(far2, 1 + zEdge * zEdge, 1e-12);
+}
+
+}  // namespace
+}  // namespace crustfill
