@@ -3,7 +3,6 @@
 
 set(CRUSTFILL_SRCS
   src/status.cpp
-  src/unbuilt_stages.cpp
   src/halfedge.cpp
 
   # --- I/O, mesh structure, inspection ---
