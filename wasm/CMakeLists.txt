@@ -4,11 +4,16 @@
 set(CRUSTFILL_WASM_FLAGS
   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createCore
   -sENVIRONMENT=web,worker -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB
-  -sEXPORTED_FUNCTIONS=_malloc,_free -fexceptions --bind)
+  -sEXPORTED_FUNCTIONS=_malloc,_free -fexceptions -msimd128 --bind)
+
+# The core itself is compiled with exceptions too, so a std::bad_alloc thrown
+# deep in a stage unwinds its frames (destructors run) up to the binding that
+# reports it; and with SIMD, which LLVM autovectorizes (TOOLCHAIN: 3x on loops).
+target_compile_options(crustfill PRIVATE -fexceptions -msimd128)
 
 add_executable(core_wasm bindings.cpp)
 target_link_libraries(core_wasm PRIVATE crustfill)
-target_compile_options(core_wasm PRIVATE -fexceptions)
+target_compile_options(core_wasm PRIVATE -fexceptions -msimd128)
 target_link_options(core_wasm PRIVATE ${CRUSTFILL_WASM_FLAGS})
 set_target_properties(core_wasm PROPERTIES OUTPUT_NAME core SUFFIX ".mjs")
 
@@ -16,7 +21,7 @@ set_target_properties(core_wasm PROPERTIES OUTPUT_NAME core SUFFIX ".mjs")
 # from file:// (TOOLCHAIN: SINGLE_FILE + inline iife worker).
 add_executable(core_wasm_single bindings.cpp)
 target_link_libraries(core_wasm_single PRIVATE crustfill)
-target_compile_options(core_wasm_single PRIVATE -fexceptions)
+target_compile_options(core_wasm_single PRIVATE -fexceptions -msimd128)
 target_link_options(core_wasm_single PRIVATE ${CRUSTFILL_WASM_FLAGS} -sSINGLE_FILE=1)
 set_target_properties(core_wasm_single PROPERTIES OUTPUT_NAME core-single SUFFIX ".mjs")
 

@@ -1,17 +1,545 @@
 // embind bindings: flat typed arrays in and out, Status -> JS Error. No
 // geometry here. Every output is copied out of the wasm heap (.slice()), so
-// JavaScript owns what it receives and no view survives a call.
+// JavaScript owns what it receives and no view survives a call. Only free
+// functions are bound: JS never holds a C++ object that would need .delete().
+//
+// Inputs are copied into C++ vectors with one TypedArray.prototype.set on a
+// view of the vector (the "malloc + HEAPF64.set" recipe of TOOLCHAIN.md done
+// from C++), so callers may pass Float64Array, Float32Array or plain arrays.
+//
+// Errors: a failed Result becomes `throw new Error(message)` with
+// `error.status` set to statusName(). The throw happens only after every C++
+// object of the call has been destroyed, because a JS exception unwinds wasm
+// frames without running destructors. std::bad_alloc (malloc failure under
+// -fexceptions) becomes an "out-of-memory" Error that says how much the input
+// needs and how much the browser allows.
+//
+// Not supported: 64-bit seeds above 2^53 (JS numbers), progress callbacks that
+// throw (a throw from the callback unwinds the core without cleanup, leaking
+// that run's memory: callbacks must catch their own errors).
 #include <emscripten/bind.h>
+#include <emscripten/heap.h>
 #include <emscripten/val.h>
+
+#include <cmath>
+#include <cstdint>
+#include <new>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "crustfill/crustfill.h"
 
-using namespace emscripten;
+using emscripten::typed_memory_view;
+using emscripten::val;
 
 namespace {
+
+using namespace crustfill;
+
+// ---------------------------------------------------------------------------
+// Errors
+// ---------------------------------------------------------------------------
+
+// Carries a failure out of the C++ part of a binding to the point where it
+// is thrown into JS. Only thrown and caught inside this file.
+struct BindingError {
+  Status status;
+  std::string message;
+};
+
+[[noreturn]] void fail(Status status, std::string message) {
+  throw BindingError{status, std::move(message)};
+}
+
+void check(const Result& r) {
+  if (!r.ok()) fail(r.status, r.message);
+}
+
+// Rough peak heap use per input element of each entry point, for the
+// out-of-memory message only (Delaunay: ~6.5 tets per point, 32 bytes of
+// vertices and neighbours plus 24 bytes of circumcentre, poles and the
+// candidate triangles on top).
+constexpr double kBytesPerByteRead = 6.0;
+constexpr double kBytesPerPointDelaunay = 450.0;
+constexpr double kBytesPerPointReconstruct = 900.0;
+constexpr double kBytesPerTriangleMesh = 200.0;
+constexpr double kMiB = 1024.0 * 1024.0;
+
+std::string outOfMemoryMessage(double bytesNeeded) {
+  const double allowed = static_cast<double>(emscripten_get_heap_max()) / kMiB;
+  const double inUse = static_cast<double>(emscripten_get_heap_size()) / kMiB;
+  const double needed = std::ceil(std::max(bytesNeeded / kMiB, inUse + 1.0));
+  return "out of memory: this cloud needs about " + std::to_string(static_cast<long long>(needed)) +
+         " MB; the browser allows " + std::to_string(static_cast<long long>(allowed)) +
+         " MB (the wasm heap had grown to " + std::to_string(static_cast<long long>(inUse)) +
+         " MB)";
+}
+
+// Runs body() and converts every C++ failure into a JS Error thrown after
+// body's objects are gone. `bytesNeeded` feeds the out-of-memory message.
+template <typename Body>
+val guarded(double bytesNeeded, Body&& body) {
+  Status status = Status::Ok;
+  std::string message;
+  {
+    try {
+      return body();
+    } catch (const BindingError& e) {
+      status = e.status;
+      message = e.message;
+    } catch (const std::bad_alloc&) {
+      status = Status::OutOfMemory;
+      message = outOfMemoryMessage(bytesNeeded);
+    } catch (const std::exception& e) {
+      status = Status::InvalidArgument;
+      message = e.what();
+    }
+  }
+  if (status == Status::OutOfMemory && message.find("needs about") == std::string::npos) {
+    message += " (" + outOfMemoryMessage(bytesNeeded) + ")";
+  }
+  val error = val::global("Error").new_(val(message));
+  error.set("status", val(statusName(status)));
+  message = std::string();  // release the heap buffer before unwinding
+  error.throw_();
+  return val::undefined();  // not reached
+}
+
+// ---------------------------------------------------------------------------
+// Inputs: JS values -> C++
+// ---------------------------------------------------------------------------
+
+bool isArrayLike(const val& v) {
+  if (v.isNull() || v.isUndefined()) return false;
+  if (val::global("Array").call<bool>("isArray", v)) return true;
+  return val::global("ArrayBuffer").call<bool>("isView", v) &&
+         !v.instanceof(val::global("DataView"));
+}
+
+size_t lengthOf(const val& v) { return static_cast<size_t>(v["length"].as<double>()); }
+
+// Copies an array-like of numbers into a vector with one TypedArray.set.
+template <typename T>
+std::vector<T> copyIn(const val& array) {
+  std::vector<T> out(lengthOf(array));
+  if (!out.empty()) {
+    val view(typed_memory_view(out.size(), out.data()));
+    view.call<void>("set", array);
+  }
+  return out;
+}
+
+std::vector<double> positionsIn(const char* fn, const val& positions) {
+  if (!isArrayLike(positions)) {
+    fail(Status::InvalidArgument, std::string(fn) +
+                                      ": positions must be a Float64Array (or Float32Array or "
+                                      "array) of x y z triples");
+  }
+  if (lengthOf(positions) % 3 != 0) {
+    fail(Status::InvalidArgument,
+         std::string(fn) + ": positions has " + std::to_string(lengthOf(positions)) +
+             " numbers, not a multiple of 3");
+  }
+  return copyIn<double>(positions);
+}
+
+std::vector<uint32_t> trianglesIn(const char* fn, const val& triangles) {
+  if (!isArrayLike(triangles)) {
+    fail(Status::InvalidArgument,
+         std::string(fn) + ": triangles must be a Uint32Array (or array) of vertex index triples");
+  }
+  if (lengthOf(triangles) % 3 != 0) {
+    fail(Status::InvalidArgument,
+         std::string(fn) + ": triangles has " + std::to_string(lengthOf(triangles)) +
+             " indices, not a multiple of 3");
+  }
+  if (triangles.instanceof(val::global("Float32Array")) ||
+      triangles.instanceof(val::global("Float64Array"))) {
+    fail(Status::InvalidArgument,
+         std::string(fn) + ": triangles must hold integers (Uint32Array), not floats");
+  }
+  return copyIn<uint32_t>(triangles);
+}
+
+// Reads an options object field by field. Unknown keys are an error so a
+// misspelt option is not silently ignored.
+class OptionReader {
+ public:
+  OptionReader(const char* fn, const val& options, std::vector<std::string> known)
+      : fn_(fn), options_(options) {
+    if (options.isUndefined() || options.isNull()) {
+      present_ = false;
+      return;
+    }
+    if (options.typeOf().as<std::string>() != "object") {
+      fail(Status::InvalidArgument, fn_ + ": options must be an object");
+    }
+    const val keys = val::global("Object").call<val>("keys", options);
+    const size_t n = lengthOf(keys);
+    for (size_t i = 0; i < n; ++i) {
+      const std::string key = keys[i].as<std::string>();
+      bool found = false;
+      for (const std::string& k : known) found = found || k == key;
+      if (!found) {
+        std::string list;
+        for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+        fail(Status::InvalidArgument,
+             fn_ + ": unknown option '" + key + "' (known: " + list + ")");
+      }
+    }
+  }
+
+  void number(const char* key, double& out) const {
+    const val v = get(key);
+    if (v.isUndefined()) return;
+    if (v.typeOf().as<std::string>() != "number" || !std::isfinite(v.as<double>())) {
+      fail(Status::InvalidArgument, fn_ + ": options." + key + " must be a finite number");
+    }
+    out = v.as<double>();
+  }
+
+  void count(const char* key, uint32_t& out) const {
+    double d = out;
+    number(key, d);
+    if (d < 0 || d > 4294967295.0 || d != std::floor(d)) {
+      fail(Status::InvalidArgument,
+           fn_ + ": options." + key + " must be a whole number in [0, 2^32)");
+    }
+    out = static_cast<uint32_t>(d);
+  }
+
+  void flag(const char* key, bool& out) const {
+    const val v = get(key);
+    if (v.isUndefined()) return;
+    if (v.typeOf().as<std::string>() != "boolean") {
+      fail(Status::InvalidArgument, fn_ + ": options." + key + " must be true or false");
+    }
+    out = v.as<bool>();
+  }
+
+  void text(const char* key, std::string& out) const {
+    const val v = get(key);
+    if (v.isUndefined()) return;
+    if (v.typeOf().as<std::string>() != "string") {
+      fail(Status::InvalidArgument, fn_ + ": options." + key + " must be a string");
+    }
+    out = v.as<std::string>();
+  }
+
+  // A JS function (stage, fraction) => boolean|undefined; false cancels.
+  ProgressFn progress() const {
+    const val v = get("progress");
+    if (v.isUndefined() || v.isNull()) return ProgressFn();
+    if (v.typeOf().as<std::string>() != "function") {
+      fail(Status::InvalidArgument, fn_ + ": options.progress must be a function");
+    }
+    return [v](const char* stage, double fraction) {
+      const val r = v(val(std::string(stage)), val(fraction));
+      return !r.isFalse();
+    };
+  }
+
+ private:
+  val get(const char* key) const { return present_ ? options_[key] : val::undefined(); }
+
+  std::string fn_;
+  val options_;
+  bool present_ = true;
+};
+
+// ---------------------------------------------------------------------------
+// Outputs: C++ -> JS (always copies)
+// ---------------------------------------------------------------------------
+
+template <typename T>
+val copyOut(const std::vector<T>& v) {
+  return val(typed_memory_view(v.size(), v.data())).call<val>("slice");
+}
+
+val loopsOut(const std::vector<std::vector<uint32_t>>& loops) {
+  val out = val::array();
+  for (const std::vector<uint32_t>& loop : loops) out.call<void>("push", copyOut(loop));
+  return out;
+}
+
+val delaunayStatsOut(const DelaunayStats& s) {
+  val o = val::object();
+  o.set("points", val(static_cast<double>(s.points)));
+  o.set("duplicatesMerged", val(static_cast<double>(s.duplicatesMerged)));
+  o.set("finiteTets", val(static_cast<double>(s.finiteTets)));
+  o.set("infiniteTets", val(static_cast<double>(s.infiniteTets)));
+  o.set("orientCalls", val(static_cast<double>(s.orientCalls)));
+  o.set("orientExact", val(static_cast<double>(s.orientExact)));
+  o.set("insphereCalls", val(static_cast<double>(s.insphereCalls)));
+  o.set("insphereExact", val(static_cast<double>(s.insphereExact)));
+  o.set("insphereSymbolic", val(static_cast<double>(s.insphereSymbolic)));
+  o.set("ms", val(s.ms));
+  return o;
+}
+
+const char* outcomeName(HoleOutcome o) {
+  switch (o) {
+    case HoleOutcome::Filled: return "filled";
+    case HoleOutcome::Partial: return "partial";
+    case HoleOutcome::Boundary: return "boundary";
+    case HoleOutcome::Failed: return "failed";
+  }
+  return "failed";
+}
+
+// A format named by a file name ("scan.ply") or a bare extension ("ply").
+FileFormat formatOf(const std::string& nameOrExtension) {
+  const bool hasDot = nameOrExtension.find('.') != std::string::npos;
+  return formatFromPath(hasDot ? nameOrExtension : "mesh." + nameOrExtension);
+}
+
+// ---------------------------------------------------------------------------
+// Entry points
+// ---------------------------------------------------------------------------
+
 std::string version() { return "0.1.0"; }
+
+val readMeshJs(val bytes, std::string name, val options) {
+  const double size = isArrayLike(bytes) ? static_cast<double>(lengthOf(bytes)) : 0.0;
+  return guarded(size * kBytesPerByteRead, [&]() {
+    if (!isArrayLike(bytes) || !bytes.instanceof(val::global("Uint8Array"))) {
+      fail(Status::InvalidArgument, "readMesh: bytes must be a Uint8Array");
+    }
+    ReadOptions ro;
+    OptionReader opts("readMesh", options, {"readFaces", "dropNonFinite", "mergeDuplicates"});
+    opts.flag("readFaces", ro.readFaces);
+    opts.flag("dropNonFinite", ro.dropNonFinite);
+    opts.flag("mergeDuplicates", ro.mergeDuplicates);
+    const std::vector<uint8_t> data = copyIn<uint8_t>(bytes);
+    Mesh mesh;
+    ReadReport report;
+    check(readMesh(data.data(), data.size(), formatFromPath(name), name, ro, mesh, &report));
+    val rep = val::object();
+    rep.set("format", val(std::string(formatName(report.format))));
+    rep.set("pointsRead", val(static_cast<double>(report.pointsRead)));
+    rep.set("facesRead", val(static_cast<double>(report.facesRead)));
+    rep.set("trianglesCreated", val(static_cast<double>(report.trianglesCreated)));
+    rep.set("duplicatesMerged", val(static_cast<double>(report.duplicatesMerged)));
+    rep.set("nonFinite", val(static_cast<double>(report.nonFinite)));
+    rep.set("degenerateFacesRemoved", val(static_cast<double>(report.degenerateFacesRemoved)));
+    val out = val::object();
+    out.set("positions", copyOut(mesh.xyz));
+    out.set("triangles", copyOut(mesh.tri));
+    out.set("report", rep);
+    return out;
+  });
+}
+
+val writeMeshJs(val positions, val triangles, std::string format, val options) {
+  return guarded(lengthOf(positions) * 16.0, [&]() {
+    const FileFormat f = formatOf(format);  // the core rejects Unknown
+    WriteOptions wo;
+    OptionReader opts("writeMesh", options, {"asciiPly"});
+    opts.flag("asciiPly", wo.asciiPly);
+    Mesh mesh;
+    mesh.xyz = positionsIn("writeMesh", positions);
+    mesh.tri = trianglesIn("writeMesh", triangles);
+    std::vector<uint8_t> bytes;
+    check(writeMesh(mesh, f, wo, bytes));
+    return copyOut(bytes);
+  });
+}
+
+val inspectSurfaceJs(val positions, val triangles) {
+  return guarded(lengthOf(triangles) / 3.0 * kBytesPerTriangleMesh, [&]() {
+    const std::vector<double> xyz = positionsIn("inspectSurface", positions);
+    const std::vector<uint32_t> tri = trianglesIn("inspectSurface", triangles);
+    SurfaceReport r;
+    check(inspectSurface(xyz.data(), xyz.size() / 3, tri.data(), tri.size() / 3, r));
+    val o = val::object();
+    o.set("vertices", val(static_cast<double>(r.vertices)));
+    o.set("usedVertices", val(static_cast<double>(r.usedVertices)));
+    o.set("faces", val(static_cast<double>(r.faces)));
+    o.set("edges", val(static_cast<double>(r.edges)));
+    o.set("components", val(static_cast<double>(r.components)));
+    o.set("boundaryLoopSizes", copyOut(r.boundaryLoopSizes));
+    o.set("boundaryEdges", val(static_cast<double>(r.boundaryEdges)));
+    o.set("nonManifoldEdges", val(static_cast<double>(r.nonManifoldEdges)));
+    o.set("nonManifoldVertices", val(static_cast<double>(r.nonManifoldVertices)));
+    o.set("degenerateFaces", val(static_cast<double>(r.degenerateFaces)));
+    o.set("duplicateFaces", val(static_cast<double>(r.duplicateFaces)));
+    o.set("edgeManifold", val(r.edgeManifold));
+    o.set("manifold", val(r.manifold));
+    o.set("oriented", val(r.oriented));
+    o.set("closed", val(r.closed));
+    o.set("eulerCharacteristic", val(static_cast<double>(r.eulerCharacteristic)));
+    o.set("genus", val(static_cast<double>(r.genus)));
+    return o;
+  });
+}
+
+// Returns {valid, message}: a mesh that violates a requirement is an answer,
+// not an error. Bad arguments and unbuilt stages still throw.
+val validateSurfaceJs(val positions, val triangles, val requirements) {
+  return guarded(lengthOf(triangles) / 3.0 * kBytesPerTriangleMesh, [&]() {
+    SurfaceRequirements req;
+    OptionReader opts("validateSurface", requirements,
+                      {"manifold", "oriented", "closed", "noDegenerate", "noDuplicate",
+                       "noSelfIntersections"});
+    opts.flag("manifold", req.manifold);
+    opts.flag("oriented", req.oriented);
+    opts.flag("closed", req.closed);
+    opts.flag("noDegenerate", req.noDegenerate);
+    opts.flag("noDuplicate", req.noDuplicate);
+    opts.flag("noSelfIntersections", req.noSelfIntersections);
+    const std::vector<double> xyz = positionsIn("validateSurface", positions);
+    const std::vector<uint32_t> tri = trianglesIn("validateSurface", triangles);
+    const Result r = validateSurface(xyz.data(), xyz.size() / 3, tri.data(), tri.size() / 3, req);
+    if (!r.ok() && r.status != Status::InvalidMesh) check(r);
+    val o = val::object();
+    o.set("valid", val(r.ok()));
+    o.set("message", val(r.message));
+    return o;
+  });
+}
+
+val delaunayJs(val positions, val options) {
+  return guarded(lengthOf(positions) / 3.0 * kBytesPerPointDelaunay, [&]() {
+    DelaunayOptions dopts;
+    OptionReader opts("delaunay", options, {"seed", "progress", "validate"});
+    double seed = -1;
+    opts.number("seed", seed);
+    if (seed >= 0) {
+      if (seed != std::floor(seed) || seed > 9007199254740992.0) {
+        fail(Status::InvalidArgument, "delaunay: options.seed must be a whole number below 2^53");
+      }
+      dopts.seed = static_cast<uint64_t>(seed);
+    }
+    bool validate = false;
+    opts.flag("validate", validate);
+    dopts.progress = opts.progress();
+    const std::vector<double> xyz = positionsIn("delaunay", positions);
+    TetMesh tets;
+    DelaunayStats stats;
+    check(delaunay3d(xyz.data(), xyz.size() / 3, dopts, tets, &stats));
+    val o = delaunayStatsOut(stats);
+    if (validate) {
+      const Result v = validateTetMesh(xyz.data(), xyz.size() / 3, tets, true);
+      if (!v.ok() && v.status == Status::NotImplemented) check(v);
+      o.set("valid", val(v.ok()));
+      o.set("validationMessage", val(v.message));
+    }
+    return o;
+  });
+}
+
+val reconstructJs(val positions, val options) {
+  return guarded(lengthOf(positions) / 3.0 * kBytesPerPointReconstruct, [&]() {
+    ReconstructOptions ro;
+    OptionReader opts("reconstruct", options,
+                      {"coconeAngle", "boundaryRatio", "filterBoundaries", "progress"});
+    opts.number("coconeAngle", ro.coconeAngle);
+    opts.number("boundaryRatio", ro.boundaryRatio);
+    opts.flag("filterBoundaries", ro.filterBoundaries);
+    ro.progress = opts.progress();
+    const std::vector<double> xyz = positionsIn("reconstruct", positions);
+    ReconstructResult r;
+    check(reconstruct(xyz.data(), xyz.size() / 3, ro, r));
+    std::vector<uint8_t> reasons(r.leftOutReason.size());
+    for (size_t i = 0; i < reasons.size(); ++i) {
+      reasons[i] = static_cast<uint8_t>(r.leftOutReason[i]);
+    }
+    val o = val::object();
+    o.set("positions", copyOut(r.mesh.xyz));
+    o.set("triangles", copyOut(r.mesh.tri));
+    o.set("poleNormals", copyOut(r.poleNormals));
+    o.set("leftOut", copyOut(r.leftOut));
+    o.set("leftOutReason", copyOut(reasons));
+    o.set("delaunay", delaunayStatsOut(r.delaunay));
+    o.set("candidateTriangles", val(static_cast<double>(r.candidateTriangles)));
+    o.set("boundarySamples", val(static_cast<double>(r.boundarySamples)));
+    o.set("msPoles", val(r.msPoles));
+    o.set("msCocone", val(r.msCocone));
+    o.set("msManifold", val(r.msManifold));
+    o.set("msTotal", val(r.msTotal));
+    return o;
+  });
+}
+
+val traceHolesJs(val positions, val triangles) {
+  return guarded(lengthOf(triangles) / 3.0 * kBytesPerTriangleMesh, [&]() {
+    const std::vector<double> xyz = positionsIn("traceHoles", positions);
+    const std::vector<uint32_t> tri = trianglesIn("traceHoles", triangles);
+    std::vector<std::vector<uint32_t>> loops;
+    check(traceHoles(xyz.data(), xyz.size() / 3, tri.data(), tri.size() / 3, loops));
+    return loopsOut(loops);
+  });
+}
+
+val fillHolesJs(val positions, val triangles, val options) {
+  return guarded(lengthOf(triangles) / 3.0 * kBytesPerTriangleMesh, [&]() {
+    FillOptions fo;
+    OptionReader opts("fillHoles", options,
+                      {"strategy", "maxHoleEdges", "holeAngleLimit", "boundaryAngleLimit",
+                       "improveBoundaries", "refine", "fair", "minWeightMaxEdges", "progress"});
+    std::string strategy = fillStrategyName(fo.strategy);
+    opts.text("strategy", strategy);
+    if (!parseFillStrategy(strategy, fo.strategy)) {
+      fail(Status::InvalidArgument, "fillHoles: unknown strategy '" + strategy +
+                                        "' (angle, length, neighbours, minweight, none)");
+    }
+    opts.count("maxHoleEdges", fo.maxHoleEdges);
+    opts.number("holeAngleLimit", fo.holeAngleLimit);
+    opts.number("boundaryAngleLimit", fo.boundaryAngleLimit);
+    opts.flag("improveBoundaries", fo.improveBoundaries);
+    opts.flag("refine", fo.refine);
+    opts.flag("fair", fo.fair);
+    opts.count("minWeightMaxEdges", fo.minWeightMaxEdges);
+    fo.progress = opts.progress();
+    const std::vector<double> xyz = positionsIn("fillHoles", positions);
+    const std::vector<uint32_t> tri = trianglesIn("fillHoles", triangles);
+    FillResult r;
+    check(fillHoles(xyz.data(), xyz.size() / 3, tri.data(), tri.size() / 3, fo, r));
+    val holes = val::array();
+    for (const HoleReport& h : r.holes) {
+      val ho = val::object();
+      ho.set("edges", val(h.edges));
+      ho.set("strategy", val(std::string(fillStrategyName(h.strategy))));
+      ho.set("outcome", val(std::string(outcomeName(h.outcome))));
+      ho.set("trianglesAdded", val(h.trianglesAdded));
+      ho.set("ms", val(h.ms));
+      holes.call<void>("push", ho);
+    }
+    val o = val::object();
+    o.set("positions", copyOut(r.mesh.xyz));
+    o.set("triangles", copyOut(r.mesh.tri));
+    o.set("patchOf", copyOut(r.patchOf));
+    o.set("loops", loopsOut(r.loops));
+    o.set("holes", holes);
+    o.set("found", val(static_cast<double>(r.found)));
+    o.set("filled", val(static_cast<double>(r.filled)));
+    o.set("partial", val(static_cast<double>(r.partial)));
+    o.set("boundary", val(static_cast<double>(r.boundary)));
+    o.set("ms", val(r.ms));
+    return o;
+  });
+}
+
+// {maxBytes, heapBytes}: what the out-of-memory message quotes.
+val memoryInfoJs() {
+  val o = val::object();
+  o.set("maxBytes", val(static_cast<double>(emscripten_get_heap_max())));
+  o.set("heapBytes", val(static_cast<double>(emscripten_get_heap_size())));
+  return o;
+}
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(crustfill) {
-  function("version", &version);
+  emscripten::function("version", &version);
+  emscripten::function("readMesh", &readMeshJs);
+  emscripten::function("writeMesh", &writeMeshJs);
+  emscripten::function("inspectSurface", &inspectSurfaceJs);
+  emscripten::function("validateSurface", &validateSurfaceJs);
+  emscripten::function("delaunay", &delaunayJs);
+  emscripten::function("reconstruct", &reconstructJs);
+  emscripten::function("traceHoles", &traceHolesJs);
+  emscripten::function("fillHoles", &fillHolesJs);
+  emscripten::function("memoryInfo", &memoryInfoJs);
 }
