@@ -1,0 +1,118 @@
+// Flat arrays <-> three.js BufferGeometry: the only conversion that knows
+// three. Positions arrive as float64 from the core; they are shifted by an
+// origin (the centre of the input's bounding box) in double before becoming
+// float32, so scans far from (0,0,0) keep their precision on screen.
+import { BufferAttribute, BufferGeometry, Float32BufferAttribute } from 'three';
+
+/** Centre and diagonal of the bounding box of xyz (#P*3). */
+export function boundsOf(positions) {
+  const min = [Infinity, Infinity, Infinity];
+  const max = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < positions.length; i += 3) {
+    for (let k = 0; k < 3; ++k) {
+      const v = positions[i + k];
+      if (v < min[k]) min[k] = v;
+      if (v > max[k]) max[k] = v;
+    }
+  }
+  if (positions.length === 0) return { center: [0, 0, 0], diagonal: 1 };
+  const center = [0, 1, 2].map((k) => (min[k] + max[k]) / 2);
+  const diagonal = Math.hypot(max[0] - min[0], max[1] - min[1], max[2] - min[2]) || 1;
+  return { center, diagonal };
+}
+
+function shifted(positions, origin) {
+  const out = new Float32Array(positions.length);
+  for (let i = 0; i < positions.length; i += 3) {
+    out[i] = positions[i] - origin[0];
+    out[i + 1] = positions[i + 1] - origin[1];
+    out[i + 2] = positions[i + 2] - origin[2];
+  }
+  return out;
+}
+
+/** A point cloud. */
+export function pointsGeometry(positions, origin) {
+  const g = new BufferGeometry();
+  g.setAttribute('position', new BufferAttribute(shifted(positions, origin), 3));
+  g.computeBoundingSphere();
+  return g;
+}
+
+/**
+ * A triangle mesh whose index lists the input faces first (group 0) and the
+ * filled patches after them (group 1), so each gets its own material.
+ * @param patchOf #F: 0 for an input face, hole id + 1 for a patch face
+ */
+export function meshGeometry(positions, triangles, patchOf, origin) {
+  const numFaces = triangles.length / 3;
+  let numPatch = 0;
+  for (let f = 0; f < patchOf.length; ++f) if (patchOf[f] !== 0) ++numPatch;
+  const index = new Uint32Array(triangles.length);
+  let base = 0;
+  let patch = (numFaces - numPatch) * 3;
+  for (let f = 0; f < numFaces; ++f) {
+    const at = f < patchOf.length && patchOf[f] !== 0 ? (patch += 3) - 3 : (base += 3) - 3;
+    index[at] = triangles[3 * f];
+    index[at + 1] = triangles[3 * f + 1];
+    index[at + 2] = triangles[3 * f + 2];
+  }
+  const g = new BufferGeometry();
+  g.setAttribute('position', new BufferAttribute(shifted(positions, origin), 3));
+  g.setIndex(new BufferAttribute(index, 1));
+  g.addGroup(0, (numFaces - numPatch) * 3, 0);
+  g.addGroup((numFaces - numPatch) * 3, numPatch * 3, 1);
+  g.computeVertexNormals();
+  g.computeBoundingSphere();
+  return g;
+}
+
+/**
+ * Line segments along boundary loops, coloured by outcome.
+ * @param loops {vertices, offsets, outcome}: loop i is
+ *   vertices[offsets[i] .. offsets[i+1]), closed
+ * @param colorOf outcome name -> [r, g, b] in [0, 1]
+ */
+export function loopsGeometry(positions, loops, origin, colorOf) {
+  const numLoops = loops.offsets.length - 1;
+  const numEdges = loops.vertices.length;
+  const xyz = new Float32Array(numEdges * 6);
+  const rgb = new Float32Array(numEdges * 6);
+  let at = 0;
+  for (let i = 0; i < numLoops; ++i) {
+    const begin = loops.offsets[i];
+    const end = loops.offsets[i + 1];
+    const c = colorOf(loops.outcome[i]);
+    for (let j = begin; j < end; ++j) {
+      const a = loops.vertices[j];
+      const b = loops.vertices[j + 1 < end ? j + 1 : begin];
+      for (const v of [a, b]) {
+        xyz[at] = positions[3 * v] - origin[0];
+        xyz[at + 1] = positions[3 * v + 1] - origin[1];
+        xyz[at + 2] = positions[3 * v + 2] - origin[2];
+        rgb.set(c, at);
+        at += 3;
+      }
+    }
+  }
+  const g = new BufferGeometry();
+  g.setAttribute('position', new BufferAttribute(xyz, 3));
+  g.setAttribute('color', new BufferAttribute(rgb, 3));
+  return g;
+}
+
+/** A segment of the given length along each sample's unit pole vector. */
+export function normalsGeometry(positions, poleNormals, origin, length) {
+  const n = Math.min(positions.length, poleNormals.length) / 3;
+  const xyz = new Float32Array(n * 6);
+  for (let p = 0; p < n; ++p) {
+    for (let k = 0; k < 3; ++k) {
+      const x = positions[3 * p + k] - origin[k];
+      xyz[6 * p + k] = x;
+      xyz[6 * p + 3 + k] = x + length * poleNormals[3 * p + k];
+    }
+  }
+  const g = new BufferGeometry();
+  g.setAttribute('position', new Float32BufferAttribute(xyz, 3));
+  return g;
+}

@@ -1,0 +1,298 @@
+// The worker's message protocol, as plain functions so Node tests can drive
+// it without a Worker. Every request is `{type, id, ...}`; every reply carries
+// the same id and is either `{type: 'result', id, ...}` or
+// `{type: 'error', id, message, status}`. Long requests also emit
+// `{type: 'progress', id, stage, fraction}` while they run.
+//
+// The worker keeps, per input, the last reconstruction and the options that
+// made it: a request whose reconstruction options are unchanged re-runs only
+// the hole filling (never the Delaunay). Arrays in replies are fresh copies,
+// listed in the transfer list, so the worker's own cache stays intact.
+
+/** Requests the page sends. */
+export const Request = Object.freeze({
+  Init: 'init', // -> {version, memory}
+  Read: 'read', // {bytes: ArrayBuffer, name, options?} -> {positions, triangles, report}
+  SetInput: 'set-input', // {positions, triangles?, name?} -> {points, triangles}
+  Run: 'run', // {reconstruct?, fill?} -> run result (see runPipeline)
+  Compare: 'compare', // {strategies: string[], fill?} -> {results: run result[]}
+  Export: 'export', // {format: 'ply'|'obj'|'stl'|'off'|'xyz', asciiPly?} -> {bytes}
+  Inspect: 'inspect', // {} -> {report}: SurfaceReport of the last result
+});
+
+/** Replies the worker sends. */
+export const Reply = Object.freeze({
+  Result: 'result',
+  Error: 'error',
+  Progress: 'progress',
+});
+
+const kProgressIntervalMs = 50;
+
+export function createState() {
+  return {
+    input: null, // {positions: Float64Array, triangles: Uint32Array, name}
+    recon: null, // reconstruct() result for input with reconKey
+    reconKey: '',
+    last: null, // {positions, triangles, patchOf}: the mesh shown on the page
+  };
+}
+
+class ProtocolError extends Error {
+  constructor(message, status = 'invalid-argument') {
+    super(message);
+    this.status = status;
+  }
+}
+
+function ensure(condition, message) {
+  if (!condition) throw new ProtocolError(message);
+}
+
+function isTypedArray(v, Type) {
+  return v instanceof Type;
+}
+
+// Unique ArrayBuffers of the typed arrays found in a reply (one level of
+// objects and arrays deep is enough for the shapes below).
+export function transferListOf(value, out = new Set()) {
+  if (value === null || typeof value !== 'object') return [...out];
+  if (ArrayBuffer.isView(value)) {
+    out.add(value.buffer);
+  } else if (value instanceof ArrayBuffer) {
+    out.add(value);
+  } else {
+    for (const v of Array.isArray(value) ? value : Object.values(value)) transferListOf(v, out);
+  }
+  return [...out];
+}
+
+// A progress callback for the core that posts at most one event per stage
+// every kProgressIntervalMs, plus each stage's first and last event.
+function progressEmitter(id, emit, now) {
+  let lastStage = '';
+  let lastTime = -Infinity;
+  return (stage, fraction) => {
+    const t = now();
+    if (stage !== lastStage || fraction >= 1 || t - lastTime >= kProgressIntervalMs) {
+      lastStage = stage;
+      lastTime = t;
+      emit({ type: Reply.Progress, id, stage, fraction });
+    }
+    return true;
+  };
+}
+
+// Boundary loops as three flat arrays, cheap to transfer.
+function packLoops(loops, holes) {
+  let total = 0;
+  for (const l of loops) total += l.length;
+  const vertices = new Uint32Array(total);
+  const offsets = new Uint32Array(loops.length + 1);
+  const outcome = [];
+  let at = 0;
+  loops.forEach((l, i) => {
+    vertices.set(l, at);
+    at += l.length;
+    offsets[i + 1] = at;
+    outcome.push(holes[i] ? holes[i].outcome : 'boundary');
+  });
+  return { vertices, offsets, outcome };
+}
+
+function optionsKey(options) {
+  return JSON.stringify(options ?? {}, Object.keys(options ?? {}).sort());
+}
+
+// Strips what cannot cross into the core (progress comes from the worker).
+function coreOptions(options, what) {
+  if (options === undefined || options === null) return {};
+  ensure(typeof options === 'object', `${what} options must be an object`);
+  const { progress, ...rest } = options;
+  void progress;
+  return rest;
+}
+
+// Runs (reconstruct if the input is a cloud and its options changed) + fill.
+function runPipeline(core, state, msg, emit, now, strategyOverride) {
+  ensure(state.input !== null, 'no input: send read or set-input first');
+  const progress = progressEmitter(msg.id, emit, now);
+  const t0 = now();
+  const stagesRun = [];
+  const { positions, triangles } = state.input;
+  const isMesh = triangles.length > 0;
+  let base;
+  if (isMesh) {
+    base = { positions, triangles };
+  } else {
+    const reconOptions = coreOptions(msg.reconstruct, 'reconstruct');
+    const key = optionsKey(reconOptions);
+    if (state.recon === null || state.reconKey !== key) {
+      state.recon = null;
+      state.recon = core.reconstruct(positions, { ...reconOptions, progress });
+      state.reconKey = key;
+      stagesRun.push('reconstruct');
+    }
+    base = state.recon;
+  }
+  const fillOptions = coreOptions(msg.fill, 'fill');
+  if (strategyOverride !== undefined) fillOptions.strategy = strategyOverride;
+  const tFill = now();
+  let fill;
+  try {
+    fill = core.fillHoles(base.positions, base.triangles, { ...fillOptions, progress });
+  } catch (e) {
+    // Keep what was made (the reconstruction) so the page can still show it.
+    if (!isMesh && stagesRun.length > 0) {
+      e.partial = meshReply(base.positions, base.triangles, new Uint32Array(0));
+    }
+    throw e;
+  }
+  stagesRun.push('fill');
+  const tEnd = now();
+  const recon = isMesh ? null : state.recon;
+  const stats = {
+    points: positions.length / 3,
+    inputTriangles: triangles.length / 3,
+    reconstructedTriangles: recon ? recon.triangles.length / 3 : 0,
+    triangles: fill.triangles.length / 3,
+    holesFound: fill.found,
+    holesFilled: fill.filled,
+    holesPartial: fill.partial,
+    holesBoundary: fill.boundary,
+    boundarySamples: recon ? recon.boundarySamples : 0,
+    leftOut: recon ? recon.leftOut.length : 0,
+    delaunayMs: recon ? recon.delaunay.ms : 0,
+    finiteTets: recon ? recon.delaunay.finiteTets : 0,
+    polesMs: recon ? recon.msPoles : 0,
+    coconeMs: recon ? recon.msCocone : 0,
+    manifoldMs: recon ? recon.msManifold : 0,
+    reconstructMs: recon ? recon.msTotal : 0,
+    fillMs: tEnd - tFill,
+    totalMs: tEnd - t0,
+    stagesRun,
+    strategy: fillOptions.strategy ?? 'neighbours',
+  };
+  return {
+    stats,
+    mesh: { positions: fill.positions, triangles: fill.triangles, patchOf: fill.patchOf },
+    loops: packLoops(fill.loops, fill.holes),
+    holes: fill.holes,
+    poleNormals: recon ? recon.poleNormals.slice() : new Float32Array(0),
+  };
+}
+
+function meshReply(positions, triangles, patchOf) {
+  return { positions: positions.slice(), triangles: triangles.slice(), patchOf: patchOf.slice() };
+}
+
+function setInput(state, positions, triangles, name) {
+  state.input = { positions, triangles, name };
+  state.recon = null;
+  state.reconKey = '';
+  state.last = null;
+}
+
+const handlers = {
+  [Request.Init](core) {
+    return { version: core.version(), memory: core.memoryInfo() };
+  },
+
+  [Request.Read](core, state, msg) {
+    ensure(msg.bytes instanceof ArrayBuffer || ArrayBuffer.isView(msg.bytes),
+      'read: bytes must be an ArrayBuffer or Uint8Array');
+    ensure(typeof msg.name === 'string' && msg.name.length > 0, 'read: name must be a file name');
+    const bytes = ArrayBuffer.isView(msg.bytes)
+      ? new Uint8Array(msg.bytes.buffer, msg.bytes.byteOffset, msg.bytes.byteLength)
+      : new Uint8Array(msg.bytes);
+    const mesh = core.readMesh(bytes, msg.name, msg.options ?? {});
+    setInput(state, mesh.positions, mesh.triangles, msg.name);
+    return {
+      positions: mesh.positions.slice(),
+      triangles: mesh.triangles.slice(),
+      report: mesh.report,
+    };
+  },
+
+  [Request.SetInput](core, state, msg) {
+    const p = msg.positions;
+    ensure(isTypedArray(p, Float64Array) || isTypedArray(p, Float32Array) || Array.isArray(p),
+      'set-input: positions must be a Float64Array, Float32Array or array');
+    ensure(p.length % 3 === 0, `set-input: positions has ${p.length} numbers, not a multiple of 3`);
+    const t = msg.triangles ?? new Uint32Array(0);
+    ensure(isTypedArray(t, Uint32Array) || Array.isArray(t),
+      'set-input: triangles must be a Uint32Array or array');
+    ensure(t.length % 3 === 0, `set-input: triangles has ${t.length} indices, not a multiple of 3`);
+    const positions = Float64Array.from(p);
+    for (let i = 0; i < positions.length; ++i) {
+      ensure(Number.isFinite(positions[i]), `set-input: coordinate ${i} is not a finite number`);
+    }
+    const triangles = Uint32Array.from(t);
+    for (let i = 0; i < triangles.length; ++i) {
+      ensure(triangles[i] < positions.length / 3,
+        `set-input: triangle index ${triangles[i]} at ${i} is out of range`);
+    }
+    setInput(state, positions, triangles, msg.name ?? 'points');
+    return { points: positions.length / 3, triangles: triangles.length / 3 };
+  },
+
+  [Request.Run](core, state, msg, emit, now) {
+    const r = runPipeline(core, state, msg, emit, now);
+    state.last = r.mesh; // kept for export and inspect; the reply gets copies
+    return { ...r, mesh: meshReply(r.mesh.positions, r.mesh.triangles, r.mesh.patchOf) };
+  },
+
+  [Request.Compare](core, state, msg, emit, now) {
+    ensure(Array.isArray(msg.strategies) && msg.strategies.length > 0,
+      'compare: strategies must be a non-empty array of strategy names');
+    const results = msg.strategies.map((s) => runPipeline(core, state, msg, emit, now, s));
+    return { results };
+  },
+
+  [Request.Export](core, state, msg) {
+    ensure(typeof msg.format === 'string', 'export: format must be a string (ply, obj, stl, ...)');
+    const mesh = state.last ?? state.input;
+    ensure(mesh !== null, 'export: nothing to export yet');
+    const options = msg.asciiPly === undefined ? {} : { asciiPly: Boolean(msg.asciiPly) };
+    return { bytes: core.writeMesh(mesh.positions, mesh.triangles, msg.format, options) };
+  },
+
+  [Request.Inspect](core, state) {
+    const mesh = state.last ?? state.input;
+    ensure(mesh !== null, 'inspect: nothing to inspect yet');
+    return { report: core.inspectSurface(mesh.positions, mesh.triangles) };
+  },
+};
+
+/**
+ * Handles one request. Returns `{message, transfer}`: the reply and the
+ * buffers to transfer with it. Never throws: failures become error replies.
+ * @param core the wasm module (createCore())
+ * @param state createState(), kept across requests
+ * @param msg the request `{type, id, ...}`
+ * @param emit posts an intermediate message (progress)
+ * @param now clock in ms (performance.now in the worker)
+ */
+export function handleMessage(core, state, msg, emit = () => {}, now = () => performance.now()) {
+  const id = msg && typeof msg === 'object' ? msg.id : undefined;
+  try {
+    ensure(msg !== null && typeof msg === 'object', 'a request must be an object {type, id, ...}');
+    ensure(Number.isInteger(id), 'a request needs an integer id');
+    const handler = Object.hasOwn(handlers, msg.type) ? handlers[msg.type] : undefined;
+    ensure(handler !== undefined,
+      `unknown request type '${msg.type}' (known: ${Object.values(Request).join(', ')})`);
+    const result = handler(core, state, msg, emit, now);
+    const message = { type: Reply.Result, id, request: msg.type, ...result };
+    return { message, transfer: transferListOf(result) };
+  } catch (e) {
+    const message = {
+      type: Reply.Error,
+      id,
+      request: msg && msg.type,
+      message: e instanceof Error ? e.message : String(e),
+      status: (e && e.status) || 'internal-error',
+    };
+    if (e && e.partial) message.partial = e.partial;
+    return { message, transfer: e && e.partial ? transferListOf(e.partial) : [] };
+  }
+}

@@ -1,0 +1,7 @@
+// Starts the core worker from a blob inlined in the page: the only kind of
+// worker that starts from file:// (an iife, TOOLCHAIN.md). Single-file build.
+import CoreWorker from './core.worker.js?worker&inline';
+
+export function spawnCoreWorker() {
+  return new CoreWorker({ name: 'crustfill-core' });
+}

@@ -1,0 +1,52 @@
+// Vite config for the crustfill page (root: web/).
+//   vite build --config web/vite.config.js          -> dist/ (any static server)
+//   CRUSTFILL_SINGLE_FILE=1 vite build --config ... -> dist/crustfill.html (works from file://)
+// The single-file build follows TOOLCHAIN.md's verified recipe: the wasm with
+// -sSINGLE_FILE=1 (core-single.mjs), the worker inlined as an iife blob, and
+// vite-plugin-singlefile for the page. Two import specifiers are swapped by
+// alias for it: the worker spawner and the wasm module.
+import { existsSync, mkdirSync, renameSync, rmSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { defineConfig } from 'vite';
+import { viteSingleFile } from 'vite-plugin-singlefile';
+
+const root = fileURLToPath(new URL('.', import.meta.url));
+const distDir = fileURLToPath(new URL('../dist', import.meta.url));
+const singleTmpDir = fileURLToPath(new URL('../dist/.single', import.meta.url));
+const singleFile = process.env.CRUSTFILL_SINGLE_FILE === '1';
+
+// Moves the single-file build's index.html to dist/crustfill.html.
+function renameSingleFile() {
+  return {
+    name: 'crustfill-single-file-name',
+    apply: 'build',
+    closeBundle() {
+      const built = `${singleTmpDir}/index.html`;
+      if (!existsSync(built)) return;
+      mkdirSync(distDir, { recursive: true });
+      renameSync(built, `${distDir}/crustfill.html`);
+      rmSync(singleTmpDir, { recursive: true, force: true });
+    },
+  };
+}
+
+export default defineConfig({
+  root,
+  base: './',
+  resolve: {
+    alias: singleFile
+      ? [
+          { find: /^\.\/spawn\.js$/, replacement: `${root}src/worker/spawn-inline.js` },
+          { find: /^\.\.\/wasm\/core\.mjs$/, replacement: `${root}src/wasm/core-single.mjs` },
+        ]
+      : [],
+  },
+  worker: { format: singleFile ? 'iife' : 'es' },
+  plugins: singleFile ? [viteSingleFile(), renameSingleFile()] : [],
+  build: {
+    outDir: singleFile ? singleTmpDir : distDir,
+    emptyOutDir: true,
+    chunkSizeWarningLimit: 2000,
+  },
+  server: { fs: { allow: [fileURLToPath(new URL('..', import.meta.url))] } },
+});
