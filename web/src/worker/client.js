@@ -35,6 +35,8 @@ export class CoreClient {
       this.failAll_(new CoreError(message, 'internal-error'));
     };
     this.ready = this.request(Request.Init);
+    // Awaiting ready still sees a failure; nobody awaiting it is no error.
+    this.ready.catch(() => {});
   }
 
   receive_(msg) {

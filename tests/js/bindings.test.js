@@ -1,0 +1,340 @@
+// Every binding of the wasm module on tiny generated inputs: results checked
+// by their properties (exact coordinates, manifoldness, closedness, Euler
+// characteristic), and errors mapped to JS Errors with the core's message.
+import assert from 'node:assert/strict';
+import { before, describe, test } from 'node:test';
+import { loadCore } from './load-core.js';
+import {
+  cube, edgeUse, fibonacciSphere, openCube, randomCube, toAsciiPly, toOff, toXyz,
+} from './shapes.js';
+import { callStage } from './stage.js';
+
+let core;
+before(async () => {
+  core = await loadCore();
+});
+
+function throwsCore(call, status, pattern) {
+  let error;
+  try {
+    call();
+  } catch (e) {
+    error = e;
+  }
+  assert.ok(error instanceof Error, `expected an Error, got ${error}`);
+  if (status) assert.equal(error.status, status, error.message);
+  if (pattern) assert.match(error.message, pattern);
+  return error;
+}
+
+describe('argument checking at the binding', () => {
+  test('positions that are not triples are refused, naming the count', () => {
+    throwsCore(() => core.reconstruct(new Float64Array(11), {}), 'invalid-argument',
+      /reconstruct: positions has 11 numbers, not a multiple of 3/);
+  });
+  test('triangles given as floats are refused', () => {
+    const { positions } = cube();
+    throwsCore(() => core.inspectSurface(positions, new Float32Array(3)), 'invalid-argument',
+      /must hold integers/);
+  });
+  test('a misspelt option is refused, listing the known ones', () => {
+    throwsCore(() => core.fillHoles(new Float64Array(9), new Uint32Array([0, 1, 2]),
+      { maxHoleEdge: 3 }), 'invalid-argument', /unknown option 'maxHoleEdge'.*maxHoleEdges/);
+  });
+  test('an option of the wrong type is refused', () => {
+    throwsCore(() => core.reconstruct(new Float64Array(12), { coconeAngle: '0.4' }),
+      'invalid-argument', /coconeAngle must be a finite number/);
+    throwsCore(() => core.reconstruct(new Float64Array(12), { progress: 5 }),
+      'invalid-argument', /progress must be a function/);
+    throwsCore(() => core.fillHoles(new Float64Array(9), new Uint32Array([0, 1, 2]),
+      { maxHoleEdges: 2.5 }), 'invalid-argument', /maxHoleEdges must be a whole number/);
+  });
+  test('an unknown strategy is refused, listing the strategies', () => {
+    throwsCore(() => core.fillHoles(new Float64Array(9), new Uint32Array([0, 1, 2]),
+      { strategy: 'best' }), 'invalid-argument', /unknown strategy 'best'.*neighbours/);
+  });
+  test('readMesh wants bytes', () => {
+    throwsCore(() => core.readMesh('ply', 'a.ply', {}), 'invalid-argument', /Uint8Array/);
+  });
+  test('an allocation the heap cannot hold says how much is needed and allowed', () => {
+    // A sparse array claims 3e8 numbers without holding them; copying it in
+    // asks for 2.4 GB at once, which wasm32 malloc refuses.
+    const e = throwsCore(() => core.reconstruct(new Array(3e8), {}), 'out-of-memory');
+    assert.match(e.message, /this cloud needs about \d+ MB; the browser allows \d+ MB/);
+    const needed = Number(/needs about (\d+) MB/.exec(e.message)[1]);
+    assert.ok(needed > 4096, `1e8 points need more than the 4 GB wasm32 heap, said ${needed}`);
+    // The module is still usable afterwards.
+    assert.match(core.version(), /^\d+\.\d+\.\d+$/);
+  });
+  test('memoryInfo reports the heap limit', () => {
+    const m = core.memoryInfo();
+    assert.ok(m.maxBytes >= 2 ** 31 && m.maxBytes <= 2 ** 32, `maxBytes ${m.maxBytes}`);
+    assert.ok(m.heapBytes > 0 && m.heapBytes <= m.maxBytes);
+  });
+});
+
+describe('reading and writing', () => {
+  test('an ASCII PLY mesh reads back its exact coordinates and faces', (t) => {
+    const { positions, triangles } = cube();
+    const r = callStage(t, () => core.readMesh(toAsciiPly(positions, triangles), 'cube.ply', {}));
+    if (!r) return;
+    const mesh = r.value;
+    assert.ok(mesh.positions instanceof Float64Array);
+    assert.ok(mesh.triangles instanceof Uint32Array);
+    assert.deepEqual([...mesh.positions], [...positions]);
+    assert.deepEqual([...mesh.triangles], [...triangles]);
+    assert.equal(mesh.report.format, 'ply');
+    assert.equal(mesh.report.pointsRead, 8);
+    assert.equal(mesh.report.facesRead, 12);
+  });
+  test('readFaces: false reads a mesh file as a cloud', (t) => {
+    const { positions, triangles } = cube();
+    const r = callStage(t, () => core.readMesh(toOff(positions, triangles), 'cube.off',
+      { readFaces: false }));
+    if (!r) return;
+    assert.equal(r.value.positions.length, 24);
+    assert.equal(r.value.triangles.length, 0);
+  });
+  test('XYZ keeps full double precision and merges exact duplicates', (t) => {
+    const pts = Float64Array.from([0.1, 0.2, 0.30000000000000004, 1 / 3, 2 / 3, 1, 0.1, 0.2,
+      0.30000000000000004]);
+    const r = callStage(t, () => core.readMesh(toXyz(pts), 'p.xyz', {}));
+    if (!r) return;
+    assert.deepEqual([...r.value.positions], [...pts.slice(0, 6)]);
+    assert.equal(r.value.report.duplicatesMerged, 1);
+  });
+  test('a garbage file gives an Error that names the file', (t) => {
+    const garbage = new TextEncoder().encode('ply\nformat ascii 1.0\nelement vertex 3\nend_header\nx y z\n');
+    const r = callStage(t, () => {
+      try {
+        core.readMesh(garbage, 'broken.ply', {});
+      } catch (e) {
+        if (e.status === 'not-implemented') throw e;
+        return e;
+      }
+      return null;
+    });
+    if (!r) return;
+    assert.ok(r.value instanceof Error, 'a garbage PLY must not read');
+    assert.equal(r.value.status, 'parse-error');
+    assert.match(r.value.message, /broken\.ply/);
+  });
+  test('an unknown extension is refused', (t) => {
+    const r = callStage(t, () => {
+      try {
+        core.readMesh(new Uint8Array([1, 2, 3]), 'scan.zip', {});
+      } catch (e) {
+        if (e.status === 'not-implemented') throw e;
+        return e;
+      }
+      return null;
+    });
+    if (!r) return;
+    assert.equal(r.value.status, 'unknown-format');
+    assert.match(r.value.message, /scan\.zip/);
+  });
+  for (const format of ['ply', 'obj', 'off']) {
+    test(`writeMesh ${format} -> readMesh is exact`, (t) => {
+      const { positions, triangles } = cube();
+      const scaled = positions.map((x, i) => x * Math.PI + i / 7);
+      const w = callStage(t, () => core.writeMesh(scaled, triangles, format, {}));
+      if (!w) return;
+      assert.ok(w.value instanceof Uint8Array && w.value.length > 0);
+      const r = core.readMesh(w.value, `cube.${format}`, {});
+      assert.deepEqual([...r.positions], [...scaled]);
+      assert.deepEqual([...r.triangles], [...triangles]);
+    });
+  }
+  test('writeMesh refuses an unknown format', (t) => {
+    const { positions, triangles } = cube();
+    const r = callStage(t, () => {
+      try {
+        core.writeMesh(positions, triangles, 'zip', {});
+      } catch (e) {
+        if (e.status === 'not-implemented') throw e;
+        return e;
+      }
+      return null;
+    });
+    if (!r) return;
+    assert.ok(r.value instanceof Error);
+  });
+});
+
+describe('inspection and validation', () => {
+  test('the closed cube: manifold, oriented, closed, chi = 2, genus 0', (t) => {
+    const { positions, triangles } = cube();
+    const r = callStage(t, () => core.inspectSurface(positions, triangles));
+    if (!r) return;
+    const s = r.value;
+    assert.equal(s.vertices, 8);
+    assert.equal(s.faces, 12);
+    assert.equal(s.edges, 18);
+    assert.equal(s.components, 1);
+    assert.ok(s.manifold && s.oriented && s.closed);
+    assert.equal(s.eulerCharacteristic, 2);
+    assert.equal(s.genus, 0);
+    assert.equal(s.boundaryLoopSizes.length, 0);
+  });
+  test('the open cube has one boundary loop of 4 edges', (t) => {
+    const { positions, triangles } = openCube();
+    const r = callStage(t, () => core.inspectSurface(positions, triangles));
+    if (!r) return;
+    assert.deepEqual([...r.value.boundaryLoopSizes], [4]);
+    assert.equal(r.value.closed, false);
+    assert.equal(r.value.eulerCharacteristic, 1);
+  });
+  test('an out-of-range index is an argument error', (t) => {
+    const r = callStage(t, () => {
+      try {
+        core.inspectSurface(new Float64Array(9), new Uint32Array([0, 1, 3]));
+      } catch (e) {
+        if (e.status === 'not-implemented') throw e;
+        return e;
+      }
+      return null;
+    });
+    if (!r) return;
+    assert.equal(r.value.status, 'invalid-argument');
+  });
+  test('validateSurface answers {valid, message} and names what is violated', (t) => {
+    const closed = cube();
+    const open = openCube();
+    const r = callStage(t, () => core.validateSurface(closed.positions, closed.triangles,
+      { closed: true }));
+    if (!r) return;
+    assert.deepEqual(r.value, { valid: true, message: '' });
+    const v = core.validateSurface(open.positions, open.triangles, { closed: true });
+    assert.equal(v.valid, false);
+    assert.match(v.message, /clos/i);
+  });
+});
+
+describe('Delaunay', () => {
+  test('five points: two tetrahedra or three, all exactly Delaunay', (t) => {
+    // A triangular bipyramid: 2 tets (or 3 around the axis edge).
+    const pts = Float64Array.from([0, 0, 0, 1, 0, 0, 0, 1, 0, 0.3, 0.3, 1, 0.3, 0.3, -1]);
+    const r = callStage(t, () => core.delaunay(pts, { validate: true }));
+    if (!r) return;
+    assert.equal(r.value.points, 5);
+    assert.ok([2, 3].includes(r.value.finiteTets), `finiteTets ${r.value.finiteTets}`);
+    assert.equal(r.value.valid, true, r.value.validationMessage);
+  });
+  test('300 random points: valid, the same for any seed, progress reported', (t) => {
+    const pts = randomCube(300);
+    const stages = new Set();
+    const r = callStage(t, () => core.delaunay(pts, {
+      validate: true, progress: (stage, f) => { stages.add(stage); assert.ok(f >= 0 && f <= 1); },
+    }));
+    if (!r) return;
+    assert.equal(r.value.valid, true, r.value.validationMessage);
+    const other = core.delaunay(pts, { seed: 12345 });
+    assert.equal(other.finiteTets, r.value.finiteTets);
+    assert.ok(stages.size > 0, 'the progress callback was called');
+  });
+  test('coplanar points are refused with the core\'s status', (t) => {
+    const flat = Float64Array.from({ length: 30 }, (_, i) => (i % 3 === 2 ? 0 : (i * 7919) % 13));
+    const r = callStage(t, () => {
+      try {
+        core.delaunay(flat, {});
+      } catch (e) {
+        if (e.status === 'not-implemented') throw e;
+        return e;
+      }
+      return null;
+    });
+    if (!r) return;
+    assert.equal(r.value.status, 'all-coplanar');
+  });
+  test('a progress callback returning false cancels', (t) => {
+    const r = callStage(t, () => {
+      try {
+        core.delaunay(randomCube(2000), { progress: () => false });
+      } catch (e) {
+        if (e.status === 'not-implemented') throw e;
+        return e;
+      }
+      return null;
+    });
+    if (!r) return;
+    assert.equal(r.value.status, 'cancelled');
+  });
+});
+
+describe('reconstruction', () => {
+  test('a well-sampled sphere becomes a closed oriented manifold of genus 0', (t) => {
+    const pts = fibonacciSphere(600);
+    const r = callStage(t, () => core.reconstruct(pts, {}));
+    if (!r) return;
+    const rec = r.value;
+    assert.deepEqual([...rec.positions], [...pts], 'interpolating: the input points are the vertices');
+    assert.equal(rec.poleNormals.length, pts.length);
+    const s = core.inspectSurface(rec.positions, rec.triangles);
+    assert.ok(s.manifold && s.oriented, JSON.stringify(s));
+    // A few samples may be left out or leave small holes; the rest is one
+    // sphere: chi = 2 - loops once the loops are accounted for.
+    assert.equal(s.components, 1);
+    assert.equal(s.genus, 0);
+    for (let f = 0; f < rec.triangles.length; f += 3) {
+      // Outward orientation: the normal points away from the centre.
+      const [a, b, c] = [0, 1, 2].map((i) => rec.triangles[f + i]);
+      const p = (v, k) => rec.positions[3 * v + k];
+      const u = [0, 1, 2].map((k) => p(b, k) - p(a, k));
+      const w = [0, 1, 2].map((k) => p(c, k) - p(a, k));
+      const n = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+      const centroid = [0, 1, 2].map((k) => (p(a, k) + p(b, k) + p(c, k)) / 3);
+      assert.ok(n[0] * centroid[0] + n[1] * centroid[1] + n[2] * centroid[2] > 0,
+        `face ${f / 3} points inwards`);
+    }
+  });
+});
+
+describe('hole tracing and filling', () => {
+  test('traceHoles finds the open cube\'s loop along its border halfedges', (t) => {
+    const { positions, triangles } = openCube();
+    const r = callStage(t, () => core.traceHoles(positions, triangles));
+    if (!r) return;
+    assert.equal(r.value.length, 1);
+    const loop = [...r.value[0]];
+    assert.deepEqual([...loop].sort(), [4, 5, 6, 7]);
+    // v(i) -> v(i+1) is a border halfedge: used by exactly one face, in that direction.
+    const directed = new Set();
+    for (let f = 0; f < triangles.length; f += 3) {
+      for (let i = 0; i < 3; ++i) directed.add(`${triangles[f + i]},${triangles[f + (i + 1) % 3]}`);
+    }
+    for (let i = 0; i < loop.length; ++i) {
+      assert.ok(directed.has(`${loop[i]},${loop[(i + 1) % loop.length]}`));
+    }
+  });
+  for (const strategy of ['angle', 'length', 'neighbours', 'minweight']) {
+    test(`fillHoles (${strategy}) closes the open cube`, (t) => {
+      const { positions, triangles } = openCube();
+      const stages = [];
+      const r = callStage(t, () => core.fillHoles(positions, triangles, {
+        strategy, progress: (s) => { stages.push(s); },
+      }));
+      if (!r) return;
+      const fill = r.value;
+      assert.equal(fill.found, 1);
+      assert.equal(fill.filled, 1);
+      assert.equal(fill.holes.length, 1);
+      assert.equal(fill.holes[0].outcome, 'filled');
+      assert.equal(fill.triangles.length / 3, 12);
+      assert.equal(fill.patchOf.length, 12);
+      assert.equal(fill.patchOf.filter((p) => p !== 0).length, fill.holes[0].trianglesAdded);
+      for (const [edge, n] of edgeUse(fill.triangles)) assert.equal(n, 2, `edge ${edge}`);
+      const s = core.inspectSurface(fill.positions, fill.triangles);
+      assert.ok(s.closed && s.oriented && s.manifold);
+      assert.equal(s.eulerCharacteristic, 2);
+    });
+  }
+  test('maxHoleEdges below the loop size makes it a boundary, left open', (t) => {
+    const { positions, triangles } = openCube();
+    const r = callStage(t, () => core.fillHoles(positions, triangles, { maxHoleEdges: 3 }));
+    if (!r) return;
+    assert.equal(r.value.found, 1);
+    assert.equal(r.value.filled, 0);
+    assert.equal(r.value.boundary, 1);
+    assert.equal(r.value.holes[0].outcome, 'boundary');
+  });
+});
