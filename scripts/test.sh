@@ -16,5 +16,6 @@ node --test --test-reporter=spec tests/js/
 
 if ls tests/e2e/*.test.js >/dev/null 2>&1; then
   echo "== browser tests (node --test, playwright-core + chromium)"
+  bash scripts/build.sh web >/dev/null  # dist/ and dist/crustfill.html, served/opened by the tests
   node --test --test-concurrency=1 --test-reporter=spec tests/e2e/
 fi

@@ -36,7 +36,7 @@ export default defineConfig({
   resolve: {
     alias: singleFile
       ? [
-          { find: /^\.\/spawn\.js$/, replacement: `${root}src/worker/spawn-inline.js` },
+          { find: /^\.\/worker\/spawn\.js$/, replacement: `${root}src/worker/spawn-inline.js` },
           { find: /^\.\.\/wasm\/core\.mjs$/, replacement: `${root}src/wasm/core-single.mjs` },
         ]
       : [],

@@ -84,3 +84,38 @@ export async function dropFile(page, name, bytes) {
   }, { name, data: [...bytes] });
   await page.dispatchEvent('body', 'drop', { dataTransfer: dt });
 }
+
+/** Clicks/acts, then waits for the next finished run; returns its state. */
+export async function nextRun(page, action, timeout = 60000) {
+  const runs = await page.evaluate(() => Number(document.body.dataset.runs || 0));
+  await action();
+  await page.waitForFunction((n) => Number(document.body.dataset.runs || 0) > n, runs,
+    { timeout, polling: 50 });
+  return page.evaluate(() => document.body.dataset.state);
+}
+
+/**
+ * Which core stages the wasm module has (probed in Node on tiny inputs), so
+ * a test checks real results where a stage is built and the "not built yet"
+ * error path where it is not.
+ */
+export async function builtStages() {
+  const { loadCore } = await import('../js/load-core.js');
+  const { fibonacciSphere, openCube, toXyz } = await import('../js/shapes.js');
+  const core = await loadCore();
+  const probe = (call) => {
+    try {
+      call();
+      return true;
+    } catch (e) {
+      return e.status !== 'not-implemented';
+    }
+  };
+  const { positions, triangles } = openCube();
+  return {
+    read: probe(() => core.readMesh(toXyz(positions), 'probe.xyz', {})),
+    write: probe(() => core.writeMesh(positions, triangles, 'ply', {})),
+    reconstruct: probe(() => core.reconstruct(fibonacciSphere(100), {})),
+    fill: probe(() => core.fillHoles(positions, triangles, {})),
+  };
+}

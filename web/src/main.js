@@ -282,7 +282,9 @@ window.addEventListener('message', async (event) => {
   if (!m || typeof m !== 'object' || typeof m.type !== 'string' || !m.type.startsWith('crustfill:')) {
     return;
   }
-  if (event.source) hosts.add(event.source);
+  // What we send ourselves (to hosts) is not a request.
+  if (['crustfill:result', 'crustfill:error', 'crustfill:ready'].includes(m.type)) return;
+  if (event.source && event.source !== window) hosts.add(event.source);
   try {
     if (m.type === 'crustfill:load-points') {
       await loadPoints(Float64Array.from(m.positions), m.name || 'points from host',

@@ -199,6 +199,10 @@ export function createChrome(doc) {
   return {
     setState(state) {
       doc.body.dataset.state = state;
+      // Finished runs so far (done or error): lets tests wait for the next one.
+      if (state === 'done' || state === 'error') {
+        doc.body.dataset.runs = String(Number(doc.body.dataset.runs || 0) + 1);
+      }
       const busy = state === 'running' || state === 'loading';
       run.disabled = busy;
       compare.disabled = busy;
