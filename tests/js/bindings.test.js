@@ -249,7 +249,7 @@ describe('Delaunay', () => {
   test('a progress callback returning false cancels', (t) => {
     const r = callStage(t, () => {
       try {
-        core.delaunay(randomCube(2000), { progress: () => false });
+        core.delaunay(randomCube(10000), { progress: () => false });
       } catch (e) {
         if (e.status === 'not-implemented') throw e;
         return e;
