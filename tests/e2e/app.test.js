@@ -109,8 +109,9 @@ describe('crustfill page', () => {
       assert.equal(after.stages, 'fill');
       assert.equal(after['delaunay-ms'], before['delaunay-ms'], 'the reconstruction was reused');
       assert.equal(after['holes-found'], before['holes-found'], 'the same holes');
+      // Typing then leaving the field fires one change, as a user's edit does.
       const edges = await nextRun(page, () => page.fill('[data-testid=max-hole-edges]', '8')
-        .then(() => page.dispatchEvent('[data-testid=max-hole-edges]', 'change')));
+        .then(() => page.press('[data-testid=max-hole-edges]', 'Tab')));
       assert.equal(edges, 'done');
       assert.equal((await readStats(page)).stages, 'fill');
     } else {

@@ -125,6 +125,25 @@ describe('CoreClient', () => {
     assert.equal(reply.type, 'result');
     client.dispose();
   });
+  test('after cancel the restore requests reach the new worker before any later one', async () => {
+    const { spawn, workers } = fakeWorkerFactory(core);
+    let input = null;
+    const client = new CoreClient(spawn, {
+      restore: () => (input ? [[Request.SetInput, input]] : []),
+    });
+    await client.ready;
+    input = { positions: new Float64Array(9) };
+    await client.request(Request.SetInput, input);
+    workers[0].hold = true;
+    const run = client.request(Request.Run, {});
+    client.cancel();
+    await assert.rejects(run);
+    const later = client.request(Request.SetInput, { positions: new Float64Array(3) });
+    assert.deepEqual(workers[1].posted.map((p) => p.msg.type), ['init', 'set-input', 'set-input']);
+    assert.equal(workers[1].posted[1].msg.positions.length, 9, 'the kept input comes first');
+    await later;
+    client.dispose();
+  });
   test('a worker crash rejects every pending request', async () => {
     const { spawn, workers } = fakeWorkerFactory(core);
     const client = new CoreClient(spawn);

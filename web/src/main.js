@@ -18,7 +18,11 @@ if (embedded) document.body.classList.add('embed');
 const chrome = createChrome(document);
 const viewer = new Viewer(document.getElementById('view'));
 const sourceLine = document.querySelector('[data-role=source]');
-const client = new CoreClient(spawnCoreWorker);
+// After a cancel the worker is new: the client gives it the input back
+// before anything else.
+const client = new CoreClient(spawnCoreWorker, {
+  restore: () => (input ? [[Request.SetInput, input]] : []),
+});
 
 let input = null; // {positions, triangles, name}: what the worker holds
 let lastResult = null; // the last run's reply (shown on screen)
@@ -117,7 +121,7 @@ async function run() {
     tellHosts(resultForHost(reply));
   } catch (e) {
     if (e.status === 'cancelled') {
-      chrome.showNotice('Cancelled: the previous result is kept.');
+      chrome.showNotice(lastResult ? 'Cancelled: the previous result is kept.' : 'Cancelled.');
       chrome.setState(lastResult ? 'done' : 'ready');
     } else {
       if (e.partial) viewer.setResult({ mesh: e.partial });
@@ -159,8 +163,7 @@ async function loadBytes(bytes, name) {
     chrome.setState('ready');
   } catch (e) {
     if (e.status === 'cancelled') {
-      await restoreInput();
-      chrome.showNotice('Cancelled: the previous result is kept.');
+      chrome.showNotice('Cancelled.');
       chrome.setState(lastResult ? 'done' : 'ready');
     } else {
       fail(e);
@@ -168,14 +171,6 @@ async function loadBytes(bytes, name) {
     return false;
   }
   return true;
-}
-
-// After a cancel the worker is new: give it the input back.
-async function restoreInput() {
-  await client.ready;
-  if (input) {
-    await client.request(Request.SetInput, input);
-  }
 }
 
 async function openFile(file) {
@@ -243,10 +238,7 @@ async function compare() {
 
 const q = (sel) => document.querySelector(sel);
 q('[data-testid=run]').addEventListener('click', () => run());
-q('[data-testid=cancel]').addEventListener('click', async () => {
-  await client.cancel();
-  await restoreInput();
-});
+q('[data-testid=cancel]').addEventListener('click', () => client.cancel());
 q('[data-action=compare]').addEventListener('click', () => compare());
 q('[data-action=fit]').addEventListener('click', () => viewer.fit());
 for (const format of ['ply', 'obj', 'stl', 'glb']) {

@@ -18,9 +18,13 @@ export class CoreClient {
   /**
    * @param {() => Worker} spawn starts a worker speaking protocol.js
    *   (injected so tests can pass an in-process fake)
+   * @param {{restore?: () => Array<[string, object]>}} [options] restore lists
+   *   the requests that rebuild the worker's state (its input) after cancel;
+   *   they are posted right after init, before any later request.
    */
-  constructor(spawn) {
+  constructor(spawn, { restore } = {}) {
     this.spawn_ = spawn;
+    this.restore_ = restore;
     this.nextId_ = 1;
     this.pending_ = new Map(); // id -> {resolve, reject, onProgress, long}
     this.running = false; // a long request is in flight
@@ -37,6 +41,14 @@ export class CoreClient {
     this.ready = this.request(Request.Init);
     // Awaiting ready still sees a failure; nobody awaiting it is no error.
     this.ready.catch(() => {});
+  }
+
+  restart_() {
+    this.start_();
+    // Posted now, so the worker handles them before anything sent later.
+    for (const [type, payload] of this.restore_ ? this.restore_() : []) {
+      this.request(type, payload).catch(() => {});
+    }
   }
 
   receive_(msg) {
@@ -83,7 +95,7 @@ export class CoreClient {
   cancel() {
     this.worker_.terminate();
     this.failAll_(new CoreError('cancelled', 'cancelled'));
-    this.start_();
+    this.restart_();
     return this.ready;
   }
 
