@@ -117,6 +117,7 @@ async function run() {
     lastResult = reply;
     viewer.setResult(reply);
     ui.setStats(reply.stats);
+    markAfterFrame('crustfill:rendered');
     chrome.setState('done');
     tellHosts(resultForHost(reply));
   } catch (e) {
@@ -173,8 +174,18 @@ async function loadBytes(bytes, name) {
   return true;
 }
 
+// Performance marks for bench/web-bench.mjs: drop -> points on screen ->
+// filled mesh on screen (marked after the frame that drew it).
+function markAfterFrame(name) {
+  requestAnimationFrame(() => requestAnimationFrame(() => performance.mark(name)));
+}
+
 async function openFile(file) {
-  if (await loadBytes(await file.arrayBuffer(), file.name)) await run();
+  performance.mark('crustfill:file-start');
+  if (await loadBytes(await file.arrayBuffer(), file.name)) {
+    markAfterFrame('crustfill:points-shown');
+    await run();
+  }
 }
 
 async function exportMesh(format) {

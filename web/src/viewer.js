@@ -182,7 +182,8 @@ export class Viewer {
       new MeshStandardMaterial({ ...common, color: kPatchColor }),
     ]);
     target.replace('surface', surface);
-    const wire = new Mesh(geometry.clone(), new MeshBasicMaterial({
+    // The wireframe shares the surface's geometry (both are replaced together).
+    const wire = new Mesh(geometry, new MeshBasicMaterial({
       color: 0x20242c, wireframe: true, transparent: true, opacity: 0.35,
     }));
     wire.visible = o.wireframe;
