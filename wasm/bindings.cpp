@@ -341,7 +341,8 @@ val writeMeshJs(val positions, val triangles, std::string format, val options) {
     mesh.xyz = positionsIn("writeMesh", positions);
     mesh.tri = trianglesIn("writeMesh", triangles);
     std::vector<uint8_t> bytes;
-    check(writeMesh(mesh, f, wo, bytes));
+    const Result r = writeMesh(mesh, f, wo, bytes);
+    if (!r.ok()) fail(r.status, "writeMesh '" + format + "': " + r.message);
     return copyOut(bytes);
   });
 }

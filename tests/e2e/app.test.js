@@ -207,6 +207,47 @@ describe('crustfill page', () => {
     assert.equal((await readStats(page)).points, '5');
   });
 
+  test('embedded in an iframe: URL parameters, and points in / result out by postMessage', async (t) => {
+    const host = await browser.newPage({ viewport: { width: 900, height: 600 } });
+    await host.setContent('<!doctype html><title>host</title><body></body>');
+    await host.evaluate((src) => {
+      window.received = [];
+      window.addEventListener('message', (e) => window.received.push(e.data));
+      const frame = document.createElement('iframe');
+      frame.src = src;
+      frame.width = 800;
+      frame.height = 500;
+      document.body.appendChild(frame);
+    }, `${url}?embed=1&strategy=angle&maxHoleEdges=30`);
+    await host.waitForFunction(() => window.received.some((m) => m.type === 'crustfill:ready'),
+      null, { timeout: 60000 });
+    const frame = host.frames().find((f) => f.url().includes('embed=1'));
+    assert.equal(await frame.$eval('[data-testid=strategy]', (e) => e.value), 'angle');
+    assert.equal(await frame.$eval('[data-testid=max-hole-edges]', (e) => e.value), '30');
+    assert.equal(await frame.$eval('.panel', (e) => getComputedStyle(e).display), 'none',
+      'embed=1 shows the viewer only');
+    const sphere = [...fibonacciSphere(500)];
+    await host.evaluate((positions) => {
+      window.received = [];
+      document.querySelector('iframe').contentWindow.postMessage(
+        { type: 'crustfill:load-points', positions, name: 'from host' }, '*');
+    }, sphere);
+    const reply = await host.waitForFunction(
+      () => window.received.find((m) => m.type === 'crustfill:result' || m.type === 'crustfill:error'),
+      null, { timeout: 60000 }).then((h) => h.jsonValue());
+    if (!pipelineBuilt()) {
+      t.diagnostic('pipeline not built: the host receives the error');
+      assert.equal(reply.type, 'crustfill:error');
+      assert.match(reply.message, /not built yet/);
+    } else {
+      assert.equal(reply.type, 'crustfill:result', reply.message);
+      assert.equal(reply.stats.points, 500);
+      assert.equal(reply.stats.strategy, 'angle');
+      assert.ok(reply.triangles.length / 3 >= 2 * 500 - 4 - 10, `${reply.triangles.length / 3} triangles`);
+    }
+    await host.close();
+  });
+
   test('the single-file build opened from file:// reconstructs the demo', async (t) => {
     const single = await browser.newPage({ viewport: { width: 1024, height: 700 } });
     const errors = [];

@@ -7,7 +7,7 @@ import { loadCore } from './load-core.js';
 import {
   cube, edgeUse, fibonacciSphere, openCube, randomCube, toAsciiPly, toOff, toXyz,
 } from './shapes.js';
-import { callStage } from './stage.js';
+import { callStage, stageError } from './stage.js';
 
 let core;
 before(async () => {
@@ -105,30 +105,13 @@ describe('reading and writing', () => {
   });
   test('a garbage file gives an Error that names the file', (t) => {
     const garbage = new TextEncoder().encode('ply\nformat ascii 1.0\nelement vertex 3\nend_header\nx y z\n');
-    const r = callStage(t, () => {
-      try {
-        core.readMesh(garbage, 'broken.ply', {});
-      } catch (e) {
-        if (e.status === 'not-implemented') throw e;
-        return e;
-      }
-      return null;
-    });
+    const r = stageError(t, () => core.readMesh(garbage, 'broken.ply', {}));
     if (!r) return;
-    assert.ok(r.value instanceof Error, 'a garbage PLY must not read');
     assert.equal(r.value.status, 'parse-error');
     assert.match(r.value.message, /broken\.ply/);
   });
   test('an unknown extension is refused', (t) => {
-    const r = callStage(t, () => {
-      try {
-        core.readMesh(new Uint8Array([1, 2, 3]), 'scan.zip', {});
-      } catch (e) {
-        if (e.status === 'not-implemented') throw e;
-        return e;
-      }
-      return null;
-    });
+    const r = stageError(t, () => core.readMesh(new Uint8Array([1, 2, 3]), 'scan.zip', {}));
     if (!r) return;
     assert.equal(r.value.status, 'unknown-format');
     assert.match(r.value.message, /scan\.zip/);
@@ -147,17 +130,10 @@ describe('reading and writing', () => {
   }
   test('writeMesh refuses an unknown format', (t) => {
     const { positions, triangles } = cube();
-    const r = callStage(t, () => {
-      try {
-        core.writeMesh(positions, triangles, 'zip', {});
-      } catch (e) {
-        if (e.status === 'not-implemented') throw e;
-        return e;
-      }
-      return null;
-    });
+    const r = stageError(t, () => core.writeMesh(positions, triangles, 'zip', {}));
     if (!r) return;
     assert.ok(r.value instanceof Error);
+    assert.match(r.value.message, /zip/);
   });
 });
 
@@ -185,15 +161,7 @@ describe('inspection and validation', () => {
     assert.equal(r.value.eulerCharacteristic, 1);
   });
   test('an out-of-range index is an argument error', (t) => {
-    const r = callStage(t, () => {
-      try {
-        core.inspectSurface(new Float64Array(9), new Uint32Array([0, 1, 3]));
-      } catch (e) {
-        if (e.status === 'not-implemented') throw e;
-        return e;
-      }
-      return null;
-    });
+    const r = stageError(t, () => core.inspectSurface(new Float64Array(9), new Uint32Array([0, 1, 3])));
     if (!r) return;
     assert.equal(r.value.status, 'invalid-argument');
   });
@@ -234,28 +202,12 @@ describe('Delaunay', () => {
   });
   test('coplanar points are refused with the core\'s status', (t) => {
     const flat = Float64Array.from({ length: 30 }, (_, i) => (i % 3 === 2 ? 0 : (i * 7919) % 13));
-    const r = callStage(t, () => {
-      try {
-        core.delaunay(flat, {});
-      } catch (e) {
-        if (e.status === 'not-implemented') throw e;
-        return e;
-      }
-      return null;
-    });
+    const r = stageError(t, () => core.delaunay(flat, {}));
     if (!r) return;
     assert.equal(r.value.status, 'all-coplanar');
   });
   test('a progress callback returning false cancels', (t) => {
-    const r = callStage(t, () => {
-      try {
-        core.delaunay(randomCube(10000), { progress: () => false });
-      } catch (e) {
-        if (e.status === 'not-implemented') throw e;
-        return e;
-      }
-      return null;
-    });
+    const r = stageError(t, () => core.delaunay(randomCube(10000), { progress: () => false }));
     if (!r) return;
     assert.equal(r.value.status, 'cancelled');
   });

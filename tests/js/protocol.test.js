@@ -5,7 +5,7 @@
 import assert from 'node:assert/strict';
 import { before, describe, test } from 'node:test';
 import {
-  createState, handleMessage, Reply, Request, transferListOf,
+  createState, handleMessage, Reply, Request, transferListOf, vertexNormals,
 } from '../../web/src/worker/protocol.js';
 import { loadCore } from './load-core.js';
 import { cube, openCube } from './shapes.js';
@@ -150,7 +150,7 @@ describe('protocol handler (stand-in core)', () => {
     send(core, state, { type: Request.SetInput, id: 1, positions: cube().positions });
     const { message, transfer } = send(core, state, { type: Request.Run, id: 2 });
     const buffers = [message.mesh.positions, message.mesh.triangles, message.mesh.patchOf,
-      message.loops.vertices, message.loops.offsets, message.poleNormals].map((a) => a.buffer);
+      message.mesh.normals, message.loops.vertices, message.loops.offsets, message.poleNormals].map((a) => a.buffer);
     assert.equal(transfer.length, buffers.length);
     for (const b of buffers) assert.ok(transfer.includes(b));
     // Transferring them must not detach what the worker keeps.
@@ -193,7 +193,7 @@ describe('protocol handler (stand-in core)', () => {
     assert.deepEqual(message.results.map((r) => r.stats.strategy), ['angle', 'length', 'neighbours', 'minweight']);
     assert.equal(core.calls.filter((c) => c[0] === 'reconstruct').length, 1);
     assert.equal(core.calls.filter((c) => c[0] === 'fillHoles').length, 4);
-    assert.ok(transfer.length >= 4 * 5);
+    assert.ok(transfer.length >= 4 * 6);
   });
   test('read errors keep the previous input; export and inspect use the last result', () => {
     const core = fakeCore();
@@ -211,6 +211,18 @@ describe('protocol handler (stand-in core)', () => {
     assert.deepEqual(exp.transfer, [exp.message.bytes.buffer]);
     assert.deepEqual(send(core, state, { type: Request.Inspect, id: 5 }).message.report,
       { vertices: 8, faces: 10 });
+  });
+  test('vertexNormals: unit, outward for CCW faces, area-weighted, zero when unused', () => {
+    // Two triangles sharing edge 0-1: one in z = 0 (normal +z, area 2), one
+    // in y = 0 (normal +y, area 0.5), and vertex 4 unused.
+    const positions = Float64Array.from([0, 0, 0, 2, 0, 0, 0, 2, 0, 0, 0, 0.5, 9, 9, 9]);
+    const n = vertexNormals(positions, Uint32Array.from([0, 1, 2, 0, 3, 1]));
+    const at = (v) => [...n.slice(3 * v, 3 * v + 3)];
+    assert.deepEqual(at(2), [0, 0, 1]);
+    assert.deepEqual(at(3), [0, 1, 0]);
+    const [x, y, z] = at(0); // weights 4 : 1 (twice the areas)
+    assert.ok(Math.abs(x) < 1e-7 && Math.abs(y - 1 / Math.sqrt(17)) < 1e-6 && Math.abs(z - 4 / Math.sqrt(17)) < 1e-6);
+    assert.deepEqual(at(4), [0, 0, 0]);
   });
   test('transferListOf finds nested typed arrays once each', () => {
     const a = new Float64Array(3);

@@ -17,3 +17,18 @@ export function callStage(t, call) {
     throw e;
   }
 }
+
+// For a call that must fail: returns {value: the Error} (failing the test if
+// the call succeeds), or undefined after skipping when the stage is not built.
+export function stageError(t, call) {
+  return callStage(t, () => {
+    try {
+      call();
+    } catch (e) {
+      if (e && e.status === 'not-implemented') throw e;
+      return e;
+    }
+    assert.fail('the call was expected to fail');
+    return undefined;
+  });
+}

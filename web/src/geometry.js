@@ -2,7 +2,7 @@
 // three. Positions arrive as float64 from the core; they are shifted by an
 // origin (the centre of the input's bounding box) in double before becoming
 // float32, so scans far from (0,0,0) keep their precision on screen.
-import { BufferAttribute, BufferGeometry, Float32BufferAttribute } from 'three';
+import { BufferAttribute, BufferGeometry, Float32BufferAttribute, Sphere, Vector3 } from 'three';
 
 /** Centre and diagonal of the bounding box of xyz (#P*3). */
 export function boundsOf(positions) {
@@ -31,11 +31,18 @@ function shifted(positions, origin) {
   return out;
 }
 
+// A bounding sphere from one pass over the box (three's own takes two).
+function setBoundingSphere(g, positions, origin) {
+  const { center, diagonal } = boundsOf(positions);
+  g.boundingSphere = new Sphere(
+    new Vector3(center[0] - origin[0], center[1] - origin[1], center[2] - origin[2]), diagonal / 2);
+}
+
 /** A point cloud. */
 export function pointsGeometry(positions, origin) {
   const g = new BufferGeometry();
   g.setAttribute('position', new BufferAttribute(shifted(positions, origin), 3));
-  g.computeBoundingSphere();
+  setBoundingSphere(g, positions, origin);
   return g;
 }
 
@@ -43,8 +50,10 @@ export function pointsGeometry(positions, origin) {
  * A triangle mesh whose index lists the input faces first (group 0) and the
  * filled patches after them (group 1), so each gets its own material.
  * @param patchOf #F: 0 for an input face, hole id + 1 for a patch face
+ * @param normals #V*3 unit vertex normals (computed by the worker), or
+ *   undefined to compute them here
  */
-export function meshGeometry(positions, triangles, patchOf, origin) {
+export function meshGeometry(positions, triangles, patchOf, origin, normals) {
   const numFaces = triangles.length / 3;
   let numPatch = 0;
   for (let f = 0; f < patchOf.length; ++f) if (patchOf[f] !== 0) ++numPatch;
@@ -62,8 +71,12 @@ export function meshGeometry(positions, triangles, patchOf, origin) {
   g.setIndex(new BufferAttribute(index, 1));
   g.addGroup(0, (numFaces - numPatch) * 3, 0);
   g.addGroup((numFaces - numPatch) * 3, numPatch * 3, 1);
-  g.computeVertexNormals();
-  g.computeBoundingSphere();
+  if (normals && normals.length === positions.length) {
+    g.setAttribute('normal', new BufferAttribute(normals, 3));
+  } else {
+    g.computeVertexNormals();
+  }
+  setBoundingSphere(g, positions, origin);
   return g;
 }
 

@@ -19,11 +19,13 @@ export const kReconstructFields = [
 export const kFillFields = [
   { key: 'strategy', label: 'Strategy', kind: 'select', value: 'neighbours', testid: 'strategy',
     choices: [
-      ['angle', 'Angle (smallest angle at v_i)'],
-      ['length', 'Length (shortest ear edges)'],
-      ['neighbours', 'Neighbours (normal angles)'],
-      ['minweight', 'Min weight (Liepa)'],
-    ] },
+      ['angle', 'Angle'],
+      ['length', 'Length'],
+      ['neighbours', 'Neighbours'],
+      ['minweight', 'Min weight'],
+    ],
+    hint: 'Ear order: smallest angle at v_i, shortest ear edges, smallest normal angles to the '
+      + 'neighbours (paper 3.2), or Liepa\'s minimum-weight triangulation' },
   { key: 'maxHoleEdges', label: 'Max hole edges', kind: 'int', value: 50, min: 3, max: 1000000,
     step: 1, testid: 'max-hole-edges', hint: 'Longer loops are boundaries, not holes' },
   { key: 'holeAngleLimit', label: 'Hole angle limit', kind: 'angle', value: 120, min: 1, max: 180,

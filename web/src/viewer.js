@@ -166,7 +166,7 @@ export class Viewer {
       return;
     }
     const geometry = meshGeometry(result.mesh.positions, result.mesh.triangles,
-      result.mesh.patchOf, this.origin);
+      result.mesh.patchOf, this.origin, result.mesh.normals);
     const flat = o.shading === 'flat';
     const common = {
       side: DoubleSide,
@@ -238,7 +238,8 @@ export class Viewer {
     const dir = new Vector3(0.55, 0.4, 1).normalize();
     this.camera.near = distance / 100;
     this.camera.far = distance * 10;
-    this.camera.position.copy(dir.multiplyScalar(distance * 1.05));
+    // The box's half diagonal overestimates the bounding sphere: frame a bit tighter.
+    this.camera.position.copy(dir.multiplyScalar(distance * 0.85));
     this.controls.target.set(0, 0, 0);
     this.camera.updateProjectionMatrix();
     this.controls.update();

@@ -100,6 +100,44 @@ function packLoops(loops, holes) {
   return { vertices, offsets, outcome };
 }
 
+/**
+ * Area-weighted vertex normals (#V*3, unit length; zero for unused
+ * vertices), computed here so the page's main thread does not spend the
+ * time on large meshes.
+ */
+export function vertexNormals(positions, triangles) {
+  const acc = new Float64Array(positions.length);
+  for (let f = 0; f < triangles.length; f += 3) {
+    const a = 3 * triangles[f];
+    const b = 3 * triangles[f + 1];
+    const c = 3 * triangles[f + 2];
+    const ux = positions[b] - positions[a];
+    const uy = positions[b + 1] - positions[a + 1];
+    const uz = positions[b + 2] - positions[a + 2];
+    const vx = positions[c] - positions[a];
+    const vy = positions[c + 1] - positions[a + 1];
+    const vz = positions[c + 2] - positions[a + 2];
+    const nx = uy * vz - uz * vy;
+    const ny = uz * vx - ux * vz;
+    const nz = ux * vy - uy * vx;
+    for (const v of [a, b, c]) {
+      acc[v] += nx;
+      acc[v + 1] += ny;
+      acc[v + 2] += nz;
+    }
+  }
+  const out = new Float32Array(positions.length);
+  for (let v = 0; v < acc.length; v += 3) {
+    const len = Math.hypot(acc[v], acc[v + 1], acc[v + 2]);
+    if (len > 0) {
+      out[v] = acc[v] / len;
+      out[v + 1] = acc[v + 1] / len;
+      out[v + 2] = acc[v + 2] / len;
+    }
+  }
+  return out;
+}
+
 function optionsKey(options) {
   return JSON.stringify(options ?? {}, Object.keys(options ?? {}).sort());
 }
@@ -175,15 +213,22 @@ function runPipeline(core, state, msg, emit, now, strategyOverride) {
   };
   return {
     stats,
-    mesh: { positions: fill.positions, triangles: fill.triangles, patchOf: fill.patchOf },
+    mesh: {
+      positions: fill.positions,
+      triangles: fill.triangles,
+      patchOf: fill.patchOf,
+      normals: vertexNormals(fill.positions, fill.triangles),
+    },
     loops: packLoops(fill.loops, fill.holes),
     holes: fill.holes,
     poleNormals: recon ? recon.poleNormals.slice() : new Float32Array(0),
   };
 }
 
-function meshReply(positions, triangles, patchOf) {
-  return { positions: positions.slice(), triangles: triangles.slice(), patchOf: patchOf.slice() };
+function meshReply(positions, triangles, patchOf, normals = vertexNormals(positions, triangles)) {
+  return {
+    positions: positions.slice(), triangles: triangles.slice(), patchOf: patchOf.slice(), normals,
+  };
 }
 
 function setInput(state, positions, triangles, name) {
@@ -239,7 +284,10 @@ const handlers = {
   [Request.Run](core, state, msg, emit, now) {
     const r = runPipeline(core, state, msg, emit, now);
     state.last = r.mesh; // kept for export and inspect; the reply gets copies
-    return { ...r, mesh: meshReply(r.mesh.positions, r.mesh.triangles, r.mesh.patchOf) };
+    return {
+      ...r,
+      mesh: meshReply(r.mesh.positions, r.mesh.triangles, r.mesh.patchOf, r.mesh.normals.slice()),
+    };
   },
 
   [Request.Compare](core, state, msg, emit, now) {

@@ -1,0 +1,257 @@
+/**
+ * The crustfill core compiled to WebAssembly (web/src/wasm/core.mjs, built by
+ * `scripts/build.sh wasm` from wasm/bindings.cpp).
+ *
+ * Every function is a free function: nothing returned needs `.delete()`.
+ * Inputs are copied into the wasm heap for the call, and every output is a
+ * fresh JavaScript-owned copy, so no view into the heap survives a call and
+ * heap growth never detaches a result.
+ *
+ * Every failure throws an `Error` whose message is the core's message and
+ * whose `status` is the core's status name (see {@link CoreStatus}). A stage
+ * not built yet throws with status `'not-implemented'` and a message saying
+ * so. An allocation the heap cannot satisfy throws with status
+ * `'out-of-memory'` and a message "this cloud needs about X MB; the browser
+ * allows Y MB".
+ *
+ * Options objects are checked: an unknown key or a value of the wrong type
+ * throws (`'invalid-argument'`). Pass `{}` for the defaults; the options
+ * argument itself is required by embind (pass `{}` or `undefined`).
+ *
+ * Shapes: `positions` is `#V*3` numbers (vertex v at 3v..3v+2), `triangles`
+ * is `#F*3` vertex indices, counter-clockwise seen from outside.
+ *
+ * @packageDocumentation
+ */
+
+/** Status names, as `crustfill::statusName` spells them. */
+export type CoreStatus =
+  | 'invalid-argument' | 'io-error' | 'unknown-format' | 'parse-error' | 'empty-input'
+  | 'non-finite-input' | 'too-few-points' | 'all-collinear' | 'all-coplanar' | 'not-manifold'
+  | 'invalid-mesh' | 'cancelled' | 'out-of-memory' | 'not-implemented';
+
+/** What every function throws on failure. */
+export interface CoreError extends Error {
+  status: CoreStatus;
+}
+
+/** Positions as any array-like of numbers; copied in as float64. */
+export type PositionsIn = Float64Array | Float32Array | number[];
+/** Triangle indices as any array-like of whole numbers; copied in as uint32. */
+export type TrianglesIn = Uint32Array | Int32Array | number[];
+
+/**
+ * Progress callback: the stage name ("delaunay", "poles", ...) and a fraction
+ * in [0, 1] of it. Returning `false` cancels the call (it throws with status
+ * `'cancelled'`). It must not throw: an exception thrown from the callback
+ * unwinds the core without cleanup and leaks that call's memory.
+ */
+export type Progress = (stage: string, fraction: number) => boolean | void;
+
+/** `crustfill::ReadOptions`. */
+export interface ReadOptions {
+  /** Keep faces (read as a mesh) or only the vertices (a cloud). Default true. */
+  readFaces?: boolean;
+  /** Drop non-finite vertices (and their faces) instead of failing. Default false. */
+  dropNonFinite?: boolean;
+  /** Merge vertices with bit-identical coordinates. Default true. */
+  mergeDuplicates?: boolean;
+}
+
+/** `crustfill::ReadReport`. */
+export interface ReadReport {
+  format: 'xyz' | 'ply' | 'obj' | 'off' | 'stl' | string;
+  pointsRead: number;
+  facesRead: number;
+  trianglesCreated: number;
+  duplicatesMerged: number;
+  nonFinite: number;
+  degenerateFacesRemoved: number;
+}
+
+/** `crustfill::SurfaceReport`. */
+export interface SurfaceReport {
+  vertices: number;
+  usedVertices: number;
+  faces: number;
+  edges: number;
+  components: number;
+  boundaryLoopSizes: Uint32Array;
+  boundaryEdges: number;
+  nonManifoldEdges: number;
+  nonManifoldVertices: number;
+  degenerateFaces: number;
+  duplicateFaces: number;
+  edgeManifold: boolean;
+  manifold: boolean;
+  oriented: boolean;
+  closed: boolean;
+  eulerCharacteristic: number;
+  /** -1 unless an oriented manifold. */
+  genus: number;
+}
+
+/** `crustfill::SurfaceRequirements`. */
+export interface SurfaceRequirements {
+  manifold?: boolean;
+  oriented?: boolean;
+  closed?: boolean;
+  noDegenerate?: boolean;
+  noDuplicate?: boolean;
+  noSelfIntersections?: boolean;
+}
+
+/** `crustfill::DelaunayOptions`, plus `validate`. */
+export interface DelaunayOptions {
+  /** BRIO seed, a whole number below 2^53. The output does not depend on it. */
+  seed?: number;
+  progress?: Progress;
+  /** Also run the exact checks of validateTetMesh and report `valid`. */
+  validate?: boolean;
+}
+
+/** `crustfill::DelaunayStats` (64-bit counters as numbers). */
+export interface DelaunayStats {
+  points: number;
+  duplicatesMerged: number;
+  finiteTets: number;
+  infiniteTets: number;
+  orientCalls: number;
+  orientExact: number;
+  insphereCalls: number;
+  insphereExact: number;
+  insphereSymbolic: number;
+  ms: number;
+  /** Present when `validate` was set. */
+  valid?: boolean;
+  validationMessage?: string;
+}
+
+/** `crustfill::ReconstructOptions`. */
+export interface ReconstructOptions {
+  /** Cocone half-opening in radians. Default pi/8. */
+  coconeAngle?: number;
+  /** Boundary filtering ratio. Default 1.3. */
+  boundaryRatio?: number;
+  filterBoundaries?: boolean;
+  progress?: Progress;
+}
+
+/** `crustfill::ReconstructResult`. */
+export interface ReconstructResult {
+  /** The input points (interpolating). */
+  positions: Float64Array;
+  triangles: Uint32Array;
+  /** #P*3 unit pole vectors. */
+  poleNormals: Float32Array;
+  /** Samples used by no triangle, with one LeftOutReason each (1 duplicate,
+   *  2 boundary, 3 pruned, 4 no candidate). */
+  leftOut: Uint32Array;
+  leftOutReason: Uint8Array;
+  delaunay: DelaunayStats;
+  candidateTriangles: number;
+  boundarySamples: number;
+  msPoles: number;
+  msCocone: number;
+  msManifold: number;
+  msTotal: number;
+}
+
+export type FillStrategy = 'angle' | 'length' | 'neighbours' | 'minweight' | 'none';
+
+/** `crustfill::FillOptions`. */
+export interface FillOptions {
+  /** Default 'neighbours'. */
+  strategy?: FillStrategy;
+  /** Loops with at most this many edges are holes. Default 50. */
+  maxHoleEdges?: number;
+  /** Radians. Default 2pi/3. */
+  holeAngleLimit?: number;
+  /** Radians. Default pi/6. */
+  boundaryAngleLimit?: number;
+  improveBoundaries?: boolean;
+  refine?: boolean;
+  fair?: boolean;
+  /** MinWeight above this many edges falls back to ear cutting. Default 200. */
+  minWeightMaxEdges?: number;
+  progress?: Progress;
+}
+
+/** `crustfill::HoleReport`. */
+export interface HoleReport {
+  edges: number;
+  strategy: FillStrategy;
+  outcome: 'filled' | 'partial' | 'boundary' | 'failed';
+  trianglesAdded: number;
+  ms: number;
+}
+
+/** `crustfill::FillResult`. */
+export interface FillResult {
+  positions: Float64Array;
+  triangles: Uint32Array;
+  /** #F: 0 for input faces, hole id + 1 for patch faces. */
+  patchOf: Uint32Array;
+  /** Traced loops (vertex ids), one per hole report. */
+  loops: Uint32Array[];
+  holes: HoleReport[];
+  found: number;
+  filled: number;
+  partial: number;
+  boundary: number;
+  ms: number;
+}
+
+export interface CrustfillModule {
+  /** Module version, "major.minor.patch". */
+  version(): string;
+
+  /**
+   * Parses a file held in memory. The format follows the extension of
+   * `name`, which also names the file in error messages.
+   */
+  readMesh(bytes: Uint8Array, name: string, options: ReadOptions | undefined):
+    { positions: Float64Array; triangles: Uint32Array; report: ReadReport };
+
+  /**
+   * Serializes a mesh (or a cloud: empty triangles). `format` is a bare
+   * extension ("ply", "obj", "off", "stl", "xyz") or a file name.
+   * PLY is binary little endian unless `asciiPly`.
+   */
+  writeMesh(positions: PositionsIn, triangles: TrianglesIn, format: string,
+    options: { asciiPly?: boolean } | undefined): Uint8Array;
+
+  /** Topology report of any index soup (indices are range-checked). */
+  inspectSurface(positions: PositionsIn, triangles: TrianglesIn): SurfaceReport;
+
+  /**
+   * Checks requirements. A violated requirement is an answer
+   * (`valid: false`, message naming every violation), not an exception.
+   */
+  validateSurface(positions: PositionsIn, triangles: TrianglesIn,
+    requirements: SurfaceRequirements | undefined): { valid: boolean; message: string };
+
+  /** Delaunay tetrahedralization; returns its statistics (not the tets). */
+  delaunay(positions: PositionsIn, options: DelaunayOptions | undefined): DelaunayStats;
+
+  /** Cocone reconstruction of a point cloud. */
+  reconstruct(positions: PositionsIn, options: ReconstructOptions | undefined): ReconstructResult;
+
+  /** Boundary loops, each along border halfedges (hole on the right). */
+  traceHoles(positions: PositionsIn, triangles: TrianglesIn): Uint32Array[];
+
+  /** Trace, classify and fill; atomic per hole. */
+  fillHoles(positions: PositionsIn, triangles: TrianglesIn,
+    options: FillOptions | undefined): FillResult;
+
+  /** The heap limit and current size that the out-of-memory message quotes. */
+  memoryInfo(): { maxBytes: number; heapBytes: number };
+}
+
+/**
+ * Instantiates the module. In browsers and workers call it with no
+ * arguments; in Node 20 pass `{ wasmBinary }` (Emscripten 3.1.6 cannot fetch
+ * a file path there; see tests/js/load-core.js).
+ */
+export default function createCore(moduleArg?: { wasmBinary?: ArrayBuffer | Uint8Array }):
+  Promise<CrustfillModule>;
