@@ -4,7 +4,7 @@
 // the page works offline and from file://.
 import bunny from 'bunny';
 
-export const kDemoName = 'Stanford bunny (1839 points)';
+export const kDemoName = 'Stanford bunny (demo)';
 
 export function demoPoints() {
   const out = new Float64Array(bunny.positions.length * 3);
