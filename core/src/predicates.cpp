@@ -19,11 +19,15 @@
 //   2. dynamic filter: the same evaluation compared with Shewchuk's stage-A
 //      bound on the permanent (sum of absolute values of the terms), which is
 //      tighter when the terms are unbalanced;
-//   3. exact: the determinant of the exact differences (each a two-component
-//      expansion) as a zero-eliminated expansion; its sign is the sign of the
-//      largest component. Zero elimination keeps expansions short for
-//      integer or otherwise "nice" inputs (lattices), where exact zeros are
-//      common.
+//   3. exact. For insphere, first in integer arithmetic: the differences
+//      to e (or the coordinates) as integers times a common power of two,
+//      the determinant in 384-bit (coordinates below 2^62) or 768-bit
+//      (below 2^124) two's complement limbs; this answers nearly every exact
+//      call on surface samples and lattices in a few hundred nanoseconds.
+//      Otherwise (and always for orient2d/orient3d): the determinant of the
+//      exact differences (each a two-component expansion) as a
+//      zero-eliminated expansion, whose sign is that of its largest
+//      component.
 // The static constants are Shewchuk's stage-A bounds times the number of
 // terms of the permanent (6 for orient3d, 24 for insphere), rounded up with a
 // margin (> 1e-3 relative) that covers the rounding of the bound itself.
@@ -48,6 +52,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <utility>
 #include <vector>
 
@@ -285,9 +290,303 @@ Exp insphereExactShewchuk(Arena& ar, const double* a, const double* b, const dou
   return add(ar, left, right);
 }
 
+// --- exact insphere on integers ---------------------------------------------
+// When the 12 differences to e are integers times a common power of two 2^k
+// (see integerDifferences), the determinant is 2^(5k) times an integer
+// determinant of at most about 320 bits, computed here with 64-bit limbs.
+// This is an exact evaluation like the expansion one, only cheaper: it covers
+// lattices and points whose coordinates share a binade range (most surface
+// samples); the rest goes to the expansions.
+
+using U128 = unsigned __int128;
+using I128 = __int128;
+
+// N-limb two's complement integers (64-bit limbs, least significant first).
+template <int N>
+struct Int {
+  uint64_t w[N];
+};
+using Wide4 = Int<4>;  // the 3x3 minors of the 384-bit path (below 2^189)
+using Wide = Int<6>;   // its determinant (below 2^317)
+using Big = Int<12>;   // every quantity of the 768-bit path (below 2^632)
+
+template <int N>
+Int<N> intFrom(I128 v) {
+  Int<N> r;
+  r.w[0] = uint64_t(U128(v));
+  r.w[1] = uint64_t(U128(v) >> 64);
+  uint64_t ext = v < 0 ? ~uint64_t(0) : 0;
+  for (int i = 2; i < N; ++i) r.w[i] = ext;
+  return r;
+}
+
+// a + b, or a - b (a + ~b + 1).
+template <int N>
+Int<N> intAdd(const Int<N>& a, const Int<N>& b, bool subtract = false) {
+  Int<N> r;
+  uint64_t carry = subtract ? 1 : 0;
+  for (int i = 0; i < N; ++i) {
+    U128 t = U128(a.w[i]) + (subtract ? ~b.w[i] : b.w[i]) + carry;
+    r.w[i] = uint64_t(t);
+    carry = uint64_t(t >> 64);
+  }
+  return r;
+}
+
+template <int N>
+Int<N> intNeg(const Int<N>& a) {
+  return intAdd(Int<N>{}, a, true);
+}
+
+template <int N>
+bool intNegative(const Int<N>& a) {
+  return (a.w[N - 1] >> 63) != 0;
+}
+
+template <int N>
+int usedLimbs(const Int<N>& a) {
+  int n = N;
+  while (n > 0 && a.w[n - 1] == 0) --n;
+  return n;
+}
+
+template <int N>
+int intSign(const Int<N>& a) {
+  if (intNegative(a)) return -1;
+  return usedLimbs(a) > 0 ? 1 : 0;
+}
+
+// a * b truncated to N limbs; exact while |a b| < 2^(64 N - 1).
+template <int N, int M>
+Int<N> intMul(const Int<M>& a, const Int<N>& b) {
+  bool neg = intNegative(a) != intNegative(b);
+  Int<M> x = intNegative(a) ? intNeg(a) : a;
+  Int<N> y = intNegative(b) ? intNeg(b) : b;
+  int nx = usedLimbs(x), ny = usedLimbs(y);
+  Int<N> r{};
+  for (int j = 0; j < ny; ++j) {
+    uint64_t carry = 0;
+    int i = 0;
+    for (; i < nx && i + j < N; ++i) {
+      U128 t = U128(x.w[i]) * y.w[j] + r.w[i + j] + carry;
+      r.w[i + j] = uint64_t(t);
+      carry = uint64_t(t >> 64);
+    }
+    if (i + j < N) r.w[i + j] = carry;
+  }
+  return neg ? intNeg(r) : r;
+}
+
+// z * m for |z| < 2^63, |m| < 2^127 (|z m| < 2^190), by two 64x64 products.
+Wide4 mulSmall(int64_t z, I128 m) {
+  bool neg = (z < 0) != (m < 0);
+  uint64_t uz = z < 0 ? uint64_t(0) - uint64_t(z) : uint64_t(z);
+  U128 um = m < 0 ? U128(0) - U128(m) : U128(m);
+  U128 lo = U128(uz) * uint64_t(um);
+  U128 hi = U128(uz) * uint64_t(um >> 64);
+  U128 mid = (lo >> 64) + uint64_t(hi);
+  Wide4 r = {{uint64_t(lo), uint64_t(mid), uint64_t(hi >> 64) + uint64_t(mid >> 64), 0}};
+  return neg ? intNeg(r) : r;
+}
+
+// a * lift for |a| < 2^190, 0 <= lift < 2^127: three limbs by two.
+Wide mulLift(const Wide4& a, U128 lift) {
+  bool neg = intNegative(a);
+  Wide4 m = neg ? intNeg(a) : a;
+  uint64_t b[2] = {uint64_t(lift), uint64_t(lift >> 64)};
+  Wide r{};
+  for (int j = 0; j < 2; ++j) {
+    uint64_t c = 0;
+    for (int i = 0; i < 3; ++i) {
+      U128 t = U128(m.w[i]) * b[j] + r.w[i + j] + c;
+      r.w[i + j] = uint64_t(t);
+      c = uint64_t(t >> 64);
+    }
+    r.w[3 + j] = c;
+  }
+  return neg ? intNeg(r) : r;
+}
+
+// d = mant * 2^exp with odd mant (or d = 0). Exact.
+void oddMantissa(double d, int64_t& mant, int& exp) {
+  uint64_t bits;
+  std::memcpy(&bits, &d, sizeof bits);
+  int biased = int((bits >> 52) & 0x7ff);
+  uint64_t m = bits & ((uint64_t(1) << 52) - 1);
+  if (biased == 0 && m == 0) {
+    mant = 0;
+    exp = 1 << 20;
+    return;
+  }
+  // Normal numbers only in the supported range: the implicit bit is set.
+  m |= uint64_t(1) << 52;
+  exp = biased - 1075;
+  int tz = __builtin_ctzll(m);
+  m >>= tz;
+  exp += tz;
+  mant = (bits >> 63) ? -int64_t(m) : int64_t(m);
+}
+
+// Sign of Shewchuk's insphere determinant, or false when the inputs do not
+// fit the integer path.
+// The differences p_i - e as integers below 2^62 in units of a common power
+// of two, or false. First from the exact differences (their lowest bits may
+// span 9 binades), else from the 15 coordinates themselves (integers below
+// 2^61, their lowest bits within 8 binades; the differences then subtract
+// exactly in 64 bits): big tetrahedra whose vertices straddle the origin give
+// inexact differences but coordinates of similar binades.
+bool integerDifferences(const double* const p[4], const double* e, I128 q[4][3]) {
+  int64_t mant[5][3];
+  int exps[5][3];
+  int minExp = 1 << 20;
+  bool exactDiffs = true;
+  for (int i = 0; i < 4 && exactDiffs; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      double x, y;
+      twoDiff(p[i][k], e[k], x, y);
+      if (y != 0.0) {
+        exactDiffs = false;
+        break;
+      }
+      oddMantissa(x, mant[i][k], exps[i][k]);
+      if (mant[i][k] != 0 && exps[i][k] < minExp) minExp = exps[i][k];
+    }
+  }
+  if (exactDiffs) {
+    bool fits = true;
+    for (int i = 0; i < 4 && fits; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        int64_t m = mant[i][k];
+        int shift = exps[i][k] - minExp;
+        if (m != 0 && shift > 9) {  // |m| < 2^53, so |q| < 2^62
+          fits = false;
+          break;
+        }
+        q[i][k] = m == 0 ? 0 : I128(m) * (int64_t(1) << shift);
+      }
+    }
+    if (fits) return true;
+  }
+  minExp = 1 << 20;
+  for (int i = 0; i < 5; ++i) {
+    const double* pi = i < 4 ? p[i] : e;
+    for (int k = 0; k < 3; ++k) {
+      oddMantissa(pi[k], mant[i][k], exps[i][k]);
+      if (mant[i][k] != 0 && exps[i][k] < minExp) minExp = exps[i][k];
+    }
+  }
+  int64_t coord[5][3];
+  for (int i = 0; i < 5; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      int64_t m = mant[i][k];
+      int shift = exps[i][k] - minExp;
+      if (m != 0 && shift > 8) return false;  // |coord| < 2^61
+      coord[i][k] = m == 0 ? 0 : m * (int64_t(1) << shift);
+    }
+  }
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) q[i][k] = I128(coord[i][k] - coord[4][k]);
+  }
+  return true;
+}
+
+bool insphereExactInteger(const double* a, const double* b, const double* c, const double* d,
+                          const double* e, int& sign) {
+  const double* p[4] = {a, b, c, d};
+  // |q| < 2^62: lifts are below 2^126, 2x2 minors below 2^125, 3x3 minors
+  // below 2^189 and the determinant below 2^317, within the 384 bits of Wide.
+  I128 q[4][3];
+  if (!integerDifferences(p, e, q)) return false;
+  I128 lift[4];
+  for (int i = 0; i < 4; ++i) {
+    lift[i] = q[i][0] * q[i][0] + q[i][1] * q[i][1] + q[i][2] * q[i][2];
+  }
+  // m(i, j) = x_i y_j - x_j y_i
+  auto minor2 = [&](int i, int j) { return q[i][0] * q[j][1] - q[j][0] * q[i][1]; };
+  I128 ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0),
+       ac = minor2(0, 2), bd = minor2(1, 3);
+  auto z = [&](int i, I128 m) { return mulSmall(int64_t(q[i][2]), m); };
+  // The same expansion as Shewchuk's insphere (see insphereExactShewchuk).
+  Wide4 abc = intAdd(intAdd(z(0, bc), z(1, ac), true), z(2, ab));
+  Wide4 bcd = intAdd(intAdd(z(1, cd), z(2, bd), true), z(3, bc));
+  Wide4 cda = intAdd(intAdd(z(2, da), z(3, ac)), z(0, cd));
+  Wide4 dab = intAdd(intAdd(z(3, ab), z(0, bd)), z(1, da));
+  Wide det = intAdd(intAdd(mulLift(abc, U128(lift[3])), mulLift(dab, U128(lift[2])), true),
+                    intAdd(mulLift(cda, U128(lift[1])), mulLift(bcd, U128(lift[0])), true));
+  sign = intSign(det);
+  return true;
+}
+
+// The same determinant for inputs the path above declines (differences not
+// exact, or up to 71 binades between the coordinates' lowest bits): the 15
+// coordinates become integers below 2^124 in units of their common lowest
+// bit, and every product is taken in 768-bit integers (the determinant is
+// below 2^632). Slower than the 384-bit path, much faster than expansions.
+Big bigMul(const Big& a, const Big& b) {
+  return intMul(a, b);
+}
+Big bigAdd(const Big& a, const Big& b) {
+  return intAdd(a, b);
+}
+Big bigSub(const Big& a, const Big& b) {
+  return intAdd(a, b, true);
+}
+
+bool insphereExactBig(const double* a, const double* b, const double* c, const double* d,
+                      const double* e, int& sign) {
+  const double* p[5] = {a, b, c, d, e};
+  int64_t mant[5][3];
+  int exps[5][3];
+  int minExp = 1 << 20;
+  for (int i = 0; i < 5; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      oddMantissa(p[i][k], mant[i][k], exps[i][k]);
+      if (mant[i][k] != 0 && exps[i][k] < minExp) minExp = exps[i][k];
+    }
+  }
+  Big coord[5][3];
+  for (int i = 0; i < 5; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      if (mant[i][k] == 0) {
+        coord[i][k] = intFrom<12>(0);
+        continue;
+      }
+      int shift = exps[i][k] - minExp;
+      if (shift > 71) return false;  // |mant| < 2^53: below 2^124
+      coord[i][k] = intFrom<12>(I128(mant[i][k]) * (I128(1) << shift));
+    }
+  }
+  Big q[4][3], lift[4];
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) q[i][k] = bigSub(coord[i][k], coord[4][k]);
+    lift[i] = bigAdd(bigAdd(bigMul(q[i][0], q[i][0]), bigMul(q[i][1], q[i][1])),
+                     bigMul(q[i][2], q[i][2]));
+  }
+  auto minor2 = [&](int i, int j) {
+    return bigSub(bigMul(q[i][0], q[j][1]), bigMul(q[j][0], q[i][1]));
+  };
+  Big ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0), ac = minor2(0, 2),
+      bd = minor2(1, 3);
+  auto z = [&](int i, const Big& m) { return bigMul(q[i][2], m); };
+  Big abc = bigAdd(bigSub(z(0, bc), z(1, ac)), z(2, ab));
+  Big bcd = bigAdd(bigSub(z(1, cd), z(2, bd)), z(3, bc));
+  Big cda = bigAdd(bigAdd(z(2, da), z(3, ac)), z(0, cd));
+  Big dab = bigAdd(bigAdd(z(3, ab), z(0, bd)), z(1, da));
+  Big det = bigAdd(bigSub(bigMul(lift[3], abc), bigMul(lift[2], dab)),
+                   bigSub(bigMul(lift[1], cda), bigMul(lift[0], bcd)));
+  sign = intSign(det);
+  return true;
+}
+
 inline double max3(double a, double b, double c) {
   double m = a > b ? a : b;
   return m > c ? m : c;
+}
+
+inline double max4(double a, double b, double c, double d) {
+  double m = a > b ? a : b;
+  double n = c > d ? c : d;
+  return m > n ? m : n;
 }
 
 }  // namespace
@@ -368,12 +667,9 @@ int insphere(const double* a, const double* b, const double* c, const double* d,
   // Shewchuk's sign: positive when e is inside for his positive orientation,
   // which is our negative one.
   double det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
-  double mx = std::fmax(std::fmax(std::fabs(aex), std::fabs(bex)),
-                        std::fmax(std::fabs(cex), std::fabs(dex)));
-  double my = std::fmax(std::fmax(std::fabs(aey), std::fabs(bey)),
-                        std::fmax(std::fabs(cey), std::fabs(dey)));
-  double mz = std::fmax(std::fmax(std::fabs(aez), std::fabs(bez)),
-                        std::fmax(std::fabs(cez), std::fabs(dez)));
+  double mx = max4(std::fabs(aex), std::fabs(bex), std::fabs(cex), std::fabs(dex));
+  double my = max4(std::fabs(aey), std::fabs(bey), std::fabs(cey), std::fabs(dey));
+  double mz = max4(std::fabs(aez), std::fabs(bez), std::fabs(cez), std::fabs(dez));
   double maxLift = mx * mx + my * my + mz * mz;
   double staticBound = kIspStatic * (mx * my * mz * maxLift);
   if (det > staticBound) return ++cnt.insphereStatic, -1;
@@ -398,6 +694,9 @@ int insphere(const double* a, const double* b, const double* c, const double* d,
   if (det > bound) return ++cnt.insphereDynamic, -1;
   if (-det > bound) return ++cnt.insphereDynamic, 1;
   ++cnt.insphereExact;
+  int integerSign;
+  if (insphereExactInteger(a, b, c, d, e, integerSign)) return -integerSign;
+  if (insphereExactBig(a, b, c, d, e, integerSign)) return -integerSign;
   Arena& ar = arena();
   return -signOf(insphereExactShewchuk(ar, a, b, c, d, e));
 }
@@ -438,6 +737,26 @@ double orient3dFast(const double* a, const double* b, const double* c, const dou
   double dax = d[0] - a[0], day = d[1] - a[1], daz = d[2] - a[2];
   return (bay * caz - baz * cay) * dax + (baz * cax - bax * caz) * day +
          (bax * cay - bay * cax) * daz;
+}
+
+int insphereExactExpansion(const double* a, const double* b, const double* c, const double* d,
+                           const double* e) {
+  Arena& ar = arena();
+  return -signOf(insphereExactShewchuk(ar, a, b, c, d, e));
+}
+
+int insphereExactInteger(const double* a, const double* b, const double* c, const double* d,
+                         const double* e) {
+  int sign;
+  if (!insphereExactInteger(a, b, c, d, e, sign)) return 2;
+  return -sign;
+}
+
+int insphereExactWideInteger(const double* a, const double* b, const double* c, const double* d,
+                             const double* e) {
+  int sign;
+  if (!insphereExactBig(a, b, c, d, e, sign)) return 2;
+  return -sign;
 }
 
 double orient3dAccurate(const double* a, const double* b, const double* c, const double* d) {
