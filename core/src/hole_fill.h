@@ -36,7 +36,7 @@ void traceBoundaryLoops(const double* xyz, const Halfedges& he, std::vector<Trac
 class PatchMesh {
  public:
   // `inputHe` is built on the faces of `tri` without repeated indices;
-  // faceId maps its faces to faces of `tri`. xyz and tri are the output
+  // faceId maps its faces to faces of `tri` (empty: the identity). xyz and tri are the output
   // mesh, initially the input, and grow with the patches.
   PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const Halfedges& inputHe,
             const std::vector<uint32_t>& faceId);
@@ -46,7 +46,9 @@ class PatchMesh {
   size_t numVertices() const { return xyz_.size() / 3; }
   const uint32_t* face(size_t f) const { return tri_.data() + 3 * f; }
   const Halfedges& input() const { return he_; }
-  uint32_t outputFace(uint32_t inputFace) const { return faceId_[inputFace]; }
+  uint32_t outputFace(uint32_t inputFace) const {
+    return faceId_.empty() ? inputFace : faceId_[inputFace];
+  }
 
   // The undirected edge ab is used by an input face or by a patch face.
   bool edgeExists(uint32_t a, uint32_t b) const;
@@ -59,6 +61,8 @@ class PatchMesh {
   void faceNormal(size_t f, double* n) const;
   void triangleNormal(uint32_t a, uint32_t b, uint32_t c, double* n) const;
 
+  // Expect about this many patch faces in total (sizes the edge table).
+  void reserveFaces(size_t numPatchFaces) { patchEdges_.reserve(3 * numPatchFaces); }
   uint32_t addFace(uint32_t a, uint32_t b, uint32_t c);
   uint32_t addVertex(const double* p);
   void setVertex(uint32_t v, const double* p);
@@ -72,11 +76,24 @@ class PatchMesh {
   const Halfedges& he_;
   const std::vector<uint32_t>& faceId_;
   std::unordered_map<uint64_t, uint32_t> patchEdges_;
-  FaceGrid grid_;
+  // Two grid levels: a query box spanning many fine cells (a large ear among
+  // small faces) would probe them all, so it goes to the coarse level.
+  static constexpr size_t kMaxFineCells = 256;
+  static constexpr double kCoarseFactor = 8;
+  // The coarse level is built on first use only.
+  FaceGrid grid_, coarse_;
+  bool coarseBuilt_ = false;
+  size_t numInputFaces_ = 0;
 };
 
-// Angle in [0, pi] between unit vectors (robust near 0 and pi).
+// Vector measures of the hole stages (values for scores and limits, never
+// sign decisions). angleBetween: angle in [0, pi] between two vectors
+// (robust near 0 and pi). angleAt: the angle at b of the triangle abc.
+// crossAt: n = (b - a) x (c - a); returns |n| (twice the area of abc).
 double angleBetween(const double* a, const double* b);
+double angleAt(const double* a, const double* b, const double* c);
+double crossAt(const double* a, const double* b, const double* c, double* n);
+double distance(const double* a, const double* b);
 
 // The polygon still open in a hole: verts[i] -> verts[i+1] (cyclic) runs with
 // the filled side on its left; across[i] is the face on that side.

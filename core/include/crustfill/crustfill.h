@@ -141,7 +141,7 @@ Result writeMeshFile(const std::string& path, const Mesh& mesh,
 
 // Faces with a repeated vertex index count as degenerate and take no part in
 // the topology (edges, components, fans, boundary, Euler characteristic);
-// every other face does, duplicates included.
+// every other face does, zero-area faces and duplicates included.
 struct SurfaceReport {
   size_t vertices = 0;            // vertex records
   size_t usedVertices = 0;        // vertices referenced by a face
@@ -157,8 +157,8 @@ struct SurfaceReport {
   // Vertices whose faces form more than one fan (faces joined around the
   // vertex through shared edges, non-manifold edges included).
   size_t nonManifoldVertices = 0;
-  // Repeated index. TODO(predicates): also zero area (three distinct but
-  // collinear vertices, exact) once the exact predicates are built.
+  // Repeated index, or zero area: three distinct but collinear vertices
+  // (exact predicates).
   size_t degenerateFaces = 0;
   size_t duplicateFaces = 0;      // same vertex set as an earlier face
   bool edgeManifold = false;      // no edge with more than 2 faces
@@ -292,6 +292,10 @@ struct ReconstructOptions {
   // its well-shaped neighbours is also a boundary/undersampled sample.
   double boundaryNormalAngle = 3.14159265358979323846 / 4;
   bool filterBoundaries = true;
+  // Close the gaps of the cocone candidates with other Delaunay facets that
+  // continue the surface smoothly (a turn of at most 60 degrees, at most
+  // twice the neighbour's size), except between two boundary samples.
+  bool closeGaps = true;
   // Stages reported: "delaunay", "poles", "cocone", "boundary", "manifold".
   ProgressFn progress;
 };
@@ -314,6 +318,7 @@ struct ReconstructResult {
   size_t boundaryFacetsDropped = 0;  // candidates with three boundary samples
   size_t prunedTriangles = 0;        // candidates removed at sharp edges
   size_t rejectedTriangles = 0;      // candidates the manifold walk left out
+  size_t gapTriangles = 0;           // Delaunay facets added by gap closing
   // Stage times; the Delaunay time is delaunay.ms. msPoles includes the
   // circumcentres.
   double msPoles = 0, msCocone = 0, msBoundary = 0, msManifold = 0, msTotal = 0;
