@@ -284,6 +284,7 @@ const char* outcomeName(HoleOutcome o) {
     case HoleOutcome::Partial: return "partial";
     case HoleOutcome::Boundary: return "boundary";
     case HoleOutcome::Failed: return "failed";
+    case HoleOutcome::Skipped: return "skipped";
   }
   return "failed";
 }
@@ -478,7 +479,8 @@ val fillHolesJs(val positions, val triangles, val options) {
     FillOptions fo;
     OptionReader opts("fillHoles", options,
                       {"strategy", "maxHoleEdges", "holeAngleLimit", "boundaryAngleLimit",
-                       "improveBoundaries", "refine", "fair", "minWeightMaxEdges", "progress"});
+                       "improveBoundaries", "refine", "fair", "fairWeights",
+                       "minWeightMaxEdges", "progress"});
     std::string strategy = fillStrategyName(fo.strategy);
     opts.text("strategy", strategy);
     if (!parseFillStrategy(strategy, fo.strategy)) {
@@ -491,6 +493,13 @@ val fillHolesJs(val positions, val triangles, val options) {
     opts.flag("improveBoundaries", fo.improveBoundaries);
     opts.flag("refine", fo.refine);
     opts.flag("fair", fo.fair);
+    std::string weights = fo.fairWeights == FairWeights::Uniform ? "uniform" : "cotangent";
+    opts.text("fairWeights", weights);
+    if (weights != "uniform" && weights != "cotangent") {
+      fail(Status::InvalidArgument,
+           "fillHoles: unknown fairWeights '" + weights + "' (uniform, cotangent)");
+    }
+    fo.fairWeights = weights == "uniform" ? FairWeights::Uniform : FairWeights::Cotangent;
     opts.count("minWeightMaxEdges", fo.minWeightMaxEdges);
     fo.progress = opts.progress();
     const std::vector<double> xyz = positionsIn("fillHoles", positions);

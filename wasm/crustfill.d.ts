@@ -172,6 +172,8 @@ export interface FillOptions {
   improveBoundaries?: boolean;
   refine?: boolean;
   fair?: boolean;
+  /** Laplacian weights of fairing. Default 'cotangent'. */
+  fairWeights?: 'uniform' | 'cotangent';
   /** MinWeight above this many edges falls back to ear cutting. Default 200. */
   minWeightMaxEdges?: number;
   progress?: Progress;
@@ -181,7 +183,8 @@ export interface FillOptions {
 export interface HoleReport {
   edges: number;
   strategy: FillStrategy;
-  outcome: 'filled' | 'partial' | 'boundary' | 'failed';
+  /** 'skipped': a hole left alone because the strategy is 'none'. */
+  outcome: 'filled' | 'partial' | 'boundary' | 'failed' | 'skipped';
   trianglesAdded: number;
   ms: number;
 }

@@ -280,6 +280,26 @@ describe('hole tracing and filling', () => {
       assert.equal(s.eulerCharacteristic, 2);
     });
   }
+  test('strategy none traces and classifies only: the hole is skipped, the mesh unchanged', (t) => {
+    const { positions, triangles } = openCube();
+    const r = callStage(t, () => core.fillHoles(positions, triangles, { strategy: 'none' }));
+    if (!r) return;
+    assert.equal(r.value.found, 1);
+    assert.equal(r.value.filled, 0);
+    assert.equal(r.value.holes[0].outcome, 'skipped');
+    assert.deepEqual([...r.value.triangles], [...triangles]);
+  });
+  test('fairing weights are checked and passed through', (t) => {
+    const { positions, triangles } = openCube();
+    throwsCore(() => core.fillHoles(positions, triangles, { fairWeights: 'harmonic' }),
+      'invalid-argument', /unknown fairWeights 'harmonic' \(uniform, cotangent\)/);
+    const r = callStage(t, () => core.fillHoles(positions, triangles,
+      { refine: true, fair: true, fairWeights: 'uniform' }));
+    if (!r) return;
+    assert.equal(r.value.filled, 1);
+    const s = core.inspectSurface(r.value.positions, r.value.triangles);
+    assert.ok(s.closed && s.oriented && s.manifold);
+  });
   test('maxHoleEdges below the loop size makes it a boundary, left open', (t) => {
     const { positions, triangles } = openCube();
     const r = callStage(t, () => core.fillHoles(positions, triangles, { maxHoleEdges: 3 }));

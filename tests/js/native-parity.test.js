@@ -55,8 +55,14 @@ function bothOrNeither(t, native, wasm) {
 const camelToSnake = (s) => s.replace(/[A-Z]/g, (c) => `_${c.toLowerCase()}`);
 
 describe('native CLI and wasm give the same outputs', () => {
+  // Binary formats must match byte for byte. Text formats must read back to
+  // the same exact doubles: the writer prints the shortest round-trip
+  // decimal where the C++ library has floating-point to_chars (g++ 12) and
+  // "%.17g" where it has not (Emscripten 3.1.6's libc++), so the digits may
+  // differ while the values do not.
+  const kBinary = new Set(['ply', 'stl']);
   for (const format of ['ply', 'obj', 'off', 'stl']) {
-    test(`convert xyz/off -> ${format}: identical bytes`, (t) => {
+    test(`convert off -> ${format}: ${kBinary.has(format) ? 'identical bytes' : 'identical values'}`, (t) => {
       const { positions, triangles } = openCube();
       const input = file('open-cube.off', toOff(positions.map((x) => x * 1.1 + 0.05), triangles));
       const out = join(dir, `open-cube-out.${format}`);
@@ -66,7 +72,15 @@ describe('native CLI and wasm give the same outputs', () => {
         return core.writeMesh(m.positions, m.triangles, format, {});
       });
       if (!bytes) return;
-      assert.ok(Buffer.from(bytes).equals(readFileSync(out)), `${format} bytes differ`);
+      if (kBinary.has(format)) {
+        assert.ok(Buffer.from(bytes).equals(readFileSync(out)), `${format} bytes differ`);
+        return;
+      }
+      const mine = core.readMesh(bytes, `wasm.${format}`, {});
+      const theirs = core.readMesh(new Uint8Array(readFileSync(out)), `native.${format}`, {});
+      assert.deepEqual([...mine.positions], [...theirs.positions]);
+      assert.deepEqual([...mine.triangles], [...theirs.triangles]);
+      assert.equal(mine.positions.length, 24);
     });
   }
 

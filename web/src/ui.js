@@ -35,6 +35,8 @@ export const kFillFields = [
   { key: 'improveBoundaries', label: 'Improve boundaries', kind: 'bool', value: true },
   { key: 'refine', label: 'Refine patches', kind: 'bool', value: false },
   { key: 'fair', label: 'Fair patches', kind: 'bool', value: false },
+  { key: 'fairWeights', label: 'Fairing weights', kind: 'select', value: 'cotangent',
+    choices: [['cotangent', 'Cotangent'], ['uniform', 'Uniform']] },
   { key: 'minWeightMaxEdges', label: 'Min-weight max edges', kind: 'int', value: 200, min: 3,
     max: 100000, step: 1, hint: 'Min weight falls back to ear cutting above this' },
 ];

@@ -42,6 +42,7 @@ const kLoopColors = {
   partial: [1.0, 0.78, 0.1],
   boundary: [1.0, 0.85, 0.2],
   failed: [1.0, 0.25, 0.3],
+  skipped: [1.0, 0.85, 0.2],
 };
 
 function disposeObject(object) {
