@@ -57,6 +57,16 @@ const core = {
   },
 };
 
+// A client whose worker has answered init and then holds every request:
+// the state of a long run in flight.
+async function heldClient() {
+  const { spawn, workers } = fakeWorkerFactory(core);
+  const client = new CoreClient(spawn);
+  await client.ready;
+  workers[0].hold = true;
+  return { client, workers, run: client.request(Request.Run, {}) };
+}
+
 describe('CoreClient', () => {
   test('ready resolves with the init reply; ids increase; transfers are passed on', async () => {
     const { spawn, workers } = fakeWorkerFactory(core);
@@ -95,11 +105,7 @@ describe('CoreClient', () => {
     client.dispose();
   });
   test('a second long request while one runs is refused', async () => {
-    const { spawn, workers } = fakeWorkerFactory(core);
-    const client = new CoreClient(spawn);
-    await client.ready;
-    workers[0].hold = true;
-    const first = client.request(Request.Run, {});
+    const { client, run: first } = await heldClient();
     assert.equal(client.running, true);
     await assert.rejects(client.request(Request.Compare, { strategies: ['angle'] }),
       (e) => e.status === 'busy' && /already in progress/.test(e.message));
@@ -108,11 +114,7 @@ describe('CoreClient', () => {
     client.dispose();
   });
   test('cancel terminates the worker, rejects what was pending and starts a fresh one', async () => {
-    const { spawn, workers } = fakeWorkerFactory(core);
-    const client = new CoreClient(spawn);
-    await client.ready;
-    workers[0].hold = true;
-    const run = client.request(Request.Run, {});
+    const { client, workers, run } = await heldClient();
     const ready = client.cancel();
     await assert.rejects(run, (e) => e instanceof CoreError && e.status === 'cancelled');
     assert.equal(workers[0].terminated, true);
@@ -145,11 +147,7 @@ describe('CoreClient', () => {
     client.dispose();
   });
   test('a worker crash rejects every pending request', async () => {
-    const { spawn, workers } = fakeWorkerFactory(core);
-    const client = new CoreClient(spawn);
-    await client.ready;
-    workers[0].hold = true;
-    const run = client.request(Request.Run, {});
+    const { client, workers, run } = await heldClient();
     workers[0].onerror({ message: 'boom' });
     await assert.rejects(run, (e) => e.status === 'internal-error' && /boom/.test(e.message));
     client.dispose();
