@@ -114,6 +114,12 @@ void expectClosedManifold(const Mesh& m, long long euler) {
   EXPECT_EQ(selfIntersections(m), 0u);
 }
 
+FillOptions withStrategy(FillStrategy s) {
+  FillOptions o;
+  o.strategy = s;
+  return o;
+}
+
 constexpr FillStrategy kFillingStrategies[] = {FillStrategy::Angle, FillStrategy::Length,
                                                FillStrategy::Neighbours, FillStrategy::MinWeight};
 
@@ -224,9 +230,7 @@ TEST(FillHoles, SphereHolesEveryStrategy) {
   }
   for (FillStrategy s : kFillingStrategies) {
     SCOPED_TRACE(fillStrategyName(s));
-    FillOptions o;
-    o.strategy = s;
-    FillResult r = fill(m, o);
+    FillResult r = fill(m, withStrategy(s));
     EXPECT_EQ(r.found, 5u);
     EXPECT_EQ(r.filled, 5u);
     size_t maxEdges = 0, minEdges = 1000;
@@ -258,9 +262,7 @@ TEST(FillHoles, CubeHolesAcrossSharpEdges) {
   Mesh m = cutDisc(cutDisc(cutDisc(cube, edgeMid, 0.45), corner, 0.5), face, 0.3);
   for (FillStrategy s : kFillingStrategies) {
     SCOPED_TRACE(fillStrategyName(s));
-    FillOptions o;
-    o.strategy = s;
-    FillResult r = fill(m, o);
+    FillResult r = fill(m, withStrategy(s));
     EXPECT_EQ(r.found, 3u);
     EXPECT_EQ(r.filled, 3u);
     expectInputKept(m, r);
@@ -391,9 +393,7 @@ TEST(FillHoles, UnfillableHoleLeavesMeshUnchanged) {
   m.tri.insert(m.tri.end(), {base, base + 1, base + 2});
   for (FillStrategy s : kFillingStrategies) {
     SCOPED_TRACE(fillStrategyName(s));
-    FillOptions o;
-    o.strategy = s;
-    FillResult r = fill(m, o);
+    FillResult r = fill(m, withStrategy(s));
     ASSERT_EQ(r.found, 2u);  // the hole and the needle's own boundary
     EXPECT_EQ(r.filled, 0u);
     EXPECT_EQ(r.mesh.xyz, m.xyz);
@@ -467,9 +467,7 @@ TEST(FillHoles, IslandAndNonManifoldVertexAndSliver) {
   m.tri.insert(m.tri.end(), {a, b, x});  // pairs with the border halfedge b -> a
   for (FillStrategy s : kFillingStrategies) {
     SCOPED_TRACE(fillStrategyName(s));
-    FillOptions o;
-    o.strategy = s;
-    FillResult r = fill(m, o);
+    FillResult r = fill(m, withStrategy(s));
     EXPECT_GE(r.found, 3u);
     expectInputKept(m, r);
     const Topology t = topologyOf(r.mesh);
@@ -556,4 +554,35 @@ TEST(FillHoles, GreedyEarsFoldedLastQuadFallsBackToMinWeight) {
   EXPECT_EQ(r.holes[0].outcome, HoleOutcome::Filled);
   EXPECT_EQ(r.holes[0].strategy, FillStrategy::MinWeight);
   expectClosedManifold(r.mesh, 0);
+}
+
+// One face flipped next to a hole: its border halfedges no longer chain head
+// to tail. Tracing still puts every border edge in one chain, and filling
+// adds nothing that breaks the mesh further.
+TEST(FillHoles, InconsistentOrientationNextToHoleIsSafe) {
+  const Mesh sphere = makeIcosphere(3);
+  const double c[3] = {0, 0, 1};
+  Mesh m = cutDisc(sphere, c, 0.25);
+  // Flip a face that has a border edge.
+  Halfedges he;
+  buildHalfedges(m.tri.data(), m.numTriangles(), m.numVertices(), he);
+  size_t flip = 0;
+  while (flip < m.numTriangles() && !he.isBorder(uint32_t(3 * flip)) &&
+         !he.isBorder(uint32_t(3 * flip + 1)) && !he.isBorder(uint32_t(3 * flip + 2)))
+    ++flip;
+  ASSERT_LT(flip, m.numTriangles());
+  std::swap(m.tri[3 * flip + 1], m.tri[3 * flip + 2]);
+  std::vector<std::vector<uint32_t>> loops;
+  ASSERT_TRUE(
+      traceHoles(m.xyz.data(), m.numVertices(), m.tri.data(), m.numTriangles(), loops).ok());
+  size_t traced = 0;
+  for (const auto& l : loops) traced += l.size();
+  size_t border = 0;
+  buildHalfedges(m.tri.data(), m.numTriangles(), m.numVertices(), he);
+  for (uint32_t e = 0; e < he.twin.size(); ++e) border += he.isBorder(e);
+  EXPECT_EQ(traced, border);
+  FillResult r = fill(m, FillOptions{});
+  expectInputKept(m, r);
+  EXPECT_EQ(topologyOf(r.mesh).nonManifoldEdges, 0u);
+  EXPECT_EQ(selfIntersections(r.mesh), 0u);
 }
