@@ -278,17 +278,6 @@ val delaunayStatsOut(const DelaunayStats& s) {
   return o;
 }
 
-const char* outcomeName(HoleOutcome o) {
-  switch (o) {
-    case HoleOutcome::Filled: return "filled";
-    case HoleOutcome::Partial: return "partial";
-    case HoleOutcome::Boundary: return "boundary";
-    case HoleOutcome::Failed: return "failed";
-    case HoleOutcome::Skipped: return "skipped";
-  }
-  return "failed";
-}
-
 // A format named by a file name ("scan.ply") or a bare extension ("ply").
 FileFormat formatOf(const std::string& nameOrExtension) {
   const bool hasDot = nameOrExtension.find('.') != std::string::npos;
@@ -511,7 +500,7 @@ val fillHolesJs(val positions, val triangles, val options) {
       val ho = val::object();
       ho.set("edges", val(h.edges));
       ho.set("strategy", val(std::string(fillStrategyName(h.strategy))));
-      ho.set("outcome", val(std::string(outcomeName(h.outcome))));
+      ho.set("outcome", val(std::string(holeOutcomeName(h.outcome))));
       ho.set("trianglesAdded", val(h.trianglesAdded));
       ho.set("ms", val(h.ms));
       holes.call<void>("push", ho);
