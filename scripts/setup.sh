@@ -33,6 +33,7 @@ fi
 if [ "$want_cgal" = 1 ]; then
   have_pkg libcgal-dev || need+=(libcgal-dev)
   have_cmd /usr/bin/time || need+=(time)
+  have_cmd bc || need+=(bc)
 fi
 
 if [ "${#need[@]}" -gt 0 ]; then
@@ -41,7 +42,7 @@ if [ "${#need[@]}" -gt 0 ]; then
   if [ "$(id -u)" != 0 ]; then SUDO="sudo"; fi
   export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get update -q -o DPkg::Lock::Timeout=300
-  $SUDO apt-get install -y -q --no-install-recommends -o DPkg::Lock::Timeout=300 "${need[@]}"
+  $SUDO apt-get install -y -q -o DPkg::Lock::Timeout=300 "${need[@]}"
 fi
 
 # npm packages: (re)install when node_modules is missing or older than the lock.
