@@ -28,6 +28,7 @@
 
 #include "crustfill/crustfill.h"
 #include "hole_fill.h"
+#include "input_checks.h"
 #include "predicates.h"
 
 namespace crustfill {
@@ -62,13 +63,7 @@ Result validateMesh(const double* xyz, size_t numVertices, const uint32_t* tri,
                              "vertex " + std::to_string(i / 3) +
                                  " has a coordinate outside the "
                                  "exact range of the predicates (0 or magnitude in [1e-30, 1e30])");
-  for (size_t i = 0; i < 3 * numTriangles; ++i)
-    if (tri[i] >= numVertices)
-      return Result::failure(Status::InvalidArgument,
-                             "triangle " + std::to_string(i / 3) + " uses vertex " +
-                                 std::to_string(tri[i]) + " but there are " +
-                                 std::to_string(numVertices) + " vertices");
-  return Result::success();
+  return checkTriangleIndices(tri, numTriangles, numVertices);
 }
 
 // Halfedges of the faces without a repeated index; faceId maps them back

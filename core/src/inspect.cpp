@@ -23,6 +23,7 @@
 
 #include "crustfill/crustfill.h"
 #include "halfedge.h"
+#include "input_checks.h"
 #include "predicates.h"
 
 namespace crustfill {
@@ -136,12 +137,7 @@ Result inspectSurface(const double* xyz, size_t numVertices, const uint32_t* tri
     return Result::failure(Status::InvalidArgument, "xyz is null but numVertices > 0");
   if (numVertices >= 0xFFFFFFFFull || numTriangles > 0x2AAAAAAAull)
     return Result::failure(Status::InvalidArgument, "mesh too large for 32-bit indices");
-  for (size_t i = 0; i < 3 * numTriangles; ++i)
-    if (tri[i] >= numVertices)
-      return Result::failure(Status::InvalidArgument,
-                             "triangle " + std::to_string(i / 3) + " uses vertex " +
-                                 std::to_string(tri[i]) + " but there are " +
-                                 std::to_string(numVertices) + " vertices");
+  if (Result r = checkTriangleIndices(tri, numTriangles, numVertices); !r.ok()) return r;
   report.vertices = numVertices;
   report.faces = numTriangles;
 

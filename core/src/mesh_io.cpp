@@ -21,6 +21,7 @@
 
 #include "crustfill/crustfill.h"
 #include "io_formats.h"
+#include "input_checks.h"
 
 #if __has_include(<version>)
 #include <version>  // __cpp_lib_to_chars
@@ -391,12 +392,8 @@ Result writeMesh(const Mesh& mesh, FileFormat format, const WriteOptions& option
         Status::InvalidArgument,
         "mesh.tri has " + std::to_string(mesh.tri.size()) + " entries, not a multiple of 3");
   const size_t nv = mesh.numVertices();
-  for (size_t i = 0; i < mesh.tri.size(); ++i)
-    if (mesh.tri[i] >= nv)
-      return Result::failure(Status::InvalidArgument,
-                             "triangle " + std::to_string(i / 3) + " uses vertex " +
-                                 std::to_string(mesh.tri[i]) + " but the mesh has " +
-                                 std::to_string(nv) + " vertices");
+  if (Result r = checkTriangleIndices(mesh.tri.data(), mesh.numTriangles(), nv); !r.ok())
+    return r;
   if (format == FileFormat::Stl && mesh.numTriangles() == 0 && nv > 0)
     return Result::failure(Status::InvalidArgument,
                            "STL stores only triangles and the mesh has none (a point cloud): "
