@@ -65,7 +65,10 @@ const char* kHelp =
     "Reconstruction (ReconstructOptions; reconstruct):\n"
     "  --cocone-angle DEG         cocone half-opening around the pole plane (default 22.5)\n"
     "  --boundary-ratio R         boundary/undersampling filter ratio (default 1.3)\n"
+    "  --boundary-normal-angle DEG  a sample whose pole line turns more than this from most\n"
+    "                             of its neighbours' is a boundary sample (default 45)\n"
     "  --no-boundary-filter       do not filter boundary samples\n"
+    "  --no-close-gaps            do not close candidate gaps with other Delaunay facets\n"
     "Hole filling (FillOptions; reconstruct, fill):\n"
     "  --fill S                   angle|length|neighbours|minweight|none (default neighbours;\n"
     "                             reconstruct with none skips filling, fill with none only\n"
@@ -190,9 +193,15 @@ Args parseArgs(int argc, char** argv) {
     } else if (arg == "--boundary-ratio") {
       takes(bit(Command::Reconstruct));
       a.recon.boundaryRatio = parseNumber(arg, valueOf(), 0, 1e300);
+    } else if (arg == "--boundary-normal-angle") {
+      takes(bit(Command::Reconstruct));
+      a.recon.boundaryNormalAngle = parseNumber(arg, valueOf(), 0, 90) * kDegree;
     } else if (arg == "--no-boundary-filter") {
       takes(bit(Command::Reconstruct));
       a.recon.filterBoundaries = false;
+    } else if (arg == "--no-close-gaps") {
+      takes(bit(Command::Reconstruct));
+      a.recon.closeGaps = false;
     } else if (arg == "--fill") {
       takes(kWithFill);
       const std::string s = valueOf();

@@ -424,10 +424,13 @@ val reconstructJs(val positions, val options) {
   return guarded(lengthOf(positions) / 3.0 * kBytesPerPointReconstruct, [&]() {
     ReconstructOptions ro;
     OptionReader opts("reconstruct", options,
-                      {"coconeAngle", "boundaryRatio", "filterBoundaries", "progress"});
+                      {"coconeAngle", "boundaryRatio", "boundaryNormalAngle", "filterBoundaries",
+                       "closeGaps", "progress"});
     opts.number("coconeAngle", ro.coconeAngle);
     opts.number("boundaryRatio", ro.boundaryRatio);
+    opts.number("boundaryNormalAngle", ro.boundaryNormalAngle);
     opts.flag("filterBoundaries", ro.filterBoundaries);
+    opts.flag("closeGaps", ro.closeGaps);
     ro.progress = opts.progress();
     const std::vector<double> xyz = positionsIn("reconstruct", positions);
     ReconstructResult r;

@@ -133,7 +133,11 @@ export interface ReconstructOptions {
   coconeAngle?: number;
   /** Boundary filtering ratio. Default 1.3. */
   boundaryRatio?: number;
+  /** Normal test of the boundary detection, radians in (0, pi/2]. Default pi/4. */
+  boundaryNormalAngle?: number;
   filterBoundaries?: boolean;
+  /** Close candidate gaps with other Delaunay facets. Default true. */
+  closeGaps?: boolean;
   progress?: Progress;
 }
 

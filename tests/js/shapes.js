@@ -1,4 +1,4 @@
-// Small generated inputs for the module tests (no files from ../shared).
+// Small generated inputs for the module tests (no files outside the repository).
 
 /** Deterministic uniform numbers in [0, 1) (a 32-bit LCG). */
 export function lcg(seed) {

@@ -12,8 +12,13 @@ export const kReconstructFields = [
     hint: 'Half-opening of the cocone around the plane normal to the pole vector' },
   { key: 'boundaryRatio', label: 'Boundary ratio', kind: 'number', value: 1.3, min: 0.1, max: 20, step: 0.1,
     hint: 'A cell with cocone radius > ratio x pole height is a boundary sample' },
+  { key: 'boundaryNormalAngle', label: 'Boundary normal angle', kind: 'angle', value: 45, min: 1,
+    max: 90, step: 1,
+    hint: 'A sample whose pole line turns more than this from most of its neighbours is a boundary sample' },
   { key: 'filterBoundaries', label: 'Filter boundaries', kind: 'bool', value: true,
     hint: 'Keep boundary and undersampled samples from making faces' },
+  { key: 'closeGaps', label: 'Close gaps', kind: 'bool', value: true,
+    hint: 'Close gaps of the cocone candidates with other Delaunay facets that continue the surface' },
 ];
 
 export const kFillFields = [
