@@ -84,6 +84,23 @@ inline std::vector<double> thinPoints(const std::vector<double>& pts, double spa
   return kept;
 }
 
+// Central-difference gradient of f at p (step 1e-6); returns |grad f|^2.
+inline double implicitGradient(const std::function<double(const double*)>& f, const double* p,
+                               double* g) {
+  const double h = 1e-6;
+  double gg = 0;
+  for (int a = 0; a < 3; ++a) {
+    double q[3] = {p[0], p[1], p[2]};
+    q[a] += h;
+    const double fp = f(q);
+    q[a] -= 2 * h;
+    const double fm = f(q);
+    g[a] = (fp - fm) / (2 * h);
+    gg += g[a] * g[a];
+  }
+  return gg;
+}
+
 // Points of an implicit surface f = 0: uniform points in the box [lo, hi]^3
 // pulled onto the surface by Newton steps along the gradient, then thinned.
 inline std::vector<double> sampleImplicit(const std::function<double(const double*)>& f,
@@ -91,23 +108,14 @@ inline std::vector<double> sampleImplicit(const std::function<double(const doubl
                                           double spacing, uint64_t seed) {
   SampleRng rng(seed);
   std::vector<double> pts;
-  const double h = 1e-6;
   for (size_t t = 0; t < tries; ++t) {
     double p[3];
     for (int a = 0; a < 3; ++a) p[a] = rng.uniform(lo[a], hi[a]);
     bool converged = false;
     for (int it = 0; it < 40; ++it) {
       const double v = f(p);
-      double g[3], gg = 0;
-      for (int a = 0; a < 3; ++a) {
-        double q[3] = {p[0], p[1], p[2]};
-        q[a] += h;
-        double fp = f(q);
-        q[a] -= 2 * h;
-        double fm = f(q);
-        g[a] = (fp - fm) / (2 * h);
-        gg += g[a] * g[a];
-      }
+      double g[3];
+      const double gg = implicitGradient(f, p, g);
       if (!(gg > 1e-20)) break;
       for (int a = 0; a < 3; ++a) p[a] -= v * g[a] / gg;
       if (std::abs(v) / std::sqrt(gg) < 1e-12) {
@@ -124,17 +132,8 @@ inline std::vector<double> sampleImplicit(const std::function<double(const doubl
 
 // First-order distance |f| / |grad f| to an implicit surface.
 inline double implicitDistance(const std::function<double(const double*)>& f, const double* p) {
-  const double h = 1e-6;
-  double g2 = 0;
-  for (int a = 0; a < 3; ++a) {
-    double q[3] = {p[0], p[1], p[2]};
-    q[a] += h;
-    double fp = f(q);
-    q[a] -= 2 * h;
-    double fm = f(q);
-    g2 += (fp - fm) * (fp - fm) / (4 * h * h);
-  }
-  return std::abs(f(p)) / std::sqrt(g2);
+  double g[3];
+  return std::abs(f(p)) / std::sqrt(implicitGradient(f, p, g));
 }
 
 inline double norm3(const double* p) {
