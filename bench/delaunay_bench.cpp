@@ -166,13 +166,14 @@ int main(int argc, char** argv) {
     std::printf(
         "n=%zu ms=%.1f cpums=%.1f finite=%zu infinite=%zu peak=%ld before=%ld "
         "orient=%llu/%llu/%llu/%llu "
-        "insphere=%llu/%llu/%llu/%llu sos=%llu maxcavity=%zu\n",
+        "insphere=%llu/%llu/%llu/%llu/%llu sos=%llu maxcavity=%zu\n",
         xyz.size() / 3, ms, cpuMs, st.finiteTets, st.infiniteTets, peak, before,
         (unsigned long long)st.orientCalls, (unsigned long long)st.orientStatic,
         (unsigned long long)st.orientDynamic, (unsigned long long)st.orientExact,
         (unsigned long long)st.insphereCalls, (unsigned long long)st.insphereStatic,
-        (unsigned long long)st.insphereDynamic, (unsigned long long)st.insphereExact,
-        (unsigned long long)st.insphereSymbolic, st.maxCavity);
+        (unsigned long long)st.insphereDynamic, (unsigned long long)st.insphereDoubleWord,
+        (unsigned long long)st.insphereExact, (unsigned long long)st.insphereSymbolic,
+        st.maxCavity);
     return 0;
   }
   std::fprintf(stderr,

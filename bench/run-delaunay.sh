@@ -36,7 +36,8 @@ if [ "${CRUSTFILL_BENCH_WASM:-1}" = 1 ] && command -v em++ >/dev/null 2>&1; then
   # (TOOLCHAIN.md: -std=c++17, NODE_PATH from env.sh, no global fetch).
   # The repo's package.json says "type": "module"; this output is CommonJS.
   echo '{"type":"commonjs"}' >"$out/package.json"
-  em++ -O3 -std=c++17 -ffp-contract=off -Icore/include -Icore/src \
+  # The flags of the shipped module (wasm/CMakeLists.txt): SIMD, exceptions.
+  em++ -O3 -std=c++17 -ffp-contract=off -msimd128 -fexceptions -Icore/include -Icore/src \
     core/src/predicates.cpp core/src/spatial_sort.cpp core/src/delaunay3d.cpp \
     bench/delaunay_bench.cpp -o "$out/delaunay_bench_wasm.js" \
     -sENVIRONMENT=node -sNODERAWFS=1 -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB
@@ -62,7 +63,7 @@ fi
 
 field() { sed -n "s/.* $1=\([^ ]*\).*/\1/p; s/^$1=\([^ ]*\).*/\1/p" <<<"$2" | head -1; }
 
-echo "| input | points | ours native (CPU s) | Mpts/s | bytes/pt | ours wasm (s) | wasm/native | CGAL (CPU s) | CGAL bytes/pt | ours/CGAL throughput | finite tets ours / CGAL | orient static/dynamic/exact | insphere static/dynamic/exact (SoS) |"
+echo "| input | points | ours native (CPU s) | Mpts/s | bytes/pt | ours wasm (s) | wasm/native | CGAL (CPU s) | CGAL bytes/pt | ours/CGAL throughput | finite tets ours / CGAL | orient static/dynamic/exact | insphere static/dynamic/double-word/exact (SoS) |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for f in "${inputs[@]}"; do
   name="$(basename "${f%.bin}")"
@@ -88,16 +89,16 @@ for f in "${inputs[@]}"; do
     fi
   fi
   IFS=/ read -r oCalls oS oD oE <<<"$(field orient "$ours")"
-  IFS=/ read -r iCalls iS iD iE <<<"$(field insphere "$ours")"
+  IFS=/ read -r iCalls iS iD iW iE <<<"$(field insphere "$ours")"
   sos="$(field sos "$ours")"
   pct() { awk -v a="$1" -v b="$2" 'BEGIN{ if (b > 0) printf "%.1f%%", 100*a/b; else printf "-" }'; }
   agree="$of / $cf"
   [ "$of" = "$cf" ] || agree="$agree (differ)"
-  printf "| %s | %s | %.2f | %.2f | %s | %s | %s | %.2f | %s | %.2fx | %s | %s / %s / %s | %s / %s / %s (%s) |\n" \
+  printf "| %s | %s | %.2f | %.2f | %s | %s | %s | %.2f | %s | %.2fx | %s | %s / %s / %s | %s / %s / %s / %s (%s) |\n" \
     "$name" "$n" "$(awk -v m="$oc" 'BEGIN{print m/1000}')" \
     "$(awk -v m="$oc" -v n="$n" 'BEGIN{print n/m/1000}')" "$obp" "$wcol" "$wrat" \
     "$(awk -v m="$cc" 'BEGIN{print m/1000}')" "$cbp" \
     "$(awk -v a="$cc" -v b="$oc" 'BEGIN{print a/b}')" "$agree" \
     "$(pct "$oS" "$oCalls")" "$(pct "$oD" "$oCalls")" "$(pct "$oE" "$oCalls")" \
-    "$(pct "$iS" "$iCalls")" "$(pct "$iD" "$iCalls")" "$(pct "$iE" "$iCalls")" "$sos"
+    "$(pct "$iS" "$iCalls")" "$(pct "$iD" "$iCalls")" "$(pct "$iW" "$iCalls")" "$(pct "$iE" "$iCalls")" "$sos"
 done

@@ -352,6 +352,7 @@ void writePredicateStats(JsonWriter& j, const DelaunayStats& d) {
   j.field("orient_calls", uint64_t(d.orientCalls));
   j.field("orient_exact", uint64_t(d.orientExact));
   j.field("insphere_calls", uint64_t(d.insphereCalls));
+  j.field("insphere_double_word", uint64_t(d.insphereDoubleWord));
   j.field("insphere_exact", uint64_t(d.insphereExact));
   j.field("insphere_symbolic", uint64_t(d.insphereSymbolic));
   j.endObject();

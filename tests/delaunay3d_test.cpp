@@ -112,7 +112,8 @@ TEST(Delaunay3d, UniformCube) {
   EXPECT_GT(s.finiteTets, 6 * xyz.size() / 3);
   EXPECT_LT(s.finiteTets, 7 * xyz.size() / 3);
   EXPECT_EQ(s.orientCalls, s.orientStatic + s.orientDynamic + s.orientExact);
-  EXPECT_EQ(s.insphereCalls, s.insphereStatic + s.insphereDynamic + s.insphereExact);
+  EXPECT_EQ(s.insphereCalls,
+            s.insphereStatic + s.insphereDynamic + s.insphereDoubleWord + s.insphereExact);
   expectEulerRelations(tets);
 }
 

@@ -242,13 +242,96 @@ TEST(Predicates, BothExactInsphereEvaluationsMatchExact) {
   }
   EXPECT_GT(integerUsed, 1000);
   double a[3] = {1, 0, 0}, b[3] = {0, 1, 0}, c[3] = {0, 0, 1}, d[3] = {-1, 0, 0};
-  double tiny[3] = {std::ldexp(1.0, -40), 0, 0};  // 40 binades below the rest
-  EXPECT_EQ(insphereExactInteger(a, b, c, d, tiny), 2);
+  // 40 binades below the rest: the differences (1 - 2^-40, ...) are exact
+  // and span 41 bits, within the 384-bit path since the fix of its fit test
+  // (it used to decline whenever the odd mantissas' exponents spanned more
+  // than 9 binades, sending most sphere samples to the 768-bit path).
+  double tiny[3] = {std::ldexp(1.0, -40), 0, 0};
+  EXPECT_EQ(insphereExactInteger(a, b, c, d, tiny), insphere(a, b, c, d, tiny));
+  EXPECT_EQ(insphereExactInteger(a, b, c, d, tiny), insphereExactExpansion(a, b, c, d, tiny));
+  // 66 binades: the differences no longer fit 62-bit integers.
+  double far[3] = {std::ldexp(1.0, -66), 0, 0};
+  EXPECT_EQ(insphereExactInteger(a, b, c, d, far), 2);
+  EXPECT_EQ(insphereExactWideInteger(a, b, c, d, far), insphereExactExpansion(a, b, c, d, far));
   EXPECT_EQ(insphereExactWideInteger(a, b, c, d, tiny), insphere(a, b, c, d, tiny));
   EXPECT_EQ(insphereExactExpansion(a, b, c, d, tiny), insphere(a, b, c, d, tiny));
   double tinier[3] = {std::ldexp(1.0, -80), 0, 0};  // beyond the 768-bit path
   EXPECT_EQ(insphereExactWideInteger(a, b, c, d, tinier), 2);
   EXPECT_EQ(insphereExactExpansion(a, b, c, d, tinier), insphere(a, b, c, d, tinier));
+}
+
+// Five nearby samples of the unit sphere are cospherical up to rounding: the
+// filters cannot decide and the exact stage runs for most Delaunay tests on
+// surface samples. The 384-bit integer path must take nearly all of them
+// (regression: its fit test declined most of them, which made the sphere
+// benchmark spend its time in the 768-bit path) and agree with the
+// expansion arithmetic on every one.
+TEST(Predicates, NearbySphereSamplesTakeTheIntegerPathAndMatchExpansion) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+  auto onSphere = [](double x, double y, double z, double* out) {
+    double r = std::sqrt(x * x + y * y + z * z);
+    out[0] = x / r, out[1] = y / r, out[2] = z / r;
+  };
+  int accepted = 0, calls = 0;
+  PredicateCounters before = predicateCounters();
+  for (int iter = 0; iter < 4000; ++iter) {
+    double c[3] = {normal(rng), normal(rng), normal(rng)};
+    double p[5][3];
+    for (auto& q : p) onSphere(c[0] + jitter(rng), c[1] + jitter(rng), c[2] + jitter(rng), q);
+    int expansion = insphereExactExpansion(p[0], p[1], p[2], p[3], p[4]);
+    ASSERT_EQ(insphere(p[0], p[1], p[2], p[3], p[4]), expansion);
+    int viaInteger = insphereExactInteger(p[0], p[1], p[2], p[3], p[4]);
+    ++calls;
+    if (viaInteger != 2) {
+      ++accepted;
+      ASSERT_EQ(viaInteger, expansion) << "iteration " << iter;
+    }
+  }
+  EXPECT_GT(accepted, calls * 9 / 10);
+  // The filters of insphere on the same inputs: most are decided by the
+  // double-word stage (exact differences), and every answer above matched
+  // the expansion arithmetic.
+  const PredicateCounters& after = predicateCounters();
+  uint64_t doubleWord = after.insphereDoubleWord - before.insphereDoubleWord;
+  uint64_t exact = after.insphereExact - before.insphereExact;
+  EXPECT_GT(doubleWord, 10 * exact);
+  EXPECT_EQ(after.insphereCalls - before.insphereCalls,
+            (after.insphereStatic - before.insphereStatic) +
+                (after.insphereDynamic - before.insphereDynamic) + doubleWord + exact);
+}
+
+// The double-word stage must not decide when the determinant is below its
+// error bound: exactly cospherical points with exact differences (a lattice
+// sphere) and perturbations of them by one unit in the last place, where
+// the answer depends on bits far below the double-word precision of the
+// leading terms only through the exact stage.
+TEST(Predicates, DoubleWordStageLeavesTiesAndTinyDeterminantsToTheExactStage) {
+  // Integer points on the sphere x^2 + y^2 + z^2 = 25^2 = 625 (all exact).
+  double s[5][3] = {{25, 0, 0}, {0, 25, 0}, {0, 0, 25}, {15, 20, 0}, {0, 15, 20}};
+  EXPECT_EQ(insphere(s[0], s[1], s[2], s[3], s[4]), 0);
+  EXPECT_EQ(insphereExactExpansion(s[0], s[1], s[2], s[3], s[4]), 0);
+  for (int k = 0; k < 3; ++k) {
+    for (int dir : {-1, 1}) {
+      double t[3] = {s[4][0], s[4][1], s[4][2]};
+      t[k] = std::nextafter(t[k], dir * 1e300);
+      ASSERT_EQ(insphere(s[0], s[1], s[2], s[3], t),
+                insphereExactExpansion(s[0], s[1], s[2], s[3], t))
+          << "axis " << k << " direction " << dir;
+    }
+  }
+  // Scaled far down and far up: the stage's bound is relative, so the same
+  // answers must come out.
+  for (double scale : {0x1p-90, 0x1p90}) {
+    double u[5][3];
+    for (int i = 0; i < 5; ++i)
+      for (int k = 0; k < 3; ++k) u[i][k] = s[i][k] * scale;
+    EXPECT_EQ(insphere(u[0], u[1], u[2], u[3], u[4]), 0);
+    u[4][2] = std::nextafter(u[4][2], 1e300);
+    EXPECT_EQ(insphere(u[0], u[1], u[2], u[3], u[4]),
+              insphereExactExpansion(u[0], u[1], u[2], u[3], u[4]));
+  }
 }
 
 TEST(Predicates, SwapsFlipTheSign) {

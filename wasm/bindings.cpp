@@ -272,6 +272,7 @@ val delaunayStatsOut(const DelaunayStats& s) {
   o.set("orientCalls", val(static_cast<double>(s.orientCalls)));
   o.set("orientExact", val(static_cast<double>(s.orientExact)));
   o.set("insphereCalls", val(static_cast<double>(s.insphereCalls)));
+  o.set("insphereDoubleWord", val(static_cast<double>(s.insphereDoubleWord)));
   o.set("insphereExact", val(static_cast<double>(s.insphereExact)));
   o.set("insphereSymbolic", val(static_cast<double>(s.insphereSymbolic)));
   o.set("ms", val(s.ms));

@@ -230,8 +230,10 @@ class Builder {
   size_t maxCavity() const { return maxCavity_; }
 
   // Moves the live tetrahedra to the front, then turns face references into
-  // tetrahedron indices. In place: no second copy of the mesh at the peak.
-  void compact() {
+  // tetrahedron indices and builder vertex ids (positions in the insertion
+  // order) into input indices, inputIndex[id]. In place: no second copy of
+  // the mesh at the peak.
+  void compact(const std::vector<uint32_t>& inputIndex) {
     size_t live = numSlots_;
     size_t hole = 0;
     for (;;) {
@@ -253,7 +255,7 @@ class Builder {
     for (uint32_t& r : nbrs_) r = tetOfRef(r);
     for (uint32_t& v : verts_) {
       CRUSTFILL_DEBUG_ASSERT((v & kFlag) == 0 || v == kBuilderInfinite);
-      if (v == kBuilderInfinite) v = kInfiniteVertex;
+      v = v == kBuilderInfinite ? kInfiniteVertex : inputIndex[v];
     }
   }
 
@@ -271,12 +273,13 @@ class Builder {
       return t;  // the caller overwrites the vertices, clearing the flags
     }
     if (4 * numSlots_ == verts_.size()) {
-      // Grow in chunks (no per-tet vector bookkeeping); reserve() made room.
-      size_t grown = numSlots_ + std::max<size_t>(4096, numSlots_ / 8);
-      // Stay within the reservation while it lasts: a reallocation would
-      // hold two copies of the mesh at once.
+      // Grow in chunks (no per-tet vector bookkeeping). Within the
+      // reservation of reserve() growing costs no copy, so small chunks keep
+      // the touched (resident) memory close to what is used; beyond it a
+      // reallocation holds two copies at once, so grow geometrically.
       size_t reserved = verts_.capacity() / 4;
-      if (numSlots_ < reserved) grown = std::min(grown, reserved);
+      size_t grown = numSlots_ < reserved ? std::min(numSlots_ + 16384, reserved)
+                                          : numSlots_ + std::max<size_t>(4096, numSlots_ / 8);
       verts_.resize(4 * grown);
       nbrs_.resize(4 * grown, kNoTet);
     }
@@ -493,9 +496,18 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
   std::swap(order[3], order[k3]);
   if (o < 0) std::swap(order[0], order[1]);
 
-  Builder builder(xyz, out.tetVerts, out.tetNeighbors);
+  // The builder works on a copy of the points in insertion order, numbered
+  // 0..numDistinct-1: consecutive insertions then touch neighbouring memory
+  // (the walk, the cavity and the predicates read the coordinates of nearby
+  // points), instead of scattered rows of the input. compact() maps the ids
+  // back to input indices.
+  std::vector<double> sorted(3 * numDistinct);
+  for (size_t i = 0; i < numDistinct; ++i) {
+    std::memcpy(&sorted[3 * i], tet::point(xyz, order[i]), 3 * sizeof(double));
+  }
+  Builder builder(sorted.data(), out.tetVerts, out.tetNeighbors);
   builder.reserve(numDistinct);
-  builder.start(order[0], order[1], order[2], order[3]);
+  builder.start(0, 1, 2, 3);
   const size_t progressStep = std::max<size_t>(numDistinct / 200, 4096);
   for (size_t i = 4; i < numDistinct; ++i) {
     if (options.progress && i % progressStep == 0) {
@@ -503,9 +515,10 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
         return fail(out, Status::Cancelled, "delaunay3d: cancelled by the progress callback");
       }
     }
-    builder.insert(order[i]);
+    builder.insert(uint32_t(i));
   }
-  builder.compact();
+  std::vector<double>().swap(sorted);
+  builder.compact(order);
   std::vector<uint32_t>().swap(order);
   out.representative = std::move(rep);
   out.numPoints = numPoints;
@@ -530,6 +543,7 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
     stats->insphereCalls = c.insphereCalls - countersBefore.insphereCalls;
     stats->insphereStatic = c.insphereStatic - countersBefore.insphereStatic;
     stats->insphereDynamic = c.insphereDynamic - countersBefore.insphereDynamic;
+    stats->insphereDoubleWord = c.insphereDoubleWord - countersBefore.insphereDoubleWord;
     stats->insphereExact = c.insphereExact - countersBefore.insphereExact;
     stats->insphereSymbolic = c.insphereSymbolic - countersBefore.insphereSymbolic;
     stats->maxCavity = builder.maxCavity();

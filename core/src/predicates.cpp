@@ -117,6 +117,62 @@ inline void twoProductPresplit(double a, double b, double bhi, double blo, doubl
   y = alo * blo - err3;
 }
 
+inline void twoProduct(double a, double b, double& x, double& y) {
+  double bhi, blo;
+  split(b, bhi, blo);
+  twoProductPresplit(a, b, bhi, blo, x, y);
+}
+
+// --- double-word numbers (the third insphere stage) -----------------------
+// A value hi + lo with |lo| <= ulp(hi) / 2. The three operations are those
+// of Joldes, Muller, Popescu (see the header) without FMA, each with a
+// proven relative error (u = 2^-53) when nothing underflows:
+// AccurateDWPlusDW <= 3u^2 + 13u^3, DWTimesFP1 <= 1.5u^2 + 4u^3,
+// DWTimesDW1 <= 7u^2. Exact products of two doubles (twoProduct) enter as
+// double words without error.
+
+struct DW {
+  double hi, lo;
+};
+
+inline DW dwProduct(double a, double b) {
+  DW r;
+  twoProduct(a, b, r.hi, r.lo);
+  return r;
+}
+
+inline DW dwAdd(DW x, DW y) {
+  double sh, sl, th, tl, vh, vl;
+  twoSum(x.hi, y.hi, sh, sl);
+  twoSum(x.lo, y.lo, th, tl);
+  fastTwoSum(sh, sl + th, vh, vl);
+  DW z;
+  fastTwoSum(vh, tl + vl, z.hi, z.lo);
+  return z;
+}
+
+inline DW dwSub(DW x, DW y) {
+  return dwAdd(x, DW{-y.hi, -y.lo});
+}
+
+inline DW dwTimes(DW x, double y) {
+  double ch, cl1, th, tl1;
+  twoProduct(x.hi, y, ch, cl1);
+  fastTwoSum(ch, x.lo * y, th, tl1);
+  DW z;
+  fastTwoSum(th, tl1 + cl1, z.hi, z.lo);
+  return z;
+}
+
+inline DW dwTimes(DW x, DW y) {
+  double ch, cl1;
+  twoProduct(x.hi, y.hi, ch, cl1);
+  double cl2 = x.hi * y.lo + x.lo * y.hi;
+  DW z;
+  fastTwoSum(ch, cl1 + cl2, z.hi, z.lo);
+  return z;
+}
+
 // --- expansions ------------------------------------------------------------
 // An expansion is a sum of nonoverlapping doubles stored by increasing
 // magnitude; zero components are eliminated, except that the zero expansion
@@ -427,12 +483,17 @@ void oddMantissa(double d, int64_t& mant, int& exp) {
   mant = (bits >> 63) ? -int64_t(m) : int64_t(m);
 }
 
-// Sign of Shewchuk's insphere determinant, or false when the inputs do not
-// fit the integer path.
+// Number of bits of |m| (0 < |m| < 2^63).
+inline int bitLength(int64_t m) {
+  uint64_t u = m < 0 ? uint64_t(0) - uint64_t(m) : uint64_t(m);
+  return 64 - __builtin_clzll(u);
+}
+
 // The differences p_i - e as integers below 2^62 in units of a common power
-// of two, or false. First from the exact differences (their lowest bits may
-// span 9 binades), else from the 15 coordinates themselves (integers below
-// 2^61, their lowest bits within 8 binades; the differences then subtract
+// of two, or false. First from the exact differences (when the highest bit of
+// any of them is within 62 binades of the lowest set bit of all), else from
+// the 15 coordinates themselves (integers below 2^61 in units of their lowest
+// set bit; the differences then subtract
 // exactly in 64 bits): big tetrahedra whose vertices straddle the origin give
 // inexact differences but coordinates of similar binades.
 bool integerDifferences(const double* const p[4], const double* e, I128 q[4][3]) {
@@ -458,7 +519,10 @@ bool integerDifferences(const double* const p[4], const double* e, I128 q[4][3])
       for (int k = 0; k < 3; ++k) {
         int64_t m = mant[i][k];
         int shift = exps[i][k] - minExp;
-        if (m != 0 && shift > 9) {  // |m| < 2^53, so |q| < 2^62
+        // |q| = |m| 2^shift < 2^62: the magnitude decides, not the mantissa
+        // width (surface samples: differences of 2^-7 with lowest bits at
+        // 2^-60 fit, though their odd mantissas span more than 9 binades).
+        if (m != 0 && shift + bitLength(m) > 62) {
           fits = false;
           break;
         }
@@ -480,7 +544,7 @@ bool integerDifferences(const double* const p[4], const double* e, I128 q[4][3])
     for (int k = 0; k < 3; ++k) {
       int64_t m = mant[i][k];
       int shift = exps[i][k] - minExp;
-      if (m != 0 && shift > 8) return false;  // |coord| < 2^61
+      if (m != 0 && shift + bitLength(m) > 61) return false;  // |coord| < 2^61
       coord[i][k] = m == 0 ? 0 : m * (int64_t(1) << shift);
     }
   }
@@ -490,6 +554,8 @@ bool integerDifferences(const double* const p[4], const double* e, I128 q[4][3])
   return true;
 }
 
+// Sign of Shewchuk's insphere determinant, or false when the inputs do not
+// fit the integer path.
 bool insphereExactInteger(const double* a, const double* b, const double* c, const double* d,
                           const double* e, int& sign) {
   const double* p[4] = {a, b, c, d};
@@ -576,6 +642,49 @@ bool insphereExactBig(const double* a, const double* b, const double* c, const d
                    bigSub(bigMul(lift[1], cda), bigMul(lift[0], bcd)));
   sign = intSign(det);
   return true;
+}
+
+// Third stage of insphere, for differences to e that are exact doubles (the
+// usual case for the nearby points of a Delaunay test; checked here): the
+// same expression as the float evaluation in double-word arithmetic. Every
+// operation has relative error eta <= 8u^2 and no path of the expression
+// tree has more than 7 of them (lift or 2x2 minor, times z, two sums, times
+// the lift, two sums), so |computed - exact| <= ((1 + eta)^7 - 1) * P with P
+// the permanent (the same expression on absolute values; Higham, "Accuracy
+// and Stability of Numerical Algorithms", 2002, section 3.1). `permanent` is
+// P rounded by at most 10 roundings of nonnegative sums and products, so
+// 2^-100 P' = 64 u^2 P' > 56.1 u^2 P covers both. Returns Shewchuk's sign
+// (as `det` in insphere), or 0 when the stage cannot decide.
+int insphereDoubleWord(const double* const p[4], const double* e, double permanent) {
+  double q[4][3];
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      double tail;
+      twoDiff(p[i][k], e[k], q[i][k], tail);
+      if (tail != 0.0) return 0;
+    }
+  }
+  auto minor2 = [&](int i, int j) {
+    return dwSub(dwProduct(q[i][0], q[j][1]), dwProduct(q[j][0], q[i][1]));
+  };
+  DW ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0), ac = minor2(0, 2),
+     bd = minor2(1, 3);
+  auto z = [&](int i, DW m) { return dwTimes(m, q[i][2]); };
+  DW abc = dwAdd(dwSub(z(0, bc), z(1, ac)), z(2, ab));
+  DW bcd = dwAdd(dwSub(z(1, cd), z(2, bd)), z(3, bc));
+  DW cda = dwAdd(dwAdd(z(2, da), z(3, ac)), z(0, cd));
+  DW dab = dwAdd(dwAdd(z(3, ab), z(0, bd)), z(1, da));
+  DW lift[4];
+  for (int i = 0; i < 4; ++i) {
+    lift[i] = dwAdd(dwAdd(dwProduct(q[i][0], q[i][0]), dwProduct(q[i][1], q[i][1])),
+                    dwProduct(q[i][2], q[i][2]));
+  }
+  DW det = dwAdd(dwSub(dwTimes(lift[3], abc), dwTimes(lift[2], dab)),
+                 dwSub(dwTimes(lift[1], cda), dwTimes(lift[0], bcd)));
+  double bound = 0x1p-100 * permanent;
+  if (det.hi > bound) return 1;
+  if (-det.hi > bound) return -1;
+  return 0;
 }
 
 inline double max3(double a, double b, double c) {
@@ -693,6 +802,9 @@ int insphere(const double* a, const double* b, const double* c, const double* d,
   double bound = kIspBoundA * permanent;
   if (det > bound) return ++cnt.insphereDynamic, -1;
   if (-det > bound) return ++cnt.insphereDynamic, 1;
+  const double* p[4] = {a, b, c, d};
+  int dwSign = insphereDoubleWord(p, e, permanent);
+  if (dwSign != 0) return ++cnt.insphereDoubleWord, -dwSign;
   ++cnt.insphereExact;
   int integerSign;
   if (insphereExactInteger(a, b, c, d, e, integerSign)) return -integerSign;

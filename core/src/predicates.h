@@ -69,10 +69,13 @@ int insphereExactWideInteger(const double* a, const double* b, const double* c, 
 // How often each filter stage decided, per thread, since the last reset.
 // staticFilter: semi-static bound from the coordinate extents.
 // dynamicFilter: Shewchuk's permanent-based bound of the same evaluation.
-// exact: expansion arithmetic. symbolic: insphereSoS ties resolved by SoS.
+// doubleWord: insphere decided in double-word arithmetic with a proven bound.
+// exact: integer or expansion arithmetic. symbolic: insphereSoS ties
+// resolved by SoS.
 struct PredicateCounters {
   uint64_t orientCalls = 0, orientStatic = 0, orientDynamic = 0, orientExact = 0;
   uint64_t insphereCalls = 0, insphereStatic = 0, insphereDynamic = 0, insphereExact = 0;
+  uint64_t insphereDoubleWord = 0;
   uint64_t insphereSymbolic = 0;
 };
 PredicateCounters& predicateCounters();

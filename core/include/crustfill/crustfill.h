@@ -240,12 +240,13 @@ struct DelaunayStats {
   size_t infiniteTets = 0;
   // Predicate counters: how often each filter stage decided. Calls =
   // Static (bound from coordinate extents) + Dynamic (permanent bound) +
-  // Exact (expansion arithmetic); Symbolic counts insphere ties broken by the
-  // perturbation (each also counted as Exact).
+  // DoubleWord (insphere only: double-word evaluation with a proven bound) +
+  // Exact (integer or expansion arithmetic); Symbolic counts insphere ties
+  // broken by the perturbation (each also counted as Exact).
   uint64_t orientCalls = 0, orientExact = 0;
   uint64_t insphereCalls = 0, insphereExact = 0, insphereSymbolic = 0;
   uint64_t orientStatic = 0, orientDynamic = 0;
-  uint64_t insphereStatic = 0, insphereDynamic = 0;
+  uint64_t insphereStatic = 0, insphereDynamic = 0, insphereDoubleWord = 0;
   size_t maxCavity = 0;  // largest number of tetrahedra removed by one insertion
   double ms = 0;
 };
