@@ -77,6 +77,14 @@ constexpr uint32_t kVertexMask = 0x7FFFFFFFu;
 constexpr uint32_t kBuilderInfinite = 0x7FFFFFFFu;
 enum FlagSlot : int { kInCavity = 0, kOutside = 1, kFree = 2 };
 
+// kEdgeWithout[f][k]: the two local vertices other than f and k (k != f).
+constexpr uint8_t kEdgeWithout[4][4][2] = {
+    {{0, 0}, {2, 3}, {1, 3}, {1, 2}},
+    {{2, 3}, {0, 0}, {0, 3}, {0, 2}},
+    {{1, 3}, {0, 3}, {0, 0}, {0, 1}},
+    {{1, 2}, {0, 2}, {0, 1}, {0, 0}},
+};
+
 std::string pointName(size_t i) {
   return "point " + std::to_string(i);
 }
@@ -123,6 +131,30 @@ bool collinear(const double* a, const double* b, const double* c) {
   return orient2dProjected(a, b, c, 0) == 0 && orient2dProjected(a, b, c, 1) == 0 &&
          orient2dProjected(a, b, c, 2) == 0;
 }
+
+// A reusable stack whose push is a compare and a store (std::vector's
+// push_back is not always inlined into the insertion loop); grows out of line.
+template <class T>
+class Stack {
+ public:
+  void clear() { n_ = 0; }
+  void push(const T& x) {
+    if (n_ == buf_.size()) grow();
+    buf_[n_++] = x;
+  }
+  T pop() { return buf_[--n_]; }
+  bool empty() const { return n_ == 0; }
+  size_t size() const { return n_; }
+  T& operator[](size_t i) { return buf_[i]; }
+  T* begin() { return buf_.data(); }
+  T* end() { return buf_.data() + n_; }
+  T& back() { return buf_[n_ - 1]; }
+
+ private:
+  __attribute__((noinline)) void grow() { buf_.resize(std::max<size_t>(64, 2 * buf_.size())); }
+  std::vector<T> buf_;
+  size_t n_ = 0;
+};
 
 class Builder {
  public:
@@ -172,35 +204,39 @@ class Builder {
     cavity_.clear();
     boundary_.clear();
     touched_.clear();
-    cavity_.push_back(t0);
+    cavity_.push(t0);
     setFlag(t0, kInCavity);
+    // No tetrahedron is allocated during the search: raw pointers stay valid.
+    uint32_t* verts = verts_.data();
+    const uint32_t* nbrs = nbrs_.data();
     for (size_t i = 0; i < cavity_.size(); ++i) {
       uint32_t t = cavity_[i];
+      const uint32_t* vt = verts + 4 * size_t(t);
       for (int f = 0; f < 4; ++f) {
-        uint32_t u = tetOfRef(nbrs_[faceRef(t, f)]);
-        if (hasFlag(u, kInCavity)) continue;
-        if (!hasFlag(u, kOutside)) {
-          if (inConflict(u, p)) {
-            setFlag(u, kInCavity);
-            cavity_.push_back(u);
+        uint32_t ref = nbrs[4 * size_t(t) + f];
+        uint32_t* vu = verts + 4 * size_t(tetOfRef(ref));
+        if (vu[kInCavity] & kFlag) continue;
+        if (!(vu[kOutside] & kFlag)) {
+          if (inConflict(tetOfRef(ref), p)) {
+            vu[kInCavity] |= kFlag;
+            cavity_.push(tetOfRef(ref));
             continue;
           }
-          setFlag(u, kOutside);
-          touched_.push_back(u);
+          vu[kOutside] |= kFlag;
+          touched_.push(tetOfRef(ref));
         }
         BoundaryFace b;
-        const uint32_t* v = &verts_[4 * t];
-        for (int i = 0; i < 4; ++i) b.v[i] = v[i] & kVertexMask;
+        for (int j = 0; j < 4; ++j) b.v[j] = vt[j] & kVertexMask;
         b.v[f] = pi;
         b.f = uint8_t(f);
-        b.outside = nbrs_[faceRef(t, f)];
-        boundary_.push_back(b);
+        b.outside = ref;
+        boundary_.push(b);
       }
     }
-    for (uint32_t u : touched_) verts_[4 * size_t(u) + kOutside] &= kVertexMask;
+    for (uint32_t u : touched_) verts[4 * size_t(u) + kOutside] &= kVertexMask;
     for (uint32_t t : cavity_) {
       setFlag(t, kFree);
-      free_.push_back(t);
+      free_.push(t);
     }
     prepareEdgeTable(boundary_.size());
     uint32_t lastFinite = kNoTet;
@@ -213,14 +249,10 @@ class Builder {
       for (int k = 0; k < 4; ++k) {
         if (k == b.f) continue;
         // Face k holds p and the edge of F without v[k].
-        uint32_t e[2];
-        int m = 0;
-        for (int j = 0; j < 4; ++j) {
-          if (j != k && j != b.f) e[m++] = v[j];
-        }
-        linkAcrossEdge(e[0], e[1], faceRef(n, k));
+        const uint8_t* e = kEdgeWithout[b.f][k];
+        linkAcrossEdge(v[e[0]], v[e[1]], faceRef(n, k));
       }
-      if (lastFinite == kNoTet && infiniteAt(n) < 0) lastFinite = n;
+      if (lastFinite == kNoTet && !isInfinite(v)) lastFinite = n;
     }
     clearEdgeTable();
     last_ = lastFinite != kNoTet ? lastFinite : tetOfRef(boundary_.back().outside);
@@ -268,8 +300,7 @@ class Builder {
 
   uint32_t newTet() {
     if (!free_.empty()) {
-      uint32_t t = free_.back();
-      free_.pop_back();
+      uint32_t t = free_.pop();
       return t;  // the caller overwrites the vertices, clearing the flags
     }
     if (4 * numSlots_ == verts_.size()) {
@@ -304,6 +335,13 @@ class Builder {
   }
   void setFlag(uint32_t t, FlagSlot slot) { verts_[4 * size_t(t) + slot] |= kFlag; }
 
+  // Whether one of the four vertex entries is the infinite vertex (flags
+  // ignored), without a branch per entry.
+  static bool isInfinite(const uint32_t* v) {
+    return ((v[0] & kVertexMask) == kBuilderInfinite) | ((v[1] & kVertexMask) == kBuilderInfinite) |
+           ((v[2] & kVertexMask) == kBuilderInfinite) | ((v[3] & kVertexMask) == kBuilderInfinite);
+  }
+
   // Local position of the infinite vertex in t, or -1.
   int infiniteAt(uint32_t t) const {
     const uint32_t* v = &verts_[4 * size_t(t)];
@@ -325,8 +363,8 @@ class Builder {
   }
 
   bool inConflict(uint32_t t, const double* p) const {
+    if (!isInfinite(&verts_[4 * size_t(t)])) return finiteInConflict(t, p);
     int k = infiniteAt(t);
-    if (k < 0) return finiteInConflict(t, p);
     int o = orientFace(t, k, p);
     if (o != 0) return o > 0;
     return finiteInConflict(tetOfRef(nbrs_[faceRef(t, k)]), p);
@@ -338,8 +376,8 @@ class Builder {
   uint32_t locate(const double* p) {
     uint32_t t = last_, prev = kNoTet;
     for (;;) {
-      int k = infiniteAt(t);
-      if (k >= 0) {
+      if (isInfinite(&verts_[4 * size_t(t)])) {
+        int k = infiniteAt(t);
         if (orientFace(t, k, p) > 0) return t;
         prev = t;
         t = tetOfRef(nbrs_[faceRef(t, k)]);
@@ -406,9 +444,9 @@ class Builder {
   const double* xyz_;
   std::vector<uint32_t>& verts_;
   std::vector<uint32_t>& nbrs_;
-  std::vector<uint32_t> free_;
-  std::vector<uint32_t> cavity_, touched_;
-  std::vector<BoundaryFace> boundary_;
+  Stack<uint32_t> free_;
+  Stack<uint32_t> cavity_, touched_;
+  Stack<BoundaryFace> boundary_;
   std::vector<uint64_t> edgeKeys_;
   std::vector<uint32_t> edgeRefs_;
   std::vector<size_t> usedSlots_;

@@ -7,19 +7,29 @@
 //   the expansion arithmetic (two-sum, two-product by Dekker splitting,
 //   zero-eliminating expansion sum and scaling) and the stage-A error bounds
 //   of the determinant evaluations used below.
+//   M. Joldes, J.-M. Muller, V. Popescu, "Tight and rigorous error bounds
+//   for basic building blocks of double-word arithmetic", ACM TOMS 44 (2017):
+//   the double-word operations of the third insphere stage and their bounds.
 //   H. Edelsbrunner, E. P. Muecke, "Simulation of Simplicity", ACM TOG 9
 //   (1990); O. Devillers, M. Teillaud, "Perturbations for Delaunay and
 //   weighted Delaunay 3D triangulations", CGTA 44 (2011): the perturbation of
 //   the lifted coordinate used by insphereSoS.
 //
-// Every sign is decided in three stages, each counted in predicateCounters():
+// Every sign is decided in up to four stages, each counted in predicateCounters():
 //   1. static filter: the determinant is evaluated in doubles and compared
 //      with a bound built from the largest coordinate differences only
 //      (K * mx * my * mz, times the largest squared length for insphere);
 //   2. dynamic filter: the same evaluation compared with Shewchuk's stage-A
 //      bound on the permanent (sum of absolute values of the terms), which is
 //      tighter when the terms are unbalanced;
-//   3. exact. For insphere, first in integer arithmetic: the differences
+//   3. insphere only, when the differences to e are exact doubles (nearby
+//      points; checked): the same expression in double-word arithmetic,
+//      compared with a proven bound of 2^-100 times the permanent. Points
+//      sampled on a sphere are cospherical up to rounding, so stages 1 and
+//      2 fail on most of their tests; this stage decides about 90% of those
+//      with plain double operations (no 128-bit products, which
+//      WebAssembly lacks and emulates slowly);
+//   4. exact. For insphere, first in integer arithmetic: the differences
 //      to e (or the coordinates) as integers times a common power of two,
 //      the determinant in 384-bit (coordinates below 2^62) or 768-bit
 //      (below 2^124) two's complement limbs; this answers nearly every exact
@@ -725,6 +735,31 @@ int orient2dProjected(const double* a, const double* b, const double* c, int axi
   return orient2d(pa, pb, pc);
 }
 
+namespace {
+// Stages 2 and 3 of orient3d, out of line (see insphereBeyondStatic).
+__attribute__((noinline)) int orient3dBeyondStatic(const double* a, const double* b,
+                                                   const double* c, const double* d) {
+  PredicateCounters& cnt = tCounters;
+  double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
+  double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
+  double adz = a[2] - d[2], bdz = b[2] - d[2], cdz = c[2] - d[2];
+  double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+  double cdxady = cdx * ady, adxcdy = adx * cdy;
+  double adxbdy = adx * bdy, bdxady = bdx * ady;
+  // Shewchuk's sign: positive when d is below abc, the opposite of ours.
+  double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+  double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * std::fabs(adz) +
+                     (std::fabs(cdxady) + std::fabs(adxcdy)) * std::fabs(bdz) +
+                     (std::fabs(adxbdy) + std::fabs(bdxady)) * std::fabs(cdz);
+  double bound = kO3dBoundA * permanent;
+  if (det > bound) return ++cnt.orientDynamic, -1;
+  if (-det > bound) return ++cnt.orientDynamic, 1;
+  ++cnt.orientExact;
+  Arena& ar = arena();
+  return -signOf(orient3dExactShewchuk(ar, a, b, c, d));
+}
+}  // namespace
+
 int orient3d(const double* a, const double* b, const double* c, const double* d) {
   PredicateCounters& cnt = tCounters;
   ++cnt.orientCalls;
@@ -742,16 +777,67 @@ int orient3d(const double* a, const double* b, const double* c, const double* d)
   double staticBound = kO3dStatic * (mx * my * mz);
   if (det > staticBound) return ++cnt.orientStatic, -1;
   if (-det > staticBound) return ++cnt.orientStatic, 1;
-  double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * std::fabs(adz) +
-                     (std::fabs(cdxady) + std::fabs(adxcdy)) * std::fabs(bdz) +
-                     (std::fabs(adxbdy) + std::fabs(bdxady)) * std::fabs(cdz);
-  double bound = kO3dBoundA * permanent;
-  if (det > bound) return ++cnt.orientDynamic, -1;
-  if (-det > bound) return ++cnt.orientDynamic, 1;
-  ++cnt.orientExact;
-  Arena& ar = arena();
-  return -signOf(orient3dExactShewchuk(ar, a, b, c, d));
+  return orient3dBeyondStatic(a, b, c, d);
 }
+
+// Stages 2 to 4 of insphere, out of line so that the static filter above
+// keeps its values in registers (it decides nearly every call on
+// well-spread points). Recomputes the differences and minors.
+namespace {
+__attribute__((noinline)) int insphereBeyondStatic(const double* a, const double* b,
+                                                   const double* c, const double* d,
+                                                   const double* e) {
+  PredicateCounters& cnt = tCounters;
+  double aex = a[0] - e[0], bex = b[0] - e[0], cex = c[0] - e[0], dex = d[0] - e[0];
+  double aey = a[1] - e[1], bey = b[1] - e[1], cey = c[1] - e[1], dey = d[1] - e[1];
+  double aez = a[2] - e[2], bez = b[2] - e[2], cez = c[2] - e[2], dez = d[2] - e[2];
+  double aexbey = aex * bey, bexaey = bex * aey, ab = aexbey - bexaey;
+  double bexcey = bex * cey, cexbey = cex * bey, bc = bexcey - cexbey;
+  double cexdey = cex * dey, dexcey = dex * cey, cd = cexdey - dexcey;
+  double dexaey = dex * aey, aexdey = aex * dey, da = dexaey - aexdey;
+  double aexcey = aex * cey, cexaey = cex * aey, ac = aexcey - cexaey;
+  double bexdey = bex * dey, dexbey = dex * bey, bd = bexdey - dexbey;
+  double abc = aez * bc - bez * ac + cez * ab;
+  double bcd = bez * cd - cez * bd + dez * bc;
+  double cda = cez * da + dez * ac + aez * cd;
+  double dab = dez * ab + aez * bd + bez * da;
+  double alift = aex * aex + aey * aey + aez * aez;
+  double blift = bex * bex + bey * bey + bez * bez;
+  double clift = cex * cex + cey * cey + cez * cez;
+  double dlift = dex * dex + dey * dey + dez * dez;
+  // Shewchuk's sign: positive when e is inside for his positive orientation,
+  // which is our negative one.
+  double det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+  double aezp = std::fabs(aez), bezp = std::fabs(bez), cezp = std::fabs(cez), dezp = std::fabs(dez);
+  double aexbeyp = std::fabs(aexbey), bexaeyp = std::fabs(bexaey);
+  double bexceyp = std::fabs(bexcey), cexbeyp = std::fabs(cexbey);
+  double cexdeyp = std::fabs(cexdey), dexceyp = std::fabs(dexcey);
+  double dexaeyp = std::fabs(dexaey), aexdeyp = std::fabs(aexdey);
+  double aexceyp = std::fabs(aexcey), cexaeyp = std::fabs(cexaey);
+  double bexdeyp = std::fabs(bexdey), dexbeyp = std::fabs(dexbey);
+  double permanent =
+      ((cexdeyp + dexceyp) * bezp + (dexbeyp + bexdeyp) * cezp + (bexceyp + cexbeyp) * dezp) *
+          alift +
+      ((dexaeyp + aexdeyp) * cezp + (aexceyp + cexaeyp) * dezp + (cexdeyp + dexceyp) * aezp) *
+          blift +
+      ((aexbeyp + bexaeyp) * dezp + (bexdeyp + dexbeyp) * aezp + (dexaeyp + aexdeyp) * bezp) *
+          clift +
+      ((bexceyp + cexbeyp) * aezp + (cexaeyp + aexceyp) * bezp + (aexbeyp + bexaeyp) * cezp) *
+          dlift;
+  double bound = kIspBoundA * permanent;
+  if (det > bound) return ++cnt.insphereDynamic, -1;
+  if (-det > bound) return ++cnt.insphereDynamic, 1;
+  const double* p[4] = {a, b, c, d};
+  int dwSign = insphereDoubleWord(p, e, permanent);
+  if (dwSign != 0) return ++cnt.insphereDoubleWord, -dwSign;
+  ++cnt.insphereExact;
+  int integerSign;
+  if (insphereExactInteger(a, b, c, d, e, integerSign)) return -integerSign;
+  if (insphereExactBig(a, b, c, d, e, integerSign)) return -integerSign;
+  Arena& ar = arena();
+  return -signOf(insphereExactShewchuk(ar, a, b, c, d, e));
+}
+}  // namespace
 
 int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
   PredicateCounters& cnt = tCounters;
@@ -783,40 +869,13 @@ int insphere(const double* a, const double* b, const double* c, const double* d,
   double staticBound = kIspStatic * (mx * my * mz * maxLift);
   if (det > staticBound) return ++cnt.insphereStatic, -1;
   if (-det > staticBound) return ++cnt.insphereStatic, 1;
-  double aezp = std::fabs(aez), bezp = std::fabs(bez), cezp = std::fabs(cez), dezp = std::fabs(dez);
-  double aexbeyp = std::fabs(aexbey), bexaeyp = std::fabs(bexaey);
-  double bexceyp = std::fabs(bexcey), cexbeyp = std::fabs(cexbey);
-  double cexdeyp = std::fabs(cexdey), dexceyp = std::fabs(dexcey);
-  double dexaeyp = std::fabs(dexaey), aexdeyp = std::fabs(aexdey);
-  double aexceyp = std::fabs(aexcey), cexaeyp = std::fabs(cexaey);
-  double bexdeyp = std::fabs(bexdey), dexbeyp = std::fabs(dexbey);
-  double permanent =
-      ((cexdeyp + dexceyp) * bezp + (dexbeyp + bexdeyp) * cezp + (bexceyp + cexbeyp) * dezp) *
-          alift +
-      ((dexaeyp + aexdeyp) * cezp + (aexceyp + cexaeyp) * dezp + (cexdeyp + dexceyp) * aezp) *
-          blift +
-      ((aexbeyp + bexaeyp) * dezp + (bexdeyp + dexbeyp) * aezp + (dexaeyp + aexdeyp) * bezp) *
-          clift +
-      ((bexceyp + cexbeyp) * aezp + (cexaeyp + aexceyp) * bezp + (aexbeyp + bexaeyp) * cezp) *
-          dlift;
-  double bound = kIspBoundA * permanent;
-  if (det > bound) return ++cnt.insphereDynamic, -1;
-  if (-det > bound) return ++cnt.insphereDynamic, 1;
-  const double* p[4] = {a, b, c, d};
-  int dwSign = insphereDoubleWord(p, e, permanent);
-  if (dwSign != 0) return ++cnt.insphereDoubleWord, -dwSign;
-  ++cnt.insphereExact;
-  int integerSign;
-  if (insphereExactInteger(a, b, c, d, e, integerSign)) return -integerSign;
-  if (insphereExactBig(a, b, c, d, e, integerSign)) return -integerSign;
-  Arena& ar = arena();
-  return -signOf(insphereExactShewchuk(ar, a, b, c, d, e));
+  return insphereBeyondStatic(a, b, c, d, e);
 }
 
-int insphereSoS(const double* a, const double* b, const double* c, const double* d,
-                const double* e) {
-  int s = insphere(a, b, c, d, e);
-  if (s != 0) return s;
+// The symbolic perturbation for an exact tie (see the rule at the top).
+namespace {
+__attribute__((noinline)) int insphereTie(const double* a, const double* b, const double* c,
+                                          const double* d, const double* e) {
   ++tCounters.insphereSymbolic;
   const double* p[5] = {a, b, c, d, e};
   int order[5] = {0, 1, 2, 3, 4};
@@ -841,6 +900,14 @@ int insphereSoS(const double* a, const double* b, const double* c, const double*
     if (o != 0) return (r % 2 == 1) ? o : -o;  // (-1)^(r+1)
   }
   return 0;
+}
+}  // namespace
+
+int insphereSoS(const double* a, const double* b, const double* c, const double* d,
+                const double* e) {
+  int s = insphere(a, b, c, d, e);
+  if (s != 0) return s;
+  return insphereTie(a, b, c, d, e);
 }
 
 double orient3dFast(const double* a, const double* b, const double* c, const double* d) {
