@@ -127,6 +127,16 @@ inline void twoProductPresplit(double a, double b, double bhi, double blo, doubl
   y = alo * blo - err3;
 }
 
+// a * b = x + y exactly, both factors already split (Dekker).
+inline void twoProductSplit(double a, double ahi, double alo, double b, double bhi, double blo,
+                            double& x, double& y) {
+  x = a * b;
+  double err1 = x - ahi * bhi;
+  double err2 = err1 - alo * bhi;
+  double err3 = err2 - ahi * blo;
+  y = alo * blo - err3;
+}
+
 inline void twoProduct(double a, double b, double& x, double& y) {
   double bhi, blo;
   split(b, bhi, blo);
@@ -145,12 +155,6 @@ struct DW {
   double hi, lo;
 };
 
-inline DW dwProduct(double a, double b) {
-  DW r;
-  twoProduct(a, b, r.hi, r.lo);
-  return r;
-}
-
 inline DW dwAdd(DW x, DW y) {
   double sh, sl, th, tl, vh, vl;
   twoSum(x.hi, y.hi, sh, sl);
@@ -165,9 +169,11 @@ inline DW dwSub(DW x, DW y) {
   return dwAdd(x, DW{-y.hi, -y.lo});
 }
 
-inline DW dwTimes(DW x, double y) {
-  double ch, cl1, th, tl1;
-  twoProduct(x.hi, y, ch, cl1);
+// x * y for a split double y = yhi + ylo (DWTimesFP1).
+inline DW dwTimes(DW x, double y, double yhi, double ylo) {
+  double ch, cl1, th, tl1, xhi, xlo;
+  split(x.hi, xhi, xlo);
+  twoProductSplit(x.hi, xhi, xlo, y, yhi, ylo, ch, cl1);
   fastTwoSum(ch, x.lo * y, th, tl1);
   DW z;
   fastTwoSum(th, tl1 + cl1, z.hi, z.lo);
@@ -666,28 +672,32 @@ bool insphereExactBig(const double* a, const double* b, const double* c, const d
 // 2^-100 P' = 64 u^2 P' > 56.1 u^2 P covers both. Returns Shewchuk's sign
 // (as `det` in insphere), or 0 when the stage cannot decide.
 int insphereDoubleWord(const double* const p[4], const double* e, double permanent) {
-  double q[4][3];
+  double q[4][3], qhi[4][3], qlo[4][3];
   for (int i = 0; i < 4; ++i) {
     for (int k = 0; k < 3; ++k) {
       double tail;
       twoDiff(p[i][k], e[k], q[i][k], tail);
       if (tail != 0.0) return 0;
+      split(q[i][k], qhi[i][k], qlo[i][k]);
     }
   }
-  auto minor2 = [&](int i, int j) {
-    return dwSub(dwProduct(q[i][0], q[j][1]), dwProduct(q[j][0], q[i][1]));
+  // Exact products of two differences, from their splits.
+  auto product = [&](int i, int k, int j, int l) {
+    DW r;
+    twoProductSplit(q[i][k], qhi[i][k], qlo[i][k], q[j][l], qhi[j][l], qlo[j][l], r.hi, r.lo);
+    return r;
   };
+  auto minor2 = [&](int i, int j) { return dwSub(product(i, 0, j, 1), product(j, 0, i, 1)); };
   DW ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0), ac = minor2(0, 2),
      bd = minor2(1, 3);
-  auto z = [&](int i, DW m) { return dwTimes(m, q[i][2]); };
+  auto z = [&](int i, DW m) { return dwTimes(m, q[i][2], qhi[i][2], qlo[i][2]); };
   DW abc = dwAdd(dwSub(z(0, bc), z(1, ac)), z(2, ab));
   DW bcd = dwAdd(dwSub(z(1, cd), z(2, bd)), z(3, bc));
   DW cda = dwAdd(dwAdd(z(2, da), z(3, ac)), z(0, cd));
   DW dab = dwAdd(dwAdd(z(3, ab), z(0, bd)), z(1, da));
   DW lift[4];
   for (int i = 0; i < 4; ++i) {
-    lift[i] = dwAdd(dwAdd(dwProduct(q[i][0], q[i][0]), dwProduct(q[i][1], q[i][1])),
-                    dwProduct(q[i][2], q[i][2]));
+    lift[i] = dwAdd(dwAdd(product(i, 0, i, 0), product(i, 1, i, 1)), product(i, 2, i, 2));
   }
   DW det = dwAdd(dwSub(dwTimes(lift[3], abc), dwTimes(lift[2], dab)),
                  dwSub(dwTimes(lift[1], cda), dwTimes(lift[0], bcd)));
