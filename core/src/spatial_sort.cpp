@@ -89,15 +89,16 @@ void brioSort(const double* xyz, std::vector<uint32_t>& ids, uint64_t seed) {
   double inv = extent > 0.0 ? 1.0 / extent : 0.0;
   double invExtent[3] = {inv, inv, inv};
 
-  uint64_t state = seed;
-  for (size_t i = n - 1; i > 0; --i) {
-    size_t j = size_t(splitMix64(state) % uint64_t(i + 1));
-    std::swap(ids[i], ids[j]);
-  }
-
+  // Keys first, in the order of ids (usually increasing input indices, so the
+  // coordinates are read sequentially), then the shuffle of the keyed pairs.
   std::vector<std::pair<uint64_t, uint32_t>> keyed(n);
   for (size_t i = 0; i < n; ++i) {
     keyed[i] = {hilbertKey(xyz + 3 * size_t(ids[i]), lo, invExtent), ids[i]};
+  }
+  uint64_t state = seed;
+  for (size_t i = n - 1; i > 0; --i) {
+    size_t j = size_t(splitMix64(state) % uint64_t(i + 1));
+    std::swap(keyed[i], keyed[j]);
   }
   // Round boundaries: n, n/2, n/4, ... down to kFirstRound.
   std::vector<size_t> ends;
