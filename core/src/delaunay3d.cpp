@@ -503,6 +503,9 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
   for (size_t i = 0; i < numPoints; ++i) {
     if (rep[i] == i) order.push_back(uint32_t(i));
   }
+  // The representatives are recomputed after the insertions (the same
+  // deterministic pass), so they do not add to the peak memory.
+  std::vector<uint32_t>().swap(rep);
   const size_t numDistinct = order.size();
   if (numDistinct < 4) {
     return fail(out, Status::TooFewPoints,
@@ -558,7 +561,7 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
   std::vector<double>().swap(sorted);
   builder.compact(order);
   std::vector<uint32_t>().swap(order);
-  out.representative = std::move(rep);
+  mergeDuplicates(xyz, numPoints, out.representative);
   out.numPoints = numPoints;
   if (options.progress) options.progress("delaunay", 1.0);
 
