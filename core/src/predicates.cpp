@@ -7,19 +7,29 @@
 //   the expansion arithmetic (two-sum, two-product by Dekker splitting,
 //   zero-eliminating expansion sum and scaling) and the stage-A error bounds
 //   of the determinant evaluations used below.
+//   M. Joldes, J.-M. Muller, V. Popescu, "Tight and rigorous error bounds
+//   for basic building blocks of double-word arithmetic", ACM TOMS 44 (2017):
+//   the double-word operations of the third insphere stage and their bounds.
 //   H. Edelsbrunner, E. P. Muecke, "Simulation of Simplicity", ACM TOG 9
 //   (1990); O. Devillers, M. Teillaud, "Perturbations for Delaunay and
 //   weighted Delaunay 3D triangulations", CGTA 44 (2011): the perturbation of
 //   the lifted coordinate used by insphereSoS.
 //
-// Every sign is decided in three stages, each counted in predicateCounters():
+// Every sign is decided in up to four stages, each counted in predicateCounters():
 //   1. static filter: the determinant is evaluated in doubles and compared
 //      with a bound built from the largest coordinate differences only
 //      (K * mx * my * mz, times the largest squared length for insphere);
 //   2. dynamic filter: the same evaluation compared with Shewchuk's stage-A
 //      bound on the permanent (sum of absolute values of the terms), which is
 //      tighter when the terms are unbalanced;
-//   3. exact. For insphere, first in integer arithmetic: the differences
+//   3. insphere only, when the differences to e are exact doubles (nearby
+//      points; checked): the same expression in double-word arithmetic,
+//      compared with a proven bound of 2^-100 times the permanent. Points
+//      sampled on a sphere are cospherical up to rounding, so stages 1 and
+//      2 fail on most of their tests; this stage decides about 90% of those
+//      with plain double operations (no 128-bit products, which
+//      WebAssembly lacks and emulates slowly);
+//   4. exact. For insphere, first in integer arithmetic: the differences
 //      to e (or the coordinates) as integers times a common power of two,
 //      the determinant in 384-bit (coordinates below 2^62) or 768-bit
 //      (below 2^124) two's complement limbs; this answers nearly every exact
@@ -115,6 +125,68 @@ inline void twoProductPresplit(double a, double b, double bhi, double blo, doubl
   double err2 = err1 - alo * bhi;
   double err3 = err2 - ahi * blo;
   y = alo * blo - err3;
+}
+
+// a * b = x + y exactly, both factors already split (Dekker).
+inline void twoProductSplit(double a, double ahi, double alo, double b, double bhi, double blo,
+                            double& x, double& y) {
+  x = a * b;
+  double err1 = x - ahi * bhi;
+  double err2 = err1 - alo * bhi;
+  double err3 = err2 - ahi * blo;
+  y = alo * blo - err3;
+}
+
+inline void twoProduct(double a, double b, double& x, double& y) {
+  double bhi, blo;
+  split(b, bhi, blo);
+  twoProductPresplit(a, b, bhi, blo, x, y);
+}
+
+// --- double-word numbers (the third insphere stage) -----------------------
+// A value hi + lo with |lo| <= ulp(hi) / 2. The three operations are those
+// of Joldes, Muller, Popescu (see the header) without FMA, each with a
+// proven relative error (u = 2^-53) when nothing underflows:
+// AccurateDWPlusDW <= 3u^2 + 13u^3, DWTimesFP1 <= 1.5u^2 + 4u^3,
+// DWTimesDW1 <= 7u^2. Exact products of two doubles (twoProduct) enter as
+// double words without error.
+
+struct DW {
+  double hi, lo;
+};
+
+inline DW dwAdd(DW x, DW y) {
+  double sh, sl, th, tl, vh, vl;
+  twoSum(x.hi, y.hi, sh, sl);
+  twoSum(x.lo, y.lo, th, tl);
+  fastTwoSum(sh, sl + th, vh, vl);
+  DW z;
+  fastTwoSum(vh, tl + vl, z.hi, z.lo);
+  return z;
+}
+
+inline DW dwSub(DW x, DW y) {
+  return dwAdd(x, DW{-y.hi, -y.lo});
+}
+
+// x * y for a split double y = yhi + ylo (DWTimesFP1).
+inline DW dwTimes(DW x, double y, double yhi, double ylo) {
+  double ch, cl1, th, tl1, xhi, xlo;
+  split(x.hi, xhi, xlo);
+  twoProductSplit(x.hi, xhi, xlo, y, yhi, ylo, ch, cl1);
+  fastTwoSum(ch, x.lo * y, th, tl1);
+  DW z;
+  fastTwoSum(th, tl1 + cl1, z.hi, z.lo);
+  return z;
+}
+
+inline DW dwTimes(DW x, DW y) {
+  double ch, cl1;
+  twoProduct(x.hi, y.hi, ch, cl1);
+  double cl2 = x.hi * y.lo + x.lo * y.hi;
+  DW z;
+  fastTwoSum(ch, cl1 + cl2, z.hi, z.lo);
+  return z;
 }
 
 // --- expansions ------------------------------------------------------------
@@ -427,12 +499,17 @@ void oddMantissa(double d, int64_t& mant, int& exp) {
   mant = (bits >> 63) ? -int64_t(m) : int64_t(m);
 }
 
-// Sign of Shewchuk's insphere determinant, or false when the inputs do not
-// fit the integer path.
+// Number of bits of |m| (0 < |m| < 2^63).
+inline int bitLength(int64_t m) {
+  uint64_t u = m < 0 ? uint64_t(0) - uint64_t(m) : uint64_t(m);
+  return 64 - __builtin_clzll(u);
+}
+
 // The differences p_i - e as integers below 2^62 in units of a common power
-// of two, or false. First from the exact differences (their lowest bits may
-// span 9 binades), else from the 15 coordinates themselves (integers below
-// 2^61, their lowest bits within 8 binades; the differences then subtract
+// of two, or false. First from the exact differences (when the highest bit of
+// any of them is within 62 binades of the lowest set bit of all), else from
+// the 15 coordinates themselves (integers below 2^61 in units of their lowest
+// set bit; the differences then subtract
 // exactly in 64 bits): big tetrahedra whose vertices straddle the origin give
 // inexact differences but coordinates of similar binades.
 bool integerDifferences(const double* const p[4], const double* e, I128 q[4][3]) {
@@ -458,7 +535,10 @@ bool integerDifferences(const double* const p[4], const double* e, I128 q[4][3])
       for (int k = 0; k < 3; ++k) {
         int64_t m = mant[i][k];
         int shift = exps[i][k] - minExp;
-        if (m != 0 && shift > 9) {  // |m| < 2^53, so |q| < 2^62
+        // |q| = |m| 2^shift < 2^62: the magnitude decides, not the mantissa
+        // width (surface samples: differences of 2^-7 with lowest bits at
+        // 2^-60 fit, though their odd mantissas span more than 9 binades).
+        if (m != 0 && shift + bitLength(m) > 62) {
           fits = false;
           break;
         }
@@ -480,7 +560,7 @@ bool integerDifferences(const double* const p[4], const double* e, I128 q[4][3])
     for (int k = 0; k < 3; ++k) {
       int64_t m = mant[i][k];
       int shift = exps[i][k] - minExp;
-      if (m != 0 && shift > 8) return false;  // |coord| < 2^61
+      if (m != 0 && shift + bitLength(m) > 61) return false;  // |coord| < 2^61
       coord[i][k] = m == 0 ? 0 : m * (int64_t(1) << shift);
     }
   }
@@ -490,6 +570,8 @@ bool integerDifferences(const double* const p[4], const double* e, I128 q[4][3])
   return true;
 }
 
+// Sign of Shewchuk's insphere determinant, or false when the inputs do not
+// fit the integer path.
 bool insphereExactInteger(const double* a, const double* b, const double* c, const double* d,
                           const double* e, int& sign) {
   const double* p[4] = {a, b, c, d};
@@ -578,6 +660,53 @@ bool insphereExactBig(const double* a, const double* b, const double* c, const d
   return true;
 }
 
+// Third stage of insphere, for differences to e that are exact doubles (the
+// usual case for the nearby points of a Delaunay test; checked here): the
+// same expression as the float evaluation in double-word arithmetic. Every
+// operation has relative error eta <= 8u^2 and no path of the expression
+// tree has more than 7 of them (lift or 2x2 minor, times z, two sums, times
+// the lift, two sums), so |computed - exact| <= ((1 + eta)^7 - 1) * P with P
+// the permanent (the same expression on absolute values; Higham, "Accuracy
+// and Stability of Numerical Algorithms", 2002, section 3.1). `permanent` is
+// P rounded by at most 10 roundings of nonnegative sums and products, so
+// 2^-100 P' = 64 u^2 P' > 56.1 u^2 P covers both. Returns Shewchuk's sign
+// (as `det` in insphere), or 0 when the stage cannot decide.
+int insphereDoubleWord(const double* const p[4], const double* e, double permanent) {
+  double q[4][3], qhi[4][3], qlo[4][3];
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      double tail;
+      twoDiff(p[i][k], e[k], q[i][k], tail);
+      if (tail != 0.0) return 0;
+      split(q[i][k], qhi[i][k], qlo[i][k]);
+    }
+  }
+  // Exact products of two differences, from their splits.
+  auto product = [&](int i, int k, int j, int l) {
+    DW r;
+    twoProductSplit(q[i][k], qhi[i][k], qlo[i][k], q[j][l], qhi[j][l], qlo[j][l], r.hi, r.lo);
+    return r;
+  };
+  auto minor2 = [&](int i, int j) { return dwSub(product(i, 0, j, 1), product(j, 0, i, 1)); };
+  DW ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0), ac = minor2(0, 2),
+     bd = minor2(1, 3);
+  auto z = [&](int i, DW m) { return dwTimes(m, q[i][2], qhi[i][2], qlo[i][2]); };
+  DW abc = dwAdd(dwSub(z(0, bc), z(1, ac)), z(2, ab));
+  DW bcd = dwAdd(dwSub(z(1, cd), z(2, bd)), z(3, bc));
+  DW cda = dwAdd(dwAdd(z(2, da), z(3, ac)), z(0, cd));
+  DW dab = dwAdd(dwAdd(z(3, ab), z(0, bd)), z(1, da));
+  DW lift[4];
+  for (int i = 0; i < 4; ++i) {
+    lift[i] = dwAdd(dwAdd(product(i, 0, i, 0), product(i, 1, i, 1)), product(i, 2, i, 2));
+  }
+  DW det = dwAdd(dwSub(dwTimes(lift[3], abc), dwTimes(lift[2], dab)),
+                 dwSub(dwTimes(lift[1], cda), dwTimes(lift[0], bcd)));
+  double bound = 0x1p-100 * permanent;
+  if (det.hi > bound) return 1;
+  if (-det.hi > bound) return -1;
+  return 0;
+}
+
 inline double max3(double a, double b, double c) {
   double m = a > b ? a : b;
   return m > c ? m : c;
@@ -616,6 +745,31 @@ int orient2dProjected(const double* a, const double* b, const double* c, int axi
   return orient2d(pa, pb, pc);
 }
 
+namespace {
+// Stages 2 and 3 of orient3d, out of line (see insphereBeyondStatic).
+__attribute__((noinline)) int orient3dBeyondStatic(const double* a, const double* b,
+                                                   const double* c, const double* d) {
+  PredicateCounters& cnt = tCounters;
+  double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
+  double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
+  double adz = a[2] - d[2], bdz = b[2] - d[2], cdz = c[2] - d[2];
+  double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+  double cdxady = cdx * ady, adxcdy = adx * cdy;
+  double adxbdy = adx * bdy, bdxady = bdx * ady;
+  // Shewchuk's sign: positive when d is below abc, the opposite of ours.
+  double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+  double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * std::fabs(adz) +
+                     (std::fabs(cdxady) + std::fabs(adxcdy)) * std::fabs(bdz) +
+                     (std::fabs(adxbdy) + std::fabs(bdxady)) * std::fabs(cdz);
+  double bound = kO3dBoundA * permanent;
+  if (det > bound) return ++cnt.orientDynamic, -1;
+  if (-det > bound) return ++cnt.orientDynamic, 1;
+  ++cnt.orientExact;
+  Arena& ar = arena();
+  return -signOf(orient3dExactShewchuk(ar, a, b, c, d));
+}
+}  // namespace
+
 int orient3d(const double* a, const double* b, const double* c, const double* d) {
   PredicateCounters& cnt = tCounters;
   ++cnt.orientCalls;
@@ -633,16 +787,67 @@ int orient3d(const double* a, const double* b, const double* c, const double* d)
   double staticBound = kO3dStatic * (mx * my * mz);
   if (det > staticBound) return ++cnt.orientStatic, -1;
   if (-det > staticBound) return ++cnt.orientStatic, 1;
-  double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * std::fabs(adz) +
-                     (std::fabs(cdxady) + std::fabs(adxcdy)) * std::fabs(bdz) +
-                     (std::fabs(adxbdy) + std::fabs(bdxady)) * std::fabs(cdz);
-  double bound = kO3dBoundA * permanent;
-  if (det > bound) return ++cnt.orientDynamic, -1;
-  if (-det > bound) return ++cnt.orientDynamic, 1;
-  ++cnt.orientExact;
-  Arena& ar = arena();
-  return -signOf(orient3dExactShewchuk(ar, a, b, c, d));
+  return orient3dBeyondStatic(a, b, c, d);
 }
+
+// Stages 2 to 4 of insphere, out of line so that the static filter above
+// keeps its values in registers (it decides nearly every call on
+// well-spread points). Recomputes the differences and minors.
+namespace {
+__attribute__((noinline)) int insphereBeyondStatic(const double* a, const double* b,
+                                                   const double* c, const double* d,
+                                                   const double* e) {
+  PredicateCounters& cnt = tCounters;
+  double aex = a[0] - e[0], bex = b[0] - e[0], cex = c[0] - e[0], dex = d[0] - e[0];
+  double aey = a[1] - e[1], bey = b[1] - e[1], cey = c[1] - e[1], dey = d[1] - e[1];
+  double aez = a[2] - e[2], bez = b[2] - e[2], cez = c[2] - e[2], dez = d[2] - e[2];
+  double aexbey = aex * bey, bexaey = bex * aey, ab = aexbey - bexaey;
+  double bexcey = bex * cey, cexbey = cex * bey, bc = bexcey - cexbey;
+  double cexdey = cex * dey, dexcey = dex * cey, cd = cexdey - dexcey;
+  double dexaey = dex * aey, aexdey = aex * dey, da = dexaey - aexdey;
+  double aexcey = aex * cey, cexaey = cex * aey, ac = aexcey - cexaey;
+  double bexdey = bex * dey, dexbey = dex * bey, bd = bexdey - dexbey;
+  double abc = aez * bc - bez * ac + cez * ab;
+  double bcd = bez * cd - cez * bd + dez * bc;
+  double cda = cez * da + dez * ac + aez * cd;
+  double dab = dez * ab + aez * bd + bez * da;
+  double alift = aex * aex + aey * aey + aez * aez;
+  double blift = bex * bex + bey * bey + bez * bez;
+  double clift = cex * cex + cey * cey + cez * cez;
+  double dlift = dex * dex + dey * dey + dez * dez;
+  // Shewchuk's sign: positive when e is inside for his positive orientation,
+  // which is our negative one.
+  double det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+  double aezp = std::fabs(aez), bezp = std::fabs(bez), cezp = std::fabs(cez), dezp = std::fabs(dez);
+  double aexbeyp = std::fabs(aexbey), bexaeyp = std::fabs(bexaey);
+  double bexceyp = std::fabs(bexcey), cexbeyp = std::fabs(cexbey);
+  double cexdeyp = std::fabs(cexdey), dexceyp = std::fabs(dexcey);
+  double dexaeyp = std::fabs(dexaey), aexdeyp = std::fabs(aexdey);
+  double aexceyp = std::fabs(aexcey), cexaeyp = std::fabs(cexaey);
+  double bexdeyp = std::fabs(bexdey), dexbeyp = std::fabs(dexbey);
+  double permanent =
+      ((cexdeyp + dexceyp) * bezp + (dexbeyp + bexdeyp) * cezp + (bexceyp + cexbeyp) * dezp) *
+          alift +
+      ((dexaeyp + aexdeyp) * cezp + (aexceyp + cexaeyp) * dezp + (cexdeyp + dexceyp) * aezp) *
+          blift +
+      ((aexbeyp + bexaeyp) * dezp + (bexdeyp + dexbeyp) * aezp + (dexaeyp + aexdeyp) * bezp) *
+          clift +
+      ((bexceyp + cexbeyp) * aezp + (cexaeyp + aexceyp) * bezp + (aexbeyp + bexaeyp) * cezp) *
+          dlift;
+  double bound = kIspBoundA * permanent;
+  if (det > bound) return ++cnt.insphereDynamic, -1;
+  if (-det > bound) return ++cnt.insphereDynamic, 1;
+  const double* p[4] = {a, b, c, d};
+  int dwSign = insphereDoubleWord(p, e, permanent);
+  if (dwSign != 0) return ++cnt.insphereDoubleWord, -dwSign;
+  ++cnt.insphereExact;
+  int integerSign;
+  if (insphereExactInteger(a, b, c, d, e, integerSign)) return -integerSign;
+  if (insphereExactBig(a, b, c, d, e, integerSign)) return -integerSign;
+  Arena& ar = arena();
+  return -signOf(insphereExactShewchuk(ar, a, b, c, d, e));
+}
+}  // namespace
 
 int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
   PredicateCounters& cnt = tCounters;
@@ -674,37 +879,13 @@ int insphere(const double* a, const double* b, const double* c, const double* d,
   double staticBound = kIspStatic * (mx * my * mz * maxLift);
   if (det > staticBound) return ++cnt.insphereStatic, -1;
   if (-det > staticBound) return ++cnt.insphereStatic, 1;
-  double aezp = std::fabs(aez), bezp = std::fabs(bez), cezp = std::fabs(cez), dezp = std::fabs(dez);
-  double aexbeyp = std::fabs(aexbey), bexaeyp = std::fabs(bexaey);
-  double bexceyp = std::fabs(bexcey), cexbeyp = std::fabs(cexbey);
-  double cexdeyp = std::fabs(cexdey), dexceyp = std::fabs(dexcey);
-  double dexaeyp = std::fabs(dexaey), aexdeyp = std::fabs(aexdey);
-  double aexceyp = std::fabs(aexcey), cexaeyp = std::fabs(cexaey);
-  double bexdeyp = std::fabs(bexdey), dexbeyp = std::fabs(dexbey);
-  double permanent =
-      ((cexdeyp + dexceyp) * bezp + (dexbeyp + bexdeyp) * cezp + (bexceyp + cexbeyp) * dezp) *
-          alift +
-      ((dexaeyp + aexdeyp) * cezp + (aexceyp + cexaeyp) * dezp + (cexdeyp + dexceyp) * aezp) *
-          blift +
-      ((aexbeyp + bexaeyp) * dezp + (bexdeyp + dexbeyp) * aezp + (dexaeyp + aexdeyp) * bezp) *
-          clift +
-      ((bexceyp + cexbeyp) * aezp + (cexaeyp + aexceyp) * bezp + (aexbeyp + bexaeyp) * cezp) *
-          dlift;
-  double bound = kIspBoundA * permanent;
-  if (det > bound) return ++cnt.insphereDynamic, -1;
-  if (-det > bound) return ++cnt.insphereDynamic, 1;
-  ++cnt.insphereExact;
-  int integerSign;
-  if (insphereExactInteger(a, b, c, d, e, integerSign)) return -integerSign;
-  if (insphereExactBig(a, b, c, d, e, integerSign)) return -integerSign;
-  Arena& ar = arena();
-  return -signOf(insphereExactShewchuk(ar, a, b, c, d, e));
+  return insphereBeyondStatic(a, b, c, d, e);
 }
 
-int insphereSoS(const double* a, const double* b, const double* c, const double* d,
-                const double* e) {
-  int s = insphere(a, b, c, d, e);
-  if (s != 0) return s;
+// The symbolic perturbation for an exact tie (see the rule at the top).
+namespace {
+__attribute__((noinline)) int insphereTie(const double* a, const double* b, const double* c,
+                                          const double* d, const double* e) {
   ++tCounters.insphereSymbolic;
   const double* p[5] = {a, b, c, d, e};
   int order[5] = {0, 1, 2, 3, 4};
@@ -729,6 +910,14 @@ int insphereSoS(const double* a, const double* b, const double* c, const double*
     if (o != 0) return (r % 2 == 1) ? o : -o;  // (-1)^(r+1)
   }
   return 0;
+}
+}  // namespace
+
+int insphereSoS(const double* a, const double* b, const double* c, const double* d,
+                const double* e) {
+  int s = insphere(a, b, c, d, e);
+  if (s != 0) return s;
+  return insphereTie(a, b, c, d, e);
 }
 
 double orient3dFast(const double* a, const double* b, const double* c, const double* d) {
