@@ -334,6 +334,43 @@ TEST(Predicates, DoubleWordStageLeavesTiesAndTinyDeterminantsToTheExactStage) {
   }
 }
 
+// Coplanar faces of CAD models make orient3d exactly zero, where only the
+// exact stage can answer; the integer evaluation must take them (and give
+// the same signs as the expansion arithmetic next to them).
+TEST(Predicates, Orient3dIntegerPathDecidesCoplanarAndNearCoplanarPoints) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  int integerUsed = 0;
+  for (int iter = 0; iter < 4000; ++iter) {
+    // Four points of the plane z = 0.5 x + 0.25 y + 0.125 (exact in binary
+    // for coordinates that are multiples of 2^-20).
+    double p[4][3];
+    for (auto& q : p) {
+      q[0] = std::ldexp(std::round(std::ldexp(uni(rng), 20)), -20);
+      q[1] = std::ldexp(std::round(std::ldexp(uni(rng), 20)), -20);
+      q[2] = 0.5 * q[0] + 0.25 * q[1] + 0.125;
+    }
+    ASSERT_EQ(orient3d(p[0], p[1], p[2], p[3]), 0);
+    ASSERT_EQ(orient3dExactExpansion(p[0], p[1], p[2], p[3]), 0);
+    int viaInteger = orient3dExactInteger(p[0], p[1], p[2], p[3]);
+    if (viaInteger != 2) {
+      ++integerUsed;
+      ASSERT_EQ(viaInteger, 0);
+    }
+    // One unit in the last place off the plane: a sign both exact stages
+    // agree on.
+    p[3][2] = std::nextafter(p[3][2], iter % 2 ? 2.0 : -2.0);
+    int o = orient3dExactExpansion(p[0], p[1], p[2], p[3]);
+    ASSERT_NE(o, 0);
+    ASSERT_EQ(orient3d(p[0], p[1], p[2], p[3]), o);
+    int i2 = orient3dExactInteger(p[0], p[1], p[2], p[3]);
+    if (i2 != 2) ASSERT_EQ(i2, o);
+    // The same points swapped: the sign flips.
+    ASSERT_EQ(orient3d(p[1], p[0], p[2], p[3]), -o);
+  }
+  EXPECT_GT(integerUsed, 3900);
+}
+
 TEST(Predicates, SwapsFlipTheSign) {
   std::mt19937_64 rng(5);
   std::uniform_int_distribution<int> coord(-3, 3);  // many exact ties

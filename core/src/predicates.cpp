@@ -34,7 +34,9 @@
 //      the determinant in 384-bit (coordinates below 2^62) or 768-bit
 //      (below 2^124) two's complement limbs; this answers nearly every exact
 //      call on surface samples and lattices in a few hundred nanoseconds.
-//      Otherwise (and always for orient2d/orient3d): the determinant of the
+//      orient3d likewise in 256-bit limbs (coplanar faces of CAD models,
+//      where the determinant is exactly zero).
+//      Otherwise (and always for orient2d): the determinant of the
 //      exact differences (each a two-component expansion) as a
 //      zero-eliminated expansion, whose sign is that of its largest
 //      component.
@@ -512,12 +514,13 @@ inline int bitLength(int64_t m) {
 // set bit; the differences then subtract
 // exactly in 64 bits): big tetrahedra whose vertices straddle the origin give
 // inexact differences but coordinates of similar binades.
-bool integerDifferences(const double* const p[4], const double* e, I128 q[4][3]) {
-  int64_t mant[5][3];
-  int exps[5][3];
+template <int N>
+bool integerDifferences(const double* const p[N], const double* e, I128 q[N][3]) {
+  int64_t mant[N + 1][3];
+  int exps[N + 1][3];
   int minExp = 1 << 20;
   bool exactDiffs = true;
-  for (int i = 0; i < 4 && exactDiffs; ++i) {
+  for (int i = 0; i < N && exactDiffs; ++i) {
     for (int k = 0; k < 3; ++k) {
       double x, y;
       twoDiff(p[i][k], e[k], x, y);
@@ -531,7 +534,7 @@ bool integerDifferences(const double* const p[4], const double* e, I128 q[4][3])
   }
   if (exactDiffs) {
     bool fits = true;
-    for (int i = 0; i < 4 && fits; ++i) {
+    for (int i = 0; i < N && fits; ++i) {
       for (int k = 0; k < 3; ++k) {
         int64_t m = mant[i][k];
         int shift = exps[i][k] - minExp;
@@ -548,15 +551,15 @@ bool integerDifferences(const double* const p[4], const double* e, I128 q[4][3])
     if (fits) return true;
   }
   minExp = 1 << 20;
-  for (int i = 0; i < 5; ++i) {
-    const double* pi = i < 4 ? p[i] : e;
+  for (int i = 0; i <= N; ++i) {
+    const double* pi = i < N ? p[i] : e;
     for (int k = 0; k < 3; ++k) {
       oddMantissa(pi[k], mant[i][k], exps[i][k]);
       if (mant[i][k] != 0 && exps[i][k] < minExp) minExp = exps[i][k];
     }
   }
-  int64_t coord[5][3];
-  for (int i = 0; i < 5; ++i) {
+  int64_t coord[N + 1][3];
+  for (int i = 0; i <= N; ++i) {
     for (int k = 0; k < 3; ++k) {
       int64_t m = mant[i][k];
       int shift = exps[i][k] - minExp;
@@ -564,9 +567,27 @@ bool integerDifferences(const double* const p[4], const double* e, I128 q[4][3])
       coord[i][k] = m == 0 ? 0 : m * (int64_t(1) << shift);
     }
   }
-  for (int i = 0; i < 4; ++i) {
-    for (int k = 0; k < 3; ++k) q[i][k] = I128(coord[i][k] - coord[4][k]);
+  for (int i = 0; i < N; ++i) {
+    for (int k = 0; k < 3; ++k) q[i][k] = I128(coord[i][k] - coord[N][k]);
   }
+  return true;
+}
+
+// Sign of Shewchuk's orient3d determinant in integer arithmetic, or false
+// when the inputs do not fit (the same conditions as the insphere path):
+// differences below 2^62, 2x2 minors below 2^125, the determinant below
+// 2^189 in 256-bit limbs. Coplanar faces of CAD models and lattices end
+// here, where the determinant is exactly zero and the filters cannot help.
+bool orient3dExactInteger(const double* a, const double* b, const double* c, const double* d,
+                          int& sign) {
+  const double* p[3] = {a, b, c};
+  I128 q[3][3];
+  if (!integerDifferences<3>(p, d, q)) return false;
+  auto minor2 = [&](int i, int j) { return q[i][0] * q[j][1] - q[j][0] * q[i][1]; };
+  Wide4 det = intAdd(
+      intAdd(mulSmall(int64_t(q[0][2]), minor2(1, 2)), mulSmall(int64_t(q[1][2]), minor2(2, 0))),
+      mulSmall(int64_t(q[2][2]), minor2(0, 1)));
+  sign = intSign(det);
   return true;
 }
 
@@ -578,7 +599,7 @@ bool insphereExactInteger(const double* a, const double* b, const double* c, con
   // |q| < 2^62: lifts are below 2^126, 2x2 minors below 2^125, 3x3 minors
   // below 2^189 and the determinant below 2^317, within the 384 bits of Wide.
   I128 q[4][3];
-  if (!integerDifferences(p, e, q)) return false;
+  if (!integerDifferences<4>(p, e, q)) return false;
   I128 lift[4];
   for (int i = 0; i < 4; ++i) {
     lift[i] = q[i][0] * q[i][0] + q[i][1] * q[i][1] + q[i][2] * q[i][2];
@@ -765,6 +786,8 @@ __attribute__((noinline)) int orient3dBeyondStatic(const double* a, const double
   if (det > bound) return ++cnt.orientDynamic, -1;
   if (-det > bound) return ++cnt.orientDynamic, 1;
   ++cnt.orientExact;
+  int integerSign;
+  if (orient3dExactInteger(a, b, c, d, integerSign)) return -integerSign;
   Arena& ar = arena();
   return -signOf(orient3dExactShewchuk(ar, a, b, c, d));
 }
@@ -932,6 +955,17 @@ int insphereExactExpansion(const double* a, const double* b, const double* c, co
                            const double* e) {
   Arena& ar = arena();
   return -signOf(insphereExactShewchuk(ar, a, b, c, d, e));
+}
+
+int orient3dExactExpansion(const double* a, const double* b, const double* c, const double* d) {
+  Arena& ar = arena();
+  return -signOf(orient3dExactShewchuk(ar, a, b, c, d));
+}
+
+int orient3dExactInteger(const double* a, const double* b, const double* c, const double* d) {
+  int sign;
+  if (!orient3dExactInteger(a, b, c, d, sign)) return 2;
+  return -sign;
 }
 
 int insphereExactInteger(const double* a, const double* b, const double* c, const double* d,

@@ -55,6 +55,12 @@ double orient3dFast(const double* a, const double* b, const double* c, const dou
 // For circumcentres: a value, not a sign decision for topology.
 double orient3dAccurate(const double* a, const double* b, const double* c, const double* d);
 
+// orient3d's exact evaluations, for tests: the expansion arithmetic, and the
+// integer one (differences to d as 62-bit integers; returns 2 when the
+// inputs do not fit).
+int orient3dExactExpansion(const double* a, const double* b, const double* c, const double* d);
+int orient3dExactInteger(const double* a, const double* b, const double* c, const double* d);
+
 // The exact evaluations behind insphere, for tests: the expansion arithmetic
 // (always applicable), the 384-bit integer one (returns 2 when neither the
 // differences to e nor the coordinates fit 62-bit integers) and the
