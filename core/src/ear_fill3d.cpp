@@ -68,6 +68,9 @@ class EarCutter {
     version_.assign(n, 0);
     alive_.assign(n, 1);
     count_ = n;
+    acrossN_.resize(3 * n);
+    for (size_t i = 0; i < n; ++i) m_.faceNormal(across_[i], &acrossN_[3 * i]);
+    cosLimit_ = std::cos(params_.angleLimit);
   }
 
   bool run() {
@@ -114,11 +117,10 @@ class EarCutter {
         ear.key[0] = length, ear.key[1] = angle, ear.key[2] = 0;
         break;
       case EarRule::Neighbours: {
-        double n[3], n1[3], n2[3];
+        double n[3];
         m_.triangleNormal(vert_[q], vert_[k], vert_[p], n);
-        m_.faceNormal(across_[k], n1);  // face on edge v(i) v(i+1)
-        m_.faceNormal(across_[p], n2);  // face on edge v(i-1) v(i)
-        const double a1 = angleBetween(n, n1), a2 = angleBetween(n, n2);
+        const double a1 = angleBetween(n, &acrossN_[3 * k]);  // face on edge v(i) v(i+1)
+        const double a2 = angleBetween(n, &acrossN_[3 * p]);  // face on edge v(i-1) v(i)
         // The paper's product; its sum and the length break the ties of
         // flat holes, where every product is 0.
         ear.key[0] = a1 * a2, ear.key[1] = a1 + a2, ear.key[2] = length;
@@ -128,11 +130,12 @@ class EarCutter {
     heap_.push(ear);
   }
 
-  bool normalWithinLimit(const double* n, uint32_t face) const {
-    double nf[3];
-    m_.faceNormal(face, nf);
+  // The angle between unit normals is at most the limit iff their dot
+  // product is at least its cosine (no atan2 in the inner loop).
+  bool normalWithinLimit(const double* n, uint32_t k) const {
+    const double* nf = &acrossN_[3 * k];
     if (nf[0] == 0 && nf[1] == 0 && nf[2] == 0) return true;  // degenerate: no normal
-    return angleBetween(n, nf) <= params_.angleLimit;
+    return n[0] * nf[0] + n[1] * nf[1] + n[2] * nf[2] >= cosLimit_;
   }
 
   bool correct(uint32_t k) const {
@@ -142,8 +145,8 @@ class EarCutter {
     if (isCollinear(m_.point(a), m_.point(b), m_.point(c))) return false;
     double n[3];
     m_.triangleNormal(a, b, c, n);
-    if (!normalWithinLimit(n, across_[k]) || !normalWithinLimit(n, across_[p])) return false;
-    if (count_ == 3 && !normalWithinLimit(n, across_[q])) return false;
+    if (!normalWithinLimit(n, k) || !normalWithinLimit(n, p)) return false;
+    if (count_ == 3 && !normalWithinLimit(n, q)) return false;
     if (params_.notchLimit < kPi &&
         angleAt(m_.point(c), m_.point(b), m_.point(a)) > params_.notchLimit)
       return false;
@@ -155,9 +158,11 @@ class EarCutter {
     const uint32_t p = prev_[k], q = next_[k];
     const uint32_t id = m_.addFace(vert_[q], vert_[k], vert_[p]);
     savedAcross_ = across_[p];
+    for (int i = 0; i < 3; ++i) savedN_[i] = acrossN_[3 * p + i];
     next_[p] = q;
     prev_[q] = p;
     across_[p] = id;
+    m_.faceNormal(id, &acrossN_[3 * p]);
     alive_[k] = 0;
     --count_;
   }
@@ -168,6 +173,7 @@ class EarCutter {
     next_[p] = k;
     prev_[q] = k;
     across_[p] = savedAcross_;
+    for (int i = 0; i < 3; ++i) acrossN_[3 * p + i] = savedN_[i];
     alive_[k] = 1;
     ++count_;
   }
@@ -176,8 +182,11 @@ class EarCutter {
   const EarCutParams& params_;
   std::vector<uint32_t> vert_, across_, next_, prev_, version_;
   std::vector<uint8_t> alive_;
+  std::vector<double> acrossN_;  // #n*3: unit normal of across_[i]
+  double cosLimit_ = -0.5;
   size_t count_ = 0;
   uint32_t savedAcross_ = 0;
+  double savedN_[3] = {0, 0, 0};
   std::priority_queue<Ear, std::vector<Ear>, WorseEar> heap_;
 };
 

@@ -185,6 +185,9 @@ Result fillHoles(const double* xyz, size_t numVertices, const uint32_t* tri, siz
     for (uint32_t e : loop.halfedges) polygon.across.push_back(prep.outputFace(faceOf(e)));
     const bool isHole = rep.edges <= options.maxHoleEdges;
     const size_t firstFace = mesh.numFaces();
+    const bool works = options.strategy != FillStrategy::None && loop.closed &&
+                       (isHole || options.improveBoundaries);
+    if (works) mesh.beginHole(loop.verts);
 
     if (!isHole) {
       rep.outcome = HoleOutcome::Boundary;

@@ -13,7 +13,8 @@ void buildHalfedges(const uint32_t* tri, size_t numFaces, size_t numVertices, Ha
   const size_t numHalfedges = numFaces * 3;
   out.twin.assign(numHalfedges, kBorderHalfedge);
 
-  // Outgoing halfedges per vertex (counting sort, CSR).
+  // Outgoing halfedges per vertex (counting sort, CSR), with their targets
+  // alongside so the twin search below reads one short contiguous list.
   out.outOffset.assign(numVertices + 1, 0);
   for (size_t e = 0; e < numHalfedges; ++e) {
     CRUSTFILL_DEBUG_ASSERT(tri[e] < numVertices);
@@ -21,51 +22,39 @@ void buildHalfedges(const uint32_t* tri, size_t numFaces, size_t numVertices, Ha
   }
   for (size_t v = 0; v < numVertices; ++v) out.outOffset[v + 1] += out.outOffset[v];
   out.outgoing.resize(numHalfedges);
+  std::vector<uint32_t> target(numHalfedges);
   {
     std::vector<uint32_t> fill(out.outOffset.begin(), out.outOffset.end() - 1);
-    for (size_t e = 0; e < numHalfedges; ++e) out.outgoing[fill[tri[e]]++] = uint32_t(e);
+    for (size_t f = 0; f < numFaces; ++f)
+      for (uint32_t i = 0; i < 3; ++i) {
+        const uint32_t e = uint32_t(3 * f + i);
+        const uint32_t slot = fill[tri[e]]++;
+        out.outgoing[slot] = e;
+        target[slot] = tri[3 * f + (i == 2 ? 0 : i + 1)];
+      }
   }
 
-  // Group halfedges by undirected edge: bucket them by their smaller endpoint
-  // (counting sort, O(F)), then order each small bucket by the larger
-  // endpoint. Buckets hold about 3 halfedges on a mesh, so insertion sort wins.
-  std::vector<uint32_t> lowOffset(numVertices + 1, 0);
-  for (size_t e = 0; e < numHalfedges; ++e) {
-    uint32_t a = tri[e], b = tri[nextHalfedge(uint32_t(e))];
-    ++lowOffset[std::min(a, b) + 1];
-  }
-  for (size_t v = 0; v < numVertices; ++v) lowOffset[v + 1] += lowOffset[v];
-  std::vector<uint32_t> byLow(numHalfedges);
-  {
-    std::vector<uint32_t> fill(lowOffset.begin(), lowOffset.end() - 1);
-    for (size_t e = 0; e < numHalfedges; ++e) {
-      uint32_t a = tri[e], b = tri[nextHalfedge(uint32_t(e))];
-      byLow[fill[std::min(a, b)]++] = uint32_t(e);
-    }
-  }
-  auto high = [&](uint32_t e) { return std::max(tri[e], tri[nextHalfedge(e)]); };
-  for (size_t v = 0; v < numVertices; ++v) {
-    uint32_t* first = byLow.data() + lowOffset[v];
-    uint32_t* last = byLow.data() + lowOffset[v + 1];
-    for (uint32_t* i = first + 1; i < last; ++i) {  // insertion sort by (high, e)
-      uint32_t e = *i, h = high(e);
-      uint32_t* j = i;
-      while (j > first && (high(j[-1]) > h || (high(j[-1]) == h && j[-1] > e))) {
-        *j = j[-1];
-        --j;
-      }
-      *j = e;
-    }
-    for (uint32_t* i = first; i < last;) {
-      uint32_t* j = i + 1;
-      while (j < last && high(*j) == high(*i)) ++j;
-      if (j - i == 2) {
-        out.twin[i[0]] = int32_t(i[1]);
-        out.twin[i[1]] = int32_t(i[0]);
-      } else if (j - i > 2) {
-        for (uint32_t* k = i; k < j; ++k) out.twin[*k] = kNonManifoldHalfedge;
-      }
-      i = j;
+  // Twins: the halfedges of edge ab are the a -> b in a's list and the
+  // b -> a in b's list. O(F * valence), each list a few entries long; the
+  // first halfedge of an edge decides for all of them.
+  for (uint32_t e = 0; e < numHalfedges; ++e) {
+    if (out.twin[e] != kBorderHalfedge) continue;
+    const uint32_t a = tri[e], b = tri[nextHalfedge(e)];
+    uint32_t other = 0, count = 1;
+    for (uint32_t i = out.outOffset[b]; i < out.outOffset[b + 1]; ++i)
+      if (target[i] == a && out.outgoing[i] != e) other = out.outgoing[i], ++count;
+    if (a != b)
+      for (uint32_t i = out.outOffset[a]; i < out.outOffset[a + 1]; ++i)
+        if (target[i] == b && out.outgoing[i] != e) other = out.outgoing[i], ++count;
+    if (count == 2) {
+      out.twin[e] = int32_t(other);
+      out.twin[other] = int32_t(e);
+    } else if (count > 2) {
+      out.twin[e] = kNonManifoldHalfedge;
+      for (uint32_t i = out.outOffset[b]; i < out.outOffset[b + 1]; ++i)
+        if (target[i] == a) out.twin[out.outgoing[i]] = kNonManifoldHalfedge;
+      for (uint32_t i = out.outOffset[a]; i < out.outOffset[a + 1]; ++i)
+        if (target[i] == b) out.twin[out.outgoing[i]] = kNonManifoldHalfedge;
     }
   }
 }

@@ -42,7 +42,7 @@ struct Halfedges {
   bool isBorder(uint32_t e) const { return twin[e] == kBorderHalfedge; }
 };
 
-// O(F log F). Precondition: every index in tri is < numVertices.
+// O(F * max valence), linear on meshes. Precondition: every index in tri is < numVertices.
 void buildHalfedges(const uint32_t* tri, size_t numFaces, size_t numVertices, Halfedges& out);
 
 }  // namespace crustfill

@@ -10,7 +10,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "crustfill/crustfill.h"
@@ -33,11 +32,30 @@ struct TracedLoop {
 // kBorderHalfedge, origin != target) is in exactly one loop.
 void traceBoundaryLoops(const double* xyz, const Halfedges& he, std::vector<TracedLoop>& loops);
 
+// Counts per undirected edge (open addressing, linear probing, deletion by
+// backward shift): the edges the patches added.
+class EdgeCounter {
+ public:
+  void reserve(size_t numEdges);
+  uint32_t count(uint32_t a, uint32_t b) const;
+  void add(uint32_t a, uint32_t b);
+  void remove(uint32_t a, uint32_t b);  // the edge must be counted
+
+ private:
+  static constexpr uint64_t kEmpty = ~uint64_t(0);
+  size_t slotOf(uint64_t key) const;
+  std::vector<uint64_t> keys_;
+  std::vector<uint32_t> counts_;
+  size_t size_ = 0;
+  int shift_ = 58;
+};
+
 class PatchMesh {
  public:
   // `inputHe` is built on the faces of `tri` without repeated indices;
   // faceId maps its faces to faces of `tri` (empty: the identity). xyz and tri are the output
-  // mesh, initially the input, and grow with the patches.
+  // mesh, initially the input, and grow with the patches. O(F): the faces in a grid by their
+  // first corner, the few much larger than the rest apart.
   PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const Halfedges& inputHe,
             const std::vector<uint32_t>& faceId);
 
@@ -50,40 +68,63 @@ class PatchMesh {
     return faceId_.empty() ? inputFace : faceId_[inputFace];
   }
 
+  // Starts the patch of one loop: the faces near the loop's box are gathered
+  // once, so the checks of its candidate faces test only them. Faces of
+  // earlier holes can no longer be removed.
+  void beginHole(const std::vector<uint32_t>& loopVerts);
+
   // The undirected edge ab is used by an input face or by a patch face.
   bool edgeExists(uint32_t a, uint32_t b) const;
   // How many patch faces use the undirected edge ab.
-  uint32_t patchEdgeCount(uint32_t a, uint32_t b) const;
+  uint32_t patchEdgeCount(uint32_t a, uint32_t b) const { return patchEdges_.count(a, b); }
   // The face (a, b, c) would intersect no face of the mesh (facesIntersect).
-  // `ignoreFrom`: faces with id >= ignoreFrom are not tested.
-  bool faceIsFree(uint32_t a, uint32_t b, uint32_t c, size_t ignoreFrom = SIZE_MAX);
+  bool faceIsFree(uint32_t a, uint32_t b, uint32_t c);
   // Unit normal of face f (zero for a degenerate face).
   void faceNormal(size_t f, double* n) const;
   void triangleNormal(uint32_t a, uint32_t b, uint32_t c, double* n) const;
 
   // Expect about this many patch faces in total (sizes the edge table).
-  void reserveFaces(size_t numPatchFaces) { patchEdges_.reserve(3 * numPatchFaces); }
+  void reserveFaces(size_t numPatchFaces);
   uint32_t addFace(uint32_t a, uint32_t b, uint32_t c);
   uint32_t addVertex(const double* p);
   void setVertex(uint32_t v, const double* p);
-  // Undo: remove faces (and then vertices) down to the given counts. Faces
-  // must be removed before the vertices they use move.
+  // Undo: remove faces (and then vertices) down to the given counts, not
+  // below the current hole's first face. Faces must be removed before the
+  // vertices they use move.
   void truncate(size_t numFaces, size_t numVertices);
 
  private:
+  // Appends to localTri_ the faces whose boxes may overlap `box`: input faces
+  // (via the corner grid and the big-face grid) and patch faces below `patchEnd`.
+  void collect(const Box3& box, size_t patchEnd);
+  void gather(const Box3& region);
+  bool freeAmongLocal(const uint32_t* f, const Box3& box);
+
   std::vector<double>& xyz_;
   std::vector<uint32_t>& tri_;
   const Halfedges& he_;
   const std::vector<uint32_t>& faceId_;
-  std::unordered_map<uint64_t, uint32_t> patchEdges_;
-  // Two grid levels: a query box spanning many fine cells (a large ear among
-  // small faces) would probe them all, so it goes to the coarse level.
-  static constexpr size_t kMaxFineCells = 256;
-  static constexpr double kCoarseFactor = 8;
-  // The coarse level is built on first use only.
-  FaceGrid grid_, coarse_;
-  bool coarseBuilt_ = false;
+  EdgeCounter patchEdges_;
   size_t numInputFaces_ = 0;
+  // Input faces: those with a box extent above reach_ in bigGrid_, the others
+  // in corners_ by their first corner, which lies within reach_ of any box the
+  // face's box overlaps.
+  double reach_ = 0;
+  CornerGrid corners_;
+  FaceGrid bigGrid_;
+  std::vector<uint32_t> bigTri_;  // the faces of bigGrid_, 3 indices each
+  // Patch faces (id - numInputFaces_), for the holes that come later.
+  FaceGrid patchGrid_;
+  // The current hole: every face whose box may overlap region_ is in
+  // localTri_ (3 indices each; the hole's own faces, from holeFirstFace_ on,
+  // at the end); a grid over them when there are many.
+  Box3 region_{{0, 0, 0}, {-1, -1, -1}};
+  bool direct_ = false;  // too many faces near the loop: collect per query
+  size_t holeFirstFace_ = 0;
+  std::vector<uint32_t> localTri_;
+  std::vector<Box3> localBox_;
+  bool localGridOn_ = false;
+  FaceGrid localGrid_;
 };
 
 // Vector measures of the hole stages (values for scores and limits, never

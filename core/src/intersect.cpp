@@ -15,6 +15,7 @@
 #include "intersect.h"
 
 #include <cmath>
+#include <utility>
 
 #include "crustfill/crustfill.h"
 #include "debug_assert.h"
@@ -132,6 +133,25 @@ bool facesIntersect(const double* xyz, const uint32_t* s, const uint32_t* t) {
   auto P = [&](uint32_t v) { return xyz + 3 * size_t(v); };
   if (shared == 0) return trianglesIntersect(P(s[0]), P(s[1]), P(s[2]), P(t[0]), P(t[1]), P(t[2]));
   if (shared == 3) return true;
+  // Fast exits with the answer of the full tests below: the other face's
+  // free vertices strictly on one side of a face's plane leave only what
+  // the two share (and are never all nonzero for a collinear face).
+  {
+    const uint32_t* free = t;
+    const uint32_t* plane = s;
+    for (int side = 0; side < 2; ++side, std::swap(free, plane)) {
+      int sign = 0;
+      bool oneSide = true;
+      for (int i = 0; i < 3 && oneSide; ++i) {
+        const uint32_t v = free[i];
+        if (v == plane[0] || v == plane[1] || v == plane[2]) continue;
+        const int o = orient3d(P(plane[0]), P(plane[1]), P(plane[2]), P(v));
+        oneSide = o != 0 && (sign == 0 || o == sign);
+        sign = o;
+      }
+      if (oneSide) return false;
+    }
+  }
   if (isCollinear(P(s[0]), P(s[1]), P(s[2])) || isCollinear(P(t[0]), P(t[1]), P(t[2])))
     return false;
   if (shared == 2) {
@@ -201,7 +221,8 @@ bool FaceGrid::markVisited(uint32_t id) {
   return true;
 }
 
-void FaceGrid::build(const double* xyz, const uint32_t* tri, size_t numFaces, double cellSize) {
+void FaceGrid::build(const double* xyz, const uint32_t* tri, size_t numFaces, double cellSize,
+                     size_t minBuckets) {
   // Boxes are recomputed in each pass rather than stored: for large meshes
   // the memory traffic costs more than the arithmetic.
   auto usable = [&](size_t f) {
@@ -224,7 +245,7 @@ void FaceGrid::build(const double* xyz, const uint32_t* tri, size_t numFaces, do
   cell_ = cellSize > 0 ? cellSize : (numUsable ? 2.0 * extent / double(numUsable) : 1.0);
   if (!(cell_ > 0) || !std::isfinite(cell_)) cell_ = 1.0;
   size_t buckets = 1024;
-  while (buckets < numUsable && buckets < (size_t(1) << 31)) buckets *= 2;
+  while (buckets < std::max(numUsable, minBuckets) && buckets < (size_t(1) << 31)) buckets *= 2;
   mask_ = uint32_t(buckets - 1);
   offset_.assign(buckets + 1, 0);
   overflowHead_.clear();
@@ -285,6 +306,39 @@ void FaceGrid::removeLast(const double* xyz, const uint32_t* tri, uint32_t id) {
         overflowHead_[bkt] = overflowNodes_.back().next;
         overflowNodes_.pop_back();
       }
+}
+
+// --- CornerGrid -------------------------------------------------------------
+
+int64_t CornerGrid::cellOf(double x, int k) const {
+  constexpr double kLimit = 1099511627776.0;  // 2^40 cells each way
+  return int64_t(std::max(-kLimit, std::min(kLimit, std::floor((x - origin_[k]) / cell_))));
+}
+
+uint32_t CornerGrid::bucketOfCell(int64_t x, int64_t y, int64_t z) const {
+  const uint64_t h =
+      uint64_t(x) * 73856093ull ^ uint64_t(y) * 19349663ull ^ uint64_t(z) * 83492791ull;
+  return uint32_t((h ^ (h >> 29)) & mask_);
+}
+
+void CornerGrid::build(const double* xyz, const uint32_t* tri, const uint32_t* faces,
+                       size_t numFaces, double cellSize) {
+  cell_ = cellSize > 0 && std::isfinite(cellSize) ? cellSize : 1.0;
+  for (int k = 0; k < 3; ++k) origin_[k] = numFaces ? xyz[3 * size_t(tri[3 * size_t(faces[0])]) + k] : 0;
+  size_t buckets = 1024;
+  while (2 * buckets < numFaces && buckets < (size_t(1) << 31)) buckets *= 2;
+  mask_ = uint32_t(buckets - 1);
+  offset_.assign(buckets + 1, 0);
+  std::vector<uint32_t> bucket(numFaces);
+  for (size_t i = 0; i < numFaces; ++i) {
+    const double* p = xyz + 3 * size_t(tri[3 * size_t(faces[i])]);
+    bucket[i] = bucketOfCell(cellOf(p[0], 0), cellOf(p[1], 1), cellOf(p[2], 2));
+    ++offset_[bucket[i] + 1];
+  }
+  for (size_t b = 0; b < buckets; ++b) offset_[b + 1] += offset_[b];
+  items_.resize(numFaces);
+  std::vector<uint32_t> fill(offset_.begin(), offset_.end() - 1);
+  for (size_t i = 0; i < numFaces; ++i) items_[fill[bucket[i]]++] = faces[i];
 }
 
 // --- public -------------------------------------------------------------------

@@ -57,8 +57,10 @@ class FaceGrid {
  public:
   static constexpr size_t kMaxCellsPerFace = 64;
 
-  // `cellSize` <= 0 picks 1.5x the mean largest box extent of the faces.
-  void build(const double* xyz, const uint32_t* tri, size_t numFaces, double cellSize = 0);
+  // `cellSize` <= 0 picks 2x the mean largest box extent of the faces.
+  // `minBuckets`: size the table for faces inserted later.
+  void build(const double* xyz, const uint32_t* tri, size_t numFaces, double cellSize = 0,
+             size_t minBuckets = 0);
   // Adds face id (its box from xyz/tri); ids must grow monotonically.
   void insert(const double* xyz, const uint32_t* tri, uint32_t id);
   // Removes the most recently inserted face, which must be `id`.
@@ -133,6 +135,51 @@ void FaceGrid::visitOverflow(uint32_t bkt, Visit& visit) {
   if (overflowHead_.empty()) return;
   for (uint32_t n = overflowHead_[bkt]; n != kEnd; n = overflowNodes_[n].next)
     if (markVisited(overflowNodes_[n].id)) visit(overflowNodes_[n].id);
+}
+
+// Spatial hash of faces by the cell of their first corner (CSR, one cell per
+// face), for finding the faces near a box: a face whose box overlaps B and
+// whose extent is at most r has its first corner in B grown by r. query
+// visits every face whose first corner's cell meets the box, possibly more
+// (hash collisions), possibly twice.
+class CornerGrid {
+ public:
+  // Indexes faces[0 .. numFaces) (ids into tri).
+  void build(const double* xyz, const uint32_t* tri, const uint32_t* faces, size_t numFaces,
+             double cellSize);
+  template <class Visit>
+  void query(const Box3& box, Visit&& visit) const;
+
+ private:
+  uint32_t bucketOfCell(int64_t x, int64_t y, int64_t z) const;
+  int64_t cellOf(double x, int k) const;
+  double origin_[3] = {0, 0, 0};
+  double cell_ = 1;
+  uint32_t mask_ = 0;
+  std::vector<uint32_t> offset_;  // #buckets+1
+  std::vector<uint32_t> items_;   // face ids
+};
+
+template <class Visit>
+void CornerGrid::query(const Box3& box, Visit&& visit) const {
+  if (offset_.empty()) return;
+  int64_t lo[3], hi[3];
+  double cells = 1;
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = cellOf(box.lo[k], k);
+    hi[k] = cellOf(box.hi[k], k);
+    cells *= double(hi[k] - lo[k] + 1);
+  }
+  if (cells > double(mask_) + 1) {  // more cells than buckets: every face
+    for (uint32_t f : items_) visit(f);
+    return;
+  }
+  for (int64_t z = lo[2]; z <= hi[2]; ++z)
+    for (int64_t y = lo[1]; y <= hi[1]; ++y)
+      for (int64_t x = lo[0]; x <= hi[0]; ++x) {
+        const uint32_t b = bucketOfCell(x, y, z);
+        for (uint32_t i = offset_[b]; i < offset_[b + 1]; ++i) visit(items_[i]);
+      }
 }
 
 }  // namespace crustfill

@@ -4,7 +4,7 @@
 // G. Barequet, M. Sharir, "Filling gaps in the boundary of a polyhedron",
 // 1995): the weight of a triangulation is the pair (largest angle between
 // the normals of adjacent faces, including the faces around the hole; total
-// area), compared lexicographically, and the optimum over all triangulations
+// area), compared lexicographically (the angle kept as its cosine), and the optimum over all triangulations
 // of the polygon v0 .. v(n-1) comes from the O(n^3) dynamic programme
 //
 //   W(i, k) = min over i < m < k of  W(i, m) (+) W(m, k) (+) w(i, m, k)
@@ -33,11 +33,32 @@
 namespace crustfill {
 namespace {
 
+// The angle part is kept as the cosine of the worst angle (larger is
+// better): the angle between unit normals is monotone in their dot product,
+// so the optimum is the same without an atan2 per triangle.
 struct Weight {
-  double angle = 0, area = 0;
-  bool operator<(const Weight& o) const {
-    return angle != o.angle ? angle < o.angle : area < o.area;
+  double cosWorst = 1, area = 0;
+  bool betterThan(const Weight& o) const {
+    return cosWorst != o.cosWorst ? cosWorst > o.cosWorst : area < o.area;
   }
+};
+
+constexpr double kNone = -std::numeric_limits<double>::infinity();
+
+// Dot product of unit normals; a zero normal (degenerate face) constrains
+// nothing, as in angleBetween (angle 0).
+double cosBetween(const double* a, const double* b) {
+  if ((a[0] == 0 && a[1] == 0 && a[2] == 0) || (b[0] == 0 && b[1] == 0 && b[2] == 0)) return 1;
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+// Flat tables of the programme, reused from hole to hole (n*n entries).
+struct Tables {
+  std::vector<Weight> best;
+  std::vector<uint32_t> split;
+  std::vector<double> topNormal;  // #n*n*3: normal of the face on top of chord (i, k)
+  std::vector<uint8_t> diagonalOk;
+  std::vector<uint32_t> sorted;
 };
 
 }  // namespace
@@ -46,67 +67,60 @@ bool minWeightFill(PatchMesh& mesh, const HolePolygon& polygon, double angleLimi
   const std::vector<uint32_t>& v = polygon.verts;
   const size_t n = v.size();
   if (n < 3) return false;
-  {
-    std::vector<uint32_t> sorted(v);
-    std::sort(sorted.begin(), sorted.end());
-    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return false;
-  }
-  constexpr double kInf = std::numeric_limits<double>::infinity();
+  thread_local Tables tables;
+  Tables& T = tables;
+  T.sorted.assign(v.begin(), v.end());
+  std::sort(T.sorted.begin(), T.sorted.end());
+  if (std::adjacent_find(T.sorted.begin(), T.sorted.end()) != T.sorted.end()) return false;
   auto at = [n](size_t i, size_t k) { return i * n + k; };
   // Diagonals that may be created: not an existing edge.
-  std::vector<uint8_t> diagonalOk(n * n, 0);
+  T.diagonalOk.assign(n * n, 0);
   for (size_t i = 0; i < n; ++i)
     for (size_t k = i + 2; k < n; ++k)
-      if (!(i == 0 && k == n - 1)) diagonalOk[at(i, k)] = !mesh.edgeExists(v[i], v[k]);
-  std::vector<Weight> best(n * n);
-  std::vector<uint32_t> split(n * n, 0);
-  // Normal of the face on the filled side of chord (i, k) within the
-  // sub-polygon i..k: a mesh face for polygon edges, else the top face.
-  auto chordNormal = [&](size_t i, size_t k, double* out) {
-    if (k == i + 1) {
-      mesh.faceNormal(polygon.across[i], out);
-    } else {
-      mesh.triangleNormal(v[k], v[split[at(i, k)]], v[i], out);
-    }
-  };
+      if (!(i == 0 && k == n - 1)) T.diagonalOk[at(i, k)] = !mesh.edgeExists(v[i], v[k]);
+  T.best.assign(n * n, Weight{});
+  T.split.assign(n * n, 0);
+  T.topNormal.resize(3 * n * n);
+  // Chords (i, i+1) are polygon edges: the face on their filled side is the
+  // mesh face across.
+  for (size_t i = 0; i + 1 < n; ++i) mesh.faceNormal(polygon.across[i], &T.topNormal[3 * at(i, i + 1)]);
   double nOuter[3];
   mesh.faceNormal(polygon.across[n - 1], nOuter);
   for (size_t len = 2; len < n; ++len) {
     for (size_t i = 0; i + len < n; ++i) {
       const size_t k = i + len;
       Weight w;
-      w.angle = kInf;
+      w.cosWorst = kNone;
       const bool top = i == 0 && k == n - 1;
-      if (!top && !diagonalOk[at(i, k)]) {
-        best[at(i, k)] = w;
-        continue;
-      }
-      for (size_t m = i + 1; m < k; ++m) {
-        const Weight& left = best[at(i, m)];
-        const Weight& right = best[at(m, k)];
-        if (left.angle == kInf || right.angle == kInf) continue;
-        const double *a = mesh.point(v[k]), *b = mesh.point(v[m]), *c = mesh.point(v[i]);
-        if (isCollinear(a, b, c)) continue;
-        double nf[3], nl[3], nr[3];
-        mesh.triangleNormal(v[k], v[m], v[i], nf);
-        chordNormal(i, m, nl);
-        chordNormal(m, k, nr);
-        Weight cand;
-        cand.angle =
-            std::max({left.angle, right.angle, angleBetween(nf, nl), angleBetween(nf, nr)});
-        if (top) cand.angle = std::max(cand.angle, angleBetween(nf, nOuter));
-        double cr[3];
-        cand.area = left.area + right.area + 0.5 * crossAt(a, b, c, cr);
-        if (cand < w) {
-          w = cand;
-          split[at(i, k)] = uint32_t(m);
+      if (top || T.diagonalOk[at(i, k)]) {
+        const double *a = mesh.point(v[k]), *c = mesh.point(v[i]);
+        for (size_t m = i + 1; m < k; ++m) {
+          const Weight& left = T.best[at(i, m)];
+          const Weight& right = T.best[at(m, k)];
+          if (left.cosWorst == kNone || right.cosWorst == kNone) continue;
+          const double* b = mesh.point(v[m]);
+          if (isCollinear(a, b, c)) continue;
+          double nf[3];
+          const double l = crossAt(a, b, c, nf);
+          for (int j = 0; j < 3; ++j) nf[j] = l > 0 ? nf[j] / l : 0.0;
+          Weight cand;
+          cand.cosWorst = std::min({left.cosWorst, right.cosWorst,
+                                    cosBetween(nf, &T.topNormal[3 * at(i, m)]),
+                                    cosBetween(nf, &T.topNormal[3 * at(m, k)])});
+          if (top) cand.cosWorst = std::min(cand.cosWorst, cosBetween(nf, nOuter));
+          cand.area = left.area + right.area + 0.5 * l;
+          if (w.cosWorst == kNone || cand.betterThan(w)) {
+            w = cand;
+            T.split[at(i, k)] = uint32_t(m);
+            for (int j = 0; j < 3; ++j) T.topNormal[3 * at(i, k) + j] = nf[j];
+          }
         }
       }
-      best[at(i, k)] = w;
+      T.best[at(i, k)] = w;
     }
   }
-  const Weight total = best[at(0, n - 1)];
-  if (!(total.angle <= angleLimit)) return false;
+  const Weight total = T.best[at(0, n - 1)];
+  if (total.cosWorst == kNone || !(total.cosWorst >= std::cos(angleLimit))) return false;
   // Emit the faces (iteratively) and check each against the mesh and the
   // faces emitted before it.
   const size_t firstFace = mesh.numFaces();
@@ -115,7 +129,7 @@ bool minWeightFill(PatchMesh& mesh, const HolePolygon& polygon, double angleLimi
     const auto [i, k] = stack.back();
     stack.pop_back();
     if (k < i + 2) continue;
-    const uint32_t m = split[at(i, k)];
+    const uint32_t m = T.split[at(i, k)];
     if (!mesh.faceIsFree(v[k], v[m], v[i])) {
       mesh.truncate(firstFace, mesh.numVertices());
       return false;

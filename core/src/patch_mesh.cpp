@@ -1,5 +1,14 @@
 // PatchMesh: the output mesh of fillHoles with the queries the hole stages
 // need to keep it manifold and free of intersections (see hole_fill.h).
+//
+// The cost is proportional to the work near the holes, not to the mesh: the
+// setup is one pass over the vertices (a point grid) and one over the faces
+// (their box extents); each hole then gathers the faces near its loop once.
+// Every patch face of a loop (ears, minimum-weight faces, refinement
+// centroids) lies in the loop's bounding box, the convex hull of its
+// vertices; only fairing moves vertices out of it, and a query outside the
+// gathered region gathers again for a larger one.
+#include <algorithm>
 #include <cmath>
 
 #include "debug_assert.h"
@@ -7,10 +16,100 @@
 
 namespace crustfill {
 namespace {
+
 uint64_t edgeKey(uint32_t a, uint32_t b) {
   return a < b ? (uint64_t(a) << 32 | b) : (uint64_t(b) << 32 | a);
 }
+
+double extentOf(const Box3& b) {
+  return std::max(b.hi[0] - b.lo[0], std::max(b.hi[1] - b.lo[1], b.hi[2] - b.lo[2]));
+}
+
+bool contains(const Box3& outer, const Box3& inner) {
+  for (int k = 0; k < 3; ++k)
+    if (inner.lo[k] < outer.lo[k] || inner.hi[k] > outer.hi[k]) return false;
+  return true;
+}
+
+// Up to this many faces near a loop are tested one by one; more get a grid.
+constexpr size_t kLinearFaces = 96;
+
 }  // namespace
+
+// --- EdgeCounter --------------------------------------------------------------
+
+size_t EdgeCounter::slotOf(uint64_t key) const {
+  return size_t((key * 0x9E3779B97F4A7C15ull) >> shift_);
+}
+
+void EdgeCounter::reserve(size_t numEdges) {
+  size_t cap = 64;
+  int shift = 58;
+  while (cap < 2 * numEdges) cap *= 2, --shift;
+  if (cap <= keys_.size()) return;
+  std::vector<uint64_t> oldKeys(cap, kEmpty);
+  std::vector<uint32_t> oldCounts(cap, 0);
+  oldKeys.swap(keys_);
+  oldCounts.swap(counts_);
+  shift_ = shift;
+  for (size_t i = 0; i < oldKeys.size(); ++i) {
+    if (oldKeys[i] == kEmpty) continue;
+    size_t s = slotOf(oldKeys[i]);
+    while (keys_[s] != kEmpty) s = (s + 1) & (keys_.size() - 1);
+    keys_[s] = oldKeys[i];
+    counts_[s] = oldCounts[i];
+  }
+}
+
+uint32_t EdgeCounter::count(uint32_t a, uint32_t b) const {
+  if (keys_.empty()) return 0;
+  const uint64_t key = edgeKey(a, b);
+  for (size_t s = slotOf(key);; s = (s + 1) & (keys_.size() - 1)) {
+    if (keys_[s] == key) return counts_[s];
+    if (keys_[s] == kEmpty) return 0;
+  }
+}
+
+void EdgeCounter::add(uint32_t a, uint32_t b) {
+  if (2 * (size_ + 1) > keys_.size()) reserve(2 * (size_ + 1));
+  const uint64_t key = edgeKey(a, b);
+  size_t s = slotOf(key);
+  while (keys_[s] != kEmpty && keys_[s] != key) s = (s + 1) & (keys_.size() - 1);
+  if (keys_[s] == kEmpty) {
+    keys_[s] = key;
+    counts_[s] = 0;
+    ++size_;
+  }
+  ++counts_[s];
+}
+
+void EdgeCounter::remove(uint32_t a, uint32_t b) {
+  const uint64_t key = edgeKey(a, b);
+  const size_t mask = keys_.size() - 1;
+  size_t s = slotOf(key);
+  while (keys_[s] != key) {
+    CRUSTFILL_DEBUG_ASSERT(keys_[s] != kEmpty);
+    s = (s + 1) & mask;
+  }
+  if (--counts_[s] > 0) return;
+  // Backward shift: move later entries of the probe run into the hole when
+  // their home slot is not after it (cyclically).
+  for (size_t hole = s, j = (s + 1) & mask;; j = (j + 1) & mask) {
+    if (keys_[j] == kEmpty) {
+      keys_[hole] = kEmpty;
+      break;
+    }
+    const size_t home = slotOf(keys_[j]);
+    if (((j - home) & mask) >= ((j - hole) & mask)) {
+      keys_[hole] = keys_[j];
+      counts_[hole] = counts_[j];
+      hole = j;
+    }
+  }
+  --size_;
+}
+
+// --- vector measures ----------------------------------------------------------
 
 double angleBetween(const double* a, const double* b) {
   const double cx = a[1] * b[2] - a[2] * b[1], cy = a[2] * b[0] - a[0] * b[2],
@@ -39,11 +138,126 @@ double distance(const double* a, const double* b) {
   return std::sqrt(x * x + y * y + z * z);
 }
 
+// --- PatchMesh ------------------------------------------------------------------
+
 PatchMesh::PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const Halfedges& inputHe,
                      const std::vector<uint32_t>& faceId)
     : xyz_(xyz), tri_(tri), he_(inputHe), faceId_(faceId) {
   numInputFaces_ = tri_.size() / 3;
-  grid_.build(xyz_.data(), tri_.data(), numInputFaces_);
+  const double* p = xyz_.data();
+  const size_t numFaces = he_.numFaces;
+  // reach_: the 95th percentile of the extents of a sample of the faces, so
+  // about one face in twenty is big and goes to a grid of its own.
+  const size_t step = std::max<size_t>(1, numFaces / 4096);
+  std::vector<double> sample;
+  for (size_t f = 0; f < numFaces; f += step) sample.push_back(extentOf(faceBox(p, he_.tri + 3 * f)));
+  double mean = 0;
+  for (double e : sample) mean += e / double(sample.size());
+  if (!sample.empty()) {
+    const size_t q = sample.size() * 95 / 100;
+    std::nth_element(sample.begin(), sample.begin() + q, sample.end());
+    reach_ = sample[q];
+  }
+  std::vector<uint32_t> small;
+  small.reserve(numFaces);
+  for (size_t f = 0; f < numFaces; ++f) {
+    const uint32_t* t = he_.tri + 3 * f;
+    if (extentOf(faceBox(p, t)) > reach_)
+      bigTri_.insert(bigTri_.end(), t, t + 3);
+    else
+      small.push_back(uint32_t(f));
+  }
+  bigGrid_.build(p, bigTri_.data(), bigTri_.size() / 3);
+  // Cells of 2.5 reach_: a query grown by reach_ spans two or three cells
+  // per axis (fewer cells to visit beat fewer faces per cell, measured).
+  corners_.build(p, he_.tri, small.data(), small.size(), reach_ > 0 ? 2.5 * reach_ : 1.0);
+  patchGrid_.build(p, nullptr, 0, mean > 0 ? 2 * mean : 1.0);
+}
+
+void PatchMesh::reserveFaces(size_t numPatchFaces) {
+  patchEdges_.reserve(3 * numPatchFaces);
+  if (numFaces() == numInputFaces_)
+    patchGrid_.build(xyz_.data(), nullptr, 0, patchGrid_.cellSize(), numPatchFaces);
+}
+
+void PatchMesh::collect(const Box3& box, size_t patchEnd) {
+  const double* p = xyz_.data();
+  auto push = [&](const uint32_t* t, const Box3& b) {
+    localTri_.insert(localTri_.end(), t, t + 3);
+    localBox_.push_back(b);
+  };
+  Box3 wide = box;
+  for (int k = 0; k < 3; ++k) wide.lo[k] -= reach_, wide.hi[k] += reach_;
+  corners_.query(wide, [&](uint32_t f) {
+    const uint32_t* t = he_.tri + 3 * size_t(f);
+    const Box3 b = faceBox(p, t);
+    if (boxesOverlap(b, box)) push(t, b);
+  });
+  bigGrid_.query(box, [&](uint32_t g) {
+    const uint32_t* t = bigTri_.data() + 3 * size_t(g);
+    const Box3 b = faceBox(p, t);
+    if (boxesOverlap(b, box)) push(t, b);
+  });
+  const uint32_t* patchTri = tri_.data() + 3 * numInputFaces_;
+  patchGrid_.query(box, [&](uint32_t g) {
+    if (numInputFaces_ + g >= patchEnd) return;
+    const uint32_t* t = patchTri + 3 * size_t(g);
+    const Box3 b = faceBox(p, t);
+    if (boxesOverlap(b, box)) push(t, b);
+  });
+}
+
+void PatchMesh::beginHole(const std::vector<uint32_t>& loopVerts) {
+  holeFirstFace_ = numFaces();
+  direct_ = false;
+  Box3 region{{0, 0, 0}, {-1, -1, -1}};
+  for (size_t i = 0; i < loopVerts.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const double x = point(loopVerts[i])[k];
+      region.lo[k] = i == 0 ? x : std::min(region.lo[k], x);
+      region.hi[k] = i == 0 ? x : std::max(region.hi[k], x);
+    }
+  gather(region);
+  // A loop around much of the mesh (a long boundary): gather per query.
+  if (localBox_.size() > 4096 + 64 * loopVerts.size()) {
+    direct_ = true;
+    localTri_.clear();
+    localBox_.clear();
+    localGridOn_ = false;
+  }
+}
+
+void PatchMesh::gather(const Box3& region) {
+  region_ = region;
+  localTri_.clear();
+  localBox_.clear();
+  collect(region, holeFirstFace_);
+  // The hole's own faces go in last, inserted one by one, so truncate() can
+  // remove them again from the end.
+  const double* p = xyz_.data();
+  const size_t numOld = localBox_.size();
+  localGridOn_ = numOld + (numFaces() - holeFirstFace_) > kLinearFaces;
+  if (localGridOn_) localGrid_.build(p, localTri_.data(), numOld);
+  for (size_t g = holeFirstFace_; g < numFaces(); ++g) {
+    localTri_.insert(localTri_.end(), face(g), face(g) + 3);
+    localBox_.push_back(faceBox(p, face(g)));
+    if (localGridOn_) localGrid_.insert(p, localTri_.data(), uint32_t(localBox_.size() - 1));
+  }
+}
+
+bool PatchMesh::freeAmongLocal(const uint32_t* f, const Box3& box) {
+  const double* p = xyz_.data();
+  if (!localGridOn_) {
+    for (size_t g = 0; g < localBox_.size(); ++g)
+      if (boxesOverlap(box, localBox_[g]) && facesIntersect(p, f, &localTri_[3 * g])) return false;
+    return true;
+  }
+  bool free = true;
+  localGrid_.query(box, [&](uint32_t g) {
+    if (free && boxesOverlap(box, localBox_[g]) && facesIntersect(p, f, &localTri_[3 * size_t(g)]))
+      free = false;
+  });
+  return free;
 }
 
 bool PatchMesh::edgeExists(uint32_t a, uint32_t b) const {
@@ -53,35 +267,35 @@ bool PatchMesh::edgeExists(uint32_t a, uint32_t b) const {
     for (uint32_t i = he_.outOffset[b]; i < he_.outOffset[b + 1]; ++i)
       if (he_.target(he_.outgoing[i]) == a) return true;
   }
-  return patchEdgeCount(a, b) > 0;
+  return patchEdges_.count(a, b) > 0;
 }
 
-uint32_t PatchMesh::patchEdgeCount(uint32_t a, uint32_t b) const {
-  auto it = patchEdges_.find(edgeKey(a, b));
-  return it == patchEdges_.end() ? 0 : it->second;
-}
-
-bool PatchMesh::faceIsFree(uint32_t a, uint32_t b, uint32_t c, size_t ignoreFrom) {
+bool PatchMesh::faceIsFree(uint32_t a, uint32_t b, uint32_t c) {
   const uint32_t f[3] = {a, b, c};
-  const double* xyz = xyz_.data();
-  const Box3 box = faceBox(xyz, f);
-  bool free = true;
-  const bool coarse = grid_.cellsSpanned(box) > kMaxFineCells;
-  if (coarse && !coarseBuilt_) {
-    // Same content as the fine level: input faces in CSR, patches inserted.
-    coarse_.build(xyz, tri_.data(), numInputFaces_, kCoarseFactor * grid_.cellSize());
-    for (size_t g = numInputFaces_; g < numFaces(); ++g)
-      coarse_.insert(xyz, tri_.data(), uint32_t(g));
-    coarseBuilt_ = true;
+  const Box3 box = faceBox(xyz_.data(), f);
+  if (direct_) {
+    localTri_.clear();
+    localBox_.clear();
+    collect(box, SIZE_MAX);
+    const bool free = freeAmongLocal(f, box);
+    localTri_.clear();
+    localBox_.clear();
+    return free;
   }
-  FaceGrid& grid = coarse ? coarse_ : grid_;
-  grid.query(box, [&](uint32_t g) {
-    if (!free || g >= ignoreFrom) return;
-    const uint32_t* t = tri_.data() + 3 * size_t(g);
-    if (!boxesOverlap(box, faceBox(xyz, t))) return;
-    if (facesIntersect(xyz, f, t)) free = false;
-  });
-  return free;
+  if (!contains(region_, box)) {
+    // Grow by a quarter each way so a patch drifting out (fairing) gathers
+    // a few times, not at every face.
+    Box3 r = region_;
+    for (int k = 0; k < 3; ++k) {
+      r.lo[k] = std::min(r.lo[k], box.lo[k]);
+      r.hi[k] = std::max(r.hi[k], box.hi[k]);
+      const double grow = 0.25 * (r.hi[k] - r.lo[k]);
+      r.lo[k] -= grow;
+      r.hi[k] += grow;
+    }
+    gather(r);
+  }
+  return freeAmongLocal(f, box);
 }
 
 void PatchMesh::triangleNormal(uint32_t a, uint32_t b, uint32_t c, double* n) const {
@@ -97,11 +311,16 @@ void PatchMesh::faceNormal(size_t f, double* n) const {
 uint32_t PatchMesh::addFace(uint32_t a, uint32_t b, uint32_t c) {
   const uint32_t id = uint32_t(numFaces());
   tri_.insert(tri_.end(), {a, b, c});
-  ++patchEdges_[edgeKey(a, b)];
-  ++patchEdges_[edgeKey(b, c)];
-  ++patchEdges_[edgeKey(c, a)];
-  grid_.insert(xyz_.data(), tri_.data(), id);
-  if (coarseBuilt_) coarse_.insert(xyz_.data(), tri_.data(), id);
+  patchEdges_.add(a, b);
+  patchEdges_.add(b, c);
+  patchEdges_.add(c, a);
+  const double* p = xyz_.data();
+  patchGrid_.insert(p, tri_.data() + 3 * numInputFaces_, uint32_t(id - numInputFaces_));
+  if (!direct_) {
+    localTri_.insert(localTri_.end(), {a, b, c});
+    localBox_.push_back(faceBox(p, face(id)));
+    if (localGridOn_) localGrid_.insert(p, localTri_.data(), uint32_t(localBox_.size() - 1));
+  }
   return id;
 }
 
@@ -116,17 +335,18 @@ void PatchMesh::setVertex(uint32_t v, const double* p) {
 }
 
 void PatchMesh::truncate(size_t numFacesKept, size_t numVerticesKept) {
-  CRUSTFILL_DEBUG_ASSERT(numFacesKept >= he_.numFaces);
+  CRUSTFILL_DEBUG_ASSERT(numFacesKept >= holeFirstFace_ && numFacesKept >= numInputFaces_);
+  const double* p = xyz_.data();
   while (numFaces() > numFacesKept) {
     const uint32_t id = uint32_t(numFaces() - 1);
-    grid_.removeLast(xyz_.data(), tri_.data(), id);
-    if (coarseBuilt_) coarse_.removeLast(xyz_.data(), tri_.data(), id);
-    const uint32_t* t = face(id);
-    for (int i = 0; i < 3; ++i) {
-      auto it = patchEdges_.find(edgeKey(t[i], t[(i + 1) % 3]));
-      CRUSTFILL_DEBUG_ASSERT(it != patchEdges_.end());
-      if (--it->second == 0) patchEdges_.erase(it);
+    patchGrid_.removeLast(p, tri_.data() + 3 * numInputFaces_, uint32_t(id - numInputFaces_));
+    if (!direct_) {
+      if (localGridOn_) localGrid_.removeLast(p, localTri_.data(), uint32_t(localBox_.size() - 1));
+      localTri_.resize(localTri_.size() - 3);
+      localBox_.pop_back();
     }
+    const uint32_t* t = face(id);
+    for (int i = 0; i < 3; ++i) patchEdges_.remove(t[i], t[(i + 1) % 3]);
     tri_.resize(tri_.size() - 3);
   }
   if (numVertices() > numVerticesKept) xyz_.resize(3 * numVerticesKept);
