@@ -15,7 +15,6 @@
 #include "intersect.h"
 
 #include <cmath>
-#include <utility>
 
 #include "crustfill/crustfill.h"
 #include "debug_assert.h"
@@ -81,15 +80,15 @@ bool isCollinear(const double* a, const double* b, const double* c) {
   return projectionAxis(a, b, c) < 0;
 }
 
-bool segmentTriangleIntersect(const double* p, const double* q, const double* a, const double* b,
-                              const double* c) {
-  const int axis = projectionAxis(a, b, c);
-  if (axis < 0)  // the triangle is the union of its edges
-    return segmentsIntersect3(p, q, a, b) || segmentsIntersect3(p, q, b, c) ||
-           segmentsIntersect3(p, q, c, a);
-  const int s1 = orient3d(a, b, c, p), s2 = orient3d(a, b, c, q);
+namespace {
+
+// Closed segment pq against the closed triangle abc, which is not collinear,
+// given s1 = orient3d(a, b, c, p) and s2 = orient3d(a, b, c, q).
+bool segmentCrossesTriangle(const double* p, const double* q, int s1, int s2, const double* a,
+                            const double* b, const double* c) {
   if (s1 == s2 && s1 != 0) return false;
   if (s1 == 0 && s2 == 0) {
+    const int axis = projectionAxis(a, b, c);
     const int o = orient2dProjected(a, b, c, axis);
     auto inside = [&](const double* r) {
       const int x = orient2dProjected(a, b, r, axis), y = orient2dProjected(b, c, r, axis),
@@ -106,13 +105,58 @@ bool segmentTriangleIntersect(const double* p, const double* q, const double* a,
   return !(pos && neg);
 }
 
+// Closed triangles in one plane, abc not collinear: they meet iff they meet
+// in the projection dropping `axis` (injective on the plane), i.e. iff two
+// edges cross or a vertex of one lies in the other.
+bool coplanarTrianglesIntersect(const double* a, const double* b, const double* c, const double* d,
+                                const double* e, const double* f, int axis) {
+  const double* s[3] = {a, b, c};
+  const double* t[3] = {d, e, f};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (segmentsIntersect2(s[i], s[(i + 1) % 3], t[j], t[(j + 1) % 3], axis)) return true;
+  auto inside = [axis](const double* r, const double* const* u) {
+    const int o = orient2dProjected(u[0], u[1], u[2], axis);
+    if (o == 0) return false;  // a flat triangle is the union of its edges
+    const int x = orient2dProjected(u[0], u[1], r, axis), y = orient2dProjected(u[1], u[2], r, axis),
+              z = orient2dProjected(u[2], u[0], r, axis);
+    return (x == 0 || x == o) && (y == 0 || y == o) && (z == 0 || z == o);
+  };
+  return inside(d, s) || inside(a, t);
+}
+
+}  // namespace
+
+bool segmentTriangleIntersect(const double* p, const double* q, const double* a, const double* b,
+                              const double* c) {
+  if (projectionAxis(a, b, c) < 0)  // the triangle is the union of its edges
+    return segmentsIntersect3(p, q, a, b) || segmentsIntersect3(p, q, b, c) ||
+           segmentsIntersect3(p, q, c, a);
+  return segmentCrossesTriangle(p, q, orient3d(a, b, c, p), orient3d(a, b, c, q), a, b, c);
+}
+
 bool trianglesIntersect(const double* a, const double* b, const double* c, const double* d,
                         const double* e, const double* f) {
-  {
-    const int sd = orient3d(a, b, c, d), se = orient3d(a, b, c, e), sf = orient3d(a, b, c, f);
-    if (sd != 0 && sd == se && se == sf) return false;
-    const int sa = orient3d(d, e, f, a), sb = orient3d(d, e, f, b), sc = orient3d(d, e, f, c);
-    if (sa != 0 && sa == sb && sb == sc) return false;
+  const int sd = orient3d(a, b, c, d), se = orient3d(a, b, c, e), sf = orient3d(a, b, c, f);
+  if (sd != 0 && sd == se && se == sf) return false;
+  const int sa = orient3d(d, e, f, a), sb = orient3d(d, e, f, b), sc = orient3d(d, e, f, c);
+  if (sa != 0 && sa == sb && sb == sc) return false;
+  if (sd == 0 && se == 0 && sf == 0) {
+    const int axis = projectionAxis(a, b, c);
+    if (axis >= 0) return coplanarTrianglesIntersect(a, b, c, d, e, f, axis);
+    // abc collinear: the general tests below.
+  } else {
+    // abc is not collinear; def is collinear iff sa = sb = sc = 0 (otherwise
+    // abc would lie in def's plane, and d, e, f in abc's).
+    const bool defFlat = sa == 0 && sb == 0 && sc == 0;
+    if (segmentCrossesTriangle(d, e, sd, se, a, b, c) ||
+        segmentCrossesTriangle(e, f, se, sf, a, b, c) ||
+        segmentCrossesTriangle(f, d, sf, sd, a, b, c))
+      return true;
+    if (!defFlat)
+      return segmentCrossesTriangle(a, b, sa, sb, d, e, f) ||
+             segmentCrossesTriangle(b, c, sb, sc, d, e, f) ||
+             segmentCrossesTriangle(c, a, sc, sa, d, e, f);
   }
   return segmentTriangleIntersect(d, e, a, b, c) || segmentTriangleIntersect(e, f, a, b, c) ||
          segmentTriangleIntersect(f, d, a, b, c) || segmentTriangleIntersect(a, b, d, e, f) ||
@@ -133,27 +177,6 @@ bool facesIntersect(const double* xyz, const uint32_t* s, const uint32_t* t) {
   auto P = [&](uint32_t v) { return xyz + 3 * size_t(v); };
   if (shared == 0) return trianglesIntersect(P(s[0]), P(s[1]), P(s[2]), P(t[0]), P(t[1]), P(t[2]));
   if (shared == 3) return true;
-  // Fast exits with the answer of the full tests below: the other face's
-  // free vertices strictly on one side of a face's plane leave only what
-  // the two share (and are never all nonzero for a collinear face).
-  {
-    const uint32_t* free = t;
-    const uint32_t* plane = s;
-    for (int side = 0; side < 2; ++side, std::swap(free, plane)) {
-      int sign = 0;
-      bool oneSide = true;
-      for (int i = 0; i < 3 && oneSide; ++i) {
-        const uint32_t v = free[i];
-        if (v == plane[0] || v == plane[1] || v == plane[2]) continue;
-        const int o = orient3d(P(plane[0]), P(plane[1]), P(plane[2]), P(v));
-        oneSide = o != 0 && (sign == 0 || o == sign);
-        sign = o;
-      }
-      if (oneSide) return false;
-    }
-  }
-  if (isCollinear(P(s[0]), P(s[1]), P(s[2])) || isCollinear(P(t[0]), P(t[1]), P(t[2])))
-    return false;
   if (shared == 2) {
     // Planes through a common edge meet only in its line, which each face
     // meets only in the edge; so they overlap iff coplanar and on one side.
@@ -162,20 +185,29 @@ bool facesIntersect(const double* xyz, const uint32_t* s, const uint32_t* t) {
     const double* c = P(s[3 - si[0] - si[1]]);
     const double* d = P(t[3 - ti[0] - ti[1]]);
     if (orient3d(a, b, c, d) != 0) return false;
+    if (isCollinear(a, b, c) || isCollinear(a, b, d)) return false;
     const int axis = projectionAxis(a, b, c);
     return orient2dProjected(a, b, c, axis) == orient2dProjected(a, b, d, axis);
   }
   // One shared vertex v: the common set is convex and contains v; it has
   // another point iff the edge of one face opposite v meets the other face
   // (walk from v through the common set: it leaves a face on that edge).
+  // An edge strictly on one side of the other face's plane meets it nowhere
+  // (and a collinear face puts no point strictly on a side): those signs
+  // are computed once and reused.
   const int i = si[0], j = ti[0];
   const double* s0 = P(s[i]);
   const double* s1 = P(s[(i + 1) % 3]);
   const double* s2 = P(s[(i + 2) % 3]);
   const double* t1 = P(t[(j + 1) % 3]);
   const double* t2 = P(t[(j + 2) % 3]);
-  return segmentTriangleIntersect(s1, s2, s0, t1, t2) ||
-         segmentTriangleIntersect(t1, t2, s0, s1, s2);
+  const int o1 = orient3d(s0, s1, s2, t1), o2 = orient3d(s0, s1, s2, t2);
+  if (o1 == o2 && o1 != 0) return false;
+  const int p1 = orient3d(s0, t1, t2, s1), p2 = orient3d(s0, t1, t2, s2);
+  if (p1 == p2 && p1 != 0) return false;
+  if (isCollinear(s0, s1, s2) || isCollinear(s0, t1, t2)) return false;
+  return segmentCrossesTriangle(t1, t2, o1, o2, s0, s1, s2) ||
+         segmentCrossesTriangle(s1, s2, p1, p2, s0, t1, t2);
 }
 
 Box3 faceBox(const double* xyz, const uint32_t* f) {
