@@ -1,6 +1,7 @@
 // CGAL peer for the hole benchmark (bench/run-holes.sh): fills every border
 // cycle of an OFF mesh with CGAL::Polygon_mesh_processing and writes the
-// result. Only the filling is timed, not the file I/O.
+// result. Only the filling is timed (best of five), not the file I/O nor
+// building the Surface_mesh.
 //   cgal_holes tri|cubic|fair IN.off OUT.off
 //     tri    triangulate_hole (Liepa, search restricted to the 3D Delaunay
 //            triangulation of the hole's vertices, CGAL's default)
@@ -13,6 +14,7 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/IO/polygon_mesh_io.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -39,40 +41,50 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cgal_holes: cannot read %s as a polygon mesh\n", argv[2]);
     return 1;
   }
-  // Collect one halfedge per border cycle first: filling changes the mesh.
-  std::vector<Halfedge> cycles;
-  std::vector<bool> seen(mesh.number_of_halfedges(), false);
-  for (Halfedge h : mesh.halfedges()) {
-    if (!mesh.is_border(h) || seen[h.idx()]) continue;
-    cycles.push_back(h);
-    Halfedge g = h;
-    do {
-      seen[g.idx()] = true;
-      g = mesh.next(g);
-    } while (g != h);
-  }
-  size_t filled = 0;
-  const auto start = std::chrono::steady_clock::now();
-  for (Halfedge h : cycles) {
-    std::vector<Face> faces;
-    std::vector<Vertex> verts;
-    if (!std::strcmp(argv[1], "tri")) {
-      PMP::triangulate_hole(mesh, h, std::back_inserter(faces));
-    } else if (!std::strcmp(argv[1], "cubic")) {
-      PMP::triangulate_hole(mesh, h, std::back_inserter(faces),
-                            CGAL::parameters::use_delaunay_triangulation(false));
-    } else {
-      PMP::triangulate_refine_and_fair_hole(mesh, h, std::back_inserter(faces),
-                                            std::back_inserter(verts));
+  // Best of five fills, each on a fresh copy of the mesh (the copy is not
+  // timed): the machine is shared, as for crustfill's best of N.
+  const SurfaceMesh input = mesh;
+  size_t numCycles = 0, filled = 0;
+  double ms = 1e300;
+  for (int rep = 0; rep < 5; ++rep) {
+    mesh = input;
+    // Collect one halfedge per border cycle first: filling changes the mesh.
+    std::vector<Halfedge> cycles;
+    std::vector<bool> seen(mesh.number_of_halfedges(), false);
+    for (Halfedge h : mesh.halfedges()) {
+      if (!mesh.is_border(h) || seen[h.idx()]) continue;
+      cycles.push_back(h);
+      Halfedge g = h;
+      do {
+        seen[g.idx()] = true;
+        g = mesh.next(g);
+      } while (g != h);
     }
-    filled += !faces.empty();
+    numCycles = cycles.size();
+    filled = 0;
+    const auto start = std::chrono::steady_clock::now();
+    for (Halfedge h : cycles) {
+      std::vector<Face> faces;
+      std::vector<Vertex> verts;
+      if (!std::strcmp(argv[1], "tri")) {
+        PMP::triangulate_hole(mesh, h, std::back_inserter(faces));
+      } else if (!std::strcmp(argv[1], "cubic")) {
+        PMP::triangulate_hole(mesh, h, std::back_inserter(faces),
+                              CGAL::parameters::use_delaunay_triangulation(false));
+      } else {
+        PMP::triangulate_refine_and_fair_hole(mesh, h, std::back_inserter(faces),
+                                              std::back_inserter(verts));
+      }
+      filled += !faces.empty();
+    }
+    ms = std::min(ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                                 start)
+                          .count());
   }
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   if (!CGAL::IO::write_polygon_mesh(argv[3], mesh, CGAL::parameters::stream_precision(17))) {
     std::fprintf(stderr, "cgal_holes: cannot write %s\n", argv[3]);
     return 1;
   }
-  std::printf("holes=%zu filled=%zu ms=%.3f\n", cycles.size(), filled, ms);
+  std::printf("holes=%zu filled=%zu ms=%.3f\n", numCycles, filled, ms);
   return 0;
 }

@@ -10,7 +10,10 @@
 // Scores: loops closed; new self-intersecting face pairs (exact, with
 // bit-identical vertices merged); non-manifold edges; boundary edges left; mean
 // distance from the ground truth (its vertices and face centroids) to the
-// result, relative to the bounding-box diagonal; fill time.
+// result, relative to the bounding-box diagonal; time (crustfill: all of
+// fillHoles from the flat arrays, best of five, and the filling alone, the sum
+// of its per-hole times; CGAL: the triangulate_* calls on a built
+// Surface_mesh, best of five).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -184,6 +187,7 @@ struct Score {
   long long newIntersections = 0;
   size_t nonManifoldEdges = 0, boundaryEdges = 0;
   double distance = 0, ms = 0;
+  double fillOnlyMs = -1;  // crustfill: the per-hole times, without the setup
 };
 
 Score score(const std::string& method, const Mesh& truth, size_t baseIntersections,
@@ -202,9 +206,11 @@ Score score(const std::string& method, const Mesh& truth, size_t baseIntersectio
 }
 
 void printRow(const std::string& name, const Score& s) {
-  std::printf("| %s | %s | %zu / %zu | %lld | %zu | %zu | %.2e | %.1f |\n", name.c_str(),
+  char fillOnly[32] = "";
+  if (s.fillOnlyMs >= 0) std::snprintf(fillOnly, sizeof fillOnly, "%.2f", s.fillOnlyMs);
+  std::printf("| %s | %s | %zu / %zu | %lld | %zu | %zu | %.2e | %.2f | %s |\n", name.c_str(),
               s.method.c_str(), s.closed, s.loops, s.newIntersections, s.nonManifoldEdges,
-              s.boundaryEdges, s.distance, s.ms);
+              s.boundaryEdges, s.distance, s.ms, fillOnly);
 }
 
 const char* const kCases[] = {"sphere-holes",        "torus-holes",  "cube-edges",
@@ -264,8 +270,8 @@ int prepare(const std::string& dir, const std::string& data) {
 int evaluate(const std::string& dir) {
   std::printf(
       "| case | method | loops closed | new self-intersections | non-manifold edges |"
-      " boundary edges left | mean distance / diagonal | fill ms |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+      " boundary edges left | mean distance / diagonal | ms | crustfill fill-only ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
   struct Variant {
     const char* name;
     FillStrategy strategy;
@@ -296,16 +302,20 @@ int evaluate(const std::string& dir) {
       o.maxHoleEdges = 250;  // CGAL fills every cycle: compare on all of them
       o.minWeightMaxEdges = 200;
       FillResult r;
-      double best = 1e300;
-      for (int rep = 0; rep < 3; ++rep) {  // best of three: the machine is shared
+      double best = 1e300, bestFill = 1e300;
+      for (int rep = 0; rep < 5; ++rep) {  // best of five: the machine is shared
         const Clock::time_point t = Clock::now();
         fillHoles(in.xyz.data(), in.numVertices(), in.tri.data(), in.numTriangles(), o, r);
         best = std::min(best, msSince(t));
+        double fill = 0;
+        for (const HoleReport& h : r.holes) fill += h.ms;
+        bestFill = std::min(bestFill, fill);
       }
       Score s = score(v.name, truth, baseX, r.mesh);
       s.loops = r.found;
       s.closed = r.filled;
       s.ms = best;
+      s.fillOnlyMs = bestFill;
       printRow(name, s);
     }
     for (const char* mode : {"tri", "cubic", "fair"}) {
@@ -345,23 +355,28 @@ int speed() {
         for (int i = 1; i <= s; ++i) removed[size_t(sj * slot + j) * n + si * slot + i] = 1;
     }
   const Mesh m = removeFaces(torus, [&](size_t f) { return removed[f / 2] != 0; });
-  std::printf("| strategy | holes | filled | new self-intersections | fill ms (best of 3) |\n");
-  std::printf("|---|---|---|---|---|\n");
+  std::printf(
+      "| strategy | holes | filled | new self-intersections | fillHoles ms (best of 5) |"
+      " of which filling the holes |\n");
+  std::printf("|---|---|---|---|---|---|\n");
   for (FillStrategy st : {FillStrategy::Neighbours, FillStrategy::Angle, FillStrategy::Length,
                           FillStrategy::MinWeight}) {
     FillOptions o;
     o.strategy = st;
     FillResult r;
-    double best = 1e300;
-    for (int rep = 0; rep < 3; ++rep) {
+    double best = 1e300, bestFill = 1e300;
+    for (int rep = 0; rep < 5; ++rep) {
       const Clock::time_point t = Clock::now();
       fillHoles(m.xyz.data(), m.numVertices(), m.tri.data(), m.numTriangles(), o, r);
       best = std::min(best, msSince(t));
+      double fill = 0;
+      for (const HoleReport& h : r.holes) fill += h.ms;
+      bestFill = std::min(bestFill, fill);
     }
     const size_t x = countSelfIntersections(r.mesh.xyz.data(), r.mesh.numVertices(),
                                             r.mesh.tri.data(), r.mesh.numTriangles());
-    std::printf("| %s | %zu | %zu | %zu | %.0f |\n", fillStrategyName(st), r.found, r.filled, x,
-                best);
+    std::printf("| %s | %zu | %zu | %zu | %.0f | %.0f |\n", fillStrategyName(st), r.found,
+                r.filled, x, best, bestFill);
   }
   std::printf("\n(%zu vertices, %zu faces after cutting)\n", m.numVertices(), m.numTriangles());
   return 0;

@@ -4,12 +4,13 @@
 // G. Barequet, M. Sharir, "Filling gaps in the boundary of a polyhedron",
 // 1995): the weight of a triangulation is the pair (largest angle between
 // the normals of adjacent faces, including the faces around the hole; total
-// area), compared lexicographically (the angle kept as its cosine), and the optimum over all triangulations
-// of the polygon v0 .. v(n-1) comes from the O(n^3) dynamic programme
+// area), compared lexicographically, here with the total bend between the
+// two (see Weight); the optimum over all triangulations of the polygon
+// v0 .. v(n-1) comes from the O(n^3) dynamic programme
 //
 //   W(i, k) = min over i < m < k of  W(i, m) (+) W(m, k) (+) w(i, m, k)
 //
-// where (+) takes the maximum of the angles and the sum of the areas, and
+// where (+) takes the maximum of the angles and the sums of bends and areas, and
 // w(i, m, k) measures the face (v_k, v_m, v_i) against the top faces of the
 // two sub-polygons (or the mesh faces across polygon edges).
 //
@@ -33,15 +34,34 @@
 namespace crustfill {
 namespace {
 
-// The angle part is kept as the cosine of the worst angle (larger is
-// better): the angle between unit normals is monotone in their dot product,
-// so the optimum is the same without an atan2 per triangle.
+// The weight of a (partial) triangulation, compared lexicographically:
+// - cosWorst: the cosine of the largest angle between adjacent normals
+//   (larger is better). The angle between unit normals is monotone in their
+//   dot product, so the optimum is Liepa's without an atan2 per triangle.
+// - bend: the sum over adjacent pairs of |n1 - n2| = 2 sin(angle / 2).
+//   Beyond Liepa: many triangulations share the worst angle when the hole
+//   crosses a sharp edge (the crease fixes it); the smallest total bend keeps
+//   the crease and stays flat elsewhere, where the area alone would cut the
+//   corner (holes_bench: minweight on fandisk-cut 8.8e-5 -> 6.3e-5 of the
+//   diagonal, cube-edges 4.4e-4 -> 2.0e-4; smooth cases equal or better).
+//   The half-angle sine grows less than linearly, so one crease costs less
+//   than two half-creases.
+// - area: the total area (Liepa's tie-break).
 struct Weight {
-  double cosWorst = 1, area = 0;
+  double cosWorst = 1, bend = 0, area = 0;
   bool betterThan(const Weight& o) const {
-    return cosWorst != o.cosWorst ? cosWorst > o.cosWorst : area < o.area;
+    if (cosWorst != o.cosWorst) return cosWorst > o.cosWorst;
+    if (bend != o.bend) return bend < o.bend;
+    return area < o.area;
   }
 };
+
+// |a - b| for unit normals; 0 when one is zero (no constraint).
+double chord(const double* a, const double* b) {
+  if ((a[0] == 0 && a[1] == 0 && a[2] == 0) || (b[0] == 0 && b[1] == 0 && b[2] == 0)) return 0;
+  const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
+  return std::sqrt(x * x + y * y + z * z);
+}
 
 constexpr double kNone = -std::numeric_limits<double>::infinity();
 
@@ -104,10 +124,15 @@ bool minWeightFill(PatchMesh& mesh, const HolePolygon& polygon, double angleLimi
           const double l = crossAt(a, b, c, nf);
           for (int j = 0; j < 3; ++j) nf[j] = l > 0 ? nf[j] / l : 0.0;
           Weight cand;
-          cand.cosWorst = std::min({left.cosWorst, right.cosWorst,
-                                    cosBetween(nf, &T.topNormal[3 * at(i, m)]),
-                                    cosBetween(nf, &T.topNormal[3 * at(m, k)])});
-          if (top) cand.cosWorst = std::min(cand.cosWorst, cosBetween(nf, nOuter));
+          const double* nl = &T.topNormal[3 * at(i, m)];
+          const double* nr = &T.topNormal[3 * at(m, k)];
+          cand.cosWorst =
+              std::min({left.cosWorst, right.cosWorst, cosBetween(nf, nl), cosBetween(nf, nr)});
+          cand.bend = left.bend + right.bend + chord(nf, nl) + chord(nf, nr);
+          if (top) {
+            cand.cosWorst = std::min(cand.cosWorst, cosBetween(nf, nOuter));
+            cand.bend += chord(nf, nOuter);
+          }
           cand.area = left.area + right.area + 0.5 * l;
           if (w.cosWorst == kNone || cand.betterThan(w)) {
             w = cand;

@@ -6,12 +6,13 @@
 // vertices v, sqrt(2) |c - v| exceeds both sigma(c) (the mean of its vertices')
 // and sigma(v); after each round of splits the interior patch edges are
 // relaxed by swaps until every one is locally Delaunay (opposite angles sum to
-// at most pi). Fairing: the new vertices move to minimise the discrete
-// bi-Laplacian (thin-plate) energy sum_i |L x_i|^2 over the new vertices and
-// the hole vertices, with the hole vertices and their mesh ring fixed, so the
-// patch meets the mesh with matching tangent planes (Eigen SimplicialLDLT on
-// the normal equations). L uses uniform or cotangent weights (clamped to be
-// positive, normalised per row).
+// at most pi). Fairing: the new vertices move so that the discrete
+// bi-Laplacian L(L x) vanishes at each of them, with the hole vertices and
+// their mesh ring fixed, so the patch meets the mesh with matching tangent
+// planes (M. Botsch, L. Kobbelt, "An intuitive framework for real-time
+// freeform modeling", 2004; Eigen SparseLU). L uses uniform or cotangent
+// weights: cotangent ones unclamped and divided by the barycentric vertex
+// area, uniform ones divided by the valence (the umbrella operator).
 //
 //   split abe at its centroid c        relax ab (angles at c and d > pi)
 //          a                           a            a
@@ -29,7 +30,7 @@
 // has no interior vertex); holes that visit a vertex twice are refined but the
 // fairing treats them like any other.
 #include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
 #include <array>
 #include <cmath>
 #include <unordered_map>
@@ -141,8 +142,14 @@ class PatchRefiner {
   size_t added_ = 0;
 };
 
-// Moves the vertices >= firstNew. Returns false (moving nothing) when the
-// system cannot be solved.
+// Moves the vertices >= firstNew (the unknowns U) so that the bi-Laplacian
+// vanishes at each of them: (L L x)_u = 0 for u in U, where (L x)_i =
+// sum_j w_ij (x_j - x_i) / sum_j w_ij over the full one-ring of i. The rows
+// of L used are those of U and of the hole vertices H (the neighbours of U);
+// the rings of H reach into the mesh, whose vertices stay fixed, so the
+// patch meets the mesh with a continuous tangent plane (Botsch and Kobbelt's
+// fairing with continuity 1, as CGAL's fair()). Returns false (moving
+// nothing) when the system cannot be solved.
 bool fairPatch(PatchMesh& m, const std::vector<Face>& patch, const HolePolygon& polygon,
                uint32_t firstNew, FairWeights weights) {
   if (m.numVertices() <= firstNew) return true;
@@ -158,7 +165,19 @@ bool fairPatch(PatchMesh& m, const std::vector<Face>& patch, const HolePolygon& 
         local.push_back({he.tri[3 * f], he.tri[3 * f + 1], he.tri[3 * f + 2]});
     }
   }
-  // Weighted adjacency.
+  // Columns: U, then H, then the mesh ring; rows of L: U and H.
+  std::unordered_map<uint32_t, int> col;
+  std::vector<uint32_t> vertOfCol;
+  auto colOf = [&](uint32_t v) {
+    auto [it, added] = col.emplace(v, int(vertOfCol.size()));
+    if (added) vertOfCol.push_back(v);
+    return it->second;
+  };
+  for (uint32_t v = firstNew; v < m.numVertices(); ++v) colOf(v);
+  const int numUnknowns = int(vertOfCol.size());
+  for (uint32_t v : polygon.verts) colOf(v);
+  const int numRows = int(vertOfCol.size());
+  // Cotangent (or uniform) weights per directed edge, summed over its faces.
   std::unordered_map<uint64_t, double> w;
   for (const Face& t : local)
     for (int i = 0; i < 3; ++i) {
@@ -171,45 +190,57 @@ bool fairPatch(PatchMesh& m, const std::vector<Face>& patch, const HolePolygon& 
       w[directedKey(a, b)] += wt;
       w[directedKey(b, a)] += wt;
     }
-  // Neighbour lists with clamped, row-normalised weights (each undirected
-  // edge was counted from both of its faces, twice per direction).
-  std::unordered_map<uint32_t, std::vector<std::pair<uint32_t, double>>> nbr;
+  // Barycentric area of each vertex (a third of its faces' areas).
+  std::unordered_map<uint32_t, double> area;
+  for (const Face& t : local) {
+    double n[3];
+    const double twice = crossAt(m.point(t[0]), m.point(t[1]), m.point(t[2]), n);
+    for (int i = 0; i < 3; ++i) area[t[i]] += twice / 6;
+  }
+  // Rows of L for U and H: (L x)_i = sum_j w_ij (x_j - x_i) / area_i. The
+  // cotangent weights are not clamped: normalising by the area instead of by
+  // the weight sum, and keeping their signs, is what follows the curvature
+  // (holes_bench, minweight + refine + fair: sphere-holes 6.6e-6 -> 3.6e-6,
+  // torus-holes 8.6e-6 -> 4.9e-6 of the diagonal).
+  std::vector<std::vector<std::pair<int, double>>> rowsOfL(static_cast<size_t>(numRows));
   for (const auto& [key, wt] : w) {
     const uint32_t a = uint32_t(key >> 32), b = uint32_t(key & 0xFFFFFFFFu);
-    const double v = weights == FairWeights::Uniform ? 1.0 : std::max(wt, 1e-3);
-    nbr[a].push_back({b, v});
+    auto it = col.find(a);
+    if (it == col.end() || it->second >= numRows) continue;
+    const double v = weights == FairWeights::Uniform ? 1.0 : wt;
+    rowsOfL[size_t(it->second)].push_back({colOf(b), v});
   }
-  std::vector<uint32_t> rows;
-  for (uint32_t v = firstNew; v < m.numVertices(); ++v) rows.push_back(v);
-  for (uint32_t v : polygon.verts) rows.push_back(v);
-  const int numUnknowns = int(m.numVertices() - firstNew);
+  const int numCols = int(vertOfCol.size());
   std::vector<Eigen::Triplet<double>> trip;
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(Eigen::Index(rows.size()), 3);
-  for (size_t r = 0; r < rows.size(); ++r) {
-    const uint32_t i = rows[r];
-    const auto& list = nbr[i];
+  for (int r = 0; r < numRows; ++r) {
     double total = 0;
-    for (const auto& [j, wt] : list) total += wt;
-    if (total <= 0) continue;
-    auto addTerm = [&](uint32_t v, double coef) {
-      if (v >= firstNew)
-        trip.emplace_back(int(r), int(v - firstNew), coef);
-      else
-        for (int k = 0; k < 3; ++k) rhs(Eigen::Index(r), k) -= coef * m.point(v)[k];
-    };
-    addTerm(i, -1.0);
-    for (const auto& [j, wt] : list) addTerm(j, wt / total);
+    for (const auto& [c, wt] : rowsOfL[size_t(r)]) total += wt;
+    if (!(total > 0)) return false;
+    // Uniform weights keep the umbrella operator (divided by the valence).
+    const double a = weights == FairWeights::Uniform ? total : area[vertOfCol[size_t(r)]];
+    if (!(a > 0)) return false;
+    trip.emplace_back(r, r, -total / a);
+    for (const auto& [c, wt] : rowsOfL[size_t(r)]) trip.emplace_back(r, c, wt / a);
   }
-  Eigen::SparseMatrix<double> L(Eigen::Index(rows.size()), numUnknowns);
+  Eigen::SparseMatrix<double> L(numRows, numCols);
   L.setFromTriplets(trip.begin(), trip.end());
-  const Eigen::SparseMatrix<double> A = L.transpose() * L;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+  // The neighbours of U are in U and H, so rows U of L L need only columns
+  // U and H of L's rows U.
+  const Eigen::SparseMatrix<double> LU = L.topRows(numUnknowns).leftCols(numRows);
+  const Eigen::SparseMatrix<double> L2 = LU * L;
+  const Eigen::SparseMatrix<double> A = L2.leftCols(numUnknowns);
+  Eigen::MatrixXd known(numCols - numUnknowns, 3);
+  for (int c = numUnknowns; c < numCols; ++c)
+    for (int k = 0; k < 3; ++k) known(c - numUnknowns, k) = m.point(vertOfCol[size_t(c)])[k];
+  const Eigen::MatrixXd rhs = -(L2.rightCols(numCols - numUnknowns) * known);
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
+  solver.compute(A);
   if (solver.info() != Eigen::Success) return false;
-  const Eigen::MatrixXd x = solver.solve(L.transpose() * rhs);
+  const Eigen::MatrixXd x = solver.solve(rhs);
   if (solver.info() != Eigen::Success || !x.allFinite()) return false;
   for (int u = 0; u < numUnknowns; ++u) {
     const double p[3] = {x(u, 0), x(u, 1), x(u, 2)};
-    m.setVertex(firstNew + uint32_t(u), p);
+    m.setVertex(vertOfCol[size_t(u)], p);
   }
   return true;
 }
