@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -357,17 +358,19 @@ int speed() {
   const Mesh m = removeFaces(torus, [&](size_t f) { return removed[f / 2] != 0; });
   std::printf(
       "| strategy | holes | filled | new self-intersections | fillHoles ms (best of 5) |"
-      " of which filling the holes |\n");
-  std::printf("|---|---|---|---|---|---|\n");
+      " CPU ms (best of 5) | of which filling the holes (ms) |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
   for (FillStrategy st : {FillStrategy::Neighbours, FillStrategy::Angle, FillStrategy::Length,
                           FillStrategy::MinWeight}) {
     FillOptions o;
     o.strategy = st;
     FillResult r;
-    double best = 1e300, bestFill = 1e300;
+    double best = 1e300, bestFill = 1e300, bestCpu = 1e300;
     for (int rep = 0; rep < 5; ++rep) {
       const Clock::time_point t = Clock::now();
+      const std::clock_t c = std::clock();
       fillHoles(m.xyz.data(), m.numVertices(), m.tri.data(), m.numTriangles(), o, r);
+      bestCpu = std::min(bestCpu, 1000.0 * double(std::clock() - c) / CLOCKS_PER_SEC);
       best = std::min(best, msSince(t));
       double fill = 0;
       for (const HoleReport& h : r.holes) fill += h.ms;
@@ -375,8 +378,8 @@ int speed() {
     }
     const size_t x = countSelfIntersections(r.mesh.xyz.data(), r.mesh.numVertices(),
                                             r.mesh.tri.data(), r.mesh.numTriangles());
-    std::printf("| %s | %zu | %zu | %zu | %.0f | %.0f |\n", fillStrategyName(st), r.found,
-                r.filled, x, best, bestFill);
+    std::printf("| %s | %zu | %zu | %zu | %.0f | %.0f | %.0f |\n", fillStrategyName(st), r.found,
+                r.filled, x, best, bestCpu, bestFill);
   }
   std::printf("\n(%zu vertices, %zu faces after cutting)\n", m.numVertices(), m.numTriangles());
   return 0;

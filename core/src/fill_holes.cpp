@@ -149,22 +149,23 @@ Result fillHoles(const double* xyz, size_t numVertices, const uint32_t* tri, siz
   }
 
   FillResult res;
-  res.mesh.xyz.assign(xyz, xyz + 3 * numVertices);
-  res.mesh.tri.assign(tri, tri + 3 * numTriangles);
   Prepared prep;
   prepare(tri, numTriangles, numVertices, prep);
   std::vector<TracedLoop> traced;
   traceBoundaryLoops(xyz, prep.he, traced);
   res.found = traced.size();
-  res.patchOf.assign(numTriangles, 0);
   {
-    // A closed disc patch of a loop of n edges has n - 2 faces; reserve so
-    // the output arrays grow once (refinement may still add more).
+    // A closed disc patch of a loop of n edges has n - 2 faces; reserve
+    // before copying so the output arrays are written once (refinement may
+    // still add more).
     size_t patchFaces = 0;
     for (const TracedLoop& l : traced) patchFaces += l.verts.size();
-    res.mesh.tri.reserve(res.mesh.tri.size() + 3 * patchFaces);
+    res.mesh.tri.reserve(3 * (numTriangles + patchFaces));
     res.patchOf.reserve(numTriangles + patchFaces);
   }
+  res.mesh.xyz.assign(xyz, xyz + 3 * numVertices);
+  res.mesh.tri.assign(tri, tri + 3 * numTriangles);
+  res.patchOf.assign(numTriangles, 0);
 
   PatchMesh mesh(res.mesh.xyz, res.mesh.tri, prep.he, prep.faceId);
   mesh.reserveFaces(res.patchOf.capacity() - numTriangles);

@@ -15,24 +15,26 @@ void buildHalfedges(const uint32_t* tri, size_t numFaces, size_t numVertices, Ha
 
   // Outgoing halfedges per vertex (counting sort, CSR), with their targets
   // alongside so the twin search below reads one short contiguous list.
-  out.outOffset.assign(numVertices + 1, 0);
+  // Counts go to outOffset[v + 2] so that, after the prefix sums,
+  // outOffset[v + 1] is v's insertion cursor and ends as v's end, which is
+  // v + 1's start: no second array of cursors.
+  std::vector<uint32_t>& offset = out.outOffset;
+  offset.assign(numVertices + 2, 0);
   for (size_t e = 0; e < numHalfedges; ++e) {
     CRUSTFILL_DEBUG_ASSERT(tri[e] < numVertices);
-    ++out.outOffset[tri[e] + 1];
+    ++offset[tri[e] + 2];
   }
-  for (size_t v = 0; v < numVertices; ++v) out.outOffset[v + 1] += out.outOffset[v];
+  for (size_t v = 1; v <= numVertices; ++v) offset[v + 1] += offset[v];
   out.outgoing.resize(numHalfedges);
   std::vector<uint32_t> target(numHalfedges);
-  {
-    std::vector<uint32_t> fill(out.outOffset.begin(), out.outOffset.end() - 1);
-    for (size_t f = 0; f < numFaces; ++f)
-      for (uint32_t i = 0; i < 3; ++i) {
-        const uint32_t e = uint32_t(3 * f + i);
-        const uint32_t slot = fill[tri[e]]++;
-        out.outgoing[slot] = e;
-        target[slot] = tri[3 * f + (i == 2 ? 0 : i + 1)];
-      }
-  }
+  for (size_t f = 0; f < numFaces; ++f)
+    for (uint32_t i = 0; i < 3; ++i) {
+      const uint32_t e = uint32_t(3 * f + i);
+      const uint32_t slot = offset[tri[e] + 1]++;
+      out.outgoing[slot] = e;
+      target[slot] = tri[3 * f + (i == 2 ? 0 : i + 1)];
+    }
+  offset.pop_back();
 
   // Twins: the halfedges of edge ab are the a -> b in a's list and the
   // b -> a in b's list. O(F * valence), each list a few entries long; the
