@@ -183,7 +183,9 @@ void PatchMesh::reserveFaces(size_t numPatchFaces) {
 void PatchMesh::collect(const Box3& box, size_t patchEnd) {
   const double* p = xyz_.data();
   auto push = [&](const uint32_t* t, const Box3& b) {
-    localTri_.insert(localTri_.end(), t, t + 3);
+    localTri_.push_back(t[0]);
+    localTri_.push_back(t[1]);
+    localTri_.push_back(t[2]);
     localBox_.push_back(b);
   };
   Box3 wide = box;
@@ -239,7 +241,7 @@ void PatchMesh::gather(const Box3& region) {
   localGridOn_ = numOld + (numFaces() - holeFirstFace_) > kLinearFaces;
   if (localGridOn_) localGrid_.build(p, localTri_.data(), numOld);
   for (size_t g = holeFirstFace_; g < numFaces(); ++g) {
-    localTri_.insert(localTri_.end(), face(g), face(g) + 3);
+    for (int i = 0; i < 3; ++i) localTri_.push_back(face(g)[i]);
     localBox_.push_back(faceBox(p, face(g)));
     if (localGridOn_) localGrid_.insert(p, localTri_.data(), uint32_t(localBox_.size() - 1));
   }
@@ -317,7 +319,9 @@ uint32_t PatchMesh::addFace(uint32_t a, uint32_t b, uint32_t c) {
   const double* p = xyz_.data();
   patchGrid_.insert(p, tri_.data() + 3 * numInputFaces_, uint32_t(id - numInputFaces_));
   if (!direct_) {
-    localTri_.insert(localTri_.end(), {a, b, c});
+    localTri_.push_back(a);
+    localTri_.push_back(b);
+    localTri_.push_back(c);
     localBox_.push_back(faceBox(p, face(id)));
     if (localGridOn_) localGrid_.insert(p, localTri_.data(), uint32_t(localBox_.size() - 1));
   }
