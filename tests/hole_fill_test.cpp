@@ -13,6 +13,8 @@
 
 #include "crustfill/crustfill.h"
 #include "halfedge.h"
+#include "hole_fill.h"
+#include "intersect.h"
 #include "test_meshes.h"
 
 using namespace crustfill;
@@ -585,4 +587,107 @@ TEST(FillHoles, InconsistentOrientationNextToHoleIsSafe) {
   expectInputKept(m, r);
   EXPECT_EQ(topologyOf(r.mesh).nonManifoldEdges, 0u);
   EXPECT_EQ(selfIntersections(r.mesh), 0u);
+}
+
+// Fairing moves the patch out of the loop's bounding box, where the checks
+// have gathered no faces yet: a closed tetrahedron there, straddling the
+// sphere the faired cap would follow, must still be seen. The faired patch is
+// then dropped for the refined one (flat, inside the box): filled, nothing
+// intersects.
+TEST(FillHoles, FairedPatchLeavingTheLoopBoxIsChecked) {
+  const double c[3] = {0, 0, 1};
+  Mesh m = cutDisc(makeIcosphere(4), c, 0.4);
+  double loopTop = -1;
+  {
+    std::vector<std::vector<uint32_t>> loops;
+    ASSERT_TRUE(traceHoles(m.xyz.data(), m.numVertices(), m.tri.data(), m.numTriangles(), loops)
+                    .ok());
+    ASSERT_EQ(loops.size(), 1u);
+    for (uint32_t v : loops[0]) loopTop = std::max(loopTop, m.xyz[3 * v + 2]);
+  }
+  ASSERT_LT(loopTop, 0.95);
+  const uint32_t t0 = uint32_t(m.numVertices());
+  const double tet[4][3] = {{0.05, 0, 0.96}, {-0.03, 0.04, 0.96}, {-0.03, -0.04, 0.96}, {0, 0, 1.04}};
+  for (const auto& p : tet) m.xyz.insert(m.xyz.end(), p, p + 3);
+  // Outward orientation: base seen from below, sides from outside.
+  const uint32_t faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};
+  for (const auto& f : faces) m.tri.insert(m.tri.end(), {t0 + f[0], t0 + f[1], t0 + f[2]});
+  ASSERT_EQ(selfIntersections(m), 0u);
+  for (FillStrategy s : {FillStrategy::MinWeight, FillStrategy::Neighbours}) {
+    SCOPED_TRACE(fillStrategyName(s));
+    FillOptions o = withStrategy(s);
+    o.refine = o.fair = true;
+    FillResult r = fill(m, o);
+    EXPECT_EQ(r.filled, 1u);
+    expectInputKept(m, r);
+    EXPECT_EQ(selfIntersections(r.mesh), 0u);
+    // The patch that was kept stays below the tetrahedron's base.
+    for (size_t f = m.numTriangles(); f < r.mesh.numTriangles(); ++f)
+      for (int i = 0; i < 3; ++i) EXPECT_LT(r.mesh.xyz[3 * r.mesh.tri[3 * f + i] + 2], 0.96);
+  }
+}
+
+// The patch-edge table (open addressing, deletion by backward shift) agrees
+// with a map under adds and removes that collide.
+TEST(PatchMesh, EdgeCounterMatchesAMap) {
+  EdgeCounter counter;
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> expected;
+  uint32_t seed = 1;
+  auto next = [&] { return seed = seed * 1664525u + 1013904223u; };
+  std::vector<std::pair<uint32_t, uint32_t>> added;
+  for (int step = 0; step < 20000; ++step) {
+    if (added.empty() || next() % 3 != 0) {
+      const uint32_t a = next() % 64, b = next() % 64;
+      if (a == b) continue;
+      counter.add(a, b);
+      ++expected[{std::min(a, b), std::max(a, b)}];
+      added.push_back({a, b});
+    } else {
+      const size_t i = next() % added.size();
+      const auto [a, b] = added[i];
+      added[i] = added.back();
+      added.pop_back();
+      counter.remove(b, a);
+      if (--expected[{std::min(a, b), std::max(a, b)}] == 0) expected.erase({std::min(a, b), std::max(a, b)});
+    }
+    if (step % 97 == 0)
+      for (uint32_t a = 0; a < 64; ++a)
+        for (uint32_t b = a + 1; b < 64; ++b) {
+          auto it = expected.find({a, b});
+          ASSERT_EQ(counter.count(b, a), it == expected.end() ? 0u : it->second);
+        }
+  }
+}
+
+// The corner grid finds every face of extent at most r whose box overlaps a
+// query box when asked for the box grown by r.
+TEST(PatchMesh, CornerGridFindsEveryNearbyFace) {
+  const Mesh m = makeTorus(40, 16);
+  std::vector<uint32_t> faces;
+  double r = 0;
+  for (uint32_t f = 0; f < m.numTriangles(); ++f) {
+    faces.push_back(f);
+    const Box3 b = faceBox(m.xyz.data(), &m.tri[3 * f]);
+    for (int k = 0; k < 3; ++k) r = std::max(r, b.hi[k] - b.lo[k]);
+  }
+  for (double cell : {0.5 * r, r, 3 * r}) {
+    CornerGrid grid;
+    grid.build(m.xyz.data(), m.tri.data(), faces.data(), faces.size(), cell);
+    uint32_t seed = 7;
+    auto unit = [&] { return (seed = seed * 1664525u + 1013904223u) / 4294967296.0; };
+    for (int q = 0; q < 200; ++q) {
+      Box3 box;
+      for (int k = 0; k < 3; ++k) {
+        const double x = 3 * unit() - 1.5, w = 0.3 * unit();
+        box.lo[k] = x;
+        box.hi[k] = x + w;
+      }
+      Box3 wide = box;
+      for (int k = 0; k < 3; ++k) wide.lo[k] -= r, wide.hi[k] += r;
+      std::set<uint32_t> found;
+      grid.query(wide, [&](uint32_t f) { found.insert(f); });
+      for (uint32_t f = 0; f < m.numTriangles(); ++f)
+        if (boxesOverlap(faceBox(m.xyz.data(), &m.tri[3 * f]), box)) ASSERT_TRUE(found.count(f)) << f;
+    }
+  }
 }
