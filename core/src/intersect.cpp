@@ -223,17 +223,7 @@ Box3 faceBox(const double* xyz, const uint32_t* f) {
 
 // --- FaceGrid ---------------------------------------------------------------
 
-FaceGrid::CellRange FaceGrid::cellsOf(const Box3& b) const {
-  constexpr double kLimit = 1099511627776.0;  // 2^40 cells each way
-  CellRange r;
-  for (int k = 0; k < 3; ++k) {
-    const double lo = std::floor((b.lo[k] - origin_[k]) / cell_);
-    const double hi = std::floor((b.hi[k] - origin_[k]) / cell_);
-    r.lo[k] = int64_t(std::max(-kLimit, std::min(kLimit, lo)));
-    r.hi[k] = int64_t(std::max(-kLimit, std::min(kLimit, hi)));
-  }
-  return r;
-}
+
 
 size_t FaceGrid::numCells(const CellRange& r) const {
   double n = 1;
@@ -241,10 +231,34 @@ size_t FaceGrid::numCells(const CellRange& r) const {
   return n > 1e18 ? size_t(-1) : size_t(n);
 }
 
-uint32_t FaceGrid::bucketOf(int64_t x, int64_t y, int64_t z) const {
+namespace {
+
+// The bucket of grid cell (x, y, z) in a table of mask + 1 buckets (both grids).
+uint32_t hashCell(int64_t x, int64_t y, int64_t z, uint32_t mask) {
   const uint64_t h =
       uint64_t(x) * 73856093ull ^ uint64_t(y) * 19349663ull ^ uint64_t(z) * 83492791ull;
-  return uint32_t((h ^ (h >> 29)) & mask_);
+  return uint32_t((h ^ (h >> 29)) & mask);
+}
+
+// Cell coordinate of x along one axis, clamped to 2^40 cells each way.
+int64_t cellCoordinate(double x, double origin, double cell) {
+  constexpr double kLimit = 1099511627776.0;
+  return int64_t(std::max(-kLimit, std::min(kLimit, std::floor((x - origin) / cell))));
+}
+
+}  // namespace
+
+uint32_t FaceGrid::bucketOf(int64_t x, int64_t y, int64_t z) const {
+  return hashCell(x, y, z, mask_);
+}
+
+FaceGrid::CellRange FaceGrid::cellsOf(const Box3& b) const {
+  CellRange r;
+  for (int k = 0; k < 3; ++k) {
+    r.lo[k] = cellCoordinate(b.lo[k], origin_[k], cell_);
+    r.hi[k] = cellCoordinate(b.hi[k], origin_[k], cell_);
+  }
+  return r;
 }
 
 bool FaceGrid::markVisited(uint32_t id) {
@@ -343,14 +357,11 @@ void FaceGrid::removeLast(const double* xyz, const uint32_t* tri, uint32_t id) {
 // --- CornerGrid -------------------------------------------------------------
 
 int64_t CornerGrid::cellOf(double x, int k) const {
-  constexpr double kLimit = 1099511627776.0;  // 2^40 cells each way
-  return int64_t(std::max(-kLimit, std::min(kLimit, std::floor((x - origin_[k]) / cell_))));
+  return cellCoordinate(x, origin_[k], cell_);
 }
 
 uint32_t CornerGrid::bucketOfCell(int64_t x, int64_t y, int64_t z) const {
-  const uint64_t h =
-      uint64_t(x) * 73856093ull ^ uint64_t(y) * 19349663ull ^ uint64_t(z) * 83492791ull;
-  return uint32_t((h ^ (h >> 29)) & mask_);
+  return hashCell(x, y, z, mask_);
 }
 
 void CornerGrid::build(const double* xyz, const uint32_t* tri, const uint32_t* faces,

@@ -395,7 +395,7 @@ struct FillResult {
 // so the mesh is on its left and the hole on its right seen from outside
 // (docs/data-structures.md). Where several boundary edges meet at a vertex,
 // the paper's halfspace rule keeps each loop as small as possible. Faces with
-// a repeated index are ignored. O(F log F). InvalidArgument for a null array
+// a repeated index are ignored. O(F). InvalidArgument for a null array
 // or an index out of range, NonFiniteInput for NaN/inf coordinates.
 Result traceHoles(const double* xyz, size_t numVertices, const uint32_t* tri,
                   size_t numTriangles,
