@@ -2,10 +2,10 @@
 // min_weight.cpp, refine_fair.cpp), composed by fill_holes.cpp.
 //
 // Every stage works on a PatchMesh: the output mesh growing by patches, the
-// halfedges of the input, the edges the patches added and a grid over all
-// faces, so a candidate triangle can be checked (no existing edge, no
-// intersection with anything near it) before it is added, and a tentative
-// patch can be undone exactly.
+// halfedges of the input, the edges the patches added and spatial indices
+// from which each hole gathers the faces near it, so a candidate triangle can
+// be checked (no existing edge, no intersection with anything near it) before
+// it is added, and a tentative patch can be undone exactly.
 #pragma once
 
 #include <cstddef>
