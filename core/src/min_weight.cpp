@@ -4,12 +4,13 @@
 // G. Barequet, M. Sharir, "Filling gaps in the boundary of a polyhedron",
 // 1995): the weight of a triangulation is the pair (largest angle between
 // the normals of adjacent faces, including the faces around the hole; total
-// area), compared lexicographically, and the optimum over all triangulations
-// of the polygon v0 .. v(n-1) comes from the O(n^3) dynamic programme
+// area), compared lexicographically, here with the total bend between the
+// two (see Weight); the optimum over all triangulations of the polygon
+// v0 .. v(n-1) comes from the O(n^3) dynamic programme
 //
 //   W(i, k) = min over i < m < k of  W(i, m) (+) W(m, k) (+) w(i, m, k)
 //
-// where (+) takes the maximum of the angles and the sum of the areas, and
+// where (+) takes the maximum of the angles and the sums of bends and areas, and
 // w(i, m, k) measures the face (v_k, v_m, v_i) against the top faces of the
 // two sub-polygons (or the mesh faces across polygon edges).
 //
@@ -33,11 +34,51 @@
 namespace crustfill {
 namespace {
 
+// The weight of a (partial) triangulation, compared lexicographically:
+// - cosWorst: the cosine of the largest angle between adjacent normals
+//   (larger is better). The angle between unit normals is monotone in their
+//   dot product, so the optimum is Liepa's without an atan2 per triangle.
+// - bend: the sum over adjacent pairs of |n1 - n2| = 2 sin(angle / 2).
+//   Beyond Liepa: many triangulations share the worst angle when the hole
+//   crosses a sharp edge (the crease fixes it); the smallest total bend keeps
+//   the crease and stays flat elsewhere, where the area alone would cut the
+//   corner (holes_bench: minweight on fandisk-cut 8.8e-5 -> 6.3e-5 of the
+//   diagonal, cube-edges 4.4e-4 -> 2.0e-4; smooth cases equal or better).
+//   The half-angle sine grows less than linearly, so one crease costs less
+//   than two half-creases.
+// - area: the total area (Liepa's tie-break).
 struct Weight {
-  double angle = 0, area = 0;
-  bool operator<(const Weight& o) const {
-    return angle != o.angle ? angle < o.angle : area < o.area;
+  double cosWorst = 1, bend = 0, area = 0;
+  bool betterThan(const Weight& o) const {
+    if (cosWorst != o.cosWorst) return cosWorst > o.cosWorst;
+    if (bend != o.bend) return bend < o.bend;
+    return area < o.area;
   }
+};
+
+// |a - b| for unit normals; 0 when one is zero (no constraint).
+double chord(const double* a, const double* b) {
+  if ((a[0] == 0 && a[1] == 0 && a[2] == 0) || (b[0] == 0 && b[1] == 0 && b[2] == 0)) return 0;
+  const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
+  return std::sqrt(x * x + y * y + z * z);
+}
+
+constexpr double kNone = -std::numeric_limits<double>::infinity();
+
+// Dot product of unit normals; a zero normal (degenerate face) constrains
+// nothing, as in angleBetween (angle 0).
+double cosBetween(const double* a, const double* b) {
+  if ((a[0] == 0 && a[1] == 0 && a[2] == 0) || (b[0] == 0 && b[1] == 0 && b[2] == 0)) return 1;
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+// Flat tables of the programme, reused from hole to hole (n*n entries).
+struct Tables {
+  std::vector<Weight> best;
+  std::vector<uint32_t> split;
+  std::vector<double> topNormal;  // #n*n*3: normal of the face on top of chord (i, k)
+  std::vector<uint8_t> diagonalOk;
+  std::vector<uint64_t> sorted;  // (vertex, index in the polygon)
 };
 
 }  // namespace
@@ -46,67 +87,83 @@ bool minWeightFill(PatchMesh& mesh, const HolePolygon& polygon, double angleLimi
   const std::vector<uint32_t>& v = polygon.verts;
   const size_t n = v.size();
   if (n < 3) return false;
-  {
-    std::vector<uint32_t> sorted(v);
-    std::sort(sorted.begin(), sorted.end());
-    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return false;
-  }
-  constexpr double kInf = std::numeric_limits<double>::infinity();
+  thread_local Tables tables;
+  Tables& T = tables;
+  T.sorted.clear();
+  for (size_t i = 0; i < n; ++i) T.sorted.push_back(uint64_t(v[i]) << 32 | i);
+  std::sort(T.sorted.begin(), T.sorted.end());
+  for (size_t i = 1; i < n; ++i)
+    if (T.sorted[i] >> 32 == T.sorted[i - 1] >> 32) return false;
   auto at = [n](size_t i, size_t k) { return i * n + k; };
-  // Diagonals that may be created: not an existing edge.
-  std::vector<uint8_t> diagonalOk(n * n, 0);
+  // Diagonals that may be created: not an existing edge. Input edges come
+  // from each vertex's ring (O(n valence log n)), patch edges from the table.
+  T.diagonalOk.assign(n * n, 1);
+  const Halfedges& he = mesh.input();
+  auto indexOf = [&](uint32_t w) -> size_t {
+    auto it = std::lower_bound(T.sorted.begin(), T.sorted.end(), uint64_t(w) << 32);
+    return it != T.sorted.end() && (*it >> 32) == w ? size_t(*it & 0xFFFFFFFFu) : n;
+  };
+  for (size_t i = 0; i < n; ++i) {
+    if (v[i] >= he.numVertices) continue;
+    for (uint32_t j = he.outOffset[v[i]]; j < he.outOffset[v[i] + 1]; ++j) {
+      const uint32_t e = he.outgoing[j];
+      for (uint32_t w : {he.target(e), he.origin(prevHalfedge(e))}) {
+        const size_t k = indexOf(w);
+        if (k < n) T.diagonalOk[at(std::min(i, k), std::max(i, k))] = 0;
+      }
+    }
+  }
   for (size_t i = 0; i < n; ++i)
     for (size_t k = i + 2; k < n; ++k)
-      if (!(i == 0 && k == n - 1)) diagonalOk[at(i, k)] = !mesh.edgeExists(v[i], v[k]);
-  std::vector<Weight> best(n * n);
-  std::vector<uint32_t> split(n * n, 0);
-  // Normal of the face on the filled side of chord (i, k) within the
-  // sub-polygon i..k: a mesh face for polygon edges, else the top face.
-  auto chordNormal = [&](size_t i, size_t k, double* out) {
-    if (k == i + 1) {
-      mesh.faceNormal(polygon.across[i], out);
-    } else {
-      mesh.triangleNormal(v[k], v[split[at(i, k)]], v[i], out);
-    }
-  };
+      if (T.diagonalOk[at(i, k)] && mesh.patchEdgeCount(v[i], v[k]) > 0) T.diagonalOk[at(i, k)] = 0;
+  T.best.assign(n * n, Weight{});
+  T.split.assign(n * n, 0);
+  T.topNormal.resize(3 * n * n);
+  // Chords (i, i+1) are polygon edges: the face on their filled side is the
+  // mesh face across.
+  for (size_t i = 0; i + 1 < n; ++i) mesh.faceNormal(polygon.across[i], &T.topNormal[3 * at(i, i + 1)]);
   double nOuter[3];
   mesh.faceNormal(polygon.across[n - 1], nOuter);
   for (size_t len = 2; len < n; ++len) {
     for (size_t i = 0; i + len < n; ++i) {
       const size_t k = i + len;
       Weight w;
-      w.angle = kInf;
+      w.cosWorst = kNone;
       const bool top = i == 0 && k == n - 1;
-      if (!top && !diagonalOk[at(i, k)]) {
-        best[at(i, k)] = w;
-        continue;
-      }
-      for (size_t m = i + 1; m < k; ++m) {
-        const Weight& left = best[at(i, m)];
-        const Weight& right = best[at(m, k)];
-        if (left.angle == kInf || right.angle == kInf) continue;
-        const double *a = mesh.point(v[k]), *b = mesh.point(v[m]), *c = mesh.point(v[i]);
-        if (isCollinear(a, b, c)) continue;
-        double nf[3], nl[3], nr[3];
-        mesh.triangleNormal(v[k], v[m], v[i], nf);
-        chordNormal(i, m, nl);
-        chordNormal(m, k, nr);
-        Weight cand;
-        cand.angle =
-            std::max({left.angle, right.angle, angleBetween(nf, nl), angleBetween(nf, nr)});
-        if (top) cand.angle = std::max(cand.angle, angleBetween(nf, nOuter));
-        double cr[3];
-        cand.area = left.area + right.area + 0.5 * crossAt(a, b, c, cr);
-        if (cand < w) {
-          w = cand;
-          split[at(i, k)] = uint32_t(m);
+      if (top || T.diagonalOk[at(i, k)]) {
+        const double *a = mesh.point(v[k]), *c = mesh.point(v[i]);
+        for (size_t m = i + 1; m < k; ++m) {
+          const Weight& left = T.best[at(i, m)];
+          const Weight& right = T.best[at(m, k)];
+          if (left.cosWorst == kNone || right.cosWorst == kNone) continue;
+          const double* b = mesh.point(v[m]);
+          if (isCollinear(a, b, c)) continue;
+          double nf[3];
+          const double l = crossAt(a, b, c, nf);
+          for (int j = 0; j < 3; ++j) nf[j] = l > 0 ? nf[j] / l : 0.0;
+          Weight cand;
+          const double* nl = &T.topNormal[3 * at(i, m)];
+          const double* nr = &T.topNormal[3 * at(m, k)];
+          cand.cosWorst =
+              std::min({left.cosWorst, right.cosWorst, cosBetween(nf, nl), cosBetween(nf, nr)});
+          cand.bend = left.bend + right.bend + chord(nf, nl) + chord(nf, nr);
+          if (top) {
+            cand.cosWorst = std::min(cand.cosWorst, cosBetween(nf, nOuter));
+            cand.bend += chord(nf, nOuter);
+          }
+          cand.area = left.area + right.area + 0.5 * l;
+          if (w.cosWorst == kNone || cand.betterThan(w)) {
+            w = cand;
+            T.split[at(i, k)] = uint32_t(m);
+            for (int j = 0; j < 3; ++j) T.topNormal[3 * at(i, k) + j] = nf[j];
+          }
         }
       }
-      best[at(i, k)] = w;
+      T.best[at(i, k)] = w;
     }
   }
-  const Weight total = best[at(0, n - 1)];
-  if (!(total.angle <= angleLimit)) return false;
+  const Weight total = T.best[at(0, n - 1)];
+  if (total.cosWorst == kNone || !(total.cosWorst >= std::cos(angleLimit))) return false;
   // Emit the faces (iteratively) and check each against the mesh and the
   // faces emitted before it.
   const size_t firstFace = mesh.numFaces();
@@ -115,7 +172,7 @@ bool minWeightFill(PatchMesh& mesh, const HolePolygon& polygon, double angleLimi
     const auto [i, k] = stack.back();
     stack.pop_back();
     if (k < i + 2) continue;
-    const uint32_t m = split[at(i, k)];
+    const uint32_t m = T.split[at(i, k)];
     if (!mesh.faceIsFree(v[k], v[m], v[i])) {
       mesh.truncate(firstFace, mesh.numVertices());
       return false;
