@@ -1,0 +1,117 @@
+// Where the page's main thread spends its time during one browser-bench run:
+// a Chrome trace (CDP Tracing) of a file dropped on the page, reduced to the
+// main thread's tasks over 50 ms and, inside each, the trace events that took
+// the most of it (script calls, GPU waits, paint, compositing). Prints text.
+//   node bench/web-bench-profile.mjs [40k|200k|1m] [trace.json]
+import { writeFileSync } from 'node:fs';
+import { launchBrowser, startPreview } from '../tests/e2e/harness.js';
+import { writeClouds } from './web-bench-data.mjs';
+
+const kRepo = new URL('..', import.meta.url).pathname;
+const kSizes = { '40k': 40000, '200k': 200000, '1m': 1000000 };
+const label = process.argv[2] || '40k';
+const tracePath = process.argv[3];
+
+const kCategories = [
+  'devtools.timeline', 'disabled-by-default-devtools.timeline', 'blink.user_timing', 'v8.execute',
+  'toplevel', 'gpu', 'cc', 'viz', 'blink', 'loading', 'disabled-by-default-devtools.timeline.frame',
+].join(',');
+
+async function traceRun(browser, url, path) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  page.on('console', (m) => console.error(`[page] ${m.text()}`));
+  await page.goto(url);
+  await page.waitForFunction(() => ['done', 'error'].includes(document.body.dataset.state),
+    null, { timeout: 120000 });
+  const runs = await page.evaluate(() => Number(document.body.dataset.runs));
+  const cdp = await page.context().newCDPSession(page);
+  const events = [];
+  cdp.on('Tracing.dataCollected', (e) => events.push(...e.value));
+  const complete = new Promise((resolve) => cdp.once('Tracing.tracingComplete', resolve));
+  await cdp.send('Tracing.start', { categories: kCategories, transferMode: 'ReportEvents' });
+  await page.setInputFiles('[data-testid=file-input]', path);
+  await page.waitForFunction((n) => Number(document.body.dataset.runs) > n
+    && performance.getEntriesByName('crustfill:rendered').length > 1, runs,
+  { timeout: 20 * 60000, polling: 200 });
+  await page.waitForTimeout(300);
+  await cdp.send('Tracing.end');
+  await complete;
+  const marks = await page.evaluate(() => {
+    const at = (name) => performance.getEntriesByName(name).at(-1).startTime;
+    const start = at('crustfill:file-start');
+    return {
+      points: at('crustfill:points-shown') - start,
+      rendered: at('crustfill:rendered') - start,
+      state: document.body.dataset.state,
+    };
+  });
+  await page.close();
+  return { events, marks };
+}
+
+// Complete events ('X') of one thread as a tree by time containment.
+function summarize(events) {
+  const threadNames = new Map();
+  for (const e of events) {
+    if (e.ph === 'M' && e.name === 'thread_name') threadNames.set(`${e.pid}:${e.tid}`, e.args.name);
+  }
+  const mainKeys = [...threadNames].filter(([, n]) => n === 'CrRendererMain').map(([k]) => k);
+  const start = events.find((e) => e.name === 'crustfill:file-start');
+  const t0 = start ? start.ts : 0;
+  const byKey = new Map();
+  for (const e of events) {
+    const key = `${e.pid}:${e.tid}`;
+    if (!mainKeys.includes(key) || e.ph !== 'X' || e.ts < t0) continue;
+    if (!byKey.has(key)) byKey.set(key, []);
+    byKey.get(key).push(e);
+  }
+  const lines = [];
+  for (const [key, list] of byKey) {
+    list.sort((a, b) => a.ts - b.ts || b.dur - a.dur);
+    // Top-level tasks: not contained in an earlier event.
+    const tasks = [];
+    let end = -1;
+    for (const e of list) {
+      if (e.ts >= end) {
+        tasks.push({ e, children: [] });
+        end = e.ts + (e.dur || 0);
+      } else {
+        tasks.at(-1).children.push(e);
+      }
+    }
+    const busy = tasks.reduce((s, t) => s + (t.e.dur || 0), 0) / 1000;
+    const long = tasks.filter((t) => t.e.dur > 50000);
+    lines.push(`thread ${key}: ${tasks.length} tasks, ${busy.toFixed(0)} ms busy, ${long.length} over 50 ms`);
+    for (const t of long) {
+      lines.push(`  task at +${((t.e.ts - t0) / 1000).toFixed(0)} ms: ${(t.e.dur / 1000).toFixed(1)} ms (${t.e.name})`);
+      // Per event name, the total of its outermost occurrences inside the task.
+      const totals = new Map();
+      let innerEnd = -1;
+      for (const c of t.children) {
+        const name = c.name === 'FunctionCall' && c.args?.data?.functionName
+          ? `FunctionCall ${c.args.data.functionName}@${c.args.data.url?.split('/').pop()}:${c.args.data.lineNumber}`
+          : c.name;
+        const cur = totals.get(name) || 0;
+        totals.set(name, cur + (c.dur || 0));
+        innerEnd = Math.max(innerEnd, c.ts + (c.dur || 0));
+      }
+      const top = [...totals].sort((a, b) => b[1] - a[1]).slice(0, 12);
+      for (const [name, us] of top) lines.push(`      ${(us / 1000).toFixed(1).padStart(8)} ms  ${name}`);
+    }
+  }
+  return lines.join('\n');
+}
+
+const [cloud] = writeClouds(`${kRepo}bench/out/web`, [[label, kSizes[label]]]);
+const { server, url } = await startPreview();
+const browser = await launchBrowser();
+try {
+  const { events, marks } = await traceRun(browser, url, cloud.path);
+  if (tracePath) writeFileSync(tracePath, JSON.stringify({ traceEvents: events }));
+  console.log(`${label} (${cloud.points} points): state ${marks.state}, points shown at `
+    + `${marks.points.toFixed(0)} ms, filled mesh shown at ${marks.rendered.toFixed(0)} ms`);
+  console.log(summarize(events));
+} finally {
+  await browser.close();
+  await server.close();
+}
