@@ -3,23 +3,9 @@
 // origin (the centre of the input's bounding box) in double before becoming
 // float32, so scans far from (0,0,0) keep their precision on screen.
 import { BufferAttribute, BufferGeometry, Float32BufferAttribute, Sphere, Vector3 } from 'three';
+import { boundsOf } from './bounds.js';
 
-/** Centre and diagonal of the bounding box of xyz (#P*3). */
-export function boundsOf(positions) {
-  const min = [Infinity, Infinity, Infinity];
-  const max = [-Infinity, -Infinity, -Infinity];
-  for (let i = 0; i < positions.length; i += 3) {
-    for (let k = 0; k < 3; ++k) {
-      const v = positions[i + k];
-      if (v < min[k]) min[k] = v;
-      if (v > max[k]) max[k] = v;
-    }
-  }
-  if (positions.length === 0) return { center: [0, 0, 0], diagonal: 1 };
-  const center = [0, 1, 2].map((k) => (min[k] + max[k]) / 2);
-  const diagonal = Math.hypot(max[0] - min[0], max[1] - min[1], max[2] - min[2]) || 1;
-  return { center, diagonal };
-}
+export { boundsOf };
 
 function shifted(positions, origin) {
   const out = new Float32Array(positions.length);

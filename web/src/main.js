@@ -19,13 +19,17 @@ const chrome = createChrome(document);
 const viewer = new Viewer(document.getElementById('view'));
 const sourceLine = document.querySelector('[data-role=source]');
 // After a cancel the worker is new: the client gives it the input back
-// before anything else.
+// before anything else (the file again, or the points).
 const client = new CoreClient(spawnCoreWorker, {
-  restore: () => (input ? [[Request.SetInput, input]] : []),
+  restore: () => (input ? [input.blob
+    ? [Request.Read, { blob: input.blob, name: input.name }]
+    : [Request.SetInput, input]] : []),
 });
 
-let input = null; // {positions, triangles, name}: what the worker holds
-let lastResult = null; // the last run's reply (shown on screen)
+// What the worker holds: {blob, name} for a file (read in the worker), or
+// {positions, triangles, name} for points from the demo or a host page.
+let input = null;
+let lastResult = null; // the last run's reply (its arrays now belong to the viewer)
 let rerunQueued = false;
 
 const ui = createUi(document.querySelector('.panel'), {
@@ -67,13 +71,27 @@ function tellHosts(message, transfer) {
   }
 }
 
-function resultForHost(reply) {
+// postMessage copies the arrays, so the reply can still go to the viewer.
+function resultForHost(stats, mesh) {
   return {
-    type: 'crustfill:result',
-    stats: reply.stats,
-    positions: reply.mesh.positions.slice(),
-    triangles: reply.mesh.triangles.slice(),
+    type: 'crustfill:result', stats, positions: mesh.positions, triangles: mesh.triangles,
   };
+}
+
+// Resolves when `shown` does, or at once in a hidden tab (which draws no
+// frames until it is visible again).
+function whenShown(shown) {
+  if (document.hidden) return Promise.resolve();
+  return new Promise((resolve) => {
+    const hidden = () => {
+      if (document.hidden) resolve();
+    };
+    document.addEventListener('visibilitychange', hidden);
+    shown.then(() => {
+      document.removeEventListener('visibilitychange', hidden);
+      resolve();
+    });
+  });
 }
 
 // ---------------------------------------------------------------------------
@@ -114,12 +132,14 @@ async function run() {
     const reply = await client.request(Request.Run, { reconstruct, fill }, {
       onProgress: (stage, fraction) => chrome.setProgress(stage, fraction),
     });
-    lastResult = reply;
-    viewer.setResult(reply);
+    lastResult = { stats: reply.stats };
+    if (hosts.size > 0) tellHosts(resultForHost(reply.stats, reply.mesh));
+    const shown = viewer.setResult(reply);
     ui.setStats(reply.stats);
-    markAfterFrame('crustfill:rendered');
+    // 'done' once the filled mesh is on screen (bench/web-bench.mjs reads the mark).
+    await whenShown(shown);
+    performance.mark('crustfill:rendered');
     chrome.setState('done');
-    tellHosts(resultForHost(reply));
   } catch (e) {
     if (e.status === 'cancelled') {
       chrome.showNotice(lastResult ? 'Cancelled: the previous result is kept.' : 'Cancelled.');
@@ -139,28 +159,32 @@ function scheduleRun() {
   if (input) run();
 }
 
-async function useInput(next, shownName) {
+// Shows a new input; `positions` and `triangles` are handed to the viewer.
+// Resolves when its points are on screen.
+function useInput(next, positions, triangles, bounds) {
   input = next;
   lastResult = null;
   ui.setStats(null);
-  viewer.setInput(next.positions, next.triangles);
-  describe(shownName, next.positions.length / 3, next.triangles.length / 3);
-  ui.setStat('points', next.positions.length / 3);
+  describe(next.name, positions.length / 3, triangles.length / 3);
+  ui.setStat('points', positions.length / 3);
+  return viewer.setInput(positions, triangles, bounds);
 }
 
 async function loadPoints(positions, name, triangles = new Uint32Array(0)) {
-  await client.request(Request.SetInput, { positions, triangles, name });
-  await useInput({ positions, triangles, name }, name);
+  const reply = await client.request(Request.SetInput, { positions, triangles, name });
+  useInput({ positions, triangles, name }, positions.slice(), triangles.slice(), reply.bounds);
   chrome.setState('ready');
 }
 
-async function loadBytes(bytes, name) {
+// Reads a file (a File or Blob) in the worker and shows its points.
+async function loadFile(blob, name) {
   chrome.clearMessage();
   chrome.setState('running');
   chrome.setProgress(`reading ${name}`, 0);
   try {
-    const reply = await client.request(Request.Read, { bytes, name }, { transfer: [bytes] });
-    await useInput({ positions: reply.positions, triangles: reply.triangles, name }, name);
+    const reply = await client.request(Request.Read, { blob, name });
+    const shown = useInput({ blob, name }, reply.positions, reply.triangles, reply.bounds);
+    shown.then(() => performance.mark('crustfill:points-shown'));
     chrome.setState('ready');
   } catch (e) {
     if (e.status === 'cancelled') {
@@ -174,18 +198,12 @@ async function loadBytes(bytes, name) {
   return true;
 }
 
-// Performance marks for bench/web-bench.mjs: drop -> points on screen ->
-// filled mesh on screen (marked after the frame that drew it).
-function markAfterFrame(name) {
-  requestAnimationFrame(() => requestAnimationFrame(() => performance.mark(name)));
-}
-
+// Performance marks for bench/web-bench.mjs: drop (file-start) -> points on
+// screen (points-shown) -> filled mesh on screen (rendered), each mark set
+// when the renderer reports the frame that drew it.
 async function openFile(file) {
   performance.mark('crustfill:file-start');
-  if (await loadBytes(await file.arrayBuffer(), file.name)) {
-    markAfterFrame('crustfill:points-shown');
-    await run();
-  }
+  if (await loadFile(file, file.name)) await run();
 }
 
 async function exportMesh(format) {
@@ -294,12 +312,12 @@ window.addEventListener('message', async (event) => {
         m.triangles ? Uint32Array.from(m.triangles) : undefined);
       await run();
     } else if (m.type === 'crustfill:load-file') {
-      if (await loadBytes(m.bytes instanceof ArrayBuffer ? m.bytes : m.bytes.buffer, m.name)) await run();
+      if (await loadFile(new Blob([m.bytes]), m.name)) await run();
     } else if (m.type === 'crustfill:set-options') {
       for (const [k, v] of Object.entries(m.fill || {})) ui.setFillValue(k, v);
       await run();
     } else if (m.type === 'crustfill:get-result') {
-      if (lastResult) tellHosts(resultForHost(lastResult));
+      if (lastResult) tellHosts(resultForHost(lastResult.stats, await client.request(Request.Mesh)));
     } else {
       throw new Error(`unknown message type '${m.type}'`);
     }
@@ -333,7 +351,7 @@ async function start() {
       const response = await fetch(src);
       if (!response.ok) throw new Error(`${response.status} ${response.statusText}`);
       const name = new URL(src, window.location.href).pathname.split('/').pop() || 'download';
-      if (await loadBytes(await response.arrayBuffer(), name)) await run();
+      if (await loadFile(await response.blob(), name)) await run();
     } catch (e) {
       fail(new Error(`could not load src=${src}: ${e.message}`));
     }

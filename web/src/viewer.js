@@ -1,235 +1,153 @@
-// The three.js view: the only module that builds scenes. One WebGL renderer
-// draws either the single view or the compare view (one scissored viewport
-// per strategy, all looking through the same camera, so orbiting one orbits
-// all: linked cameras with no syncing code). Geometries and materials are
-// disposed whenever they are replaced. preserveDrawingBuffer lets tests and
-// screenshots read the canvas pixels.
-import {
-  AmbientLight,
-  Color,
-  DirectionalLight,
-  DoubleSide,
-  HemisphereLight,
-  LineBasicMaterial,
-  LineSegments,
-  Mesh,
-  MeshBasicMaterial,
-  MeshStandardMaterial,
-  PerspectiveCamera,
-  Points,
-  PointsMaterial,
-  Scene,
-  Vector3,
-  WebGLRenderer,
-} from 'three';
+// The page's side of the viewer: the canvas, the orbit controls and the
+// compare view's labels. Drawing happens in the render worker
+// (worker/render.worker.js -> render-core.js) on the canvas handed over as
+// an OffscreenCanvas, so the page's main thread never waits for a frame; a
+// browser without OffscreenCanvas WebGL runs render-core.js on the page.
+// One camera, moved by the controls here and mirrored to the renderer, looks
+// through every compare viewport: linked cameras with no syncing code.
+//
+// Arrays passed to setInput, setResult and setCompare are handed over
+// (transferred): the caller must not use them afterwards. Each of those
+// calls resolves when its frame is on screen.
+import { PerspectiveCamera, Vector3 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { GLTFExporter } from 'three/examples/jsm/exporters/GLTFExporter.js';
-import {
-  boundsOf,
-  loopsGeometry,
-  meshGeometry,
-  normalsGeometry,
-  pointsGeometry,
-} from './geometry.js';
+import { viewportsOf } from './layout.js';
+import { transferListOf } from './worker/protocol.js';
+import { spawnRenderWorker } from './worker/spawn.js';
 
-const kBackground = 0x161a21;
-const kSurfaceColor = 0xc9ced8;
-const kPatchColor = 0xe8663d; // filled patches, as the paper's Figs 4.1/4.2
-const kPointColor = 0x7fb2ff;
-const kNormalColor = 0x74d99f;
-const kLoopColors = {
-  filled: [0.95, 0.45, 0.2],
-  partial: [1.0, 0.78, 0.1],
-  boundary: [1.0, 0.85, 0.2],
-  failed: [1.0, 0.25, 0.3],
-  skipped: [1.0, 0.85, 0.2],
-};
-
-function disposeObject(object) {
-  object.traverse((o) => {
-    if (o.geometry) o.geometry.dispose();
-    const m = o.material;
-    if (Array.isArray(m)) m.forEach((x) => x.dispose());
-    else if (m) m.dispose();
-  });
-}
-
-// Everything drawn for one result: points, surface, patches, loops, normals.
-class ResultScene {
-  constructor() {
-    this.scene = new Scene();
-    this.scene.add(new HemisphereLight(0xffffff, 0x404652, 1.4));
-    this.scene.add(new AmbientLight(0xffffff, 0.25));
-    this.light = new DirectionalLight(0xffffff, 1.6);
-    this.scene.add(this.light);
-    this.scene.add(this.light.target);
-    this.parts = {}; // name -> Object3D
-  }
-
-  replace(name, object) {
-    if (this.parts[name]) {
-      this.scene.remove(this.parts[name]);
-      disposeObject(this.parts[name]);
-    }
-    if (object) this.scene.add(object);
-    this.parts[name] = object || null;
-  }
-
-  clear() {
-    for (const name of Object.keys(this.parts)) this.replace(name, null);
-  }
+// What the renderer needs of a run's reply.
+function drawable(result) {
+  return { mesh: result.mesh, loops: result.loops, poleNormals: result.poleNormals };
 }
 
 export class Viewer {
   /** @param {HTMLElement} container receives the canvas and the panel labels */
   constructor(container) {
     this.container = container;
-    this.renderer = new WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
-    this.renderer.setClearColor(kBackground);
-    this.renderer.setScissorTest(true);
-    this.renderer.domElement.dataset.testid = 'viewer-canvas';
-    container.appendChild(this.renderer.domElement);
+    this.canvas = document.createElement('canvas');
+    this.canvas.dataset.testid = 'viewer-canvas';
+    container.appendChild(this.canvas);
 
     this.camera = new PerspectiveCamera(40, 1, 0.001, 1000);
-    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls = new OrbitControls(this.camera, this.canvas);
     this.controls.enableDamping = true;
-    this.controls.addEventListener('change', () => this.requestRender());
+    this.controls.addEventListener('change', () => this.sendCamera());
 
-    this.origin = [0, 0, 0];
     this.diagonal = 1;
-    this.options = { shading: 'smooth', wireframe: false, points: true, loops: true, normals: false };
-    this.single = new ResultScene();
-    this.panels = []; // compare view: [{scene: ResultScene, label: HTMLElement}]
-    this.data = null; // what single shows: {points, result}
+    this.labels = []; // compare view: one label per panel
+    this.seq = 0;
+    this.shown = new Map(); // seq -> resolve
+    this.exports = new Map(); // id -> {resolve, reject}
+    this.startRenderer();
 
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(container);
     this.resize();
-    this.dirty = true;
-    this.renderer.setAnimationLoop(() => {
-      const moved = this.controls.update();
-      if (moved || this.dirty) this.render();
+    const tick = () => {
+      this.controls.update(); // damping; fires 'change' while it moves
+      this.frame = requestAnimationFrame(tick);
+    };
+    this.frame = requestAnimationFrame(tick);
+  }
+
+  startRenderer() {
+    const receive = (m) => this.receive(m);
+    if (typeof this.canvas.transferControlToOffscreen === 'function') {
+      const offscreen = this.canvas.transferControlToOffscreen();
+      this.worker = spawnRenderWorker();
+      this.worker.onmessage = (event) => receive(event.data);
+      this.worker.postMessage({ type: 'init', canvas: offscreen }, [offscreen]);
+      this.post = (m, transfer) => this.worker.postMessage(m, transfer || []);
+      return;
+    }
+    // No OffscreenCanvas: the same renderer on the page, loaded on demand.
+    const queue = [];
+    this.post = (m) => queue.push(m);
+    import('./render-core.js').then(({ RenderCore, softwareWebGL }) => {
+      const core = new RenderCore(this.canvas, {
+        post: receive,
+        antialias: !softwareWebGL(() => document.createElement('canvas')),
+      });
+      this.post = (m) => core.handle(m);
+      this.core = core;
+      for (const m of queue) core.handle(m);
     });
   }
 
-  requestRender() {
-    this.dirty = true;
+  receive(m) {
+    if (m.type === 'shown') {
+      // Frames draw in order: everything sent up to seq is on screen.
+      for (const [seq, resolve] of this.shown) {
+        if (seq <= m.seq) {
+          this.shown.delete(seq);
+          resolve();
+        }
+      }
+    } else if (m.type === 'glb') {
+      const p = this.exports.get(m.id);
+      this.exports.delete(m.id);
+      if (!p) return;
+      if (m.error) p.reject(new Error(m.error));
+      else p.resolve(m.bytes);
+    }
   }
+
+  // Posts a message that changes what is drawn; resolves once it is shown.
+  sendData(message, transfer) {
+    const seq = ++this.seq;
+    return new Promise((resolve) => {
+      this.shown.set(seq, resolve);
+      this.post({ ...message, seq }, transfer);
+    });
+  }
+
+  sendCamera() {
+    const c = this.camera;
+    this.post({
+      type: 'camera',
+      position: c.position.toArray(),
+      quaternion: c.quaternion.toArray(),
+      target: this.controls.target.toArray(),
+      near: c.near,
+      far: c.far,
+      fov: c.fov,
+    });
+  }
+
+  /** Kept for callers that changed nothing drawn: frames are drawn on demand. */
+  requestRender() {}
 
   resize() {
-    const w = Math.max(1, this.container.clientWidth);
-    const h = Math.max(1, this.container.clientHeight);
-    this.renderer.setSize(w, h, false);
-    this.renderer.domElement.style.width = `${w}px`;
-    this.renderer.domElement.style.height = `${h}px`;
+    const width = Math.max(1, this.container.clientWidth);
+    const height = Math.max(1, this.container.clientHeight);
+    this.canvas.style.width = `${width}px`;
+    this.canvas.style.height = `${height}px`;
+    this.post({ type: 'resize', width, height, pixelRatio: window.devicePixelRatio || 1 });
     this.layoutLabels();
-    this.requestRender();
   }
 
-  /** Shows a new input cloud (or mesh vertices) and frames it. */
-  setInput(positions, triangles) {
-    const b = boundsOf(positions);
-    this.origin = b.center;
-    this.diagonal = b.diagonal;
-    this.data = { positions, result: null };
-    this.exitCompare();
-    this.single.clear();
-    this.fillScene(this.single, positions, triangles && triangles.length > 0
-      ? { mesh: { positions, triangles, patchOf: new Uint32Array(0) } }
-      : null);
+  /**
+   * Shows a new input cloud (or mesh vertices) and frames it.
+   * @param bounds {center, diagonal} of positions (the core worker's reply has it)
+   */
+  setInput(positions, triangles, bounds) {
+    this.diagonal = bounds.diagonal;
+    this.removeLabels();
     this.fit();
+    return this.sendData({ type: 'input', positions, triangles, bounds },
+      transferListOf([positions, triangles]));
   }
 
-  /** Shows a result {mesh: {positions, triangles, patchOf}, loops?, poleNormals?}. */
+  /** Shows a result {mesh: {positions, triangles, patchOf, normals}, loops?, poleNormals?}. */
   setResult(result) {
-    if (!this.data) this.setInput(result.mesh.positions);
-    this.data.result = result;
-    this.exitCompare();
-    this.fillScene(this.single, this.data.positions, result);
-  }
-
-  fillScene(target, positions, result) {
-    const o = this.options;
-    const points = new Points(
-      pointsGeometry(positions, this.origin),
-      new PointsMaterial({
-        color: kPointColor,
-        size: this.diagonal / (result ? 220 : 90),
-        sizeAttenuation: true,
-      }),
-    );
-    points.visible = o.points || !result;
-    target.replace('points', points);
-    if (!result) {
-      for (const name of ['surface', 'wireframe', 'loops', 'normals']) target.replace(name, null);
-      this.requestRender();
-      return;
-    }
-    const geometry = meshGeometry(result.mesh.positions, result.mesh.triangles,
-      result.mesh.patchOf, this.origin, result.mesh.normals);
-    const flat = o.shading === 'flat';
-    const common = {
-      side: DoubleSide,
-      flatShading: flat,
-      roughness: 0.65,
-      metalness: 0.05,
-      polygonOffset: true,
-      polygonOffsetFactor: 1,
-      polygonOffsetUnits: 1,
-    };
-    const surface = new Mesh(geometry, [
-      new MeshStandardMaterial({ ...common, color: kSurfaceColor }),
-      new MeshStandardMaterial({ ...common, color: kPatchColor }),
-    ]);
-    target.replace('surface', surface);
-    // The wireframe shares the surface's geometry (both are replaced together).
-    const wire = new Mesh(geometry, new MeshBasicMaterial({
-      color: 0x20242c, wireframe: true, transparent: true, opacity: 0.35,
-    }));
-    wire.visible = o.wireframe;
-    target.replace('wireframe', wire);
-    if (result.loops && result.loops.offsets.length > 1) {
-      const lines = new LineSegments(
-        loopsGeometry(result.mesh.positions, result.loops, this.origin,
-          (outcome) => kLoopColors[outcome] || kLoopColors.boundary),
-        new LineBasicMaterial({ vertexColors: true, depthTest: false, transparent: true }),
-      );
-      lines.renderOrder = 2;
-      lines.visible = o.loops;
-      target.replace('loops', lines);
-    } else {
-      target.replace('loops', null);
-    }
-    if (o.normals && result.poleNormals && result.poleNormals.length > 0) {
-      target.replace('normals', new LineSegments(
-        normalsGeometry(positions, result.poleNormals, this.origin, this.diagonal / 60),
-        new LineBasicMaterial({ color: kNormalColor }),
-      ));
-    } else {
-      target.replace('normals', null);
-    }
-    this.requestRender();
+    this.removeLabels();
+    const r = drawable(result);
+    return this.sendData({ type: 'result', result: r }, transferListOf(r));
   }
 
   /** {shading: 'flat'|'smooth', wireframe, points, loops, normals} (any subset). */
   setOptions(options) {
-    const before = { ...this.options };
-    Object.assign(this.options, options);
-    const o = this.options;
-    const rebuild = before.shading !== o.shading || before.normals !== o.normals;
-    const scenes = this.panels.length > 0 ? this.panels : [{ scene: this.single }];
-    for (const { scene, result } of scenes) {
-      if (rebuild && this.data) {
-        this.fillScene(scene, this.data.positions, result || this.data.result);
-        continue;
-      }
-      const p = scene.parts;
-      if (p.wireframe) p.wireframe.visible = o.wireframe;
-      if (p.loops) p.loops.visible = o.loops;
-      if (p.points) p.points.visible = o.points || !p.surface;
-    }
-    this.requestRender();
+    return this.sendData({ type: 'options', options: { ...options } });
   }
 
   /** Frames the whole input from a three-quarter view. */
@@ -244,7 +162,7 @@ export class Viewer {
     this.controls.target.set(0, 0, 0);
     this.camera.updateProjectionMatrix();
     this.controls.update();
-    this.requestRender();
+    this.sendCamera();
   }
 
   /**
@@ -252,10 +170,8 @@ export class Viewer {
    * @param panels [{title, lines: string[], result}]
    */
   setCompare(panels) {
-    this.exitCompare();
+    this.removeLabels();
     for (const panel of panels) {
-      const scene = new ResultScene();
-      this.fillScene(scene, this.data.positions, panel.result);
       const label = document.createElement('div');
       label.className = 'compare-label';
       label.dataset.testid = 'compare-panel';
@@ -268,94 +184,53 @@ export class Viewer {
         label.appendChild(div);
       }
       this.container.appendChild(label);
-      this.panels.push({ scene, label, result: panel.result });
+      this.labels.push(label);
     }
     this.layoutLabels();
-    this.requestRender();
+    const results = panels.map((p) => drawable(p.result));
+    return this.sendData({ type: 'compare', results }, transferListOf(results));
+  }
+
+  removeLabels() {
+    for (const label of this.labels) label.remove();
+    this.labels = [];
   }
 
   exitCompare() {
-    for (const p of this.panels) {
-      p.scene.clear();
-      p.label.remove();
-    }
-    this.panels = [];
-    this.requestRender();
+    if (this.labels.length === 0) return;
+    this.removeLabels();
+    this.sendData({ type: 'exit-compare' });
   }
 
   get comparing() {
-    return this.panels.length > 0;
-  }
-
-  // Grid of viewports in CSS pixels, row-major from the top left.
-  viewports() {
-    const w = this.container.clientWidth;
-    const h = this.container.clientHeight;
-    const n = Math.max(1, this.panels.length);
-    const cols = n <= 1 ? 1 : n <= 2 ? 2 : Math.ceil(Math.sqrt(n));
-    const rows = Math.ceil(n / cols);
-    const out = [];
-    for (let i = 0; i < n; ++i) {
-      const c = i % cols;
-      const r = Math.floor(i / cols);
-      const x0 = Math.round((c * w) / cols);
-      const x1 = Math.round(((c + 1) * w) / cols);
-      const y0 = Math.round((r * h) / rows);
-      const y1 = Math.round(((r + 1) * h) / rows);
-      out.push({ x: x0, y: y0, width: x1 - x0, height: y1 - y0 });
-    }
-    return out;
+    return this.labels.length > 0;
   }
 
   layoutLabels() {
-    if (!this.panels) return;
-    this.viewports().forEach((v, i) => {
-      if (!this.panels[i]) return;
-      const s = this.panels[i].label.style;
-      s.left = `${v.x + 8}px`;
-      s.top = `${v.y + 8}px`;
-    });
-  }
-
-  render() {
-    this.dirty = false;
-    const h = this.container.clientHeight;
-    const scenes = this.panels.length > 0 ? this.panels.map((p) => p.scene) : [this.single];
-    const ports = this.viewports();
-    scenes.forEach((s, i) => {
-      const v = ports[i];
-      this.camera.aspect = v.width / Math.max(1, v.height);
-      this.camera.updateProjectionMatrix();
-      // Headlight: the key light follows the camera.
-      s.light.position.copy(this.camera.position);
-      s.light.target.position.copy(this.controls.target);
-      const y = h - v.y - v.height; // WebGL's origin is the bottom left
-      this.renderer.setViewport(v.x, y, v.width, v.height);
-      this.renderer.setScissor(v.x, y, v.width, v.height);
-      // Alternate panels get a slightly lighter background to separate them.
-      this.renderer.setClearColor(new Color(kBackground).offsetHSL(0, 0, i % 2 ? 0.02 : 0));
-      this.renderer.render(s.scene, this.camera);
+    const ports = viewportsOf(this.container.clientWidth, this.container.clientHeight,
+      this.labels.length);
+    this.labels.forEach((label, i) => {
+      label.style.left = `${ports[i].x + 8}px`;
+      label.style.top = `${ports[i].y + 8}px`;
     });
   }
 
   /** The shown mesh as binary glTF, in the input's own coordinates. */
-  async exportGlb() {
-    const surface = this.single.parts.surface;
-    if (!surface) throw new Error('nothing to export yet: run the reconstruction first');
-    const mesh = surface.clone();
-    mesh.position.set(this.origin[0], this.origin[1], this.origin[2]);
-    mesh.updateMatrixWorld(true);
-    const exporter = new GLTFExporter();
-    return exporter.parseAsync(mesh, { binary: true });
+  exportGlb() {
+    const id = ++this.seq;
+    return new Promise((resolve, reject) => {
+      this.exports.set(id, { resolve, reject });
+      this.post({ type: 'export-glb', id });
+    });
   }
 
   dispose() {
-    this.renderer.setAnimationLoop(null);
+    cancelAnimationFrame(this.frame);
     this.resizeObserver.disconnect();
-    this.exitCompare();
-    this.single.clear();
+    this.removeLabels();
     this.controls.dispose();
-    this.renderer.dispose();
-    this.renderer.domElement.remove();
+    if (this.worker) this.worker.terminate();
+    if (this.core) this.core.dispose();
+    this.canvas.remove();
   }
 }

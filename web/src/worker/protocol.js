@@ -8,16 +8,20 @@
 // made it: a request whose reconstruction options are unchanged re-runs only
 // the hole filling (never the Delaunay). Arrays in replies are fresh copies,
 // listed in the transfer list, so the worker's own cache stays intact.
+import { boundsOf } from '../bounds.js';
 
 /** Requests the page sends. */
 export const Request = Object.freeze({
   Init: 'init', // -> {version, memory}
-  Read: 'read', // {bytes: ArrayBuffer, name, options?} -> {positions, triangles, report}
-  SetInput: 'set-input', // {positions, triangles?, name?} -> {points, triangles}
+  // {bytes: ArrayBuffer, name, options?} -> {positions, triangles, bounds, report}
+  // (core.worker.js also takes {blob: File|Blob} in place of bytes)
+  Read: 'read',
+  SetInput: 'set-input', // {positions, triangles?, name?} -> {points, triangles, bounds}
   Run: 'run', // {reconstruct?, fill?} -> run result (see runPipeline)
   Compare: 'compare', // {strategies: string[], fill?} -> {results: run result[]}
   Export: 'export', // {format: 'ply'|'obj'|'stl'|'off'|'xyz', asciiPly?} -> {bytes}
   Inspect: 'inspect', // {} -> {report}: SurfaceReport of the last result
+  Mesh: 'mesh', // {} -> {positions, triangles}: copies of the last result's mesh
 });
 
 /** Replies the worker sends. */
@@ -107,6 +111,11 @@ function packLoops(loops, holes) {
  */
 export function vertexNormals(positions, triangles) {
   const acc = new Float64Array(positions.length);
+  const add = (v, nx, ny, nz) => {
+    acc[v] += nx;
+    acc[v + 1] += ny;
+    acc[v + 2] += nz;
+  };
   for (let f = 0; f < triangles.length; f += 3) {
     const a = 3 * triangles[f];
     const b = 3 * triangles[f + 1];
@@ -120,11 +129,9 @@ export function vertexNormals(positions, triangles) {
     const nx = uy * vz - uz * vy;
     const ny = uz * vx - ux * vz;
     const nz = ux * vy - uy * vx;
-    for (const v of [a, b, c]) {
-      acc[v] += nx;
-      acc[v + 1] += ny;
-      acc[v + 2] += nz;
-    }
+    add(a, nx, ny, nz);
+    add(b, nx, ny, nz);
+    add(c, nx, ny, nz);
   }
   const out = new Float32Array(positions.length);
   for (let v = 0; v < acc.length; v += 3) {
@@ -255,6 +262,7 @@ const handlers = {
     return {
       positions: mesh.positions.slice(),
       triangles: mesh.triangles.slice(),
+      bounds: boundsOf(mesh.positions),
       report: mesh.report,
     };
   },
@@ -278,7 +286,9 @@ const handlers = {
         `set-input: triangle index ${triangles[i]} at ${i} is out of range`);
     }
     setInput(state, positions, triangles, msg.name ?? 'points');
-    return { points: positions.length / 3, triangles: triangles.length / 3 };
+    return {
+      points: positions.length / 3, triangles: triangles.length / 3, bounds: boundsOf(positions),
+    };
   },
 
   [Request.Run](core, state, msg, emit, now) {
@@ -303,6 +313,11 @@ const handlers = {
     ensure(mesh !== null, 'export: nothing to export yet');
     const options = msg.asciiPly === undefined ? {} : { asciiPly: Boolean(msg.asciiPly) };
     return { bytes: core.writeMesh(mesh.positions, mesh.triangles, msg.format, options) };
+  },
+
+  [Request.Mesh](core, state) {
+    ensure(state.last !== null, 'mesh: no result yet');
+    return { positions: state.last.positions.slice(), triangles: state.last.triangles.slice() };
   },
 
   [Request.Inspect](core, state) {

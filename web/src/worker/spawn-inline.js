@@ -1,7 +1,12 @@
-// Starts the core worker from a blob inlined in the page: the only kind of
+// Starts the workers from blobs inlined in the page: the only kind of
 // worker that starts from file:// (an iife, TOOLCHAIN.md). Single-file build.
 import CoreWorker from './core.worker.js?worker&inline';
+import RenderWorker from './render.worker.js?worker&inline';
 
 export function spawnCoreWorker() {
   return new CoreWorker({ name: 'crustfill-core' });
+}
+
+export function spawnRenderWorker() {
+  return new RenderWorker({ name: 'crustfill-render' });
 }

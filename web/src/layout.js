@@ -1,0 +1,23 @@
+// The compare view's grid, shared by the page (labels) and the renderer
+// (viewports), so both place panel i in the same cell.
+
+/**
+ * Viewports in CSS pixels, row-major from the top left: one for the single
+ * view (panels = 0 or 1), else a grid of `panels` cells.
+ */
+export function viewportsOf(width, height, panels) {
+  const n = Math.max(1, panels);
+  const cols = n <= 1 ? 1 : n <= 2 ? 2 : Math.ceil(Math.sqrt(n));
+  const rows = Math.ceil(n / cols);
+  const out = [];
+  for (let i = 0; i < n; ++i) {
+    const c = i % cols;
+    const r = Math.floor(i / cols);
+    const x0 = Math.round((c * width) / cols);
+    const x1 = Math.round(((c + 1) * width) / cols);
+    const y0 = Math.round((r * height) / rows);
+    const y1 = Math.round(((r + 1) * height) / rows);
+    out.push({ x: x0, y: y0, width: x1 - x0, height: y1 - y0 });
+  }
+  return out;
+}

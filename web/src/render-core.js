@@ -1,0 +1,340 @@
+// The three.js side of the viewer: the one WebGL renderer, the scenes, and
+// the geometry built from the core's flat arrays. It runs where the canvas
+// is: in the render worker on an OffscreenCanvas (worker/render.worker.js),
+// or on the page when the browser cannot hand a WebGL canvas to a worker.
+// Why a worker: without a GPU (SwiftShader, as in this project's headless
+// tests) one frame of a 76k-triangle mesh takes 150-400 ms, and of 2M
+// triangles 1.4-5 s, and the page's compositor waits for it on the main
+// thread (Commit -> ReadPixels in a Chrome trace); in a worker the wait is
+// the worker's (docs/benchmarks.md, "Browser").
+//
+// It is driven by messages (viewer.js sends them), so the same code serves
+// both places:
+//   {type: 'resize', width, height, pixelRatio}        CSS pixels
+//   {type: 'camera', position, quaternion, target, near, far, fov}
+//   {type: 'options', options}                         see Viewer.setOptions
+//   {type: 'input', seq, positions, triangles, bounds} a new cloud (or mesh)
+//   {type: 'result', seq, result}                      {mesh, loops?, poleNormals?}
+//   {type: 'compare', seq, results}                    one viewport per result
+//   {type: 'exit-compare'}
+//   {type: 'export-glb', id}
+// and answers through `post`:
+//   {type: 'shown', seq}          the frame holding data message `seq` is on screen
+//   {type: 'glb', id, bytes}      or {type: 'glb', id, error}
+// The scenes keep only three.js objects; the arrays sent in are owned here.
+// Geometries and materials are disposed whenever they are replaced.
+// preserveDrawingBuffer lets tests and screenshots read the canvas pixels.
+import {
+  AmbientLight,
+  Color,
+  DirectionalLight,
+  DoubleSide,
+  HemisphereLight,
+  LineBasicMaterial,
+  LineSegments,
+  Mesh,
+  MeshBasicMaterial,
+  MeshStandardMaterial,
+  PerspectiveCamera,
+  Points,
+  PointsMaterial,
+  Scene,
+  Vector3,
+  WebGLRenderer,
+} from 'three';
+import { GLTFExporter } from 'three/examples/jsm/exporters/GLTFExporter.js';
+import {
+  loopsGeometry, meshGeometry, normalsGeometry, pointsGeometry,
+} from './geometry.js';
+import { viewportsOf } from './layout.js';
+
+const kBackground = 0x161a21;
+const kSurfaceColor = 0xc9ced8;
+const kPatchColor = 0xe8663d; // filled patches, as the paper's Figs 4.1/4.2
+const kPointColor = 0x7fb2ff;
+const kNormalColor = 0x74d99f;
+const kLoopColors = {
+  filled: [0.95, 0.45, 0.2],
+  partial: [1.0, 0.78, 0.1],
+  boundary: [1.0, 0.85, 0.2],
+  failed: [1.0, 0.25, 0.3],
+  skipped: [1.0, 0.85, 0.2],
+};
+
+function disposeObject(object) {
+  object.traverse((o) => {
+    if (o.geometry) o.geometry.dispose();
+    const m = o.material;
+    if (Array.isArray(m)) m.forEach((x) => x.dispose());
+    else if (m) m.dispose();
+  });
+}
+
+/**
+ * Whether WebGL here is a software rasterizer (SwiftShader, llvmpipe), asked
+ * of a throwaway context. Multisampling multiplies a software frame's time
+ * (2.2-3x measured with SwiftShader), so it is only asked for on a GPU.
+ */
+export function softwareWebGL(makeCanvas) {
+  try {
+    const gl = makeCanvas().getContext('webgl2');
+    if (!gl) return false;
+    const info = gl.getExtension('WEBGL_debug_renderer_info');
+    const name = String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
+    const lose = gl.getExtension('WEBGL_lose_context');
+    if (lose) lose.loseContext();
+    return /swiftshader|llvmpipe|softpipe|software/i.test(name);
+  } catch {
+    return false;
+  }
+}
+
+// Everything drawn for one result: points, surface, patches, loops, normals.
+class ResultScene {
+  constructor() {
+    this.scene = new Scene();
+    this.scene.add(new HemisphereLight(0xffffff, 0x404652, 1.4));
+    this.scene.add(new AmbientLight(0xffffff, 0.25));
+    this.light = new DirectionalLight(0xffffff, 1.6);
+    this.scene.add(this.light);
+    this.scene.add(this.light.target);
+    this.parts = {}; // name -> Object3D
+    this.result = null; // what it shows, to rebuild it on an option change
+  }
+
+  replace(name, object) {
+    if (this.parts[name]) {
+      this.scene.remove(this.parts[name]);
+      disposeObject(this.parts[name]);
+    }
+    if (object) this.scene.add(object);
+    this.parts[name] = object || null;
+  }
+
+  clear() {
+    for (const name of Object.keys(this.parts)) this.replace(name, null);
+    this.result = null;
+  }
+}
+
+export class RenderCore {
+  /**
+   * @param canvas an OffscreenCanvas or HTMLCanvasElement
+   * @param {{post: (message: object, transfer?: Transferable[]) => void, antialias: boolean}} env
+   */
+  constructor(canvas, { post, antialias }) {
+    this.post = post;
+    this.renderer = new WebGLRenderer({ canvas, antialias, preserveDrawingBuffer: true });
+    this.renderer.setClearColor(kBackground);
+    this.renderer.setScissorTest(true);
+    this.camera = new PerspectiveCamera(40, 1, 0.001, 1000);
+    this.target = new Vector3();
+    this.size = { width: 1, height: 1 };
+    this.origin = [0, 0, 0];
+    this.diagonal = 1;
+    this.options = { shading: 'smooth', wireframe: false, points: true, loops: true, normals: false };
+    this.single = new ResultScene();
+    this.panels = []; // compare view: ResultScene per strategy
+    this.input = null; // {positions, pointsPositions}: the cloud on screen
+    this.pendingSeqs = []; // data messages not on screen yet
+    this.frameRequested = false;
+  }
+
+  handle(msg) {
+    switch (msg.type) {
+      case 'resize':
+        this.size = { width: Math.max(1, msg.width), height: Math.max(1, msg.height) };
+        this.renderer.setPixelRatio(Math.min(msg.pixelRatio || 1, 2));
+        this.renderer.setSize(this.size.width, this.size.height, false);
+        break;
+      case 'camera':
+        this.camera.position.fromArray(msg.position);
+        this.camera.quaternion.fromArray(msg.quaternion);
+        this.target.fromArray(msg.target);
+        this.camera.near = msg.near;
+        this.camera.far = msg.far;
+        this.camera.fov = msg.fov;
+        break;
+      case 'options':
+        this.setOptions(msg.options);
+        break;
+      case 'input':
+        this.setInput(msg.positions, msg.triangles, msg.bounds);
+        break;
+      case 'result':
+        this.exitCompare();
+        if (!this.input) this.setInput(msg.result.mesh.positions, null, null);
+        this.fillScene(this.single, msg.result);
+        break;
+      case 'compare':
+        this.exitCompare();
+        this.panels = msg.results.map((r) => {
+          const s = new ResultScene();
+          this.fillScene(s, r);
+          return s;
+        });
+        break;
+      case 'exit-compare':
+        this.exitCompare();
+        break;
+      case 'export-glb':
+        this.exportGlb().then(
+          (bytes) => this.post({ type: 'glb', id: msg.id, bytes }, [bytes]),
+          (e) => this.post({ type: 'glb', id: msg.id, error: e.message || String(e) }));
+        return;
+      default:
+        return;
+    }
+    if (msg.seq !== undefined) this.pendingSeqs.push(msg.seq);
+    this.requestFrame();
+  }
+
+  setInput(positions, triangles, bounds) {
+    const b = bounds || { center: [0, 0, 0], diagonal: 1 };
+    this.origin = b.center;
+    this.diagonal = b.diagonal;
+    this.exitCompare();
+    this.single.clear();
+    this.input = { positions };
+    this.fillScene(this.single, triangles && triangles.length > 0
+      ? { mesh: { positions, triangles, patchOf: new Uint32Array(0) } }
+      : null);
+  }
+
+  exitCompare() {
+    for (const s of this.panels) s.clear();
+    this.panels = [];
+  }
+
+  fillScene(target, result) {
+    const o = this.options;
+    const positions = this.input.positions;
+    target.result = result;
+    const points = new Points(
+      pointsGeometry(positions, this.origin),
+      new PointsMaterial({
+        color: kPointColor,
+        size: this.diagonal / (result ? 220 : 90),
+        sizeAttenuation: true,
+      }),
+    );
+    points.visible = o.points || !result;
+    target.replace('points', points);
+    if (!result) {
+      for (const name of ['surface', 'wireframe', 'loops', 'normals']) target.replace(name, null);
+      return;
+    }
+    const geometry = meshGeometry(result.mesh.positions, result.mesh.triangles,
+      result.mesh.patchOf, this.origin, result.mesh.normals);
+    const common = {
+      side: DoubleSide,
+      flatShading: o.shading === 'flat',
+      roughness: 0.65,
+      metalness: 0.05,
+      polygonOffset: true,
+      polygonOffsetFactor: 1,
+      polygonOffsetUnits: 1,
+    };
+    target.replace('surface', new Mesh(geometry, [
+      new MeshStandardMaterial({ ...common, color: kSurfaceColor }),
+      new MeshStandardMaterial({ ...common, color: kPatchColor }),
+    ]));
+    // The wireframe shares the surface's geometry (both are replaced together).
+    const wire = new Mesh(geometry, new MeshBasicMaterial({
+      color: 0x20242c, wireframe: true, transparent: true, opacity: 0.35,
+    }));
+    wire.visible = o.wireframe;
+    target.replace('wireframe', wire);
+    if (result.loops && result.loops.offsets.length > 1) {
+      const lines = new LineSegments(
+        loopsGeometry(result.mesh.positions, result.loops, this.origin,
+          (outcome) => kLoopColors[outcome] || kLoopColors.boundary),
+        new LineBasicMaterial({ vertexColors: true, depthTest: false, transparent: true }),
+      );
+      lines.renderOrder = 2;
+      lines.visible = o.loops;
+      target.replace('loops', lines);
+    } else {
+      target.replace('loops', null);
+    }
+    if (o.normals && result.poleNormals && result.poleNormals.length > 0) {
+      target.replace('normals', new LineSegments(
+        normalsGeometry(positions, result.poleNormals, this.origin, this.diagonal / 60),
+        new LineBasicMaterial({ color: kNormalColor }),
+      ));
+    } else {
+      target.replace('normals', null);
+    }
+  }
+
+  setOptions(options) {
+    const before = { ...this.options };
+    Object.assign(this.options, options);
+    const o = this.options;
+    const rebuild = before.shading !== o.shading || before.normals !== o.normals;
+    for (const scene of this.panels.length > 0 ? this.panels : [this.single]) {
+      if (rebuild && this.input) {
+        this.fillScene(scene, scene.result);
+        continue;
+      }
+      const p = scene.parts;
+      if (p.wireframe) p.wireframe.visible = o.wireframe;
+      if (p.loops) p.loops.visible = o.loops;
+      if (p.points) p.points.visible = o.points || !p.surface;
+    }
+  }
+
+  // One frame for everything that changed since the last; the frame after it
+  // reports the data messages it drew as shown.
+  requestFrame() {
+    if (this.frameRequested) return;
+    this.frameRequested = true;
+    requestAnimationFrame(() => {
+      this.frameRequested = false;
+      this.render();
+      const seqs = this.pendingSeqs;
+      this.pendingSeqs = [];
+      if (seqs.length > 0) {
+        requestAnimationFrame(() => {
+          for (const seq of seqs) this.post({ type: 'shown', seq });
+        });
+      }
+    });
+  }
+
+  render() {
+    const { width, height } = this.size;
+    const scenes = this.panels.length > 0 ? this.panels : [this.single];
+    const ports = viewportsOf(width, height, this.panels.length);
+    scenes.forEach((s, i) => {
+      const v = ports[i];
+      this.camera.aspect = v.width / Math.max(1, v.height);
+      this.camera.updateProjectionMatrix();
+      // Headlight: the key light follows the camera.
+      s.light.position.copy(this.camera.position);
+      s.light.target.position.copy(this.target);
+      const y = height - v.y - v.height; // WebGL's origin is the bottom left
+      this.renderer.setViewport(v.x, y, v.width, v.height);
+      this.renderer.setScissor(v.x, y, v.width, v.height);
+      // Alternate panels get a slightly lighter background to separate them.
+      this.renderer.setClearColor(new Color(kBackground).offsetHSL(0, 0, i % 2 ? 0.02 : 0));
+      this.renderer.render(s.scene, this.camera);
+    });
+  }
+
+  /** The shown mesh as binary glTF (an ArrayBuffer), in the input's own coordinates. */
+  async exportGlb() {
+    const surface = this.single.parts.surface;
+    if (!surface) throw new Error('nothing to export yet: run the reconstruction first');
+    const mesh = surface.clone();
+    mesh.position.set(this.origin[0], this.origin[1], this.origin[2]);
+    mesh.updateMatrixWorld(true);
+    return new GLTFExporter().parseAsync(mesh, { binary: true });
+  }
+
+  dispose() {
+    this.exitCompare();
+    this.single.clear();
+    this.renderer.dispose();
+  }
+}
