@@ -1,10 +1,14 @@
 // Browser benchmark: time from dropping a file on the page to the filled mesh
 // on screen, in headless Chromium (software WebGL), against the native CLI's
 // `reconstruct` on the same file; plus the page's main-thread long tasks
-// (PerformanceObserver 'longtask') during the run. Prints a Markdown table.
+// (PerformanceObserver 'longtask') during the run. Prints a Markdown table,
+// one row per run; CRUSTFILL_WEB_REPEAT=N runs each size N times, native and
+// browser alternating, so both see the same load. The native column is wall
+// time with the CPU time (user + sys, /usr/bin/time) in brackets.
 //   node bench/web-bench.mjs [40k,200k,1m]
 import { spawnSync } from 'node:child_process';
-import { existsSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
+import { loadavg } from 'node:os';
 import { launchBrowser, startPreview } from '../tests/e2e/harness.js';
 import { writeClouds } from './web-bench-data.mjs';
 
@@ -14,12 +18,14 @@ const kSizes = { '40k': 40000, '200k': 200000, '1m': 1000000 };
 const labels = (process.argv[2] || '40k,200k,1m').split(',');
 
 function nativeRun(path) {
+  const times = `${path}.time`;
   const t0 = process.hrtime.bigint();
-  const r = spawnSync(kCli, ['reconstruct', path, '-o', `${path}.native.ply`, '--quiet'],
-    { encoding: 'utf8' });
+  const r = spawnSync('/usr/bin/time', ['-o', times, '-f', '%U %S', kCli, 'reconstruct', path,
+    '-o', `${path}.native.ply`, '--quiet'], { encoding: 'utf8' });
   const ms = Number(process.hrtime.bigint() - t0) / 1e6;
   if (r.status !== 0) throw new Error(`native reconstruct failed: ${r.stderr}`);
-  return ms;
+  const [user, sys] = readFileSync(times, 'utf8').trim().split(/\s+/).map(Number);
+  return { ms, cpuMs: (user + sys) * 1000 };
 }
 
 async function browserRun(browser, url, path) {
@@ -49,12 +55,15 @@ async function browserRun(browser, url, path) {
       error: document.querySelector('[data-testid=error]').textContent,
       dropToRendered: end - start,
       dropToPoints: at('crustfill:points-shown') - start,
+      dropToReadReply: at('crustfill:read-reply') - start,
+      dropToRunReply: at('crustfill:run-reply') - start,
       workerMs: Number(stat('total-ms')),
       triangles: Number(stat('triangles')),
       holes: `${stat('holes-filled')}/${stat('holes-found')}`,
       longTasks: tasks.length,
       longTasksOver100: tasks.filter((t) => t.ms > 100).length,
       longestTask: tasks.reduce((m, t) => Math.max(m, t.ms), 0),
+      software: document.querySelector('[data-testid=viewer-canvas]').dataset.softwareWebgl,
     };
   });
   await page.close();
@@ -65,22 +74,30 @@ if (!existsSync(kCli)) throw new Error('build the CLI first: bash scripts/build.
 const clouds = writeClouds(`${kRepo}bench/out/web`, labels.map((l) => [l, kSizes[l]]));
 const { server, url } = await startPreview();
 const browser = await launchBrowser();
+const repeat = Number(process.env.CRUSTFILL_WEB_REPEAT || 1);
 const rows = [];
+const s = (ms) => (ms / 1000).toFixed(2);
 try {
   for (const c of clouds) {
-    const nativeMs = nativeRun(c.path);
-    const b = await browserRun(browser, url, c.path);
-    if (b.state !== 'done') throw new Error(`${c.label}: the page ended in ${b.state}: ${b.error}`);
-    rows.push(`| ${c.points} | ${(nativeMs / 1000).toFixed(2)} | ${(b.dropToPoints / 1000).toFixed(2)} | `
-      + `${(b.dropToRendered / 1000).toFixed(2)} | ${(b.workerMs / 1000).toFixed(2)} | `
-      + `${(b.dropToRendered / nativeMs).toFixed(2)} | ${b.triangles} | ${b.holes} | `
-      + `${b.longTasks} / ${b.longTasksOver100} / ${Math.round(b.longestTask)} |`);
-    console.error(`done ${c.label}`);
+    for (let k = 0; k < repeat; ++k) {
+      const load = loadavg()[0].toFixed(1);
+      const native = nativeRun(c.path);
+      const b = await browserRun(browser, url, c.path);
+      if (b.state !== 'done') throw new Error(`${c.label}: the page ended in ${b.state}: ${b.error}`);
+      rows.push(`| ${c.points} | ${s(native.ms)} (${s(native.cpuMs)}) | ${s(b.dropToPoints)} | `
+        + `${s(b.dropToRendered)} | ${s(b.workerMs)} | ${(b.dropToRendered / native.ms).toFixed(2)} | `
+        + `${b.triangles} | ${b.holes} | ${b.longTasks} / ${b.longTasksOver100} / `
+        + `${Math.round(b.longestTask)} | ${b.software} | ${load} |`);
+      console.error(rows.at(-1));
+      console.error(`  drop -> read reply ${b.dropToReadReply.toFixed(0)} ms, -> run reply `
+        + `${b.dropToRunReply.toFixed(0)} ms (worker compute ${b.workerMs.toFixed(0)} ms), `
+        + `run reply -> shown ${(b.dropToRendered - b.dropToRunReply).toFixed(0)} ms`);
+    }
   }
 } finally {
   await browser.close();
   await server.close();
 }
-console.log('| points | native CLI s | drop -> points shown s | drop -> filled mesh shown s | worker compute s | browser / native | triangles | holes filled/found | long tasks: all / >100 ms / longest ms |');
-console.log('|---|---|---|---|---|---|---|---|---|');
+console.log('| points | native CLI s (CPU s) | drop -> points shown s | drop -> filled mesh shown s | worker compute s | browser / native | triangles | holes filled/found | long tasks: all / >100 ms / longest ms | software WebGL | load avg |');
+console.log('|---|---|---|---|---|---|---|---|---|---|---|');
 for (const r of rows) console.log(r);

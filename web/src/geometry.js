@@ -1,21 +1,12 @@
 // Flat arrays <-> three.js BufferGeometry: the only conversion that knows
 // three. Positions arrive as float64 from the core; they are shifted by an
 // origin (the centre of the input's bounding box) in double before becoming
-// float32, so scans far from (0,0,0) keep their precision on screen.
+// float32 (bounds.js), so scans far from (0,0,0) keep their precision on
+// screen. The input's points arrive already shifted.
 import { BufferAttribute, BufferGeometry, Float32BufferAttribute, Sphere, Vector3 } from 'three';
-import { boundsOf } from './bounds.js';
+import { boundsOf, shiftedFloat32 as shifted } from './bounds.js';
 
 export { boundsOf };
-
-function shifted(positions, origin) {
-  const out = new Float32Array(positions.length);
-  for (let i = 0; i < positions.length; i += 3) {
-    out[i] = positions[i] - origin[0];
-    out[i + 1] = positions[i + 1] - origin[1];
-    out[i + 2] = positions[i + 2] - origin[2];
-  }
-  return out;
-}
 
 // A bounding sphere from one pass over the box (three's own takes two).
 function setBoundingSphere(g, positions, origin) {
@@ -24,11 +15,14 @@ function setBoundingSphere(g, positions, origin) {
     new Vector3(center[0] - origin[0], center[1] - origin[1], center[2] - origin[2]), diagonal / 2);
 }
 
-/** A point cloud. */
-export function pointsGeometry(positions, origin) {
+/**
+ * A point cloud from float32 xyz already shifted to its box centre (bounds.js
+ * displayInput); the array becomes the attribute (no copy).
+ */
+export function pointsGeometry(points, diagonal) {
   const g = new BufferGeometry();
-  g.setAttribute('position', new BufferAttribute(shifted(positions, origin), 3));
-  setBoundingSphere(g, positions, origin);
+  g.setAttribute('position', new BufferAttribute(points, 3));
+  g.boundingSphere = new Sphere(new Vector3(0, 0, 0), diagonal / 2);
   return g;
 }
 

@@ -132,6 +132,7 @@ async function run() {
     const reply = await client.request(Request.Run, { reconstruct, fill }, {
       onProgress: (stage, fraction) => chrome.setProgress(stage, fraction),
     });
+    performance.mark('crustfill:run-reply');
     lastResult = { stats: reply.stats };
     if (hosts.size > 0) tellHosts(resultForHost(reply.stats, reply.mesh));
     const shown = viewer.setResult(reply);
@@ -159,20 +160,20 @@ function scheduleRun() {
   if (input) run();
 }
 
-// Shows a new input; `positions` and `triangles` are handed to the viewer.
-// Resolves when its points are on screen.
-function useInput(next, positions, triangles, bounds) {
+// Shows a new input from the worker's read or set-input reply (its arrays
+// are handed to the viewer). Resolves when its points are on screen.
+function useInput(next, { points, triangles, bounds }) {
   input = next;
   lastResult = null;
   ui.setStats(null);
-  describe(next.name, positions.length / 3, triangles.length / 3);
-  ui.setStat('points', positions.length / 3);
-  return viewer.setInput(positions, triangles, bounds);
+  describe(next.name, points.length / 3, triangles.length / 3);
+  ui.setStat('points', points.length / 3);
+  return viewer.setInput(points, triangles, bounds);
 }
 
 async function loadPoints(positions, name, triangles = new Uint32Array(0)) {
   const reply = await client.request(Request.SetInput, { positions, triangles, name });
-  useInput({ positions, triangles, name }, positions.slice(), triangles.slice(), reply.bounds);
+  useInput({ positions, triangles, name }, reply);
   chrome.setState('ready');
 }
 
@@ -183,8 +184,12 @@ async function loadFile(blob, name) {
   chrome.setProgress(`reading ${name}`, 0);
   try {
     const reply = await client.request(Request.Read, { blob, name });
-    const shown = useInput({ blob, name }, reply.positions, reply.triangles, reply.bounds);
-    shown.then(() => performance.mark('crustfill:points-shown'));
+    performance.mark('crustfill:read-reply');
+    // The caller's run starts once the points are on screen: without a GPU
+    // the first frame is rasterized on the CPU, which the run would share
+    // (docs/benchmarks.md, "Browser").
+    await whenShown(useInput({ blob, name }, reply));
+    performance.mark('crustfill:points-shown');
     chrome.setState('ready');
   } catch (e) {
     if (e.status === 'cancelled') {
@@ -200,7 +205,8 @@ async function loadFile(blob, name) {
 
 // Performance marks for bench/web-bench.mjs: drop (file-start) -> points on
 // screen (points-shown) -> filled mesh on screen (rendered), each mark set
-// when the renderer reports the frame that drew it.
+// when the renderer reports the frame that drew it; read-reply and run-reply
+// when the core worker's replies arrive.
 async function openFile(file) {
   performance.mark('crustfill:file-start');
   if (await loadFile(file, file.name)) await run();

@@ -13,7 +13,8 @@
 //   {type: 'resize', width, height, pixelRatio}        CSS pixels
 //   {type: 'camera', position, quaternion, target, near, far, fov}
 //   {type: 'options', options}                         see Viewer.setOptions
-//   {type: 'input', seq, positions, triangles, bounds} a new cloud (or mesh)
+//   {type: 'input', seq, points, triangles, bounds}    a new cloud (or mesh):
+//       points float32, shifted by bounds.center (bounds.js displayInput)
 //   {type: 'result', seq, result}                      {mesh, loops?, poleNormals?}
 //   {type: 'compare', seq, results}                    one viewport per result
 //   {type: 'exit-compare'}
@@ -34,6 +35,7 @@ import {
   LineSegments,
   Mesh,
   MeshBasicMaterial,
+  MeshLambertMaterial,
   MeshStandardMaterial,
   PerspectiveCamera,
   Points,
@@ -61,9 +63,11 @@ const kLoopColors = {
   skipped: [1.0, 0.85, 0.2],
 };
 
+// Disposes what `object` owns: not a geometry marked shared (the input's
+// points, drawn by every scene until the input changes).
 function disposeObject(object) {
   object.traverse((o) => {
-    if (o.geometry) o.geometry.dispose();
+    if (o.geometry && !o.userData.sharedGeometry) o.geometry.dispose();
     const m = o.material;
     if (Array.isArray(m)) m.forEach((x) => x.dispose());
     else if (m) m.dispose();
@@ -72,8 +76,10 @@ function disposeObject(object) {
 
 /**
  * Whether WebGL here is a software rasterizer (SwiftShader, llvmpipe), asked
- * of a throwaway context. Multisampling multiplies a software frame's time
- * (2.2-3x measured with SwiftShader), so it is only asked for on a GPU.
+ * of a throwaway context. There a frame costs what the CPU can rasterize, so
+ * the renderer asks for no multisampling (2.2-3x a frame's time measured with
+ * SwiftShader) and shades surfaces with Lambert instead of the physically
+ * based material (about 1.5x), both only there.
  */
 export function softwareWebGL(makeCanvas) {
   try {
@@ -120,11 +126,15 @@ class ResultScene {
 export class RenderCore {
   /**
    * @param canvas an OffscreenCanvas or HTMLCanvasElement
-   * @param {{post: (message: object, transfer?: Transferable[]) => void, antialias: boolean}} env
+   * @param {{post: (message: object, transfer?: Transferable[]) => void, software: boolean}} env
+   *   software: WebGL is a software rasterizer (softwareWebGL)
    */
-  constructor(canvas, { post, antialias }) {
+  constructor(canvas, { post, software }) {
     this.post = post;
-    this.renderer = new WebGLRenderer({ canvas, antialias, preserveDrawingBuffer: true });
+    this.software = software;
+    this.renderer = new WebGLRenderer({
+      canvas, antialias: !software, preserveDrawingBuffer: true,
+    });
     this.renderer.setClearColor(kBackground);
     this.renderer.setScissorTest(true);
     this.camera = new PerspectiveCamera(40, 1, 0.001, 1000);
@@ -132,10 +142,10 @@ export class RenderCore {
     this.size = { width: 1, height: 1 };
     this.origin = [0, 0, 0];
     this.diagonal = 1;
-    this.options = { shading: 'smooth', wireframe: false, points: true, loops: true, normals: false };
+    this.options = { shading: 'smooth', wireframe: false, points: false, loops: true, normals: false };
     this.single = new ResultScene();
     this.panels = []; // compare view: ResultScene per strategy
-    this.input = null; // {positions, pointsPositions}: the cloud on screen
+    this.input = null; // {positions, points: BufferGeometry}: the cloud on screen
     this.pendingSeqs = []; // data messages not on screen yet
     this.frameRequested = false;
   }
@@ -159,12 +169,11 @@ export class RenderCore {
         this.setOptions(msg.options);
         break;
       case 'input':
-        this.setInput(msg.positions, msg.triangles, msg.bounds);
+        this.setInput(msg.points, msg.triangles, msg.bounds);
         break;
       case 'result':
         this.exitCompare();
-        if (!this.input) this.setInput(msg.result.mesh.positions, null, null);
-        this.fillScene(this.single, msg.result);
+        if (this.input) this.fillScene(this.single, msg.result);
         break;
       case 'compare':
         this.exitCompare();
@@ -189,15 +198,15 @@ export class RenderCore {
     this.requestFrame();
   }
 
-  setInput(positions, triangles, bounds) {
-    const b = bounds || { center: [0, 0, 0], diagonal: 1 };
-    this.origin = b.center;
-    this.diagonal = b.diagonal;
+  setInput(points, triangles, bounds) {
+    this.origin = bounds.center;
+    this.diagonal = bounds.diagonal;
     this.exitCompare();
     this.single.clear();
-    this.input = { positions };
+    if (this.input) this.input.points.dispose();
+    this.input = { positions: points, points: pointsGeometry(points, this.diagonal) };
     this.fillScene(this.single, triangles && triangles.length > 0
-      ? { mesh: { positions, triangles, patchOf: new Uint32Array(0) } }
+      ? { mesh: { positions: points, triangles, patchOf: new Uint32Array(0) }, shifted: true }
       : null);
   }
 
@@ -208,36 +217,39 @@ export class RenderCore {
 
   fillScene(target, result) {
     const o = this.options;
-    const positions = this.input.positions;
+    const positions = this.input.positions; // float32, shifted by this.origin
     target.result = result;
     const points = new Points(
-      pointsGeometry(positions, this.origin),
+      this.input.points,
       new PointsMaterial({
         color: kPointColor,
         size: this.diagonal / (result ? 220 : 90),
         sizeAttenuation: true,
       }),
     );
+    points.userData.sharedGeometry = true;
     points.visible = o.points || !result;
     target.replace('points', points);
     if (!result) {
       for (const name of ['surface', 'wireframe', 'loops', 'normals']) target.replace(name, null);
       return;
     }
+    // A result's positions are the core's float64; a mesh input's are the points.
+    const origin = result.shifted ? [0, 0, 0] : this.origin;
     const geometry = meshGeometry(result.mesh.positions, result.mesh.triangles,
-      result.mesh.patchOf, this.origin, result.mesh.normals);
+      result.mesh.patchOf, origin, result.mesh.normals);
     const common = {
       side: DoubleSide,
       flatShading: o.shading === 'flat',
-      roughness: 0.65,
-      metalness: 0.05,
       polygonOffset: true,
       polygonOffsetFactor: 1,
       polygonOffsetUnits: 1,
     };
+    const surfaceMaterial = (color) => (this.software
+      ? new MeshLambertMaterial({ ...common, color })
+      : new MeshStandardMaterial({ ...common, color, roughness: 0.65, metalness: 0.05 }));
     target.replace('surface', new Mesh(geometry, [
-      new MeshStandardMaterial({ ...common, color: kSurfaceColor }),
-      new MeshStandardMaterial({ ...common, color: kPatchColor }),
+      surfaceMaterial(kSurfaceColor), surfaceMaterial(kPatchColor),
     ]));
     // The wireframe shares the surface's geometry (both are replaced together).
     const wire = new Mesh(geometry, new MeshBasicMaterial({
@@ -247,7 +259,7 @@ export class RenderCore {
     target.replace('wireframe', wire);
     if (result.loops && result.loops.offsets.length > 1) {
       const lines = new LineSegments(
-        loopsGeometry(result.mesh.positions, result.loops, this.origin,
+        loopsGeometry(result.mesh.positions, result.loops, origin,
           (outcome) => kLoopColors[outcome] || kLoopColors.boundary),
         new LineBasicMaterial({ vertexColors: true, depthTest: false, transparent: true }),
       );
@@ -259,7 +271,7 @@ export class RenderCore {
     }
     if (o.normals && result.poleNormals && result.poleNormals.length > 0) {
       target.replace('normals', new LineSegments(
-        normalsGeometry(positions, result.poleNormals, this.origin, this.diagonal / 60),
+        normalsGeometry(positions, result.poleNormals, [0, 0, 0], this.diagonal / 60),
         new LineBasicMaterial({ color: kNormalColor }),
       ));
     } else {
@@ -335,6 +347,7 @@ export class RenderCore {
   dispose() {
     this.exitCompare();
     this.single.clear();
+    if (this.input) this.input.points.dispose();
     this.renderer.dispose();
   }
 }

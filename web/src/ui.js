@@ -52,7 +52,8 @@ const kViewFields = [
   { key: 'shading', label: 'Shading', kind: 'select', value: 'smooth',
     choices: [['smooth', 'Smooth'], ['flat', 'Flat']] },
   { key: 'wireframe', label: 'Wireframe', kind: 'bool', value: false },
-  { key: 'points', label: 'Points', kind: 'bool', value: true },
+  { key: 'points', label: 'Points over the mesh', kind: 'bool', value: false,
+    hint: 'The input points are always shown until there is a mesh' },
   { key: 'loops', label: 'Boundary loops', kind: 'bool', value: true },
   { key: 'normals', label: 'Pole normals', kind: 'bool', value: false },
 ];

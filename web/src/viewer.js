@@ -64,18 +64,20 @@ export class Viewer {
     const queue = [];
     this.post = (m) => queue.push(m);
     import('./render-core.js').then(({ RenderCore, softwareWebGL }) => {
-      const core = new RenderCore(this.canvas, {
-        post: receive,
-        antialias: !softwareWebGL(() => document.createElement('canvas')),
-      });
+      const software = softwareWebGL(() => document.createElement('canvas'));
+      const core = new RenderCore(this.canvas, { post: receive, software });
       this.post = (m) => core.handle(m);
       this.core = core;
+      receive({ type: 'ready', software });
       for (const m of queue) core.handle(m);
     });
   }
 
   receive(m) {
-    if (m.type === 'shown') {
+    if (m.type === 'ready') {
+      // For benchmarks and bug reports: software WebGL draws simpler frames.
+      this.canvas.dataset.softwareWebgl = String(m.software);
+    } else if (m.type === 'shown') {
       // Frames draw in order: everything sent up to seq is on screen.
       for (const [seq, resolve] of this.shown) {
         if (seq <= m.seq) {
@@ -128,14 +130,15 @@ export class Viewer {
 
   /**
    * Shows a new input cloud (or mesh vertices) and frames it.
-   * @param bounds {center, diagonal} of positions (the core worker's reply has it)
+   * @param points float32 xyz shifted by bounds.center, bounds {center,
+   *   diagonal}: as the core worker's read and set-input replies carry them
    */
-  setInput(positions, triangles, bounds) {
+  setInput(points, triangles, bounds) {
     this.diagonal = bounds.diagonal;
     this.removeLabels();
     this.fit();
-    return this.sendData({ type: 'input', positions, triangles, bounds },
-      transferListOf([positions, triangles]));
+    return this.sendData({ type: 'input', points, triangles, bounds },
+      transferListOf([points, triangles]));
   }
 
   /** Shows a result {mesh: {positions, triangles, patchOf, normals}, loops?, poleNormals?}. */

@@ -46,8 +46,9 @@ export class CoreClient {
   restart_() {
     this.start_();
     // Posted now, so the worker handles them before anything sent later.
+    // They do not count as a run: a request made meanwhile queues behind them.
     for (const [type, payload] of this.restore_ ? this.restore_() : []) {
-      this.request(type, payload).catch(() => {});
+      this.request(type, payload, { restore: true }).catch(() => {});
     }
   }
 
@@ -76,10 +77,11 @@ export class CoreClient {
   /**
    * Sends `{type, id, ...payload}`; resolves with the result reply, rejects
    * with a CoreError carrying the core's message and status.
-   * @param {object} [opts] {transfer: Transferable[], onProgress(stage, fraction)}
+   * @param {object} [opts] {transfer: Transferable[], onProgress(stage, fraction),
+   *   restore: true for the requests that rebuild a fresh worker's state (never busy)}
    */
-  request(type, payload = {}, { transfer = [], onProgress } = {}) {
-    const long = kLongRequests.has(type);
+  request(type, payload = {}, { transfer = [], onProgress, restore = false } = {}) {
+    const long = kLongRequests.has(type) && !restore;
     if (long && this.running) {
       return Promise.reject(new CoreError('crustfill: a run is already in progress', 'busy'));
     }

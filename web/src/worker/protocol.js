@@ -8,15 +8,18 @@
 // made it: a request whose reconstruction options are unchanged re-runs only
 // the hole filling (never the Delaunay). Arrays in replies are fresh copies,
 // listed in the transfer list, so the worker's own cache stays intact.
-import { boundsOf } from '../bounds.js';
+import { displayInput } from '../bounds.js';
 
 /** Requests the page sends. */
 export const Request = Object.freeze({
   Init: 'init', // -> {version, memory}
-  // {bytes: ArrayBuffer, name, options?} -> {positions, triangles, bounds, report}
+  // {bytes: ArrayBuffer, name, options?} -> {points, triangles, bounds, report}
   // (core.worker.js also takes {blob: File|Blob} in place of bytes)
   Read: 'read',
-  SetInput: 'set-input', // {positions, triangles?, name?} -> {points, triangles, bounds}
+  // {positions, triangles?, name?} -> {points, triangles, bounds}
+  SetInput: 'set-input',
+  // In both replies, points is the input as float32 shifted by bounds.center
+  // (bounds.js displayInput), ready to draw; the worker keeps the float64.
   Run: 'run', // {reconstruct?, fill?} -> run result (see runPipeline)
   Compare: 'compare', // {strategies: string[], fill?} -> {results: run result[]}
   Export: 'export', // {format: 'ply'|'obj'|'stl'|'off'|'xyz', asciiPly?} -> {bytes}
@@ -259,12 +262,7 @@ const handlers = {
       : new Uint8Array(msg.bytes);
     const mesh = core.readMesh(bytes, msg.name, msg.options ?? {});
     setInput(state, mesh.positions, mesh.triangles, msg.name);
-    return {
-      positions: mesh.positions.slice(),
-      triangles: mesh.triangles.slice(),
-      bounds: boundsOf(mesh.positions),
-      report: mesh.report,
-    };
+    return { ...displayInput(mesh.positions), triangles: mesh.triangles.slice(), report: mesh.report };
   },
 
   [Request.SetInput](core, state, msg) {
@@ -286,9 +284,7 @@ const handlers = {
         `set-input: triangle index ${triangles[i]} at ${i} is out of range`);
     }
     setInput(state, positions, triangles, msg.name ?? 'points');
-    return {
-      points: positions.length / 3, triangles: triangles.length / 3, bounds: boundsOf(positions),
-    };
+    return { ...displayInput(positions), triangles: triangles.slice() };
   },
 
   [Request.Run](core, state, msg, emit, now) {

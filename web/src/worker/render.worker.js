@@ -9,12 +9,12 @@ let core = null;
 self.onmessage = (event) => {
   const msg = event.data;
   if (msg.type === 'init') {
-    const antialias = !softwareWebGL(() => new OffscreenCanvas(1, 1));
+    const software = softwareWebGL(() => new OffscreenCanvas(1, 1));
     core = new RenderCore(msg.canvas, {
       post: (m, transfer) => self.postMessage(m, transfer || []),
-      antialias,
+      software,
     });
-    self.postMessage({ type: 'ready', antialias });
+    self.postMessage({ type: 'ready', software });
     return;
   }
   if (core) core.handle(msg);
