@@ -3,6 +3,7 @@
 // main thread's tasks over 50 ms and, inside each, the trace events that took
 // the most of it (script calls, GPU waits, paint, compositing). Prints text.
 //   node bench/web-bench-profile.mjs [40k|200k|1m] [trace.json]
+// CRUSTFILL_PROFILE_UNTIL=points stops at the points on screen (then cancels).
 import { writeFileSync } from 'node:fs';
 import { launchBrowser, startPreview } from '../tests/e2e/harness.js';
 import { writeClouds } from './web-bench-data.mjs';
@@ -30,9 +31,13 @@ async function traceRun(browser, url, path) {
   const complete = new Promise((resolve) => cdp.once('Tracing.tracingComplete', resolve));
   await cdp.send('Tracing.start', { categories: kCategories, transferMode: 'ReportEvents' });
   await page.setInputFiles('[data-testid=file-input]', path);
-  await page.waitForFunction((n) => Number(document.body.dataset.runs) > n
-    && performance.getEntriesByName('crustfill:rendered').length > 1, runs,
+  const pointsOnly = process.env.CRUSTFILL_PROFILE_UNTIL === 'points';
+  await page.waitForFunction(([n, only]) => (only
+    ? performance.getEntriesByName('crustfill:points-shown').length > 0
+    : Number(document.body.dataset.runs) > n
+      && performance.getEntriesByName('crustfill:rendered').length > 1), [runs, pointsOnly],
   { timeout: 20 * 60000, polling: 200 });
+  if (pointsOnly) await page.click('[data-testid=cancel]');
   await page.waitForTimeout(300);
   await cdp.send('Tracing.end');
   await complete;
@@ -41,7 +46,8 @@ async function traceRun(browser, url, path) {
     const start = at('crustfill:file-start');
     return {
       points: at('crustfill:points-shown') - start,
-      rendered: at('crustfill:rendered') - start,
+      rendered: performance.getEntriesByName('crustfill:rendered').length > 1
+        ? at('crustfill:rendered') - start : NaN,
       state: document.body.dataset.state,
     };
   });

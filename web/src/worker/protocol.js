@@ -113,12 +113,10 @@ function packLoops(loops, holes) {
  * time on large meshes.
  */
 export function vertexNormals(positions, triangles) {
+  // One pass over the faces and one over the vertices, no allocation in the
+  // loops, and sqrt rather than Math.hypot (several times slower in V8): this
+  // runs once per result, mostly before the JIT has warmed up.
   const acc = new Float64Array(positions.length);
-  const add = (v, nx, ny, nz) => {
-    acc[v] += nx;
-    acc[v + 1] += ny;
-    acc[v + 2] += nz;
-  };
   for (let f = 0; f < triangles.length; f += 3) {
     const a = 3 * triangles[f];
     const b = 3 * triangles[f + 1];
@@ -132,17 +130,26 @@ export function vertexNormals(positions, triangles) {
     const nx = uy * vz - uz * vy;
     const ny = uz * vx - ux * vz;
     const nz = ux * vy - uy * vx;
-    add(a, nx, ny, nz);
-    add(b, nx, ny, nz);
-    add(c, nx, ny, nz);
+    acc[a] += nx;
+    acc[a + 1] += ny;
+    acc[a + 2] += nz;
+    acc[b] += nx;
+    acc[b + 1] += ny;
+    acc[b + 2] += nz;
+    acc[c] += nx;
+    acc[c + 1] += ny;
+    acc[c + 2] += nz;
   }
   const out = new Float32Array(positions.length);
   for (let v = 0; v < acc.length; v += 3) {
-    const len = Math.hypot(acc[v], acc[v + 1], acc[v + 2]);
+    const x = acc[v];
+    const y = acc[v + 1];
+    const z = acc[v + 2];
+    const len = Math.sqrt(x * x + y * y + z * z);
     if (len > 0) {
-      out[v] = acc[v] / len;
-      out[v + 1] = acc[v + 1] / len;
-      out[v + 2] = acc[v + 2] / len;
+      out[v] = x / len;
+      out[v + 1] = y / len;
+      out[v + 2] = z / len;
     }
   }
   return out;
