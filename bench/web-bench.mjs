@@ -4,10 +4,13 @@
 // (PerformanceObserver 'longtask') during the run. Prints a Markdown table,
 // one row per run; CRUSTFILL_WEB_REPEAT=N runs each size N times, native and
 // browser alternating, so both see the same load. The native column is wall
-// time with the CPU time (user + sys, /usr/bin/time) in brackets.
+// time with the CPU time (user + sys, /usr/bin/time) in brackets; the
+// browser's CPU time is that of all its processes (page, workers, GPU process
+// with the software rasterizer, browser) from the drop to the page's 'done',
+// read from /proc: on a loaded machine the CPU ratio is the steadier one.
 //   node bench/web-bench.mjs [40k,200k,1m]
 import { spawnSync } from 'node:child_process';
-import { existsSync, readFileSync } from 'node:fs';
+import { existsSync, readdirSync, readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { launchBrowser, startPreview } from '../tests/e2e/harness.js';
 import { writeClouds } from './web-bench-data.mjs';
@@ -28,6 +31,32 @@ function nativeRun(path) {
   return { ms, cpuMs: (user + sys) * 1000 };
 }
 
+// user + sys seconds of `root` and every process below it (Linux /proc).
+function treeCpuSeconds(root) {
+  const parent = new Map();
+  const ticks = new Map();
+  for (const pid of readdirSync('/proc').filter((d) => /^\d+$/.test(d))) {
+    try {
+      const stat = readFileSync(`/proc/${pid}/stat`, 'utf8');
+      const f = stat.slice(stat.lastIndexOf(')') + 2).split(' ');
+      parent.set(Number(pid), Number(f[1]));
+      ticks.set(Number(pid), Number(f[11]) + Number(f[12]));
+    } catch {
+      // the process ended meanwhile
+    }
+  }
+  let total = 0;
+  for (const [pid, t] of ticks) {
+    for (let p = pid; p > 1; p = parent.get(p) ?? 0) {
+      if (p === root) {
+        total += t;
+        break;
+      }
+    }
+  }
+  return total / 100; // USER_HZ
+}
+
 async function browserRun(browser, url, path) {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   await page.addInitScript(() => {
@@ -40,10 +69,13 @@ async function browserRun(browser, url, path) {
   await page.waitForFunction(() => ['done', 'error'].includes(document.body.dataset.state),
     null, { timeout: 120000 });
   const runs = await page.evaluate(() => Number(document.body.dataset.runs));
+  const browserPid = browser.process().pid;
+  const cpu0 = treeCpuSeconds(browserPid);
   await page.setInputFiles('[data-testid=file-input]', path);
   await page.waitForFunction((n) => Number(document.body.dataset.runs) > n
     && performance.getEntriesByName('crustfill:rendered').length > 1, runs,
   { timeout: 20 * 60000, polling: 200 });
+  const cpuSeconds = treeCpuSeconds(browserPid) - cpu0;
   const r = await page.evaluate(() => {
     const at = (name) => performance.getEntriesByName(name).at(-1).startTime;
     const start = at('crustfill:file-start');
@@ -67,7 +99,7 @@ async function browserRun(browser, url, path) {
     };
   });
   await page.close();
-  return r;
+  return { ...r, cpuMs: cpuSeconds * 1000 };
 }
 
 if (!existsSync(kCli)) throw new Error('build the CLI first: bash scripts/build.sh native');
@@ -85,7 +117,8 @@ try {
       const b = await browserRun(browser, url, c.path);
       if (b.state !== 'done') throw new Error(`${c.label}: the page ended in ${b.state}: ${b.error}`);
       rows.push(`| ${c.points} | ${s(native.ms)} (${s(native.cpuMs)}) | ${s(b.dropToPoints)} | `
-        + `${s(b.dropToRendered)} | ${s(b.workerMs)} | ${(b.dropToRendered / native.ms).toFixed(2)} | `
+        + `${s(b.dropToRendered)} (${s(b.cpuMs)}) | ${s(b.workerMs)} | `
+        + `${(b.dropToRendered / native.ms).toFixed(2)} (${(b.cpuMs / native.cpuMs).toFixed(2)}) | `
         + `${b.triangles} | ${b.holes} | ${b.longTasks} / ${b.longTasksOver100} / `
         + `${Math.round(b.longestTask)} | ${b.software} | ${load} |`);
       console.error(rows.at(-1));
@@ -98,6 +131,6 @@ try {
   await browser.close();
   await server.close();
 }
-console.log('| points | native CLI s (CPU s) | drop -> points shown s | drop -> filled mesh shown s | worker compute s | browser / native | triangles | holes filled/found | long tasks: all / >100 ms / longest ms | software WebGL | load avg |');
+console.log('| points | native CLI s (CPU s) | drop -> points shown s | drop -> filled mesh shown s (browser CPU s) | worker compute s | browser / native: wall (CPU) | triangles | holes filled/found | long tasks: all / >100 ms / longest ms | software WebGL | load avg |');
 console.log('|---|---|---|---|---|---|---|---|---|---|---|');
 for (const r of rows) console.log(r);

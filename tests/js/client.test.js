@@ -39,6 +39,7 @@ function fakeWorkerFactory(core) {
 
 const core = {
   version: () => '1.2.3',
+  readMesh: () => ({ positions: new Float64Array(9), triangles: new Uint32Array(0), report: {} }),
   memoryInfo: () => ({ maxBytes: 1, heapBytes: 1 }),
   reconstruct(xyz, o) {
     o.progress('delaunay', 0.5);
@@ -144,6 +145,23 @@ describe('CoreClient', () => {
     assert.deepEqual(workers[1].posted.map((p) => p.msg.type), ['init', 'set-input', 'set-input']);
     assert.equal(workers[1].posted[1].msg.positions.length, 9, 'the kept input comes first');
     await later;
+    client.dispose();
+  });
+  test('a restore that is a long request (a file read again) does not make the client busy', async () => {
+    const { spawn, workers } = fakeWorkerFactory(core);
+    const client = new CoreClient(spawn, {
+      restore: () => [[Request.Read, { bytes: new ArrayBuffer(4), name: 'kept.xyz' }]],
+    });
+    await client.ready;
+    workers[0].hold = true;
+    const run = client.request(Request.Run, {});
+    client.cancel();
+    await assert.rejects(run);
+    assert.equal(client.running, false);
+    // A new file dropped while the restore read is still in flight is sent, not refused.
+    const next = client.request(Request.Read, { bytes: new ArrayBuffer(4), name: 'next.xyz' });
+    assert.deepEqual(workers[1].posted.map((p) => p.msg.name), [undefined, 'kept.xyz', 'next.xyz']);
+    await next;
     client.dispose();
   });
   test('a worker crash rejects every pending request', async () => {

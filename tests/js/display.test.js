@@ -1,0 +1,40 @@
+// The page's pure helpers: the input prepared for display by the core worker
+// (bounds, float32 shifted by the box centre) and the compare view's grid.
+import assert from 'node:assert/strict';
+import { describe, test } from 'node:test';
+import { boundsOf, displayInput } from '../../web/src/bounds.js';
+import { viewportsOf } from '../../web/src/layout.js';
+
+describe('display helpers', () => {
+  test('displayInput: the box, and float32 points relative to its centre', () => {
+    // Far from the origin: float32 of the raw coordinates would lose the 1e-3 offsets.
+    const xyz = Float64Array.from([1e6, 2e6, -3e6, 1e6 + 2, 2e6 + 4, -3e6 + 0.002]);
+    const { bounds, points } = displayInput(xyz);
+    assert.deepEqual(bounds.center, [1e6 + 1, 2e6 + 2, -3e6 + 0.001]);
+    assert.ok(Math.abs(bounds.diagonal - Math.hypot(2, 4, 0.002)) < 1e-9);
+    assert.ok(points instanceof Float32Array);
+    assert.deepEqual([...points].map((v) => Math.round(v * 1e6) / 1e6), [-1, -2, -0.001, 1, 2, 0.001]);
+    assert.deepEqual(boundsOf(new Float64Array(0)), { center: [0, 0, 0], diagonal: 1 });
+  });
+  test('viewportsOf tiles the view without gaps or overlaps', () => {
+    assert.deepEqual(viewportsOf(801, 500, 0), [{ x: 0, y: 0, width: 801, height: 500 }]);
+    for (const n of [1, 2, 3, 4, 5]) {
+      const ports = viewportsOf(801, 501, n);
+      assert.equal(ports.length, n);
+      const area = ports.reduce((a, p) => a + p.width * p.height, 0);
+      const cols = n <= 1 ? 1 : n <= 2 ? 2 : Math.ceil(Math.sqrt(n));
+      const cells = cols * Math.ceil(n / cols);
+      // n cells of a full grid of `cells`: their area is at most the view's.
+      assert.ok(area <= 801 * 501 && area >= (801 * 501 * n) / cells - 2 * 801 - 2 * 501, `n=${n}`);
+      for (let i = 0; i < n; ++i) {
+        for (let j = i + 1; j < n; ++j) {
+          const a = ports[i];
+          const b = ports[j];
+          const apart = a.x + a.width <= b.x || b.x + b.width <= a.x
+            || a.y + a.height <= b.y || b.y + b.height <= a.y;
+          assert.ok(apart, `panels ${i} and ${j} of ${n} overlap`);
+        }
+      }
+    }
+  });
+});
