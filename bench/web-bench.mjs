@@ -31,7 +31,8 @@ function nativeRun(path) {
   return { ms, cpuMs: (user + sys) * 1000 };
 }
 
-// user + sys seconds of `root` and every process below it (Linux /proc).
+// user + sys seconds of every live process below `root` (Linux /proc); here
+// the browser playwright started, whose processes are this one's children.
 function treeCpuSeconds(root) {
   const parent = new Map();
   const ticks = new Map();
@@ -47,7 +48,7 @@ function treeCpuSeconds(root) {
   }
   let total = 0;
   for (const [pid, t] of ticks) {
-    for (let p = pid; p > 1; p = parent.get(p) ?? 0) {
+    for (let p = parent.get(pid) ?? 0; p > 1; p = parent.get(p) ?? 0) {
       if (p === root) {
         total += t;
         break;
@@ -69,13 +70,12 @@ async function browserRun(browser, url, path) {
   await page.waitForFunction(() => ['done', 'error'].includes(document.body.dataset.state),
     null, { timeout: 120000 });
   const runs = await page.evaluate(() => Number(document.body.dataset.runs));
-  const browserPid = browser.process().pid;
-  const cpu0 = treeCpuSeconds(browserPid);
+  const cpu0 = treeCpuSeconds(process.pid);
   await page.setInputFiles('[data-testid=file-input]', path);
   await page.waitForFunction((n) => Number(document.body.dataset.runs) > n
     && performance.getEntriesByName('crustfill:rendered').length > 1, runs,
   { timeout: 20 * 60000, polling: 200 });
-  const cpuSeconds = treeCpuSeconds(browserPid) - cpu0;
+  const cpuSeconds = treeCpuSeconds(process.pid) - cpu0;
   const r = await page.evaluate(() => {
     const at = (name) => performance.getEntriesByName(name).at(-1).startTime;
     const start = at('crustfill:file-start');

@@ -177,6 +177,9 @@ async function loadPoints(positions, name, triangles = new Uint32Array(0)) {
   chrome.setState('ready');
 }
 
+// Clouds with more points than this are on screen before their run starts.
+const kWaitForPointsAbove = 250000;
+
 // Reads a file (a File or Blob) in the worker and shows its points.
 async function loadFile(blob, name) {
   chrome.clearMessage();
@@ -185,11 +188,16 @@ async function loadFile(blob, name) {
   try {
     const reply = await client.request(Request.Read, { blob, name });
     performance.mark('crustfill:read-reply');
-    // The caller's run starts once the points are on screen: without a GPU
-    // the first frame is rasterized on the CPU, which the run would share
-    // (docs/benchmarks.md, "Browser").
-    await whenShown(useInput({ blob, name }, reply));
-    performance.mark('crustfill:points-shown');
+    // For a big cloud the caller's run starts once the points are on screen:
+    // without a GPU that frame is rasterized on the CPU the run would share
+    // (1M points: on screen 1.4 s after the read instead of 2.2 s and more, for
+    // one second more of a run of minutes). For a small one the frame is short
+    // and the wait would be a tenth of the run (0.3-0.7 s of 4 s at 40k), so
+    // it runs at once (docs/benchmarks.md, "Browser").
+    const count = reply.points.length / 3; // before the viewer takes the array
+    const shown = whenShown(useInput({ blob, name }, reply))
+      .then(() => performance.mark('crustfill:points-shown'));
+    if (count > kWaitForPointsAbove) await shown;
     chrome.setState('ready');
   } catch (e) {
     if (e.status === 'cancelled') {
