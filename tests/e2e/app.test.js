@@ -1,7 +1,8 @@
 // The page end to end in headless Chromium (playwright-core) against a vite
 // preview of dist/: the demo, drag and drop, re-running only the filling,
-// export and re-import, errors that keep the previous mesh, cancel, and the
-// single-file build from file://. Where a core stage is not built on this
+// export and re-import, errors that keep the previous mesh, cancel, drawing
+// on the page when there is no OffscreenCanvas, and the single-file build
+// from file://. Where a core stage is not built on this
 // branch, a test checks the page's "not built yet" path instead and says so
 // in a diagnostic; once the stage is merged it checks the real results.
 import assert from 'node:assert/strict';
@@ -246,6 +247,30 @@ describe('crustfill page', () => {
       assert.ok(reply.triangles.length / 3 >= 2 * 500 - 4 - 10, `${reply.triangles.length / 3} triangles`);
     }
     await host.close();
+  });
+
+  test('the views work on the page too, where a browser cannot draw from a worker', async (t) => {
+    const plain = await browser.newPage({ viewport: { width: 1024, height: 700 } });
+    const errors = [];
+    plain.on('pageerror', (e) => errors.push(e.message));
+    await plain.addInitScript(() => {
+      delete HTMLCanvasElement.prototype.transferControlToOffscreen;
+    });
+    await plain.goto(url);
+    const state = await waitForState(plain, ['done', 'error']);
+    await plain.waitForTimeout(200);
+    const painted = await nonBackgroundFraction(plain);
+    if (pipelineBuilt()) {
+      assert.equal(state, 'done', await readError(plain));
+      assert.ok(painted > 0.05, `the mesh covers ${painted} of the canvas`);
+    } else {
+      t.diagnostic('reconstruction not built: the points are drawn on the page');
+      assert.ok(painted > 0.002);
+    }
+    // The software renderer was detected on the page as well.
+    assert.equal(await plain.$eval('[data-testid=viewer-canvas]', (c) => c.dataset.softwareWebgl), 'true');
+    assert.deepEqual(errors, []);
+    await plain.close();
   });
 
   test('the single-file build opened from file:// reconstructs the demo', async (t) => {
