@@ -190,10 +190,10 @@ async function loadFile(blob, name) {
     performance.mark('crustfill:read-reply');
     // For a big cloud the caller's run starts once the points are on screen:
     // without a GPU that frame is rasterized on the CPU the run would share
-    // (1M points: on screen 1.4 s after the read instead of 2.2 s and more, for
-    // one second more of a run of minutes). For a small one the frame is short
-    // and the wait would be a tenth of the run (0.3-0.7 s of 4 s at 40k), so
-    // it runs at once (docs/benchmarks.md, "Browser").
+    // (1M points: on screen 1.1-1.8 s after the read instead of 2.2-4.5 s, for
+    // about a second more of a run of minutes). For a small one the frame is
+    // short and the wait would be a tenth of the run (0.35-0.7 s of 4-6 s at
+    // 40k), so it runs at once (docs/benchmarks.md, "Browser").
     const count = reply.points.length / 3; // before the viewer takes the array
     const shown = whenShown(useInput({ blob, name }, reply))
       .then(() => performance.mark('crustfill:points-shown'));

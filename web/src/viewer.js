@@ -56,6 +56,8 @@ export class Viewer {
       const offscreen = this.canvas.transferControlToOffscreen();
       this.worker = spawnRenderWorker();
       this.worker.onmessage = (event) => receive(event.data);
+      // A dead renderer shows nothing more, but nobody waits for it forever.
+      this.worker.onerror = (event) => this.failAll(event.message || 'the render worker failed');
       this.worker.postMessage({ type: 'init', canvas: offscreen }, [offscreen]);
       this.post = (m, transfer) => this.worker.postMessage(m, transfer || []);
       return;
@@ -92,6 +94,13 @@ export class Viewer {
       if (m.error) p.reject(new Error(m.error));
       else p.resolve(m.bytes);
     }
+  }
+
+  failAll(message) {
+    for (const resolve of this.shown.values()) resolve();
+    this.shown.clear();
+    for (const p of this.exports.values()) p.reject(new Error(message));
+    this.exports.clear();
   }
 
   // Posts a message that changes what is drawn; resolves once it is shown.
