@@ -66,6 +66,28 @@ describe('crustfill page', () => {
     assert.deepEqual(pageErrors, []);
   });
 
+  test('dragging on the view orbits the camera drawn by the render worker', async () => {
+    await demoSettled();
+    const snapshot = () => page.$eval('[data-testid=viewer-canvas]', (src) => {
+      const c = document.createElement('canvas');
+      c.width = src.width;
+      c.height = src.height;
+      c.getContext('2d').drawImage(src, 0, 0);
+      return c.toDataURL();
+    });
+    const before = await snapshot();
+    const box = await page.$eval('[data-testid=viewer-canvas]', (c) => {
+      const r = c.getBoundingClientRect();
+      return { x: r.x + r.width / 2, y: r.y + r.height / 2 };
+    });
+    await page.mouse.move(box.x, box.y);
+    await page.mouse.down();
+    await page.mouse.move(box.x + 200, box.y + 40, { steps: 8 });
+    await page.mouse.up();
+    await page.waitForTimeout(600); // the damped motion settles, its frames drawn
+    assert.notEqual(await snapshot(), before, 'the picture changed');
+  });
+
   test('dropping an XYZ cloud and a PLY mesh reaches done with the right stats', async (t) => {
     await demoSettled();
     const sphere = fibonacciSphere(1500);

@@ -43,11 +43,19 @@ export class Viewer {
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(container);
     this.resize();
+    // The controls' damping needs update() every frame, but only while the
+    // camera moves: an idle page runs no frame callback at all (during a long
+    // run its main thread then wakes only for progress events).
+    this.frame = 0;
     const tick = () => {
-      this.controls.update(); // damping; fires 'change' while it moves
-      this.frame = requestAnimationFrame(tick);
+      this.frame = 0;
+      if (this.controls.update()) this.wake();
     };
-    this.frame = requestAnimationFrame(tick);
+    this.wake = () => {
+      if (!this.frame) this.frame = requestAnimationFrame(tick);
+    };
+    this.controls.addEventListener('start', this.wake);
+    this.controls.addEventListener('change', this.wake);
   }
 
   startRenderer() {
@@ -237,7 +245,7 @@ export class Viewer {
   }
 
   dispose() {
-    cancelAnimationFrame(this.frame);
+    if (this.frame) cancelAnimationFrame(this.frame);
     this.resizeObserver.disconnect();
     this.removeLabels();
     this.controls.dispose();
