@@ -8,16 +8,23 @@
 // made it: a request whose reconstruction options are unchanged re-runs only
 // the hole filling (never the Delaunay). Arrays in replies are fresh copies,
 // listed in the transfer list, so the worker's own cache stays intact.
+import { displayInput } from '../bounds.js';
 
 /** Requests the page sends. */
 export const Request = Object.freeze({
   Init: 'init', // -> {version, memory}
-  Read: 'read', // {bytes: ArrayBuffer, name, options?} -> {positions, triangles, report}
-  SetInput: 'set-input', // {positions, triangles?, name?} -> {points, triangles}
+  // {bytes: ArrayBuffer, name, options?} -> {points, triangles, bounds, report}
+  // (core.worker.js also takes {blob: File|Blob} in place of bytes)
+  Read: 'read',
+  // {positions, triangles?, name?} -> {points, triangles, bounds}
+  SetInput: 'set-input',
+  // In both replies, points is the input as float32 shifted by bounds.center
+  // (bounds.js displayInput), ready to draw; the worker keeps the float64.
   Run: 'run', // {reconstruct?, fill?} -> run result (see runPipeline)
   Compare: 'compare', // {strategies: string[], fill?} -> {results: run result[]}
   Export: 'export', // {format: 'ply'|'obj'|'stl'|'off'|'xyz', asciiPly?} -> {bytes}
   Inspect: 'inspect', // {} -> {report}: SurfaceReport of the last result
+  Mesh: 'mesh', // {} -> {positions, triangles}: copies of the last result's mesh
 });
 
 /** Replies the worker sends. */
@@ -106,6 +113,9 @@ function packLoops(loops, holes) {
  * time on large meshes.
  */
 export function vertexNormals(positions, triangles) {
+  // One pass over the faces and one over the vertices, no allocation in the
+  // loops, and sqrt rather than Math.hypot (several times slower in V8): this
+  // runs once per result, mostly before the JIT has warmed up.
   const acc = new Float64Array(positions.length);
   for (let f = 0; f < triangles.length; f += 3) {
     const a = 3 * triangles[f];
@@ -120,19 +130,26 @@ export function vertexNormals(positions, triangles) {
     const nx = uy * vz - uz * vy;
     const ny = uz * vx - ux * vz;
     const nz = ux * vy - uy * vx;
-    for (const v of [a, b, c]) {
-      acc[v] += nx;
-      acc[v + 1] += ny;
-      acc[v + 2] += nz;
-    }
+    acc[a] += nx;
+    acc[a + 1] += ny;
+    acc[a + 2] += nz;
+    acc[b] += nx;
+    acc[b + 1] += ny;
+    acc[b + 2] += nz;
+    acc[c] += nx;
+    acc[c + 1] += ny;
+    acc[c + 2] += nz;
   }
   const out = new Float32Array(positions.length);
   for (let v = 0; v < acc.length; v += 3) {
-    const len = Math.hypot(acc[v], acc[v + 1], acc[v + 2]);
+    const x = acc[v];
+    const y = acc[v + 1];
+    const z = acc[v + 2];
+    const len = Math.sqrt(x * x + y * y + z * z);
     if (len > 0) {
-      out[v] = acc[v] / len;
-      out[v + 1] = acc[v + 1] / len;
-      out[v + 2] = acc[v + 2] / len;
+      out[v] = x / len;
+      out[v + 1] = y / len;
+      out[v + 2] = z / len;
     }
   }
   return out;
@@ -252,11 +269,7 @@ const handlers = {
       : new Uint8Array(msg.bytes);
     const mesh = core.readMesh(bytes, msg.name, msg.options ?? {});
     setInput(state, mesh.positions, mesh.triangles, msg.name);
-    return {
-      positions: mesh.positions.slice(),
-      triangles: mesh.triangles.slice(),
-      report: mesh.report,
-    };
+    return { ...displayInput(mesh.positions), triangles: mesh.triangles.slice(), report: mesh.report };
   },
 
   [Request.SetInput](core, state, msg) {
@@ -278,7 +291,7 @@ const handlers = {
         `set-input: triangle index ${triangles[i]} at ${i} is out of range`);
     }
     setInput(state, positions, triangles, msg.name ?? 'points');
-    return { points: positions.length / 3, triangles: triangles.length / 3 };
+    return { ...displayInput(positions), triangles: triangles.slice() };
   },
 
   [Request.Run](core, state, msg, emit, now) {
@@ -303,6 +316,11 @@ const handlers = {
     ensure(mesh !== null, 'export: nothing to export yet');
     const options = msg.asciiPly === undefined ? {} : { asciiPly: Boolean(msg.asciiPly) };
     return { bytes: core.writeMesh(mesh.positions, mesh.triangles, msg.format, options) };
+  },
+
+  [Request.Mesh](core, state) {
+    ensure(state.last !== null, 'mesh: no result yet');
+    return { positions: state.last.positions.slice(), triangles: state.last.triangles.slice() };
   },
 
   [Request.Inspect](core, state) {
