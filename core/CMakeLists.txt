@@ -26,6 +26,7 @@ set(CRUSTFILL_SRCS
   src/voronoi_poles.cpp
   src/cocone.cpp
   src/boundary_filter.cpp
+  src/spatial_renumber.cpp
   src/manifold_extract.cpp
   src/reconstruct.cpp
 

@@ -21,47 +21,64 @@
 
 #include "crustfill/crustfill.h"
 #include "predicates.h"
+#include "reconstruct_stages.h"
 #include "tet_mesh.h"
 
 namespace crustfill {
+
+void hullFacetNormal(const double* xyz, const uint32_t* v, double* out) {
+  const int k = tet::infinitePosition(v);
+  const double* a = tet::point(xyz, v[tet::kFaceVertex[k][0]]);
+  const double* b = tet::point(xyz, v[tet::kFaceVertex[k][1]]);
+  const double* c = tet::point(xyz, v[tet::kFaceVertex[k][2]]);
+  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+  double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  for (int i = 0; i < 3; ++i) out[i] = len > 0.0 ? n[i] / len : 0.0;
+}
+
+namespace {
+
+void finiteCircumcenter(const double* xyz, const uint32_t* v, double* out) {
+  const double* a = tet::point(xyz, v[0]);
+  const double* b = tet::point(xyz, v[1]);
+  const double* c = tet::point(xyz, v[2]);
+  const double* d = tet::point(xyz, v[3]);
+  double bx = b[0] - a[0], by = b[1] - a[1], bz = b[2] - a[2];
+  double cx = c[0] - a[0], cy = c[1] - a[1], cz = c[2] - a[2];
+  double dx = d[0] - a[0], dy = d[1] - a[1], dz = d[2] - a[2];
+  double lb = bx * bx + by * by + bz * bz;
+  double lc = cx * cx + cy * cy + cz * cz;
+  double ld = dx * dx + dy * dy + dz * dz;
+  double cdx = cy * dz - cz * dy, cdy = cz * dx - cx * dz, cdz = cx * dy - cy * dx;
+  double dbx = dy * bz - dz * by, dby = dz * bx - dx * bz, dbz = dx * by - dy * bx;
+  double bcx = by * cz - bz * cy, bcy = bz * cx - bx * cz, bcz = bx * cy - by * cx;
+  double scale = 0.5 / orient3dAccurate(a, b, c, d);
+  out[0] = a[0] + (lb * cdx + lc * dbx + ld * bcx) * scale;
+  out[1] = a[1] + (lb * cdy + lc * dby + ld * bcy) * scale;
+  out[2] = a[2] + (lb * cdz + lc * dbz + ld * bcz) * scale;
+}
+
+}  // namespace
 
 void tetCircumcenters(const double* xyz, const TetMesh& tets, std::vector<double>& centers) {
   const size_t numTets = tets.numTets();
   centers.assign(3 * numTets, 0.0);
   for (size_t t = 0; t < numTets; ++t) {
     const uint32_t* v = &tets.tetVerts[4 * t];
-    double* out = &centers[3 * t];
-    int k = tet::infinitePosition(v);
-    if (k >= 0) {
-      const double* a = tet::point(xyz, v[tet::kFaceVertex[k][0]]);
-      const double* b = tet::point(xyz, v[tet::kFaceVertex[k][1]]);
-      const double* c = tet::point(xyz, v[tet::kFaceVertex[k][2]]);
-      double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-      double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-      double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
-                     u[0] * w[1] - u[1] * w[0]};
-      double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      for (int i = 0; i < 3; ++i) out[i] = len > 0.0 ? n[i] / len : 0.0;
-      continue;
-    }
-    const double* a = tet::point(xyz, v[0]);
-    const double* b = tet::point(xyz, v[1]);
-    const double* c = tet::point(xyz, v[2]);
-    const double* d = tet::point(xyz, v[3]);
-    double bx = b[0] - a[0], by = b[1] - a[1], bz = b[2] - a[2];
-    double cx = c[0] - a[0], cy = c[1] - a[1], cz = c[2] - a[2];
-    double dx = d[0] - a[0], dy = d[1] - a[1], dz = d[2] - a[2];
-    double lb = bx * bx + by * by + bz * bz;
-    double lc = cx * cx + cy * cy + cz * cz;
-    double ld = dx * dx + dy * dy + dz * dz;
-    double cdx = cy * dz - cz * dy, cdy = cz * dx - cx * dz, cdz = cx * dy - cy * dx;
-    double dbx = dy * bz - dz * by, dby = dz * bx - dx * bz, dbz = dx * by - dy * bx;
-    double bcx = by * cz - bz * cy, bcy = bz * cx - bx * cz, bcz = bx * cy - by * cx;
-    double scale = 0.5 / orient3dAccurate(a, b, c, d);
-    out[0] = a[0] + (lb * cdx + lc * dbx + ld * bcx) * scale;
-    out[1] = a[1] + (lb * cdy + lc * dby + ld * bcy) * scale;
-    out[2] = a[2] + (lb * cdz + lc * dbz + ld * bcz) * scale;
+    if (tet::infinitePosition(v) >= 0)
+      hullFacetNormal(xyz, v, &centers[3 * t]);
+    else
+      finiteCircumcenter(xyz, v, &centers[3 * t]);
   }
+}
+
+void finiteCircumcenters(const double* xyz, const TetMesh& tets, size_t numFinite,
+                         std::vector<double>& centers) {
+  centers.resize(3 * numFinite);
+  for (size_t t = 0; t < numFinite; ++t)
+    finiteCircumcenter(xyz, &tets.tetVerts[4 * t], &centers[3 * t]);
 }
 
 }  // namespace crustfill

@@ -24,6 +24,7 @@
 #include <cmath>
 #include <limits>
 
+#include "debug_assert.h"
 #include "reconstruct_stages.h"
 
 namespace crustfill {
@@ -87,32 +88,34 @@ bool segmentMeetsCocone(const double* p, const double* n, double sin2, const dou
   return hit;
 }
 
-bool selectCoconeTriangles(const double* xyz, const TetMesh& tets,
+bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFinite,
                            const std::vector<double>& centers, const Poles& poles,
                            double coconeAngle, const StageProgress& progress,
                            CoconeCandidates& out) {
-  const size_t numTets = tets.numTets();
   const double sin2 = std::sin(coconeAngle) * std::sin(coconeAngle);
   out.facets.clear();
-  out.radius.assign(tets.numPoints, 0.0);
-  const size_t tick = std::max<size_t>(numTets / 100, 4096);
-  for (size_t t = 0; t < numTets; ++t) {
-    if (progress && t % tick == 0 && !progress(double(t) / double(numTets))) return false;
-    if (tets.isInfinite(t)) continue;  // its finite facet is seen from the other side
+  // Squared radii while scanning (the square root is monotone).
+  std::vector<double>& radius2 = out.radius;
+  radius2.assign(tets.numPoints, 0.0);
+  const size_t tick = std::max<size_t>(numFinite / 100, 4096);
+  // Only finite tets: the finite facet of an infinite tet is seen from its
+  // finite side.
+  for (size_t t = 0; t < numFinite; ++t) {
+    if (progress && t % tick == 0 && !progress(double(t) / double(numFinite))) return false;
     const uint32_t* tv = &tets.tetVerts[4 * t];
     for (uint32_t lv = 0; lv < 4; ++lv) {
       const uint32_t key = uint32_t(4 * t + lv);
-      const uint32_t other = oppositeFacetKey(tets, key);
-      const uint32_t nb = other / 4;
-      const bool nbInf = tets.isInfinite(nb);
+      const uint32_t nb = tets.tetNeighbors[key];
+      const bool nbInf = nb >= numFinite;
       // Each finite facet once: from its finite side when it is a hull
-      // facet, else from its smaller key.
-      if (!nbInf && other < key) continue;
+      // facet, else from the tet with the smaller index (the smaller key).
+      if (!nbInf && nb < t) continue;
+      const uint32_t other = oppositeFacetKey(tets, key);
       // Dual Voronoi edge: c + s d, s in [0, 1], or a ray for a hull facet.
       const double* c = &centers[3 * t];
       double d[3];
       if (nbInf) {
-        for (int i = 0; i < 3; ++i) d[i] = centers[3 * size_t(nb) + i];
+        hullFacetNormal(xyz, &tets.tetVerts[4 * size_t(nb)], d);
       } else {
         for (int i = 0; i < 3; ++i) d[i] = centers[3 * size_t(nb) + i] - c[i];
       }
@@ -123,7 +126,7 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets,
         double far2;
         if (segmentMeetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d,
                                nbInf, far2)) {
-          out.radius[v] = std::max(out.radius[v], std::sqrt(far2));
+          radius2[v] = std::max(radius2[v], far2);
         } else {
           all = false;
         }
@@ -131,7 +134,11 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets,
       if (all) out.facets.push_back(std::min(key, other));
     }
   }
-  std::sort(out.facets.begin(), out.facets.end());
+  for (double& r : radius2) r = std::sqrt(r);
+  // Keys were pushed in increasing order: t ascends, and min(key, other) is
+  // key (the neighbour has a larger index, or is infinite, hence after all
+  // finite tets).
+  CRUSTFILL_DEBUG_ASSERT(std::is_sorted(out.facets.begin(), out.facets.end()));
   if (progress && !progress(1.0)) return false;
   return true;
 }

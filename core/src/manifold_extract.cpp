@@ -55,11 +55,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <deque>
 #include <unordered_map>
 
 #include "debug_assert.h"
-#include "halfedge.h"
 #include "reconstruct_stages.h"
 
 namespace crustfill {
@@ -75,47 +73,64 @@ constexpr int kInwardFace[4][3] = {{1, 3, 2}, {0, 2, 3}, {0, 3, 1}, {0, 1, 2}};
 
 using RankKey = std::array<uint32_t, 3>;
 
+// Per-candidate state bits.
+constexpr uint8_t kAlive = 1;     // not pruned
+constexpr uint8_t kInSurf = 2;    // in the surface
+constexpr uint8_t kFlipped = 4;   // oriented (u0, u2, u1), else (u0, u1, u2)
+constexpr uint8_t kFrontNb = 8;   // front tet: the neighbour across facets[c], else its own tet
+constexpr uint8_t kFromHull = 16;  // its component was seeded by a hull facet
+
+struct WalkEdge {
+  uint32_t c, a, b;  // surface triangle c, its halfedge a -> b
+};
+
 struct Extractor {
   const double* xyz;
   const TetMesh& tets;
   const std::vector<uint32_t>& facets;
-  const std::vector<uint8_t>& boundary;
 
   size_t numCand = 0;
-  std::vector<uint32_t> candVerts;        // #C*3, unordered
-  std::vector<uint8_t> alive;             // #C
+  std::vector<uint32_t> candVerts;        // #C*3 (u0, u1, u2): the tet's order without the opposite vertex
+  std::vector<uint8_t> state;             // #C, k* bits above
   std::vector<uint8_t> aliveMask;         // #T, bit i: facet opposite local i is alive
   std::vector<uint32_t> vOffset, vCands;  // candidates per vertex, CSR
   std::vector<uint32_t> rank;             // #P lexicographic rank of the point
-
-  // Surface state.
-  std::vector<uint8_t> inSurf;      // #C
-  std::vector<uint32_t> surfTri;    // #C*3, ordered when inSurf
-  std::vector<uint32_t> front;      // #C, tet the normal points into
-  std::vector<uint32_t> comp;       // #C, component (seed) id
-  std::vector<uint8_t> vertexUsed;  // #P
-  std::vector<uint8_t> compFromHull;
+  std::vector<uint8_t> vertexUsed;        // #P
   double walkTurnCos = -1;  // cos(ExtractOptions::walkMaxTurn)
 
-  Extractor(const double* x, const TetMesh& t, const std::vector<uint32_t>& f,
-            const std::vector<uint8_t>& b)
-      : xyz(x), tets(t), facets(f), boundary(b) {}
+  Extractor(const double* x, const TetMesh& t, const std::vector<uint32_t>& f)
+      : xyz(x), tets(t), facets(f) {}
+
+  void release() {
+    std::vector<uint32_t>().swap(candVerts);
+    std::vector<uint8_t>().swap(state);
+    std::vector<uint8_t>().swap(aliveMask);
+    std::vector<uint32_t>().swap(vOffset);
+    std::vector<uint32_t>().swap(vCands);
+    std::vector<uint8_t>().swap(vertexUsed);
+  }
+
+  bool alive(uint32_t c) const { return state[c] & kAlive; }
+  bool inSurf(uint32_t c) const { return state[c] & kInSurf; }
 
   uint32_t findCandidate(uint32_t key) const {
-    uint32_t canon = canonicalFacetKey(tets, key);
+    // The canonical key is the one of the tet with the smaller index.
+    const uint32_t canon =
+        tets.tetNeighbors[key] > key / 4 ? key : oppositeFacetKey(tets, key);
     auto it = std::lower_bound(facets.begin(), facets.end(), canon);
     if (it == facets.end() || *it != canon) return kNone;
     return uint32_t(it - facets.begin());
   }
 
-  RankKey rankKey(const uint32_t* v) const {
+  RankKey rankKey(uint32_t c) const {
+    const uint32_t* v = &candVerts[3 * size_t(c)];
     RankKey k{rank[v[0]], rank[v[1]], rank[v[2]]};
     std::sort(k.begin(), k.end());
     return k;
   }
 
   void setAlive(uint32_t c, bool on) {
-    alive[c] = on ? 1 : 0;
+    state[c] = on ? uint8_t(state[c] | kAlive) : uint8_t(state[c] & ~kAlive);
     const uint32_t keys[2] = {facets[c], oppositeFacetKey(tets, facets[c])};
     for (uint32_t key : keys) {
       if (on)
@@ -129,11 +144,23 @@ struct Extractor {
     return candVerts[3 * c] == v || candVerts[3 * c + 1] == v || candVerts[3 * c + 2] == v;
   }
 
+  // Oriented vertices of surface triangle c.
+  void surfTri(uint32_t c, uint32_t* v) const {
+    const uint32_t* u = &candVerts[3 * size_t(c)];
+    const bool flip = state[c] & kFlipped;
+    v[0] = u[0];
+    v[1] = u[flip ? 2 : 1];
+    v[2] = u[flip ? 1 : 2];
+  }
+  uint32_t frontTet(uint32_t c) const {
+    return (state[c] & kFrontNb) ? tets.tetNeighbors[facets[c]] : facets[c] / 4;
+  }
+
   void build() {
     numCand = facets.size();
     const size_t numPoints = tets.numPoints;
     candVerts.resize(3 * numCand);
-    alive.assign(numCand, 0);
+    state.assign(numCand, 0);
     aliveMask.assign(tets.numTets(), 0);
     vOffset.assign(numPoints + 1, 0);
     for (size_t c = 0; c < numCand; ++c) {
@@ -151,17 +178,21 @@ struct Extractor {
       for (int i = 0; i < 3; ++i) vCands[fill[candVerts[3 * c + i]]++] = uint32_t(c);
 
     // Lexicographic ranks make every choice below independent of the input
-    // order of the points.
-    std::vector<uint32_t> order;
-    order.reserve(numPoints);
+    // order of the points. Sorted as coordinate records (sequential access).
+    struct Rec {
+      double x, y, z;
+      uint32_t id;
+    };
+    std::vector<Rec> recs(numPoints);
     for (size_t p = 0; p < numPoints; ++p)
-      if (tets.representative.empty() || tets.representative[p] == p) order.push_back(uint32_t(p));
-    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-      return std::lexicographical_compare(xyz + 3 * size_t(a), xyz + 3 * size_t(a) + 3,
-                                          xyz + 3 * size_t(b), xyz + 3 * size_t(b) + 3);
+      recs[p] = {xyz[3 * p], xyz[3 * p + 1], xyz[3 * p + 2], uint32_t(p)};
+    std::sort(recs.begin(), recs.end(), [](const Rec& a, const Rec& b) {
+      if (a.x != b.x) return a.x < b.x;
+      if (a.y != b.y) return a.y < b.y;
+      return a.z < b.z;
     });
     rank.assign(numPoints, 0);
-    for (size_t i = 0; i < order.size(); ++i) rank[order[i]] = uint32_t(i);
+    for (size_t i = 0; i < numPoints; ++i) rank[recs[i].id] = uint32_t(i);
   }
 
   // Alive candidates containing edge {a, b}.
@@ -169,8 +200,17 @@ struct Extractor {
     out.clear();
     for (uint32_t k = vOffset[a]; k < vOffset[a + 1]; ++k) {
       uint32_t c = vCands[k];
-      if (alive[c] && contains(c, b)) out.push_back(c);
+      if (alive(c) && contains(c, b)) out.push_back(c);
     }
+  }
+  // More than one alive candidate on edge {a, b}.
+  bool severalAtEdge(uint32_t a, uint32_t b) const {
+    int n = 0;
+    for (uint32_t k = vOffset[a]; k < vOffset[a + 1]; ++k) {
+      uint32_t c = vCands[k];
+      if (alive(c) && contains(c, b) && ++n > 1) return true;
+    }
+    return false;
   }
 
   // Cosine of the angle between the normals of (a, b, x) and (b, a, w).
@@ -210,13 +250,30 @@ struct Extractor {
     double u[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
     const double ul = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     for (double& x : u) x /= ul;
+    auto across = [&](uint32_t c, double* w) {  // third vertex, orthogonal to ab
+      const double* px = xyz + 3 * size_t(thirdVertex(c, a, b));
+      for (int k = 0; k < 3; ++k) w[k] = px[k] - pa[k];
+      const double wu = w[0] * u[0] + w[1] * u[1] + w[2] * u[2];
+      for (int k = 0; k < 3; ++k) w[k] -= wu * u[k];
+    };
+    if (around.size() == 2) {
+      // Two candidates leave gaps g and 2pi - g; one is above 3pi/2 exactly
+      // when they are less than pi/2 apart. The sign of a dot product tells,
+      // without atan2, unless they are within rounding of pi/2 (then the
+      // angles below decide, as they always did).
+      double w0[3], w1[3];
+      across(around[0], w0);
+      across(around[1], w1);
+      const double d = w0[0] * w1[0] + w0[1] * w1[1] + w0[2] * w1[2];
+      const double l2 = (w0[0] * w0[0] + w0[1] * w0[1] + w0[2] * w0[2]) *
+                        (w1[0] * w1[0] + w1[1] * w1[1] + w1[2] * w1[2]);
+      if (d * d > 1e-12 * l2) return d > 0;
+    }
     double e1[3] = {0, 0, 0}, e2[3];
     angles.clear();
     for (size_t i = 0; i < around.size(); ++i) {
-      const double* px = xyz + 3 * size_t(thirdVertex(around[i], a, b));
-      double w[3] = {px[0] - pa[0], px[1] - pa[1], px[2] - pa[2]};
-      const double wu = w[0] * u[0] + w[1] * u[1] + w[2] * u[2];
-      for (int k = 0; k < 3; ++k) w[k] -= wu * u[k];
+      double w[3];
+      across(around[i], w);
       if (i == 0) {
         const double wl = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
         for (int k = 0; k < 3; ++k) e1[k] = w[k] / wl;
@@ -234,21 +291,26 @@ struct Extractor {
   }
 
   bool prune(const StageProgress& progress, size_t& pruned) {
-    std::vector<uint32_t> stack(numCand);
+    // Candidates in increasing index, each requeued one right after the
+    // candidate whose pruning requeued it (a stack on top of the sweep).
+    std::vector<uint32_t> stack;
     std::vector<uint8_t> queued(numCand, 1);
-    for (size_t c = 0; c < numCand; ++c) stack[c] = uint32_t(numCand - 1 - c);
     std::vector<uint32_t> around, neighbours;
     std::vector<double> angles;
-    size_t steps = 0;
-    while (!stack.empty()) {
-      if (progress && ++steps % 65536 == 0 &&
-          !progress(0.5 * double(numCand - std::min(numCand, stack.size())) / double(numCand)))
+    size_t next = 0, steps = 0;
+    while (next < numCand || !stack.empty()) {
+      if (progress && ++steps % 65536 == 0 && !progress(0.5 * double(next) / double(numCand)))
         return false;
-      const uint32_t c = stack.back();
-      stack.pop_back();
+      uint32_t c;
+      if (!stack.empty()) {
+        c = stack.back();
+        stack.pop_back();
+      } else {
+        c = uint32_t(next++);
+      }
       queued[c] = 0;
-      if (!alive[c]) continue;
-      for (int e = 0; e < 3 && alive[c]; ++e) {
+      if (!alive(c)) continue;
+      for (int e = 0; e < 3 && alive(c); ++e) {
         const uint32_t a = candVerts[3 * c + e], b = candVerts[3 * c + (e + 1) % 3];
         candidatesAtEdge(a, b, around);
         if (!isSharp(a, b, around, angles)) continue;
@@ -277,64 +339,71 @@ struct Extractor {
     sameDir = false;
     for (uint32_t k = vOffset[a]; k < vOffset[a + 1]; ++k) {
       uint32_t c = vCands[k];
-      if (!inSurf[c] || !contains(c, b)) continue;
+      if (!inSurf(c) || !contains(c, b)) continue;
       ++count;
-      const uint32_t* s = &surfTri[3 * size_t(c)];
+      uint32_t s[3];
+      surfTri(c, s);
       for (int i = 0; i < 3; ++i)
         if (s[i] == a && s[(i + 1) % 3] == b) sameDir = true;
     }
     return count;
   }
 
-  void addToSurface(uint32_t c, uint32_t v0, uint32_t v1, uint32_t v2, uint32_t frontTet,
-                    uint32_t component) {
-    inSurf[c] = 1;
-    surfTri[3 * size_t(c)] = v0;
-    surfTri[3 * size_t(c) + 1] = v1;
-    surfTri[3 * size_t(c) + 2] = v2;
-    front[c] = frontTet;
-    comp[c] = component;
+  // Puts candidate c in the surface oriented (v0, v1, v2), its front side
+  // facing tet frontTetIndex.
+  void addToSurface(uint32_t c, uint32_t v0, uint32_t v1, uint32_t v2, uint32_t frontTetIndex,
+                    bool fromHull) {
+    const uint32_t* u = &candVerts[3 * size_t(c)];
+    // (v0, v1, v2) is a rotation of (u0, u1, u2) or of (u0, u2, u1).
+    const bool same = (v0 == u[0] && v1 == u[1]) || (v0 == u[1] && v1 == u[2]) ||
+                      (v0 == u[2] && v1 == u[0]);
+    (void)v2;
+    uint8_t s = uint8_t(state[c] | kInSurf);
+    if (!same) s |= kFlipped;
+    if (frontTetIndex != facets[c] / 4) s |= kFrontNb;
+    if (fromHull) s |= kFromHull;
+    state[c] = s;
     vertexUsed[v0] = vertexUsed[v1] = vertexUsed[v2] = 1;
   }
 
   // Orders candidate c so that its normal points into the tet on side
-  // `frontKey` (a key of the facet), rotated to start at its lowest rank.
-  void orientSeed(uint32_t c, uint32_t frontKey, uint32_t component) {
+  // `frontKey` (a key of the facet), starting at its lowest rank; returns
+  // the oriented vertices in v.
+  void orientSeed(uint32_t c, uint32_t frontKey, bool fromHull, uint32_t* v) {
     uint32_t t = frontKey / 4, lv = frontKey % 4;
-    uint32_t v[3];
-    if (tets.isInfinite(t)) {
+    uint32_t w[3];
+    if (isInfiniteTet(tets, t)) {
       // Inward for the infinite side is outward for the finite side.
       const uint32_t other = oppositeFacetKey(tets, frontKey);
       const uint32_t* tv = &tets.tetVerts[4 * size_t(other / 4)];
       const int* f = kInwardFace[other % 4];
-      v[0] = tv[f[0]];
-      v[1] = tv[f[2]];
-      v[2] = tv[f[1]];
+      w[0] = tv[f[0]];
+      w[1] = tv[f[2]];
+      w[2] = tv[f[1]];
     } else {
       const uint32_t* tv = &tets.tetVerts[4 * size_t(t)];
       const int* f = kInwardFace[lv];
-      for (int i = 0; i < 3; ++i) v[i] = tv[f[i]];
+      for (int i = 0; i < 3; ++i) w[i] = tv[f[i]];
     }
     int first = 0;
     for (int i = 1; i < 3; ++i)
-      if (rank[v[i]] < rank[v[first]]) first = i;
-    addToSurface(c, v[first], v[(first + 1) % 3], v[(first + 2) % 3], t, component);
+      if (rank[w[i]] < rank[w[first]]) first = i;
+    for (int i = 0; i < 3; ++i) v[i] = w[(first + i) % 3];
+    addToSurface(c, v[0], v[1], v[2], t, fromHull);
   }
 
-  void walk(uint32_t seed, size_t& rejected) {
-    std::deque<std::pair<uint32_t, int>> queue;
-    std::vector<uint32_t> scratch1, scratch2;
-    for (int e = 0; e < 3; ++e) queue.emplace_back(seed, e);
-    while (!queue.empty()) {
-      const uint32_t c = queue.front().first;
-      const int e = queue.front().second;
-      queue.pop_front();
-      const uint32_t* s = &surfTri[3 * size_t(c)];
-      const uint32_t a = s[e], b = s[(e + 1) % 3], x = s[(e + 2) % 3];
+  void walk(uint32_t seed, const uint32_t* sv, size_t& rejected, std::vector<WalkEdge>& queue) {
+    // Breadth first: a FIFO of directed surface edges.
+    queue.clear();
+    for (int e = 0; e < 3; ++e) queue.push_back({seed, sv[e], sv[(e + 1) % 3]});
+    const bool fromHull = state[seed] & kFromHull;
+    for (size_t head = 0; head < queue.size(); ++head) {
+      const uint32_t c = queue[head].c, a = queue[head].a, b = queue[head].b;
+      const uint32_t x = thirdVertex(c, a, b);
       bool sameDir;
       if (surfaceAtEdge(a, b, sameDir) >= 2) continue;
       // Turn around ab through the tets on T's front side.
-      uint32_t cur = front[c];
+      uint32_t cur = frontTet(c);
       int exitLv = localIndex(tets, cur, x);
       // The first candidate met that can join wins, except that a fin (a
       // candidate whose two other edges have no other candidate) only wins
@@ -358,12 +427,10 @@ struct Extractor {
           // New triangle (b, a, w): halfedges b->a, a->w, w->b.
           bool dir1, dir2;
           const int n1 = surfaceAtEdge(a, w, dir1), n2 = surfaceAtEdge(w, b, dir2);
-          const bool fits = !inSurf[id] && n1 < 2 && n2 < 2 && !(n1 == 1 && dir1) &&
+          const bool fits = !inSurf(id) && n1 < 2 && n2 < 2 && !(n1 == 1 && dir1) &&
                             !(n2 == 1 && dir2) && turnCos(a, b, x, w) >= walkTurnCos;
           if (fits) {
-            candidatesAtEdge(a, w, scratch1);
-            candidatesAtEdge(w, b, scratch2);
-            if (scratch1.size() > 1 || scratch2.size() > 1) {
+            if (severalAtEdge(a, w) || severalAtEdge(w, b)) {
               found = id, foundTet = cur, foundW = w;
               break;
             }
@@ -381,80 +448,122 @@ struct Extractor {
       if (passed) ++rejected;
       if (found == kNone) continue;
       const uint32_t w = foundW;
-      cur = foundTet;
-      addToSurface(found, b, a, w, cur, comp[c]);
-      queue.emplace_back(found, 1);
-      queue.emplace_back(found, 2);
+      addToSurface(found, b, a, w, foundTet, fromHull);
+      queue.push_back({found, a, w});
+      queue.push_back({found, w, b});
     }
   }
 };
 
+// Triangles around each vertex (CSR), and per vertex the edges to its
+// neighbours: the local view that replaces a halfedge structure for fans and
+// components (a vertex has a handful of triangles, so quadratic scans over
+// them are cheap and stay in cache).
+struct VertexFans {
+  std::vector<uint32_t> offset, faces;  // faces of vertex v: faces[offset[v] .. offset[v+1])
+  std::vector<uint32_t> next, prev;     // per slot: the vertices after and before v in the face
+  std::vector<uint32_t> group;          // scratch: union-find over the slots of one vertex
+
+  void build(const std::vector<uint32_t>& tri, size_t numPoints) {
+    offset.assign(numPoints + 1, 0);
+    for (uint32_t v : tri) ++offset[v + 1];
+    for (size_t p = 0; p < numPoints; ++p) offset[p + 1] += offset[p];
+    faces.resize(tri.size());
+    next.resize(tri.size());
+    prev.resize(tri.size());
+    std::vector<uint32_t> fill(offset.begin(), offset.end() - 1);
+    for (size_t k = 0; k < tri.size(); ++k) {
+      const size_t f = k / 3, i = k % 3;
+      const uint32_t s = fill[tri[k]]++;
+      faces[s] = uint32_t(f);
+      next[s] = tri[3 * f + (i + 1) % 3];
+      prev[s] = tri[3 * f + (i + 2) % 3];
+    }
+  }
+  // Faces (slots) of v on edge {v, x}.
+  int countAt(uint32_t v, uint32_t x) const {
+    int n = 0;
+    for (uint32_t s = offset[v]; s < offset[v + 1]; ++s) n += (next[s] == x) + (prev[s] == x);
+    return n;
+  }
+  uint32_t findGroup(uint32_t s) {
+    while (group[s] != s) s = group[s] = group[group[s]];
+    return s;
+  }
+  // Groups the slots of v into fans: faces joined across an edge {v, x}
+  // that has exactly these two faces, oriented consistently (one runs v -> x,
+  // the other x -> v), as a halfedge walk around v would. Returns whether an
+  // edge at v has a single face (a border edge).
+  bool fans(uint32_t v) {
+    const uint32_t begin = offset[v], end = offset[v + 1];
+    if (group.size() < end) group.resize(end);
+    bool border = false;
+    for (uint32_t s = begin; s < end; ++s) group[s] = s;
+    for (uint32_t s = begin; s < end; ++s) {
+      const uint32_t x = next[s];
+      const int n = countAt(v, x);
+      if (n == 1) border = true;
+      if (countAt(v, prev[s]) == 1) border = true;
+      if (n != 2) continue;
+      for (uint32_t r = begin; r < end; ++r)
+        if (prev[r] == x) group[findGroup(s)] = findGroup(r);
+    }
+    return border;
+  }
+};
+
 // Removes every fan but the largest at each vertex (ties: the fan holding the
-// triangle of smallest rank key). Returns the number of triangles removed.
+// triangle of smallest rank key). Returns the number of triangles removed;
+// `border` tells whether the result has a border edge.
 size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<uint32_t>& triComp,
-                      std::vector<uint32_t>& triFront, const std::vector<uint32_t>& rank) {
+                      std::vector<uint32_t>& triFront, const std::vector<uint32_t>& rank,
+                      bool& border) {
   size_t removedTotal = 0;
+  border = true;  // unless a round without removals finds none
+  VertexFans vf;
+  std::vector<uint32_t> roots, size;
+  std::vector<RankKey> key;
   for (int round = 0; round < 64; ++round) {
     const size_t numFaces = tri.size() / 3;
-    Halfedges he;
-    buildHalfedges(tri.data(), numFaces, numPoints, he);
+    vf.build(tri, numPoints);
     std::vector<uint8_t> removeFace(numFaces, 0);
-    std::vector<uint32_t> fanOf(3 * numFaces, kNone);
-    bool any = false;
-    std::vector<uint32_t> fanSize, fanBest;
-    std::vector<RankKey> fanKey;
+    bool any = false, roundBorder = false;
     for (size_t v = 0; v < numPoints; ++v) {
-      const uint32_t begin = he.outOffset[v], end = he.outOffset[v + 1];
+      const uint32_t begin = vf.offset[v], end = vf.offset[v + 1];
+      if (end == begin) continue;
+      roundBorder = vf.fans(uint32_t(v)) || roundBorder;
       if (end - begin < 2) continue;
-      fanSize.clear();
-      fanKey.clear();
-      for (uint32_t k = begin; k < end; ++k) {
-        const uint32_t e0 = he.outgoing[k];
-        if (fanOf[e0] != kNone) continue;
-        const uint32_t id = uint32_t(fanSize.size());
-        fanSize.push_back(0);
-        RankKey best{kNone, kNone, kNone};
-        auto mark = [&](uint32_t e) {
-          fanOf[e] = id;
-          ++fanSize[id];
-          const uint32_t f = faceOf(e);
-          RankKey key{rank[tri[3 * f]], rank[tri[3 * f + 1]], rank[tri[3 * f + 2]]};
-          std::sort(key.begin(), key.end());
-          best = std::min(best, key);
-        };
-        mark(e0);
-        // Turn one way: the halfedge entering v in this face, then its twin.
-        for (uint32_t e = e0;;) {
-          const int32_t t = he.twin[prevHalfedge(e)];
-          if (t < 0 || he.origin(uint32_t(t)) != v || fanOf[uint32_t(t)] == id) break;
-          e = uint32_t(t);
-          mark(e);
+      roots.clear();
+      size.clear();
+      key.clear();
+      for (uint32_t s = begin; s < end; ++s) {
+        const uint32_t g = vf.findGroup(s);
+        const uint32_t f = vf.faces[s];
+        RankKey k{rank[tri[3 * f]], rank[tri[3 * f + 1]], rank[tri[3 * f + 2]]};
+        std::sort(k.begin(), k.end());
+        size_t i = std::find(roots.begin(), roots.end(), g) - roots.begin();
+        if (i == roots.size()) {
+          roots.push_back(g);
+          size.push_back(0);
+          key.push_back(k);
         }
-        // Turn the other way: the twin of e enters v; its next leaves v.
-        for (uint32_t e = e0;;) {
-          const int32_t t = he.twin[e];
-          if (t < 0) break;
-          const uint32_t n = nextHalfedge(uint32_t(t));
-          if (he.origin(n) != v || fanOf[n] == id) break;
-          e = n;
-          mark(e);
-        }
-        fanKey.push_back(best);
+        ++size[i];
+        key[i] = std::min(key[i], k);
       }
-      if (fanSize.size() < 2) continue;
-      uint32_t keep = 0;
-      for (uint32_t i = 1; i < fanSize.size(); ++i)
-        if (fanSize[i] > fanSize[keep] || (fanSize[i] == fanSize[keep] && fanKey[i] < fanKey[keep]))
-          keep = i;
-      for (uint32_t k = begin; k < end; ++k) {
-        const uint32_t e = he.outgoing[k];
-        if (fanOf[e] != keep) {
-          removeFace[faceOf(e)] = 1;
+      if (roots.size() < 2) continue;
+      size_t keep = 0;
+      for (size_t i = 1; i < roots.size(); ++i)
+        if (size[i] > size[keep] || (size[i] == size[keep] && key[i] < key[keep])) keep = i;
+      for (uint32_t s = begin; s < end; ++s)
+        if (vf.findGroup(s) != roots[keep]) {
+          removeFace[vf.faces[s]] = 1;
           any = true;
         }
-      }
     }
-    if (!any) break;
+    if (!any) {
+      border = roundBorder;
+      break;
+    }
     size_t kept = 0;
     for (size_t f = 0; f < numFaces; ++f) {
       if (removeFace[f]) {
@@ -471,6 +580,63 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
     triFront.resize(kept);
   }
   return removedTotal;
+}
+
+// Drops the face-connected components of fewer than minTriangles triangles
+// and turns the components that no hull facet seeded (triFromHull 0 for all
+// their triangles) to a positive enclosed volume. Faces are connected across
+// edges with exactly two faces, whatever their orientation. Returns the
+// number of triangles dropped.
+size_t orientComponents(const double* xyz, size_t numPoints,
+                        const std::vector<uint32_t>& triFromHull, size_t minTriangles,
+                        std::vector<uint32_t>& tri) {
+  const size_t numFaces = tri.size() / 3;
+  std::vector<uint32_t> parent(numFaces);
+  for (size_t f = 0; f < numFaces; ++f) parent[f] = uint32_t(f);
+  auto find = [&](uint32_t f) {
+    while (parent[f] != f) f = parent[f] = parent[parent[f]];
+    return f;
+  };
+  {
+    VertexFans vf;
+    vf.build(tri, numPoints);
+    for (size_t v = 0; v < numPoints; ++v)
+      for (uint32_t s = vf.offset[v]; s < vf.offset[v + 1]; ++s) {
+        const uint32_t x = vf.next[s];
+        if (vf.countAt(uint32_t(v), x) != 2) continue;
+        for (uint32_t r = vf.offset[v]; r < vf.offset[v + 1]; ++r)
+          if (r != s && (vf.next[r] == x || vf.prev[r] == x)) {
+            const uint32_t a = find(vf.faces[s]), b = find(vf.faces[r]);
+            parent[std::max(a, b)] = std::min(a, b);
+          }
+      }
+  }
+  std::vector<uint32_t> count(numFaces, 0);
+  std::vector<uint8_t> fromHull(numFaces, 0);
+  std::vector<double> volume(numFaces, 0.0);
+  for (size_t f = 0; f < numFaces; ++f) {
+    const uint32_t r = find(uint32_t(f));
+    ++count[r];
+    fromHull[r] |= triFromHull[f] ? 1 : 0;
+    const double* a = xyz + 3 * size_t(tri[3 * f]);
+    const double* b = xyz + 3 * size_t(tri[3 * f + 1]);
+    const double* c = xyz + 3 * size_t(tri[3 * f + 2]);
+    volume[r] += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+                 a[2] * (b[0] * c[1] - b[1] * c[0]);
+  }
+  size_t kept = 0;
+  for (size_t f = 0; f < numFaces; ++f) {
+    const uint32_t r = find(uint32_t(f));
+    if (count[r] < minTriangles) continue;
+    const bool turn = !fromHull[r] && volume[r] < 0;
+    const uint32_t a = tri[3 * f], b = tri[3 * f + 1], c = tri[3 * f + 2];
+    tri[3 * kept] = a;
+    tri[3 * kept + 1] = turn ? c : b;
+    tri[3 * kept + 2] = turn ? b : c;
+    ++kept;
+  }
+  tri.resize(3 * kept);
+  return numFaces - kept;
 }
 
 // Gap closing: the candidate set has holes where the sampling is sparse or
@@ -652,7 +818,7 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
 bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<uint32_t>& facets,
                      const std::vector<uint8_t>& boundary, const ExtractOptions& options,
                      const StageProgress& progress, ManifoldSurface& out) {
-  Extractor ex(xyz, tets, facets, boundary);
+  Extractor ex(xyz, tets, facets);
   ex.walkTurnCos = std::cos(options.walkMaxTurn);
   ex.build();
   out = ManifoldSurface();
@@ -661,114 +827,88 @@ bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<u
   if (!ex.prune(progress, out.pruned)) return false;
 
   const size_t numCand = ex.numCand;
-  ex.inSurf.assign(numCand, 0);
-  ex.surfTri.assign(3 * numCand, kNone);
-  ex.front.assign(numCand, kNone);
-  ex.comp.assign(numCand, kNone);
   ex.vertexUsed.assign(tets.numPoints, 0);
 
-  // Seeds in rank order: hull facets first, then the rest.
-  std::vector<uint32_t> order;
-  for (uint32_t c = 0; c < numCand; ++c)
-    if (ex.alive[c]) order.push_back(c);
-  std::vector<RankKey> keys(numCand);
-  for (uint32_t c : order) keys[c] = ex.rankKey(&ex.candVerts[3 * size_t(c)]);
-  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return keys[a] < keys[b]; });
-  uint32_t numComp = 0;
-  size_t done = 0;
-  for (int pass = 0; pass < 2; ++pass) {
-    for (uint32_t c : order) {
-      if (progress && ++done % 65536 == 0 &&
-          !progress(0.5 + 0.25 * double(done) / (2.0 * order.size())))
-        return false;
-      if (ex.inSurf[c]) continue;
-      const uint32_t* v = &ex.candVerts[3 * size_t(c)];
-      if (ex.vertexUsed[v[0]] || ex.vertexUsed[v[1]] || ex.vertexUsed[v[2]]) continue;
-      const uint32_t key = facets[c], other = oppositeFacetKey(tets, key);
-      const bool hull = tets.isInfinite(key / 4) || tets.isInfinite(other / 4);
-      if (pass == 0 && !hull) continue;
-      uint32_t frontKey;
-      if (hull) {
-        frontKey = tets.isInfinite(key / 4) ? key : other;
-      } else {
-        // Front: the side whose opposite vertex has the higher rank.
-        const uint32_t d1 = tets.tetVerts[key], d2 = tets.tetVerts[other];
-        frontKey = ex.rank[d1] > ex.rank[d2] ? key : other;
-      }
-      ex.compFromHull.push_back(hull ? 1 : 0);
-      ex.orientSeed(c, frontKey, numComp++);
-      ex.walk(c, out.rejected);
+  // Seeds in rank-key order: hull facets first, then the rest. A candidate
+  // stops being a seed once it or a vertex of it is in the surface, and never
+  // becomes one again, so taking the smallest remaining seed each time gives
+  // the same seeds as sorting them all; the remaining ones are sorted only
+  // once few are left (usually after the first walk).
+  auto eligible = [&](uint32_t c) {
+    if (!ex.alive(c) || ex.inSurf(c)) return false;
+    const uint32_t* v = &ex.candVerts[3 * size_t(c)];
+    return !(ex.vertexUsed[v[0]] || ex.vertexUsed[v[1]] || ex.vertexUsed[v[2]]);
+  };
+  auto isHull = [&](uint32_t c) {
+    return isInfiniteTet(tets, tets.tetNeighbors[facets[c]]) || isInfiniteTet(tets, facets[c] / 4);
+  };
+  std::vector<WalkEdge> queue;
+  auto seedFrom = [&](uint32_t c) {
+    const uint32_t key = facets[c], other = oppositeFacetKey(tets, key);
+    const bool hull = isInfiniteTet(tets, key / 4) || isInfiniteTet(tets, other / 4);
+    uint32_t frontKey;
+    if (hull) {
+      frontKey = isInfiniteTet(tets, key / 4) ? key : other;
+    } else {
+      // Front: the side whose opposite vertex has the higher rank.
+      const uint32_t d1 = tets.tetVerts[key], d2 = tets.tetVerts[other];
+      frontKey = ex.rank[d1] > ex.rank[d2] ? key : other;
     }
+    uint32_t v[3];
+    ex.orientSeed(c, frontKey, hull, v);
+    ex.walk(c, v, out.rejected, queue);
+  };
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<uint32_t> seeds;
+    for (uint32_t c = 0; c < numCand; ++c)
+      if (eligible(c) && (pass == 1 || isHull(c))) seeds.push_back(c);
+    for (int scan = 0; scan < 4 && seeds.size() > 64; ++scan) {
+      uint32_t best = seeds[0];
+      RankKey bestKey = ex.rankKey(best);
+      for (uint32_t c : seeds) {
+        const RankKey k = ex.rankKey(c);
+        if (k < bestKey) best = c, bestKey = k;
+      }
+      seedFrom(best);
+      size_t kept = 0;
+      for (uint32_t c : seeds)
+        if (eligible(c)) seeds[kept++] = c;
+      seeds.resize(kept);
+      if (progress && !progress(0.5 + 0.15 * pass)) return false;
+    }
+    std::vector<RankKey> keys(seeds.size());
+    std::vector<uint32_t> idx(seeds.size());
+    for (size_t i = 0; i < seeds.size(); ++i) keys[i] = ex.rankKey(seeds[i]), idx[i] = uint32_t(i);
+    std::sort(idx.begin(), idx.end(), [&](uint32_t a, uint32_t b) { return keys[a] < keys[b]; });
+    for (uint32_t i : idx)
+      if (eligible(seeds[i])) seedFrom(seeds[i]);
   }
   if (progress && !progress(0.8)) return false;
 
-  std::vector<uint32_t> triComp, triFront;
-  for (uint32_t c : order)
-    if (ex.inSurf[c]) {
-      out.tri.insert(out.tri.end(), &ex.surfTri[3 * size_t(c)], &ex.surfTri[3 * size_t(c)] + 3);
-      triComp.push_back(ex.comp[c]);
-      triFront.push_back(ex.front[c]);
+  // The walk's state is released before the repairs.
+  std::vector<uint32_t> triComp, triFront;  // triComp: 1 when seeded from the hull
+  for (uint32_t c = 0; c < numCand; ++c)
+    if (ex.inSurf(c)) {
+      uint32_t v[3];
+      ex.surfTri(c, v);
+      out.tri.insert(out.tri.end(), v, v + 3);
+      triComp.push_back((ex.state[c] & kFromHull) ? 1 : 0);
+      triFront.push_back(ex.frontTet(c));
     }
-  out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, ex.rank);
-  if (options.closeGaps) {
-    out.gapTriangles = closeGaps(xyz, tets, boundary, ex.rank, options, out.tri, triComp, triFront);
+  std::vector<uint32_t> rank = std::move(ex.rank);
+  ex.release();
+  bool border = true;
+  out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, rank, border);
+  // Without a border edge gap closing has nothing to do.
+  if (options.closeGaps && border) {
+    out.gapTriangles = closeGaps(xyz, tets, boundary, rank, options, out.tri, triComp, triFront);
     if (out.gapTriangles > 0)
-      out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, ex.rank);
+      out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, rank, border);
   }
-
-  // Orientation of the face-connected components that no hull facet
-  // seeded. Walks keep every shared edge consistently oriented, so turning a
-  // whole component keeps it so.
-  {
-    const size_t numFaces = out.tri.size() / 3;
-    Halfedges he;
-    buildHalfedges(out.tri.data(), numFaces, tets.numPoints, he);
-    std::vector<uint32_t> label(numFaces, kNone), stack;
-    std::vector<uint8_t> dropFace(numFaces, 0);
-    for (size_t f0 = 0; f0 < numFaces; ++f0) {
-      if (label[f0] != kNone) continue;
-      std::vector<uint32_t> members;
-      bool fromHull = false;
-      label[f0] = uint32_t(f0);
-      stack.push_back(uint32_t(f0));
-      while (!stack.empty()) {
-        const uint32_t f = stack.back();
-        stack.pop_back();
-        members.push_back(f);
-        fromHull = fromHull || ex.compFromHull[triComp[f]];
-        for (int i = 0; i < 3; ++i) {
-          const int32_t t = he.twin[3 * f + i];
-          if (t >= 0 && label[faceOf(uint32_t(t))] == kNone) {
-            label[faceOf(uint32_t(t))] = uint32_t(f0);
-            stack.push_back(faceOf(uint32_t(t)));
-          }
-        }
-      }
-      if (members.size() < options.minComponentTriangles) {
-        for (uint32_t f : members) dropFace[f] = 1;
-        out.rejected += members.size();
-        continue;
-      }
-      if (fromHull) continue;
-      double volume = 0;
-      for (uint32_t f : members) {
-        const double* a = xyz + 3 * size_t(out.tri[3 * f]);
-        const double* b = xyz + 3 * size_t(out.tri[3 * f + 1]);
-        const double* c = xyz + 3 * size_t(out.tri[3 * f + 2]);
-        volume += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-                  a[2] * (b[0] * c[1] - b[1] * c[0]);
-      }
-      if (volume < 0)
-        for (uint32_t f : members) std::swap(out.tri[3 * f + 1], out.tri[3 * f + 2]);
-    }
-    size_t kept = 0;
-    for (size_t f = 0; f < numFaces; ++f) {
-      if (dropFace[f]) continue;
-      for (int i = 0; i < 3; ++i) out.tri[3 * kept + i] = out.tri[3 * f + i];
-      ++kept;
-    }
-    out.tri.resize(3 * kept);
-  }
+  std::vector<uint32_t>().swap(triFront);
+  std::vector<uint32_t>().swap(rank);
+  out.rejected += orientComponents(xyz, tets.numPoints, triComp, options.minComponentTriangles,
+                                   out.tri);
   if (progress && !progress(1.0)) return false;
   return true;
 }

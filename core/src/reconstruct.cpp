@@ -68,29 +68,20 @@ Result cancelled(const char* stage) {
 Result run(const double* xyz, size_t numPoints, const ReconstructOptions& options,
            ReconstructResult& out) {
   const auto tStart = Clock::now();
-  const ProgressFn& progress = options.progress;
-
   TetMesh tets;
   DelaunayOptions dOptions;
   dOptions.progress = options.progress;
   Result r = delaunay3d(xyz, numPoints, dOptions, tets, &out.delaunay);
   if (!r.ok()) return r;
-  auto t0 = Clock::now();
-  if (progress && !progress("poles", 0.0)) return cancelled("poles");
-  std::vector<double> centers;
-  tetCircumcenters(xyz, tets, centers);
-  const double msCenters = msSince(t0);
-  r = reconstructFromTets(xyz, numPoints, tets, centers, options, out);
-  out.msPoles += msCenters;
+  r = reconstructFromTets(xyz, numPoints, tets, options, out);
   out.msTotal = msSince(tStart);
   return r;
 }
 
 }  // namespace
 
-Result reconstructFromTets(const double* xyz, size_t numPoints, const TetMesh& tets,
-                           std::vector<double>& centers, const ReconstructOptions& options,
-                           ReconstructResult& out) {
+Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
+                           const ReconstructOptions& options, ReconstructResult& out) {
   const auto tStart = Clock::now();
   const ProgressFn& progress = options.progress;
   auto stageProgress = [&](const char* stage) -> StageProgress {
@@ -99,19 +90,27 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, const TetMesh& t
   };
   if (tets.numTets() > (size_t(1) << 30))
     return Result::failure(Status::InvalidArgument, "reconstruct: too many tetrahedra");
+  if (progress && !progress("poles", 0.0)) return cancelled("poles");
+
+  // Every stage runs in the local order (spatial_renumber.cpp); only the
+  // result goes back to input indices. The time counts as poles.
   auto t0 = Clock::now();
+  std::vector<double> localXyz;
+  LocalOrder order;
+  renumberForLocality(xyz, numPoints, tets, localXyz, order);
+  const double* lxyz = localXyz.data();
+  const size_t numLocal = order.toInput.size();
+
   Poles poles;
-  {
-    IncidentTets incident;
-    buildIncidentTets(tets, incident);
-    computeVoronoiPoles(xyz, tets, centers, incident, poles);
-  }
+  std::vector<double> centers;
+  finiteCircumcenters(lxyz, tets, order.numFinite, centers);
+  computeVoronoiPoles(lxyz, tets, order.numFinite, centers, poles);
   out.msPoles = msSince(t0);
   if (progress && !progress("poles", 1.0)) return cancelled("poles");
 
   t0 = Clock::now();
   CoconeCandidates cands;
-  if (!selectCoconeTriangles(xyz, tets, centers, poles, options.coconeAngle,
+  if (!selectCoconeTriangles(lxyz, tets, order.numFinite, centers, poles, options.coconeAngle,
                              stageProgress("cocone"), cands))
     return cancelled("cocone");
   std::vector<double>().swap(centers);
@@ -120,16 +119,18 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, const TetMesh& t
 
   t0 = Clock::now();
   if (progress && !progress("boundary", 0.0)) return cancelled("boundary");
-  std::vector<uint8_t> boundary(numPoints, 0);
+  std::vector<uint8_t> boundary(numLocal, 0);
   if (options.filterBoundaries) {
     BoundaryOptions bOptions;
     bOptions.ratio = options.boundaryRatio;
     bOptions.normalAngle = options.boundaryNormalAngle;
-    detectBoundarySamples(xyz, tets, poles, cands, bOptions, boundary);
+    detectBoundarySamples(lxyz, tets, poles, cands, bOptions, boundary);
     out.boundaryFacetsDropped =
-        dropBoundaryFacets(xyz, tets, boundary, bOptions.maxEdgeFactor, cands.facets);
+        dropBoundaryFacets(lxyz, tets, boundary, bOptions.maxEdgeFactor, cands.facets);
   }
   for (uint8_t b : boundary) out.boundarySamples += b;
+  std::vector<double>().swap(cands.radius);
+  std::vector<double>().swap(poles.height);
   out.msBoundary = msSince(t0);
   if (progress && !progress("boundary", 1.0)) return cancelled("boundary");
 
@@ -137,25 +138,26 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, const TetMesh& t
   ManifoldSurface surface;
   ExtractOptions eOptions;
   eOptions.closeGaps = options.closeGaps;
-  if (!extractManifold(xyz, tets, cands.facets, boundary, eOptions, stageProgress("manifold"),
+  if (!extractManifold(lxyz, tets, cands.facets, boundary, eOptions, stageProgress("manifold"),
                        surface))
     return cancelled("manifold");
+  std::vector<uint32_t>().swap(cands.facets);
+  tets = TetMesh();
   out.prunedTriangles = surface.pruned;
   out.rejectedTriangles = surface.rejected;
   out.gapTriangles = surface.gapTriangles;
   out.msManifold = msSince(t0);
 
   // Result: the input points as vertices, pole vectors turned to agree with
-  // the surface normals where the sample is used.
-  out.mesh.xyz.assign(xyz, xyz + 3 * numPoints);
-  out.mesh.tri = std::move(surface.tri);
-  std::vector<double> normalSum(3 * numPoints, 0.0);
-  std::vector<uint8_t> used(numPoints, 0);
-  for (size_t f = 0; f < out.mesh.numTriangles(); ++f) {
-    const uint32_t* v = &out.mesh.tri[3 * f];
-    const double* a = xyz + 3 * size_t(v[0]);
-    const double* b = xyz + 3 * size_t(v[1]);
-    const double* c = xyz + 3 * size_t(v[2]);
+  // the surface normals where the sample is used (summed in local order).
+  std::vector<double> normalSum(3 * numLocal, 0.0);
+  std::vector<uint8_t> used(numLocal, 0);
+  const std::vector<uint32_t>& tri = surface.tri;
+  for (size_t f = 0; f < tri.size() / 3; ++f) {
+    const uint32_t* v = &tri[3 * f];
+    const double* a = lxyz + 3 * size_t(v[0]);
+    const double* b = lxyz + 3 * size_t(v[1]);
+    const double* c = lxyz + 3 * size_t(v[2]);
     const double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
     const double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
     const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
@@ -165,22 +167,29 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, const TetMesh& t
       for (int k = 0; k < 3; ++k) normalSum[3 * size_t(v[i]) + k] += n[k];
     }
   }
+  std::vector<double>().swap(localXyz);
+  out.mesh.xyz.assign(xyz, xyz + 3 * numPoints);
+  out.mesh.tri.resize(tri.size());
+  for (size_t k = 0; k < tri.size(); ++k) out.mesh.tri[k] = order.toInput[tri[k]];
+  std::vector<uint32_t>().swap(surface.tri);
   out.poleNormals.resize(3 * numPoints);
   for (size_t p = 0; p < numPoints; ++p) {
-    const uint32_t rep = tets.representative.empty() ? uint32_t(p) : tets.representative[p];
-    const double* d = &poles.direction[3 * size_t(rep)];
-    const double* s = &normalSum[3 * size_t(rep)];
+    const uint32_t q = order.fromInput[p];
+    const double* d = &poles.direction[3 * size_t(q)];
+    const double* s = &normalSum[3 * size_t(q)];
     const double sign = (d[0] * s[0] + d[1] * s[1] + d[2] * s[2] < 0) ? -1.0 : 1.0;
     for (int k = 0; k < 3; ++k) out.poleNormals[3 * p + k] = float(sign * d[k]);
   }
   for (size_t p = 0; p < numPoints; ++p) {
-    if (used[p]) continue;
+    const uint32_t q = order.fromInput[p];
+    const bool duplicate = order.toInput[q] != p;
+    if (!duplicate && used[q]) continue;
     LeftOutReason why;
-    if (!tets.representative.empty() && tets.representative[p] != p)
+    if (duplicate)
       why = LeftOutReason::Duplicate;
-    else if (boundary[p])
+    else if (boundary[q])
       why = LeftOutReason::Boundary;
-    else if (surface.hadCandidate[p])
+    else if (surface.hadCandidate[q])
       why = LeftOutReason::Pruned;
     else
       why = LeftOutReason::NoCandidate;

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "crustfill/crustfill.h"
@@ -20,15 +21,37 @@ namespace crustfill {
 // May be empty.
 using StageProgress = std::function<bool(double)>;
 
-// --- voronoi_poles.cpp ------------------------------------------------------
+// --- spatial_renumber.cpp ---------------------------------------------------
 
-// Incident tetrahedra (finite and infinite) of every input point, CSR:
-// tets of point p are tets[offset[p] .. offset[p+1]). O(T).
-struct IncidentTets {
-  std::vector<uint32_t> offset;  // #P+1
-  std::vector<uint32_t> tets;    // 4 * #T minus the infinite vertex slots
+// Local numbering the stages run in: the distinct points in Hilbert order,
+// the tetrahedra sorted by their smallest vertex with the finite ones first.
+struct LocalOrder {
+  std::vector<uint32_t> toInput;    // #L input index of local point i
+  std::vector<uint32_t> fromInput;  // #P local index of the point's representative
+  size_t numFinite = 0;             // tets [0, numFinite) are finite, the rest infinite
 };
-void buildIncidentTets(const TetMesh& tets, IncidentTets& out);
+// Renumbers `tets` in place (vertices and tetrahedra; representative is
+// released, numPoints becomes #L) and writes the local points (#L*3). O(T + P log P).
+void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
+                         std::vector<double>& localXyz, LocalOrder& order);
+
+// Inline test for an infinite tetrahedron (TetMesh::isInfinite is out of line).
+inline bool isInfiniteTet(const TetMesh& tets, size_t t) {
+  const uint32_t* v = &tets.tetVerts[4 * t];
+  return v[0] == kInfiniteVertex || v[1] == kInfiniteVertex || v[2] == kInfiniteVertex ||
+         v[3] == kInfiniteVertex;
+}
+
+// --- circumcenter.cpp ---------------------------------------------------------
+
+// Unit outward normal of the hull facet of the infinite tetrahedron with
+// vertices `v` (what tetCircumcenters stores for it).
+void hullFacetNormal(const double* xyz, const uint32_t* v, double* out);
+// Circumcentres of tets [0, numFinite), which must all be finite (#numFinite*3).
+void finiteCircumcenters(const double* xyz, const TetMesh& tets, size_t numFinite,
+                         std::vector<double>& centers);
+
+// --- voronoi_poles.cpp ------------------------------------------------------
 
 struct Poles {
   // #P*3 unit pole vector: towards the positive pole p+ (the farthest Voronoi
@@ -39,9 +62,10 @@ struct Poles {
   std::vector<double> height;
   std::vector<uint8_t> onHull;  // #P, 1 for samples on the convex hull
 };
-// `centers` from tetCircumcenters. O(T).
-void computeVoronoiPoles(const double* xyz, const TetMesh& tets, const std::vector<double>& centers,
-                         const IncidentTets& incident, Poles& out);
+// Tets in LocalOrder (finite ones first), `centers` from finiteCircumcenters.
+// Two passes over the tetrahedra, no per-point lists. O(T).
+void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinite,
+                         const std::vector<double>& centers, Poles& out);
 
 // --- cocone.cpp -------------------------------------------------------------
 
@@ -53,7 +77,8 @@ struct CoconeCandidates {
   std::vector<double> radius;
 };
 // `coconeAngle` in (0, pi/2). Returns false when `progress` cancelled.
-bool selectCoconeTriangles(const double* xyz, const TetMesh& tets,
+// Tets and `centers` as for computeVoronoiPoles.
+bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFinite,
                            const std::vector<double>& centers, const Poles& poles,
                            double coconeAngle, const StageProgress& progress,
                            CoconeCandidates& out);
@@ -126,12 +151,11 @@ bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<u
 
 // --- reconstruct.cpp ----------------------------------------------------------
 
-// The stages after the Delaunay tetrahedralization: `tets` and `centers`
-// (tetCircumcenters; released on the way) of the validated points. Fills
-// everything in `out` except `delaunay`.
-Result reconstructFromTets(const double* xyz, size_t numPoints, const TetMesh& tets,
-                           std::vector<double>& centers, const ReconstructOptions& options,
-                           ReconstructResult& out);
+// The stages after the Delaunay tetrahedralization `tets` of the validated
+// points; `tets` is consumed (renumbered, then released). Fills everything in
+// `out` except `delaunay`.
+Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
+                           const ReconstructOptions& options, ReconstructResult& out);
 
 // --- shared facet helpers (manifold_extract.cpp) -----------------------------
 

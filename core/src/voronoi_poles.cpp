@@ -23,83 +23,76 @@
 
 namespace crustfill {
 
-void buildIncidentTets(const TetMesh& tets, IncidentTets& out) {
+void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinite,
+                         const std::vector<double>& centers, Poles& out) {
+  // Pass 1, scattered from the tetrahedra to their vertices: the farthest
+  // finite Voronoi vertex (the first one in tet order on ties) and the sum of
+  // the outward normals of the hull facets, in tet order.
   const size_t numPoints = tets.numPoints, numTets = tets.numTets();
-  out.offset.assign(numPoints + 1, 0);
-  for (size_t k = 0; k < 4 * numTets; ++k) {
-    uint32_t v = tets.tetVerts[k];
-    if (v != kInfiniteVertex) ++out.offset[v + 1];
-  }
-  for (size_t p = 0; p < numPoints; ++p) out.offset[p + 1] += out.offset[p];
-  out.tets.resize(out.offset[numPoints]);
-  std::vector<uint32_t> fill(out.offset.begin(), out.offset.end() - 1);
-  for (size_t k = 0; k < 4 * numTets; ++k) {
-    uint32_t v = tets.tetVerts[k];
-    if (v != kInfiniteVertex) out.tets[fill[v]++] = uint32_t(k / 4);
-  }
-}
-
-void computeVoronoiPoles(const double* xyz, const TetMesh& tets, const std::vector<double>& centers,
-                         const IncidentTets& incident, Poles& out) {
-  const size_t numPoints = tets.numPoints;
   out.direction.assign(3 * numPoints, 0.0);
   out.height.assign(numPoints, 0.0);
   out.onHull.assign(numPoints, 0);
-  for (size_t p = 0; p < numPoints; ++p) {
-    const double* pp = xyz + 3 * p;
-    double dir[3] = {0, 0, 0};
-    double best = -1;
-    bool hull = false;
-    for (uint32_t k = incident.offset[p]; k < incident.offset[p + 1]; ++k) {
-      uint32_t t = incident.tets[k];
-      const double* c = &centers[3 * size_t(t)];
-      if (tets.isInfinite(t)) {
-        // `c` is the unit outward normal of the hull facet.
-        if (!hull) dir[0] = dir[1] = dir[2] = 0;
-        hull = true;
-        for (int i = 0; i < 3; ++i) dir[i] += c[i];
-      } else if (!hull) {
-        double d[3] = {c[0] - pp[0], c[1] - pp[1], c[2] - pp[2]};
-        double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        if (d2 > best) {
-          best = d2;
-          for (int i = 0; i < 3; ++i) dir[i] = d[i];
-        }
+  std::vector<double> best(numPoints, -1.0);
+  std::vector<uint32_t> bestTet(numPoints, kNoTet);
+  for (size_t t = 0; t < numFinite; ++t) {
+    const uint32_t* tv = &tets.tetVerts[4 * t];
+    const double* c = &centers[3 * t];
+    for (int i = 0; i < 4; ++i) {
+      const uint32_t v = tv[i];
+      const double* pp = xyz + 3 * size_t(v);
+      const double d[3] = {c[0] - pp[0], c[1] - pp[1], c[2] - pp[2]};
+      const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      if (d2 > best[v]) {
+        best[v] = d2;
+        bestTet[v] = uint32_t(t);
       }
     }
+  }
+  // Hull normals are summed in tet order, as the per-point lists did.
+  for (size_t t = numFinite; t < numTets; ++t) {
+    const uint32_t* tv = &tets.tetVerts[4 * t];
+    double n[3];
+    hullFacetNormal(xyz, tv, n);
+    for (int i = 0; i < 4; ++i) {
+      const uint32_t v = tv[i];
+      if (v == kInfiniteVertex) continue;
+      out.onHull[v] = 1;
+      for (int k = 0; k < 3; ++k) out.direction[3 * size_t(v) + k] += n[k];
+    }
+  }
+  for (size_t p = 0; p < numPoints; ++p) {
+    double* dir = &out.direction[3 * p];
     double len = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-    if (hull && !(len > 0)) {
-      // Hull normals that cancel (a needle-like hull corner): fall back to
-      // the farthest finite Voronoi vertex.
-      best = -1;
-      for (uint32_t k = incident.offset[p]; k < incident.offset[p + 1]; ++k) {
-        uint32_t t = incident.tets[k];
-        if (tets.isInfinite(t)) continue;
-        const double* c = &centers[3 * size_t(t)];
-        double d[3] = {c[0] - pp[0], c[1] - pp[1], c[2] - pp[2]};
-        double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        if (d2 > best) {
-          best = d2;
-          for (int i = 0; i < 3; ++i) dir[i] = d[i];
-        }
-      }
+    // Interior samples, and hull normals that cancel (a needle-like hull
+    // corner): the farthest finite Voronoi vertex.
+    if (!(len > 0) && bestTet[p] != kNoTet) {
+      const double* c = &centers[3 * size_t(bestTet[p])];
+      for (int k = 0; k < 3; ++k) dir[k] = c[k] - xyz[3 * p + k];
       len = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
     }
-    out.onHull[p] = hull ? 1 : 0;
-    if (!(len > 0)) continue;  // in no tetrahedron
-    for (int i = 0; i < 3; ++i) dir[i] /= len;
-    double far2 = 0;
-    for (uint32_t k = incident.offset[p]; k < incident.offset[p + 1]; ++k) {
-      uint32_t t = incident.tets[k];
-      if (tets.isInfinite(t)) continue;
-      const double* c = &centers[3 * size_t(t)];
-      double d[3] = {c[0] - pp[0], c[1] - pp[1], c[2] - pp[2]};
-      if (d[0] * dir[0] + d[1] * dir[1] + d[2] * dir[2] >= 0) continue;
-      far2 = std::max(far2, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(len > 0)) {  // in no tetrahedron
+      dir[0] = dir[1] = dir[2] = 0;
+      best[p] = -1;
+      continue;
     }
-    for (int i = 0; i < 3; ++i) out.direction[3 * p + i] = dir[i];
-    out.height[p] = std::sqrt(far2);
+    for (int k = 0; k < 3; ++k) dir[k] /= len;
+    best[p] = 0;  // from here on: the squared height
   }
+  // Pass 2: the negative pole, the farthest Voronoi vertex on the other side.
+  for (size_t t = 0; t < numFinite; ++t) {
+    const uint32_t* tv = &tets.tetVerts[4 * t];
+    const double* c = &centers[3 * t];
+    for (int i = 0; i < 4; ++i) {
+      const uint32_t v = tv[i];
+      if (best[v] < 0) continue;
+      const double* pp = xyz + 3 * size_t(v);
+      const double* dir = &out.direction[3 * size_t(v)];
+      const double d[3] = {c[0] - pp[0], c[1] - pp[1], c[2] - pp[2]};
+      if (d[0] * dir[0] + d[1] * dir[1] + d[2] * dir[2] >= 0) continue;
+      best[v] = std::max(best[v], d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    }
+  }
+  for (size_t p = 0; p < numPoints; ++p) out.height[p] = best[p] > 0 ? std::sqrt(best[p]) : 0.0;
 }
 
 }  // namespace crustfill

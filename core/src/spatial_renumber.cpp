@@ -1,0 +1,106 @@
+// Renumbering of the tetrahedralization for memory locality, before the
+// reconstruction stages (docs/reconstruction.md, Performance).
+//
+// The Delaunay stage returns vertex indices in input order and tetrahedra in
+// its slot order. Every later stage walks per-tetrahedron arrays and jumps to
+// per-point arrays through tetVerts; in input order (a scan, a random sample)
+// nearly every jump is a cache miss. Here the distinct points are renumbered
+// along a Hilbert curve (hilbertKey, spatial_sort.h) and the tetrahedra are
+// sorted by their smallest new vertex, finite ones first. Consecutive
+// tetrahedra then touch nearby points, and a tetrahedron's neighbours are
+// near it in memory. The reorder moves one of the two mesh arrays at a time, so
+// it needs about 60% of the mesh's size on top of it (one array and the map).
+//
+// Only the numbering changes: the tetrahedra, their adjacency and their
+// orientation (the local order of each tetrahedron's vertices) are kept, so
+// every geometric quantity is computed from the same operands as before. The
+// stages decide nothing by index (ties go by lexicographic rank of the
+// coordinates), so the output does not depend on this order.
+#include <algorithm>
+#include <utility>
+
+#include "reconstruct_stages.h"
+#include "spatial_sort.h"
+
+namespace crustfill {
+
+void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
+                         std::vector<double>& localXyz, LocalOrder& order) {
+  const bool hasRep = !tets.representative.empty();
+  auto isRep = [&](size_t p) { return !hasRep || tets.representative[p] == p; };
+
+  // Points: Hilbert order of the distinct ones (ties by input index).
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  bool first = true;
+  for (size_t p = 0; p < numPoints; ++p) {
+    if (!isRep(p)) continue;
+    for (int k = 0; k < 3; ++k) {
+      const double v = xyz[3 * p + k];
+      lo[k] = first ? v : std::min(lo[k], v);
+      hi[k] = first ? v : std::max(hi[k], v);
+    }
+    first = false;
+  }
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  const double inv = extent > 0 ? 1.0 / extent : 0.0;
+  const double invExtent[3] = {inv, inv, inv};
+  std::vector<std::pair<uint64_t, uint32_t>> keyed;
+  keyed.reserve(numPoints);
+  for (size_t p = 0; p < numPoints; ++p)
+    if (isRep(p)) keyed.emplace_back(hilbertKey(xyz + 3 * p, lo, invExtent), uint32_t(p));
+  std::sort(keyed.begin(), keyed.end());
+  const size_t numLocal = keyed.size();
+  order.toInput.resize(numLocal);
+  order.fromInput.assign(numPoints, 0);
+  localXyz.resize(3 * numLocal);
+  for (size_t i = 0; i < numLocal; ++i) {
+    const uint32_t p = keyed[i].second;
+    order.toInput[i] = p;
+    order.fromInput[p] = uint32_t(i);
+    for (int k = 0; k < 3; ++k) localXyz[3 * i + k] = xyz[3 * size_t(p) + k];
+  }
+  std::vector<std::pair<uint64_t, uint32_t>>().swap(keyed);
+  if (hasRep)
+    for (size_t p = 0; p < numPoints; ++p)
+      order.fromInput[p] = order.fromInput[tets.representative[p]];
+  std::vector<uint32_t>().swap(tets.representative);
+  for (uint32_t& v : tets.tetVerts)
+    if (v != kInfiniteVertex) v = order.fromInput[v];
+  tets.numPoints = numLocal;
+
+  // Tetrahedra: counting sort by (infinite, smallest vertex), stable.
+  const size_t numTets = tets.numTets();
+  std::vector<uint32_t> newTet(numTets);
+  {
+    std::vector<uint32_t> offset(2 * numLocal + 1, 0);
+    auto bucket = [&](size_t t) {
+      const uint32_t* v = &tets.tetVerts[4 * t];
+      // The infinite vertex is the largest index, so it never is the minimum.
+      const uint32_t m = std::min(std::min(v[0], v[1]), std::min(v[2], v[3]));
+      const bool inf = v[0] == kInfiniteVertex || v[1] == kInfiniteVertex ||
+                       v[2] == kInfiniteVertex || v[3] == kInfiniteVertex;
+      return size_t(m) + (inf ? numLocal : 0);
+    };
+    for (size_t t = 0; t < numTets; ++t) ++offset[bucket(t) + 1];
+    for (size_t b = 0; b < 2 * numLocal; ++b) offset[b + 1] += offset[b];
+    order.numFinite = offset[numLocal];
+    for (size_t t = 0; t < numTets; ++t) newTet[t] = offset[bucket(t)]++;
+  }
+  // Scatter into new arrays, one at a time: independent stores overlap their
+  // cache misses, where an in-place permutation walks a dependent chain.
+  {
+    std::vector<uint32_t> verts(4 * numTets);
+    for (size_t t = 0; t < numTets; ++t)
+      for (int k = 0; k < 4; ++k) verts[4 * size_t(newTet[t]) + k] = tets.tetVerts[4 * t + k];
+    tets.tetVerts.swap(verts);
+  }
+  {
+    std::vector<uint32_t> nbrs(4 * numTets);
+    for (size_t t = 0; t < numTets; ++t)
+      for (int k = 0; k < 4; ++k)
+        nbrs[4 * size_t(newTet[t]) + k] = newTet[tets.tetNeighbors[4 * t + k]];
+    tets.tetNeighbors.swap(nbrs);
+  }
+}
+
+}  // namespace crustfill
