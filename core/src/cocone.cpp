@@ -94,6 +94,9 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
                            CoconeCandidates& out) {
   const double sin2 = std::sin(coconeAngle) * std::sin(coconeAngle);
   out.facets.clear();
+  // At most one candidate per finite facet; reserved pages stay unmapped
+  // until used, so over-reserving costs address space only.
+  out.facets.reserve((4 * numFinite + (tets.numTets() - numFinite)) / 2 + 1);
   // Squared radii while scanning (the square root is monotone).
   std::vector<double>& radius2 = out.radius;
   radius2.assign(tets.numPoints, 0.0);

@@ -398,6 +398,11 @@ struct Extractor {
     for (int e = 0; e < 3; ++e) queue.push_back({seed, sv[e], sv[(e + 1) % 3]});
     const bool fromHull = state[seed] & kFromHull;
     for (size_t head = 0; head < queue.size(); ++head) {
+      if (head >= 4096 && 2 * head >= queue.size()) {
+        // Drop the processed part: the queue holds a front, not the surface.
+        queue.erase(queue.begin(), queue.begin() + std::ptrdiff_t(head));
+        head = 0;
+      }
       const uint32_t c = queue[head].c, a = queue[head].a, b = queue[head].b;
       const uint32_t x = thirdVertex(c, a, b);
       bool sameDir;
@@ -460,53 +465,57 @@ struct Extractor {
 // components (a vertex has a handful of triangles, so quadratic scans over
 // them are cheap and stay in cache).
 struct VertexFans {
-  std::vector<uint32_t> offset, faces;  // faces of vertex v: faces[offset[v] .. offset[v+1])
-  std::vector<uint32_t> next, prev;     // per slot: the vertices after and before v in the face
-  std::vector<uint32_t> group;          // scratch: union-find over the slots of one vertex
+  const uint32_t* tri = nullptr;
+  std::vector<uint32_t> offset, corners;  // corners 3f+i of vertex v: [offset[v], offset[v+1])
+  std::vector<uint32_t> group;            // scratch: union-find over the corners of one vertex
 
-  void build(const std::vector<uint32_t>& tri, size_t numPoints) {
+  void build(const std::vector<uint32_t>& t, size_t numPoints) {
+    tri = t.data();
     offset.assign(numPoints + 1, 0);
-    for (uint32_t v : tri) ++offset[v + 1];
+    for (uint32_t v : t) ++offset[v + 1];
     for (size_t p = 0; p < numPoints; ++p) offset[p + 1] += offset[p];
-    faces.resize(tri.size());
-    next.resize(tri.size());
-    prev.resize(tri.size());
+    corners.resize(t.size());
     std::vector<uint32_t> fill(offset.begin(), offset.end() - 1);
-    for (size_t k = 0; k < tri.size(); ++k) {
-      const size_t f = k / 3, i = k % 3;
-      const uint32_t s = fill[tri[k]]++;
-      faces[s] = uint32_t(f);
-      next[s] = tri[3 * f + (i + 1) % 3];
-      prev[s] = tri[3 * f + (i + 2) % 3];
-    }
+    for (size_t k = 0; k < t.size(); ++k) corners[fill[t[k]]++] = uint32_t(k);
   }
-  // Faces (slots) of v on edge {v, x}.
+  uint32_t face(uint32_t s) const { return corners[s] / 3; }
+  // The vertices after and before v in the face of corner slot s.
+  uint32_t next(uint32_t s) const {
+    const uint32_t k = corners[s];
+    return tri[k % 3 == 2 ? k - 2 : k + 1];
+  }
+  uint32_t prev(uint32_t s) const {
+    const uint32_t k = corners[s];
+    return tri[k % 3 == 0 ? k + 2 : k - 1];
+  }
+  // Faces of v on edge {v, x}.
   int countAt(uint32_t v, uint32_t x) const {
     int n = 0;
-    for (uint32_t s = offset[v]; s < offset[v + 1]; ++s) n += (next[s] == x) + (prev[s] == x);
+    for (uint32_t s = offset[v]; s < offset[v + 1]; ++s) n += (next(s) == x) + (prev(s) == x);
     return n;
   }
-  uint32_t findGroup(uint32_t s) {
+  uint32_t findGroup(uint32_t s) {  // s relative to the vertex's first slot
     while (group[s] != s) s = group[s] = group[group[s]];
     return s;
   }
-  // Groups the slots of v into fans: faces joined across an edge {v, x}
-  // that has exactly these two faces, oriented consistently (one runs v -> x,
-  // the other x -> v), as a halfedge walk around v would. Returns whether an
-  // edge at v has a single face (a border edge).
+  // Groups the slots of v into fans (group indices relative to offset[v]):
+  // faces joined across an edge {v, x} that has exactly these two faces,
+  // oriented consistently (one runs v -> x, the other x -> v), as a halfedge
+  // walk around v would. Returns whether an edge at v has a single face (a
+  // border edge).
   bool fans(uint32_t v) {
     const uint32_t begin = offset[v], end = offset[v + 1];
-    if (group.size() < end) group.resize(end);
+    group.resize(end - begin);
     bool border = false;
-    for (uint32_t s = begin; s < end; ++s) group[s] = s;
+    for (uint32_t s = 0; s < end - begin; ++s) group[s] = s;
     for (uint32_t s = begin; s < end; ++s) {
-      const uint32_t x = next[s];
+      const uint32_t x = next(s);
       const int n = countAt(v, x);
       if (n == 1) border = true;
-      if (countAt(v, prev[s]) == 1) border = true;
+      if (countAt(v, prev(s)) == 1) border = true;
       if (n != 2) continue;
       for (uint32_t r = begin; r < end; ++r)
-        if (prev[r] == x) group[findGroup(s)] = findGroup(r);
+        if (prev(r) == x) group[findGroup(s - begin)] = findGroup(r - begin);
     }
     return border;
   }
@@ -537,8 +546,8 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
       size.clear();
       key.clear();
       for (uint32_t s = begin; s < end; ++s) {
-        const uint32_t g = vf.findGroup(s);
-        const uint32_t f = vf.faces[s];
+        const uint32_t g = vf.findGroup(s - begin);
+        const uint32_t f = vf.face(s);
         RankKey k{rank[tri[3 * f]], rank[tri[3 * f + 1]], rank[tri[3 * f + 2]]};
         std::sort(k.begin(), k.end());
         size_t i = std::find(roots.begin(), roots.end(), g) - roots.begin();
@@ -555,8 +564,8 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
       for (size_t i = 1; i < roots.size(); ++i)
         if (size[i] > size[keep] || (size[i] == size[keep] && key[i] < key[keep])) keep = i;
       for (uint32_t s = begin; s < end; ++s)
-        if (vf.findGroup(s) != roots[keep]) {
-          removeFace[vf.faces[s]] = 1;
+        if (vf.findGroup(s - begin) != roots[keep]) {
+          removeFace[vf.face(s)] = 1;
           any = true;
         }
     }
@@ -602,11 +611,11 @@ size_t orientComponents(const double* xyz, size_t numPoints,
     vf.build(tri, numPoints);
     for (size_t v = 0; v < numPoints; ++v)
       for (uint32_t s = vf.offset[v]; s < vf.offset[v + 1]; ++s) {
-        const uint32_t x = vf.next[s];
+        const uint32_t x = vf.next(s);
         if (vf.countAt(uint32_t(v), x) != 2) continue;
         for (uint32_t r = vf.offset[v]; r < vf.offset[v + 1]; ++r)
-          if (r != s && (vf.next[r] == x || vf.prev[r] == x)) {
-            const uint32_t a = find(vf.faces[s]), b = find(vf.faces[r]);
+          if (r != s && (vf.next(r) == x || vf.prev(r) == x)) {
+            const uint32_t a = find(vf.face(s)), b = find(vf.face(r));
             parent[std::max(a, b)] = std::min(a, b);
           }
       }
@@ -886,7 +895,13 @@ bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<u
   if (progress && !progress(0.8)) return false;
 
   // The walk's state is released before the repairs.
+  std::vector<WalkEdge>().swap(queue);
   std::vector<uint32_t> triComp, triFront;  // triComp: 1 when seeded from the hull
+  size_t numSurf = 0;
+  for (uint32_t c = 0; c < numCand; ++c) numSurf += ex.inSurf(c);
+  out.tri.reserve(3 * numSurf);
+  triComp.reserve(numSurf);
+  triFront.reserve(numSurf);
   for (uint32_t c = 0; c < numCand; ++c)
     if (ex.inSurf(c)) {
       uint32_t v[3];

@@ -8,8 +8,8 @@
 // along a Hilbert curve (hilbertKey, spatial_sort.h) and the tetrahedra are
 // sorted by their smallest new vertex, finite ones first. Consecutive
 // tetrahedra then touch nearby points, and a tetrahedron's neighbours are
-// near it in memory. The reorder moves one of the two mesh arrays at a time, so
-// it needs about 60% of the mesh's size on top of it (one array and the map).
+// near it in memory. The reorder needs half the mesh's size on top of it (one
+// array and the map).
 //
 // Only the numbering changes: the tetrahedra, their adjacency and their
 // orientation (the local order of each tetrahedron's vertices) are kept, so
@@ -86,21 +86,17 @@ void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
     order.numFinite = offset[numLocal];
     for (size_t t = 0; t < numTets; ++t) newTet[t] = offset[bucket(t)]++;
   }
-  // Scatter into new arrays, one at a time: independent stores overlap their
-  // cache misses, where an in-place permutation walks a dependent chain.
-  {
-    std::vector<uint32_t> verts(4 * numTets);
-    for (size_t t = 0; t < numTets; ++t)
-      for (int k = 0; k < 4; ++k) verts[4 * size_t(newTet[t]) + k] = tets.tetVerts[4 * t + k];
-    tets.tetVerts.swap(verts);
-  }
-  {
-    std::vector<uint32_t> nbrs(4 * numTets);
-    for (size_t t = 0; t < numTets; ++t)
-      for (int k = 0; k < 4; ++k)
-        nbrs[4 * size_t(newTet[t]) + k] = newTet[tets.tetNeighbors[4 * t + k]];
-    tets.tetNeighbors.swap(nbrs);
-  }
+  // Scatter into new arrays: independent stores overlap their cache misses,
+  // where an in-place permutation walks a dependent chain. The neighbours go
+  // into the old vertex array, whose pages are already mapped.
+  std::vector<uint32_t> spare(4 * numTets);
+  for (size_t t = 0; t < numTets; ++t)
+    for (int k = 0; k < 4; ++k) spare[4 * size_t(newTet[t]) + k] = tets.tetVerts[4 * t + k];
+  tets.tetVerts.swap(spare);
+  for (size_t t = 0; t < numTets; ++t)
+    for (int k = 0; k < 4; ++k)
+      spare[4 * size_t(newTet[t]) + k] = newTet[tets.tetNeighbors[4 * t + k]];
+  tets.tetNeighbors.swap(spare);
 }
 
 }  // namespace crustfill
