@@ -94,6 +94,7 @@ struct Extractor {
   std::vector<uint8_t> state;             // #C, k* bits above
   std::vector<uint8_t> aliveMask;         // #T, bit i: facet opposite local i is alive
   std::vector<uint32_t> vOffset, vCands;  // candidates per vertex, CSR
+  std::vector<uint32_t> firstCand;        // #T+1, candidates by canonical tet, CSR over facets
   std::vector<uint32_t> rank;             // #P lexicographic rank of the point
   std::vector<uint8_t> vertexUsed;        // #P
   double walkTurnCos = -1;  // cos(ExtractOptions::walkMaxTurn)
@@ -107,6 +108,7 @@ struct Extractor {
     std::vector<uint8_t>().swap(aliveMask);
     std::vector<uint32_t>().swap(vOffset);
     std::vector<uint32_t>().swap(vCands);
+    std::vector<uint32_t>().swap(firstCand);
     std::vector<uint8_t>().swap(vertexUsed);
   }
 
@@ -114,12 +116,14 @@ struct Extractor {
   bool inSurf(uint32_t c) const { return state[c] & kInSurf; }
 
   uint32_t findCandidate(uint32_t key) const {
-    // The canonical key is the one of the tet with the smaller index.
+    // The canonical key is the one of the tet with the smaller index; the
+    // candidates of tet t are facets[firstCand[t] .. firstCand[t+1]).
     const uint32_t canon =
         tets.tetNeighbors[key] > key / 4 ? key : oppositeFacetKey(tets, key);
-    auto it = std::lower_bound(facets.begin(), facets.end(), canon);
-    if (it == facets.end() || *it != canon) return kNone;
-    return uint32_t(it - facets.begin());
+    const uint32_t t = canon / 4;
+    for (uint32_t c = firstCand[t]; c < firstCand[t + 1]; ++c)
+      if (facets[c] == canon) return c;
+    return kNone;
   }
 
   RankKey rankKey(uint32_t c) const {
@@ -172,6 +176,9 @@ struct Extractor {
       setAlive(uint32_t(c), true);
     }
     for (size_t p = 0; p < numPoints; ++p) vOffset[p + 1] += vOffset[p];
+    firstCand.assign(tets.numTets() + 1, 0);
+    for (uint32_t key : facets) ++firstCand[key / 4 + 1];
+    for (size_t t = 0; t < tets.numTets(); ++t) firstCand[t + 1] += firstCand[t];
     vCands.resize(vOffset[numPoints]);
     std::vector<uint32_t> fill(vOffset.begin(), vOffset.end() - 1);
     for (size_t c = 0; c < numCand; ++c)

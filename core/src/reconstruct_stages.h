@@ -23,7 +23,7 @@ using StageProgress = std::function<bool(double)>;
 
 // --- spatial_renumber.cpp ---------------------------------------------------
 
-// Local numbering the stages run in: the distinct points in Hilbert order,
+// Local numbering the stages run in: the distinct points in Morton order,
 // the tetrahedra sorted by their smallest vertex with the finite ones first.
 struct LocalOrder {
   std::vector<uint32_t> toInput;    // #L input index of local point i

@@ -5,7 +5,9 @@
 // its slot order. Every later stage walks per-tetrahedron arrays and jumps to
 // per-point arrays through tetVerts; in input order (a scan, a random sample)
 // nearly every jump is a cache miss. Here the distinct points are renumbered
-// along a Hilbert curve (hilbertKey, spatial_sort.h) and the tetrahedra are
+// along a Morton (Z-order) curve of their 21-bit quantized coordinates (a
+// few bit operations per point, against a loop per level for the Hilbert
+// key of spatial_sort.h; locality is nearly as good) and the tetrahedra are
 // sorted by their smallest new vertex, finite ones first. Consecutive
 // tetrahedra then touch nearby points, and a tetrahedron's neighbours are
 // near it in memory. The reorder needs half the mesh's size on top of it (one
@@ -15,21 +17,49 @@
 // orientation (the local order of each tetrahedron's vertices) are kept, so
 // every geometric quantity is computed from the same operands as before. The
 // stages decide nothing by index (ties go by lexicographic rank of the
-// coordinates), so the output does not depend on this order.
+// coordinates); the order shows only where it always did through the
+// Delaunay's slot order: the summation order of hull normals and the order in
+// which pruning visits candidates (measured: same triangles on the generated
+// shapes and on 5 of the 8 scans of ../shared/data; on the noisy ones the
+// differences are smaller than those a shuffled input already caused).
 #include <algorithm>
 #include <utility>
 
 #include "reconstruct_stages.h"
-#include "spatial_sort.h"
 
 namespace crustfill {
+
+namespace {
+
+// The 21 low bits of x spread to every third bit.
+uint64_t spreadBits(uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffull;
+  x = (x | x << 16) & 0x1f0000ff0000ffull;
+  x = (x | x << 8) & 0x100f00f00f00f00full;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+  x = (x | x << 2) & 0x1249249249249249ull;
+  return x;
+}
+
+uint64_t mortonKey(const double* p, const double* lo, double scale) {
+  uint64_t key = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double f = (p[k] - lo[k]) * scale;
+    const uint64_t cell = f <= 0 ? 0 : (f >= 2097151.0 ? 2097151u : uint64_t(f));
+    key |= spreadBits(cell) << k;
+  }
+  return key;
+}
+
+}  // namespace
 
 void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
                          std::vector<double>& localXyz, LocalOrder& order) {
   const bool hasRep = !tets.representative.empty();
   auto isRep = [&](size_t p) { return !hasRep || tets.representative[p] == p; };
 
-  // Points: Hilbert order of the distinct ones (ties by input index).
+  // Points: Morton order of the distinct ones (ties by input index).
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   bool first = true;
   for (size_t p = 0; p < numPoints; ++p) {
@@ -42,12 +72,11 @@ void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
     first = false;
   }
   const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-  const double inv = extent > 0 ? 1.0 / extent : 0.0;
-  const double invExtent[3] = {inv, inv, inv};
+  const double scale = extent > 0 ? 2097151.0 / extent : 0.0;
   std::vector<std::pair<uint64_t, uint32_t>> keyed;
   keyed.reserve(numPoints);
   for (size_t p = 0; p < numPoints; ++p)
-    if (isRep(p)) keyed.emplace_back(hilbertKey(xyz + 3 * p, lo, invExtent), uint32_t(p));
+    if (isRep(p)) keyed.emplace_back(mortonKey(xyz + 3 * p, lo, scale), uint32_t(p));
   std::sort(keyed.begin(), keyed.end());
   const size_t numLocal = keyed.size();
   order.toInput.resize(numLocal);
