@@ -40,7 +40,15 @@ void hullFacetNormal(const double* xyz, const uint32_t* v, double* out) {
 
 namespace {
 
-void finiteCircumcenter(const double* xyz, const uint32_t* v, double* out) {
+// `exact`: the denominator is orient3dAccurate (the exact determinant,
+// rounded). Otherwise the floating-point triple product is used when
+// Shewchuk's forward error bound for it (7.0000000000000062 * 2^-53 times
+// the permanent, "Adaptive precision floating-point arithmetic and fast
+// robust geometric predicates", 1997) certifies a relative error below
+// 2^-40 (about 1e-12), which holds for all but very flat tetrahedra; those
+// take the exact value. A value, not a sign decision: the exact fallback
+// keeps it nonzero and correctly signed.
+void finiteCircumcenter(const double* xyz, const uint32_t* v, bool exact, double* out) {
   const double* a = tet::point(xyz, v[0]);
   const double* b = tet::point(xyz, v[1]);
   const double* c = tet::point(xyz, v[2]);
@@ -54,7 +62,19 @@ void finiteCircumcenter(const double* xyz, const uint32_t* v, double* out) {
   double cdx = cy * dz - cz * dy, cdy = cz * dx - cx * dz, cdz = cx * dy - cy * dx;
   double dbx = dy * bz - dz * by, dby = dz * bx - dx * bz, dbz = dx * by - dy * bx;
   double bcx = by * cz - bz * cy, bcy = bz * cx - bx * cz, bcz = bx * cy - by * cx;
-  double scale = 0.5 / orient3dAccurate(a, b, c, d);
+  double det = 0;
+  if (!exact) {
+    det = bx * cdx + by * cdy + bz * cdz;
+    const double permanent = std::abs(bx) * (std::abs(cy * dz) + std::abs(cz * dy)) +
+                             std::abs(by) * (std::abs(cz * dx) + std::abs(cx * dz)) +
+                             std::abs(bz) * (std::abs(cx * dy) + std::abs(cy * dx));
+    // |error| <= 7.0000000000000062 * 2^-53 * permanent <= 2^-40 |det|.
+    if (!(std::abs(det) * 1.1368683772161603e-13 >= 7.0000000000000062 *
+                                                         1.1102230246251565e-16 * permanent))
+      exact = true;
+  }
+  if (exact) det = orient3dAccurate(a, b, c, d);
+  double scale = 0.5 / det;
   out[0] = a[0] + (lb * cdx + lc * dbx + ld * bcx) * scale;
   out[1] = a[1] + (lb * cdy + lc * dby + ld * bcy) * scale;
   out[2] = a[2] + (lb * cdz + lc * dbz + ld * bcz) * scale;
@@ -70,7 +90,7 @@ void tetCircumcenters(const double* xyz, const TetMesh& tets, std::vector<double
     if (tet::infinitePosition(v) >= 0)
       hullFacetNormal(xyz, v, &centers[3 * t]);
     else
-      finiteCircumcenter(xyz, v, &centers[3 * t]);
+      finiteCircumcenter(xyz, v, true, &centers[3 * t]);
   }
 }
 
@@ -78,7 +98,7 @@ void finiteCircumcenters(const double* xyz, const TetMesh& tets, size_t numFinit
                          std::vector<double>& centers) {
   centers.resize(3 * numFinite);
   for (size_t t = 0; t < numFinite; ++t)
-    finiteCircumcenter(xyz, &tets.tetVerts[4 * t], &centers[3 * t]);
+    finiteCircumcenter(xyz, &tets.tetVerts[4 * t], false, &centers[3 * t]);
 }
 
 }  // namespace crustfill
