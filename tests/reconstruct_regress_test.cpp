@@ -1,0 +1,156 @@
+// Regressions of the reconstruction's performance work (docs/reconstruction.md,
+// Performance): the local renumbering must not change what the stages see,
+// the filtered circumcentres must agree with the exact ones, and components
+// that no hull facet seeds must come out oriented and whole.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <set>
+
+#include "crustfill/crustfill.h"
+#include "reconstruct_stages.h"
+#include "surface_samplers.h"
+
+namespace crustfill {
+namespace {
+
+using Tri = std::array<uint32_t, 3>;
+
+// Oriented triangles rotated to start at their smallest index.
+std::set<Tri> orientedSet(const std::vector<uint32_t>& tri) {
+  std::set<Tri> out;
+  for (size_t f = 0; f < tri.size() / 3; ++f) {
+    Tri t{tri[3 * f], tri[3 * f + 1], tri[3 * f + 2]};
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    out.insert(t);
+  }
+  return out;
+}
+
+// The same tetrahedralization with its tetrahedra in another order and each
+// one's vertices rotated by an even permutation (orientation kept).
+TetMesh shuffledTets(const TetMesh& in, uint64_t seed) {
+  const size_t n = in.numTets();
+  std::vector<uint32_t> perm(n);
+  std::iota(perm.begin(), perm.end(), 0u);
+  testing::SampleRng rng(seed);
+  for (size_t i = n - 1; i > 0; --i) std::swap(perm[i], perm[rng.next() % (i + 1)]);
+  // Even permutations of (0, 1, 2, 3): new local i takes old local kEven[r][i].
+  static const int kEven[3][4] = {{0, 1, 2, 3}, {1, 2, 0, 3}, {0, 2, 3, 1}};
+  TetMesh out;
+  out.numPoints = in.numPoints;
+  out.representative = in.representative;
+  out.tetVerts.resize(4 * n);
+  out.tetNeighbors.resize(4 * n);
+  std::vector<int> rot(n);
+  for (size_t t = 0; t < n; ++t) rot[t] = int(rng.next() % 3);
+  for (size_t t = 0; t < n; ++t)
+    for (int i = 0; i < 4; ++i) {
+      const int old = kEven[rot[t]][i];
+      out.tetVerts[4 * size_t(perm[t]) + i] = in.tetVerts[4 * t + old];
+      out.tetNeighbors[4 * size_t(perm[t]) + i] = perm[in.tetNeighbors[4 * t + old]];
+    }
+  return out;
+}
+
+TEST(ReconstructRegress, RenumberedTetsKeepTheirAdjacencyAndOrientation) {
+  const testing::SampledSurface s = testing::sampleTorus(0.08, 21);
+  TetMesh tets;
+  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
+  std::vector<double> local;
+  LocalOrder order;
+  renumberForLocality(s.xyz.data(), s.numPoints(), tets, local, order);
+  ASSERT_EQ(order.toInput.size(), s.numPoints());
+  // The renumbered mesh has no duplicates and leaves representative empty.
+  EXPECT_TRUE(tets.representative.empty());
+  tets.representative.resize(order.toInput.size());
+  std::iota(tets.representative.begin(), tets.representative.end(), 0u);
+  const Result valid = validateTetMesh(local.data(), order.toInput.size(), tets);
+  EXPECT_TRUE(valid.ok()) << valid.message;
+  for (size_t t = 0; t < tets.numTets(); ++t)
+    EXPECT_EQ(t >= order.numFinite, isInfiniteTet(tets, t)) << "tet " << t;
+  for (size_t i = 0; i < order.toInput.size(); ++i) {
+    EXPECT_EQ(order.fromInput[order.toInput[i]], i);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(local[3 * i + k], s.xyz[3 * order.toInput[i] + k]);
+  }
+}
+
+TEST(ReconstructRegress, SameTrianglesWhateverTheTetOrder) {
+  const testing::SampledSurface s = testing::sampleTorus(0.06, 11);
+  TetMesh tets;
+  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
+  TetMesh shuffled = shuffledTets(tets, 5);
+  ASSERT_TRUE(validateTetMesh(s.xyz.data(), s.numPoints(), shuffled).ok());
+  ReconstructResult r1, r2;
+  ASSERT_TRUE(reconstructFromTets(s.xyz.data(), s.numPoints(), tets, ReconstructOptions(), r1).ok());
+  ASSERT_TRUE(
+      reconstructFromTets(s.xyz.data(), s.numPoints(), shuffled, ReconstructOptions(), r2).ok());
+  EXPECT_GT(r1.mesh.numTriangles(), 0u);
+  EXPECT_EQ(orientedSet(r1.mesh.tri), orientedSet(r2.mesh.tri));
+}
+
+TEST(ReconstructRegress, FilteredCircumcentresMatchTheExactOnes) {
+  // Points on a sphere give flat tetrahedra near the surface, where the
+  // filter falls back to the exact determinant, and round ones inside.
+  const testing::SampledSurface s = testing::sampleSphere(0.12, 3);
+  TetMesh tets;
+  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
+  std::vector<double> local;
+  LocalOrder order;
+  renumberForLocality(s.xyz.data(), s.numPoints(), tets, local, order);
+  std::vector<double> exact, filtered;
+  tetCircumcenters(local.data(), tets, exact);
+  finiteCircumcenters(local.data(), tets, order.numFinite, filtered);
+  ASSERT_EQ(filtered.size(), 3 * order.numFinite);
+  for (size_t t = 0; t < order.numFinite; ++t) {
+    const double* a = &local[3 * size_t(tets.tetVerts[4 * t])];
+    const double* e = &exact[3 * t];
+    const double r = std::sqrt((e[0] - a[0]) * (e[0] - a[0]) + (e[1] - a[1]) * (e[1] - a[1]) +
+                               (e[2] - a[2]) * (e[2] - a[2]));
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(filtered[3 * t + k], e[k], 1e-11 * r) << "tet " << t;
+  }
+  for (size_t t = order.numFinite; t < tets.numTets(); ++t) {
+    double n[3];
+    hullFacetNormal(local.data(), &tets.tetVerts[4 * t], n);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(n[k], exact[3 * t + k]);
+  }
+}
+
+TEST(ReconstructRegress, InnerSphereIsWholeAndOrientedOutwards) {
+  // The inner sphere touches no hull facet: its seed is oriented by rank and
+  // the component is turned by the sign of its volume.
+  testing::SampledSurface outer = testing::sampleSphere(0.09, 8);
+  const testing::SampledSurface inner = testing::sampleSphere(0.09 / 0.45, 9);
+  const size_t numOuter = outer.numPoints();
+  for (size_t i = 0; i < inner.xyz.size(); ++i) outer.xyz.push_back(0.45 * inner.xyz[i]);
+  ReconstructResult r;
+  ASSERT_TRUE(reconstruct(outer.xyz.data(), outer.numPoints(), ReconstructOptions(), r).ok());
+  SurfaceReport rep;
+  ASSERT_TRUE(inspectSurface(r.mesh.xyz.data(), r.mesh.numVertices(), r.mesh.tri.data(),
+                             r.mesh.numTriangles(), rep)
+                  .ok());
+  EXPECT_EQ(rep.components, 2u);
+  EXPECT_TRUE(rep.closed);
+  EXPECT_TRUE(rep.oriented);
+  EXPECT_EQ(rep.degenerateFaces, 0u);
+  EXPECT_EQ(rep.usedVertices, outer.numPoints());
+  // Signed volume of each sphere's triangles: both positive (outward).
+  double volume[2] = {0, 0};
+  for (size_t f = 0; f < r.mesh.numTriangles(); ++f) {
+    const uint32_t* v = &r.mesh.tri[3 * f];
+    const double* a = &r.mesh.xyz[3 * size_t(v[0])];
+    const double* b = &r.mesh.xyz[3 * size_t(v[1])];
+    const double* c = &r.mesh.xyz[3 * size_t(v[2])];
+    volume[v[0] >= numOuter] += a[0] * (b[1] * c[2] - b[2] * c[1]) -
+                                a[1] * (b[0] * c[2] - b[2] * c[0]) +
+                                a[2] * (b[0] * c[1] - b[1] * c[0]);
+  }
+  EXPECT_GT(volume[0], 0);
+  EXPECT_GT(volume[1], 0);
+}
+
+}  // namespace
+}  // namespace crustfill
