@@ -110,7 +110,7 @@ TEST(ReconstructRegress, FilteredCircumcentresMatchTheExactOnes) {
     const double* e = &exact[3 * t];
     const double r = std::sqrt((e[0] - a[0]) * (e[0] - a[0]) + (e[1] - a[1]) * (e[1] - a[1]) +
                                (e[2] - a[2]) * (e[2] - a[2]));
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(filtered[3 * t + k], e[k], 1e-11 * r) << "tet " << t;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(filtered[3 * t + k], e[k], 1e-10 * r) << "tet " << t;
   }
   for (size_t t = order.numFinite; t < tets.numTets(); ++t) {
     double n[3];

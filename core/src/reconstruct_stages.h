@@ -50,7 +50,7 @@ void hullFacetNormal(const double* xyz, const uint32_t* v, double* out);
 // Circumcentres of tets [0, numFinite), which must all be finite (#numFinite*3).
 // As tetCircumcenters, except that the denominator is the floating-point
 // determinant wherever its error bound certifies a relative error below
-// 2^-40 (exact elsewhere): the exact evaluation was most of the time of
+// 2^-30 (exact elsewhere): the exact evaluation was most of the time of
 // this stage on small inputs.
 void finiteCircumcenters(const double* xyz, const TetMesh& tets, size_t numFinite,
                          std::vector<double>& centers);
