@@ -495,10 +495,18 @@ struct VertexFans {
     const uint32_t k = corners[s];
     return tri[k % 3 == 0 ? k + 2 : k - 1];
   }
-  // Faces of v on edge {v, x}.
-  int countAt(uint32_t v, uint32_t x) const {
+  // Loads the neighbours of v's slots into nx/pv (local copies, so the
+  // quadratic scans below stay in registers and L1).
+  void gather(uint32_t v) {
+    const uint32_t begin = offset[v], end = offset[v + 1];
+    nx.resize(end - begin);
+    pv.resize(end - begin);
+    for (uint32_t s = begin; s < end; ++s) nx[s - begin] = next(s), pv[s - begin] = prev(s);
+  }
+  // Faces of the gathered vertex on its edge to x.
+  int countAt(uint32_t x) const {
     int n = 0;
-    for (uint32_t s = offset[v]; s < offset[v + 1]; ++s) n += (next(s) == x) + (prev(s) == x);
+    for (size_t j = 0; j < nx.size(); ++j) n += (nx[j] == x) + (pv[j] == x);
     return n;
   }
   uint32_t findGroup(uint32_t s) {  // s relative to the vertex's first slot
@@ -511,21 +519,22 @@ struct VertexFans {
   // walk around v would. Returns whether an edge at v has a single face (a
   // border edge).
   bool fans(uint32_t v) {
-    const uint32_t begin = offset[v], end = offset[v + 1];
-    group.resize(end - begin);
+    gather(v);
+    const uint32_t k = uint32_t(nx.size());
+    group.resize(k);
     bool border = false;
-    for (uint32_t s = 0; s < end - begin; ++s) group[s] = s;
-    for (uint32_t s = begin; s < end; ++s) {
-      const uint32_t x = next(s);
-      const int n = countAt(v, x);
-      if (n == 1) border = true;
-      if (countAt(v, prev(s)) == 1) border = true;
+    for (uint32_t j = 0; j < k; ++j) group[j] = j;
+    for (uint32_t j = 0; j < k; ++j) {
+      const uint32_t x = nx[j];
+      const int n = countAt(x);
+      if (n == 1 || countAt(pv[j]) == 1) border = true;
       if (n != 2) continue;
-      for (uint32_t r = begin; r < end; ++r)
-        if (prev(r) == x) group[findGroup(s - begin)] = findGroup(r - begin);
+      for (uint32_t r = 0; r < k; ++r)
+        if (pv[r] == x) group[findGroup(j)] = findGroup(r);
     }
     return border;
   }
+  std::vector<uint32_t> nx, pv;  // scratch of gather()
 };
 
 // Removes every fan but the largest at each vertex (ties: the fan holding the
@@ -549,6 +558,10 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
       if (end == begin) continue;
       roundBorder = vf.fans(uint32_t(v)) || roundBorder;
       if (end - begin < 2) continue;
+      bool oneFan = true;
+      for (uint32_t s = begin + 1; s < end && oneFan; ++s)
+        oneFan = vf.findGroup(s - begin) == vf.findGroup(0);
+      if (oneFan) continue;
       roots.clear();
       size.clear();
       key.clear();
@@ -566,7 +579,6 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
         ++size[i];
         key[i] = std::min(key[i], k);
       }
-      if (roots.size() < 2) continue;
       size_t keep = 0;
       for (size_t i = 1; i < roots.size(); ++i)
         if (size[i] > size[keep] || (size[i] == size[keep] && key[i] < key[keep])) keep = i;
@@ -616,16 +628,20 @@ size_t orientComponents(const double* xyz, size_t numPoints,
   {
     VertexFans vf;
     vf.build(tri, numPoints);
-    for (size_t v = 0; v < numPoints; ++v)
-      for (uint32_t s = vf.offset[v]; s < vf.offset[v + 1]; ++s) {
-        const uint32_t x = vf.next(s);
-        if (vf.countAt(uint32_t(v), x) != 2) continue;
-        for (uint32_t r = vf.offset[v]; r < vf.offset[v + 1]; ++r)
-          if (r != s && (vf.next(r) == x || vf.prev(r) == x)) {
-            const uint32_t a = find(vf.face(s)), b = find(vf.face(r));
+    for (size_t v = 0; v < numPoints; ++v) {
+      const uint32_t begin = vf.offset[v];
+      vf.gather(uint32_t(v));
+      const uint32_t k = uint32_t(vf.nx.size());
+      for (uint32_t j = 0; j < k; ++j) {
+        const uint32_t x = vf.nx[j];
+        if (vf.countAt(x) != 2) continue;
+        for (uint32_t r = 0; r < k; ++r)
+          if (r != j && (vf.nx[r] == x || vf.pv[r] == x)) {
+            const uint32_t a = find(vf.face(begin + j)), b = find(vf.face(begin + r));
             parent[std::max(a, b)] = std::min(a, b);
           }
       }
+    }
   }
   std::vector<uint32_t> count(numFaces, 0);
   std::vector<uint8_t> fromHull(numFaces, 0);
