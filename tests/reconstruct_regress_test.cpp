@@ -11,6 +11,7 @@
 #include <set>
 
 #include "crustfill/crustfill.h"
+#include "predicates.h"
 #include "reconstruct_stages.h"
 #include "surface_samplers.h"
 
@@ -56,13 +57,25 @@ TetMesh shuffledTets(const TetMesh& in, uint64_t seed) {
   return out;
 }
 
-TEST(ReconstructRegress, RenumberedTetsKeepTheirAdjacencyAndOrientation) {
-  const testing::SampledSurface s = testing::sampleTorus(0.08, 21);
+// The Delaunay tetrahedralization of the samples, renumbered for locality.
+struct Renumbered {
   TetMesh tets;
-  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
   std::vector<double> local;
   LocalOrder order;
-  renumberForLocality(s.xyz.data(), s.numPoints(), tets, local, order);
+};
+bool renumbered(const testing::SampledSurface& s, Renumbered& r) {
+  if (!delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), r.tets).ok()) return false;
+  renumberForLocality(s.xyz.data(), s.numPoints(), r.tets, r.local, r.order);
+  return true;
+}
+
+TEST(ReconstructRegress, RenumberedTetsKeepTheirAdjacencyAndOrientation) {
+  const testing::SampledSurface s = testing::sampleTorus(0.08, 21);
+  Renumbered rn;
+  ASSERT_TRUE(renumbered(s, rn));
+  TetMesh& tets = rn.tets;
+  const std::vector<double>& local = rn.local;
+  const LocalOrder& order = rn.order;
   ASSERT_EQ(order.toInput.size(), s.numPoints());
   // The renumbered mesh has no duplicates and leaves representative empty.
   EXPECT_TRUE(tets.representative.empty());
@@ -85,7 +98,8 @@ TEST(ReconstructRegress, SameTrianglesWhateverTheTetOrder) {
   TetMesh shuffled = shuffledTets(tets, 5);
   ASSERT_TRUE(validateTetMesh(s.xyz.data(), s.numPoints(), shuffled).ok());
   ReconstructResult r1, r2;
-  ASSERT_TRUE(reconstructFromTets(s.xyz.data(), s.numPoints(), tets, ReconstructOptions(), r1).ok());
+  ASSERT_TRUE(
+      reconstructFromTets(s.xyz.data(), s.numPoints(), tets, ReconstructOptions(), r1).ok());
   ASSERT_TRUE(
       reconstructFromTets(s.xyz.data(), s.numPoints(), shuffled, ReconstructOptions(), r2).ok());
   EXPECT_GT(r1.mesh.numTriangles(), 0u);
@@ -93,14 +107,13 @@ TEST(ReconstructRegress, SameTrianglesWhateverTheTetOrder) {
 }
 
 TEST(ReconstructRegress, FilteredCircumcentresMatchTheExactOnes) {
-  // Points on a sphere give flat tetrahedra near the surface, where the
-  // filter falls back to the exact determinant, and round ones inside.
+  // Samples of a sphere: flat tetrahedra along the surface, round ones inside.
   const testing::SampledSurface s = testing::sampleSphere(0.12, 3);
-  TetMesh tets;
-  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
-  std::vector<double> local;
-  LocalOrder order;
-  renumberForLocality(s.xyz.data(), s.numPoints(), tets, local, order);
+  Renumbered rn;
+  ASSERT_TRUE(renumbered(s, rn));
+  const TetMesh& tets = rn.tets;
+  const std::vector<double>& local = rn.local;
+  const LocalOrder& order = rn.order;
   std::vector<double> exact, filtered;
   tetCircumcenters(local.data(), tets, exact);
   finiteCircumcenters(local.data(), tets, order.numFinite, filtered);
@@ -117,6 +130,25 @@ TEST(ReconstructRegress, FilteredCircumcentresMatchTheExactOnes) {
     hullFacetNormal(local.data(), &tets.tetVerts[4 * t], n);
     for (int k = 0; k < 3; ++k) EXPECT_EQ(n[k], exact[3 * t + k]);
   }
+}
+
+TEST(ReconstructRegress, SliverCircumcentreTakesTheExactDenominator) {
+  // Four points within 1e-12 of the plane x + y + z = 0: the floating-point
+  // triple product cancels to noise, so the filter must fall back.
+  const double e = 1e-12;
+  std::vector<double> xyz = {0, 0, 0, 1, -1, 0, 1, 0, -1, 0.4 + e, 0.3 + e, -0.7 + e};
+  TetMesh tets;
+  tets.numPoints = 4;
+  tets.tetVerts = {0, 1, 2, 3};
+  tets.tetNeighbors = {0, 0, 0, 0};  // not read
+  if (orient3dAccurate(&xyz[0], &xyz[3], &xyz[6], &xyz[9]) < 0)
+    std::swap(tets.tetVerts[1], tets.tetVerts[2]);
+  std::vector<double> exact, filtered;
+  tetCircumcenters(xyz.data(), tets, exact);
+  finiteCircumcenters(xyz.data(), tets, 1, filtered);
+  ASSERT_EQ(filtered.size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(filtered[k], exact[k]);
+  EXPECT_TRUE(std::isfinite(filtered[0]) && std::abs(filtered[0]) > 1e3) << "far away, finite";
 }
 
 TEST(ReconstructRegress, InnerSphereIsWholeAndOrientedOutwards) {

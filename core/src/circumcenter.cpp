@@ -71,8 +71,8 @@ void finiteCircumcenter(const double* xyz, const uint32_t* v, bool exact, double
                              std::abs(by) * (std::abs(cz * dx) + std::abs(cx * dz)) +
                              std::abs(bz) * (std::abs(cx * dy) + std::abs(cy * dx));
     // |error| <= 7.0000000000000062 * 2^-53 * permanent <= 2^-30 |det|.
-    if (!(std::abs(det) * 9.3132257461547852e-10 >= 7.0000000000000062 *
-                                                         1.1102230246251565e-16 * permanent))
+    if (!(std::abs(det) * 9.3132257461547852e-10 >=
+          7.0000000000000062 * 1.1102230246251565e-16 * permanent))
       exact = true;
   }
   if (exact) det = orient3dAccurate(a, b, c, d);

@@ -74,10 +74,10 @@ constexpr int kInwardFace[4][3] = {{1, 3, 2}, {0, 2, 3}, {0, 3, 1}, {0, 1, 2}};
 using RankKey = std::array<uint32_t, 3>;
 
 // Per-candidate state bits.
-constexpr uint8_t kAlive = 1;     // not pruned
-constexpr uint8_t kInSurf = 2;    // in the surface
-constexpr uint8_t kFlipped = 4;   // oriented (u0, u2, u1), else (u0, u1, u2)
-constexpr uint8_t kFrontNb = 8;   // front tet: the neighbour across facets[c], else its own tet
+constexpr uint8_t kAlive = 1;      // not pruned
+constexpr uint8_t kInSurf = 2;     // in the surface
+constexpr uint8_t kFlipped = 4;    // oriented (u0, u2, u1), else (u0, u1, u2)
+constexpr uint8_t kFrontNb = 8;    // front tet: the neighbour across facets[c], else its own tet
 constexpr uint8_t kFromHull = 16;  // its component was seeded by a hull facet
 
 struct WalkEdge {
@@ -90,14 +90,14 @@ struct Extractor {
   const std::vector<uint32_t>& facets;
 
   size_t numCand = 0;
-  std::vector<uint32_t> candVerts;        // #C*3 (u0, u1, u2): the tet's order without the opposite vertex
-  std::vector<uint8_t> state;             // #C, k* bits above
-  std::vector<uint8_t> aliveMask;         // #T, bit i: facet opposite local i is alive
+  std::vector<uint32_t> candVerts;  // #C*3 (u0, u1, u2): tet order without the opposite vertex
+  std::vector<uint8_t> state;       // #C, k* bits above
+  std::vector<uint8_t> aliveMask;   // #T, bit i: facet opposite local i is alive
   std::vector<uint32_t> vOffset, vCands;  // candidates per vertex, CSR
   std::vector<uint32_t> firstCand;        // #T+1, candidates by canonical tet, CSR over facets
   std::vector<uint32_t> rank;             // #P lexicographic rank of the point
   std::vector<uint8_t> vertexUsed;        // #P
-  double walkTurnCos = -1;  // cos(ExtractOptions::walkMaxTurn)
+  double walkTurnCos = -1;                // cos(ExtractOptions::walkMaxTurn)
 
   Extractor(const double* x, const TetMesh& t, const std::vector<uint32_t>& f)
       : xyz(x), tets(t), facets(f) {}
@@ -118,8 +118,7 @@ struct Extractor {
   uint32_t findCandidate(uint32_t key) const {
     // The canonical key is the one of the tet with the smaller index; the
     // candidates of tet t are facets[firstCand[t] .. firstCand[t+1]).
-    const uint32_t canon =
-        tets.tetNeighbors[key] > key / 4 ? key : oppositeFacetKey(tets, key);
+    const uint32_t canon = tets.tetNeighbors[key] > key / 4 ? key : oppositeFacetKey(tets, key);
     const uint32_t t = canon / 4;
     for (uint32_t c = firstCand[t]; c < firstCand[t + 1]; ++c)
       if (facets[c] == canon) return c;
@@ -362,9 +361,8 @@ struct Extractor {
                     bool fromHull) {
     const uint32_t* u = &candVerts[3 * size_t(c)];
     // (v0, v1, v2) is a rotation of (u0, u1, u2) or of (u0, u2, u1).
-    const bool same = (v0 == u[0] && v1 == u[1]) || (v0 == u[1] && v1 == u[2]) ||
-                      (v0 == u[2] && v1 == u[0]);
-    (void)v2;
+    const bool same =
+        (v0 == u[0] && v1 == u[1]) || (v0 == u[1] && v1 == u[2]) || (v0 == u[2] && v1 == u[0]);
     uint8_t s = uint8_t(state[c] | kInSurf);
     if (!same) s |= kFlipped;
     if (frontTetIndex != facets[c] / 4) s |= kFrontNb;
@@ -945,8 +943,8 @@ bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<u
   }
   std::vector<uint32_t>().swap(triFront);
   std::vector<uint32_t>().swap(rank);
-  out.rejected += orientComponents(xyz, tets.numPoints, triComp, options.minComponentTriangles,
-                                   out.tri);
+  out.rejected +=
+      orientComponents(xyz, tets.numPoints, triComp, options.minComponentTriangles, out.tri);
   if (progress && !progress(1.0)) return false;
   return true;
 }
