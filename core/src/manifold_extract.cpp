@@ -537,13 +537,13 @@ struct VertexFans {
 
 // Removes every fan but the largest at each vertex (ties: the fan holding the
 // triangle of smallest rank key). Returns the number of triangles removed;
-// `border` tells whether the result has a border edge.
+// `border` tells whether the result has a border edge. On return `vf` holds
+// the fans of the result unless the round limit was hit (then vf.tri is null).
 size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<uint32_t>& triComp,
                       std::vector<uint32_t>& triFront, const std::vector<uint32_t>& rank,
-                      bool& border) {
+                      VertexFans& vf, bool& border) {
   size_t removedTotal = 0;
   border = true;  // unless a round without removals finds none
-  VertexFans vf;
   std::vector<uint32_t> roots, size;
   std::vector<RankKey> key;
   for (int round = 0; round < 64; ++round) {
@@ -588,7 +588,7 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
     }
     if (!any) {
       border = roundBorder;
-      break;
+      return removedTotal;
     }
     size_t kept = 0;
     for (size_t f = 0; f < numFaces; ++f) {
@@ -605,6 +605,7 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
     triComp.resize(kept);
     triFront.resize(kept);
   }
+  vf.tri = nullptr;  // stale
   return removedTotal;
 }
 
@@ -613,9 +614,10 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
 // their triangles) to a positive enclosed volume. Faces are connected across
 // edges with exactly two faces, whatever their orientation. Returns the
 // number of triangles dropped.
+// `vf` is rebuilt unless it holds the fans of `tri` already.
 size_t orientComponents(const double* xyz, size_t numPoints,
                         const std::vector<uint32_t>& triFromHull, size_t minTriangles,
-                        std::vector<uint32_t>& tri) {
+                        VertexFans& vf, std::vector<uint32_t>& tri) {
   const size_t numFaces = tri.size() / 3;
   std::vector<uint32_t> parent(numFaces);
   for (size_t f = 0; f < numFaces; ++f) parent[f] = uint32_t(f);
@@ -624,8 +626,7 @@ size_t orientComponents(const double* xyz, size_t numPoints,
     return f;
   };
   {
-    VertexFans vf;
-    vf.build(tri, numPoints);
+    if (vf.tri != tri.data() || vf.corners.size() != tri.size()) vf.build(tri, numPoints);
     for (size_t v = 0; v < numPoints; ++v) {
       const uint32_t begin = vf.offset[v];
       vf.gather(uint32_t(v));
@@ -934,17 +935,19 @@ bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<u
   std::vector<uint32_t> rank = std::move(ex.rank);
   ex.release();
   bool border = true;
-  out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, rank, border);
+  VertexFans fans;
+  out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, rank, fans, border);
   // Without a border edge gap closing has nothing to do.
   if (options.closeGaps && border) {
     out.gapTriangles = closeGaps(xyz, tets, boundary, rank, options, out.tri, triComp, triFront);
     if (out.gapTriangles > 0)
-      out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, rank, border);
+      out.rejected +=
+          repairVertices(tets.numPoints, out.tri, triComp, triFront, rank, fans, border);
   }
   std::vector<uint32_t>().swap(triFront);
   std::vector<uint32_t>().swap(rank);
   out.rejected +=
-      orientComponents(xyz, tets.numPoints, triComp, options.minComponentTriangles, out.tri);
+      orientComponents(xyz, tets.numPoints, triComp, options.minComponentTriangles, fans, out.tri);
   if (progress && !progress(1.0)) return false;
   return true;
 }
