@@ -7,9 +7,14 @@
 // (Cocone) with the boundary detection of T. K. Dey, J. Giesen, N. Leekha,
 // R. Wenger, "Detecting boundaries for surface reconstruction using co-cones".
 //
-//   points -> delaunay3d -> tetCircumcenters -> computeVoronoiPoles
-//          -> selectCoconeTriangles -> detectBoundarySamples/dropBoundaryFacets
-//          -> extractManifold -> oriented mesh over the input points
+//   points -> delaunay3d -> renumberForLocality -> finiteCircumcenters
+//          -> computeVoronoiPoles -> selectCoconeTriangles
+//          -> detectBoundarySamples/dropBoundaryFacets -> extractManifold
+//          -> oriented mesh over the input points (back in input indices)
+//
+// Every stage runs in the local order of renumberForLocality and each
+// stage's inputs are released as soon as they are consumed, so that the
+// peak memory is the tetrahedralization plus one stage's working set.
 //
 // Not supported: normals given with the input (the pole vectors are used);
 // adding vertices (the mesh interpolates the samples); closing the holes
