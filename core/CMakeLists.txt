@@ -27,6 +27,7 @@ set(CRUSTFILL_SRCS
   src/cocone.cpp
   src/boundary_filter.cpp
   src/manifold_extract.cpp
+  src/advancing_front.cpp
   src/reconstruct.cpp
 
   # --- hole tracing and filling ---

@@ -140,6 +140,7 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, const TetMesh& t
   if (!extractManifold(xyz, tets, cands.facets, boundary, eOptions, stageProgress("manifold"),
                        surface))
     return cancelled("manifold");
+  if (options.closeGaps) surface.gapTriangles += advanceFront(xyz, tets, boundary, FrontOptions(), surface.tri);
   out.prunedTriangles = surface.pruned;
   out.rejectedTriangles = surface.rejected;
   out.gapTriangles = surface.gapTriangles;

@@ -100,6 +100,9 @@ struct ExtractOptions {
   // most maxGrowth times the neighbour's.
   bool closeGaps = true;
   double maxTurn = 1.0471975511965976;  // pi/3
+  // A facet glued along all three edges closes a triangular hole: only a
+  // fold beyond this turn (radians) from its flattest neighbour is refused.
+  double maxCloseTurn = 2.0943951023931957;  // 2pi/3
   double maxGrowth = 2.0;
   // Loops of at most this many edges are closed even between two boundary
   // samples (they are holes, not the border of an open surface).
@@ -123,6 +126,32 @@ struct ManifoldSurface {
 bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<uint32_t>& facets,
                      const std::vector<uint8_t>& boundary, const ExtractOptions& options,
                      const StageProgress& progress, ManifoldSurface& out);
+
+// --- advancing_front.cpp ----------------------------------------------------
+
+struct FrontOptions {
+  // A facet continues a border triangle when its normal turns by at most
+  // maxTurn (radians), its longest edge is at most maxEdgeFactor times the
+  // local spacing and at most maxGrowth times the triangle's longest edge.
+  double maxTurn = 1.0471975511965976;  // pi/3
+  // A facet glued along all three edges closes a triangular hole: only a
+  // fold beyond this turn (radians) from its flattest neighbour is refused.
+  double maxCloseTurn = 2.0943951023931957;  // 2pi/3
+  double maxEdgeFactor = 3.0;
+  double maxGrowth = 2.0;
+  // Allow a facet to touch the border at its third vertex only (to merge
+  // fronts); pinches left at the end are removed.
+  bool allowPinch = true;
+  // Border edges between two boundary samples are not crossed unless their
+  // loop has at most this many edges (a hole, not the border of an open
+  // surface).
+  uint32_t smallLoop = 12;
+};
+// Grows the oriented manifold `tri` (#F*3, Delaunay facets of `tets`) from
+// its border with other Delaunay facets, best first, keeping it an oriented
+// 2-manifold (docs/reconstruction.md). Returns the number of triangles added.
+size_t advanceFront(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
+                    const FrontOptions& options, std::vector<uint32_t>& tri);
 
 // --- reconstruct.cpp ----------------------------------------------------------
 

@@ -1,0 +1,536 @@
+// Advancing-front gap closing over all Delaunay facets, after manifold
+// extraction.
+//
+// Source: D. Cohen-Steiner, F. Da, "A greedy Delaunay-based surface
+// reconstruction algorithm", The Visual Computer 20 (2004): a front of border
+// edges grows the surface with Delaunay facets in order of a plausibility
+// score, accepting a facet only where the surface stays an oriented
+// 2-manifold. Here the front starts from the border of the extracted cocone
+// surface, so it fills what the cocone candidates missed (noise,
+// non-uniform sampling, debris that the extraction dropped) and merges
+// components; it never starts new components.
+//
+// For a border halfedge a -> b of triangle (a, b, x), the candidates are the
+// Delaunay facets (a, b, w) around the edge, taken as (b, a, w). One is
+// admissible when
+//   - its directed edges b->a, a->w, w->b are all absent (edge manifold and
+//     consistent orientation);
+//   - w is unused, or glued to the surface along a->w or w->b, or on the
+//     border of the surface (a pinch, kept only when later triangles join
+//     the two fans; the rest are removed at the end);
+//   - at a vertex where both of its edges are glued, the two glued edges are
+//     the ends of one fan only when that fan is the vertex's only one
+//     (closing a fan beside another would leave a closed and an open fan);
+//   - its normal turns by at most `maxTurn` from the triangle it continues,
+//     and its longest edge is at most `maxEdgeFactor` times the local
+//     spacing (the largest nearest-neighbour distance of its vertices along
+//     Delaunay edges) and at most `maxGrowth` times the longest edge of the
+//     triangle it continues.
+// The score is circumradius / spacing + (1 - cos(turn)): small, flat
+// continuations first, as AFSR's radius order with its angle plausibility.
+// Every border edge keeps its best candidate in one priority queue; a
+// candidate found stale when popped is replaced by the edge's new best.
+//
+// All triangles are Delaunay facets of one tetrahedralization, so none of
+// them intersect except in a shared vertex or edge: no intersection test is
+// needed. Geometry is computed on the vertices in lexicographic order and
+// ties are broken by that order, so the result does not depend on the input
+// order. O(B k log B) for B triangles added and k tetrahedra around a vertex.
+//
+// Not supported: starting new components from unused samples; removing
+// extracted triangles to make room for better ones.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <queue>
+#include <cstdio>
+#include <cstdlib>
+#include <unordered_map>
+
+#include "reconstruct_stages.h"
+
+namespace crustfill {
+
+namespace {
+
+constexpr uint32_t kNone = 0xFFFFFFFFu;
+
+struct Front {
+  const double* xyz;
+  const TetMesh& tets;
+  const FrontOptions& options;
+  const std::vector<uint8_t>& boundary;
+  std::vector<uint32_t>& tri;
+  std::unordered_map<uint32_t, uint8_t> smallLoop;  // border halfedge -> on a short loop
+
+  std::vector<uint32_t> rank;      // #P lexicographic rank of the point
+  std::vector<double> spacing;     // #P nearest-neighbour distance
+  std::vector<uint32_t> oneTet;    // #P a tetrahedron with the vertex
+  std::vector<uint32_t> useCount;  // #P triangles at the vertex
+  std::vector<uint32_t> borderOut; // #P outgoing border halfedges (fans)
+  std::unordered_map<uint64_t, uint32_t> edges;  // directed edge -> halfedge 3f+i
+  std::vector<uint8_t> added;      // #F, 1 for triangles of this stage
+  std::vector<uint8_t> dead;       // #F, removed by the pinch cleanup
+  double cosTurn = 0, cosCloseTurn = 0, cosEarTurn = 0;
+  mutable uint32_t dbgHe = kNone;
+
+  struct Entry {
+    double score;
+    std::array<uint32_t, 3> key;  // ranks of the facet's vertices, sorted
+    uint32_t he, w;
+    bool operator<(const Entry& o) const {  // priority_queue pops the largest
+      if (score != o.score) return score > o.score;
+      return key > o.key;
+    }
+  };
+  std::priority_queue<Entry> queue;
+
+  Front(const double* x, const TetMesh& t, const FrontOptions& o, const std::vector<uint8_t>& b,
+        std::vector<uint32_t>& tr)
+      : xyz(x), tets(t), options(o), boundary(b), tri(tr) {}
+
+  static uint64_t edgeKey(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
+  bool hasEdge(uint32_t a, uint32_t b) const { return edges.count(edgeKey(a, b)) != 0; }
+  uint32_t edgeAt(uint32_t a, uint32_t b) const {
+    auto it = edges.find(edgeKey(a, b));
+    return it == edges.end() ? kNone : it->second;
+  }
+  const double* pt(uint32_t v) const { return xyz + 3 * size_t(v); }
+  double dist2(uint32_t a, uint32_t b) const {
+    const double* p = pt(a);
+    const double* q = pt(b);
+    return (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+           (p[2] - q[2]) * (p[2] - q[2]);
+  }
+
+  void build() {
+    const size_t numPoints = tets.numPoints;
+    rank.resize(numPoints);
+    {
+      std::vector<uint32_t> order(numPoints);
+      std::iota(order.begin(), order.end(), 0u);
+      std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+        return std::lexicographical_compare(pt(a), pt(a) + 3, pt(b), pt(b) + 3) ||
+               (!std::lexicographical_compare(pt(b), pt(b) + 3, pt(a), pt(a) + 3) && a < b);
+      });
+      for (uint32_t i = 0; i < numPoints; ++i) rank[order[i]] = i;
+    }
+    std::vector<double> nearest2(numPoints, std::numeric_limits<double>::infinity());
+    oneTet.assign(numPoints, kNone);
+    for (size_t t = 0; t < tets.numTets(); ++t) {
+      const uint32_t* v = &tets.tetVerts[4 * t];
+      for (int i = 0; i < 4; ++i) {
+        if (v[i] == kInfiniteVertex) continue;
+        oneTet[v[i]] = uint32_t(t);
+        for (int j = i + 1; j < 4; ++j) {
+          if (v[j] == kInfiniteVertex) continue;
+          const double d2 = dist2(v[i], v[j]);
+          nearest2[v[i]] = std::min(nearest2[v[i]], d2);
+          nearest2[v[j]] = std::min(nearest2[v[j]], d2);
+        }
+      }
+    }
+    spacing.resize(numPoints);
+    for (size_t p = 0; p < numPoints; ++p) spacing[p] = std::sqrt(nearest2[p]);
+    useCount.assign(numPoints, 0);
+    borderOut.assign(numPoints, 0);
+    const size_t numFaces = tri.size() / 3;
+    edges.reserve(2 * tri.size());
+    for (uint32_t f = 0; f < numFaces; ++f)
+      for (int i = 0; i < 3; ++i) {
+        edges[edgeKey(tri[3 * f + i], tri[3 * f + (i + 1) % 3])] = 3 * f + uint32_t(i);
+        ++useCount[tri[3 * f + i]];
+      }
+    for (const auto& e : edges)
+      if (!hasEdge(uint32_t(e.first), uint32_t(e.first >> 32))) ++borderOut[e.first >> 32];
+    added.assign(numFaces, 0);
+    dead.assign(numFaces, 0);
+    cosTurn = std::cos(getenv("TURN") ? atof(getenv("TURN")) : options.maxTurn);
+    cosCloseTurn = std::cos(options.maxCloseTurn);
+    cosEarTurn = std::cos(getenv("EAR") ? atof(getenv("EAR")) : options.maxTurn);
+  }
+
+  // Unit normal of (p, q, r), computed on the vertices in rank order so that
+  // it does not depend on which vertex comes first. False when degenerate.
+  bool normal(uint32_t p, uint32_t q, uint32_t r, double* n) const {
+    uint32_t s[3] = {p, q, r};
+    bool flip = false;
+    // Sort the three by rank, counting swaps for the orientation.
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2 - i; ++j)
+        if (rank[s[j]] > rank[s[j + 1]]) {
+          std::swap(s[j], s[j + 1]);
+          flip = !flip;
+        }
+    const double* a = pt(s[0]);
+    const double* b = pt(s[1]);
+    const double* c = pt(s[2]);
+    const double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+    const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(l > 0)) return false;
+    const double s1 = (flip ? -1.0 : 1.0) / l;
+    for (int k = 0; k < 3; ++k) n[k] *= s1;
+    return true;
+  }
+
+  std::array<uint32_t, 3> rankKey(uint32_t a, uint32_t b, uint32_t c) const {
+    std::array<uint32_t, 3> k{rank[a], rank[b], rank[c]};
+    std::sort(k.begin(), k.end());
+    return k;
+  }
+
+  // The incoming border halfedge that ends the fan at v which starts with
+  // the outgoing border halfedge `out`, turning through the fan.
+  uint32_t fanEnd(uint32_t out) const {
+    uint32_t e = out;
+    for (size_t guard = 0; guard < 4096; ++guard) {
+      const uint32_t prev = e % 3 == 0 ? e + 2 : e - 1;  // y -> v in the same face
+      const uint32_t y = tri[prev], v = tri[e];
+      const uint32_t next = edgeAt(v, y);
+      if (next == kNone) return prev;
+      e = next;
+    }
+    return kNone;
+  }
+
+  // At vertex v, gluing incoming halfedge `in` (u -> v) and outgoing `out`
+  // (v -> t) with one new triangle: allowed unless they close a fan while
+  // another fan is at v.
+  bool joinAllowed(uint32_t v, uint32_t out, uint32_t in) const {
+    if (borderOut[v] <= 1) return true;
+    return fanEnd(out) != in;
+  }
+
+  // Is (b, a, w) admissible, continuing border halfedge a -> b?
+  bool admissible(uint32_t a, uint32_t b, uint32_t w) const {
+    if (hasEdge(b, a) || hasEdge(a, w) || hasEdge(w, b)) return false;
+    const uint32_t wa = edgeAt(w, a), bw = edgeAt(b, w), ab = edgeAt(a, b);
+    if (useCount[w] > 0 && wa == kNone && bw == kNone) {
+      if (borderOut[w] == 0) return false;  // inside the surface
+      if (!options.allowPinch) return false;
+    }
+    // Closing fans: at a (in w->a, out a->b), at b (in a->b, out b->w),
+    // at w (in b->w, out w->a).
+    if (wa != kNone && !joinAllowed(a, ab, wa)) return false;
+    if (bw != kNone && !joinAllowed(b, bw, ab)) return false;
+    if (wa != kNone && bw != kNone && !joinAllowed(w, wa, bw)) return false;
+    return true;
+  }
+
+  // Best admissible candidate across border halfedge `he`; false if none.
+  bool best(uint32_t he, Entry& out) const {
+    const uint32_t f = he / 3, i = he % 3;
+    const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3],
+                   x = tri[3 * f + (i + 2) % 3];
+    double nT[3];
+    if (!normal(a, b, x, nT)) return false;
+    const double longestT2 = std::max({dist2(a, b), dist2(b, x), dist2(x, a)});
+    // A tetrahedron with edge ab: search the star of a.
+    uint32_t start = kNone;
+    {
+      std::vector<uint32_t> seen{oneTet[a]}, stack{oneTet[a]};
+      while (!stack.empty() && start == kNone && seen.size() < 4096) {
+        const uint32_t t = stack.back();
+        stack.pop_back();
+        const int la = localIndex(tets, t, a);
+        if (la == 4) continue;
+        if (localIndex(tets, t, b) != 4) {
+          start = t;
+          break;
+        }
+        for (int k = 0; k < 4; ++k) {
+          if (k == la) continue;
+          const uint32_t nb = tets.tetNeighbors[4 * size_t(t) + k];
+          if (std::find(seen.begin(), seen.end(), nb) == seen.end()) {
+            seen.push_back(nb);
+            stack.push_back(nb);
+          }
+        }
+      }
+    }
+    if (start == kNone) return false;
+    bool found = false;
+    // Turn around ab: in tet cur, leave through the face opposite `p` (one
+    // of the two vertices other than a and b); the other one, q, is a
+    // vertex of the link of ab.
+    uint32_t cur = start;
+    const uint32_t* tv = &tets.tetVerts[4 * size_t(cur)];
+    uint32_t p = kNone;
+    for (int k = 0; k < 4 && p == kNone; ++k)
+      if (tv[k] != a && tv[k] != b) p = tv[k];
+    for (size_t guard = 0; guard < 1024; ++guard) {
+      tv = &tets.tetVerts[4 * size_t(cur)];
+      uint32_t q = kNone;
+      int lp = 4;
+      for (int k = 0; k < 4; ++k) {
+        if (tv[k] == a || tv[k] == b) continue;
+        if (tv[k] == p)
+          lp = k;
+        else
+          q = tv[k];
+      }
+      if (lp == 4 || q == kNone) break;
+      if (getenv("FRONT_DEBUG") && he == dbgHe) fprintf(stderr, "link %u -> %u : q=%u used=%u\n", a, b, q, q==kInfiniteVertex?0:useCount[q]);
+      if (q != kInfiniteVertex && q != x) {
+        Entry e;  // Entry's operator< means "popped later"
+        if (evaluate(a, b, q, nT, longestT2, he, e) && (!found || out < e)) {
+          out = e;
+          found = true;
+        }
+      }
+      const uint32_t nb = tets.tetNeighbors[4 * size_t(cur) + lp];
+      p = q;
+      cur = nb;
+      if (cur == start) break;
+    }
+    return found;
+  }
+
+  bool evaluate(uint32_t a, uint32_t b, uint32_t w, const double* nT, double longestT2,
+                uint32_t he, Entry& e) const {
+    double nF[3];
+    if (!normal(b, a, w, nF)) return false;
+    // Turn against the flattest of the triangles it is glued to.
+    double c = nT[0] * nF[0] + nT[1] * nF[1] + nT[2] * nF[2];
+    int glued = 1;
+    for (const uint32_t g : {edgeAt(w, a), edgeAt(b, w)}) {
+      if (g == kNone) continue;
+      ++glued;
+      double nG[3];
+      const uint32_t* t = &tri[3 * size_t(g / 3)];
+      if (normal(t[0], t[1], t[2], nG)) c = std::max(c, nG[0] * nF[0] + nG[1] * nF[1] + nG[2] * nF[2]);
+    }
+    if (getenv("FRONT_DEBUG") && he == dbgHe) { const double l2[3] = {dist2(a, b), dist2(a, w), dist2(b, w)};
+      fprintf(stderr, "  w=%u cos=%.3f l=%.4f %.4f %.4f T=%.4f sp=%.4f %.4f %.4f adm=%d wa=%d bw=%d bo=%u ab%d aw%d wb%d\n", w, c, sqrt(l2[0]), sqrt(l2[1]), sqrt(l2[2]), sqrt(longestT2), spacing[a], spacing[b], spacing[w], int(admissible(a,b,w)), int(hasEdge(w,a)), int(hasEdge(b,w)), borderOut[w], int(hasEdge(b,a)), int(hasEdge(a,w)), int(hasEdge(w,b))); }
+    if (c < (glued == 3 ? cosCloseTurn : glued == 2 ? cosEarTurn : cosTurn)) return false;
+    const double l2[3] = {dist2(a, b), dist2(a, w), dist2(b, w)};
+    const double longest2 = std::max({l2[0], l2[1], l2[2]});
+    const double s = std::max({spacing[a], spacing[b], spacing[w]});
+    // Size limits on the new edges only: closing a triangular hole adds none.
+    if (glued < 3 && longest2 > (getenv("GR") ? atof(getenv("GR")) : options.maxGrowth) * (getenv("GR") ? atof(getenv("GR")) : options.maxGrowth) * longestT2) return false;
+    if (glued == 1 && longest2 > (getenv("EF") ? atof(getenv("EF")) : options.maxEdgeFactor) * (getenv("EF") ? atof(getenv("EF")) : options.maxEdgeFactor) * s * s)
+      return false;
+    if (!admissible(a, b, w)) return false;
+    // Circumradius = (|ab| |aw| |bw|) / (4 area); area from the normal's
+    // cross product length is not kept, so recompute it in rank order.
+    const double* pa = pt(a);
+    const double* pb = pt(b);
+    const double* pw = pt(w);
+    const double e1[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+    const double e2[3] = {pw[0] - pa[0], pw[1] - pa[1], pw[2] - pa[2]};
+    const double cr[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                          e1[0] * e2[1] - e1[1] * e2[0]};
+    const double twiceArea = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+    if (!(twiceArea > 0)) return false;
+    const double radius = std::sqrt(l2[0] * l2[1] * l2[2]) / (2 * twiceArea);
+    e.score = radius / s + (1 - c);
+    e.key = rankKey(a, b, w);
+    e.he = he;
+    e.w = w;
+    return true;
+  }
+
+  // Border halfedges between two boundary samples on a long loop are the
+  // border of an open surface: the front does not cross them.
+  bool frozen(uint32_t he) const {
+    const uint32_t f = he / 3, i = he % 3;
+    if (!boundary[tri[3 * f + i]] || !boundary[tri[3 * f + (i + 1) % 3]]) return false;
+    const auto it = smallLoop.find(he);
+    return it == smallLoop.end() || !it->second;
+  }
+  void push(uint32_t he) {
+    Entry e;
+    if (!frozen(he) && best(he, e)) queue.push(e);
+  }
+  // Marks the border halfedges of loops of at most options.smallLoop edges.
+  void markSmallLoops() {
+    std::unordered_map<uint32_t, uint32_t> borderFrom;  // origin -> border halfedge
+    for (const auto& e : edges)
+      if (!hasEdge(uint32_t(e.first), uint32_t(e.first >> 32)))
+        borderFrom[uint32_t(e.first >> 32)] = e.second;
+    std::vector<uint32_t> loop;
+    for (const auto& start : borderFrom) {
+      if (smallLoop.count(start.second)) continue;
+      loop.clear();
+      for (uint32_t he = start.second;;) {
+        loop.push_back(he);
+        smallLoop[he] = 0;
+        const uint32_t f = he / 3, i = he % 3;
+        const auto it = borderFrom.find(tri[3 * f + (i + 1) % 3]);
+        if (it == borderFrom.end() || smallLoop.count(it->second)) break;
+        he = it->second;
+      }
+      const uint8_t small = loop.size() <= options.smallLoop ? 1 : 0;
+      for (uint32_t he : loop) smallLoop[he] = small;
+    }
+  }
+
+  void addEdge(uint32_t u, uint32_t v, uint32_t he) {
+    edges[edgeKey(u, v)] = he;
+    if (hasEdge(v, u))
+      --borderOut[v];
+    else
+      ++borderOut[u];
+  }
+  void removeEdge(uint32_t u, uint32_t v) {
+    edges.erase(edgeKey(u, v));
+    if (hasEdge(v, u))
+      ++borderOut[v];
+    else
+      --borderOut[u];
+  }
+
+  size_t run() {
+    markSmallLoops();
+    const uint32_t numFaces0 = uint32_t(tri.size() / 3);
+    for (uint32_t f = 0; f < numFaces0; ++f)
+      for (uint32_t i = 0; i < 3; ++i)
+        if (!hasEdge(tri[3 * f + (i + 1) % 3], tri[3 * f + i])) push(3 * f + i);
+    size_t numAdded = 0;
+    while (!queue.empty()) {
+      const Entry e = queue.top();
+      queue.pop();
+      const uint32_t f = e.he / 3, i = e.he % 3;
+      const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3];
+      if (dead[f] || hasEdge(b, a)) continue;  // no longer a border edge
+      if (!admissible(a, b, e.w)) {
+        push(e.he);
+        continue;
+      }
+      const uint32_t nf = uint32_t(tri.size() / 3), w = e.w;
+      tri.insert(tri.end(), {b, a, w});
+      added.push_back(1);
+      dead.push_back(0);
+      addEdge(b, a, 3 * nf);
+      addEdge(a, w, 3 * nf + 1);
+      addEdge(w, b, 3 * nf + 2);
+      for (uint32_t v : {a, b, w}) ++useCount[v];
+      ++numAdded;
+      const auto it = smallLoop.find(e.he);
+      const uint8_t small = it != smallLoop.end() && it->second;
+      for (uint32_t k : {3 * nf + 1, 3 * nf + 2}) {
+        smallLoop[k] = small;
+        if (!hasEdge(tri[k == 3 * nf + 1 ? 3 * nf + 2 : 3 * nf], tri[k])) push(k);
+      }
+    }
+    if (getenv("FRONT_DEBUG")) {
+      int shown = 0;
+      for (uint32_t f = 0; f < tri.size() / 3 && shown < 12; ++f) for (uint32_t i = 0; i < 3; ++i) {
+        const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3];
+        if (dead[f] || hasEdge(b, a)) continue;
+        dbgHe = 3 * f + i; fprintf(stderr, "border %u -> %u borderOut %u %u\n", a, b, borderOut[a], borderOut[b]); Entry e; best(dbgHe, e); ++shown; break; }
+    }
+    const size_t rp = removePinches();
+    if (getenv("FRONT_DEBUG")) fprintf(stderr, "added %zu pinch-removed %zu\n", numAdded, rp);
+    return numAdded - rp;
+  }
+
+  // At every vertex left with several fans, keeps the fan that holds
+  // extracted triangles (or, without any, the largest) and removes the added
+  // triangles of the others; repeated while removals leave new pinches. The
+  // extracted surface alone is vertex-manifold, so this ends.
+  size_t removePinches() {
+    std::vector<uint32_t> work;
+    for (uint32_t v = 0; v < borderOut.size(); ++v)
+      if (borderOut[v] > 1) work.push_back(v);
+    if (work.empty()) return 0;
+    const size_t numFaces = tri.size() / 3;
+    std::vector<uint32_t> offset(borderOut.size() + 1, 0), around(tri.size());
+    for (uint32_t v : tri) ++offset[v + 1];
+    for (size_t p = 0; p + 1 < offset.size(); ++p) offset[p + 1] += offset[p];
+    {
+      std::vector<uint32_t> fill(offset.begin(), offset.end() - 1);
+      for (size_t k = 0; k < tri.size(); ++k) around[fill[tri[k]]++] = uint32_t(k / 3);
+    }
+    size_t removed = 0;
+    std::vector<uint32_t> faces, fan, stack;
+    while (!work.empty()) {
+      const uint32_t v = work.back();
+      work.pop_back();
+      if (borderOut[v] <= 1) continue;
+      faces.clear();
+      for (uint32_t k = offset[v]; k < offset[v + 1]; ++k)
+        if (!dead[around[k]]) faces.push_back(around[k]);
+      // Fans: triangles at v joined across their edges at v.
+      fan.assign(faces.size(), kNone);
+      std::vector<uint32_t> size, original;
+      std::vector<std::array<uint32_t, 3>> key;
+      for (size_t s0 = 0; s0 < faces.size(); ++s0) {
+        if (fan[s0] != kNone) continue;
+        const uint32_t id = uint32_t(size.size());
+        size.push_back(0);
+        original.push_back(0);
+        key.push_back({kNone, kNone, kNone});
+        fan[s0] = id;
+        stack.assign(1, uint32_t(s0));
+        while (!stack.empty()) {
+          const uint32_t s1 = stack.back();
+          stack.pop_back();
+          const uint32_t f = faces[s1];
+          ++size[id];
+          original[id] += added[f] ? 0 : 1;
+          key[id] = std::min(key[id], rankKey(tri[3 * f], tri[3 * f + 1], tri[3 * f + 2]));
+          for (int i = 0; i < 3; ++i) {
+            const uint32_t p = tri[3 * f + i], q = tri[3 * f + (i + 1) % 3];
+            if (p != v && q != v) continue;
+            const uint32_t g = edgeAt(q, p);
+            if (g == kNone) continue;
+            const auto it = std::find(faces.begin(), faces.end(), g / 3);
+            const size_t s2 = size_t(it - faces.begin());
+            if (it != faces.end() && fan[s2] == kNone) {
+              fan[s2] = id;
+              stack.push_back(uint32_t(s2));
+            }
+          }
+        }
+      }
+      uint32_t keep = 0;
+      for (uint32_t id = 1; id < size.size(); ++id) {
+        const auto better = [&](uint32_t x, uint32_t y) {  // is fan x better than fan y?
+          if ((original[x] > 0) != (original[y] > 0)) return original[x] > 0;
+          if (size[x] != size[y]) return size[x] > size[y];
+          return key[x] < key[y];
+        };
+        if (better(id, keep)) keep = id;
+      }
+      for (size_t s1 = 0; s1 < faces.size(); ++s1) {
+        const uint32_t f = faces[s1];
+        if (fan[s1] == keep || !added[f]) continue;
+        dead[f] = 1;
+        ++removed;
+        for (int i = 0; i < 3; ++i) {
+          removeEdge(tri[3 * f + i], tri[3 * f + (i + 1) % 3]);
+          --useCount[tri[3 * f + i]];
+        }
+        for (int i = 0; i < 3; ++i)
+          if (borderOut[tri[3 * f + i]] > 1) work.push_back(tri[3 * f + i]);
+      }
+    }
+    size_t kept = 0;
+    for (size_t f = 0; f < numFaces; ++f) {
+      if (dead[f]) continue;
+      for (int i = 0; i < 3; ++i) tri[3 * kept + i] = tri[3 * f + i];
+      ++kept;
+    }
+    tri.resize(3 * kept);
+    return removed;
+  }
+};
+
+}  // namespace
+
+size_t advanceFront(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
+                    const FrontOptions& options, std::vector<uint32_t>& tri) {
+  if (tri.empty()) return 0;
+  Front front(xyz, tets, options, boundary, tri);
+  front.build();
+  return front.run();
+}
+
+}  // namespace crustfill
