@@ -426,9 +426,55 @@ struct Front {
         if (dead[f] || hasEdge(b, a)) continue;
         dbgHe = 3 * f + i; fprintf(stderr, "border %u -> %u borderOut %u %u\n", a, b, borderOut[a], borderOut[b]); Entry e; best(dbgHe, e); ++shown; break; }
     }
-    const size_t rp = removePinches();
+    const size_t rp = removePinches() + removeDebris();
+    compact();
     if (getenv("FRONT_DEBUG")) fprintf(stderr, "added %zu pinch-removed %zu\n", numAdded, rp);
     return numAdded - rp;
+  }
+
+  // Drops the face-connected components of fewer than
+  // options.minComponentTriangles triangles (what the pinch removal cut
+  // off), as the extraction does with its own debris. Returns how many
+  // triangles went, added ones counted.
+  size_t removeDebris() {
+    const uint32_t numFaces = uint32_t(tri.size() / 3);
+    std::vector<uint32_t> label(numFaces, kNone), members, stack;
+    size_t removed = 0;
+    for (uint32_t f0 = 0; f0 < numFaces; ++f0) {
+      if (dead[f0] || label[f0] != kNone) continue;
+      members.clear();
+      label[f0] = f0;
+      stack.assign(1, f0);
+      while (!stack.empty()) {
+        const uint32_t f = stack.back();
+        stack.pop_back();
+        members.push_back(f);
+        for (int i = 0; i < 3; ++i) {
+          const uint32_t g = edgeAt(tri[3 * f + (i + 1) % 3], tri[3 * f + i]);
+          if (g != kNone && label[g / 3] == kNone) {
+            label[g / 3] = f0;
+            stack.push_back(g / 3);
+          }
+        }
+      }
+      if (members.size() >= options.minComponentTriangles) continue;
+      for (uint32_t f : members) {
+        dead[f] = 1;
+        removed += added[f];
+      }
+    }
+    return removed;
+  }
+
+  // Removes the dead triangles from `tri`.
+  void compact() {
+    size_t kept = 0;
+    for (size_t f = 0; f < tri.size() / 3; ++f) {
+      if (dead[f]) continue;
+      for (int i = 0; i < 3; ++i) tri[3 * kept + i] = tri[3 * f + i];
+      ++kept;
+    }
+    tri.resize(3 * kept);
   }
 
   // At every vertex left with several fans, keeps the fan that holds
@@ -440,7 +486,6 @@ struct Front {
     for (uint32_t v = 0; v < borderOut.size(); ++v)
       if (borderOut[v] > 1) work.push_back(v);
     if (work.empty()) return 0;
-    const size_t numFaces = tri.size() / 3;
     std::vector<uint32_t> offset(borderOut.size() + 1, 0), around(tri.size());
     for (uint32_t v : tri) ++offset[v + 1];
     for (size_t p = 0; p + 1 < offset.size(); ++p) offset[p + 1] += offset[p];
@@ -512,13 +557,6 @@ struct Front {
           if (borderOut[tri[3 * f + i]] > 1) work.push_back(tri[3 * f + i]);
       }
     }
-    size_t kept = 0;
-    for (size_t f = 0; f < numFaces; ++f) {
-      if (dead[f]) continue;
-      for (int i = 0; i < 3; ++i) tri[3 * kept + i] = tri[3 * f + i];
-      ++kept;
-    }
-    tri.resize(3 * kept);
     return removed;
   }
 };

@@ -146,6 +146,8 @@ struct FrontOptions {
   // loop has at most this many edges (a hole, not the border of an open
   // surface).
   uint32_t smallLoop = 12;
+  // Face-connected components with fewer triangles are dropped at the end.
+  size_t minComponentTriangles = 8;
 };
 // Grows the oriented manifold `tri` (#F*3, Delaunay facets of `tets`) from
 // its border with other Delaunay facets, best first, keeping it an oriented
