@@ -49,6 +49,7 @@
 #include <cstdlib>
 #include <unordered_map>
 
+#include "intersect.h"
 #include "reconstruct_stages.h"
 
 namespace crustfill {
@@ -386,13 +387,13 @@ struct Front {
       --borderOut[u];
   }
 
-  size_t run() {
+  // Grows the front from every border halfedge until no candidate is left.
+  void grow() {
     markSmallLoops();
     const uint32_t numFaces0 = uint32_t(tri.size() / 3);
     for (uint32_t f = 0; f < numFaces0; ++f)
       for (uint32_t i = 0; i < 3; ++i)
-        if (!hasEdge(tri[3 * f + (i + 1) % 3], tri[3 * f + i])) push(3 * f + i);
-    size_t numAdded = 0;
+        if (!dead[f] && !hasEdge(tri[3 * f + (i + 1) % 3], tri[3 * f + i])) push(3 * f + i);
     while (!queue.empty()) {
       const Entry e = queue.top();
       queue.pop();
@@ -403,15 +404,7 @@ struct Front {
         push(e.he);
         continue;
       }
-      const uint32_t nf = uint32_t(tri.size() / 3), w = e.w;
-      tri.insert(tri.end(), {b, a, w});
-      added.push_back(1);
-      dead.push_back(0);
-      addEdge(b, a, 3 * nf);
-      addEdge(a, w, 3 * nf + 1);
-      addEdge(w, b, 3 * nf + 2);
-      for (uint32_t v : {a, b, w}) ++useCount[v];
-      ++numAdded;
+      const uint32_t nf = addTriangle(b, a, e.w);
       const auto it = smallLoop.find(e.he);
       const uint8_t small = it != smallLoop.end() && it->second;
       for (uint32_t k : {3 * nf + 1, 3 * nf + 2}) {
@@ -419,17 +412,100 @@ struct Front {
         if (!hasEdge(tri[k == 3 * nf + 1 ? 3 * nf + 2 : 3 * nf], tri[k])) push(k);
       }
     }
-    if (getenv("FRONT_DEBUG")) {
-      int shown = 0;
-      for (uint32_t f = 0; f < tri.size() / 3 && shown < 12; ++f) for (uint32_t i = 0; i < 3; ++i) {
-        const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3];
-        if (dead[f] || hasEdge(b, a)) continue;
-        dbgHe = 3 * f + i; fprintf(stderr, "border %u -> %u borderOut %u %u\n", a, b, borderOut[a], borderOut[b]); Entry e; best(dbgHe, e); ++shown; break; }
+  }
+
+  uint32_t addTriangle(uint32_t p, uint32_t q, uint32_t r) {
+    const uint32_t nf = uint32_t(tri.size() / 3);
+    tri.insert(tri.end(), {p, q, r});
+    added.push_back(1);
+    dead.push_back(0);
+    addEdge(p, q, 3 * nf);
+    addEdge(q, r, 3 * nf + 1);
+    addEdge(r, p, 3 * nf + 2);
+    for (uint32_t v : {p, q, r}) ++useCount[v];
+    return nf;
+  }
+  void removeTriangle(uint32_t f) {
+    dead[f] = 1;
+    for (int i = 0; i < 3; ++i) {
+      removeEdge(tri[3 * f + i], tri[3 * f + (i + 1) % 3]);
+      --useCount[tri[3 * f + i]];
     }
-    const size_t rp = removePinches() + removeDebris();
+  }
+
+  // Border loops of at most maxEdges edges, each as its halfedges starting
+  // at the loop's vertex of smallest rank, in rank order of that vertex.
+  std::vector<std::vector<uint32_t>> shortLoops(uint32_t maxEdges) const {
+    std::unordered_map<uint32_t, uint32_t> borderFrom;  // origin -> border halfedge
+    for (const auto& e : edges)
+      if (!hasEdge(uint32_t(e.first), uint32_t(e.first >> 32)))
+        borderFrom[uint32_t(e.first >> 32)] = e.second;
+    auto target = [&](uint32_t he) { return tri[3 * (he / 3) + (he % 3 + 1) % 3]; };
+    std::vector<std::vector<uint32_t>> loops;
+    std::vector<uint32_t> loop;
+    for (const auto& start : borderFrom) {
+      loop.clear();
+      bool closed = false;
+      for (uint32_t he = start.second; loop.size() <= maxEdges;) {
+        loop.push_back(he);
+        const auto it = borderFrom.find(target(he));
+        if (it == borderFrom.end()) break;
+        he = it->second;
+        if (he == start.second) {
+          closed = true;
+          break;
+        }
+      }
+      if (!closed || loop.size() < 3 || loop.size() > maxEdges) continue;
+      bool first = true;
+      for (uint32_t he : loop) first = first && rank[tri[he]] >= rank[tri[start.second]];
+      if (first) loops.push_back(loop);
+    }
+    std::sort(loops.begin(), loops.end(), [&](const std::vector<uint32_t>& x,
+                                              const std::vector<uint32_t>& y) {
+      return rank[tri[x[0]]] < rank[tri[y[0]]];
+    });
+    return loops;
+  }
+
+  // Opens the folds around the short loops the front and closeSlits left:
+  // removes the triangles along them where that keeps every vertex a single
+  // fan (at the third vertex the triangle ends its fan, or the fan is
+  // closed), so that the next round can cover the place anew. Returns how
+  // many triangles went.
+  size_t openFolds() {
+    size_t removed = 0;
+    for (const auto& loop : shortLoops(options.foldLoop))
+      for (uint32_t he : loop) {
+        const uint32_t f = he / 3;
+        if (dead[f]) continue;
+        const uint32_t i = he % 3;
+        const uint32_t p = tri[3 * f + i], q = tri[3 * f + (i + 1) % 3],
+                       x = tri[3 * f + (i + 2) % 3];
+        if (hasEdge(q, p)) continue;  // no longer on the border
+        const bool endsFan = !hasEdge(x, q) || !hasEdge(p, x);
+        if (borderOut[x] > 0 && !endsFan) continue;
+        removeTriangle(f);
+        ++removed;
+      }
+    return removed;
+  }
+
+  size_t run() {
+    const size_t numFaces0 = tri.size() / 3;
+    for (uint32_t round = 0;; ++round) {
+      grow();
+      removePinches();
+      removeDebris();
+      if (options.closeSlits) closeSlits();
+      if (round + 1 >= options.rounds || openFolds() == 0) break;
+      // What is there now is vertex-manifold: the next pinch removal keeps it.
+      std::fill(added.begin(), added.end(), 0);
+      smallLoop.clear();
+    }
     compact();
-    if (getenv("FRONT_DEBUG")) fprintf(stderr, "added %zu pinch-removed %zu\n", numAdded, rp);
-    return numAdded - rp;
+    const size_t numFaces = tri.size() / 3;
+    return numFaces > numFaces0 ? numFaces - numFaces0 : 0;
   }
 
   // Drops the face-connected components of fewer than
@@ -461,9 +537,134 @@ struct Front {
       for (uint32_t f : members) {
         dead[f] = 1;
         removed += added[f];
+        for (int i = 0; i < 3; ++i) {
+          removeEdge(tri[3 * f + i], tri[3 * f + (i + 1) % 3]);
+          --useCount[tri[3 * f + i]];
+        }
       }
     }
     return removed;
+  }
+
+  // Closes the border loops of 3 and 4 edges that no Delaunay facet closed
+  // with the triangles they bound (for 4 edges, over the diagonal whose two
+  // triangles fold least), when those triangles are not degenerate, fold by
+  // at most maxCloseTurn against each neighbour and intersect no triangle of
+  // the mesh (exact test, intersect.h). These are the only triangles of the
+  // stage that need not be Delaunay facets. Returns how many were added.
+  size_t closeSlits() {
+    std::unordered_map<uint32_t, uint32_t> borderFrom;  // origin -> border halfedge
+    for (const auto& e : edges)
+      if (!hasEdge(uint32_t(e.first), uint32_t(e.first >> 32)))
+        borderFrom[uint32_t(e.first >> 32)] = e.second;
+    FaceGrid grid;
+    grid.build(xyz, tri.data(), tri.size() / 3);
+    auto target = [&](uint32_t he) { return tri[3 * (he / 3) + (he % 3 + 1) % 3]; };
+    // Least cos of the turn from the neighbours across the new triangle's
+    // loop edges; 2 when degenerate or intersecting.
+    auto fits = [&](uint32_t p, uint32_t q, uint32_t r) {
+      double n[3];
+      if (!normal(p, q, r, n)) return false;
+      const uint32_t v[3] = {p, q, r};
+      for (int i = 0; i < 3; ++i) {
+        const uint32_t g = edgeAt(v[(i + 1) % 3], v[i]);
+        if (g == kNone) continue;
+        const uint32_t* t = &tri[3 * size_t(g / 3)];
+        double nG[3];
+        if (normal(t[0], t[1], t[2], nG) && n[0] * nG[0] + n[1] * nG[1] + n[2] * nG[2] < cosCloseTurn)
+          return false;
+      }
+      const uint32_t face[3] = {p, q, r};
+      const Box3 box = faceBox(xyz, face);
+      bool hit = false;
+      grid.query(box, [&](uint32_t id) {
+        if (!hit && !dead[id] && facesIntersect(xyz, face, &tri[3 * size_t(id)])) hit = true;
+      });
+      return !hit;
+    };
+    auto add = [&](uint32_t p, uint32_t q, uint32_t r) {
+      const uint32_t nf = uint32_t(tri.size() / 3);
+      tri.insert(tri.end(), {p, q, r});
+      added.push_back(1);
+      dead.push_back(0);
+      addEdge(p, q, 3 * nf);
+      addEdge(q, r, 3 * nf + 1);
+      addEdge(r, p, 3 * nf + 2);
+      for (uint32_t v : {p, q, r}) ++useCount[v];
+      grid.insert(xyz, tri.data(), nf);
+    };
+    size_t numAdded = 0;
+    std::vector<uint32_t> starts;
+    for (const auto& b : borderFrom) starts.push_back(b.second);
+    // Rank order, so that the result does not depend on the input order.
+    std::sort(starts.begin(), starts.end(), [&](uint32_t x, uint32_t y) {
+      return rank[tri[x]] < rank[tri[y]];
+    });
+    for (uint32_t h0 : starts) {
+      uint32_t loop[5], n = 0;
+      bool ok = true;
+      for (uint32_t he = h0; n < 5; ++n) {
+        if (hasEdge(target(he), tri[he])) ok = false;  // closed since
+        loop[n] = tri[he];
+        const auto it = borderFrom.find(target(he));
+        if (it == borderFrom.end()) ok = false;
+        if (!ok) break;
+        he = it->second;
+        if (he == h0) {
+          ++n;
+          break;
+        }
+      }
+      if (!ok || n < 3 || n > 4) continue;
+      // Only the loop's smallest-rank vertex starts it, once.
+      uint32_t first = 0;
+      for (uint32_t i = 1; i < n; ++i)
+        if (rank[loop[i]] < rank[loop[first]]) first = i;
+      if (first != 0) continue;
+      if (n == 3) {
+        const uint32_t a = loop[0], b = loop[1], c = loop[2];
+        if (a == b || b == c || c == a || !fits(a, c, b)) {
+          if (getenv("FRONT_DEBUG")) { double nn[3]; bool nd = normal(a, c, b, nn); fprintf(stderr, "slit %u %u %u nondeg %d\n", a, b, c, int(nd));
+            const uint32_t v[3] = {a, c, b};
+            for (int i = 0; i < 3; ++i) { const uint32_t g = edgeAt(v[(i + 1) % 3], v[i]); if (g == kNone) { fprintf(stderr, "  no nb\n"); continue; } const uint32_t* t = &tri[3 * size_t(g / 3)]; double nG[3]; normal(t[0], t[1], t[2], nG); fprintf(stderr, "  cos %.3f\n", nn[0]*nG[0]+nn[1]*nG[1]+nn[2]*nG[2]); }
+            const uint32_t face[3] = {a, c, b}; grid.query(faceBox(xyz, face), [&](uint32_t id) { if (!dead[id] && facesIntersect(xyz, face, &tri[3 * size_t(id)])) fprintf(stderr, "  hit %u %u %u\n", tri[3*id], tri[3*id+1], tri[3*id+2]); }); }
+          continue;
+        }
+        add(a, c, b);
+        ++numAdded;
+        continue;
+      }
+      const uint32_t a = loop[0], b = loop[1], c = loop[2], d = loop[3];
+      bool done = false;
+      for (int diag = 0; diag < 2 && !done; ++diag) {
+        // Diagonal a-c: (a, c, b) and (a, d, c); diagonal b-d: (b, d, c) and (a, d, b).
+        const uint32_t t1[3] = {diag ? b : a, diag ? d : c, diag ? c : b};
+        const uint32_t t2[3] = {a, d, diag ? b : c};
+        const uint32_t u = diag ? b : a, w = diag ? d : c;
+        if (hasEdge(u, w) || hasEdge(w, u)) continue;
+        if (!fits(t1[0], t1[1], t1[2])) continue;
+        add(t1[0], t1[1], t1[2]);
+        if (fits(t2[0], t2[1], t2[2])) {
+          add(t2[0], t2[1], t2[2]);
+          numAdded += 2;
+          done = true;
+        } else {
+          undoLast(grid);
+        }
+      }
+    }
+    return numAdded;
+  }
+  void undoLast(FaceGrid& grid) {
+    const uint32_t f = uint32_t(tri.size() / 3 - 1);
+    grid.removeLast(xyz, tri.data(), f);
+    for (int i = 0; i < 3; ++i) {
+      removeEdge(tri[3 * f + i], tri[3 * f + (i + 1) % 3]);
+      --useCount[tri[3 * f + i]];
+    }
+    tri.resize(3 * size_t(f));
+    added.pop_back();
+    dead.pop_back();
   }
 
   // Removes the dead triangles from `tri`.

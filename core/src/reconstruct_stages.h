@@ -109,6 +109,13 @@ struct ExtractOptions {
   uint32_t smallLoop = 12;
   // Face-connected components with fewer triangles are dropped.
   size_t minComponentTriangles = 8;
+  // Close border loops of 3 and 4 edges with the triangles they bound when
+  // these intersect nothing (not necessarily Delaunay facets).
+  bool closeSlits = true;
+  // Rounds of growing; between two, the triangles along loops of at most
+  // foldLoop edges are removed where that keeps the surface manifold.
+  uint32_t rounds = 3;
+  uint32_t foldLoop = 6;
 };
 
 struct ManifoldSurface {
@@ -148,6 +155,13 @@ struct FrontOptions {
   uint32_t smallLoop = 12;
   // Face-connected components with fewer triangles are dropped at the end.
   size_t minComponentTriangles = 8;
+  // Close border loops of 3 and 4 edges with the triangles they bound when
+  // these intersect nothing (not necessarily Delaunay facets).
+  bool closeSlits = true;
+  // Rounds of growing; between two, the triangles along loops of at most
+  // foldLoop edges are removed where that keeps the surface manifold.
+  uint32_t rounds = 3;
+  uint32_t foldLoop = 6;
 };
 // Grows the oriented manifold `tri` (#F*3, Delaunay facets of `tets`) from
 // its border with other Delaunay facets, best first, keeping it an oriented
