@@ -45,8 +45,6 @@
 #include <limits>
 #include <numeric>
 #include <queue>
-#include <cstdio>
-#include <cstdlib>
 #include <unordered_map>
 
 #include "intersect.h"
@@ -66,16 +64,15 @@ struct Front {
   std::vector<uint32_t>& tri;
   std::unordered_map<uint32_t, uint8_t> smallLoop;  // border halfedge -> on a short loop
 
-  std::vector<uint32_t> rank;      // #P lexicographic rank of the point
-  std::vector<double> spacing;     // #P nearest-neighbour distance
-  std::vector<uint32_t> oneTet;    // #P a tetrahedron with the vertex
-  std::vector<uint32_t> useCount;  // #P triangles at the vertex
-  std::vector<uint32_t> borderOut; // #P outgoing border halfedges (fans)
+  std::vector<uint32_t> rank;                    // #P lexicographic rank of the point
+  std::vector<double> spacing;                   // #P nearest-neighbour distance
+  std::vector<uint32_t> oneTet;                  // #P a tetrahedron with the vertex
+  std::vector<uint32_t> useCount;                // #P triangles at the vertex
+  std::vector<uint32_t> borderOut;               // #P outgoing border halfedges (fans)
   std::unordered_map<uint64_t, uint32_t> edges;  // directed edge -> halfedge 3f+i
-  std::vector<uint8_t> added;      // #F, 1 for triangles of this stage
-  std::vector<uint8_t> dead;       // #F, removed by the pinch cleanup
+  std::vector<uint8_t> added;                    // #F, 1 for triangles of this stage
+  std::vector<uint8_t> dead;                     // #F, removed by the pinch cleanup
   double cosTurn = 0, cosCloseTurn = 0, cosEarTurn = 0;
-  mutable uint32_t dbgHe = kNone;
 
   struct Entry {
     double score;
@@ -148,9 +145,9 @@ struct Front {
       if (!hasEdge(uint32_t(e.first), uint32_t(e.first >> 32))) ++borderOut[e.first >> 32];
     added.assign(numFaces, 0);
     dead.assign(numFaces, 0);
-    cosTurn = std::cos(getenv("TURN") ? atof(getenv("TURN")) : options.maxTurn);
+    cosTurn = std::cos(options.maxTurn);
     cosCloseTurn = std::cos(options.maxCloseTurn);
-    cosEarTurn = std::cos(getenv("EAR") ? atof(getenv("EAR")) : options.maxTurn);
+    cosEarTurn = std::cos(options.maxEarTurn);
   }
 
   // Unit normal of (p, q, r), computed on the vertices in rank order so that
@@ -227,8 +224,7 @@ struct Front {
   // Best admissible candidate across border halfedge `he`; false if none.
   bool best(uint32_t he, Entry& out) const {
     const uint32_t f = he / 3, i = he % 3;
-    const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3],
-                   x = tri[3 * f + (i + 2) % 3];
+    const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3], x = tri[3 * f + (i + 2) % 3];
     double nT[3];
     if (!normal(a, b, x, nT)) return false;
     const double longestT2 = std::max({dist2(a, b), dist2(b, x), dist2(x, a)});
@@ -277,7 +273,6 @@ struct Front {
           q = tv[k];
       }
       if (lp == 4 || q == kNone) break;
-      if (getenv("FRONT_DEBUG") && he == dbgHe) fprintf(stderr, "link %u -> %u : q=%u used=%u\n", a, b, q, q==kInfiniteVertex?0:useCount[q]);
       if (q != kInfiniteVertex && q != x) {
         Entry e;  // Entry's operator< means "popped later"
         if (evaluate(a, b, q, nT, longestT2, he, e) && (!found || out < e)) {
@@ -293,8 +288,8 @@ struct Front {
     return found;
   }
 
-  bool evaluate(uint32_t a, uint32_t b, uint32_t w, const double* nT, double longestT2,
-                uint32_t he, Entry& e) const {
+  bool evaluate(uint32_t a, uint32_t b, uint32_t w, const double* nT, double longestT2, uint32_t he,
+                Entry& e) const {
     double nF[3];
     if (!normal(b, a, w, nF)) return false;
     // Turn against the flattest of the triangles it is glued to.
@@ -305,17 +300,16 @@ struct Front {
       ++glued;
       double nG[3];
       const uint32_t* t = &tri[3 * size_t(g / 3)];
-      if (normal(t[0], t[1], t[2], nG)) c = std::max(c, nG[0] * nF[0] + nG[1] * nF[1] + nG[2] * nF[2]);
+      if (normal(t[0], t[1], t[2], nG))
+        c = std::max(c, nG[0] * nF[0] + nG[1] * nF[1] + nG[2] * nF[2]);
     }
-    if (getenv("FRONT_DEBUG") && he == dbgHe) { const double l2[3] = {dist2(a, b), dist2(a, w), dist2(b, w)};
-      fprintf(stderr, "  w=%u cos=%.3f l=%.4f %.4f %.4f T=%.4f sp=%.4f %.4f %.4f adm=%d wa=%d bw=%d bo=%u ab%d aw%d wb%d\n", w, c, sqrt(l2[0]), sqrt(l2[1]), sqrt(l2[2]), sqrt(longestT2), spacing[a], spacing[b], spacing[w], int(admissible(a,b,w)), int(hasEdge(w,a)), int(hasEdge(b,w)), borderOut[w], int(hasEdge(b,a)), int(hasEdge(a,w)), int(hasEdge(w,b))); }
     if (c < (glued == 3 ? cosCloseTurn : glued == 2 ? cosEarTurn : cosTurn)) return false;
     const double l2[3] = {dist2(a, b), dist2(a, w), dist2(b, w)};
     const double longest2 = std::max({l2[0], l2[1], l2[2]});
     const double s = std::max({spacing[a], spacing[b], spacing[w]});
     // Size limits on the new edges only: closing a triangular hole adds none.
-    if (glued < 3 && longest2 > (getenv("GR") ? atof(getenv("GR")) : options.maxGrowth) * (getenv("GR") ? atof(getenv("GR")) : options.maxGrowth) * longestT2) return false;
-    if (glued == 1 && longest2 > (getenv("EF") ? atof(getenv("EF")) : options.maxEdgeFactor) * (getenv("EF") ? atof(getenv("EF")) : options.maxEdgeFactor) * s * s)
+    if (glued < 3 && longest2 > options.maxGrowth * options.maxGrowth * longestT2) return false;
+    if (glued == 1 && longest2 > options.maxEdgeFactor * options.maxEdgeFactor * s * s)
       return false;
     if (!admissible(a, b, w)) return false;
     // Circumradius = (|ab| |aw| |bw|) / (4 area); area from the normal's
@@ -337,6 +331,15 @@ struct Front {
     return true;
   }
 
+  // Origin -> border halfedge (one per vertex once the surface is manifold).
+  std::unordered_map<uint32_t, uint32_t> borderByOrigin() const {
+    std::unordered_map<uint32_t, uint32_t> from;
+    for (const auto& e : edges)
+      if (!hasEdge(uint32_t(e.first), uint32_t(e.first >> 32)))
+        from[uint32_t(e.first >> 32)] = e.second;
+    return from;
+  }
+
   // Border halfedges between two boundary samples on a long loop are the
   // border of an open surface: the front does not cross them.
   bool frozen(uint32_t he) const {
@@ -351,10 +354,7 @@ struct Front {
   }
   // Marks the border halfedges of loops of at most options.smallLoop edges.
   void markSmallLoops() {
-    std::unordered_map<uint32_t, uint32_t> borderFrom;  // origin -> border halfedge
-    for (const auto& e : edges)
-      if (!hasEdge(uint32_t(e.first), uint32_t(e.first >> 32)))
-        borderFrom[uint32_t(e.first >> 32)] = e.second;
+    const std::unordered_map<uint32_t, uint32_t> borderFrom = borderByOrigin();
     std::vector<uint32_t> loop;
     for (const auto& start : borderFrom) {
       if (smallLoop.count(start.second)) continue;
@@ -436,10 +436,7 @@ struct Front {
   // Border loops of at most maxEdges edges, each as its halfedges starting
   // at the loop's vertex of smallest rank, in rank order of that vertex.
   std::vector<std::vector<uint32_t>> shortLoops(uint32_t maxEdges) const {
-    std::unordered_map<uint32_t, uint32_t> borderFrom;  // origin -> border halfedge
-    for (const auto& e : edges)
-      if (!hasEdge(uint32_t(e.first), uint32_t(e.first >> 32)))
-        borderFrom[uint32_t(e.first >> 32)] = e.second;
+    const std::unordered_map<uint32_t, uint32_t> borderFrom = borderByOrigin();
     auto target = [&](uint32_t he) { return tri[3 * (he / 3) + (he % 3 + 1) % 3]; };
     std::vector<std::vector<uint32_t>> loops;
     std::vector<uint32_t> loop;
@@ -461,10 +458,10 @@ struct Front {
       for (uint32_t he : loop) first = first && rank[tri[he]] >= rank[tri[start.second]];
       if (first) loops.push_back(loop);
     }
-    std::sort(loops.begin(), loops.end(), [&](const std::vector<uint32_t>& x,
-                                              const std::vector<uint32_t>& y) {
-      return rank[tri[x[0]]] < rank[tri[y[0]]];
-    });
+    std::sort(loops.begin(), loops.end(),
+              [&](const std::vector<uint32_t>& x, const std::vector<uint32_t>& y) {
+                return rank[tri[x[0]]] < rank[tri[y[0]]];
+              });
     return loops;
   }
 
@@ -535,12 +532,8 @@ struct Front {
       }
       if (members.size() >= options.minComponentTriangles) continue;
       for (uint32_t f : members) {
-        dead[f] = 1;
         removed += added[f];
-        for (int i = 0; i < 3; ++i) {
-          removeEdge(tri[3 * f + i], tri[3 * f + (i + 1) % 3]);
-          --useCount[tri[3 * f + i]];
-        }
+        removeTriangle(f);
       }
     }
     return removed;
@@ -553,15 +546,12 @@ struct Front {
   // the mesh (exact test, intersect.h). These are the only triangles of the
   // stage that need not be Delaunay facets. Returns how many were added.
   size_t closeSlits() {
-    std::unordered_map<uint32_t, uint32_t> borderFrom;  // origin -> border halfedge
-    for (const auto& e : edges)
-      if (!hasEdge(uint32_t(e.first), uint32_t(e.first >> 32)))
-        borderFrom[uint32_t(e.first >> 32)] = e.second;
+    const auto loops = shortLoops(4);
+    if (loops.empty()) return 0;
     FaceGrid grid;
     grid.build(xyz, tri.data(), tri.size() / 3);
-    auto target = [&](uint32_t he) { return tri[3 * (he / 3) + (he % 3 + 1) % 3]; };
-    // Least cos of the turn from the neighbours across the new triangle's
-    // loop edges; 2 when degenerate or intersecting.
+    // Not degenerate, no fold beyond maxCloseTurn against a neighbour across
+    // its edges, no intersection with a live triangle.
     auto fits = [&](uint32_t p, uint32_t q, uint32_t r) {
       double n[3];
       if (!normal(p, q, r, n)) return false;
@@ -571,100 +561,55 @@ struct Front {
         if (g == kNone) continue;
         const uint32_t* t = &tri[3 * size_t(g / 3)];
         double nG[3];
-        if (normal(t[0], t[1], t[2], nG) && n[0] * nG[0] + n[1] * nG[1] + n[2] * nG[2] < cosCloseTurn)
+        if (normal(t[0], t[1], t[2], nG) &&
+            n[0] * nG[0] + n[1] * nG[1] + n[2] * nG[2] < cosCloseTurn)
           return false;
       }
-      const uint32_t face[3] = {p, q, r};
-      const Box3 box = faceBox(xyz, face);
       bool hit = false;
-      grid.query(box, [&](uint32_t id) {
-        if (!hit && !dead[id] && facesIntersect(xyz, face, &tri[3 * size_t(id)])) hit = true;
+      grid.query(faceBox(xyz, v), [&](uint32_t id) {
+        if (!hit && !dead[id] && facesIntersect(xyz, v, &tri[3 * size_t(id)])) hit = true;
       });
       return !hit;
     };
     auto add = [&](uint32_t p, uint32_t q, uint32_t r) {
-      const uint32_t nf = uint32_t(tri.size() / 3);
-      tri.insert(tri.end(), {p, q, r});
-      added.push_back(1);
-      dead.push_back(0);
-      addEdge(p, q, 3 * nf);
-      addEdge(q, r, 3 * nf + 1);
-      addEdge(r, p, 3 * nf + 2);
-      for (uint32_t v : {p, q, r}) ++useCount[v];
-      grid.insert(xyz, tri.data(), nf);
+      grid.insert(xyz, tri.data(), addTriangle(p, q, r));
     };
     size_t numAdded = 0;
-    std::vector<uint32_t> starts;
-    for (const auto& b : borderFrom) starts.push_back(b.second);
-    // Rank order, so that the result does not depend on the input order.
-    std::sort(starts.begin(), starts.end(), [&](uint32_t x, uint32_t y) {
-      return rank[tri[x]] < rank[tri[y]];
-    });
-    for (uint32_t h0 : starts) {
-      uint32_t loop[5], n = 0;
-      bool ok = true;
-      for (uint32_t he = h0; n < 5; ++n) {
-        if (hasEdge(target(he), tri[he])) ok = false;  // closed since
-        loop[n] = tri[he];
-        const auto it = borderFrom.find(target(he));
-        if (it == borderFrom.end()) ok = false;
-        if (!ok) break;
-        he = it->second;
-        if (he == h0) {
-          ++n;
-          break;
-        }
-      }
-      if (!ok || n < 3 || n > 4) continue;
-      // Only the loop's smallest-rank vertex starts it, once.
-      uint32_t first = 0;
-      for (uint32_t i = 1; i < n; ++i)
-        if (rank[loop[i]] < rank[loop[first]]) first = i;
-      if (first != 0) continue;
-      if (n == 3) {
-        const uint32_t a = loop[0], b = loop[1], c = loop[2];
-        if (a == b || b == c || c == a || !fits(a, c, b)) {
-          if (getenv("FRONT_DEBUG")) { double nn[3]; bool nd = normal(a, c, b, nn); fprintf(stderr, "slit %u %u %u nondeg %d\n", a, b, c, int(nd));
-            const uint32_t v[3] = {a, c, b};
-            for (int i = 0; i < 3; ++i) { const uint32_t g = edgeAt(v[(i + 1) % 3], v[i]); if (g == kNone) { fprintf(stderr, "  no nb\n"); continue; } const uint32_t* t = &tri[3 * size_t(g / 3)]; double nG[3]; normal(t[0], t[1], t[2], nG); fprintf(stderr, "  cos %.3f\n", nn[0]*nG[0]+nn[1]*nG[1]+nn[2]*nG[2]); }
-            const uint32_t face[3] = {a, c, b}; grid.query(faceBox(xyz, face), [&](uint32_t id) { if (!dead[id] && facesIntersect(xyz, face, &tri[3 * size_t(id)])) fprintf(stderr, "  hit %u %u %u\n", tri[3*id], tri[3*id+1], tri[3*id+2]); }); }
-          continue;
-        }
+    for (const auto& loop : loops) {
+      bool open = true;  // still a border loop after the closings before it
+      for (uint32_t he : loop)
+        open = open && !dead[he / 3] && !hasEdge(tri[3 * (he / 3) + (he % 3 + 1) % 3], tri[he]);
+      if (!open) continue;
+      if (loop.size() == 3) {
+        // Loop a -> b -> c: the triangle (a, c, b).
+        const uint32_t a = tri[loop[0]], b = tri[loop[1]], c = tri[loop[2]];
+        if (!fits(a, c, b)) continue;
         add(a, c, b);
         ++numAdded;
         continue;
       }
-      const uint32_t a = loop[0], b = loop[1], c = loop[2], d = loop[3];
-      bool done = false;
-      for (int diag = 0; diag < 2 && !done; ++diag) {
+      const uint32_t a = tri[loop[0]], b = tri[loop[1]], c = tri[loop[2]], d = tri[loop[3]];
+      for (int diag = 0; diag < 2; ++diag) {
         // Diagonal a-c: (a, c, b) and (a, d, c); diagonal b-d: (b, d, c) and (a, d, b).
         const uint32_t t1[3] = {diag ? b : a, diag ? d : c, diag ? c : b};
         const uint32_t t2[3] = {a, d, diag ? b : c};
-        const uint32_t u = diag ? b : a, w = diag ? d : c;
-        if (hasEdge(u, w) || hasEdge(w, u)) continue;
-        if (!fits(t1[0], t1[1], t1[2])) continue;
+        if (hasEdge(t1[0], t1[1]) || hasEdge(t1[1], t1[0]) || !fits(t1[0], t1[1], t1[2])) continue;
         add(t1[0], t1[1], t1[2]);
         if (fits(t2[0], t2[1], t2[2])) {
           add(t2[0], t2[1], t2[2]);
           numAdded += 2;
-          done = true;
-        } else {
-          undoLast(grid);
+          break;
         }
+        // Undo the first triangle (the newest in the grid and in `tri`).
+        const uint32_t f = uint32_t(tri.size() / 3 - 1);
+        grid.removeLast(xyz, tri.data(), f);
+        removeTriangle(f);
+        tri.resize(3 * size_t(f));
+        added.pop_back();
+        dead.pop_back();
       }
     }
     return numAdded;
-  }
-  void undoLast(FaceGrid& grid) {
-    const uint32_t f = uint32_t(tri.size() / 3 - 1);
-    grid.removeLast(xyz, tri.data(), f);
-    for (int i = 0; i < 3; ++i) {
-      removeEdge(tri[3 * f + i], tri[3 * f + (i + 1) % 3]);
-      --useCount[tri[3 * f + i]];
-    }
-    tri.resize(3 * size_t(f));
-    added.pop_back();
-    dead.pop_back();
   }
 
   // Removes the dead triangles from `tri`.
@@ -748,12 +693,8 @@ struct Front {
       for (size_t s1 = 0; s1 < faces.size(); ++s1) {
         const uint32_t f = faces[s1];
         if (fan[s1] == keep || !added[f]) continue;
-        dead[f] = 1;
+        removeTriangle(f);
         ++removed;
-        for (int i = 0; i < 3; ++i) {
-          removeEdge(tri[3 * f + i], tri[3 * f + (i + 1) % 3]);
-          --useCount[tri[3 * f + i]];
-        }
         for (int i = 0; i < 3; ++i)
           if (borderOut[tri[3 * f + i]] > 1) work.push_back(tri[3 * f + i]);
       }

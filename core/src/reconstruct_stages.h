@@ -100,6 +100,8 @@ struct ExtractOptions {
   // most maxGrowth times the neighbour's.
   bool closeGaps = true;
   double maxTurn = 1.0471975511965976;  // pi/3
+  // The same for a facet glued along two edges (an ear of the border).
+  double maxEarTurn = 1.5707963267948966;  // pi/2
   // A facet glued along all three edges closes a triangular hole: only a
   // fold beyond this turn (radians) from its flattest neighbour is refused.
   double maxCloseTurn = 2.0943951023931957;  // 2pi/3
@@ -114,8 +116,8 @@ struct ExtractOptions {
   bool closeSlits = true;
   // Rounds of growing; between two, the triangles along loops of at most
   // foldLoop edges are removed where that keeps the surface manifold.
-  uint32_t rounds = 3;
-  uint32_t foldLoop = 6;
+  uint32_t rounds = 4;
+  uint32_t foldLoop = 12;
 };
 
 struct ManifoldSurface {
@@ -141,6 +143,8 @@ struct FrontOptions {
   // maxTurn (radians), its longest edge is at most maxEdgeFactor times the
   // local spacing and at most maxGrowth times the triangle's longest edge.
   double maxTurn = 1.0471975511965976;  // pi/3
+  // The same for a facet glued along two edges (an ear of the border).
+  double maxEarTurn = 1.5707963267948966;  // pi/2
   // A facet glued along all three edges closes a triangular hole: only a
   // fold beyond this turn (radians) from its flattest neighbour is refused.
   double maxCloseTurn = 2.0943951023931957;  // 2pi/3
@@ -160,8 +164,8 @@ struct FrontOptions {
   bool closeSlits = true;
   // Rounds of growing; between two, the triangles along loops of at most
   // foldLoop edges are removed where that keeps the surface manifold.
-  uint32_t rounds = 3;
-  uint32_t foldLoop = 6;
+  uint32_t rounds = 4;
+  uint32_t foldLoop = 12;
 };
 // Grows the oriented manifold `tri` (#F*3, Delaunay facets of `tets`) from
 // its border with other Delaunay facets, best first, keeping it an oriented
