@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <set>
 
@@ -113,7 +114,10 @@ SurfaceReport expectCleanManifold(const SampledSurface& s, const ReconstructResu
   EXPECT_TRUE(t.oriented);
   EXPECT_EQ(t.duplicateFaces, 0u);
   EXPECT_EQ(t.degenerateFaces, 0u);
-  EXPECT_EQ(countNonDelaunayTriangles(s.xyz, r.mesh), 0u);
+  // Only the advancing front's slit closers (3- and 4-edge loops, checked
+  // against intersections) may be other than Delaunay facets.
+  EXPECT_LE(countNonDelaunayTriangles(s.xyz, r.mesh), r.gapTriangles);
+  EXPECT_LE(countNonDelaunayTriangles(s.xyz, r.mesh), t.faces / 100);
   EXPECT_EQ(countSelfIntersections(r.mesh.xyz.data(), r.mesh.numVertices(), r.mesh.tri.data(),
                                    r.mesh.numTriangles()),
             0u);
@@ -280,6 +284,130 @@ TEST(Reconstruct, NoisySphere) {
   REQUIRE_DELAUNAY();
   SampledSurface s = testing::sampleNoisySphere(0.05, 0.005);
   reconstructWithFewHoles(s, 0.005, 0.005 * s.diagonal, 5);
+}
+
+// --- Hard inputs (issue 4: fewer loops and components than AFSR) -----------
+// Random samples without any minimum distance (clusters and gaps, as in
+// scans), so the cocone candidates have holes and the advancing front
+// (advancing_front.cpp) has to close them.
+
+// Uniform random points on the unit sphere, kept with probability
+// keep(z), with radial noise uniform in +-noise.
+SampledSurface randomSphere(size_t tries, double noise, const std::function<double(double)>& keep,
+                            uint64_t seed) {
+  SampledSurface s;
+  testing::SampleRng rng(seed);
+  for (size_t t = 0; t < tries; ++t) {
+    const double z = rng.uniform(-1, 1), phi = rng.uniform(0, 2 * 3.14159265358979323846);
+    const double r = std::sqrt(std::max(0.0, 1 - z * z));
+    const double f = 1 + rng.uniform(-noise, noise);
+    if (rng.uniform() >= keep(z)) continue;
+    s.xyz.insert(s.xyz.end(), {f * r * std::cos(phi), f * r * std::sin(phi), f * z});
+  }
+  s.distance = [](const double* p) { return std::abs(testing::norm3(p) - 1); };
+  s.diagonal = 2 * std::sqrt(3.0);
+  return s;
+}
+
+struct HardResult {
+  SurfaceReport withFront, withoutFront;
+};
+// Reconstructs with and without gap closing: the front must leave a clean
+// oriented manifold with one component and at most maxLoops loops, and
+// strictly fewer loops than the extraction alone (so the test can fail).
+HardResult reconstructHard(const SampledSurface& s, size_t maxLoops, double maxDistance) {
+  HardResult h;
+  ReconstructResult r, plain;
+  EXPECT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r).ok());
+  h.withFront = expectCleanManifold(s, r);
+  ReconstructOptions off;
+  off.closeGaps = false;
+  EXPECT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), off, plain).ok());
+  h.withoutFront = inspect(plain.mesh);
+  EXPECT_EQ(h.withFront.components, 1u);
+  EXPECT_LE(h.withFront.boundaryLoopSizes.size(), maxLoops);
+  if (h.withoutFront.boundaryLoopSizes.empty())
+    EXPECT_TRUE(h.withFront.closed) << "the front must not open a closed result";
+  else
+    EXPECT_LT(h.withFront.boundaryLoopSizes.size(), h.withoutFront.boundaryLoopSizes.size());
+  EXPECT_GE(double(h.withFront.usedVertices), 0.98 * double(s.numPoints()));
+  EXPECT_LE(::crustfill::maxDistance(s, r.mesh), maxDistance * s.diagonal);
+  EXPECT_GT(signedVolume(r.mesh), 0) << "normals point outwards";
+  return h;
+}
+
+// Density falling 12-fold from the north pole to the south pole.
+TEST(ReconstructHard, NonUniformSphere) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = randomSphere(
+      9000, 0.0, [](double z) { return 0.02 + 0.98 * (z + 1) * (z + 1) / 4; }, 21);
+  const HardResult h = reconstructHard(s, 8, 0.02);
+  RecordProperty("loops", int(h.withFront.boundaryLoopSizes.size()));
+}
+
+// Uniform random samples with +-0.5% radial noise (the bench's noisy sphere,
+// smaller): about a third of the mean spacing.
+TEST(ReconstructHard, NoisyRandomSphere) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = randomSphere(
+      5000, 0.005, [](double) { return 1.0; }, 22);
+  reconstructHard(s, 8, 0.02);
+}
+
+// Well-spaced samples with a band |z| < 0.15 sampled at twice the spacing.
+TEST(ReconstructHard, SphereWithASparseBand) {
+  REQUIRE_DELAUNAY();
+  SampledSurface dense = testing::sampleSphere(0.045, 23);
+  SampledSurface s = dense;
+  s.xyz.clear();
+  const std::vector<double> band = testing::thinPoints(dense.xyz, 0.15);
+  for (size_t p = 0; p < dense.numPoints(); ++p)
+    if (std::abs(dense.xyz[3 * p + 2]) >= 0.15)
+      s.xyz.insert(s.xyz.end(), &dense.xyz[3 * p], &dense.xyz[3 * p] + 3);
+  for (size_t p = 0; p < band.size() / 3; ++p)
+    if (std::abs(band[3 * p + 2]) < 0.15) s.xyz.insert(s.xyz.end(), &band[3 * p], &band[3 * p] + 3);
+  reconstructHard(s, 4, 0.02);
+}
+
+// Regression: the front must grow into a hole cut into a clean closed surface
+// (it once lost most of what it added to the removal of pinched vertices).
+// It does not close such a large hole (measured: 35 of 181 cap samples taken
+// in, 2 loops left): from a clean rim the 2x growth limit stops it early;
+// large holes are for the hole filling.
+TEST(AdvancingFront, GrowsIntoAHoleCutIntoASphere) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleSphere(0.06, 24);
+  ReconstructResult r;
+  ASSERT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r).ok());
+  ASSERT_TRUE(inspect(r.mesh).closed);
+  // Cut out the triangles with a vertex in a polar cap.
+  std::vector<uint32_t> cut;
+  for (size_t f = 0; f < r.mesh.numTriangles(); ++f) {
+    bool inCap = false;
+    for (int i = 0; i < 3; ++i)
+      inCap = inCap || r.mesh.xyz[3 * size_t(r.mesh.tri[3 * f + i]) + 2] > 0.8;
+    if (!inCap) cut.insert(cut.end(), &r.mesh.tri[3 * f], &r.mesh.tri[3 * f] + 3);
+  }
+  Mesh m;
+  m.xyz = s.xyz;
+  m.tri = cut;
+  const SurfaceReport before = inspect(m);
+  ASSERT_EQ(before.boundaryLoopSizes.size(), 1u);
+  const size_t capSamples = s.numPoints() - before.usedVertices;
+  ASSERT_GT(capSamples, 100u);
+  TetMesh tets;
+  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
+  const std::vector<uint8_t> boundary(s.numPoints(), 0);
+  const size_t added = advanceFront(s.xyz.data(), tets, boundary, FrontOptions(), m.tri);
+  EXPECT_GT(added, 0u);
+  const SurfaceReport t = inspect(m);
+  EXPECT_LE(t.boundaryLoopSizes.size(), 2u);
+  EXPECT_GE(t.usedVertices, before.usedVertices + capSamples / 8) << "cap samples taken in";
+  EXPECT_EQ(t.components, 1u);
+  EXPECT_EQ(t.nonManifoldVertices, 0u);
+  EXPECT_TRUE(t.oriented);
+  EXPECT_EQ(countSelfIntersections(m.xyz.data(), m.numVertices(), m.tri.data(), m.numTriangles()),
+            0u);
 }
 
 TEST(Reconstruct, SameTrianglesForAPermutedInput) {
