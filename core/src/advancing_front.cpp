@@ -56,6 +56,68 @@ namespace {
 
 constexpr uint32_t kNone = 0xFFFFFFFFu;
 
+// Directed edge (a << 32 | b) -> halfedge, open addressing with linear
+// probing (the front looks edges up far more often than it changes them).
+class EdgeTable {
+ public:
+  void reserve(size_t n) {
+    size_t cap = 16;
+    while (cap < 2 * n) cap *= 2;
+    keys_.assign(cap, kEmpty);
+    values_.assign(cap, 0);
+    used_ = 0;
+  }
+  uint32_t find(uint64_t key) const {
+    for (size_t i = slot(key);; i = (i + 1) & (keys_.size() - 1)) {
+      if (keys_[i] == key) return values_[i];
+      if (keys_[i] == kEmpty) return 0xFFFFFFFFu;
+    }
+  }
+  void insert(uint64_t key, uint32_t value) {
+    if (2 * (used_ + 1) > keys_.size()) grow();
+    size_t i = slot(key);
+    while (keys_[i] != kEmpty && keys_[i] != kTomb && keys_[i] != key)
+      i = (i + 1) & (keys_.size() - 1);
+    if (keys_[i] == kEmpty) ++used_;
+    keys_[i] = key;
+    values_[i] = value;
+  }
+  void erase(uint64_t key) {
+    for (size_t i = slot(key);; i = (i + 1) & (keys_.size() - 1)) {
+      if (keys_[i] == key) {
+        keys_[i] = kTomb;  // still counted in used_ until the next growth
+        return;
+      }
+      if (keys_[i] == kEmpty) return;
+    }
+  }
+  template <class Fn>
+  void forEach(Fn&& fn) const {
+    for (size_t i = 0; i < keys_.size(); ++i)
+      if (keys_[i] != kEmpty && keys_[i] != kTomb) fn(keys_[i], values_[i]);
+  }
+
+ private:
+  static constexpr uint64_t kEmpty = ~uint64_t(0), kTomb = ~uint64_t(0) - 1;
+  size_t slot(uint64_t key) const {
+    return size_t((key * 0x9e3779b97f4a7c15ull) >> 32) & (keys_.size() - 1);
+  }
+  void grow() {
+    std::vector<uint64_t> keys;
+    std::vector<uint32_t> values;
+    keys.swap(keys_);
+    values.swap(values_);
+    size_t live = 0;
+    for (uint64_t k : keys) live += k != kEmpty && k != kTomb;
+    reserve(2 * live + 16);
+    for (size_t i = 0; i < keys.size(); ++i)
+      if (keys[i] != kEmpty && keys[i] != kTomb) insert(keys[i], values[i]);
+  }
+  std::vector<uint64_t> keys_;
+  std::vector<uint32_t> values_;
+  size_t used_ = 0;  // slots not empty (live or tombstones)
+};
+
 struct Front {
   const double* xyz;
   const TetMesh& tets;
@@ -64,20 +126,24 @@ struct Front {
   std::vector<uint32_t>& tri;
   std::unordered_map<uint32_t, uint8_t> smallLoop;  // border halfedge -> on a short loop
 
-  std::vector<uint32_t> rank;                    // #P lexicographic rank of the point
-  std::vector<double> spacing;                   // #P nearest-neighbour distance
-  std::vector<uint32_t> oneTet;                  // #P a tetrahedron with the vertex
-  std::vector<uint32_t> useCount;                // #P triangles at the vertex
-  std::vector<uint32_t> borderOut;               // #P outgoing border halfedges (fans)
-  std::unordered_map<uint64_t, uint32_t> edges;  // directed edge -> halfedge 3f+i
-  std::vector<uint8_t> added;                    // #F, 1 for triangles of this stage
-  std::vector<uint8_t> dead;                     // #F, removed by the pinch cleanup
+  std::vector<uint32_t> rank;       // #P lexicographic rank of the point
+  std::vector<double> spacing;      // #P nearest-neighbour distance
+  std::vector<uint32_t> oneTet;     // #P a tetrahedron with the vertex
+  std::vector<uint32_t> useCount;   // #P triangles at the vertex
+  std::vector<uint32_t> borderOut;  // #P outgoing border halfedges (fans)
+  EdgeTable edges;                  // directed edge -> halfedge 3f+i
+  std::vector<uint8_t> added;       // #F, 1 for triangles of this stage
+  std::vector<uint8_t> dead;
+  mutable std::vector<uint32_t> faceTet;         // #F, see tetWithFace
+  mutable std::vector<uint32_t> stamp, scratch;  // #T visit marks of tetWithFace
+  mutable uint32_t stampId = 0;                  // #F, removed by the pinch cleanup
   double cosTurn = 0, cosCloseTurn = 0, cosEarTurn = 0;
 
   struct Entry {
     double score;
     std::array<uint32_t, 3> key;  // ranks of the facet's vertices, sorted
     uint32_t he, w;
+    uint32_t tet;                           // a tetrahedron with the facet
     bool operator<(const Entry& o) const {  // priority_queue pops the largest
       if (score != o.score) return score > o.score;
       return key > o.key;
@@ -90,11 +156,8 @@ struct Front {
       : xyz(x), tets(t), options(o), boundary(b), tri(tr) {}
 
   static uint64_t edgeKey(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
-  bool hasEdge(uint32_t a, uint32_t b) const { return edges.count(edgeKey(a, b)) != 0; }
-  uint32_t edgeAt(uint32_t a, uint32_t b) const {
-    auto it = edges.find(edgeKey(a, b));
-    return it == edges.end() ? kNone : it->second;
-  }
+  bool hasEdge(uint32_t a, uint32_t b) const { return edges.find(edgeKey(a, b)) != kNone; }
+  uint32_t edgeAt(uint32_t a, uint32_t b) const { return edges.find(edgeKey(a, b)); }
   const double* pt(uint32_t v) const { return xyz + 3 * size_t(v); }
   double dist2(uint32_t a, uint32_t b) const {
     const double* p = pt(a);
@@ -138,13 +201,16 @@ struct Front {
     edges.reserve(2 * tri.size());
     for (uint32_t f = 0; f < numFaces; ++f)
       for (int i = 0; i < 3; ++i) {
-        edges[edgeKey(tri[3 * f + i], tri[3 * f + (i + 1) % 3])] = 3 * f + uint32_t(i);
+        edges.insert(edgeKey(tri[3 * f + i], tri[3 * f + (i + 1) % 3]), 3 * f + uint32_t(i));
         ++useCount[tri[3 * f + i]];
       }
-    for (const auto& e : edges)
-      if (!hasEdge(uint32_t(e.first), uint32_t(e.first >> 32))) ++borderOut[e.first >> 32];
+    edges.forEach([&](uint64_t key, uint32_t) {
+      if (!hasEdge(uint32_t(key), uint32_t(key >> 32))) ++borderOut[key >> 32];
+    });
     added.assign(numFaces, 0);
     dead.assign(numFaces, 0);
+    faceTet.assign(numFaces, kNone);
+    stamp.assign(tets.numTets(), 0);
     cosTurn = std::cos(options.maxTurn);
     cosCloseTurn = std::cos(options.maxCloseTurn);
     cosEarTurn = std::cos(options.maxEarTurn);
@@ -221,6 +287,38 @@ struct Front {
     return true;
   }
 
+  // A tetrahedron with all of face f's vertices (one with its first two
+  // when f is no Delaunay facet), cached per face; kNone if none is found.
+  uint32_t tetWithFace(uint32_t f) const {
+    const uint32_t* v = &tri[3 * size_t(f)];
+    auto has = [&](uint32_t t, int n) {
+      for (int k = 0; k < n; ++k)
+        if (localIndex(tets, t, v[k]) == 4) return false;
+      return true;
+    };
+    if (faceTet[f] != kNone && has(faceTet[f], 2)) return faceTet[f];
+    // Search the star of v[0] (tetrahedra through it, across faces with it).
+    if (++stampId == 0) std::fill(stamp.begin(), stamp.end(), 0), stampId = 1;
+    uint32_t withEdge = kNone;
+    std::vector<uint32_t>& stack = scratch;
+    stack.assign(1, oneTet[v[0]]);
+    stamp[oneTet[v[0]]] = stampId;
+    while (!stack.empty()) {
+      const uint32_t t = stack.back();
+      stack.pop_back();
+      if (has(t, 3)) return faceTet[f] = t;
+      if (withEdge == kNone && has(t, 2)) withEdge = t;
+      const int l0 = localIndex(tets, t, v[0]);
+      for (int k = 0; k < 4; ++k) {
+        const uint32_t nb = tets.tetNeighbors[4 * size_t(t) + k];
+        if (k == l0 || stamp[nb] == stampId) continue;
+        stamp[nb] = stampId;
+        stack.push_back(nb);
+      }
+    }
+    return withEdge;
+  }
+
   // Best admissible candidate across border halfedge `he`; false if none.
   bool best(uint32_t he, Entry& out) const {
     const uint32_t f = he / 3, i = he % 3;
@@ -228,29 +326,7 @@ struct Front {
     double nT[3];
     if (!normal(a, b, x, nT)) return false;
     const double longestT2 = std::max({dist2(a, b), dist2(b, x), dist2(x, a)});
-    // A tetrahedron with edge ab: search the star of a.
-    uint32_t start = kNone;
-    {
-      std::vector<uint32_t> seen{oneTet[a]}, stack{oneTet[a]};
-      while (!stack.empty() && start == kNone && seen.size() < 4096) {
-        const uint32_t t = stack.back();
-        stack.pop_back();
-        const int la = localIndex(tets, t, a);
-        if (la == 4) continue;
-        if (localIndex(tets, t, b) != 4) {
-          start = t;
-          break;
-        }
-        for (int k = 0; k < 4; ++k) {
-          if (k == la) continue;
-          const uint32_t nb = tets.tetNeighbors[4 * size_t(t) + k];
-          if (std::find(seen.begin(), seen.end(), nb) == seen.end()) {
-            seen.push_back(nb);
-            stack.push_back(nb);
-          }
-        }
-      }
-    }
+    const uint32_t start = tetWithFace(f);
     if (start == kNone) return false;
     bool found = false;
     // Turn around ab: in tet cur, leave through the face opposite `p` (one
@@ -275,7 +351,7 @@ struct Front {
       if (lp == 4 || q == kNone) break;
       if (q != kInfiniteVertex && q != x) {
         Entry e;  // Entry's operator< means "popped later"
-        if (evaluate(a, b, q, nT, longestT2, he, e) && (!found || out < e)) {
+        if (evaluate(a, b, q, cur, nT, longestT2, he, e) && (!found || out < e)) {
           out = e;
           found = true;
         }
@@ -288,8 +364,8 @@ struct Front {
     return found;
   }
 
-  bool evaluate(uint32_t a, uint32_t b, uint32_t w, const double* nT, double longestT2, uint32_t he,
-                Entry& e) const {
+  bool evaluate(uint32_t a, uint32_t b, uint32_t w, uint32_t tet, const double* nT,
+                double longestT2, uint32_t he, Entry& e) const {
     double nF[3];
     if (!normal(b, a, w, nF)) return false;
     // Turn against the flattest of the triangles it is glued to.
@@ -328,15 +404,16 @@ struct Front {
     e.key = rankKey(a, b, w);
     e.he = he;
     e.w = w;
+    e.tet = tet;
     return true;
   }
 
   // Origin -> border halfedge (one per vertex once the surface is manifold).
   std::unordered_map<uint32_t, uint32_t> borderByOrigin() const {
     std::unordered_map<uint32_t, uint32_t> from;
-    for (const auto& e : edges)
-      if (!hasEdge(uint32_t(e.first), uint32_t(e.first >> 32)))
-        from[uint32_t(e.first >> 32)] = e.second;
+    edges.forEach([&](uint64_t key, uint32_t he) {
+      if (!hasEdge(uint32_t(key), uint32_t(key >> 32))) from[uint32_t(key >> 32)] = he;
+    });
     return from;
   }
 
@@ -373,7 +450,7 @@ struct Front {
   }
 
   void addEdge(uint32_t u, uint32_t v, uint32_t he) {
-    edges[edgeKey(u, v)] = he;
+    edges.insert(edgeKey(u, v), he);
     if (hasEdge(v, u))
       --borderOut[v];
     else
@@ -404,7 +481,7 @@ struct Front {
         push(e.he);
         continue;
       }
-      const uint32_t nf = addTriangle(b, a, e.w);
+      const uint32_t nf = addTriangle(b, a, e.w, e.tet);
       const auto it = smallLoop.find(e.he);
       const uint8_t small = it != smallLoop.end() && it->second;
       for (uint32_t k : {3 * nf + 1, 3 * nf + 2}) {
@@ -414,11 +491,12 @@ struct Front {
     }
   }
 
-  uint32_t addTriangle(uint32_t p, uint32_t q, uint32_t r) {
+  uint32_t addTriangle(uint32_t p, uint32_t q, uint32_t r, uint32_t tet = kNone) {
     const uint32_t nf = uint32_t(tri.size() / 3);
     tri.insert(tri.end(), {p, q, r});
     added.push_back(1);
     dead.push_back(0);
+    faceTet.push_back(tet);
     addEdge(p, q, 3 * nf);
     addEdge(q, r, 3 * nf + 1);
     addEdge(r, p, 3 * nf + 2);
@@ -607,6 +685,7 @@ struct Front {
         tri.resize(3 * size_t(f));
         added.pop_back();
         dead.pop_back();
+        faceTet.pop_back();
       }
     }
     return numAdded;
