@@ -42,9 +42,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <numeric>
 #include <queue>
+#include <set>
 #include <unordered_map>
 
 #include "intersect.h"
@@ -136,7 +138,9 @@ struct Front {
   std::vector<uint8_t> dead;
   mutable std::vector<uint32_t> faceTet;         // #F, see tetWithFace
   mutable std::vector<uint32_t> stamp, scratch;  // #T visit marks of tetWithFace
-  mutable uint32_t stampId = 0;                  // #F, removed by the pinch cleanup
+  mutable uint32_t stampId = 0;
+  std::set<std::array<uint32_t, 3>>
+      banned;  // facets removed by openFolds                  // #F, removed by the pinch cleanup
   double cosTurn = 0, cosCloseTurn = 0, cosEarTurn = 0;
 
   struct Entry {
@@ -388,6 +392,7 @@ struct Front {
     if (glued == 1 && longest2 > options.maxEdgeFactor * options.maxEdgeFactor * s * s)
       return false;
     if (!admissible(a, b, w)) return false;
+    if (!banned.empty() && banned.count(rankKey(a, b, w))) return false;
     // Circumradius = (|ab| |aw| |bw|) / (4 area); area from the normal's
     // cross product length is not kept, so recompute it in rank order.
     const double* pa = pt(a);
@@ -561,6 +566,9 @@ struct Front {
         const bool endsFan = !hasEdge(x, q) || !hasEdge(p, x);
         if (borderOut[x] > 0 && !endsFan) continue;
         removeTriangle(f);
+        // Around a slit closeSlits could not close, the same facets would
+        // come back: they are banned from the next rounds.
+        if (loop.size() <= options.banLoop) banned.insert(rankKey(p, q, x));
         ++removed;
       }
     return removed;

@@ -116,8 +116,11 @@ struct ExtractOptions {
   bool closeSlits = true;
   // Rounds of growing; between two, the triangles along loops of at most
   // foldLoop edges are removed where that keeps the surface manifold.
-  uint32_t rounds = 4;
+  uint32_t rounds = 8;
   uint32_t foldLoop = 12;
+  // Facets removed along loops of at most this many edges are not taken
+  // again in later rounds.
+  uint32_t banLoop = 4;
 };
 
 struct ManifoldSurface {
@@ -164,8 +167,11 @@ struct FrontOptions {
   bool closeSlits = true;
   // Rounds of growing; between two, the triangles along loops of at most
   // foldLoop edges are removed where that keeps the surface manifold.
-  uint32_t rounds = 4;
+  uint32_t rounds = 8;
   uint32_t foldLoop = 12;
+  // Facets removed along loops of at most this many edges are not taken
+  // again in later rounds.
+  uint32_t banLoop = 4;
 };
 // Grows the oriented manifold `tri` (#F*3, Delaunay facets of `tets`) from
 // its border with other Delaunay facets, best first, keeping it an oriented
