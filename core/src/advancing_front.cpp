@@ -141,7 +141,7 @@ struct Front {
   mutable uint32_t stampId = 0;
   std::set<std::array<uint32_t, 3>>
       banned;  // facets removed by openFolds                  // #F, removed by the pinch cleanup
-  double cosTurn = 0, cosCloseTurn = 0, cosEarTurn = 0;
+  double cosTurn = 0, cosCloseTurn = 0, cosEarTurn = 0, cosFrozenEarTurn = 0;
 
   struct Entry {
     double score;
@@ -218,6 +218,7 @@ struct Front {
     cosTurn = std::cos(options.maxTurn);
     cosCloseTurn = std::cos(options.maxCloseTurn);
     cosEarTurn = std::cos(options.maxEarTurn);
+    cosFrozenEarTurn = std::cos(options.frozenEarTurn);
   }
 
   // Unit normal of (p, q, r), computed on the vertices in rank order so that
@@ -389,8 +390,10 @@ struct Front {
     const double s = std::max({spacing[a], spacing[b], spacing[w]});
     // Size limits on the new edges only: closing a triangular hole adds none.
     if (glued < 3 && longest2 > options.maxGrowth * options.maxGrowth * longestT2) return false;
-    if (glued == 1 && longest2 > options.maxEdgeFactor * options.maxEdgeFactor * s * s)
+    if ((glued == 1 || (onlyUnused && glued == 2)) &&
+        longest2 > options.maxEdgeFactor * options.maxEdgeFactor * s * s)
       return false;
+    if (onlyUnused && useCount[w] > 0 && !(glued >= 2 && c >= cosFrozenEarTurn)) return false;
     if (!admissible(a, b, w)) return false;
     if (!banned.empty() && banned.count(rankKey(a, b, w))) return false;
     // Circumradius = (|ab| |aw| |bw|) / (4 area); area from the normal's
@@ -430,9 +433,24 @@ struct Front {
     const auto it = smallLoop.find(he);
     return it == smallLoop.end() || !it->second;
   }
+  // Across a frozen halfedge only unused samples may be taken in (the
+  // border of an open surface has none beyond it; a hole between boundary
+  // samples may), or ears that turn by at most frozenEarTurn and stay within
+  // maxEdgeFactor times the spacing (2x growth per ear would let a chain of
+  // ears run along the border of a sheet).
   void push(uint32_t he) {
     Entry e;
-    if (!frozen(he) && best(he, e)) queue.push(e);
+    onlyUnused = frozen(he);
+    if (best(he, e)) queue.push(e);
+    onlyUnused = false;
+  }
+  mutable bool onlyUnused = false;
+  bool stillBest(const Entry& e) const {
+    Entry again;
+    onlyUnused = true;
+    const bool found = best(e.he, again);
+    onlyUnused = false;
+    return found && again.w == e.w;
   }
   // Marks the border halfedges of loops of at most options.smallLoop edges.
   void markSmallLoops() {
@@ -482,7 +500,8 @@ struct Front {
       const uint32_t f = e.he / 3, i = e.he % 3;
       const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3];
       if (dead[f] || hasEdge(b, a)) continue;  // no longer a border edge
-      if (!admissible(a, b, e.w)) {
+      // Frozen halfedges: their rules depend on w's use, so ask again.
+      if (!admissible(a, b, e.w) || (frozen(e.he) && !stillBest(e))) {
         push(e.he);
         continue;
       }

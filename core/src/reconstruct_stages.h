@@ -109,6 +109,9 @@ struct ExtractOptions {
   // Loops of at most this many edges are closed even between two boundary
   // samples (they are holes, not the border of an open surface).
   uint32_t smallLoop = 12;
+  // Across such a border edge only unused samples are taken in, or ears that
+  // turn by at most this (radians) and stay within maxEdgeFactor x spacing.
+  double frozenEarTurn = 0.5235987755982988;  // pi/6
   // Face-connected components with fewer triangles are dropped.
   size_t minComponentTriangles = 8;
   // Close border loops of 3 and 4 edges with the triangles they bound when
@@ -160,6 +163,9 @@ struct FrontOptions {
   // loop has at most this many edges (a hole, not the border of an open
   // surface).
   uint32_t smallLoop = 12;
+  // Across such a border edge only unused samples are taken in, or ears that
+  // turn by at most this (radians) and stay within maxEdgeFactor x spacing.
+  double frozenEarTurn = 0.5235987755982988;  // pi/6
   // Face-connected components with fewer triangles are dropped at the end.
   size_t minComponentTriangles = 8;
   // Close border loops of 3 and 4 edges with the triangles they bound when
