@@ -136,6 +136,8 @@ struct Front {
   EdgeTable edges;                  // directed edge -> halfedge 3f+i
   std::vector<uint8_t> added;       // #F, 1 for triangles of this stage
   std::vector<uint8_t> dead;
+  std::vector<uint8_t> touched;  // #P, changed since the last seeding
+  bool seedAll = true;
   mutable std::vector<uint32_t> faceTet;         // #F, see tetWithFace
   mutable std::vector<uint32_t> stamp, scratch;  // #T visit marks of tetWithFace
   mutable uint32_t stampId = 0;
@@ -214,6 +216,7 @@ struct Front {
     added.assign(numFaces, 0);
     dead.assign(numFaces, 0);
     faceTet.assign(numFaces, kNone);
+    touched.assign(numPoints, 0);
     stamp.assign(tets.numTets(), 0);
     cosTurn = std::cos(options.maxTurn);
     cosCloseTurn = std::cos(options.maxCloseTurn);
@@ -490,10 +493,16 @@ struct Front {
   // Grows the front from every border halfedge until no candidate is left.
   void grow() {
     markSmallLoops();
+    // After the first round only the border near what changed is seeded:
+    // elsewhere the last round left no admissible candidate.
     const uint32_t numFaces0 = uint32_t(tri.size() / 3);
     for (uint32_t f = 0; f < numFaces0; ++f)
-      for (uint32_t i = 0; i < 3; ++i)
-        if (!dead[f] && !hasEdge(tri[3 * f + (i + 1) % 3], tri[3 * f + i])) push(3 * f + i);
+      for (uint32_t i = 0; i < 3; ++i) {
+        const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3];
+        if (!dead[f] && !hasEdge(b, a) && (seedAll || touched[a] || touched[b])) push(3 * f + i);
+      }
+    std::fill(touched.begin(), touched.end(), 0);
+    seedAll = false;
     while (!queue.empty()) {
       const Entry e = queue.top();
       queue.pop();
@@ -524,11 +533,12 @@ struct Front {
     addEdge(p, q, 3 * nf);
     addEdge(q, r, 3 * nf + 1);
     addEdge(r, p, 3 * nf + 2);
-    for (uint32_t v : {p, q, r}) ++useCount[v];
+    for (uint32_t v : {p, q, r}) ++useCount[v], touched[v] = 1;
     return nf;
   }
   void removeTriangle(uint32_t f) {
     dead[f] = 1;
+    for (int i = 0; i < 3; ++i) touched[tri[3 * f + i]] = 1;
     for (int i = 0; i < 3; ++i) {
       removeEdge(tri[3 * f + i], tri[3 * f + (i + 1) % 3]);
       --useCount[tri[3 * f + i]];

@@ -100,30 +100,12 @@ struct ExtractOptions {
   // most maxGrowth times the neighbour's.
   bool closeGaps = true;
   double maxTurn = 1.0471975511965976;  // pi/3
-  // The same for a facet glued along two edges (an ear of the border).
-  double maxEarTurn = 1.5707963267948966;  // pi/2
-  // A facet glued along all three edges closes a triangular hole: only a
-  // fold beyond this turn (radians) from its flattest neighbour is refused.
-  double maxCloseTurn = 2.0943951023931957;  // 2pi/3
   double maxGrowth = 2.0;
   // Loops of at most this many edges are closed even between two boundary
   // samples (they are holes, not the border of an open surface).
   uint32_t smallLoop = 12;
-  // Across such a border edge only unused samples are taken in, or ears that
-  // turn by at most this (radians) and stay within maxEdgeFactor x spacing.
-  double frozenEarTurn = 0.5235987755982988;  // pi/6
   // Face-connected components with fewer triangles are dropped.
   size_t minComponentTriangles = 8;
-  // Close border loops of 3 and 4 edges with the triangles they bound when
-  // these intersect nothing (not necessarily Delaunay facets).
-  bool closeSlits = true;
-  // Rounds of growing; between two, the triangles along loops of at most
-  // foldLoop edges are removed where that keeps the surface manifold.
-  uint32_t rounds = 8;
-  uint32_t foldLoop = 12;
-  // Facets removed along loops of at most this many edges are not taken
-  // again in later rounds.
-  uint32_t banLoop = 4;
 };
 
 struct ManifoldSurface {
