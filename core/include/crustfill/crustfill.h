@@ -294,7 +294,9 @@ struct ReconstructOptions {
   bool filterBoundaries = true;
   // Close the gaps of the cocone candidates with other Delaunay facets that
   // continue the surface smoothly (a turn of at most 60 degrees, at most
-  // twice the neighbour's size), except between two boundary samples.
+  // twice the neighbour's size), except between two boundary samples; then
+  // grow the surface from its border by an advancing front over all
+  // Delaunay facets (docs/reconstruction.md).
   bool closeGaps = true;
   // Stages reported: "delaunay", "poles", "cocone", "boundary", "manifold".
   ProgressFn progress;
@@ -318,7 +320,7 @@ struct ReconstructResult {
   size_t boundaryFacetsDropped = 0;  // candidates with three boundary samples
   size_t prunedTriangles = 0;        // candidates removed at sharp edges
   size_t rejectedTriangles = 0;      // candidates the manifold walk left out
-  size_t gapTriangles = 0;           // Delaunay facets added by gap closing
+  size_t gapTriangles = 0;           // added (net) by gap closing and the front
   // Stage times; the Delaunay time is delaunay.ms. msPoles includes the
   // circumcentres.
   double msPoles = 0, msCocone = 0, msBoundary = 0, msManifold = 0, msTotal = 0;
