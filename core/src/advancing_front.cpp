@@ -21,28 +21,45 @@
 //   - at a vertex where both of its edges are glued, the two glued edges are
 //     the ends of one fan only when that fan is the vertex's only one
 //     (closing a fan beside another would leave a closed and an open fan);
-//   - its normal turns by at most `maxTurn` from the triangle it continues,
-//     and its longest edge is at most `maxEdgeFactor` times the local
-//     spacing (the largest nearest-neighbour distance of its vertices along
-//     Delaunay edges) and at most `maxGrowth` times the longest edge of the
-//     triangle it continues.
+//   - its normal turns by at most `maxTurn` from the triangle it continues
+//     (`maxEarTurn` for an ear glued along two edges, `maxCloseTurn` for a
+//     facet closing a triangular hole, both against the flatter neighbour),
+//     and, where it adds edges, its longest edge is at most `maxEdgeFactor`
+//     times the local spacing (the largest nearest-neighbour distance of its
+//     vertices along Delaunay edges) and at most `maxGrowth` times the
+//     longest edge of the triangle it continues;
+//   - across a border edge between two boundary samples on a loop of more
+//     than `smallLoop` edges (the border of an open surface), w is unused,
+//     or the facet is an ear turning by at most `frozenEarTurn`.
 // The score is circumradius / spacing + (1 - cos(turn)): small, flat
 // continuations first, as AFSR's radius order with its angle plausibility.
 // Every border edge keeps its best candidate in one priority queue; a
 // candidate found stale when popped is replaced by the edge's new best.
 //
-// All triangles are Delaunay facets of one tetrahedralization, so none of
-// them intersect except in a shared vertex or edge: no intersection test is
-// needed. Geometry is computed on the vertices in lexicographic order and
-// ties are broken by that order, so the result does not depend on the input
-// order. O(B k log B) for B triangles added and k tetrahedra around a vertex.
+// After the queue runs dry: pinches still open are undone (the fan with
+// extracted triangles stays), components under `minComponentTriangles` go,
+// and border loops of 3 or 4 edges are closed with the triangles they bound
+// when these pass an exact intersection test against the mesh (intersect.h;
+// the only triangles that need not be Delaunay facets). Then, for up to
+// `rounds` rounds, the triangles along loops of at most `foldLoop` edges are
+// removed where every vertex stays one fan, and the front runs again near
+// them; facets removed around loops of at most `banLoop` edges are banned
+// (the greedy order would choose them again).
 //
-// Not supported: starting new components from unused samples; removing
-// extracted triangles to make room for better ones.
+// All other triangles are Delaunay facets of one tetrahedralization, so none
+// of them intersect except in a shared vertex or edge. Geometry is computed
+// on the vertices in lexicographic order and ties are broken by that order,
+// so the result does not depend on the input order. Cost: per candidate
+// evaluation one walk around an edge (k tetrahedra) and a few lookups in an
+// open-addressing edge table; O(E k log E) for E evaluations, which is a
+// small multiple of the triangles added.
+//
+// Not supported: starting new components from unused samples; re-choosing
+// extracted triangles other than those along short loops; keeping the genus
+// under heavy noise (tunnels closed into handles, as with AFSR).
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <numeric>
 #include <queue>
