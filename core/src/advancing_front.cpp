@@ -81,7 +81,7 @@ class EdgeTable {
  public:
   void reserve(size_t n) {
     size_t cap = 16;
-    while (cap < 2 * n) cap *= 2;
+    while (3 * cap < 4 * n) cap *= 2;  // load at most 3/4
     keys_.assign(cap, kEmpty);
     values_.assign(cap, 0);
     used_ = 0;
@@ -93,7 +93,7 @@ class EdgeTable {
     }
   }
   void insert(uint64_t key, uint32_t value) {
-    if (2 * (used_ + 1) > keys_.size()) grow();
+    if (4 * (used_ + 1) > 3 * keys_.size()) grow();
     size_t i = slot(key);
     while (keys_[i] != kEmpty && keys_[i] != kTomb && keys_[i] != key)
       i = (i + 1) & (keys_.size() - 1);
@@ -128,7 +128,7 @@ class EdgeTable {
     values.swap(values_);
     size_t live = 0;
     for (uint64_t k : keys) live += k != kEmpty && k != kTomb;
-    reserve(2 * live + 16);
+    reserve(live + live / 2 + 16);
     for (size_t i = 0; i < keys.size(); ++i)
       if (keys[i] != kEmpty && keys[i] != kTomb) insert(keys[i], values[i]);
   }
@@ -221,7 +221,7 @@ struct Front {
     useCount.assign(numPoints, 0);
     borderOut.assign(numPoints, 0);
     const size_t numFaces = tri.size() / 3;
-    edges.reserve(2 * tri.size());
+    edges.reserve(tri.size() + tri.size() / 4);
     for (uint32_t f = 0; f < numFaces; ++f)
       for (int i = 0; i < 3; ++i) {
         edges.insert(edgeKey(tri[3 * f + i], tri[3 * f + (i + 1) % 3]), 3 * f + uint32_t(i));
@@ -838,9 +838,32 @@ struct Front {
 
 }  // namespace
 
+namespace {
+
+// True when some edge of `tri` has one triangle: sorted undirected keys,
+// each twice on a closed surface. 8 bytes per halfedge, released on return
+// (less than the front's tables, which a closed result does not need).
+bool hasBorder(const std::vector<uint32_t>& tri) {
+  std::vector<uint64_t> keys(tri.size());
+  for (size_t k = 0; k < tri.size(); ++k) {
+    const uint32_t a = tri[k], b = tri[k % 3 == 2 ? k - 2 : k + 1];
+    keys[k] = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+  }
+  std::sort(keys.begin(), keys.end());
+  for (size_t k = 0; k < keys.size();) {
+    size_t j = k;
+    while (j < keys.size() && keys[j] == keys[k]) ++j;
+    if (j - k != 2) return true;
+    k = j;
+  }
+  return false;
+}
+
+}  // namespace
+
 size_t advanceFront(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
                     const FrontOptions& options, std::vector<uint32_t>& tri) {
-  if (tri.empty()) return 0;
+  if (tri.empty() || !hasBorder(tri)) return 0;
   Front front(xyz, tets, options, boundary, tri);
   front.build();
   return front.run();

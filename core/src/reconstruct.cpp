@@ -9,7 +9,7 @@
 //
 //   points -> delaunay3d -> tetCircumcenters -> computeVoronoiPoles
 //          -> selectCoconeTriangles -> detectBoundarySamples/dropBoundaryFacets
-//          -> extractManifold -> oriented mesh over the input points
+//          -> extractManifold -> advanceFront -> oriented mesh over the input points
 //
 // Not supported: normals given with the input (the pole vectors are used);
 // adding vertices (the mesh interpolates the samples); closing the holes
@@ -140,7 +140,8 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, const TetMesh& t
   if (!extractManifold(xyz, tets, cands.facets, boundary, eOptions, stageProgress("manifold"),
                        surface))
     return cancelled("manifold");
-  if (options.closeGaps) surface.gapTriangles += advanceFront(xyz, tets, boundary, FrontOptions(), surface.tri);
+  if (options.closeGaps)
+    surface.gapTriangles += advanceFront(xyz, tets, boundary, FrontOptions(), surface.tri);
   out.prunedTriangles = surface.pruned;
   out.rejectedTriangles = surface.rejected;
   out.gapTriangles = surface.gapTriangles;
