@@ -143,7 +143,7 @@ struct Front {
   const FrontOptions& options;
   const std::vector<uint8_t>& boundary;
   std::vector<uint32_t>& tri;
-  std::unordered_map<uint32_t, uint8_t> smallLoop;  // border halfedge -> on a short loop
+  std::vector<uint8_t> smallLoop;  // #F*3, 1 for a border halfedge on a short loop
 
   std::vector<uint32_t> rank;       // #P lexicographic rank of the point
   std::vector<double> spacing;      // #P nearest-neighbour distance
@@ -450,8 +450,7 @@ struct Front {
   bool frozen(uint32_t he) const {
     const uint32_t f = he / 3, i = he % 3;
     if (!boundary[tri[3 * f + i]] || !boundary[tri[3 * f + (i + 1) % 3]]) return false;
-    const auto it = smallLoop.find(he);
-    return it == smallLoop.end() || !it->second;
+    return !smallLoop[he];
   }
   // Across a frozen halfedge only unused samples may be taken in (the
   // border of an open surface has none beyond it; a hole between boundary
@@ -475,16 +474,18 @@ struct Front {
   // Marks the border halfedges of loops of at most options.smallLoop edges.
   void markSmallLoops() {
     const std::unordered_map<uint32_t, uint32_t> borderFrom = borderByOrigin();
+    smallLoop.assign(tri.size(), 0);
+    std::vector<uint8_t> seen(tri.size(), 0);
     std::vector<uint32_t> loop;
     for (const auto& start : borderFrom) {
-      if (smallLoop.count(start.second)) continue;
+      if (seen[start.second]) continue;
       loop.clear();
       for (uint32_t he = start.second;;) {
         loop.push_back(he);
-        smallLoop[he] = 0;
+        seen[he] = 1;
         const uint32_t f = he / 3, i = he % 3;
         const auto it = borderFrom.find(tri[3 * f + (i + 1) % 3]);
-        if (it == borderFrom.end() || smallLoop.count(it->second)) break;
+        if (it == borderFrom.end() || seen[it->second]) break;
         he = it->second;
       }
       const uint8_t small = loop.size() <= options.smallLoop ? 1 : 0;
@@ -532,8 +533,7 @@ struct Front {
         continue;
       }
       const uint32_t nf = addTriangle(b, a, e.w, e.tet);
-      const auto it = smallLoop.find(e.he);
-      const uint8_t small = it != smallLoop.end() && it->second;
+      const uint8_t small = smallLoop[e.he];
       for (uint32_t k : {3 * nf + 1, 3 * nf + 2}) {
         smallLoop[k] = small;
         if (!hasEdge(tri[k == 3 * nf + 1 ? 3 * nf + 2 : 3 * nf], tri[k])) push(k);
@@ -547,6 +547,7 @@ struct Front {
     added.push_back(1);
     dead.push_back(0);
     faceTet.push_back(tet);
+    smallLoop.resize(tri.size(), 0);
     addEdge(p, q, 3 * nf);
     addEdge(q, r, 3 * nf + 1);
     addEdge(r, p, 3 * nf + 2);
@@ -630,7 +631,6 @@ struct Front {
       if (round + 1 >= options.rounds || openFolds() == 0) break;
       // What is there now is vertex-manifold: the next pinch removal keeps it.
       std::fill(added.begin(), added.end(), 0);
-      smallLoop.clear();
     }
     compact();
     const size_t numFaces = tri.size() / 3;
@@ -740,6 +740,7 @@ struct Front {
         added.pop_back();
         dead.pop_back();
         faceTet.pop_back();
+        smallLoop.resize(tri.size());
       }
     }
     return numAdded;
