@@ -1,6 +1,8 @@
 // Surface reconstruction on samples of analytic surfaces (tests/surface_samplers.h):
 // manifoldness, orientation, genus, boundary loops, distance to the true
-// surface, use of the samples, and independence of the input order.
+// surface, use of the samples, and independence of the input order; hard
+// inputs (random, non-uniform, noisy samples) with and without the advancing
+// front; the front alone on a cut sphere.
 #include <gtest/gtest.h>
 
 #include <algorithm>
