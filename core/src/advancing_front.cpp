@@ -152,14 +152,13 @@ struct Front {
   std::vector<uint32_t> borderOut;  // #P outgoing border halfedges (fans)
   EdgeTable edges;                  // directed edge -> halfedge 3f+i
   std::vector<uint8_t> added;       // #F, 1 for triangles of this stage
-  std::vector<uint8_t> dead;
-  std::vector<uint8_t> touched;  // #P, changed since the last seeding
+  std::vector<uint8_t> dead;        // #F, 1 for removed triangles (until compact)
+  std::vector<uint8_t> touched;     // #P, changed since the last seeding
   bool seedAll = true;
   mutable std::vector<uint32_t> faceTet;         // #F, see tetWithFace
   mutable std::vector<uint32_t> stamp, scratch;  // #T visit marks of tetWithFace
   mutable uint32_t stampId = 0;
-  std::set<std::array<uint32_t, 3>>
-      banned;  // facets removed by openFolds                  // #F, removed by the pinch cleanup
+  std::set<std::array<uint32_t, 3>> banned;  // rank keys of facets banned by openFolds
   double cosTurn = 0, cosCloseTurn = 0, cosEarTurn = 0, cosFrozenEarTurn = 0;
 
   struct Entry {
@@ -672,11 +671,12 @@ struct Front {
   }
 
   // Closes the border loops of 3 and 4 edges that no Delaunay facet closed
-  // with the triangles they bound (for 4 edges, over the diagonal whose two
-  // triangles fold least), when those triangles are not degenerate, fold by
-  // at most maxCloseTurn against each neighbour and intersect no triangle of
-  // the mesh (exact test, intersect.h). These are the only triangles of the
-  // stage that need not be Delaunay facets. Returns how many were added.
+  // with the triangles they bound (for 4 edges a -> b -> c -> d, a the
+  // vertex of smallest rank: over the diagonal a-c, else b-d), when those
+  // triangles are not degenerate, fold by at most maxCloseTurn against each
+  // neighbour and intersect no triangle of the mesh (exact test,
+  // intersect.h). These are the only triangles of the stage that need not be
+  // Delaunay facets. Returns how many were added.
   size_t closeSlits() {
     const auto loops = shortLoops(4);
     if (loops.empty()) return 0;
