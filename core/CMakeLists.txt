@@ -28,6 +28,7 @@ set(CRUSTFILL_SRCS
   src/boundary_filter.cpp
   src/spatial_renumber.cpp
   src/manifold_extract.cpp
+  src/advancing_front.cpp
   src/reconstruct.cpp
 
   # --- hole tracing and filling ---

@@ -10,7 +10,8 @@
 //   points -> delaunay3d -> renumberForLocality -> finiteCircumcenters
 //          -> computeVoronoiPoles -> selectCoconeTriangles
 //          -> detectBoundarySamples/dropBoundaryFacets -> extractManifold
-//          -> oriented mesh over the input points (back in input indices)
+//          -> advanceFront -> oriented mesh over the input points (back in
+//          input indices)
 //
 // Every stage runs in the local order of renumberForLocality and each
 // stage's inputs are released as soon as they are consumed, so that the
@@ -147,6 +148,8 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
                        surface))
     return cancelled("manifold");
   std::vector<uint32_t>().swap(cands.facets);
+  if (options.closeGaps)
+    surface.gapTriangles += advanceFront(lxyz, tets, boundary, FrontOptions(), surface.tri);
   tets = TetMesh();
   out.prunedTriangles = surface.pruned;
   out.rejectedTriangles = surface.rejected;

@@ -153,6 +153,49 @@ bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<u
                      const std::vector<uint8_t>& boundary, const ExtractOptions& options,
                      const StageProgress& progress, ManifoldSurface& out);
 
+// --- advancing_front.cpp ----------------------------------------------------
+
+struct FrontOptions {
+  // A facet continues a border triangle when its normal turns by at most
+  // maxTurn (radians), its longest edge is at most maxEdgeFactor times the
+  // local spacing and at most maxGrowth times the triangle's longest edge.
+  double maxTurn = 1.0471975511965976;  // pi/3
+  // The same for a facet glued along two edges (an ear of the border).
+  double maxEarTurn = 1.5707963267948966;  // pi/2
+  // A facet glued along all three edges closes a triangular hole: only a
+  // fold beyond this turn (radians) from its flattest neighbour is refused.
+  double maxCloseTurn = 2.0943951023931957;  // 2pi/3
+  double maxEdgeFactor = 3.0;
+  double maxGrowth = 2.0;
+  // Allow a facet to touch the border at its third vertex only (to merge
+  // fronts); pinches left at the end are removed.
+  bool allowPinch = true;
+  // Border edges between two boundary samples are not crossed unless their
+  // loop has at most this many edges (a hole, not the border of an open
+  // surface).
+  uint32_t smallLoop = 12;
+  // Across such a border edge only unused samples are taken in, or ears that
+  // turn by at most this (radians) and stay within maxEdgeFactor x spacing.
+  double frozenEarTurn = 0.5235987755982988;  // pi/6
+  // Face-connected components with fewer triangles are dropped at the end.
+  size_t minComponentTriangles = 8;
+  // Close border loops of 3 and 4 edges with the triangles they bound when
+  // these intersect nothing (not necessarily Delaunay facets).
+  bool closeSlits = true;
+  // Rounds of growing; between two, the triangles along loops of at most
+  // foldLoop edges are removed where that keeps the surface manifold.
+  uint32_t rounds = 8;
+  uint32_t foldLoop = 12;
+  // Facets removed along loops of at most this many edges are not taken
+  // again in later rounds.
+  uint32_t banLoop = 4;
+};
+// Grows the oriented manifold `tri` (#F*3, Delaunay facets of `tets`) from
+// its border with other Delaunay facets, best first, keeping it an oriented
+// 2-manifold (docs/reconstruction.md). Returns the number of triangles added.
+size_t advanceFront(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
+                    const FrontOptions& options, std::vector<uint32_t>& tri);
+
 // --- reconstruct.cpp ----------------------------------------------------------
 
 // The stages after the Delaunay tetrahedralization `tets` of the validated

@@ -1,0 +1,873 @@
+// Advancing-front gap closing over all Delaunay facets, after manifold
+// extraction.
+//
+// Source: D. Cohen-Steiner, F. Da, "A greedy Delaunay-based surface
+// reconstruction algorithm", The Visual Computer 20 (2004): a front of border
+// edges grows the surface with Delaunay facets in order of a plausibility
+// score, accepting a facet only where the surface stays an oriented
+// 2-manifold. Here the front starts from the border of the extracted cocone
+// surface, so it fills what the cocone candidates missed (noise,
+// non-uniform sampling, debris that the extraction dropped) and merges
+// components; it never starts new components.
+//
+// For a border halfedge a -> b of triangle (a, b, x), the candidates are the
+// Delaunay facets (a, b, w) around the edge, taken as (b, a, w). One is
+// admissible when
+//   - its directed edges b->a, a->w, w->b are all absent (edge manifold and
+//     consistent orientation);
+//   - w is unused, or glued to the surface along a->w or w->b, or on the
+//     border of the surface (a pinch, kept only when later triangles join
+//     the two fans; the rest are removed at the end);
+//   - at a vertex where both of its edges are glued, the two glued edges are
+//     the ends of one fan only when that fan is the vertex's only one
+//     (closing a fan beside another would leave a closed and an open fan);
+//   - its normal turns by at most `maxTurn` from the triangle it continues
+//     (`maxEarTurn` for an ear glued along two edges, `maxCloseTurn` for a
+//     facet closing a triangular hole, both against the flatter neighbour),
+//     and, where it adds edges, its longest edge is at most `maxEdgeFactor`
+//     times the local spacing (the largest nearest-neighbour distance of its
+//     vertices along Delaunay edges) and at most `maxGrowth` times the
+//     longest edge of the triangle it continues;
+//   - across a border edge between two boundary samples on a loop of more
+//     than `smallLoop` edges (the border of an open surface), w is unused,
+//     or the facet is an ear turning by at most `frozenEarTurn`.
+// The score is circumradius / spacing + (1 - cos(turn)): small, flat
+// continuations first, as AFSR's radius order with its angle plausibility.
+// Every border edge keeps its best candidate in one priority queue; a
+// candidate found stale when popped is replaced by the edge's new best.
+//
+// After the queue runs dry: pinches still open are undone (the fan with
+// extracted triangles stays), components under `minComponentTriangles` go,
+// and border loops of 3 or 4 edges are closed with the triangles they bound
+// when these pass an exact intersection test against the mesh (intersect.h;
+// the only triangles that need not be Delaunay facets). Then, for up to
+// `rounds` rounds, the triangles along loops of at most `foldLoop` edges are
+// removed where every vertex stays one fan, and the front runs again near
+// them; facets removed around loops of at most `banLoop` edges are banned
+// (the greedy order would choose them again).
+//
+// All other triangles are Delaunay facets of one tetrahedralization, so none
+// of them intersect except in a shared vertex or edge. Geometry is computed
+// on the vertices in lexicographic order and ties are broken by that order,
+// so the result does not depend on the input order. Cost: per candidate
+// evaluation one walk around an edge (k tetrahedra) and a few lookups in an
+// open-addressing edge table; O(E k log E) for E evaluations, which is a
+// small multiple of the triangles added.
+//
+// Not supported: starting new components from unused samples; re-choosing
+// extracted triangles other than those along short loops; keeping the genus
+// under heavy noise (tunnels closed into handles, as with AFSR).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <queue>
+#include <set>
+#include <unordered_map>
+
+#include "intersect.h"
+#include "reconstruct_stages.h"
+
+namespace crustfill {
+
+namespace {
+
+constexpr uint32_t kNone = 0xFFFFFFFFu;
+
+// Directed edge (a << 32 | b) -> halfedge, open addressing with linear
+// probing (the front looks edges up far more often than it changes them).
+class EdgeTable {
+ public:
+  void reserve(size_t n) {
+    size_t cap = 16;
+    while (3 * cap < 4 * n) cap *= 2;  // load at most 3/4
+    keys_.assign(cap, kEmpty);
+    values_.assign(cap, 0);
+    used_ = 0;
+  }
+  uint32_t find(uint64_t key) const {
+    for (size_t i = slot(key);; i = (i + 1) & (keys_.size() - 1)) {
+      if (keys_[i] == key) return values_[i];
+      if (keys_[i] == kEmpty) return 0xFFFFFFFFu;
+    }
+  }
+  void insert(uint64_t key, uint32_t value) {
+    if (4 * (used_ + 1) > 3 * keys_.size()) grow();
+    size_t i = slot(key);
+    while (keys_[i] != kEmpty && keys_[i] != kTomb && keys_[i] != key)
+      i = (i + 1) & (keys_.size() - 1);
+    if (keys_[i] == kEmpty) ++used_;
+    keys_[i] = key;
+    values_[i] = value;
+  }
+  void erase(uint64_t key) {
+    for (size_t i = slot(key);; i = (i + 1) & (keys_.size() - 1)) {
+      if (keys_[i] == key) {
+        keys_[i] = kTomb;  // still counted in used_ until the next growth
+        return;
+      }
+      if (keys_[i] == kEmpty) return;
+    }
+  }
+  template <class Fn>
+  void forEach(Fn&& fn) const {
+    for (size_t i = 0; i < keys_.size(); ++i)
+      if (keys_[i] != kEmpty && keys_[i] != kTomb) fn(keys_[i], values_[i]);
+  }
+
+ private:
+  static constexpr uint64_t kEmpty = ~uint64_t(0), kTomb = ~uint64_t(0) - 1;
+  size_t slot(uint64_t key) const {
+    return size_t((key * 0x9e3779b97f4a7c15ull) >> 32) & (keys_.size() - 1);
+  }
+  void grow() {
+    std::vector<uint64_t> keys;
+    std::vector<uint32_t> values;
+    keys.swap(keys_);
+    values.swap(values_);
+    size_t live = 0;
+    for (uint64_t k : keys) live += k != kEmpty && k != kTomb;
+    reserve(live + live / 2 + 16);
+    for (size_t i = 0; i < keys.size(); ++i)
+      if (keys[i] != kEmpty && keys[i] != kTomb) insert(keys[i], values[i]);
+  }
+  std::vector<uint64_t> keys_;
+  std::vector<uint32_t> values_;
+  size_t used_ = 0;  // slots not empty (live or tombstones)
+};
+
+struct Front {
+  const double* xyz;
+  const TetMesh& tets;
+  const FrontOptions& options;
+  const std::vector<uint8_t>& boundary;
+  std::vector<uint32_t>& tri;
+  std::vector<uint8_t> smallLoop;  // #F*3, 1 for a border halfedge on a short loop
+
+  std::vector<uint32_t> rank;       // #P lexicographic rank of the point
+  std::vector<double> spacing;      // #P nearest-neighbour distance
+  std::vector<uint32_t> oneTet;     // #P a tetrahedron with the vertex
+  std::vector<uint32_t> useCount;   // #P triangles at the vertex
+  std::vector<uint32_t> borderOut;  // #P outgoing border halfedges (fans)
+  EdgeTable edges;                  // directed edge -> halfedge 3f+i
+  std::vector<uint8_t> added;       // #F, 1 for triangles of this stage
+  std::vector<uint8_t> dead;        // #F, 1 for removed triangles (until compact)
+  std::vector<uint8_t> touched;     // #P, changed since the last seeding
+  bool seedAll = true;
+  mutable std::vector<uint32_t> faceTet;         // #F, see tetWithFace
+  mutable std::vector<uint32_t> stamp, scratch;  // #T visit marks of tetWithFace
+  mutable uint32_t stampId = 0;
+  std::set<std::array<uint32_t, 3>> banned;  // rank keys of facets banned by openFolds
+  double cosTurn = 0, cosCloseTurn = 0, cosEarTurn = 0, cosFrozenEarTurn = 0;
+
+  struct Entry {
+    double score;
+    std::array<uint32_t, 3> key;  // ranks of the facet's vertices, sorted
+    uint32_t he, w;
+    uint32_t tet;                           // a tetrahedron with the facet
+    bool operator<(const Entry& o) const {  // priority_queue pops the largest
+      if (score != o.score) return score > o.score;
+      return key > o.key;
+    }
+  };
+  std::priority_queue<Entry> queue;
+
+  Front(const double* x, const TetMesh& t, const FrontOptions& o, const std::vector<uint8_t>& b,
+        std::vector<uint32_t>& tr)
+      : xyz(x), tets(t), options(o), boundary(b), tri(tr) {}
+
+  static uint64_t edgeKey(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
+  bool hasEdge(uint32_t a, uint32_t b) const { return edges.find(edgeKey(a, b)) != kNone; }
+  uint32_t edgeAt(uint32_t a, uint32_t b) const { return edges.find(edgeKey(a, b)); }
+  const double* pt(uint32_t v) const { return xyz + 3 * size_t(v); }
+  double dist2(uint32_t a, uint32_t b) const {
+    const double* p = pt(a);
+    const double* q = pt(b);
+    return (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+           (p[2] - q[2]) * (p[2] - q[2]);
+  }
+
+  void build() {
+    const size_t numPoints = tets.numPoints;
+    rank.resize(numPoints);
+    {
+      std::vector<uint32_t> order(numPoints);
+      std::iota(order.begin(), order.end(), 0u);
+      std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+        return std::lexicographical_compare(pt(a), pt(a) + 3, pt(b), pt(b) + 3) ||
+               (!std::lexicographical_compare(pt(b), pt(b) + 3, pt(a), pt(a) + 3) && a < b);
+      });
+      for (uint32_t i = 0; i < numPoints; ++i) rank[order[i]] = i;
+    }
+    std::vector<double> nearest2(numPoints, std::numeric_limits<double>::infinity());
+    oneTet.assign(numPoints, kNone);
+    for (size_t t = 0; t < tets.numTets(); ++t) {
+      const uint32_t* v = &tets.tetVerts[4 * t];
+      for (int i = 0; i < 4; ++i) {
+        if (v[i] == kInfiniteVertex) continue;
+        oneTet[v[i]] = uint32_t(t);
+        for (int j = i + 1; j < 4; ++j) {
+          if (v[j] == kInfiniteVertex) continue;
+          const double d2 = dist2(v[i], v[j]);
+          nearest2[v[i]] = std::min(nearest2[v[i]], d2);
+          nearest2[v[j]] = std::min(nearest2[v[j]], d2);
+        }
+      }
+    }
+    spacing.resize(numPoints);
+    for (size_t p = 0; p < numPoints; ++p) spacing[p] = std::sqrt(nearest2[p]);
+    useCount.assign(numPoints, 0);
+    borderOut.assign(numPoints, 0);
+    const size_t numFaces = tri.size() / 3;
+    edges.reserve(tri.size() + tri.size() / 4);
+    for (uint32_t f = 0; f < numFaces; ++f)
+      for (int i = 0; i < 3; ++i) {
+        edges.insert(edgeKey(tri[3 * f + i], tri[3 * f + (i + 1) % 3]), 3 * f + uint32_t(i));
+        ++useCount[tri[3 * f + i]];
+      }
+    edges.forEach([&](uint64_t key, uint32_t) {
+      if (!hasEdge(uint32_t(key), uint32_t(key >> 32))) ++borderOut[key >> 32];
+    });
+    added.assign(numFaces, 0);
+    dead.assign(numFaces, 0);
+    faceTet.assign(numFaces, kNone);
+    touched.assign(numPoints, 0);
+    stamp.assign(tets.numTets(), 0);
+    cosTurn = std::cos(options.maxTurn);
+    cosCloseTurn = std::cos(options.maxCloseTurn);
+    cosEarTurn = std::cos(options.maxEarTurn);
+    cosFrozenEarTurn = std::cos(options.frozenEarTurn);
+  }
+
+  // Unit normal of (p, q, r), computed on the vertices in rank order so that
+  // it does not depend on which vertex comes first. False when degenerate.
+  bool normal(uint32_t p, uint32_t q, uint32_t r, double* n) const {
+    uint32_t s[3] = {p, q, r};
+    bool flip = false;
+    // Sort the three by rank, counting swaps for the orientation.
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2 - i; ++j)
+        if (rank[s[j]] > rank[s[j + 1]]) {
+          std::swap(s[j], s[j + 1]);
+          flip = !flip;
+        }
+    const double* a = pt(s[0]);
+    const double* b = pt(s[1]);
+    const double* c = pt(s[2]);
+    const double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+    const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(l > 0)) return false;
+    const double s1 = (flip ? -1.0 : 1.0) / l;
+    for (int k = 0; k < 3; ++k) n[k] *= s1;
+    return true;
+  }
+
+  std::array<uint32_t, 3> rankKey(uint32_t a, uint32_t b, uint32_t c) const {
+    std::array<uint32_t, 3> k{rank[a], rank[b], rank[c]};
+    std::sort(k.begin(), k.end());
+    return k;
+  }
+
+  // The incoming border halfedge that ends the fan at v which starts with
+  // the outgoing border halfedge `out`, turning through the fan.
+  uint32_t fanEnd(uint32_t out) const {
+    uint32_t e = out;
+    for (size_t guard = 0; guard < 4096; ++guard) {
+      const uint32_t prev = e % 3 == 0 ? e + 2 : e - 1;  // y -> v in the same face
+      const uint32_t y = tri[prev], v = tri[e];
+      const uint32_t next = edgeAt(v, y);
+      if (next == kNone) return prev;
+      e = next;
+    }
+    return kNone;
+  }
+
+  // At vertex v, gluing incoming halfedge `in` (u -> v) and outgoing `out`
+  // (v -> t) with one new triangle: allowed unless they close a fan while
+  // another fan is at v.
+  bool joinAllowed(uint32_t v, uint32_t out, uint32_t in) const {
+    if (borderOut[v] <= 1) return true;
+    return fanEnd(out) != in;
+  }
+
+  // Is (b, a, w) admissible, continuing border halfedge a -> b?
+  bool admissible(uint32_t a, uint32_t b, uint32_t w) const {
+    if (hasEdge(b, a) || hasEdge(a, w) || hasEdge(w, b)) return false;
+    const uint32_t wa = edgeAt(w, a), bw = edgeAt(b, w), ab = edgeAt(a, b);
+    if (useCount[w] > 0 && wa == kNone && bw == kNone) {
+      if (borderOut[w] == 0) return false;  // inside the surface
+      if (!options.allowPinch) return false;
+    }
+    // Closing fans: at a (in w->a, out a->b), at b (in a->b, out b->w),
+    // at w (in b->w, out w->a).
+    if (wa != kNone && !joinAllowed(a, ab, wa)) return false;
+    if (bw != kNone && !joinAllowed(b, bw, ab)) return false;
+    if (wa != kNone && bw != kNone && !joinAllowed(w, wa, bw)) return false;
+    return true;
+  }
+
+  // A tetrahedron with all of face f's vertices (one with its first two
+  // when f is no Delaunay facet), cached per face; kNone if none is found.
+  uint32_t tetWithFace(uint32_t f) const {
+    const uint32_t* v = &tri[3 * size_t(f)];
+    auto has = [&](uint32_t t, int n) {
+      for (int k = 0; k < n; ++k)
+        if (localIndex(tets, t, v[k]) == 4) return false;
+      return true;
+    };
+    if (faceTet[f] != kNone && has(faceTet[f], 2)) return faceTet[f];
+    // Search the star of v[0] (tetrahedra through it, across faces with it).
+    if (++stampId == 0) std::fill(stamp.begin(), stamp.end(), 0), stampId = 1;
+    uint32_t withEdge = kNone;
+    std::vector<uint32_t>& stack = scratch;
+    stack.assign(1, oneTet[v[0]]);
+    stamp[oneTet[v[0]]] = stampId;
+    while (!stack.empty()) {
+      const uint32_t t = stack.back();
+      stack.pop_back();
+      if (has(t, 3)) return faceTet[f] = t;
+      if (withEdge == kNone && has(t, 2)) withEdge = t;
+      const int l0 = localIndex(tets, t, v[0]);
+      for (int k = 0; k < 4; ++k) {
+        const uint32_t nb = tets.tetNeighbors[4 * size_t(t) + k];
+        if (k == l0 || stamp[nb] == stampId) continue;
+        stamp[nb] = stampId;
+        stack.push_back(nb);
+      }
+    }
+    return withEdge;
+  }
+
+  // Best admissible candidate across border halfedge `he`; false if none.
+  bool best(uint32_t he, Entry& out) const {
+    const uint32_t f = he / 3, i = he % 3;
+    const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3], x = tri[3 * f + (i + 2) % 3];
+    double nT[3];
+    if (!normal(a, b, x, nT)) return false;
+    const double longestT2 = std::max({dist2(a, b), dist2(b, x), dist2(x, a)});
+    const uint32_t start = tetWithFace(f);
+    if (start == kNone) return false;
+    bool found = false;
+    // Turn around ab: in tet cur, leave through the face opposite `p` (one
+    // of the two vertices other than a and b); the other one, q, is a
+    // vertex of the link of ab.
+    uint32_t cur = start;
+    const uint32_t* tv = &tets.tetVerts[4 * size_t(cur)];
+    uint32_t p = kNone;
+    for (int k = 0; k < 4 && p == kNone; ++k)
+      if (tv[k] != a && tv[k] != b) p = tv[k];
+    for (size_t guard = 0; guard < 1024; ++guard) {
+      tv = &tets.tetVerts[4 * size_t(cur)];
+      uint32_t q = kNone;
+      int lp = 4;
+      for (int k = 0; k < 4; ++k) {
+        if (tv[k] == a || tv[k] == b) continue;
+        if (tv[k] == p)
+          lp = k;
+        else
+          q = tv[k];
+      }
+      if (lp == 4 || q == kNone) break;
+      if (q != kInfiniteVertex && q != x) {
+        Entry e;  // Entry's operator< means "popped later"
+        if (evaluate(a, b, q, cur, nT, longestT2, he, e) && (!found || out < e)) {
+          out = e;
+          found = true;
+        }
+      }
+      const uint32_t nb = tets.tetNeighbors[4 * size_t(cur) + lp];
+      p = q;
+      cur = nb;
+      if (cur == start) break;
+    }
+    return found;
+  }
+
+  bool evaluate(uint32_t a, uint32_t b, uint32_t w, uint32_t tet, const double* nT,
+                double longestT2, uint32_t he, Entry& e) const {
+    double nF[3];
+    if (!normal(b, a, w, nF)) return false;
+    // Turn against the flattest of the triangles it is glued to.
+    double c = nT[0] * nF[0] + nT[1] * nF[1] + nT[2] * nF[2];
+    int glued = 1;
+    for (const uint32_t g : {edgeAt(w, a), edgeAt(b, w)}) {
+      if (g == kNone) continue;
+      ++glued;
+      double nG[3];
+      const uint32_t* t = &tri[3 * size_t(g / 3)];
+      if (normal(t[0], t[1], t[2], nG))
+        c = std::max(c, nG[0] * nF[0] + nG[1] * nF[1] + nG[2] * nF[2]);
+    }
+    if (c < (glued == 3 ? cosCloseTurn : glued == 2 ? cosEarTurn : cosTurn)) return false;
+    const double l2[3] = {dist2(a, b), dist2(a, w), dist2(b, w)};
+    const double longest2 = std::max({l2[0], l2[1], l2[2]});
+    const double s = std::max({spacing[a], spacing[b], spacing[w]});
+    // Size limits on the new edges only: closing a triangular hole adds none.
+    if (glued < 3 && longest2 > options.maxGrowth * options.maxGrowth * longestT2) return false;
+    if ((glued == 1 || (onlyUnused && glued == 2)) &&
+        longest2 > options.maxEdgeFactor * options.maxEdgeFactor * s * s)
+      return false;
+    if (onlyUnused && useCount[w] > 0 && !(glued >= 2 && c >= cosFrozenEarTurn)) return false;
+    if (!admissible(a, b, w)) return false;
+    if (!banned.empty() && banned.count(rankKey(a, b, w))) return false;
+    // Circumradius = (|ab| |aw| |bw|) / (4 area); area from the normal's
+    // cross product length is not kept, so recompute it in rank order.
+    const double* pa = pt(a);
+    const double* pb = pt(b);
+    const double* pw = pt(w);
+    const double e1[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+    const double e2[3] = {pw[0] - pa[0], pw[1] - pa[1], pw[2] - pa[2]};
+    const double cr[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                          e1[0] * e2[1] - e1[1] * e2[0]};
+    const double twiceArea = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+    if (!(twiceArea > 0)) return false;
+    const double radius = std::sqrt(l2[0] * l2[1] * l2[2]) / (2 * twiceArea);
+    e.score = radius / s + (1 - c);
+    e.key = rankKey(a, b, w);
+    e.he = he;
+    e.w = w;
+    e.tet = tet;
+    return true;
+  }
+
+  // Origin -> border halfedge (one per vertex once the surface is manifold).
+  std::unordered_map<uint32_t, uint32_t> borderByOrigin() const {
+    std::unordered_map<uint32_t, uint32_t> from;
+    edges.forEach([&](uint64_t key, uint32_t he) {
+      if (!hasEdge(uint32_t(key), uint32_t(key >> 32))) from[uint32_t(key >> 32)] = he;
+    });
+    return from;
+  }
+
+  // Border halfedges between two boundary samples on a long loop are the
+  // border of an open surface: the front does not cross them.
+  bool frozen(uint32_t he) const {
+    const uint32_t f = he / 3, i = he % 3;
+    if (!boundary[tri[3 * f + i]] || !boundary[tri[3 * f + (i + 1) % 3]]) return false;
+    return !smallLoop[he];
+  }
+  // Across a frozen halfedge only unused samples may be taken in (the
+  // border of an open surface has none beyond it; a hole between boundary
+  // samples may), or ears that turn by at most frozenEarTurn and stay within
+  // maxEdgeFactor times the spacing (2x growth per ear would let a chain of
+  // ears run along the border of a sheet).
+  void push(uint32_t he) {
+    Entry e;
+    onlyUnused = frozen(he);
+    if (best(he, e)) queue.push(e);
+    onlyUnused = false;
+  }
+  mutable bool onlyUnused = false;
+  bool stillBest(const Entry& e) const {
+    Entry again;
+    onlyUnused = true;
+    const bool found = best(e.he, again);
+    onlyUnused = false;
+    return found && again.w == e.w;
+  }
+  // Marks the border halfedges of loops of at most options.smallLoop edges.
+  void markSmallLoops() {
+    const std::unordered_map<uint32_t, uint32_t> borderFrom = borderByOrigin();
+    smallLoop.assign(tri.size(), 0);
+    std::vector<uint8_t> seen(tri.size(), 0);
+    std::vector<uint32_t> loop;
+    for (const auto& start : borderFrom) {
+      if (seen[start.second]) continue;
+      loop.clear();
+      for (uint32_t he = start.second;;) {
+        loop.push_back(he);
+        seen[he] = 1;
+        const uint32_t f = he / 3, i = he % 3;
+        const auto it = borderFrom.find(tri[3 * f + (i + 1) % 3]);
+        if (it == borderFrom.end() || seen[it->second]) break;
+        he = it->second;
+      }
+      const uint8_t small = loop.size() <= options.smallLoop ? 1 : 0;
+      for (uint32_t he : loop) smallLoop[he] = small;
+    }
+  }
+
+  void addEdge(uint32_t u, uint32_t v, uint32_t he) {
+    edges.insert(edgeKey(u, v), he);
+    if (hasEdge(v, u))
+      --borderOut[v];
+    else
+      ++borderOut[u];
+  }
+  void removeEdge(uint32_t u, uint32_t v) {
+    edges.erase(edgeKey(u, v));
+    if (hasEdge(v, u))
+      ++borderOut[v];
+    else
+      --borderOut[u];
+  }
+
+  // Grows the front from every border halfedge until no candidate is left.
+  void grow() {
+    markSmallLoops();
+    // After the first round only the border near what changed is seeded:
+    // elsewhere the last round left no admissible candidate.
+    const uint32_t numFaces0 = uint32_t(tri.size() / 3);
+    for (uint32_t f = 0; f < numFaces0; ++f)
+      for (uint32_t i = 0; i < 3; ++i) {
+        const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3];
+        if (!dead[f] && !hasEdge(b, a) && (seedAll || touched[a] || touched[b])) push(3 * f + i);
+      }
+    std::fill(touched.begin(), touched.end(), 0);
+    seedAll = false;
+    while (!queue.empty()) {
+      const Entry e = queue.top();
+      queue.pop();
+      const uint32_t f = e.he / 3, i = e.he % 3;
+      const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3];
+      if (dead[f] || hasEdge(b, a)) continue;  // no longer a border edge
+      // Frozen halfedges: their rules depend on w's use, so ask again.
+      if (!admissible(a, b, e.w) || (frozen(e.he) && !stillBest(e))) {
+        push(e.he);
+        continue;
+      }
+      const uint32_t nf = addTriangle(b, a, e.w, e.tet);
+      const uint8_t small = smallLoop[e.he];
+      for (uint32_t k : {3 * nf + 1, 3 * nf + 2}) {
+        smallLoop[k] = small;
+        if (!hasEdge(tri[k == 3 * nf + 1 ? 3 * nf + 2 : 3 * nf], tri[k])) push(k);
+      }
+    }
+  }
+
+  uint32_t addTriangle(uint32_t p, uint32_t q, uint32_t r, uint32_t tet = kNone) {
+    const uint32_t nf = uint32_t(tri.size() / 3);
+    tri.insert(tri.end(), {p, q, r});
+    added.push_back(1);
+    dead.push_back(0);
+    faceTet.push_back(tet);
+    smallLoop.resize(tri.size(), 0);
+    addEdge(p, q, 3 * nf);
+    addEdge(q, r, 3 * nf + 1);
+    addEdge(r, p, 3 * nf + 2);
+    for (uint32_t v : {p, q, r}) ++useCount[v], touched[v] = 1;
+    return nf;
+  }
+  void removeTriangle(uint32_t f) {
+    dead[f] = 1;
+    for (int i = 0; i < 3; ++i) touched[tri[3 * f + i]] = 1;
+    for (int i = 0; i < 3; ++i) {
+      removeEdge(tri[3 * f + i], tri[3 * f + (i + 1) % 3]);
+      --useCount[tri[3 * f + i]];
+    }
+  }
+
+  // Border loops of at most maxEdges edges, each as its halfedges starting
+  // at the loop's vertex of smallest rank, in rank order of that vertex.
+  std::vector<std::vector<uint32_t>> shortLoops(uint32_t maxEdges) const {
+    const std::unordered_map<uint32_t, uint32_t> borderFrom = borderByOrigin();
+    auto target = [&](uint32_t he) { return tri[3 * (he / 3) + (he % 3 + 1) % 3]; };
+    std::vector<std::vector<uint32_t>> loops;
+    std::vector<uint32_t> loop;
+    for (const auto& start : borderFrom) {
+      loop.clear();
+      bool closed = false;
+      for (uint32_t he = start.second; loop.size() <= maxEdges;) {
+        loop.push_back(he);
+        const auto it = borderFrom.find(target(he));
+        if (it == borderFrom.end()) break;
+        he = it->second;
+        if (he == start.second) {
+          closed = true;
+          break;
+        }
+      }
+      if (!closed || loop.size() < 3 || loop.size() > maxEdges) continue;
+      bool first = true;
+      for (uint32_t he : loop) first = first && rank[tri[he]] >= rank[tri[start.second]];
+      if (first) loops.push_back(loop);
+    }
+    std::sort(loops.begin(), loops.end(),
+              [&](const std::vector<uint32_t>& x, const std::vector<uint32_t>& y) {
+                return rank[tri[x[0]]] < rank[tri[y[0]]];
+              });
+    return loops;
+  }
+
+  // Opens the folds around the short loops the front and closeSlits left:
+  // removes the triangles along them where that keeps every vertex a single
+  // fan (at the third vertex the triangle ends its fan, or the fan is
+  // closed), so that the next round can cover the place anew. Returns how
+  // many triangles went.
+  size_t openFolds() {
+    size_t removed = 0;
+    for (const auto& loop : shortLoops(options.foldLoop))
+      for (uint32_t he : loop) {
+        const uint32_t f = he / 3;
+        if (dead[f]) continue;
+        const uint32_t i = he % 3;
+        const uint32_t p = tri[3 * f + i], q = tri[3 * f + (i + 1) % 3],
+                       x = tri[3 * f + (i + 2) % 3];
+        if (hasEdge(q, p)) continue;  // no longer on the border
+        const bool endsFan = !hasEdge(x, q) || !hasEdge(p, x);
+        if (borderOut[x] > 0 && !endsFan) continue;
+        removeTriangle(f);
+        // Around a slit closeSlits could not close, the same facets would
+        // come back: they are banned from the next rounds.
+        if (loop.size() <= options.banLoop) banned.insert(rankKey(p, q, x));
+        ++removed;
+      }
+    return removed;
+  }
+
+  size_t run() {
+    const size_t numFaces0 = tri.size() / 3;
+    for (uint32_t round = 0;; ++round) {
+      grow();
+      removePinches();
+      removeDebris();
+      if (options.closeSlits) closeSlits();
+      if (round + 1 >= options.rounds || openFolds() == 0) break;
+      // What is there now is vertex-manifold: the next pinch removal keeps it.
+      std::fill(added.begin(), added.end(), 0);
+    }
+    compact();
+    const size_t numFaces = tri.size() / 3;
+    return numFaces > numFaces0 ? numFaces - numFaces0 : 0;
+  }
+
+  // Drops the face-connected components of fewer than
+  // options.minComponentTriangles triangles (what the pinch removal cut
+  // off), as the extraction does with its own debris. Returns how many
+  // triangles went, added ones counted.
+  size_t removeDebris() {
+    const uint32_t numFaces = uint32_t(tri.size() / 3);
+    std::vector<uint32_t> label(numFaces, kNone), members, stack;
+    size_t removed = 0;
+    for (uint32_t f0 = 0; f0 < numFaces; ++f0) {
+      if (dead[f0] || label[f0] != kNone) continue;
+      members.clear();
+      label[f0] = f0;
+      stack.assign(1, f0);
+      while (!stack.empty()) {
+        const uint32_t f = stack.back();
+        stack.pop_back();
+        members.push_back(f);
+        for (int i = 0; i < 3; ++i) {
+          const uint32_t g = edgeAt(tri[3 * f + (i + 1) % 3], tri[3 * f + i]);
+          if (g != kNone && label[g / 3] == kNone) {
+            label[g / 3] = f0;
+            stack.push_back(g / 3);
+          }
+        }
+      }
+      if (members.size() >= options.minComponentTriangles) continue;
+      for (uint32_t f : members) {
+        removed += added[f];
+        removeTriangle(f);
+      }
+    }
+    return removed;
+  }
+
+  // Closes the border loops of 3 and 4 edges that no Delaunay facet closed
+  // with the triangles they bound (for 4 edges a -> b -> c -> d, a the
+  // vertex of smallest rank: over the diagonal a-c, else b-d), when those
+  // triangles are not degenerate, fold by at most maxCloseTurn against each
+  // neighbour and intersect no triangle of the mesh (exact test,
+  // intersect.h). These are the only triangles of the stage that need not be
+  // Delaunay facets. Returns how many were added.
+  size_t closeSlits() {
+    const auto loops = shortLoops(4);
+    if (loops.empty()) return 0;
+    FaceGrid grid;
+    grid.build(xyz, tri.data(), tri.size() / 3);
+    // Not degenerate, no fold beyond maxCloseTurn against a neighbour across
+    // its edges, no intersection with a live triangle.
+    auto fits = [&](uint32_t p, uint32_t q, uint32_t r) {
+      double n[3];
+      if (!normal(p, q, r, n)) return false;
+      const uint32_t v[3] = {p, q, r};
+      for (int i = 0; i < 3; ++i) {
+        const uint32_t g = edgeAt(v[(i + 1) % 3], v[i]);
+        if (g == kNone) continue;
+        const uint32_t* t = &tri[3 * size_t(g / 3)];
+        double nG[3];
+        if (normal(t[0], t[1], t[2], nG) &&
+            n[0] * nG[0] + n[1] * nG[1] + n[2] * nG[2] < cosCloseTurn)
+          return false;
+      }
+      bool hit = false;
+      grid.query(faceBox(xyz, v), [&](uint32_t id) {
+        if (!hit && !dead[id] && facesIntersect(xyz, v, &tri[3 * size_t(id)])) hit = true;
+      });
+      return !hit;
+    };
+    auto add = [&](uint32_t p, uint32_t q, uint32_t r) {
+      grid.insert(xyz, tri.data(), addTriangle(p, q, r));
+    };
+    size_t numAdded = 0;
+    for (const auto& loop : loops) {
+      bool open = true;  // still a border loop after the closings before it
+      for (uint32_t he : loop)
+        open = open && !dead[he / 3] && !hasEdge(tri[3 * (he / 3) + (he % 3 + 1) % 3], tri[he]);
+      if (!open) continue;
+      if (loop.size() == 3) {
+        // Loop a -> b -> c: the triangle (a, c, b).
+        const uint32_t a = tri[loop[0]], b = tri[loop[1]], c = tri[loop[2]];
+        if (!fits(a, c, b)) continue;
+        add(a, c, b);
+        ++numAdded;
+        continue;
+      }
+      const uint32_t a = tri[loop[0]], b = tri[loop[1]], c = tri[loop[2]], d = tri[loop[3]];
+      for (int diag = 0; diag < 2; ++diag) {
+        // Diagonal a-c: (a, c, b) and (a, d, c); diagonal b-d: (b, d, c) and (a, d, b).
+        const uint32_t t1[3] = {diag ? b : a, diag ? d : c, diag ? c : b};
+        const uint32_t t2[3] = {a, d, diag ? b : c};
+        if (hasEdge(t1[0], t1[1]) || hasEdge(t1[1], t1[0]) || !fits(t1[0], t1[1], t1[2])) continue;
+        add(t1[0], t1[1], t1[2]);
+        if (fits(t2[0], t2[1], t2[2])) {
+          add(t2[0], t2[1], t2[2]);
+          numAdded += 2;
+          break;
+        }
+        // Undo the first triangle (the newest in the grid and in `tri`).
+        const uint32_t f = uint32_t(tri.size() / 3 - 1);
+        grid.removeLast(xyz, tri.data(), f);
+        removeTriangle(f);
+        tri.resize(3 * size_t(f));
+        added.pop_back();
+        dead.pop_back();
+        faceTet.pop_back();
+        smallLoop.resize(tri.size());
+      }
+    }
+    return numAdded;
+  }
+
+  // Removes the dead triangles from `tri`.
+  void compact() {
+    size_t kept = 0;
+    for (size_t f = 0; f < tri.size() / 3; ++f) {
+      if (dead[f]) continue;
+      for (int i = 0; i < 3; ++i) tri[3 * kept + i] = tri[3 * f + i];
+      ++kept;
+    }
+    tri.resize(3 * kept);
+  }
+
+  // At every vertex left with several fans, keeps the fan that holds
+  // extracted triangles (or, without any, the largest) and removes the added
+  // triangles of the others; repeated while removals leave new pinches. The
+  // extracted surface alone is vertex-manifold, so this ends.
+  size_t removePinches() {
+    std::vector<uint32_t> work;
+    for (uint32_t v = 0; v < borderOut.size(); ++v)
+      if (borderOut[v] > 1) work.push_back(v);
+    if (work.empty()) return 0;
+    std::vector<uint32_t> offset(borderOut.size() + 1, 0), around(tri.size());
+    for (uint32_t v : tri) ++offset[v + 1];
+    for (size_t p = 0; p + 1 < offset.size(); ++p) offset[p + 1] += offset[p];
+    {
+      std::vector<uint32_t> fill(offset.begin(), offset.end() - 1);
+      for (size_t k = 0; k < tri.size(); ++k) around[fill[tri[k]]++] = uint32_t(k / 3);
+    }
+    size_t removed = 0;
+    std::vector<uint32_t> faces, fan, stack;
+    while (!work.empty()) {
+      const uint32_t v = work.back();
+      work.pop_back();
+      if (borderOut[v] <= 1) continue;
+      faces.clear();
+      for (uint32_t k = offset[v]; k < offset[v + 1]; ++k)
+        if (!dead[around[k]]) faces.push_back(around[k]);
+      // Fans: triangles at v joined across their edges at v.
+      fan.assign(faces.size(), kNone);
+      std::vector<uint32_t> size, original;
+      std::vector<std::array<uint32_t, 3>> key;
+      for (size_t s0 = 0; s0 < faces.size(); ++s0) {
+        if (fan[s0] != kNone) continue;
+        const uint32_t id = uint32_t(size.size());
+        size.push_back(0);
+        original.push_back(0);
+        key.push_back({kNone, kNone, kNone});
+        fan[s0] = id;
+        stack.assign(1, uint32_t(s0));
+        while (!stack.empty()) {
+          const uint32_t s1 = stack.back();
+          stack.pop_back();
+          const uint32_t f = faces[s1];
+          ++size[id];
+          original[id] += added[f] ? 0 : 1;
+          key[id] = std::min(key[id], rankKey(tri[3 * f], tri[3 * f + 1], tri[3 * f + 2]));
+          for (int i = 0; i < 3; ++i) {
+            const uint32_t p = tri[3 * f + i], q = tri[3 * f + (i + 1) % 3];
+            if (p != v && q != v) continue;
+            const uint32_t g = edgeAt(q, p);
+            if (g == kNone) continue;
+            const auto it = std::find(faces.begin(), faces.end(), g / 3);
+            const size_t s2 = size_t(it - faces.begin());
+            if (it != faces.end() && fan[s2] == kNone) {
+              fan[s2] = id;
+              stack.push_back(uint32_t(s2));
+            }
+          }
+        }
+      }
+      uint32_t keep = 0;
+      for (uint32_t id = 1; id < size.size(); ++id) {
+        const auto better = [&](uint32_t x, uint32_t y) {  // is fan x better than fan y?
+          if ((original[x] > 0) != (original[y] > 0)) return original[x] > 0;
+          if (size[x] != size[y]) return size[x] > size[y];
+          return key[x] < key[y];
+        };
+        if (better(id, keep)) keep = id;
+      }
+      for (size_t s1 = 0; s1 < faces.size(); ++s1) {
+        const uint32_t f = faces[s1];
+        if (fan[s1] == keep || !added[f]) continue;
+        removeTriangle(f);
+        ++removed;
+        for (int i = 0; i < 3; ++i)
+          if (borderOut[tri[3 * f + i]] > 1) work.push_back(tri[3 * f + i]);
+      }
+    }
+    return removed;
+  }
+};
+
+}  // namespace
+
+namespace {
+
+// True when some edge of `tri` has one triangle: sorted undirected keys,
+// each twice on a closed surface. 8 bytes per halfedge, released on return
+// (less than the front's tables, which a closed result does not need).
+bool hasBorder(const std::vector<uint32_t>& tri) {
+  std::vector<uint64_t> keys(tri.size());
+  for (size_t k = 0; k < tri.size(); ++k) {
+    const uint32_t a = tri[k], b = tri[k % 3 == 2 ? k - 2 : k + 1];
+    keys[k] = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+  }
+  std::sort(keys.begin(), keys.end());
+  for (size_t k = 0; k < keys.size();) {
+    size_t j = k;
+    while (j < keys.size() && keys[j] == keys[k]) ++j;
+    if (j - k != 2) return true;
+    k = j;
+  }
+  return false;
+}
+
+}  // namespace
+
+size_t advanceFront(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
+                    const FrontOptions& options, std::vector<uint32_t>& tri) {
+  if (tri.empty() || !hasBorder(tri)) return 0;
+  Front front(xyz, tets, options, boundary, tri);
+  front.build();
+  return front.run();
+}
+
+}  // namespace crustfill
