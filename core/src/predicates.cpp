@@ -771,24 +771,40 @@ int orient2dProjected(const double* a, const double* b, const double* c, int axi
 }
 
 namespace {
+
+// The float evaluation shared by the filters of orient3d (Shewchuk's
+// expression): differences to d, the six products, det.
+struct Orient3dFloat {
+  double adx, bdx, cdx, ady, bdy, cdy, adz, bdz, cdz;
+  double bdxcdy, cdxbdy, cdxady, adxcdy, adxbdy, bdxady, det;
+};
+
+inline Orient3dFloat orient3dFloat(const double* a, const double* b, const double* c,
+                                   const double* d) {
+  Orient3dFloat t;
+  t.adx = a[0] - d[0], t.bdx = b[0] - d[0], t.cdx = c[0] - d[0];
+  t.ady = a[1] - d[1], t.bdy = b[1] - d[1], t.cdy = c[1] - d[1];
+  t.adz = a[2] - d[2], t.bdz = b[2] - d[2], t.cdz = c[2] - d[2];
+  t.bdxcdy = t.bdx * t.cdy, t.cdxbdy = t.cdx * t.bdy;
+  t.cdxady = t.cdx * t.ady, t.adxcdy = t.adx * t.cdy;
+  t.adxbdy = t.adx * t.bdy, t.bdxady = t.bdx * t.ady;
+  // Shewchuk's sign: positive when d is below abc, the opposite of ours.
+  t.det =
+      t.adz * (t.bdxcdy - t.cdxbdy) + t.bdz * (t.cdxady - t.adxcdy) + t.cdz * (t.adxbdy - t.bdxady);
+  return t;
+}
+
 // Stages 2 and 3 of orient3d, out of line (see insphereBeyondStatic).
 __attribute__((noinline)) int orient3dBeyondStatic(const double* a, const double* b,
-                                                   const double* c, const double* d) {
+                                                   const double* c, const double* d,
+                                                   const Orient3dFloat& t) {
   PredicateCounters& cnt = tCounters;
-  double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
-  double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
-  double adz = a[2] - d[2], bdz = b[2] - d[2], cdz = c[2] - d[2];
-  double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
-  double cdxady = cdx * ady, adxcdy = adx * cdy;
-  double adxbdy = adx * bdy, bdxady = bdx * ady;
-  // Shewchuk's sign: positive when d is below abc, the opposite of ours.
-  double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
-  double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * std::fabs(adz) +
-                     (std::fabs(cdxady) + std::fabs(adxcdy)) * std::fabs(bdz) +
-                     (std::fabs(adxbdy) + std::fabs(bdxady)) * std::fabs(cdz);
+  double permanent = (std::fabs(t.bdxcdy) + std::fabs(t.cdxbdy)) * std::fabs(t.adz) +
+                     (std::fabs(t.cdxady) + std::fabs(t.adxcdy)) * std::fabs(t.bdz) +
+                     (std::fabs(t.adxbdy) + std::fabs(t.bdxady)) * std::fabs(t.cdz);
   double bound = kO3dBoundA * permanent;
-  if (det > bound) return ++cnt.orientDynamic, -1;
-  if (-det > bound) return ++cnt.orientDynamic, 1;
+  if (t.det > bound) return ++cnt.orientDynamic, -1;
+  if (-t.det > bound) return ++cnt.orientDynamic, 1;
   ++cnt.orientExact;
   int integerSign;
   if (orient3dExactInteger(a, b, c, d, integerSign)) return -integerSign;
@@ -800,70 +816,90 @@ __attribute__((noinline)) int orient3dBeyondStatic(const double* a, const double
 int orient3d(const double* a, const double* b, const double* c, const double* d) {
   PredicateCounters& cnt = tCounters;
   ++cnt.orientCalls;
-  double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
-  double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
-  double adz = a[2] - d[2], bdz = b[2] - d[2], cdz = c[2] - d[2];
-  double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
-  double cdxady = cdx * ady, adxcdy = adx * cdy;
-  double adxbdy = adx * bdy, bdxady = bdx * ady;
-  // Shewchuk's sign: positive when d is below abc, the opposite of ours.
-  double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
-  double mx = max3(std::fabs(adx), std::fabs(bdx), std::fabs(cdx));
-  double my = max3(std::fabs(ady), std::fabs(bdy), std::fabs(cdy));
-  double mz = max3(std::fabs(adz), std::fabs(bdz), std::fabs(cdz));
+  const Orient3dFloat t = orient3dFloat(a, b, c, d);
+  double mx = max3(std::fabs(t.adx), std::fabs(t.bdx), std::fabs(t.cdx));
+  double my = max3(std::fabs(t.ady), std::fabs(t.bdy), std::fabs(t.cdy));
+  double mz = max3(std::fabs(t.adz), std::fabs(t.bdz), std::fabs(t.cdz));
   double staticBound = kO3dStatic * (mx * my * mz);
-  if (det > staticBound) return ++cnt.orientStatic, -1;
-  if (-det > staticBound) return ++cnt.orientStatic, 1;
-  return orient3dBeyondStatic(a, b, c, d);
+  if (t.det > staticBound) return ++cnt.orientStatic, -1;
+  if (-t.det > staticBound) return ++cnt.orientStatic, 1;
+  return orient3dBeyondStatic(a, b, c, d, t);
 }
 
-// Stages 2 to 4 of insphere, out of line so that the static filter above
-// keeps its values in registers (it decides nearly every call on
-// well-spread points). Recomputes the differences and minors.
 namespace {
-__attribute__((noinline)) int insphereBeyondStatic(const double* a, const double* b,
-                                                   const double* c, const double* d,
-                                                   const double* e) {
-  PredicateCounters& cnt = tCounters;
-  double aex = a[0] - e[0], bex = b[0] - e[0], cex = c[0] - e[0], dex = d[0] - e[0];
-  double aey = a[1] - e[1], bey = b[1] - e[1], cey = c[1] - e[1], dey = d[1] - e[1];
-  double aez = a[2] - e[2], bez = b[2] - e[2], cez = c[2] - e[2], dez = d[2] - e[2];
-  double aexbey = aex * bey, bexaey = bex * aey, ab = aexbey - bexaey;
-  double bexcey = bex * cey, cexbey = cex * bey, bc = bexcey - cexbey;
-  double cexdey = cex * dey, dexcey = dex * cey, cd = cexdey - dexcey;
-  double dexaey = dex * aey, aexdey = aex * dey, da = dexaey - aexdey;
-  double aexcey = aex * cey, cexaey = cex * aey, ac = aexcey - cexaey;
-  double bexdey = bex * dey, dexbey = dex * bey, bd = bexdey - dexbey;
-  double abc = aez * bc - bez * ac + cez * ab;
-  double bcd = bez * cd - cez * bd + dez * bc;
-  double cda = cez * da + dez * ac + aez * cd;
-  double dab = dez * ab + aez * bd + bez * da;
-  double alift = aex * aex + aey * aey + aez * aez;
-  double blift = bex * bex + bey * bey + bez * bez;
-  double clift = cex * cex + cey * cey + cez * cez;
-  double dlift = dex * dex + dey * dey + dez * dez;
+
+// The float evaluation shared by the filters of insphere (Shewchuk's
+// expression): differences to e, 2x2 minors, 3x3 minors, lifts, det.
+struct InsphereFloat {
+  double aex, bex, cex, dex, aey, bey;
+  double cey, dey, aez, bez, cez, dez;
+  double aexbey, bexaey, ab, bexcey, cexbey, bc;
+  double cexdey, dexcey, cd, dexaey, aexdey, da;
+  double aexcey, cexaey, ac, bexdey, dexbey, bd;
+  double abc, bcd, cda, dab, alift, blift;
+  double clift, dlift, det;
+};
+
+inline InsphereFloat insphereFloat(const double* a, const double* b, const double* c,
+                                   const double* d, const double* e) {
+  InsphereFloat t;
+  const double* p[4] = {a, b, c, d};
+  double* x[4] = {&t.aex, &t.bex, &t.cex, &t.dex};
+  double* y[4] = {&t.aey, &t.bey, &t.cey, &t.dey};
+  double* z[4] = {&t.aez, &t.bez, &t.cez, &t.dez};
+  for (int i = 0; i < 4; ++i)
+    *x[i] = p[i][0] - e[0], *y[i] = p[i][1] - e[1], *z[i] = p[i][2] - e[2];
+  // m = u1 v2 - v1 u2, keeping both products (the permanent needs them).
+  auto minor = [](double u1, double v2, double v1, double u2, double& p1, double& p2) {
+    p1 = u1 * v2, p2 = v1 * u2;
+    return p1 - p2;
+  };
+  t.ab = minor(t.aex, t.bey, t.bex, t.aey, t.aexbey, t.bexaey);
+  t.bc = minor(t.bex, t.cey, t.cex, t.bey, t.bexcey, t.cexbey);
+  t.cd = minor(t.cex, t.dey, t.dex, t.cey, t.cexdey, t.dexcey);
+  t.da = minor(t.dex, t.aey, t.aex, t.dey, t.dexaey, t.aexdey);
+  t.ac = minor(t.aex, t.cey, t.cex, t.aey, t.aexcey, t.cexaey);
+  t.bd = minor(t.bex, t.dey, t.dex, t.bey, t.bexdey, t.dexbey);
+  t.abc = t.aez * t.bc - t.bez * t.ac + t.cez * t.ab;
+  t.bcd = t.bez * t.cd - t.cez * t.bd + t.dez * t.bc;
+  t.cda = t.cez * t.da + t.dez * t.ac + t.aez * t.cd;
+  t.dab = t.dez * t.ab + t.aez * t.bd + t.bez * t.da;
+  auto lift = [](double u, double v, double w) { return u * u + v * v + w * w; };
+  t.alift = lift(t.aex, t.aey, t.aez), t.blift = lift(t.bex, t.bey, t.bez);
+  t.clift = lift(t.cex, t.cey, t.cez), t.dlift = lift(t.dex, t.dey, t.dez);
   // Shewchuk's sign: positive when e is inside for his positive orientation,
   // which is our negative one.
-  double det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
-  double aezp = std::fabs(aez), bezp = std::fabs(bez), cezp = std::fabs(cez), dezp = std::fabs(dez);
-  double aexbeyp = std::fabs(aexbey), bexaeyp = std::fabs(bexaey);
-  double bexceyp = std::fabs(bexcey), cexbeyp = std::fabs(cexbey);
-  double cexdeyp = std::fabs(cexdey), dexceyp = std::fabs(dexcey);
-  double dexaeyp = std::fabs(dexaey), aexdeyp = std::fabs(aexdey);
-  double aexceyp = std::fabs(aexcey), cexaeyp = std::fabs(cexaey);
-  double bexdeyp = std::fabs(bexdey), dexbeyp = std::fabs(dexbey);
+  t.det = (t.dlift * t.abc - t.clift * t.dab) + (t.blift * t.cda - t.alift * t.bcd);
+  return t;
+}
+
+// Stages 2 to 4 of insphere, out of line so that the static filter keeps
+// its values in registers (it decides nearly every call on well-spread
+// points); `t` is its evaluation.
+__attribute__((noinline)) int insphereBeyondStatic(const double* a, const double* b,
+                                                   const double* c, const double* d,
+                                                   const double* e, const InsphereFloat& t) {
+  PredicateCounters& cnt = tCounters;
+  double aezp = std::fabs(t.aez), bezp = std::fabs(t.bez), cezp = std::fabs(t.cez),
+         dezp = std::fabs(t.dez);
+  double aexbeyp = std::fabs(t.aexbey), bexaeyp = std::fabs(t.bexaey);
+  double bexceyp = std::fabs(t.bexcey), cexbeyp = std::fabs(t.cexbey);
+  double cexdeyp = std::fabs(t.cexdey), dexceyp = std::fabs(t.dexcey);
+  double dexaeyp = std::fabs(t.dexaey), aexdeyp = std::fabs(t.aexdey);
+  double aexceyp = std::fabs(t.aexcey), cexaeyp = std::fabs(t.cexaey);
+  double bexdeyp = std::fabs(t.bexdey), dexbeyp = std::fabs(t.dexbey);
   double permanent =
       ((cexdeyp + dexceyp) * bezp + (dexbeyp + bexdeyp) * cezp + (bexceyp + cexbeyp) * dezp) *
-          alift +
+          t.alift +
       ((dexaeyp + aexdeyp) * cezp + (aexceyp + cexaeyp) * dezp + (cexdeyp + dexceyp) * aezp) *
-          blift +
+          t.blift +
       ((aexbeyp + bexaeyp) * dezp + (bexdeyp + dexbeyp) * aezp + (dexaeyp + aexdeyp) * bezp) *
-          clift +
+          t.clift +
       ((bexceyp + cexbeyp) * aezp + (cexaeyp + aexceyp) * bezp + (aexbeyp + bexaeyp) * cezp) *
-          dlift;
+          t.dlift;
   double bound = kIspBoundA * permanent;
-  if (det > bound) return ++cnt.insphereDynamic, -1;
-  if (-det > bound) return ++cnt.insphereDynamic, 1;
+  if (t.det > bound) return ++cnt.insphereDynamic, -1;
+  if (-t.det > bound) return ++cnt.insphereDynamic, 1;
   const double* p[4] = {a, b, c, d};
   int dwSign = insphereDoubleWord(p, e, permanent);
   if (dwSign != 0) return ++cnt.insphereDoubleWord, -dwSign;
@@ -879,34 +915,15 @@ __attribute__((noinline)) int insphereBeyondStatic(const double* a, const double
 int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
   PredicateCounters& cnt = tCounters;
   ++cnt.insphereCalls;
-  double aex = a[0] - e[0], bex = b[0] - e[0], cex = c[0] - e[0], dex = d[0] - e[0];
-  double aey = a[1] - e[1], bey = b[1] - e[1], cey = c[1] - e[1], dey = d[1] - e[1];
-  double aez = a[2] - e[2], bez = b[2] - e[2], cez = c[2] - e[2], dez = d[2] - e[2];
-  double aexbey = aex * bey, bexaey = bex * aey, ab = aexbey - bexaey;
-  double bexcey = bex * cey, cexbey = cex * bey, bc = bexcey - cexbey;
-  double cexdey = cex * dey, dexcey = dex * cey, cd = cexdey - dexcey;
-  double dexaey = dex * aey, aexdey = aex * dey, da = dexaey - aexdey;
-  double aexcey = aex * cey, cexaey = cex * aey, ac = aexcey - cexaey;
-  double bexdey = bex * dey, dexbey = dex * bey, bd = bexdey - dexbey;
-  double abc = aez * bc - bez * ac + cez * ab;
-  double bcd = bez * cd - cez * bd + dez * bc;
-  double cda = cez * da + dez * ac + aez * cd;
-  double dab = dez * ab + aez * bd + bez * da;
-  double alift = aex * aex + aey * aey + aez * aez;
-  double blift = bex * bex + bey * bey + bez * bez;
-  double clift = cex * cex + cey * cey + cez * cez;
-  double dlift = dex * dex + dey * dey + dez * dez;
-  // Shewchuk's sign: positive when e is inside for his positive orientation,
-  // which is our negative one.
-  double det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
-  double mx = max4(std::fabs(aex), std::fabs(bex), std::fabs(cex), std::fabs(dex));
-  double my = max4(std::fabs(aey), std::fabs(bey), std::fabs(cey), std::fabs(dey));
-  double mz = max4(std::fabs(aez), std::fabs(bez), std::fabs(cez), std::fabs(dez));
+  const InsphereFloat t = insphereFloat(a, b, c, d, e);
+  double mx = max4(std::fabs(t.aex), std::fabs(t.bex), std::fabs(t.cex), std::fabs(t.dex));
+  double my = max4(std::fabs(t.aey), std::fabs(t.bey), std::fabs(t.cey), std::fabs(t.dey));
+  double mz = max4(std::fabs(t.aez), std::fabs(t.bez), std::fabs(t.cez), std::fabs(t.dez));
   double maxLift = mx * mx + my * my + mz * mz;
   double staticBound = kIspStatic * (mx * my * mz * maxLift);
-  if (det > staticBound) return ++cnt.insphereStatic, -1;
-  if (-det > staticBound) return ++cnt.insphereStatic, 1;
-  return insphereBeyondStatic(a, b, c, d, e);
+  if (t.det > staticBound) return ++cnt.insphereStatic, -1;
+  if (-t.det > staticBound) return ++cnt.insphereStatic, 1;
+  return insphereBeyondStatic(a, b, c, d, e, t);
 }
 
 // The symbolic perturbation for an exact tie (see the rule at the top).
