@@ -136,6 +136,27 @@ TEST(Predicates, Orient2dNearDegenerateGridMatchesExact) {
 // (d = a + s (b - a) + t (c - a) with small integers s, t): products reach
 // 2^78, so plain doubles round and report nonzero signs for exactly coplanar
 // points, while the exact value comes from __int128.
+// Collinear and nearly collinear points with exact differences (the
+// integer path of orient2d): signs against a 128-bit evaluation.
+TEST(Predicates, Orient2dCollinearGridPointsMatchExact) {
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int64_t> coord(-(int64_t(1) << 40), int64_t(1) << 40);
+  for (int iter = 0; iter < 3000; ++iter) {
+    int64_t x0 = coord(rng), y0 = coord(rng), dx = coord(rng) >> 20, dy = coord(rng) >> 20;
+    int64_t k1 = coord(rng) >> 30, k2 = coord(rng) >> 30;
+    int64_t wobble = iter % 3 - 1;  // -1, 0, +1: off the line, on it
+    int64_t p[3][2] = {
+        {x0, y0}, {x0 + k1 * dx, y0 + k1 * dy}, {x0 + k2 * dx, y0 + k2 * dy + wobble}};
+    double scale = std::ldexp(1.0, -(iter % 50));
+    double a[2] = {double(p[0][0]) * scale, double(p[0][1]) * scale};
+    double b[2] = {double(p[1][0]) * scale, double(p[1][1]) * scale};
+    double c[2] = {double(p[2][0]) * scale, double(p[2][1]) * scale};
+    I128 det = I128(p[0][0] - p[2][0]) * (p[1][1] - p[2][1]) -
+               I128(p[0][1] - p[2][1]) * (p[1][0] - p[2][0]);
+    ASSERT_EQ(orient2d(a, b, c), sign128(det)) << "iteration " << iter;
+  }
+}
+
 TEST(Predicates, Orient3dNearCoplanarMatchesExact) {
   std::mt19937_64 rng(7);
   std::uniform_int_distribution<int64_t> big(-(int64_t(1) << 25), int64_t(1) << 25);

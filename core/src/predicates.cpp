@@ -34,9 +34,9 @@
 //      the determinant in 384-bit (coordinates below 2^62) or 768-bit
 //      (below 2^124) two's complement limbs; this answers nearly every exact
 //      call on surface samples and lattices in a few hundred nanoseconds.
-//      orient3d likewise in 256-bit limbs (coplanar faces of CAD models,
-//      where the determinant is exactly zero).
-//      Otherwise (and always for orient2d): the determinant of the
+//      orient3d likewise in 256-bit limbs and orient2d in 128-bit integers
+//      (coplanar faces of CAD models, where the determinant is exactly zero).
+//      Otherwise: the determinant of the
 //      exact differences (each a two-component expansion) as a
 //      zero-eliminated expansion, whose sign is that of its largest
 //      component.
@@ -577,6 +577,33 @@ bool integerDifferences(const double* const p[N], const double* e, I128 q[N][3])
   return true;
 }
 
+// Sign of orient2d's determinant in integer arithmetic when the four
+// differences to c are exact doubles within 62 binades of their common
+// lowest set bit (products below 2^124, their difference below 2^125), or
+// false. Collinear points of CAD faces and grids end here.
+bool orient2dExactInteger(const double* a, const double* b, const double* c, int& sign) {
+  const double in[4][2] = {{a[0], c[0]}, {a[1], c[1]}, {b[0], c[0]}, {b[1], c[1]}};
+  int64_t mant[4];
+  int exps[4];
+  int minExp = 1 << 20;
+  for (int i = 0; i < 4; ++i) {
+    double x, tail;
+    twoDiff(in[i][0], in[i][1], x, tail);
+    if (tail != 0.0) return false;
+    oddMantissa(x, mant[i], exps[i]);
+    if (mant[i] != 0 && exps[i] < minExp) minExp = exps[i];
+  }
+  I128 q[4];
+  for (int i = 0; i < 4; ++i) {
+    int shift = exps[i] - minExp;
+    if (mant[i] != 0 && shift + bitLength(mant[i]) > 62) return false;
+    q[i] = mant[i] == 0 ? 0 : I128(mant[i]) * (int64_t(1) << shift);
+  }
+  I128 det = q[0] * q[3] - q[1] * q[2];
+  sign = det > 0 ? 1 : (det < 0 ? -1 : 0);
+  return true;
+}
+
 // Sign of Shewchuk's orient3d determinant in integer arithmetic, or false
 // when the inputs do not fit (the same conditions as the insphere path):
 // differences below 2^62, 2x2 minors below 2^125, the determinant below
@@ -758,6 +785,8 @@ int orient2d(const double* a, const double* b, const double* c) {
   double bound = kCcwBoundA * (std::fabs(detLeft) + std::fabs(detRight));
   if (det > bound) return 1;
   if (-det > bound) return -1;
+  int integerSign;
+  if (orient2dExactInteger(a, b, c, integerSign)) return integerSign;
   Arena& ar = arena();
   Exp ex = sub(ar, mul(ar, diff(ar, a[0], c[0]), diff(ar, b[1], c[1])),
                mul(ar, diff(ar, a[1], c[1]), diff(ar, b[0], c[0])));
