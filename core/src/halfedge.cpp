@@ -42,12 +42,19 @@ void buildHalfedges(const uint32_t* tri, size_t numFaces, size_t numVertices, Ha
   for (uint32_t e = 0; e < numHalfedges; ++e) {
     if (out.twin[e] != kBorderHalfedge) continue;
     const uint32_t a = tri[e], b = tri[nextHalfedge(e)];
+    // Branch-free scans (the matches are unpredictable): count the other
+    // halfedges of the edge and keep the last one.
     uint32_t other = 0, count = 1;
-    for (uint32_t i = out.outOffset[b]; i < out.outOffset[b + 1]; ++i)
-      if (target[i] == a && out.outgoing[i] != e) other = out.outgoing[i], ++count;
-    if (a != b)
-      for (uint32_t i = out.outOffset[a]; i < out.outOffset[a + 1]; ++i)
-        if (target[i] == b && out.outgoing[i] != e) other = out.outgoing[i], ++count;
+    const uint32_t* outgoing = out.outgoing.data();
+    auto scan = [&](uint32_t from, uint32_t to) {
+      for (uint32_t i = out.outOffset[from]; i < out.outOffset[from + 1]; ++i) {
+        const bool match = (target[i] == to) & (outgoing[i] != e);
+        count += match;
+        other = match ? outgoing[i] : other;
+      }
+    };
+    scan(b, a);
+    if (a != b) scan(a, b);
     if (count == 2) {
       out.twin[e] = int32_t(other);
       out.twin[other] = int32_t(e);
