@@ -252,15 +252,7 @@ struct Front {
           std::swap(s[j], s[j + 1]);
           flip = !flip;
         }
-    const double* a = pt(s[0]);
-    const double* b = pt(s[1]);
-    const double* c = pt(s[2]);
-    const double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    const double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    n[0] = e1[1] * e2[2] - e1[2] * e2[1];
-    n[1] = e1[2] * e2[0] - e1[0] * e2[2];
-    n[2] = e1[0] * e2[1] - e1[1] * e2[0];
-    const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    const double l = triangleNormal(pt(s[0]), pt(s[1]), pt(s[2]), n);
     if (!(l > 0)) return false;
     const double s1 = (flip ? -1.0 : 1.0) / l;
     for (int k = 0; k < 3; ++k) n[k] *= s1;

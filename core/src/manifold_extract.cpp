@@ -722,15 +722,8 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
     return any;
   };
   auto normal = [&](uint32_t a, uint32_t b, uint32_t c, double* n) {
-    const double* pa = xyz + 3 * size_t(a);
-    const double* pb = xyz + 3 * size_t(b);
-    const double* pc = xyz + 3 * size_t(c);
-    const double e1[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
-    const double e2[3] = {pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2]};
-    n[0] = e1[1] * e2[2] - e1[2] * e2[1];
-    n[1] = e1[2] * e2[0] - e1[0] * e2[2];
-    n[2] = e1[0] * e2[1] - e1[1] * e2[0];
-    const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    const double l =
+        triangleNormal(xyz + 3 * size_t(a), xyz + 3 * size_t(b), xyz + 3 * size_t(c), n);
     if (l > 0)
       for (int k = 0; k < 3; ++k) n[k] /= l;
     return l > 0;
