@@ -104,13 +104,18 @@ inline void twoSum(double a, double b, double& x, double& y) {
   y = ar + br;
 }
 
-inline void twoDiff(double a, double b, double& x, double& y) {
-  x = a - b;
+// The rounding error of x = fl(a - b): a - b = x + diffTail(a, b, x) exactly.
+inline double diffTail(double a, double b, double x) {
   double bv = a - x;
   double av = x + bv;
   double br = bv - b;
   double ar = a - av;
-  y = ar + br;
+  return ar + br;
+}
+
+inline void twoDiff(double a, double b, double& x, double& y) {
+  x = a - b;
+  y = diffTail(a, b, x);
 }
 
 inline void split(double a, double& hi, double& lo) {
@@ -722,14 +727,14 @@ bool insphereExactBig(const double* a, const double* b, const double* c, const d
 // and Stability of Numerical Algorithms", 2002, section 3.1). `permanent` is
 // P rounded by at most 10 roundings of nonnegative sums and products, so
 // 2^-100 P' = 64 u^2 P' > 56.1 u^2 P covers both. Returns Shewchuk's sign
-// (as `det` in insphere), or 0 when the stage cannot decide.
-int insphereDoubleWord(const double* const p[4], const double* e, double permanent) {
-  double q[4][3], qhi[4][3], qlo[4][3];
+// (as `det` in insphere), or 0 when the stage cannot decide. q holds the
+// float evaluation's differences fl(p_i - e).
+int insphereDoubleWord(const double* const p[4], const double* e, const double q[4][3],
+                       double permanent) {
+  double qhi[4][3], qlo[4][3];
   for (int i = 0; i < 4; ++i) {
     for (int k = 0; k < 3; ++k) {
-      double tail;
-      twoDiff(p[i][k], e[k], q[i][k], tail);
-      if (tail != 0.0) return 0;
+      if (diffTail(p[i][k], e[k], q[i][k]) != 0.0) return 0;
       split(q[i][k], qhi[i][k], qlo[i][k]);
     }
   }
@@ -930,7 +935,9 @@ __attribute__((noinline)) int insphereBeyondStatic(const double* a, const double
   if (t.det > bound) return ++cnt.insphereDynamic, -1;
   if (-t.det > bound) return ++cnt.insphereDynamic, 1;
   const double* p[4] = {a, b, c, d};
-  int dwSign = insphereDoubleWord(p, e, permanent);
+  const double q[4][3] = {
+      {t.aex, t.aey, t.aez}, {t.bex, t.bey, t.bez}, {t.cex, t.cey, t.cez}, {t.dex, t.dey, t.dez}};
+  int dwSign = insphereDoubleWord(p, e, q, permanent);
   if (dwSign != 0) return ++cnt.insphereDoubleWord, -dwSign;
   ++cnt.insphereExact;
   int integerSign;
