@@ -68,6 +68,7 @@
 
 #include "intersect.h"
 #include "reconstruct_stages.h"
+#include "vec3.h"
 
 namespace crustfill {
 
@@ -252,7 +253,7 @@ struct Front {
           std::swap(s[j], s[j + 1]);
           flip = !flip;
         }
-    const double l = triangleNormal(pt(s[0]), pt(s[1]), pt(s[2]), n);
+    const double l = crossAt(pt(s[0]), pt(s[1]), pt(s[2]), n);
     if (!(l > 0)) return false;
     const double s1 = (flip ? -1.0 : 1.0) / l;
     for (int k = 0; k < 3; ++k) n[k] *= s1;
@@ -409,14 +410,8 @@ struct Front {
     if (!banned.empty() && banned.count(rankKey(a, b, w))) return false;
     // Circumradius = (|ab| |aw| |bw|) / (4 area); area from the normal's
     // cross product length is not kept, so recompute it in rank order.
-    const double* pa = pt(a);
-    const double* pb = pt(b);
-    const double* pw = pt(w);
-    const double e1[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
-    const double e2[3] = {pw[0] - pa[0], pw[1] - pa[1], pw[2] - pa[2]};
-    const double cr[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                          e1[0] * e2[1] - e1[1] * e2[0]};
-    const double twiceArea = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+    double cr[3];
+    const double twiceArea = crossAt(pt(a), pt(b), pt(w), cr);
     if (!(twiceArea > 0)) return false;
     const double radius = std::sqrt(l2[0] * l2[1] * l2[2]) / (2 * twiceArea);
     e.score = radius / s + (1 - c);

@@ -46,7 +46,7 @@ namespace {
 // the permanent, "Adaptive precision floating-point arithmetic and fast
 // robust geometric predicates", 1997) certifies a relative error below
 // 2^-30 (about 1e-9; the actual error is a few ulps), which holds for all
-// but slivers; those take the exact value. On the sets of ../shared/data at
+// but slivers; those take the exact value. On CGAL's sample scans (the bench data) at
 // most 18 tetrahedra in 63,000 need it, so small inputs rarely pay for the
 // exact arithmetic's setup. A value, not a sign decision: the exact fallback
 // keeps it nonzero and correctly signed.

@@ -15,6 +15,7 @@
 #include "crustfill/crustfill.h"
 #include "halfedge.h"
 #include "intersect.h"
+#include "vec3.h"
 
 namespace crustfill {
 
@@ -130,10 +131,9 @@ class PatchMesh {
 // Vector measures of the hole stages (values for scores and limits, never
 // sign decisions). angleBetween: angle in [0, pi] between two vectors
 // (robust near 0 and pi). angleAt: the angle at b of the triangle abc.
-// crossAt: n = (b - a) x (c - a); returns |n| (twice the area of abc).
+// crossAt is in vec3.h.
 double angleBetween(const double* a, const double* b);
 double angleAt(const double* a, const double* b, const double* c);
-double crossAt(const double* a, const double* b, const double* c, double* n);
 double distance(const double* a, const double* b);
 
 // The polygon still open in a hole: verts[i] -> verts[i+1] (cyclic) runs with

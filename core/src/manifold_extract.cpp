@@ -59,6 +59,7 @@
 
 #include "debug_assert.h"
 #include "reconstruct_stages.h"
+#include "vec3.h"
 
 namespace crustfill {
 
@@ -722,8 +723,7 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
     return any;
   };
   auto normal = [&](uint32_t a, uint32_t b, uint32_t c, double* n) {
-    const double l =
-        triangleNormal(xyz + 3 * size_t(a), xyz + 3 * size_t(b), xyz + 3 * size_t(c), n);
+    const double l = crossAt(xyz + 3 * size_t(a), xyz + 3 * size_t(b), xyz + 3 * size_t(c), n);
     if (l > 0)
       for (int k = 0; k < 3; ++k) n[k] /= l;
     return l > 0;

@@ -124,15 +124,6 @@ double angleAt(const double* a, const double* b, const double* c) {
   return angleBetween(u, v);
 }
 
-double crossAt(const double* a, const double* b, const double* c, double* n) {
-  const double e[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-  const double f[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  n[0] = e[1] * f[2] - e[2] * f[1];
-  n[1] = e[2] * f[0] - e[0] * f[2];
-  n[2] = e[0] * f[1] - e[1] * f[0];
-  return std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-}
-
 double distance(const double* a, const double* b) {
   const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
   return std::sqrt(x * x + y * y + z * z);
@@ -150,7 +141,8 @@ PatchMesh::PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const
   // about one face in twenty is big and goes to a grid of its own.
   const size_t step = std::max<size_t>(1, numFaces / 4096);
   std::vector<double> sample;
-  for (size_t f = 0; f < numFaces; f += step) sample.push_back(extentOf(faceBox(p, he_.tri + 3 * f)));
+  for (size_t f = 0; f < numFaces; f += step)
+    sample.push_back(extentOf(faceBox(p, he_.tri + 3 * f)));
   double mean = 0;
   for (double e : sample) mean += e / double(sample.size());
   if (!sample.empty()) {

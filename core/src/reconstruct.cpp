@@ -26,6 +26,7 @@
 #include <string>
 
 #include "reconstruct_stages.h"
+#include "vec3.h"
 
 namespace crustfill {
 
@@ -163,13 +164,8 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
   const std::vector<uint32_t>& tri = surface.tri;
   for (size_t f = 0; f < tri.size() / 3; ++f) {
     const uint32_t* v = &tri[3 * f];
-    const double* a = lxyz + 3 * size_t(v[0]);
-    const double* b = lxyz + 3 * size_t(v[1]);
-    const double* c = lxyz + 3 * size_t(v[2]);
-    const double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    const double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                         e1[0] * e2[1] - e1[1] * e2[0]};
+    double n[3];
+    crossAt(lxyz + 3 * size_t(v[0]), lxyz + 3 * size_t(v[1]), lxyz + 3 * size_t(v[2]), n);
     for (int i = 0; i < 3; ++i) {
       used[v[i]] = 1;
       for (int k = 0; k < 3; ++k) normalSum[3 * size_t(v[i]) + k] += n[k];

@@ -8,7 +8,6 @@
 // canonical key is the smaller one.
 #pragma once
 
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -17,18 +16,6 @@
 #include "crustfill/crustfill.h"
 
 namespace crustfill {
-
-// Normal of the triangle (a, b, c) by the right-hand rule (twice its area
-// in length), in n; returns its length. A value for angles and scores,
-// never a sign decision.
-inline double triangleNormal(const double* a, const double* b, const double* c, double n[3]) {
-  const double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-  const double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  n[0] = e1[1] * e2[2] - e1[2] * e2[1];
-  n[1] = e1[2] * e2[0] - e1[0] * e2[2];
-  n[2] = e1[0] * e2[1] - e1[1] * e2[0];
-  return std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-}
 
 // Called with a fraction in [0, 1] of the running stage; false cancels.
 // May be empty.

@@ -20,7 +20,7 @@
 // coordinates); the order shows only where it always did through the
 // Delaunay's slot order: the summation order of hull normals and the order in
 // which pruning visits candidates (measured: same triangles on the generated
-// shapes and on 5 of the 8 scans of ../shared/data; on the noisy ones the
+// shapes and on 5 of the 8 bench scans (CGAL's sample data); on the noisy ones the
 // differences are smaller than those a shuffled input already caused).
 #include <algorithm>
 #include <utility>
