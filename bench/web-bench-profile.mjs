@@ -108,6 +108,67 @@ function summarize(events) {
   return lines.join('\n');
 }
 
+// From the drop to the points on screen, every thread's tasks over 10 ms
+// (page, core and render workers, GPU process), each with the events that
+// took the most of it, and the page's marks: where the "points shown" time goes.
+function pointsTimeline(events) {
+  const start = events.find((e) => e.name === 'crustfill:file-start');
+  const shown = events.find((e) => e.name === 'crustfill:points-shown');
+  if (!start || !shown) return 'no points-shown mark in the trace';
+  const t0 = start.ts;
+  const t1 = shown.ts;
+  const ms = (us) => (us / 1000).toFixed(1);
+  const names = new Map();
+  for (const e of events) {
+    if (e.ph === 'M' && e.name === 'thread_name') names.set(`${e.pid}:${e.tid}`, e.args.name);
+  }
+  const lines = [`points timeline: ${ms(t1 - t0)} ms from the drop to the points on screen`];
+  for (const e of events) {
+    if (e.name.startsWith('crustfill:') && e.ts >= t0 && e.ts <= t1) {
+      lines.push(`  mark +${ms(e.ts - t0)} ms ${e.name}`);
+    }
+  }
+  const byKey = new Map();
+  for (const e of events) {
+    if (e.ph !== 'X' || e.ts + (e.dur || 0) < t0 || e.ts > t1) continue;
+    const key = `${e.pid}:${e.tid}`;
+    if (!byKey.has(key)) byKey.set(key, []);
+    byKey.get(key).push(e);
+  }
+  for (const [key, list] of byKey) {
+    list.sort((a, b) => a.ts - b.ts || b.dur - a.dur);
+    const tasks = [];
+    let end = -1;
+    for (const e of list) {
+      if (e.ts >= end) {
+        tasks.push({ e, children: [] });
+        end = e.ts + (e.dur || 0);
+      } else {
+        tasks.at(-1).children.push(e);
+      }
+    }
+    const long = tasks.filter((t) => t.e.dur > 10000);
+    if (long.length === 0) continue;
+    const busy = tasks.reduce((s, t) => s + (t.e.dur || 0), 0);
+    lines.push(`  thread ${names.get(key) || key}: ${ms(busy)} ms busy`);
+    for (const t of long) {
+      // tdur: the thread's CPU time in the task, steadier than wall time on a loaded machine.
+      const cpu = t.e.tdur !== undefined ? ` (CPU ${ms(t.e.tdur)} ms)` : '';
+      lines.push(`    +${ms(t.e.ts - t0)} ms: ${ms(t.e.dur)} ms${cpu} ${t.e.name}`);
+      const totals = new Map();
+      for (const c of t.children) {
+        const fn = c.args?.data?.functionName;
+        const name = c.name === 'FunctionCall' && fn ? `FunctionCall ${fn}` : c.name;
+        totals.set(name, (totals.get(name) || 0) + (c.dur || 0));
+      }
+      for (const [name, us] of [...totals].sort((a, b) => b[1] - a[1]).slice(0, 6)) {
+        lines.push(`        ${ms(us).padStart(8)} ms  ${name}`);
+      }
+    }
+  }
+  return lines.join('\n');
+}
+
 const [cloud] = writeClouds(`${kRepo}bench/out/web`, [[label, kSizes[label]]]);
 const { server, url } = await startPreview();
 const browser = await launchBrowser();
@@ -117,6 +178,7 @@ try {
   console.log(`${label} (${cloud.points} points): state ${marks.state}, points shown at `
     + `${marks.points.toFixed(0)} ms, filled mesh shown at ${marks.rendered.toFixed(0)} ms`);
   console.log(summarize(events));
+  console.log(pointsTimeline(events));
 } finally {
   await browser.close();
   await server.close();

@@ -291,34 +291,50 @@ FileFormat formatOf(const std::string& nameOrExtension) {
 
 std::string version() { return "0.1.0"; }
 
+// The body of both readers: parses `size` bytes at `data` (see readMeshJs).
+val readMeshFrom(const uint8_t* data, size_t size, const std::string& name, const val& options) {
+  ReadOptions ro;
+  OptionReader opts("readMesh", options, {"readFaces", "dropNonFinite", "mergeDuplicates"});
+  opts.flag("readFaces", ro.readFaces);
+  opts.flag("dropNonFinite", ro.dropNonFinite);
+  opts.flag("mergeDuplicates", ro.mergeDuplicates);
+  Mesh mesh;
+  ReadReport report;
+  check(readMesh(data, size, formatFromPath(name), name, ro, mesh, &report));
+  val rep = val::object();
+  rep.set("format", val(std::string(formatName(report.format))));
+  rep.set("pointsRead", val(static_cast<double>(report.pointsRead)));
+  rep.set("facesRead", val(static_cast<double>(report.facesRead)));
+  rep.set("trianglesCreated", val(static_cast<double>(report.trianglesCreated)));
+  rep.set("duplicatesMerged", val(static_cast<double>(report.duplicatesMerged)));
+  rep.set("nonFinite", val(static_cast<double>(report.nonFinite)));
+  rep.set("degenerateFacesRemoved", val(static_cast<double>(report.degenerateFacesRemoved)));
+  val out = val::object();
+  out.set("positions", copyOut(mesh.xyz));
+  out.set("triangles", copyOut(mesh.tri));
+  out.set("report", rep);
+  return out;
+}
+
 val readMeshJs(val bytes, std::string name, val options) {
   const double size = isArrayLike(bytes) ? static_cast<double>(lengthOf(bytes)) : 0.0;
   return guarded(size * kBytesPerByteRead, [&]() {
     if (!isArrayLike(bytes) || !bytes.instanceof(val::global("Uint8Array"))) {
       fail(Status::InvalidArgument, "readMesh: bytes must be a Uint8Array");
     }
-    ReadOptions ro;
-    OptionReader opts("readMesh", options, {"readFaces", "dropNonFinite", "mergeDuplicates"});
-    opts.flag("readFaces", ro.readFaces);
-    opts.flag("dropNonFinite", ro.dropNonFinite);
-    opts.flag("mergeDuplicates", ro.mergeDuplicates);
     const std::vector<uint8_t> data = copyIn<uint8_t>(bytes);
-    Mesh mesh;
-    ReadReport report;
-    check(readMesh(data.data(), data.size(), formatFromPath(name), name, ro, mesh, &report));
-    val rep = val::object();
-    rep.set("format", val(std::string(formatName(report.format))));
-    rep.set("pointsRead", val(static_cast<double>(report.pointsRead)));
-    rep.set("facesRead", val(static_cast<double>(report.facesRead)));
-    rep.set("trianglesCreated", val(static_cast<double>(report.trianglesCreated)));
-    rep.set("duplicatesMerged", val(static_cast<double>(report.duplicatesMerged)));
-    rep.set("nonFinite", val(static_cast<double>(report.nonFinite)));
-    rep.set("degenerateFacesRemoved", val(static_cast<double>(report.degenerateFacesRemoved)));
-    val out = val::object();
-    out.set("positions", copyOut(mesh.xyz));
-    out.set("triangles", copyOut(mesh.tri));
-    out.set("report", rep);
-    return out;
+    return readMeshFrom(data.data(), data.size(), name, options);
+  });
+}
+
+// readMesh of `size` bytes the caller wrote at `address` in the wasm heap
+// (_malloc'd; the caller frees them). A big file then never exists as a JS
+// ArrayBuffer and a copy in the heap at once: the worker streams it in, and
+// fresh memory costs time (1M points, 23 MB: docs/benchmarks.md, "Browser").
+val readMeshAtJs(uintptr_t address, size_t size, std::string name, val options) {
+  return guarded(static_cast<double>(size) * kBytesPerByteRead, [&]() {
+    if (address == 0 && size > 0) fail(Status::InvalidArgument, "readMeshAt: address is 0");
+    return readMeshFrom(reinterpret_cast<const uint8_t*>(address), size, name, options);
   });
 }
 
@@ -537,6 +553,7 @@ val memoryInfoJs() {
 EMSCRIPTEN_BINDINGS(crustfill) {
   emscripten::function("version", &version);
   emscripten::function("readMesh", &readMeshJs);
+  emscripten::function("readMeshAt", &readMeshAtJs);
   emscripten::function("writeMesh", &writeMeshJs);
   emscripten::function("inspectSurface", &inspectSurfaceJs);
   emscripten::function("validateSurface", &validateSurfaceJs);

@@ -221,6 +221,13 @@ export interface CrustfillModule {
     { positions: Float64Array; triangles: Uint32Array; report: ReadReport };
 
   /**
+   * readMesh of `size` bytes written at `address` in the module's heap
+   * (from _malloc; the caller frees them): no copy of the file's bytes.
+   */
+  readMeshAt(address: number, size: number, name: string, options: ReadOptions | undefined):
+    { positions: Float64Array; triangles: Uint32Array; report: ReadReport };
+
+  /**
    * Serializes a mesh (or a cloud: empty triangles). `format` is a bare
    * extension ("ply", "obj", "off", "stl", "xyz") or a file name.
    * PLY is binary little endian unless `asciiPly`.
@@ -253,6 +260,12 @@ export interface CrustfillModule {
 
   /** The heap limit and current size that the out-of-memory message quotes. */
   memoryInfo(): { maxBytes: number; heapBytes: number };
+
+  /** Heap allocation for readMeshAt's bytes (0 when the heap cannot grow). */
+  _malloc(size: number): number;
+  _free(address: number): void;
+  /** The heap as bytes; a new view after every growth (read it after _malloc). */
+  HEAPU8: Uint8Array;
 }
 
 /**

@@ -103,6 +103,27 @@ describe('reading and writing', () => {
     assert.deepEqual([...r.value.positions], [...pts.slice(0, 6)]);
     assert.equal(r.value.report.duplicatesMerged, 1);
   });
+  test('readMeshAt reads bytes placed in the heap as readMesh reads them from JS', (t) => {
+    const { positions, triangles } = cube();
+    const bytes = toAsciiPly(positions, triangles);
+    const address = core._malloc(bytes.length);
+    assert.notEqual(address, 0);
+    core.HEAPU8.set(bytes, address);
+    try {
+      const r = callStage(t, () => core.readMeshAt(address, bytes.length, 'cube.ply', {}));
+      if (!r) return;
+      const expected = core.readMesh(bytes, 'cube.ply', {});
+      assert.deepEqual([...r.value.positions], [...expected.positions]);
+      assert.deepEqual([...r.value.triangles], [...expected.triangles]);
+      assert.deepEqual(r.value.report, expected.report);
+      // Only the given bytes are read: one byte short cuts the last face's line.
+      const short = stageError(t, () => core.readMeshAt(address, bytes.length - 4, 'cube.ply', {}));
+      if (short) assert.equal(short.value.status, 'parse-error');
+    } finally {
+      core._free(address);
+    }
+    throwsCore(() => core.readMeshAt(0, 10, 'a.ply', {}), 'invalid-argument', /address is 0/);
+  });
   test('a garbage file gives an Error that names the file', (t) => {
     const garbage = new TextEncoder().encode('ply\nformat ascii 1.0\nelement vertex 3\nend_header\nx y z\n');
     const r = stageError(t, () => core.readMesh(garbage, 'broken.ply', {}));

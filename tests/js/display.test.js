@@ -4,6 +4,7 @@ import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 import { boundsOf, displayInput } from '../../web/src/bounds.js';
 import { viewportsOf } from '../../web/src/layout.js';
+import { pointSize } from '../../web/src/point-size.js';
 
 describe('display helpers', () => {
   test('displayInput: the box, and float32 points relative to its centre', () => {
@@ -15,6 +16,20 @@ describe('display helpers', () => {
     assert.ok(points instanceof Float32Array);
     assert.deepEqual([...points].map((v) => Math.round(v * 1e6) / 1e6), [-1, -2, -0.001, 1, 2, 0.001]);
     assert.deepEqual(boundsOf(new Float64Array(0)), { center: [0, 0, 0], diagonal: 1 });
+  });
+  test('pointSize: a fixed share of the diagonal for small clouds, about the spacing for dense ones', () => {
+    assert.equal(pointSize(9, 1839, false), 9 / 90);
+    assert.equal(pointSize(22, 1839, true), 22 / 220);
+    // 1M points: 1.5 sqrt(N) = 1500, so d/1500, whether over a mesh or not.
+    assert.equal(pointSize(3, 1e6, false), 3 / 1500);
+    assert.equal(pointSize(3, 1e6, true), 3 / 1500);
+    // Never larger for more points.
+    let last = Infinity;
+    for (const n of [10, 1e3, 1e4, 1e5, 1e6, 1e7]) {
+      const s = pointSize(1, n, false);
+      assert.ok(s <= last, `n=${n}`);
+      last = s;
+    }
   });
   test('viewportsOf tiles the view without gaps or overlaps', () => {
     assert.deepEqual(viewportsOf(801, 500, 0), [{ x: 0, y: 0, width: 801, height: 500 }]);

@@ -6,28 +6,39 @@
 
 /** Centre and diagonal of the bounding box of xyz (#P*3). */
 export function boundsOf(positions) {
-  const min = [Infinity, Infinity, Infinity];
-  const max = [-Infinity, -Infinity, -Infinity];
-  for (let i = 0; i < positions.length; i += 3) {
-    for (let k = 0; k < 3; ++k) {
-      const v = positions[i + k];
-      if (v < min[k]) min[k] = v;
-      if (v > max[k]) max[k] = v;
-    }
-  }
   if (positions.length === 0) return { center: [0, 0, 0], diagonal: 1 };
-  const center = [0, 1, 2].map((k) => (min[k] + max[k]) / 2);
-  const diagonal = Math.hypot(max[0] - min[0], max[1] - min[1], max[2] - min[2]) || 1;
+  // Scalars, not [min, max] arrays indexed in an inner loop: at 1M points
+  // this runs cold (once per input) and the arrays cost several times more.
+  let x0 = Infinity;
+  let y0 = Infinity;
+  let z0 = Infinity;
+  let x1 = -Infinity;
+  let y1 = -Infinity;
+  let z1 = -Infinity;
+  for (let i = 0; i < positions.length; i += 3) {
+    const x = positions[i];
+    const y = positions[i + 1];
+    const z = positions[i + 2];
+    if (x < x0) x0 = x;
+    if (x > x1) x1 = x;
+    if (y < y0) y0 = y;
+    if (y > y1) y1 = y;
+    if (z < z0) z0 = z;
+    if (z > z1) z1 = z;
+  }
+  const center = [(x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2];
+  const diagonal = Math.sqrt((x1 - x0) ** 2 + (y1 - y0) ** 2 + (z1 - z0) ** 2) || 1;
   return { center, diagonal };
 }
 
 /** xyz - origin as float32 (#P*3). */
 export function shiftedFloat32(positions, origin) {
   const out = new Float32Array(positions.length);
+  const [ox, oy, oz] = origin;
   for (let i = 0; i < positions.length; i += 3) {
-    out[i] = positions[i] - origin[0];
-    out[i + 1] = positions[i + 1] - origin[1];
-    out[i + 2] = positions[i + 2] - origin[2];
+    out[i] = positions[i] - ox;
+    out[i + 1] = positions[i + 1] - oy;
+    out[i + 2] = positions[i + 2] - oz;
   }
   return out;
 }

@@ -49,6 +49,7 @@ import {
   loopsGeometry, meshGeometry, normalsGeometry, pointsGeometry,
 } from './geometry.js';
 import { viewportsOf } from './layout.js';
+import { pointSize } from './point-size.js';
 
 const kBackground = 0x161a21;
 const kSurfaceColor = 0xc9ced8;
@@ -223,7 +224,7 @@ export class RenderCore {
       this.input.points,
       new PointsMaterial({
         color: kPointColor,
-        size: this.diagonal / (result ? 220 : 90),
+        size: pointSize(this.diagonal, positions.length / 3, Boolean(result)),
         sizeAttenuation: true,
       }),
     );

@@ -2,13 +2,47 @@
 // answers requests through protocol.js, one at a time and in the order they
 // came (each is a synchronous wasm call; progress events go out while it
 // runs). A read may carry the file itself (`blob`, a File or Blob): its bytes
-// are read here, so a big file never passes through the page's main thread.
+// are streamed straight into the wasm heap here and parsed there
+// (readMeshAt), so a big file never passes through the page's main thread
+// and never exists as a whole in a JS ArrayBuffer too (1M points: 23 MB of
+// fresh memory less, docs/benchmarks.md "Browser").
 import createCore from '../wasm/core.mjs';
 import { createState, handleMessage, Reply } from './protocol.js';
 
 const state = createState();
 const corePromise = createCore();
-let queue = Promise.resolve();
+// Before any request: the reader's warm-up (a failure shows up in handle()).
+let queue = corePromise.then(warmUpReader, () => {});
+
+// Reads a small generated binary PLY (float and double coordinates) a few
+// times at startup. Wasm has no on-stack replacement: the first call of a
+// function runs to its end in V8's baseline code, so the first big file
+// would be parsed there, and later calls run the optimized code the warm-up
+// got compiled (1M points, Node 20: 290-330 ms of CPU instead of 420-470;
+// the warm-up costs 40-60 ms; docs/benchmarks.md "Browser").
+function warmUpReader(core) {
+  const n = 5000;
+  for (const type of ['float', 'double']) {
+    const header = new TextEncoder().encode('ply\nformat binary_little_endian 1.0\n'
+      + `element vertex ${n}\nproperty ${type} x\nproperty ${type} y\nproperty ${type} z\n`
+      + 'end_header\n');
+    const Coords = type === 'float' ? Float32Array : Float64Array;
+    const xyz = new Coords(3 * n);
+    for (let i = 0; i < n; ++i) xyz.set([i % 71, Math.floor(i / 71), (i * 7) % 13], 3 * i);
+    const size = header.length + xyz.byteLength;
+    const address = core._malloc(size) >>> 0;
+    if (address === 0) return;
+    core.HEAPU8.set(header, address);
+    core.HEAPU8.set(new Uint8Array(xyz.buffer), address + header.length);
+    try {
+      for (let k = 0; k < 5; ++k) core.readMeshAt(address, size, 'warm-up.ply', {});
+    } catch {
+      // only a warm-up: a real read reports its own errors
+    } finally {
+      core._free(address);
+    }
+  }
+}
 
 async function handle(msg) {
   let core;
@@ -23,22 +57,61 @@ async function handle(msg) {
     });
     return;
   }
-  let request = msg;
   if (msg && typeof msg === 'object' && msg.blob instanceof Blob) {
     const { blob, ...rest } = msg;
+    let at;
     try {
-      request = { ...rest, bytes: await blob.arrayBuffer() };
+      at = await streamIntoHeap(core, blob);
     } catch (e) {
       self.postMessage({
         type: Reply.Error, id: msg.id, request: msg.type,
         message: `${msg.name || 'file'}: could not be read: ${e && e.message ? e.message : e}`,
-        status: 'io-error',
+        status: e && e.status ? e.status : 'io-error',
       });
       return;
     }
+    try {
+      reply(core, { ...rest, at });
+    } finally {
+      core._free(at.address);
+    }
+    return;
   }
+  reply(core, msg);
+}
+
+function reply(core, request) {
   const { message, transfer } = handleMessage(core, state, request, (m) => self.postMessage(m));
   self.postMessage(message, transfer);
+}
+
+// Copies the blob's bytes chunk by chunk into one heap block; returns
+// {address, size} for protocol.js's read (the caller frees the block).
+async function streamIntoHeap(core, blob) {
+  const size = blob.size;
+  const address = core._malloc(Math.max(1, size)) >>> 0;
+  if (address === 0) {
+    const error = new Error(`the file is ${Math.ceil(size / 2 ** 20)} MB, more than the `
+      + `browser lets the page allocate (${Math.floor(core.memoryInfo().maxBytes / 2 ** 20)} MB in all)`);
+    error.status = 'out-of-memory';
+    throw error;
+  }
+  try {
+    const reader = blob.stream().getReader();
+    let at = 0;
+    for (;;) {
+      const { done, value } = await reader.read();
+      if (done) break;
+      if (at + value.length > size) throw new Error('the file grew while it was read');
+      core.HEAPU8.set(value, address + at); // HEAPU8 after _malloc: no growth since
+      at += value.length;
+    }
+    if (at !== size) throw new Error(`read ${at} of ${size} bytes`);
+  } catch (e) {
+    core._free(address);
+    throw e;
+  }
+  return { address, size };
 }
 
 self.onmessage = (event) => {

@@ -14,7 +14,8 @@ import { displayInput } from '../bounds.js';
 export const Request = Object.freeze({
   Init: 'init', // -> {version, memory}
   // {bytes: ArrayBuffer, name, options?} -> {points, triangles, bounds, report}
-  // (core.worker.js also takes {blob: File|Blob} in place of bytes)
+  // (core.worker.js also takes {blob: File|Blob} in place of bytes, and
+  // passes it on as {at: {address, size}}: the bytes in the wasm heap)
   Read: 'read',
   // {positions, triangles?, name?} -> {points, triangles, bounds}
   SetInput: 'set-input',
@@ -261,13 +262,19 @@ const handlers = {
   },
 
   [Request.Read](core, state, msg) {
-    ensure(msg.bytes instanceof ArrayBuffer || ArrayBuffer.isView(msg.bytes),
+    const inHeap = msg.at !== undefined;
+    ensure(inHeap || msg.bytes instanceof ArrayBuffer || ArrayBuffer.isView(msg.bytes),
       'read: bytes must be an ArrayBuffer or Uint8Array');
     ensure(typeof msg.name === 'string' && msg.name.length > 0, 'read: name must be a file name');
-    const bytes = ArrayBuffer.isView(msg.bytes)
-      ? new Uint8Array(msg.bytes.buffer, msg.bytes.byteOffset, msg.bytes.byteLength)
-      : new Uint8Array(msg.bytes);
-    const mesh = core.readMesh(bytes, msg.name, msg.options ?? {});
+    let mesh;
+    if (inHeap) {
+      mesh = core.readMeshAt(msg.at.address, msg.at.size, msg.name, msg.options ?? {});
+    } else {
+      const bytes = ArrayBuffer.isView(msg.bytes)
+        ? new Uint8Array(msg.bytes.buffer, msg.bytes.byteOffset, msg.bytes.byteLength)
+        : new Uint8Array(msg.bytes);
+      mesh = core.readMesh(bytes, msg.name, msg.options ?? {});
+    }
     setInput(state, mesh.positions, mesh.triangles, msg.name);
     return { ...displayInput(mesh.positions), triangles: mesh.triangles.slice(), report: mesh.report };
   },
