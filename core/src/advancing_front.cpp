@@ -63,8 +63,6 @@
 #include <limits>
 #include <numeric>
 #include <queue>
-#include <set>
-#include <unordered_map>
 
 #include "intersect.h"
 #include "reconstruct_stages.h"
@@ -152,6 +150,7 @@ struct Front {
   std::vector<uint32_t> useCount;   // #P triangles at the vertex
   std::vector<uint32_t> borderOut;  // #P outgoing border halfedges (fans)
   EdgeTable edges;                  // directed edge -> halfedge 3f+i
+  std::vector<uint32_t> twin;       // #F*3 opposite halfedge, kNone on the border
   std::vector<uint8_t> added;       // #F, 1 for triangles of this stage
   std::vector<uint8_t> dead;        // #F, 1 for removed triangles (until compact)
   std::vector<uint8_t> touched;     // #P, changed since the last seeding
@@ -159,7 +158,16 @@ struct Front {
   mutable std::vector<uint32_t> faceTet;         // #F, see tetWithFace
   mutable std::vector<uint32_t> stamp, scratch;  // #T visit marks of tetWithFace
   mutable uint32_t stampId = 0;
-  std::set<std::array<uint32_t, 3>> banned;  // rank keys of facets banned by openFolds
+  std::vector<uint8_t> banned;       // #T*4 facet keys (both sides) banned from later rounds
+  std::vector<double> faceNormal;    // #F*3 unit normals (rank order), see normal()
+  std::vector<uint8_t> faceNormalOk; // #F, 0 for a degenerate face
+  // Components of the surface during one grow(): union-find over face
+  // labels (comp[f] is a face's label, parent the forest over labels) and a
+  // live face at every used vertex, both rebuilt at the start of grow().
+  std::vector<uint32_t> comp, vertFace;
+  mutable std::vector<uint32_t> parent;  // path halving in findComp
+  FaceGrid grid;           // faces [0, gridFaces) for closeSlits' intersection tests
+  uint32_t gridFaces = 0;
   double cosTurn = 0, cosCloseTurn = 0, cosEarTurn = 0, cosFrozenEarTurn = 0;
 
   struct Entry {
@@ -227,14 +235,21 @@ struct Front {
         edges.insert(edgeKey(tri[3 * f + i], tri[3 * f + (i + 1) % 3]), 3 * f + uint32_t(i));
         ++useCount[tri[3 * f + i]];
       }
-    edges.forEach([&](uint64_t key, uint32_t) {
-      if (!hasEdge(uint32_t(key), uint32_t(key >> 32))) ++borderOut[key >> 32];
+    twin.assign(tri.size(), kNone);
+    edges.forEach([&](uint64_t key, uint32_t he) {
+      twin[he] = edgeAt(uint32_t(key), uint32_t(key >> 32));
+      if (twin[he] == kNone) ++borderOut[key >> 32];
     });
     added.assign(numFaces, 0);
     dead.assign(numFaces, 0);
+    faceNormal.resize(3 * numFaces);
+    faceNormalOk.resize(numFaces);
+    for (uint32_t f = 0; f < numFaces; ++f)
+      faceNormalOk[f] = normal(tri[3 * f], tri[3 * f + 1], tri[3 * f + 2], &faceNormal[3 * size_t(f)]);
     faceTet.assign(numFaces, kNone);
     touched.assign(numPoints, 0);
     stamp.assign(tets.numTets(), 0);
+    banned.assign(4 * tets.numTets(), 0);
     cosTurn = std::cos(options.maxTurn);
     cosCloseTurn = std::cos(options.maxCloseTurn);
     cosEarTurn = std::cos(options.maxEarTurn);
@@ -243,7 +258,7 @@ struct Front {
 
   // Unit normal of (p, q, r), computed on the vertices in rank order so that
   // it does not depend on which vertex comes first. False when degenerate.
-  bool normal(uint32_t p, uint32_t q, uint32_t r, double* n) const {
+  bool normal(uint32_t p, uint32_t q, uint32_t r, double* n, double* length = nullptr) const {
     uint32_t s[3] = {p, q, r};
     bool flip = false;
     // Sort the three by rank, counting swaps for the orientation.
@@ -255,6 +270,7 @@ struct Front {
         }
     const double l = crossAt(pt(s[0]), pt(s[1]), pt(s[2]), n);
     if (!(l > 0)) return false;
+    if (length) *length = l;
     const double s1 = (flip ? -1.0 : 1.0) / l;
     for (int k = 0; k < 3; ++k) n[k] *= s1;
     return true;
@@ -271,9 +287,8 @@ struct Front {
   uint32_t fanEnd(uint32_t out) const {
     uint32_t e = out;
     for (size_t guard = 0; guard < 4096; ++guard) {
-      const uint32_t prev = e % 3 == 0 ? e + 2 : e - 1;  // y -> v in the same face
-      const uint32_t y = tri[prev], v = tri[e];
-      const uint32_t next = edgeAt(v, y);
+      const uint32_t prev = prevHe(e);  // y -> v in the same face
+      const uint32_t next = twin[prev];
       if (next == kNone) return prev;
       e = next;
     }
@@ -286,6 +301,70 @@ struct Front {
   bool joinAllowed(uint32_t v, uint32_t out, uint32_t in) const {
     if (borderOut[v] <= 1) return true;
     return fanEnd(out) != in;
+  }
+
+  static uint32_t nextHe(uint32_t h) { return h % 3 == 2 ? h - 2 : h + 1; }
+  static uint32_t prevHe(uint32_t h) { return h % 3 == 0 ? h + 2 : h - 1; }
+  // The border halfedge after (before) border halfedge h on its loop,
+  // turning around h's target (origin) through its fan; kNone on a guard.
+  uint32_t nextBorder(uint32_t h) const {
+    uint32_t e = nextHe(h);
+    for (int guard = 0; guard < 256; ++guard) {
+      const uint32_t g = twin[e];
+      if (g == kNone) return e;
+      e = nextHe(g);
+    }
+    return kNone;
+  }
+  uint32_t prevBorder(uint32_t h) const {
+    uint32_t e = prevHe(h);
+    for (int guard = 0; guard < 256; ++guard) {
+      const uint32_t g = twin[e];
+      if (g == kNone) return e;
+      e = prevHe(g);
+    }
+    return kNone;
+  }
+  uint32_t findComp(uint32_t c) const {
+    while (parent[c] != c) c = parent[c] = parent[parent[c]];
+    return c;
+  }
+  // Is border halfedge `to` within options.pinchSteps border edges after
+  // `from` along its loop (turning through fans, so a vertex with several
+  // fans counts once per fan)?
+  bool loopReaches(uint32_t from, uint32_t to) const {
+    uint32_t e = from;
+    for (uint32_t step = 0; step < options.pinchSteps && e != kNone; ++step) {
+      e = nextBorder(e);
+      if (e == to) return true;
+      if (e == from) return false;
+    }
+    return false;
+  }
+  // Topology of a join at vertex v of incoming border halfedge `in` and
+  // outgoing `out` of two different fans: it merges the two copies of v.
+  // Euler's formula: that adds a handle exactly when both fans are on one
+  // component but on two border loops; on one loop it splits the loop, on
+  // two components it merges them. Loops are followed for at most
+  // options.pinchSteps edges either way (farther counts as another loop:
+  // whole loops of thousands of edges per candidate would cost too much).
+  bool joinKeepsGenus(uint32_t in, uint32_t out) const {
+    if (findComp(comp[in / 3]) != findComp(comp[out / 3])) return true;
+    return loopReaches(out, in) || loopReaches(in, out);
+  }
+  // A pinch of w onto border halfedge he is only useful if w's fans can be
+  // joined later without a handle: w on another component, or near on
+  // he's loop.
+  bool pinchKeepsGenus(uint32_t he, uint32_t w) const {
+    if (vertFace[w] == kNone || findComp(comp[vertFace[w]]) != findComp(comp[he / 3])) return true;
+    uint32_t fwd = he, back = he;
+    for (uint32_t step = 0; step < options.pinchSteps; ++step) {
+      if (fwd != kNone) fwd = nextBorder(fwd);
+      if (back != kNone) back = prevBorder(back);
+      if ((fwd != kNone && tri[fwd] == w) || (back != kNone && tri[back] == w)) return true;
+      if (fwd == he || back == he) return false;  // the whole loop, without w
+    }
+    return false;
   }
 
   // Is (b, a, w) admissible, continuing border halfedge a -> b?
@@ -301,6 +380,11 @@ struct Front {
     if (wa != kNone && !joinAllowed(a, ab, wa)) return false;
     if (bw != kNone && !joinAllowed(b, bw, ab)) return false;
     if (wa != kNone && bw != kNone && !joinAllowed(w, wa, bw)) return false;
+    if (options.keepGenus) {
+      if (wa != kNone && borderOut[a] > 1 && !joinKeepsGenus(wa, ab)) return false;
+      if (bw != kNone && borderOut[b] > 1 && !joinKeepsGenus(ab, bw)) return false;
+      if (wa != kNone && bw != kNone && borderOut[w] > 1 && !joinKeepsGenus(bw, wa)) return false;
+    }
     return true;
   }
 
@@ -340,8 +424,8 @@ struct Front {
   bool best(uint32_t he, Entry& out) const {
     const uint32_t f = he / 3, i = he % 3;
     const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3], x = tri[3 * f + (i + 2) % 3];
-    double nT[3];
-    if (!normal(a, b, x, nT)) return false;
+    if (!faceNormalOk[f]) return false;
+    const double* nT = &faceNormal[3 * size_t(f)];
     const double longestT2 = std::max({dist2(a, b), dist2(b, x), dist2(x, a)});
     const uint32_t start = tetWithFace(f);
     if (start == kNone) return false;
@@ -368,7 +452,8 @@ struct Front {
       if (lp == 4 || q == kNone) break;
       if (q != kInfiniteVertex && q != x) {
         Entry e;  // Entry's operator< means "popped later"
-        if (evaluate(a, b, q, cur, nT, longestT2, he, e) && (!found || out < e)) {
+        if (evaluate(a, b, q, cur, 4 * cur + uint32_t(lp), nT, longestT2, he, e) &&
+            (!found || out < e)) {
           out = e;
           found = true;
         }
@@ -381,20 +466,35 @@ struct Front {
     return found;
   }
 
-  bool evaluate(uint32_t a, uint32_t b, uint32_t w, uint32_t tet, const double* nT,
+  // Bans face f (a Delaunay facet; others are never candidates) from the
+  // later rounds, on both sides.
+  void ban(uint32_t f) {
+    const uint32_t t = tetWithFace(f);
+    if (t == kNone) return;
+    const uint32_t* v = &tri[3 * size_t(f)];
+    for (uint32_t l = 0; l < 4; ++l) {
+      const uint32_t u = tets.tetVerts[4 * size_t(t) + l];
+      if (u == v[0] || u == v[1] || u == v[2]) continue;
+      const uint32_t key = 4 * t + l;
+      banned[key] = banned[oppositeFacetKey(tets, key)] = 1;
+    }
+  }
+
+  bool evaluate(uint32_t a, uint32_t b, uint32_t w, uint32_t tet, uint32_t facet, const double* nT,
                 double longestT2, uint32_t he, Entry& e) const {
-    double nF[3];
-    if (!normal(b, a, w, nF)) return false;
+    // Cheap refusals first: banned, or an edge already taken this way.
+    if (hasEdge(a, w) || hasEdge(w, b)) return false;
+    double nF[3], twiceArea;
+    if (!normal(b, a, w, nF, &twiceArea)) return false;
     // Turn against the flattest of the triangles it is glued to.
     double c = nT[0] * nF[0] + nT[1] * nF[1] + nT[2] * nF[2];
     int glued = 1;
     for (const uint32_t g : {edgeAt(w, a), edgeAt(b, w)}) {
       if (g == kNone) continue;
       ++glued;
-      double nG[3];
-      const uint32_t* t = &tri[3 * size_t(g / 3)];
-      if (normal(t[0], t[1], t[2], nG))
-        c = std::max(c, nG[0] * nF[0] + nG[1] * nF[1] + nG[2] * nF[2]);
+      const uint32_t fg = g / 3;
+      const double* nG = &faceNormal[3 * size_t(fg)];
+      if (faceNormalOk[fg]) c = std::max(c, nG[0] * nF[0] + nG[1] * nF[1] + nG[2] * nF[2]);
     }
     if (c < (glued == 3 ? cosCloseTurn : glued == 2 ? cosEarTurn : cosTurn)) return false;
     const double l2[3] = {dist2(a, b), dist2(a, w), dist2(b, w)};
@@ -407,14 +507,15 @@ struct Front {
       return false;
     if (onlyUnused && useCount[w] > 0 && !(glued >= 2 && c >= cosFrozenEarTurn)) return false;
     if (!admissible(a, b, w)) return false;
-    if (!banned.empty() && banned.count(rankKey(a, b, w))) return false;
-    // Circumradius = (|ab| |aw| |bw|) / (4 area); area from the normal's
-    // cross product length is not kept, so recompute it in rank order.
-    double cr[3];
-    const double twiceArea = crossAt(pt(a), pt(b), pt(w), cr);
-    if (!(twiceArea > 0)) return false;
+    if (glued == 1 && useCount[w] > 0 && options.keepGenus && !pinchKeepsGenus(he, w)) return false;
+    if (banned[facet]) return false;
+    // Circumradius = (|ab| |aw| |bw|) / (4 area), the area from the normal's
+    // cross product (rank order).
     const double radius = std::sqrt(l2[0] * l2[1] * l2[2]) / (2 * twiceArea);
     e.score = radius / s + (1 - c);
+    // Pinches after the continuations near them: the fronts then meet
+    // where they can be joined, and fewer pinches are undone.
+    if (glued == 1 && useCount[w] > 0) e.score += options.pinchPenalty;
     e.key = rankKey(a, b, w);
     e.he = he;
     e.w = w;
@@ -422,13 +523,21 @@ struct Front {
     return true;
   }
 
-  // Origin -> border halfedge (one per vertex once the surface is manifold).
-  std::unordered_map<uint32_t, uint32_t> borderByOrigin() const {
-    std::unordered_map<uint32_t, uint32_t> from;
-    edges.forEach([&](uint64_t key, uint32_t he) {
-      if (!hasEdge(uint32_t(key), uint32_t(key >> 32))) from[uint32_t(key >> 32)] = he;
-    });
-    return from;
+  // Origin -> border halfedge in borderAt (#P, kNone for no border; one
+  // per vertex once the surface is manifold); returns the origins, whose
+  // entries the next call resets (no per-call hash map).
+  mutable std::vector<uint32_t> borderAt, borderOrigins;
+  const std::vector<uint32_t>& collectBorder() const {
+    if (borderAt.empty()) borderAt.assign(tets.numPoints, kNone);
+    for (uint32_t v : borderOrigins) borderAt[v] = kNone;
+    borderOrigins.clear();
+    for (uint32_t he = 0; he < tri.size(); ++he) {
+      if (twin[he] != kNone || dead[he / 3]) continue;
+      const uint32_t o = tri[he];
+      if (borderAt[o] == kNone) borderOrigins.push_back(o);
+      borderAt[o] = he;
+    }
+    return borderOrigins;
   }
 
   // Border halfedges between two boundary samples on a long loop are the
@@ -459,20 +568,19 @@ struct Front {
   }
   // Marks the border halfedges of loops of at most options.smallLoop edges.
   void markSmallLoops() {
-    const std::unordered_map<uint32_t, uint32_t> borderFrom = borderByOrigin();
+    const std::vector<uint32_t>& origins = collectBorder();
     smallLoop.assign(tri.size(), 0);
     std::vector<uint8_t> seen(tri.size(), 0);
     std::vector<uint32_t> loop;
-    for (const auto& start : borderFrom) {
-      if (seen[start.second]) continue;
+    for (const uint32_t origin : origins) {
+      if (seen[borderAt[origin]]) continue;
       loop.clear();
-      for (uint32_t he = start.second;;) {
+      for (uint32_t he = borderAt[origin];;) {
         loop.push_back(he);
         seen[he] = 1;
-        const uint32_t f = he / 3, i = he % 3;
-        const auto it = borderFrom.find(tri[3 * f + (i + 1) % 3]);
-        if (it == borderFrom.end() || seen[it->second]) break;
-        he = it->second;
+        const uint32_t next = borderAt[tri[nextHe(he)]];
+        if (next == kNone || seen[next]) break;
+        he = next;
       }
       const uint8_t small = loop.size() <= options.smallLoop ? 1 : 0;
       for (uint32_t he : loop) smallLoop[he] = small;
@@ -481,29 +589,66 @@ struct Front {
 
   void addEdge(uint32_t u, uint32_t v, uint32_t he) {
     edges.insert(edgeKey(u, v), he);
-    if (hasEdge(v, u))
+    const uint32_t g = edgeAt(v, u);
+    twin[he] = g;
+    if (g != kNone) twin[g] = he;
+    if (g != kNone)
       --borderOut[v];
     else
       ++borderOut[u];
   }
   void removeEdge(uint32_t u, uint32_t v) {
+    const uint32_t he = edgeAt(u, v);
     edges.erase(edgeKey(u, v));
-    if (hasEdge(v, u))
+    const uint32_t g = he == kNone ? kNone : twin[he];
+    if (he != kNone) twin[he] = kNone;
+    if (g != kNone) twin[g] = kNone;
+    if (g != kNone)
       ++borderOut[v];
     else
       --borderOut[u];
   }
 
+  // Component labels of the live faces and a live face per used vertex.
+  void labelComponents() {
+    const uint32_t numFaces = uint32_t(tri.size() / 3);
+    comp.assign(numFaces, kNone);
+    vertFace.assign(tets.numPoints, kNone);
+    parent.clear();
+    std::vector<uint32_t> stack;
+    for (uint32_t f0 = 0; f0 < numFaces; ++f0) {
+      if (dead[f0] || comp[f0] != kNone) continue;
+      const uint32_t id = uint32_t(parent.size());
+      parent.push_back(id);
+      comp[f0] = id;
+      stack.assign(1, f0);
+      while (!stack.empty()) {
+        const uint32_t f = stack.back();
+        stack.pop_back();
+        for (int i = 0; i < 3; ++i) {
+          vertFace[tri[3 * f + i]] = f;
+          const uint32_t g = twin[3 * f + i];
+          if (g != kNone && comp[g / 3] == kNone) {
+            comp[g / 3] = id;
+            stack.push_back(g / 3);
+          }
+        }
+      }
+    }
+  }
+
   // Grows the front from every border halfedge until no candidate is left.
   void grow() {
     markSmallLoops();
+    if (options.keepGenus) labelComponents();
     // After the first round only the border near what changed is seeded:
     // elsewhere the last round left no admissible candidate.
     const uint32_t numFaces0 = uint32_t(tri.size() / 3);
     for (uint32_t f = 0; f < numFaces0; ++f)
       for (uint32_t i = 0; i < 3; ++i) {
         const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3];
-        if (!dead[f] && !hasEdge(b, a) && (seedAll || touched[a] || touched[b])) push(3 * f + i);
+        if (!dead[f] && (seedAll || touched[a] || touched[b]) && twin[3 * f + i] == kNone)
+          push(3 * f + i);
       }
     std::fill(touched.begin(), touched.end(), 0);
     seedAll = false;
@@ -512,26 +657,45 @@ struct Front {
       queue.pop();
       const uint32_t f = e.he / 3, i = e.he % 3;
       const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3];
-      if (dead[f] || hasEdge(b, a)) continue;  // no longer a border edge
+      if (dead[f] || twin[e.he] != kNone) continue;  // no longer a border edge
       // Frozen halfedges: their rules depend on w's use, so ask again.
       if (!admissible(a, b, e.w) || (frozen(e.he) && !stillBest(e))) {
         push(e.he);
         continue;
       }
       const uint32_t nf = addTriangle(b, a, e.w, e.tet);
+      if (options.keepGenus) joinComponents(nf, f);
       const uint8_t small = smallLoop[e.he];
       for (uint32_t k : {3 * nf + 1, 3 * nf + 2}) {
         smallLoop[k] = small;
-        if (!hasEdge(tri[k == 3 * nf + 1 ? 3 * nf + 2 : 3 * nf], tri[k])) push(k);
+        if (twin[k] == kNone) push(k);
       }
+    }
+  }
+
+  // New face nf continues face f: same label, merged with the labels of
+  // the faces it is glued to (sharing a vertex only does not join: a
+  // pinch's fans are apart until a join glues them).
+  void joinComponents(uint32_t nf, uint32_t f) {
+    comp.resize(tri.size() / 3, kNone);
+    const uint32_t c = findComp(comp[f]);
+    comp[nf] = c;
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t g = twin[3 * nf + i];
+      if (g != kNone && g / 3 != nf) parent[findComp(comp[g / 3])] = c;
+      const uint32_t v = tri[3 * nf + i];
+      if (vertFace[v] == kNone) vertFace[v] = nf;
     }
   }
 
   uint32_t addTriangle(uint32_t p, uint32_t q, uint32_t r, uint32_t tet = kNone) {
     const uint32_t nf = uint32_t(tri.size() / 3);
     tri.insert(tri.end(), {p, q, r});
+    twin.resize(tri.size(), kNone);
     added.push_back(1);
     dead.push_back(0);
+    faceNormal.resize(tri.size());
+    faceNormalOk.push_back(normal(p, q, r, &faceNormal[3 * size_t(nf)]));
     faceTet.push_back(tet);
     smallLoop.resize(tri.size(), 0);
     addEdge(p, q, 3 * nf);
@@ -552,26 +716,25 @@ struct Front {
   // Border loops of at most maxEdges edges, each as its halfedges starting
   // at the loop's vertex of smallest rank, in rank order of that vertex.
   std::vector<std::vector<uint32_t>> shortLoops(uint32_t maxEdges) const {
-    const std::unordered_map<uint32_t, uint32_t> borderFrom = borderByOrigin();
-    auto target = [&](uint32_t he) { return tri[3 * (he / 3) + (he % 3 + 1) % 3]; };
+    const std::vector<uint32_t>& origins = collectBorder();
     std::vector<std::vector<uint32_t>> loops;
     std::vector<uint32_t> loop;
-    for (const auto& start : borderFrom) {
+    for (const uint32_t origin : origins) {
+      const uint32_t start = borderAt[origin];
       loop.clear();
       bool closed = false;
-      for (uint32_t he = start.second; loop.size() <= maxEdges;) {
+      for (uint32_t he = start; loop.size() <= maxEdges;) {
         loop.push_back(he);
-        const auto it = borderFrom.find(target(he));
-        if (it == borderFrom.end()) break;
-        he = it->second;
-        if (he == start.second) {
+        he = borderAt[tri[nextHe(he)]];
+        if (he == kNone) break;
+        if (he == start) {
           closed = true;
           break;
         }
       }
       if (!closed || loop.size() < 3 || loop.size() > maxEdges) continue;
       bool first = true;
-      for (uint32_t he : loop) first = first && rank[tri[he]] >= rank[tri[start.second]];
+      for (uint32_t he : loop) first = first && rank[tri[he]] >= rank[tri[start]];
       if (first) loops.push_back(loop);
     }
     std::sort(loops.begin(), loops.end(),
@@ -586,22 +749,20 @@ struct Front {
   // fan (at the third vertex the triangle ends its fan, or the fan is
   // closed), so that the next round can cover the place anew. Returns how
   // many triangles went.
-  size_t openFolds() {
+  size_t openFolds(const std::vector<std::vector<uint32_t>>& loops) {
     size_t removed = 0;
-    for (const auto& loop : shortLoops(options.foldLoop))
+    for (const auto& loop : loops)
       for (uint32_t he : loop) {
         const uint32_t f = he / 3;
         if (dead[f]) continue;
-        const uint32_t i = he % 3;
-        const uint32_t p = tri[3 * f + i], q = tri[3 * f + (i + 1) % 3],
-                       x = tri[3 * f + (i + 2) % 3];
-        if (hasEdge(q, p)) continue;  // no longer on the border
-        const bool endsFan = !hasEdge(x, q) || !hasEdge(p, x);
+        const uint32_t x = tri[prevHe(he)];
+        if (twin[he] != kNone) continue;  // no longer on the border
+        const bool endsFan = twin[nextHe(he)] == kNone || twin[prevHe(he)] == kNone;
         if (borderOut[x] > 0 && !endsFan) continue;
         removeTriangle(f);
         // Around a slit closeSlits could not close, the same facets would
         // come back: they are banned from the next rounds.
-        if (loop.size() <= options.banLoop) banned.insert(rankKey(p, q, x));
+        if (loop.size() <= options.banLoop) ban(f);
         ++removed;
       }
     return removed;
@@ -609,12 +770,19 @@ struct Front {
 
   size_t run() {
     const size_t numFaces0 = tri.size() / 3;
+    size_t foldLoops = std::numeric_limits<size_t>::max();
     for (uint32_t round = 0;; ++round) {
       grow();
       removePinches();
       removeDebris();
       if (options.closeSlits) closeSlits();
-      if (round + 1 >= options.rounds || openFolds() == 0) break;
+      if (round + 1 >= options.rounds) break;
+      // Another round only while the short loops get fewer: the rounds
+      // after that rebuild the same folds.
+      const auto loops = shortLoops(options.foldLoop);
+      if (loops.size() >= foldLoops) break;
+      foldLoops = loops.size();
+      if (openFolds(loops) == 0) break;
       // What is there now is vertex-manifold: the next pinch removal keeps it.
       std::fill(added.begin(), added.end(), 0);
     }
@@ -641,7 +809,7 @@ struct Front {
         stack.pop_back();
         members.push_back(f);
         for (int i = 0; i < 3; ++i) {
-          const uint32_t g = edgeAt(tri[3 * f + (i + 1) % 3], tri[3 * f + i]);
+          const uint32_t g = twin[3 * f + i];
           if (g != kNone && label[g / 3] == kNone) {
             label[g / 3] = f0;
             stack.push_back(g / 3);
@@ -667,8 +835,15 @@ struct Front {
   size_t closeSlits() {
     const auto loops = shortLoops(4);
     if (loops.empty()) return 0;
-    FaceGrid grid;
-    grid.build(xyz, tri.data(), tri.size() / 3);
+    // One grid for all rounds: built at the first call, then the faces
+    // added since are inserted (dead faces are skipped by the queries).
+    const uint32_t numFaces = uint32_t(tri.size() / 3);
+    if (gridFaces == 0) {
+      grid.build(xyz, tri.data(), numFaces, 0, 2 * size_t(numFaces));
+      gridFaces = numFaces;
+    }
+    for (; gridFaces < numFaces; ++gridFaces)
+      if (!dead[gridFaces]) grid.insert(xyz, tri.data(), gridFaces);
     // Not degenerate, no fold beyond maxCloseTurn against a neighbour across
     // its edges, no intersection with a live triangle.
     auto fits = [&](uint32_t p, uint32_t q, uint32_t r) {
@@ -692,12 +867,13 @@ struct Front {
     };
     auto add = [&](uint32_t p, uint32_t q, uint32_t r) {
       grid.insert(xyz, tri.data(), addTriangle(p, q, r));
+      ++gridFaces;
     };
     size_t numAdded = 0;
     for (const auto& loop : loops) {
       bool open = true;  // still a border loop after the closings before it
       for (uint32_t he : loop)
-        open = open && !dead[he / 3] && !hasEdge(tri[3 * (he / 3) + (he % 3 + 1) % 3], tri[he]);
+        open = open && !dead[he / 3] && twin[he] == kNone;
       if (!open) continue;
       if (loop.size() == 3) {
         // Loop a -> b -> c: the triangle (a, c, b).
@@ -722,10 +898,14 @@ struct Front {
         // Undo the first triangle (the newest in the grid and in `tri`).
         const uint32_t f = uint32_t(tri.size() / 3 - 1);
         grid.removeLast(xyz, tri.data(), f);
+        --gridFaces;
         removeTriangle(f);
         tri.resize(3 * size_t(f));
+        twin.resize(tri.size());
         added.pop_back();
         dead.pop_back();
+        faceNormalOk.pop_back();
+        faceNormal.resize(tri.size());
         faceTet.pop_back();
         smallLoop.resize(tri.size());
       }
@@ -791,7 +971,7 @@ struct Front {
           for (int i = 0; i < 3; ++i) {
             const uint32_t p = tri[3 * f + i], q = tri[3 * f + (i + 1) % 3];
             if (p != v && q != v) continue;
-            const uint32_t g = edgeAt(q, p);
+            const uint32_t g = twin[3 * f + i];
             if (g == kNone) continue;
             const auto it = std::find(faces.begin(), faces.end(), g / 3);
             const size_t s2 = size_t(it - faces.begin());
@@ -814,6 +994,7 @@ struct Front {
       for (size_t s1 = 0; s1 < faces.size(); ++s1) {
         const uint32_t f = faces[s1];
         if (fan[s1] == keep || !added[f]) continue;
+        if (options.banPinched) ban(f);
         removeTriangle(f);
         ++removed;
         for (int i = 0; i < 3; ++i)

@@ -170,6 +170,19 @@ struct FrontOptions {
   // Allow a facet to touch the border at its third vertex only (to merge
   // fronts); pinches left at the end are removed.
   bool allowPinch = true;
+  // Score added to a pinch, so that it comes after the continuations near
+  // it (measured: fewer pinches undone, fewer loops on the noisy scans).
+  double pinchPenalty = 0.5;
+  // Facets the pinch removal takes out are not taken again in later rounds.
+  bool banPinched = true;
+  // Keep the genus: refuse a join of two fans at a vertex that would merge
+  // two border loops of one component (a handle; Euler's formula), and a
+  // pinch that could only be joined that way. Loops are followed for at most
+  // pinchSteps edges (farther counts as another loop). Off by default: it
+  // keeps the genus of the extracted surface but leaves more loops on noisy
+  // scans (docs/reconstruction.md).
+  bool keepGenus = false;
+  uint32_t pinchSteps = 24;
   // Border edges between two boundary samples are not crossed unless their
   // loop has at most this many edges (a hole, not the border of an open
   // surface).
