@@ -352,11 +352,15 @@ struct Front {
     if (findComp(comp[in / 3]) != findComp(comp[out / 3])) return true;
     return loopReaches(out, in) || loopReaches(in, out);
   }
+  // Is w (used, not glued) on another component than he's face?
+  bool joinsComponents(uint32_t he, uint32_t w) const {
+    return vertFace[w] != kNone && findComp(comp[vertFace[w]]) != findComp(comp[he / 3]);
+  }
   // A pinch of w onto border halfedge he is only useful if w's fans can be
   // joined later without a handle: w on another component, or near on
   // he's loop.
   bool pinchKeepsGenus(uint32_t he, uint32_t w) const {
-    if (vertFace[w] == kNone || findComp(comp[vertFace[w]]) != findComp(comp[he / 3])) return true;
+    if (vertFace[w] == kNone || joinsComponents(he, w)) return true;
     uint32_t fwd = he, back = he;
     for (uint32_t step = 0; step < options.pinchSteps; ++step) {
       if (fwd != kNone) fwd = nextBorder(fwd);
@@ -505,7 +509,9 @@ struct Front {
     if ((glued == 1 || (onlyUnused && glued == 2)) &&
         longest2 > options.maxEdgeFactor * options.maxEdgeFactor * s * s)
       return false;
-    if (onlyUnused && useCount[w] > 0 && !(glued >= 2 && c >= cosFrozenEarTurn)) return false;
+    if (onlyUnused && useCount[w] > 0 && !(glued >= 2 && c >= cosFrozenEarTurn) &&
+        !(glued == 1 && c >= cosFrozenEarTurn && joinsComponents(he, w)))
+      return false;
     if (!admissible(a, b, w)) return false;
     if (glued == 1 && useCount[w] > 0 && options.keepGenus && !pinchKeepsGenus(he, w)) return false;
     if (banned[facet]) return false;
@@ -640,7 +646,7 @@ struct Front {
   // Grows the front from every border halfedge until no candidate is left.
   void grow() {
     markSmallLoops();
-    if (options.keepGenus) labelComponents();
+    labelComponents();
     // After the first round only the border near what changed is seeded:
     // elsewhere the last round left no admissible candidate.
     const uint32_t numFaces0 = uint32_t(tri.size() / 3);
@@ -664,7 +670,7 @@ struct Front {
         continue;
       }
       const uint32_t nf = addTriangle(b, a, e.w, e.tet);
-      if (options.keepGenus) joinComponents(nf, f);
+      joinComponents(nf, f);
       const uint8_t small = smallLoop[e.he];
       for (uint32_t k : {3 * nf + 1, 3 * nf + 2}) {
         smallLoop[k] = small;
@@ -719,23 +725,32 @@ struct Front {
     const std::vector<uint32_t>& origins = collectBorder();
     std::vector<std::vector<uint32_t>> loops;
     std::vector<uint32_t> loop;
+    // Every border halfedge is walked once: a walk ends at a halfedge an
+    // earlier walk took (a long loop, already given up).
+    std::vector<uint8_t> walked(tri.size(), 0);
     for (const uint32_t origin : origins) {
       const uint32_t start = borderAt[origin];
+      if (walked[start]) continue;
       loop.clear();
       bool closed = false;
       for (uint32_t he = start; loop.size() <= maxEdges;) {
         loop.push_back(he);
+        walked[he] = 1;
         he = borderAt[tri[nextHe(he)]];
         if (he == kNone) break;
         if (he == start) {
           closed = true;
           break;
         }
+        if (walked[he]) break;
       }
       if (!closed || loop.size() < 3 || loop.size() > maxEdges) continue;
-      bool first = true;
-      for (uint32_t he : loop) first = first && rank[tri[he]] >= rank[tri[start]];
-      if (first) loops.push_back(loop);
+      // Start at the vertex of smallest rank.
+      size_t first = 0;
+      for (size_t k = 1; k < loop.size(); ++k)
+        if (rank[tri[loop[k]]] < rank[tri[loop[first]]]) first = k;
+      std::rotate(loop.begin(), loop.begin() + long(first), loop.end());
+      loops.push_back(loop);
     }
     std::sort(loops.begin(), loops.end(),
               [&](const std::vector<uint32_t>& x, const std::vector<uint32_t>& y) {
@@ -825,15 +840,15 @@ struct Front {
     return removed;
   }
 
-  // Closes the border loops of 3 and 4 edges that no Delaunay facet closed
-  // with the triangles they bound (for 4 edges a -> b -> c -> d, a the
-  // vertex of smallest rank: over the diagonal a-c, else b-d), when those
-  // triangles are not degenerate, fold by at most maxCloseTurn against each
-  // neighbour and intersect no triangle of the mesh (exact test,
-  // intersect.h). These are the only triangles of the stage that need not be
+  // Closes the border loops of 3 to options.slitLoop edges that no Delaunay
+  // facet closed with a fan of triangles from one of their vertices (for 4
+  // edges a -> b -> c -> d, a the vertex of smallest rank: over the diagonal
+  // a-c, else b-d), when those triangles are not degenerate, fold by at most
+  // maxCloseTurn against each neighbour and intersect no triangle of the
+  // mesh (exact test, intersect.h). These are the only triangles of the stage that need not be
   // Delaunay facets. Returns how many were added.
   size_t closeSlits() {
-    const auto loops = shortLoops(4);
+    const auto loops = shortLoops(options.slitLoop);
     if (loops.empty()) return 0;
     // One grid for all rounds: built at the first call, then the faces
     // added since are inserted (dead faces are skipped by the queries).
@@ -853,10 +868,8 @@ struct Front {
       for (int i = 0; i < 3; ++i) {
         const uint32_t g = edgeAt(v[(i + 1) % 3], v[i]);
         if (g == kNone) continue;
-        const uint32_t* t = &tri[3 * size_t(g / 3)];
-        double nG[3];
-        if (normal(t[0], t[1], t[2], nG) &&
-            n[0] * nG[0] + n[1] * nG[1] + n[2] * nG[2] < cosCloseTurn)
+        const double* nG = &faceNormal[3 * size_t(g / 3)];
+        if (faceNormalOk[g / 3] && n[0] * nG[0] + n[1] * nG[1] + n[2] * nG[2] < cosCloseTurn)
           return false;
       }
       bool hit = false;
@@ -875,42 +888,45 @@ struct Front {
       for (uint32_t he : loop)
         open = open && !dead[he / 3] && twin[he] == kNone;
       if (!open) continue;
-      if (loop.size() == 3) {
-        // Loop a -> b -> c: the triangle (a, c, b).
-        const uint32_t a = tri[loop[0]], b = tri[loop[1]], c = tri[loop[2]];
-        if (!fits(a, c, b)) continue;
-        add(a, c, b);
-        ++numAdded;
-        continue;
-      }
-      const uint32_t a = tri[loop[0]], b = tri[loop[1]], c = tri[loop[2]], d = tri[loop[3]];
-      for (int diag = 0; diag < 2; ++diag) {
-        // Diagonal a-c: (a, c, b) and (a, d, c); diagonal b-d: (b, d, c) and (a, d, b).
-        const uint32_t t1[3] = {diag ? b : a, diag ? d : c, diag ? c : b};
-        const uint32_t t2[3] = {a, d, diag ? b : c};
-        if (hasEdge(t1[0], t1[1]) || hasEdge(t1[1], t1[0]) || !fits(t1[0], t1[1], t1[2])) continue;
-        add(t1[0], t1[1], t1[2]);
-        if (fits(t2[0], t2[1], t2[2])) {
-          add(t2[0], t2[1], t2[2]);
-          numAdded += 2;
+      // Fans from the vertices in turn (the loop starts at its vertex of
+      // smallest rank): apex u0 of u0 -> u1 -> ... -> u(n-1) gives the
+      // triangles (u0, u(j+1), u(j)). For 4 edges the fans from a and b are
+      // the two diagonals (the others repeat them).
+      const uint32_t n = uint32_t(loop.size());
+      for (uint32_t k = 0; k < (n == 3 ? 1 : n == 4 ? 2 : n); ++k) {
+        auto u = [&](uint32_t j) { return tri[loop[(k + j) % n]]; };
+        uint32_t made = 0;
+        for (uint32_t j = 1; j + 1 < n; ++j) {
+          const bool diagonal = j + 2 < n;  // edge u0-u(j+1) is new
+          if (diagonal && (hasEdge(u(0), u(j + 1)) || hasEdge(u(j + 1), u(0)))) break;
+          if (!fits(u(0), u(j + 1), u(j))) break;
+          add(u(0), u(j + 1), u(j));
+          ++made;
+        }
+        if (made == n - 2) {
+          numAdded += made;
           break;
         }
-        // Undo the first triangle (the newest in the grid and in `tri`).
-        const uint32_t f = uint32_t(tri.size() / 3 - 1);
-        grid.removeLast(xyz, tri.data(), f);
-        --gridFaces;
-        removeTriangle(f);
-        tri.resize(3 * size_t(f));
-        twin.resize(tri.size());
-        added.pop_back();
-        dead.pop_back();
-        faceNormalOk.pop_back();
-        faceNormal.resize(tri.size());
-        faceTet.pop_back();
-        smallLoop.resize(tri.size());
+        for (; made > 0; --made) undoLast();
       }
     }
     return numAdded;
+  }
+
+  // Takes back the newest triangle (closeSlits' last one: also in the grid).
+  void undoLast() {
+    const uint32_t f = uint32_t(tri.size() / 3 - 1);
+    grid.removeLast(xyz, tri.data(), f);
+    --gridFaces;
+    removeTriangle(f);
+    tri.resize(3 * size_t(f));
+    twin.resize(tri.size());
+    added.pop_back();
+    dead.pop_back();
+    faceNormalOk.pop_back();
+    faceNormal.resize(tri.size());
+    faceTet.pop_back();
+    smallLoop.resize(tri.size());
   }
 
   // Removes the dead triangles from `tri`.

@@ -192,9 +192,10 @@ struct FrontOptions {
   double frozenEarTurn = 0.5235987755982988;  // pi/6
   // Face-connected components with fewer triangles are dropped at the end.
   size_t minComponentTriangles = 8;
-  // Close border loops of 3 and 4 edges with the triangles they bound when
+  // Close border loops of 3 to slitLoop edges with a fan of triangles when
   // these intersect nothing (not necessarily Delaunay facets).
   bool closeSlits = true;
+  uint32_t slitLoop = 4;  // 5-6 measured: the loops left are sharp folds, no gain
   // Rounds of growing; between two, the triangles along loops of at most
   // foldLoop edges are removed where that keeps the surface manifold.
   uint32_t rounds = 8;
