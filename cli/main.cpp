@@ -69,6 +69,7 @@ const char* kHelp =
     "                             of its neighbours' is a boundary sample (default 45)\n"
     "  --no-boundary-filter       do not filter boundary samples\n"
     "  --no-close-gaps            do not close candidate gaps with other Delaunay facets\n"
+    "  --keep-genus               the advancing front makes no handles (more loops on noisy scans)\n"
     "Hole filling (FillOptions; reconstruct, fill):\n"
     "  --fill S                   angle|length|neighbours|minweight|none (default neighbours;\n"
     "                             reconstruct with none skips filling, fill with none only\n"
@@ -202,6 +203,9 @@ Args parseArgs(int argc, char** argv) {
     } else if (arg == "--no-close-gaps") {
       takes(bit(Command::Reconstruct));
       a.recon.closeGaps = false;
+    } else if (arg == "--keep-genus") {
+      takes(bit(Command::Reconstruct));
+      a.recon.keepGenus = true;
     } else if (arg == "--fill") {
       takes(kWithFill);
       const std::string s = valueOf();

@@ -1,7 +1,9 @@
 // Regressions of the reconstruction's performance work (docs/reconstruction.md,
 // Performance): the local renumbering must not change what the stages see,
 // the filtered circumcentres must agree with the exact ones, and components
-// that no hull facet seeds must come out oriented and whole.
+// that no hull facet seeds must come out oriented and whole. Regressions of
+// the advancing front's quality work (docs/reconstruction.md, Advancing
+// front): handles on noisy samples, and its result whatever its options.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -182,6 +184,83 @@ TEST(ReconstructRegress, InnerSphereIsWholeAndOrientedOutwards) {
   }
   EXPECT_GT(volume[0], 0);
   EXPECT_GT(volume[1], 0);
+}
+
+// The stages of reconstruct.cpp up to the manifold extraction, in local
+// order: what advanceFront starts from.
+struct Extracted {
+  Renumbered rn;
+  std::vector<uint8_t> boundary;
+  std::vector<uint32_t> tri;
+};
+bool extracted(const testing::SampledSurface& s, Extracted& e) {
+  if (!renumbered(s, e.rn)) return false;
+  const double* xyz = e.rn.local.data();
+  std::vector<double> centers;
+  finiteCircumcenters(xyz, e.rn.tets, e.rn.order.numFinite, centers);
+  Poles poles;
+  computeVoronoiPoles(xyz, e.rn.tets, e.rn.order.numFinite, centers, poles);
+  CoconeCandidates cands;
+  if (!selectCoconeTriangles(xyz, e.rn.tets, e.rn.order.numFinite, centers, poles, 0.39269908169872414,
+                             StageProgress(), cands))
+    return false;
+  const BoundaryOptions bOptions;
+  detectBoundarySamples(xyz, e.rn.tets, poles, cands, bOptions, e.boundary);
+  dropBoundaryFacets(xyz, e.rn.tets, e.boundary, bOptions.maxEdgeFactor, cands.facets);
+  ManifoldSurface surface;
+  if (!extractManifold(xyz, e.rn.tets, cands.facets, e.boundary, ExtractOptions(), StageProgress(),
+                       surface))
+    return false;
+  e.tri = surface.tri;
+  return true;
+}
+
+SurfaceReport inspectLocal(const Extracted& e, const std::vector<uint32_t>& tri) {
+  SurfaceReport rep;
+  EXPECT_TRUE(inspectSurface(e.rn.local.data(), e.rn.order.toInput.size(), tri.data(),
+                             tri.size() / 3, rep)
+                  .ok());
+  return rep;
+}
+
+// A clean oriented manifold without self-intersections, as every front result.
+void expectCleanFront(const Extracted& e, const std::vector<uint32_t>& tri, const SurfaceReport& r) {
+  EXPECT_TRUE(r.manifold);
+  EXPECT_TRUE(r.oriented);
+  EXPECT_EQ(r.degenerateFaces, 0u);
+  EXPECT_EQ(r.duplicateFaces, 0u);
+  EXPECT_EQ(countSelfIntersections(e.rn.local.data(), e.rn.order.toInput.size(), tri.data(),
+                                   tri.size() / 3),
+            0u);
+}
+
+// Failure: on noisy samples the front closed tunnels of the noise layer into
+// handles (sphere_20k.xyz genus 1267, the noisy bench sphere genus 1; the
+// true genus is 0). With keepGenus no join merges two border loops of one
+// component, so by Euler's formula the genus stays the extraction's.
+TEST(ReconstructRegress, NoisySphereFrontKeepsTheGenusWhenAsked) {
+  const testing::SampledSurface s = testing::sampleNoisySphere(0.04, 0.03, 31);
+  Extracted e;
+  ASSERT_TRUE(extracted(s, e));
+  const SurfaceReport before = inspectLocal(e, e.tri);
+  ASSERT_GE(before.genus, 0);
+  ASSERT_GT(before.boundaryLoopSizes.size(), 20u) << "the noise must leave the front work";
+  std::vector<uint32_t> greedy = e.tri, keeping = e.tri;
+  advanceFront(e.rn.local.data(), e.rn.tets, e.boundary, FrontOptions(), greedy);
+  FrontOptions o;
+  o.keepGenus = true;
+  advanceFront(e.rn.local.data(), e.rn.tets, e.boundary, o, keeping);
+  const SurfaceReport g = inspectLocal(e, greedy), k = inspectLocal(e, keeping);
+  expectCleanFront(e, greedy, g);
+  expectCleanFront(e, keeping, k);
+  EXPECT_EQ(k.genus, before.genus);
+  EXPECT_GT(g.genus, k.genus) << "the greedy front makes handles here";
+  EXPECT_LT(k.boundaryLoopSizes.size(), before.boundaryLoopSizes.size());
+  EXPECT_LE(k.components, before.components);
+  RecordProperty("loops", std::to_string(before.boundaryLoopSizes.size()) + " " +
+                              std::to_string(g.boundaryLoopSizes.size()) + " " +
+                              std::to_string(k.boundaryLoopSizes.size()));
+  RecordProperty("genus", std::to_string(before.genus) + " " + std::to_string(g.genus));
 }
 
 }  // namespace

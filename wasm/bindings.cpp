@@ -426,12 +426,13 @@ val reconstructJs(val positions, val options) {
     ReconstructOptions ro;
     OptionReader opts("reconstruct", options,
                       {"coconeAngle", "boundaryRatio", "boundaryNormalAngle", "filterBoundaries",
-                       "closeGaps", "progress"});
+                       "closeGaps", "keepGenus", "progress"});
     opts.number("coconeAngle", ro.coconeAngle);
     opts.number("boundaryRatio", ro.boundaryRatio);
     opts.number("boundaryNormalAngle", ro.boundaryNormalAngle);
     opts.flag("filterBoundaries", ro.filterBoundaries);
     opts.flag("closeGaps", ro.closeGaps);
+    opts.flag("keepGenus", ro.keepGenus);
     ro.progress = opts.progress();
     const std::vector<double> xyz = positionsIn("reconstruct", positions);
     ReconstructResult r;

@@ -149,8 +149,11 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
                        surface))
     return cancelled("manifold");
   std::vector<uint32_t>().swap(cands.facets);
-  if (options.closeGaps)
-    surface.gapTriangles += advanceFront(lxyz, tets, boundary, FrontOptions(), surface.tri);
+  if (options.closeGaps) {
+    FrontOptions fOptions;
+    fOptions.keepGenus = options.keepGenus;
+    surface.gapTriangles += advanceFront(lxyz, tets, boundary, fOptions, surface.tri);
+  }
   tets = TetMesh();
   out.prunedTriangles = surface.pruned;
   out.rejectedTriangles = surface.rejected;

@@ -19,6 +19,8 @@ export const kReconstructFields = [
     hint: 'Keep boundary and undersampled samples from making faces' },
   { key: 'closeGaps', label: 'Close gaps', kind: 'bool', value: true,
     hint: 'Close gaps of the cocone candidates with other Delaunay facets that continue the surface' },
+  { key: 'keepGenus', label: 'Keep genus', kind: 'bool', value: false,
+    hint: 'The advancing front makes no handles (more holes on noisy scans)' },
 ];
 
 export const kFillFields = [

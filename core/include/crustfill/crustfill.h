@@ -299,6 +299,11 @@ struct ReconstructOptions {
   // grow the surface from its border by an advancing front over all
   // Delaunay facets (docs/reconstruction.md).
   bool closeGaps = true;
+  // Keep the genus of the extracted surface in the advancing front: refuse
+  // the joins that would make a handle (two border loops of one component
+  // merged). Off by default: on noisy, non-uniform scans it leaves more
+  // boundary loops (docs/reconstruction.md, Advancing front).
+  bool keepGenus = false;
   // Stages reported: "delaunay", "poles", "cocone", "boundary", "manifold".
   ProgressFn progress;
 };
