@@ -263,5 +263,32 @@ TEST(ReconstructRegress, NoisySphereFrontKeepsTheGenusWhenAsked) {
   RecordProperty("genus", std::to_string(before.genus) + " " + std::to_string(g.genus));
 }
 
+// Every option of the front leaves a clean oriented manifold with fewer
+// loops than the extraction: slit fans of up to 6 edges (not Delaunay
+// facets: the exact intersection test must hold), pinches neither penalized
+// nor banned, and the genus-keeping joins.
+TEST(ReconstructRegress, FrontOptionsKeepACleanManifold) {
+  const testing::SampledSurface s = testing::sampleNoisySphere(0.04, 0.03, 32);
+  Extracted e;
+  ASSERT_TRUE(extracted(s, e));
+  const SurfaceReport before = inspectLocal(e, e.tri);
+  ASSERT_GT(before.boundaryLoopSizes.size(), 20u);
+  for (int variant = 0; variant < 4; ++variant) {
+    SCOPED_TRACE(variant);
+    FrontOptions o;
+    if (variant == 0) o.slitLoop = 6;
+    if (variant == 1) o.pinchPenalty = 0, o.banPinched = false;
+    if (variant == 2) o.keepGenus = true, o.pinchSteps = 4;
+    if (variant == 3) o.rounds = 1;
+    std::vector<uint32_t> tri = e.tri;
+    EXPECT_GT(advanceFront(e.rn.local.data(), e.rn.tets, e.boundary, o, tri), 0u);
+    const SurfaceReport r = inspectLocal(e, tri);
+    expectCleanFront(e, tri, r);
+    EXPECT_LT(r.boundaryLoopSizes.size(), before.boundaryLoopSizes.size());
+    EXPECT_LE(r.components, before.components);
+    if (o.keepGenus) EXPECT_EQ(r.genus, before.genus);
+  }
+}
+
 }  // namespace
 }  // namespace crustfill

@@ -30,29 +30,38 @@
 //     longest edge of the triangle it continues;
 //   - across a border edge between two boundary samples on a loop of more
 //     than `smallLoop` edges (the border of an open surface), w is unused,
-//     or the facet is an ear turning by at most `frozenEarTurn`.
-// The score is circumradius / spacing + (1 - cos(turn)): small, flat
-// continuations first, as AFSR's radius order with its angle plausibility.
+//     or the facet is an ear or a pinch onto another component, turning by
+//     at most `frozenEarTurn`;
+//   - with `keepGenus`, a join of two fans at a vertex does not merge two
+//     border loops of one component (that would add a handle).
+// The score is circumradius / spacing + (1 - cos(turn)), plus
+// `pinchPenalty` for a pinch: small, flat continuations first, as AFSR's
+// radius order with its angle plausibility; pinches after what is near them.
 // Every border edge keeps its best candidate in one priority queue; a
 // candidate found stale when popped is replaced by the edge's new best.
 //
 // After the queue runs dry: pinches still open are undone (the fan with
-// extracted triangles stays), components under `minComponentTriangles` go,
-// and border loops of 3 or 4 edges are closed with the triangles they bound
-// when these pass an exact intersection test against the mesh (intersect.h;
-// the only triangles that need not be Delaunay facets). Then, for up to
-// `rounds` rounds, the triangles along loops of at most `foldLoop` edges are
-// removed where every vertex stays one fan, and the front runs again near
-// them; facets removed around loops of at most `banLoop` edges are banned
-// (the greedy order would choose them again).
+// extracted triangles stays; with `banPinched` the facets undone are not
+// taken again), components under `minComponentTriangles` go, and border
+// loops of 3 to `slitLoop` edges are closed with a fan of the triangles they
+// bound when these pass an exact intersection test against the mesh
+// (intersect.h; the only triangles that need not be Delaunay facets). Then,
+// for up to `rounds` rounds and while the loops of at most `foldLoop` edges
+// get fewer, the triangles along those loops are removed where every vertex
+// stays one fan, and the front runs again near them; facets removed around
+// loops of at most `banLoop` edges are banned (the greedy order would choose
+// them again).
 //
 // All other triangles are Delaunay facets of one tetrahedralization, so none
 // of them intersect except in a shared vertex or edge. Geometry is computed
 // on the vertices in lexicographic order and ties are broken by that order,
 // so the result does not depend on the input order. Cost: per candidate
-// evaluation one walk around an edge (k tetrahedra) and a few lookups in an
-// open-addressing edge table; O(E k log E) for E evaluations, which is a
-// small multiple of the triangles added.
+// evaluation one walk around an edge (k tetrahedra), lookups in an
+// open-addressing edge table only for edges not yet in a face (a face's
+// opposite halfedge is kept in `twin`, its normal cached); O(E k log E) for
+// E evaluations, about twice the triangles added. Per round O(F) for the
+// loop marking, components, pinch and debris passes; the slit grid is built
+// once.
 //
 // Not supported: starting new components from unused samples; re-choosing
 // extracted triangles other than those along short loops; keeping the genus
