@@ -291,49 +291,31 @@ struct Front {
     return k;
   }
 
-  // The incoming border halfedge that ends the fan at v which starts with
-  // the outgoing border halfedge `out`, turning through the fan.
-  uint32_t fanEnd(uint32_t out) const {
-    uint32_t e = out;
-    for (size_t guard = 0; guard < 4096; ++guard) {
-      const uint32_t prev = prevHe(e);  // y -> v in the same face
-      const uint32_t next = twin[prev];
-      if (next == kNone) return prev;
-      e = next;
-    }
-    return kNone;
-  }
-
   // At vertex v, gluing incoming halfedge `in` (u -> v) and outgoing `out`
   // (v -> t) with one new triangle: allowed unless they close a fan while
   // another fan is at v.
   bool joinAllowed(uint32_t v, uint32_t out, uint32_t in) const {
     if (borderOut[v] <= 1) return true;
-    return fanEnd(out) != in;
+    return prevBorder(out) != in;
   }
 
   static uint32_t nextHe(uint32_t h) { return h % 3 == 2 ? h - 2 : h + 1; }
   static uint32_t prevHe(uint32_t h) { return h % 3 == 0 ? h + 2 : h - 1; }
   // The border halfedge after (before) border halfedge h on its loop,
   // turning around h's target (origin) through its fan; kNone on a guard.
-  uint32_t nextBorder(uint32_t h) const {
-    uint32_t e = nextHe(h);
-    for (int guard = 0; guard < 256; ++guard) {
+  // prevBorder(out) is the incoming border halfedge that ends the fan
+  // starting with `out`.
+  uint32_t stepBorder(uint32_t h, bool forward) const {
+    uint32_t e = forward ? nextHe(h) : prevHe(h);
+    for (int guard = 0; guard < 4096; ++guard) {
       const uint32_t g = twin[e];
       if (g == kNone) return e;
-      e = nextHe(g);
+      e = forward ? nextHe(g) : prevHe(g);
     }
     return kNone;
   }
-  uint32_t prevBorder(uint32_t h) const {
-    uint32_t e = prevHe(h);
-    for (int guard = 0; guard < 256; ++guard) {
-      const uint32_t g = twin[e];
-      if (g == kNone) return e;
-      e = prevHe(g);
-    }
-    return kNone;
-  }
+  uint32_t nextBorder(uint32_t h) const { return stepBorder(h, true); }
+  uint32_t prevBorder(uint32_t h) const { return stepBorder(h, false); }
   uint32_t findComp(uint32_t c) const {
     while (parent[c] != c) c = parent[c] = parent[parent[c]];
     return c;
