@@ -477,7 +477,7 @@ struct Front {
 
   bool evaluate(uint32_t a, uint32_t b, uint32_t w, uint32_t tet, uint32_t facet, const double* nT,
                 double longestT2, uint32_t he, Entry& e) const {
-    // Cheap refusals first: banned, or an edge already taken this way.
+    // Cheap refusals first: an edge already taken in this direction.
     if (hasEdge(a, w) || hasEdge(w, b)) return false;
     double nF[3], twiceArea;
     if (!normal(b, a, w, nF, &twiceArea)) return false;
