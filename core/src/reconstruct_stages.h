@@ -170,6 +170,19 @@ struct FrontOptions {
   // Allow a facet to touch the border at its third vertex only (to merge
   // fronts); pinches left at the end are removed.
   bool allowPinch = true;
+  // Score added to a pinch, so that it comes after the continuations near
+  // it (measured: fewer pinches undone, fewer loops on the noisy scans).
+  double pinchPenalty = 0.5;
+  // Facets the pinch removal takes out are not taken again in later rounds.
+  bool banPinched = true;
+  // Keep the genus: refuse a join of two fans at a vertex that would merge
+  // two border loops of one component (a handle; Euler's formula), and a
+  // pinch that could only be joined that way. Loops are followed for at most
+  // pinchSteps edges (farther counts as another loop). Off by default: it
+  // keeps the genus of the extracted surface but leaves more loops on noisy
+  // scans (docs/reconstruction.md).
+  bool keepGenus = false;
+  uint32_t pinchSteps = 24;
   // Border edges between two boundary samples are not crossed unless their
   // loop has at most this many edges (a hole, not the border of an open
   // surface).
@@ -179,9 +192,10 @@ struct FrontOptions {
   double frozenEarTurn = 0.5235987755982988;  // pi/6
   // Face-connected components with fewer triangles are dropped at the end.
   size_t minComponentTriangles = 8;
-  // Close border loops of 3 and 4 edges with the triangles they bound when
+  // Close border loops of 3 to slitLoop edges with a fan of triangles when
   // these intersect nothing (not necessarily Delaunay facets).
   bool closeSlits = true;
+  uint32_t slitLoop = 4;  // 5-6 measured: the loops left are sharp folds, no gain
   // Rounds of growing; between two, the triangles along loops of at most
   // foldLoop edges are removed where that keeps the surface manifold.
   uint32_t rounds = 8;
