@@ -58,8 +58,9 @@ bool segmentsIntersect3(const double* p, const double* q, const double* a, const
 }
 
 // An axis whose projection keeps the non-collinear triangle abc
-// non-degenerate (hence is injective on its plane); -1 if none (collinear).
-int projectionAxis(const double* a, const double* b, const double* c) {
+// non-degenerate (hence is injective on its plane), with abc's orientation
+// there in *o; -1 if none (collinear).
+int projectionAxis(const double* a, const double* b, const double* c, int* o = nullptr) {
   // Try the dominant component of the float normal first: it almost always
   // works, and the exact predicate confirms it.
   const double n0 = (b[1] - a[1]) * (c[2] - a[2]) - (b[2] - a[2]) * (c[1] - a[1]);
@@ -69,7 +70,27 @@ int projectionAxis(const double* a, const double* b, const double* c) {
   const int first = m[0] >= m[1] ? (m[0] >= m[2] ? 0 : 2) : (m[1] >= m[2] ? 1 : 2);
   for (int i = 0; i < 3; ++i) {
     const int k = (first + i) % 3;
-    if (orient2dProjected(a, b, c, k) != 0) return k;
+    const int s = orient2dProjected(a, b, c, k);
+    if (s != 0) {
+      if (o) *o = s;
+      return k;
+    }
+  }
+  return -1;
+}
+
+// An axis k along which all six corners of two faces have the same
+// coordinate: both lie in the plane x_k = const (their boxes are flat there),
+// so they are coplanar and dropping k is injective on their plane; -1 if
+// none. Coordinate comparisons only: axis-aligned CAD faces skip the exact
+// orient3d zeros.
+int commonAxisPlane(const double* xyz, const uint32_t* s, const uint32_t* t) {
+  for (int k = 0; k < 3; ++k) {
+    const double x = xyz[3 * size_t(s[0]) + k];
+    if (xyz[3 * size_t(s[1]) + k] == x && xyz[3 * size_t(s[2]) + k] == x &&
+        xyz[3 * size_t(t[0]) + k] == x && xyz[3 * size_t(t[1]) + k] == x &&
+        xyz[3 * size_t(t[2]) + k] == x)
+      return k;
   }
   return -1;
 }
@@ -88,8 +109,8 @@ bool segmentCrossesTriangle(const double* p, const double* q, int s1, int s2, co
                             const double* b, const double* c) {
   if (s1 == s2 && s1 != 0) return false;
   if (s1 == 0 && s2 == 0) {
-    const int axis = projectionAxis(a, b, c);
-    const int o = orient2dProjected(a, b, c, axis);
+    int o = 0;
+    const int axis = projectionAxis(a, b, c, &o);
     auto inside = [&](const double* r) {
       const int x = orient2dProjected(a, b, r, axis), y = orient2dProjected(b, c, r, axis),
                 z = orient2dProjected(c, a, r, axis);
@@ -105,47 +126,80 @@ bool segmentCrossesTriangle(const double* p, const double* q, int s1, int s2, co
   return !(pos && neg);
 }
 
-// Closed triangles in one plane, abc not collinear: they meet iff they meet
-// in the projection dropping `axis` (injective on the plane), i.e. iff two
-// edges cross or a vertex of one lies in the other.
+// Closed triangles in one plane, abc not collinear with orientation o in the
+// projection dropping `axis` (injective on the plane). When def is not
+// collinear either, they are disjoint iff an edge of one has the three
+// corners of the other strictly on its outer side: the edges of the
+// Minkowski difference abc - def are parallel to edges of the two, and the
+// origin lies outside it iff strictly outside one of its edges. Most pairs
+// are separated by the first edge tried, so this costs a few orient2d where
+// the edge-crossing test below always costs 44. A collinear def is the union
+// of its edges: they meet iff an edge of def crosses an edge of abc or a
+// corner of def lies in abc.
 bool coplanarTrianglesIntersect(const double* a, const double* b, const double* c, const double* d,
-                                const double* e, const double* f, int axis) {
+                                const double* e, const double* f, int axis, int o) {
   const double* s[3] = {a, b, c};
   const double* t[3] = {d, e, f};
+  const int ot = orient2dProjected(d, e, f, axis);
+  if (ot != 0) {
+    auto separates = [axis](const double* const* u, int ou, const double* const* w) {
+      for (int i = 0; i < 3; ++i) {
+        const double* p = u[i];
+        const double* q = u[(i + 1) % 3];
+        if (orient2dProjected(p, q, w[0], axis) == -ou &&
+            orient2dProjected(p, q, w[1], axis) == -ou &&
+            orient2dProjected(p, q, w[2], axis) == -ou)
+          return true;
+      }
+      return false;
+    };
+    return !separates(s, o, t) && !separates(t, ot, s);
+  }
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       if (segmentsIntersect2(s[i], s[(i + 1) % 3], t[j], t[(j + 1) % 3], axis)) return true;
-  auto inside = [axis](const double* r, const double* const* u) {
-    const int o = orient2dProjected(u[0], u[1], u[2], axis);
-    if (o == 0) return false;  // a flat triangle is the union of its edges
-    const int x = orient2dProjected(u[0], u[1], r, axis), y = orient2dProjected(u[1], u[2], r, axis),
-              z = orient2dProjected(u[2], u[0], r, axis);
-    return (x == 0 || x == o) && (y == 0 || y == o) && (z == 0 || z == o);
+  const int x = orient2dProjected(a, b, d, axis), y = orient2dProjected(b, c, d, axis),
+            z = orient2dProjected(c, a, d, axis);
+  return (x == 0 || x == o) && (y == 0 || y == o) && (z == 0 || z == o);
+}
+
+// Closed triangles abc and def sharing the corner a == d (by index), both
+// not collinear, in one plane, with orientations os and ot in the projection
+// dropping `axis`. They meet beyond a iff their cones at a share a ray (near
+// a each triangle is its cone; two points in both give the segment from a),
+// iff a boundary ray of one cone lies in the other (the common cone's
+// boundary rays are boundary rays of one of them).
+bool coplanarCornerTrianglesIntersect(const double* a, const double* b, const double* c,
+                                      const double* e, const double* f, int axis, int os, int ot) {
+  auto inCone = [axis, a](const double* p, const double* q, int o, const double* x) {
+    const int l = orient2dProjected(a, p, x, axis);
+    if (l != 0 && l != o) return false;
+    const int r = orient2dProjected(a, x, q, axis);
+    return r == 0 || r == o;
   };
-  return inside(d, s) || inside(a, t);
+  return inCone(b, c, os, e) || inCone(b, c, os, f) || inCone(e, f, ot, b) || inCone(e, f, ot, c);
 }
 
-}  // namespace
-
-bool segmentTriangleIntersect(const double* p, const double* q, const double* a, const double* b,
-                              const double* c) {
-  if (projectionAxis(a, b, c) < 0)  // the triangle is the union of its edges
-    return segmentsIntersect3(p, q, a, b) || segmentsIntersect3(p, q, b, c) ||
-           segmentsIntersect3(p, q, c, a);
-  return segmentCrossesTriangle(p, q, orient3d(a, b, c, p), orient3d(a, b, c, q), a, b, c);
-}
-
-bool trianglesIntersect(const double* a, const double* b, const double* c, const double* d,
-                        const double* e, const double* f) {
-  const int sd = orient3d(a, b, c, d), se = orient3d(a, b, c, e), sf = orient3d(a, b, c, f);
-  if (sd != 0 && sd == se && se == sf) return false;
-  const int sa = orient3d(d, e, f, a), sb = orient3d(d, e, f, b), sc = orient3d(d, e, f, c);
-  if (sa != 0 && sa == sb && sb == sc) return false;
+// The general test of trianglesIntersect; planeAxis >= 0 when the two are
+// known to lie in the plane x_planeAxis = const.
+bool trianglesMeet(const double* a, const double* b, const double* c, const double* d,
+                   const double* e, const double* f, int planeAxis) {
+  int sd = 0, se = 0, sf = 0;
+  if (planeAxis < 0) {
+    sd = orient3d(a, b, c, d), se = orient3d(a, b, c, e), sf = orient3d(a, b, c, f);
+    if (sd != 0 && sd == se && se == sf) return false;
+  }
   if (sd == 0 && se == 0 && sf == 0) {
-    const int axis = projectionAxis(a, b, c);
-    if (axis >= 0) return coplanarTrianglesIntersect(a, b, c, d, e, f, axis);
+    // Coplanar (or abc collinear): the signs against def's plane would all
+    // be 0 too, unless abc is collinear.
+    int o = 0;
+    const int axis = planeAxis >= 0 ? (o = orient2dProjected(a, b, c, planeAxis), o != 0 ? planeAxis : -1)
+                                    : projectionAxis(a, b, c, &o);
+    if (axis >= 0) return coplanarTrianglesIntersect(a, b, c, d, e, f, axis, o);
     // abc collinear: the general tests below.
   } else {
+    const int sa = orient3d(d, e, f, a), sb = orient3d(d, e, f, b), sc = orient3d(d, e, f, c);
+    if (sa != 0 && sa == sb && sb == sc) return false;
     // abc is not collinear; def is collinear iff sa = sb = sc = 0 (otherwise
     // abc would lie in def's plane, and d, e, f in abc's).
     const bool defFlat = sa == 0 && sb == 0 && sc == 0;
@@ -163,6 +217,21 @@ bool trianglesIntersect(const double* a, const double* b, const double* c, const
          segmentTriangleIntersect(b, c, d, e, f) || segmentTriangleIntersect(c, a, d, e, f);
 }
 
+}  // namespace
+
+bool segmentTriangleIntersect(const double* p, const double* q, const double* a, const double* b,
+                              const double* c) {
+  if (projectionAxis(a, b, c) < 0)  // the triangle is the union of its edges
+    return segmentsIntersect3(p, q, a, b) || segmentsIntersect3(p, q, b, c) ||
+           segmentsIntersect3(p, q, c, a);
+  return segmentCrossesTriangle(p, q, orient3d(a, b, c, p), orient3d(a, b, c, q), a, b, c);
+}
+
+bool trianglesIntersect(const double* a, const double* b, const double* c, const double* d,
+                        const double* e, const double* f) {
+  return trianglesMeet(a, b, c, d, e, f, -1);
+}
+
 bool facesIntersect(const double* xyz, const uint32_t* s, const uint32_t* t) {
   CRUSTFILL_DEBUG_ASSERT(s[0] != s[1] && s[1] != s[2] && s[0] != s[2]);
   CRUSTFILL_DEBUG_ASSERT(t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
@@ -174,35 +243,62 @@ bool facesIntersect(const double* xyz, const uint32_t* s, const uint32_t* t) {
         ti[shared] = j;
         ++shared;
       }
-  auto P = [&](uint32_t v) { return xyz + 3 * size_t(v); };
-  if (shared == 0) return trianglesIntersect(P(s[0]), P(s[1]), P(s[2]), P(t[0]), P(t[1]), P(t[2]));
   if (shared == 3) return true;
+  auto P = [&](uint32_t v) { return xyz + 3 * size_t(v); };
+  const int plane = commonAxisPlane(xyz, s, t);
+  if (shared == 0)
+    return trianglesMeet(P(s[0]), P(s[1]), P(s[2]), P(t[0]), P(t[1]), P(t[2]), plane);
   if (shared == 2) {
     // Planes through a common edge meet only in its line, which each face
     // meets only in the edge; so they overlap iff coplanar and on one side.
+    // In a projection injective on the plane, abd is collinear iff its
+    // projection is.
     const double* a = P(s[si[0]]);
     const double* b = P(s[si[1]]);
     const double* c = P(s[3 - si[0] - si[1]]);
     const double* d = P(t[3 - ti[0] - ti[1]]);
-    if (orient3d(a, b, c, d) != 0) return false;
-    if (isCollinear(a, b, c) || isCollinear(a, b, d)) return false;
-    const int axis = projectionAxis(a, b, c);
-    return orient2dProjected(a, b, c, axis) == orient2dProjected(a, b, d, axis);
+    int oc = 0, axis = plane;
+    if (axis < 0) {
+      if (orient3d(a, b, c, d) != 0) return false;
+      axis = projectionAxis(a, b, c, &oc);
+      if (axis < 0) return false;
+    } else {
+      oc = orient2dProjected(a, b, c, axis);
+    }
+    const int od = orient2dProjected(a, b, d, axis);
+    return oc != 0 && od != 0 && oc == od;
   }
   // One shared vertex v: the common set is convex and contains v; it has
   // another point iff the edge of one face opposite v meets the other face
   // (walk from v through the common set: it leaves a face on that edge).
   // An edge strictly on one side of the other face's plane meets it nowhere
   // (and a collinear face puts no point strictly on a side): those signs
-  // are computed once and reused.
+  // are computed once and reused. Coplanar faces go to the cone test.
   const int i = si[0], j = ti[0];
   const double* s0 = P(s[i]);
   const double* s1 = P(s[(i + 1) % 3]);
   const double* s2 = P(s[(i + 2) % 3]);
   const double* t1 = P(t[(j + 1) % 3]);
   const double* t2 = P(t[(j + 2) % 3]);
-  const int o1 = orient3d(s0, s1, s2, t1), o2 = orient3d(s0, s1, s2, t2);
-  if (o1 == o2 && o1 != 0) return false;
+  int o1 = 0, o2 = 0;
+  if (plane < 0) {
+    o1 = orient3d(s0, s1, s2, t1), o2 = orient3d(s0, s1, s2, t2);
+    if (o1 == o2 && o1 != 0) return false;
+  }
+  if (o1 == 0 && o2 == 0) {
+    // t in s's plane, or s collinear (then false either way, as below).
+    int os = 0, axis = plane;
+    if (axis < 0) {
+      axis = projectionAxis(s0, s1, s2, &os);
+      if (axis < 0) return false;
+    } else {
+      os = orient2dProjected(s0, s1, s2, axis);
+      if (os == 0) return false;
+    }
+    const int ot = orient2dProjected(s0, t1, t2, axis);
+    if (ot == 0) return false;
+    return coplanarCornerTrianglesIntersect(s0, s1, s2, t1, t2, axis, os, ot);
+  }
   const int p1 = orient3d(s0, t1, t2, s1), p2 = orient3d(s0, t1, t2, s2);
   if (p1 == p2 && p1 != 0) return false;
   if (isCollinear(s0, s1, s2) || isCollinear(s0, t1, t2)) return false;
