@@ -23,6 +23,7 @@
 // inconsistently oriented mesh) give open chains (TracedLoop::closed false)
 // instead of loops; degenerate faces with a repeated index must be left out
 // of the halfedges by the caller.
+#include <algorithm>
 #include <cmath>
 
 #include "crustfill/crustfill.h"
@@ -35,7 +36,7 @@ namespace {
 constexpr uint32_t kNone = 0xFFFFFFFFu;
 
 // The next border halfedge after `cur` among `candidates` (paper 3.1).
-uint32_t chooseNext(const double* xyz, const Halfedges& he, uint32_t cur,
+uint32_t chooseNext(const double* xyz, const EdgeIndex& he, uint32_t cur,
                     const std::vector<uint32_t>& candidates) {
   if (candidates.size() == 1) return candidates[0];
   auto P = [&](uint32_t v) { return xyz + 3 * size_t(v); };
@@ -72,25 +73,34 @@ uint32_t chooseNext(const double* xyz, const Halfedges& he, uint32_t cur,
 
 }  // namespace
 
-void traceBoundaryLoops(const double* xyz, const Halfedges& he, std::vector<TracedLoop>& loops) {
+void traceBoundaryLoops(const double* xyz, const EdgeIndex& he, std::vector<TracedLoop>& loops) {
   loops.clear();
-  const size_t numHalfedges = he.numFaces * 3;
-  auto isBorder = [&](uint32_t e) { return he.isBorder(e) && he.origin(e) != he.target(e); };
-  std::vector<uint8_t> used(numHalfedges, 0);
+  // used[i]: border halfedge borderByOrigin[i] is in a loop.
+  const std::vector<uint64_t>& byOrigin = he.borderByOrigin;
+  std::vector<uint8_t> used(byOrigin.size(), 0);
+  auto slotOf = [&](uint32_t e) {
+    return size_t(std::lower_bound(byOrigin.begin(), byOrigin.end(),
+                                   uint64_t(he.origin(e)) << 32 | e) -
+                  byOrigin.begin());
+  };
   std::vector<uint32_t> candidates;
-  for (uint32_t e0 = 0; e0 < numHalfedges; ++e0) {
-    if (used[e0] || !isBorder(e0)) continue;
+  for (uint32_t e0 : he.border) {
+    const size_t s0 = slotOf(e0);
+    if (used[s0]) continue;
     TracedLoop loop;
-    used[e0] = 1;
+    used[s0] = 1;
     loop.verts.push_back(he.origin(e0));
     loop.halfedges.push_back(e0);
     uint32_t cur = e0;
     for (;;) {
       const uint32_t v = he.target(cur);
       candidates.clear();
-      for (uint32_t i = he.outOffset[v]; i < he.outOffset[v + 1]; ++i) {
-        const uint32_t c = he.outgoing[i];
-        if ((!used[c] && isBorder(c)) || c == e0) candidates.push_back(c);
+      // The border halfedges leaving v, ascending.
+      for (size_t i = size_t(std::lower_bound(byOrigin.begin(), byOrigin.end(), uint64_t(v) << 32) -
+                             byOrigin.begin());
+           i < byOrigin.size() && uint32_t(byOrigin[i] >> 32) == v; ++i) {
+        const uint32_t c = uint32_t(byOrigin[i]);
+        if (!used[i] || c == e0) candidates.push_back(c);
       }
       if (candidates.empty()) {
         loop.closed = false;
@@ -98,7 +108,7 @@ void traceBoundaryLoops(const double* xyz, const Halfedges& he, std::vector<Trac
       }
       const uint32_t next = chooseNext(xyz, he, cur, candidates);
       if (next == e0) break;
-      used[next] = 1;
+      used[slotOf(next)] = 1;
       loop.verts.push_back(v);
       loop.halfedges.push_back(next);
       cur = next;

@@ -66,12 +66,12 @@ Result validateMesh(const double* xyz, size_t numVertices, const uint32_t* tri,
   return checkTriangleIndices(tri, numTriangles, numVertices);
 }
 
-// Halfedges of the faces without a repeated index; faceId maps them back
+// Edge index of the faces without a repeated index; faceId maps them back
 // (empty when every face is kept: the input is used as it is, no copy).
 struct Prepared {
   std::vector<uint32_t> tri;
   std::vector<uint32_t> faceId;
-  Halfedges he;
+  EdgeIndex he;
   uint32_t outputFace(uint32_t f) const { return faceId.empty() ? f : faceId[f]; }
 };
 
@@ -85,7 +85,7 @@ void prepare(const uint32_t* tri, size_t numTriangles, size_t numVertices, Prepa
   size_t numKept = 0;
   for (size_t f = 0; f < numTriangles; ++f) numKept += !repeated(f);
   if (numKept == numTriangles) {
-    buildHalfedges(tri, numTriangles, numVertices, out.he);
+    buildEdgeIndex(tri, numTriangles, numVertices, out.he);
     return;
   }
   for (size_t f = 0; f < numTriangles; ++f) {
@@ -93,7 +93,7 @@ void prepare(const uint32_t* tri, size_t numTriangles, size_t numVertices, Prepa
     out.tri.insert(out.tri.end(), tri + 3 * f, tri + 3 * f + 3);
     out.faceId.push_back(uint32_t(f));
   }
-  buildHalfedges(out.tri.data(), out.faceId.size(), numVertices, out.he);
+  buildEdgeIndex(out.tri.data(), out.faceId.size(), numVertices, out.he);
 }
 
 EarRule earRuleOf(FillStrategy s) {

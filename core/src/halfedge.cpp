@@ -69,3 +69,67 @@ void buildHalfedges(const uint32_t* tri, size_t numFaces, size_t numVertices, Ha
 }
 
 }  // namespace crustfill
+
+namespace crustfill {
+
+void buildEdgeIndex(const uint32_t* tri, size_t numFaces, size_t numVertices, EdgeIndex& out) {
+  out.tri = tri;
+  out.numFaces = numFaces;
+  out.numVertices = numVertices;
+  const size_t numHalfedges = numFaces * 3;
+  // Counting sort by the lower end; counts go to offset[v + 2] so that
+  // offset[v + 1] is v's cursor during the fill and ends as v + 1's start
+  // (as in buildHalfedges).
+  std::vector<uint32_t>& offset = out.offset;
+  offset.assign(numVertices + 2, 0);
+  for (size_t f = 0; f < numFaces; ++f) {
+    const uint32_t* t = tri + 3 * f;
+    CRUSTFILL_DEBUG_ASSERT(t[0] < numVertices && t[1] < numVertices && t[2] < numVertices);
+    ++offset[std::min(t[0], t[1]) + 2];
+    ++offset[std::min(t[1], t[2]) + 2];
+    ++offset[std::min(t[2], t[0]) + 2];
+  }
+  for (size_t v = 1; v <= numVertices; ++v) offset[v + 1] += offset[v];
+  out.key.resize(numHalfedges);
+  uint64_t* key = out.key.data();
+  for (size_t f = 0; f < numFaces; ++f) {
+    const uint32_t* t = tri + 3 * f;
+    for (uint32_t i = 0; i < 3; ++i) {
+      const uint32_t a = t[i], b = t[i == 2 ? 0 : i + 1];
+      const uint32_t lo = std::min(a, b);
+      const uint64_t k = uint64_t(std::max(a, b)) << 32 | uint32_t(3 * f + i);
+      key[offset[lo + 1]++] = k;
+    }
+  }
+  offset.pop_back();
+  // offset[v] is now v's start. In each list, count the halfedges per
+  // higher end (a counter per vertex, reset after the list: no sort, no
+  // branches on the data) and pick those alone on their edge.
+  out.border.clear();
+  std::vector<uint32_t> count(numVertices, 0);
+  for (size_t v = 0; v < numVertices; ++v) {
+    const uint32_t s = offset[v], e = offset[v + 1];
+    for (uint32_t i = s; i < e; ++i) ++count[key[i] >> 32];
+    for (uint32_t i = s; i < e; ++i)
+      if (count[key[i] >> 32] == 1) out.border.push_back(uint32_t(key[i]));
+    for (uint32_t i = s; i < e; ++i) count[key[i] >> 32] = 0;
+  }
+  std::sort(out.border.begin(), out.border.end());
+  out.borderByOrigin.resize(out.border.size());
+  for (size_t i = 0; i < out.border.size(); ++i)
+    out.borderByOrigin[i] = uint64_t(tri[out.border[i]]) << 32 | out.border[i];
+  std::sort(out.borderByOrigin.begin(), out.borderByOrigin.end());
+}
+
+void buildOutgoing(const uint32_t* tri, size_t numFaces, size_t numVertices,
+                   std::vector<uint32_t>& offset, std::vector<uint32_t>& outgoing) {
+  const size_t numHalfedges = numFaces * 3;
+  offset.assign(numVertices + 2, 0);
+  for (size_t e = 0; e < numHalfedges; ++e) ++offset[tri[e] + 2];
+  for (size_t v = 1; v <= numVertices; ++v) offset[v + 1] += offset[v];
+  outgoing.resize(numHalfedges);
+  for (size_t e = 0; e < numHalfedges; ++e) outgoing[offset[tri[e] + 1]++] = uint32_t(e);
+  offset.pop_back();
+}
+
+}  // namespace crustfill

@@ -45,4 +45,40 @@ struct Halfedges {
 // O(F * max valence), linear on meshes. Precondition: every index in tri is < numVertices.
 void buildHalfedges(const uint32_t* tri, size_t numFaces, size_t numVertices, Halfedges& out);
 
+// What the hole stages need of the adjacency, cheaper to build than
+// Halfedges (no twins, no outgoing lists): the undirected edges listed under
+// their lower vertex and the border halfedges (alone on their edge, as
+// kBorderHalfedge above). Halfedge ids and conventions as above.
+struct EdgeIndex {
+  const uint32_t* tri = nullptr;  // #F*3, not owned
+  size_t numFaces = 0;
+  size_t numVertices = 0;
+  // Halfedges whose lower end is v: key[offset[v] .. offset[v+1]), each
+  // (higher end << 32 | halfedge id).
+  std::vector<uint32_t> offset;  // #V+1
+  std::vector<uint64_t> key;     // #F*3
+  // Border halfedges with origin != target, ascending.
+  std::vector<uint32_t> border;
+  // The same as (origin << 32 | id), sorted: those leaving a vertex.
+  std::vector<uint64_t> borderByOrigin;
+
+  uint32_t origin(uint32_t e) const { return tri[e]; }
+  uint32_t target(uint32_t e) const { return tri[nextHalfedge(e)]; }
+  // Some face has the undirected edge ab (a, b < numVertices).
+  bool hasEdge(uint32_t a, uint32_t b) const {
+    const uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
+    bool found = false;
+    for (uint32_t i = offset[lo]; i < offset[lo + 1]; ++i) found |= uint32_t(key[i] >> 32) == hi;
+    return found;
+  }
+};
+
+// O(F): one pass to count, one to fill, one over the lists. Precondition: every index in tri is < numVertices,
+// no face repeats an index.
+void buildEdgeIndex(const uint32_t* tri, size_t numFaces, size_t numVertices, EdgeIndex& out);
+
+// Halfedges leaving each vertex (CSR, ascending ids), as Halfedges::outgoing.
+void buildOutgoing(const uint32_t* tri, size_t numFaces, size_t numVertices,
+                   std::vector<uint32_t>& offset, std::vector<uint32_t>& outgoing);
+
 }  // namespace crustfill

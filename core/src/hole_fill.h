@@ -29,9 +29,9 @@ struct TracedLoop {
   bool closed = true;
 };
 
-// Paper section 3.1 on prepared halfedges. Every border halfedge (twin ==
-// kBorderHalfedge, origin != target) is in exactly one loop.
-void traceBoundaryLoops(const double* xyz, const Halfedges& he, std::vector<TracedLoop>& loops);
+// Paper section 3.1 on a prepared edge index. Every border halfedge (alone on
+// its edge, origin != target) is in exactly one loop.
+void traceBoundaryLoops(const double* xyz, const EdgeIndex& he, std::vector<TracedLoop>& loops);
 
 // Counts per undirected edge (open addressing, linear probing, deletion by
 // backward shift): the edges the patches added.
@@ -53,18 +53,21 @@ class EdgeCounter {
 
 class PatchMesh {
  public:
-  // `inputHe` is built on the faces of `tri` without repeated indices;
+  // `inputEdges` is built on the faces of `tri` without repeated indices;
   // faceId maps its faces to faces of `tri` (empty: the identity). xyz and tri are the output
   // mesh, initially the input, and grow with the patches. O(F): the faces in a grid by their
   // first corner, the few much larger than the rest apart.
-  PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const Halfedges& inputHe,
+  PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const EdgeIndex& inputEdges,
             const std::vector<uint32_t>& faceId);
 
   const double* point(uint32_t v) const { return xyz_.data() + 3 * size_t(v); }
   size_t numFaces() const { return tri_.size() / 3; }
   size_t numVertices() const { return xyz_.size() / 3; }
   const uint32_t* face(size_t f) const { return tri_.data() + 3 * f; }
-  const Halfedges& input() const { return he_; }
+  const EdgeIndex& input() const { return he_; }
+  // The input halfedges leaving input vertex v (ascending ids; built on the
+  // first call, O(F)).
+  std::pair<const uint32_t*, const uint32_t*> outgoing(uint32_t v);
   uint32_t outputFace(uint32_t inputFace) const {
     return faceId_.empty() ? inputFace : faceId_[inputFace];
   }
@@ -103,7 +106,8 @@ class PatchMesh {
 
   std::vector<double>& xyz_;
   std::vector<uint32_t>& tri_;
-  const Halfedges& he_;
+  const EdgeIndex& he_;
+  std::vector<uint32_t> outOffset_, outgoing_;  // empty until outgoing() is called
   const std::vector<uint32_t>& faceId_;
   EdgeCounter patchEdges_;
   size_t numInputFaces_ = 0;

@@ -95,27 +95,11 @@ bool minWeightFill(PatchMesh& mesh, const HolePolygon& polygon, double angleLimi
   for (size_t i = 1; i < n; ++i)
     if (T.sorted[i] >> 32 == T.sorted[i - 1] >> 32) return false;
   auto at = [n](size_t i, size_t k) { return i * n + k; };
-  // Diagonals that may be created: not an existing edge. Input edges come
-  // from each vertex's ring (O(n valence log n)), patch edges from the table.
+  // Diagonals that may be created: not an existing edge (input or patch).
   T.diagonalOk.assign(n * n, 1);
-  const Halfedges& he = mesh.input();
-  auto indexOf = [&](uint32_t w) -> size_t {
-    auto it = std::lower_bound(T.sorted.begin(), T.sorted.end(), uint64_t(w) << 32);
-    return it != T.sorted.end() && (*it >> 32) == w ? size_t(*it & 0xFFFFFFFFu) : n;
-  };
-  for (size_t i = 0; i < n; ++i) {
-    if (v[i] >= he.numVertices) continue;
-    for (uint32_t j = he.outOffset[v[i]]; j < he.outOffset[v[i] + 1]; ++j) {
-      const uint32_t e = he.outgoing[j];
-      for (uint32_t w : {he.target(e), he.origin(prevHalfedge(e))}) {
-        const size_t k = indexOf(w);
-        if (k < n) T.diagonalOk[at(std::min(i, k), std::max(i, k))] = 0;
-      }
-    }
-  }
   for (size_t i = 0; i < n; ++i)
     for (size_t k = i + 2; k < n; ++k)
-      if (T.diagonalOk[at(i, k)] && mesh.patchEdgeCount(v[i], v[k]) > 0) T.diagonalOk[at(i, k)] = 0;
+      if (mesh.edgeExists(v[i], v[k])) T.diagonalOk[at(i, k)] = 0;
   T.best.assign(n * n, Weight{});
   T.split.assign(n * n, 0);
   T.topNormal.resize(3 * n * n);

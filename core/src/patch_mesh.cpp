@@ -131,9 +131,9 @@ double distance(const double* a, const double* b) {
 
 // --- PatchMesh ------------------------------------------------------------------
 
-PatchMesh::PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const Halfedges& inputHe,
+PatchMesh::PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const EdgeIndex& inputEdges,
                      const std::vector<uint32_t>& faceId)
-    : xyz_(xyz), tri_(tri), he_(inputHe), faceId_(faceId) {
+    : xyz_(xyz), tri_(tri), he_(inputEdges), faceId_(faceId) {
   numInputFaces_ = tri_.size() / 3;
   const double* p = xyz_.data();
   const size_t numFaces = he_.numFaces;
@@ -255,13 +255,14 @@ bool PatchMesh::freeAmongLocal(const uint32_t* f, const Box3& box) {
 }
 
 bool PatchMesh::edgeExists(uint32_t a, uint32_t b) const {
-  if (a < he_.numVertices && b < he_.numVertices) {
-    for (uint32_t i = he_.outOffset[a]; i < he_.outOffset[a + 1]; ++i)
-      if (he_.target(he_.outgoing[i]) == b) return true;
-    for (uint32_t i = he_.outOffset[b]; i < he_.outOffset[b + 1]; ++i)
-      if (he_.target(he_.outgoing[i]) == a) return true;
-  }
+  if (a < he_.numVertices && b < he_.numVertices && he_.hasEdge(a, b)) return true;
   return patchEdges_.count(a, b) > 0;
+}
+
+std::pair<const uint32_t*, const uint32_t*> PatchMesh::outgoing(uint32_t v) {
+  CRUSTFILL_DEBUG_ASSERT(v < he_.numVertices);
+  if (outOffset_.empty()) buildOutgoing(he_.tri, he_.numFaces, he_.numVertices, outOffset_, outgoing_);
+  return {outgoing_.data() + outOffset_[v], outgoing_.data() + outOffset_[v + 1]};
 }
 
 bool PatchMesh::faceIsFree(uint32_t a, uint32_t b, uint32_t c) {

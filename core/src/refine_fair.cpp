@@ -155,12 +155,13 @@ bool fairPatch(PatchMesh& m, const std::vector<Face>& patch, const HolePolygon& 
   if (m.numVertices() <= firstNew) return true;
   // Local mesh: the patch and the input faces around the hole vertices.
   std::vector<Face> local(patch);
-  const Halfedges& he = m.input();
+  const EdgeIndex& he = m.input();
   std::unordered_set<uint32_t> ring;
   for (uint32_t v : polygon.verts) {
     if (v >= he.numVertices) continue;
-    for (uint32_t i = he.outOffset[v]; i < he.outOffset[v + 1]; ++i) {
-      const uint32_t f = faceOf(he.outgoing[i]);
+    const auto [first, last] = m.outgoing(v);
+    for (const uint32_t* o = first; o != last; ++o) {
+      const uint32_t f = faceOf(*o);
       if (ring.insert(f).second)
         local.push_back({he.tri[3 * f], he.tri[3 * f + 1], he.tri[3 * f + 2]});
     }
@@ -270,7 +271,7 @@ size_t refineAndFair(PatchMesh& mesh, const HolePolygon& polygon, size_t firstFa
   const uint32_t firstNew = uint32_t(mesh.numVertices());
   // Scale of each hole vertex: mean length of its input edges.
   std::unordered_map<uint32_t, double> sigma;
-  const Halfedges& he = mesh.input();
+  const EdgeIndex& he = mesh.input();
   double loopMean = 0;
   for (size_t i = 0; i < polygon.verts.size(); ++i)
     loopMean += distance(mesh.point(polygon.verts[i]),
@@ -279,13 +280,15 @@ size_t refineAndFair(PatchMesh& mesh, const HolePolygon& polygon, size_t firstFa
   for (uint32_t v : polygon.verts) {
     double sum = 0;
     int count = 0;
-    if (v < he.numVertices)
-      for (uint32_t i = he.outOffset[v]; i < he.outOffset[v + 1]; ++i) {
-        const uint32_t e = he.outgoing[i];
+    if (v < he.numVertices) {
+      const auto [first, last] = mesh.outgoing(v);
+      for (const uint32_t* o = first; o != last; ++o) {
+        const uint32_t e = *o;
         sum += distance(mesh.point(v), mesh.point(he.target(e)));
         sum += distance(mesh.point(v), mesh.point(he.origin(prevHalfedge(e))));
         count += 2;
       }
+    }
     sigma[v] = count ? sum / count : loopMean;
   }
   mesh.truncate(firstFace, firstNew);
