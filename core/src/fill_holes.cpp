@@ -52,6 +52,14 @@ Result validateMesh(const double* xyz, size_t numVertices, const uint32_t* tri,
     return Result::failure(Status::InvalidArgument, "too many vertices for 32-bit indices");
   if (numTriangles >= 0x55555555ull)
     return Result::failure(Status::InvalidArgument, "too many triangles for 32-bit halfedges");
+  // One pass for the common case (every coordinate valid); the two passes
+  // below only run to name the first problem.
+  bool allValid = true;
+  for (size_t i = 0; i < 3 * numVertices; ++i) {
+    const double a = std::fabs(xyz[i]);
+    allValid &= a <= kMaxCoordinate && (a >= kMinCoordinate || a == 0);
+  }
+  if (allValid) return checkTriangleIndices(tri, numTriangles, numVertices);
   for (size_t i = 0; i < 3 * numVertices; ++i)
     if (!std::isfinite(xyz[i]))
       return Result::failure(Status::NonFiniteInput,
@@ -80,7 +88,7 @@ void prepare(const uint32_t* tri, size_t numTriangles, size_t numVertices, Prepa
   out.faceId.clear();
   auto repeated = [&](size_t f) {
     const uint32_t* t = tri + 3 * f;
-    return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+    return (t[0] == t[1]) | (t[1] == t[2]) | (t[0] == t[2]);
   };
   size_t numKept = 0;
   for (size_t f = 0; f < numTriangles; ++f) numKept += !repeated(f);
@@ -169,6 +177,19 @@ Result fillHoles(const double* xyz, size_t numVertices, const uint32_t* tri, siz
 
   PatchMesh mesh(res.mesh.xyz, res.mesh.tri, prep.he, prep.faceId);
   mesh.reserveFaces(res.patchOf.capacity() - numTriangles);
+  // The loops that get faces, in order: their nearby faces in one pass.
+  auto works = [&](const TracedLoop& loop) {
+    return options.strategy != FillStrategy::None && loop.closed &&
+           (loop.verts.size() <= options.maxHoleEdges || options.improveBoundaries);
+  };
+  std::vector<const std::vector<uint32_t>*> worked;
+  std::vector<size_t> planOf(traced.size(), PatchMesh::kUnplanned);
+  for (size_t h = 0; h < traced.size(); ++h)
+    if (works(traced[h])) {
+      planOf[h] = worked.size();
+      worked.push_back(&traced[h].verts);
+    }
+  mesh.planHoles(worked);
   RefineFairParams rf;
   rf.refine = options.refine;
   rf.fair = options.fair;
@@ -186,9 +207,7 @@ Result fillHoles(const double* xyz, size_t numVertices, const uint32_t* tri, siz
     for (uint32_t e : loop.halfedges) polygon.across.push_back(prep.outputFace(faceOf(e)));
     const bool isHole = rep.edges <= options.maxHoleEdges;
     const size_t firstFace = mesh.numFaces();
-    const bool works = options.strategy != FillStrategy::None && loop.closed &&
-                       (isHole || options.improveBoundaries);
-    if (works) mesh.beginHole(loop.verts);
+    if (works(loop)) mesh.beginHole(planOf[h], loop.verts);
 
     if (!isHole) {
       rep.outcome = HoleOutcome::Boundary;

@@ -90,8 +90,8 @@ void buildEdgeIndex(const uint32_t* tri, size_t numFaces, size_t numVertices, Ed
     ++offset[std::min(t[2], t[0]) + 2];
   }
   for (size_t v = 1; v <= numVertices; ++v) offset[v + 1] += offset[v];
-  out.key.resize(numHalfedges);
-  uint64_t* key = out.key.data();
+  out.key.reset(new uint64_t[numHalfedges]);
+  uint64_t* key = out.key.get();
   for (size_t f = 0; f < numFaces; ++f) {
     const uint32_t* t = tri + 3 * f;
     for (uint32_t i = 0; i < 3; ++i) {
@@ -110,9 +110,13 @@ void buildEdgeIndex(const uint32_t* tri, size_t numFaces, size_t numVertices, Ed
   for (size_t v = 0; v < numVertices; ++v) {
     const uint32_t s = offset[v], e = offset[v + 1];
     for (uint32_t i = s; i < e; ++i) ++count[key[i] >> 32];
-    for (uint32_t i = s; i < e; ++i)
-      if (count[key[i] >> 32] == 1) out.border.push_back(uint32_t(key[i]));
-    for (uint32_t i = s; i < e; ++i) count[key[i] >> 32] = 0;
+    // Resetting at the first halfedge of an edge leaves 0 for the others,
+    // which are then not alone either.
+    for (uint32_t i = s; i < e; ++i) {
+      uint32_t& c = count[key[i] >> 32];
+      if (c == 1) out.border.push_back(uint32_t(key[i]));
+      c = 0;
+    }
   }
   std::sort(out.border.begin(), out.border.end());
   out.borderByOrigin.resize(out.border.size());

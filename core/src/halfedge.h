@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace crustfill {
@@ -56,7 +57,7 @@ struct EdgeIndex {
   // Halfedges whose lower end is v: key[offset[v] .. offset[v+1]), each
   // (higher end << 32 | halfedge id).
   std::vector<uint32_t> offset;  // #V+1
-  std::vector<uint64_t> key;     // #F*3
+  std::unique_ptr<uint64_t[]> key;  // #F*3 (not value-initialised: written once)
   // Border halfedges with origin != target, ascending.
   std::vector<uint32_t> border;
   // The same as (origin << 32 | id), sorted: those leaving a vertex.

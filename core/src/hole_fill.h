@@ -72,10 +72,18 @@ class PatchMesh {
     return faceId_.empty() ? inputFace : faceId_[inputFace];
   }
 
-  // Starts the patch of one loop: the faces near the loop's box are gathered
-  // once, so the checks of its candidate faces test only them. Faces of
-  // earlier holes can no longer be removed.
-  void beginHole(const std::vector<uint32_t>& loopVerts);
+  // Gathers, in one pass over the input faces, the faces whose boxes overlap
+  // each loop's bounding box (loops[i] is the vertex list of loop i). Loops
+  // spanning much of the mesh are left to beginHole. Call once, before the
+  // first beginHole.
+  void planHoles(const std::vector<const std::vector<uint32_t>*>& loops);
+
+  // Starts the patch of loop `plan` (its index in planHoles, or kUnplanned):
+  // the faces near the loop's box are gathered once, so the checks of its
+  // candidate faces test only them. Faces of earlier holes can no longer be
+  // removed.
+  static constexpr size_t kUnplanned = ~size_t(0);
+  void beginHole(size_t plan, const std::vector<uint32_t>& loopVerts);
 
   // The undirected edge ab is used by an input face or by a patch face.
   bool edgeExists(uint32_t a, uint32_t b) const;
@@ -101,7 +109,12 @@ class PatchMesh {
   // Appends to localTri_ the faces whose boxes may overlap `box`: input faces
   // (via the corner grid and the big-face grid) and patch faces below `patchEnd`.
   void collect(const Box3& box, size_t patchEnd);
-  void gather(const Box3& region);
+  void collectPatches(const Box3& box, size_t patchEnd);
+  // Builds corners_ and bigGrid_ on first use: only loops left out of the
+  // plan and patches leaving their loop's box (fairing) need them.
+  void buildInputGrids();
+  // localTri_ for a region; planned: the input faces from the plan.
+  void gather(const Box3& region, size_t plan = kUnplanned);
   bool freeAmongLocal(const uint32_t* f, const Box3& box);
 
   std::vector<double>& xyz_;
@@ -114,10 +127,16 @@ class PatchMesh {
   // Input faces: those with a box extent above reach_ in bigGrid_, the others
   // in corners_ by their first corner, which lies within reach_ of any box the
   // face's box overlaps.
+  bool inputGridsBuilt_ = false;
   double reach_ = 0;
   CornerGrid corners_;
   FaceGrid bigGrid_;
   std::vector<uint32_t> bigTri_;  // the faces of bigGrid_, 3 indices each
+  // planHoles: the input faces near planned loop i are
+  // planFace_[planOffset_[i] .. planOffset_[i+1]); planned_[i] is 0 for loops
+  // left out.
+  std::vector<uint32_t> planOffset_, planFace_;
+  std::vector<uint8_t> planned_;
   // Patch faces (id - numInputFaces_), for the holes that come later.
   FaceGrid patchGrid_;
   // The current hole: every face whose box may overlap region_ is in

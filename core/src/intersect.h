@@ -63,6 +63,7 @@ class FaceGrid {
              size_t minBuckets = 0);
   // Adds face id (its box from xyz/tri); ids must grow monotonically.
   void insert(const double* xyz, const uint32_t* tri, uint32_t id);
+
   // Removes the most recently inserted face, which must be `id`.
   void removeLast(const double* xyz, const uint32_t* tri, uint32_t id);
   double cellSize() const { return cell_; }

@@ -139,7 +139,7 @@ PatchMesh::PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const
   const size_t numFaces = he_.numFaces;
   // reach_: the 95th percentile of the extents of a sample of the faces, so
   // about one face in twenty is big and goes to a grid of its own.
-  const size_t step = std::max<size_t>(1, numFaces / 4096);
+  const size_t step = std::max<size_t>(1, numFaces / 1024);
   std::vector<double> sample;
   for (size_t f = 0; f < numFaces; f += step)
     sample.push_back(extentOf(faceBox(p, he_.tri + 3 * f)));
@@ -150,6 +150,14 @@ PatchMesh::PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const
     std::nth_element(sample.begin(), sample.begin() + q, sample.end());
     reach_ = sample[q];
   }
+  patchGrid_.build(p, nullptr, 0, mean > 0 ? 2 * mean : 1.0);
+}
+
+void PatchMesh::buildInputGrids() {
+  if (inputGridsBuilt_) return;
+  inputGridsBuilt_ = true;
+  const double* p = xyz_.data();
+  const size_t numFaces = he_.numFaces;
   std::vector<uint32_t> small;
   small.reserve(numFaces);
   for (size_t f = 0; f < numFaces; ++f) {
@@ -163,7 +171,162 @@ PatchMesh::PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const
   // Cells of 2.5 reach_: a query grown by reach_ spans two or three cells
   // per axis (fewer cells to visit beat fewer faces per cell, measured).
   corners_.build(p, he_.tri, small.data(), small.size(), reach_ > 0 ? 2.5 * reach_ : 1.0);
-  patchGrid_.build(p, nullptr, 0, mean > 0 ? 2 * mean : 1.0);
+}
+
+namespace {
+
+Box3 loopBox(const double* xyz, const std::vector<uint32_t>& verts) {
+  Box3 box{{0, 0, 0}, {-1, -1, -1}};
+  for (size_t i = 0; i < verts.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const double x = xyz[3 * size_t(verts[i]) + k];
+      box.lo[k] = i == 0 ? x : std::min(box.lo[k], x);
+      box.hi[k] = i == 0 ? x : std::max(box.hi[k], x);
+    }
+  return box;
+}
+
+// A loop whose box spans more cells of the plan grid than this is left to
+// the input grids.
+constexpr size_t kMaxPlanCells = 1024;
+
+}  // namespace
+
+void PatchMesh::planHoles(const std::vector<const std::vector<uint32_t>*>& loops) {
+  const double* p = xyz_.data();
+  const size_t numLoops = loops.size();
+  planned_.assign(numLoops, 0);
+  planOffset_.assign(numLoops + 1, 0);
+  planFace_.clear();
+  if (numLoops == 0 || he_.numFaces == 0) return;
+  std::vector<Box3> box(numLoops);
+  std::vector<double> extent(numLoops);
+  Box3 all = loopBox(p, *loops[0]);
+  for (size_t i = 0; i < numLoops; ++i) {
+    box[i] = loopBox(p, *loops[i]);
+    extent[i] = extentOf(box[i]);
+    for (int k = 0; k < 3; ++k) {
+      all.lo[k] = std::min(all.lo[k], box[i].lo[k]);
+      all.hi[k] = std::max(all.hi[k], box[i].hi[k]);
+    }
+  }
+  // A uniform grid over the loops' boxes (CSR of loop ids per cell). Cells
+  // about as wide as the faces (reach_), so the cells of a loop box and their
+  // neighbours cover little beyond it; coarser when that would take more
+  // than max(8192, F) cells; at most 1024 per axis.
+  double cell = reach_;
+  if (!(cell > 0) || !std::isfinite(cell)) cell = std::max(extentOf(all), 1.0);
+  const double maxCells = std::max(8192.0, double(he_.numFaces));
+  int n[3];
+  for (;;) {
+    double total = 1;
+    for (int k = 0; k < 3; ++k) {
+      n[k] = int(std::min(1024.0, std::floor((all.hi[k] - all.lo[k]) / cell) + 1));
+      total *= n[k];
+    }
+    if (total <= maxCells) break;
+    cell *= 2;
+  }
+  const double inv = 1 / cell;
+  // Clamped first, so the truncation is a floor (and monotone).
+  auto range = [&](const Box3& b, int* lo, int* hi) {
+    for (int k = 0; k < 3; ++k) {
+      const double top = double(n[k] - 1);
+      lo[k] = int(std::min(top, std::max(0.0, (b.lo[k] - all.lo[k]) * inv)));
+      hi[k] = int(std::min(top, std::max(0.0, (b.hi[k] - all.lo[k]) * inv)));
+    }
+  };
+  auto cellId = [&](int x, int y, int z) { return (size_t(z) * n[1] + y) * n[0] + x; };
+  const size_t numCells = size_t(n[0]) * n[1] * n[2];
+  std::vector<uint32_t> cellOffset(numCells + 1, 0), cellLoops;
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<uint32_t> fill(cellOffset.begin(), cellOffset.end() - 1);
+    if (pass == 1) cellLoops.resize(cellOffset[numCells]);
+    for (size_t i = 0; i < numLoops; ++i) {
+      int lo[3], hi[3];
+      range(box[i], lo, hi);
+      const double cells = double(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
+      if (cells > double(kMaxPlanCells)) continue;
+      planned_[i] = 1;
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+          for (int x = lo[0]; x <= hi[0]; ++x) {
+            if (pass == 0)
+              ++cellOffset[cellId(x, y, z) + 1];
+            else
+              cellLoops[fill[cellId(x, y, z)]++] = uint32_t(i);
+          }
+    }
+    if (pass == 0)
+      for (size_t c = 0; c < numCells; ++c) cellOffset[c + 1] += cellOffset[c];
+  }
+  // near[c]: some cell within one step of c (per axis) holds a loop.
+  std::vector<uint8_t> near(numCells, 0);
+  for (int z = 0; z < n[2]; ++z)
+    for (int y = 0; y < n[1]; ++y)
+      for (int x = 0; x < n[0]; ++x) {
+        const size_t c = cellId(x, y, z);
+        if (cellOffset[c] == cellOffset[c + 1]) continue;
+        for (int dz = std::max(0, z - 1); dz <= std::min(n[2] - 1, z + 1); ++dz)
+          for (int dy = std::max(0, y - 1); dy <= std::min(n[1] - 1, y + 1); ++dy)
+            for (int dx = std::max(0, x - 1); dx <= std::min(n[0] - 1, x + 1); ++dx)
+              near[cellId(dx, dy, dz)] = 1;
+      }
+  // The cell of every input vertex. A face's cell range is the range of its
+  // corners' cells (the cell map is monotone); when it spans at most two
+  // cells per axis and its first corner's cell is not near a loop, no cell
+  // of the range holds one. Otherwise its cells are visited: a face box
+  // overlapping a loop box meets one of the loop's cells.
+  struct VertexCell {
+    uint16_t x[3];
+    uint16_t near;
+  };
+  std::vector<VertexCell> vertexCell(he_.numVertices);
+  for (size_t v = 0; v < he_.numVertices; ++v) {
+    VertexCell& vc = vertexCell[v];
+    for (int k = 0; k < 3; ++k) {
+      const double t = (p[3 * v + k] - all.lo[k]) * inv;
+      vc.x[k] = uint16_t(std::min(double(n[k] - 1), std::max(0.0, t)));
+    }
+    vc.near = near[cellId(vc.x[0], vc.x[1], vc.x[2])];
+  }
+  // One pass over the faces: (loop, face) pairs in face order, then a
+  // counting sort by loop (stable: faces stay in order within a loop).
+  std::vector<uint64_t> pairs;
+  std::vector<uint32_t> last(numLoops, ~0u);
+  for (size_t f = 0; f < he_.numFaces; ++f) {
+    const uint32_t* t = he_.tri + 3 * f;
+    const VertexCell &c0 = vertexCell[t[0]], &c1 = vertexCell[t[1]], &c2 = vertexCell[t[2]];
+    int lo[3], hi[3];
+    bool narrow = true;
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(c0.x[k], std::min(c1.x[k], c2.x[k]));
+      hi[k] = std::max(c0.x[k], std::max(c1.x[k], c2.x[k]));
+      narrow &= hi[k] - lo[k] <= 1;
+    }
+    if (narrow && !c0.near) continue;
+    bool haveBox = false;
+    Box3 b;
+    for (int z = lo[2]; z <= hi[2]; ++z)
+      for (int y = lo[1]; y <= hi[1]; ++y)
+        for (int x = lo[0]; x <= hi[0]; ++x) {
+          const size_t c = cellId(x, y, z);
+          for (uint32_t j = cellOffset[c]; j < cellOffset[c + 1]; ++j) {
+            const uint32_t i = cellLoops[j];
+            if (last[i] == f) continue;
+            if (!haveBox) b = faceBox(p, t), haveBox = true;
+            if (boxesOverlap(b, box[i])) {
+              last[i] = uint32_t(f);
+              pairs.push_back(uint64_t(i) << 32 | f);
+            }
+          }
+        }
+  }
+  for (uint64_t q : pairs) ++planOffset_[(q >> 32) + 1];
+  for (size_t i = 0; i < numLoops; ++i) planOffset_[i + 1] += planOffset_[i];
+  planFace_.resize(pairs.size());
+  std::vector<uint32_t> fill(planOffset_.begin(), planOffset_.end() - 1);
+  for (uint64_t q : pairs) planFace_[fill[q >> 32]++] = uint32_t(q);
 }
 
 void PatchMesh::reserveFaces(size_t numPatchFaces) {
@@ -173,11 +336,10 @@ void PatchMesh::reserveFaces(size_t numPatchFaces) {
 }
 
 void PatchMesh::collect(const Box3& box, size_t patchEnd) {
+  buildInputGrids();
   const double* p = xyz_.data();
   auto push = [&](const uint32_t* t, const Box3& b) {
-    localTri_.push_back(t[0]);
-    localTri_.push_back(t[1]);
-    localTri_.push_back(t[2]);
+    localTri_.insert(localTri_.end(), t, t + 3);
     localBox_.push_back(b);
   };
   Box3 wide = box;
@@ -192,26 +354,28 @@ void PatchMesh::collect(const Box3& box, size_t patchEnd) {
     const Box3 b = faceBox(p, t);
     if (boxesOverlap(b, box)) push(t, b);
   });
+  collectPatches(box, patchEnd);
+}
+
+void PatchMesh::collectPatches(const Box3& box, size_t patchEnd) {
+  const double* p = xyz_.data();
   const uint32_t* patchTri = tri_.data() + 3 * numInputFaces_;
   patchGrid_.query(box, [&](uint32_t g) {
     if (numInputFaces_ + g >= patchEnd) return;
     const uint32_t* t = patchTri + 3 * size_t(g);
     const Box3 b = faceBox(p, t);
-    if (boxesOverlap(b, box)) push(t, b);
+    if (boxesOverlap(b, box)) {
+      localTri_.insert(localTri_.end(), t, t + 3);
+      localBox_.push_back(b);
+    }
   });
 }
 
-void PatchMesh::beginHole(const std::vector<uint32_t>& loopVerts) {
+void PatchMesh::beginHole(size_t plan, const std::vector<uint32_t>& loopVerts) {
   holeFirstFace_ = numFaces();
   direct_ = false;
-  Box3 region{{0, 0, 0}, {-1, -1, -1}};
-  for (size_t i = 0; i < loopVerts.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      const double x = point(loopVerts[i])[k];
-      region.lo[k] = i == 0 ? x : std::min(region.lo[k], x);
-      region.hi[k] = i == 0 ? x : std::max(region.hi[k], x);
-    }
-  gather(region);
+  const bool planned = plan < planned_.size() && planned_[plan];
+  gather(loopBox(xyz_.data(), loopVerts), planned ? plan : kUnplanned);
   // A loop around much of the mesh (a long boundary): gather per query.
   if (localBox_.size() > 4096 + 64 * loopVerts.size()) {
     direct_ = true;
@@ -221,11 +385,21 @@ void PatchMesh::beginHole(const std::vector<uint32_t>& loopVerts) {
   }
 }
 
-void PatchMesh::gather(const Box3& region) {
+void PatchMesh::gather(const Box3& region, size_t plan) {
   region_ = region;
   localTri_.clear();
   localBox_.clear();
-  collect(region, holeFirstFace_);
+  if (plan == kUnplanned) {
+    collect(region, holeFirstFace_);
+  } else {
+    const double* p = xyz_.data();
+    for (uint32_t i = planOffset_[plan]; i < planOffset_[plan + 1]; ++i) {
+      const uint32_t* t = he_.tri + 3 * size_t(planFace_[i]);
+      localTri_.insert(localTri_.end(), t, t + 3);
+      localBox_.push_back(faceBox(p, t));
+    }
+    collectPatches(region, holeFirstFace_);
+  }
   // The hole's own faces go in last, inserted one by one, so truncate() can
   // remove them again from the end.
   const double* p = xyz_.data();
