@@ -15,6 +15,7 @@
 #include "halfedge.h"
 #include "hole_fill.h"
 #include "intersect.h"
+#include "predicates.h"
 #include "test_meshes.h"
 
 using namespace crustfill;
@@ -689,5 +690,215 @@ TEST(PatchMesh, CornerGridFindsEveryNearbyFace) {
       for (uint32_t f = 0; f < m.numTriangles(); ++f)
         if (boxesOverlap(faceBox(m.xyz.data(), &m.tri[3 * f]), box)) ASSERT_TRUE(found.count(f)) << f;
     }
+  }
+}
+
+// Reference for coplanar faces: closed segments and triangles in the
+// projection dropping `axis` (injective on the plane), by edge crossings and
+// containment, the formulation the separating-edge and cone tests replaced.
+namespace {
+
+bool refOnSegment(const double* p, const double* q, const double* r, int axis) {
+  const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+  return std::min(p[u], q[u]) <= r[u] && r[u] <= std::max(p[u], q[u]) &&
+         std::min(p[w], q[w]) <= r[w] && r[w] <= std::max(p[w], q[w]);
+}
+
+bool refSegments(const double* p, const double* q, const double* a, const double* b, int axis) {
+  const int d1 = orient2dProjected(p, q, a, axis), d2 = orient2dProjected(p, q, b, axis);
+  const int d3 = orient2dProjected(a, b, p, axis), d4 = orient2dProjected(a, b, q, axis);
+  if (d1 * d2 < 0 && d3 * d4 < 0) return true;
+  return (d1 == 0 && refOnSegment(p, q, a, axis)) || (d2 == 0 && refOnSegment(p, q, b, axis)) ||
+         (d3 == 0 && refOnSegment(a, b, p, axis)) || (d4 == 0 && refOnSegment(a, b, q, axis));
+}
+
+bool refInside(const double* r, const double* a, const double* b, const double* c, int axis) {
+  const int o = orient2dProjected(a, b, c, axis);
+  const int x = orient2dProjected(a, b, r, axis), y = orient2dProjected(b, c, r, axis),
+            z = orient2dProjected(c, a, r, axis);
+  return o != 0 && (x == 0 || x == o) && (y == 0 || y == o) && (z == 0 || z == o);
+}
+
+// Closed segment pq against the closed non-degenerate triangle abc.
+bool refSegmentTriangle(const double* p, const double* q, const double* a, const double* b,
+                        const double* c, int axis) {
+  return refInside(p, a, b, c, axis) || refInside(q, a, b, c, axis) ||
+         refSegments(p, q, a, b, axis) || refSegments(p, q, b, c, axis) ||
+         refSegments(p, q, c, a, axis);
+}
+
+}  // namespace
+
+// Coplanar pairs (an axis-aligned plane, found by comparisons, and a tilted
+// one, found by orient3d) on a small integer lattice, so that collinear and
+// touching configurations are frequent: facesIntersect agrees with the
+// edge-crossing reference for disjoint faces, faces sharing a vertex and
+// faces sharing an edge.
+TEST(FacesIntersect, CoplanarFastPathsMatchEdgeCrossingReference) {
+  uint32_t seed = 11;
+  auto coord = [&] { return double((seed = seed * 1664525u + 1013904223u) >> 29); };  // 0..7
+  for (int plane = 0; plane < 2; ++plane) {
+    size_t checked[3] = {0, 0, 0}, hits[3] = {0, 0, 0};
+    for (int trial = 0; trial < 6000; ++trial) {
+      std::vector<double> xyz;
+      for (int i = 0; i < 6; ++i) {
+        const double x = coord(), y = coord();
+        if (plane == 0)
+          xyz.insert(xyz.end(), {x, y, 3.0});
+        else
+          xyz.insert(xyz.end(), {x, y, x + 2 * y - 5});
+      }
+      const double* P[6];
+      for (int i = 0; i < 6; ++i) P[i] = &xyz[3 * i];
+      const int axis = 2;  // both planes project injectively onto xy
+      auto flat = [&](int a, int b, int c) { return orient2dProjected(P[a], P[b], P[c], axis) == 0; };
+      for (int shared = 0; shared < 3; ++shared) {
+        // s = (0, 1, 2); t shares its first `shared` corners with s.
+        const uint32_t s[3] = {0, 1, 2};
+        uint32_t t[3] = {3, 4, 5};
+        if (shared >= 1) t[0] = 0;
+        if (shared == 2) t[1] = 1, std::swap(t[0], t[1]);  // t = (1, 0, 5): edge 0-1 reversed
+        if (flat(s[0], s[1], s[2]) || flat(int(t[0]), int(t[1]), int(t[2]))) continue;
+        bool expected;
+        if (shared == 0) {
+          expected = false;
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+              expected = expected || refSegments(P[s[i]], P[s[(i + 1) % 3]], P[t[j]],
+                                                 P[t[(j + 1) % 3]], axis);
+          expected = expected || refInside(P[t[0]], P[0], P[1], P[2], axis) ||
+                     refInside(P[0], P[t[0]], P[t[1]], P[t[2]], axis);
+        } else if (shared == 1) {
+          // Beyond the shared corner 0: the edge opposite it in one face
+          // meets the other face.
+          expected = refSegmentTriangle(P[4], P[5], P[0], P[1], P[2], axis) ||
+                     refSegmentTriangle(P[1], P[2], P[0], P[4], P[5], axis);
+        } else {
+          // Folded onto each other: the third corners on one side of 0-1.
+          expected = orient2dProjected(P[0], P[1], P[2], axis) ==
+                     orient2dProjected(P[0], P[1], P[5], axis);
+        }
+        ++checked[shared];
+        hits[shared] += expected;
+        ASSERT_EQ(facesIntersect(xyz.data(), s, t), expected)
+            << "plane " << plane << " shared " << shared << " trial " << trial;
+        ASSERT_EQ(facesIntersect(xyz.data(), t, s), expected);
+      }
+    }
+    for (int k = 0; k < 3; ++k) {  // both outcomes occur often enough to mean something
+      EXPECT_GT(hits[k], checked[k] / 20) << plane << " " << k;
+      EXPECT_LT(hits[k], checked[k] - checked[k] / 20) << plane << " " << k;
+    }
+  }
+}
+
+// The edge index of the hole stages agrees with the halfedges on border
+// halfedges and on edge existence, on a mesh with holes, a non-manifold edge
+// (a third face on an edge) and a reversed face.
+TEST(EdgeIndex, BorderAndEdgesMatchHalfedges) {
+  Mesh m = removeFaces(makeTorus(20, 10), [](size_t f) { return f % 17 == 3 || f == 40; });
+  m.tri.insert(m.tri.end(), {m.tri[0], m.tri[1], m.tri[5 * 3 + 2]});
+  std::swap(m.tri[3 * 9 + 1], m.tri[3 * 9 + 2]);
+  Halfedges he;
+  buildHalfedges(m.tri.data(), m.numTriangles(), m.numVertices(), he);
+  EdgeIndex ei;
+  buildEdgeIndex(m.tri.data(), m.numTriangles(), m.numVertices(), ei);
+  std::vector<uint32_t> border;
+  for (uint32_t e = 0; e < he.twin.size(); ++e)
+    if (he.isBorder(e)) border.push_back(e);
+  EXPECT_EQ(ei.border, border);
+  ASSERT_EQ(ei.borderByOrigin.size(), border.size());
+  for (size_t i = 0; i < border.size(); ++i) {
+    EXPECT_EQ(uint32_t(ei.borderByOrigin[i] >> 32), he.origin(uint32_t(ei.borderByOrigin[i])));
+    if (i > 0) EXPECT_LT(ei.borderByOrigin[i - 1], ei.borderByOrigin[i]);
+  }
+  std::set<std::pair<uint32_t, uint32_t>> edges;
+  for (uint32_t e = 0; e < he.twin.size(); ++e)
+    edges.insert({std::min(he.origin(e), he.target(e)), std::max(he.origin(e), he.target(e))});
+  for (uint32_t a = 0; a < m.numVertices(); ++a)
+    for (uint32_t b = 0; b < m.numVertices(); ++b)
+      ASSERT_EQ(ei.hasEdge(a, b), edges.count({std::min(a, b), std::max(a, b)}) > 0) << a << " " << b;
+  std::vector<uint32_t> offset, outgoing;
+  buildOutgoing(m.tri.data(), m.numTriangles(), m.numVertices(), offset, outgoing);
+  EXPECT_EQ(offset, he.outOffset);
+  EXPECT_EQ(outgoing, he.outgoing);
+}
+
+// The faces near each hole are gathered in one pass for all loops (a plan
+// grid of loop boxes), loops too large for it from the input grids: holes
+// spread over the mesh, some with a needle through them (unfillable), one
+// large cap: every other hole closes, the needles' holes stay open, and no
+// patch intersects anything.
+TEST(FillHoles, PlannedAndUnplannedHolesSeeTheFacesNearThem) {
+  const Mesh sphere = makeIcosphere(4);
+  // Single-face holes away from the cap and from each other (no shared vertex).
+  std::vector<size_t> single;
+  std::set<uint32_t> usedVerts;
+  for (size_t f = 100; f < sphere.numTriangles(); f += 397) {
+    double c[3];
+    faceCentroid(sphere, f, c);
+    const uint32_t* t = &sphere.tri[3 * f];
+    if (c[2] > 0.6 || usedVerts.count(t[0]) || usedVerts.count(t[1]) || usedVerts.count(t[2]))
+      continue;
+    single.push_back(f);
+    usedVerts.insert(t, t + 3);
+  }
+  ASSERT_GE(single.size(), 8u);
+  Mesh m = removeFaces(sphere, [&](size_t f) {
+    double c[3];
+    faceCentroid(sphere, f, c);
+    return std::count(single.begin(), single.end(), f) > 0 || c[2] > 0.8;
+  });
+  size_t needles = 0;
+  for (size_t i = 0; i < single.size(); i += 2, ++needles) {
+    double c[3];
+    faceCentroid(sphere, single[i], c);
+    const uint32_t base = uint32_t(m.numVertices());
+    m.xyz.insert(m.xyz.end(), {0.9 * c[0], 0.9 * c[1], 0.9 * c[2], 1.1 * c[0], 1.1 * c[1],
+                               1.1 * c[2], 1.1 * c[0] + 0.002, 1.1 * c[1], 1.1 * c[2]});
+    m.tri.insert(m.tri.end(), {base, base + 1, base + 2});
+  }
+  ASSERT_EQ(selfIntersections(m), 0u);
+  for (FillStrategy s : kFillingStrategies) {
+    SCOPED_TRACE(fillStrategyName(s));
+    FillOptions o = withStrategy(s);
+    o.maxHoleEdges = 200;
+    FillResult r = fill(m, o);
+    expectInputKept(m, r);
+    // Loops: the single-face holes, the cap, one per needle.
+    ASSERT_EQ(r.found, single.size() + 1 + needles);
+    EXPECT_EQ(r.filled, single.size() + 1 - needles);
+    EXPECT_EQ(selfIntersections(r.mesh), 0u);
+    EXPECT_EQ(topologyOf(r.mesh).nonManifoldEdges, 0u);
+  }
+}
+
+// Loops whose boxes span most of the mesh (a tilted band cut out of a
+// sphere) are left out of the one-pass gathering and see the faces near
+// them through the input grids: a needle across both rims blocks the
+// middle of both patches, and nothing intersects.
+TEST(FillHoles, UnplannedLoopsSeeTheFacesNearThem) {
+  const Mesh sphere = makeIcosphere(4);
+  Mesh m = removeFaces(sphere, [&](size_t f) {
+    double c[3];
+    faceCentroid(sphere, f, c);
+    return std::fabs(c[0] + c[1] + c[2]) < 0.12;
+  });
+  const uint32_t base = uint32_t(m.numVertices());
+  m.xyz.insert(m.xyz.end(), {-0.3, -0.3, -0.3, 0.3, 0.3, 0.3, 0.31, 0.3, 0.3});
+  m.tri.insert(m.tri.end(), {base, base + 1, base + 2});
+  ASSERT_EQ(selfIntersections(m), 0u);
+  for (FillStrategy s : kFillingStrategies) {
+    SCOPED_TRACE(fillStrategyName(s));
+    FillOptions o = withStrategy(s);
+    o.maxHoleEdges = 400;
+    o.minWeightMaxEdges = 400;
+    FillResult r = fill(m, o);
+    expectInputKept(m, r);
+    ASSERT_EQ(r.found, 3u);  // two rims and the needle's boundary
+    EXPECT_GT(r.mesh.numTriangles(), m.numTriangles());
+    EXPECT_LT(r.filled, 2u);  // the needle crosses both rims' planes
+    EXPECT_EQ(selfIntersections(r.mesh), 0u);
+    EXPECT_EQ(topologyOf(r.mesh).nonManifoldEdges, 0u);
   }
 }
