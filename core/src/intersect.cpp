@@ -301,7 +301,9 @@ bool facesIntersect(const double* xyz, const uint32_t* s, const uint32_t* t) {
   }
   const int p1 = orient3d(s0, t1, t2, s1), p2 = orient3d(s0, t1, t2, s2);
   if (p1 == p2 && p1 != 0) return false;
-  if (isCollinear(s0, s1, s2) || isCollinear(s0, t1, t2)) return false;
+  // s is not collinear (o1 or o2 is not 0). p1 = p2 = 0 puts s in t's plane,
+  // which for a non-collinear t would make o1 = o2 = 0: so t is collinear.
+  if (p1 == 0 && p2 == 0) return false;
   return segmentCrossesTriangle(t1, t2, o1, o2, s0, s1, s2) ||
          segmentCrossesTriangle(s1, s2, p1, p2, s0, t1, t2);
 }

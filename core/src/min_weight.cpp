@@ -121,7 +121,6 @@ bool minWeightFill(PatchMesh& mesh, const HolePolygon& polygon, double angleLimi
           const Weight& right = T.best[at(m, k)];
           if (left.cosWorst == kNone || right.cosWorst == kNone) continue;
           const double* b = mesh.point(v[m]);
-          if (isCollinear(a, b, c)) continue;
           double nf[3];
           const double l = crossAt(a, b, c, nf);
           for (int j = 0; j < 3; ++j) nf[j] = l > 0 ? nf[j] / l : 0.0;
@@ -136,7 +135,9 @@ bool minWeightFill(PatchMesh& mesh, const HolePolygon& polygon, double angleLimi
             cand.bend += chord(nf, nOuter);
           }
           cand.area = left.area + right.area + 0.5 * l;
-          if (w.cosWorst == kNone || cand.betterThan(w)) {
+          // Collinear triangles are excluded; the exact test only runs for
+          // a candidate that would be taken (skipping one never changes w).
+          if ((w.cosWorst == kNone || cand.betterThan(w)) && !isCollinear(a, b, c)) {
             w = cand;
             T.split[at(i, k)] = uint32_t(m);
             for (int j = 0; j < 3; ++j) T.topNormal[3 * at(i, k) + j] = nf[j];
