@@ -55,8 +55,8 @@ class PatchMesh {
  public:
   // `inputEdges` is built on the faces of `tri` without repeated indices;
   // faceId maps its faces to faces of `tri` (empty: the identity). xyz and tri are the output
-  // mesh, initially the input, and grow with the patches. O(F): the faces in a grid by their
-  // first corner, the few much larger than the rest apart.
+  // mesh, initially the input, and grow with the patches. Cheap: a sample of the face
+  // extents; planHoles makes the one pass over the faces.
   PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const EdgeIndex& inputEdges,
             const std::vector<uint32_t>& faceId);
 

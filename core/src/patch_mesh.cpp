@@ -2,8 +2,10 @@
 // need to keep it manifold and free of intersections (see hole_fill.h).
 //
 // The cost is proportional to the work near the holes, not to the mesh: the
-// setup is one pass over the vertices (a point grid) and one over the faces
-// (their box extents); each hole then gathers the faces near its loop once.
+// setup (planHoles) is one pass over the vertices (their cells in a grid of
+// the loop boxes) and one over the faces, which hands each loop the faces
+// near it; the grids over all input faces are built only if a loop is too
+// large for that grid or a patch leaves its loop's box.
 // Every patch face of a loop (ears, minimum-weight faces, refinement
 // centroids) lies in the loop's bounding box, the convex hull of its
 // vertices; only fairing moves vertices out of it, and a query outside the
@@ -200,11 +202,9 @@ void PatchMesh::planHoles(const std::vector<const std::vector<uint32_t>*>& loops
   planFace_.clear();
   if (numLoops == 0 || he_.numFaces == 0) return;
   std::vector<Box3> box(numLoops);
-  std::vector<double> extent(numLoops);
   Box3 all = loopBox(p, *loops[0]);
   for (size_t i = 0; i < numLoops; ++i) {
     box[i] = loopBox(p, *loops[i]);
-    extent[i] = extentOf(box[i]);
     for (int k = 0; k < 3; ++k) {
       all.lo[k] = std::min(all.lo[k], box[i].lo[k]);
       all.hi[k] = std::max(all.hi[k], box[i].hi[k]);
