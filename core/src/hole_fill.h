@@ -29,9 +29,9 @@ struct TracedLoop {
   bool closed = true;
 };
 
-// Paper section 3.1 on prepared halfedges. Every border halfedge (twin ==
-// kBorderHalfedge, origin != target) is in exactly one loop.
-void traceBoundaryLoops(const double* xyz, const Halfedges& he, std::vector<TracedLoop>& loops);
+// Paper section 3.1 on a prepared edge index. Every border halfedge (alone on
+// its edge, origin != target) is in exactly one loop.
+void traceBoundaryLoops(const double* xyz, const EdgeIndex& he, std::vector<TracedLoop>& loops);
 
 // Counts per undirected edge (open addressing, linear probing, deletion by
 // backward shift): the edges the patches added.
@@ -53,26 +53,37 @@ class EdgeCounter {
 
 class PatchMesh {
  public:
-  // `inputHe` is built on the faces of `tri` without repeated indices;
+  // `inputEdges` is built on the faces of `tri` without repeated indices;
   // faceId maps its faces to faces of `tri` (empty: the identity). xyz and tri are the output
-  // mesh, initially the input, and grow with the patches. O(F): the faces in a grid by their
-  // first corner, the few much larger than the rest apart.
-  PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const Halfedges& inputHe,
+  // mesh, initially the input, and grow with the patches. Cheap: a sample of the face
+  // extents; planHoles makes the one pass over the faces.
+  PatchMesh(std::vector<double>& xyz, std::vector<uint32_t>& tri, const EdgeIndex& inputEdges,
             const std::vector<uint32_t>& faceId);
 
   const double* point(uint32_t v) const { return xyz_.data() + 3 * size_t(v); }
   size_t numFaces() const { return tri_.size() / 3; }
   size_t numVertices() const { return xyz_.size() / 3; }
   const uint32_t* face(size_t f) const { return tri_.data() + 3 * f; }
-  const Halfedges& input() const { return he_; }
+  const EdgeIndex& input() const { return he_; }
+  // The input halfedges leaving input vertex v (ascending ids; built on the
+  // first call, O(F)).
+  std::pair<const uint32_t*, const uint32_t*> outgoing(uint32_t v);
   uint32_t outputFace(uint32_t inputFace) const {
     return faceId_.empty() ? inputFace : faceId_[inputFace];
   }
 
-  // Starts the patch of one loop: the faces near the loop's box are gathered
-  // once, so the checks of its candidate faces test only them. Faces of
-  // earlier holes can no longer be removed.
-  void beginHole(const std::vector<uint32_t>& loopVerts);
+  // Gathers, in one pass over the input faces, the faces whose boxes overlap
+  // each loop's bounding box (loops[i] is the vertex list of loop i). Loops
+  // spanning much of the mesh are left to beginHole. Call once, before the
+  // first beginHole.
+  void planHoles(const std::vector<const std::vector<uint32_t>*>& loops);
+
+  // Starts the patch of loop `plan` (its index in planHoles, or kUnplanned):
+  // the faces near the loop's box are gathered once, so the checks of its
+  // candidate faces test only them. Faces of earlier holes can no longer be
+  // removed.
+  static constexpr size_t kUnplanned = ~size_t(0);
+  void beginHole(size_t plan, const std::vector<uint32_t>& loopVerts);
 
   // The undirected edge ab is used by an input face or by a patch face.
   bool edgeExists(uint32_t a, uint32_t b) const;
@@ -98,22 +109,34 @@ class PatchMesh {
   // Appends to localTri_ the faces whose boxes may overlap `box`: input faces
   // (via the corner grid and the big-face grid) and patch faces below `patchEnd`.
   void collect(const Box3& box, size_t patchEnd);
-  void gather(const Box3& region);
+  void collectPatches(const Box3& box, size_t patchEnd);
+  // Builds corners_ and bigGrid_ on first use: only loops left out of the
+  // plan and patches leaving their loop's box (fairing) need them.
+  void buildInputGrids();
+  // localTri_ for a region; planned: the input faces from the plan.
+  void gather(const Box3& region, size_t plan = kUnplanned);
   bool freeAmongLocal(const uint32_t* f, const Box3& box);
 
   std::vector<double>& xyz_;
   std::vector<uint32_t>& tri_;
-  const Halfedges& he_;
+  const EdgeIndex& he_;
+  std::vector<uint32_t> outOffset_, outgoing_;  // empty until outgoing() is called
   const std::vector<uint32_t>& faceId_;
   EdgeCounter patchEdges_;
   size_t numInputFaces_ = 0;
   // Input faces: those with a box extent above reach_ in bigGrid_, the others
   // in corners_ by their first corner, which lies within reach_ of any box the
   // face's box overlaps.
+  bool inputGridsBuilt_ = false;
   double reach_ = 0;
   CornerGrid corners_;
   FaceGrid bigGrid_;
   std::vector<uint32_t> bigTri_;  // the faces of bigGrid_, 3 indices each
+  // planHoles: the input faces near planned loop i are
+  // planFace_[planOffset_[i] .. planOffset_[i+1]); planned_[i] is 0 for loops
+  // left out.
+  std::vector<uint32_t> planOffset_, planFace_;
+  std::vector<uint8_t> planned_;
   // Patch faces (id - numInputFaces_), for the holes that come later.
   FaceGrid patchGrid_;
   // The current hole: every face whose box may overlap region_ is in

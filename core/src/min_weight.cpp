@@ -95,27 +95,11 @@ bool minWeightFill(PatchMesh& mesh, const HolePolygon& polygon, double angleLimi
   for (size_t i = 1; i < n; ++i)
     if (T.sorted[i] >> 32 == T.sorted[i - 1] >> 32) return false;
   auto at = [n](size_t i, size_t k) { return i * n + k; };
-  // Diagonals that may be created: not an existing edge. Input edges come
-  // from each vertex's ring (O(n valence log n)), patch edges from the table.
+  // Diagonals that may be created: not an existing edge (input or patch).
   T.diagonalOk.assign(n * n, 1);
-  const Halfedges& he = mesh.input();
-  auto indexOf = [&](uint32_t w) -> size_t {
-    auto it = std::lower_bound(T.sorted.begin(), T.sorted.end(), uint64_t(w) << 32);
-    return it != T.sorted.end() && (*it >> 32) == w ? size_t(*it & 0xFFFFFFFFu) : n;
-  };
-  for (size_t i = 0; i < n; ++i) {
-    if (v[i] >= he.numVertices) continue;
-    for (uint32_t j = he.outOffset[v[i]]; j < he.outOffset[v[i] + 1]; ++j) {
-      const uint32_t e = he.outgoing[j];
-      for (uint32_t w : {he.target(e), he.origin(prevHalfedge(e))}) {
-        const size_t k = indexOf(w);
-        if (k < n) T.diagonalOk[at(std::min(i, k), std::max(i, k))] = 0;
-      }
-    }
-  }
   for (size_t i = 0; i < n; ++i)
     for (size_t k = i + 2; k < n; ++k)
-      if (T.diagonalOk[at(i, k)] && mesh.patchEdgeCount(v[i], v[k]) > 0) T.diagonalOk[at(i, k)] = 0;
+      if (mesh.edgeExists(v[i], v[k])) T.diagonalOk[at(i, k)] = 0;
   T.best.assign(n * n, Weight{});
   T.split.assign(n * n, 0);
   T.topNormal.resize(3 * n * n);
@@ -137,7 +121,6 @@ bool minWeightFill(PatchMesh& mesh, const HolePolygon& polygon, double angleLimi
           const Weight& right = T.best[at(m, k)];
           if (left.cosWorst == kNone || right.cosWorst == kNone) continue;
           const double* b = mesh.point(v[m]);
-          if (isCollinear(a, b, c)) continue;
           double nf[3];
           const double l = crossAt(a, b, c, nf);
           for (int j = 0; j < 3; ++j) nf[j] = l > 0 ? nf[j] / l : 0.0;
@@ -152,7 +135,9 @@ bool minWeightFill(PatchMesh& mesh, const HolePolygon& polygon, double angleLimi
             cand.bend += chord(nf, nOuter);
           }
           cand.area = left.area + right.area + 0.5 * l;
-          if (w.cosWorst == kNone || cand.betterThan(w)) {
+          // Collinear triangles are excluded; the exact test only runs for
+          // a candidate that would be taken (skipping one never changes w).
+          if ((w.cosWorst == kNone || cand.betterThan(w)) && !isCollinear(a, b, c)) {
             w = cand;
             T.split[at(i, k)] = uint32_t(m);
             for (int j = 0; j < 3; ++j) T.topNormal[3 * at(i, k) + j] = nf[j];
