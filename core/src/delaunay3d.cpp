@@ -197,7 +197,12 @@ class Builder {
     last_ = t0;
   }
 
-  void insert(uint32_t pi) {
+  // Out of line on purpose: this function holds no object with a
+  // destructor, so under Emscripten's JS exceptions (-fexceptions) its calls
+  // into the predicates are plain calls. Inlined into triangulate(), whose
+  // vectors need cleanup, every predicate call became an invoke_* round trip
+  // through JavaScript.
+  __attribute__((noinline)) void insert(uint32_t pi) {
     const double* p = tet::point(xyz_, pi);
     uint32_t t0 = locate(p);
     CRUSTFILL_DEBUG_ASSERT(inConflict(t0, p));
