@@ -145,15 +145,10 @@ inline void twoProductSplit(double a, double ahi, double alo, double b, double b
   y = alo * blo - err3;
 }
 
-inline void twoProduct(double a, double b, double& x, double& y) {
-  double bhi, blo;
-  split(b, bhi, blo);
-  twoProductPresplit(a, b, bhi, blo, x, y);
-}
-
 // --- double-word numbers (the third insphere stage) -----------------------
 // A value hi + lo with |lo| <= ulp(hi) / 2. The three operations are those
-// of Joldes, Muller, Popescu (see the header) without FMA, each with a
+// of Joldes, Muller, Popescu (see the header) in their forms without FMA
+// (an FMA only forms the exact products, see exactProduct), each with a
 // proven relative error (u = 2^-53) when nothing underflows:
 // AccurateDWPlusDW <= 3u^2 + 13u^3, DWTimesFP1 <= 1.5u^2 + 4u^3,
 // DWTimesDW1 <= 7u^2. Exact products of two doubles (twoProduct) enter as
@@ -177,20 +172,50 @@ inline DW dwSub(DW x, DW y) {
   return dwAdd(x, DW{-y.hi, -y.lo});
 }
 
-// x * y for a split double y = yhi + ylo (DWTimesFP1).
-inline DW dwTimes(DW x, double y, double yhi, double ylo) {
-  double ch, cl1, th, tl1, xhi, xlo;
-  split(x.hi, xhi, xlo);
-  twoProductSplit(x.hi, xhi, xlo, y, yhi, ylo, ch, cl1);
-  fastTwoSum(ch, x.lo * y, th, tl1);
+// A factor of the exact products below: the double and, for Dekker's
+// product, its split (computed once per factor).
+struct Factor {
+  double v, hi, lo;
+};
+
+// kFma selects how exact products are formed: Dekker's algorithm from the
+// splits, or the error term from one fused multiply-add. Both give the same
+// x and y (a * b - fl(a * b) is a double and both compute it exactly), so the
+// choice changes the instruction count, never a result.
+template <bool kFma>
+inline Factor factor(double v) {
+  Factor f{v, 0.0, 0.0};
+  if constexpr (!kFma) split(v, f.hi, f.lo);
+  return f;
+}
+
+// a * b = x + y exactly.
+template <bool kFma>
+inline void exactProduct(const Factor& a, const Factor& b, double& x, double& y) {
+  if constexpr (kFma) {
+    x = a.v * b.v;
+    y = std::fma(a.v, b.v, -x);
+  } else {
+    twoProductSplit(a.v, a.hi, a.lo, b.v, b.hi, b.lo, x, y);
+  }
+}
+
+// x * y (DWTimesFP1).
+template <bool kFma>
+inline DW dwTimes(DW x, const Factor& y) {
+  double ch, cl1, th, tl1;
+  exactProduct<kFma>(factor<kFma>(x.hi), y, ch, cl1);
+  fastTwoSum(ch, x.lo * y.v, th, tl1);
   DW z;
   fastTwoSum(th, tl1 + cl1, z.hi, z.lo);
   return z;
 }
 
+// x * y (DWTimesDW1).
+template <bool kFma>
 inline DW dwTimes(DW x, DW y) {
   double ch, cl1;
-  twoProduct(x.hi, y.hi, ch, cl1);
+  exactProduct<kFma>(factor<kFma>(x.hi), factor<kFma>(y.hi), ch, cl1);
   double cl2 = x.hi * y.lo + x.lo * y.hi;
   DW z;
   fastTwoSum(ch, cl1 + cl2, z.hi, z.lo);
@@ -729,25 +754,28 @@ bool insphereExactBig(const double* a, const double* b, const double* c, const d
 // 2^-100 P' = 64 u^2 P' > 56.1 u^2 P covers both. Returns Shewchuk's sign
 // (as `det` in insphere), or 0 when the stage cannot decide. q holds the
 // float evaluation's differences fl(p_i - e).
-int insphereDoubleWord(const double* const p[4], const double* e, const double q[4][3],
-                       double permanent) {
-  double qhi[4][3], qlo[4][3];
+template <bool kFma>
+__attribute__((always_inline)) inline int insphereDoubleWordT(const double* const p[4],
+                                                              const double* e,
+                                                              const double q[4][3],
+                                                              double permanent) {
+  Factor f[4][3];
   for (int i = 0; i < 4; ++i) {
     for (int k = 0; k < 3; ++k) {
       if (diffTail(p[i][k], e[k], q[i][k]) != 0.0) return 0;
-      split(q[i][k], qhi[i][k], qlo[i][k]);
+      f[i][k] = factor<kFma>(q[i][k]);
     }
   }
-  // Exact products of two differences, from their splits.
+  // Exact products of two differences.
   auto product = [&](int i, int k, int j, int l) {
     DW r;
-    twoProductSplit(q[i][k], qhi[i][k], qlo[i][k], q[j][l], qhi[j][l], qlo[j][l], r.hi, r.lo);
+    exactProduct<kFma>(f[i][k], f[j][l], r.hi, r.lo);
     return r;
   };
   auto minor2 = [&](int i, int j) { return dwSub(product(i, 0, j, 1), product(j, 0, i, 1)); };
   DW ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0), ac = minor2(0, 2),
      bd = minor2(1, 3);
-  auto z = [&](int i, DW m) { return dwTimes(m, q[i][2], qhi[i][2], qlo[i][2]); };
+  auto z = [&](int i, DW m) { return dwTimes<kFma>(m, f[i][2]); };
   DW abc = dwAdd(dwSub(z(0, bc), z(1, ac)), z(2, ab));
   DW bcd = dwAdd(dwSub(z(1, cd), z(2, bd)), z(3, bc));
   DW cda = dwAdd(dwAdd(z(2, da), z(3, ac)), z(0, cd));
@@ -756,13 +784,48 @@ int insphereDoubleWord(const double* const p[4], const double* e, const double q
   for (int i = 0; i < 4; ++i) {
     lift[i] = dwAdd(dwAdd(product(i, 0, i, 0), product(i, 1, i, 1)), product(i, 2, i, 2));
   }
-  DW det = dwAdd(dwSub(dwTimes(lift[3], abc), dwTimes(lift[2], dab)),
-                 dwSub(dwTimes(lift[1], cda), dwTimes(lift[0], bcd)));
+  DW det = dwAdd(dwSub(dwTimes<kFma>(lift[3], abc), dwTimes<kFma>(lift[2], dab)),
+                 dwSub(dwTimes<kFma>(lift[1], cda), dwTimes<kFma>(lift[0], bcd)));
   double bound = 0x1p-100 * permanent;
   if (det.hi > bound) return 1;
   if (-det.hi > bound) return -1;
   return 0;
 }
+
+// Hardware FMA where the compiler may assume it; on baseline x86-64 builds a
+// clone compiled for FMA, chosen once by cpuid (the build keeps
+// -ffp-contract=off, so the only fused operations are the explicit std::fma
+// of exactProduct). WebAssembly has no FMA instruction: Dekker's products.
+#if defined(__FMA__) || defined(__aarch64__)
+int insphereDoubleWord(const double* const p[4], const double* e, const double q[4][3],
+                       double permanent) {
+  return insphereDoubleWordT<true>(p, e, q, permanent);
+}
+#elif defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("fma"), noinline)) int insphereDoubleWordFma(const double* const p[4],
+                                                                   const double* e,
+                                                                   const double q[4][3],
+                                                                   double permanent) {
+  return insphereDoubleWordT<true>(p, e, q, permanent);
+}
+
+bool cpuHasFma() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("fma");
+}
+
+int insphereDoubleWord(const double* const p[4], const double* e, const double q[4][3],
+                       double permanent) {
+  static const bool hasFma = cpuHasFma();
+  if (hasFma) return insphereDoubleWordFma(p, e, q, permanent);
+  return insphereDoubleWordT<false>(p, e, q, permanent);
+}
+#else
+int insphereDoubleWord(const double* const p[4], const double* e, const double q[4][3],
+                       double permanent) {
+  return insphereDoubleWordT<false>(p, e, q, permanent);
+}
+#endif
 
 inline double max3(double a, double b, double c) {
   double m = a > b ? a : b;
