@@ -893,9 +893,9 @@ inline Orient3dFloat orient3dFloat(const double* a, const double* b, const doubl
 
 // Stages 2 and 3 of orient3d, out of line (see insphereBeyondStatic).
 __attribute__((noinline)) int orient3dBeyondStatic(const double* a, const double* b,
-                                                   const double* c, const double* d,
-                                                   const Orient3dFloat& t) {
+                                                   const double* c, const double* d) {
   PredicateCounters& cnt = tCounters;
+  const Orient3dFloat t = orient3dFloat(a, b, c, d);
   double permanent = (std::fabs(t.bdxcdy) + std::fabs(t.cdxbdy)) * std::fabs(t.adz) +
                      (std::fabs(t.cdxady) + std::fabs(t.adxcdy)) * std::fabs(t.bdz) +
                      (std::fabs(t.adxbdy) + std::fabs(t.bdxady)) * std::fabs(t.cdz);
@@ -920,86 +920,72 @@ int orient3d(const double* a, const double* b, const double* c, const double* d)
   double staticBound = kO3dStatic * (mx * my * mz);
   if (t.det > staticBound) return ++cnt.orientStatic, -1;
   if (-t.det > staticBound) return ++cnt.orientStatic, 1;
-  return orient3dBeyondStatic(a, b, c, d, t);
+  return orient3dBeyondStatic(a, b, c, d);
 }
 
 namespace {
 
-// The float evaluation shared by the filters of insphere (Shewchuk's
-// expression): differences to e, 2x2 minors, 3x3 minors, lifts, det.
+// The float evaluation of insphere's determinant (Shewchuk's expression):
+// differences to e, 2x2 minors, 3x3 minors, lifts, det. The filter stages
+// bound the error of exactly these operations.
 struct InsphereFloat {
-  double aex, bex, cex, dex, aey, bey;
-  double cey, dey, aez, bez, cez, dez;
-  double aexbey, bexaey, ab, bexcey, cexbey, bc;
-  double cexdey, dexcey, cd, dexaey, aexdey, da;
-  double aexcey, cexaey, ac, bexdey, dexbey, bd;
-  double abc, bcd, cda, dab, alift, blift;
-  double clift, dlift, det;
+  double q[4][3];  // p_i - e
+  double lift[4];
+  double det;
 };
 
 inline InsphereFloat insphereFloat(const double* a, const double* b, const double* c,
                                    const double* d, const double* e) {
   InsphereFloat t;
   const double* p[4] = {a, b, c, d};
-  double* x[4] = {&t.aex, &t.bex, &t.cex, &t.dex};
-  double* y[4] = {&t.aey, &t.bey, &t.cey, &t.dey};
-  double* z[4] = {&t.aez, &t.bez, &t.cez, &t.dez};
-  for (int i = 0; i < 4; ++i)
-    *x[i] = p[i][0] - e[0], *y[i] = p[i][1] - e[1], *z[i] = p[i][2] - e[2];
-  // m = u1 v2 - v1 u2, keeping both products (the permanent needs them).
-  auto minor = [](double u1, double v2, double v1, double u2, double& p1, double& p2) {
-    p1 = u1 * v2, p2 = v1 * u2;
-    return p1 - p2;
-  };
-  t.ab = minor(t.aex, t.bey, t.bex, t.aey, t.aexbey, t.bexaey);
-  t.bc = minor(t.bex, t.cey, t.cex, t.bey, t.bexcey, t.cexbey);
-  t.cd = minor(t.cex, t.dey, t.dex, t.cey, t.cexdey, t.dexcey);
-  t.da = minor(t.dex, t.aey, t.aex, t.dey, t.dexaey, t.aexdey);
-  t.ac = minor(t.aex, t.cey, t.cex, t.aey, t.aexcey, t.cexaey);
-  t.bd = minor(t.bex, t.dey, t.dex, t.bey, t.bexdey, t.dexbey);
-  t.abc = t.aez * t.bc - t.bez * t.ac + t.cez * t.ab;
-  t.bcd = t.bez * t.cd - t.cez * t.bd + t.dez * t.bc;
-  t.cda = t.cez * t.da + t.dez * t.ac + t.aez * t.cd;
-  t.dab = t.dez * t.ab + t.aez * t.bd + t.bez * t.da;
-  auto lift = [](double u, double v, double w) { return u * u + v * v + w * w; };
-  t.alift = lift(t.aex, t.aey, t.aez), t.blift = lift(t.bex, t.bey, t.bez);
-  t.clift = lift(t.cex, t.cey, t.cez), t.dlift = lift(t.dex, t.dey, t.dez);
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) t.q[i][k] = p[i][k] - e[k];
+  }
+  auto minor2 = [&](int i, int j) { return t.q[i][0] * t.q[j][1] - t.q[j][0] * t.q[i][1]; };
+  double ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0),
+         ac = minor2(0, 2), bd = minor2(1, 3);
+  auto z = [&](int i) { return t.q[i][2]; };
+  double abc = z(0) * bc - z(1) * ac + z(2) * ab;
+  double bcd = z(1) * cd - z(2) * bd + z(3) * bc;
+  double cda = z(2) * da + z(3) * ac + z(0) * cd;
+  double dab = z(3) * ab + z(0) * bd + z(1) * da;
+  for (int i = 0; i < 4; ++i) {
+    t.lift[i] = t.q[i][0] * t.q[i][0] + t.q[i][1] * t.q[i][1] + t.q[i][2] * t.q[i][2];
+  }
   // Shewchuk's sign: positive when e is inside for his positive orientation,
   // which is our negative one.
-  t.det = (t.dlift * t.abc - t.clift * t.dab) + (t.blift * t.cda - t.alift * t.bcd);
+  t.det = (t.lift[3] * abc - t.lift[2] * dab) + (t.lift[1] * cda - t.lift[0] * bcd);
   return t;
 }
 
 // Stages 2 to 4 of insphere, out of line so that the static filter keeps
 // its values in registers (it decides nearly every call on well-spread
-// points); `t` is its evaluation.
+// points). It hands over only the determinant and the lifts; the
+// differences and the minors' products are formed again here (the same
+// operations, so the same values): handing over the whole evaluation by
+// reference made the static filter store its 39 values on every call.
 __attribute__((noinline)) int insphereBeyondStatic(const double* a, const double* b,
                                                    const double* c, const double* d,
-                                                   const double* e, const InsphereFloat& t) {
+                                                   const double* e, double det,
+                                                   const double (&lift)[4]) {
   PredicateCounters& cnt = tCounters;
-  double aezp = std::fabs(t.aez), bezp = std::fabs(t.bez), cezp = std::fabs(t.cez),
-         dezp = std::fabs(t.dez);
-  double aexbeyp = std::fabs(t.aexbey), bexaeyp = std::fabs(t.bexaey);
-  double bexceyp = std::fabs(t.bexcey), cexbeyp = std::fabs(t.cexbey);
-  double cexdeyp = std::fabs(t.cexdey), dexceyp = std::fabs(t.dexcey);
-  double dexaeyp = std::fabs(t.dexaey), aexdeyp = std::fabs(t.aexdey);
-  double aexceyp = std::fabs(t.aexcey), cexaeyp = std::fabs(t.cexaey);
-  double bexdeyp = std::fabs(t.bexdey), dexbeyp = std::fabs(t.dexbey);
-  double permanent =
-      ((cexdeyp + dexceyp) * bezp + (dexbeyp + bexdeyp) * cezp + (bexceyp + cexbeyp) * dezp) *
-          t.alift +
-      ((dexaeyp + aexdeyp) * cezp + (aexceyp + cexaeyp) * dezp + (cexdeyp + dexceyp) * aezp) *
-          t.blift +
-      ((aexbeyp + bexaeyp) * dezp + (bexdeyp + dexbeyp) * aezp + (dexaeyp + aexdeyp) * bezp) *
-          t.clift +
-      ((bexceyp + cexbeyp) * aezp + (cexaeyp + aexceyp) * bezp + (aexbeyp + bexaeyp) * cezp) *
-          t.dlift;
-  double bound = kIspBoundA * permanent;
-  if (t.det > bound) return ++cnt.insphereDynamic, -1;
-  if (-t.det > bound) return ++cnt.insphereDynamic, 1;
   const double* p[4] = {a, b, c, d};
-  const double q[4][3] = {
-      {t.aex, t.aey, t.aez}, {t.bex, t.bey, t.bez}, {t.cex, t.cey, t.cez}, {t.dex, t.dey, t.dez}};
+  double q[4][3];
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) q[i][k] = p[i][k] - e[k];
+  }
+  // |x_i y_j| + |x_j y_i|: the permanent of the 2x2 minor m(i, j).
+  auto mp = [&](int i, int j) {
+    return std::fabs(q[i][0] * q[j][1]) + std::fabs(q[j][0] * q[i][1]);
+  };
+  double ab = mp(0, 1), bc = mp(1, 2), cd = mp(2, 3), da = mp(3, 0), ac = mp(0, 2), bd = mp(1, 3);
+  double az = std::fabs(q[0][2]), bz = std::fabs(q[1][2]), cz = std::fabs(q[2][2]),
+         dz = std::fabs(q[3][2]);
+  double permanent = ((cd * bz + bd * cz + bc * dz) * lift[0] + (da * cz + ac * dz + cd * az) * lift[1] +
+                      (ab * dz + bd * az + da * bz) * lift[2] + (bc * az + ac * bz + ab * cz) * lift[3]);
+  double bound = kIspBoundA * permanent;
+  if (det > bound) return ++cnt.insphereDynamic, -1;
+  if (-det > bound) return ++cnt.insphereDynamic, 1;
   int dwSign = insphereDoubleWord(p, e, q, permanent);
   if (dwSign != 0) return ++cnt.insphereDoubleWord, -dwSign;
   ++cnt.insphereExact;
@@ -1015,14 +1001,16 @@ int insphere(const double* a, const double* b, const double* c, const double* d,
   PredicateCounters& cnt = tCounters;
   ++cnt.insphereCalls;
   const InsphereFloat t = insphereFloat(a, b, c, d, e);
-  double mx = max4(std::fabs(t.aex), std::fabs(t.bex), std::fabs(t.cex), std::fabs(t.dex));
-  double my = max4(std::fabs(t.aey), std::fabs(t.bey), std::fabs(t.cey), std::fabs(t.dey));
-  double mz = max4(std::fabs(t.aez), std::fabs(t.bez), std::fabs(t.cez), std::fabs(t.dez));
+  auto extent = [&](int k) {
+    return max4(std::fabs(t.q[0][k]), std::fabs(t.q[1][k]), std::fabs(t.q[2][k]),
+                std::fabs(t.q[3][k]));
+  };
+  double mx = extent(0), my = extent(1), mz = extent(2);
   double maxLift = mx * mx + my * my + mz * mz;
   double staticBound = kIspStatic * (mx * my * mz * maxLift);
   if (t.det > staticBound) return ++cnt.insphereStatic, -1;
   if (-t.det > staticBound) return ++cnt.insphereStatic, 1;
-  return insphereBeyondStatic(a, b, c, d, e, t);
+  return insphereBeyondStatic(a, b, c, d, e, t.det, t.lift);
 }
 
 // The symbolic perturbation for an exact tie (see the rule at the top).
