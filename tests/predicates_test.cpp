@@ -355,6 +355,35 @@ TEST(Predicates, DoubleWordStageLeavesTiesAndTinyDeterminantsToTheExactStage) {
   }
 }
 
+// The double-word stage forms its exact products by hardware FMA where the
+// CPU has it and by Dekker's splitting otherwise; both give the same
+// product terms, so the stage must decide the same calls with the same
+// signs, and each decided sign must be the exact one.
+TEST(Predicates, DoubleWordStageGivesTheSameSignsWithAndWithoutFma) {
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> jitter(-0.003, 0.003);
+  int decided = 0;
+  for (int iter = 0; iter < 3000; ++iter) {
+    double c[3] = {normal(rng), normal(rng), normal(rng)};
+    double r = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    double p[5][3];
+    for (auto& q : p) {
+      double x = c[0] / r + jitter(rng), y = c[1] / r + jitter(rng), z = c[2] / r + jitter(rng);
+      double n = std::sqrt(x * x + y * y + z * z);
+      q[0] = x / n, q[1] = y / n, q[2] = z / n;
+    }
+    int dekker = insphereDoubleWordStage(p[0], p[1], p[2], p[3], p[4], false);
+    int fma = insphereDoubleWordStage(p[0], p[1], p[2], p[3], p[4], true);
+    ASSERT_EQ(dekker, fma) << "iteration " << iter;
+    if (dekker != 0) {
+      ++decided;
+      ASSERT_EQ(dekker, insphereExactExpansion(p[0], p[1], p[2], p[3], p[4])) << "iteration " << iter;
+    }
+  }
+  EXPECT_GT(decided, 1000);
+}
+
 // Coplanar faces of CAD models make orient3d exactly zero, where only the
 // exact stage can answer; the integer evaluation must take them (and give
 // the same signs as the expansion arithmetic next to them).

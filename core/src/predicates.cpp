@@ -798,7 +798,8 @@ __attribute__((always_inline)) inline int insphereDoubleWordT(const double* cons
 // of exactProduct). WebAssembly has no FMA instruction: Dekker's products.
 #if defined(__FMA__) || defined(__aarch64__)
 int insphereDoubleWord(const double* const p[4], const double* e, const double q[4][3],
-                       double permanent) {
+                       double permanent, bool allowFma = true) {
+  if (!allowFma) return insphereDoubleWordT<false>(p, e, q, permanent);
   return insphereDoubleWordT<true>(p, e, q, permanent);
 }
 #elif defined(__x86_64__) && defined(__GNUC__)
@@ -815,14 +816,14 @@ bool cpuHasFma() {
 }
 
 int insphereDoubleWord(const double* const p[4], const double* e, const double q[4][3],
-                       double permanent) {
+                       double permanent, bool allowFma = true) {
   static const bool hasFma = cpuHasFma();
-  if (hasFma) return insphereDoubleWordFma(p, e, q, permanent);
+  if (hasFma && allowFma) return insphereDoubleWordFma(p, e, q, permanent);
   return insphereDoubleWordT<false>(p, e, q, permanent);
 }
 #else
 int insphereDoubleWord(const double* const p[4], const double* e, const double q[4][3],
-                       double permanent) {
+                       double permanent, bool /*allowFma*/ = true) {
   return insphereDoubleWordT<false>(p, e, q, permanent);
 }
 #endif
@@ -958,6 +959,20 @@ inline InsphereFloat insphereFloat(const double* a, const double* b, const doubl
   return t;
 }
 
+// The permanent of insphere's expression (the same expression on absolute
+// values), from the differences q and the lifts.
+inline double inspherePermanent(const double q[4][3], const double lift[4]) {
+  // |x_i y_j| + |x_j y_i|: the permanent of the 2x2 minor m(i, j).
+  auto mp = [&](int i, int j) {
+    return std::fabs(q[i][0] * q[j][1]) + std::fabs(q[j][0] * q[i][1]);
+  };
+  double ab = mp(0, 1), bc = mp(1, 2), cd = mp(2, 3), da = mp(3, 0), ac = mp(0, 2), bd = mp(1, 3);
+  double az = std::fabs(q[0][2]), bz = std::fabs(q[1][2]), cz = std::fabs(q[2][2]),
+         dz = std::fabs(q[3][2]);
+  return ((cd * bz + bd * cz + bc * dz) * lift[0] + (da * cz + ac * dz + cd * az) * lift[1] +
+          (ab * dz + bd * az + da * bz) * lift[2] + (bc * az + ac * bz + ab * cz) * lift[3]);
+}
+
 // Stages 2 to 4 of insphere, out of line so that the static filter keeps
 // its values in registers (it decides nearly every call on well-spread
 // points). It hands over only the determinant and the lifts; the
@@ -974,15 +989,7 @@ __attribute__((noinline)) int insphereBeyondStatic(const double* a, const double
   for (int i = 0; i < 4; ++i) {
     for (int k = 0; k < 3; ++k) q[i][k] = p[i][k] - e[k];
   }
-  // |x_i y_j| + |x_j y_i|: the permanent of the 2x2 minor m(i, j).
-  auto mp = [&](int i, int j) {
-    return std::fabs(q[i][0] * q[j][1]) + std::fabs(q[j][0] * q[i][1]);
-  };
-  double ab = mp(0, 1), bc = mp(1, 2), cd = mp(2, 3), da = mp(3, 0), ac = mp(0, 2), bd = mp(1, 3);
-  double az = std::fabs(q[0][2]), bz = std::fabs(q[1][2]), cz = std::fabs(q[2][2]),
-         dz = std::fabs(q[3][2]);
-  double permanent = ((cd * bz + bd * cz + bc * dz) * lift[0] + (da * cz + ac * dz + cd * az) * lift[1] +
-                      (ab * dz + bd * az + da * bz) * lift[2] + (bc * az + ac * bz + ab * cz) * lift[3]);
+  double permanent = inspherePermanent(q, lift);
   double bound = kIspBoundA * permanent;
   if (det > bound) return ++cnt.insphereDynamic, -1;
   if (-det > bound) return ++cnt.insphereDynamic, 1;
@@ -1088,6 +1095,13 @@ int insphereExactWideInteger(const double* a, const double* b, const double* c, 
   int sign;
   if (!insphereExactBig(a, b, c, d, e, sign)) return 2;
   return -sign;
+}
+
+int insphereDoubleWordStage(const double* a, const double* b, const double* c, const double* d,
+                            const double* e, bool allowFma) {
+  const InsphereFloat t = insphereFloat(a, b, c, d, e);
+  const double* p[4] = {a, b, c, d};
+  return -insphereDoubleWord(p, e, t.q, inspherePermanent(t.q, t.lift), allowFma);
 }
 
 double orient3dAccurate(const double* a, const double* b, const double* c, const double* d) {

@@ -72,6 +72,13 @@ int insphereExactInteger(const double* a, const double* b, const double* c, cons
 int insphereExactWideInteger(const double* a, const double* b, const double* c, const double* d,
                              const double* e);
 
+// The double-word stage of insphere alone, for tests: insphere's sign when
+// the stage decides, 0 when it cannot (inexact differences, or a determinant
+// within its bound). allowFma = false forces Dekker's products; true uses
+// hardware FMA where the CPU has it (the results must be the same).
+int insphereDoubleWordStage(const double* a, const double* b, const double* c, const double* d,
+                            const double* e, bool allowFma);
+
 // How often each filter stage decided, per thread, since the last reset.
 // staticFilter: semi-static bound from the coordinate extents.
 // dynamicFilter: Shewchuk's permanent-based bound of the same evaluation.
