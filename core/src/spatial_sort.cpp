@@ -30,35 +30,42 @@ uint64_t splitMix64(uint64_t& state) {
   return z ^ (z >> 31);
 }
 
+// The 21 bits of v moved to bits 0, 3, 6, ..., 60 (the usual "split by 3"
+// masks of Morton codes).
+inline uint64_t spreadBits3(uint32_t v) {
+  uint64_t x = v & 0x1fffffu;
+  x = (x | x << 32) & 0x1f00000000ffffull;
+  x = (x | x << 16) & 0x1f0000ff0000ffull;
+  x = (x | x << 8) & 0x100f00f00f00f00full;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+  x = (x | x << 2) & 0x1249249249249249ull;
+  return x;
+}
+
 // Skilling's AxesToTranspose for 3 axes, then the bits interleaved from the
-// most significant: x[0] holds the top bit of each triple.
+// most significant: x[0] holds the top bit of each triple. Branch-free (the
+// tested bits are random, so branches on them mispredict half the time).
 uint64_t hilbertFromCells(uint32_t x[3]) {
   const uint32_t m = 1u << (kBits - 1);
   for (uint32_t q = m; q > 1; q >>= 1) {
     uint32_t p = q - 1;
     for (int i = 0; i < 3; ++i) {
-      if (x[i] & q) {
-        x[0] ^= p;  // invert the low bits of x[0]
-      } else {
-        uint32_t t = (x[0] ^ x[i]) & p;  // exchange the low bits of x[0] and x[i]
-        x[0] ^= t;
-        x[i] ^= t;
-      }
+      // Bit q of x[i] set: invert the low bits of x[0]; else exchange the
+      // low bits of x[0] and x[i] (nothing for i = 0).
+      uint32_t set = 0u - ((x[i] & q) >> __builtin_ctz(q));
+      uint32_t t = (x[0] ^ x[i]) & p & ~set;
+      x[0] ^= (p & set) | t;
+      x[i] ^= t;
     }
   }
   x[1] ^= x[0];
   x[2] ^= x[1];
   uint32_t t = 0;
   for (uint32_t q = m; q > 1; q >>= 1) {
-    if (x[2] & q) t ^= q - 1;
+    t ^= (q - 1) & (0u - ((x[2] & q) >> __builtin_ctz(q)));
   }
   for (int i = 0; i < 3; ++i) x[i] ^= t;
-  uint64_t key = 0;
-  for (int b = kBits - 1; b >= 0; --b) {
-    key = (key << 3) | (uint64_t((x[0] >> b) & 1u) << 2) | (uint64_t((x[1] >> b) & 1u) << 1) |
-          uint64_t((x[2] >> b) & 1u);
-  }
-  return key;
+  return spreadBits3(x[0]) << 2 | spreadBits3(x[1]) << 1 | spreadBits3(x[2]);
 }
 
 }  // namespace
