@@ -384,6 +384,42 @@ TEST(Predicates, DoubleWordStageGivesTheSameSignsWithAndWithoutFma) {
   EXPECT_GT(decided, 1000);
 }
 
+// The semi-static bound of a bounding box must never change an answer: for
+// points in the box the box bound holds for every call, well-spread and
+// near-cospherical alike. A bound that is too small for the box shows up
+// here as a wrong sign on the near-cospherical inputs.
+TEST(Predicates, BoxBoundGivesTheSameAnswersInsideTheBox) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double lo[3] = {-1.0, -0.5, -1.0}, hi[3] = {1.5, 1.0, 1.0};
+  const double box = insphereBoxBound(lo, hi);
+  int decidedByBox = 0, nearTies = 0;
+  for (int iter = 0; iter < 20000; ++iter) {
+    double p[5][3];
+    for (auto& q : p) {
+      if (iter % 2 == 0) {
+        for (int k = 0; k < 3; ++k) q[k] = lo[k] + (hi[k] - lo[k]) * unit(rng);
+      } else {
+        // On the sphere of radius 0.5 about (0.1, 0.2, 0.3), up to rounding:
+        // the float determinant is noise there.
+        double g[3] = {normal(rng), normal(rng), normal(rng)};
+        double n = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+        q[0] = 0.1 + 0.5 * g[0] / n, q[1] = 0.2 + 0.5 * g[1] / n, q[2] = 0.3 + 0.5 * g[2] / n;
+      }
+    }
+    PredicateCounters before = predicateCounters();
+    int withBox = insphereSoS(p[0], p[1], p[2], p[3], p[4], box);
+    if (predicateCounters().insphereStatic > before.insphereStatic) ++decidedByBox;
+    ASSERT_EQ(withBox, insphereSoS(p[0], p[1], p[2], p[3], p[4])) << "iteration " << iter;
+    int exact = insphereExactExpansion(p[0], p[1], p[2], p[3], p[4]);
+    if (exact != 0) ASSERT_EQ(withBox, exact) << "iteration " << iter;
+    if (iter % 2 == 1 && signD(insphereNaive(p[0], p[1], p[2], p[3], p[4])) != exact) ++nearTies;
+  }
+  EXPECT_GT(decidedByBox, 5000);
+  EXPECT_GT(nearTies, 100) << nearTies;  // inputs where the float sign is wrong were tested
+}
+
 // Coplanar faces of CAD models make orient3d exactly zero, where only the
 // exact stage can answer; the integer evaluation must take them (and give
 // the same signs as the expansion arithmetic next to them).

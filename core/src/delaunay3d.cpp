@@ -158,8 +158,10 @@ class Stack {
 
 class Builder {
  public:
-  Builder(const double* xyz, std::vector<uint32_t>& verts, std::vector<uint32_t>& nbrs)
-      : xyz_(xyz), verts_(verts), nbrs_(nbrs) {}
+  // xyz: numPoints points, all inside the box [lo, hi].
+  Builder(const double* xyz, const double* lo, const double* hi, std::vector<uint32_t>& verts,
+          std::vector<uint32_t>& nbrs)
+      : xyz_(xyz), boxBound_(insphereBoxBound(lo, hi)), verts_(verts), nbrs_(nbrs) {}
 
   void reserve(size_t numPoints) {
     size_t tets = numPoints * 7 + 64;
@@ -364,7 +366,7 @@ class Builder {
 
   bool finiteInConflict(uint32_t t, const double* p) const {
     const uint32_t* v = &verts_[4 * t];
-    return insphereSoS(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p) > 0;
+    return insphereSoS(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p, boxBound_) > 0;
   }
 
   bool inConflict(uint32_t t, const double* p) const {
@@ -447,6 +449,7 @@ class Builder {
   static constexpr uint64_t kEmptyKey = ~uint64_t(0);
 
   const double* xyz_;
+  double boxBound_;  // insphere's semi-static bound for the input's bounding box
   std::vector<uint32_t>& verts_;
   std::vector<uint32_t>& nbrs_;
   Stack<uint32_t> free_;
@@ -551,7 +554,15 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
   for (size_t i = 0; i < numDistinct; ++i) {
     std::memcpy(&sorted[3 * i], tet::point(xyz, order[i]), 3 * sizeof(double));
   }
-  Builder builder(sorted.data(), out.tetVerts, out.tetNeighbors);
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = sorted[k];
+  for (size_t i = 0; i < numDistinct; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], sorted[3 * i + k]);
+      hi[k] = std::max(hi[k], sorted[3 * i + k]);
+    }
+  }
+  Builder builder(sorted.data(), lo, hi, out.tetVerts, out.tetNeighbors);
   builder.reserve(numDistinct);
   builder.start(0, 1, 2, 3);
   const size_t progressStep = std::max<size_t>(numDistinct / 200, 4096);

@@ -1004,10 +1004,16 @@ __attribute__((noinline)) int insphereBeyondStatic(const double* a, const double
 }
 }  // namespace
 
-int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
+namespace {
+// insphere with an optional first bound, boxBound (see insphereBoxBound;
+// +infinity when there is none).
+inline int insphereFiltered(const double* a, const double* b, const double* c, const double* d,
+                            const double* e, double boxBound) {
   PredicateCounters& cnt = tCounters;
   ++cnt.insphereCalls;
   const InsphereFloat t = insphereFloat(a, b, c, d, e);
+  if (t.det > boxBound) return ++cnt.insphereStatic, -1;
+  if (-t.det > boxBound) return ++cnt.insphereStatic, 1;
   auto extent = [&](int k) {
     return max4(std::fabs(t.q[0][k]), std::fabs(t.q[1][k]), std::fabs(t.q[2][k]),
                 std::fabs(t.q[3][k]));
@@ -1018,6 +1024,22 @@ int insphere(const double* a, const double* b, const double* c, const double* d,
   if (t.det > staticBound) return ++cnt.insphereStatic, -1;
   if (-t.det > staticBound) return ++cnt.insphereStatic, 1;
   return insphereBeyondStatic(a, b, c, d, e, t.det, t.lift);
+}
+}  // namespace
+
+int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
+  return insphereFiltered(a, b, c, d, e, HUGE_VAL);
+}
+
+// For five points in the box, |fl(p_k - e_k)| <= fl(hi_k - lo_k) on each
+// axis (|p_k - e_k| <= hi_k - lo_k exactly, and rounding is monotone), so mx,
+// my, mz of the static filter are at most these extents, and the static
+// bound, a rounded expression that is monotone in its nonnegative inputs,
+// is at most the same expression of the extents.
+double insphereBoxBound(const double* lo, const double* hi) {
+  double ex = hi[0] - lo[0], ey = hi[1] - lo[1], ez = hi[2] - lo[2];
+  double maxLift = ex * ex + ey * ey + ez * ez;
+  return kIspStatic * (ex * ey * ez * maxLift);
 }
 
 // The symbolic perturbation for an exact tie (see the rule at the top).
@@ -1053,7 +1075,14 @@ __attribute__((noinline)) int insphereTie(const double* a, const double* b, cons
 
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
                 const double* e) {
-  int s = insphere(a, b, c, d, e);
+  int s = insphereFiltered(a, b, c, d, e, HUGE_VAL);
+  if (s != 0) return s;
+  return insphereTie(a, b, c, d, e);
+}
+
+int insphereSoS(const double* a, const double* b, const double* c, const double* d,
+                const double* e, double boxBound) {
+  int s = insphereFiltered(a, b, c, d, e, boxBound);
   if (s != 0) return s;
   return insphereTie(a, b, c, d, e);
 }

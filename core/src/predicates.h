@@ -47,6 +47,15 @@ int orient2dProjected(const double* a, const double* b, const double* c, int axi
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
                 const double* e);
 
+// The same with a semi-static first stage: boxBound = insphereBoxBound(lo,
+// hi) of a box that holds all five points (the bounding box of the input,
+// computed once per run) bounds the float evaluation's error for any five
+// points in it, so calls whose determinant clears it skip the per-call
+// bound. The answer is the same as without it.
+int insphereSoS(const double* a, const double* b, const double* c, const double* d,
+                const double* e, double boxBound);
+double insphereBoxBound(const double* lo, const double* hi);
+
 // Non-robust float evaluation of orient3d's determinant (not a sign decision).
 double orient3dFast(const double* a, const double* b, const double* c, const double* d);
 
