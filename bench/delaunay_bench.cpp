@@ -25,6 +25,7 @@
 #include "crustfill/crustfill.h"
 
 #ifdef __EMSCRIPTEN__
+#include <emscripten/em_asm.h>
 #include <emscripten/heap.h>
 #endif
 
@@ -113,6 +114,20 @@ long peakBytes() {
 #endif
 }
 
+// CPU milliseconds of the process. Under Node, clock() is wall time, so the
+// wasm build asks Node (user + system of all its threads, which includes
+// the background compilation of the module).
+double cpuMs() {
+#ifdef __EMSCRIPTEN__
+  return EM_ASM_DOUBLE({
+    const u = process.cpuUsage();
+    return (u.user + u.system) / 1000;
+  });
+#else
+  return 1000.0 * double(std::clock()) / CLOCKS_PER_SEC;
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -151,13 +166,13 @@ int main(int argc, char** argv) {
     long before = peakBytes();
     crustfill::TetMesh tets;
     crustfill::DelaunayStats st;
-    std::clock_t c0 = std::clock();
+    double c0 = cpuMs();
     auto t0 = std::chrono::steady_clock::now();
     crustfill::Result r =
         crustfill::delaunay3d(xyz.data(), xyz.size() / 3, crustfill::DelaunayOptions(), tets, &st);
     double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    double cpuMs = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC;
+    double cpuMsUsed = cpuMs() - c0;
     if (!r.ok()) {
       std::fprintf(stderr, "delaunay3d failed: %s\n", r.message.c_str());
       return 1;
@@ -167,7 +182,7 @@ int main(int argc, char** argv) {
         "n=%zu ms=%.1f cpums=%.1f finite=%zu infinite=%zu peak=%ld before=%ld "
         "orient=%llu/%llu/%llu/%llu "
         "insphere=%llu/%llu/%llu/%llu/%llu sos=%llu maxcavity=%zu\n",
-        xyz.size() / 3, ms, cpuMs, st.finiteTets, st.infiniteTets, peak, before,
+        xyz.size() / 3, ms, cpuMsUsed, st.finiteTets, st.infiniteTets, peak, before,
         (unsigned long long)st.orientCalls, (unsigned long long)st.orientStatic,
         (unsigned long long)st.orientDynamic, (unsigned long long)st.orientExact,
         (unsigned long long)st.insphereCalls, (unsigned long long)st.insphereStatic,

@@ -7,7 +7,9 @@
 #   CRUSTFILL_BENCH_WASM=0                          skip the wasm runs
 #   CRUSTFILL_DATA=path                             real scans (default ../shared/data)
 # Times: CPU seconds of the triangulation only (clock(); the machine is
-# shared, so wall time is noisier), wasm: wall seconds under Node.
+# shared, so wall time is noisier), wasm: wall / CPU seconds under Node (CPU:
+# process.cpuUsage, all of Node's threads). wasm/native: the ratio of the
+# wall times, then of the CPU times.
 # Memory: peak resident bytes of the whole process per input point (native,
 # getrusage maxrss, input included), wasm heap size per point.
 set -euo pipefail
@@ -63,7 +65,7 @@ fi
 
 field() { sed -n "s/.* $1=\([^ ]*\).*/\1/p; s/^$1=\([^ ]*\).*/\1/p" <<<"$2" | head -1; }
 
-echo "| input | points | ours native (CPU s) | Mpts/s | bytes/pt | ours wasm (s) | wasm/native | CGAL (CPU s) | CGAL bytes/pt | ours/CGAL throughput | finite tets ours / CGAL | orient static/dynamic/exact | insphere static/dynamic/double-word/exact (SoS) |"
+echo "| input | points | ours native (CPU s) | Mpts/s | bytes/pt | ours wasm (wall / CPU s) | wasm/native (wall / CPU) | CGAL (CPU s) | CGAL bytes/pt | ours/CGAL throughput | finite tets ours / CGAL | orient static/dynamic/exact | insphere static/dynamic/double-word/exact (SoS) |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for f in "${inputs[@]}"; do
   name="$(basename "${f%.bin}")"
@@ -81,9 +83,11 @@ for f in "${inputs[@]}"; do
   if [ "$wasm" = 1 ]; then
     if w="$(node --no-experimental-fetch "$out/delaunay_bench_wasm.js" run "$f" 2>&1)"; then
       wms="$(field ms "$w")"
+      wcpu="$(field cpums "$w")"
       wbp="$(awk -v p="$(field peak "$w")" -v n="$n" 'BEGIN{printf "%.0f", p/n}')"
-      wcol="$(awk -v m="$wms" -v b="$wbp" 'BEGIN{printf "%.2f (heap %s B/pt)", m/1000, b}')"
-      wrat="$(awk -v w="$wms" -v o="$(field ms "$ours")" 'BEGIN{printf "%.2fx", o/w}')"
+      wcol="$(awk -v m="$wms" -v c="$wcpu" -v b="$wbp" 'BEGIN{printf "%.2f / %.2f (heap %s B/pt)", m/1000, c/1000, b}')"
+      wrat="$(awk -v w="$wms" -v o="$(field ms "$ours")" -v wc="$wcpu" -v oc="$(field cpums "$ours")" \
+        'BEGIN{printf "%.2fx / %.2fx", o/w, oc/wc}')"
     else
       wcol="failed ($(grep -o 'Aborted([^)]*)\|RuntimeError[^.]*' <<<"$w" | head -1))"
     fi

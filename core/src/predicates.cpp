@@ -19,12 +19,16 @@
 //   1. static filter: the determinant is evaluated in doubles and compared
 //      with a bound built from the largest coordinate differences only
 //      (K * mx * my * mz, times the largest squared length for insphere);
+//      for insphere, first with the same bound of the input's bounding box
+//      when the caller has one (insphereBoxBound, once per run: no per-call
+//      maxima; it decides nearly every call on well-spread points);
 //   2. dynamic filter: the same evaluation compared with Shewchuk's stage-A
 //      bound on the permanent (sum of absolute values of the terms), which is
 //      tighter when the terms are unbalanced;
 //   3. insphere only, when the differences to e are exact doubles (nearby
 //      points; checked): the same expression in double-word arithmetic,
-//      compared with a proven bound of 2^-100 times the permanent. Points
+//      compared with a proven bound of 2^-100 times the permanent (exact
+//      products by hardware FMA where the CPU has it, else Dekker). Points
 //      sampled on a sphere are cospherical up to rounding, so stages 1 and
 //      2 fail on most of their tests; this stage decides about 90% of those
 //      with plain double operations (no 128-bit products, which
