@@ -26,21 +26,11 @@
 #include <utility>
 
 #include "reconstruct_stages.h"
+#include "spatial_sort.h"
 
 namespace crustfill {
 
 namespace {
-
-// The 21 low bits of x spread to every third bit.
-uint64_t spreadBits(uint64_t x) {
-  x &= 0x1fffff;
-  x = (x | x << 32) & 0x1f00000000ffffull;
-  x = (x | x << 16) & 0x1f0000ff0000ffull;
-  x = (x | x << 8) & 0x100f00f00f00f00full;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ull;
-  x = (x | x << 2) & 0x1249249249249249ull;
-  return x;
-}
 
 uint64_t mortonKey(const double* p, const double* lo, double scale) {
   uint64_t key = 0;

@@ -30,18 +30,6 @@ uint64_t splitMix64(uint64_t& state) {
   return z ^ (z >> 31);
 }
 
-// The 21 bits of v moved to bits 0, 3, 6, ..., 60 (the usual "split by 3"
-// masks of Morton codes).
-inline uint64_t spreadBits3(uint32_t v) {
-  uint64_t x = v & 0x1fffffu;
-  x = (x | x << 32) & 0x1f00000000ffffull;
-  x = (x | x << 16) & 0x1f0000ff0000ffull;
-  x = (x | x << 8) & 0x100f00f00f00f00full;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ull;
-  x = (x | x << 2) & 0x1249249249249249ull;
-  return x;
-}
-
 // Skilling's AxesToTranspose for 3 axes, then the bits interleaved from the
 // most significant: x[0] holds the top bit of each triple. Branch-free (the
 // tested bits are random, so branches on them mispredict half the time).
@@ -65,7 +53,7 @@ uint64_t hilbertFromCells(uint32_t x[3]) {
     t ^= (q - 1) & (0u - ((x[2] & q) >> __builtin_ctz(q)));
   }
   for (int i = 0; i < 3; ++i) x[i] ^= t;
-  return spreadBits3(x[0]) << 2 | spreadBits3(x[1]) << 1 | spreadBits3(x[2]);
+  return spreadBits(x[0]) << 2 | spreadBits(x[1]) << 1 | spreadBits(x[2]);
 }
 
 }  // namespace

@@ -8,6 +8,18 @@
 
 namespace crustfill {
 
+// The 21 low bits of x moved to bits 0, 3, 6, ..., 60 (the "split by 3" of
+// Morton codes; shared by the Hilbert keys and spatial_renumber's Morton keys).
+inline uint64_t spreadBits(uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffull;
+  x = (x | x << 16) & 0x1f0000ff0000ffull;
+  x = (x | x << 8) & 0x100f00f00f00f00full;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+  x = (x | x << 2) & 0x1249249249249249ull;
+  return x;
+}
+
 // 3D Hilbert index of a point quantized to 21 bits per axis inside the box
 // [lo, hi] (63-bit key; nearby keys are nearby points).
 uint64_t hilbertKey(const double* p, const double* lo, const double* invExtent);
