@@ -158,7 +158,7 @@ class Stack {
 
 class Builder {
  public:
-  // xyz: numPoints points, all inside the box [lo, hi].
+  // xyz: the points, all inside the box [lo, hi] (for insphere's semi-static bound).
   Builder(const double* xyz, const double* lo, const double* hi, std::vector<uint32_t>& verts,
           std::vector<uint32_t>& nbrs)
       : xyz_(xyz), boxBound_(insphereBoxBound(lo, hi)), verts_(verts), nbrs_(nbrs) {}
