@@ -19,12 +19,16 @@
 //   1. static filter: the determinant is evaluated in doubles and compared
 //      with a bound built from the largest coordinate differences only
 //      (K * mx * my * mz, times the largest squared length for insphere);
+//      for insphere, first with the same bound of the input's bounding box
+//      when the caller has one (insphereBoxBound, once per run: no per-call
+//      maxima; it decides nearly every call on well-spread points);
 //   2. dynamic filter: the same evaluation compared with Shewchuk's stage-A
 //      bound on the permanent (sum of absolute values of the terms), which is
 //      tighter when the terms are unbalanced;
 //   3. insphere only, when the differences to e are exact doubles (nearby
 //      points; checked): the same expression in double-word arithmetic,
-//      compared with a proven bound of 2^-100 times the permanent. Points
+//      compared with a proven bound of 2^-100 times the permanent (exact
+//      products by hardware FMA where the CPU has it, else Dekker). Points
 //      sampled on a sphere are cospherical up to rounding, so stages 1 and
 //      2 fail on most of their tests; this stage decides about 90% of those
 //      with plain double operations (no 128-bit products, which
@@ -145,15 +149,10 @@ inline void twoProductSplit(double a, double ahi, double alo, double b, double b
   y = alo * blo - err3;
 }
 
-inline void twoProduct(double a, double b, double& x, double& y) {
-  double bhi, blo;
-  split(b, bhi, blo);
-  twoProductPresplit(a, b, bhi, blo, x, y);
-}
-
 // --- double-word numbers (the third insphere stage) -----------------------
 // A value hi + lo with |lo| <= ulp(hi) / 2. The three operations are those
-// of Joldes, Muller, Popescu (see the header) without FMA, each with a
+// of Joldes, Muller, Popescu (see the header) in their forms without FMA
+// (an FMA only forms the exact products, see exactProduct), each with a
 // proven relative error (u = 2^-53) when nothing underflows:
 // AccurateDWPlusDW <= 3u^2 + 13u^3, DWTimesFP1 <= 1.5u^2 + 4u^3,
 // DWTimesDW1 <= 7u^2. Exact products of two doubles (twoProduct) enter as
@@ -177,20 +176,50 @@ inline DW dwSub(DW x, DW y) {
   return dwAdd(x, DW{-y.hi, -y.lo});
 }
 
-// x * y for a split double y = yhi + ylo (DWTimesFP1).
-inline DW dwTimes(DW x, double y, double yhi, double ylo) {
-  double ch, cl1, th, tl1, xhi, xlo;
-  split(x.hi, xhi, xlo);
-  twoProductSplit(x.hi, xhi, xlo, y, yhi, ylo, ch, cl1);
-  fastTwoSum(ch, x.lo * y, th, tl1);
+// A factor of the exact products below: the double and, for Dekker's
+// product, its split (computed once per factor).
+struct Factor {
+  double v, hi, lo;
+};
+
+// kFma selects how exact products are formed: Dekker's algorithm from the
+// splits, or the error term from one fused multiply-add. Both give the same
+// x and y (a * b - fl(a * b) is a double and both compute it exactly), so the
+// choice changes the instruction count, never a result.
+template <bool kFma>
+inline Factor factor(double v) {
+  Factor f{v, 0.0, 0.0};
+  if constexpr (!kFma) split(v, f.hi, f.lo);
+  return f;
+}
+
+// a * b = x + y exactly.
+template <bool kFma>
+inline void exactProduct(const Factor& a, const Factor& b, double& x, double& y) {
+  if constexpr (kFma) {
+    x = a.v * b.v;
+    y = std::fma(a.v, b.v, -x);
+  } else {
+    twoProductSplit(a.v, a.hi, a.lo, b.v, b.hi, b.lo, x, y);
+  }
+}
+
+// x * y (DWTimesFP1).
+template <bool kFma>
+inline DW dwTimes(DW x, const Factor& y) {
+  double ch, cl1, th, tl1;
+  exactProduct<kFma>(factor<kFma>(x.hi), y, ch, cl1);
+  fastTwoSum(ch, x.lo * y.v, th, tl1);
   DW z;
   fastTwoSum(th, tl1 + cl1, z.hi, z.lo);
   return z;
 }
 
+// x * y (DWTimesDW1).
+template <bool kFma>
 inline DW dwTimes(DW x, DW y) {
   double ch, cl1;
-  twoProduct(x.hi, y.hi, ch, cl1);
+  exactProduct<kFma>(factor<kFma>(x.hi), factor<kFma>(y.hi), ch, cl1);
   double cl2 = x.hi * y.lo + x.lo * y.hi;
   DW z;
   fastTwoSum(ch, cl1 + cl2, z.hi, z.lo);
@@ -729,25 +758,28 @@ bool insphereExactBig(const double* a, const double* b, const double* c, const d
 // 2^-100 P' = 64 u^2 P' > 56.1 u^2 P covers both. Returns Shewchuk's sign
 // (as `det` in insphere), or 0 when the stage cannot decide. q holds the
 // float evaluation's differences fl(p_i - e).
-int insphereDoubleWord(const double* const p[4], const double* e, const double q[4][3],
-                       double permanent) {
-  double qhi[4][3], qlo[4][3];
+template <bool kFma>
+__attribute__((always_inline)) inline int insphereDoubleWordT(const double* const p[4],
+                                                              const double* e,
+                                                              const double q[4][3],
+                                                              double permanent) {
+  Factor f[4][3];
   for (int i = 0; i < 4; ++i) {
     for (int k = 0; k < 3; ++k) {
       if (diffTail(p[i][k], e[k], q[i][k]) != 0.0) return 0;
-      split(q[i][k], qhi[i][k], qlo[i][k]);
+      f[i][k] = factor<kFma>(q[i][k]);
     }
   }
-  // Exact products of two differences, from their splits.
+  // Exact products of two differences.
   auto product = [&](int i, int k, int j, int l) {
     DW r;
-    twoProductSplit(q[i][k], qhi[i][k], qlo[i][k], q[j][l], qhi[j][l], qlo[j][l], r.hi, r.lo);
+    exactProduct<kFma>(f[i][k], f[j][l], r.hi, r.lo);
     return r;
   };
   auto minor2 = [&](int i, int j) { return dwSub(product(i, 0, j, 1), product(j, 0, i, 1)); };
   DW ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0), ac = minor2(0, 2),
      bd = minor2(1, 3);
-  auto z = [&](int i, DW m) { return dwTimes(m, q[i][2], qhi[i][2], qlo[i][2]); };
+  auto z = [&](int i, DW m) { return dwTimes<kFma>(m, f[i][2]); };
   DW abc = dwAdd(dwSub(z(0, bc), z(1, ac)), z(2, ab));
   DW bcd = dwAdd(dwSub(z(1, cd), z(2, bd)), z(3, bc));
   DW cda = dwAdd(dwAdd(z(2, da), z(3, ac)), z(0, cd));
@@ -756,13 +788,49 @@ int insphereDoubleWord(const double* const p[4], const double* e, const double q
   for (int i = 0; i < 4; ++i) {
     lift[i] = dwAdd(dwAdd(product(i, 0, i, 0), product(i, 1, i, 1)), product(i, 2, i, 2));
   }
-  DW det = dwAdd(dwSub(dwTimes(lift[3], abc), dwTimes(lift[2], dab)),
-                 dwSub(dwTimes(lift[1], cda), dwTimes(lift[0], bcd)));
+  DW det = dwAdd(dwSub(dwTimes<kFma>(lift[3], abc), dwTimes<kFma>(lift[2], dab)),
+                 dwSub(dwTimes<kFma>(lift[1], cda), dwTimes<kFma>(lift[0], bcd)));
   double bound = 0x1p-100 * permanent;
   if (det.hi > bound) return 1;
   if (-det.hi > bound) return -1;
   return 0;
 }
+
+// Hardware FMA where the compiler may assume it; on baseline x86-64 builds a
+// clone compiled for FMA, chosen once by cpuid (the build keeps
+// -ffp-contract=off, so the only fused operations are the explicit std::fma
+// of exactProduct). WebAssembly has no FMA instruction: Dekker's products.
+#if defined(__FMA__) || defined(__aarch64__)
+int insphereDoubleWord(const double* const p[4], const double* e, const double q[4][3],
+                       double permanent, bool allowFma = true) {
+  if (!allowFma) return insphereDoubleWordT<false>(p, e, q, permanent);
+  return insphereDoubleWordT<true>(p, e, q, permanent);
+}
+#elif defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("fma"), noinline)) int insphereDoubleWordFma(const double* const p[4],
+                                                                   const double* e,
+                                                                   const double q[4][3],
+                                                                   double permanent) {
+  return insphereDoubleWordT<true>(p, e, q, permanent);
+}
+
+bool cpuHasFma() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("fma");
+}
+
+int insphereDoubleWord(const double* const p[4], const double* e, const double q[4][3],
+                       double permanent, bool allowFma = true) {
+  static const bool hasFma = cpuHasFma();
+  if (hasFma && allowFma) return insphereDoubleWordFma(p, e, q, permanent);
+  return insphereDoubleWordT<false>(p, e, q, permanent);
+}
+#else
+int insphereDoubleWord(const double* const p[4], const double* e, const double q[4][3],
+                       double permanent, bool /*allowFma*/ = true) {
+  return insphereDoubleWordT<false>(p, e, q, permanent);
+}
+#endif
 
 inline double max3(double a, double b, double c) {
   double m = a > b ? a : b;
@@ -830,9 +898,9 @@ inline Orient3dFloat orient3dFloat(const double* a, const double* b, const doubl
 
 // Stages 2 and 3 of orient3d, out of line (see insphereBeyondStatic).
 __attribute__((noinline)) int orient3dBeyondStatic(const double* a, const double* b,
-                                                   const double* c, const double* d,
-                                                   const Orient3dFloat& t) {
+                                                   const double* c, const double* d) {
   PredicateCounters& cnt = tCounters;
+  const Orient3dFloat t = orient3dFloat(a, b, c, d);
   double permanent = (std::fabs(t.bdxcdy) + std::fabs(t.cdxbdy)) * std::fabs(t.adz) +
                      (std::fabs(t.cdxady) + std::fabs(t.adxcdy)) * std::fabs(t.bdz) +
                      (std::fabs(t.adxbdy) + std::fabs(t.bdxady)) * std::fabs(t.cdz);
@@ -857,86 +925,78 @@ int orient3d(const double* a, const double* b, const double* c, const double* d)
   double staticBound = kO3dStatic * (mx * my * mz);
   if (t.det > staticBound) return ++cnt.orientStatic, -1;
   if (-t.det > staticBound) return ++cnt.orientStatic, 1;
-  return orient3dBeyondStatic(a, b, c, d, t);
+  return orient3dBeyondStatic(a, b, c, d);
 }
 
 namespace {
 
-// The float evaluation shared by the filters of insphere (Shewchuk's
-// expression): differences to e, 2x2 minors, 3x3 minors, lifts, det.
+// The float evaluation of insphere's determinant (Shewchuk's expression):
+// differences to e, 2x2 minors, 3x3 minors, lifts, det. The filter stages
+// bound the error of exactly these operations.
 struct InsphereFloat {
-  double aex, bex, cex, dex, aey, bey;
-  double cey, dey, aez, bez, cez, dez;
-  double aexbey, bexaey, ab, bexcey, cexbey, bc;
-  double cexdey, dexcey, cd, dexaey, aexdey, da;
-  double aexcey, cexaey, ac, bexdey, dexbey, bd;
-  double abc, bcd, cda, dab, alift, blift;
-  double clift, dlift, det;
+  double q[4][3];  // p_i - e
+  double lift[4];
+  double det;
 };
 
 inline InsphereFloat insphereFloat(const double* a, const double* b, const double* c,
                                    const double* d, const double* e) {
   InsphereFloat t;
   const double* p[4] = {a, b, c, d};
-  double* x[4] = {&t.aex, &t.bex, &t.cex, &t.dex};
-  double* y[4] = {&t.aey, &t.bey, &t.cey, &t.dey};
-  double* z[4] = {&t.aez, &t.bez, &t.cez, &t.dez};
-  for (int i = 0; i < 4; ++i)
-    *x[i] = p[i][0] - e[0], *y[i] = p[i][1] - e[1], *z[i] = p[i][2] - e[2];
-  // m = u1 v2 - v1 u2, keeping both products (the permanent needs them).
-  auto minor = [](double u1, double v2, double v1, double u2, double& p1, double& p2) {
-    p1 = u1 * v2, p2 = v1 * u2;
-    return p1 - p2;
-  };
-  t.ab = minor(t.aex, t.bey, t.bex, t.aey, t.aexbey, t.bexaey);
-  t.bc = minor(t.bex, t.cey, t.cex, t.bey, t.bexcey, t.cexbey);
-  t.cd = minor(t.cex, t.dey, t.dex, t.cey, t.cexdey, t.dexcey);
-  t.da = minor(t.dex, t.aey, t.aex, t.dey, t.dexaey, t.aexdey);
-  t.ac = minor(t.aex, t.cey, t.cex, t.aey, t.aexcey, t.cexaey);
-  t.bd = minor(t.bex, t.dey, t.dex, t.bey, t.bexdey, t.dexbey);
-  t.abc = t.aez * t.bc - t.bez * t.ac + t.cez * t.ab;
-  t.bcd = t.bez * t.cd - t.cez * t.bd + t.dez * t.bc;
-  t.cda = t.cez * t.da + t.dez * t.ac + t.aez * t.cd;
-  t.dab = t.dez * t.ab + t.aez * t.bd + t.bez * t.da;
-  auto lift = [](double u, double v, double w) { return u * u + v * v + w * w; };
-  t.alift = lift(t.aex, t.aey, t.aez), t.blift = lift(t.bex, t.bey, t.bez);
-  t.clift = lift(t.cex, t.cey, t.cez), t.dlift = lift(t.dex, t.dey, t.dez);
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) t.q[i][k] = p[i][k] - e[k];
+  }
+  auto minor2 = [&](int i, int j) { return t.q[i][0] * t.q[j][1] - t.q[j][0] * t.q[i][1]; };
+  double ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0),
+         ac = minor2(0, 2), bd = minor2(1, 3);
+  auto z = [&](int i) { return t.q[i][2]; };
+  double abc = z(0) * bc - z(1) * ac + z(2) * ab;
+  double bcd = z(1) * cd - z(2) * bd + z(3) * bc;
+  double cda = z(2) * da + z(3) * ac + z(0) * cd;
+  double dab = z(3) * ab + z(0) * bd + z(1) * da;
+  for (int i = 0; i < 4; ++i) {
+    t.lift[i] = t.q[i][0] * t.q[i][0] + t.q[i][1] * t.q[i][1] + t.q[i][2] * t.q[i][2];
+  }
   // Shewchuk's sign: positive when e is inside for his positive orientation,
   // which is our negative one.
-  t.det = (t.dlift * t.abc - t.clift * t.dab) + (t.blift * t.cda - t.alift * t.bcd);
+  t.det = (t.lift[3] * abc - t.lift[2] * dab) + (t.lift[1] * cda - t.lift[0] * bcd);
   return t;
+}
+
+// The permanent of insphere's expression (the same expression on absolute
+// values), from the differences q and the lifts.
+inline double inspherePermanent(const double q[4][3], const double lift[4]) {
+  // |x_i y_j| + |x_j y_i|: the permanent of the 2x2 minor m(i, j).
+  auto mp = [&](int i, int j) {
+    return std::fabs(q[i][0] * q[j][1]) + std::fabs(q[j][0] * q[i][1]);
+  };
+  double ab = mp(0, 1), bc = mp(1, 2), cd = mp(2, 3), da = mp(3, 0), ac = mp(0, 2), bd = mp(1, 3);
+  double az = std::fabs(q[0][2]), bz = std::fabs(q[1][2]), cz = std::fabs(q[2][2]),
+         dz = std::fabs(q[3][2]);
+  return ((cd * bz + bd * cz + bc * dz) * lift[0] + (da * cz + ac * dz + cd * az) * lift[1] +
+          (ab * dz + bd * az + da * bz) * lift[2] + (bc * az + ac * bz + ab * cz) * lift[3]);
 }
 
 // Stages 2 to 4 of insphere, out of line so that the static filter keeps
 // its values in registers (it decides nearly every call on well-spread
-// points); `t` is its evaluation.
+// points). It hands over only the determinant and the lifts; the
+// differences and the minors' products are formed again here (the same
+// operations, so the same values): handing over the whole evaluation by
+// reference made the static filter store its 39 values on every call.
 __attribute__((noinline)) int insphereBeyondStatic(const double* a, const double* b,
                                                    const double* c, const double* d,
-                                                   const double* e, const InsphereFloat& t) {
+                                                   const double* e, double det,
+                                                   const double (&lift)[4]) {
   PredicateCounters& cnt = tCounters;
-  double aezp = std::fabs(t.aez), bezp = std::fabs(t.bez), cezp = std::fabs(t.cez),
-         dezp = std::fabs(t.dez);
-  double aexbeyp = std::fabs(t.aexbey), bexaeyp = std::fabs(t.bexaey);
-  double bexceyp = std::fabs(t.bexcey), cexbeyp = std::fabs(t.cexbey);
-  double cexdeyp = std::fabs(t.cexdey), dexceyp = std::fabs(t.dexcey);
-  double dexaeyp = std::fabs(t.dexaey), aexdeyp = std::fabs(t.aexdey);
-  double aexceyp = std::fabs(t.aexcey), cexaeyp = std::fabs(t.cexaey);
-  double bexdeyp = std::fabs(t.bexdey), dexbeyp = std::fabs(t.dexbey);
-  double permanent =
-      ((cexdeyp + dexceyp) * bezp + (dexbeyp + bexdeyp) * cezp + (bexceyp + cexbeyp) * dezp) *
-          t.alift +
-      ((dexaeyp + aexdeyp) * cezp + (aexceyp + cexaeyp) * dezp + (cexdeyp + dexceyp) * aezp) *
-          t.blift +
-      ((aexbeyp + bexaeyp) * dezp + (bexdeyp + dexbeyp) * aezp + (dexaeyp + aexdeyp) * bezp) *
-          t.clift +
-      ((bexceyp + cexbeyp) * aezp + (cexaeyp + aexceyp) * bezp + (aexbeyp + bexaeyp) * cezp) *
-          t.dlift;
-  double bound = kIspBoundA * permanent;
-  if (t.det > bound) return ++cnt.insphereDynamic, -1;
-  if (-t.det > bound) return ++cnt.insphereDynamic, 1;
   const double* p[4] = {a, b, c, d};
-  const double q[4][3] = {
-      {t.aex, t.aey, t.aez}, {t.bex, t.bey, t.bez}, {t.cex, t.cey, t.cez}, {t.dex, t.dey, t.dez}};
+  double q[4][3];
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 3; ++k) q[i][k] = p[i][k] - e[k];
+  }
+  double permanent = inspherePermanent(q, lift);
+  double bound = kIspBoundA * permanent;
+  if (det > bound) return ++cnt.insphereDynamic, -1;
+  if (-det > bound) return ++cnt.insphereDynamic, 1;
   int dwSign = insphereDoubleWord(p, e, q, permanent);
   if (dwSign != 0) return ++cnt.insphereDoubleWord, -dwSign;
   ++cnt.insphereExact;
@@ -948,18 +1008,42 @@ __attribute__((noinline)) int insphereBeyondStatic(const double* a, const double
 }
 }  // namespace
 
-int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
+namespace {
+// insphere with an optional first bound, boxBound (see insphereBoxBound;
+// +infinity when there is none).
+inline int insphereFiltered(const double* a, const double* b, const double* c, const double* d,
+                            const double* e, double boxBound) {
   PredicateCounters& cnt = tCounters;
   ++cnt.insphereCalls;
   const InsphereFloat t = insphereFloat(a, b, c, d, e);
-  double mx = max4(std::fabs(t.aex), std::fabs(t.bex), std::fabs(t.cex), std::fabs(t.dex));
-  double my = max4(std::fabs(t.aey), std::fabs(t.bey), std::fabs(t.cey), std::fabs(t.dey));
-  double mz = max4(std::fabs(t.aez), std::fabs(t.bez), std::fabs(t.cez), std::fabs(t.dez));
+  if (t.det > boxBound) return ++cnt.insphereStatic, -1;
+  if (-t.det > boxBound) return ++cnt.insphereStatic, 1;
+  auto extent = [&](int k) {
+    return max4(std::fabs(t.q[0][k]), std::fabs(t.q[1][k]), std::fabs(t.q[2][k]),
+                std::fabs(t.q[3][k]));
+  };
+  double mx = extent(0), my = extent(1), mz = extent(2);
   double maxLift = mx * mx + my * my + mz * mz;
   double staticBound = kIspStatic * (mx * my * mz * maxLift);
   if (t.det > staticBound) return ++cnt.insphereStatic, -1;
   if (-t.det > staticBound) return ++cnt.insphereStatic, 1;
-  return insphereBeyondStatic(a, b, c, d, e, t);
+  return insphereBeyondStatic(a, b, c, d, e, t.det, t.lift);
+}
+}  // namespace
+
+int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
+  return insphereFiltered(a, b, c, d, e, HUGE_VAL);
+}
+
+// For five points in the box, |fl(p_k - e_k)| <= fl(hi_k - lo_k) on each
+// axis (|p_k - e_k| <= hi_k - lo_k exactly, and rounding is monotone), so mx,
+// my, mz of the static filter are at most these extents, and the static
+// bound, a rounded expression that is monotone in its nonnegative inputs,
+// is at most the same expression of the extents.
+double insphereBoxBound(const double* lo, const double* hi) {
+  double ex = hi[0] - lo[0], ey = hi[1] - lo[1], ez = hi[2] - lo[2];
+  double maxLift = ex * ex + ey * ey + ez * ez;
+  return kIspStatic * (ex * ey * ez * maxLift);
 }
 
 // The symbolic perturbation for an exact tie (see the rule at the top).
@@ -995,7 +1079,14 @@ __attribute__((noinline)) int insphereTie(const double* a, const double* b, cons
 
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
                 const double* e) {
-  int s = insphere(a, b, c, d, e);
+  int s = insphereFiltered(a, b, c, d, e, HUGE_VAL);
+  if (s != 0) return s;
+  return insphereTie(a, b, c, d, e);
+}
+
+int insphereSoS(const double* a, const double* b, const double* c, const double* d,
+                const double* e, double boxBound) {
+  int s = insphereFiltered(a, b, c, d, e, boxBound);
   if (s != 0) return s;
   return insphereTie(a, b, c, d, e);
 }
@@ -1037,6 +1128,13 @@ int insphereExactWideInteger(const double* a, const double* b, const double* c, 
   int sign;
   if (!insphereExactBig(a, b, c, d, e, sign)) return 2;
   return -sign;
+}
+
+int insphereDoubleWordStage(const double* a, const double* b, const double* c, const double* d,
+                            const double* e, bool allowFma) {
+  const InsphereFloat t = insphereFloat(a, b, c, d, e);
+  const double* p[4] = {a, b, c, d};
+  return -insphereDoubleWord(p, e, t.q, inspherePermanent(t.q, t.lift), allowFma);
 }
 
 double orient3dAccurate(const double* a, const double* b, const double* c, const double* d) {

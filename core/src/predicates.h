@@ -47,6 +47,15 @@ int orient2dProjected(const double* a, const double* b, const double* c, int axi
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
                 const double* e);
 
+// The same with a semi-static first stage: boxBound = insphereBoxBound(lo,
+// hi) of a box that holds all five points (the bounding box of the input,
+// computed once per run) bounds the float evaluation's error for any five
+// points in it, so calls whose determinant clears it skip the per-call
+// bound. The answer is the same as without it.
+int insphereSoS(const double* a, const double* b, const double* c, const double* d,
+                const double* e, double boxBound);
+double insphereBoxBound(const double* lo, const double* hi);
+
 // Non-robust float evaluation of orient3d's determinant (not a sign decision).
 double orient3dFast(const double* a, const double* b, const double* c, const double* d);
 
@@ -71,6 +80,13 @@ int insphereExactInteger(const double* a, const double* b, const double* c, cons
                          const double* e);
 int insphereExactWideInteger(const double* a, const double* b, const double* c, const double* d,
                              const double* e);
+
+// The double-word stage of insphere alone, for tests: insphere's sign when
+// the stage decides, 0 when it cannot (inexact differences, or a determinant
+// within its bound). allowFma = false forces Dekker's products; true uses
+// hardware FMA where the CPU has it (the results must be the same).
+int insphereDoubleWordStage(const double* a, const double* b, const double* c, const double* d,
+                            const double* e, bool allowFma);
 
 // How often each filter stage decided, per thread, since the last reset.
 // staticFilter: semi-static bound from the coordinate extents.

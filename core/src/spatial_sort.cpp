@@ -31,34 +31,29 @@ uint64_t splitMix64(uint64_t& state) {
 }
 
 // Skilling's AxesToTranspose for 3 axes, then the bits interleaved from the
-// most significant: x[0] holds the top bit of each triple.
+// most significant: x[0] holds the top bit of each triple. Branch-free (the
+// tested bits are random, so branches on them mispredict half the time).
 uint64_t hilbertFromCells(uint32_t x[3]) {
   const uint32_t m = 1u << (kBits - 1);
   for (uint32_t q = m; q > 1; q >>= 1) {
     uint32_t p = q - 1;
     for (int i = 0; i < 3; ++i) {
-      if (x[i] & q) {
-        x[0] ^= p;  // invert the low bits of x[0]
-      } else {
-        uint32_t t = (x[0] ^ x[i]) & p;  // exchange the low bits of x[0] and x[i]
-        x[0] ^= t;
-        x[i] ^= t;
-      }
+      // Bit q of x[i] set: invert the low bits of x[0]; else exchange the
+      // low bits of x[0] and x[i] (nothing for i = 0).
+      uint32_t set = 0u - ((x[i] & q) >> __builtin_ctz(q));
+      uint32_t t = (x[0] ^ x[i]) & p & ~set;
+      x[0] ^= (p & set) | t;
+      x[i] ^= t;
     }
   }
   x[1] ^= x[0];
   x[2] ^= x[1];
   uint32_t t = 0;
   for (uint32_t q = m; q > 1; q >>= 1) {
-    if (x[2] & q) t ^= q - 1;
+    t ^= (q - 1) & (0u - ((x[2] & q) >> __builtin_ctz(q)));
   }
   for (int i = 0; i < 3; ++i) x[i] ^= t;
-  uint64_t key = 0;
-  for (int b = kBits - 1; b >= 0; --b) {
-    key = (key << 3) | (uint64_t((x[0] >> b) & 1u) << 2) | (uint64_t((x[1] >> b) & 1u) << 1) |
-          uint64_t((x[2] >> b) & 1u);
-  }
-  return key;
+  return spreadBits(x[0]) << 2 | spreadBits(x[1]) << 1 | spreadBits(x[2]);
 }
 
 }  // namespace
