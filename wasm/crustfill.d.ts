@@ -138,6 +138,8 @@ export interface ReconstructOptions {
   filterBoundaries?: boolean;
   /** Close candidate gaps with other Delaunay facets. Default true. */
   closeGaps?: boolean;
+  /** The advancing front makes no handles (more loops on noisy scans). Default false. */
+  keepGenus?: boolean;
   progress?: Progress;
 }
 
