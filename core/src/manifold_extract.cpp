@@ -55,6 +55,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <unordered_map>
 
 #include "debug_assert.h"
@@ -80,6 +81,70 @@ constexpr uint8_t kInSurf = 2;     // in the surface
 constexpr uint8_t kFlipped = 4;    // oriented (u0, u2, u1), else (u0, u1, u2)
 constexpr uint8_t kFrontNb = 8;    // front tet: the neighbour across facets[c], else its own tet
 constexpr uint8_t kFromHull = 16;  // its component was seeded by a hull facet
+// During pruning only: bit kEdgeKept << e says that edge e (candVerts e, e+1)
+// was found not sharp by a decision that no rounding can flip, and that no
+// candidate on it has been pruned since; pruning skips such edges.
+constexpr uint8_t kEdgeKept = 32;
+constexpr uint8_t kEdgeKeptMask = 7 * kEdgeKept;
+
+// Unsigned key with the order of the finite double v; -0 and +0 get the same key.
+uint64_t orderedKey(double v) {
+  if (v == 0) v = 0;
+  uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return (b >> 63) ? ~b : b | (uint64_t(1) << 63);
+}
+
+// rank[p]: position of point p in the lexicographic (x, y, z) order of the
+// numPoints distinct points. A stable LSD radix sort on the key of x (11-bit
+// digits, digits shared by all points skipped), then each run of equal x
+// sorted by (y, z): O(P) where std::sort on coordinate records was O(P log P)
+// and, at 1M points, a tenth of the extraction.
+void lexicographicRanks(const double* xyz, size_t numPoints, std::vector<uint32_t>& rank) {
+  struct Item {
+    uint64_t key;
+    uint32_t id;
+  };
+  std::vector<Item> items(numPoints), spare(numPoints);
+  uint64_t all = ~uint64_t(0), any = 0;
+  for (size_t p = 0; p < numPoints; ++p) {
+    items[p] = {orderedKey(xyz[3 * p]), uint32_t(p)};
+    all &= items[p].key;
+    any |= items[p].key;
+  }
+  constexpr int kBits = 11;
+  constexpr size_t kBuckets = size_t(1) << kBits;
+  std::vector<uint32_t> count(kBuckets);
+  for (int shift = 0; shift < 64; shift += kBits) {
+    if ((((all ^ any) >> shift) & (kBuckets - 1)) == 0) continue;  // same digit everywhere
+    std::fill(count.begin(), count.end(), 0);
+    for (const Item& it : items) ++count[(it.key >> shift) & (kBuckets - 1)];
+    uint32_t sum = 0;
+    for (uint32_t& c : count) {
+      const uint32_t n = c;
+      c = sum;
+      sum += n;
+    }
+    for (const Item& it : items) spare[count[(it.key >> shift) & (kBuckets - 1)]++] = it;
+    items.swap(spare);
+  }
+  std::vector<Item>().swap(spare);
+  for (size_t i = 0; i < numPoints;) {
+    size_t j = i + 1;
+    while (j < numPoints && items[j].key == items[i].key) ++j;
+    if (j - i > 1)
+      std::sort(items.begin() + std::ptrdiff_t(i), items.begin() + std::ptrdiff_t(j),
+                [&](const Item& a, const Item& b) {
+                  const double* pa = xyz + 3 * size_t(a.id) + 1;
+                  const double* pb = xyz + 3 * size_t(b.id) + 1;
+                  if (pa[0] != pb[0]) return pa[0] < pb[0];
+                  return pa[1] < pb[1];
+                });
+    i = j;
+  }
+  rank.resize(numPoints);
+  for (size_t i = 0; i < numPoints; ++i) rank[items[i].id] = uint32_t(i);
+}
 
 struct WalkEdge {
   uint32_t c, a, b;  // surface triangle c, its halfedge a -> b
@@ -185,21 +250,8 @@ struct Extractor {
       for (int i = 0; i < 3; ++i) vCands[fill[candVerts[3 * c + i]]++] = uint32_t(c);
 
     // Lexicographic ranks make every choice below independent of the input
-    // order of the points. Sorted as coordinate records (sequential access).
-    struct Rec {
-      double x, y, z;
-      uint32_t id;
-    };
-    std::vector<Rec> recs(numPoints);
-    for (size_t p = 0; p < numPoints; ++p)
-      recs[p] = {xyz[3 * p], xyz[3 * p + 1], xyz[3 * p + 2], uint32_t(p)};
-    std::sort(recs.begin(), recs.end(), [](const Rec& a, const Rec& b) {
-      if (a.x != b.x) return a.x < b.x;
-      if (a.y != b.y) return a.y < b.y;
-      return a.z < b.z;
-    });
-    rank.assign(numPoints, 0);
-    for (size_t i = 0; i < numPoints; ++i) rank[recs[i].id] = uint32_t(i);
+    // order of the points.
+    lexicographicRanks(xyz, numPoints, rank);
   }
 
   // Alive candidates containing edge {a, b}.
@@ -247,11 +299,15 @@ struct Extractor {
     return kNone;
   }
 
+  // `settled` is set when the edge is not sharp by a count or by a dot
+  // product far from zero: the same answer from either end of the edge, and
+  // for as long as its candidates stay.
   bool isSharp(uint32_t a, uint32_t b, const std::vector<uint32_t>& around,
-               std::vector<double>& angles) const {
+               std::vector<double>& angles, bool& settled) const {
+    settled = false;
     // A lone candidate is not pruned: pruning it would erode every hole of
     // the candidate set until nothing is left. The walk avoids fins instead.
-    if (around.size() < 2) return false;
+    if (around.size() < 2) return !(settled = true);
     const double* pa = xyz + 3 * size_t(a);
     const double* pb = xyz + 3 * size_t(b);
     double u[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
@@ -274,7 +330,10 @@ struct Extractor {
       const double d = w0[0] * w1[0] + w0[1] * w1[1] + w0[2] * w1[2];
       const double l2 = (w0[0] * w0[0] + w0[1] * w0[1] + w0[2] * w0[2]) *
                         (w1[0] * w1[0] + w1[1] * w1[1] + w1[2] * w1[2]);
-      if (d * d > 1e-12 * l2) return d > 0;
+      if (d * d > 1e-12 * l2) {
+        settled = d <= 0;
+        return d > 0;
+      }
     }
     double e1[3] = {0, 0, 0}, e2[3];
     angles.clear();
@@ -318,25 +377,43 @@ struct Extractor {
       queued[c] = 0;
       if (!alive(c)) continue;
       for (int e = 0; e < 3 && alive(c); ++e) {
+        if (state[c] & (kEdgeKept << e)) continue;
         const uint32_t a = candVerts[3 * c + e], b = candVerts[3 * c + (e + 1) % 3];
         candidatesAtEdge(a, b, around);
-        if (!isSharp(a, b, around, angles)) continue;
+        bool settled;
+        if (!isSharp(a, b, around, angles, settled)) {
+          // Each edge is then tested once, not once per candidate on it.
+          if (settled)
+            for (uint32_t k : around) state[k] |= uint8_t(kEdgeKept << edgeSlot(k, a, b));
+          continue;
+        }
         for (uint32_t k : around) {
           setAlive(k, false);
           ++pruned;
         }
         for (uint32_t k : around)
           for (int f = 0; f < 3; ++f) {
-            candidatesAtEdge(candVerts[3 * k + f], candVerts[3 * k + (f + 1) % 3], neighbours);
-            for (uint32_t n : neighbours)
+            const uint32_t x = candVerts[3 * k + f], y = candVerts[3 * k + (f + 1) % 3];
+            candidatesAtEdge(x, y, neighbours);
+            for (uint32_t n : neighbours) {
+              state[n] &= uint8_t(~(kEdgeKept << edgeSlot(n, x, y)));
               if (!queued[n]) {
                 queued[n] = 1;
                 stack.push_back(n);
               }
+            }
           }
       }
     }
+    for (uint8_t& st : state) st &= uint8_t(~kEdgeKeptMask);
     return true;
+  }
+
+  // Slot e of edge {a, b} in candidate k (candVerts e and e + 1).
+  int edgeSlot(uint32_t k, uint32_t a, uint32_t b) const {
+    const uint32_t* u = &candVerts[3 * size_t(k)];
+    const int third = (u[0] != a && u[0] != b) ? 0 : (u[1] != a && u[1] != b) ? 1 : 2;
+    return (third + 1) % 3;
   }
 
   // Surface triangles on edge {a, b}; `sameDir` is set when one of them runs
@@ -515,8 +592,8 @@ struct VertexFans {
   // Groups the slots of v into fans (group indices relative to offset[v]):
   // faces joined across an edge {v, x} that has exactly these two faces,
   // oriented consistently (one runs v -> x, the other x -> v), as a halfedge
-  // walk around v would. Returns whether an edge at v has a single face (a
-  // border edge).
+  // walk around v would. Returns whether an edge at v has other than two
+  // faces (a border edge; more cannot occur, the walk keeps edges manifold).
   bool fans(uint32_t v) {
     gather(v);
     const uint32_t k = uint32_t(nx.size());
@@ -526,7 +603,7 @@ struct VertexFans {
     for (uint32_t j = 0; j < k; ++j) {
       const uint32_t x = nx[j];
       const int n = countAt(x);
-      if (n == 1 || countAt(pv[j]) == 1) border = true;
+      if (n != 2 || countAt(pv[j]) != 2) border = true;
       if (n != 2) continue;
       for (uint32_t r = 0; r < k; ++r)
         if (pv[r] == x) group[findGroup(j)] = findGroup(r);
@@ -939,6 +1016,8 @@ bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<u
   }
   std::vector<uint32_t>().swap(triFront);
   std::vector<uint32_t>().swap(rank);
+  // Dropping whole components leaves a closed surface closed.
+  out.hasBorder = border;
   out.rejected +=
       orientComponents(xyz, tets.numPoints, triComp, options.minComponentTriangles, fans, out.tri);
   if (progress && !progress(1.0)) return false;

@@ -149,7 +149,9 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
                        surface))
     return cancelled("manifold");
   std::vector<uint32_t>().swap(cands.facets);
-  if (options.closeGaps)
+  // A closed extraction has no border for the front to grow from (the front
+  // would find that out with a sort of all its edges).
+  if (options.closeGaps && surface.hasBorder)
     surface.gapTriangles += advanceFront(lxyz, tets, boundary, FrontOptions(), surface.tri);
   tets = TetMesh();
   out.prunedTriangles = surface.pruned;

@@ -143,6 +143,9 @@ struct ManifoldSurface {
   size_t pruned = 0;                  // candidates removed at sharp edges
   size_t rejected = 0;                // candidates the walk could not add
   size_t gapTriangles = 0;            // Delaunay facets added by gap closing
+  // False only when every edge of `tri` is known to have two triangles (the
+  // vertex repair saw no border edge): nothing for the advancing front to grow.
+  bool hasBorder = true;
 };
 // Sharp-edge pruning (an edge whose consecutive candidates leave a gap above
 // 3pi/2), then a walk from the convex hull that adds, across each surface
