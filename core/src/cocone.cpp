@@ -33,17 +33,18 @@ namespace {
 inline double dot(const double* a, const double* b) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
-}  // namespace
 
-bool segmentMeetsCocone(const double* p, const double* n, double sin2, const double* c,
-                        const double* d, bool isRay, double& farthest2) {
+// segmentMeetsCocone with dd = |d|^2 given: the three vertices of a facet
+// share the dual edge, so the facet loop computes it once.
+inline bool meetsCocone(const double* p, const double* n, double sin2, const double* c,
+                        const double* d, double dd, bool isRay, double& farthest2) {
   // With u = c - p, the point c + t d is in the band iff
   //   f(t) = ((u + t d).n)^2 - sin2 |u + t d|^2 <= 0,
   // f(t) = A t^2 + 2 B t + C. The squared distance to p is convex in t, so its
   // maximum over {f <= 0} within the domain is at an end of an interval: a
   // domain end inside the band or a root of f.
   const double u[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
-  const double un = dot(u, n), dn = dot(d, n), uu = dot(u, u), dd = dot(d, d), ud = dot(u, d);
+  const double un = dot(u, n), dn = dot(d, n), uu = dot(u, u), ud = dot(u, d);
   const double a = dn * dn - sin2 * dd, b = un * dn - sin2 * ud, cc = un * un - sin2 * uu;
   const double tMax = isRay ? std::numeric_limits<double>::infinity() : 1.0;
   auto dist2 = [&](double t) { return uu + 2 * t * ud + t * t * dd; };
@@ -88,6 +89,13 @@ bool segmentMeetsCocone(const double* p, const double* n, double sin2, const dou
   return hit;
 }
 
+}  // namespace
+
+bool segmentMeetsCocone(const double* p, const double* n, double sin2, const double* c,
+                        const double* d, bool isRay, double& farthest2) {
+  return meetsCocone(p, n, sin2, c, d, dot(d, d), isRay, farthest2);
+}
+
 bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFinite,
                            const std::vector<double>& centers, const Poles& poles,
                            double coconeAngle, const StageProgress& progress,
@@ -103,8 +111,11 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
   const size_t tick = std::max<size_t>(numFinite / 100, 4096);
   // Only finite tets: the finite facet of an infinite tet is seen from its
   // finite side.
-  for (size_t t = 0; t < numFinite; ++t) {
-    if (progress && t % tick == 0 && !progress(double(t) / double(numFinite))) return false;
+  for (size_t t = 0, nextTick = 0; t < numFinite; ++t) {
+    if (t == nextTick) {
+      if (progress && !progress(double(t) / double(numFinite))) return false;
+      nextTick += tick;
+    }
     const uint32_t* tv = &tets.tetVerts[4 * t];
     for (uint32_t lv = 0; lv < 4; ++lv) {
       const uint32_t key = uint32_t(4 * t + lv);
@@ -113,7 +124,6 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
       // Each finite facet once: from its finite side when it is a hull
       // facet, else from the tet with the smaller index (the smaller key).
       if (!nbInf && nb < t) continue;
-      const uint32_t other = oppositeFacetKey(tets, key);
       // Dual Voronoi edge: c + s d, s in [0, 1], or a ray for a hull facet.
       const double* c = &centers[3 * t];
       double d[3];
@@ -122,25 +132,26 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
       } else {
         for (int i = 0; i < 3; ++i) d[i] = centers[3 * size_t(nb) + i] - c[i];
       }
+      const double dd = dot(d, d);
       bool all = true;
       for (uint32_t i = 0; i < 4; ++i) {
         if (i == lv) continue;
         const uint32_t v = tv[i];
         double far2;
-        if (segmentMeetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d,
-                               nbInf, far2)) {
+        if (meetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d, dd,
+                        nbInf, far2)) {
           radius2[v] = std::max(radius2[v], far2);
         } else {
           all = false;
         }
       }
-      if (all) out.facets.push_back(std::min(key, other));
+      // The canonical key is `key`: the neighbour has a larger index, or is
+      // infinite, hence after all finite tets.
+      if (all) out.facets.push_back(key);
     }
   }
   for (double& r : radius2) r = std::sqrt(r);
-  // Keys were pushed in increasing order: t ascends, and min(key, other) is
-  // key (the neighbour has a larger index, or is infinite, hence after all
-  // finite tets).
+  // Keys were pushed in increasing order (t ascends).
   CRUSTFILL_DEBUG_ASSERT(std::is_sorted(out.facets.begin(), out.facets.end()));
   if (progress && !progress(1.0)) return false;
   return true;

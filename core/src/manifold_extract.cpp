@@ -55,7 +55,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <unordered_map>
 
 #include "debug_assert.h"
@@ -87,63 +86,29 @@ constexpr uint8_t kFromHull = 16;  // its component was seeded by a hull facet
 constexpr uint8_t kEdgeKept = 32;
 constexpr uint8_t kEdgeKeptMask = 7 * kEdgeKept;
 
-// Unsigned key with the order of the finite double v; -0 and +0 get the same key.
-uint64_t orderedKey(double v) {
-  if (v == 0) v = 0;
-  uint64_t b;
-  std::memcpy(&b, &v, sizeof b);
-  return (b >> 63) ? ~b : b | (uint64_t(1) << 63);
-}
-
 // rank[p]: position of point p in the lexicographic (x, y, z) order of the
-// numPoints distinct points. A stable LSD radix sort on the key of x (11-bit
-// digits, digits shared by all points skipped), then each run of equal x
-// sorted by (y, z): O(P) where std::sort on coordinate records was O(P log P)
-// and, at 1M points, a tenth of the extraction.
+// numPoints distinct points: a radix sort on the key of x, then each run of
+// equal x sorted by (y, z). O(P) where std::sort on coordinate records was
+// O(P log P) and, at 1M points, a tenth of the extraction.
 void lexicographicRanks(const double* xyz, size_t numPoints, std::vector<uint32_t>& rank) {
-  struct Item {
-    uint64_t key;
-    uint32_t id;
-  };
-  std::vector<Item> items(numPoints), spare(numPoints);
-  uint64_t all = ~uint64_t(0), any = 0;
-  for (size_t p = 0; p < numPoints; ++p) {
-    items[p] = {orderedKey(xyz[3 * p]), uint32_t(p)};
-    all &= items[p].key;
-    any |= items[p].key;
-  }
-  constexpr int kBits = 11;
-  constexpr size_t kBuckets = size_t(1) << kBits;
-  std::vector<uint32_t> count(kBuckets);
-  for (int shift = 0; shift < 64; shift += kBits) {
-    if ((((all ^ any) >> shift) & (kBuckets - 1)) == 0) continue;  // same digit everywhere
-    std::fill(count.begin(), count.end(), 0);
-    for (const Item& it : items) ++count[(it.key >> shift) & (kBuckets - 1)];
-    uint32_t sum = 0;
-    for (uint32_t& c : count) {
-      const uint32_t n = c;
-      c = sum;
-      sum += n;
-    }
-    for (const Item& it : items) spare[count[(it.key >> shift) & (kBuckets - 1)]++] = it;
-    items.swap(spare);
-  }
-  std::vector<Item>().swap(spare);
+  std::vector<KeyedIndex> items(numPoints);
+  for (size_t p = 0; p < numPoints; ++p) items[p] = {orderedKey(xyz[3 * p]), uint32_t(p)};
+  radixSortByKey(items);
   for (size_t i = 0; i < numPoints;) {
     size_t j = i + 1;
     while (j < numPoints && items[j].key == items[i].key) ++j;
     if (j - i > 1)
       std::sort(items.begin() + std::ptrdiff_t(i), items.begin() + std::ptrdiff_t(j),
-                [&](const Item& a, const Item& b) {
-                  const double* pa = xyz + 3 * size_t(a.id) + 1;
-                  const double* pb = xyz + 3 * size_t(b.id) + 1;
+                [&](const KeyedIndex& a, const KeyedIndex& b) {
+                  const double* pa = xyz + 3 * size_t(a.index) + 1;
+                  const double* pb = xyz + 3 * size_t(b.index) + 1;
                   if (pa[0] != pb[0]) return pa[0] < pb[0];
                   return pa[1] < pb[1];
                 });
     i = j;
   }
   rank.resize(numPoints);
-  for (size_t i = 0; i < numPoints; ++i) rank[items[i].id] = uint32_t(i);
+  for (size_t i = 0; i < numPoints; ++i) rank[items[i].index] = uint32_t(i);
 }
 
 struct WalkEdge {
@@ -579,12 +544,6 @@ struct VertexFans {
     pv.resize(end - begin);
     for (uint32_t s = begin; s < end; ++s) nx[s - begin] = next(s), pv[s - begin] = prev(s);
   }
-  // Faces of the gathered vertex on its edge to x.
-  int countAt(uint32_t x) const {
-    int n = 0;
-    for (size_t j = 0; j < nx.size(); ++j) n += (nx[j] == x) + (pv[j] == x);
-    return n;
-  }
   uint32_t findGroup(uint32_t s) {  // s relative to the vertex's first slot
     while (group[s] != s) s = group[s] = group[group[s]];
     return s;
@@ -601,12 +560,18 @@ struct VertexFans {
     bool border = false;
     for (uint32_t j = 0; j < k; ++j) group[j] = j;
     for (uint32_t j = 0; j < k; ++j) {
-      const uint32_t x = nx[j];
-      const int n = countAt(x);
-      if (n != 2 || countAt(pv[j]) != 2) border = true;
-      if (n != 2) continue;
-      for (uint32_t r = 0; r < k; ++r)
-        if (pv[r] == x) group[findGroup(j)] = findGroup(r);
+      // One scan: the faces on edges {v, x} and {v, y}, and the slot whose
+      // face runs x -> v (the only one to join when {v, x} has two faces).
+      const uint32_t x = nx[j], y = pv[j];
+      int n = 0, m = 0;
+      uint32_t join = k;
+      for (uint32_t r = 0; r < k; ++r) {
+        n += (nx[r] == x) + (pv[r] == x);
+        m += (nx[r] == y) + (pv[r] == y);
+        if (pv[r] == x) join = r;
+      }
+      if (n != 2 || m != 2) border = true;
+      if (n == 2 && join < k) group[findGroup(j)] = findGroup(join);
     }
     return border;
   }
@@ -710,13 +675,18 @@ size_t orientComponents(const double* xyz, size_t numPoints,
       vf.gather(uint32_t(v));
       const uint32_t k = uint32_t(vf.nx.size());
       for (uint32_t j = 0; j < k; ++j) {
+        // Edge {v, x} with two faces: slot j's and the one other slot on it.
         const uint32_t x = vf.nx[j];
-        if (vf.countAt(x) != 2) continue;
-        for (uint32_t r = 0; r < k; ++r)
-          if (r != j && (vf.nx[r] == x || vf.pv[r] == x)) {
-            const uint32_t a = find(vf.face(begin + j)), b = find(vf.face(begin + r));
-            parent[std::max(a, b)] = std::min(a, b);
-          }
+        int n = 0;
+        uint32_t other = k;
+        for (uint32_t r = 0; r < k; ++r) {
+          const int on = (vf.nx[r] == x) + (vf.pv[r] == x);
+          n += on;
+          if (on && r != j) other = r;
+        }
+        if (n != 2 || other == k) continue;
+        const uint32_t a = find(vf.face(begin + j)), b = find(vf.face(begin + other));
+        parent[std::max(a, b)] = std::min(a, b);
       }
     }
   }

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <vector>
 
@@ -34,6 +35,22 @@ struct LocalOrder {
 // released, numPoints becomes #L) and writes the local points (#L*3). O(T + P log P).
 void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
                          std::vector<double>& localXyz, LocalOrder& order);
+
+// A sort key and the index it belongs to.
+struct KeyedIndex {
+  uint64_t key;
+  uint32_t index;
+};
+// Stable sort by key (LSD radix, 11-bit digits; digits that all keys share
+// are skipped). O(n) time, one n-element buffer.
+void radixSortByKey(std::vector<KeyedIndex>& items);
+// Unsigned key with the order of the finite double v; -0 and +0 get the same key.
+inline uint64_t orderedKey(double v) {
+  if (v == 0) v = 0;
+  uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return (b >> 63) ? ~b : b | (uint64_t(1) << 63);
+}
 
 // Inline test for an infinite tetrahedron (TetMesh::isInfinite is out of line).
 inline bool isInfiniteTet(const TetMesh& tets, size_t t) {

@@ -54,6 +54,29 @@ uint64_t mortonKey(const double* p, const double* lo, double scale) {
 
 }  // namespace
 
+void radixSortByKey(std::vector<KeyedIndex>& items) {
+  uint64_t all = ~uint64_t(0), any = 0;
+  for (const KeyedIndex& it : items) all &= it.key, any |= it.key;
+  constexpr int kBits = 11;
+  constexpr uint64_t kMask = (uint64_t(1) << kBits) - 1;
+  std::vector<KeyedIndex> spare;
+  std::vector<uint32_t> count(size_t(kMask) + 1);
+  for (int shift = 0; shift < 64; shift += kBits) {
+    if ((((all ^ any) >> shift) & kMask) == 0) continue;
+    spare.resize(items.size());
+    std::fill(count.begin(), count.end(), 0);
+    for (const KeyedIndex& it : items) ++count[(it.key >> shift) & kMask];
+    uint32_t sum = 0;
+    for (uint32_t& c : count) {
+      const uint32_t n = c;
+      c = sum;
+      sum += n;
+    }
+    for (const KeyedIndex& it : items) spare[count[(it.key >> shift) & kMask]++] = it;
+    items.swap(spare);
+  }
+}
+
 void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
                          std::vector<double>& localXyz, LocalOrder& order) {
   const bool hasRep = !tets.representative.empty();
@@ -73,22 +96,23 @@ void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
   }
   const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
   const double scale = extent > 0 ? 2097151.0 / extent : 0.0;
-  std::vector<std::pair<uint64_t, uint32_t>> keyed;
+  // Stable: equal keys stay in input order.
+  std::vector<KeyedIndex> keyed;
   keyed.reserve(numPoints);
   for (size_t p = 0; p < numPoints; ++p)
-    if (isRep(p)) keyed.emplace_back(mortonKey(xyz + 3 * p, lo, scale), uint32_t(p));
-  std::sort(keyed.begin(), keyed.end());
+    if (isRep(p)) keyed.push_back({mortonKey(xyz + 3 * p, lo, scale), uint32_t(p)});
+  radixSortByKey(keyed);
   const size_t numLocal = keyed.size();
   order.toInput.resize(numLocal);
   order.fromInput.assign(numPoints, 0);
   localXyz.resize(3 * numLocal);
   for (size_t i = 0; i < numLocal; ++i) {
-    const uint32_t p = keyed[i].second;
+    const uint32_t p = keyed[i].index;
     order.toInput[i] = p;
     order.fromInput[p] = uint32_t(i);
     for (int k = 0; k < 3; ++k) localXyz[3 * i + k] = xyz[3 * size_t(p) + k];
   }
-  std::vector<std::pair<uint64_t, uint32_t>>().swap(keyed);
+  std::vector<KeyedIndex>().swap(keyed);
   if (hasRep)
     for (size_t p = 0; p < numPoints; ++p)
       order.fromInput[p] = order.fromInput[tets.representative[p]];
