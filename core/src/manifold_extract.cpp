@@ -125,13 +125,15 @@ struct Extractor {
   std::vector<uint8_t> state;       // #C, k* bits above
   std::vector<uint8_t> aliveMask;   // #T, bit i: facet opposite local i is alive
   std::vector<uint32_t> vOffset, vCands;  // candidates per vertex, CSR
-  std::vector<uint32_t> firstCand;        // #T+1, candidates by canonical tet, CSR over facets
+  size_t numFinite = 0;                   // tets [0, numFinite) are finite, the rest infinite
+  std::vector<uint32_t> firstCand;        // #numFinite+1, candidates by canonical tet, CSR
+  std::vector<uint32_t> hullCand;         // #(T-numFinite): the candidate on the hull facet, or kNone
   std::vector<uint32_t> rank;             // #P lexicographic rank of the point
   std::vector<uint8_t> vertexUsed;        // #P
   double walkTurnCos = -1;                // cos(ExtractOptions::walkMaxTurn)
 
-  Extractor(const double* x, const TetMesh& t, const std::vector<uint32_t>& f)
-      : xyz(x), tets(t), facets(f) {}
+  Extractor(const double* x, const TetMesh& t, size_t nf, const std::vector<uint32_t>& f)
+      : xyz(x), tets(t), facets(f), numFinite(nf) {}
 
   void release() {
     std::vector<uint32_t>().swap(candVerts);
@@ -140,6 +142,7 @@ struct Extractor {
     std::vector<uint32_t>().swap(vOffset);
     std::vector<uint32_t>().swap(vCands);
     std::vector<uint32_t>().swap(firstCand);
+    std::vector<uint32_t>().swap(hullCand);
     std::vector<uint8_t>().swap(vertexUsed);
   }
 
@@ -147,6 +150,11 @@ struct Extractor {
   bool inSurf(uint32_t c) const { return state[c] & kInSurf; }
 
   uint32_t findCandidate(uint32_t key) const {
+    // Seen from an infinite tet only its hull facet (opposite the infinite
+    // vertex) can be a candidate: one lookup instead of the finite side's
+    // vertices and CSR, a chain of cache misses in the walk.
+    if (key / 4 >= numFinite)
+      return tets.tetVerts[key] == kInfiniteVertex ? hullCand[key / 4 - numFinite] : kNone;
     // The canonical key is the one of the tet with the smaller index; the
     // candidates of tet t are facets[firstCand[t] .. firstCand[t+1]).
     const uint32_t canon = tets.tetNeighbors[key] > key / 4 ? key : oppositeFacetKey(tets, key);
@@ -197,18 +205,24 @@ struct Extractor {
     state.assign(numCand, 0);
     aliveMask.assign(tets.numTets(), 0);
     vOffset.assign(numPoints + 1, 0);
+    hullCand.assign(tets.numTets() - numFinite, kNone);
     for (size_t c = 0; c < numCand; ++c) {
-      const uint32_t t = facets[c] / 4, lv = facets[c] % 4;
+      const uint32_t key = facets[c], t = key / 4, lv = key % 4;
+      CRUSTFILL_DEBUG_ASSERT(t < numFinite);
       int k = 0;
       for (uint32_t i = 0; i < 4; ++i)
         if (i != lv) candVerts[3 * c + k++] = tets.tetVerts[4 * size_t(t) + i];
       for (int i = 0; i < 3; ++i) ++vOffset[candVerts[3 * c + i] + 1];
-      setAlive(uint32_t(c), true);
+      state[c] = kAlive;
+      const uint32_t other = oppositeFacetKey(tets, key);
+      aliveMask[t] |= uint8_t(1u << lv);
+      aliveMask[other / 4] |= uint8_t(1u << (other % 4));
+      if (other / 4 >= numFinite) hullCand[other / 4 - numFinite] = uint32_t(c);
     }
     for (size_t p = 0; p < numPoints; ++p) vOffset[p + 1] += vOffset[p];
-    firstCand.assign(tets.numTets() + 1, 0);
+    firstCand.assign(numFinite + 1, 0);
     for (uint32_t key : facets) ++firstCand[key / 4 + 1];
-    for (size_t t = 0; t < tets.numTets(); ++t) firstCand[t + 1] += firstCand[t];
+    for (size_t t = 0; t < numFinite; ++t) firstCand[t + 1] += firstCand[t];
     vCands.resize(vOffset[numPoints]);
     std::vector<uint32_t> fill(vOffset.begin(), vOffset.end() - 1);
     for (size_t c = 0; c < numCand; ++c)
@@ -440,6 +454,30 @@ struct Extractor {
     addToSurface(c, v[0], v[1], v[2], t, fromHull);
   }
 
+  // The turn around an edge starts with two dependent tetrahedron loads
+  // (front tet, then its neighbour across the exit face), cache misses in
+  // the BFS order of a large surface. They are requested a few queue entries
+  // ahead: the front tet's rows 8 entries ahead, its neighbour's 4 ahead.
+  // Loads only; no state changes.
+  void prefetchTurn(const std::vector<WalkEdge>& queue, size_t head) const {
+    if (head + 8 < queue.size()) {
+      const uint32_t cur = frontTet(queue[head + 8].c);
+      __builtin_prefetch(&tets.tetVerts[4 * size_t(cur)]);
+      __builtin_prefetch(&tets.tetNeighbors[4 * size_t(cur)]);
+    }
+    if (head + 4 < queue.size()) {
+      const WalkEdge& e = queue[head + 4];
+      const uint32_t cur = frontTet(e.c);
+      const int lv = localIndex(tets, cur, thirdVertex(e.c, e.a, e.b));
+      if (lv < 4) {
+        const uint32_t nb = tets.tetNeighbors[4 * size_t(cur) + lv];
+        __builtin_prefetch(&tets.tetVerts[4 * size_t(nb)]);
+        __builtin_prefetch(&tets.tetNeighbors[4 * size_t(nb)]);
+        __builtin_prefetch(&aliveMask[nb]);
+      }
+    }
+  }
+
   void walk(uint32_t seed, const uint32_t* sv, size_t& rejected, std::vector<WalkEdge>& queue) {
     // Breadth first: a FIFO of directed surface edges.
     queue.clear();
@@ -451,6 +489,7 @@ struct Extractor {
         queue.erase(queue.begin(), queue.begin() + std::ptrdiff_t(head));
         head = 0;
       }
+      prefetchTurn(queue, head);
       const uint32_t c = queue[head].c, a = queue[head].a, b = queue[head].b;
       const uint32_t x = thirdVertex(c, a, b);
       bool sameDir;
@@ -886,10 +925,11 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
 }
 }  // namespace
 
-bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<uint32_t>& facets,
-                     const std::vector<uint8_t>& boundary, const ExtractOptions& options,
-                     const StageProgress& progress, ManifoldSurface& out) {
-  Extractor ex(xyz, tets, facets);
+bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
+                     const std::vector<uint32_t>& facets, const std::vector<uint8_t>& boundary,
+                     const ExtractOptions& options, const StageProgress& progress,
+                     ManifoldSurface& out) {
+  Extractor ex(xyz, tets, numFinite, facets);
   ex.walkTurnCos = std::cos(options.walkMaxTurn);
   ex.build();
   out = ManifoldSurface();

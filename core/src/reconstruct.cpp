@@ -145,8 +145,8 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
   ManifoldSurface surface;
   ExtractOptions eOptions;
   eOptions.closeGaps = options.closeGaps;
-  if (!extractManifold(lxyz, tets, cands.facets, boundary, eOptions, stageProgress("manifold"),
-                       surface))
+  if (!extractManifold(lxyz, tets, order.numFinite, cands.facets, boundary, eOptions,
+                       stageProgress("manifold"), surface))
     return cancelled("manifold");
   std::vector<uint32_t>().swap(cands.facets);
   // A closed extraction has no border for the front to grow from (the front

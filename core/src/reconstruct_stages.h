@@ -168,10 +168,13 @@ struct ManifoldSurface {
 // 3pi/2), then a walk from the convex hull that adds, across each surface
 // edge, the first candidate met when turning around the edge through the
 // outside; then vertex repair. `boundary` (#P flags) is kept for the
-// boundary-aware rules. Returns false when `progress` cancelled.
-bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<uint32_t>& facets,
-                     const std::vector<uint8_t>& boundary, const ExtractOptions& options,
-                     const StageProgress& progress, ManifoldSurface& out);
+// boundary-aware rules. Tets in LocalOrder (finite ones first), `facets`
+// canonical keys as from selectCoconeTriangles. Returns false when
+// `progress` cancelled.
+bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
+                     const std::vector<uint32_t>& facets, const std::vector<uint8_t>& boundary,
+                     const ExtractOptions& options, const StageProgress& progress,
+                     ManifoldSurface& out);
 
 // --- advancing_front.cpp ----------------------------------------------------
 
