@@ -116,6 +116,17 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
       if (progress && !progress(double(t) / double(numFinite))) return false;
       nextTick += tick;
     }
+    // The neighbours' centres and the vertices' poles are scattered loads
+    // (cache misses at 1M points); request them a few tets ahead.
+    constexpr size_t kAhead = 16;
+    if (t + kAhead < numFinite) {
+      const uint32_t* an = &tets.tetNeighbors[4 * (t + kAhead)];
+      const uint32_t* av = &tets.tetVerts[4 * (t + kAhead)];
+      for (int i = 0; i < 4; ++i) {
+        if (an[i] < numFinite) __builtin_prefetch(&centers[3 * size_t(an[i])]);
+        __builtin_prefetch(&poles.direction[3 * size_t(av[i])]);
+      }
+    }
     const uint32_t* tv = &tets.tetVerts[4 * t];
     for (uint32_t lv = 0; lv < 4; ++lv) {
       const uint32_t key = uint32_t(4 * t + lv);

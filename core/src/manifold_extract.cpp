@@ -434,7 +434,7 @@ struct Extractor {
   void orientSeed(uint32_t c, uint32_t frontKey, bool fromHull, uint32_t* v) {
     uint32_t t = frontKey / 4, lv = frontKey % 4;
     uint32_t w[3];
-    if (isInfiniteTet(tets, t)) {
+    if (t >= numFinite) {
       // Inward for the infinite side is outward for the finite side.
       const uint32_t other = oppositeFacetKey(tets, frontKey);
       const uint32_t* tv = &tets.tetVerts[4 * size_t(other / 4)];
@@ -951,15 +951,17 @@ bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
     return !(ex.vertexUsed[v[0]] || ex.vertexUsed[v[1]] || ex.vertexUsed[v[2]]);
   };
   auto isHull = [&](uint32_t c) {
-    return isInfiniteTet(tets, tets.tetNeighbors[facets[c]]) || isInfiniteTet(tets, facets[c] / 4);
+    // The canonical side is finite; the other is infinite exactly for a hull
+    // facet (tets in LocalOrder: no vertex loads).
+    return tets.tetNeighbors[facets[c]] >= numFinite;
   };
   std::vector<WalkEdge> queue;
   auto seedFrom = [&](uint32_t c) {
     const uint32_t key = facets[c], other = oppositeFacetKey(tets, key);
-    const bool hull = isInfiniteTet(tets, key / 4) || isInfiniteTet(tets, other / 4);
+    const bool hull = key / 4 >= numFinite || other / 4 >= numFinite;
     uint32_t frontKey;
     if (hull) {
-      frontKey = isInfiniteTet(tets, key / 4) ? key : other;
+      frontKey = key / 4 >= numFinite ? key : other;
     } else {
       // Front: the side whose opposite vertex has the higher rank.
       const uint32_t d1 = tets.tetVerts[key], d2 = tets.tetVerts[other];

@@ -175,9 +175,9 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
   }
   std::vector<double>().swap(localXyz);
   out.mesh.xyz.assign(xyz, xyz + 3 * numPoints);
-  out.mesh.tri.resize(tri.size());
-  for (size_t k = 0; k < tri.size(); ++k) out.mesh.tri[k] = order.toInput[tri[k]];
-  std::vector<uint32_t>().swap(surface.tri);
+  // Back to input indices in place: no second array of #F*3 to map.
+  for (uint32_t& v : surface.tri) v = order.toInput[v];
+  out.mesh.tri = std::move(surface.tri);
   out.poleNormals.resize(3 * numPoints);
   for (size_t p = 0; p < numPoints; ++p) {
     const uint32_t q = order.fromInput[p];
