@@ -577,11 +577,13 @@ struct VertexFans {
   }
   // Loads the neighbours of v's slots into nx/pv (local copies, so the
   // quadratic scans below stay in registers and L1).
-  void gather(uint32_t v) {
+  // Returns the number of slots; the scratch only grows (no per-vertex
+  // resize calls).
+  uint32_t gather(uint32_t v) {
     const uint32_t begin = offset[v], end = offset[v + 1];
-    nx.resize(end - begin);
-    pv.resize(end - begin);
+    if (nx.size() < end - begin) nx.resize(end - begin), pv.resize(end - begin);
     for (uint32_t s = begin; s < end; ++s) nx[s - begin] = next(s), pv[s - begin] = prev(s);
+    return end - begin;
   }
   uint32_t findGroup(uint32_t s) {  // s relative to the vertex's first slot
     while (group[s] != s) s = group[s] = group[group[s]];
@@ -593,9 +595,8 @@ struct VertexFans {
   // walk around v would. Returns whether an edge at v has other than two
   // faces (a border edge; more cannot occur, the walk keeps edges manifold).
   bool fans(uint32_t v) {
-    gather(v);
-    const uint32_t k = uint32_t(nx.size());
-    group.resize(k);
+    const uint32_t k = gather(v);
+    if (group.size() < k) group.resize(k);
     bool border = false;
     for (uint32_t j = 0; j < k; ++j) group[j] = j;
     for (uint32_t j = 0; j < k; ++j) {
@@ -711,8 +712,7 @@ size_t orientComponents(const double* xyz, size_t numPoints,
     if (vf.tri != tri.data() || vf.corners.size() != tri.size()) vf.build(tri, numPoints);
     for (size_t v = 0; v < numPoints; ++v) {
       const uint32_t begin = vf.offset[v];
-      vf.gather(uint32_t(v));
-      const uint32_t k = uint32_t(vf.nx.size());
+      const uint32_t k = vf.gather(uint32_t(v));
       for (uint32_t j = 0; j < k; ++j) {
         // Edge {v, x} with two faces: slot j's and the one other slot on it.
         const uint32_t x = vf.nx[j];
