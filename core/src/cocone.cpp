@@ -149,8 +149,8 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
         if (i == lv) continue;
         const uint32_t v = tv[i];
         double far2;
-        if (meetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d, dd,
-                        nbInf, far2)) {
+        if (meetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d, dd, nbInf,
+                        far2)) {
           radius2[v] = std::max(radius2[v], far2);
         } else {
           all = false;

@@ -127,7 +127,7 @@ struct Extractor {
   std::vector<uint32_t> vOffset, vCands;  // candidates per vertex, CSR
   size_t numFinite = 0;                   // tets [0, numFinite) are finite, the rest infinite
   std::vector<uint32_t> firstCand;        // #numFinite+1, candidates by canonical tet, CSR
-  std::vector<uint32_t> hullCand;         // #(T-numFinite): the candidate on the hull facet, or kNone
+  std::vector<uint32_t> hullCand;         // #(T-numFinite): hull facet's candidate, or kNone
   std::vector<uint32_t> rank;             // #P lexicographic rank of the point
   std::vector<uint8_t> vertexUsed;        // #P
   double walkTurnCos = -1;                // cos(ExtractOptions::walkMaxTurn)
@@ -240,15 +240,6 @@ struct Extractor {
       uint32_t c = vCands[k];
       if (alive(c) && contains(c, b)) out.push_back(c);
     }
-  }
-  // More than one alive candidate on edge {a, b}.
-  bool severalAtEdge(uint32_t a, uint32_t b) const {
-    int n = 0;
-    for (uint32_t k = vOffset[a]; k < vOffset[a + 1]; ++k) {
-      uint32_t c = vCands[k];
-      if (alive(c) && contains(c, b) && ++n > 1) return true;
-    }
-    return false;
   }
 
   // Cosine of the angle between the normals of (a, b, x) and (b, a, w).
@@ -396,13 +387,17 @@ struct Extractor {
   }
 
   // Surface triangles on edge {a, b}; `sameDir` is set when one of them runs
-  // a -> b.
-  int surfaceAtEdge(uint32_t a, uint32_t b, bool& sameDir) const {
+  // a -> b. `numAlive` counts the alive candidates on the edge (surface ones
+  // included: only alive candidates join) from the same scan.
+  int surfaceAtEdge(uint32_t a, uint32_t b, bool& sameDir, int& numAlive) const {
     int count = 0;
     sameDir = false;
+    numAlive = 0;
     for (uint32_t k = vOffset[a]; k < vOffset[a + 1]; ++k) {
       uint32_t c = vCands[k];
-      if (!inSurf(c) || !contains(c, b)) continue;
+      if (!alive(c) || !contains(c, b)) continue;
+      ++numAlive;
+      if (!inSurf(c)) continue;
       ++count;
       uint32_t s[3];
       surfTri(c, s);
@@ -493,7 +488,8 @@ struct Extractor {
       const uint32_t c = queue[head].c, a = queue[head].a, b = queue[head].b;
       const uint32_t x = thirdVertex(c, a, b);
       bool sameDir;
-      if (surfaceAtEdge(a, b, sameDir) >= 2) continue;
+      int numAlive;
+      if (surfaceAtEdge(a, b, sameDir, numAlive) >= 2) continue;
       // Turn around ab through the tets on T's front side.
       uint32_t cur = frontTet(c);
       int exitLv = localIndex(tets, cur, x);
@@ -518,11 +514,14 @@ struct Extractor {
           if (id == c) break;  // a full turn
           // New triangle (b, a, w): halfedges b->a, a->w, w->b.
           bool dir1, dir2;
-          const int n1 = surfaceAtEdge(a, w, dir1), n2 = surfaceAtEdge(w, b, dir2);
+          int alive1, alive2;
+          const int n1 = surfaceAtEdge(a, w, dir1, alive1);
+          const int n2 = surfaceAtEdge(w, b, dir2, alive2);
           const bool fits = !inSurf(id) && n1 < 2 && n2 < 2 && !(n1 == 1 && dir1) &&
                             !(n2 == 1 && dir2) && turnCos(a, b, x, w) >= walkTurnCos;
           if (fits) {
-            if (severalAtEdge(a, w) || severalAtEdge(w, b)) {
+            // Not a fin: another alive candidate shares one of its new edges.
+            if (alive1 > 1 || alive2 > 1) {
               found = id, foundTet = cur, foundW = w;
               break;
             }
