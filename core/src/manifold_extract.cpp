@@ -10,8 +10,11 @@
 // 1. Pruning. An edge is sharp when its candidates, in their order around the
 //    edge, leave two consecutive ones more than 3pi/2 apart (a fold). The
 //    candidates at a sharp edge are removed, until no sharp edge remains.
-//    Sharpness only grows when candidates go, so the result does not depend
-//    on the order. Unlike Cocone, an edge with a single candidate is not
+//    Sharpness only grows when candidates go, except that an edge left with
+//    one candidate is not sharp (below), so the visiting order (candidate
+//    index, requeued neighbours first) can matter; it is kept fixed, and an
+//    edge found not sharp is not tested again until a candidate on it goes
+//    (the kEdgeKept bits). Unlike Cocone, an edge with a single candidate is not
 //    sharp: on real data the candidate set has holes, and pruning their rims
 //    erodes the whole surface; dangling candidates ("fins", with two edges
 //    that no other candidate shares) are avoided by the walk instead.

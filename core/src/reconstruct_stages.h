@@ -32,7 +32,7 @@ struct LocalOrder {
   size_t numFinite = 0;             // tets [0, numFinite) are finite, the rest infinite
 };
 // Renumbers `tets` in place (vertices and tetrahedra; representative is
-// released, numPoints becomes #L) and writes the local points (#L*3). O(T + P log P).
+// released, numPoints becomes #L) and writes the local points (#L*3). O(T + P).
 void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
                          std::vector<double>& localXyz, LocalOrder& order);
 
