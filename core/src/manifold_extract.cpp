@@ -10,8 +10,11 @@
 // 1. Pruning. An edge is sharp when its candidates, in their order around the
 //    edge, leave two consecutive ones more than 3pi/2 apart (a fold). The
 //    candidates at a sharp edge are removed, until no sharp edge remains.
-//    Sharpness only grows when candidates go, so the result does not depend
-//    on the order. Unlike Cocone, an edge with a single candidate is not
+//    Sharpness only grows when candidates go, except that an edge left with
+//    one candidate is not sharp (below), so the visiting order (candidate
+//    index, requeued neighbours first) can matter; it is kept fixed, and an
+//    edge found not sharp is not tested again until a candidate on it goes
+//    (the kEdgeKept bits). Unlike Cocone, an edge with a single candidate is not
 //    sharp: on real data the candidate set has holes, and pruning their rims
 //    erodes the whole surface; dangling candidates ("fins", with two edges
 //    that no other candidate shares) are avoided by the walk instead.
@@ -80,6 +83,36 @@ constexpr uint8_t kInSurf = 2;     // in the surface
 constexpr uint8_t kFlipped = 4;    // oriented (u0, u2, u1), else (u0, u1, u2)
 constexpr uint8_t kFrontNb = 8;    // front tet: the neighbour across facets[c], else its own tet
 constexpr uint8_t kFromHull = 16;  // its component was seeded by a hull facet
+// During pruning only: bit kEdgeKept << e says that edge e (candVerts e, e+1)
+// was found not sharp by a decision that no rounding can flip, and that no
+// candidate on it has been pruned since; pruning skips such edges.
+constexpr uint8_t kEdgeKept = 32;
+constexpr uint8_t kEdgeKeptMask = 7 * kEdgeKept;
+
+// rank[p]: position of point p in the lexicographic (x, y, z) order of the
+// numPoints distinct points: a radix sort on the key of x, then each run of
+// equal x sorted by (y, z). O(P) where std::sort on coordinate records was
+// O(P log P) and, at 1M points, a tenth of the extraction.
+void lexicographicRanks(const double* xyz, size_t numPoints, std::vector<uint32_t>& rank) {
+  std::vector<KeyedIndex> items(numPoints);
+  for (size_t p = 0; p < numPoints; ++p) items[p] = {orderedKey(xyz[3 * p]), uint32_t(p)};
+  radixSortByKey(items);
+  for (size_t i = 0; i < numPoints;) {
+    size_t j = i + 1;
+    while (j < numPoints && items[j].key == items[i].key) ++j;
+    if (j - i > 1)
+      std::sort(items.begin() + std::ptrdiff_t(i), items.begin() + std::ptrdiff_t(j),
+                [&](const KeyedIndex& a, const KeyedIndex& b) {
+                  const double* pa = xyz + 3 * size_t(a.index) + 1;
+                  const double* pb = xyz + 3 * size_t(b.index) + 1;
+                  if (pa[0] != pb[0]) return pa[0] < pb[0];
+                  return pa[1] < pb[1];
+                });
+    i = j;
+  }
+  rank.resize(numPoints);
+  for (size_t i = 0; i < numPoints; ++i) rank[items[i].index] = uint32_t(i);
+}
 
 struct WalkEdge {
   uint32_t c, a, b;  // surface triangle c, its halfedge a -> b
@@ -95,13 +128,15 @@ struct Extractor {
   std::vector<uint8_t> state;       // #C, k* bits above
   std::vector<uint8_t> aliveMask;   // #T, bit i: facet opposite local i is alive
   std::vector<uint32_t> vOffset, vCands;  // candidates per vertex, CSR
-  std::vector<uint32_t> firstCand;        // #T+1, candidates by canonical tet, CSR over facets
+  size_t numFinite = 0;                   // tets [0, numFinite) are finite, the rest infinite
+  std::vector<uint32_t> firstCand;        // #numFinite+1, candidates by canonical tet, CSR
+  std::vector<uint32_t> hullCand;         // #(T-numFinite): hull facet's candidate, or kNone
   std::vector<uint32_t> rank;             // #P lexicographic rank of the point
   std::vector<uint8_t> vertexUsed;        // #P
   double walkTurnCos = -1;                // cos(ExtractOptions::walkMaxTurn)
 
-  Extractor(const double* x, const TetMesh& t, const std::vector<uint32_t>& f)
-      : xyz(x), tets(t), facets(f) {}
+  Extractor(const double* x, const TetMesh& t, size_t nf, const std::vector<uint32_t>& f)
+      : xyz(x), tets(t), facets(f), numFinite(nf) {}
 
   void release() {
     std::vector<uint32_t>().swap(candVerts);
@@ -110,6 +145,7 @@ struct Extractor {
     std::vector<uint32_t>().swap(vOffset);
     std::vector<uint32_t>().swap(vCands);
     std::vector<uint32_t>().swap(firstCand);
+    std::vector<uint32_t>().swap(hullCand);
     std::vector<uint8_t>().swap(vertexUsed);
   }
 
@@ -117,6 +153,11 @@ struct Extractor {
   bool inSurf(uint32_t c) const { return state[c] & kInSurf; }
 
   uint32_t findCandidate(uint32_t key) const {
+    // Seen from an infinite tet only its hull facet (opposite the infinite
+    // vertex) can be a candidate: one lookup instead of the finite side's
+    // vertices and CSR, a chain of cache misses in the walk.
+    if (key / 4 >= numFinite)
+      return tets.tetVerts[key] == kInfiniteVertex ? hullCand[key / 4 - numFinite] : kNone;
     // The canonical key is the one of the tet with the smaller index; the
     // candidates of tet t are facets[firstCand[t] .. firstCand[t+1]).
     const uint32_t canon = tets.tetNeighbors[key] > key / 4 ? key : oppositeFacetKey(tets, key);
@@ -167,39 +208,32 @@ struct Extractor {
     state.assign(numCand, 0);
     aliveMask.assign(tets.numTets(), 0);
     vOffset.assign(numPoints + 1, 0);
+    hullCand.assign(tets.numTets() - numFinite, kNone);
     for (size_t c = 0; c < numCand; ++c) {
-      const uint32_t t = facets[c] / 4, lv = facets[c] % 4;
+      const uint32_t key = facets[c], t = key / 4, lv = key % 4;
+      CRUSTFILL_DEBUG_ASSERT(t < numFinite);
       int k = 0;
       for (uint32_t i = 0; i < 4; ++i)
         if (i != lv) candVerts[3 * c + k++] = tets.tetVerts[4 * size_t(t) + i];
       for (int i = 0; i < 3; ++i) ++vOffset[candVerts[3 * c + i] + 1];
-      setAlive(uint32_t(c), true);
+      state[c] = kAlive;
+      const uint32_t other = oppositeFacetKey(tets, key);
+      aliveMask[t] |= uint8_t(1u << lv);
+      aliveMask[other / 4] |= uint8_t(1u << (other % 4));
+      if (other / 4 >= numFinite) hullCand[other / 4 - numFinite] = uint32_t(c);
     }
     for (size_t p = 0; p < numPoints; ++p) vOffset[p + 1] += vOffset[p];
-    firstCand.assign(tets.numTets() + 1, 0);
+    firstCand.assign(numFinite + 1, 0);
     for (uint32_t key : facets) ++firstCand[key / 4 + 1];
-    for (size_t t = 0; t < tets.numTets(); ++t) firstCand[t + 1] += firstCand[t];
+    for (size_t t = 0; t < numFinite; ++t) firstCand[t + 1] += firstCand[t];
     vCands.resize(vOffset[numPoints]);
     std::vector<uint32_t> fill(vOffset.begin(), vOffset.end() - 1);
     for (size_t c = 0; c < numCand; ++c)
       for (int i = 0; i < 3; ++i) vCands[fill[candVerts[3 * c + i]]++] = uint32_t(c);
 
     // Lexicographic ranks make every choice below independent of the input
-    // order of the points. Sorted as coordinate records (sequential access).
-    struct Rec {
-      double x, y, z;
-      uint32_t id;
-    };
-    std::vector<Rec> recs(numPoints);
-    for (size_t p = 0; p < numPoints; ++p)
-      recs[p] = {xyz[3 * p], xyz[3 * p + 1], xyz[3 * p + 2], uint32_t(p)};
-    std::sort(recs.begin(), recs.end(), [](const Rec& a, const Rec& b) {
-      if (a.x != b.x) return a.x < b.x;
-      if (a.y != b.y) return a.y < b.y;
-      return a.z < b.z;
-    });
-    rank.assign(numPoints, 0);
-    for (size_t i = 0; i < numPoints; ++i) rank[recs[i].id] = uint32_t(i);
+    // order of the points.
+    lexicographicRanks(xyz, numPoints, rank);
   }
 
   // Alive candidates containing edge {a, b}.
@@ -209,15 +243,6 @@ struct Extractor {
       uint32_t c = vCands[k];
       if (alive(c) && contains(c, b)) out.push_back(c);
     }
-  }
-  // More than one alive candidate on edge {a, b}.
-  bool severalAtEdge(uint32_t a, uint32_t b) const {
-    int n = 0;
-    for (uint32_t k = vOffset[a]; k < vOffset[a + 1]; ++k) {
-      uint32_t c = vCands[k];
-      if (alive(c) && contains(c, b) && ++n > 1) return true;
-    }
-    return false;
   }
 
   // Cosine of the angle between the normals of (a, b, x) and (b, a, w).
@@ -247,11 +272,15 @@ struct Extractor {
     return kNone;
   }
 
+  // `settled` is set when the edge is not sharp by a count or by a dot
+  // product far from zero: the same answer from either end of the edge, and
+  // for as long as its candidates stay.
   bool isSharp(uint32_t a, uint32_t b, const std::vector<uint32_t>& around,
-               std::vector<double>& angles) const {
+               std::vector<double>& angles, bool& settled) const {
+    settled = false;
     // A lone candidate is not pruned: pruning it would erode every hole of
     // the candidate set until nothing is left. The walk avoids fins instead.
-    if (around.size() < 2) return false;
+    if (around.size() < 2) return !(settled = true);
     const double* pa = xyz + 3 * size_t(a);
     const double* pb = xyz + 3 * size_t(b);
     double u[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
@@ -274,7 +303,10 @@ struct Extractor {
       const double d = w0[0] * w1[0] + w0[1] * w1[1] + w0[2] * w1[2];
       const double l2 = (w0[0] * w0[0] + w0[1] * w0[1] + w0[2] * w0[2]) *
                         (w1[0] * w1[0] + w1[1] * w1[1] + w1[2] * w1[2]);
-      if (d * d > 1e-12 * l2) return d > 0;
+      if (d * d > 1e-12 * l2) {
+        settled = d <= 0;
+        return d > 0;
+      }
     }
     double e1[3] = {0, 0, 0}, e2[3];
     angles.clear();
@@ -318,35 +350,57 @@ struct Extractor {
       queued[c] = 0;
       if (!alive(c)) continue;
       for (int e = 0; e < 3 && alive(c); ++e) {
+        if (state[c] & (kEdgeKept << e)) continue;
         const uint32_t a = candVerts[3 * c + e], b = candVerts[3 * c + (e + 1) % 3];
         candidatesAtEdge(a, b, around);
-        if (!isSharp(a, b, around, angles)) continue;
+        bool settled;
+        if (!isSharp(a, b, around, angles, settled)) {
+          // Each edge is then tested once, not once per candidate on it.
+          if (settled)
+            for (uint32_t k : around) state[k] |= uint8_t(kEdgeKept << edgeSlot(k, a, b));
+          continue;
+        }
         for (uint32_t k : around) {
           setAlive(k, false);
           ++pruned;
         }
         for (uint32_t k : around)
           for (int f = 0; f < 3; ++f) {
-            candidatesAtEdge(candVerts[3 * k + f], candVerts[3 * k + (f + 1) % 3], neighbours);
-            for (uint32_t n : neighbours)
+            const uint32_t x = candVerts[3 * k + f], y = candVerts[3 * k + (f + 1) % 3];
+            candidatesAtEdge(x, y, neighbours);
+            for (uint32_t n : neighbours) {
+              state[n] &= uint8_t(~(kEdgeKept << edgeSlot(n, x, y)));
               if (!queued[n]) {
                 queued[n] = 1;
                 stack.push_back(n);
               }
+            }
           }
       }
     }
+    for (uint8_t& st : state) st &= uint8_t(~kEdgeKeptMask);
     return true;
   }
 
+  // Slot e of edge {a, b} in candidate k (candVerts e and e + 1).
+  int edgeSlot(uint32_t k, uint32_t a, uint32_t b) const {
+    const uint32_t* u = &candVerts[3 * size_t(k)];
+    const int third = (u[0] != a && u[0] != b) ? 0 : (u[1] != a && u[1] != b) ? 1 : 2;
+    return (third + 1) % 3;
+  }
+
   // Surface triangles on edge {a, b}; `sameDir` is set when one of them runs
-  // a -> b.
-  int surfaceAtEdge(uint32_t a, uint32_t b, bool& sameDir) const {
+  // a -> b. `numAlive` counts the alive candidates on the edge (surface ones
+  // included: only alive candidates join) from the same scan.
+  int surfaceAtEdge(uint32_t a, uint32_t b, bool& sameDir, int& numAlive) const {
     int count = 0;
     sameDir = false;
+    numAlive = 0;
     for (uint32_t k = vOffset[a]; k < vOffset[a + 1]; ++k) {
       uint32_t c = vCands[k];
-      if (!inSurf(c) || !contains(c, b)) continue;
+      if (!alive(c) || !contains(c, b)) continue;
+      ++numAlive;
+      if (!inSurf(c)) continue;
       ++count;
       uint32_t s[3];
       surfTri(c, s);
@@ -378,7 +432,7 @@ struct Extractor {
   void orientSeed(uint32_t c, uint32_t frontKey, bool fromHull, uint32_t* v) {
     uint32_t t = frontKey / 4, lv = frontKey % 4;
     uint32_t w[3];
-    if (isInfiniteTet(tets, t)) {
+    if (t >= numFinite) {
       // Inward for the infinite side is outward for the finite side.
       const uint32_t other = oppositeFacetKey(tets, frontKey);
       const uint32_t* tv = &tets.tetVerts[4 * size_t(other / 4)];
@@ -398,6 +452,30 @@ struct Extractor {
     addToSurface(c, v[0], v[1], v[2], t, fromHull);
   }
 
+  // The turn around an edge starts with two dependent tetrahedron loads
+  // (front tet, then its neighbour across the exit face), cache misses in
+  // the BFS order of a large surface. They are requested a few queue entries
+  // ahead: the front tet's rows 8 entries ahead, its neighbour's 4 ahead.
+  // Loads only; no state changes.
+  void prefetchTurn(const std::vector<WalkEdge>& queue, size_t head) const {
+    if (head + 8 < queue.size()) {
+      const uint32_t cur = frontTet(queue[head + 8].c);
+      __builtin_prefetch(&tets.tetVerts[4 * size_t(cur)]);
+      __builtin_prefetch(&tets.tetNeighbors[4 * size_t(cur)]);
+    }
+    if (head + 4 < queue.size()) {
+      const WalkEdge& e = queue[head + 4];
+      const uint32_t cur = frontTet(e.c);
+      const int lv = localIndex(tets, cur, thirdVertex(e.c, e.a, e.b));
+      if (lv < 4) {
+        const uint32_t nb = tets.tetNeighbors[4 * size_t(cur) + lv];
+        __builtin_prefetch(&tets.tetVerts[4 * size_t(nb)]);
+        __builtin_prefetch(&tets.tetNeighbors[4 * size_t(nb)]);
+        __builtin_prefetch(&aliveMask[nb]);
+      }
+    }
+  }
+
   void walk(uint32_t seed, const uint32_t* sv, size_t& rejected, std::vector<WalkEdge>& queue) {
     // Breadth first: a FIFO of directed surface edges.
     queue.clear();
@@ -409,10 +487,12 @@ struct Extractor {
         queue.erase(queue.begin(), queue.begin() + std::ptrdiff_t(head));
         head = 0;
       }
+      prefetchTurn(queue, head);
       const uint32_t c = queue[head].c, a = queue[head].a, b = queue[head].b;
       const uint32_t x = thirdVertex(c, a, b);
       bool sameDir;
-      if (surfaceAtEdge(a, b, sameDir) >= 2) continue;
+      int numAlive;
+      if (surfaceAtEdge(a, b, sameDir, numAlive) >= 2) continue;
       // Turn around ab through the tets on T's front side.
       uint32_t cur = frontTet(c);
       int exitLv = localIndex(tets, cur, x);
@@ -437,11 +517,14 @@ struct Extractor {
           if (id == c) break;  // a full turn
           // New triangle (b, a, w): halfedges b->a, a->w, w->b.
           bool dir1, dir2;
-          const int n1 = surfaceAtEdge(a, w, dir1), n2 = surfaceAtEdge(w, b, dir2);
+          int alive1, alive2;
+          const int n1 = surfaceAtEdge(a, w, dir1, alive1);
+          const int n2 = surfaceAtEdge(w, b, dir2, alive2);
           const bool fits = !inSurf(id) && n1 < 2 && n2 < 2 && !(n1 == 1 && dir1) &&
                             !(n2 == 1 && dir2) && turnCos(a, b, x, w) >= walkTurnCos;
           if (fits) {
-            if (severalAtEdge(a, w) || severalAtEdge(w, b)) {
+            // Not a fin: another alive candidate shares one of its new edges.
+            if (alive1 > 1 || alive2 > 1) {
               found = id, foundTet = cur, foundW = w;
               break;
             }
@@ -496,17 +579,13 @@ struct VertexFans {
   }
   // Loads the neighbours of v's slots into nx/pv (local copies, so the
   // quadratic scans below stay in registers and L1).
-  void gather(uint32_t v) {
+  // Returns the number of slots; the scratch only grows (no per-vertex
+  // resize calls).
+  uint32_t gather(uint32_t v) {
     const uint32_t begin = offset[v], end = offset[v + 1];
-    nx.resize(end - begin);
-    pv.resize(end - begin);
+    if (nx.size() < end - begin) nx.resize(end - begin), pv.resize(end - begin);
     for (uint32_t s = begin; s < end; ++s) nx[s - begin] = next(s), pv[s - begin] = prev(s);
-  }
-  // Faces of the gathered vertex on its edge to x.
-  int countAt(uint32_t x) const {
-    int n = 0;
-    for (size_t j = 0; j < nx.size(); ++j) n += (nx[j] == x) + (pv[j] == x);
-    return n;
+    return end - begin;
   }
   uint32_t findGroup(uint32_t s) {  // s relative to the vertex's first slot
     while (group[s] != s) s = group[s] = group[group[s]];
@@ -515,21 +594,26 @@ struct VertexFans {
   // Groups the slots of v into fans (group indices relative to offset[v]):
   // faces joined across an edge {v, x} that has exactly these two faces,
   // oriented consistently (one runs v -> x, the other x -> v), as a halfedge
-  // walk around v would. Returns whether an edge at v has a single face (a
-  // border edge).
+  // walk around v would. Returns whether an edge at v has other than two
+  // faces (a border edge; more cannot occur, the walk keeps edges manifold).
   bool fans(uint32_t v) {
-    gather(v);
-    const uint32_t k = uint32_t(nx.size());
-    group.resize(k);
+    const uint32_t k = gather(v);
+    if (group.size() < k) group.resize(k);
     bool border = false;
     for (uint32_t j = 0; j < k; ++j) group[j] = j;
     for (uint32_t j = 0; j < k; ++j) {
-      const uint32_t x = nx[j];
-      const int n = countAt(x);
-      if (n == 1 || countAt(pv[j]) == 1) border = true;
-      if (n != 2) continue;
-      for (uint32_t r = 0; r < k; ++r)
-        if (pv[r] == x) group[findGroup(j)] = findGroup(r);
+      // One scan: the faces on edges {v, x} and {v, y}, and the slot whose
+      // face runs x -> v (the only one to join when {v, x} has two faces).
+      const uint32_t x = nx[j], y = pv[j];
+      int n = 0, m = 0;
+      uint32_t join = k;
+      for (uint32_t r = 0; r < k; ++r) {
+        n += (nx[r] == x) + (pv[r] == x);
+        m += (nx[r] == y) + (pv[r] == y);
+        if (pv[r] == x) join = r;
+      }
+      if (n != 2 || m != 2) border = true;
+      if (n == 2 && join < k) group[findGroup(j)] = findGroup(join);
     }
     return border;
   }
@@ -630,16 +714,20 @@ size_t orientComponents(const double* xyz, size_t numPoints,
     if (vf.tri != tri.data() || vf.corners.size() != tri.size()) vf.build(tri, numPoints);
     for (size_t v = 0; v < numPoints; ++v) {
       const uint32_t begin = vf.offset[v];
-      vf.gather(uint32_t(v));
-      const uint32_t k = uint32_t(vf.nx.size());
+      const uint32_t k = vf.gather(uint32_t(v));
       for (uint32_t j = 0; j < k; ++j) {
+        // Edge {v, x} with two faces: slot j's and the one other slot on it.
         const uint32_t x = vf.nx[j];
-        if (vf.countAt(x) != 2) continue;
-        for (uint32_t r = 0; r < k; ++r)
-          if (r != j && (vf.nx[r] == x || vf.pv[r] == x)) {
-            const uint32_t a = find(vf.face(begin + j)), b = find(vf.face(begin + r));
-            parent[std::max(a, b)] = std::min(a, b);
-          }
+        int n = 0;
+        uint32_t other = k;
+        for (uint32_t r = 0; r < k; ++r) {
+          const int on = (vf.nx[r] == x) + (vf.pv[r] == x);
+          n += on;
+          if (on && r != j) other = r;
+        }
+        if (n != 2 || other == k) continue;
+        const uint32_t a = find(vf.face(begin + j)), b = find(vf.face(begin + other));
+        parent[std::max(a, b)] = std::min(a, b);
       }
     }
   }
@@ -839,10 +927,11 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
 }
 }  // namespace
 
-bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<uint32_t>& facets,
-                     const std::vector<uint8_t>& boundary, const ExtractOptions& options,
-                     const StageProgress& progress, ManifoldSurface& out) {
-  Extractor ex(xyz, tets, facets);
+bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
+                     const std::vector<uint32_t>& facets, const std::vector<uint8_t>& boundary,
+                     const ExtractOptions& options, const StageProgress& progress,
+                     ManifoldSurface& out) {
+  Extractor ex(xyz, tets, numFinite, facets);
   ex.walkTurnCos = std::cos(options.walkMaxTurn);
   ex.build();
   out = ManifoldSurface();
@@ -864,15 +953,17 @@ bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<u
     return !(ex.vertexUsed[v[0]] || ex.vertexUsed[v[1]] || ex.vertexUsed[v[2]]);
   };
   auto isHull = [&](uint32_t c) {
-    return isInfiniteTet(tets, tets.tetNeighbors[facets[c]]) || isInfiniteTet(tets, facets[c] / 4);
+    // The canonical side is finite; the other is infinite exactly for a hull
+    // facet (tets in LocalOrder: no vertex loads).
+    return tets.tetNeighbors[facets[c]] >= numFinite;
   };
   std::vector<WalkEdge> queue;
   auto seedFrom = [&](uint32_t c) {
     const uint32_t key = facets[c], other = oppositeFacetKey(tets, key);
-    const bool hull = isInfiniteTet(tets, key / 4) || isInfiniteTet(tets, other / 4);
+    const bool hull = key / 4 >= numFinite || other / 4 >= numFinite;
     uint32_t frontKey;
     if (hull) {
-      frontKey = isInfiniteTet(tets, key / 4) ? key : other;
+      frontKey = key / 4 >= numFinite ? key : other;
     } else {
       // Front: the side whose opposite vertex has the higher rank.
       const uint32_t d1 = tets.tetVerts[key], d2 = tets.tetVerts[other];
@@ -939,6 +1030,8 @@ bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<u
   }
   std::vector<uint32_t>().swap(triFront);
   std::vector<uint32_t>().swap(rank);
+  // Dropping whole components leaves a closed surface closed.
+  out.hasBorder = border;
   out.rejected +=
       orientComponents(xyz, tets.numPoints, triComp, options.minComponentTriangles, fans, out.tri);
   if (progress && !progress(1.0)) return false;

@@ -145,11 +145,13 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
   ManifoldSurface surface;
   ExtractOptions eOptions;
   eOptions.closeGaps = options.closeGaps;
-  if (!extractManifold(lxyz, tets, cands.facets, boundary, eOptions, stageProgress("manifold"),
-                       surface))
+  if (!extractManifold(lxyz, tets, order.numFinite, cands.facets, boundary, eOptions,
+                       stageProgress("manifold"), surface))
     return cancelled("manifold");
   std::vector<uint32_t>().swap(cands.facets);
-  if (options.closeGaps) {
+  // A closed extraction has no border for the front to grow from (the front
+  // would find that out with a sort of all its edges).
+  if (options.closeGaps && surface.hasBorder) {
     FrontOptions fOptions;
     fOptions.keepGenus = options.keepGenus;
     surface.gapTriangles += advanceFront(lxyz, tets, boundary, fOptions, surface.tri);
@@ -176,9 +178,9 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
   }
   std::vector<double>().swap(localXyz);
   out.mesh.xyz.assign(xyz, xyz + 3 * numPoints);
-  out.mesh.tri.resize(tri.size());
-  for (size_t k = 0; k < tri.size(); ++k) out.mesh.tri[k] = order.toInput[tri[k]];
-  std::vector<uint32_t>().swap(surface.tri);
+  // Back to input indices in place: no second array of #F*3 to map.
+  for (uint32_t& v : surface.tri) v = order.toInput[v];
+  out.mesh.tri = std::move(surface.tri);
   out.poleNormals.resize(3 * numPoints);
   for (size_t p = 0; p < numPoints; ++p) {
     const uint32_t q = order.fromInput[p];

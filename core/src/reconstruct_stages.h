@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <vector>
 
@@ -31,9 +32,25 @@ struct LocalOrder {
   size_t numFinite = 0;             // tets [0, numFinite) are finite, the rest infinite
 };
 // Renumbers `tets` in place (vertices and tetrahedra; representative is
-// released, numPoints becomes #L) and writes the local points (#L*3). O(T + P log P).
+// released, numPoints becomes #L) and writes the local points (#L*3). O(T + P).
 void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
                          std::vector<double>& localXyz, LocalOrder& order);
+
+// A sort key and the index it belongs to.
+struct KeyedIndex {
+  uint64_t key;
+  uint32_t index;
+};
+// Stable sort by key (LSD radix, 11-bit digits; digits that all keys share
+// are skipped). O(n) time, one n-element buffer.
+void radixSortByKey(std::vector<KeyedIndex>& items);
+// Unsigned key with the order of the finite double v; -0 and +0 get the same key.
+inline uint64_t orderedKey(double v) {
+  if (v == 0) v = 0;
+  uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return (b >> 63) ? ~b : b | (uint64_t(1) << 63);
+}
 
 // Inline test for an infinite tetrahedron (TetMesh::isInfinite is out of line).
 inline bool isInfiniteTet(const TetMesh& tets, size_t t) {
@@ -143,15 +160,21 @@ struct ManifoldSurface {
   size_t pruned = 0;                  // candidates removed at sharp edges
   size_t rejected = 0;                // candidates the walk could not add
   size_t gapTriangles = 0;            // Delaunay facets added by gap closing
+  // False only when every edge of `tri` is known to have two triangles (the
+  // vertex repair saw no border edge): nothing for the advancing front to grow.
+  bool hasBorder = true;
 };
 // Sharp-edge pruning (an edge whose consecutive candidates leave a gap above
 // 3pi/2), then a walk from the convex hull that adds, across each surface
 // edge, the first candidate met when turning around the edge through the
 // outside; then vertex repair. `boundary` (#P flags) is kept for the
-// boundary-aware rules. Returns false when `progress` cancelled.
-bool extractManifold(const double* xyz, const TetMesh& tets, const std::vector<uint32_t>& facets,
-                     const std::vector<uint8_t>& boundary, const ExtractOptions& options,
-                     const StageProgress& progress, ManifoldSurface& out);
+// boundary-aware rules. Tets in LocalOrder (finite ones first), `facets`
+// canonical keys as from selectCoconeTriangles. Returns false when
+// `progress` cancelled.
+bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
+                     const std::vector<uint32_t>& facets, const std::vector<uint8_t>& boundary,
+                     const ExtractOptions& options, const StageProgress& progress,
+                     ManifoldSurface& out);
 
 // --- advancing_front.cpp ----------------------------------------------------
 
