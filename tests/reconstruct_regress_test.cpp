@@ -208,7 +208,7 @@ bool extracted(const testing::SampledSurface& s, Extracted& e) {
   detectBoundarySamples(xyz, e.rn.tets, poles, cands, bOptions, e.boundary);
   dropBoundaryFacets(xyz, e.rn.tets, e.boundary, bOptions.maxEdgeFactor, cands.facets);
   ManifoldSurface surface;
-  if (!extractManifold(xyz, e.rn.tets, cands.facets, e.boundary, ExtractOptions(), StageProgress(),
+  if (!extractManifold(xyz, e.rn.tets, e.rn.order.numFinite, cands.facets, e.boundary, ExtractOptions(), StageProgress(),
                        surface))
     return false;
   e.tri = surface.tri;
