@@ -55,6 +55,23 @@ async function traceRun(browser, url, path) {
   return { events, marks };
 }
 
+// One thread's complete events ('X') as its top-level tasks (events not
+// contained in an earlier one), each with the events inside it.
+function topLevelTasks(list) {
+  list.sort((a, b) => a.ts - b.ts || b.dur - a.dur);
+  const tasks = [];
+  let end = -1;
+  for (const e of list) {
+    if (e.ts >= end) {
+      tasks.push({ e, children: [] });
+      end = e.ts + (e.dur || 0);
+    } else {
+      tasks.at(-1).children.push(e);
+    }
+  }
+  return tasks;
+}
+
 // Complete events ('X') of one thread as a tree by time containment.
 function summarize(events) {
   const threadNames = new Map();
@@ -73,18 +90,7 @@ function summarize(events) {
   }
   const lines = [];
   for (const [key, list] of byKey) {
-    list.sort((a, b) => a.ts - b.ts || b.dur - a.dur);
-    // Top-level tasks: not contained in an earlier event.
-    const tasks = [];
-    let end = -1;
-    for (const e of list) {
-      if (e.ts >= end) {
-        tasks.push({ e, children: [] });
-        end = e.ts + (e.dur || 0);
-      } else {
-        tasks.at(-1).children.push(e);
-      }
-    }
+    const tasks = topLevelTasks(list);
     const busy = tasks.reduce((s, t) => s + (t.e.dur || 0), 0) / 1000;
     const long = tasks.filter((t) => t.e.dur > 50000);
     lines.push(`thread ${key}: ${tasks.length} tasks, ${busy.toFixed(0)} ms busy, ${long.length} over 50 ms`);
@@ -136,17 +142,7 @@ function pointsTimeline(events) {
     byKey.get(key).push(e);
   }
   for (const [key, list] of byKey) {
-    list.sort((a, b) => a.ts - b.ts || b.dur - a.dur);
-    const tasks = [];
-    let end = -1;
-    for (const e of list) {
-      if (e.ts >= end) {
-        tasks.push({ e, children: [] });
-        end = e.ts + (e.dur || 0);
-      } else {
-        tasks.at(-1).children.push(e);
-      }
-    }
+    const tasks = topLevelTasks(list);
     const long = tasks.filter((t) => t.e.dur > 10000);
     if (long.length === 0) continue;
     const busy = tasks.reduce((s, t) => s + (t.e.dur || 0), 0);

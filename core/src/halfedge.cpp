@@ -68,10 +68,6 @@ void buildHalfedges(const uint32_t* tri, size_t numFaces, size_t numVertices, Ha
   }
 }
 
-}  // namespace crustfill
-
-namespace crustfill {
-
 void buildEdgeIndex(const uint32_t* tri, size_t numFaces, size_t numVertices, EdgeIndex& out) {
   out.tri = tri;
   out.numFaces = numFaces;
