@@ -1,6 +1,6 @@
 // CGAL peer for the hole benchmark (bench/run-holes.sh): fills every border
 // cycle of an OFF mesh with CGAL::Polygon_mesh_processing and writes the
-// result. Only the filling is timed (best of 15), not the file I/O nor
+// result. Only the filling is timed (best of 50), not the file I/O nor
 // building the Surface_mesh.
 //   cgal_holes tri|cubic|fair IN.off OUT.off
 //     tri    triangulate_hole (Liepa, search restricted to the 3D Delaunay
@@ -41,13 +41,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cgal_holes: cannot read %s as a polygon mesh\n", argv[2]);
     return 1;
   }
-  // Best of 15 fills, each on a fresh copy of the mesh (the copy is not
+  // Best of 50 fills, each on a fresh copy of the mesh (the copy is not
   // timed): the machine is shared; the same count as crustfill's rows
   // (holes_bench), so both minima are taken over as many tries.
   const SurfaceMesh input = mesh;
   size_t numCycles = 0, filled = 0;
   double ms = 1e300;
-  for (int rep = 0; rep < 15; ++rep) {
+  for (int rep = 0; rep < 50; ++rep) {
     mesh = input;
     // Collect one halfedge per border cycle first: filling changes the mesh.
     std::vector<Halfedge> cycles;

@@ -11,9 +11,9 @@
 // bit-identical vertices merged); non-manifold edges; boundary edges left; mean
 // distance from the ground truth (its vertices and face centroids) to the
 // result, relative to the bounding-box diagonal; time (crustfill: all of
-// fillHoles from the flat arrays, best of 15, and the filling alone, the sum
+// fillHoles from the flat arrays, best of 50, and the filling alone, the sum
 // of its per-hole times; CGAL: the triangulate_* calls on a built
-// Surface_mesh, best of 15).
+// Surface_mesh, best of 50).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -304,7 +304,7 @@ int evaluate(const std::string& dir) {
       o.minWeightMaxEdges = 200;
       FillResult r;
       double best = 1e300, bestFill = 1e300;
-      for (int rep = 0; rep < 15; ++rep) {  // best of 15 (as cgal_holes): the machine is shared
+      for (int rep = 0; rep < 50; ++rep) {  // best of 50 (as cgal_holes): the machine is shared
         const Clock::time_point t = Clock::now();
         fillHoles(in.xyz.data(), in.numVertices(), in.tri.data(), in.numTriangles(), o, r);
         best = std::min(best, msSince(t));
