@@ -71,6 +71,37 @@ bool renumbered(const testing::SampledSurface& s, Renumbered& r) {
   return true;
 }
 
+// The radix sort that orders points (renumbering, extraction ranks): the
+// same order as a stable comparison sort, on keys that share high digits
+// (skipped passes), repeat (stability) and come from doubles of both signs.
+TEST(ReconstructRegress, RadixSortMatchesAStableSortOnOrderedDoubleKeys) {
+  std::vector<KeyedIndex> items;
+  uint64_t state = 12345;
+  auto next = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return state >> 11;
+  };
+  for (uint32_t i = 0; i < 20000; ++i) {
+    const double v = (double(next() % 2001) - 1000.0) * 0.125;  // many ties, -0 and +0
+    items.push_back({orderedKey(i % 7 == 0 ? -0.0 * v : v), i});
+  }
+  for (uint32_t i = 0; i < 5000; ++i) items.push_back({0xabcd000000000000ull | (next() & 0xfff), 20000 + i});
+  std::vector<KeyedIndex> expected = items;
+  std::stable_sort(expected.begin(), expected.end(),
+                   [](const KeyedIndex& a, const KeyedIndex& b) { return a.key < b.key; });
+  radixSortByKey(items);
+  ASSERT_EQ(items.size(), expected.size());
+  for (size_t i = 0; i < items.size(); ++i) {
+    ASSERT_EQ(items[i].key, expected[i].key) << i;
+    ASSERT_EQ(items[i].index, expected[i].index) << i;
+  }
+  // orderedKey keeps the order of doubles, and -0 == +0.
+  EXPECT_EQ(orderedKey(-0.0), orderedKey(0.0));
+  const double vals[] = {-1e300, -2.5, -1e-300, 0.0, 1e-300, 3.0, 1e300};
+  for (size_t i = 0; i + 1 < sizeof vals / sizeof vals[0]; ++i)
+    EXPECT_LT(orderedKey(vals[i]), orderedKey(vals[i + 1])) << vals[i];
+}
+
 TEST(ReconstructRegress, RenumberedTetsKeepTheirAdjacencyAndOrientation) {
   const testing::SampledSurface s = testing::sampleTorus(0.08, 21);
   Renumbered rn;
