@@ -70,7 +70,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <queue>
 
 #include "intersect.h"
@@ -208,16 +207,7 @@ struct Front {
 
   void build() {
     const size_t numPoints = tets.numPoints;
-    rank.resize(numPoints);
-    {
-      std::vector<uint32_t> order(numPoints);
-      std::iota(order.begin(), order.end(), 0u);
-      std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-        return std::lexicographical_compare(pt(a), pt(a) + 3, pt(b), pt(b) + 3) ||
-               (!std::lexicographical_compare(pt(b), pt(b) + 3, pt(a), pt(a) + 3) && a < b);
-      });
-      for (uint32_t i = 0; i < numPoints; ++i) rank[order[i]] = i;
-    }
+    lexicographicRanks(xyz, numPoints, rank);
     std::vector<double> nearest2(numPoints, std::numeric_limits<double>::infinity());
     oneTet.assign(numPoints, kNone);
     for (size_t t = 0; t < tets.numTets(); ++t) {

@@ -89,31 +89,6 @@ constexpr uint8_t kFromHull = 16;  // its component was seeded by a hull facet
 constexpr uint8_t kEdgeKept = 32;
 constexpr uint8_t kEdgeKeptMask = 7 * kEdgeKept;
 
-// rank[p]: position of point p in the lexicographic (x, y, z) order of the
-// numPoints distinct points: a radix sort on the key of x, then each run of
-// equal x sorted by (y, z). O(P) where std::sort on coordinate records was
-// O(P log P) and, at 1M points, a tenth of the extraction.
-void lexicographicRanks(const double* xyz, size_t numPoints, std::vector<uint32_t>& rank) {
-  std::vector<KeyedIndex> items(numPoints);
-  for (size_t p = 0; p < numPoints; ++p) items[p] = {orderedKey(xyz[3 * p]), uint32_t(p)};
-  radixSortByKey(items);
-  for (size_t i = 0; i < numPoints;) {
-    size_t j = i + 1;
-    while (j < numPoints && items[j].key == items[i].key) ++j;
-    if (j - i > 1)
-      std::sort(items.begin() + std::ptrdiff_t(i), items.begin() + std::ptrdiff_t(j),
-                [&](const KeyedIndex& a, const KeyedIndex& b) {
-                  const double* pa = xyz + 3 * size_t(a.index) + 1;
-                  const double* pb = xyz + 3 * size_t(b.index) + 1;
-                  if (pa[0] != pb[0]) return pa[0] < pb[0];
-                  return pa[1] < pb[1];
-                });
-    i = j;
-  }
-  rank.resize(numPoints);
-  for (size_t i = 0; i < numPoints; ++i) rank[items[i].index] = uint32_t(i);
-}
-
 struct WalkEdge {
   uint32_t c, a, b;  // surface triangle c, its halfedge a -> b
 };

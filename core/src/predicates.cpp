@@ -1078,17 +1078,15 @@ __attribute__((noinline)) int insphereTie(const double* a, const double* b, cons
 }  // namespace
 
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
-                const double* e) {
-  int s = insphereFiltered(a, b, c, d, e, HUGE_VAL);
+                const double* e, double boxBound) {
+  int s = insphereFiltered(a, b, c, d, e, boxBound);
   if (s != 0) return s;
   return insphereTie(a, b, c, d, e);
 }
 
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
-                const double* e, double boxBound) {
-  int s = insphereFiltered(a, b, c, d, e, boxBound);
-  if (s != 0) return s;
-  return insphereTie(a, b, c, d, e);
+                const double* e) {
+  return insphereSoS(a, b, c, d, e, HUGE_VAL);
 }
 
 double orient3dFast(const double* a, const double* b, const double* c, const double* d) {

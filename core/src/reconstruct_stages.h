@@ -44,6 +44,11 @@ struct KeyedIndex {
 // Stable sort by key (LSD radix, 11-bit digits; digits that all keys share
 // are skipped). O(n) time, one n-element buffer.
 void radixSortByKey(std::vector<KeyedIndex>& items);
+// rank[p]: position of point p in the lexicographic order of (x, y, z, p)
+// over all numPoints points (-0 == +0). The stages use it as a tie-breaking
+// order that does not depend on the input order. O(P) plus sorts of runs of
+// equal x.
+void lexicographicRanks(const double* xyz, size_t numPoints, std::vector<uint32_t>& rank);
 // Unsigned key with the order of the finite double v; -0 and +0 get the same key.
 inline uint64_t orderedKey(double v) {
   if (v == 0) v = 0;
