@@ -21,3 +21,22 @@ export function viewportsOf(width, height, panels) {
   }
   return out;
 }
+
+/**
+ * The camera that frames a box of diagonal `diagonal` centred on the origin
+ * from a three-quarter view (fov in degrees): the page's fit-to-view, and the
+ * render worker's for a cloud it drew before the page knew its box, so both
+ * put the camera in the same place.
+ */
+export function fitView(diagonal, fov) {
+  const distance = diagonal / 2 / Math.sin((fov * Math.PI) / 360);
+  const [x, y, z] = [0.55, 0.4, 1];
+  // The box's half diagonal overestimates the bounding sphere: frame a bit tighter.
+  const scale = (0.85 * distance) / Math.sqrt(x * x + y * y + z * z);
+  return {
+    position: [x * scale, y * scale, z * scale],
+    target: [0, 0, 0],
+    near: distance / 100,
+    far: distance * 10,
+  };
+}

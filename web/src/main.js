@@ -78,8 +78,8 @@ function resultForHost(stats, mesh) {
   };
 }
 
-// Resolves when `shown` does, or at once in a hidden tab (which draws no
-// frames until it is visible again).
+// Resolves with what `shown` does, or with undefined at once in a hidden
+// tab (which draws no frames until it is visible again).
 function whenShown(shown) {
   if (document.hidden) return Promise.resolve();
   return new Promise((resolve) => {
@@ -87,9 +87,9 @@ function whenShown(shown) {
       if (document.hidden) resolve();
     };
     document.addEventListener('visibilitychange', hidden);
-    shown.then(() => {
+    shown.then((value) => {
       document.removeEventListener('visibilitychange', hidden);
-      resolve();
+      resolve(value);
     });
   });
 }
@@ -162,13 +162,14 @@ function scheduleRun() {
 
 // Shows a new input from the worker's read or set-input reply (its arrays
 // are handed to the viewer). Resolves when its points are on screen.
-function useInput(next, { points, triangles, bounds }) {
+// `previewToken`: the viewer's preview of the same file (loadFile).
+function useInput(next, { points, triangles, bounds }, previewToken) {
   input = next;
   lastResult = null;
   ui.setStats(null);
   describe(next.name, points.length / 3, triangles.length / 3);
   ui.setStat('points', points.length / 3);
-  return viewer.setInput(points, triangles, bounds);
+  return viewer.setInput(points, triangles, bounds, previewToken);
 }
 
 async function loadPoints(positions, name, triangles = new Uint32Array(0)) {
@@ -180,12 +181,29 @@ async function loadPoints(positions, name, triangles = new Uint32Array(0)) {
 // Clouds with more points than this are on screen before their run starts.
 const kWaitForPointsAbove = 250000;
 
+// Files above this size are read by the render worker first, which draws
+// their points (viewer.preview); the core worker's read starts once that
+// frame is on screen (or the renderer did not take the file), so software
+// WebGL's frame does not share the two cores with the core's parse, and the
+// run, which for a big cloud waits for that frame anyway, starts about as
+// soon as before (docs/benchmarks.md, "Browser", session 4). Below this size
+// the core's reply comes soon enough and a second read is not worth it.
+const kPreviewAboveBytes = 4 * 2 ** 20;
+
 // Reads a file (a File or Blob) in the worker and shows its points.
 async function loadFile(blob, name) {
   chrome.clearMessage();
   chrome.setState('running');
   chrome.setProgress(`reading ${name}`, 0);
+  // The first frame with all the points, from either path, sets the mark.
+  let marked = false;
+  const markShown = () => {
+    if (!marked) performance.mark('crustfill:points-shown');
+    marked = true;
+  };
+  const preview = blob.size > kPreviewAboveBytes ? viewer.preview(blob) : null;
   try {
+    if (preview && (await whenShown(preview.shown)) === true) markShown();
     const reply = await client.request(Request.Read, { blob, name });
     performance.mark('crustfill:read-reply');
     // For a big cloud the caller's run starts once the points are on screen:
@@ -195,11 +213,13 @@ async function loadFile(blob, name) {
     // short and the wait would be a tenth of the run (0.35-0.7 s of 4-6 s at
     // 40k), so it runs at once (docs/benchmarks.md, "Browser").
     const count = reply.points.length / 3; // before the viewer takes the array
-    const shown = whenShown(useInput({ blob, name }, reply))
-      .then(() => performance.mark('crustfill:points-shown'));
+    const shown = whenShown(useInput({ blob, name }, reply, preview ? preview.token : undefined))
+      .then(markShown);
     if (count > kWaitForPointsAbove) await shown;
     chrome.setState('ready');
   } catch (e) {
+    // The core's verdict on the file stands: its points leave the view.
+    if (preview) viewer.dropPreview(preview.token);
     if (e.status === 'cancelled') {
       chrome.showNotice('Cancelled.');
       chrome.setState(lastResult ? 'done' : 'ready');

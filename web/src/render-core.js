@@ -13,14 +13,22 @@
 //   {type: 'resize', width, height, pixelRatio}        CSS pixels
 //   {type: 'camera', position, quaternion, target, near, far, fov}
 //   {type: 'options', options}                         see Viewer.setOptions
-//   {type: 'input', seq, points, triangles, bounds}    a new cloud (or mesh):
-//       points float32, shifted by bounds.center (bounds.js displayInput)
+//   {type: 'preview', token, file}                     a File the core worker reads
+//       too: its points drawn at once if ply-points.js takes it (fast path)
+//   {type: 'drop-preview', token}                      the core refused the file
+//   {type: 'input', seq, points, triangles, bounds, token?}  a new cloud (or
+//       mesh): points float32, shifted by bounds.center (bounds.js
+//       displayInput); with the preview's token, the preview is kept (no new
+//       frame) when its points are these, bit for bit
 //   {type: 'result', seq, result}                      {mesh, loops?, poleNormals?}
 //   {type: 'compare', seq, results}                    one viewport per result
 //   {type: 'exit-compare'}
 //   {type: 'export-glb', id}
 // and answers through `post`:
 //   {type: 'shown', seq}          the frame holding data message `seq` is on screen
+//   {type: 'preview-fit', token, bounds}   the preview is in and the camera
+//       framed it (layout.js fitView); {type: 'preview-shown', token} once its
+//       frame is on screen, or {type: 'preview-none', token} if not taken
 //   {type: 'glb', id, bytes}      or {type: 'glb', id, error}
 // The scenes keep only three.js objects; the arrays sent in are owned here.
 // Geometries and materials are disposed whenever they are replaced.
@@ -48,7 +56,8 @@ import { GLTFExporter } from 'three/examples/jsm/exporters/GLTFExporter.js';
 import {
   loopsGeometry, meshGeometry, normalsGeometry, pointsGeometry,
 } from './geometry.js';
-import { viewportsOf } from './layout.js';
+import { fitView, viewportsOf } from './layout.js';
+import { readPlyPoints } from './ply-points.js';
 import { pointSize } from './point-size.js';
 
 const kBackground = 0x161a21;
@@ -148,6 +157,9 @@ export class RenderCore {
     this.panels = []; // compare view: ResultScene per strategy
     this.input = null; // {positions, points: BufferGeometry}: the cloud on screen
     this.pendingSeqs = []; // data messages not on screen yet
+    this.pendingPosts = []; // messages to post once the next frame is on screen
+    this.previewToken = null; // the preview being read
+    this.preview = null; // {token, scene, positions, points, bounds}: drawn instead of the rest
     this.frameRequested = false;
   }
 
@@ -159,6 +171,8 @@ export class RenderCore {
         this.renderer.setSize(this.size.width, this.size.height, false);
         break;
       case 'camera':
+        // The same camera again (fit after a preview framed it): no frame.
+        if (this.sameCamera(msg)) return;
         this.camera.position.fromArray(msg.position);
         this.camera.quaternion.fromArray(msg.quaternion);
         this.target.fromArray(msg.target);
@@ -169,7 +183,17 @@ export class RenderCore {
       case 'options':
         this.setOptions(msg.options);
         break;
+      case 'preview':
+        this.startPreview(msg.token, msg.file);
+        return;
+      case 'drop-preview':
+        if (this.previewToken !== msg.token) return;
+        this.previewToken = null;
+        if (!this.preview) return;
+        this.clearPreview();
+        break; // draws what was there before
       case 'input':
+        if (this.adoptPreview(msg)) return;
         this.setInput(msg.points, msg.triangles, msg.bounds);
         break;
       case 'result':
@@ -199,6 +223,90 @@ export class RenderCore {
     this.requestFrame();
   }
 
+  sameCamera(msg) {
+    const c = this.camera;
+    const near = (a, b) => Math.abs(a - b) <= 1e-9 * (1 + Math.abs(a) + Math.abs(b));
+    const same = (xs, ys) => xs.every((x, i) => near(x, ys[i]));
+    return same(msg.position, c.position.toArray()) && same(msg.target, this.target.toArray())
+      && same(msg.quaternion, c.quaternion.toArray())
+      && same([msg.near, msg.far, msg.fov], [c.near, c.far, c.fov]);
+  }
+
+  // Reads `file` with ply-points.js and draws its points, framed, in a scene
+  // of their own until the core's input for it arrives (adoptPreview) or the
+  // core refuses the file (drop-preview). A later preview or input makes
+  // this one stale.
+  async startPreview(token, file) {
+    this.previewToken = token;
+    if (this.preview) this.clearPreview();
+    let read = null;
+    try {
+      read = await readPlyPoints(file);
+    } catch {
+      read = null; // unreadable here: the core's read reports it
+    }
+    if (this.previewToken !== token) return;
+    if (read === null) {
+      this.previewToken = null;
+      this.post({ type: 'preview-none', token });
+      return;
+    }
+    const { points, bounds } = read;
+    const scene = new ResultScene();
+    const geometry = pointsGeometry(points, bounds.diagonal);
+    scene.replace('points', this.pointsObject(geometry, bounds.diagonal, points.length / 3, false));
+    this.preview = { token, scene, positions: points, points: geometry, bounds };
+    const view = fitView(bounds.diagonal, this.camera.fov);
+    this.camera.position.fromArray(view.position);
+    this.target.fromArray(view.target);
+    this.camera.near = view.near;
+    this.camera.far = view.far;
+    this.camera.lookAt(this.target);
+    this.post({ type: 'preview-fit', token, bounds });
+    this.pendingPosts.push({ type: 'preview-shown', token });
+    this.requestFrame();
+  }
+
+  clearPreview() {
+    this.preview.scene.clear();
+    this.preview.points.dispose();
+    this.preview = null;
+  }
+
+  // The core's input for the previewed file: if its points are the
+  // preview's, bit for bit, the preview becomes the input without a new
+  // frame; else (or for a mesh) the caller draws the core's.
+  adoptPreview(msg) {
+    const p = this.preview;
+    const token = this.previewToken;
+    this.previewToken = null;
+    if (!p || msg.token === undefined || msg.token !== token) {
+      if (p) this.clearPreview();
+      return false;
+    }
+    const same = (msg.triangles ? msg.triangles.length === 0 : true)
+      && msg.bounds.diagonal === p.bounds.diagonal
+      && msg.bounds.center.every((v, i) => v === p.bounds.center[i])
+      && sameBits(msg.points, p.positions);
+    if (!same) {
+      this.clearPreview();
+      return false;
+    }
+    this.origin = msg.bounds.center;
+    this.diagonal = msg.bounds.diagonal;
+    this.exitCompare();
+    this.single.clear();
+    if (this.input) this.input.points.dispose();
+    p.scene.replace('points', null); // the object, not the geometry (shared)
+    this.input = { positions: msg.points, points: p.points };
+    this.preview = null;
+    this.fillScene(this.single, null); // the same picture as the preview's
+    // On screen already, or in the frame that is coming.
+    if (this.frameRequested || this.pendingPosts.length > 0) this.pendingSeqs.push(msg.seq);
+    else this.post({ type: 'shown', seq: msg.seq });
+    return true;
+  }
+
   setInput(points, triangles, bounds) {
     this.origin = bounds.center;
     this.diagonal = bounds.diagonal;
@@ -220,15 +328,8 @@ export class RenderCore {
     const o = this.options;
     const positions = this.input.positions; // float32, shifted by this.origin
     target.result = result;
-    const points = new Points(
-      this.input.points,
-      new PointsMaterial({
-        color: kPointColor,
-        size: pointSize(this.diagonal, positions.length / 3, Boolean(result)),
-        sizeAttenuation: true,
-      }),
-    );
-    points.userData.sharedGeometry = true;
+    const points = this.pointsObject(this.input.points, this.diagonal, positions.length / 3,
+      Boolean(result));
     points.visible = o.points || !result;
     target.replace('points', points);
     if (!result) {
@@ -280,6 +381,15 @@ export class RenderCore {
     }
   }
 
+  // The cloud's Points over a geometry shared with other scenes.
+  pointsObject(geometry, diagonal, count, overMesh) {
+    const points = new Points(geometry, new PointsMaterial({
+      color: kPointColor, size: pointSize(diagonal, count, overMesh), sizeAttenuation: true,
+    }));
+    points.userData.sharedGeometry = true;
+    return points;
+  }
+
   setOptions(options) {
     const before = { ...this.options };
     Object.assign(this.options, options);
@@ -305,11 +415,12 @@ export class RenderCore {
     requestAnimationFrame(() => {
       this.frameRequested = false;
       this.render();
-      const seqs = this.pendingSeqs;
+      const posts = [...this.pendingPosts, ...this.pendingSeqs.map((seq) => ({ type: 'shown', seq }))];
       this.pendingSeqs = [];
-      if (seqs.length > 0) {
+      this.pendingPosts = [];
+      if (posts.length > 0) {
         requestAnimationFrame(() => {
-          for (const seq of seqs) this.post({ type: 'shown', seq });
+          for (const m of posts) this.post(m);
         });
       }
     });
@@ -317,8 +428,9 @@ export class RenderCore {
 
   render() {
     const { width, height } = this.size;
-    const scenes = this.panels.length > 0 ? this.panels : [this.single];
-    const ports = viewportsOf(width, height, this.panels.length);
+    let scenes = this.panels.length > 0 ? this.panels : [this.single];
+    if (this.preview) scenes = [this.preview.scene];
+    const ports = viewportsOf(width, height, scenes === this.panels ? this.panels.length : 1);
     scenes.forEach((s, i) => {
       const v = ports[i];
       this.camera.aspect = v.width / Math.max(1, v.height);
@@ -346,9 +458,20 @@ export class RenderCore {
   }
 
   dispose() {
+    if (this.preview) this.clearPreview();
     this.exitCompare();
     this.single.clear();
     if (this.input) this.input.points.dispose();
     this.renderer.dispose();
   }
+}
+
+// Whether two float32 arrays hold the same bits (so -0 and 0 differ, as the
+// core's duplicate merge has them).
+function sameBits(a, b) {
+  if (!a || a.length !== b.length) return false;
+  const x = new Uint32Array(a.buffer, a.byteOffset, a.length);
+  const y = new Uint32Array(b.buffer, b.byteOffset, b.length);
+  for (let i = 0; i < x.length; ++i) if (x[i] !== y[i]) return false;
+  return true;
 }

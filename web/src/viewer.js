@@ -9,9 +9,9 @@
 // Arrays passed to setInput, setResult and setCompare are handed over
 // (transferred): the caller must not use them afterwards. Each of those
 // calls resolves when its frame is on screen.
-import { PerspectiveCamera, Vector3 } from 'three';
+import { PerspectiveCamera } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { viewportsOf } from './layout.js';
+import { fitView, viewportsOf } from './layout.js';
 import { transferListOf } from './worker/protocol.js';
 import { spawnRenderWorker } from './worker/spawn.js';
 
@@ -38,6 +38,7 @@ export class Viewer {
     this.seq = 0;
     this.shown = new Map(); // seq -> resolve
     this.exports = new Map(); // id -> {resolve, reject}
+    this.previews = new Map(); // token -> {resolve, saved}: see preview()
     this.startRenderer();
 
     this.resizeObserver = new ResizeObserver(() => this.resize());
@@ -95,6 +96,18 @@ export class Viewer {
           resolve();
         }
       }
+    } else if (m.type === 'preview-fit') {
+      // The renderer framed the preview itself: the same camera here (no new frame).
+      const p = this.previews.get(m.token);
+      if (!p) return;
+      p.saved = { diagonal: this.diagonal, position: this.camera.position.clone(),
+        target: this.controls.target.clone(), near: this.camera.near, far: this.camera.far };
+      this.diagonal = m.bounds.diagonal;
+      this.removeLabels();
+      this.fit();
+    } else if (m.type === 'preview-shown' || m.type === 'preview-none') {
+      const p = this.previews.get(m.token);
+      if (p) p.resolve(m.type === 'preview-shown');
     } else if (m.type === 'glb') {
       const p = this.exports.get(m.id);
       this.exports.delete(m.id);
@@ -107,6 +120,7 @@ export class Viewer {
   failAll(message) {
     for (const resolve of this.shown.values()) resolve();
     this.shown.clear();
+    for (const p of this.previews.values()) p.resolve(false);
     for (const p of this.exports.values()) p.reject(new Error(message));
     this.exports.clear();
   }
@@ -146,15 +160,55 @@ export class Viewer {
   }
 
   /**
+   * The fast path for a dropped file the core worker reads too: the renderer
+   * reads its points itself (ply-points.js) and draws them framed. Returns
+   * {token, shown}, or null without a render worker: shown resolves true once all its points are on screen,
+   * false if the renderer does not take the file. Pass the token to setInput
+   * with the core's points for the file, or to dropPreview if the core
+   * refused it (the view then goes back to what it showed).
+   */
+  preview(file) {
+    // On the page (no render worker) the read would block the main thread.
+    if (!this.worker) return null;
+    const token = ++this.seq;
+    const shown = new Promise((resolve) => {
+      this.previews.set(token, { resolve, saved: null });
+    });
+    this.post({ type: 'preview', token, file });
+    return { token, shown };
+  }
+
+  dropPreview(token) {
+    const p = this.previews.get(token);
+    if (!p) return;
+    this.previews.delete(token);
+    p.resolve(false);
+    this.post({ type: 'drop-preview', token });
+    if (p.saved) {
+      this.diagonal = p.saved.diagonal;
+      this.camera.position.copy(p.saved.position);
+      this.controls.target.copy(p.saved.target);
+      this.camera.near = p.saved.near;
+      this.camera.far = p.saved.far;
+      this.camera.updateProjectionMatrix();
+      this.controls.update();
+      this.sendCamera();
+    }
+  }
+
+  /**
    * Shows a new input cloud (or mesh vertices) and frames it.
    * @param points float32 xyz shifted by bounds.center, bounds {center,
    *   diagonal}: as the core worker's read and set-input replies carry them
+   * @param [token] preview()'s for this file: its frame is kept if it shows
+   *   exactly these points
    */
-  setInput(points, triangles, bounds) {
+  setInput(points, triangles, bounds, token) {
     this.diagonal = bounds.diagonal;
+    if (token !== undefined) this.previews.delete(token);
     this.removeLabels();
     this.fit();
-    return this.sendData({ type: 'input', points, triangles, bounds },
+    return this.sendData({ type: 'input', points, triangles, bounds, token },
       transferListOf([points, triangles]));
   }
 
@@ -172,14 +226,11 @@ export class Viewer {
 
   /** Frames the whole input from a three-quarter view. */
   fit() {
-    const r = this.diagonal / 2;
-    const distance = r / Math.sin((this.camera.fov * Math.PI) / 360);
-    const dir = new Vector3(0.55, 0.4, 1).normalize();
-    this.camera.near = distance / 100;
-    this.camera.far = distance * 10;
-    // The box's half diagonal overestimates the bounding sphere: frame a bit tighter.
-    this.camera.position.copy(dir.multiplyScalar(distance * 0.85));
-    this.controls.target.set(0, 0, 0);
+    const view = fitView(this.diagonal, this.camera.fov);
+    this.camera.near = view.near;
+    this.camera.far = view.far;
+    this.camera.position.fromArray(view.position);
+    this.controls.target.fromArray(view.target);
     this.camera.updateProjectionMatrix();
     this.controls.update();
     this.sendCamera();
