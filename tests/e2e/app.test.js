@@ -121,6 +121,48 @@ describe('crustfill page', () => {
     }
   });
 
+  test('a big binary PLY: the renderer draws its points first, kept only if they are the core\'s', async (t) => {
+    if (!built.read) {
+      t.diagnostic('readers not built: no preview to keep');
+      return;
+    }
+    await demoSettled();
+    // 220k doubles (5.3 MB, over the page's 4 MB preview size); the second
+    // file repeats every point once, so the core merges them and its points
+    // are not the renderer's.
+    const plyOf = (xyz) => {
+      const n = xyz.length / 3;
+      const header = Buffer.from('ply\nformat binary_little_endian 1.0\n'
+        + `element vertex ${n}\nproperty double x\nproperty double y\nproperty double z\nend_header\n`);
+      return Buffer.concat([header, Buffer.from(xyz.buffer, xyz.byteOffset, xyz.byteLength)]);
+    };
+    const sphere = fibonacciSphere(220000);
+    const twice = new Float64Array(2 * sphere.length);
+    twice.set(sphere);
+    twice.set(sphere, sphere.length);
+    for (const [name, xyz, points, fate] of [
+      ['big-sphere.ply', sphere, '220000', 'kept'],
+      ['twice.ply', twice, '220000', 'replaced'],
+    ]) {
+      await page.evaluate(() => performance.clearMarks());
+      await page.setInputFiles('[data-testid=file-input]',
+        { name, mimeType: 'application/octet-stream', buffer: plyOf(xyz) });
+      await page.waitForFunction((want) => document.querySelector('[data-testid=viewer-canvas]')
+        .dataset.preview === want && document.querySelector('[data-stat=points]').textContent !== '',
+      fate, { timeout: 60000, polling: 50 });
+      assert.equal((await readStats(page)).points, points, name);
+      // The preview's frame came before the core's read reply.
+      const marks = await page.evaluate(() => ['points-shown', 'read-reply']
+        .map((m) => performance.getEntriesByName(`crustfill:${m}`).length
+          && performance.getEntriesByName(`crustfill:${m}`)[0].startTime));
+      assert.ok(marks[0] > 0 && marks[1] > 0 && marks[0] < marks[1], `${name}: ${marks}`);
+      assert.ok(await nonBackgroundFraction(page) > 0.01, `${name}: points on the canvas`);
+      await waitForState(page, ['running', 'ready', 'done', 'error']);
+      await page.click('[data-testid=cancel]');
+      await waitForState(page, ['ready', 'done'], 10000);
+    }
+  });
+
   test('a strategy change re-runs only the filling', async (t) => {
     await page.goto(url);
     await demoSettled();

@@ -42,7 +42,9 @@ export function plyPointLayout(head) {
       if (current.name === 'vertex' && vertex === null) vertex = current;
       else if (current.count !== 0) return null; // faces or other records: not a plain cloud
     } else if (key === 'property') {
-      if (current === null || rest[0] === 'list' || !(rest[0] in kTypes)) return null;
+      if (current === null) return null;
+      if (current !== vertex) continue; // an element with no records
+      if (rest[0] === 'list' || !(rest[0] in kTypes)) return null;
       current.props.push({ type: rest[0], name: rest[1] });
     }
   }

@@ -28,7 +28,9 @@
 //   {type: 'shown', seq}          the frame holding data message `seq` is on screen
 //   {type: 'preview-fit', token, bounds}   the preview is in and the camera
 //       framed it (layout.js fitView); {type: 'preview-shown', token} once its
-//       frame is on screen, or {type: 'preview-none', token} if not taken
+//       frame is on screen, or {type: 'preview-none', token} if not taken;
+//       {type: 'preview-kept' | 'preview-replaced', token} when the core's
+//       input for it came
 //   {type: 'glb', id, bytes}      or {type: 'glb', id, error}
 // The scenes keep only three.js objects; the arrays sent in are owned here.
 // Geometries and materials are disposed whenever they are replaced.
@@ -161,6 +163,7 @@ export class RenderCore {
     this.previewToken = null; // the preview being read
     this.preview = null; // {token, scene, positions, points, bounds}: drawn instead of the rest
     this.frameRequested = false;
+    this.keepPrograms();
   }
 
   handle(msg) {
@@ -284,14 +287,16 @@ export class RenderCore {
       if (p) this.clearPreview();
       return false;
     }
+    const replaced = () => {
+      this.clearPreview();
+      this.post({ type: 'preview-replaced', token });
+      return false;
+    };
     const same = (msg.triangles ? msg.triangles.length === 0 : true)
       && msg.bounds.diagonal === p.bounds.diagonal
       && msg.bounds.center.every((v, i) => v === p.bounds.center[i])
       && sameBits(msg.points, p.positions);
-    if (!same) {
-      this.clearPreview();
-      return false;
-    }
+    if (!same) return replaced();
     this.origin = msg.bounds.center;
     this.diagonal = msg.bounds.diagonal;
     this.exitCompare();
@@ -301,6 +306,7 @@ export class RenderCore {
     this.input = { positions: msg.points, points: p.points };
     this.preview = null;
     this.fillScene(this.single, null); // the same picture as the preview's
+    this.post({ type: 'preview-kept', token });
     // On screen already, or in the frame that is coming.
     if (this.frameRequested || this.pendingPosts.length > 0) this.pendingSeqs.push(msg.seq);
     else this.post({ type: 'shown', seq: msg.seq });
@@ -340,23 +346,12 @@ export class RenderCore {
     const origin = result.shifted ? [0, 0, 0] : this.origin;
     const geometry = meshGeometry(result.mesh.positions, result.mesh.triangles,
       result.mesh.patchOf, origin, result.mesh.normals);
-    const common = {
-      side: DoubleSide,
-      flatShading: o.shading === 'flat',
-      polygonOffset: true,
-      polygonOffsetFactor: 1,
-      polygonOffsetUnits: 1,
-    };
-    const surfaceMaterial = (color) => (this.software
-      ? new MeshLambertMaterial({ ...common, color })
-      : new MeshStandardMaterial({ ...common, color, roughness: 0.65, metalness: 0.05 }));
+    const flat = o.shading === 'flat';
     target.replace('surface', new Mesh(geometry, [
-      surfaceMaterial(kSurfaceColor), surfaceMaterial(kPatchColor),
+      this.surfaceMaterial(kSurfaceColor, flat), this.surfaceMaterial(kPatchColor, flat),
     ]));
     // The wireframe shares the surface's geometry (both are replaced together).
-    const wire = new Mesh(geometry, new MeshBasicMaterial({
-      color: 0x20242c, wireframe: true, transparent: true, opacity: 0.35,
-    }));
+    const wire = new Mesh(geometry, wireMaterial());
     wire.visible = o.wireframe;
     target.replace('wireframe', wire);
     if (result.loops && result.loops.offsets.length > 1) {
@@ -379,6 +374,33 @@ export class RenderCore {
     } else {
       target.replace('normals', null);
     }
+  }
+
+  surfaceMaterial(color, flatShading) {
+    const common = {
+      side: DoubleSide, flatShading, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
+    };
+    return this.software
+      ? new MeshLambertMaterial({ ...common, color })
+      : new MeshStandardMaterial({ ...common, color, roughness: 0.65, metalness: 0.05 });
+  }
+
+  // three.js deletes a shader program when the last material using it is
+  // disposed, and every new input and result replaces its materials, so
+  // each new cloud's first frame compiled the points program again (1M
+  // points, a trace: 221 ms in the GPU process and a 247 ms wait in the
+  // render worker before SwiftShader drew a point). This scene's materials,
+  // one per program the scenes use with the default view options, are never
+  // disposed and are compiled here, before any input.
+  keepPrograms() {
+    const s = new ResultScene();
+    const xyz = new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]);
+    s.scene.add(this.pointsObject(pointsGeometry(xyz, 1), 1, 3, false));
+    const mesh = meshGeometry(xyz, new Uint32Array([0, 1, 2]), new Uint32Array(1), [0, 0, 0]);
+    s.scene.add(new Mesh(mesh, [this.surfaceMaterial(kSurfaceColor, false)]));
+    s.scene.add(new Mesh(mesh, wireMaterial()));
+    this.renderer.compile(s.scene, this.camera);
+    this.keeper = s;
   }
 
   // The cloud's Points over a geometry shared with other scenes.
@@ -464,6 +486,10 @@ export class RenderCore {
     if (this.input) this.input.points.dispose();
     this.renderer.dispose();
   }
+}
+
+function wireMaterial() {
+  return new MeshBasicMaterial({ color: 0x20242c, wireframe: true, transparent: true, opacity: 0.35 });
 }
 
 // Whether two float32 arrays hold the same bits (so -0 and 0 differ, as the

@@ -108,6 +108,10 @@ export class Viewer {
     } else if (m.type === 'preview-shown' || m.type === 'preview-none') {
       const p = this.previews.get(m.token);
       if (p) p.resolve(m.type === 'preview-shown');
+      if (m.type === 'preview-shown') this.canvas.dataset.preview = 'drawn';
+    } else if (m.type === 'preview-kept' || m.type === 'preview-replaced') {
+      // For tests and bug reports: what became of the last preview.
+      this.canvas.dataset.preview = m.type.slice('preview-'.length);
     } else if (m.type === 'glb') {
       const p = this.exports.get(m.id);
       this.exports.delete(m.id);
