@@ -187,8 +187,10 @@ const kWaitForPointsAbove = 250000;
 // WebGL's frame does not share the two cores with the core's parse, and the
 // run, which for a big cloud waits for that frame anyway, starts about as
 // soon as before (docs/benchmarks.md, "Browser", session 4). Below this size
-// the core's reply comes soon enough and a second read is not worth it.
-const kPreviewAboveBytes = 4 * 2 ** 20;
+// the core's reply comes soon enough and a second read is not worth it;
+// above the upper bound the renderer's copy would add too much to the tab's
+// memory peak.
+const kPreviewBytes = [4 * 2 ** 20, 256 * 2 ** 20];
 
 // Reads a file (a File or Blob) in the worker and shows its points.
 async function loadFile(blob, name) {
@@ -201,7 +203,8 @@ async function loadFile(blob, name) {
     if (!marked) performance.mark('crustfill:points-shown');
     marked = true;
   };
-  const preview = blob.size > kPreviewAboveBytes ? viewer.preview(blob) : null;
+  const preview = blob.size > kPreviewBytes[0] && blob.size <= kPreviewBytes[1]
+    ? viewer.preview(blob) : null;
   try {
     if (preview && (await whenShown(preview.shown)) === true) markShown();
     const reply = await client.request(Request.Read, { blob, name });
