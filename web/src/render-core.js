@@ -387,9 +387,10 @@ export class RenderCore {
 
   // three.js deletes a shader program when the last material using it is
   // disposed, and every new input and result replaces its materials, so
-  // each new cloud's first frame compiled the points program again (1M
-  // points, a trace: 221 ms in the GPU process and a 247 ms wait in the
-  // render worker before SwiftShader drew a point). This scene's materials,
+  // each new cloud's first frame compiled and linked the points program
+  // again (1M points on the loaded machine: a 53-313 ms wait in the render
+  // worker for the link in each of 7 traces without this, none in 3 with
+  // it; docs/benchmarks.md "Browser", session 4). This scene's materials,
   // one per program the scenes use with the default view options, are never
   // disposed and are compiled here, before any input.
   keepPrograms() {
