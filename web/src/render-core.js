@@ -388,8 +388,8 @@ export class RenderCore {
   // three.js deletes a shader program when the last material using it is
   // disposed, and every new input and result replaces its materials, so
   // each new cloud's first frame compiled and linked the points program
-  // again (1M points on the loaded machine: a 53-313 ms wait in the render
-  // worker for the link in each of 7 traces without this, none in 3 with
+  // again (1M points on the loaded machine: a 53-247 ms GetProgramiv wait
+  // in the render worker in each of 4 traces without this, in 1 of 7 with
   // it; docs/benchmarks.md "Browser", session 4). This scene's materials,
   // one per program the scenes use with the default view options, are never
   // disposed and are compiled here, before any input.
