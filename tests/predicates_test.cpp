@@ -317,7 +317,10 @@ TEST(Predicates, NearbySphereSamplesTakeTheIntegerPathAndMatchExpansion) {
   const PredicateCounters& after = predicateCounters();
   uint64_t doubleWord = after.insphereDoubleWord - before.insphereDoubleWord;
   uint64_t exact = after.insphereExact - before.insphereExact;
-  EXPECT_GT(doubleWord, 10 * exact);
+  // Unit-sphere samples: insphere's centred stage (about the origin) takes
+  // most of them, the double-word stage most of the rest.
+  uint64_t centred = after.insphereCentred - before.insphereCentred;
+  EXPECT_GT(centred + doubleWord, 10 * exact);
   EXPECT_EQ(after.insphereCalls - before.insphereCalls,
             (after.insphereStatic - before.insphereStatic) +
                 (after.insphereDynamic - before.insphereDynamic) + doubleWord + exact);
@@ -353,6 +356,95 @@ TEST(Predicates, DoubleWordStageLeavesTiesAndTinyDeterminantsToTheExactStage) {
     EXPECT_EQ(insphere(u[0], u[1], u[2], u[3], u[4]),
               insphereExactExpansion(u[0], u[1], u[2], u[3], u[4]));
   }
+}
+
+// Stage 2b (insphere's lifts relative to a centre) may decide only with the
+// exact sign. Near-cospherical inputs about random centres and radii, at
+// every cluster size, compared with the exact evaluation; exact ties
+// (integer points of a sphere, shifted and scaled exactly), where it must
+// hand over (the computed value is rounding noise when the centre passed
+// is not the sphere's); and their one-ulp perturbations. Dekker's and the
+// FMA products must give the same answers.
+TEST(Predicates, CentredStageDecidesOnlyWithTheExactSign) {
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  auto exactSign = [](const double (*p)[3]) {
+    int s = insphereExactWideInteger(p[0], p[1], p[2], p[3], p[4]);
+    return s != 2 ? s : insphereExactExpansion(p[0], p[1], p[2], p[3], p[4]);
+  };
+  auto stage = [](const double (*p)[3], const double* o) {
+    int fma = insphereCentredStage(p[0], p[1], p[2], p[3], p[4], o, true);
+    int dekker = insphereCentredStage(p[0], p[1], p[2], p[3], p[4], o, false);
+    EXPECT_EQ(fma, dekker);
+    return fma;
+  };
+  int decided = 0, calls = 0, naiveWrong = 0;
+  for (int iter = 0; iter < 1000000; ++iter) {
+    double c[3], radius = std::ldexp(0.5 + unit(rng), int(unit(rng) * 20) - 10);
+    for (double& ck : c) ck = iter % 4 == 0 ? 0.0 : radius * 4.0 * (unit(rng) - 0.5);
+    double spread = std::pow(10.0, -4.0 * unit(rng));
+    double dir[3] = {normal(rng), normal(rng), normal(rng)};
+    double p[5][3];
+    for (auto& q : p) {
+      double g[3], n2 = 0.0;
+      for (int k = 0; k < 3; ++k) g[k] = dir[k] + spread * normal(rng), n2 += g[k] * g[k];
+      double n = std::sqrt(n2);
+      for (int k = 0; k < 3; ++k) q[k] = c[k] + radius * g[k] / n;
+    }
+    // The sphere's centre, or one off by a relative 1e-9 (less effective,
+    // never wrong).
+    double o[3] = {c[0], c[1], c[2]};
+    if (iter % 8 == 1) o[0] += radius * 1e-9;
+    int s = stage(p, o);
+    ++calls;
+    if (s == 0) continue;
+    ++decided;
+    int exact = exactSign(p);
+    ASSERT_EQ(s, exact) << "iteration " << iter;
+    naiveWrong += signD(insphereNaive(p[0], p[1], p[2], p[3], p[4])) != exact;
+  }
+  EXPECT_GT(decided, calls * 9 / 10);
+  EXPECT_GT(naiveWrong, 1000) << naiveWrong;  // inputs where plain doubles fail
+
+  // Integer points of x^2 + y^2 + z^2 = 2125 (many representations).
+  std::vector<P3> lattice;
+  for (int x = -46; x <= 46; ++x)
+    for (int y = -46; y <= 46; ++y)
+      for (int z = -46; z <= 46; ++z)
+        if (x * x + y * y + z * z == 2125) lattice.push_back({double(x), double(y), double(z)});
+  ASSERT_GT(lattice.size(), 100u);
+  int ties = 0, handedOver = 0, perturbedDecided = 0;
+  for (int iter = 0; iter < 100000; ++iter) {
+    double scale = std::ldexp(1.0, int(unit(rng) * 80) - 40);
+    double shift[3];
+    for (double& sk : shift) sk = std::ldexp(std::round(unit(rng) * 64.0) - 32.0, 3) * scale;
+    double p[5][3];
+    for (auto& q : p) {
+      const P3& l = lattice[size_t(unit(rng) * double(lattice.size())) % lattice.size()];
+      for (int k = 0; k < 3; ++k) q[k] = l[k] * scale + shift[k];  // exact
+    }
+    double o[3] = {shift[0], shift[1], shift[2]};
+    if (iter % 2 == 1) {
+      for (double& ok : o) ok += scale * (unit(rng) - 0.5);
+    }
+    int exact = exactSign(p);
+    ASSERT_EQ(exact, 0);
+    ++ties;
+    int s = stage(p, o);
+    ASSERT_EQ(s, 0) << "tie " << iter;
+    ++handedOver;
+    // One ulp off the sphere: tiny but nonzero determinants.
+    int k = iter % 3;
+    p[4][k] = std::nextafter(p[4][k], iter % 6 < 3 ? 1e300 : -1e300);
+    int sp = stage(p, o);
+    if (sp != 0) {
+      ++perturbedDecided;
+      ASSERT_EQ(sp, exactSign(p)) << "perturbed " << iter;
+    }
+  }
+  EXPECT_EQ(handedOver, ties);
+  EXPECT_GT(perturbedDecided, 1000);
 }
 
 // The double-word stage forms its exact products by hardware FMA where the

@@ -161,7 +161,11 @@ class Builder {
   // xyz: the points, all inside the box [lo, hi] (for insphere's semi-static bound).
   Builder(const double* xyz, const double* lo, const double* hi, std::vector<uint32_t>& verts,
           std::vector<uint32_t>& nbrs)
-      : xyz_(xyz), boxBound_(insphereBoxBound(lo, hi)), verts_(verts), nbrs_(nbrs) {}
+      : xyz_(xyz),
+        boxBound_(insphereBoxBound(lo, hi)),
+        centre_{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])},
+        verts_(verts),
+        nbrs_(nbrs) {}
 
   void reserve(size_t numPoints) {
     size_t tets = numPoints * 7 + 64;
@@ -366,7 +370,7 @@ class Builder {
 
   bool finiteInConflict(uint32_t t, const double* p) const {
     const uint32_t* v = &verts_[4 * t];
-    return insphereSoS(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p, boxBound_) > 0;
+    return insphereSoS(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p, boxBound_, centre_) > 0;
   }
 
   bool inConflict(uint32_t t, const double* p) const {
@@ -449,7 +453,8 @@ class Builder {
   static constexpr uint64_t kEmptyKey = ~uint64_t(0);
 
   const double* xyz_;
-  double boxBound_;  // insphere's semi-static bound for the input's bounding box
+  double boxBound_;   // insphere's semi-static bound for the input's bounding box
+  double centre_[3];  // the box centre: insphere's lifts relative to it (stage 2b)
   std::vector<uint32_t>& verts_;
   std::vector<uint32_t>& nbrs_;
   Stack<uint32_t> free_;

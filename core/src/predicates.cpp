@@ -796,22 +796,146 @@ __attribute__((always_inline)) inline int insphereDoubleWordT(const double* cons
   return 0;
 }
 
+// The permanents of the four 3x3 minors of insphere's expression (the same
+// expressions on absolute values), from the differences q: mp[i] belongs to
+// the minor that multiplies lift i (bcd, cda, dab, abc).
+inline void minorPermanents(const double q[4][3], double mp[4]) {
+  // |x_i y_j| + |x_j y_i|: the permanent of the 2x2 minor m(i, j).
+  auto m2 = [&](int i, int j) {
+    return std::fabs(q[i][0] * q[j][1]) + std::fabs(q[j][0] * q[i][1]);
+  };
+  double ab = m2(0, 1), bc = m2(1, 2), cd = m2(2, 3), da = m2(3, 0), ac = m2(0, 2), bd = m2(1, 3);
+  double az = std::fabs(q[0][2]), bz = std::fabs(q[1][2]), cz = std::fabs(q[2][2]),
+         dz = std::fabs(q[3][2]);
+  mp[0] = cd * bz + bd * cz + bc * dz;
+  mp[1] = da * cz + ac * dz + cd * az;
+  mp[2] = ab * dz + bd * az + da * bz;
+  mp[3] = bc * az + ac * bz + ab * cz;
+}
+
+// The permanent of insphere's expression, from the minors' permanents and
+// the lifts.
+inline double inspherePermanent(const double mp[4], const double lift[4]) {
+  return mp[0] * lift[0] + mp[1] * lift[1] + mp[2] * lift[2] + mp[3] * lift[3];
+}
+
+// Stage 2b of insphere: the same determinant with the lift column
+// |p_i - e|^2 replaced by r_i = |p_i - o|^2 - |e - o|^2, for a centre o of
+// the caller's choice. Subtracting row e from the 5x5 lifted determinant
+// gives det[p_i - e, r_i] exactly (the lifts taken relative to o), and r_i
+// - |p_i - e|^2 = 2 (p_i - e) . (e - o) is a combination of the other
+// columns, so the value is Shewchuk's determinant whatever o is. When the
+// five points are nearly cospherical about o (samples of a sphere centred
+// at o) every r_i is tiny: here r_i is formed to about u^2 |p_i - o|^2 from
+// double-word squares, and the 3x3 minors M_i in doubles, so the error is
+// about u |r| d^3 + u^2 d^4 (edge length d, |p - o| ~ 1) where the lifts
+// |p_i - e|^2 give u d^5: the stage decides nearly every call on sphere
+// samples, large tetrahedra included, and costs about a third of stage 3.
+// Error bound (u = 2^-53; |x - fl(x)| <= u |fl(x)| for every rounding):
+// for a point X (p_i or e), ah = fl(X - o) and al its exact tail
+// (|al| <= u |ah|), |X - o|^2 = sum_k (ah^2 + 2 ah al + al^2). With A =
+// sum_k ah^2 <= (1 + 3u) h (h the computed sum of the exact squares), the
+// tails of the squares and of the two-sums (each <= u times its part, 5u A
+// together), the products 2 ah al (<= 2u A, rounded) and al^2 (<= u^2 A,
+// dropped) are summed in doubles with at most 8 roundings, so the computed
+// double word h + l is within 60 u^2 A of |X - o|^2 (8 u * 7u A plus the
+// dropped and rounding parts, with margin). r~ = fl(dh + fl(dl + fl(l_i -
+// l_e))) for the exact difference dh + dl of the h: |r~ - r_i| <= E_r =
+// u |r~| + 130 u^2 (h_i + h_e). The minors M~ from q~ = fl(p - e): 5
+// roundings of the evaluation, 3 of the entries, so |M~ - M| <= E_M =
+// 8.001 u Mp with Mp the minor's permanent of q~ (minorPermanents), and
+// |M~| <= Mp (the same operations on absolute values, rounding is
+// monotone). The final (r3 M3 - r2 M2) + (r1 M1 - r0 M0) adds 3 roundings:
+// |D~ - D| <= gamma_3 sum |r~ M~| + sum (|r~| E_M + E_r |M~| + E_r E_M)
+//          <= 12.01 u sum |r~| Mp + 130 u^2 sum (h_i + h_e) (|M~| + 8.01 u Mp).
+// The constants below add a margin (> 1e-3 relative) for the roundings of
+// the bound itself. Returns Shewchuk's sign, or 0 when the stage cannot
+// decide.
+template <bool kFma>
+__attribute__((always_inline)) inline int insphereCentredT(const double* const p[4],
+                                                           const double* e, const double q[4][3],
+                                                           const double mp[4], const double* o) {
+  // |X - o|^2 as the double word h + l.
+  auto squaredDistance = [&](const double* x, double& h, double& l) {
+    double sh[3], low = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      double ah, al;
+      twoDiff(x[k], o[k], ah, al);
+      Factor f = factor<kFma>(ah);
+      double sl;
+      exactProduct<kFma>(f, f, sh[k], sl);
+      low += sl + 2.0 * ah * al;
+    }
+    double h1, e1, e2;
+    twoSum(sh[0], sh[1], h1, e1);
+    twoSum(h1, sh[2], h, e2);
+    l = low + (e1 + e2);
+  };
+  double he, le;
+  squaredDistance(e, he, le);
+  double r[4], s[4];
+  for (int i = 0; i < 4; ++i) {
+    double hi, li, dh, dl;
+    squaredDistance(p[i], hi, li);
+    twoDiff(hi, he, dh, dl);
+    r[i] = dh + (dl + (li - le));
+    s[i] = hi + he;
+  }
+  auto minor2 = [&](int i, int j) { return q[i][0] * q[j][1] - q[j][0] * q[i][1]; };
+  double ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0),
+         ac = minor2(0, 2), bd = minor2(1, 3);
+  auto z = [&](int i) { return q[i][2]; };
+  // The operations of insphereFloat (the bound counts their roundings).
+  double m[4];
+  m[0] = z(1) * cd - z(2) * bd + z(3) * bc;  // bcd
+  m[1] = z(2) * da + z(3) * ac + z(0) * cd;  // cda
+  m[2] = z(3) * ab + z(0) * bd + z(1) * da;  // dab
+  m[3] = z(0) * bc - z(1) * ac + z(2) * ab;  // abc
+  double det = (r[3] * m[3] - r[2] * m[2]) + (r[1] * m[1] - r[0] * m[0]);
+  double sumR = 0.0, sumS = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    sumR += std::fabs(r[i]) * mp[i];
+    sumS += s[i] * (std::fabs(m[i]) + 8.02 * kEps * mp[i]);
+  }
+  double bound = 12.03 * kEps * sumR + 131.0 * kEps * kEps * sumS;
+  if (det > bound) return 1;
+  if (-det > bound) return -1;
+  return 0;
+}
+
+// Stages 2b and 3 (`stages`: bit 0 and bit 1): +-1 when stage 2b decides,
+// +-2 when stage 3 does (Shewchuk's sign), 0 when neither.
+template <bool kFma>
+__attribute__((always_inline)) inline int insphereLaterStagesT(const double* const p[4],
+                                                               const double* e,
+                                                               const double q[4][3],
+                                                               const double mp[4],
+                                                               double permanent,
+                                                               const double* centre, int stages) {
+  if (stages & 1) {
+    int s = insphereCentredT<kFma>(p, e, q, mp, centre);
+    if (s != 0) return s;
+  }
+  if (stages & 2) return 2 * insphereDoubleWordT<kFma>(p, e, q, permanent);
+  return 0;
+}
+
 // Hardware FMA where the compiler may assume it; on baseline x86-64 builds a
 // clone compiled for FMA, chosen once by cpuid (the build keeps
 // -ffp-contract=off, so the only fused operations are the explicit std::fma
 // of exactProduct). WebAssembly has no FMA instruction: Dekker's products.
 #if defined(__FMA__) || defined(__aarch64__)
-int insphereDoubleWord(const double* const p[4], const double* e, const double q[4][3],
-                       double permanent, bool allowFma = true) {
-  if (!allowFma) return insphereDoubleWordT<false>(p, e, q, permanent);
-  return insphereDoubleWordT<true>(p, e, q, permanent);
+int insphereLaterStages(const double* const p[4], const double* e, const double q[4][3],
+                        const double mp[4], double permanent, const double* centre,
+                        int stages, bool allowFma = true) {
+  if (!allowFma) return insphereLaterStagesT<false>(p, e, q, mp, permanent, centre, stages);
+  return insphereLaterStagesT<true>(p, e, q, mp, permanent, centre, stages);
 }
 #elif defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target("fma"), noinline)) int insphereDoubleWordFma(const double* const p[4],
-                                                                   const double* e,
-                                                                   const double q[4][3],
-                                                                   double permanent) {
-  return insphereDoubleWordT<true>(p, e, q, permanent);
+__attribute__((target("fma"), noinline)) int insphereLaterStagesFma(
+    const double* const p[4], const double* e, const double q[4][3], const double mp[4],
+    double permanent, const double* centre, int stages) {
+  return insphereLaterStagesT<true>(p, e, q, mp, permanent, centre, stages);
 }
 
 bool cpuHasFma() {
@@ -819,16 +943,18 @@ bool cpuHasFma() {
   return __builtin_cpu_supports("fma");
 }
 
-int insphereDoubleWord(const double* const p[4], const double* e, const double q[4][3],
-                       double permanent, bool allowFma = true) {
+int insphereLaterStages(const double* const p[4], const double* e, const double q[4][3],
+                        const double mp[4], double permanent, const double* centre,
+                        int stages, bool allowFma = true) {
   static const bool hasFma = cpuHasFma();
-  if (hasFma && allowFma) return insphereDoubleWordFma(p, e, q, permanent);
-  return insphereDoubleWordT<false>(p, e, q, permanent);
+  if (hasFma && allowFma) return insphereLaterStagesFma(p, e, q, mp, permanent, centre, stages);
+  return insphereLaterStagesT<false>(p, e, q, mp, permanent, centre, stages);
 }
 #else
-int insphereDoubleWord(const double* const p[4], const double* e, const double q[4][3],
-                       double permanent, bool /*allowFma*/ = true) {
-  return insphereDoubleWordT<false>(p, e, q, permanent);
+int insphereLaterStages(const double* const p[4], const double* e, const double q[4][3],
+                        const double mp[4], double permanent, const double* centre,
+                        int stages, bool /*allowFma*/ = true) {
+  return insphereLaterStagesT<false>(p, e, q, mp, permanent, centre, stages);
 }
 #endif
 
@@ -963,20 +1089,6 @@ inline InsphereFloat insphereFloat(const double* a, const double* b, const doubl
   return t;
 }
 
-// The permanent of insphere's expression (the same expression on absolute
-// values), from the differences q and the lifts.
-inline double inspherePermanent(const double q[4][3], const double lift[4]) {
-  // |x_i y_j| + |x_j y_i|: the permanent of the 2x2 minor m(i, j).
-  auto mp = [&](int i, int j) {
-    return std::fabs(q[i][0] * q[j][1]) + std::fabs(q[j][0] * q[i][1]);
-  };
-  double ab = mp(0, 1), bc = mp(1, 2), cd = mp(2, 3), da = mp(3, 0), ac = mp(0, 2), bd = mp(1, 3);
-  double az = std::fabs(q[0][2]), bz = std::fabs(q[1][2]), cz = std::fabs(q[2][2]),
-         dz = std::fabs(q[3][2]);
-  return ((cd * bz + bd * cz + bc * dz) * lift[0] + (da * cz + ac * dz + cd * az) * lift[1] +
-          (ab * dz + bd * az + da * bz) * lift[2] + (bc * az + ac * bz + ab * cz) * lift[3]);
-}
-
 // Stages 2 to 4 of insphere, out of line so that the static filter keeps
 // its values in registers (it decides nearly every call on well-spread
 // points). It hands over only the determinant and the lifts; the
@@ -986,19 +1098,23 @@ inline double inspherePermanent(const double q[4][3], const double lift[4]) {
 __attribute__((noinline)) int insphereBeyondStatic(const double* a, const double* b,
                                                    const double* c, const double* d,
                                                    const double* e, double det,
-                                                   const double (&lift)[4]) {
+                                                   const double (&lift)[4],
+                                                   const double* centre) {
   PredicateCounters& cnt = tCounters;
   const double* p[4] = {a, b, c, d};
   double q[4][3];
   for (int i = 0; i < 4; ++i) {
     for (int k = 0; k < 3; ++k) q[i][k] = p[i][k] - e[k];
   }
-  double permanent = inspherePermanent(q, lift);
+  double mp[4];
+  minorPermanents(q, mp);
+  double permanent = inspherePermanent(mp, lift);
   double bound = kIspBoundA * permanent;
   if (det > bound) return ++cnt.insphereDynamic, -1;
   if (-det > bound) return ++cnt.insphereDynamic, 1;
-  int dwSign = insphereDoubleWord(p, e, q, permanent);
-  if (dwSign != 0) return ++cnt.insphereDoubleWord, -dwSign;
+  int later = insphereLaterStages(p, e, q, mp, permanent, centre, 3);
+  if (later == 1 || later == -1) return ++cnt.insphereDynamic, ++cnt.insphereCentred, -later;
+  if (later != 0) return ++cnt.insphereDoubleWord, -later / 2;
   ++cnt.insphereExact;
   int integerSign;
   if (insphereExactInteger(a, b, c, d, e, integerSign)) return -integerSign;
@@ -1006,13 +1122,15 @@ __attribute__((noinline)) int insphereBeyondStatic(const double* a, const double
   Arena& ar = arena();
   return -signOf(insphereExactShewchuk(ar, a, b, c, d, e));
 }
+
+constexpr double kOrigin[3] = {0.0, 0.0, 0.0};
 }  // namespace
 
 namespace {
 // insphere with an optional first bound, boxBound (see insphereBoxBound;
-// +infinity when there is none).
+// +infinity when there is none), and the centre of stage 2b.
 inline int insphereFiltered(const double* a, const double* b, const double* c, const double* d,
-                            const double* e, double boxBound) {
+                            const double* e, double boxBound, const double* centre) {
   PredicateCounters& cnt = tCounters;
   ++cnt.insphereCalls;
   const InsphereFloat t = insphereFloat(a, b, c, d, e);
@@ -1027,12 +1145,12 @@ inline int insphereFiltered(const double* a, const double* b, const double* c, c
   double staticBound = kIspStatic * (mx * my * mz * maxLift);
   if (t.det > staticBound) return ++cnt.insphereStatic, -1;
   if (-t.det > staticBound) return ++cnt.insphereStatic, 1;
-  return insphereBeyondStatic(a, b, c, d, e, t.det, t.lift);
+  return insphereBeyondStatic(a, b, c, d, e, t.det, t.lift, centre);
 }
 }  // namespace
 
 int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
-  return insphereFiltered(a, b, c, d, e, HUGE_VAL);
+  return insphereFiltered(a, b, c, d, e, HUGE_VAL, kOrigin);
 }
 
 // For five points in the box, |fl(p_k - e_k)| <= fl(hi_k - lo_k) on each
@@ -1078,15 +1196,20 @@ __attribute__((noinline)) int insphereTie(const double* a, const double* b, cons
 }  // namespace
 
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
-                const double* e, double boxBound) {
-  int s = insphereFiltered(a, b, c, d, e, boxBound);
+                const double* e, double boxBound, const double* centre) {
+  int s = insphereFiltered(a, b, c, d, e, boxBound, centre);
   if (s != 0) return s;
   return insphereTie(a, b, c, d, e);
 }
 
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
                 const double* e) {
-  return insphereSoS(a, b, c, d, e, HUGE_VAL);
+  return insphereSoS(a, b, c, d, e, HUGE_VAL, kOrigin);
+}
+
+int insphereSoS(const double* a, const double* b, const double* c, const double* d,
+                const double* e, double boxBound) {
+  return insphereSoS(a, b, c, d, e, boxBound, kOrigin);
 }
 
 double orient3dFast(const double* a, const double* b, const double* c, const double* d) {
@@ -1132,7 +1255,19 @@ int insphereDoubleWordStage(const double* a, const double* b, const double* c, c
                             const double* e, bool allowFma) {
   const InsphereFloat t = insphereFloat(a, b, c, d, e);
   const double* p[4] = {a, b, c, d};
-  return -insphereDoubleWord(p, e, t.q, inspherePermanent(t.q, t.lift), allowFma);
+  double mp[4];
+  minorPermanents(t.q, mp);
+  return -insphereLaterStages(p, e, t.q, mp, inspherePermanent(mp, t.lift), kOrigin, 2, allowFma) /
+         2;
+}
+
+int insphereCentredStage(const double* a, const double* b, const double* c, const double* d,
+                         const double* e, const double* centre, bool allowFma) {
+  const InsphereFloat t = insphereFloat(a, b, c, d, e);
+  const double* p[4] = {a, b, c, d};
+  double mp[4];
+  minorPermanents(t.q, mp);
+  return -insphereLaterStages(p, e, t.q, mp, 0.0, centre, 1, allowFma);
 }
 
 double orient3dAccurate(const double* a, const double* b, const double* c, const double* d) {

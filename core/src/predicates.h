@@ -56,6 +56,18 @@ int insphereSoS(const double* a, const double* b, const double* c, const double*
                 const double* e, double boxBound);
 double insphereBoxBound(const double* lo, const double* hi);
 
+// The same with the centre of the second dynamic stage (see predicates.cpp,
+// insphereAboutCentre): any point; calls whose five points are nearly
+// cospherical about it are decided there in plain doubles. The answer never
+// depends on it. The overloads without it use the origin.
+int insphereSoS(const double* a, const double* b, const double* c, const double* d,
+                const double* e, double boxBound, const double* centre);
+
+// Stage 2b alone, for tests: insphere's sign when it decides, else 0
+// (allowFma as for insphereDoubleWordStage).
+int insphereCentredStage(const double* a, const double* b, const double* c, const double* d,
+                         const double* e, const double* centre, bool allowFma);
+
 // Non-robust float evaluation of orient3d's determinant (not a sign decision).
 double orient3dFast(const double* a, const double* b, const double* c, const double* d);
 
@@ -98,6 +110,7 @@ struct PredicateCounters {
   uint64_t orientCalls = 0, orientStatic = 0, orientDynamic = 0, orientExact = 0;
   uint64_t insphereCalls = 0, insphereStatic = 0, insphereDynamic = 0, insphereExact = 0;
   uint64_t insphereDoubleWord = 0;
+  uint64_t insphereCentred = 0;  // the part of insphereDynamic decided by stage 2b
   uint64_t insphereSymbolic = 0;
 };
 PredicateCounters& predicateCounters();
