@@ -15,7 +15,7 @@
 //   weighted Delaunay 3D triangulations", CGTA 44 (2011): the perturbation of
 //   the lifted coordinate used by insphereSoS.
 //
-// Every sign is decided in up to four stages, each counted in predicateCounters():
+// Every sign is decided in up to five stages, each counted in predicateCounters():
 //   1. static filter: the determinant is evaluated in doubles and compared
 //      with a bound built from the largest coordinate differences only
 //      (K * mx * my * mz, times the largest squared length for insphere);
@@ -25,14 +25,21 @@
 //   2. dynamic filter: the same evaluation compared with Shewchuk's stage-A
 //      bound on the permanent (sum of absolute values of the terms), which is
 //      tighter when the terms are unbalanced;
+//   2b. insphere only: the determinant with the lifts taken relative to a
+//      centre (the input's box centre for delaunay3d, else the origin),
+//      r_i = |p_i - o|^2 - |e - o|^2 in double words and the minors in
+//      doubles, with its own proven bound (insphereCentredT). Points on a
+//      sphere about o make every r_i tiny, so this decides nearly all the
+//      calls that stages 1 and 2 leave on sphere samples, in about a third of
+//      stage 3's instructions; counted as dynamic (and in insphereCentred);
 //   3. insphere only, when the differences to e are exact doubles (nearby
 //      points; checked): the same expression in double-word arithmetic,
 //      compared with a proven bound of 2^-100 times the permanent (exact
-//      products by hardware FMA where the CPU has it, else Dekker). Points
-//      sampled on a sphere are cospherical up to rounding, so stages 1 and
-//      2 fail on most of their tests; this stage decides about 90% of those
-//      with plain double operations (no 128-bit products, which
-//      WebAssembly lacks and emulates slowly);
+//      products by hardware FMA where the CPU has it, else Dekker). It
+//      decides nearly cospherical points that are not centred on the
+//      box centre (spheres elsewhere in the box) with plain double
+//      operations (no 128-bit products, which WebAssembly lacks and
+//      emulates slowly);
 //   4. exact. For insphere, first in integer arithmetic: the differences
 //      to e (or the coordinates) as integers times a common power of two,
 //      the determinant in 384-bit (coordinates below 2^62) or 768-bit

@@ -102,7 +102,9 @@ int insphereDoubleWordStage(const double* a, const double* b, const double* c, c
 
 // How often each filter stage decided, per thread, since the last reset.
 // staticFilter: semi-static bound from the coordinate extents.
-// dynamicFilter: Shewchuk's permanent-based bound of the same evaluation.
+// dynamicFilter: Shewchuk's permanent-based bound of the same evaluation,
+// and for insphere the centred stage (lifts relative to a centre), which is
+// also counted alone in insphereCentred.
 // doubleWord: insphere decided in double-word arithmetic with a proven bound.
 // exact: integer or expansion arithmetic. symbolic: insphereSoS ties
 // resolved by SoS.
