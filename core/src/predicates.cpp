@@ -1072,27 +1072,44 @@ struct InsphereFloat {
   double det;
 };
 
+// Pairs of doubles (SSE2 on x86-64, simd128 in wasm; plain doubles
+// elsewhere). Lane-wise IEEE operations: each lane rounds like the scalar
+// expression it stands for.
+typedef double V2 __attribute__((vector_size(16)));
+
+inline V2 swapLanes(V2 v) {
+  return V2{v[1], v[0]};
+}
+
 inline InsphereFloat insphereFloat(const double* a, const double* b, const double* c,
                                    const double* d, const double* e) {
   InsphereFloat t;
-  const double* p[4] = {a, b, c, d};
-  for (int i = 0; i < 4; ++i) {
-    for (int k = 0; k < 3; ++k) t.q[i][k] = p[i][k] - e[k];
-  }
-  auto minor2 = [&](int i, int j) { return t.q[i][0] * t.q[j][1] - t.q[j][0] * t.q[i][1]; };
-  double ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0),
-         ac = minor2(0, 2), bd = minor2(1, 3);
-  auto z = [&](int i) { return t.q[i][2]; };
-  double abc = z(0) * bc - z(1) * ac + z(2) * ab;
-  double bcd = z(1) * cd - z(2) * bd + z(3) * bc;
-  double cda = z(2) * da + z(3) * ac + z(0) * cd;
-  double dab = z(3) * ab + z(0) * bd + z(1) * da;
-  for (int i = 0; i < 4; ++i) {
-    t.lift[i] = t.q[i][0] * t.q[i][0] + t.q[i][1] * t.q[i][1] + t.q[i][2] * t.q[i][2];
-  }
+  // Differences by coordinate, points (a, c) and (b, d) in the lanes.
+  V2 xe = V2{a[0], c[0]} - e[0], xo = V2{b[0], d[0]} - e[0];
+  V2 ye = V2{a[1], c[1]} - e[1], yo = V2{b[1], d[1]} - e[1];
+  V2 ze = V2{a[2], c[2]} - e[2], zo = V2{b[2], d[2]} - e[2];
+  // The 2x2 minors m(i, j) = x_i y_j - x_j y_i, two at a time.
+  V2 abCd = xe * yo - xo * ye;
+  V2 bcDa = xo * swapLanes(ye) - swapLanes(xe) * yo;
+  V2 acBd = V2{xe[0], xo[0]} * V2{ye[1], yo[1]} - V2{xe[1], xo[1]} * V2{ye[0], yo[0]};
+  const V2 plusMinus = {1.0, -1.0};  // exact: a + b is computed as a - (-b)
+  // (abc, cda) = (z0 bc - z1 ac + z2 ab, z2 da + z3 ac + z0 cd), and
+  // (bcd, dab) = (z1 cd - z2 bd + z3 bc, z3 ab + z0 bd + z1 da), in
+  // Shewchuk's order of operations.
+  V2 abcCda = (ze * bcDa - (zo * plusMinus) * V2{acBd[0], acBd[0]}) + swapLanes(ze) * abCd;
+  V2 bcdDab = (zo * swapLanes(abCd) - (swapLanes(ze) * plusMinus) * V2{acBd[1], acBd[1]}) +
+              swapLanes(zo) * bcDa;
+  V2 liftE = xe * xe + ye * ye + ze * ze;  // (lift a, lift c)
+  V2 liftO = xo * xo + yo * yo + zo * zo;  // (lift b, lift d)
   // Shewchuk's sign: positive when e is inside for his positive orientation,
-  // which is our negative one.
-  t.det = (t.lift[3] * abc - t.lift[2] * dab) + (t.lift[1] * cda - t.lift[0] * bcd);
+  // which is our negative one. (l3 abc - l2 dab) + (l1 cda - l0 bcd).
+  V2 half = swapLanes(liftO) * abcCda - swapLanes(liftE) * swapLanes(bcdDab);
+  t.det = half[0] + half[1];
+  for (int i = 0; i < 2; ++i) {
+    t.q[2 * i][0] = xe[i], t.q[2 * i][1] = ye[i], t.q[2 * i][2] = ze[i];
+    t.q[2 * i + 1][0] = xo[i], t.q[2 * i + 1][1] = yo[i], t.q[2 * i + 1][2] = zo[i];
+    t.lift[2 * i] = liftE[i], t.lift[2 * i + 1] = liftO[i];
+  }
   return t;
 }
 
