@@ -107,7 +107,8 @@ class EarCutter {
     ear.node = k;
     ear.version = version_[k];
     const uint32_t p = prev_[k], q = next_[k];
-    const double angle = angleAt(P(p), P(k), P(q));
+    // Neighbours does not use the angle at v(i): no atan2 for it.
+    const double angle = params_.rule == EarRule::Neighbours ? 0 : angleAt(P(p), P(k), P(q));
     const double length = distance(P(p), P(k)) + distance(P(k), P(q)) + distance(P(q), P(p));
     switch (params_.rule) {
       case EarRule::Angle:

@@ -120,6 +120,10 @@ bool minWeightFill(PatchMesh& mesh, const HolePolygon& polygon, double angleLimi
           const Weight& left = T.best[at(i, m)];
           const Weight& right = T.best[at(m, k)];
           if (left.cosWorst == kNone || right.cosWorst == kNone) continue;
+          // The candidate's worst angle is at least the sub-polygons': when
+          // that is already worse than the best so far, it cannot win (the
+          // comparison is lexicographic), so its normal is not needed.
+          if (w.cosWorst != kNone && std::min(left.cosWorst, right.cosWorst) < w.cosWorst) continue;
           const double* b = mesh.point(v[m]);
           double nf[3];
           const double l = crossAt(a, b, c, nf);

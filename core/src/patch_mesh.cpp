@@ -229,7 +229,7 @@ void PatchMesh::planHoles(const std::vector<const std::vector<uint32_t>*>& loops
   }
   const double inv = 1 / cell;
   // Clamped first, so the truncation is a floor (and monotone).
-  auto range = [&](const Box3& b, int* lo, int* hi) {
+  auto cellRange = [&](const Box3& b, int* lo, int* hi) {
     for (int k = 0; k < 3; ++k) {
       const double top = double(n[k] - 1);
       lo[k] = int(std::min(top, std::max(0.0, (b.lo[k] - all.lo[k]) * inv)));
@@ -238,48 +238,55 @@ void PatchMesh::planHoles(const std::vector<const std::vector<uint32_t>*>& loops
   };
   auto cellId = [&](int x, int y, int z) { return (size_t(z) * n[1] + y) * n[0] + x; };
   const size_t numCells = size_t(n[0]) * n[1] * n[2];
-  std::vector<uint32_t> cellOffset(numCells + 1, 0), cellLoops;
+  // nearLoops of cell c (CSR): the loops whose cell range, grown by one cell
+  // per axis, holds c. Written over the grown ranges only (no pass over all
+  // cells but the prefix sum).
+  std::vector<int> range(6 * numLoops);
+  std::vector<uint32_t> nearOffset(numCells + 1, 0), nearLoops;
+  for (size_t i = 0; i < numLoops; ++i) {
+    int* lo = &range[6 * i];
+    int* hi = lo + 3;
+    cellRange(box[i], lo, hi);
+    const double cells = double(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
+    if (cells > double(kMaxPlanCells)) continue;
+    planned_[i] = 1;
+    for (int k = 0; k < 3; ++k) lo[k] = std::max(0, lo[k] - 1), hi[k] = std::min(n[k] - 1, hi[k] + 1);
+  }
   for (int pass = 0; pass < 2; ++pass) {
-    std::vector<uint32_t> fill(cellOffset.begin(), cellOffset.end() - 1);
-    if (pass == 1) cellLoops.resize(cellOffset[numCells]);
     for (size_t i = 0; i < numLoops; ++i) {
-      int lo[3], hi[3];
-      range(box[i], lo, hi);
-      const double cells = double(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
-      if (cells > double(kMaxPlanCells)) continue;
-      planned_[i] = 1;
+      if (!planned_[i]) continue;
+      const int* lo = &range[6 * i];
+      const int* hi = lo + 3;
       for (int z = lo[2]; z <= hi[2]; ++z)
         for (int y = lo[1]; y <= hi[1]; ++y)
           for (int x = lo[0]; x <= hi[0]; ++x) {
+            const size_t c = cellId(x, y, z);
             if (pass == 0)
-              ++cellOffset[cellId(x, y, z) + 1];
+              ++nearOffset[c + 1];
             else
-              cellLoops[fill[cellId(x, y, z)]++] = uint32_t(i);
+              nearLoops[nearOffset[c]++] = uint32_t(i);
           }
     }
-    if (pass == 0)
-      for (size_t c = 0; c < numCells; ++c) cellOffset[c + 1] += cellOffset[c];
+    if (pass == 0) {
+      for (size_t c = 0; c < numCells; ++c) nearOffset[c + 1] += nearOffset[c];
+      nearLoops.resize(nearOffset[numCells]);
+    } else {
+      // The fill advanced each start to the next cell's: shift back.
+      for (size_t c = numCells; c > 0; --c) nearOffset[c] = nearOffset[c - 1];
+      nearOffset[0] = 0;
+    }
   }
-  // near[c]: some cell within one step of c (per axis) holds a loop.
-  std::vector<uint8_t> near(numCells, 0);
-  for (int z = 0; z < n[2]; ++z)
-    for (int y = 0; y < n[1]; ++y)
-      for (int x = 0; x < n[0]; ++x) {
-        const size_t c = cellId(x, y, z);
-        if (cellOffset[c] == cellOffset[c + 1]) continue;
-        for (int dz = std::max(0, z - 1); dz <= std::min(n[2] - 1, z + 1); ++dz)
-          for (int dy = std::max(0, y - 1); dy <= std::min(n[1] - 1, y + 1); ++dy)
-            for (int dx = std::max(0, x - 1); dx <= std::min(n[0] - 1, x + 1); ++dx)
-              near[cellId(dx, dy, dz)] = 1;
-      }
-  // The cell of every input vertex. A face's cell range is the range of its
-  // corners' cells (the cell map is monotone); when it spans at most two
-  // cells per axis and its first corner's cell is not near a loop, no cell
-  // of the range holds one. Otherwise its cells are visited: a face box
-  // overlapping a loop box meets one of the loop's cells.
+  // The cell of every input vertex, and whether a loop's grown range holds
+  // it. A face's cell range is the range of its corners' cells (the cell map
+  // is monotone). A face box overlapping a loop box shares a cell with the
+  // loop's range; so when the face's corners lie within one cell (per axis)
+  // of its first corner's cell c0, such a loop is in nearLoops of c0: a face
+  // whose c0 has none is skipped without computing its box, and the others
+  // test only those loops. Wider faces visit the cells of their range.
   struct VertexCell {
     uint16_t x[3];
     uint16_t near;
+    uint32_t cell;
   };
   std::vector<VertexCell> vertexCell(he_.numVertices);
   for (size_t v = 0; v < he_.numVertices; ++v) {
@@ -288,8 +295,13 @@ void PatchMesh::planHoles(const std::vector<const std::vector<uint32_t>*>& loops
       const double t = (p[3 * v + k] - all.lo[k]) * inv;
       vc.x[k] = uint16_t(std::min(double(n[k] - 1), std::max(0.0, t)));
     }
-    vc.near = near[cellId(vc.x[0], vc.x[1], vc.x[2])];
+    vc.cell = uint32_t(cellId(vc.x[0], vc.x[1], vc.x[2]));
+    vc.near = nearOffset[vc.cell + 1] != nearOffset[vc.cell];
   }
+  auto within1 = [](const VertexCell& a, const VertexCell& b) {
+    return (unsigned(b.x[0] - a.x[0] + 1) <= 2u) & (unsigned(b.x[1] - a.x[1] + 1) <= 2u) &
+           (unsigned(b.x[2] - a.x[2] + 1) <= 2u);
+  };
   // One pass over the faces: (loop, face) pairs in face order, then a
   // counting sort by loop (stable: faces stay in order within a loop).
   std::vector<uint64_t> pairs;
@@ -297,31 +309,35 @@ void PatchMesh::planHoles(const std::vector<const std::vector<uint32_t>*>& loops
   for (size_t f = 0; f < he_.numFaces; ++f) {
     const uint32_t* t = he_.tri + 3 * f;
     const VertexCell &c0 = vertexCell[t[0]], &c1 = vertexCell[t[1]], &c2 = vertexCell[t[2]];
+    const bool small = within1(c0, c1) & within1(c0, c2);
+    if (small && !c0.near) continue;
+    const Box3 b = faceBox(p, t);
+    if (small) {
+      for (uint32_t j = nearOffset[c0.cell]; j < nearOffset[c0.cell + 1]; ++j) {
+        const uint32_t i = nearLoops[j];
+        if (boxesOverlap(b, box[i])) pairs.push_back(uint64_t(i) << 32 | f);
+      }
+      continue;
+    }
     int lo[3], hi[3];
-    bool narrow = true;
     for (int k = 0; k < 3; ++k) {
       lo[k] = std::min(c0.x[k], std::min(c1.x[k], c2.x[k]));
       hi[k] = std::max(c0.x[k], std::max(c1.x[k], c2.x[k]));
-      narrow &= hi[k] - lo[k] <= 1;
     }
-    if (narrow && !c0.near) continue;
-    bool haveBox = false;
-    Box3 b;
     for (int z = lo[2]; z <= hi[2]; ++z)
       for (int y = lo[1]; y <= hi[1]; ++y)
         for (int x = lo[0]; x <= hi[0]; ++x) {
           const size_t c = cellId(x, y, z);
-          for (uint32_t j = cellOffset[c]; j < cellOffset[c + 1]; ++j) {
-            const uint32_t i = cellLoops[j];
+          for (uint32_t j = nearOffset[c]; j < nearOffset[c + 1]; ++j) {
+            const uint32_t i = nearLoops[j];
             if (last[i] == f) continue;
-            if (!haveBox) b = faceBox(p, t), haveBox = true;
-            if (boxesOverlap(b, box[i])) {
-              last[i] = uint32_t(f);
-              pairs.push_back(uint64_t(i) << 32 | f);
-            }
+            last[i] = uint32_t(f);
+            if (boxesOverlap(b, box[i])) pairs.push_back(uint64_t(i) << 32 | f);
           }
         }
   }
+  // Pairs of one face are in nearLoops order, not by loop: the sort below
+  // is by loop and stable, so each loop still gets its faces ascending.
   for (uint64_t q : pairs) ++planOffset_[(q >> 32) + 1];
   for (size_t i = 0; i < numLoops; ++i) planOffset_[i + 1] += planOffset_[i];
   planFace_.resize(pairs.size());
