@@ -1,8 +1,8 @@
 // CGAL peer for the hole benchmark (bench/run-holes.sh): fills every border
 // cycle of an OFF mesh with CGAL::Polygon_mesh_processing and writes the
-// result. Only the filling is timed (best of 50), not the file I/O nor
-// building the Surface_mesh.
-//   cgal_holes tri|cubic|fair IN.off OUT.off
+// result. Only the filling is timed (best of N after one untimed warm-up
+// fill, N = 50 unless given), not the file I/O nor building the Surface_mesh.
+//   cgal_holes tri|cubic|fair IN.off OUT.off [N]
 //     tri    triangulate_hole (Liepa, search restricted to the 3D Delaunay
 //            triangulation of the hole's vertices, CGAL's default)
 //     cubic  triangulate_hole with use_delaunay_triangulation(false)
@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iterator>
 #include <vector>
@@ -29,11 +30,12 @@ using Vertex = SurfaceMesh::Vertex_index;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
 int main(int argc, char** argv) {
-  if (argc != 4 || (std::strcmp(argv[1], "tri") && std::strcmp(argv[1], "cubic") &&
-                    std::strcmp(argv[1], "fair"))) {
-    std::fprintf(stderr, "usage: cgal_holes tri|cubic|fair IN.off OUT.off\n");
+  if ((argc != 4 && argc != 5) || (std::strcmp(argv[1], "tri") && std::strcmp(argv[1], "cubic") &&
+                                   std::strcmp(argv[1], "fair"))) {
+    std::fprintf(stderr, "usage: cgal_holes tri|cubic|fair IN.off OUT.off [N]\n");
     return 2;
   }
+  const int tries = argc == 5 ? std::max(1, std::atoi(argv[4])) : 50;
   SurfaceMesh mesh;
   // Soup repair and orientation first: a vertex where a hole touches itself
   // is duplicated so the Surface_mesh is manifold.
@@ -41,13 +43,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cgal_holes: cannot read %s as a polygon mesh\n", argv[2]);
     return 1;
   }
-  // Best of 50 fills, each on a fresh copy of the mesh (the copy is not
-  // timed): the machine is shared; the same count as crustfill's rows
-  // (holes_bench), so both minima are taken over as many tries.
+  // Best of `tries` fills after a warm-up (rep 0, not counted), each on a
+  // fresh copy of the mesh (the copy is not timed): the machine is shared;
+  // the same warm-up and count as crustfill's rows (holes_bench), so both
+  // minima are taken over as many tries.
   const SurfaceMesh input = mesh;
   size_t numCycles = 0, filled = 0;
   double ms = 1e300;
-  for (int rep = 0; rep < 50; ++rep) {
+  for (int rep = 0; rep <= tries; ++rep) {
     mesh = input;
     // Collect one halfedge per border cycle first: filling changes the mesh.
     std::vector<Halfedge> cycles;
@@ -78,9 +81,9 @@ int main(int argc, char** argv) {
       }
       filled += !faces.empty();
     }
-    ms = std::min(ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                                 start)
-                          .count());
+    const double t =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (rep > 0) ms = std::min(ms, t);
   }
   if (!CGAL::IO::write_polygon_mesh(argv[3], mesh, CGAL::parameters::stream_precision(17))) {
     std::fprintf(stderr, "cgal_holes: cannot write %s\n", argv[3]);

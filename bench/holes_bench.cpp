@@ -5,19 +5,27 @@
 //                                    score those and the CGAL outputs
 //                                    DIR/<case>.cgal-<mode>.off (+ .txt with its
 //                                    timing line); print a Markdown table
+//   holes_bench compare DIR CGAL_HOLES ROUNDS N
+//                                    speed against CGAL triangulate_hole,
+//                                    alternating: each round runs, case by
+//                                    case, CGAL_HOLES tri (a process) then
+//                                    the four crustfill strategies, both best
+//                                    of N after one warm-up; prints one table
+//                                    row per case and round with the ratios
 //   holes_bench speed                the target "10,000 holes of <= 50 edges in
 //                                    under 1 s": a torus with 10,000 holes
 // Scores: loops closed; new self-intersecting face pairs (exact, with
 // bit-identical vertices merged); non-manifold edges; boundary edges left; mean
 // distance from the ground truth (its vertices and face centroids) to the
 // result, relative to the bounding-box diagonal; time (crustfill: all of
-// fillHoles from the flat arrays, best of 50, and the filling alone, the sum
-// of its per-hole times; CGAL: the triangulate_* calls on a built
-// Surface_mesh, best of 50).
+// fillHoles from the flat arrays, best of 50 after one warm-up call, and the
+// filling alone, the sum of its per-hole times; CGAL: the triangulate_* calls
+// on a built Surface_mesh, best of 50 after one warm-up fill).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -214,6 +222,36 @@ void printRow(const std::string& name, const Score& s) {
               s.boundaryEdges, s.distance, s.ms, fillOnly);
 }
 
+// The options of every crustfill row: CGAL fills every cycle, so compare on
+// all of them.
+FillOptions benchOptions(FillStrategy strategy, bool refineFair) {
+  FillOptions o;
+  o.strategy = strategy;
+  o.refine = o.fair = refineFair;
+  o.maxHoleEdges = 250;
+  o.minWeightMaxEdges = 200;
+  return o;
+}
+
+// Best of `tries` fillHoles calls after one warm-up call (as cgal_holes: the
+// machine is shared); bestFill, when given, gets the least sum of the
+// per-hole times.
+double bestOf(const Mesh& in, const FillOptions& o, int tries, FillResult& r,
+              double* bestFill = nullptr) {
+  double best = 1e300;
+  for (int rep = 0; rep <= tries; ++rep) {
+    const Clock::time_point t = Clock::now();
+    fillHoles(in.xyz.data(), in.numVertices(), in.tri.data(), in.numTriangles(), o, r);
+    const double ms = msSince(t);
+    if (rep == 0) continue;
+    best = std::min(best, ms);
+    double fill = 0;
+    for (const HoleReport& h : r.holes) fill += h.ms;
+    if (bestFill) *bestFill = std::min(*bestFill, fill);
+  }
+  return best;
+}
+
 const char* const kCases[] = {"sphere-holes",        "torus-holes",  "cube-edges",
                               "elephant-with-holes", "elephant-cut", "fandisk-cut"};
 
@@ -297,21 +335,10 @@ int evaluate(const std::string& dir) {
     unfilled.loops = loops.size();
     printRow(name, unfilled);
     for (const Variant& v : variants) {
-      FillOptions o;
-      o.strategy = v.strategy;
-      o.refine = o.fair = v.refineFair;
-      o.maxHoleEdges = 250;  // CGAL fills every cycle: compare on all of them
-      o.minWeightMaxEdges = 200;
+      const FillOptions o = benchOptions(v.strategy, v.refineFair);
       FillResult r;
-      double best = 1e300, bestFill = 1e300;
-      for (int rep = 0; rep < 50; ++rep) {  // best of 50 (as cgal_holes): the machine is shared
-        const Clock::time_point t = Clock::now();
-        fillHoles(in.xyz.data(), in.numVertices(), in.tri.data(), in.numTriangles(), o, r);
-        best = std::min(best, msSince(t));
-        double fill = 0;
-        for (const HoleReport& h : r.holes) fill += h.ms;
-        bestFill = std::min(bestFill, fill);
-      }
+      double bestFill = 1e300;
+      const double best = bestOf(in, o, 50, r, &bestFill);
       Score s = score(v.name, truth, baseX, r.mesh);
       s.loops = r.found;
       s.closed = r.filled;
@@ -340,6 +367,46 @@ int evaluate(const std::string& dir) {
       printRow(name, s);
     }
   }
+  return 0;
+}
+
+// crustfill against `cgalHoles tri` in alternation (see the usage above).
+int compare(const std::string& dir, const std::string& cgalHoles, int rounds, int tries) {
+  const FillStrategy strategies[] = {FillStrategy::Angle, FillStrategy::Length,
+                                     FillStrategy::Neighbours, FillStrategy::MinWeight};
+  std::printf(
+      "| case | round | angle ms | length ms | neighbours ms | minweight ms | CGAL triangulate_hole ms |"
+      " CGAL / ours (angle, length, neighbours, minweight) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  for (int round = 1; round <= rounds; ++round)
+    for (const char* name : kCases) {
+      const std::string base = dir + "/" + name;
+      if (!fileExists(base + ".off")) continue;
+      const std::string command = cgalHoles + " tri '" + base + ".off' '" + base +
+                                  ".cgal-compare.off' " + std::to_string(tries);
+      double cgal = -1;
+      if (FILE* pipe = popen(command.c_str(), "r")) {
+        char line[256] = "";
+        size_t holes = 0, filled = 0;
+        if (std::fgets(line, sizeof line, pipe))
+          std::sscanf(line, "holes=%zu filled=%zu ms=%lf", &holes, &filled, &cgal);
+        pclose(pipe);
+      }
+      if (cgal < 0) {
+        std::fprintf(stderr, "holes_bench: %s failed\n", command.c_str());
+        return 1;
+      }
+      const Mesh in = readOrDie(base + ".off");
+      double ours[4];
+      for (int i = 0; i < 4; ++i) {
+        FillResult r;
+        ours[i] = bestOf(in, benchOptions(strategies[i], false), tries, r);
+      }
+      std::printf("| %s | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f, %.2f, %.2f, %.2f |\n", name,
+                  round, ours[0], ours[1], ours[2], ours[3], cgal, cgal / ours[0], cgal / ours[1],
+                  cgal / ours[2], cgal / ours[3]);
+      std::fflush(stdout);
+    }
   return 0;
 }
 
@@ -391,7 +458,11 @@ int main(int argc, char** argv) {
   if (argc >= 3 && !std::strcmp(argv[1], "prepare"))
     return prepare(argv[2], argc >= 4 ? argv[3] : "../shared/data");
   if (argc >= 3 && !std::strcmp(argv[1], "evaluate")) return evaluate(argv[2]);
+  if (argc >= 6 && !std::strcmp(argv[1], "compare"))
+    return compare(argv[2], argv[3], std::atoi(argv[4]), std::max(1, std::atoi(argv[5])));
   if (argc >= 2 && !std::strcmp(argv[1], "speed")) return speed();
-  std::fprintf(stderr, "usage: holes_bench prepare DIR [DATA] | evaluate DIR | speed\n");
+  std::fprintf(stderr,
+               "usage: holes_bench prepare DIR [DATA] | evaluate DIR |"
+               " compare DIR CGAL_HOLES ROUNDS N | speed\n");
   return 2;
 }

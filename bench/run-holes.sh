@@ -3,7 +3,8 @@
 # triangulate_hole and triangulate_refine_and_fair_hole on the same inputs, in
 # the same run, then the 10,000-holes speed target. Prints Markdown tables for
 # docs/benchmarks.md ("Hole filling"). Uses ${CRUSTFILL_DATA:-../shared/data}
-# when present (elephant, fandisk), generated meshes always.
+# when present (elephant, fandisk), generated meshes always. Then speed alone
+# against triangulate_hole in alternation (holes_bench compare).
 # Needs build/native (scripts/build.sh native) and libcgal-dev
 # (scripts/setup.sh --cgal); the bench binaries are built here with g++ -O3.
 set -euo pipefail
@@ -47,6 +48,15 @@ echo "### Holes against ground truth (maxHoleEdges 250, minWeightMaxEdges 200)"
 echo
 "$out/holes_bench" evaluate "$work"
 echo
+if [ "$have_cgal" = 1 ]; then
+  # Speed alone, ours and CGAL's triangulate_hole alternating case by case in
+  # three rounds (so a drift of the machine hits both), both best of 50 after
+  # a warm-up.
+  echo "### Against CGAL triangulate_hole, alternating (3 rounds, best of 50 after a warm-up, each side)"
+  echo
+  "$out/holes_bench" compare "$work" "$out/cgal_holes" 3 50
+  echo
+fi
 echo "### 10,000 holes of at most 50 edges (fillHoles, native)"
 echo
 "$out/holes_bench" speed

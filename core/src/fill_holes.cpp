@@ -22,6 +22,7 @@
 // filled around them as far as correct ears allow, usually partially);
 // faces with a repeated vertex index are kept in the output but ignored for
 // tracing, edge and intersection checks.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -59,7 +60,14 @@ Result validateMesh(const double* xyz, size_t numVertices, const uint32_t* tri,
     const double a = std::fabs(xyz[i]);
     allValid &= a <= kMaxCoordinate && (a >= kMinCoordinate || a == 0);
   }
-  if (allValid) return checkTriangleIndices(tri, numTriangles, numVertices);
+  // A max instead of checkTriangleIndices' early exit vectorises; that one
+  // runs only to name the bad index.
+  uint32_t maxIndex = 0;
+  for (size_t i = 0; i < 3 * numTriangles; ++i) maxIndex = std::max(maxIndex, tri[i]);
+  const bool indicesValid = numTriangles == 0 || maxIndex < numVertices;
+  if (allValid)
+    return indicesValid ? Result::success()
+                        : checkTriangleIndices(tri, numTriangles, numVertices);
   for (size_t i = 0; i < 3 * numVertices; ++i)
     if (!std::isfinite(xyz[i]))
       return Result::failure(Status::NonFiniteInput,
@@ -86,16 +94,11 @@ struct Prepared {
 void prepare(const uint32_t* tri, size_t numTriangles, size_t numVertices, Prepared& out) {
   out.tri.clear();
   out.faceId.clear();
+  if (buildEdgeIndex(tri, numTriangles, numVertices, out.he)) return;
   auto repeated = [&](size_t f) {
     const uint32_t* t = tri + 3 * f;
     return (t[0] == t[1]) | (t[1] == t[2]) | (t[0] == t[2]);
   };
-  size_t numKept = 0;
-  for (size_t f = 0; f < numTriangles; ++f) numKept += !repeated(f);
-  if (numKept == numTriangles) {
-    buildEdgeIndex(tri, numTriangles, numVertices, out.he);
-    return;
-  }
   for (size_t f = 0; f < numTriangles; ++f) {
     if (repeated(f)) continue;
     out.tri.insert(out.tri.end(), tri + 3 * f, tri + 3 * f + 3);

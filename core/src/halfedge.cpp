@@ -68,49 +68,63 @@ void buildHalfedges(const uint32_t* tri, size_t numFaces, size_t numVertices, Ha
   }
 }
 
-void buildEdgeIndex(const uint32_t* tri, size_t numFaces, size_t numVertices, EdgeIndex& out) {
+bool buildEdgeIndex(const uint32_t* tri, size_t numFaces, size_t numVertices, EdgeIndex& out) {
   out.tri = tri;
   out.numFaces = numFaces;
   out.numVertices = numVertices;
+  out.border.clear();
+  out.borderByOrigin.clear();
   const size_t numHalfedges = numFaces * 3;
-  // Counting sort by the lower end; counts go to offset[v + 2] so that
-  // offset[v + 1] is v's cursor during the fill and ends as v + 1's start
-  // (as in buildHalfedges).
+  // Counting sort by the lower end. The two edges at a face's smallest
+  // vertex both go under it and the third under the middle one: two
+  // increments per face, never two of the same counter in a row. Counts go
+  // to offset[v + 2] so that offset[v + 1] is v's cursor during the fill and
+  // ends as v + 1's start (as in buildHalfedges).
   std::vector<uint32_t>& offset = out.offset;
   offset.assign(numVertices + 2, 0);
+  uint32_t repeated = 0;
   for (size_t f = 0; f < numFaces; ++f) {
-    const uint32_t* t = tri + 3 * f;
-    CRUSTFILL_DEBUG_ASSERT(t[0] < numVertices && t[1] < numVertices && t[2] < numVertices);
-    ++offset[std::min(t[0], t[1]) + 2];
-    ++offset[std::min(t[1], t[2]) + 2];
-    ++offset[std::min(t[2], t[0]) + 2];
+    const uint32_t a = tri[3 * f], b = tri[3 * f + 1], c = tri[3 * f + 2];
+    CRUSTFILL_DEBUG_ASSERT(a < numVertices && b < numVertices && c < numVertices);
+    repeated |= (a == b) | (b == c) | (a == c);
+    const uint32_t lo = std::min(a, std::min(b, c)), hi = std::max(a, std::max(b, c));
+    offset[lo + 2] += 2;
+    ++offset[(a ^ b ^ c ^ lo ^ hi) + 2];  // the middle one (one of a, b, c in any case)
   }
+  if (repeated) return false;
   for (size_t v = 1; v <= numVertices; ++v) offset[v + 1] += offset[v];
-  out.key.reset(new uint64_t[numHalfedges]);
-  uint64_t* key = out.key.get();
+  out.hi.reset(new uint32_t[numHalfedges]);
+  out.id.reset(new uint32_t[numHalfedges]);
+  uint32_t* hiOf = out.hi.get();
+  uint32_t* idOf = out.id.get();
   for (size_t f = 0; f < numFaces; ++f) {
     const uint32_t* t = tri + 3 * f;
-    for (uint32_t i = 0; i < 3; ++i) {
-      const uint32_t a = t[i], b = t[i == 2 ? 0 : i + 1];
-      const uint32_t lo = std::min(a, b);
-      const uint64_t k = uint64_t(std::max(a, b)) << 32 | uint32_t(3 * f + i);
-      key[offset[lo + 1]++] = k;
-    }
+    // j: the corner with the smallest index; halfedges 3f + j (t[j] ->
+    // t[j+1]) and 3f + j + 2 (t[j+2] -> t[j]) start or end there.
+    const uint32_t j = t[0] < t[1] ? (t[0] < t[2] ? 0 : 2) : (t[1] < t[2] ? 1 : 2);
+    const uint32_t j1 = j == 2 ? 0 : j + 1, j2 = j == 0 ? 2 : j - 1;
+    const uint32_t e = uint32_t(3 * f);
+    const uint32_t s = offset[t[j] + 1];
+    offset[t[j] + 1] = s + 2;
+    hiOf[s] = t[j1], idOf[s] = e + j;
+    hiOf[s + 1] = t[j2], idOf[s + 1] = e + j2;
+    const uint32_t mid = std::min(t[j1], t[j2]);
+    const uint32_t r = offset[mid + 1]++;
+    hiOf[r] = std::max(t[j1], t[j2]), idOf[r] = e + j1;
   }
   offset.pop_back();
   // offset[v] is now v's start. In each list, count the halfedges per
   // higher end (a counter per vertex, reset after the list: no sort, no
   // branches on the data) and pick those alone on their edge.
-  out.border.clear();
   std::vector<uint32_t> count(numVertices, 0);
   for (size_t v = 0; v < numVertices; ++v) {
     const uint32_t s = offset[v], e = offset[v + 1];
-    for (uint32_t i = s; i < e; ++i) ++count[key[i] >> 32];
+    for (uint32_t i = s; i < e; ++i) ++count[hiOf[i]];
     // Resetting at the first halfedge of an edge leaves 0 for the others,
     // which are then not alone either.
     for (uint32_t i = s; i < e; ++i) {
-      uint32_t& c = count[key[i] >> 32];
-      if (c == 1) out.border.push_back(uint32_t(key[i]));
+      uint32_t& c = count[hiOf[i]];
+      if (c == 1) out.border.push_back(idOf[i]);
       c = 0;
     }
   }
@@ -119,6 +133,7 @@ void buildEdgeIndex(const uint32_t* tri, size_t numFaces, size_t numVertices, Ed
   for (size_t i = 0; i < out.border.size(); ++i)
     out.borderByOrigin[i] = uint64_t(tri[out.border[i]]) << 32 | out.border[i];
   std::sort(out.borderByOrigin.begin(), out.borderByOrigin.end());
+  return true;
 }
 
 void buildOutgoing(const uint32_t* tri, size_t numFaces, size_t numVertices,

@@ -54,10 +54,10 @@ struct EdgeIndex {
   const uint32_t* tri = nullptr;  // #F*3, not owned
   size_t numFaces = 0;
   size_t numVertices = 0;
-  // Halfedges whose lower end is v: key[offset[v] .. offset[v+1]), each
-  // (higher end << 32 | halfedge id).
+  // Halfedges whose lower end is v: i in [offset[v], offset[v+1]), halfedge
+  // id[i] with higher end hi[i].
   std::vector<uint32_t> offset;  // #V+1
-  std::unique_ptr<uint64_t[]> key;  // #F*3 (not value-initialised: written once)
+  std::unique_ptr<uint32_t[]> hi, id;  // #F*3 each (not value-initialised: written once)
   // Border halfedges with origin != target, ascending.
   std::vector<uint32_t> border;
   // The same as (origin << 32 | id), sorted: those leaving a vertex.
@@ -69,14 +69,14 @@ struct EdgeIndex {
   bool hasEdge(uint32_t a, uint32_t b) const {
     const uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
     bool found = false;
-    for (uint32_t i = offset[lo]; i < offset[lo + 1]; ++i) found |= uint32_t(key[i] >> 32) == hi;
+    for (uint32_t i = offset[lo]; i < offset[lo + 1]; ++i) found |= this->hi[i] == hi;
     return found;
   }
 };
 
-// O(F): one pass to count, one to fill, one over the lists. Precondition: every index in tri is < numVertices,
-// no face repeats an index.
-void buildEdgeIndex(const uint32_t* tri, size_t numFaces, size_t numVertices, EdgeIndex& out);
+// O(F): one pass to count, one to fill, one over the lists. Precondition: every index in tri is < numVertices.
+// Returns false, with `out` unusable, when a face repeats an index (the caller leaves those out first).
+bool buildEdgeIndex(const uint32_t* tri, size_t numFaces, size_t numVertices, EdgeIndex& out);
 
 // Halfedges leaving each vertex (CSR, ascending ids), as Halfedges::outgoing.
 void buildOutgoing(const uint32_t* tri, size_t numFaces, size_t numVertices,
