@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "crustfill/crustfill.h"
@@ -55,11 +56,21 @@ Result validateMesh(const double* xyz, size_t numVertices, const uint32_t* tri,
     return Result::failure(Status::InvalidArgument, "too many triangles for 32-bit halfedges");
   // One pass for the common case (every coordinate valid); the two passes
   // below only run to name the first problem.
-  bool allValid = true;
+  // On the bits: for x >= 0 (and NaN, infinities above every finite value)
+  // the order of the doubles is that of their bit patterns, so |x| is 0 or
+  // in [kMinCoordinate, kMaxCoordinate] iff its bits are 0 or in the range of
+  // theirs; integer operations without branches.
+  uint64_t lowBits, highBits;
+  std::memcpy(&lowBits, &kMinCoordinate, 8);
+  std::memcpy(&highBits, &kMaxCoordinate, 8);
+  uint64_t bad = 0;
   for (size_t i = 0; i < 3 * numVertices; ++i) {
-    const double a = std::fabs(xyz[i]);
-    allValid &= a <= kMaxCoordinate && (a >= kMinCoordinate || a == 0);
+    uint64_t bits;
+    std::memcpy(&bits, xyz + i, 8);
+    bits &= ~(uint64_t(1) << 63);
+    bad |= uint64_t(bits - lowBits > highBits - lowBits) & uint64_t(bits != 0);
   }
+  const bool allValid = bad == 0;
   // A max instead of checkTriangleIndices' early exit vectorises; that one
   // runs only to name the bad index.
   uint32_t maxIndex = 0;

@@ -242,7 +242,9 @@ void PatchMesh::planHoles(const std::vector<const std::vector<uint32_t>*>& loops
   // per axis, holds c. Written over the grown ranges only (no pass over all
   // cells but the prefix sum).
   std::vector<int> range(6 * numLoops);
-  std::vector<uint32_t> nearOffset(numCells + 1, 0), nearLoops;
+  // Counts go to nearOffset[c + 2], so that nearOffset[c + 1] is c's cursor
+  // during the fill and ends as c + 1's start (as in buildEdgeIndex).
+  std::vector<uint32_t> nearOffset(numCells + 2, 0), nearLoops;
   for (size_t i = 0; i < numLoops; ++i) {
     int* lo = &range[6 * i];
     int* hi = lo + 3;
@@ -262,20 +264,17 @@ void PatchMesh::planHoles(const std::vector<const std::vector<uint32_t>*>& loops
           for (int x = lo[0]; x <= hi[0]; ++x) {
             const size_t c = cellId(x, y, z);
             if (pass == 0)
-              ++nearOffset[c + 1];
+              ++nearOffset[c + 2];
             else
-              nearLoops[nearOffset[c]++] = uint32_t(i);
+              nearLoops[nearOffset[c + 1]++] = uint32_t(i);
           }
     }
     if (pass == 0) {
-      for (size_t c = 0; c < numCells; ++c) nearOffset[c + 1] += nearOffset[c];
-      nearLoops.resize(nearOffset[numCells]);
-    } else {
-      // The fill advanced each start to the next cell's: shift back.
-      for (size_t c = numCells; c > 0; --c) nearOffset[c] = nearOffset[c - 1];
-      nearOffset[0] = 0;
+      for (size_t c = 1; c <= numCells; ++c) nearOffset[c + 1] += nearOffset[c];
+      nearLoops.resize(nearOffset[numCells + 1]);
     }
   }
+  nearOffset.pop_back();
   // The cell of every input vertex, and whether a loop's grown range holds
   // it. A face's cell range is the range of its corners' cells (the cell map
   // is monotone). A face box overlapping a loop box shares a cell with the
@@ -283,24 +282,31 @@ void PatchMesh::planHoles(const std::vector<const std::vector<uint32_t>*>& loops
   // of its first corner's cell c0, such a loop is in nearLoops of c0: a face
   // whose c0 has none is skipped without computing its box, and the others
   // test only those loops. Wider faces visit the cells of their range.
-  struct VertexCell {
-    uint16_t x[3];
-    uint16_t near;
-    uint32_t cell;
-  };
-  std::vector<VertexCell> vertexCell(he_.numVertices);
+  // Each vertex's cell as 16-bit fields x | y << 16 | z << 32 (n <= 1024 per
+  // axis), bit 63 set when nearLoops of the cell is not empty.
+  constexpr uint64_t kNear = uint64_t(1) << 63;
+  std::vector<uint64_t> vertexCell(he_.numVertices);
   for (size_t v = 0; v < he_.numVertices; ++v) {
-    VertexCell& vc = vertexCell[v];
+    uint64_t key = 0;
+    int x[3];
     for (int k = 0; k < 3; ++k) {
       const double t = (p[3 * v + k] - all.lo[k]) * inv;
-      vc.x[k] = uint16_t(std::min(double(n[k] - 1), std::max(0.0, t)));
+      x[k] = int(std::min(double(n[k] - 1), std::max(0.0, t)));
+      key |= uint64_t(x[k]) << (16 * k);
     }
-    vc.cell = uint32_t(cellId(vc.x[0], vc.x[1], vc.x[2]));
-    vc.near = nearOffset[vc.cell + 1] != nearOffset[vc.cell];
+    const size_t c = cellId(x[0], x[1], x[2]);
+    vertexCell[v] = key | (nearOffset[c + 1] != nearOffset[c] ? kNear : 0);
   }
-  auto within1 = [](const VertexCell& a, const VertexCell& b) {
-    return (unsigned(b.x[0] - a.x[0] + 1) <= 2u) & (unsigned(b.x[1] - a.x[1] + 1) <= 2u) &
-           (unsigned(b.x[2] - a.x[2] + 1) <= 2u);
+  auto field = [](uint64_t key, int k) { return int((key >> (16 * k)) & 0xFFFF); };
+  // Every field of b - a in {-1, 0, 1}, all three at once: per field,
+  // t = 0x8000 + b - a + 1 stays within its 16 bits (no borrow between
+  // fields); it is 0x8000, 0x8001 or 0x8002 iff its bits 2..15 are 0x8000
+  // and its bits 0 and 1 are not both set.
+  auto within1 = [](uint64_t a, uint64_t b) {
+    const uint64_t kTop = 0x0000800080008000ull, kOnes = 0x0000000100010001ull,
+                   kHigh = 0x0000FFFCFFFCFFFCull;
+    const uint64_t t = (b | kTop) - a + kOnes;
+    return ((t & kHigh) == kTop) & ((t & (t >> 1) & kOnes) == 0);
   };
   // One pass over the faces: (loop, face) pairs in face order, then a
   // counting sort by loop (stable: faces stay in order within a loop).
@@ -308,12 +314,13 @@ void PatchMesh::planHoles(const std::vector<const std::vector<uint32_t>*>& loops
   std::vector<uint32_t> last(numLoops, ~0u);
   for (size_t f = 0; f < he_.numFaces; ++f) {
     const uint32_t* t = he_.tri + 3 * f;
-    const VertexCell &c0 = vertexCell[t[0]], &c1 = vertexCell[t[1]], &c2 = vertexCell[t[2]];
+    const uint64_t c0 = vertexCell[t[0]], c1 = vertexCell[t[1]], c2 = vertexCell[t[2]];
     const bool small = within1(c0, c1) & within1(c0, c2);
-    if (small && !c0.near) continue;
+    if (small && !(c0 & kNear)) continue;
     const Box3 b = faceBox(p, t);
     if (small) {
-      for (uint32_t j = nearOffset[c0.cell]; j < nearOffset[c0.cell + 1]; ++j) {
+      const size_t c = cellId(field(c0, 0), field(c0, 1), field(c0, 2));
+      for (uint32_t j = nearOffset[c]; j < nearOffset[c + 1]; ++j) {
         const uint32_t i = nearLoops[j];
         if (boxesOverlap(b, box[i])) pairs.push_back(uint64_t(i) << 32 | f);
       }
@@ -321,8 +328,8 @@ void PatchMesh::planHoles(const std::vector<const std::vector<uint32_t>*>& loops
     }
     int lo[3], hi[3];
     for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(c0.x[k], std::min(c1.x[k], c2.x[k]));
-      hi[k] = std::max(c0.x[k], std::max(c1.x[k], c2.x[k]));
+      lo[k] = std::min(field(c0, k), std::min(field(c1, k), field(c2, k)));
+      hi[k] = std::max(field(c0, k), std::max(field(c1, k), field(c2, k)));
     }
     for (int z = lo[2]; z <= hi[2]; ++z)
       for (int y = lo[1]; y <= hi[1]; ++y)
