@@ -375,7 +375,8 @@ int compare(const std::string& dir, const std::string& cgalHoles, int rounds, in
   const FillStrategy strategies[] = {FillStrategy::Angle, FillStrategy::Length,
                                      FillStrategy::Neighbours, FillStrategy::MinWeight};
   std::printf(
-      "| case | round | angle ms | length ms | neighbours ms | minweight ms | CGAL triangulate_hole ms |"
+      "| case | round | angle ms | length ms | neighbours ms | minweight ms |"
+      " CGAL triangulate_hole ms |"
       " CGAL / ours (angle, length, neighbours, minweight) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (int round = 1; round <= rounds; ++round)

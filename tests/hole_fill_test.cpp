@@ -528,6 +528,27 @@ TEST(FillHoles, BadInputIsNamed) {
   EXPECT_EQ(r.found, 0u);
 }
 
+// The coordinate check works on bit patterns: its ends are exact, the sign
+// and zeros of either sign do not matter.
+TEST(FillHoles, CoordinateRangeEndsAreExact) {
+  const Mesh m = makeIcosphere(1);
+  auto statusWith = [&](double x) {
+    Mesh bad = m;
+    bad.xyz[5] = x;
+    FillResult r;
+    return fillHoles(bad.xyz.data(), bad.numVertices(), bad.tri.data(), bad.numTriangles(),
+                     FillOptions{}, r)
+        .status;
+  };
+  for (double x : {0.0, -0.0, 1e-30, -1e-30, 1e30, -1e30})
+    EXPECT_EQ(statusWith(x), Status::Ok) << x;
+  for (double x : {std::nextafter(1e-30, 0.0), -std::nextafter(1e-30, 0.0), 5e-324,
+                   std::nextafter(1e30, 1e300), -std::nextafter(1e30, 1e300)})
+    EXPECT_EQ(statusWith(x), Status::InvalidArgument) << x;
+  for (double x : {HUGE_VAL, -HUGE_VAL, std::nan("")})
+    EXPECT_EQ(statusWith(x), Status::NonFiniteInput) << x;
+}
+
 TEST(FillHoles, NoneOnlyTracesAndClassifies) {
   Mesh m = removeFaces(makeIcosphere(2), [](size_t f) { return f == 3; });
   FillOptions o;
@@ -802,7 +823,7 @@ TEST(EdgeIndex, BorderAndEdgesMatchHalfedges) {
   Halfedges he;
   buildHalfedges(m.tri.data(), m.numTriangles(), m.numVertices(), he);
   EdgeIndex ei;
-  buildEdgeIndex(m.tri.data(), m.numTriangles(), m.numVertices(), ei);
+  ASSERT_TRUE(buildEdgeIndex(m.tri.data(), m.numTriangles(), m.numVertices(), ei));
   std::vector<uint32_t> border;
   for (uint32_t e = 0; e < he.twin.size(); ++e)
     if (he.isBorder(e)) border.push_back(e);
@@ -822,6 +843,9 @@ TEST(EdgeIndex, BorderAndEdgesMatchHalfedges) {
   buildOutgoing(m.tri.data(), m.numTriangles(), m.numVertices(), offset, outgoing);
   EXPECT_EQ(offset, he.outOffset);
   EXPECT_EQ(outgoing, he.outgoing);
+  // A face with a repeated index is refused (the caller leaves it out).
+  m.tri.insert(m.tri.end(), {m.tri[3], m.tri[4], m.tri[3]});
+  EXPECT_FALSE(buildEdgeIndex(m.tri.data(), m.numTriangles(), m.numVertices(), ei));
 }
 
 // The faces near each hole are gathered in one pass for all loops (a plan

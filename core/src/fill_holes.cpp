@@ -77,8 +77,7 @@ Result validateMesh(const double* xyz, size_t numVertices, const uint32_t* tri,
   for (size_t i = 0; i < 3 * numTriangles; ++i) maxIndex = std::max(maxIndex, tri[i]);
   const bool indicesValid = numTriangles == 0 || maxIndex < numVertices;
   if (allValid)
-    return indicesValid ? Result::success()
-                        : checkTriangleIndices(tri, numTriangles, numVertices);
+    return indicesValid ? Result::success() : checkTriangleIndices(tri, numTriangles, numVertices);
   for (size_t i = 0; i < 3 * numVertices; ++i)
     if (!std::isfinite(xyz[i]))
       return Result::failure(Status::NonFiniteInput,

@@ -56,7 +56,7 @@ struct EdgeIndex {
   size_t numVertices = 0;
   // Halfedges whose lower end is v: i in [offset[v], offset[v+1]), halfedge
   // id[i] with higher end hi[i].
-  std::vector<uint32_t> offset;  // #V+1
+  std::vector<uint32_t> offset;        // #V+1
   std::unique_ptr<uint32_t[]> hi, id;  // #F*3 each (not value-initialised: written once)
   // Border halfedges with origin != target, ascending.
   std::vector<uint32_t> border;
@@ -74,8 +74,9 @@ struct EdgeIndex {
   }
 };
 
-// O(F): one pass to count, one to fill, one over the lists. Precondition: every index in tri is < numVertices.
-// Returns false, with `out` unusable, when a face repeats an index (the caller leaves those out first).
+// O(F): one pass to count, one to fill, one over the lists. Precondition: every index in tri is <
+// numVertices. Returns false, with `out` unusable, when a face repeats an index (the caller leaves
+// those out first).
 bool buildEdgeIndex(const uint32_t* tri, size_t numFaces, size_t numVertices, EdgeIndex& out);
 
 // Halfedges leaving each vertex (CSR, ascending ids), as Halfedges::outgoing.

@@ -252,7 +252,8 @@ void PatchMesh::planHoles(const std::vector<const std::vector<uint32_t>*>& loops
     const double cells = double(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
     if (cells > double(kMaxPlanCells)) continue;
     planned_[i] = 1;
-    for (int k = 0; k < 3; ++k) lo[k] = std::max(0, lo[k] - 1), hi[k] = std::min(n[k] - 1, hi[k] + 1);
+    for (int k = 0; k < 3; ++k)
+      lo[k] = std::max(0, lo[k] - 1), hi[k] = std::min(n[k] - 1, hi[k] + 1);
   }
   for (int pass = 0; pass < 2; ++pass) {
     for (size_t i = 0; i < numLoops; ++i) {
