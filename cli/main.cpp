@@ -70,6 +70,8 @@ const char* kHelp =
     "  --no-boundary-filter       do not filter boundary samples\n"
     "  --no-close-gaps            do not close candidate gaps with other Delaunay facets\n"
     "  --keep-genus               the advancing front makes no handles (more loops on noisy scans)\n"
+    "  --threads N                threads for the per-tetrahedron/per-point passes (default 0 =\n"
+    "                             all cores; the output is the same for every N)\n"
     "Hole filling (FillOptions; reconstruct, fill):\n"
     "  --fill S                   angle|length|neighbours|minweight|none (default neighbours;\n"
     "                             reconstruct with none skips filling, fill with none only\n"
@@ -206,6 +208,9 @@ Args parseArgs(int argc, char** argv) {
     } else if (arg == "--keep-genus") {
       takes(bit(Command::Reconstruct));
       a.recon.keepGenus = true;
+    } else if (arg == "--threads") {
+      takes(bit(Command::Reconstruct));
+      a.recon.threads = parseCount(arg, valueOf(), 0);
     } else if (arg == "--fill") {
       takes(kWithFill);
       const std::string s = valueOf();

@@ -230,10 +230,10 @@ bool extracted(const testing::SampledSurface& s, Extracted& e) {
   std::vector<double> centers;
   finiteCircumcenters(xyz, e.rn.tets, e.rn.order.numFinite, centers);
   Poles poles;
-  computeVoronoiPoles(xyz, e.rn.tets, e.rn.order.numFinite, centers, poles);
+  computeVoronoiPoles(xyz, e.rn.tets, e.rn.order.numFinite, centers, 1, poles);
   CoconeCandidates cands;
   if (!selectCoconeTriangles(xyz, e.rn.tets, e.rn.order.numFinite, centers, poles, 0.39269908169872414,
-                             StageProgress(), cands))
+                             1, StageProgress(), cands))
     return false;
   const BoundaryOptions bOptions;
   detectBoundarySamples(xyz, e.rn.tets, poles, cands, bOptions, e.boundary);

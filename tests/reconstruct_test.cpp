@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <numeric>
 #include <set>
@@ -440,6 +441,70 @@ TEST(Reconstruct, SameTrianglesForAPermutedInput) {
                         perm[r2.mesh.tri[3 * f + 2]]));
   EXPECT_GT(t1.size(), 0u);
   EXPECT_EQ(t1, t2);
+}
+
+// parallel.h: the threaded passes (poles, cocone test, output normals) give
+// bit-identical results for 1, 2 and 3 threads (3: chunks of uneven size).
+// The open hemisphere has boundary samples (left out) and interior samples
+// whose poles are finite Voronoi vertices, plus duplicates (left out), so
+// both pole passes, the hull normals and the left-out list take part.
+TEST(Reconstruct, SameOutputForEveryThreadCount) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleHemisphere(0.025);
+  ASSERT_GT(s.numPoints(), 4000u);  // several chunks: at least 4096 finite tets
+  std::vector<double> xyz = s.xyz;
+  xyz.insert(xyz.end(), s.xyz.begin(), s.xyz.begin() + 30);  // 10 duplicates, left out
+  ReconstructResult r[3];
+  for (unsigned k = 0; k < 3; ++k) {
+    ReconstructOptions o;
+    o.threads = k + 1;
+    ASSERT_TRUE(reconstruct(xyz.data(), xyz.size() / 3, o, r[k]).ok());
+  }
+  EXPECT_GT(r[0].boundarySamples, 0u);
+  EXPECT_GT(r[0].leftOut.size(), 0u);
+  for (unsigned k = 1; k < 3; ++k) {
+    EXPECT_EQ(r[k].mesh.tri, r[0].mesh.tri) << k + 1 << " threads";
+    EXPECT_EQ(r[k].leftOut, r[0].leftOut);
+    EXPECT_EQ(r[k].leftOutReason, r[0].leftOutReason);
+    EXPECT_EQ(r[k].candidateTriangles, r[0].candidateTriangles);
+    EXPECT_EQ(r[k].boundarySamples, r[0].boundarySamples);
+    ASSERT_EQ(r[k].poleNormals.size(), r[0].poleNormals.size());
+    EXPECT_EQ(std::memcmp(r[k].poleNormals.data(), r[0].poleNormals.data(),
+                          r[0].poleNormals.size() * sizeof(float)),
+              0);
+  }
+}
+
+// The same for the stage outputs that the result does not show (pole
+// heights, cocone radii), compared bit for bit.
+TEST(CoconeStage, PolesAndRadiiSameForEveryThreadCount) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleNoisySphere(0.03, 0.01);
+  TetMesh tets;
+  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
+  std::vector<double> local;
+  LocalOrder order;
+  renumberForLocality(s.xyz.data(), s.numPoints(), tets, local, order);
+  std::vector<double> centers;
+  finiteCircumcenters(local.data(), tets, order.numFinite, centers);
+  ASSERT_GT(order.numFinite, 3 * 4096u);
+  Poles p[3];
+  CoconeCandidates c[3];
+  for (unsigned k = 0; k < 3; ++k) {
+    computeVoronoiPoles(local.data(), tets, order.numFinite, centers, k + 1, p[k]);
+    ASSERT_TRUE(selectCoconeTriangles(local.data(), tets, order.numFinite, centers, p[k],
+                                      0.39269908169872414, k + 1, StageProgress(), c[k]));
+  }
+  auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  };
+  for (unsigned k = 1; k < 3; ++k) {
+    EXPECT_TRUE(same(p[k].direction, p[0].direction)) << k + 1 << " threads";
+    EXPECT_TRUE(same(p[k].height, p[0].height));
+    EXPECT_EQ(p[k].onHull, p[0].onHull);
+    EXPECT_EQ(c[k].facets, c[0].facets);
+    EXPECT_TRUE(same(c[k].radius, c[0].radius));
+  }
 }
 
 TEST(Reconstruct, DuplicatesAreLeftOutAsDuplicates) {

@@ -21,10 +21,12 @@
 // Not supported: the tight-cocone (watertight) variant; facets with a vertex
 // that is a merged duplicate (they do not exist in the TetMesh).
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
 #include "debug_assert.h"
+#include "parallel.h"
 #include "reconstruct_stages.h"
 
 namespace crustfill {
@@ -98,70 +100,94 @@ bool segmentMeetsCocone(const double* p, const double* n, double sin2, const dou
 
 bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFinite,
                            const std::vector<double>& centers, const Poles& poles,
-                           double coconeAngle, const StageProgress& progress,
+                           double coconeAngle, unsigned threads, const StageProgress& progress,
                            CoconeCandidates& out) {
   const double sin2 = std::sin(coconeAngle) * std::sin(coconeAngle);
+  // Squared radii while scanning (the square root is monotone). With more
+  // than one chunk they are raised by an atomic max on the bit pattern
+  // (non-negative doubles order like their bits): max is exact, so the
+  // result does not depend on the order.
+  std::vector<double>& radius2 = out.radius;
+  radius2.assign(tets.numPoints, 0.0);
+  const size_t chunks = numFinite < 4096 ? 1 : resolveThreads(threads);
+  // Chunk c's candidates; chunk 0 writes into out.facets. The chunks are
+  // ranges of increasing tets, so their concatenation is sorted.
+  std::vector<std::vector<uint32_t>> more(chunks - 1);
   out.facets.clear();
   // At most one candidate per finite facet; reserved pages stay unmapped
   // until used, so over-reserving costs address space only.
+  const size_t perChunk = (4 * numFinite + (tets.numTets() - numFinite)) / 2 / chunks + 1;
   out.facets.reserve((4 * numFinite + (tets.numTets() - numFinite)) / 2 + 1);
-  // Squared radii while scanning (the square root is monotone).
-  std::vector<double>& radius2 = out.radius;
-  radius2.assign(tets.numPoints, 0.0);
-  const size_t tick = std::max<size_t>(numFinite / 100, 4096);
-  // Only finite tets: the finite facet of an infinite tet is seen from its
-  // finite side.
-  for (size_t t = 0, nextTick = 0; t < numFinite; ++t) {
-    if (t == nextTick) {
-      if (progress && !progress(double(t) / double(numFinite))) return false;
-      nextTick += tick;
-    }
-    // The neighbours' centres and the vertices' poles are scattered loads
-    // (cache misses at 1M points); request them a few tets ahead.
-    constexpr size_t kAhead = 16;
-    if (t + kAhead < numFinite) {
-      const uint32_t* an = &tets.tetNeighbors[4 * (t + kAhead)];
-      const uint32_t* av = &tets.tetVerts[4 * (t + kAhead)];
-      for (int i = 0; i < 4; ++i) {
-        if (an[i] < numFinite) __builtin_prefetch(&centers[3 * size_t(an[i])]);
-        __builtin_prefetch(&poles.direction[3 * size_t(av[i])]);
+  for (auto& m : more) m.reserve(perChunk + perChunk / 4);
+  std::atomic<bool> stop(false);
+  auto scan = [&](size_t chunk, size_t begin, size_t end) {
+    std::vector<uint32_t>& facets = chunk == 0 ? out.facets : more[chunk - 1];
+    const bool shared = chunks > 1;
+    const size_t tick = std::max<size_t>((end - begin) / 100, 4096);
+    for (size_t t = begin, nextTick = begin; t < end; ++t) {
+      if (t == nextTick) {
+        // Only the calling thread reports (the callback need not be thread-safe).
+        if (chunk == 0 && progress && !progress(double(t - begin) / double(end - begin)))
+          stop = true;
+        if (stop.load(std::memory_order_relaxed)) return;
+        nextTick += tick;
       }
-    }
-    const uint32_t* tv = &tets.tetVerts[4 * t];
-    for (uint32_t lv = 0; lv < 4; ++lv) {
-      const uint32_t key = uint32_t(4 * t + lv);
-      const uint32_t nb = tets.tetNeighbors[key];
-      const bool nbInf = nb >= numFinite;
-      // Each finite facet once: from its finite side when it is a hull
-      // facet, else from the tet with the smaller index (the smaller key).
-      if (!nbInf && nb < t) continue;
-      // Dual Voronoi edge: c + s d, s in [0, 1], or a ray for a hull facet.
-      const double* c = &centers[3 * t];
-      double d[3];
-      if (nbInf) {
-        hullFacetNormal(xyz, &tets.tetVerts[4 * size_t(nb)], d);
-      } else {
-        for (int i = 0; i < 3; ++i) d[i] = centers[3 * size_t(nb) + i] - c[i];
-      }
-      const double dd = dot(d, d);
-      bool all = true;
-      for (uint32_t i = 0; i < 4; ++i) {
-        if (i == lv) continue;
-        const uint32_t v = tv[i];
-        double far2;
-        if (meetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d, dd, nbInf,
-                        far2)) {
-          radius2[v] = std::max(radius2[v], far2);
-        } else {
-          all = false;
+      // The neighbours' centres and the vertices' poles are scattered loads
+      // (cache misses at 1M points); request them a few tets ahead.
+      constexpr size_t kAhead = 16;
+      if (t + kAhead < end) {
+        const uint32_t* an = &tets.tetNeighbors[4 * (t + kAhead)];
+        const uint32_t* av = &tets.tetVerts[4 * (t + kAhead)];
+        for (int i = 0; i < 4; ++i) {
+          if (an[i] < numFinite) __builtin_prefetch(&centers[3 * size_t(an[i])]);
+          __builtin_prefetch(&poles.direction[3 * size_t(av[i])]);
         }
       }
-      // The canonical key is `key`: the neighbour has a larger index, or is
-      // infinite, hence after all finite tets.
-      if (all) out.facets.push_back(key);
+      const uint32_t* tv = &tets.tetVerts[4 * t];
+      for (uint32_t lv = 0; lv < 4; ++lv) {
+        const uint32_t key = uint32_t(4 * t + lv);
+        const uint32_t nb = tets.tetNeighbors[key];
+        const bool nbInf = nb >= numFinite;
+        // Each finite facet once: from its finite side when it is a hull
+        // facet, else from the tet with the smaller index (the smaller key).
+        if (!nbInf && nb < t) continue;
+        // Dual Voronoi edge: c + s d, s in [0, 1], or a ray for a hull facet.
+        const double* c = &centers[3 * t];
+        double d[3];
+        if (nbInf) {
+          hullFacetNormal(xyz, &tets.tetVerts[4 * size_t(nb)], d);
+        } else {
+          for (int i = 0; i < 3; ++i) d[i] = centers[3 * size_t(nb) + i] - c[i];
+        }
+        const double dd = dot(d, d);
+        bool all = true;
+        for (uint32_t i = 0; i < 4; ++i) {
+          if (i == lv) continue;
+          const uint32_t v = tv[i];
+          double far2;
+          if (meetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d, dd,
+                          nbInf, far2)) {
+            if (shared)
+              atomicMaxNonNegative(&radius2[v], far2);
+            else
+              radius2[v] = std::max(radius2[v], far2);
+          } else {
+            all = false;
+          }
+        }
+        // The canonical key is `key`: the neighbour has a larger index, or is
+        // infinite, hence after all finite tets.
+        if (all) facets.push_back(key);
+      }
     }
-  }
-  for (double& r : radius2) r = std::sqrt(r);
+  };
+  parallelChunks(threads, numFinite, chunks, scan);
+  if (stop) return false;
+  for (const auto& m : more) out.facets.insert(out.facets.end(), m.begin(), m.end());
+  std::vector<std::vector<uint32_t>>().swap(more);
+  parallelFor(threads, radius2.size(), [&](size_t, size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) radius2[i] = std::sqrt(radius2[i]);
+  });
   // Keys were pushed in increasing order (t ascends).
   CRUSTFILL_DEBUG_ASSERT(std::is_sorted(out.facets.begin(), out.facets.end()));
   if (progress && !progress(1.0)) return false;

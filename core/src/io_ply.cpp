@@ -12,6 +12,7 @@
 // Not supported: PLY versions other than 1.0, a face element without an
 // index list, texture coordinates, triangle strips (skipped as an unknown
 // element).
+#include <cstring>
 #include <string>
 
 #include "io_binary.h"
@@ -525,11 +526,29 @@ void writePly(const Mesh& mesh, bool ascii, std::vector<uint8_t>& out) {
     appendTriangleLines(out, mesh, "3", 0);
     return;
   }
-  out.reserve(out.size() + nv * 24 + nf * 13);
-  for (double c : mesh.xyz) storeLittle(out, c);
+  // One resize, then stores into place: a resize per value (storeLittle)
+  // was about 2.5x the instructions of this loop at 1M points.
+  const size_t at = out.size();
+  out.resize(at + nv * 24 + nf * 13);
+  uint8_t* w = out.data() + at;
+  if (kHostLittleEndian) {
+    std::memcpy(w, mesh.xyz.data(), nv * 24);
+    w += nv * 24;
+  } else {
+    for (double c : mesh.xyz) {
+      const double le = byteSwapped(c);
+      std::memcpy(w, &le, 8);
+      w += 8;
+    }
+  }
   for (size_t f = 0; f < nf; ++f) {
-    out.push_back(3);
-    for (int k = 0; k < 3; ++k) storeLittle(out, mesh.tri[3 * f + k]);
+    *w++ = 3;
+    for (int k = 0; k < 3; ++k) {
+      uint32_t v = mesh.tri[3 * f + k];
+      if (!kHostLittleEndian) v = byteSwapped(v);
+      std::memcpy(w, &v, 4);
+      w += 4;
+    }
   }
 }
 

@@ -25,6 +25,7 @@
 #include <new>
 #include <string>
 
+#include "parallel.h"
 #include "reconstruct_stages.h"
 #include "vec3.h"
 
@@ -104,21 +105,21 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
   auto t0 = Clock::now();
   std::vector<double> localXyz;
   LocalOrder order;
-  renumberForLocality(xyz, numPoints, tets, localXyz, order);
+  renumberForLocality(xyz, numPoints, tets, localXyz, order, options.threads);
   const double* lxyz = localXyz.data();
   const size_t numLocal = order.toInput.size();
 
   Poles poles;
   std::vector<double> centers;
   finiteCircumcenters(lxyz, tets, order.numFinite, centers);
-  computeVoronoiPoles(lxyz, tets, order.numFinite, centers, poles);
+  computeVoronoiPoles(lxyz, tets, order.numFinite, centers, options.threads, poles);
   out.msPoles = msSince(t0);
   if (progress && !progress("poles", 1.0)) return cancelled("poles");
 
   t0 = Clock::now();
   CoconeCandidates cands;
   if (!selectCoconeTriangles(lxyz, tets, order.numFinite, centers, poles, options.coconeAngle,
-                             stageProgress("cocone"), cands))
+                             options.threads, stageProgress("cocone"), cands))
     return cancelled("cocone");
   std::vector<double>().swap(centers);
   out.candidateTriangles = cands.facets.size();
@@ -182,13 +183,15 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
   for (uint32_t& v : surface.tri) v = order.toInput[v];
   out.mesh.tri = std::move(surface.tri);
   out.poleNormals.resize(3 * numPoints);
-  for (size_t p = 0; p < numPoints; ++p) {
-    const uint32_t q = order.fromInput[p];
-    const double* d = &poles.direction[3 * size_t(q)];
-    const double* s = &normalSum[3 * size_t(q)];
-    const double sign = (d[0] * s[0] + d[1] * s[1] + d[2] * s[2] < 0) ? -1.0 : 1.0;
-    for (int k = 0; k < 3; ++k) out.poleNormals[3 * p + k] = float(sign * d[k]);
-  }
+  parallelFor(options.threads, numPoints, [&](size_t, size_t begin, size_t end) {
+    for (size_t p = begin; p < end; ++p) {
+      const uint32_t q = order.fromInput[p];
+      const double* d = &poles.direction[3 * size_t(q)];
+      const double* s = &normalSum[3 * size_t(q)];
+      const double sign = (d[0] * s[0] + d[1] * s[1] + d[2] * s[2] < 0) ? -1.0 : 1.0;
+      for (int k = 0; k < 3; ++k) out.poleNormals[3 * p + k] = float(sign * d[k]);
+    }
+  });
   for (size_t p = 0; p < numPoints; ++p) {
     const uint32_t q = order.fromInput[p];
     const bool duplicate = order.toInput[q] != p;

@@ -33,8 +33,9 @@ struct LocalOrder {
 };
 // Renumbers `tets` in place (vertices and tetrahedra; representative is
 // released, numPoints becomes #L) and writes the local points (#L*3). O(T + P).
+// The per-tetrahedron passes run on `threads` (parallel.h; same output).
 void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
-                         std::vector<double>& localXyz, LocalOrder& order);
+                         std::vector<double>& localXyz, LocalOrder& order, unsigned threads = 1);
 
 // A sort key and the index it belongs to.
 struct KeyedIndex {
@@ -89,9 +90,10 @@ struct Poles {
   std::vector<uint8_t> onHull;  // #P, 1 for samples on the convex hull
 };
 // Tets in LocalOrder (finite ones first), `centers` from finiteCircumcenters.
-// Two passes over the tetrahedra, no per-point lists. O(T).
+// Two passes over the tetrahedra, no per-point lists. O(T). The finite
+// passes run on `threads` (parallel.h; same output for every count).
 void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinite,
-                         const std::vector<double>& centers, Poles& out);
+                         const std::vector<double>& centers, unsigned threads, Poles& out);
 
 // --- cocone.cpp -------------------------------------------------------------
 
@@ -106,7 +108,7 @@ struct CoconeCandidates {
 // Tets and `centers` as for computeVoronoiPoles.
 bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFinite,
                            const std::vector<double>& centers, const Poles& poles,
-                           double coconeAngle, const StageProgress& progress,
+                           double coconeAngle, unsigned threads, const StageProgress& progress,
                            CoconeCandidates& out);
 
 // Interval test behind the cocone: does the segment (or ray when `isRay`)

@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <utility>
 
+#include "parallel.h"
 #include "reconstruct_stages.h"
 #include "spatial_sort.h"
 
@@ -68,7 +69,7 @@ void radixSortByKey(std::vector<KeyedIndex>& items) {
 }
 
 void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
-                         std::vector<double>& localXyz, LocalOrder& order) {
+                         std::vector<double>& localXyz, LocalOrder& order, unsigned threads) {
   const bool hasRep = !tets.representative.empty();
   auto isRep = [&](size_t p) { return !hasRep || tets.representative[p] == p; };
 
@@ -107,8 +108,12 @@ void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
     for (size_t p = 0; p < numPoints; ++p)
       order.fromInput[p] = order.fromInput[tets.representative[p]];
   std::vector<uint32_t>().swap(tets.representative);
-  for (uint32_t& v : tets.tetVerts)
-    if (v != kInfiniteVertex) v = order.fromInput[v];
+  parallelFor(threads, tets.tetVerts.size(), [&](size_t, size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      uint32_t& v = tets.tetVerts[i];
+      if (v != kInfiniteVertex) v = order.fromInput[v];
+    }
+  });
   tets.numPoints = numLocal;
 
   // Tetrahedra: counting sort by (infinite, smallest vertex), stable.
@@ -132,13 +137,18 @@ void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
   // Scatter into new arrays: independent stores overlap their cache misses,
   // where an in-place permutation walks a dependent chain. The neighbours go
   // into the old vertex array, whose pages are already mapped.
+  // newTet is a permutation, so the threads' stores never meet.
   std::vector<uint32_t> spare(4 * numTets);
-  for (size_t t = 0; t < numTets; ++t)
-    for (int k = 0; k < 4; ++k) spare[4 * size_t(newTet[t]) + k] = tets.tetVerts[4 * t + k];
+  parallelFor(threads, numTets, [&](size_t, size_t b, size_t e) {
+    for (size_t t = b; t < e; ++t)
+      for (int k = 0; k < 4; ++k) spare[4 * size_t(newTet[t]) + k] = tets.tetVerts[4 * t + k];
+  });
   tets.tetVerts.swap(spare);
-  for (size_t t = 0; t < numTets; ++t)
-    for (int k = 0; k < 4; ++k)
-      spare[4 * size_t(newTet[t]) + k] = newTet[tets.tetNeighbors[4 * t + k]];
+  parallelFor(threads, numTets, [&](size_t, size_t b, size_t e) {
+    for (size_t t = b; t < e; ++t)
+      for (int k = 0; k < 4; ++k)
+        spare[4 * size_t(newTet[t]) + k] = newTet[tets.tetNeighbors[4 * t + k]];
+  });
   tets.tetNeighbors.swap(spare);
 }
 

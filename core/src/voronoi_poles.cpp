@@ -19,22 +19,18 @@
 #include <algorithm>
 #include <cmath>
 
+#include "parallel.h"
 #include "reconstruct_stages.h"
 
 namespace crustfill {
 
-void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinite,
-                         const std::vector<double>& centers, Poles& out) {
-  // Pass 1, scattered from the tetrahedra to their vertices: the farthest
-  // finite Voronoi vertex (the first one in tet order on ties) and the sum of
-  // the outward normals of the hull facets, in tet order.
-  const size_t numPoints = tets.numPoints, numTets = tets.numTets();
-  out.direction.assign(3 * numPoints, 0.0);
-  out.height.assign(numPoints, 0.0);
-  out.onHull.assign(numPoints, 0);
-  std::vector<double> best(numPoints, -1.0);
-  std::vector<uint32_t> bestTet(numPoints, kNoTet);
-  for (size_t t = 0; t < numFinite; ++t) {
+namespace {
+
+// Farthest finite Voronoi vertex of each point over tets [begin, end): the
+// first one in tet order on ties (strict >).
+void farthestVertices(const double* xyz, const TetMesh& tets, const std::vector<double>& centers,
+                      size_t begin, size_t end, double* best, uint32_t* bestTet) {
+  for (size_t t = begin; t < end; ++t) {
     const uint32_t* tv = &tets.tetVerts[4 * t];
     const double* c = &centers[3 * t];
     for (int i = 0; i < 4; ++i) {
@@ -47,6 +43,51 @@ void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinit
         bestTet[v] = uint32_t(t);
       }
     }
+  }
+}
+
+// At most this many chunks for pass 1: each chunk after the first holds
+// 12 bytes per point of its own.
+constexpr size_t kMaxPoleChunks = 4;
+
+}  // namespace
+
+void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinite,
+                         const std::vector<double>& centers, unsigned threads, Poles& out) {
+  // Pass 1, scattered from the tetrahedra to their vertices: the farthest
+  // finite Voronoi vertex (the first one in tet order on ties) and the sum of
+  // the outward normals of the hull facets, in tet order.
+  const size_t numPoints = tets.numPoints, numTets = tets.numTets();
+  out.direction.assign(3 * numPoints, 0.0);
+  out.height.assign(numPoints, 0.0);
+  out.onHull.assign(numPoints, 0);
+  std::vector<double> best(numPoints, -1.0);
+  std::vector<uint32_t> bestTet(numPoints, kNoTet);
+  // Chunk c > 0 scans its range of tets into its own arrays; merged in chunk
+  // order with strict >, which keeps the first tet on ties as one scan would.
+  const size_t chunks = numFinite < 4096 ? 1 : std::min(kMaxPoleChunks, size_t(resolveThreads(threads)));
+  std::vector<std::vector<double>> bestOf(chunks - 1);
+  std::vector<std::vector<uint32_t>> tetOf(chunks - 1);
+  for (size_t c = 1; c < chunks; ++c) {
+    bestOf[c - 1].assign(numPoints, -1.0);
+    tetOf[c - 1].assign(numPoints, kNoTet);
+  }
+  parallelChunks(threads, numFinite, chunks, [&](size_t c, size_t b, size_t e) {
+    farthestVertices(xyz, tets, centers, b, e, c == 0 ? best.data() : bestOf[c - 1].data(),
+                     c == 0 ? bestTet.data() : tetOf[c - 1].data());
+  });
+  for (size_t c = 1; c < chunks; ++c) {
+    const double* ob = bestOf[c - 1].data();
+    const uint32_t* ot = tetOf[c - 1].data();
+    parallelFor(threads, numPoints, [&](size_t, size_t b, size_t e) {
+      for (size_t p = b; p < e; ++p)
+        if (ob[p] > best[p]) {
+          best[p] = ob[p];
+          bestTet[p] = ot[p];
+        }
+    });
+    std::vector<double>().swap(bestOf[c - 1]);
+    std::vector<uint32_t>().swap(tetOf[c - 1]);
   }
   // Hull normals are summed in tet order, as the per-point lists did.
   for (size_t t = numFinite; t < numTets; ++t) {
@@ -79,20 +120,33 @@ void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinit
     best[p] = 0;  // from here on: the squared height
   }
   // Pass 2: the negative pole, the farthest Voronoi vertex on the other side.
-  for (size_t t = 0; t < numFinite; ++t) {
-    const uint32_t* tv = &tets.tetVerts[4 * t];
-    const double* c = &centers[3 * t];
-    for (int i = 0; i < 4; ++i) {
-      const uint32_t v = tv[i];
-      if (best[v] < 0) continue;
-      const double* pp = xyz + 3 * size_t(v);
-      const double* dir = &out.direction[3 * size_t(v)];
-      const double d[3] = {c[0] - pp[0], c[1] - pp[1], c[2] - pp[2]};
-      if (d[0] * dir[0] + d[1] * dir[1] + d[2] * dir[2] >= 0) continue;
-      best[v] = std::max(best[v], d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  // A max of exact values: with several chunks an atomic max (parallel.h),
+  // same result in any order.
+  parallelFor(threads, numFinite, [&](size_t c, size_t b, size_t e) {
+    const bool shared = !(c == 0 && e == numFinite);
+    for (size_t t = b; t < e; ++t) {
+      const uint32_t* tv = &tets.tetVerts[4 * t];
+      const double* cc = &centers[3 * t];
+      for (int i = 0; i < 4; ++i) {
+        const uint32_t v = tv[i];
+        const double* dir = &out.direction[3 * size_t(v)];
+        // A zero direction is exactly the no-pole case (best[v] < 0), read
+        // from an array no thread writes here.
+        if (dir[0] == 0 && dir[1] == 0 && dir[2] == 0) continue;
+        const double* pp = xyz + 3 * size_t(v);
+        const double d[3] = {cc[0] - pp[0], cc[1] - pp[1], cc[2] - pp[2]};
+        if (d[0] * dir[0] + d[1] * dir[1] + d[2] * dir[2] >= 0) continue;
+        const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        if (shared)
+          atomicMaxNonNegative(&best[v], d2);
+        else
+          best[v] = std::max(best[v], d2);
+      }
     }
-  }
-  for (size_t p = 0; p < numPoints; ++p) out.height[p] = best[p] > 0 ? std::sqrt(best[p]) : 0.0;
+  });
+  parallelFor(threads, numPoints, [&](size_t, size_t b, size_t e) {
+    for (size_t p = b; p < e; ++p) out.height[p] = best[p] > 0 ? std::sqrt(best[p]) : 0.0;
+  });
 }
 
 }  // namespace crustfill

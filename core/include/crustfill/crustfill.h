@@ -304,6 +304,13 @@ struct ReconstructOptions {
   // merged). Off by default: on noisy, non-uniform scans it leaves more
   // boundary loops (docs/reconstruction.md, Advancing front).
   bool keepGenus = false;
+  // Threads for the per-tetrahedron and per-point passes after the Delaunay
+  // (poles, cocone test, output normals); 0 = hardware concurrency. The
+  // result is bit-identical for every value. The Delaunay and the manifold
+  // extraction stay on one thread. Ignored in the wasm build, which has no
+  // threads (the page would need COOP/COEP headers, which the static site and
+  // file:// cannot send), so the UI has no such setting.
+  unsigned threads = 0;
   // Stages reported: "delaunay", "poles", "cocone", "boundary", "manifold".
   ProgressFn progress;
 };

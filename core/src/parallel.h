@@ -1,0 +1,108 @@
+// A small fork-join loop for the embarrassingly parallel passes of the
+// reconstruction (per tetrahedron, per point, per input chunk).
+//
+// Contract: parallelChunks(threads, n, fn) splits [0, n) into `chunks`
+// contiguous ranges of near-equal size, calls fn(chunk, begin, end) once per
+// range, chunk 0 on the calling thread and the others on std::threads, and
+// returns when all are done. The split depends only on n and the chunk count,
+// never on timing, so a caller that writes per-chunk results and combines
+// them in chunk order gets the same output however the chunks were
+// scheduled. An exception thrown by fn (std::bad_alloc) is caught in its
+// thread and the one of the lowest chunk is rethrown on the calling thread
+// after all have finished.
+//
+// Under __EMSCRIPTEN__ the wasm build has no threads (no -pthread, no
+// COOP/COEP headers on the static site): everything runs on the calling
+// thread, in chunk order.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <exception>
+#include <vector>
+
+#ifndef __EMSCRIPTEN__
+#include <thread>
+#endif
+
+namespace crustfill {
+
+// *target = max(*target, value) for non-negative doubles, safe against
+// concurrent calls on the same target: non-negative doubles order like their
+// bit patterns, and max is exact, so the final value does not depend on the
+// order of the calls.
+inline void atomicMaxNonNegative(double* target, double value) {
+  uint64_t bits;
+  std::memcpy(&bits, &value, sizeof bits);
+  uint64_t* t = reinterpret_cast<uint64_t*>(target);
+  uint64_t cur = __atomic_load_n(t, __ATOMIC_RELAXED);
+  while (cur < bits &&
+         !__atomic_compare_exchange_n(t, &cur, bits, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) {
+  }
+}
+
+// Threads to use for a request of `threads` (0 = hardware concurrency).
+inline unsigned resolveThreads(unsigned threads) {
+#ifdef __EMSCRIPTEN__
+  (void)threads;
+  return 1;
+#else
+  if (threads == 0) threads = std::thread::hardware_concurrency();
+  return threads == 0 ? 1 : threads;
+#endif
+}
+
+// Range of chunk c of `chunks` over [0, n).
+inline void chunkRange(size_t n, size_t chunks, size_t c, size_t& begin, size_t& end) {
+  begin = n * c / chunks;
+  end = n * (c + 1) / chunks;
+}
+
+// Runs fn(chunk, begin, end) for `chunks` ranges over [0, n) on at most
+// `threads` threads (resolved), chunk c on thread c % threads.
+template <class Fn>
+void parallelChunks(unsigned threads, size_t n, size_t chunks, Fn&& fn) {
+  if (chunks == 0) return;
+  const size_t workers = std::min<size_t>(resolveThreads(threads), chunks);
+  if (workers <= 1) {
+    for (size_t c = 0; c < chunks; ++c) {
+      size_t b, e;
+      chunkRange(n, chunks, c, b, e);
+      fn(c, b, e);
+    }
+    return;
+  }
+#ifndef __EMSCRIPTEN__
+  std::vector<std::exception_ptr> errors(chunks);
+  auto runWorker = [&](size_t w) {
+    for (size_t c = w; c < chunks; c += workers) {
+      size_t b, e;
+      chunkRange(n, chunks, c, b, e);
+      try {
+        fn(c, b, e);
+      } catch (...) {
+        errors[c] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(workers - 1);
+  for (size_t w = 1; w < workers; ++w) pool.emplace_back(runWorker, w);
+  runWorker(0);
+  for (std::thread& t : pool) t.join();
+  for (std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+#endif
+}
+
+// One chunk per thread: for passes whose result does not depend on where
+// the ranges are cut (per-element outputs, exact max/min reductions).
+template <class Fn>
+void parallelFor(unsigned threads, size_t n, Fn&& fn) {
+  const size_t t = resolveThreads(threads);
+  parallelChunks(threads, n, n < 4096 ? 1 : t, fn);
+}
+
+}  // namespace crustfill
