@@ -262,6 +262,52 @@ TEST(IoXyz, NonNumericTokenNamesLineAndToken) {
   EXPECT_NE(r.message.find("test.in:1: expected 3 coordinates"), std::string::npos) << r.message;
 }
 
+// Files of several MB are parsed in ranges of whole lines on several threads
+// (io_xyz.cpp): the points, the header rule (first line with a token, here
+// after 1.2 MB of comments), line numbers in messages and the count check
+// must be those of one pass from the start, whatever the line ends.
+TEST(IoXyz, LargeFileReadInRangesAsInOnePass) {
+  std::string text;
+  size_t line = 0;
+  auto add = [&](const std::string& s, const char* end) {
+    text += s;
+    text += end;
+    ++line;
+  };
+  while (text.size() < 1200000) add("# comment line that only takes up room", "\n");
+  add("x y z", "\r\n");
+  const size_t headerLine = line;
+  std::vector<double> want;
+  for (int i = 0; i < 150000; ++i) {
+    if (i % 50000 == 0) add("50000", "\n");
+    add(std::to_string(i) + " " + std::to_string(i) + ".5, -" + std::to_string(i),
+        i % 3 == 0 ? "\r\n" : (i % 3 == 1 ? "\n" : "\r"));
+    want.insert(want.end(), {double(i), i + 0.5, -double(i)});
+  }
+  ASSERT_GT(text.size(), size_t(3) << 20);
+  Mesh m;
+  ReadReport rep;
+  Result r = readText(text, FileFormat::Xyz, m, &rep);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(m.xyz, want);
+  EXPECT_EQ(rep.pointsRead, 150000u);
+  // A second header-like line is not a header: an error on its line.
+  const size_t badLine = line + 1;
+  std::string bad = text + "1 2 3\n" + "4 5 6\n";
+  bad.insert(text.size(), "x y z\n");
+  r = readText(bad, FileFormat::Xyz, m);
+  EXPECT_NE(r.message.find("test.in:" + std::to_string(badLine) + ": expected a number for x"),
+            std::string::npos)
+      << r.message;
+  // The count check names the first count line (after the header).
+  r = readText(text + "7 8 9\n", FileFormat::Xyz, m);
+  EXPECT_NE(r.message.find("test.in:" + std::to_string(headerLine + 1) +
+                           ": the point count lines declare 150000 points but the file holds "
+                           "150001"),
+            std::string::npos)
+      << r.message;
+}
+
 // ---------------------------------------------------------------------------
 // PLY
 // ---------------------------------------------------------------------------
