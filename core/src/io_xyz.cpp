@@ -33,11 +33,11 @@ namespace {
 // range; readXyz adds the lines of the ranges before it.
 struct XyzChunk {
   std::vector<double> xyz;
-  uint64_t declared = 0;      // sum of the count lines
+  uint64_t declared = 0;  // sum of the count lines
   bool haveCount = false;
   size_t firstCountLine = 0;
-  bool sawToken = false;      // a line with a token (the header rule needs it)
-  size_t lineEnds = 0;        // line ends in the range (complete unless failed)
+  bool sawToken = false;  // a line with a token (the header rule needs it)
+  size_t lineEnds = 0;    // line ends in the range (complete unless failed)
   bool failed = false;
   size_t errorLine = 0;
   std::string error;
@@ -109,7 +109,8 @@ constexpr size_t kParallelBytes = size_t(1) << 20;
 // slow path of parseDouble), the largest cost outside the reconstruction
 // stages at 1M points.
 Result readXyz(const uint8_t* data, size_t size, const std::string& name, ParsedMesh& out) {
-  const size_t chunks = std::max<size_t>(1, std::min<size_t>(resolveThreads(0), size / kParallelBytes));
+  const size_t chunks =
+      std::max<size_t>(1, std::min<size_t>(resolveThreads(0), size / kParallelBytes));
   std::vector<size_t> cut(chunks + 1, size);
   cut[0] = 0;
   for (size_t c = 1; c < chunks; ++c) {

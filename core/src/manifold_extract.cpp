@@ -61,6 +61,7 @@
 #include <unordered_map>
 
 #include "debug_assert.h"
+#include "parallel.h"
 #include "reconstruct_stages.h"
 #include "vec3.h"
 
@@ -531,7 +532,6 @@ struct Extractor {
 struct VertexFans {
   const uint32_t* tri = nullptr;
   std::vector<uint32_t> offset, corners;  // corners 3f+i of vertex v: [offset[v], offset[v+1])
-  std::vector<uint32_t> group;            // scratch: union-find over the corners of one vertex
 
   void build(const std::vector<uint32_t>& t, size_t numPoints) {
     tri = t.data();
@@ -552,47 +552,50 @@ struct VertexFans {
     const uint32_t k = corners[s];
     return tri[k % 3 == 0 ? k + 2 : k - 1];
   }
-  // Loads the neighbours of v's slots into nx/pv (local copies, so the
-  // quadratic scans below stay in registers and L1).
-  // Returns the number of slots; the scratch only grows (no per-vertex
-  // resize calls).
-  uint32_t gather(uint32_t v) {
+  // Scratch of one thread: the neighbours of one vertex's slots (local
+  // copies, so the quadratic scans below stay in registers and L1) and a
+  // union-find over them. It only grows (no per-vertex resize calls).
+  struct Scratch {
+    std::vector<uint32_t> nx, pv, group;
+    uint32_t findGroup(uint32_t s) {  // s relative to the vertex's first slot
+      while (group[s] != s) s = group[s] = group[group[s]];
+      return s;
+    }
+  };
+  // Loads the neighbours of v's slots into sc.nx/sc.pv; returns their number.
+  uint32_t gather(uint32_t v, Scratch& sc) const {
     const uint32_t begin = offset[v], end = offset[v + 1];
-    if (nx.size() < end - begin) nx.resize(end - begin), pv.resize(end - begin);
-    for (uint32_t s = begin; s < end; ++s) nx[s - begin] = next(s), pv[s - begin] = prev(s);
+    if (sc.nx.size() < end - begin) sc.nx.resize(end - begin), sc.pv.resize(end - begin);
+    for (uint32_t s = begin; s < end; ++s) sc.nx[s - begin] = next(s), sc.pv[s - begin] = prev(s);
     return end - begin;
   }
-  uint32_t findGroup(uint32_t s) {  // s relative to the vertex's first slot
-    while (group[s] != s) s = group[s] = group[group[s]];
-    return s;
-  }
-  // Groups the slots of v into fans (group indices relative to offset[v]):
-  // faces joined across an edge {v, x} that has exactly these two faces,
-  // oriented consistently (one runs v -> x, the other x -> v), as a halfedge
-  // walk around v would. Returns whether an edge at v has other than two
-  // faces (a border edge; more cannot occur, the walk keeps edges manifold).
-  bool fans(uint32_t v) {
-    const uint32_t k = gather(v);
-    if (group.size() < k) group.resize(k);
+  // Groups the slots of v into fans (sc.group, indices relative to
+  // offset[v]): faces joined across an edge {v, x} that has exactly these two
+  // faces, oriented consistently (one runs v -> x, the other x -> v), as a
+  // halfedge walk around v would. Returns whether an edge at v has other than
+  // two faces (a border edge; more cannot occur, the walk keeps edges
+  // manifold).
+  bool fans(uint32_t v, Scratch& sc) const {
+    const uint32_t k = gather(v, sc);
+    if (sc.group.size() < k) sc.group.resize(k);
     bool border = false;
-    for (uint32_t j = 0; j < k; ++j) group[j] = j;
+    for (uint32_t j = 0; j < k; ++j) sc.group[j] = j;
     for (uint32_t j = 0; j < k; ++j) {
       // One scan: the faces on edges {v, x} and {v, y}, and the slot whose
       // face runs x -> v (the only one to join when {v, x} has two faces).
-      const uint32_t x = nx[j], y = pv[j];
+      const uint32_t x = sc.nx[j], y = sc.pv[j];
       int n = 0, m = 0;
       uint32_t join = k;
       for (uint32_t r = 0; r < k; ++r) {
-        n += (nx[r] == x) + (pv[r] == x);
-        m += (nx[r] == y) + (pv[r] == y);
-        if (pv[r] == x) join = r;
+        n += (sc.nx[r] == x) + (sc.pv[r] == x);
+        m += (sc.nx[r] == y) + (sc.pv[r] == y);
+        if (sc.pv[r] == x) join = r;
       }
       if (n != 2 || m != 2) border = true;
-      if (n == 2 && join < k) group[findGroup(j)] = findGroup(join);
+      if (n == 2 && join < k) sc.group[sc.findGroup(j)] = sc.findGroup(join);
     }
     return border;
   }
-  std::vector<uint32_t> nx, pv;  // scratch of gather()
 };
 
 // Removes every fan but the largest at each vertex (ties: the fan holding the
@@ -601,51 +604,71 @@ struct VertexFans {
 // the fans of the result unless the round limit was hit (then vf.tri is null).
 size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<uint32_t>& triComp,
                       std::vector<uint32_t>& triFront, const std::vector<uint32_t>& rank,
-                      VertexFans& vf, bool& border) {
+                      unsigned threads, VertexFans& vf, bool& border) {
   size_t removedTotal = 0;
   border = true;  // unless a round without removals finds none
-  std::vector<uint32_t> roots, size;
-  std::vector<RankKey> key;
+  // Per-vertex decisions read only the fans built before the round, so the
+  // vertices are split between threads (parallel.h); a face marked by
+  // several vertices is marked either way (an OR: same result).
+  struct Part {
+    VertexFans::Scratch sc;
+    std::vector<uint32_t> roots, size;
+    std::vector<RankKey> key;
+    bool any = false, border = false;
+  };
+  const size_t chunks = numPoints < 4096 ? 1 : resolveThreads(threads);
+  std::vector<Part> parts(chunks);
   for (int round = 0; round < 64; ++round) {
     const size_t numFaces = tri.size() / 3;
     vf.build(tri, numPoints);
     std::vector<uint8_t> removeFace(numFaces, 0);
-    bool any = false, roundBorder = false;
-    for (size_t v = 0; v < numPoints; ++v) {
-      const uint32_t begin = vf.offset[v], end = vf.offset[v + 1];
-      if (end == begin) continue;
-      roundBorder = vf.fans(uint32_t(v)) || roundBorder;
-      if (end - begin < 2) continue;
-      bool oneFan = true;
-      for (uint32_t s = begin + 1; s < end && oneFan; ++s)
-        oneFan = vf.findGroup(s - begin) == vf.findGroup(0);
-      if (oneFan) continue;
-      roots.clear();
-      size.clear();
-      key.clear();
-      for (uint32_t s = begin; s < end; ++s) {
-        const uint32_t g = vf.findGroup(s - begin);
-        const uint32_t f = vf.face(s);
-        RankKey k{rank[tri[3 * f]], rank[tri[3 * f + 1]], rank[tri[3 * f + 2]]};
-        std::sort(k.begin(), k.end());
-        size_t i = std::find(roots.begin(), roots.end(), g) - roots.begin();
-        if (i == roots.size()) {
-          roots.push_back(g);
-          size.push_back(0);
-          key.push_back(k);
+    const bool shared = chunks > 1;
+    parallelChunks(threads, numPoints, chunks, [&](size_t c, size_t vBegin, size_t vEnd) {
+      Part& pt = parts[c];
+      pt.any = pt.border = false;
+      for (size_t v = vBegin; v < vEnd; ++v) {
+        const uint32_t begin = vf.offset[v], end = vf.offset[v + 1];
+        if (end == begin) continue;
+        pt.border = vf.fans(uint32_t(v), pt.sc) || pt.border;
+        if (end - begin < 2) continue;
+        bool oneFan = true;
+        for (uint32_t s = begin + 1; s < end && oneFan; ++s)
+          oneFan = pt.sc.findGroup(s - begin) == pt.sc.findGroup(0);
+        if (oneFan) continue;
+        pt.roots.clear();
+        pt.size.clear();
+        pt.key.clear();
+        for (uint32_t s = begin; s < end; ++s) {
+          const uint32_t g = pt.sc.findGroup(s - begin);
+          const uint32_t f = vf.face(s);
+          RankKey k{rank[tri[3 * f]], rank[tri[3 * f + 1]], rank[tri[3 * f + 2]]};
+          std::sort(k.begin(), k.end());
+          size_t i = std::find(pt.roots.begin(), pt.roots.end(), g) - pt.roots.begin();
+          if (i == pt.roots.size()) {
+            pt.roots.push_back(g);
+            pt.size.push_back(0);
+            pt.key.push_back(k);
+          }
+          ++pt.size[i];
+          pt.key[i] = std::min(pt.key[i], k);
         }
-        ++size[i];
-        key[i] = std::min(key[i], k);
+        size_t keep = 0;
+        for (size_t i = 1; i < pt.roots.size(); ++i)
+          if (pt.size[i] > pt.size[keep] ||
+              (pt.size[i] == pt.size[keep] && pt.key[i] < pt.key[keep]))
+            keep = i;
+        for (uint32_t s = begin; s < end; ++s)
+          if (pt.sc.findGroup(s - begin) != pt.roots[keep]) {
+            if (shared)
+              __atomic_store_n(&removeFace[vf.face(s)], uint8_t(1), __ATOMIC_RELAXED);
+            else
+              removeFace[vf.face(s)] = 1;
+            pt.any = true;
+          }
       }
-      size_t keep = 0;
-      for (size_t i = 1; i < roots.size(); ++i)
-        if (size[i] > size[keep] || (size[i] == size[keep] && key[i] < key[keep])) keep = i;
-      for (uint32_t s = begin; s < end; ++s)
-        if (vf.findGroup(s - begin) != roots[keep]) {
-          removeFace[vf.face(s)] = 1;
-          any = true;
-        }
-    }
+    });
+    bool any = false, roundBorder = false;
+    for (const Part& pt : parts) any |= pt.any, roundBorder |= pt.border;
     if (!any) {
       border = roundBorder;
       return removedTotal;
@@ -677,7 +700,7 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
 // `vf` is rebuilt unless it holds the fans of `tri` already.
 size_t orientComponents(const double* xyz, size_t numPoints,
                         const std::vector<uint32_t>& triFromHull, size_t minTriangles,
-                        VertexFans& vf, std::vector<uint32_t>& tri) {
+                        unsigned threads, VertexFans& vf, std::vector<uint32_t>& tri) {
   const size_t numFaces = tri.size() / 3;
   std::vector<uint32_t> parent(numFaces);
   for (size_t f = 0; f < numFaces; ++f) parent[f] = uint32_t(f);
@@ -687,23 +710,46 @@ size_t orientComponents(const double* xyz, size_t numPoints,
   };
   {
     if (vf.tri != tri.data() || vf.corners.size() != tri.size()) vf.build(tri, numPoints);
-    for (size_t v = 0; v < numPoints; ++v) {
-      const uint32_t begin = vf.offset[v];
-      const uint32_t k = vf.gather(uint32_t(v));
-      for (uint32_t j = 0; j < k; ++j) {
-        // Edge {v, x} with two faces: slot j's and the one other slot on it.
-        const uint32_t x = vf.nx[j];
-        int n = 0;
-        uint32_t other = k;
-        for (uint32_t r = 0; r < k; ++r) {
-          const int on = (vf.nx[r] == x) + (vf.pv[r] == x);
-          n += on;
-          if (on && r != j) other = r;
+    // The face pairs to join are found per vertex on `threads` (parallel.h),
+    // a block of vertices at a time so that the lists stay small, and joined
+    // in vertex order. Each edge {v, x} is taken from its smaller end only
+    // (both ends see the same faces on it). The partition into components
+    // does not depend on the join order, and nothing below depends on which
+    // face is a component's root (sums run in face order).
+    const size_t chunks = numPoints < 4096 ? 1 : resolveThreads(threads);
+    constexpr size_t kBlock = size_t(1) << 16;  // vertices per chunk and block
+    std::vector<VertexFans::Scratch> sc(chunks);
+    std::vector<std::vector<std::pair<uint32_t, uint32_t>>> pairs(chunks);
+    for (size_t block = 0; block < numPoints; block += chunks * kBlock) {
+      const size_t blockEnd = std::min(numPoints, block + chunks * kBlock);
+      parallelChunks(threads, blockEnd - block, chunks, [&](size_t c, size_t b, size_t e) {
+        pairs[c].clear();
+        for (size_t v = block + b; v < block + e; ++v) {
+          const uint32_t begin = vf.offset[v];
+          const uint32_t k = vf.gather(uint32_t(v), sc[c]);
+          const uint32_t* nx = sc[c].nx.data();
+          const uint32_t* pv = sc[c].pv.data();
+          for (uint32_t j = 0; j < k; ++j) {
+            // Edge {v, x} with two faces: slot j's and the one other slot on it.
+            const uint32_t x = nx[j];
+            if (x < v) continue;
+            int n = 0;
+            uint32_t other = k;
+            for (uint32_t r = 0; r < k; ++r) {
+              const int on = (nx[r] == x) + (pv[r] == x);
+              n += on;
+              if (on && r != j) other = r;
+            }
+            if (n != 2 || other == k) continue;
+            pairs[c].push_back({vf.face(begin + j), vf.face(begin + other)});
+          }
         }
-        if (n != 2 || other == k) continue;
-        const uint32_t a = find(vf.face(begin + j)), b = find(vf.face(begin + other));
-        parent[std::max(a, b)] = std::min(a, b);
-      }
+      });
+      for (const auto& list : pairs)
+        for (const auto& [fa, fb] : list) {
+          const uint32_t a = find(fa), b = find(fb);
+          parent[std::max(a, b)] = std::min(a, b);
+        }
     }
   }
   std::vector<uint32_t> count(numFaces, 0);
@@ -995,20 +1041,21 @@ bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
   ex.release();
   bool border = true;
   VertexFans fans;
-  out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, rank, fans, border);
+  out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, rank, options.threads,
+                                 fans, border);
   // Without a border edge gap closing has nothing to do.
   if (options.closeGaps && border) {
     out.gapTriangles = closeGaps(xyz, tets, boundary, rank, options, out.tri, triComp, triFront);
     if (out.gapTriangles > 0)
-      out.rejected +=
-          repairVertices(tets.numPoints, out.tri, triComp, triFront, rank, fans, border);
+      out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, rank,
+                                     options.threads, fans, border);
   }
   std::vector<uint32_t>().swap(triFront);
   std::vector<uint32_t>().swap(rank);
   // Dropping whole components leaves a closed surface closed.
   out.hasBorder = border;
-  out.rejected +=
-      orientComponents(xyz, tets.numPoints, triComp, options.minComponentTriangles, fans, out.tri);
+  out.rejected += orientComponents(xyz, tets.numPoints, triComp, options.minComponentTriangles,
+                                   options.threads, fans, out.tri);
   if (progress && !progress(1.0)) return false;
   return true;
 }

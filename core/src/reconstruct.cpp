@@ -146,6 +146,7 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
   ManifoldSurface surface;
   ExtractOptions eOptions;
   eOptions.closeGaps = options.closeGaps;
+  eOptions.threads = options.threads;
   if (!extractManifold(lxyz, tets, order.numFinite, cands.facets, boundary, eOptions,
                        stageProgress("manifold"), surface))
     return cancelled("manifold");
