@@ -211,6 +211,12 @@ TEST(Cli, UsageErrorsExitTwo) {
       << r.err;
   r = cli("fill '" + path("p.xyz") + "' -o '" + path("o.ply") + "' --max-hole-edges -3");
   EXPECT_EQ(r.status, 2);
+  r = cli("reconstruct '" + path("p.xyz") + "' -o '" + path("o.ply") + "' --threads many");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--threads expects an integer >= 0, got 'many'"), std::string::npos)
+      << r.err;
+  r = cli("fill '" + path("p.xyz") + "' -o '" + path("o.ply") + "' --threads 2");
+  EXPECT_EQ(r.status, 2);
   r = cli("inspect '" + path("p.xyz") + "' --fill angle");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("'inspect' does not take the option --fill"), std::string::npos) << r.err;
@@ -222,7 +228,7 @@ TEST(Cli, UsageErrorsExitTwo) {
   for (const char* option :
        {"--fill", "--max-hole-edges", "--stats", "--quiet", "--validate", "--cocone-angle",
         "--hole-angle-limit", "--boundary-angle-limit", "--refine", "--fair", "--drop-nonfinite",
-        "--ascii", "reconstruct", "fill", "delaunay", "inspect", "convert"})
+        "--ascii", "--threads", "reconstruct", "fill", "delaunay", "inspect", "convert"})
     EXPECT_NE(r.out.find(option), std::string::npos) << option;
 }
 
