@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <functional>
@@ -125,10 +126,13 @@ int main(int argc, char** argv) {
     if (!readPoints(argv[2], in, false)) return 1;
     const std::string truth = argc >= 4 ? argv[3] : "";
     crustfill::ReconstructResult res;
+    crustfill::ReconstructOptions options;
+    // CRUSTFILL_THREADS=N sets ReconstructOptions::threads (default 0: all
+    // cores). cpu_ms counts the CPU time of every thread.
+    if (const char* t = std::getenv("CRUSTFILL_THREADS")) options.threads = unsigned(std::atoi(t));
     std::clock_t c0 = std::clock();
     auto t0 = std::chrono::steady_clock::now();
-    crustfill::Result r = crustfill::reconstruct(in.xyz.data(), in.numVertices(),
-                                                 crustfill::ReconstructOptions(), res);
+    crustfill::Result r = crustfill::reconstruct(in.xyz.data(), in.numVertices(), options, res);
     const double wallMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const double cpuMs = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC;

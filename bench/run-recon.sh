@@ -6,6 +6,7 @@
 # `scripts/build.sh native`.
 #   CRUSTFILL_DATA=path          real scans (default ../shared/data; skipped when absent)
 #   CRUSTFILL_BENCH_BIG=1000000  size of the large generated set (0 skips it)
+#   CRUSTFILL_THREADS=N          ReconstructOptions::threads for ours (default 0: all cores)
 # Times: CPU milliseconds of the whole reconstruction (ours: Delaunay
 # included; AFSR: its own Delaunay included), as clock() reports them (the
 # machine is shared, so wall time is noisier). Memory: peak resident bytes of

@@ -14,6 +14,7 @@
 #include <set>
 
 #include "crustfill/crustfill.h"
+#include "parallel.h"
 #include "reconstruct_stages.h"
 #include "surface_samplers.h"
 
@@ -450,8 +451,9 @@ TEST(Reconstruct, SameTrianglesForAPermutedInput) {
 // both pole passes, the hull normals and the left-out list take part.
 TEST(Reconstruct, SameOutputForEveryThreadCount) {
   REQUIRE_DELAUNAY();
-  SampledSurface s = testing::sampleHemisphere(0.025);
-  ASSERT_GT(s.numPoints(), 4000u);  // several chunks: at least 4096 finite tets
+  SampledSurface s = testing::sampleHemisphere(0.0098);
+  // Several chunks in every threaded pass, the per-point ones included.
+  ASSERT_GE(s.numPoints(), kMinParallelItems);
   std::vector<double> xyz = s.xyz;
   xyz.insert(xyz.end(), s.xyz.begin(), s.xyz.begin() + 30);  // 10 duplicates, left out
   ReconstructResult r[3];
@@ -487,7 +489,7 @@ TEST(CoconeStage, PolesAndRadiiSameForEveryThreadCount) {
   renumberForLocality(s.xyz.data(), s.numPoints(), tets, local, order);
   std::vector<double> centers;
   finiteCircumcenters(local.data(), tets, order.numFinite, centers);
-  ASSERT_GT(order.numFinite, 3 * 4096u);
+  ASSERT_GE(order.numFinite, kMinParallelItems);
   Poles p[3];
   CoconeCandidates c[3];
   for (unsigned k = 0; k < 3; ++k) {

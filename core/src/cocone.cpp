@@ -109,7 +109,7 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
   // result does not depend on the order.
   std::vector<double>& radius2 = out.radius;
   radius2.assign(tets.numPoints, 0.0);
-  const size_t chunks = numFinite < 4096 ? 1 : resolveThreads(threads);
+  const size_t chunks = chunksFor(threads, numFinite);
   // Chunk c's candidates; chunk 0 writes into out.facets. The chunks are
   // ranges of increasing tets, so their concatenation is sorted.
   std::vector<std::vector<uint32_t>> more(chunks - 1);

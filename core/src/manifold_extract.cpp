@@ -616,7 +616,7 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
     std::vector<RankKey> key;
     bool any = false, border = false;
   };
-  const size_t chunks = numPoints < 4096 ? 1 : resolveThreads(threads);
+  const size_t chunks = chunksFor(threads, numPoints);
   std::vector<Part> parts(chunks);
   for (int round = 0; round < 64; ++round) {
     const size_t numFaces = tri.size() / 3;
@@ -716,7 +716,7 @@ size_t orientComponents(const double* xyz, size_t numPoints,
     // (both ends see the same faces on it). The partition into components
     // does not depend on the join order, and nothing below depends on which
     // face is a component's root (sums run in face order).
-    const size_t chunks = numPoints < 4096 ? 1 : resolveThreads(threads);
+    const size_t chunks = chunksFor(threads, numPoints);
     constexpr size_t kBlock = size_t(1) << 16;  // vertices per chunk and block
     std::vector<VertexFans::Scratch> sc(chunks);
     std::vector<std::vector<std::pair<uint32_t, uint32_t>>> pairs(chunks);

@@ -54,6 +54,16 @@ inline unsigned resolveThreads(unsigned threads) {
 #endif
 }
 
+// Below this many items a pass runs on one thread: starting threads costs
+// more CPU than it saves (measured on v-elephant.xyz, 2775 points, 17k
+// tetrahedra: 3 ms more CPU of 36 with two threads at a threshold of 4096).
+constexpr size_t kMinParallelItems = size_t(1) << 15;
+
+// Chunks for a pass over n items: one per thread, or 1 for small passes.
+inline size_t chunksFor(unsigned threads, size_t n) {
+  return n < kMinParallelItems ? 1 : resolveThreads(threads);
+}
+
 // Range of chunk c of `chunks` over [0, n).
 inline void chunkRange(size_t n, size_t chunks, size_t c, size_t& begin, size_t& end) {
   begin = n * c / chunks;
@@ -101,8 +111,7 @@ void parallelChunks(unsigned threads, size_t n, size_t chunks, Fn&& fn) {
 // the ranges are cut (per-element outputs, exact max/min reductions).
 template <class Fn>
 void parallelFor(unsigned threads, size_t n, Fn&& fn) {
-  const size_t t = resolveThreads(threads);
-  parallelChunks(threads, n, n < 4096 ? 1 : t, fn);
+  parallelChunks(threads, n, chunksFor(threads, n), fn);
 }
 
 }  // namespace crustfill

@@ -65,8 +65,7 @@ void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinit
   std::vector<uint32_t> bestTet(numPoints, kNoTet);
   // Chunk c > 0 scans its range of tets into its own arrays; merged in chunk
   // order with strict >, which keeps the first tet on ties as one scan would.
-  const size_t chunks =
-      numFinite < 4096 ? 1 : std::min(kMaxPoleChunks, size_t(resolveThreads(threads)));
+  const size_t chunks = std::min(kMaxPoleChunks, chunksFor(threads, numFinite));
   std::vector<std::vector<double>> bestOf(chunks - 1);
   std::vector<std::vector<uint32_t>> tetOf(chunks - 1);
   for (size_t c = 1; c < chunks; ++c) {
