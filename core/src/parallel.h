@@ -1,10 +1,11 @@
 // A small fork-join loop for the embarrassingly parallel passes of the
 // reconstruction (per tetrahedron, per point, per input chunk).
 //
-// Contract: parallelChunks(threads, n, fn) splits [0, n) into `chunks`
-// contiguous ranges of near-equal size, calls fn(chunk, begin, end) once per
-// range, chunk 0 on the calling thread and the others on std::threads, and
-// returns when all are done. The split depends only on n and the chunk count,
+// Contract: parallelChunks(threads, n, chunks, fn) splits [0, n) into
+// `chunks` contiguous ranges of near-equal size, calls fn(chunk, begin, end)
+// once per range, chunk c on worker c % workers (worker 0 is the calling
+// thread, the others are std::threads started for the call), and returns
+// when all are done. The split depends only on n and the chunk count,
 // never on timing, so a caller that writes per-chunk results and combines
 // them in chunk order gets the same output however the chunks were
 // scheduled. An exception thrown by fn (std::bad_alloc) is caught in its
