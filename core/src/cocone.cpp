@@ -103,13 +103,16 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
                            double coconeAngle, unsigned threads, const StageProgress& progress,
                            CoconeCandidates& out) {
   const double sin2 = std::sin(coconeAngle) * std::sin(coconeAngle);
-  // Squared radii while scanning (the square root is monotone). With more
-  // than one chunk they are raised by an atomic max on the bit pattern
-  // (non-negative doubles order like their bits): max is exact, so the
-  // result does not depend on the order.
+  // Squared radii while scanning (the square root is monotone). Chunk c > 0
+  // keeps its own (8 B per point), merged by max after the scan: max is
+  // exact, so the result does not depend on the split. (An atomic max on
+  // the shared array cost 1.5x the CPU per tet: locked instructions stall
+  // the prefetched loads.)
   std::vector<double>& radius2 = out.radius;
   radius2.assign(tets.numPoints, 0.0);
   const size_t chunks = chunksFor(threads, numFinite);
+  std::vector<std::vector<double>> radiusOf(chunks - 1);
+  for (auto& r : radiusOf) r.assign(tets.numPoints, 0.0);
   // Chunk c's candidates; chunk 0 writes into out.facets. The chunks are
   // ranges of increasing tets, so their concatenation is sorted.
   std::vector<std::vector<uint32_t>> more(chunks - 1);
@@ -122,7 +125,7 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
   std::atomic<bool> stop(false);
   auto scan = [&](size_t chunk, size_t begin, size_t end) {
     std::vector<uint32_t>& facets = chunk == 0 ? out.facets : more[chunk - 1];
-    const bool shared = chunks > 1;
+    double* r2 = chunk == 0 ? radius2.data() : radiusOf[chunk - 1].data();
     const size_t tick = std::max<size_t>((end - begin) / 100, 4096);
     for (size_t t = begin, nextTick = begin; t < end; ++t) {
       if (t == nextTick) {
@@ -167,10 +170,7 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
           double far2;
           if (meetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d, dd,
                           nbInf, far2)) {
-            if (shared)
-              atomicMaxNonNegative(&radius2[v], far2);
-            else
-              radius2[v] = std::max(radius2[v], far2);
+            r2[v] = std::max(r2[v], far2);
           } else {
             all = false;
           }
@@ -186,8 +186,12 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
   for (const auto& m : more) out.facets.insert(out.facets.end(), m.begin(), m.end());
   std::vector<std::vector<uint32_t>>().swap(more);
   parallelFor(threads, radius2.size(), [&](size_t, size_t b, size_t e) {
-    for (size_t i = b; i < e; ++i) radius2[i] = std::sqrt(radius2[i]);
+    for (size_t i = b; i < e; ++i) {
+      for (const auto& r : radiusOf) radius2[i] = std::max(radius2[i], r[i]);
+      radius2[i] = std::sqrt(radius2[i]);
+    }
   });
+  std::vector<std::vector<double>>().swap(radiusOf);
   // Keys were pushed in increasing order (t ascends).
   CRUSTFILL_DEBUG_ASSERT(std::is_sorted(out.facets.begin(), out.facets.end()));
   if (progress && !progress(1.0)) return false;

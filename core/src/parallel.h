@@ -19,8 +19,6 @@
 
 #include <algorithm>
 #include <cstddef>
-#include <cstdint>
-#include <cstring>
 #include <exception>
 #include <vector>
 
@@ -29,20 +27,6 @@
 #endif
 
 namespace crustfill {
-
-// *target = max(*target, value) for non-negative doubles, safe against
-// concurrent calls on the same target: non-negative doubles order like their
-// bit patterns, and max is exact, so the final value does not depend on the
-// order of the calls.
-inline void atomicMaxNonNegative(double* target, double value) {
-  uint64_t bits;
-  std::memcpy(&bits, &value, sizeof bits);
-  uint64_t* t = reinterpret_cast<uint64_t*>(target);
-  uint64_t cur = __atomic_load_n(t, __ATOMIC_RELAXED);
-  while (cur < bits &&
-         !__atomic_compare_exchange_n(t, &cur, bits, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) {
-  }
-}
 
 // Threads to use for a request of `threads` (0 = hardware concurrency).
 inline unsigned resolveThreads(unsigned threads) {

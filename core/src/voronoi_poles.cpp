@@ -86,7 +86,6 @@ void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinit
           bestTet[p] = ot[p];
         }
     });
-    std::vector<double>().swap(bestOf[c - 1]);
     std::vector<uint32_t>().swap(tetOf[c - 1]);
   }
   // Hull normals are summed in tet order, as the per-point lists did.
@@ -120,10 +119,13 @@ void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinit
     best[p] = 0;  // from here on: the squared height
   }
   // Pass 2: the negative pole, the farthest Voronoi vertex on the other side.
-  // A max of exact values: with several chunks an atomic max (parallel.h),
-  // same result in any order.
-  parallelFor(threads, numFinite, [&](size_t c, size_t b, size_t e) {
-    const bool shared = !(c == 0 && e == numFinite);
+  // Chunk c > 0 again into its own array (pass 1's), merged by max: max is
+  // exact, so the split does not matter; a point without a pole (best -1) is
+  // never written and gets max(-1, 0) = 0, height 0 as before. (An atomic max
+  // on `best` cost more CPU than the second thread saved.)
+  for (size_t c = 1; c < chunks; ++c) bestOf[c - 1].assign(numPoints, 0.0);
+  parallelChunks(threads, numFinite, chunks, [&](size_t c, size_t b, size_t e) {
+    double* bst = c == 0 ? best.data() : bestOf[c - 1].data();
     for (size_t t = b; t < e; ++t) {
       const uint32_t* tv = &tets.tetVerts[4 * t];
       const double* cc = &centers[3 * t];
@@ -136,14 +138,17 @@ void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinit
         const double* pp = xyz + 3 * size_t(v);
         const double d[3] = {cc[0] - pp[0], cc[1] - pp[1], cc[2] - pp[2]};
         if (d[0] * dir[0] + d[1] * dir[1] + d[2] * dir[2] >= 0) continue;
-        const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        if (shared)
-          atomicMaxNonNegative(&best[v], d2);
-        else
-          best[v] = std::max(best[v], d2);
+        bst[v] = std::max(bst[v], d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       }
     }
   });
+  for (size_t c = 1; c < chunks; ++c) {
+    const double* ob = bestOf[c - 1].data();
+    parallelFor(threads, numPoints, [&](size_t, size_t b, size_t e) {
+      for (size_t p = b; p < e; ++p) best[p] = std::max(best[p], ob[p]);
+    });
+    std::vector<double>().swap(bestOf[c - 1]);
+  }
   parallelFor(threads, numPoints, [&](size_t, size_t b, size_t e) {
     for (size_t p = b; p < e; ++p) out.height[p] = best[p] > 0 ? std::sqrt(best[p]) : 0.0;
   });
