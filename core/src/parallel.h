@@ -1,0 +1,102 @@
+// A small fork-join loop for the embarrassingly parallel passes of the
+// reconstruction (per tetrahedron, per point, per input chunk).
+//
+// Contract: parallelChunks(threads, n, chunks, fn) splits [0, n) into
+// `chunks` contiguous ranges of near-equal size, calls fn(chunk, begin, end)
+// once per range, chunk c on worker c % workers (worker 0 is the calling
+// thread, the others are std::threads started for the call), and returns
+// when all are done. The split depends only on n and the chunk count,
+// never on timing, so a caller that writes per-chunk results and combines
+// them in chunk order gets the same output however the chunks were
+// scheduled. An exception thrown by fn (std::bad_alloc) is caught in its
+// thread and the one of the lowest chunk is rethrown on the calling thread
+// after all have finished.
+//
+// Under __EMSCRIPTEN__ the wasm build has no threads (no -pthread, no
+// COOP/COEP headers on the static site): everything runs on the calling
+// thread, in chunk order.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <exception>
+#include <vector>
+
+#ifndef __EMSCRIPTEN__
+#include <thread>
+#endif
+
+namespace crustfill {
+
+// Threads to use for a request of `threads` (0 = hardware concurrency).
+inline unsigned resolveThreads(unsigned threads) {
+#ifdef __EMSCRIPTEN__
+  (void)threads;
+  return 1;
+#else
+  if (threads == 0) threads = std::thread::hardware_concurrency();
+  return threads == 0 ? 1 : threads;
+#endif
+}
+
+// Below this many items a pass runs on one thread: starting threads costs
+// more CPU than it saves (measured on v-elephant.xyz, 2775 points, 17k
+// tetrahedra: 3 ms more CPU of 36 with two threads at a threshold of 4096).
+constexpr size_t kMinParallelItems = size_t(1) << 15;
+
+// Chunks for a pass over n items: one per thread, or 1 for small passes.
+inline size_t chunksFor(unsigned threads, size_t n) {
+  return n < kMinParallelItems ? 1 : resolveThreads(threads);
+}
+
+// Range of chunk c of `chunks` over [0, n).
+inline void chunkRange(size_t n, size_t chunks, size_t c, size_t& begin, size_t& end) {
+  begin = n * c / chunks;
+  end = n * (c + 1) / chunks;
+}
+
+// Runs fn(chunk, begin, end) for `chunks` ranges over [0, n) on at most
+// `threads` threads (resolved), chunk c on thread c % threads.
+template <class Fn>
+void parallelChunks(unsigned threads, size_t n, size_t chunks, Fn&& fn) {
+  if (chunks == 0) return;
+  const size_t workers = std::min<size_t>(resolveThreads(threads), chunks);
+  if (workers <= 1) {
+    for (size_t c = 0; c < chunks; ++c) {
+      size_t b, e;
+      chunkRange(n, chunks, c, b, e);
+      fn(c, b, e);
+    }
+    return;
+  }
+#ifndef __EMSCRIPTEN__
+  std::vector<std::exception_ptr> errors(chunks);
+  auto runWorker = [&](size_t w) {
+    for (size_t c = w; c < chunks; c += workers) {
+      size_t b, e;
+      chunkRange(n, chunks, c, b, e);
+      try {
+        fn(c, b, e);
+      } catch (...) {
+        errors[c] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(workers - 1);
+  for (size_t w = 1; w < workers; ++w) pool.emplace_back(runWorker, w);
+  runWorker(0);
+  for (std::thread& t : pool) t.join();
+  for (std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+#endif
+}
+
+// One chunk per thread: for passes whose result does not depend on where
+// the ranges are cut (per-element outputs, exact max/min reductions).
+template <class Fn>
+void parallelFor(unsigned threads, size_t n, Fn&& fn) {
+  parallelChunks(threads, n, chunksFor(threads, n), fn);
+}
+
+}  // namespace crustfill
