@@ -11,7 +11,11 @@
 //                                    case, CGAL_HOLES tri (a process) then
 //                                    the four crustfill strategies, both best
 //                                    of N after one warm-up; prints one table
-//                                    row per case and round with the ratios
+//                                    row per case and round with the ratios,
+//                                    against CGAL's filling alone and against
+//                                    its whole task from the same arrays
+//                                    (build the Surface_mesh, find the border
+//                                    cycles, fill; see cgal_holes.cpp)
 //   holes_bench speed                the target "10,000 holes of <= 50 edges in
 //                                    under 1 s": a torus with 10,000 holes
 // Scores: loops closed; new self-intersecting face pairs (exact, with
@@ -20,7 +24,8 @@
 // result, relative to the bounding-box diagonal; time (crustfill: all of
 // fillHoles from the flat arrays, best of 50 after one warm-up call, and the
 // filling alone, the sum of its per-hole times; CGAL: the triangulate_* calls
-// on a built Surface_mesh, best of 50 after one warm-up fill).
+// on a built Surface_mesh, best of 50 after one warm-up fill; compare adds
+// CGAL's whole task from the same indexed arrays as fillHoles).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -376,24 +381,25 @@ int compare(const std::string& dir, const std::string& cgalHoles, int rounds, in
                                      FillStrategy::Neighbours, FillStrategy::MinWeight};
   std::printf(
       "| case | round | angle ms | length ms | neighbours ms | minweight ms |"
-      " CGAL triangulate_hole ms |"
-      " CGAL / ours (angle, length, neighbours, minweight) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+      " CGAL triangulate_hole ms | CGAL / ours (angle, length, neighbours, minweight) |"
+      " CGAL whole ms | CGAL whole / ours |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (int round = 1; round <= rounds; ++round)
     for (const char* name : kCases) {
       const std::string base = dir + "/" + name;
       if (!fileExists(base + ".off")) continue;
       const std::string command = cgalHoles + " tri '" + base + ".off' '" + base +
                                   ".cgal-compare.off' " + std::to_string(tries);
-      double cgal = -1;
+      double cgal = -1, whole = -1;
       if (FILE* pipe = popen(command.c_str(), "r")) {
         char line[256] = "";
         size_t holes = 0, filled = 0;
         if (std::fgets(line, sizeof line, pipe))
-          std::sscanf(line, "holes=%zu filled=%zu ms=%lf", &holes, &filled, &cgal);
+          std::sscanf(line, "holes=%zu filled=%zu ms=%lf whole_ms=%lf", &holes, &filled, &cgal,
+                      &whole);
         pclose(pipe);
       }
-      if (cgal < 0) {
+      if (cgal < 0 || whole < 0) {
         std::fprintf(stderr, "holes_bench: %s failed\n", command.c_str());
         return 1;
       }
@@ -403,9 +409,12 @@ int compare(const std::string& dir, const std::string& cgalHoles, int rounds, in
         FillResult r;
         ours[i] = bestOf(in, benchOptions(strategies[i], false), tries, r);
       }
-      std::printf("| %s | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f, %.2f, %.2f, %.2f |\n", name,
-                  round, ours[0], ours[1], ours[2], ours[3], cgal, cgal / ours[0], cgal / ours[1],
-                  cgal / ours[2], cgal / ours[3]);
+      std::printf(
+          "| %s | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f, %.2f, %.2f, %.2f | %.3f |"
+          " %.2f, %.2f, %.2f, %.2f |\n",
+          name, round, ours[0], ours[1], ours[2], ours[3], cgal, cgal / ours[0], cgal / ours[1],
+          cgal / ours[2], cgal / ours[3], whole, whole / ours[0], whole / ours[1], whole / ours[2],
+          whole / ours[3]);
       std::fflush(stdout);
     }
   return 0;
