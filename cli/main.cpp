@@ -25,6 +25,10 @@
 #include "crustfill/crustfill.h"
 #include "json_writer.h"
 
+#if defined(__linux__) && defined(__GLIBC__)
+#include <unistd.h>
+#endif
+
 namespace crustfill::cli {
 namespace {
 
@@ -620,7 +624,45 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace crustfill::cli
 
+namespace {
+
+// Transparent huge pages for glibc's large allocations. A reconstruction
+// touches a few hundred MB of fresh memory in the order of the points and
+// the tetrahedra; with 4 KiB pages that is ~10^5 page faults and as many TLB
+// misses. glibc >= 2.35 madvises its mmapped chunks and heap for huge pages
+// when the tunable glibc.malloc.hugetlb=1 is set (the kernel's default THP
+// mode "madvise" then backs them with 2 MiB pages), but tunables are read
+// only at process start, so the tool re-executes itself once with it set.
+// Measured (docs/benchmarks.md, "Surface reconstruction", session 4): 1M
+// sphere samples 8.31 -> 6.71 s wall (system time 1.41 -> 0.79 s), peak RSS
+// 380 -> 384 MB. Skipped when CRUSTFILL_HUGEPAGES=0, when the tunable is
+// set already, after one attempt (CRUSTFILL_REEXEC marks it: a secure-mode
+// process whose loader drops GLIBC_TUNABLES cannot loop) and under valgrind
+// (its tools do not follow the exec). An older glibc ignores the tunable;
+// if the exec fails the run goes on unchanged.
+void reexecWithHugePages(char** argv) {
+#if defined(__linux__) && defined(__GLIBC__)
+  const char* optOut = std::getenv("CRUSTFILL_HUGEPAGES");
+  if ((optOut && std::strcmp(optOut, "0") == 0) || std::getenv("CRUSTFILL_REEXEC")) return;
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  if (tunables && std::strstr(tunables, "glibc.malloc.hugetlb")) return;
+  const char* preload = std::getenv("LD_PRELOAD");
+  if (preload && std::strstr(preload, "vgpreload")) return;
+  std::string value = "glibc.malloc.hugetlb=1";
+  if (tunables && *tunables) value = std::string(tunables) + ":" + value;
+  if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0 || setenv("CRUSTFILL_REEXEC", "1", 1) != 0)
+    return;
+  execv("/proc/self/exe", argv);
+  // Still here: the exec failed; run without.
+#else
+  (void)argv;
+#endif
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  reexecWithHugePages(argv);
   try {
     return crustfill::cli::run(argc, argv);
   } catch (const std::bad_alloc&) {

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "crustfill/crustfill.h"
+#include "parallel.h"
 #include "predicates.h"
 #include "reconstruct_stages.h"
 #include "tet_mesh.h"
@@ -97,10 +98,12 @@ void tetCircumcenters(const double* xyz, const TetMesh& tets, std::vector<double
 }
 
 void finiteCircumcenters(const double* xyz, const TetMesh& tets, size_t numFinite,
-                         std::vector<double>& centers) {
+                         std::vector<double>& centers, unsigned threads) {
   centers.resize(3 * numFinite);
-  for (size_t t = 0; t < numFinite; ++t)
-    finiteCircumcenter(xyz, &tets.tetVerts[4 * t], false, &centers[3 * t]);
+  parallelFor(threads, numFinite, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t)
+      finiteCircumcenter(xyz, &tets.tetVerts[4 * t], false, &centers[3 * t]);
+  });
 }
 
 }  // namespace crustfill

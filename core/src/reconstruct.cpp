@@ -111,7 +111,7 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
 
   Poles poles;
   std::vector<double> centers;
-  finiteCircumcenters(lxyz, tets, order.numFinite, centers);
+  finiteCircumcenters(lxyz, tets, order.numFinite, centers, options.threads);
   computeVoronoiPoles(lxyz, tets, order.numFinite, centers, options.threads, poles);
   out.msPoles = msSince(t0);
   if (progress && !progress("poles", 1.0)) return cancelled("poles");

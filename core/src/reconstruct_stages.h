@@ -74,9 +74,10 @@ void hullFacetNormal(const double* xyz, const uint32_t* v, double* out);
 // As tetCircumcenters, except that the denominator is the floating-point
 // determinant wherever its error bound certifies a relative error below
 // 2^-30 (exact elsewhere): the exact evaluation was most of the time of
-// this stage on small inputs.
+// this stage on small inputs. Runs on `threads` (parallel.h): each centre is
+// computed alone, so the output is the same for every count.
 void finiteCircumcenters(const double* xyz, const TetMesh& tets, size_t numFinite,
-                         std::vector<double>& centers);
+                         std::vector<double>& centers, unsigned threads = 1);
 
 // --- voronoi_poles.cpp ------------------------------------------------------
 
