@@ -185,13 +185,10 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
   if (stop) return false;
   for (const auto& m : more) out.facets.insert(out.facets.end(), m.begin(), m.end());
   std::vector<std::vector<uint32_t>>().swap(more);
+  mergeMaxInto(threads, radius2, radiusOf);
   parallelFor(threads, radius2.size(), [&](size_t, size_t b, size_t e) {
-    for (size_t i = b; i < e; ++i) {
-      for (const auto& r : radiusOf) radius2[i] = std::max(radius2[i], r[i]);
-      radius2[i] = std::sqrt(radius2[i]);
-    }
+    for (size_t i = b; i < e; ++i) radius2[i] = std::sqrt(radius2[i]);
   });
-  std::vector<std::vector<double>>().swap(radiusOf);
   // Keys were pushed in increasing order (t ascends).
   CRUSTFILL_DEBUG_ASSERT(std::is_sorted(out.facets.begin(), out.facets.end()));
   if (progress && !progress(1.0)) return false;

@@ -99,4 +99,18 @@ void parallelFor(unsigned threads, size_t n, Fn&& fn) {
   parallelChunks(threads, n, chunksFor(threads, n), fn);
 }
 
+// dst[i] = max(dst[i], parts[0][i], parts[1][i], ...) for every i, on
+// `threads`; the parts are freed after. For passes whose chunks each keep a
+// per-point maximum of their own (poles, cocone radii): max is exact, so
+// the result does not depend on how the pass was split.
+template <class T>
+void mergeMaxInto(unsigned threads, std::vector<T>& dst, std::vector<std::vector<T>>& parts) {
+  if (parts.empty()) return;
+  parallelFor(threads, dst.size(), [&](size_t, size_t b, size_t e) {
+    for (const std::vector<T>& part : parts)
+      for (size_t i = b; i < e; ++i) dst[i] = std::max(dst[i], part[i]);
+  });
+  std::vector<std::vector<T>>().swap(parts);
+}
+
 }  // namespace crustfill

@@ -56,8 +56,8 @@ int insphereSoS(const double* a, const double* b, const double* c, const double*
                 const double* e, double boxBound);
 double insphereBoxBound(const double* lo, const double* hi);
 
-// The same with the centre of the second dynamic stage (see predicates.cpp,
-// insphereAboutCentre): any point; calls whose five points are nearly
+// The same with the centre of the second dynamic stage (stage 2b, see
+// predicates.cpp, insphereCentredT): any point; calls whose five points are nearly
 // cospherical about it are decided there in plain doubles. The answer never
 // depends on it. The overloads without it use the origin.
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,

@@ -160,8 +160,9 @@ struct ExtractOptions {
   uint32_t smallLoop = 12;
   // Face-connected components with fewer triangles are dropped.
   size_t minComponentTriangles = 8;
-  // Threads for the per-vertex fan checks of the vertex repair (parallel.h;
-  // same output for every count; 0 = hardware concurrency).
+  // Threads for the per-vertex fan checks of the vertex repair and the face
+  // pairs of the component search (parallel.h; same output for every count;
+  // 0 = hardware concurrency).
   unsigned threads = 1;
 };
 

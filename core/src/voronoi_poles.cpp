@@ -142,13 +142,7 @@ void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinit
       }
     }
   });
-  for (size_t c = 1; c < chunks; ++c) {
-    const double* ob = bestOf[c - 1].data();
-    parallelFor(threads, numPoints, [&](size_t, size_t b, size_t e) {
-      for (size_t p = b; p < e; ++p) best[p] = std::max(best[p], ob[p]);
-    });
-    std::vector<double>().swap(bestOf[c - 1]);
-  }
+  mergeMaxInto(threads, best, bestOf);
   parallelFor(threads, numPoints, [&](size_t, size_t b, size_t e) {
     for (size_t p = b; p < e; ++p) out.height[p] = best[p] > 0 ? std::sqrt(best[p]) : 0.0;
   });

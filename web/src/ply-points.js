@@ -8,7 +8,10 @@
 // other file gives null and waits for the core, whose reader and errors stay
 // authoritative: the renderer keeps this only if the core's points for the
 // file are bit for bit the same (duplicates merged or a bad value mean they
-// are not, and the core's are drawn instead).
+// are not, and the core's are drawn instead). Not three.js's PLYLoader: it
+// rounds the coordinates to float32 before any shift, so a cloud far from
+// the origin would not match the core's points (shifted in doubles, then
+// rounded), and it parses every property of every record.
 import { displayInput } from './bounds.js';
 
 const kTypes = {

@@ -305,9 +305,10 @@ struct ReconstructOptions {
   // boundary loops (docs/reconstruction.md, Advancing front).
   bool keepGenus = false;
   // Threads for the per-tetrahedron and per-point passes after the Delaunay
-  // (poles, cocone test, output normals); 0 = hardware concurrency. The
-  // result is bit-identical for every value. The Delaunay and the manifold
-  // extraction stay on one thread. Ignored in the wasm build, which has no
+  // (renumbering, circumcentres, poles, cocone test, the extraction's vertex
+  // repair and component search, output normals); 0 = hardware concurrency.
+  // The result is bit-identical for every value. The Delaunay, the walk and
+  // the advancing front stay on one thread. Ignored in the wasm build, which has no
   // threads (the page would need COOP/COEP headers, which the static site and
   // file:// cannot send), so the UI has no such setting.
   unsigned threads = 0;
