@@ -71,6 +71,9 @@ const char* kHelp =
     "  --boundary-ratio R         boundary/undersampling filter ratio (default 1.3)\n"
     "  --boundary-normal-angle DEG  a sample whose pole line turns more than this from most\n"
     "                             of its neighbours' is a boundary sample (default 45)\n"
+    "  --undersampled-edge-factor F  a candidate longer than F x the spacing at all its\n"
+    "                             vertices spans an undersampled region: it becomes a hole\n"
+    "                             (default 10; 0 = off)\n"
     "  --no-boundary-filter       do not filter boundary samples\n"
     "  --no-close-gaps            do not close candidate gaps with other Delaunay facets\n"
     "  --keep-genus               the advancing front makes no handles (more loops on noisy scans)\n"
@@ -203,6 +206,9 @@ Args parseArgs(int argc, char** argv) {
     } else if (arg == "--boundary-normal-angle") {
       takes(bit(Command::Reconstruct));
       a.recon.boundaryNormalAngle = parseNumber(arg, valueOf(), 0, 90) * kDegree;
+    } else if (arg == "--undersampled-edge-factor") {
+      takes(bit(Command::Reconstruct));
+      a.recon.undersampledEdgeFactor = parseNumber(arg, valueOf(), 0, 1e300);
     } else if (arg == "--no-boundary-filter") {
       takes(bit(Command::Reconstruct));
       a.recon.filterBoundaries = false;

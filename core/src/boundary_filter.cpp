@@ -14,16 +14,34 @@
 //   normal test: its pole line makes an angle above `normalAngle` with the
 //                pole lines of most of its ratio-passing neighbours along
 //                candidate facets (a majority vote, so that samples next to a
-//                sharp edge, with neighbours on both sides, are not flagged).
+//                sharp edge, with neighbours on both sides, are not flagged),
+//                or
+//   uniformity:  it is a vertex of a candidate whose longest edge exceeds
+//                `undersampledEdgeFactor` times the spacing of each of its
+//                three vertices (flagUndersampledRims).
+// The ratio test only sees openings that are wide against the local feature
+// size: the rim samples of a hole narrower than the distance to the medial
+// axis (a 0.6-wide patch cut out of a torus tube of radius 0.4) have cells
+// that reach about as far into the hole as along the normal, and the facets
+// across the hole pass the cocone test (bench/web-bench-data.mjs: all three
+// holes were spanned, one sample flagged). Dey and Giesen's undersampling
+// detection assumes a locally uniform sampling; under that assumption a
+// candidate many times longer than the spacing at all its vertices spans
+// an undersampled region, so its vertices are rim samples.
 // Candidate facets whose three vertices are all flagged are removed, and so
 // are those with a flagged vertex whose longest edge exceeds maxEdgeFactor
 // times the largest nearest-neighbour distance of their vertices: those are
 // the large triangles that would span an opening or an undersampled region.
-// What remains there becomes a hole or boundary of the surface.
+// What remains there becomes a hole or boundary of the surface; the later
+// stages do not cross border edges between two flagged samples with large
+// triangles (gap closing, advancing front).
 //
 // Not supported: growing the interior region iteratively from seeds as in
-// DGLW's full algorithm (one pass of the two tests is used); noise beyond
-// what the ratio test tolerates (such samples are flagged and left out).
+// DGLW's full algorithm (one pass of the tests is used); noise beyond what
+// the ratio test tolerates (such samples are flagged and left out); sampling
+// that is not locally uniform: where the density changes by more than
+// `undersampledEdgeFactor` within one triangle, the rule takes the change
+// for a hole (on hippo2.ply it opens two such places, docs/benchmarks.md).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -32,7 +50,129 @@
 
 namespace crustfill {
 
-void detectBoundarySamples(const double* /*xyz*/, const TetMesh& tets, const Poles& poles,
+namespace {
+
+void facetVertices(const TetMesh& tets, uint32_t key, uint32_t* v) {
+  const uint32_t t = key / 4, lv = key % 4;
+  uint32_t k = 0;
+  for (uint32_t i = 0; i < 4; ++i)
+    if (i != lv) v[k++] = tets.tetVerts[4 * size_t(t) + i];
+}
+
+double dist2(const double* xyz, uint32_t a, uint32_t b) {
+  const double* p = xyz + 3 * size_t(a);
+  const double* q = xyz + 3 * size_t(b);
+  return (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+         (p[2] - q[2]) * (p[2] - q[2]);
+}
+
+double longestEdge2(const double* xyz, const uint32_t* v) {
+  return std::max({dist2(xyz, v[0], v[1]), dist2(xyz, v[1], v[2]), dist2(xyz, v[2], v[0])});
+}
+
+// Squared nearest-neighbour distance of every sample along Delaunay edges:
+// the local sampling density. O(T).
+std::vector<double> nearestNeighbour2(const double* xyz, const TetMesh& tets) {
+  std::vector<double> nearest2(tets.numPoints, std::numeric_limits<double>::infinity());
+  for (size_t t = 0; t < tets.numTets(); ++t) {
+    if (tets.isInfinite(t)) continue;
+    const uint32_t* v = &tets.tetVerts[4 * t];
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        const double d2 = dist2(xyz, v[i], v[j]);
+        nearest2[v[i]] = std::min(nearest2[v[i]], d2);
+        nearest2[v[j]] = std::min(nearest2[v[j]], d2);
+      }
+  }
+  return nearest2;
+}
+
+// dropBoundaryFacets' second rule: a candidate with a flagged vertex that is
+// longer than maxEdgeFactor times the largest nearest-neighbour distance of
+// its vertices.
+bool spansOpening(const double* xyz, const std::vector<double>& nearest2, double maxEdgeFactor,
+                  const uint32_t* v) {
+  const double scale2 = std::max({nearest2[v[0]], nearest2[v[1]], nearest2[v[2]]});
+  return longestEdge2(xyz, v) > maxEdgeFactor * maxEdgeFactor * scale2;
+}
+
+// Local-uniformity rule (see the file comment): flags the three vertices of
+// every candidate whose longest edge exceeds `factor` times the spacing of
+// each of them. The spacing of a sample is the longest edge of its second
+// smallest candidate: a sample whose smallest candidate is a sliver among
+// near-duplicate points (radar.xyz has pairs 0.01 mean edges apart) keeps
+// the spacing of its other neighbours (measured, docs/benchmarks.md
+// session 5: the smallest candidate flagged 20 loops' worth of such samples
+// on radar.xyz, the second smallest 5).
+void flagUndersampledRims(const double* xyz, const TetMesh& tets,
+                          const std::vector<uint32_t>& facets, double factor,
+                          double maxEdgeFactor, std::vector<uint8_t>& boundary) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> smallest2(tets.numPoints, inf), spacing2(tets.numPoints, inf);
+  for (uint32_t key : facets) {
+    uint32_t v[3];
+    facetVertices(tets, key, v);
+    const double l2 = longestEdge2(xyz, v);
+    for (uint32_t u : v) {
+      if (l2 < smallest2[u]) {
+        spacing2[u] = smallest2[u];
+        smallest2[u] = l2;
+      } else if (l2 < spacing2[u]) {
+        spacing2[u] = l2;
+      }
+    }
+  }
+  const double factor2 = factor * factor;
+  std::vector<uint32_t> work;  // flagged samples whose candidates are still to be seen
+  for (uint32_t key : facets) {
+    uint32_t v[3];
+    facetVertices(tets, key, v);
+    const double scale2 = std::max({spacing2[v[0]], spacing2[v[1]], spacing2[v[2]]});
+    if (longestEdge2(xyz, v) <= factor2 * scale2) continue;
+    for (uint32_t u : v)
+      if (!boundary[u]) {
+        boundary[u] = 1;
+        work.push_back(u);
+      }
+  }
+  if (work.empty()) return;
+  // The candidates dropBoundaryFacets will remove next to these samples
+  // (spansOpening) open the hole further; their vertices are on its rim
+  // too. Without them the rim keeps unflagged samples, across which the gap
+  // closing grows the surface back over the hole by 2x steps (measured on
+  // the 8k-point torus of bench/web-bench-data.mjs: no loop left).
+  std::vector<uint32_t> first(tets.numPoints + 1, 0), cands(3 * facets.size());
+  for (uint32_t key : facets) {
+    uint32_t v[3];
+    facetVertices(tets, key, v);
+    for (uint32_t u : v) ++first[u + 1];
+  }
+  for (size_t p = 0; p < tets.numPoints; ++p) first[p + 1] += first[p];
+  std::vector<uint32_t> fill(first.begin(), first.end() - 1);
+  for (uint32_t i = 0; i < facets.size(); ++i) {
+    uint32_t v[3];
+    facetVertices(tets, facets[i], v);
+    for (uint32_t u : v) cands[fill[u]++] = i;
+  }
+  while (!work.empty()) {
+    const uint32_t p = work.back();
+    work.pop_back();
+    for (uint32_t j = first[p]; j < first[p + 1]; ++j) {
+      uint32_t v[3];
+      facetVertices(tets, facets[cands[j]], v);
+      if (!spansOpening(xyz, spacing2, maxEdgeFactor, v)) continue;
+      for (uint32_t u : v)
+        if (!boundary[u]) {
+          boundary[u] = 1;
+          work.push_back(u);
+        }
+    }
+  }
+}
+
+}  // namespace
+
+void detectBoundarySamples(const double* xyz, const TetMesh& tets, const Poles& poles,
                            const CoconeCandidates& candidates, const BoundaryOptions& options,
                            std::vector<uint8_t>& boundary) {
   const size_t numPoints = tets.numPoints;
@@ -44,10 +184,8 @@ void detectBoundarySamples(const double* /*xyz*/, const TetMesh& tets, const Pol
   std::vector<uint32_t> agree(numPoints, 0), disagree(numPoints, 0);
   const double cosLimit = std::cos(options.normalAngle);
   for (uint32_t key : candidates.facets) {
-    const uint32_t t = key / 4, lv = key % 4;
-    uint32_t v[3], k = 0;
-    for (uint32_t i = 0; i < 4; ++i)
-      if (i != lv) v[k++] = tets.tetVerts[4 * size_t(t) + i];
+    uint32_t v[3];
+    facetVertices(tets, key, v);
     for (int e = 0; e < 3; ++e) {
       const uint32_t a = v[e], b = v[(e + 1) % 3];
       if (!ratioOk[a] || !ratioOk[b]) continue;
@@ -70,46 +208,23 @@ void detectBoundarySamples(const double* /*xyz*/, const TetMesh& tets, const Pol
     if (!inTets) continue;
     boundary[p] = (!ratioOk[p] || disagree[p] > agree[p]) ? 1 : 0;
   }
+  if (options.undersampledEdgeFactor > 0)
+    flagUndersampledRims(xyz, tets, candidates.facets, options.undersampledEdgeFactor,
+                         options.maxEdgeFactor, boundary);
 }
 
 size_t dropBoundaryFacets(const double* xyz, const TetMesh& tets,
                           const std::vector<uint8_t>& boundary, double maxEdgeFactor,
                           std::vector<uint32_t>& facets) {
-  // Nearest-neighbour distance of every sample along Delaunay edges: the
-  // local sampling density.
-  const size_t numPoints = tets.numPoints;
-  std::vector<double> nearest2(numPoints, std::numeric_limits<double>::infinity());
-  auto dist2 = [&](uint32_t a, uint32_t b) {
-    const double* p = xyz + 3 * size_t(a);
-    const double* q = xyz + 3 * size_t(b);
-    return (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
-           (p[2] - q[2]) * (p[2] - q[2]);
-  };
-  for (size_t t = 0; t < tets.numTets(); ++t) {
-    if (tets.isInfinite(t)) continue;
-    const uint32_t* v = &tets.tetVerts[4 * t];
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) {
-        const double d2 = dist2(v[i], v[j]);
-        nearest2[v[i]] = std::min(nearest2[v[i]], d2);
-        nearest2[v[j]] = std::min(nearest2[v[j]], d2);
-      }
-  }
-  const double factor2 = maxEdgeFactor * maxEdgeFactor;
+  const std::vector<double> nearest2 = nearestNeighbour2(xyz, tets);
   size_t kept = 0;
   for (uint32_t key : facets) {
-    const uint32_t t = key / 4, lv = key % 4;
-    uint32_t v[3], k = 0;
-    for (uint32_t i = 0; i < 4; ++i)
-      if (i != lv) v[k++] = tets.tetVerts[4 * size_t(t) + i];
+    uint32_t v[3];
+    facetVertices(tets, key, v);
     const int numBoundary = boundary[v[0]] + boundary[v[1]] + boundary[v[2]];
-    bool drop = numBoundary == 3;
-    if (!drop && numBoundary > 0) {
-      // Large against the local spacing: spans an opening.
-      const double scale2 = std::max({nearest2[v[0]], nearest2[v[1]], nearest2[v[2]]});
-      const double longest2 = std::max({dist2(v[0], v[1]), dist2(v[1], v[2]), dist2(v[2], v[0])});
-      drop = longest2 > factor2 * scale2;
-    }
+    // Three flagged vertices, or large against the local spacing: spans an opening.
+    const bool drop = numBoundary == 3 ||
+                      (numBoundary > 0 && spansOpening(xyz, nearest2, maxEdgeFactor, v));
     if (!drop) facets[kept++] = key;
   }
   const size_t removed = facets.size() - kept;

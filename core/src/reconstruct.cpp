@@ -62,6 +62,11 @@ Result validateInput(const double* xyz, size_t numPoints, const ReconstructOptio
     return Result::failure(Status::InvalidArgument,
                            "reconstruct: boundaryRatio must be a positive number, got " +
                                std::to_string(options.boundaryRatio));
+  if (!(options.undersampledEdgeFactor == 0 ||
+        (options.undersampledEdgeFactor >= 1 && std::isfinite(options.undersampledEdgeFactor))))
+    return Result::failure(Status::InvalidArgument,
+                           "reconstruct: undersampledEdgeFactor must be 0 (off) or a number >= 1, got " +
+                               std::to_string(options.undersampledEdgeFactor));
   if (!(options.boundaryNormalAngle > 0 && options.boundaryNormalAngle <= halfPi))
     return Result::failure(Status::InvalidArgument,
                            "reconstruct: boundaryNormalAngle must be in (0, pi/2], got " +
@@ -132,6 +137,7 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
     BoundaryOptions bOptions;
     bOptions.ratio = options.boundaryRatio;
     bOptions.normalAngle = options.boundaryNormalAngle;
+    bOptions.undersampledEdgeFactor = options.undersampledEdgeFactor;
     detectBoundarySamples(lxyz, tets, poles, cands, bOptions, boundary);
     out.boundaryFacetsDropped =
         dropBoundaryFacets(lxyz, tets, boundary, bOptions.maxEdgeFactor, cands.facets);

@@ -127,10 +127,16 @@ struct BoundaryOptions {
   double ratio = 1.3;          // radius > ratio * height: not long and thin
   double normalAngle = 0.785;  // pole lines further apart than this disagree
   double maxEdgeFactor = 3.0;  // see dropBoundaryFacets
+  // A candidate longer than this times the spacing at each of its vertices
+  // flags them (ReconstructOptions::undersampledEdgeFactor); 0 = off.
+  double undersampledEdgeFactor = 10.0;
 };
 // #P flags, 1 for boundary/undersampled samples. A sample is flagged when its
-// Voronoi cell fails the ratio test, or when its pole line disagrees with the
-// majority of its ratio-passing neighbours along candidate facets.
+// Voronoi cell fails the ratio test, when its pole line disagrees with the
+// majority of its ratio-passing neighbours along candidate facets, or when
+// it is a vertex of a candidate whose longest edge exceeds
+// undersampledEdgeFactor times the spacing (longest edge of the second
+// smallest candidate) of each of its vertices. O(T + C).
 void detectBoundarySamples(const double* xyz, const TetMesh& tets, const Poles& poles,
                            const CoconeCandidates& candidates, const BoundaryOptions& options,
                            std::vector<uint8_t>& boundary);

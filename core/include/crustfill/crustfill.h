@@ -292,6 +292,14 @@ struct ReconstructOptions {
   // angle above this (radians, in (0, pi/2]) with the pole lines of most of
   // its well-shaped neighbours is also a boundary/undersampled sample.
   double boundaryNormalAngle = 3.14159265358979323846 / 4;
+  // Undersampling test of the boundary detection (local uniformity, after
+  // Dey-Giesen): the vertices of a cocone candidate whose longest edge is
+  // more than this many times the spacing at each of its vertices (the
+  // longest edge of the vertex's second smallest candidate) are
+  // boundary/undersampled samples, so the region it spans becomes a hole.
+  // Catches holes narrower than the local feature size, which the ratio test
+  // passes. 0 turns it off; otherwise >= 1. Default 10 (docs/reconstruction.md).
+  double undersampledEdgeFactor = 10;
   bool filterBoundaries = true;
   // Close the gaps of the cocone candidates with other Delaunay facets that
   // continue the surface smoothly (a turn of at most 60 degrees, at most
