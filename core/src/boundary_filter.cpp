@@ -87,12 +87,12 @@ std::vector<double> nearestNeighbour2(const double* xyz, const TetMesh& tets) {
   return nearest2;
 }
 
-// dropBoundaryFacets' second rule: a candidate with a flagged vertex that is
-// longer than maxEdgeFactor times the largest nearest-neighbour distance of
-// its vertices.
-bool spansOpening(const double* xyz, const std::vector<double>& nearest2, double maxEdgeFactor,
+// Is the candidate with vertices v longer than maxEdgeFactor times the
+// largest spacing of its vertices (`spacing2`, squared, per sample)?
+// dropBoundaryFacets' second rule with the nearest-neighbour spacing.
+bool spansOpening(const double* xyz, const std::vector<double>& spacing2, double maxEdgeFactor,
                   const uint32_t* v) {
-  const double scale2 = std::max({nearest2[v[0]], nearest2[v[1]], nearest2[v[2]]});
+  const double scale2 = std::max({spacing2[v[0]], spacing2[v[1]], spacing2[v[2]]});
   return longestEdge2(xyz, v) > maxEdgeFactor * maxEdgeFactor * scale2;
 }
 
@@ -101,9 +101,10 @@ bool spansOpening(const double* xyz, const std::vector<double>& nearest2, double
 // each of them. The spacing of a sample is the longest edge of its second
 // smallest candidate: a sample whose smallest candidate is a sliver among
 // near-duplicate points (radar.xyz has pairs 0.01 mean edges apart) keeps
-// the spacing of its other neighbours (measured, docs/benchmarks.md
-// session 5: the smallest candidate flagged 20 loops' worth of such samples
-// on radar.xyz, the second smallest 5).
+// the spacing of its other neighbours (measured at factor 6 without the
+// growth below, docs/reconstruction.md: radar.xyz got 20 loops with the
+// smallest candidate, 5 with the second smallest). The flags are the
+// closure of the two rules, so the order of the candidates does not matter.
 void flagUndersampledRims(const double* xyz, const TetMesh& tets,
                           const std::vector<uint32_t>& facets, double factor,
                           double maxEdgeFactor, std::vector<uint8_t>& boundary) {
@@ -124,23 +125,28 @@ void flagUndersampledRims(const double* xyz, const TetMesh& tets,
   }
   const double factor2 = factor * factor;
   std::vector<uint32_t> work;  // flagged samples whose candidates are still to be seen
+  auto flag = [&](const uint32_t* v) {
+    for (int i = 0; i < 3; ++i)
+      if (!boundary[v[i]]) {
+        boundary[v[i]] = 1;
+        work.push_back(v[i]);
+      }
+  };
   for (uint32_t key : facets) {
     uint32_t v[3];
     facetVertices(tets, key, v);
     const double scale2 = std::max({spacing2[v[0]], spacing2[v[1]], spacing2[v[2]]});
-    if (longestEdge2(xyz, v) <= factor2 * scale2) continue;
-    for (uint32_t u : v)
-      if (!boundary[u]) {
-        boundary[u] = 1;
-        work.push_back(u);
-      }
+    if (longestEdge2(xyz, v) > factor2 * scale2) flag(v);
   }
   if (work.empty()) return;
   // The candidates dropBoundaryFacets will remove next to these samples
   // (spansOpening) open the hole further; their vertices are on its rim
   // too. Without them the rim keeps unflagged samples, across which the gap
   // closing grows the surface back over the hole by 2x steps (measured on
-  // the 8k-point torus of bench/web-bench-data.mjs: no loop left).
+  // the 8k-point torus of bench/web-bench-data.mjs: no loop left). The
+  // growth measures with the candidate spacing, not the nearest neighbour
+  // dropBoundaryFacets uses: with that it flagged 2,054 samples of radar.xyz
+  // and cut it into 16 components.
   std::vector<uint32_t> first(tets.numPoints + 1, 0), cands(3 * facets.size());
   for (uint32_t key : facets) {
     uint32_t v[3];
@@ -160,12 +166,7 @@ void flagUndersampledRims(const double* xyz, const TetMesh& tets,
     for (uint32_t j = first[p]; j < first[p + 1]; ++j) {
       uint32_t v[3];
       facetVertices(tets, facets[cands[j]], v);
-      if (!spansOpening(xyz, spacing2, maxEdgeFactor, v)) continue;
-      for (uint32_t u : v)
-        if (!boundary[u]) {
-          boundary[u] = 1;
-          work.push_back(u);
-        }
+      if (spansOpening(xyz, spacing2, maxEdgeFactor, v)) flag(v);
     }
   }
 }
