@@ -296,9 +296,12 @@ struct ReconstructOptions {
   // Dey-Giesen): the vertices of a cocone candidate whose longest edge is
   // more than this many times the spacing at each of its vertices (the
   // longest edge of the vertex's second smallest candidate) are
-  // boundary/undersampled samples, so the region it spans becomes a hole.
-  // Catches holes narrower than the local feature size, which the ratio test
-  // passes. 0 turns it off; otherwise >= 1. Default 10 (docs/reconstruction.md).
+  // boundary/undersampled samples, and so are, in turn, the vertices of the
+  // candidates at a flagged sample longer than 3x their vertices' spacing;
+  // the region they span becomes a hole. Catches holes narrower than the
+  // local feature size, which the ratio test passes; misses holes less than
+  // about this many spacings across. 0 turns it off; otherwise >= 1.
+  // Default 10 (docs/reconstruction.md, Boundary filtering).
   double undersampledEdgeFactor = 10;
   bool filterBoundaries = true;
   // Close the gaps of the cocone candidates with other Delaunay facets that
