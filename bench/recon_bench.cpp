@@ -8,11 +8,15 @@
 // (sphere, torus, noisy-sphere); the line then includes the largest distance
 // from a triangle centroid to it, relative to the bounding-box diagonal.
 // Printed key=value pairs: n, cpu_ms and wall_ms (whole reconstruction,
-// Delaunay included), triangles, loops, components, manifold, closed, genus,
-// used (fraction of the points used as vertices), dist, and peak memory
-// (getrusage maxrss of the whole process, input included) in bytes per point.
+// Delaunay included: the median of CRUSTFILL_BENCH_REPEAT timed runs, default
+// 5, after one untimed warm-up run; 0: one run, no warm-up), timed as bench/cgal_afsr.cpp times AFSR),
+// cpu_min_ms and wall_min_ms (the smallest of them), runs, triangles, loops,
+// components, manifold, closed, genus, used (fraction of the points used as
+// vertices), dist, and peak memory (getrusage maxrss of the whole process,
+// input included) in bytes per point.
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -102,6 +106,20 @@ void printSurface(const crustfill::Mesh& m, const std::string& truth) {
   }
 }
 
+// CRUSTFILL_BENCH_REPEAT: timed runs after the warm-up (default 5); 0 is one
+// run without warm-up (for callgrind: one reconstruction per profile).
+int benchRepeat() {
+  const char* s = std::getenv("CRUSTFILL_BENCH_REPEAT");
+  const int n = s ? std::atoi(s) : 5;
+  return n < 0 ? 0 : n;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
 bool readPoints(const char* path, crustfill::Mesh& m, bool faces) {
   crustfill::ReadOptions ro;
   ro.readFaces = faces;
@@ -130,19 +148,30 @@ int main(int argc, char** argv) {
     // CRUSTFILL_THREADS=N sets ReconstructOptions::threads (default 0: all
     // cores). cpu_ms counts the CPU time of every thread.
     if (const char* t = std::getenv("CRUSTFILL_THREADS")) options.threads = unsigned(std::atoi(t));
-    std::clock_t c0 = std::clock();
-    auto t0 = std::chrono::steady_clock::now();
-    crustfill::Result r = crustfill::reconstruct(in.xyz.data(), in.numVertices(), options, res);
-    const double wallMs =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const double cpuMs = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC;
+    // One warm-up run (page faults of the first allocations, cold caches),
+    // then the median of `runs` timed ones; AFSR is timed the same way.
+    const int repeat = benchRepeat(), runs = repeat > 0 ? repeat : 1;
+    std::vector<double> cpu, wall;
+    crustfill::Result r;
+    for (int run = repeat > 0 ? 0 : 1; run <= runs; ++run) {
+      res = crustfill::ReconstructResult();
+      std::clock_t c0 = std::clock();
+      auto t0 = std::chrono::steady_clock::now();
+      r = crustfill::reconstruct(in.xyz.data(), in.numVertices(), options, res);
+      const double wallMs =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const double cpuMs = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC;
+      if (!r.ok()) break;
+      if (run > 0) cpu.push_back(cpuMs), wall.push_back(wallMs);
+    }
     if (!r.ok()) {
       std::printf("error=\"%s\"\n", r.message.c_str());
       return 1;
     }
     const long peak = peakBytes();
-    std::printf("n=%zu cpu_ms=%.1f wall_ms=%.1f delaunay_ms=%.1f", in.numVertices(), cpuMs, wallMs,
-                res.delaunay.ms);
+    std::printf("n=%zu cpu_ms=%.2f wall_ms=%.2f cpu_min_ms=%.2f wall_min_ms=%.2f runs=%d delaunay_ms=%.1f",
+                in.numVertices(), median(cpu), median(wall), *std::min_element(cpu.begin(), cpu.end()),
+                *std::min_element(wall.begin(), wall.end()), runs, res.delaunay.ms);
     printSurface(res.mesh, truth);
     std::printf(" bytes_per_point=%.0f\n", double(peak) / double(in.numVertices()));
     return 0;

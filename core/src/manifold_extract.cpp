@@ -598,38 +598,69 @@ struct VertexFans {
   }
 };
 
+// What the vertex repairs know between their rounds and calls: only a vertex
+// of a face removed (or added, by the gap closing) since its last check can
+// have another fan structure or border status than then, so a round checks
+// those vertices only (the first round of the first call checks all).
+struct RepairState {
+  std::vector<uint8_t> border;  // #P: an edge at v had other than two faces at v's last check
+  std::vector<uint32_t> check;  // vertices whose faces changed since their last check
+  std::vector<uint8_t> queued;  // #P: v is in `check`
+  bool all = true;              // check every vertex (first round, or after the round limit)
+
+  void touch(uint32_t v) {
+    if (!queued[v]) queued[v] = 1, check.push_back(v);
+  }
+};
+
 // Removes every fan but the largest at each vertex (ties: the fan holding the
 // triangle of smallest rank key). Returns the number of triangles removed;
 // `border` tells whether the result has a border edge. On return `vf` holds
-// the fans of the result unless the round limit was hit (then vf.tri is null).
+// the fans of the result unless the round limit was hit (then vf.tri is null
+// and rs.all is set). Checking only the vertices in rs (above) gives the
+// same removals and border as checking all: the others keep the single fan
+// and the border status they had.
 size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<uint32_t>& triComp,
                       std::vector<uint32_t>& triFront, const std::vector<uint32_t>& rank,
-                      unsigned threads, VertexFans& vf, bool& border) {
+                      unsigned threads, VertexFans& vf, RepairState& rs, bool& border) {
   size_t removedTotal = 0;
   border = true;  // unless a round without removals finds none
+  if (rs.border.size() != numPoints) rs.border.assign(numPoints, 0), rs.queued.assign(numPoints, 0);
   // Per-vertex decisions read only the fans built before the round, so the
   // vertices are split between threads (parallel.h); a face marked by
-  // several vertices is marked either way (an OR: same result).
+  // several vertices is marked either way (an OR: same result), and each
+  // vertex's border flag is written by one thread.
   struct Part {
     VertexFans::Scratch sc;
     std::vector<uint32_t> roots, size;
     std::vector<RankKey> key;
-    bool any = false, border = false;
+    bool any = false;
   };
-  const size_t chunks = chunksFor(threads, numPoints);
-  std::vector<Part> parts(chunks);
+  std::vector<Part> parts;
+  std::vector<uint32_t> list;
+  std::vector<uint8_t> removeFace;
   for (int round = 0; round < 64; ++round) {
     const size_t numFaces = tri.size() / 3;
     vf.build(tri, numPoints);
-    std::vector<uint8_t> removeFace(numFaces, 0);
+    removeFace.assign(numFaces, 0);
+    list.swap(rs.check);
+    rs.check.clear();
+    for (uint32_t v : list) rs.queued[v] = 0;
+    const bool all = rs.all;
+    rs.all = false;
+    const size_t numCheck = all ? numPoints : list.size();
+    const size_t chunks = chunksFor(threads, numCheck);
+    if (parts.size() < chunks) parts.resize(chunks);
     const bool shared = chunks > 1;
-    parallelChunks(threads, numPoints, chunks, [&](size_t c, size_t vBegin, size_t vEnd) {
+    parallelChunks(threads, numCheck, chunks, [&](size_t c, size_t iBegin, size_t iEnd) {
       Part& pt = parts[c];
-      pt.any = pt.border = false;
-      for (size_t v = vBegin; v < vEnd; ++v) {
+      pt.any = false;
+      for (size_t i = iBegin; i < iEnd; ++i) {
+        const uint32_t v = all ? uint32_t(i) : list[i];
         const uint32_t begin = vf.offset[v], end = vf.offset[v + 1];
+        rs.border[v] = 0;
         if (end == begin) continue;
-        pt.border = vf.fans(uint32_t(v), pt.sc) || pt.border;
+        rs.border[v] = vf.fans(v, pt.sc) ? 1 : 0;
         if (end - begin < 2) continue;
         bool oneFan = true;
         for (uint32_t s = begin + 1; s < end && oneFan; ++s)
@@ -643,20 +674,20 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
           const uint32_t f = vf.face(s);
           RankKey k{rank[tri[3 * f]], rank[tri[3 * f + 1]], rank[tri[3 * f + 2]]};
           std::sort(k.begin(), k.end());
-          size_t i = std::find(pt.roots.begin(), pt.roots.end(), g) - pt.roots.begin();
-          if (i == pt.roots.size()) {
+          size_t j = std::find(pt.roots.begin(), pt.roots.end(), g) - pt.roots.begin();
+          if (j == pt.roots.size()) {
             pt.roots.push_back(g);
             pt.size.push_back(0);
             pt.key.push_back(k);
           }
-          ++pt.size[i];
-          pt.key[i] = std::min(pt.key[i], k);
+          ++pt.size[j];
+          pt.key[j] = std::min(pt.key[j], k);
         }
         size_t keep = 0;
-        for (size_t i = 1; i < pt.roots.size(); ++i)
-          if (pt.size[i] > pt.size[keep] ||
-              (pt.size[i] == pt.size[keep] && pt.key[i] < pt.key[keep]))
-            keep = i;
+        for (size_t j = 1; j < pt.roots.size(); ++j)
+          if (pt.size[j] > pt.size[keep] ||
+              (pt.size[j] == pt.size[keep] && pt.key[j] < pt.key[keep]))
+            keep = j;
         for (uint32_t s = begin; s < end; ++s)
           if (pt.sc.findGroup(s - begin) != pt.roots[keep]) {
             if (shared)
@@ -667,16 +698,17 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
           }
       }
     });
-    bool any = false, roundBorder = false;
-    for (const Part& pt : parts) any |= pt.any, roundBorder |= pt.border;
+    bool any = false;
+    for (size_t c = 0; c < chunks; ++c) any |= parts[c].any;
     if (!any) {
-      border = roundBorder;
+      border = std::find(rs.border.begin(), rs.border.end(), uint8_t(1)) != rs.border.end();
       return removedTotal;
     }
     size_t kept = 0;
     for (size_t f = 0; f < numFaces; ++f) {
       if (removeFace[f]) {
         ++removedTotal;
+        for (int i = 0; i < 3; ++i) rs.touch(tri[3 * f + i]);
         continue;
       }
       for (int i = 0; i < 3; ++i) tri[3 * kept + i] = tri[3 * f + i];
@@ -689,6 +721,7 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
     triFront.resize(kept);
   }
   vf.tri = nullptr;  // stale
+  rs.all = true;
   return removedTotal;
 }
 
@@ -1041,14 +1074,18 @@ bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
   ex.release();
   bool border = true;
   VertexFans fans;
+  RepairState repair;
   out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, rank, options.threads,
-                                 fans, border);
+                                 fans, repair, border);
   // Without a border edge gap closing has nothing to do.
   if (options.closeGaps && border) {
+    const size_t numFaces0 = out.tri.size() / 3;
     out.gapTriangles = closeGaps(xyz, tets, boundary, rank, options, out.tri, triComp, triFront);
+    // Only the vertices of the added faces can have several fans now.
+    for (size_t k = 3 * numFaces0; k < out.tri.size(); ++k) repair.touch(out.tri[k]);
     if (out.gapTriangles > 0)
       out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, rank,
-                                     options.threads, fans, border);
+                                     options.threads, fans, repair, border);
   }
   std::vector<uint32_t>().swap(triFront);
   std::vector<uint32_t>().swap(rank);
