@@ -83,12 +83,14 @@ namespace {
 constexpr uint32_t kNone = 0xFFFFFFFFu;
 
 // Directed edge (a << 32 | b) -> halfedge, open addressing with linear
-// probing (the front looks edges up far more often than it changes them).
+// probing (the front looks edges up far more often than it changes them,
+// and most lookups miss: at most half full, a miss probes about 2.5 slots
+// where at 3/4 it probed about 8.5).
 class EdgeTable {
  public:
   void reserve(size_t n) {
     size_t cap = 16;
-    while (3 * cap < 4 * n) cap *= 2;  // load at most 3/4
+    while (cap < 2 * n) cap *= 2;  // load at most 1/2
     keys_.assign(cap, kEmpty);
     values_.assign(cap, 0);
     used_ = 0;
@@ -100,7 +102,7 @@ class EdgeTable {
     }
   }
   void insert(uint64_t key, uint32_t value) {
-    if (4 * (used_ + 1) > 3 * keys_.size()) grow();
+    if (2 * (used_ + 1) > keys_.size()) grow();
     size_t i = slot(key);
     while (keys_[i] != kEmpty && keys_[i] != kTomb && keys_[i] != key)
       i = (i + 1) & (keys_.size() - 1);
@@ -207,7 +209,7 @@ struct Front {
 
   void build() {
     const size_t numPoints = tets.numPoints;
-    lexicographicRanks(xyz, numPoints, rank);
+    if (rank.size() != numPoints) lexicographicRanks(xyz, numPoints, rank);
     std::vector<double> nearest2(numPoints, std::numeric_limits<double>::infinity());
     oneTet.assign(numPoints, kNone);
     for (size_t t = 0; t < tets.numTets(); ++t) {
@@ -355,7 +357,12 @@ struct Front {
   // Is (b, a, w) admissible, continuing border halfedge a -> b?
   bool admissible(uint32_t a, uint32_t b, uint32_t w) const {
     if (hasEdge(b, a) || hasEdge(a, w) || hasEdge(w, b)) return false;
-    const uint32_t wa = edgeAt(w, a), bw = edgeAt(b, w), ab = edgeAt(a, b);
+    return admissibleGlue(a, b, w, edgeAt(w, a), edgeAt(b, w), edgeAt(a, b));
+  }
+  // The rest of admissible once b->a, a->w and w->b are known to be absent,
+  // with the halfedges wa, bw and ab of the table (kNone when absent).
+  bool admissibleGlue(uint32_t a, uint32_t b, uint32_t w, uint32_t wa, uint32_t bw,
+                      uint32_t ab) const {
     if (useCount[w] > 0 && wa == kNone && bw == kNone) {
       if (borderOut[w] == 0) return false;  // inside the surface
       if (!options.allowPinch) return false;
@@ -412,6 +419,9 @@ struct Front {
     if (!faceNormalOk[f]) return false;
     const double* nT = &faceNormal[3 * size_t(f)];
     const double longestT2 = std::max({dist2(a, b), dist2(b, x), dist2(x, a)});
+    // Every candidate needs b->a absent; a->b's halfedge is the same for all.
+    if (hasEdge(b, a)) return false;
+    const uint32_t ab = edgeAt(a, b);
     const uint32_t start = tetWithFace(f);
     if (start == kNone) return false;
     bool found = false;
@@ -437,7 +447,7 @@ struct Front {
       if (lp == 4 || q == kNone) break;
       if (q != kInfiniteVertex && q != x) {
         Entry e;  // Entry's operator< means "popped later"
-        if (evaluate(a, b, q, cur, 4 * cur + uint32_t(lp), nT, longestT2, he, e) &&
+        if (evaluate(a, b, q, ab, cur, 4 * cur + uint32_t(lp), nT, longestT2, he, e) &&
             (!found || out < e)) {
           out = e;
           found = true;
@@ -465,16 +475,23 @@ struct Front {
     }
   }
 
-  bool evaluate(uint32_t a, uint32_t b, uint32_t w, uint32_t tet, uint32_t facet, const double* nT,
-                double longestT2, uint32_t he, Entry& e) const {
-    // Cheap refusals first: an edge already taken in this direction.
-    if (hasEdge(a, w) || hasEdge(w, b)) return false;
+  // b->a is absent and ab is a->b's halfedge (best() looked them up once).
+  // The tests are all conjunctive and have no side effects, so the cheap
+  // ones come first; each edge is looked up once.
+  bool evaluate(uint32_t a, uint32_t b, uint32_t w, uint32_t ab, uint32_t tet, uint32_t facet,
+                const double* nT, double longestT2, uint32_t he, Entry& e) const {
+    if (banned[facet]) return false;
+    // Cheap refusals first: an edge already taken in this direction. An
+    // unused w has no edge in the table.
+    const bool wUsed = useCount[w] > 0;
+    if (wUsed && (hasEdge(a, w) || hasEdge(w, b))) return false;
     double nF[3], twiceArea;
     if (!normal(b, a, w, nF, &twiceArea)) return false;
     // Turn against the flattest of the triangles it is glued to.
     double c = nT[0] * nF[0] + nT[1] * nF[1] + nT[2] * nF[2];
     int glued = 1;
-    for (const uint32_t g : {edgeAt(w, a), edgeAt(b, w)}) {
+    const uint32_t wa = wUsed ? edgeAt(w, a) : kNone, bw = wUsed ? edgeAt(b, w) : kNone;
+    for (const uint32_t g : {wa, bw}) {
       if (g == kNone) continue;
       ++glued;
       const uint32_t fg = g / 3;
@@ -493,9 +510,8 @@ struct Front {
     if (onlyUnused && useCount[w] > 0 && !(glued >= 2 && c >= cosFrozenEarTurn) &&
         !(glued == 1 && c >= cosFrozenEarTurn && joinsComponents(he, w)))
       return false;
-    if (!admissible(a, b, w)) return false;
+    if (!admissibleGlue(a, b, w, wa, bw, ab)) return false;
     if (glued == 1 && useCount[w] > 0 && options.keepGenus && !pinchKeepsGenus(he, w)) return false;
-    if (banned[facet]) return false;
     // Circumradius = (|ab| |aw| |bw|) / (4 area), the area from the normal's
     // cross product (rank order).
     const double radius = std::sqrt(l2[0] * l2[1] * l2[2]) / (2 * twiceArea);
@@ -678,13 +694,14 @@ struct Front {
   uint32_t addTriangle(uint32_t p, uint32_t q, uint32_t r, uint32_t tet = kNone) {
     const uint32_t nf = uint32_t(tri.size() / 3);
     tri.insert(tri.end(), {p, q, r});
-    twin.resize(tri.size(), kNone);
+    twin.insert(twin.end(), {kNone, kNone, kNone});
     added.push_back(1);
     dead.push_back(0);
-    faceNormal.resize(tri.size());
-    faceNormalOk.push_back(normal(p, q, r, &faceNormal[3 * size_t(nf)]));
+    double n[3] = {0, 0, 0};
+    faceNormalOk.push_back(normal(p, q, r, n));
+    faceNormal.insert(faceNormal.end(), n, n + 3);
     faceTet.push_back(tet);
-    smallLoop.resize(tri.size(), 0);
+    smallLoop.insert(smallLoop.end(), {0, 0, 0});
     addEdge(p, q, 3 * nf);
     addEdge(q, r, 3 * nf + 1);
     addEdge(r, p, 3 * nf + 2);
@@ -1028,9 +1045,11 @@ bool hasBorder(const std::vector<uint32_t>& tri) {
 }  // namespace
 
 size_t advanceFront(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
-                    const FrontOptions& options, std::vector<uint32_t>& tri) {
+                    const FrontOptions& options, std::vector<uint32_t>& tri,
+                    std::vector<uint32_t>&& rank) {
   if (tri.empty() || !hasBorder(tri)) return 0;
   Front front(xyz, tets, options, boundary, tri);
+  front.rank = std::move(rank);
   front.build();
   return front.run();
 }

@@ -1088,9 +1088,12 @@ bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
                                      options.threads, fans, repair, border);
   }
   std::vector<uint32_t>().swap(triFront);
-  std::vector<uint32_t>().swap(rank);
   // Dropping whole components leaves a closed surface closed.
   out.hasBorder = border;
+  if (options.closeGaps && border)
+    out.rank = std::move(rank);  // for the advancing front
+  else
+    std::vector<uint32_t>().swap(rank);
   out.rejected += orientComponents(xyz, tets.numPoints, triComp, options.minComponentTriangles,
                                    options.threads, fans, out.tri);
   if (progress && !progress(1.0)) return false;

@@ -156,8 +156,10 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
   if (options.closeGaps && surface.hasBorder) {
     FrontOptions fOptions;
     fOptions.keepGenus = options.keepGenus;
-    surface.gapTriangles += advanceFront(lxyz, tets, boundary, fOptions, surface.tri);
+    surface.gapTriangles +=
+        advanceFront(lxyz, tets, boundary, fOptions, surface.tri, std::move(surface.rank));
   }
+  std::vector<uint32_t>().swap(surface.rank);
   tets = TetMesh();
   out.prunedTriangles = surface.pruned;
   out.rejectedTriangles = surface.rejected;

@@ -175,6 +175,9 @@ struct ManifoldSurface {
   // False only when every edge of `tri` is known to have two triangles (the
   // vertex repair saw no border edge): nothing for the advancing front to grow.
   bool hasBorder = true;
+  // #P lexicographicRanks of the points, kept for advanceFront when
+  // hasBorder and closeGaps (empty otherwise): the front needs the same ranks.
+  std::vector<uint32_t> rank;
 };
 // Sharp-edge pruning (an edge whose consecutive candidates leave a gap above
 // 3pi/2), then a walk from the convex hull that adds, across each surface
@@ -242,8 +245,11 @@ struct FrontOptions {
 // Grows the oriented manifold `tri` (#F*3, Delaunay facets of `tets`) from
 // its border with other Delaunay facets, best first, keeping it an oriented
 // 2-manifold (docs/reconstruction.md). Returns the number of triangles added.
+// `rank`: lexicographicRanks of the points when the caller has them (moved
+// from, the same values the front would compute), else empty.
 size_t advanceFront(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
-                    const FrontOptions& options, std::vector<uint32_t>& tri);
+                    const FrontOptions& options, std::vector<uint32_t>& tri,
+                    std::vector<uint32_t>&& rank = std::vector<uint32_t>());
 
 // --- reconstruct.cpp ----------------------------------------------------------
 
