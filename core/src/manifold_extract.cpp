@@ -58,7 +58,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <unordered_map>
 
 #include "debug_assert.h"
 #include "parallel.h"
@@ -835,12 +834,13 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
     std::vector<uint32_t> fill(offset.begin(), offset.end() - 1);
     for (size_t k = 0; k < tri.size(); ++k) around[fill[tri[k]]++] = uint32_t(k / 3);
   }
-  std::unordered_map<uint32_t, std::vector<uint32_t>> added;
+  // Added triangles per vertex: singly linked lists (head per vertex; the
+  // visiting order does not matter to the counts below).
+  std::vector<uint32_t> addedHead(numPoints, kNone);
+  std::vector<std::pair<uint32_t, uint32_t>> addedNodes;  // (face, next node)
   auto forEachTri = [&](uint32_t v, auto&& fn) {
     for (uint32_t k = offset[v]; k < offset[v + 1]; ++k) fn(around[k]);
-    auto it = added.find(v);
-    if (it != added.end())
-      for (uint32_t f : it->second) fn(f);
+    for (uint32_t n = addedHead[v]; n != kNone; n = addedNodes[n].second) fn(addedNodes[n].first);
   };
   // Triangles on edge {a, b}; sameDir when one runs a -> b.
   auto atEdge = [&](uint32_t a, uint32_t b, bool& sameDir) {
@@ -891,36 +891,46 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
       bool same;
       if (atEdge(tri[3 * f + i], tri[3 * f + (i + 1) % 3], same) == 1) work.push_back(3 * f + i);
     }
-  std::sort(work.begin(), work.end(), [&](uint32_t x, uint32_t y) {
-    auto key = [&](uint32_t e) {
-      uint32_t a = rank[tri[e]], b = rank[tri[3 * (e / 3) + (e % 3 + 1) % 3]];
-      return std::make_pair(std::min(a, b), std::max(a, b));
+  {
+    // Sorted with the keys beside them (computed once; each border edge has
+    // one key, so the order is the same as with the keys in the comparison).
+    struct Keyed {
+      std::pair<uint32_t, uint32_t> key;
+      uint32_t e;
     };
-    return key(x) < key(y);
-  });
+    std::vector<Keyed> keyed(work.size());
+    for (size_t k = 0; k < work.size(); ++k) {
+      const uint32_t e = work[k];
+      const uint32_t a = rank[tri[e]], b = rank[tri[3 * (e / 3) + (e % 3 + 1) % 3]];
+      keyed[k] = {{std::min(a, b), std::max(a, b)}, e};
+    }
+    std::sort(keyed.begin(), keyed.end(),
+              [](const Keyed& x, const Keyed& y) { return x.key < y.key; });
+    for (size_t k = 0; k < work.size(); ++k) work[k] = keyed[k].e;
+  }
   // Length of the boundary loop of every border halfedge: short loops are
   // holes and get closed even between boundary samples.
-  std::unordered_map<uint32_t, uint32_t> loopLength;
+  std::vector<uint32_t> workLoop(work.size(), 0);
   {
-    std::unordered_map<uint32_t, uint32_t> borderFrom;  // origin -> halfedge
-    for (uint32_t e : work) borderFrom[tri[e]] = e;
+    std::vector<uint32_t> borderFrom(numPoints, kNone);  // origin -> work index (the last)
+    for (size_t k = 0; k < work.size(); ++k) borderFrom[tri[work[k]]] = uint32_t(k);
+    std::vector<uint8_t> seen(work.size(), 0);
     std::vector<uint32_t> loop;
-    for (uint32_t e0 : work) {
-      if (loopLength.count(e0)) continue;
+    for (size_t k0 = 0; k0 < work.size(); ++k0) {
+      if (seen[k0]) continue;
       loop.clear();
       // The next border halfedge of the loop starts where this one ends.
-      for (uint32_t e = e0;;) {
-        loop.push_back(e);
-        loopLength[e] = 0;
-        auto it = borderFrom.find(tri[3 * (e / 3) + (e % 3 + 1) % 3]);
-        if (it == borderFrom.end() || loopLength.count(it->second)) break;
-        e = it->second;
+      for (uint32_t k = uint32_t(k0);;) {
+        loop.push_back(k);
+        seen[k] = 1;
+        const uint32_t e = work[k];
+        const uint32_t next = borderFrom[tri[3 * (e / 3) + (e % 3 + 1) % 3]];
+        if (next == kNone || seen[next]) break;
+        k = next;
       }
-      for (uint32_t e : loop) loopLength[e] = uint32_t(loop.size());
+      for (uint32_t k : loop) workLoop[k] = uint32_t(loop.size());
     }
   }
-  std::vector<uint32_t> workLoop(work.size());
-  for (size_t k = 0; k < work.size(); ++k) workLoop[k] = loopLength[work[k]];
   size_t numAdded = 0;
   for (size_t k = 0; k < work.size(); ++k) {
     const uint32_t e = work[k], f = e / 3;
@@ -970,7 +980,10 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
     tri.insert(tri.end(), {b, a, bestW});
     triComp.push_back(triComp[f]);
     triFront.push_back(bestTet);
-    for (uint32_t v : {a, b, bestW}) added[v].push_back(nf);
+    for (uint32_t v : {a, b, bestW}) {
+      addedNodes.push_back({nf, addedHead[v]});
+      addedHead[v] = uint32_t(addedNodes.size() - 1);
+    }
     ++numAdded;
     work.push_back(3 * nf + 1);
     work.push_back(3 * nf + 2);
