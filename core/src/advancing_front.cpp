@@ -119,11 +119,6 @@ class EdgeTable {
       if (keys_[i] == kEmpty) return;
     }
   }
-  template <class Fn>
-  void forEach(Fn&& fn) const {
-    for (size_t i = 0; i < keys_.size(); ++i)
-      if (keys_[i] != kEmpty && keys_[i] != kTomb) fn(keys_[i], values_[i]);
-  }
 
  private:
   static constexpr uint64_t kEmpty = ~uint64_t(0), kTomb = ~uint64_t(0) - 1;
@@ -212,17 +207,31 @@ struct Front {
     if (rank.size() != numPoints) lexicographicRanks(xyz, numPoints, rank);
     std::vector<double> nearest2(numPoints, std::numeric_limits<double>::infinity());
     oneTet.assign(numPoints, kNone);
+    // Minima are exact, so taking each vertex's minimum over its three edges
+    // of a finite tetrahedron first gives the same values as edge by edge
+    // (with 4 stores per tetrahedron instead of 12).
     for (size_t t = 0; t < tets.numTets(); ++t) {
       const uint32_t* v = &tets.tetVerts[4 * t];
-      for (int i = 0; i < 4; ++i) {
-        if (v[i] == kInfiniteVertex) continue;
-        oneTet[v[i]] = uint32_t(t);
-        for (int j = i + 1; j < 4; ++j) {
-          if (v[j] == kInfiniteVertex) continue;
-          const double d2 = dist2(v[i], v[j]);
-          nearest2[v[i]] = std::min(nearest2[v[i]], d2);
-          nearest2[v[j]] = std::min(nearest2[v[j]], d2);
+      if (isInfiniteTet(tets, t)) {
+        for (int i = 0; i < 4; ++i) {
+          if (v[i] == kInfiniteVertex) continue;
+          oneTet[v[i]] = uint32_t(t);
+          for (int j = i + 1; j < 4; ++j) {
+            if (v[j] == kInfiniteVertex) continue;
+            const double d2 = dist2(v[i], v[j]);
+            nearest2[v[i]] = std::min(nearest2[v[i]], d2);
+            nearest2[v[j]] = std::min(nearest2[v[j]], d2);
+          }
         }
+        continue;
+      }
+      const double d01 = dist2(v[0], v[1]), d02 = dist2(v[0], v[2]), d03 = dist2(v[0], v[3]);
+      const double d12 = dist2(v[1], v[2]), d13 = dist2(v[1], v[3]), d23 = dist2(v[2], v[3]);
+      const double m[4] = {std::min(d01, std::min(d02, d03)), std::min(d01, std::min(d12, d13)),
+                           std::min(d02, std::min(d12, d23)), std::min(d03, std::min(d13, d23))};
+      for (int i = 0; i < 4; ++i) {
+        oneTet[v[i]] = uint32_t(t);
+        nearest2[v[i]] = std::min(nearest2[v[i]], m[i]);
       }
     }
     spacing.resize(numPoints);
@@ -236,11 +245,16 @@ struct Front {
         edges.insert(edgeKey(tri[3 * f + i], tri[3 * f + (i + 1) % 3]), 3 * f + uint32_t(i));
         ++useCount[tri[3 * f + i]];
       }
+    // Per halfedge the table holds (the last of repeated directed edges, as
+    // a pass over the table's entries would see them): no pass over the
+    // whole table, which is at least twice as large.
     twin.assign(tri.size(), kNone);
-    edges.forEach([&](uint64_t key, uint32_t he) {
-      twin[he] = edgeAt(uint32_t(key), uint32_t(key >> 32));
-      if (twin[he] == kNone) ++borderOut[key >> 32];
-    });
+    for (uint32_t he = 0; he < tri.size(); ++he) {
+      const uint32_t a = tri[he], b = tri[nextHe(he)];
+      if (edgeAt(a, b) != he) continue;
+      twin[he] = edgeAt(b, a);
+      if (twin[he] == kNone) ++borderOut[a];
+    }
     added.assign(numFaces, 0);
     dead.assign(numFaces, 0);
     faceNormal.resize(3 * numFaces);
