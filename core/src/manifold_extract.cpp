@@ -579,21 +579,35 @@ struct VertexFans {
     if (sc.group.size() < k) sc.group.resize(k);
     bool border = false;
     for (uint32_t j = 0; j < k; ++j) sc.group[j] = j;
+    // An edge {v, y} with y only among the pv (never a next vertex) is
+    // counted below only when some next vertex repeats: if every next vertex
+    // is distinct and on two faces, the k next vertices account for all 2k
+    // slots' neighbours, so every edge at v has two faces.
+    bool nextRepeats = false;
     for (uint32_t j = 0; j < k; ++j) {
-      // One scan: the faces on edges {v, x} and {v, y}, and the slot whose
-      // face runs x -> v (the only one to join when {v, x} has two faces).
-      const uint32_t x = sc.nx[j], y = sc.pv[j];
-      int n = 0, m = 0;
+      // One scan: the faces on edge {v, x}, and the slot whose face runs
+      // x -> v (the only one to join when {v, x} has two faces).
+      const uint32_t x = sc.nx[j];
+      int nn = 0, np = 0;
       uint32_t join = k;
       for (uint32_t r = 0; r < k; ++r) {
-        n += (sc.nx[r] == x) + (sc.pv[r] == x);
-        m += (sc.nx[r] == y) + (sc.pv[r] == y);
+        nn += sc.nx[r] == x;
+        np += sc.pv[r] == x;
         if (sc.pv[r] == x) join = r;
       }
-      if (n != 2 || m != 2) border = true;
+      const int n = nn + np;
+      if (n != 2) border = true;
+      if (nn != 1) nextRepeats = true;
       if (n == 2 && join < k) sc.group[sc.findGroup(j)] = sc.findGroup(join);
     }
-    return border;
+    if (border || !nextRepeats) return border;
+    for (uint32_t j = 0; j < k; ++j) {
+      const uint32_t y = sc.pv[j];
+      int m = 0;
+      for (uint32_t r = 0; r < k; ++r) m += (sc.nx[r] == y) + (sc.pv[r] == y);
+      if (m != 2) return true;
+    }
+    return false;
   }
 };
 
