@@ -141,6 +141,25 @@ class EdgeTable {
   size_t used_ = 0;  // slots not empty (live or tombstones)
 };
 
+// True when some edge of `tri` has one triangle: sorted undirected keys,
+// each twice on a closed surface. 8 bytes per halfedge, released on return
+// (less than the front's tables, which a closed result does not need).
+bool hasBorder(const std::vector<uint32_t>& tri) {
+  std::vector<uint64_t> keys(tri.size());
+  for (size_t k = 0; k < tri.size(); ++k) {
+    const uint32_t a = tri[k], b = tri[k % 3 == 2 ? k - 2 : k + 1];
+    keys[k] = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+  }
+  std::sort(keys.begin(), keys.end());
+  for (size_t k = 0; k < keys.size();) {
+    size_t j = k;
+    while (j < keys.size() && keys[j] == keys[k]) ++j;
+    if (j - k != 2) return true;
+    k = j;
+  }
+  return false;
+}
+
 struct Front {
   const double* xyz;
   const TetMesh& tets;
@@ -202,6 +221,39 @@ struct Front {
            (p[2] - q[2]) * (p[2] - q[2]);
   }
 
+  // The edge table, twins, use and border counts of `tri`. Returns whether
+  // some edge has other than two triangles (nothing to grow otherwise): a
+  // halfedge without twin, or, when a directed edge repeats (never after
+  // the extraction), the count of sorted keys.
+  bool buildEdges() {
+    const size_t numPoints = tets.numPoints;
+    useCount.assign(numPoints, 0);
+    borderOut.assign(numPoints, 0);
+    const size_t numFaces = tri.size() / 3;
+    edges.reserve(tri.size() + tri.size() / 4);
+    for (uint32_t f = 0; f < numFaces; ++f)
+      for (int i = 0; i < 3; ++i) {
+        edges.insert(edgeKey(tri[3 * f + i], tri[3 * f + (i + 1) % 3]), 3 * f + uint32_t(i));
+        ++useCount[tri[3 * f + i]];
+      }
+    // Per halfedge the table holds (the last of repeated directed edges, as
+    // a pass over the table's entries would see them): no pass over the
+    // whole table, which is at least twice as large.
+    twin.assign(tri.size(), kNone);
+    bool repeated = false, border = false;
+    for (uint32_t he = 0; he < tri.size(); ++he) {
+      const uint32_t a = tri[he], b = tri[nextHe(he)];
+      if (edgeAt(a, b) != he) {
+        repeated = true;
+        continue;
+      }
+      twin[he] = edgeAt(b, a);
+      if (twin[he] == kNone) ++borderOut[a], border = true;
+    }
+    return repeated ? hasBorder(tri) : border;
+  }
+
+  // Everything else the front needs; after buildEdges.
   void build() {
     const size_t numPoints = tets.numPoints;
     if (rank.size() != numPoints) lexicographicRanks(xyz, numPoints, rank);
@@ -236,25 +288,7 @@ struct Front {
     }
     spacing.resize(numPoints);
     for (size_t p = 0; p < numPoints; ++p) spacing[p] = std::sqrt(nearest2[p]);
-    useCount.assign(numPoints, 0);
-    borderOut.assign(numPoints, 0);
     const size_t numFaces = tri.size() / 3;
-    edges.reserve(tri.size() + tri.size() / 4);
-    for (uint32_t f = 0; f < numFaces; ++f)
-      for (int i = 0; i < 3; ++i) {
-        edges.insert(edgeKey(tri[3 * f + i], tri[3 * f + (i + 1) % 3]), 3 * f + uint32_t(i));
-        ++useCount[tri[3 * f + i]];
-      }
-    // Per halfedge the table holds (the last of repeated directed edges, as
-    // a pass over the table's entries would see them): no pass over the
-    // whole table, which is at least twice as large.
-    twin.assign(tri.size(), kNone);
-    for (uint32_t he = 0; he < tri.size(); ++he) {
-      const uint32_t a = tri[he], b = tri[nextHe(he)];
-      if (edgeAt(a, b) != he) continue;
-      twin[he] = edgeAt(b, a);
-      if (twin[he] == kNone) ++borderOut[a];
-    }
     added.assign(numFaces, 0);
     dead.assign(numFaces, 0);
     faceNormal.resize(3 * numFaces);
@@ -1035,34 +1069,13 @@ struct Front {
 
 }  // namespace
 
-namespace {
-
-// True when some edge of `tri` has one triangle: sorted undirected keys,
-// each twice on a closed surface. 8 bytes per halfedge, released on return
-// (less than the front's tables, which a closed result does not need).
-bool hasBorder(const std::vector<uint32_t>& tri) {
-  std::vector<uint64_t> keys(tri.size());
-  for (size_t k = 0; k < tri.size(); ++k) {
-    const uint32_t a = tri[k], b = tri[k % 3 == 2 ? k - 2 : k + 1];
-    keys[k] = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-  }
-  std::sort(keys.begin(), keys.end());
-  for (size_t k = 0; k < keys.size();) {
-    size_t j = k;
-    while (j < keys.size() && keys[j] == keys[k]) ++j;
-    if (j - k != 2) return true;
-    k = j;
-  }
-  return false;
-}
-
-}  // namespace
 
 size_t advanceFront(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
                     const FrontOptions& options, std::vector<uint32_t>& tri,
                     std::vector<uint32_t>&& rank) {
-  if (tri.empty() || !hasBorder(tri)) return 0;
+  if (tri.empty()) return 0;
   Front front(xyz, tets, options, boundary, tri);
+  if (!front.buildEdges()) return 0;
   front.rank = std::move(rank);
   front.build();
   return front.run();
