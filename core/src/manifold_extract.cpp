@@ -587,18 +587,24 @@ struct VertexFans {
     for (uint32_t j = 0; j < k; ++j) {
       // One scan: the faces on edge {v, x}, and the slot whose face runs
       // x -> v (the only one to join when {v, x} has two faces).
+      // (Counts first, a loop the compiler vectorizes; the slot to join is
+      // looked for only when {v, x} has one face each way, the only case
+      // with two faces and a slot running x -> v.)
       const uint32_t x = sc.nx[j];
-      int nn = 0, np = 0;
-      uint32_t join = k;
+      const uint32_t* nx = sc.nx.data();
+      const uint32_t* pv = sc.pv.data();
+      uint32_t nn = 0, np = 0;
       for (uint32_t r = 0; r < k; ++r) {
-        nn += sc.nx[r] == x;
-        np += sc.pv[r] == x;
-        if (sc.pv[r] == x) join = r;
+        nn += nx[r] == x;
+        np += pv[r] == x;
       }
-      const int n = nn + np;
-      if (n != 2) border = true;
+      if (nn + np != 2) border = true;
       if (nn != 1) nextRepeats = true;
-      if (n == 2 && join < k) sc.group[sc.findGroup(j)] = sc.findGroup(join);
+      if (nn == 1 && np == 1) {
+        uint32_t join = 0;
+        while (pv[join] != x) ++join;
+        sc.group[sc.findGroup(j)] = sc.findGroup(join);
+      }
     }
     if (border || !nextRepeats) return border;
     for (uint32_t j = 0; j < k; ++j) {
