@@ -211,9 +211,17 @@ struct Extractor {
     lexicographicRanks(xyz, numPoints, rank);
   }
 
-  // Alive candidates containing edge {a, b}.
+  // The end of edge {a, b} with fewer candidates first: each vertex's
+  // candidates are listed in increasing index (build), so the candidates on
+  // the edge come in the same order from either end.
+  void fewerFirst(uint32_t& a, uint32_t& b) const {
+    if (vOffset[b + 1] - vOffset[b] < vOffset[a + 1] - vOffset[a]) std::swap(a, b);
+  }
+
+  // Alive candidates containing edge {a, b}, in increasing index.
   void candidatesAtEdge(uint32_t a, uint32_t b, std::vector<uint32_t>& out) const {
     out.clear();
+    fewerFirst(a, b);
     for (uint32_t k = vOffset[a]; k < vOffset[a + 1]; ++k) {
       uint32_t c = vCands[k];
       if (alive(c) && contains(c, b)) out.push_back(c);
@@ -245,6 +253,12 @@ struct Extractor {
       if (v != a && v != b) return v;
     }
     return kNone;
+  }
+
+  mutable std::vector<double> wStore;  // isSharp's projected third vertices
+  double* wScratch(size_t n) const {
+    if (wStore.size() < 3 * n) wStore.resize(3 * n);
+    return wStore.data();
   }
 
   // `settled` is set when the edge is not sharp by a count or by a dot
@@ -282,6 +296,24 @@ struct Extractor {
         settled = d <= 0;
         return d > 0;
       }
+    }
+    if (around.size() > 2) {
+      // Two candidates clearly more than pi/2 apart (a dot product below
+      // zero, not within rounding of it) split the turn around the edge into
+      // two arcs shorter than 3pi/2, and every gap lies in one of them: not
+      // sharp, by a decision no rounding flips (the angles below would say
+      // the same, from either end).
+      double* w = wScratch(around.size());
+      for (size_t i = 0; i < around.size(); ++i) across(around[i], w + 3 * i);
+      for (size_t i = 0; i < around.size(); ++i)
+        for (size_t j = i + 1; j < around.size(); ++j) {
+          const double* wi = w + 3 * i;
+          const double* wj = w + 3 * j;
+          const double d = wi[0] * wj[0] + wi[1] * wj[1] + wi[2] * wj[2];
+          const double l2 = (wi[0] * wi[0] + wi[1] * wi[1] + wi[2] * wi[2]) *
+                            (wj[0] * wj[0] + wj[1] * wj[1] + wj[2] * wj[2]);
+          if (d < 0 && d * d > 1e-12 * l2) return !(settled = true);
+        }
     }
     double e1[3] = {0, 0, 0}, e2[3];
     angles.clear();
@@ -371,9 +403,11 @@ struct Extractor {
     int count = 0;
     sameDir = false;
     numAlive = 0;
-    for (uint32_t k = vOffset[a]; k < vOffset[a + 1]; ++k) {
+    uint32_t u = a, v = b;
+    fewerFirst(u, v);
+    for (uint32_t k = vOffset[u]; k < vOffset[u + 1]; ++k) {
       uint32_t c = vCands[k];
-      if (!alive(c) || !contains(c, b)) continue;
+      if (!alive(c) || !contains(c, v)) continue;
       ++numAlive;
       if (!inSurf(c)) continue;
       ++count;
