@@ -414,6 +414,49 @@ TEST(AdvancingFront, GrowsIntoAHoleCutIntoASphere) {
             0u);
 }
 
+// The front decides "nothing to grow" from its own edge table (no sort of
+// all halfedge keys): a closed surface must come back untouched.
+TEST(AdvancingFront, LeavesAClosedSurfaceUnchanged) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleSphere(0.08, 5);
+  ReconstructResult r;
+  ASSERT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r).ok());
+  ASSERT_TRUE(inspect(r.mesh).closed);
+  TetMesh tets;
+  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
+  const std::vector<uint8_t> boundary(s.numPoints(), 0);
+  std::vector<uint32_t> tri = r.mesh.tri;
+  EXPECT_EQ(advanceFront(s.xyz.data(), tets, boundary, FrontOptions(), tri), 0u);
+  EXPECT_EQ(tri, r.mesh.tri);
+}
+
+// reconstruct passes the extraction's ranks to the front instead of letting
+// it compute them again: the result must be the same either way.
+TEST(AdvancingFront, SameResultWithTheCallersRanks) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleSphere(0.07, 9);
+  ReconstructResult r;
+  ASSERT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r).ok());
+  std::vector<uint32_t> cut;  // a hole around the pole, for the front to grow into
+  for (size_t f = 0; f < r.mesh.numTriangles(); ++f) {
+    bool inCap = false;
+    for (int i = 0; i < 3; ++i)
+      inCap = inCap || r.mesh.xyz[3 * size_t(r.mesh.tri[3 * f + i]) + 2] > 0.7;
+    if (!inCap) cut.insert(cut.end(), &r.mesh.tri[3 * f], &r.mesh.tri[3 * f] + 3);
+  }
+  TetMesh tets;
+  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
+  const std::vector<uint8_t> boundary(s.numPoints(), 0);
+  std::vector<uint32_t> own = cut, given = cut, rank;
+  lexicographicRanks(s.xyz.data(), s.numPoints(), rank);
+  const size_t addedOwn = advanceFront(s.xyz.data(), tets, boundary, FrontOptions(), own);
+  const size_t addedGiven =
+      advanceFront(s.xyz.data(), tets, boundary, FrontOptions(), given, std::move(rank));
+  EXPECT_GT(addedOwn, 0u);
+  EXPECT_EQ(addedOwn, addedGiven);
+  EXPECT_EQ(own, given);
+}
+
 TEST(Reconstruct, SameTrianglesForAPermutedInput) {
   REQUIRE_DELAUNAY();
   SampledSurface s = testing::sampleTorus(0.06, 11);
