@@ -7,9 +7,13 @@
 #   CRUSTFILL_DATA=path          real scans (default ../shared/data; skipped when absent)
 #   CRUSTFILL_BENCH_BIG=1000000  size of the large generated set (0 skips it)
 #   CRUSTFILL_THREADS=N          ReconstructOptions::threads for ours (default 0: all cores)
-# Times: CPU milliseconds of the whole reconstruction (ours: Delaunay
-# included; AFSR: its own Delaunay included), as clock() reports them (the
-# machine is shared, so wall time is noisier). Memory: peak resident bytes of
+#   CRUSTFILL_BENCH_REPEAT=N     timed runs per tool and file (default 5; the large
+#                                set is run once, without warm-up)
+# Times: CPU and wall seconds of the whole reconstruction (ours: Delaunay
+# included; AFSR: its own Delaunay included), timed the same way for both
+# (from the points in memory to the triangles in memory): one untimed warm-up
+# run, then the median of N timed runs. CPU is clock() (all threads); the
+# machine is shared, so wall time is noisier. Memory: peak resident bytes of
 # the whole process per input point (getrusage maxrss, input included).
 # Both meshes are inspected by crustfill's inspectSurface, so the columns mean
 # the same for both; dist is the largest centroid distance to the true
@@ -35,16 +39,19 @@ fi
 
 field() { sed -n "s/.*\\b$1=\\([^ ]*\\).*/\\1/p" <<<"$2"; }
 
-echo "| input | points | tool | cpu s | loops | components | manifold | closed | genus | used | dist/diag | bytes/point |"
-echo "|---|---:|---|---:|---:|---:|---|---|---:|---:|---:|---:|"
+echo "| input | points | tool | cpu s | wall s | loops | components | manifold | closed | genus | used | dist/diag | bytes/point |"
+echo "|---|---:|---|---:|---:|---:|---:|---|---|---:|---:|---:|---:|"
 row() {  # name file truth
   local name="$1" file="$2" truth="$3" ours afsr stats
-  ours="$("$out/recon_bench" run "$file" $truth 2>&1 || true)"
+  local repeat="${CRUSTFILL_BENCH_REPEAT:-5}"
+  [ "${4:-}" = "ours-only" ] && repeat=0  # the large set: one run, no warm-up
+  ours="$(CRUSTFILL_BENCH_REPEAT="$repeat" "$out/recon_bench" run "$file" $truth 2>&1 || true)"
   if [ -n "$(field error "$ours")" ] || [ -z "$(field n "$ours")" ]; then
-    echo "| $name | | crustfill | error: ${ours//|/ } | | | | | | | | |"
+    echo "| $name | | crustfill | error: ${ours//|/ } | | | | | | | | | |"
   else
-    printf "| %s | %s | crustfill | %.3f | %s | %s | %s | %s | %s | %s | %s | %s |\n" "$name" \
-      "$(field n "$ours")" "$(bc -l <<<"$(field cpu_ms "$ours") / 1000")" "$(field loops "$ours")" \
+    printf "| %s | %s | crustfill | %.4f | %.4f | %s | %s | %s | %s | %s | %s | %s | %s |\n" "$name" \
+      "$(field n "$ours")" "$(bc -l <<<"$(field cpu_ms "$ours") / 1000")" \
+      "$(bc -l <<<"$(field wall_ms "$ours") / 1000")" "$(field loops "$ours")" \
       "$(field components "$ours")" "$(field manifold "$ours")" "$(field closed "$ours")" \
       "$(field genus "$ours")" "$(field used "$ours")" "$(field dist "$ours")" \
       "$(field bytes_per_point "$ours")"
@@ -52,12 +59,13 @@ row() {  # name file truth
   [ "${4:-}" = "ours-only" ] && return 0
   afsr="$("$out/cgal_afsr" "$file" "$out/afsr.off" 2>&1 || true)"
   if [ -z "$(field cpu_ms "$afsr")" ]; then
-    echo "| $name | | CGAL AFSR | error | | | | | | | | |"
+    echo "| $name | | CGAL AFSR | error | | | | | | | | | |"
     return 0
   fi
   stats="$("$out/recon_bench" inspect "$out/afsr.off" $truth 2>&1 || true)"
-  printf "| %s | %s | CGAL AFSR | %.3f | %s | %s | %s | %s | %s | %s | %s | %s |\n" "$name" \
-    "$(field n "$afsr")" "$(bc -l <<<"$(field cpu_ms "$afsr") / 1000")" "$(field loops "$stats")" \
+  printf "| %s | %s | CGAL AFSR | %.4f | %.4f | %s | %s | %s | %s | %s | %s | %s | %s |\n" "$name" \
+    "$(field n "$afsr")" "$(bc -l <<<"$(field cpu_ms "$afsr") / 1000")" \
+    "$(bc -l <<<"$(field wall_ms "$afsr") / 1000")" "$(field loops "$stats")" \
     "$(field components "$stats")" "$(field manifold "$stats")" "$(field closed "$stats")" \
     "$(field genus "$stats")" "$(field used "$stats")" "$(field dist "$stats")" \
     "$(field bytes_per_point "$afsr")"

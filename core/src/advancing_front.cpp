@@ -610,11 +610,12 @@ struct Front {
     onlyUnused = false;
   }
   mutable bool onlyUnused = false;
-  bool stillBest(const Entry& e) const {
-    Entry again;
+  // `again`: the best candidate now (again.he is kNone when there is none).
+  bool stillBest(const Entry& e, Entry& again) const {
     onlyUnused = true;
     const bool found = best(e.he, again);
     onlyUnused = false;
+    if (!found) again.he = kNone;
     return found && again.w == e.w;
   }
   // Marks the border halfedges of loops of at most options.smallLoop edges.
@@ -709,10 +710,19 @@ struct Front {
       const uint32_t f = e.he / 3, i = e.he % 3;
       const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3];
       if (dead[f] || twin[e.he] != kNone) continue;  // no longer a border edge
-      // Frozen halfedges: their rules depend on w's use, so ask again.
-      if (!admissible(a, b, e.w) || (frozen(e.he) && !stillBest(e))) {
+      if (!admissible(a, b, e.w)) {
         push(e.he);
         continue;
+      }
+      // Frozen halfedges: their rules depend on w's use, so ask again. When
+      // the answer differs, it is what push(e.he) would queue (the same
+      // search in the same state), so it is queued as it is.
+      if (frozen(e.he)) {
+        Entry again;
+        if (!stillBest(e, again)) {
+          if (again.he != kNone) queue.push(again);
+          continue;
+        }
       }
       const uint32_t nf = addTriangle(b, a, e.w, e.tet);
       joinComponents(nf, f);
