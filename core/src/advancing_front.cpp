@@ -1013,7 +1013,8 @@ struct Front {
       for (size_t k = 0; k < tri.size(); ++k) around[fill[tri[k]]++] = uint32_t(k / 3);
     }
     size_t removed = 0;
-    std::vector<uint32_t> faces, fan, stack;
+    std::vector<uint32_t> faces, fan, stack, size, original;  // scratch, reused per vertex
+    std::vector<std::array<uint32_t, 3>> key;
     while (!work.empty()) {
       const uint32_t v = work.back();
       work.pop_back();
@@ -1023,8 +1024,9 @@ struct Front {
         if (!dead[around[k]]) faces.push_back(around[k]);
       // Fans: triangles at v joined across their edges at v.
       fan.assign(faces.size(), kNone);
-      std::vector<uint32_t> size, original;
-      std::vector<std::array<uint32_t, 3>> key;
+      size.clear();
+      original.clear();
+      key.clear();
       for (size_t s0 = 0; s0 < faces.size(); ++s0) {
         if (fan[s0] != kNone) continue;
         const uint32_t id = uint32_t(size.size());
