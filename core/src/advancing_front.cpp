@@ -83,14 +83,15 @@ namespace {
 constexpr uint32_t kNone = 0xFFFFFFFFu;
 
 // Directed edge (a << 32 | b) -> halfedge, open addressing with linear
-// probing (the front looks edges up far more often than it changes them,
-// and most lookups miss: at most half full, a miss probes about 2.5 slots
-// where at 3/4 it probed about 8.5).
+// probing (the front looks edges up far more often than it changes them).
+// At most 3/4 full: half full measured fewer instructions but twice the
+// fresh pages, and a page fault costs more than the probes it saves
+// (benchmarks.md, session 5).
 class EdgeTable {
  public:
   void reserve(size_t n) {
     size_t cap = 16;
-    while (cap < 2 * n) cap *= 2;  // load at most 1/2
+    while (3 * cap < 4 * n) cap *= 2;  // load at most 3/4
     keys_.assign(cap, kEmpty);
     values_.assign(cap, 0);
     used_ = 0;
@@ -102,7 +103,7 @@ class EdgeTable {
     }
   }
   void insert(uint64_t key, uint32_t value) {
-    if (2 * (used_ + 1) > keys_.size()) grow();
+    if (4 * (used_ + 1) > 3 * keys_.size()) grow();
     size_t i = slot(key);
     while (keys_[i] != kEmpty && keys_[i] != kTomb && keys_[i] != key)
       i = (i + 1) & (keys_.size() - 1);
@@ -238,7 +239,7 @@ struct Front {
       }
     // Per halfedge the table holds (the last of repeated directed edges, as
     // a pass over the table's entries would see them): no pass over the
-    // whole table, which is at least twice as large.
+    // whole table, which is larger.
     twin.assign(tri.size(), kNone);
     bool repeated = false, border = false;
     for (uint32_t he = 0; he < tri.size(); ++he) {
