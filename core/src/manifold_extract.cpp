@@ -656,13 +656,14 @@ struct VertexFans {
 // have another fan structure or border status than then, so a round checks
 // those vertices only (the first round of the first call checks all).
 struct RepairState {
-  std::vector<uint8_t> border;  // #P: an edge at v had other than two faces at v's last check
-  std::vector<uint32_t> check;  // vertices whose faces changed since their last check
-  std::vector<uint8_t> queued;  // #P: v is in `check`
-  bool all = true;              // check every vertex (first round, or after the round limit)
+  static constexpr uint8_t kBorder = 1;  // an edge at v had other than two faces at v's last check
+  static constexpr uint8_t kQueued = 2;  // v is in `check`
+  std::vector<uint8_t> flags;            // #P, the bits above (one byte per point)
+  std::vector<uint32_t> check;           // vertices whose faces changed since their last check
+  bool all = true;  // check every vertex (first round, or after the round limit)
 
   void touch(uint32_t v) {
-    if (!queued[v]) queued[v] = 1, check.push_back(v);
+    if (!(flags[v] & kQueued)) flags[v] |= kQueued, check.push_back(v);
   }
 };
 
@@ -678,7 +679,7 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
                       unsigned threads, VertexFans& vf, RepairState& rs, bool& border) {
   size_t removedTotal = 0;
   border = true;  // unless a round without removals finds none
-  if (rs.border.size() != numPoints) rs.border.assign(numPoints, 0), rs.queued.assign(numPoints, 0);
+  if (rs.flags.size() != numPoints) rs.flags.assign(numPoints, 0);
   // Per-vertex decisions read only the fans built before the round, so the
   // vertices are split between threads (parallel.h); a face marked by
   // several vertices is marked either way (an OR: same result), and each
@@ -698,7 +699,7 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
     removeFace.assign(numFaces, 0);
     list.swap(rs.check);
     rs.check.clear();
-    for (uint32_t v : list) rs.queued[v] = 0;
+    for (uint32_t v : list) rs.flags[v] &= uint8_t(~RepairState::kQueued);
     const bool all = rs.all;
     rs.all = false;
     const size_t numCheck = all ? numPoints : list.size();
@@ -711,9 +712,10 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
       for (size_t i = iBegin; i < iEnd; ++i) {
         const uint32_t v = all ? uint32_t(i) : list[i];
         const uint32_t begin = vf.offset[v], end = vf.offset[v + 1];
-        rs.border[v] = 0;
+        // v is not queued here (cleared above), and one thread writes its byte.
+        rs.flags[v] = 0;
         if (end == begin) continue;
-        rs.border[v] = vf.fans(v, pt.sc) ? 1 : 0;
+        if (vf.fans(v, pt.sc)) rs.flags[v] = RepairState::kBorder;
         if (end - begin < 2) continue;
         bool oneFan = true;
         for (uint32_t s = begin + 1; s < end && oneFan; ++s)
@@ -754,7 +756,8 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
     bool any = false;
     for (size_t c = 0; c < chunks; ++c) any |= parts[c].any;
     if (!any) {
-      border = std::find(rs.border.begin(), rs.border.end(), uint8_t(1)) != rs.border.end();
+      border = false;
+      for (uint8_t f : rs.flags) border = border || (f & RepairState::kBorder);
       return removedTotal;
     }
     size_t kept = 0;
@@ -1155,6 +1158,7 @@ bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
                                      options.threads, fans, repair, border);
   }
   std::vector<uint32_t>().swap(triFront);
+  repair = RepairState();
   // Dropping whole components leaves a closed surface closed.
   out.hasBorder = border;
   if (options.closeGaps && border)
