@@ -84,6 +84,9 @@ constexpr uint32_t kNone = 0xFFFFFFFFu;
 
 // Directed edge (a << 32 | b) -> halfedge, open addressing with linear
 // probing (the front looks edges up far more often than it changes them).
+// At most 3/4 full: half full measured fewer instructions but twice the
+// fresh pages, and a page fault costs more than the probes it saves
+// (benchmarks.md, session 5).
 class EdgeTable {
  public:
   void reserve(size_t n) {
@@ -117,11 +120,6 @@ class EdgeTable {
       if (keys_[i] == kEmpty) return;
     }
   }
-  template <class Fn>
-  void forEach(Fn&& fn) const {
-    for (size_t i = 0; i < keys_.size(); ++i)
-      if (keys_[i] != kEmpty && keys_[i] != kTomb) fn(keys_[i], values_[i]);
-  }
 
  private:
   static constexpr uint64_t kEmpty = ~uint64_t(0), kTomb = ~uint64_t(0) - 1;
@@ -143,6 +141,25 @@ class EdgeTable {
   std::vector<uint32_t> values_;
   size_t used_ = 0;  // slots not empty (live or tombstones)
 };
+
+// True when some edge of `tri` has one triangle: sorted undirected keys,
+// each twice on a closed surface. 8 bytes per halfedge, released on return
+// (less than the front's tables, which a closed result does not need).
+bool hasBorder(const std::vector<uint32_t>& tri) {
+  std::vector<uint64_t> keys(tri.size());
+  for (size_t k = 0; k < tri.size(); ++k) {
+    const uint32_t a = tri[k], b = tri[k % 3 == 2 ? k - 2 : k + 1];
+    keys[k] = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+  }
+  std::sort(keys.begin(), keys.end());
+  for (size_t k = 0; k < keys.size();) {
+    size_t j = k;
+    while (j < keys.size() && keys[j] == keys[k]) ++j;
+    if (j - k != 2) return true;
+    k = j;
+  }
+  return false;
+}
 
 struct Front {
   const double* xyz;
@@ -205,26 +222,12 @@ struct Front {
            (p[2] - q[2]) * (p[2] - q[2]);
   }
 
-  void build() {
+  // The edge table, twins, use and border counts of `tri`. Returns whether
+  // some edge has other than two triangles (nothing to grow otherwise): a
+  // halfedge without twin, or, when a directed edge repeats (never after
+  // the extraction), the count of sorted keys.
+  bool buildEdges() {
     const size_t numPoints = tets.numPoints;
-    lexicographicRanks(xyz, numPoints, rank);
-    std::vector<double> nearest2(numPoints, std::numeric_limits<double>::infinity());
-    oneTet.assign(numPoints, kNone);
-    for (size_t t = 0; t < tets.numTets(); ++t) {
-      const uint32_t* v = &tets.tetVerts[4 * t];
-      for (int i = 0; i < 4; ++i) {
-        if (v[i] == kInfiniteVertex) continue;
-        oneTet[v[i]] = uint32_t(t);
-        for (int j = i + 1; j < 4; ++j) {
-          if (v[j] == kInfiniteVertex) continue;
-          const double d2 = dist2(v[i], v[j]);
-          nearest2[v[i]] = std::min(nearest2[v[i]], d2);
-          nearest2[v[j]] = std::min(nearest2[v[j]], d2);
-        }
-      }
-    }
-    spacing.resize(numPoints);
-    for (size_t p = 0; p < numPoints; ++p) spacing[p] = std::sqrt(nearest2[p]);
     useCount.assign(numPoints, 0);
     borderOut.assign(numPoints, 0);
     const size_t numFaces = tri.size() / 3;
@@ -234,11 +237,59 @@ struct Front {
         edges.insert(edgeKey(tri[3 * f + i], tri[3 * f + (i + 1) % 3]), 3 * f + uint32_t(i));
         ++useCount[tri[3 * f + i]];
       }
+    // Per halfedge the table holds (the last of repeated directed edges, as
+    // a pass over the table's entries would see them): no pass over the
+    // whole table, which is larger.
     twin.assign(tri.size(), kNone);
-    edges.forEach([&](uint64_t key, uint32_t he) {
-      twin[he] = edgeAt(uint32_t(key), uint32_t(key >> 32));
-      if (twin[he] == kNone) ++borderOut[key >> 32];
-    });
+    bool repeated = false, border = false;
+    for (uint32_t he = 0; he < tri.size(); ++he) {
+      const uint32_t a = tri[he], b = tri[nextHe(he)];
+      if (edgeAt(a, b) != he) {
+        repeated = true;
+        continue;
+      }
+      twin[he] = edgeAt(b, a);
+      if (twin[he] == kNone) ++borderOut[a], border = true;
+    }
+    return repeated ? hasBorder(tri) : border;
+  }
+
+  // Everything else the front needs; after buildEdges.
+  void build() {
+    const size_t numPoints = tets.numPoints;
+    if (rank.size() != numPoints) lexicographicRanks(xyz, numPoints, rank);
+    std::vector<double> nearest2(numPoints, std::numeric_limits<double>::infinity());
+    oneTet.assign(numPoints, kNone);
+    // Minima are exact, so taking each vertex's minimum over its three edges
+    // of a finite tetrahedron first gives the same values as edge by edge
+    // (with 4 stores per tetrahedron instead of 12).
+    for (size_t t = 0; t < tets.numTets(); ++t) {
+      const uint32_t* v = &tets.tetVerts[4 * t];
+      if (isInfiniteTet(tets, t)) {
+        for (int i = 0; i < 4; ++i) {
+          if (v[i] == kInfiniteVertex) continue;
+          oneTet[v[i]] = uint32_t(t);
+          for (int j = i + 1; j < 4; ++j) {
+            if (v[j] == kInfiniteVertex) continue;
+            const double d2 = dist2(v[i], v[j]);
+            nearest2[v[i]] = std::min(nearest2[v[i]], d2);
+            nearest2[v[j]] = std::min(nearest2[v[j]], d2);
+          }
+        }
+        continue;
+      }
+      const double d01 = dist2(v[0], v[1]), d02 = dist2(v[0], v[2]), d03 = dist2(v[0], v[3]);
+      const double d12 = dist2(v[1], v[2]), d13 = dist2(v[1], v[3]), d23 = dist2(v[2], v[3]);
+      const double m[4] = {std::min(d01, std::min(d02, d03)), std::min(d01, std::min(d12, d13)),
+                           std::min(d02, std::min(d12, d23)), std::min(d03, std::min(d13, d23))};
+      for (int i = 0; i < 4; ++i) {
+        oneTet[v[i]] = uint32_t(t);
+        nearest2[v[i]] = std::min(nearest2[v[i]], m[i]);
+      }
+    }
+    spacing.resize(numPoints);
+    for (size_t p = 0; p < numPoints; ++p) spacing[p] = std::sqrt(nearest2[p]);
+    const size_t numFaces = tri.size() / 3;
     added.assign(numFaces, 0);
     dead.assign(numFaces, 0);
     faceNormal.resize(3 * numFaces);
@@ -355,7 +406,12 @@ struct Front {
   // Is (b, a, w) admissible, continuing border halfedge a -> b?
   bool admissible(uint32_t a, uint32_t b, uint32_t w) const {
     if (hasEdge(b, a) || hasEdge(a, w) || hasEdge(w, b)) return false;
-    const uint32_t wa = edgeAt(w, a), bw = edgeAt(b, w), ab = edgeAt(a, b);
+    return admissibleGlue(a, b, w, edgeAt(w, a), edgeAt(b, w), edgeAt(a, b));
+  }
+  // The rest of admissible once b->a, a->w and w->b are known to be absent,
+  // with the halfedges wa, bw and ab of the table (kNone when absent).
+  bool admissibleGlue(uint32_t a, uint32_t b, uint32_t w, uint32_t wa, uint32_t bw,
+                      uint32_t ab) const {
     if (useCount[w] > 0 && wa == kNone && bw == kNone) {
       if (borderOut[w] == 0) return false;  // inside the surface
       if (!options.allowPinch) return false;
@@ -412,6 +468,9 @@ struct Front {
     if (!faceNormalOk[f]) return false;
     const double* nT = &faceNormal[3 * size_t(f)];
     const double longestT2 = std::max({dist2(a, b), dist2(b, x), dist2(x, a)});
+    // Every candidate needs b->a absent; a->b's halfedge is the same for all.
+    if (hasEdge(b, a)) return false;
+    const uint32_t ab = edgeAt(a, b);
     const uint32_t start = tetWithFace(f);
     if (start == kNone) return false;
     bool found = false;
@@ -437,7 +496,7 @@ struct Front {
       if (lp == 4 || q == kNone) break;
       if (q != kInfiniteVertex && q != x) {
         Entry e;  // Entry's operator< means "popped later"
-        if (evaluate(a, b, q, cur, 4 * cur + uint32_t(lp), nT, longestT2, he, e) &&
+        if (evaluate(a, b, q, ab, cur, 4 * cur + uint32_t(lp), nT, longestT2, he, e) &&
             (!found || out < e)) {
           out = e;
           found = true;
@@ -465,16 +524,23 @@ struct Front {
     }
   }
 
-  bool evaluate(uint32_t a, uint32_t b, uint32_t w, uint32_t tet, uint32_t facet, const double* nT,
-                double longestT2, uint32_t he, Entry& e) const {
-    // Cheap refusals first: an edge already taken in this direction.
-    if (hasEdge(a, w) || hasEdge(w, b)) return false;
+  // b->a is absent and ab is a->b's halfedge (best() looked them up once).
+  // The tests are all conjunctive and have no side effects, so the cheap
+  // ones come first; each edge is looked up once.
+  bool evaluate(uint32_t a, uint32_t b, uint32_t w, uint32_t ab, uint32_t tet, uint32_t facet,
+                const double* nT, double longestT2, uint32_t he, Entry& e) const {
+    if (banned[facet]) return false;
+    // Cheap refusals first: an edge already taken in this direction. An
+    // unused w has no edge in the table.
+    const bool wUsed = useCount[w] > 0;
+    if (wUsed && (hasEdge(a, w) || hasEdge(w, b))) return false;
     double nF[3], twiceArea;
     if (!normal(b, a, w, nF, &twiceArea)) return false;
     // Turn against the flattest of the triangles it is glued to.
     double c = nT[0] * nF[0] + nT[1] * nF[1] + nT[2] * nF[2];
     int glued = 1;
-    for (const uint32_t g : {edgeAt(w, a), edgeAt(b, w)}) {
+    const uint32_t wa = wUsed ? edgeAt(w, a) : kNone, bw = wUsed ? edgeAt(b, w) : kNone;
+    for (const uint32_t g : {wa, bw}) {
       if (g == kNone) continue;
       ++glued;
       const uint32_t fg = g / 3;
@@ -493,9 +559,8 @@ struct Front {
     if (onlyUnused && useCount[w] > 0 && !(glued >= 2 && c >= cosFrozenEarTurn) &&
         !(glued == 1 && c >= cosFrozenEarTurn && joinsComponents(he, w)))
       return false;
-    if (!admissible(a, b, w)) return false;
+    if (!admissibleGlue(a, b, w, wa, bw, ab)) return false;
     if (glued == 1 && useCount[w] > 0 && options.keepGenus && !pinchKeepsGenus(he, w)) return false;
-    if (banned[facet]) return false;
     // Circumradius = (|ab| |aw| |bw|) / (4 area), the area from the normal's
     // cross product (rank order).
     const double radius = std::sqrt(l2[0] * l2[1] * l2[2]) / (2 * twiceArea);
@@ -546,11 +611,12 @@ struct Front {
     onlyUnused = false;
   }
   mutable bool onlyUnused = false;
-  bool stillBest(const Entry& e) const {
-    Entry again;
+  // `again`: the best candidate now (again.he is kNone when there is none).
+  bool stillBest(const Entry& e, Entry& again) const {
     onlyUnused = true;
     const bool found = best(e.he, again);
     onlyUnused = false;
+    if (!found) again.he = kNone;
     return found && again.w == e.w;
   }
   // Marks the border halfedges of loops of at most options.smallLoop edges.
@@ -645,10 +711,19 @@ struct Front {
       const uint32_t f = e.he / 3, i = e.he % 3;
       const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3];
       if (dead[f] || twin[e.he] != kNone) continue;  // no longer a border edge
-      // Frozen halfedges: their rules depend on w's use, so ask again.
-      if (!admissible(a, b, e.w) || (frozen(e.he) && !stillBest(e))) {
+      if (!admissible(a, b, e.w)) {
         push(e.he);
         continue;
+      }
+      // Frozen halfedges: their rules depend on w's use, so ask again. When
+      // the answer differs, it is what push(e.he) would queue (the same
+      // search in the same state), so it is queued as it is.
+      if (frozen(e.he)) {
+        Entry again;
+        if (!stillBest(e, again)) {
+          if (again.he != kNone) queue.push(again);
+          continue;
+        }
       }
       const uint32_t nf = addTriangle(b, a, e.w, e.tet);
       joinComponents(nf, f);
@@ -678,13 +753,14 @@ struct Front {
   uint32_t addTriangle(uint32_t p, uint32_t q, uint32_t r, uint32_t tet = kNone) {
     const uint32_t nf = uint32_t(tri.size() / 3);
     tri.insert(tri.end(), {p, q, r});
-    twin.resize(tri.size(), kNone);
+    twin.insert(twin.end(), {kNone, kNone, kNone});
     added.push_back(1);
     dead.push_back(0);
-    faceNormal.resize(tri.size());
-    faceNormalOk.push_back(normal(p, q, r, &faceNormal[3 * size_t(nf)]));
+    double n[3] = {0, 0, 0};
+    faceNormalOk.push_back(normal(p, q, r, n));
+    faceNormal.insert(faceNormal.end(), n, n + 3);
     faceTet.push_back(tet);
-    smallLoop.resize(tri.size(), 0);
+    smallLoop.insert(smallLoop.end(), {0, 0, 0});
     addEdge(p, q, 3 * nf);
     addEdge(q, r, 3 * nf + 1);
     addEdge(r, p, 3 * nf + 2);
@@ -938,7 +1014,8 @@ struct Front {
       for (size_t k = 0; k < tri.size(); ++k) around[fill[tri[k]]++] = uint32_t(k / 3);
     }
     size_t removed = 0;
-    std::vector<uint32_t> faces, fan, stack;
+    std::vector<uint32_t> faces, fan, stack, size, original;  // scratch, reused per vertex
+    std::vector<std::array<uint32_t, 3>> key;
     while (!work.empty()) {
       const uint32_t v = work.back();
       work.pop_back();
@@ -948,8 +1025,9 @@ struct Front {
         if (!dead[around[k]]) faces.push_back(around[k]);
       // Fans: triangles at v joined across their edges at v.
       fan.assign(faces.size(), kNone);
-      std::vector<uint32_t> size, original;
-      std::vector<std::array<uint32_t, 3>> key;
+      size.clear();
+      original.clear();
+      key.clear();
       for (size_t s0 = 0; s0 < faces.size(); ++s0) {
         if (fan[s0] != kNone) continue;
         const uint32_t id = uint32_t(size.size());
@@ -1004,33 +1082,14 @@ struct Front {
 
 }  // namespace
 
-namespace {
-
-// True when some edge of `tri` has one triangle: sorted undirected keys,
-// each twice on a closed surface. 8 bytes per halfedge, released on return
-// (less than the front's tables, which a closed result does not need).
-bool hasBorder(const std::vector<uint32_t>& tri) {
-  std::vector<uint64_t> keys(tri.size());
-  for (size_t k = 0; k < tri.size(); ++k) {
-    const uint32_t a = tri[k], b = tri[k % 3 == 2 ? k - 2 : k + 1];
-    keys[k] = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-  }
-  std::sort(keys.begin(), keys.end());
-  for (size_t k = 0; k < keys.size();) {
-    size_t j = k;
-    while (j < keys.size() && keys[j] == keys[k]) ++j;
-    if (j - k != 2) return true;
-    k = j;
-  }
-  return false;
-}
-
-}  // namespace
 
 size_t advanceFront(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
-                    const FrontOptions& options, std::vector<uint32_t>& tri) {
-  if (tri.empty() || !hasBorder(tri)) return 0;
+                    const FrontOptions& options, std::vector<uint32_t>& tri,
+                    std::vector<uint32_t>&& rank) {
+  if (tri.empty()) return 0;
   Front front(xyz, tets, options, boundary, tri);
+  if (!front.buildEdges()) return 0;
+  front.rank = std::move(rank);
   front.build();
   return front.run();
 }

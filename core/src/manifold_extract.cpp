@@ -58,7 +58,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <unordered_map>
 
 #include "debug_assert.h"
 #include "parallel.h"
@@ -212,9 +211,17 @@ struct Extractor {
     lexicographicRanks(xyz, numPoints, rank);
   }
 
-  // Alive candidates containing edge {a, b}.
+  // The end of edge {a, b} with fewer candidates first: each vertex's
+  // candidates are listed in increasing index (build), so the candidates on
+  // the edge come in the same order from either end.
+  void fewerFirst(uint32_t& a, uint32_t& b) const {
+    if (vOffset[b + 1] - vOffset[b] < vOffset[a + 1] - vOffset[a]) std::swap(a, b);
+  }
+
+  // Alive candidates containing edge {a, b}, in increasing index.
   void candidatesAtEdge(uint32_t a, uint32_t b, std::vector<uint32_t>& out) const {
     out.clear();
+    fewerFirst(a, b);
     for (uint32_t k = vOffset[a]; k < vOffset[a + 1]; ++k) {
       uint32_t c = vCands[k];
       if (alive(c) && contains(c, b)) out.push_back(c);
@@ -246,6 +253,12 @@ struct Extractor {
       if (v != a && v != b) return v;
     }
     return kNone;
+  }
+
+  mutable std::vector<double> wStore;  // isSharp's projected third vertices
+  double* wScratch(size_t n) const {
+    if (wStore.size() < 3 * n) wStore.resize(3 * n);
+    return wStore.data();
   }
 
   // `settled` is set when the edge is not sharp by a count or by a dot
@@ -283,6 +296,24 @@ struct Extractor {
         settled = d <= 0;
         return d > 0;
       }
+    }
+    if (around.size() > 2) {
+      // Two candidates clearly more than pi/2 apart (a dot product below
+      // zero, not within rounding of it) split the turn around the edge into
+      // two arcs shorter than 3pi/2, and every gap lies in one of them: not
+      // sharp, by a decision no rounding flips (the angles below would say
+      // the same, from either end).
+      double* w = wScratch(around.size());
+      for (size_t i = 0; i < around.size(); ++i) across(around[i], w + 3 * i);
+      for (size_t i = 0; i < around.size(); ++i)
+        for (size_t j = i + 1; j < around.size(); ++j) {
+          const double* wi = w + 3 * i;
+          const double* wj = w + 3 * j;
+          const double d = wi[0] * wj[0] + wi[1] * wj[1] + wi[2] * wj[2];
+          const double l2 = (wi[0] * wi[0] + wi[1] * wi[1] + wi[2] * wi[2]) *
+                            (wj[0] * wj[0] + wj[1] * wj[1] + wj[2] * wj[2]);
+          if (d < 0 && d * d > 1e-12 * l2) return !(settled = true);
+        }
     }
     double e1[3] = {0, 0, 0}, e2[3];
     angles.clear();
@@ -372,9 +403,11 @@ struct Extractor {
     int count = 0;
     sameDir = false;
     numAlive = 0;
-    for (uint32_t k = vOffset[a]; k < vOffset[a + 1]; ++k) {
+    uint32_t u = a, v = b;
+    fewerFirst(u, v);
+    for (uint32_t k = vOffset[u]; k < vOffset[u + 1]; ++k) {
       uint32_t c = vCands[k];
-      if (!alive(c) || !contains(c, b)) continue;
+      if (!alive(c) || !contains(c, v)) continue;
       ++numAlive;
       if (!inSurf(c)) continue;
       ++count;
@@ -580,56 +613,109 @@ struct VertexFans {
     if (sc.group.size() < k) sc.group.resize(k);
     bool border = false;
     for (uint32_t j = 0; j < k; ++j) sc.group[j] = j;
+    // An edge {v, y} with y only among the pv (never a next vertex) is
+    // counted below only when some next vertex repeats: if every next vertex
+    // is distinct and on two faces, the k next vertices account for all 2k
+    // slots' neighbours, so every edge at v has two faces.
+    bool nextRepeats = false;
     for (uint32_t j = 0; j < k; ++j) {
-      // One scan: the faces on edges {v, x} and {v, y}, and the slot whose
-      // face runs x -> v (the only one to join when {v, x} has two faces).
-      const uint32_t x = sc.nx[j], y = sc.pv[j];
-      int n = 0, m = 0;
-      uint32_t join = k;
+      // One scan: the faces on edge {v, x}, and the slot whose face runs
+      // x -> v (the only one to join when {v, x} has two faces).
+      // (Counts first, a loop the compiler vectorizes; the slot to join is
+      // looked for only when {v, x} has one face each way, the only case
+      // with two faces and a slot running x -> v.)
+      const uint32_t x = sc.nx[j];
+      const uint32_t* nx = sc.nx.data();
+      const uint32_t* pv = sc.pv.data();
+      uint32_t nn = 0, np = 0;
       for (uint32_t r = 0; r < k; ++r) {
-        n += (sc.nx[r] == x) + (sc.pv[r] == x);
-        m += (sc.nx[r] == y) + (sc.pv[r] == y);
-        if (sc.pv[r] == x) join = r;
+        nn += nx[r] == x;
+        np += pv[r] == x;
       }
-      if (n != 2 || m != 2) border = true;
-      if (n == 2 && join < k) sc.group[sc.findGroup(j)] = sc.findGroup(join);
+      if (nn + np != 2) border = true;
+      if (nn != 1) nextRepeats = true;
+      if (nn == 1 && np == 1) {
+        uint32_t join = 0;
+        while (pv[join] != x) ++join;
+        sc.group[sc.findGroup(j)] = sc.findGroup(join);
+      }
     }
-    return border;
+    if (border || !nextRepeats) return border;
+    for (uint32_t j = 0; j < k; ++j) {
+      const uint32_t y = sc.pv[j];
+      int m = 0;
+      for (uint32_t r = 0; r < k; ++r) m += (sc.nx[r] == y) + (sc.pv[r] == y);
+      if (m != 2) return true;
+    }
+    return false;
+  }
+};
+
+// What the vertex repairs know between their rounds and calls: only a vertex
+// of a face removed (or added, by the gap closing) since its last check can
+// have another fan structure or border status than then, so a round checks
+// those vertices only (the first round of the first call checks all).
+struct RepairState {
+  static constexpr uint8_t kBorder = 1;  // an edge at v had other than two faces at v's last check
+  static constexpr uint8_t kQueued = 2;  // v is in `check`
+  std::vector<uint8_t> flags;            // #P, the bits above (one byte per point)
+  std::vector<uint32_t> check;           // vertices whose faces changed since their last check
+  bool all = true;  // check every vertex (first round, or after the round limit)
+
+  void touch(uint32_t v) {
+    if (!(flags[v] & kQueued)) flags[v] |= kQueued, check.push_back(v);
   }
 };
 
 // Removes every fan but the largest at each vertex (ties: the fan holding the
 // triangle of smallest rank key). Returns the number of triangles removed;
 // `border` tells whether the result has a border edge. On return `vf` holds
-// the fans of the result unless the round limit was hit (then vf.tri is null).
+// the fans of the result unless the round limit was hit (then vf.tri is null
+// and rs.all is set). Checking only the vertices in rs (above) gives the
+// same removals and border as checking all: the others keep the single fan
+// and the border status they had.
 size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<uint32_t>& triComp,
                       std::vector<uint32_t>& triFront, const std::vector<uint32_t>& rank,
-                      unsigned threads, VertexFans& vf, bool& border) {
+                      unsigned threads, VertexFans& vf, RepairState& rs, bool& border) {
   size_t removedTotal = 0;
   border = true;  // unless a round without removals finds none
+  if (rs.flags.size() != numPoints) rs.flags.assign(numPoints, 0);
   // Per-vertex decisions read only the fans built before the round, so the
   // vertices are split between threads (parallel.h); a face marked by
-  // several vertices is marked either way (an OR: same result).
+  // several vertices is marked either way (an OR: same result), and each
+  // vertex's border flag is written by one thread.
   struct Part {
     VertexFans::Scratch sc;
     std::vector<uint32_t> roots, size;
     std::vector<RankKey> key;
-    bool any = false, border = false;
+    bool any = false;
   };
-  const size_t chunks = chunksFor(threads, numPoints);
-  std::vector<Part> parts(chunks);
+  std::vector<Part> parts;
+  std::vector<uint32_t> list;
+  std::vector<uint8_t> removeFace;
   for (int round = 0; round < 64; ++round) {
     const size_t numFaces = tri.size() / 3;
     vf.build(tri, numPoints);
-    std::vector<uint8_t> removeFace(numFaces, 0);
+    removeFace.assign(numFaces, 0);
+    list.swap(rs.check);
+    rs.check.clear();
+    for (uint32_t v : list) rs.flags[v] &= uint8_t(~RepairState::kQueued);
+    const bool all = rs.all;
+    rs.all = false;
+    const size_t numCheck = all ? numPoints : list.size();
+    const size_t chunks = chunksFor(threads, numCheck);
+    if (parts.size() < chunks) parts.resize(chunks);
     const bool shared = chunks > 1;
-    parallelChunks(threads, numPoints, chunks, [&](size_t c, size_t vBegin, size_t vEnd) {
+    parallelChunks(threads, numCheck, chunks, [&](size_t c, size_t iBegin, size_t iEnd) {
       Part& pt = parts[c];
-      pt.any = pt.border = false;
-      for (size_t v = vBegin; v < vEnd; ++v) {
+      pt.any = false;
+      for (size_t i = iBegin; i < iEnd; ++i) {
+        const uint32_t v = all ? uint32_t(i) : list[i];
         const uint32_t begin = vf.offset[v], end = vf.offset[v + 1];
+        // v is not queued here (cleared above), and one thread writes its byte.
+        rs.flags[v] = 0;
         if (end == begin) continue;
-        pt.border = vf.fans(uint32_t(v), pt.sc) || pt.border;
+        if (vf.fans(v, pt.sc)) rs.flags[v] = RepairState::kBorder;
         if (end - begin < 2) continue;
         bool oneFan = true;
         for (uint32_t s = begin + 1; s < end && oneFan; ++s)
@@ -643,20 +729,20 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
           const uint32_t f = vf.face(s);
           RankKey k{rank[tri[3 * f]], rank[tri[3 * f + 1]], rank[tri[3 * f + 2]]};
           std::sort(k.begin(), k.end());
-          size_t i = std::find(pt.roots.begin(), pt.roots.end(), g) - pt.roots.begin();
-          if (i == pt.roots.size()) {
+          size_t j = std::find(pt.roots.begin(), pt.roots.end(), g) - pt.roots.begin();
+          if (j == pt.roots.size()) {
             pt.roots.push_back(g);
             pt.size.push_back(0);
             pt.key.push_back(k);
           }
-          ++pt.size[i];
-          pt.key[i] = std::min(pt.key[i], k);
+          ++pt.size[j];
+          pt.key[j] = std::min(pt.key[j], k);
         }
         size_t keep = 0;
-        for (size_t i = 1; i < pt.roots.size(); ++i)
-          if (pt.size[i] > pt.size[keep] ||
-              (pt.size[i] == pt.size[keep] && pt.key[i] < pt.key[keep]))
-            keep = i;
+        for (size_t j = 1; j < pt.roots.size(); ++j)
+          if (pt.size[j] > pt.size[keep] ||
+              (pt.size[j] == pt.size[keep] && pt.key[j] < pt.key[keep]))
+            keep = j;
         for (uint32_t s = begin; s < end; ++s)
           if (pt.sc.findGroup(s - begin) != pt.roots[keep]) {
             if (shared)
@@ -667,16 +753,18 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
           }
       }
     });
-    bool any = false, roundBorder = false;
-    for (const Part& pt : parts) any |= pt.any, roundBorder |= pt.border;
+    bool any = false;
+    for (size_t c = 0; c < chunks; ++c) any |= parts[c].any;
     if (!any) {
-      border = roundBorder;
+      border = false;
+      for (uint8_t f : rs.flags) border = border || (f & RepairState::kBorder);
       return removedTotal;
     }
     size_t kept = 0;
     for (size_t f = 0; f < numFaces; ++f) {
       if (removeFace[f]) {
         ++removedTotal;
+        for (int i = 0; i < 3; ++i) rs.touch(tri[3 * f + i]);
         continue;
       }
       for (int i = 0; i < 3; ++i) tri[3 * kept + i] = tri[3 * f + i];
@@ -689,6 +777,7 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
     triFront.resize(kept);
   }
   vf.tri = nullptr;  // stale
+  rs.all = true;
   return removedTotal;
 }
 
@@ -802,12 +891,13 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
     std::vector<uint32_t> fill(offset.begin(), offset.end() - 1);
     for (size_t k = 0; k < tri.size(); ++k) around[fill[tri[k]]++] = uint32_t(k / 3);
   }
-  std::unordered_map<uint32_t, std::vector<uint32_t>> added;
+  // Added triangles per vertex: singly linked lists (head per vertex; the
+  // visiting order does not matter to the counts below).
+  std::vector<uint32_t> addedHead(numPoints, kNone);
+  std::vector<std::pair<uint32_t, uint32_t>> addedNodes;  // (face, next node)
   auto forEachTri = [&](uint32_t v, auto&& fn) {
     for (uint32_t k = offset[v]; k < offset[v + 1]; ++k) fn(around[k]);
-    auto it = added.find(v);
-    if (it != added.end())
-      for (uint32_t f : it->second) fn(f);
+    for (uint32_t n = addedHead[v]; n != kNone; n = addedNodes[n].second) fn(addedNodes[n].first);
   };
   // Triangles on edge {a, b}; sameDir when one runs a -> b.
   auto atEdge = [&](uint32_t a, uint32_t b, bool& sameDir) {
@@ -858,36 +948,46 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
       bool same;
       if (atEdge(tri[3 * f + i], tri[3 * f + (i + 1) % 3], same) == 1) work.push_back(3 * f + i);
     }
-  std::sort(work.begin(), work.end(), [&](uint32_t x, uint32_t y) {
-    auto key = [&](uint32_t e) {
-      uint32_t a = rank[tri[e]], b = rank[tri[3 * (e / 3) + (e % 3 + 1) % 3]];
-      return std::make_pair(std::min(a, b), std::max(a, b));
+  {
+    // Sorted with the keys beside them (computed once; each border edge has
+    // one key, so the order is the same as with the keys in the comparison).
+    struct Keyed {
+      std::pair<uint32_t, uint32_t> key;
+      uint32_t e;
     };
-    return key(x) < key(y);
-  });
+    std::vector<Keyed> keyed(work.size());
+    for (size_t k = 0; k < work.size(); ++k) {
+      const uint32_t e = work[k];
+      const uint32_t a = rank[tri[e]], b = rank[tri[3 * (e / 3) + (e % 3 + 1) % 3]];
+      keyed[k] = {{std::min(a, b), std::max(a, b)}, e};
+    }
+    std::sort(keyed.begin(), keyed.end(),
+              [](const Keyed& x, const Keyed& y) { return x.key < y.key; });
+    for (size_t k = 0; k < work.size(); ++k) work[k] = keyed[k].e;
+  }
   // Length of the boundary loop of every border halfedge: short loops are
   // holes and get closed even between boundary samples.
-  std::unordered_map<uint32_t, uint32_t> loopLength;
+  std::vector<uint32_t> workLoop(work.size(), 0);
   {
-    std::unordered_map<uint32_t, uint32_t> borderFrom;  // origin -> halfedge
-    for (uint32_t e : work) borderFrom[tri[e]] = e;
+    std::vector<uint32_t> borderFrom(numPoints, kNone);  // origin -> work index (the last)
+    for (size_t k = 0; k < work.size(); ++k) borderFrom[tri[work[k]]] = uint32_t(k);
+    std::vector<uint8_t> seen(work.size(), 0);
     std::vector<uint32_t> loop;
-    for (uint32_t e0 : work) {
-      if (loopLength.count(e0)) continue;
+    for (size_t k0 = 0; k0 < work.size(); ++k0) {
+      if (seen[k0]) continue;
       loop.clear();
       // The next border halfedge of the loop starts where this one ends.
-      for (uint32_t e = e0;;) {
-        loop.push_back(e);
-        loopLength[e] = 0;
-        auto it = borderFrom.find(tri[3 * (e / 3) + (e % 3 + 1) % 3]);
-        if (it == borderFrom.end() || loopLength.count(it->second)) break;
-        e = it->second;
+      for (uint32_t k = uint32_t(k0);;) {
+        loop.push_back(k);
+        seen[k] = 1;
+        const uint32_t e = work[k];
+        const uint32_t next = borderFrom[tri[3 * (e / 3) + (e % 3 + 1) % 3]];
+        if (next == kNone || seen[next]) break;
+        k = next;
       }
-      for (uint32_t e : loop) loopLength[e] = uint32_t(loop.size());
+      for (uint32_t k : loop) workLoop[k] = uint32_t(loop.size());
     }
   }
-  std::vector<uint32_t> workLoop(work.size());
-  for (size_t k = 0; k < work.size(); ++k) workLoop[k] = loopLength[work[k]];
   size_t numAdded = 0;
   for (size_t k = 0; k < work.size(); ++k) {
     const uint32_t e = work[k], f = e / 3;
@@ -937,7 +1037,10 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
     tri.insert(tri.end(), {b, a, bestW});
     triComp.push_back(triComp[f]);
     triFront.push_back(bestTet);
-    for (uint32_t v : {a, b, bestW}) added[v].push_back(nf);
+    for (uint32_t v : {a, b, bestW}) {
+      addedNodes.push_back({nf, addedHead[v]});
+      addedHead[v] = uint32_t(addedNodes.size() - 1);
+    }
     ++numAdded;
     work.push_back(3 * nf + 1);
     work.push_back(3 * nf + 2);
@@ -1041,19 +1144,27 @@ bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
   ex.release();
   bool border = true;
   VertexFans fans;
+  RepairState repair;
   out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, rank, options.threads,
-                                 fans, border);
+                                 fans, repair, border);
   // Without a border edge gap closing has nothing to do.
   if (options.closeGaps && border) {
+    const size_t numFaces0 = out.tri.size() / 3;
     out.gapTriangles = closeGaps(xyz, tets, boundary, rank, options, out.tri, triComp, triFront);
+    // Only the vertices of the added faces can have several fans now.
+    for (size_t k = 3 * numFaces0; k < out.tri.size(); ++k) repair.touch(out.tri[k]);
     if (out.gapTriangles > 0)
       out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, rank,
-                                     options.threads, fans, border);
+                                     options.threads, fans, repair, border);
   }
   std::vector<uint32_t>().swap(triFront);
-  std::vector<uint32_t>().swap(rank);
+  repair = RepairState();
   // Dropping whole components leaves a closed surface closed.
   out.hasBorder = border;
+  if (options.closeGaps && border)
+    out.rank = std::move(rank);  // for the advancing front
+  else
+    std::vector<uint32_t>().swap(rank);
   out.rejected += orientComponents(xyz, tets.numPoints, triComp, options.minComponentTriangles,
                                    options.threads, fans, out.tri);
   if (progress && !progress(1.0)) return false;
