@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <new>
 #include <string>
@@ -139,13 +140,25 @@ bool parseCommand(const std::string& s, Command& c) {
   return false;
 }
 
+// No upper bound for parseNumber.
+constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+
+std::string shortNumber(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
 double parseNumber(const std::string& option, const std::string& text, double lo, double hi) {
   char* end = nullptr;
   errno = 0;
   double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v) || v < lo || v > hi)
-    throw UsageError{option + " expects a number in [" + std::to_string(lo) + ", " +
-                     std::to_string(hi) + "], got '" + text + "'"};
+  if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v) || v < lo || v > hi) {
+    const std::string range = hi == kUnbounded
+                                  ? "a number >= " + shortNumber(lo)
+                                  : "a number in [" + shortNumber(lo) + ", " + shortNumber(hi) + "]";
+    throw UsageError{option + " expects " + range + ", got '" + text + "'"};
+  }
   return v;
 }
 
@@ -202,13 +215,13 @@ Args parseArgs(int argc, char** argv) {
       a.recon.coconeAngle = parseNumber(arg, valueOf(), 0, 90) * kDegree;
     } else if (arg == "--boundary-ratio") {
       takes(bit(Command::Reconstruct));
-      a.recon.boundaryRatio = parseNumber(arg, valueOf(), 0, 1e300);
+      a.recon.boundaryRatio = parseNumber(arg, valueOf(), 0, kUnbounded);
     } else if (arg == "--boundary-normal-angle") {
       takes(bit(Command::Reconstruct));
       a.recon.boundaryNormalAngle = parseNumber(arg, valueOf(), 0, 90) * kDegree;
     } else if (arg == "--undersampled-edge-factor") {
       takes(bit(Command::Reconstruct));
-      a.recon.undersampledEdgeFactor = parseNumber(arg, valueOf(), 0, 1e300);
+      a.recon.undersampledEdgeFactor = parseNumber(arg, valueOf(), 0, kUnbounded);
     } else if (arg == "--no-boundary-filter") {
       takes(bit(Command::Reconstruct));
       a.recon.filterBoundaries = false;
