@@ -1,7 +1,7 @@
 // Delaunay benchmark driver (ours). The same source builds natively (g++ -O3
 // against libcrustfill.a) and with em++ for Node (see bench/run-delaunay.sh).
 //
-//   delaunay_bench generate cube|sphere N out.bin   fixed-seed input file
+//   delaunay_bench generate cube|sphere|torus N out.bin   fixed-seed input file
 //   delaunay_bench convert in.xyz|in.off out.bin    vertices of a data file
 //   delaunay_bench run in.bin                       triangulate, print one line
 //
@@ -10,6 +10,7 @@
 // stage counts, and peak memory (native: getrusage maxrss; wasm: heap size).
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -39,6 +40,37 @@ uint64_t splitMix(uint64_t& s) {
 }
 double unit(uint64_t& s) {
   return double(splitMix(s) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+// The browser bench's torus (bench/web-bench-data.mjs, torusCloud with seed
+// 1): R = 1, r = 0.4, one point per cell of a jittered grid of the (u, v)
+// domain, three patches left out. The same generator and formulas (the libm
+// may round cos/sin differently from V8 in the last bit). Its rings of points
+// on the tube's circles make about 20 finite tetrahedra per point.
+std::vector<double> torusCloud(size_t n) {
+  uint32_t s = 1;
+  auto rnd = [&s] {
+    s = s * 1664525u + 1013904223u;
+    return double(s) / 4294967296.0;
+  };
+  const double kPi = 3.14159265358979323846, R = 1, r = 0.4, holeRadius = 0.3;
+  const double holes[3][2] = {{0.5, 0.25}, {2.5, 1.5}, {4.5, 3.5}};
+  size_t nv = std::max<size_t>(8, size_t(std::llround(std::sqrt(double(n) * r / R))));
+  size_t nu = std::max<size_t>(8, size_t(std::llround(double(n) / double(nv))));
+  std::vector<double> out;
+  out.reserve(3 * nu * nv);
+  for (size_t i = 0; i < nu; ++i) {
+    for (size_t j = 0; j < nv; ++j) {
+      double u = ((double(i) + 0.25 + 0.5 * rnd()) / double(nu)) * 2 * kPi;
+      double v = ((double(j) + 0.25 + 0.5 * rnd()) / double(nv)) * 2 * kPi;
+      bool cut = false;
+      for (const auto& h : holes) cut |= std::hypot(u - h[0], (v - h[1]) * (r / R)) < holeRadius;
+      if (cut) continue;
+      double c = R + r * std::cos(v);
+      out.insert(out.end(), {c * std::cos(u), c * std::sin(u), r * std::sin(v)});
+    }
+  }
+  return out;
 }
 
 bool writeBin(const char* path, const std::vector<double>& xyz) {
@@ -131,6 +163,9 @@ double cpuMs() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 5 && std::strcmp(argv[1], "generate") == 0 && std::strcmp(argv[2], "torus") == 0) {
+    return writeBin(argv[4], torusCloud(std::strtoull(argv[3], nullptr, 10))) ? 0 : 1;
+  }
   if (argc >= 5 && std::strcmp(argv[1], "generate") == 0) {
     size_t n = std::strtoull(argv[3], nullptr, 10);
     bool sphere = std::strcmp(argv[2], "sphere") == 0;
@@ -192,7 +227,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::fprintf(stderr,
-               "usage: delaunay_bench generate cube|sphere N out.bin | convert in out.bin | run "
+               "usage: delaunay_bench generate cube|sphere|torus N out.bin | convert in out.bin | run "
                "in.bin\n");
   return 2;
 }
