@@ -213,17 +213,23 @@ int main(int argc, char** argv) {
       return 1;
     }
     long peak = peakBytes();
+    // A checksum of the output arrays (tetrahedron order included), to see
+    // that a change of the builder left its output identical.
+    uint64_t hash = 0xcbf29ce484222325ull;
+    for (const std::vector<uint32_t>* a : {&tets.tetVerts, &tets.tetNeighbors}) {
+      for (uint32_t x : *a) hash = (hash ^ x) * 0x100000001b3ull;
+    }
     std::printf(
         "n=%zu ms=%.1f cpums=%.1f finite=%zu infinite=%zu peak=%ld before=%ld "
         "orient=%llu/%llu/%llu/%llu "
-        "insphere=%llu/%llu/%llu/%llu/%llu sos=%llu maxcavity=%zu\n",
+        "insphere=%llu/%llu/%llu/%llu/%llu sos=%llu maxcavity=%zu hash=%016llx\n",
         xyz.size() / 3, ms, cpuMsUsed, st.finiteTets, st.infiniteTets, peak, before,
         (unsigned long long)st.orientCalls, (unsigned long long)st.orientStatic,
         (unsigned long long)st.orientDynamic, (unsigned long long)st.orientExact,
         (unsigned long long)st.insphereCalls, (unsigned long long)st.insphereStatic,
         (unsigned long long)st.insphereDynamic, (unsigned long long)st.insphereDoubleWord,
         (unsigned long long)st.insphereExact, (unsigned long long)st.insphereSymbolic,
-        st.maxCavity);
+        st.maxCavity, (unsigned long long)hash);
     return 0;
   }
   std::fprintf(stderr,

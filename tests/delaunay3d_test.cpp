@@ -329,6 +329,38 @@ TEST(Delaunay3d, SameTetrahedraForAnyOrderAndSeed) {
   }
 }
 
+// The builder links a new star through local numbers of the cavity
+// boundary's vertices (at most 254) and falls back to a hash of vertex pairs
+// beyond. The centre of points on a sphere is in conflict with every finite
+// tetrahedron, so inserted after a few hundred of them its boundary has more
+// vertices than that; both paths must give the same, valid tetrahedralization.
+TEST(Delaunay3d, CavityWithMoreBoundaryVerticesThanLocalNumbers) {
+  std::vector<double> xyz = onSphere(1500, 21);
+  xyz.insert(xyz.end(), {0.0, 0.0, 0.0});
+  const size_t n = xyz.size() / 3;
+  std::vector<uint32_t> identity(n);
+  for (size_t i = 0; i < n; ++i) identity[i] = uint32_t(i);
+  std::set<Tet> expected;
+  size_t largest = 0;
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    DelaunayOptions options;
+    options.seed = seed;
+    TetMesh tets;
+    DelaunayStats stats;
+    ASSERT_TRUE(delaunay3d(xyz.data(), n, options, tets, &stats).ok());
+    Result v = validateTetMesh(xyz.data(), n, tets, true);
+    EXPECT_TRUE(v.ok()) << v.message;
+    largest = std::max(largest, stats.maxCavity);
+    if (seed == 1) {
+      expected = finiteTetSet(tets, identity);
+    } else {
+      EXPECT_EQ(finiteTetSet(tets, identity), expected) << "seed " << seed;
+    }
+  }
+  // A boundary with at most 254 vertices has at most 2 * 254 - 4 faces.
+  EXPECT_GT(largest, 2 * 254u);
+}
+
 TEST(Delaunay3d, ProgressIsReportedAndCanCancel) {
   std::vector<double> xyz = uniformCube(20000, 13);
   int calls = 0;

@@ -59,6 +59,7 @@ bool TetMesh::isInfinite(size_t t) const {
 
 namespace {
 
+using tet::faceOfRef;
 using tet::faceRef;
 using tet::kFaceVertex;
 using tet::tetOfRef;
@@ -76,6 +77,26 @@ constexpr uint32_t kFlag = 0x80000000u;
 constexpr uint32_t kVertexMask = 0x7FFFFFFFu;
 constexpr uint32_t kBuilderInfinite = 0x7FFFFFFFu;
 enum FlagSlot : int { kInCavity = 0, kOutside = 1, kFree = 2 };
+
+// kStarFace[f][j], j < 3: the faces k != f of a tetrahedron with p at local
+// vertex f, and for each the directed edge x -> y that face k = (f, x, y)
+// holds after f in its cyclic order (kFaceVertex). The tetrahedron across
+// face k lists the same three vertices in the opposite cyclic order, so when
+// it has p at its own local f it holds y -> x.
+struct StarFace {
+  uint8_t k, x, y;
+};
+constexpr StarFace kStarFace[4][3] = {
+    {{1, 2, 3}, {2, 3, 1}, {3, 1, 2}},
+    {{0, 3, 2}, {2, 0, 3}, {3, 2, 0}},
+    {{0, 1, 3}, {1, 3, 0}, {3, 0, 1}},
+    {{0, 2, 1}, {1, 0, 2}, {2, 1, 0}},
+};
+
+// Local numbers of the cavity boundary's vertices (one byte per point, kNoLocal
+// when unnumbered); a boundary with more vertices links through the hash.
+constexpr uint8_t kNoLocal = 0xFF;
+constexpr size_t kLocalStride = 256;
 
 // kEdgeWithout[f][k]: the two local vertices other than f and k (k != f).
 constexpr uint8_t kEdgeWithout[4][4][2] = {
@@ -168,6 +189,9 @@ class Builder {
         nbrs_(nbrs) {}
 
   void reserve(size_t numPoints) {
+    // The infinite vertex is numbered at the last entry.
+    localId_.assign(numPoints + 1, kNoLocal);
+    edgeByLocal_.resize(kLocalStride * kLocalStride);
     size_t tets = numPoints * 7 + 64;
     verts_.reserve(4 * tets);
     nbrs_.reserve(4 * tets);
@@ -220,8 +244,16 @@ class Builder {
     // No tetrahedron is allocated during the search: raw pointers stay valid.
     uint32_t* verts = verts_.data();
     const uint32_t* nbrs = nbrs_.data();
+    // Prefetches: a tetrahedron's neighbour references when it joins the
+    // cavity, its neighbours' vertex entries (the flags) one tetrahedron
+    // ahead of its turn in the queue; the cube's search otherwise waits on
+    // these loads (perf: the flag test after the load took 13% of insert).
     for (size_t i = 0; i < cavity_.size(); ++i) {
       uint32_t t = cavity_[i];
+      if (i + 1 < cavity_.size()) {
+        const uint32_t* next = nbrs + 4 * size_t(cavity_[i + 1]);
+        for (int f = 0; f < 4; ++f) __builtin_prefetch(verts + 4 * size_t(tetOfRef(next[f])));
+      }
       const uint32_t* vt = verts + 4 * size_t(t);
       for (int f = 0; f < 4; ++f) {
         uint32_t ref = nbrs[4 * size_t(t) + f];
@@ -231,6 +263,7 @@ class Builder {
           if (inConflict(tetOfRef(ref), p)) {
             vu[kInCavity] |= kFlag;
             cavity_.push(tetOfRef(ref));
+            __builtin_prefetch(nbrs + ref - faceOfRef(ref));
             continue;
           }
           vu[kOutside] |= kFlag;
@@ -249,23 +282,57 @@ class Builder {
       setFlag(t, kFree);
       free_.push(t);
     }
-    prepareEdgeTable(boundary_.size());
+    // The star: one new tetrahedron per boundary face, linked to the outside
+    // across the face, and to its three neighbours around p by the boundary
+    // edges: each directed edge x -> y of a new face (p, x, y) is written to
+    // edgeByLocal_[x, y] by the local numbers of x and y; the neighbour's
+    // face holds y -> x. Every entry read was written by this insertion (the
+    // boundary is a closed surface), so the table is never cleared.
     uint32_t lastFinite = kNoTet;
-    for (const BoundaryFace& b : boundary_) {
+    uint32_t numLocal = 0;
+    uint32_t* edges = edgeByLocal_.data();
+    for (BoundaryFace& b : boundary_) {
       uint32_t n = newTet();
+      b.tet = n;
       uint32_t* v = &verts_[4 * n];
       for (int i = 0; i < 4; ++i) v[i] = b.v[i];
       nbrs_[faceRef(n, b.f)] = b.outside;
       nbrs_[b.outside] = faceRef(n, b.f);
-      for (int k = 0; k < 4; ++k) {
-        if (k == b.f) continue;
-        // Face k holds p and the edge of F without v[k].
-        const uint8_t* e = kEdgeWithout[b.f][k];
-        linkAcrossEdge(v[e[0]], v[e[1]], faceRef(n, k));
+      for (int j = 0; j < 3; ++j) {
+        const uint32_t u = b.v[kFaceVertex[b.f][j]];
+        uint8_t& l = localId_[std::min<size_t>(u, localId_.size() - 1)];
+        if (l == kNoLocal && numLocal < kNoLocal) {
+          l = uint8_t(numLocal++);
+          localVerts_.push(u);
+        }
+        b.local[kFaceVertex[b.f][j]] = l;
+      }
+      for (const StarFace& e : kStarFace[b.f]) {
+        edges[b.local[e.x] * kLocalStride + b.local[e.y]] = faceRef(n, e.k);
       }
       if (lastFinite == kNoTet && !isInfinite(v)) lastFinite = n;
     }
-    clearEdgeTable();
+    if (numLocal < kNoLocal) {
+      for (const BoundaryFace& b : boundary_) {
+        for (const StarFace& e : kStarFace[b.f]) {
+          nbrs_[faceRef(b.tet, e.k)] = edges[b.local[e.y] * kLocalStride + b.local[e.x]];
+        }
+      }
+    } else {
+      // More than 254 boundary vertices (a point that sees much of a large
+      // hull, or a centre of cospherical points): link by vertex pairs.
+      prepareEdgeTable(boundary_.size());
+      for (const BoundaryFace& b : boundary_) {
+        for (int k = 0; k < 4; ++k) {
+          if (k == b.f) continue;
+          const uint8_t* e = kEdgeWithout[b.f][k];
+          linkAcrossEdge(b.v[e[0]], b.v[e[1]], faceRef(b.tet, k));
+        }
+      }
+      clearEdgeTable();
+    }
+    for (uint32_t u : localVerts_) localId_[std::min<size_t>(u, localId_.size() - 1)] = kNoLocal;
+    localVerts_.clear();
     last_ = lastFinite != kNoTet ? lastFinite : tetOfRef(boundary_.back().outside);
     maxCavity_ = std::max(maxCavity_, cavity_.size());
   }
@@ -306,7 +373,9 @@ class Builder {
   struct BoundaryFace {
     uint32_t v[4];     // the new tetrahedron: the cavity tet with p at f
     uint32_t outside;  // face reference of the neighbour outside the cavity
+    uint32_t tet;      // the new tetrahedron
     uint8_t f;
+    uint8_t local[4];  // local numbers of v (not at f)
   };
 
   uint32_t newTet() {
@@ -458,7 +527,9 @@ class Builder {
   std::vector<uint32_t>& verts_;
   std::vector<uint32_t>& nbrs_;
   Stack<uint32_t> free_;
-  Stack<uint32_t> cavity_, touched_;
+  Stack<uint32_t> cavity_, touched_, localVerts_;
+  std::vector<uint8_t> localId_;       // per point (and the infinite vertex, last)
+  std::vector<uint32_t> edgeByLocal_;  // face reference by local numbers (x, y)
   Stack<BoundaryFace> boundary_;
   std::vector<uint64_t> edgeKeys_;
   std::vector<uint32_t> edgeRefs_;
