@@ -4,6 +4,8 @@
 # Prints one Markdown table. Called by scripts/bench.sh; runnable alone after
 # `scripts/build.sh native`.
 #   CRUSTFILL_BENCH_SIZES="100000 1000000 2000000"  point counts (default)
+#   CRUSTFILL_BENCH_TORUS="200000 1000000"         jittered-grid torus sizes (grid cells; the
+#                                                   browser bench's cloud, about 95% of them kept)
 #   CRUSTFILL_BENCH_WASM=0                          skip the wasm runs
 #   CRUSTFILL_DATA=path                             real scans (default ../shared/data)
 # Times: CPU seconds of the triangulation only (clock(); the machine is
@@ -53,6 +55,14 @@ for n in $sizes; do
     [ -f "$f" ] || "$out/delaunay_bench" generate "$kind" "$n" "$f"
     inputs+=("$f")
   done
+done
+# The browser bench's torus (bench/web-bench-data.mjs): about 18 finite
+# tetrahedra per point (rings of points on the tube's circles), so large
+# cavities and long walks.
+for n in ${CRUSTFILL_BENCH_TORUS-200000 1000000}; do
+  f="$out/torus-$n.bin"
+  [ -f "$f" ] || "$out/delaunay_bench" generate torus "$n" "$f"
+  inputs+=("$f")
 done
 if [ -d "$data" ]; then
   for f in "$data"/points/*.xyz; do

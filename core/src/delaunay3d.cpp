@@ -392,7 +392,7 @@ class Builder {
       size_t grown = numSlots_ < reserved ? std::min(numSlots_ + 16384, reserved)
                                           : numSlots_ + std::max<size_t>(4096, numSlots_ / 8);
       verts_.resize(4 * grown);
-      nbrs_.resize(4 * grown, kNoTet);
+      nbrs_.resize(4 * grown);
     }
     return uint32_t(numSlots_++);
   }
