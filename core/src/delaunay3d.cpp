@@ -189,6 +189,7 @@ class Builder {
         nbrs_(nbrs) {}
 
   void reserve(size_t numPoints) {
+    numPoints_ = numPoints;
     // The infinite vertex is numbered at the last entry.
     localId_.assign(numPoints + 1, kNoLocal);
     edgeByLocal_.resize(kLocalStride * kLocalStride);
@@ -234,6 +235,7 @@ class Builder {
   // through JavaScript.
   __attribute__((noinline)) void insert(uint32_t pi) {
     const double* p = tet::point(xyz_, pi);
+    inserted_ = pi;
     uint32_t t0 = locate(p);
     CRUSTFILL_DEBUG_ASSERT(inConflict(t0, p));
     cavity_.clear();
@@ -383,18 +385,261 @@ class Builder {
       uint32_t t = free_.pop();
       return t;  // the caller overwrites the vertices, clearing the flags
     }
-    if (4 * numSlots_ == verts_.size()) {
-      // Grow in chunks (no per-tet vector bookkeeping). Within the
-      // reservation of reserve() growing costs no copy, so small chunks keep
-      // the touched (resident) memory close to what is used; beyond it a
-      // reallocation holds two copies at once, so grow geometrically.
-      size_t reserved = verts_.capacity() / 4;
-      size_t grown = numSlots_ < reserved ? std::min(numSlots_ + 16384, reserved)
-                                          : numSlots_ + std::max<size_t>(4096, numSlots_ / 8);
-      verts_.resize(4 * grown);
-      nbrs_.resize(4 * grown);
-    }
+    if (4 * numSlots_ == verts_.size()) grow();
     return uint32_t(numSlots_++);
+  }
+
+  // Grows the arrays in chunks (no per-tet vector bookkeeping). Within the
+  // reservation growing costs no copy, so small chunks keep the touched
+  // (resident) memory close to what is used. Beyond it a reallocation holds
+  // two copies at once, so the count so far is extrapolated to all points
+  // (the tetrahedra per point stay about constant over the BRIO rounds), plus
+  // a quarter: usually the last reallocation (growth by 1/8 is the floor, 4x
+  // the cap). The torus of bench/run-delaunay.sh (~20 tetrahedra per point
+  // against the 7 reserved) took nine reallocations by 1/8 before, 5% of its
+  // time in memmove; now one, and a 15% lower peak (152 -> 130 MB at 190k).
+  __attribute__((noinline)) void grow() { buf_.resize(std::max<size_t>(64, 2 * buf_.size())); }
+  std::vector<T> buf_;
+  size_t n_ = 0;
+};
+
+class Builder {
+ public:
+  // xyz: the points, all inside the box [lo, hi] (for insphere's semi-static bound).
+  Builder(const double* xyz, const double* lo, const double* hi, std::vector<uint32_t>& verts,
+          std::vector<uint32_t>& nbrs)
+      : xyz_(xyz),
+        boxBound_(insphereBoxBound(lo, hi)),
+        centre_{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])},
+        verts_(verts),
+        nbrs_(nbrs) {}
+
+  void reserve(size_t numPoints) {
+    numPoints_ = numPoints;
+    // The infinite vertex is numbered at the last entry.
+    localId_.assign(numPoints + 1, kNoLocal);
+    edgeByLocal_.resize(kLocalStride * kLocalStride);
+    size_t tets = numPoints * 7 + 64;
+    verts_.reserve(4 * tets);
+    nbrs_.reserve(4 * tets);
+  }
+
+  // The first tetrahedron (a, b, c, d), orient3d > 0, and its four infinite
+  // neighbours.
+  void start(uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+    uint32_t t0 = newTet();
+    uint32_t* v = &verts_[4 * t0];
+    v[0] = a, v[1] = b, v[2] = c, v[3] = d;
+    uint32_t inf[4];
+    for (int f = 0; f < 4; ++f) {
+      inf[f] = newTet();
+      uint32_t* w = &verts_[4 * inf[f]];
+      for (int i = 0; i < 4; ++i) w[i] = verts_[4 * t0 + i];
+      w[f] = kBuilderInfinite;
+      // Swapping two facet vertices flips the facet: outside is positive.
+      std::swap(w[kFaceVertex[f][0]], w[kFaceVertex[f][1]]);
+    }
+    // Link the five tetrahedra by matching their faces (20 faces, once).
+    uint32_t all[5] = {t0, inf[0], inf[1], inf[2], inf[3]};
+    for (uint32_t s : all) {
+      for (int fs = 0; fs < 4; ++fs) {
+        for (uint32_t u : all) {
+          if (u == s) continue;
+          for (int fu = 0; fu < 4; ++fu) {
+            if (sameFace(s, fs, u, fu)) nbrs_[faceRef(s, fs)] = faceRef(u, fu);
+          }
+        }
+      }
+    }
+    last_ = t0;
+  }
+
+  // Out of line on purpose: this function holds no object with a
+  // destructor, so under Emscripten's JS exceptions (-fexceptions) its calls
+  // into the predicates are plain calls. Inlined into triangulate(), whose
+  // vectors need cleanup, every predicate call became an invoke_* round trip
+  // through JavaScript.
+  __attribute__((noinline)) void insert(uint32_t pi) {
+    const double* p = tet::point(xyz_, pi);
+    inserted_ = pi;
+    uint32_t t0 = locate(p);
+    CRUSTFILL_DEBUG_ASSERT(inConflict(t0, p));
+    cavity_.clear();
+    boundary_.clear();
+    touched_.clear();
+    cavity_.push(t0);
+    setFlag(t0, kInCavity);
+    // No tetrahedron is allocated during the search: raw pointers stay valid.
+    uint32_t* verts = verts_.data();
+    const uint32_t* nbrs = nbrs_.data();
+    // Prefetches: a tetrahedron's neighbour references when it joins the
+    // cavity, its neighbours' vertex entries (the flags) one tetrahedron
+    // ahead of its turn in the queue; the cube's search otherwise waits on
+    // these loads (perf: the flag test after the load took 13% of insert).
+    for (size_t i = 0; i < cavity_.size(); ++i) {
+      uint32_t t = cavity_[i];
+      if (i + 1 < cavity_.size()) {
+        const uint32_t* next = nbrs + 4 * size_t(cavity_[i + 1]);
+        for (int f = 0; f < 4; ++f) __builtin_prefetch(verts + 4 * size_t(tetOfRef(next[f])));
+      }
+      const uint32_t* vt = verts + 4 * size_t(t);
+      for (int f = 0; f < 4; ++f) {
+        uint32_t ref = nbrs[4 * size_t(t) + f];
+        uint32_t* vu = verts + 4 * size_t(tetOfRef(ref));
+        if (vu[kInCavity] & kFlag) continue;
+        if (!(vu[kOutside] & kFlag)) {
+          if (inConflict(tetOfRef(ref), p)) {
+            vu[kInCavity] |= kFlag;
+            cavity_.push(tetOfRef(ref));
+            __builtin_prefetch(nbrs + ref - faceOfRef(ref));
+            continue;
+          }
+          vu[kOutside] |= kFlag;
+          touched_.push(tetOfRef(ref));
+        }
+        BoundaryFace b;
+        for (int j = 0; j < 4; ++j) b.v[j] = vt[j] & kVertexMask;
+        b.v[f] = pi;
+        b.f = uint8_t(f);
+        b.outside = ref;
+        boundary_.push(b);
+      }
+    }
+    for (uint32_t u : touched_) verts[4 * size_t(u) + kOutside] &= kVertexMask;
+    for (uint32_t t : cavity_) {
+      setFlag(t, kFree);
+      free_.push(t);
+    }
+    // The star: one new tetrahedron per boundary face, linked to the outside
+    // across the face, and to its three neighbours around p by the boundary
+    // edges: each directed edge x -> y of a new face (p, x, y) is written to
+    // edgeByLocal_[x, y] by the local numbers of x and y; the neighbour's
+    // face holds y -> x. Every entry read was written by this insertion (the
+    // boundary is a closed surface), so the table is never cleared.
+    uint32_t lastFinite = kNoTet;
+    uint32_t numLocal = 0;
+    uint32_t* edges = edgeByLocal_.data();
+    for (BoundaryFace& b : boundary_) {
+      uint32_t n = newTet();
+      b.tet = n;
+      uint32_t* v = &verts_[4 * n];
+      for (int i = 0; i < 4; ++i) v[i] = b.v[i];
+      nbrs_[faceRef(n, b.f)] = b.outside;
+      nbrs_[b.outside] = faceRef(n, b.f);
+      for (int j = 0; j < 3; ++j) {
+        const uint32_t u = b.v[kFaceVertex[b.f][j]];
+        uint8_t& l = localId_[std::min<size_t>(u, localId_.size() - 1)];
+        if (l == kNoLocal && numLocal < kNoLocal) {
+          l = uint8_t(numLocal++);
+          localVerts_.push(u);
+        }
+        b.local[kFaceVertex[b.f][j]] = l;
+      }
+      for (const StarFace& e : kStarFace[b.f]) {
+        edges[b.local[e.x] * kLocalStride + b.local[e.y]] = faceRef(n, e.k);
+      }
+      if (lastFinite == kNoTet && !isInfinite(v)) lastFinite = n;
+    }
+    if (numLocal < kNoLocal) {
+      for (const BoundaryFace& b : boundary_) {
+        for (const StarFace& e : kStarFace[b.f]) {
+          nbrs_[faceRef(b.tet, e.k)] = edges[b.local[e.y] * kLocalStride + b.local[e.x]];
+        }
+      }
+    } else {
+      // More than 254 boundary vertices (a point that sees much of a large
+      // hull, or a centre of cospherical points): link by vertex pairs.
+      prepareEdgeTable(boundary_.size());
+      for (const BoundaryFace& b : boundary_) {
+        for (int k = 0; k < 4; ++k) {
+          if (k == b.f) continue;
+          const uint8_t* e = kEdgeWithout[b.f][k];
+          linkAcrossEdge(b.v[e[0]], b.v[e[1]], faceRef(b.tet, k));
+        }
+      }
+      clearEdgeTable();
+    }
+    for (uint32_t u : localVerts_) localId_[std::min<size_t>(u, localId_.size() - 1)] = kNoLocal;
+    localVerts_.clear();
+    last_ = lastFinite != kNoTet ? lastFinite : tetOfRef(boundary_.back().outside);
+    maxCavity_ = std::max(maxCavity_, cavity_.size());
+  }
+
+  size_t maxCavity() const { return maxCavity_; }
+
+  // Moves the live tetrahedra to the front, then turns face references into
+  // tetrahedron indices and builder vertex ids (positions in the insertion
+  // order) into input indices, inputIndex[id]. In place: no second copy of
+  // the mesh at the peak.
+  void compact(const std::vector<uint32_t>& inputIndex) {
+    size_t live = numSlots_;
+    size_t hole = 0;
+    for (;;) {
+      while (hole < live && !hasFlag(uint32_t(hole), kFree)) ++hole;
+      while (live > hole && hasFlag(uint32_t(live - 1), kFree)) --live;
+      if (hole >= live) break;
+      uint32_t from = uint32_t(live - 1), to = uint32_t(hole);
+      for (int f = 0; f < 4; ++f) {
+        verts_[faceRef(to, f)] = verts_[faceRef(from, f)];
+        uint32_t r = nbrs_[faceRef(from, f)];
+        nbrs_[faceRef(to, f)] = r;
+        nbrs_[r] = faceRef(to, f);
+      }
+      setFlag(from, kFree);
+      --live;
+    }
+    verts_.resize(4 * live);
+    nbrs_.resize(4 * live);
+    for (uint32_t& r : nbrs_) r = tetOfRef(r);
+    for (uint32_t& v : verts_) {
+      CRUSTFILL_DEBUG_ASSERT((v & kFlag) == 0 || v == kBuilderInfinite);
+      v = v == kBuilderInfinite ? kInfiniteVertex : inputIndex[v];
+    }
+  }
+
+ private:
+  struct BoundaryFace {
+    uint32_t v[4];     // the new tetrahedron: the cavity tet with p at f
+    uint32_t outside;  // face reference of the neighbour outside the cavity
+    uint32_t tet;      // the new tetrahedron
+    uint8_t f;
+    uint8_t local[4];  // local numbers of v (not at f)
+  };
+
+  uint32_t newTet() {
+    if (!free_.empty()) {
+      uint32_t t = free_.pop();
+      return t;  // the caller overwrites the vertices, clearing the flags
+    }
+    if (4 * numSlots_ == verts_.size()) grow();
+    return uint32_t(numSlots_++);
+  }
+
+  // Grows the arrays in chunks (no per-tet vector bookkeeping). Within the
+  // reservation growing costs no copy, so small chunks keep the touched
+  // (resident) memory close to what is used. Beyond it a reallocation holds
+  // two copies at once: the count so far is extrapolated to all points (the
+  // tetrahedra per point stay about constant over the BRIO rounds) plus a
+  // quarter, which is
+  // then usually the last reallocation, with growth by 1/8 as the floor and
+  // 4x as the cap. (The torus of bench/run-delaunay.sh, ~20 tetrahedra per
+  // point against the 7 reserved, took nine reallocations by 1/8: 5% of its
+  // time in memmove.)
+  __attribute__((noinline)) void grow() {
+    size_t reserved = verts_.capacity() / 4;
+    if (numSlots_ >= reserved) {
+      size_t want = numSlots_ + std::max<size_t>(4096, numSlots_ / 8);
+      if (inserted_ > 0) {
+        double extrapolated = double(numSlots_) * double(numPoints_) / double(inserted_) * 1.25;
+        want = std::max(want, size_t(std::min(extrapolated, 4.0 * double(numSlots_))));
+      }
+      verts_.reserve(4 * want);
+      nbrs_.reserve(4 * want);
+      reserved = want;
+    }
+    size_t grown = std::min(numSlots_ + 16384, reserved);
+    verts_.resize(4 * grown);
+    nbrs_.resize(4 * grown);
   }
 
   bool sameFace(uint32_t s, int fs, uint32_t u, int fu) const {
@@ -539,6 +784,8 @@ class Builder {
   uint64_t rng_ = 0x853c49e6748fea9bull;
   size_t maxCavity_ = 0;
   size_t numSlots_ = 0;  // tetrahedra allocated; the arrays may be longer
+  size_t numPoints_ = 0;  // points to insert (reserve())
+  size_t inserted_ = 0;   // points inserted before the current one
 };
 
 Result fail(TetMesh& out, Status s, std::string msg) {
