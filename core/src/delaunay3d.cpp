@@ -59,6 +59,7 @@ bool TetMesh::isInfinite(size_t t) const {
 
 namespace {
 
+using tet::faceOfRef;
 using tet::faceRef;
 using tet::kFaceVertex;
 using tet::tetOfRef;
@@ -76,6 +77,26 @@ constexpr uint32_t kFlag = 0x80000000u;
 constexpr uint32_t kVertexMask = 0x7FFFFFFFu;
 constexpr uint32_t kBuilderInfinite = 0x7FFFFFFFu;
 enum FlagSlot : int { kInCavity = 0, kOutside = 1, kFree = 2 };
+
+// kStarFace[f][j], j < 3: the faces k != f of a tetrahedron with p at local
+// vertex f, and for each the directed edge x -> y that face k = (f, x, y)
+// holds after f in its cyclic order (kFaceVertex). The tetrahedron across
+// face k lists the same three vertices in the opposite cyclic order, so when
+// it has p at its own local f it holds y -> x.
+struct StarFace {
+  uint8_t k, x, y;
+};
+constexpr StarFace kStarFace[4][3] = {
+    {{1, 2, 3}, {2, 3, 1}, {3, 1, 2}},
+    {{0, 3, 2}, {2, 0, 3}, {3, 2, 0}},
+    {{0, 1, 3}, {1, 3, 0}, {3, 0, 1}},
+    {{0, 2, 1}, {1, 0, 2}, {2, 1, 0}},
+};
+
+// Local numbers of the cavity boundary's vertices (one byte per point, kNoLocal
+// when unnumbered); a boundary with more vertices links through the hash.
+constexpr uint8_t kNoLocal = 0xFF;
+constexpr size_t kLocalStride = 256;
 
 // kEdgeWithout[f][k]: the two local vertices other than f and k (k != f).
 constexpr uint8_t kEdgeWithout[4][4][2] = {
@@ -168,6 +189,10 @@ class Builder {
         nbrs_(nbrs) {}
 
   void reserve(size_t numPoints) {
+    numPoints_ = numPoints;
+    // The infinite vertex is numbered at the last entry.
+    localId_.assign(numPoints + 1, kNoLocal);
+    edgeByLocal_.resize(kLocalStride * kLocalStride);
     size_t tets = numPoints * 7 + 64;
     verts_.reserve(4 * tets);
     nbrs_.reserve(4 * tets);
@@ -210,6 +235,7 @@ class Builder {
   // through JavaScript.
   __attribute__((noinline)) void insert(uint32_t pi) {
     const double* p = tet::point(xyz_, pi);
+    inserted_ = pi;
     uint32_t t0 = locate(p);
     CRUSTFILL_DEBUG_ASSERT(inConflict(t0, p));
     cavity_.clear();
@@ -220,8 +246,16 @@ class Builder {
     // No tetrahedron is allocated during the search: raw pointers stay valid.
     uint32_t* verts = verts_.data();
     const uint32_t* nbrs = nbrs_.data();
+    // Prefetches: a tetrahedron's neighbour references when it joins the
+    // cavity, its neighbours' vertex entries (the flags) one tetrahedron
+    // ahead of its turn in the queue; the cube's search otherwise waits on
+    // these loads (perf: the flag test after the load took 13% of insert).
     for (size_t i = 0; i < cavity_.size(); ++i) {
       uint32_t t = cavity_[i];
+      if (i + 1 < cavity_.size()) {
+        const uint32_t* next = nbrs + 4 * size_t(cavity_[i + 1]);
+        for (int f = 0; f < 4; ++f) __builtin_prefetch(verts + 4 * size_t(tetOfRef(next[f])));
+      }
       const uint32_t* vt = verts + 4 * size_t(t);
       for (int f = 0; f < 4; ++f) {
         uint32_t ref = nbrs[4 * size_t(t) + f];
@@ -231,6 +265,7 @@ class Builder {
           if (inConflict(tetOfRef(ref), p)) {
             vu[kInCavity] |= kFlag;
             cavity_.push(tetOfRef(ref));
+            __builtin_prefetch(nbrs + ref - faceOfRef(ref));
             continue;
           }
           vu[kOutside] |= kFlag;
@@ -249,23 +284,57 @@ class Builder {
       setFlag(t, kFree);
       free_.push(t);
     }
-    prepareEdgeTable(boundary_.size());
+    // The star: one new tetrahedron per boundary face, linked to the outside
+    // across the face, and to its three neighbours around p by the boundary
+    // edges: each directed edge x -> y of a new face (p, x, y) is written to
+    // edgeByLocal_[x, y] by the local numbers of x and y; the neighbour's
+    // face holds y -> x. Every entry read was written by this insertion (the
+    // boundary is a closed surface), so the table is never cleared.
     uint32_t lastFinite = kNoTet;
-    for (const BoundaryFace& b : boundary_) {
+    uint32_t numLocal = 0;
+    uint32_t* edges = edgeByLocal_.data();
+    for (BoundaryFace& b : boundary_) {
       uint32_t n = newTet();
+      b.tet = n;
       uint32_t* v = &verts_[4 * n];
       for (int i = 0; i < 4; ++i) v[i] = b.v[i];
       nbrs_[faceRef(n, b.f)] = b.outside;
       nbrs_[b.outside] = faceRef(n, b.f);
-      for (int k = 0; k < 4; ++k) {
-        if (k == b.f) continue;
-        // Face k holds p and the edge of F without v[k].
-        const uint8_t* e = kEdgeWithout[b.f][k];
-        linkAcrossEdge(v[e[0]], v[e[1]], faceRef(n, k));
+      for (int j = 0; j < 3; ++j) {
+        const uint32_t u = b.v[kFaceVertex[b.f][j]];
+        uint8_t& l = localId_[std::min<size_t>(u, localId_.size() - 1)];
+        if (l == kNoLocal && numLocal < kNoLocal) {
+          l = uint8_t(numLocal++);
+          localVerts_.push(u);
+        }
+        b.local[kFaceVertex[b.f][j]] = l;
+      }
+      for (const StarFace& e : kStarFace[b.f]) {
+        edges[b.local[e.x] * kLocalStride + b.local[e.y]] = faceRef(n, e.k);
       }
       if (lastFinite == kNoTet && !isInfinite(v)) lastFinite = n;
     }
-    clearEdgeTable();
+    if (numLocal < kNoLocal) {
+      for (const BoundaryFace& b : boundary_) {
+        for (const StarFace& e : kStarFace[b.f]) {
+          nbrs_[faceRef(b.tet, e.k)] = edges[b.local[e.y] * kLocalStride + b.local[e.x]];
+        }
+      }
+    } else {
+      // More than 254 boundary vertices (a point that sees much of a large
+      // hull, or a centre of cospherical points): link by vertex pairs.
+      prepareEdgeTable(boundary_.size());
+      for (const BoundaryFace& b : boundary_) {
+        for (int k = 0; k < 4; ++k) {
+          if (k == b.f) continue;
+          const uint8_t* e = kEdgeWithout[b.f][k];
+          linkAcrossEdge(b.v[e[0]], b.v[e[1]], faceRef(b.tet, k));
+        }
+      }
+      clearEdgeTable();
+    }
+    for (uint32_t u : localVerts_) localId_[std::min<size_t>(u, localId_.size() - 1)] = kNoLocal;
+    localVerts_.clear();
     last_ = lastFinite != kNoTet ? lastFinite : tetOfRef(boundary_.back().outside);
     maxCavity_ = std::max(maxCavity_, cavity_.size());
   }
@@ -306,7 +375,9 @@ class Builder {
   struct BoundaryFace {
     uint32_t v[4];     // the new tetrahedron: the cavity tet with p at f
     uint32_t outside;  // face reference of the neighbour outside the cavity
+    uint32_t tet;      // the new tetrahedron
     uint8_t f;
+    uint8_t local[4];  // local numbers of v (not at f)
   };
 
   uint32_t newTet() {
@@ -314,18 +385,34 @@ class Builder {
       uint32_t t = free_.pop();
       return t;  // the caller overwrites the vertices, clearing the flags
     }
-    if (4 * numSlots_ == verts_.size()) {
-      // Grow in chunks (no per-tet vector bookkeeping). Within the
-      // reservation of reserve() growing costs no copy, so small chunks keep
-      // the touched (resident) memory close to what is used; beyond it a
-      // reallocation holds two copies at once, so grow geometrically.
-      size_t reserved = verts_.capacity() / 4;
-      size_t grown = numSlots_ < reserved ? std::min(numSlots_ + 16384, reserved)
-                                          : numSlots_ + std::max<size_t>(4096, numSlots_ / 8);
-      verts_.resize(4 * grown);
-      nbrs_.resize(4 * grown, kNoTet);
-    }
+    if (4 * numSlots_ == verts_.size()) growArrays();
     return uint32_t(numSlots_++);
+  }
+
+  // Grows the arrays in chunks (no per-tet vector bookkeeping). Within the
+  // reservation growing costs no copy, so small chunks keep the touched
+  // (resident) memory close to what is used. Beyond it a reallocation holds
+  // two copies at once, so the count so far is extrapolated to all points
+  // (the tetrahedra per point stay about constant over the BRIO rounds), plus
+  // a quarter: usually the last reallocation (growth by 1/8 is the floor, 4x
+  // the cap). The torus of bench/run-delaunay.sh (~20 tetrahedra per point
+  // against the 7 reserved) took nine reallocations by 1/8 before, 5% of its
+  // time in memmove; now one, and a 15% lower peak (152 -> 130 MB at 190k).
+  __attribute__((noinline)) void growArrays() {
+    size_t reserved = verts_.capacity() / 4;
+    if (numSlots_ >= reserved) {
+      size_t want = numSlots_ + std::max<size_t>(4096, numSlots_ / 8);
+      if (inserted_ > 0) {
+        double extrapolated = double(numSlots_) * double(numPoints_) / double(inserted_) * 1.25;
+        want = std::max(want, size_t(std::min(extrapolated, 4.0 * double(numSlots_))));
+      }
+      verts_.reserve(4 * want);
+      nbrs_.reserve(4 * want);
+      reserved = want;
+    }
+    size_t grown = std::min(numSlots_ + 16384, reserved);
+    verts_.resize(4 * grown);
+    nbrs_.resize(4 * grown);
   }
 
   bool sameFace(uint32_t s, int fs, uint32_t u, int fu) const {
@@ -458,7 +545,9 @@ class Builder {
   std::vector<uint32_t>& verts_;
   std::vector<uint32_t>& nbrs_;
   Stack<uint32_t> free_;
-  Stack<uint32_t> cavity_, touched_;
+  Stack<uint32_t> cavity_, touched_, localVerts_;
+  std::vector<uint8_t> localId_;       // per point (and the infinite vertex, last)
+  std::vector<uint32_t> edgeByLocal_;  // face reference by local numbers (x, y)
   Stack<BoundaryFace> boundary_;
   std::vector<uint64_t> edgeKeys_;
   std::vector<uint32_t> edgeRefs_;
@@ -468,6 +557,8 @@ class Builder {
   uint64_t rng_ = 0x853c49e6748fea9bull;
   size_t maxCavity_ = 0;
   size_t numSlots_ = 0;  // tetrahedra allocated; the arrays may be longer
+  size_t numPoints_ = 0;  // points to insert (reserve())
+  size_t inserted_ = 0;   // points inserted before the current one
 };
 
 Result fail(TetMesh& out, Status s, std::string msg) {
