@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds one part of crustfill; incremental, so a second run is quick.
 #   scripts/build.sh native   build/native (library, CLI build/native/cli/crustfill, tests)
-#   scripts/build.sh wasm     build/wasm, copied to web/src/wasm/
+#   scripts/build.sh wasm     build/wasm (universal core.mjs, core-single.mjs) and
+#                             build/wasm-mt (threaded core-mt.*), copied to web/src/wasm/
 #   scripts/build.sh asan     build/asan: native tests under ASan + UBSan
 #   scripts/build.sh web      wasm, then the static site dist/ and dist/crustfill.html
 set -euo pipefail
@@ -23,6 +24,10 @@ case "${1:-native}" in
     emcmake cmake -S . -B build/wasm -G Ninja -DCMAKE_BUILD_TYPE=Release "${CRUSTFILL_LAUNCHER[@]}" \
       -DCMAKE_CROSSCOMPILING_EMULATOR="/usr/bin/node;--no-experimental-fetch" >/dev/null
     cmake --build build/wasm -j "$jobs"
+    # The threaded variant: every object of the core again with -pthread.
+    emcmake cmake -S . -B build/wasm-mt -G Ninja -DCMAKE_BUILD_TYPE=Release "${CRUSTFILL_LAUNCHER[@]}" \
+      -DCRUSTFILL_WASM_THREADS=ON >/dev/null
+    cmake --build build/wasm-mt -j "$jobs"
     ;;
   web)
     bash scripts/build.sh wasm

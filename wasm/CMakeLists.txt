@@ -1,10 +1,49 @@
 # The core compiled to WebAssembly with embind. Thin: conversions and status
 # to JS errors only (bindings.cpp). One build serves the browser main thread,
-# Web Workers and Node 20 (see docs/toolchain.md).
+# Web Workers and Node 20 (see docs/toolchain.md); a second build dir with
+# CRUSTFILL_WASM_THREADS=ON gives the threaded core-mt for isolated pages.
 set(CRUSTFILL_WASM_FLAGS
   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createCore
   -sENVIRONMENT=web,worker -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB
   -sEXPORTED_FUNCTIONS=_malloc,_free -fexceptions -msimd128 --bind)
+
+option(CRUSTFILL_WASM_THREADS
+  "Build only the threaded module core-mt (-pthread; needs its own build dir, since every object of the core must be compiled with -pthread)" OFF)
+# Threads of core-mt at most; parallel.h caps its passes at the same number.
+set(CRUSTFILL_WASM_MAX_THREADS 8)
+
+# Copy the outputs to the one path web/ imports from.
+set(CRUSTFILL_WEB_WASM_DIR ${PROJECT_SOURCE_DIR}/web/src/wasm)
+
+if(CRUSTFILL_WASM_THREADS)
+  # core-mt.mjs + core-mt.wasm + core-mt.worker.js (the pthreads' worker
+  # script): the same bindings with the passes of parallel.h on std::thread.
+  # The pool is created with the module, before any call: a pthread can only
+  # start on a worker that has loaded, and loading needs the event loop that
+  # a synchronous reconstruct() holds (TOOLCHAIN.md "pthreads"). One worker
+  # fewer than threads: the calling thread runs chunk 0. POOL_SIZE_STRICT=2
+  # turns a thread beyond the pool into an error instead of a hang. Shared
+  # memory can grow (to 4 GB, as the universal build); JS views of it are
+  # re-fetched by the generated code (the -Wpthreads-mem-growth warning).
+  set(CRUSTFILL_WASM_POOL
+    "Math.max(1,Math.min(navigator.hardwareConcurrency||1,${CRUSTFILL_WASM_MAX_THREADS})-1)")
+  target_compile_options(crustfill PRIVATE -fexceptions -msimd128 -pthread)
+  target_compile_definitions(crustfill PRIVATE CRUSTFILL_WASM_MAX_THREADS=${CRUSTFILL_WASM_MAX_THREADS})
+  add_executable(core_wasm_mt bindings.cpp)
+  target_link_libraries(core_wasm_mt PRIVATE crustfill)
+  target_include_directories(core_wasm_mt PRIVATE ${PROJECT_SOURCE_DIR}/core/src) # parallel.h: threads()
+  target_compile_options(core_wasm_mt PRIVATE -fexceptions -msimd128 -pthread)
+  target_compile_definitions(core_wasm_mt PRIVATE CRUSTFILL_WASM_MAX_THREADS=${CRUSTFILL_WASM_MAX_THREADS})
+  target_link_options(core_wasm_mt PRIVATE ${CRUSTFILL_WASM_FLAGS} -pthread -Wno-pthreads-mem-growth
+    "-sPTHREAD_POOL_SIZE=${CRUSTFILL_WASM_POOL}" -sPTHREAD_POOL_SIZE_STRICT=2)
+  set_target_properties(core_wasm_mt PROPERTIES OUTPUT_NAME core-mt SUFFIX ".mjs")
+  add_custom_command(TARGET core_wasm_mt POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CRUSTFILL_WEB_WASM_DIR}
+    COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE_DIR:core_wasm_mt>/core-mt.mjs
+      $<TARGET_FILE_DIR:core_wasm_mt>/core-mt.wasm $<TARGET_FILE_DIR:core_wasm_mt>/core-mt.worker.js
+      ${CRUSTFILL_WEB_WASM_DIR}/)
+  return()
+endif()
 
 # The core itself is compiled with exceptions too, so a std::bad_alloc thrown
 # deep in a stage unwinds its frames (destructors run) up to the binding that
@@ -13,6 +52,7 @@ target_compile_options(crustfill PRIVATE -fexceptions -msimd128)
 
 add_executable(core_wasm bindings.cpp)
 target_link_libraries(core_wasm PRIVATE crustfill)
+target_include_directories(core_wasm PRIVATE ${PROJECT_SOURCE_DIR}/core/src) # parallel.h: threads()
 target_compile_options(core_wasm PRIVATE -fexceptions -msimd128)
 target_link_options(core_wasm PRIVATE ${CRUSTFILL_WASM_FLAGS})
 set_target_properties(core_wasm PROPERTIES OUTPUT_NAME core SUFFIX ".mjs")
@@ -21,12 +61,10 @@ set_target_properties(core_wasm PROPERTIES OUTPUT_NAME core SUFFIX ".mjs")
 # from file:// (TOOLCHAIN: SINGLE_FILE + inline iife worker).
 add_executable(core_wasm_single bindings.cpp)
 target_link_libraries(core_wasm_single PRIVATE crustfill)
+target_include_directories(core_wasm_single PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_compile_options(core_wasm_single PRIVATE -fexceptions -msimd128)
 target_link_options(core_wasm_single PRIVATE ${CRUSTFILL_WASM_FLAGS} -sSINGLE_FILE=1)
 set_target_properties(core_wasm_single PROPERTIES OUTPUT_NAME core-single SUFFIX ".mjs")
-
-# Copy the outputs to the one path web/ imports from.
-set(CRUSTFILL_WEB_WASM_DIR ${PROJECT_SOURCE_DIR}/web/src/wasm)
 add_custom_command(TARGET core_wasm POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CRUSTFILL_WEB_WASM_DIR}
   COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE_DIR:core_wasm>/core.mjs $<TARGET_FILE_DIR:core_wasm>/core.wasm ${CRUSTFILL_WEB_WASM_DIR}/)

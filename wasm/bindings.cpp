@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "crustfill/crustfill.h"
+#include "parallel.h"  // resolveThreads: what threads() reports
 
 using emscripten::typed_memory_view;
 using emscripten::val;
@@ -442,13 +443,17 @@ val reconstructJs(val positions, val options) {
     ReconstructOptions ro;
     OptionReader opts("reconstruct", options,
                       {"coconeAngle", "boundaryRatio", "boundaryNormalAngle", "filterBoundaries",
-                       "closeGaps", "keepGenus", "progress"});
+                       "closeGaps", "keepGenus", "progress",
+                       "threads"});
     opts.number("coconeAngle", ro.coconeAngle);
     opts.number("boundaryRatio", ro.boundaryRatio);
     opts.number("boundaryNormalAngle", ro.boundaryNormalAngle);
     opts.flag("filterBoundaries", ro.filterBoundaries);
     opts.flag("closeGaps", ro.closeGaps);
     opts.flag("keepGenus", ro.keepGenus);
+    uint32_t threads = ro.threads;
+    opts.count("threads", threads);  // capped by resolveThreads (1 without -pthread)
+    ro.threads = threads;
     ro.progress = opts.progress();
     const std::vector<double> xyz = positionsIn("reconstruct", positions);
     ReconstructResult r;
@@ -549,6 +554,18 @@ val memoryInfoJs() {
   return o;
 }
 
+// A Uint8Array over [address, address + size) of the heap, for JS to fill a
+// _malloc'd block. In core-mt the memory is shared and may have been grown
+// by another thread, so core.HEAPU8 can be a view of its old, shorter
+// buffer; this view is made from the current one.
+val heapBytesJs(uintptr_t address, size_t size) {
+  return val(typed_memory_view(size, reinterpret_cast<uint8_t*>(address)));
+}
+
+// Threads the reconstruction's threaded passes use for threads = 0 (the
+// default): 1 in the universal build, min(cores, pool cap) in core-mt.
+unsigned threadsJs() { return resolveThreads(0); }
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(crustfill) {
@@ -563,4 +580,6 @@ EMSCRIPTEN_BINDINGS(crustfill) {
   emscripten::function("traceHoles", &traceHolesJs);
   emscripten::function("fillHoles", &fillHolesJs);
   emscripten::function("memoryInfo", &memoryInfoJs);
+  emscripten::function("threads", &threadsJs);
+  emscripten::function("heapBytes", &heapBytesJs);
 }

@@ -140,6 +140,9 @@ export interface ReconstructOptions {
   closeGaps?: boolean;
   /** The advancing front makes no handles (more loops on noisy scans). Default false. */
   keepGenus?: boolean;
+  /** Threads of the threaded passes; 0 (default) = all the core has (see
+   *  `threads()`). Always 1 in the universal build, at most the pool's in core-mt. */
+  threads?: number;
   progress?: Progress;
 }
 
@@ -262,6 +265,15 @@ export interface CrustfillModule {
 
   /** The heap limit and current size that the out-of-memory message quotes. */
   memoryInfo(): { maxBytes: number; heapBytes: number };
+
+  /** Threads the threaded passes use by default: 1 in the universal build
+   *  (core.mjs), min(navigator.hardwareConcurrency, 8) in core-mt.mjs. */
+  threads(): number;
+
+  /** A view of [address, address + size) made from the current memory; use it
+   *  to fill a `_malloc`'d block (in core-mt, HEAPU8 can be stale after
+   *  another thread grew the shared memory). */
+  heapBytes(address: number, size: number): Uint8Array;
 
   /** Heap allocation for readMeshAt's bytes (0 when the heap cannot grow). */
   _malloc(size: number): number;

@@ -4,7 +4,14 @@
 // The single-file build follows TOOLCHAIN.md's verified recipe: the wasm with
 // -sSINGLE_FILE=1 (core-single.mjs), the worker inlined as an iife blob, and
 // vite-plugin-singlefile for the page. Two import specifiers are swapped by
-// alias for it: the worker spawner and the wasm module.
+// alias for it: the worker spawner and the wasm module (and the threaded core
+// is left out: core-mt-none.js).
+//
+// Dev and preview send COOP/COEP (kIsolationHeaders): the page is then
+// cross-origin isolated and the core worker runs the threaded core-mt
+// (web/src/worker/load-core.js). A host serving dist/ must send the same two
+// headers for threads (docs/embedding.md); without them the page works as
+// before, single-threaded.
 import { existsSync, mkdirSync, renameSync, rmSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { defineConfig } from 'vite';
@@ -14,6 +21,11 @@ const root = fileURLToPath(new URL('.', import.meta.url));
 const distDir = fileURLToPath(new URL('../dist', import.meta.url));
 const singleTmpDir = fileURLToPath(new URL('../dist/.single', import.meta.url));
 const singleFile = process.env.CRUSTFILL_SINGLE_FILE === '1';
+
+export const kIsolationHeaders = {
+  'Cross-Origin-Opener-Policy': 'same-origin',
+  'Cross-Origin-Embedder-Policy': 'require-corp',
+};
 
 // Moves the single-file build's index.html to dist/crustfill.html.
 function renameSingleFile() {
@@ -38,6 +50,7 @@ export default defineConfig({
       ? [
           { find: /^\.\/worker\/spawn\.js$/, replacement: `${root}src/worker/spawn-inline.js` },
           { find: /^\.\.\/wasm\/core\.mjs$/, replacement: `${root}src/wasm/core-single.mjs` },
+          { find: /^\.\/core-mt\.js$/, replacement: `${root}src/worker/core-mt-none.js` },
         ]
       : [],
   },
@@ -48,5 +61,9 @@ export default defineConfig({
     emptyOutDir: true,
     chunkSizeWarningLimit: 2000,
   },
-  server: { fs: { allow: [fileURLToPath(new URL('..', import.meta.url))] } },
+  server: {
+    fs: { allow: [fileURLToPath(new URL('..', import.meta.url))] },
+    headers: kIsolationHeaders,
+  },
+  preview: { headers: kIsolationHeaders },
 });

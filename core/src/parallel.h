@@ -12,9 +12,16 @@
 // thread and the one of the lowest chunk is rethrown on the calling thread
 // after all have finished.
 //
-// Under __EMSCRIPTEN__ the wasm build has no threads (no -pthread, no
-// COOP/COEP headers on the static site): everything runs on the calling
-// thread, in chunk order.
+// Under __EMSCRIPTEN__ without -pthread (the universal wasm build: Node, file://,
+// pages without COOP/COEP headers) everything runs on the calling thread, in
+// chunk order. Under __EMSCRIPTEN_PTHREADS__ (core-mt, used by the page's core
+// worker when it is cross-origin isolated) the passes use std::thread as
+// natively, on at most CRUSTFILL_WASM_MAX_THREADS threads, because each
+// thread needs a Web Worker of the pre-created pool: the link sets
+// PTHREAD_POOL_SIZE to min(navigator.hardwareConcurrency, that cap) - 1, and
+// a thread joined by the calling thread returns its worker to the pool at
+// once, so no pass waits for a worker to start (which needs the event loop
+// the blocked caller holds). See wasm/CMakeLists.txt.
 #pragma once
 
 #include <algorithm>
@@ -22,15 +29,25 @@
 #include <exception>
 #include <vector>
 
-#ifndef __EMSCRIPTEN__
+#if !defined(__EMSCRIPTEN__) || defined(__EMSCRIPTEN_PTHREADS__)
+#define CRUSTFILL_PARALLEL_THREADS 1
 #include <thread>
+#endif
+#if defined(__EMSCRIPTEN_PTHREADS__) && !defined(CRUSTFILL_WASM_MAX_THREADS)
+#error "the pthread wasm build sets CRUSTFILL_WASM_MAX_THREADS (wasm/CMakeLists.txt)"
 #endif
 
 namespace crustfill {
 
 // Threads to use for a request of `threads` (0 = hardware concurrency).
 inline unsigned resolveThreads(unsigned threads) {
-#ifdef __EMSCRIPTEN__
+#if defined(__EMSCRIPTEN_PTHREADS__)
+  // hardware_concurrency() is navigator.hardwareConcurrency here; more
+  // threads than the pool has workers would wait for a worker forever.
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned cap = std::min(cores, unsigned(CRUSTFILL_WASM_MAX_THREADS));
+  return threads == 0 || threads > cap ? cap : threads;
+#elif defined(__EMSCRIPTEN__)
   (void)threads;
   return 1;
 #else
@@ -69,7 +86,7 @@ void parallelChunks(unsigned threads, size_t n, size_t chunks, Fn&& fn) {
     }
     return;
   }
-#ifndef __EMSCRIPTEN__
+#ifdef CRUSTFILL_PARALLEL_THREADS
   std::vector<std::exception_ptr> errors(chunks);
   auto runWorker = [&](size_t w) {
     for (size_t c = w; c < chunks; c += workers) {

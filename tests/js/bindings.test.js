@@ -66,6 +66,23 @@ describe('argument checking at the binding', () => {
     // The module is still usable afterwards.
     assert.match(core.version(), /^\d+\.\d+\.\d+$/);
   });
+  test('the universal build is single-threaded and takes a threads option', () => {
+    assert.equal(core.threads(), 1);
+    throwsCore(() => core.reconstruct(new Float64Array(12), { threads: -1 }), 'invalid-argument',
+      /options\.threads must be a whole number/);
+  });
+  test('heapBytes views a malloc\'d block of the current memory', () => {
+    const address = core._malloc(16);
+    try {
+      const view = core.heapBytes(address, 16);
+      assert.ok(view instanceof Uint8Array);
+      assert.equal(view.length, 16);
+      view.set([1, 2, 3], 0);
+      assert.deepEqual([...core.HEAPU8.subarray(address, address + 3)], [1, 2, 3]);
+    } finally {
+      core._free(address);
+    }
+  });
   test('memoryInfo reports the heap limit', () => {
     const m = core.memoryInfo();
     assert.ok(m.maxBytes >= 2 ** 31 && m.maxBytes <= 2 ** 32, `maxBytes ${m.maxBytes}`);
@@ -235,6 +252,12 @@ describe('Delaunay', () => {
 });
 
 describe('reconstruction', () => {
+  test('the threads option is taken and changes no triangle', (t) => {
+    const pts = fibonacciSphere(600);
+    const r = callStage(t, () => core.reconstruct(pts, { threads: 4 }));
+    if (!r) return;
+    assert.deepEqual([...r.value.triangles], [...core.reconstruct(pts, {}).triangles]);
+  });
   test('a well-sampled sphere becomes a closed oriented manifold of genus 0', (t) => {
     const pts = fibonacciSphere(600);
     const r = callStage(t, () => core.reconstruct(pts, {}));

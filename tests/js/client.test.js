@@ -41,6 +41,7 @@ const core = {
   version: () => '1.2.3',
   readMesh: () => ({ positions: new Float64Array(9), triangles: new Uint32Array(0), report: {} }),
   memoryInfo: () => ({ maxBytes: 1, heapBytes: 1 }),
+  threads: () => 1,
   reconstruct(xyz, o) {
     o.progress('delaunay', 0.5);
     return {

@@ -19,6 +19,7 @@ function fakeCore() {
     calls,
     version: () => '9.9.9',
     memoryInfo: () => ({ maxBytes: 4 * 2 ** 30, heapBytes: 2 ** 24 }),
+    threads: () => 3,
     reconstruct(xyz, options) {
       calls.push(['reconstruct', options]);
       options.progress('delaunay', 0);
@@ -68,6 +69,11 @@ describe('protocol handler (stand-in core)', () => {
     assert.equal(message.id, 41);
     assert.equal(message.request, 'init');
     assert.equal(message.version, '9.9.9');
+    assert.equal(message.threads, 3);
+    assert.equal(message.build, 'universal', 'a fresh state says universal until the worker sets it');
+    const threaded = createState();
+    threaded.build = 'threaded';
+    assert.equal(send(core, threaded, { type: Request.Init, id: 42 }).message.build, 'threaded');
   });
   test('malformed requests get error replies, never throws', () => {
     const core = fakeCore();
@@ -114,6 +120,7 @@ describe('protocol handler (stand-in core)', () => {
     });
     assert.equal(first.message.type, Reply.Result, first.message.message);
     assert.deepEqual(first.message.stats.stagesRun, ['reconstruct', 'fill']);
+    assert.equal(first.message.stats.threads, 3, 'the stats say how many threads the core has');
     const second = send(core, state, {
       type: Request.Run, id: 3, reconstruct: { coconeAngle: 0.4 }, fill: { strategy: 'length' },
     });

@@ -370,7 +370,13 @@ window.addEventListener('message', async (event) => {
 async function start() {
   chrome.setState('loading');
   try {
-    await client.ready;
+    const init = await client.ready;
+    // Which core runs (load-core.js): data-core-build is 'threaded' or
+    // 'universal', data-core-threads its thread count, data-core-note why
+    // the universal build runs ('' for the threaded one).
+    document.body.dataset.coreBuild = init.build;
+    document.body.dataset.coreThreads = String(init.threads);
+    document.body.dataset.coreNote = init.buildNote;
   } catch (e) {
     fail(e);
     return;

@@ -73,6 +73,7 @@ const kStatRows = [
   ['reconstruct-ms', 'Reconstruct ms', (s) => s.reconstructMs],
   ['fill-ms', 'Fill ms', (s) => s.fillMs],
   ['total-ms', 'Total ms', (s) => s.totalMs],
+  ['threads', 'Core threads', (s) => s.threads],
   ['stages', 'Stages run', (s) => s.stagesRun.join(' ')],
 ];
 

@@ -5,12 +5,18 @@
 // are streamed straight into the wasm heap here and parsed there
 // (readMeshAt), so a big file never passes through the page's main thread
 // and never exists as a whole in a JS ArrayBuffer too (1M points: 23 MB of
-// fresh memory less, docs/benchmarks.md "Browser").
-import createCore from '../wasm/core.mjs';
+// fresh memory less, docs/benchmarks.md "Browser"). The core is the threaded
+// build when the page is cross-origin isolated, else the universal one
+// (load-core.js); init's reply says which, and with how many threads.
+import { loadCore } from './load-core.js';
 import { createState, handleMessage, Reply } from './protocol.js';
 
 const state = createState();
-const corePromise = createCore();
+const corePromise = loadCore().then(({ core, build, note }) => {
+  state.build = build;
+  state.buildNote = note;
+  return core;
+});
 // Before any request: the reader's warm-up (a failure shows up in handle()).
 let queue = corePromise.then(warmUpReader, () => {});
 
@@ -32,8 +38,9 @@ function warmUpReader(core) {
     const size = header.length + xyz.byteLength;
     const address = core._malloc(size) >>> 0;
     if (address === 0) return;
-    core.HEAPU8.set(header, address);
-    core.HEAPU8.set(new Uint8Array(xyz.buffer), address + header.length);
+    const heap = core.heapBytes(address, size);
+    heap.set(header, 0);
+    heap.set(new Uint8Array(xyz.buffer), header.length);
     try {
       for (let k = 0; k < 5; ++k) core.readMeshAt(address, size, 'warm-up.ply', {});
     } catch {
@@ -97,13 +104,16 @@ async function streamIntoHeap(core, blob) {
     throw error;
   }
   try {
+    // One view for the whole stream: nothing allocates in the heap meanwhile
+    // (requests run one at a time), so it is neither detached nor stale.
+    const heap = core.heapBytes(address, size);
     const reader = blob.stream().getReader();
     let at = 0;
     for (;;) {
       const { done, value } = await reader.read();
       if (done) break;
       if (at + value.length > size) throw new Error('the file grew while it was read');
-      core.HEAPU8.set(value, address + at); // HEAPU8 after _malloc: no growth since
+      heap.set(value, at);
       at += value.length;
     }
     if (at !== size) throw new Error(`read ${at} of ${size} bytes`);

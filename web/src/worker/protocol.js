@@ -12,7 +12,9 @@ import { displayInput } from '../bounds.js';
 
 /** Requests the page sends. */
 export const Request = Object.freeze({
-  Init: 'init', // -> {version, memory}
+  // -> {version, memory, threads, build: 'threaded'|'universal', buildNote}
+  // (buildNote: why the universal build runs, '' for the threaded one)
+  Init: 'init',
   // {bytes: ArrayBuffer, name, options?} -> {points, triangles, bounds, report}
   // (core.worker.js also takes {blob: File|Blob} in place of bytes, and
   // passes it on as {at: {address, size}}: the bytes in the wasm heap)
@@ -43,6 +45,8 @@ export function createState() {
     recon: null, // reconstruct() result for input with reconKey
     reconKey: '',
     last: null, // {positions, triangles, patchOf}: the mesh shown on the page
+    build: 'universal', // which core build runs (core.worker.js sets it)
+    buildNote: '',
   };
 }
 
@@ -228,6 +232,7 @@ function runPipeline(core, state, msg, emit, now, strategyOverride) {
     totalMs: tEnd - t0,
     stagesRun,
     strategy: fillOptions.strategy ?? 'neighbours',
+    threads: core.threads(), // of the threaded passes of the reconstruction
   };
   return {
     stats,
@@ -257,8 +262,11 @@ function setInput(state, positions, triangles, name) {
 }
 
 const handlers = {
-  [Request.Init](core) {
-    return { version: core.version(), memory: core.memoryInfo() };
+  [Request.Init](core, state) {
+    return {
+      version: core.version(), memory: core.memoryInfo(), threads: core.threads(),
+      build: state.build, buildNote: state.buildNote,
+    };
   },
 
   [Request.Read](core, state, msg) {

@@ -1,0 +1,89 @@
+// The two core builds in the page: served with COOP/COEP (vite preview of
+// dist/) the page is cross-origin isolated and the core worker runs the
+// threaded core-mt on min(navigator.hardwareConcurrency, 8) threads; the
+// single-file build from file:// cannot be isolated and runs the universal
+// core.mjs on one. The same cloud must give byte-identical exported meshes
+// in both (parallel.h splits every pass the same way).
+import assert from 'node:assert/strict';
+import { readFile } from 'node:fs/promises';
+import { after, before, describe, test } from 'node:test';
+import { pathToFileURL } from 'node:url';
+import { fibonacciSphere, toXyz } from '../js/shapes.js';
+import {
+  kDist, launchBrowser, nextRun, readError, readStats, startPreview, waitForState,
+} from './harness.js';
+
+let server;
+let url;
+let browser;
+
+before(async () => {
+  ({ server, url } = await startPreview());
+  browser = await launchBrowser();
+});
+
+after(async () => {
+  if (browser) await browser.close();
+  if (server) await server.close();
+});
+
+// 40k points: every threaded pass (per point and per tetrahedron) is above
+// parallel.h's kMinParallelItems, so each is really split.
+const kCloud = Buffer.from(toXyz(fibonacciSphere(40000)));
+
+// Opens `address`, runs kCloud through the file input; returns what the
+// test compares: isolation, the init reply's build, the stats and the
+// exported binary PLY.
+async function runCloud(address) {
+  const page = await browser.newPage({ viewport: { width: 1024, height: 700 }, acceptDownloads: true });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto(address);
+  await waitForState(page, ['done', 'error']);
+  const state = await nextRun(page, () => page.setInputFiles('input[type=file][data-testid=file-input]',
+    { name: 'sphere40k.xyz', mimeType: 'text/plain', buffer: kCloud }), 120000);
+  assert.equal(state, 'done', await readError(page));
+  const [download] = await Promise.all([
+    page.waitForEvent('download'),
+    page.click('[data-testid=export-ply]'),
+  ]);
+  const result = {
+    isolated: await page.evaluate(() => self.crossOriginIsolated),
+    cores: await page.evaluate(() => navigator.hardwareConcurrency),
+    core: await page.evaluate(() => document.body.dataset.coreBuild),
+    stats: await readStats(page),
+    ply: await readFile(await download.path()),
+    errors,
+  };
+  await page.close();
+  return result;
+}
+
+describe('threaded and universal core builds', () => {
+  let threaded;
+  let universal;
+
+  test('served with COOP/COEP, the core worker runs core-mt on more than one thread', async (t) => {
+    threaded = await runCloud(url);
+    assert.equal(threaded.isolated, true, 'vite preview sends COOP/COEP');
+    assert.equal(threaded.core, 'threaded');
+    const expected = Math.min(threaded.cores, 8);
+    assert.equal(threaded.stats.threads, String(expected));
+    if (expected > 1) assert.ok(Number(threaded.stats.threads) > 1);
+    else t.diagnostic('this browser reports one core: core-mt runs one thread');
+    assert.equal(threaded.stats.points, '40000');
+    assert.deepEqual(threaded.errors, []);
+  });
+
+  test('from file:// (not isolated) it falls back to the universal build, same mesh', async () => {
+    universal = await runCloud(pathToFileURL(`${kDist}/crustfill.html`).href);
+    assert.equal(universal.isolated, false);
+    assert.equal(universal.core, 'universal');
+    assert.equal(universal.stats.threads, '1');
+    assert.deepEqual(universal.errors, []);
+    assert.ok(threaded, 'the threaded run came first');
+    assert.equal(universal.stats.triangles, threaded.stats.triangles);
+    assert.ok(Number(universal.stats.triangles) > 70000, `${universal.stats.triangles} triangles`);
+    assert.ok(universal.ply.equals(threaded.ply), 'the exported PLY files are byte-identical');
+  });
+});
