@@ -8,10 +8,15 @@
 // browser's CPU time is that of all its processes (page, workers, GPU process
 // with the software rasterizer, browser) from the drop to the page's 'done',
 // read from /proc: on a loaded machine the CPU ratio is the steadier one.
+// "core" is the build the core worker ran and its threads (threaded core-mt
+// under vite preview's COOP/COEP); CRUSTFILL_WEB_PAGE=single opens
+// dist/crustfill.html from file:// instead, which runs the universal
+// single-threaded build (for an A/B of the two builds in one session).
 //   node bench/web-bench.mjs [40k,200k,1m]
 import { spawnSync } from 'node:child_process';
 import { existsSync, readdirSync, readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
+import { pathToFileURL } from 'node:url';
 import { launchBrowser, startPreview } from '../tests/e2e/harness.js';
 import { writeClouds } from './web-bench-data.mjs';
 
@@ -90,6 +95,9 @@ async function browserRun(browser, url, path) {
       dropToReadReply: at('crustfill:read-reply') - start,
       dropToRunReply: at('crustfill:run-reply') - start,
       workerMs: Number(stat('total-ms')),
+      delaunayMs: Number(stat('delaunay-ms')),
+      reconstructMs: Number(stat('reconstruct-ms')),
+      core: `${document.body.dataset.coreBuild} ${stat('threads')}`,
       triangles: Number(stat('triangles')),
       holes: `${stat('holes-filled')}/${stat('holes-found')}`,
       longTasks: tasks.length,
@@ -104,7 +112,10 @@ async function browserRun(browser, url, path) {
 
 if (!existsSync(kCli)) throw new Error('build the CLI first: bash scripts/build.sh native');
 const clouds = writeClouds(`${kRepo}bench/out/web`, labels.map((l) => [l, kSizes[l]]));
-const { server, url } = await startPreview();
+const single = process.env.CRUSTFILL_WEB_PAGE === 'single';
+const { server, url } = single
+  ? { server: { close: async () => {} }, url: pathToFileURL(`${kRepo}dist/crustfill.html`).href }
+  : await startPreview();
 const browser = await launchBrowser();
 const repeat = Number(process.env.CRUSTFILL_WEB_REPEAT || 1);
 const rows = [];
@@ -120,10 +131,11 @@ try {
         + `${s(b.dropToRendered)} (${s(b.cpuMs)}) | ${s(b.workerMs)} | `
         + `${(b.dropToRendered / native.ms).toFixed(2)} (${(b.cpuMs / native.cpuMs).toFixed(2)}) | `
         + `${b.triangles} | ${b.holes} | ${b.longTasks} / ${b.longTasksOver100} / `
-        + `${Math.round(b.longestTask)} | ${b.software} | ${load} |`);
+        + `${Math.round(b.longestTask)} | ${b.software} | ${b.core} | ${load} |`);
       console.error(rows.at(-1));
       console.error(`  drop -> read reply ${b.dropToReadReply.toFixed(0)} ms, -> run reply `
-        + `${b.dropToRunReply.toFixed(0)} ms (worker compute ${b.workerMs.toFixed(0)} ms), `
+        + `${b.dropToRunReply.toFixed(0)} ms (worker compute ${b.workerMs.toFixed(0)} ms: Delaunay `
+        + `${b.delaunayMs.toFixed(0)}, reconstruct ${b.reconstructMs.toFixed(0)}), `
         + `run reply -> shown ${(b.dropToRendered - b.dropToRunReply).toFixed(0)} ms`);
     }
   }
@@ -131,6 +143,6 @@ try {
   await browser.close();
   await server.close();
 }
-console.log('| points | native CLI s (CPU s) | drop -> points shown s | drop -> filled mesh shown s (browser CPU s) | worker compute s | browser / native: wall (CPU) | triangles | holes filled/found | long tasks: all / >100 ms / longest ms | software WebGL | load avg |');
-console.log('|---|---|---|---|---|---|---|---|---|---|---|');
+console.log('| points | native CLI s (CPU s) | drop -> points shown s | drop -> filled mesh shown s (browser CPU s) | worker compute s | browser / native: wall (CPU) | triangles | holes filled/found | long tasks: all / >100 ms / longest ms | software WebGL | core: build threads | load avg |');
+console.log('|---|---|---|---|---|---|---|---|---|---|---|---|');
 for (const r of rows) console.log(r);

@@ -12,7 +12,7 @@
 // (web/src/worker/load-core.js). A host serving dist/ must send the same two
 // headers for threads (docs/embedding.md); without them the page works as
 // before, single-threaded.
-import { existsSync, mkdirSync, renameSync, rmSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, renameSync, rmSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { defineConfig } from 'vite';
 import { viteSingleFile } from 'vite-plugin-singlefile';
@@ -26,6 +26,27 @@ export const kIsolationHeaders = {
   'Cross-Origin-Opener-Policy': 'same-origin',
   'Cross-Origin-Embedder-Policy': 'require-corp',
 };
+
+// Dev server: the threaded core's files as they are. Vite would transform
+// core-mt.worker.js (a classic worker script) into a module (its import
+// analysis adds an import), which a classic worker cannot run; the build
+// emits them untouched anyway (web/src/worker/core-mt.js).
+function rawThreadedCore() {
+  const types = { '.mjs': 'text/javascript', '.js': 'text/javascript', '.wasm': 'application/wasm' };
+  return {
+    name: 'crustfill-raw-threaded-core',
+    apply: 'serve',
+    configureServer(server) {
+      server.middlewares.use((req, res, next) => {
+        // Not the ?url / ?import requests: those ask Vite for the URL itself.
+        const match = /^\/src\/wasm\/(core-mt(\.worker\.js|\.mjs|\.wasm))(\?no-inline)?$/.exec(req.url);
+        if (!match) return next();
+        res.writeHead(200, { 'Content-Type': types[/\.[a-z]+$/.exec(match[1])[0]], ...kIsolationHeaders });
+        res.end(readFileSync(`${root}src/wasm/${match[1]}`));
+      });
+    },
+  };
+}
 
 // Moves the single-file build's index.html to dist/crustfill.html.
 function renameSingleFile() {
@@ -55,7 +76,7 @@ export default defineConfig({
       : [],
   },
   worker: { format: singleFile ? 'iife' : 'es' },
-  plugins: singleFile ? [viteSingleFile(), renameSingleFile()] : [],
+  plugins: singleFile ? [viteSingleFile(), renameSingleFile()] : [rawThreadedCore()],
   build: {
     outDir: singleFile ? singleTmpDir : distDir,
     emptyOutDir: true,

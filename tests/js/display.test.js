@@ -3,6 +3,7 @@
 import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 import { boundsOf, displayInput } from '../../web/src/bounds.js';
+import { meshGeometry } from '../../web/src/geometry.js';
 import { viewportsOf } from '../../web/src/layout.js';
 import { pointSize } from '../../web/src/point-size.js';
 
@@ -30,6 +31,21 @@ describe('display helpers', () => {
       assert.ok(s <= last, `n=${n}`);
       last = s;
     }
+  });
+  test('meshGeometry: patch faces after the input faces, the index copied only to get them there', () => {
+    const positions = Float64Array.from({ length: 15 }, (_, i) => i);
+    const triangles = Uint32Array.from([0, 1, 2, 1, 2, 3, 2, 3, 4]);
+    // Patches already last (what the fill gives): the triangles are the index.
+    const last = meshGeometry(positions, triangles, Uint32Array.from([0, 0, 1]), [0, 0, 0]);
+    assert.equal(last.index.array, triangles);
+    assert.deepEqual(last.groups.map((g) => [g.start, g.count, g.materialIndex]), [[0, 6, 0], [6, 3, 1]]);
+    const none = meshGeometry(positions, triangles, new Uint32Array(3), [0, 0, 0]);
+    assert.equal(none.index.array, triangles);
+    // A patch face in the middle moves after the others, in order.
+    const middle = meshGeometry(positions, triangles, Uint32Array.from([0, 2, 0]), [0, 0, 0]);
+    assert.notEqual(middle.index.array, triangles);
+    assert.deepEqual([...middle.index.array], [0, 1, 2, 2, 3, 4, 1, 2, 3]);
+    assert.deepEqual(middle.groups.map((g) => [g.start, g.count]), [[0, 6], [6, 3]]);
   });
   test('viewportsOf tiles the view without gaps or overlaps', () => {
     assert.deepEqual(viewportsOf(801, 500, 0), [{ x: 0, y: 0, width: 801, height: 500 }]);

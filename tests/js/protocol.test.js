@@ -167,6 +167,36 @@ describe('protocol handler (stand-in core)', () => {
     structuredClone(message, { transfer });
     assert.equal(state.last.positions.length, 24, 'the cache survives the transfer');
   });
+  test('the kept mesh is the base plus the patch faces, or a copy when the fill changed the base', () => {
+    const core = fakeCore();
+    const { triangles } = openCube();
+    const patch = [4, 5, 6, 4, 6, 7];
+    let moved = false;
+    core.fillHoles = (xyz, tri) => {
+      const positions = xyz.slice();
+      if (moved) positions[0] += 1;
+      return {
+        positions, triangles: Uint32Array.from([...tri, ...patch]),
+        patchOf: Uint32Array.from([...new Array(tri.length / 3).fill(0), 1, 1]),
+        loops: [], holes: [], found: 1, filled: 1, partial: 0, boundary: 0, ms: 0.1,
+      };
+    };
+    const state = createState();
+    send(core, state, { type: Request.SetInput, id: 1, positions: cube().positions });
+    const { message, transfer } = send(core, state, { type: Request.Run, id: 2 });
+    structuredClone(message, { transfer }); // detaches every reply array
+    assert.equal(state.last.positions, state.recon.positions, 'the same vertices: the base is kept');
+    assert.deepEqual([...state.last.triangles], [...triangles, ...patch]);
+    const exported = send(core, state, { type: Request.Export, id: 3, format: 'ply' }).message;
+    assert.equal(new TextDecoder().decode(exported.bytes), `ply:24:${triangles.length + 6}`);
+    moved = true;
+    const second = send(core, state, { type: Request.Run, id: 4, fill: { strategy: 'angle' } });
+    assert.deepEqual(second.message.stats.stagesRun, ['fill']);
+    assert.notEqual(state.last.positions, state.recon.positions, 'moved vertices: a copy is kept');
+    assert.equal(state.last.positions[0], state.recon.positions[0] + 1);
+    structuredClone(second.message, { transfer: second.transfer });
+    assert.equal(state.last.positions.length, 24);
+  });
   test('loops are packed as vertices + offsets with one outcome each', () => {
     const core = fakeCore();
     const state = createState();

@@ -36,15 +36,26 @@ export function pointsGeometry(points, diagonal) {
 export function meshGeometry(positions, triangles, patchOf, origin, normals) {
   const numFaces = triangles.length / 3;
   let numPatch = 0;
-  for (let f = 0; f < patchOf.length; ++f) if (patchOf[f] !== 0) ++numPatch;
-  const index = new Uint32Array(triangles.length);
-  let base = 0;
-  let patch = (numFaces - numPatch) * 3;
-  for (let f = 0; f < numFaces; ++f) {
-    const at = f < patchOf.length && patchOf[f] !== 0 ? (patch += 3) - 3 : (base += 3) - 3;
-    index[at] = triangles[3 * f];
-    index[at + 1] = triangles[3 * f + 1];
-    index[at + 2] = triangles[3 * f + 2];
+  let firstPatch = numFaces; // the first patch face, if all patch faces are last
+  for (let f = 0; f < patchOf.length; ++f) {
+    if (patchOf[f] === 0) continue;
+    if (numPatch === 0) firstPatch = f;
+    ++numPatch;
+  }
+  // The fill appends its patches after the input faces, so the index is
+  // usually the triangles as they are (1M points: no 23 MB copy on the way
+  // to the frame); else the patch faces are moved after the others.
+  let index = triangles;
+  if (firstPatch + numPatch !== numFaces) {
+    index = new Uint32Array(triangles.length);
+    let base = 0;
+    let patch = (numFaces - numPatch) * 3;
+    for (let f = 0; f < numFaces; ++f) {
+      const at = f < patchOf.length && patchOf[f] !== 0 ? (patch += 3) - 3 : (base += 3) - 3;
+      index[at] = triangles[3 * f];
+      index[at + 1] = triangles[3 * f + 1];
+      index[at + 2] = triangles[3 * f + 2];
+    }
   }
   const g = new BufferGeometry();
   g.setAttribute('position', new BufferAttribute(shifted(positions, origin), 3));

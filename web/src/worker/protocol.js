@@ -6,8 +6,9 @@
 //
 // The worker keeps, per input, the last reconstruction and the options that
 // made it: a request whose reconstruction options are unchanged re-runs only
-// the hole filling (never the Delaunay). Arrays in replies are fresh copies,
-// listed in the transfer list, so the worker's own cache stays intact.
+// the hole filling (never the Delaunay). Arrays in replies are listed in the
+// transfer list and never share a buffer with what the worker keeps (copies,
+// or results it keeps no reference to: keptMesh), so its cache stays intact.
 import { displayInput } from '../bounds.js';
 
 /** Requests the page sends. */
@@ -254,6 +255,44 @@ function meshReply(positions, triangles, patchOf, normals = vertexNormals(positi
   };
 }
 
+// Bit-for-bit equality of two typed arrays of the same type.
+function sameBits(a, b) {
+  if (a.length !== b.length) return false;
+  const words = (v) => new Uint32Array(v.buffer, v.byteOffset, v.byteLength / 4);
+  const x = a.BYTES_PER_ELEMENT % 4 === 0 ? words(a) : a;
+  const y = b.BYTES_PER_ELEMENT % 4 === 0 ? words(b) : b;
+  for (let i = 0; i < x.length; ++i) if (x[i] !== y[i]) return false;
+  return true;
+}
+
+// What the worker keeps of a run's mesh for export, inspect and mesh. The
+// reply transfers the result's own arrays, so nothing kept may share their
+// buffers. The fill returns the base's vertices (the reconstruction's, or the
+// input mesh's) and the base's faces followed by its patches; when it did
+// (checked bit for bit), the kept mesh refers to the base and holds only the
+// patch faces, joined on first use, so the reply needs no copy of its two
+// largest arrays (1M points: 46 MB of fresh memory, docs/benchmarks.md "Browser").
+function keptMesh(base, mesh) {
+  const positions = sameBits(mesh.positions, base.positions) ? base.positions : mesh.positions.slice();
+  const n = base.triangles.length;
+  if (!(mesh.triangles.length >= n && sameBits(mesh.triangles.subarray(0, n), base.triangles))) {
+    return { positions, triangles: mesh.triangles.slice() };
+  }
+  const patches = mesh.triangles.slice(n);
+  let triangles = patches.length === 0 ? base.triangles : null;
+  return {
+    positions,
+    get triangles() {
+      if (triangles === null) {
+        triangles = new Uint32Array(n + patches.length);
+        triangles.set(base.triangles);
+        triangles.set(patches, n);
+      }
+      return triangles;
+    },
+  };
+}
+
 function setInput(state, positions, triangles, name) {
   state.input = { positions, triangles, name };
   state.recon = null;
@@ -311,11 +350,10 @@ const handlers = {
 
   [Request.Run](core, state, msg, emit, now) {
     const r = runPipeline(core, state, msg, emit, now);
-    state.last = r.mesh; // kept for export and inspect; the reply gets copies
-    return {
-      ...r,
-      mesh: meshReply(r.mesh.positions, r.mesh.triangles, r.mesh.patchOf, r.mesh.normals.slice()),
-    };
+    // runPipeline's base: the input mesh, or the (kept) reconstruction.
+    const base = state.input.triangles.length > 0 ? state.input : state.recon;
+    state.last = keptMesh(base, r.mesh);
+    return r;
   },
 
   [Request.Compare](core, state, msg, emit, now) {
