@@ -121,8 +121,12 @@ function packLoops(loops, holes) {
 export function vertexNormals(positions, triangles) {
   // One pass over the faces and one over the vertices, no allocation in the
   // loops, and sqrt rather than Math.hypot (several times slower in V8): this
-  // runs once per result, mostly before the JIT has warmed up.
-  const acc = new Float64Array(positions.length);
+  // runs once per result, mostly before the JIT has warmed up. The sums go
+  // straight into the float32 output (each face's cross product is taken in
+  // double): a float64 accumulator would be one more fresh array the size of
+  // the positions (1M points: 23 MB, about 70 ms of page faults here) for
+  // normals that are only drawn.
+  const out = new Float32Array(positions.length);
   for (let f = 0; f < triangles.length; f += 3) {
     const a = 3 * triangles[f];
     const b = 3 * triangles[f + 1];
@@ -136,21 +140,20 @@ export function vertexNormals(positions, triangles) {
     const nx = uy * vz - uz * vy;
     const ny = uz * vx - ux * vz;
     const nz = ux * vy - uy * vx;
-    acc[a] += nx;
-    acc[a + 1] += ny;
-    acc[a + 2] += nz;
-    acc[b] += nx;
-    acc[b + 1] += ny;
-    acc[b + 2] += nz;
-    acc[c] += nx;
-    acc[c + 1] += ny;
-    acc[c + 2] += nz;
+    out[a] += nx;
+    out[a + 1] += ny;
+    out[a + 2] += nz;
+    out[b] += nx;
+    out[b + 1] += ny;
+    out[b + 2] += nz;
+    out[c] += nx;
+    out[c + 1] += ny;
+    out[c + 2] += nz;
   }
-  const out = new Float32Array(positions.length);
-  for (let v = 0; v < acc.length; v += 3) {
-    const x = acc[v];
-    const y = acc[v + 1];
-    const z = acc[v + 2];
+  for (let v = 0; v < out.length; v += 3) {
+    const x = out[v];
+    const y = out[v + 1];
+    const z = out[v + 2];
     const len = Math.sqrt(x * x + y * y + z * z);
     if (len > 0) {
       out[v] = x / len;
