@@ -8,9 +8,10 @@ import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
 import { after, before, describe, test } from 'node:test';
 import { pathToFileURL } from 'node:url';
+import { createServer } from 'vite';
 import { fibonacciSphere, toXyz } from '../js/shapes.js';
 import {
-  kDist, launchBrowser, nextRun, readError, readStats, startPreview, waitForState,
+  kDist, kRepo, launchBrowser, nextRun, readError, readStats, startPreview, waitForState,
 } from './harness.js';
 
 let server;
@@ -85,5 +86,27 @@ describe('threaded and universal core builds', () => {
     assert.equal(universal.stats.triangles, threaded.stats.triangles);
     assert.ok(Number(universal.stats.triangles) > 70000, `${universal.stats.triangles} triangles`);
     assert.ok(universal.ply.equals(threaded.ply), 'the exported PLY files are byte-identical');
+  });
+
+  test('the dev server (npm start) is isolated too and serves core-mt as built', async () => {
+    const dev = await createServer({
+      configFile: `${kRepo}web/vite.config.js`,
+      server: { port: 0, host: '127.0.0.1', strictPort: false },
+      logLevel: 'silent',
+    });
+    await dev.listen();
+    const page = await browser.newPage({ viewport: { width: 800, height: 600 } });
+    try {
+      const errors = [];
+      page.on('pageerror', (e) => errors.push(e.message));
+      await page.goto(`http://127.0.0.1:${dev.httpServer.address().port}/`);
+      const state = await waitForState(page, ['done', 'error'], 120000);
+      assert.equal(state, 'done', await readError(page));
+      assert.equal(await page.evaluate(() => document.body.dataset.coreBuild), 'threaded');
+      assert.deepEqual(errors, []);
+    } finally {
+      await page.close();
+      await dev.close();
+    }
   });
 });
