@@ -42,8 +42,10 @@ namespace crustfill {
 // Threads to use for a request of `threads` (0 = hardware concurrency).
 inline unsigned resolveThreads(unsigned threads) {
 #if defined(__EMSCRIPTEN_PTHREADS__)
-  // hardware_concurrency() is navigator.hardwareConcurrency here; more
-  // threads than the pool has workers would wait for a worker forever.
+  // hardware_concurrency() is navigator.hardwareConcurrency here. The pool
+  // has cap - 1 workers: one thread more would find none (and fail, as
+  // PTHREAD_POOL_SIZE_STRICT=2; a worker started later could only load
+  // once the caller returned to the event loop).
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const unsigned cap = std::min(cores, unsigned(CRUSTFILL_WASM_MAX_THREADS));
   return threads == 0 || threads > cap ? cap : threads;
