@@ -19,6 +19,7 @@ function fakeCore() {
     calls,
     version: () => '9.9.9',
     memoryInfo: () => ({ maxBytes: 4 * 2 ** 30, heapBytes: 2 ** 24 }),
+    threads: () => 3,
     reconstruct(xyz, options) {
       calls.push(['reconstruct', options]);
       options.progress('delaunay', 0);
@@ -68,6 +69,11 @@ describe('protocol handler (stand-in core)', () => {
     assert.equal(message.id, 41);
     assert.equal(message.request, 'init');
     assert.equal(message.version, '9.9.9');
+    assert.equal(message.threads, 3);
+    assert.equal(message.build, 'universal', 'a fresh state says universal until the worker sets it');
+    const threaded = createState();
+    threaded.build = 'threaded';
+    assert.equal(send(core, threaded, { type: Request.Init, id: 42 }).message.build, 'threaded');
   });
   test('malformed requests get error replies, never throws', () => {
     const core = fakeCore();
@@ -114,6 +120,7 @@ describe('protocol handler (stand-in core)', () => {
     });
     assert.equal(first.message.type, Reply.Result, first.message.message);
     assert.deepEqual(first.message.stats.stagesRun, ['reconstruct', 'fill']);
+    assert.equal(first.message.stats.threads, 3, 'the stats say how many threads the core has');
     const second = send(core, state, {
       type: Request.Run, id: 3, reconstruct: { coconeAngle: 0.4 }, fill: { strategy: 'length' },
     });
@@ -159,6 +166,36 @@ describe('protocol handler (stand-in core)', () => {
     assert.notEqual(message.poleNormals.buffer, state.recon.poleNormals.buffer);
     structuredClone(message, { transfer });
     assert.equal(state.last.positions.length, 24, 'the cache survives the transfer');
+  });
+  test('the kept mesh is the base plus the patch faces, or a copy when the fill changed the base', () => {
+    const core = fakeCore();
+    const { triangles } = openCube();
+    const patch = [4, 5, 6, 4, 6, 7];
+    let moved = false;
+    core.fillHoles = (xyz, tri) => {
+      const positions = xyz.slice();
+      if (moved) positions[0] += 1;
+      return {
+        positions, triangles: Uint32Array.from([...tri, ...patch]),
+        patchOf: Uint32Array.from([...new Array(tri.length / 3).fill(0), 1, 1]),
+        loops: [], holes: [], found: 1, filled: 1, partial: 0, boundary: 0, ms: 0.1,
+      };
+    };
+    const state = createState();
+    send(core, state, { type: Request.SetInput, id: 1, positions: cube().positions });
+    const { message, transfer } = send(core, state, { type: Request.Run, id: 2 });
+    structuredClone(message, { transfer }); // detaches every reply array
+    assert.equal(state.last.positions, state.recon.positions, 'the same vertices: the base is kept');
+    assert.deepEqual([...state.last.triangles], [...triangles, ...patch]);
+    const exported = send(core, state, { type: Request.Export, id: 3, format: 'ply' }).message;
+    assert.equal(new TextDecoder().decode(exported.bytes), `ply:24:${triangles.length + 6}`);
+    moved = true;
+    const second = send(core, state, { type: Request.Run, id: 4, fill: { strategy: 'angle' } });
+    assert.deepEqual(second.message.stats.stagesRun, ['fill']);
+    assert.notEqual(state.last.positions, state.recon.positions, 'moved vertices: a copy is kept');
+    assert.equal(state.last.positions[0], state.recon.positions[0] + 1);
+    structuredClone(second.message, { transfer: second.transfer });
+    assert.equal(state.last.positions.length, 24);
   });
   test('loops are packed as vertices + offsets with one outcome each', () => {
     const core = fakeCore();

@@ -6,13 +6,16 @@
 //
 // The worker keeps, per input, the last reconstruction and the options that
 // made it: a request whose reconstruction options are unchanged re-runs only
-// the hole filling (never the Delaunay). Arrays in replies are fresh copies,
-// listed in the transfer list, so the worker's own cache stays intact.
+// the hole filling (never the Delaunay). Arrays in replies are listed in the
+// transfer list and never share a buffer with what the worker keeps (copies,
+// or results it keeps no reference to: keptMesh), so its cache stays intact.
 import { displayInput } from '../bounds.js';
 
 /** Requests the page sends. */
 export const Request = Object.freeze({
-  Init: 'init', // -> {version, memory}
+  // -> {version, memory, threads, build: 'threaded'|'universal', buildNote}
+  // (buildNote: why the universal build runs, '' for the threaded one)
+  Init: 'init',
   // {bytes: ArrayBuffer, name, options?} -> {points, triangles, bounds, report}
   // (core.worker.js also takes {blob: File|Blob} in place of bytes, and
   // passes it on as {at: {address, size}}: the bytes in the wasm heap)
@@ -43,6 +46,8 @@ export function createState() {
     recon: null, // reconstruct() result for input with reconKey
     reconKey: '',
     last: null, // {positions, triangles, patchOf}: the mesh shown on the page
+    build: 'universal', // which core build runs (core.worker.js sets it)
+    buildNote: '',
   };
 }
 
@@ -116,8 +121,12 @@ function packLoops(loops, holes) {
 export function vertexNormals(positions, triangles) {
   // One pass over the faces and one over the vertices, no allocation in the
   // loops, and sqrt rather than Math.hypot (several times slower in V8): this
-  // runs once per result, mostly before the JIT has warmed up.
-  const acc = new Float64Array(positions.length);
+  // runs once per result, mostly before the JIT has warmed up. The sums go
+  // straight into the float32 output (each face's cross product is taken in
+  // double): a float64 accumulator would be one more fresh array the size of
+  // the positions (1M points: 23 MB, about 70 ms of page faults here) for
+  // normals that are only drawn.
+  const out = new Float32Array(positions.length);
   for (let f = 0; f < triangles.length; f += 3) {
     const a = 3 * triangles[f];
     const b = 3 * triangles[f + 1];
@@ -131,21 +140,20 @@ export function vertexNormals(positions, triangles) {
     const nx = uy * vz - uz * vy;
     const ny = uz * vx - ux * vz;
     const nz = ux * vy - uy * vx;
-    acc[a] += nx;
-    acc[a + 1] += ny;
-    acc[a + 2] += nz;
-    acc[b] += nx;
-    acc[b + 1] += ny;
-    acc[b + 2] += nz;
-    acc[c] += nx;
-    acc[c + 1] += ny;
-    acc[c + 2] += nz;
+    out[a] += nx;
+    out[a + 1] += ny;
+    out[a + 2] += nz;
+    out[b] += nx;
+    out[b + 1] += ny;
+    out[b + 2] += nz;
+    out[c] += nx;
+    out[c + 1] += ny;
+    out[c + 2] += nz;
   }
-  const out = new Float32Array(positions.length);
-  for (let v = 0; v < acc.length; v += 3) {
-    const x = acc[v];
-    const y = acc[v + 1];
-    const z = acc[v + 2];
+  for (let v = 0; v < out.length; v += 3) {
+    const x = out[v];
+    const y = out[v + 1];
+    const z = out[v + 2];
     const len = Math.sqrt(x * x + y * y + z * z);
     if (len > 0) {
       out[v] = x / len;
@@ -228,6 +236,7 @@ function runPipeline(core, state, msg, emit, now, strategyOverride) {
     totalMs: tEnd - t0,
     stagesRun,
     strategy: fillOptions.strategy ?? 'neighbours',
+    threads: core.threads(), // of the threaded passes of the reconstruction
   };
   return {
     stats,
@@ -249,6 +258,44 @@ function meshReply(positions, triangles, patchOf, normals = vertexNormals(positi
   };
 }
 
+// Bit-for-bit equality of two typed arrays of the same type.
+function sameBits(a, b) {
+  if (a.length !== b.length) return false;
+  const words = (v) => new Uint32Array(v.buffer, v.byteOffset, v.byteLength / 4);
+  const x = a.BYTES_PER_ELEMENT % 4 === 0 ? words(a) : a;
+  const y = b.BYTES_PER_ELEMENT % 4 === 0 ? words(b) : b;
+  for (let i = 0; i < x.length; ++i) if (x[i] !== y[i]) return false;
+  return true;
+}
+
+// What the worker keeps of a run's mesh for export, inspect and mesh. The
+// reply transfers the result's own arrays, so nothing kept may share their
+// buffers. The fill returns the base's vertices (the reconstruction's, or the
+// input mesh's) and the base's faces followed by its patches; when it did
+// (checked bit for bit), the kept mesh refers to the base and holds only the
+// patch faces, joined on first use, so the reply needs no copy of its two
+// largest arrays (1M points: 46 MB of fresh memory, docs/benchmarks.md "Browser").
+function keptMesh(base, mesh) {
+  const positions = sameBits(mesh.positions, base.positions) ? base.positions : mesh.positions.slice();
+  const n = base.triangles.length;
+  if (!(mesh.triangles.length >= n && sameBits(mesh.triangles.subarray(0, n), base.triangles))) {
+    return { positions, triangles: mesh.triangles.slice() };
+  }
+  const patches = mesh.triangles.slice(n);
+  let triangles = patches.length === 0 ? base.triangles : null;
+  return {
+    positions,
+    get triangles() {
+      if (triangles === null) {
+        triangles = new Uint32Array(n + patches.length);
+        triangles.set(base.triangles);
+        triangles.set(patches, n);
+      }
+      return triangles;
+    },
+  };
+}
+
 function setInput(state, positions, triangles, name) {
   state.input = { positions, triangles, name };
   state.recon = null;
@@ -257,8 +304,11 @@ function setInput(state, positions, triangles, name) {
 }
 
 const handlers = {
-  [Request.Init](core) {
-    return { version: core.version(), memory: core.memoryInfo() };
+  [Request.Init](core, state) {
+    return {
+      version: core.version(), memory: core.memoryInfo(), threads: core.threads(),
+      build: state.build, buildNote: state.buildNote,
+    };
   },
 
   [Request.Read](core, state, msg) {
@@ -303,11 +353,10 @@ const handlers = {
 
   [Request.Run](core, state, msg, emit, now) {
     const r = runPipeline(core, state, msg, emit, now);
-    state.last = r.mesh; // kept for export and inspect; the reply gets copies
-    return {
-      ...r,
-      mesh: meshReply(r.mesh.positions, r.mesh.triangles, r.mesh.patchOf, r.mesh.normals.slice()),
-    };
+    // runPipeline's base: the input mesh, or the (kept) reconstruction.
+    const base = state.input.triangles.length > 0 ? state.input : state.recon;
+    state.last = keptMesh(base, r.mesh);
+    return r;
   },
 
   [Request.Compare](core, state, msg, emit, now) {
