@@ -12,6 +12,10 @@
 // under vite preview's COOP/COEP); CRUSTFILL_WEB_PAGE=single opens
 // dist/crustfill.html from file:// instead, which runs the universal
 // single-threaded build (for an A/B of the two builds in one session).
+// Both sides fill holes of up to kMaxHoleEdges edges (the CLI flag and the
+// page's URL parameter): the three removed patches have 78-82 border edges
+// at 200k points and more at 1M, above the default 50, and the measured task
+// is the filled mesh.
 //   node bench/web-bench.mjs [40k,200k,1m]
 import { spawnSync } from 'node:child_process';
 import { existsSync, readdirSync, readFileSync } from 'node:fs';
@@ -22,6 +26,7 @@ import { writeClouds } from './web-bench-data.mjs';
 
 const kRepo = new URL('..', import.meta.url).pathname;
 const kCli = `${kRepo}build/native/cli/crustfill`;
+const kMaxHoleEdges = 400;
 const kSizes = { '40k': 40000, '200k': 200000, '1m': 1000000 };
 const labels = (process.argv[2] || '40k,200k,1m').split(',');
 
@@ -29,7 +34,8 @@ function nativeRun(path) {
   const times = `${path}.time`;
   const t0 = process.hrtime.bigint();
   const r = spawnSync('/usr/bin/time', ['-o', times, '-f', '%U %S', kCli, 'reconstruct', path,
-    '-o', `${path}.native.ply`, '--quiet'], { encoding: 'utf8' });
+    '-o', `${path}.native.ply`, '--max-hole-edges', String(kMaxHoleEdges), '--quiet'],
+  { encoding: 'utf8' });
   const ms = Number(process.hrtime.bigint() - t0) / 1e6;
   if (r.status !== 0) throw new Error(`native reconstruct failed: ${r.stderr}`);
   const [user, sys] = readFileSync(times, 'utf8').trim().split(/\s+/).map(Number);
@@ -116,6 +122,7 @@ const single = process.env.CRUSTFILL_WEB_PAGE === 'single';
 const { server, url } = single
   ? { server: { close: async () => {} }, url: pathToFileURL(`${kRepo}dist/crustfill.html`).href }
   : await startPreview();
+const pageUrl = `${url}${url.includes('?') ? '&' : '?'}maxHoleEdges=${kMaxHoleEdges}`;
 const browser = await launchBrowser();
 const repeat = Number(process.env.CRUSTFILL_WEB_REPEAT || 1);
 const rows = [];
@@ -125,7 +132,7 @@ try {
     for (let k = 0; k < repeat; ++k) {
       const load = loadavg()[0].toFixed(1);
       const native = nativeRun(c.path);
-      const b = await browserRun(browser, url, c.path);
+      const b = await browserRun(browser, pageUrl, c.path);
       if (b.state !== 'done') throw new Error(`${c.label}: the page ended in ${b.state}: ${b.error}`);
       rows.push(`| ${c.points} | ${s(native.ms)} (${s(native.cpuMs)}) | ${s(b.dropToPoints)} | `
         + `${s(b.dropToRendered)} (${s(b.cpuMs)}) | ${s(b.workerMs)} | `

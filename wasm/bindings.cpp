@@ -442,12 +442,14 @@ val reconstructJs(val positions, val options) {
   return guarded(lengthOf(positions) / 3.0 * kBytesPerPointReconstruct, [&]() {
     ReconstructOptions ro;
     OptionReader opts("reconstruct", options,
-                      {"coconeAngle", "boundaryRatio", "boundaryNormalAngle", "filterBoundaries",
+                      {"coconeAngle", "boundaryRatio", "boundaryNormalAngle", "undersampledEdgeFactor",
+                       "filterBoundaries",
                        "closeGaps", "keepGenus", "progress",
                        "threads"});
     opts.number("coconeAngle", ro.coconeAngle);
     opts.number("boundaryRatio", ro.boundaryRatio);
     opts.number("boundaryNormalAngle", ro.boundaryNormalAngle);
+    opts.number("undersampledEdgeFactor", ro.undersampledEdgeFactor);
     opts.flag("filterBoundaries", ro.filterBoundaries);
     opts.flag("closeGaps", ro.closeGaps);
     opts.flag("keepGenus", ro.keepGenus);

@@ -135,6 +135,11 @@ export interface ReconstructOptions {
   boundaryRatio?: number;
   /** Normal test of the boundary detection, radians in (0, pi/2]. Default pi/4. */
   boundaryNormalAngle?: number;
+  /**
+   * A candidate longer than this times the sampling spacing at all its vertices spans an
+   * undersampled region and becomes a hole. Default 10; 0 turns the test off, else >= 1.
+   */
+  undersampledEdgeFactor?: number;
   filterBoundaries?: boolean;
   /** Close candidate gaps with other Delaunay facets. Default true. */
   closeGaps?: boolean;

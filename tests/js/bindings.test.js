@@ -49,6 +49,10 @@ describe('argument checking at the binding', () => {
     throwsCore(() => core.fillHoles(new Float64Array(9), new Uint32Array([0, 1, 2]),
       { maxHoleEdges: 2.5 }), 'invalid-argument', /maxHoleEdges must be a whole number/);
   });
+  test('the core validates undersampledEdgeFactor (the option reaches it)', () => {
+    throwsCore(() => core.reconstruct(new Float64Array(12), { undersampledEdgeFactor: 0.5 }),
+      'invalid-argument', /undersampledEdgeFactor must be 0 \(off\) or a number >= 1/);
+  });
   test('an unknown strategy is refused, listing the strategies', () => {
     throwsCore(() => core.fillHoles(new Float64Array(9), new Uint32Array([0, 1, 2]),
       { strategy: 'best' }), 'invalid-argument', /unknown strategy 'best'.*neighbours/);
