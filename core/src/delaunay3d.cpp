@@ -250,11 +250,14 @@ class Builder {
     // cavity, its neighbours' vertex entries (the flags) one tetrahedron
     // ahead of its turn in the queue; the cube's search otherwise waits on
     // these loads (perf: the flag test after the load took 13% of insert).
+    // In wasm they are touch loads (see touch()): 190k torus 10-20% less
+    // CPU under Node, 100k cube ~3%.
+    uint32_t touched = 0;  // the touch loads' sum (see touch())
     for (size_t i = 0; i < cavity_.size(); ++i) {
       uint32_t t = cavity_[i];
       if (i + 1 < cavity_.size()) {
         const uint32_t* next = nbrs + 4 * size_t(cavity_[i + 1]);
-        for (int f = 0; f < 4; ++f) __builtin_prefetch(verts + 4 * size_t(tetOfRef(next[f])));
+        for (int f = 0; f < 4; ++f) touched += touch(verts + 4 * size_t(tetOfRef(next[f])));
       }
       const uint32_t* vt = verts + 4 * size_t(t);
       for (int f = 0; f < 4; ++f) {
@@ -265,7 +268,7 @@ class Builder {
           if (inConflict(tetOfRef(ref), p)) {
             vu[kInCavity] |= kFlag;
             cavity_.push(tetOfRef(ref));
-            __builtin_prefetch(nbrs + ref - faceOfRef(ref));
+            touched += touch(nbrs + ref - faceOfRef(ref));
             continue;
           }
           vu[kOutside] |= kFlag;
@@ -279,6 +282,7 @@ class Builder {
         boundary_.push(b);
       }
     }
+    touchSink_ += touched;
     for (uint32_t u : touched_) verts[4 * size_t(u) + kOutside] &= kVertexMask;
     for (uint32_t t : cavity_) {
       setFlag(t, kFree);
@@ -379,6 +383,20 @@ class Builder {
     uint8_t f;
     uint8_t local[4];  // local numbers of v (not at f)
   };
+
+  // A prefetch of the cache line at x. WebAssembly has no prefetch
+  // instruction (__builtin_prefetch compiles to nothing there), so under
+  // Emscripten this is a plain load whose value only feeds touchSink_: the
+  // CPU issues the miss early and the search goes on without waiting for it
+  // (no branch depends on the value). Returns what to add to the sink.
+  static uint32_t touch(const uint32_t* x) {
+#ifdef __EMSCRIPTEN__
+    return *x;
+#else
+    __builtin_prefetch(x);
+    return 0;
+#endif
+  }
 
   uint32_t newTet() {
     if (!free_.empty()) {
@@ -556,6 +574,7 @@ class Builder {
   uint32_t last_ = 0;
   uint64_t rng_ = 0x853c49e6748fea9bull;
   size_t maxCavity_ = 0;
+  uint32_t touchSink_ = 0;  // keeps the touch loads (never read)
   size_t numSlots_ = 0;  // tetrahedra allocated; the arrays may be longer
   size_t numPoints_ = 0;  // points to insert (reserve())
   size_t inserted_ = 0;   // points inserted before the current one
