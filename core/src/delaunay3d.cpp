@@ -343,6 +343,14 @@ class Builder {
     maxCavity_ = std::max(maxCavity_, cavity_.size());
   }
 
+  // Inserts points begin..end-1. Out of line and without destructors, like
+  // insert(): under Emscripten's JS exceptions triangulate()'s calls are
+  // invoke_* round trips through JavaScript, so it calls this once per
+  // progress step instead of insert() once per point.
+  __attribute__((noinline)) void insertRange(size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) insert(uint32_t(i));
+  }
+
   size_t maxCavity() const { return maxCavity_; }
 
   // Moves the live tetrahedra to the front, then turns face references into
@@ -681,13 +689,16 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
   builder.reserve(numDistinct);
   builder.start(0, 1, 2, 3);
   const size_t progressStep = std::max<size_t>(numDistinct / 200, 4096);
-  for (size_t i = 4; i < numDistinct; ++i) {
+  for (size_t i = 4; i < numDistinct;) {
     if (options.progress && i % progressStep == 0) {
       if (!options.progress("delaunay", double(i) / double(numDistinct))) {
         return fail(out, Status::Cancelled, "delaunay3d: cancelled by the progress callback");
       }
     }
-    builder.insert(uint32_t(i));
+    // Up to the next multiple of progressStep: the same calls as one per point.
+    size_t end = std::min(numDistinct, (i / progressStep + 1) * progressStep);
+    builder.insertRange(i, end);
+    i = end;
   }
   std::vector<double>().swap(sorted);
   builder.compact(order);
