@@ -250,8 +250,9 @@ class Builder {
     // cavity, its neighbours' vertex entries (the flags) one tetrahedron
     // ahead of its turn in the queue; the cube's search otherwise waits on
     // these loads (perf: the flag test after the load took 13% of insert).
-    // In wasm they are touch loads (see touch()): 190k torus 10-20% less
-    // CPU under Node, 100k cube ~3%.
+    // In wasm they are touch loads (see touch()): 190k torus 2-8% less wall
+    // time under Node on the quiet machine (10-20% in loaded runs), 100k
+    // cube no clear change.
     uint32_t touched = 0;  // the touch loads' sum (see touch())
     for (size_t i = 0; i < cavity_.size(); ++i) {
       uint32_t t = cavity_[i];
