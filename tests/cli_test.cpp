@@ -211,28 +211,21 @@ TEST(Cli, UsageErrorsExitTwo) {
       << r.err;
   r = cli("fill '" + path("p.xyz") + "' -o '" + path("o.ply") + "' --max-hole-edges -3");
   EXPECT_EQ(r.status, 2);
-  r = cli("reconstruct '" + path("p.xyz") + "' -o '" + path("o.ply") + "' --threads many");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("--threads expects an integer >= 0, got 'many'"), std::string::npos)
-      << r.err;
+  // reconstruct p.xyz with `options`: its exit status and a piece of its message.
+  auto expectReconstruct = [&](const std::string& options, int status, const std::string& message) {
+    const CliRun run =
+        cli("reconstruct '" + path("p.xyz") + "' -o '" + path("o.ply") + "' " + options);
+    EXPECT_EQ(run.status, status) << options;
+    EXPECT_NE(run.err.find(message), std::string::npos) << run.err;
+  };
+  expectReconstruct("--threads many", 2, "--threads expects an integer >= 0, got 'many'");
   // Fixture for the message that printed 1e300 as a 300-digit bound.
-  r = cli("reconstruct '" + path("p.xyz") + "' -o '" + path("o.ply") +
-          "' --undersampled-edge-factor abc");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("--undersampled-edge-factor expects a number >= 0, got 'abc'"),
-            std::string::npos)
-      << r.err;
-  r = cli("reconstruct '" + path("p.xyz") + "' -o '" + path("o.ply") + "' --cocone-angle 95");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("--cocone-angle expects a number in [0, 90], got '95'"), std::string::npos)
-      << r.err;
+  expectReconstruct("--undersampled-edge-factor abc", 2,
+                    "--undersampled-edge-factor expects a number >= 0, got 'abc'");
+  expectReconstruct("--cocone-angle 95", 2, "--cocone-angle expects a number in [0, 90], got '95'");
   // In range for the parser, refused by the core's validation: exit 1, the core's message.
-  r = cli("reconstruct '" + path("p.xyz") + "' -o '" + path("o.ply") +
-          "' --undersampled-edge-factor 0.5");
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("undersampledEdgeFactor must be 0 (off) or a number >= 1"),
-            std::string::npos)
-      << r.err;
+  expectReconstruct("--undersampled-edge-factor 0.5", 1,
+                    "undersampledEdgeFactor must be 0 (off) or a number >= 1");
   r = cli("fill '" + path("p.xyz") + "' -o '" + path("o.ply") + "' --threads 2");
   EXPECT_EQ(r.status, 2);
   r = cli("inspect '" + path("p.xyz") + "' --fill angle");
@@ -246,7 +239,8 @@ TEST(Cli, UsageErrorsExitTwo) {
   for (const char* option :
        {"--fill", "--max-hole-edges", "--stats", "--quiet", "--validate", "--cocone-angle",
         "--hole-angle-limit", "--boundary-angle-limit", "--refine", "--fair", "--drop-nonfinite",
-        "--ascii", "--threads", "--undersampled-edge-factor", "reconstruct", "fill", "delaunay", "inspect", "convert"})
+        "--ascii", "--threads", "--undersampled-edge-factor", "reconstruct", "fill", "delaunay",
+        "inspect", "convert"})
     EXPECT_NE(r.out.find(option), std::string::npos) << option;
 }
 

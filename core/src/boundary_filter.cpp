@@ -52,13 +52,6 @@ namespace crustfill {
 
 namespace {
 
-void facetVertices(const TetMesh& tets, uint32_t key, uint32_t* v) {
-  const uint32_t t = key / 4, lv = key % 4;
-  uint32_t k = 0;
-  for (uint32_t i = 0; i < 4; ++i)
-    if (i != lv) v[k++] = tets.tetVerts[4 * size_t(t) + i];
-}
-
 double dist2(const double* xyz, uint32_t a, uint32_t b) {
   const double* p = xyz + 3 * size_t(a);
   const double* q = xyz + 3 * size_t(b);
@@ -87,13 +80,14 @@ std::vector<double> nearestNeighbour2(const double* xyz, const TetMesh& tets) {
   return nearest2;
 }
 
-// Is the candidate with vertices v longer than maxEdgeFactor times the
-// largest spacing of its vertices (`spacing2`, squared, per sample)?
-// dropBoundaryFacets' second rule with the nearest-neighbour spacing.
-bool spansOpening(const double* xyz, const std::vector<double>& spacing2, double maxEdgeFactor,
+// Is the candidate with vertices v longer than `factor` times the largest
+// spacing of its vertices (`spacing2`, squared, per sample)? Both rules of
+// this file: the uniformity test with the candidate spacing, and
+// dropBoundaryFacets' second rule with the nearest-neighbour distance.
+bool spansOpening(const double* xyz, const std::vector<double>& spacing2, double factor,
                   const uint32_t* v) {
   const double scale2 = std::max({spacing2[v[0]], spacing2[v[1]], spacing2[v[2]]});
-  return longestEdge2(xyz, v) > maxEdgeFactor * maxEdgeFactor * scale2;
+  return longestEdge2(xyz, v) > factor * factor * scale2;
 }
 
 // Local-uniformity rule (see the file comment): flags the three vertices of
@@ -106,8 +100,8 @@ bool spansOpening(const double* xyz, const std::vector<double>& spacing2, double
 // smallest candidate, 5 with the second smallest). The flags are the
 // closure of the two rules, so the order of the candidates does not matter.
 void flagUndersampledRims(const double* xyz, const TetMesh& tets,
-                          const std::vector<uint32_t>& facets, double factor,
-                          double maxEdgeFactor, std::vector<uint8_t>& boundary) {
+                          const std::vector<uint32_t>& facets, double factor, double maxEdgeFactor,
+                          std::vector<uint8_t>& boundary) {
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> smallest2(tets.numPoints, inf), spacing2(tets.numPoints, inf);
   for (uint32_t key : facets) {
@@ -123,7 +117,6 @@ void flagUndersampledRims(const double* xyz, const TetMesh& tets,
       }
     }
   }
-  const double factor2 = factor * factor;
   std::vector<uint32_t> work;  // flagged samples whose candidates are still to be seen
   auto flag = [&](const uint32_t* v) {
     for (int i = 0; i < 3; ++i)
@@ -135,8 +128,7 @@ void flagUndersampledRims(const double* xyz, const TetMesh& tets,
   for (uint32_t key : facets) {
     uint32_t v[3];
     facetVertices(tets, key, v);
-    const double scale2 = std::max({spacing2[v[0]], spacing2[v[1]], spacing2[v[2]]});
-    if (longestEdge2(xyz, v) > factor2 * scale2) flag(v);
+    if (spansOpening(xyz, spacing2, factor, v)) flag(v);
   }
   if (work.empty()) return;
   // The candidates dropBoundaryFacets will remove next to these samples
@@ -224,8 +216,8 @@ size_t dropBoundaryFacets(const double* xyz, const TetMesh& tets,
     facetVertices(tets, key, v);
     const int numBoundary = boundary[v[0]] + boundary[v[1]] + boundary[v[2]];
     // Three flagged vertices, or large against the local spacing: spans an opening.
-    const bool drop = numBoundary == 3 ||
-                      (numBoundary > 0 && spansOpening(xyz, nearest2, maxEdgeFactor, v));
+    const bool drop =
+        numBoundary == 3 || (numBoundary > 0 && spansOpening(xyz, nearest2, maxEdgeFactor, v));
     if (!drop) facets[kept++] = key;
   }
   const size_t removed = facets.size() - kept;

@@ -187,9 +187,7 @@ struct Extractor {
     for (size_t c = 0; c < numCand; ++c) {
       const uint32_t key = facets[c], t = key / 4, lv = key % 4;
       CRUSTFILL_DEBUG_ASSERT(t < numFinite);
-      int k = 0;
-      for (uint32_t i = 0; i < 4; ++i)
-        if (i != lv) candVerts[3 * c + k++] = tets.tetVerts[4 * size_t(t) + i];
+      facetVertices(tets, key, &candVerts[3 * c]);
       for (int i = 0; i < 3; ++i) ++vOffset[candVerts[3 * c + i] + 1];
       state[c] = kAlive;
       const uint32_t other = oppositeFacetKey(tets, key);

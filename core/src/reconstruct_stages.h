@@ -290,6 +290,14 @@ inline uint32_t oppositeFacetKey(const TetMesh& tets, uint32_t key) {
   }
   return key;  // unreachable in a valid TetMesh
 }
+// The three vertices of facet `key` (4 * t + lv: the facet of tet t opposite
+// its local vertex lv), in tet order.
+inline void facetVertices(const TetMesh& tets, uint32_t key, uint32_t* v) {
+  const uint32_t t = key / 4, lv = key % 4;
+  uint32_t k = 0;
+  for (uint32_t i = 0; i < 4; ++i)
+    if (i != lv) v[k++] = tets.tetVerts[4 * size_t(t) + i];
+}
 inline uint32_t canonicalFacetKey(const TetMesh& tets, uint32_t key) {
   uint32_t other = oppositeFacetKey(tets, key);
   return other < key ? other : key;
