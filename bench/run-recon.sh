@@ -9,6 +9,8 @@
 #   CRUSTFILL_THREADS=N          ReconstructOptions::threads for ours (default 0: all cores)
 #   CRUSTFILL_BENCH_REPEAT=N     timed runs per tool and file (default 5; the large
 #                                set is run once, without warm-up)
+#   CRUSTFILL_BENCH_KEEP_HEAP=0  run both tools with glibc's default heap trimming
+#                                (default 1: both keep their heap between runs, below)
 # Times: CPU and wall seconds of the whole reconstruction (ours: Delaunay
 # included; AFSR: its own Delaunay included), timed the same way for both
 # (from the points in memory to the triangles in memory): one untimed warm-up
@@ -35,6 +37,18 @@ if [ ! -x "$out/cgal_afsr" ] || [ bench/cgal_afsr.cpp -nt "$out/cgal_afsr" ]; th
     bash scripts/setup.sh --cgal >&2
   fi
   g++ -O3 -DNDEBUG -std=c++17 bench/cgal_afsr.cpp -o "$out/cgal_afsr" -lgmp -lmpfr
+fi
+
+# Warm runs in one process: AFSR's many small blocks stay in glibc's heap
+# between runs, while crustfill's large arrays are given back to the kernel
+# at the end of each run (heap trimming above the dynamic trim threshold,
+# munmap of mmapped chunks) and fault in again in the next one: ~500 faults
+# of 10-20 us per run on blobby.xyz, 15-25% of its CPU time on this VM
+# (docs/benchmarks.md, "Session 6"). Both tools therefore run with trimming
+# and mmap raised out of the way, so each is timed with its memory warm;
+# AFSR's faults and time are the same with and without (measured).
+if [ "${CRUSTFILL_BENCH_KEEP_HEAP:-1}" != 0 ]; then
+  export GLIBC_TUNABLES="${GLIBC_TUNABLES:+$GLIBC_TUNABLES:}glibc.malloc.trim_threshold=268435456:glibc.malloc.mmap_threshold=67108864"
 fi
 
 field() { sed -n "s/.*\\b$1=\\([^ ]*\\).*/\\1/p" <<<"$2"; }

@@ -48,6 +48,21 @@ inline bool meetsCocone(const double* p, const double* n, double sin2, const dou
   const double u[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
   const double un = dot(u, n), dn = dot(d, n), uu = dot(u, u), ud = dot(u, d);
   const double a = dn * dn - sin2 * dd, b = un * dn - sin2 * ud, cc = un * un - sin2 * uu;
+  // f convex or linear (a >= 0), positive at t = 0 and not decreasing there
+  // (b >= 0): f > 0 for every t >= 0, no point of the edge is in the band.
+  // The branches below reach the same answer from these signs alone: t = 0
+  // and t = 1 are not taken (cc > 0, a + 2b + cc > 0), the ray's unbounded
+  // part needs a < 0 or b < 0, the linear root -cc / 2b and the quadratic
+  // roots q / a, cc / q (q = -(b + s) < 0) are negative, and b == 0 gives no
+  // linear root and disc = -a cc < 0. The magnitude bounds keep every one of
+  // those quotients and products clear of overflow and of underflow to -0
+  // (which `t >= 0` would take), so this exit returns the same bits; it only
+  // skips the square root and the divisions. Most dual edges of the
+  // tetrahedra inside a closed surface leave here.
+  if (cc > 1e-140 && cc < 1e140 && b >= 0 && b < 1e140 && a >= 0 && a < 1e140) {
+    farthest2 = 0;
+    return false;
+  }
   const double tMax = isRay ? std::numeric_limits<double>::infinity() : 1.0;
   auto dist2 = [&](double t) { return uu + 2 * t * ud + t * t * dd; };
   bool hit = false;
