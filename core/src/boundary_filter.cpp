@@ -209,15 +209,21 @@ void detectBoundarySamples(const double* xyz, const TetMesh& tets, const Poles& 
 size_t dropBoundaryFacets(const double* xyz, const TetMesh& tets,
                           const std::vector<uint8_t>& boundary, double maxEdgeFactor,
                           std::vector<uint32_t>& facets) {
-  const std::vector<double> nearest2 = nearestNeighbour2(xyz, tets);
+  // The O(T) spacing pass only when a candidate has one or two flagged
+  // vertices (none on a closed, well-sampled surface: 36 M instructions of
+  // the 20k torus's 627 M after the Delaunay).
+  std::vector<double> nearest2;
   size_t kept = 0;
   for (uint32_t key : facets) {
     uint32_t v[3];
     facetVertices(tets, key, v);
     const int numBoundary = boundary[v[0]] + boundary[v[1]] + boundary[v[2]];
     // Three flagged vertices, or large against the local spacing: spans an opening.
-    const bool drop =
-        numBoundary == 3 || (numBoundary > 0 && spansOpening(xyz, nearest2, maxEdgeFactor, v));
+    bool drop = numBoundary == 3;
+    if (numBoundary == 1 || numBoundary == 2) {
+      if (nearest2.empty()) nearest2 = nearestNeighbour2(xyz, tets);
+      drop = spansOpening(xyz, nearest2, maxEdgeFactor, v);
+    }
     if (!drop) facets[kept++] = key;
   }
   const size_t removed = facets.size() - kept;
