@@ -169,7 +169,8 @@ const [cloud] = writeClouds(`${kRepo}bench/out/web`, [[label, kSizes[label]]]);
 const { server, url } = await startPreview();
 const browser = await launchBrowser();
 try {
-  const { events, marks } = await traceRun(browser, url, cloud.path);
+  // The same page parameters as bench/web-bench.mjs (holes of up to 400 edges filled).
+  const { events, marks } = await traceRun(browser, `${url}?maxHoleEdges=400`, cloud.path);
   if (tracePath) writeFileSync(tracePath, JSON.stringify({ traceEvents: events }));
   console.log(`${label} (${cloud.points} points): state ${marks.state}, points shown at `
     + `${marks.points.toFixed(0)} ms, filled mesh shown at ${marks.rendered.toFixed(0)} ms`);

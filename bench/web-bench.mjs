@@ -33,14 +33,37 @@ const labels = (process.argv[2] || '40k,200k,1m').split(',');
 function nativeRun(path) {
   const times = `${path}.time`;
   const t0 = process.hrtime.bigint();
+  const statsPath = `${path}.stats.json`;
   const r = spawnSync('/usr/bin/time', ['-o', times, '-f', '%U %S', kCli, 'reconstruct', path,
-    '-o', `${path}.native.ply`, '--max-hole-edges', String(kMaxHoleEdges), '--quiet'],
+    '-o', `${path}.native.ply`, '--max-hole-edges', String(kMaxHoleEdges), '--quiet',
+    '--stats', statsPath],
   { encoding: 'utf8' });
   const ms = Number(process.hrtime.bigint() - t0) / 1e6;
   if (r.status !== 0) throw new Error(`native reconstruct failed: ${r.stderr}`);
   const [user, sys] = readFileSync(times, 'utf8').trim().split(/\s+/).map(Number);
-  return { ms, cpuMs: (user + sys) * 1000 };
+  const st = JSON.parse(readFileSync(statsPath, 'utf8'));
+  const stages = stageTimes({
+    delaunay: st.delaunay.ms, poles: st.reconstruct.ms_poles, cocone: st.reconstruct.ms_cocone,
+    manifold: st.reconstruct.ms_manifold, reconstruct: st.reconstruct.ms, fill: st.holes.ms,
+    total: ms,
+  });
+  return { ms, cpuMs: (user + sys) * 1000, stages };
 }
+
+// One run's stage times (ms) in the rows of the stage table: "rest of the
+// reconstruction" is its total less the named stages (boundary filtering and
+// the result's assembly: the CLI's stats have no boundary time of their
+// own); "outside" is the run's wall time less the reconstruction and the
+// fill (native: reading and writing the files and the process start; the
+// page: the file's read, the replies and the frames).
+function stageTimes(t) {
+  const rest = t.reconstruct - t.delaunay - t.poles - t.cocone - t.manifold;
+  return {
+    delaunay: t.delaunay, poles: t.poles, cocone: t.cocone, manifold: t.manifold, rest,
+    fill: t.fill, outside: t.total - t.reconstruct - t.fill,
+  };
+}
+const kStageNames = ['delaunay', 'poles', 'cocone', 'manifold', 'rest', 'fill', 'outside'];
 
 // user + sys seconds of every live process below `root` (Linux /proc); here
 // the browser playwright started, whose processes are this one's children.
@@ -110,10 +133,15 @@ async function browserRun(browser, url, path) {
       longTasksOver100: tasks.filter((t) => t.ms > 100).length,
       longestTask: tasks.reduce((m, t) => Math.max(m, t.ms), 0),
       software: document.querySelector('[data-testid=viewer-canvas]').dataset.softwareWebgl,
+      stageMs: Object.fromEntries(['poles', 'cocone', 'manifold', 'fill']
+        .map((k) => [k, Number(stat(`${k}-ms`))])),
     };
   });
   await page.close();
-  return { ...r, cpuMs: cpuSeconds * 1000 };
+  const stages = stageTimes({
+    ...r.stageMs, delaunay: r.delaunayMs, reconstruct: r.reconstructMs, total: r.dropToRendered,
+  });
+  return { ...r, cpuMs: cpuSeconds * 1000, stages };
 }
 
 if (!existsSync(kCli)) throw new Error('build the CLI first: bash scripts/build.sh native');
@@ -126,6 +154,7 @@ const pageUrl = `${url}${url.includes('?') ? '&' : '?'}maxHoleEdges=${kMaxHoleEd
 const browser = await launchBrowser();
 const repeat = Number(process.env.CRUSTFILL_WEB_REPEAT || 1);
 const rows = [];
+const stageRows = [];
 const s = (ms) => (ms / 1000).toFixed(2);
 try {
   for (const c of clouds) {
@@ -139,7 +168,11 @@ try {
         + `${(b.dropToRendered / native.ms).toFixed(2)} (${(b.cpuMs / native.cpuMs).toFixed(2)}) | `
         + `${b.triangles} | ${b.holes} | ${b.longTasks} / ${b.longTasksOver100} / `
         + `${Math.round(b.longestTask)} | ${b.software} | ${b.core} | ${load} |`);
+      stageRows.push(`| ${c.points} | ${kStageNames.map((k) => `${s(native.stages[k])} / `
+        + `${s(b.stages[k])} (${(b.stages[k] / native.stages[k]).toFixed(2)})`).join(' | ')} | `
+        + `${b.core} |`);
       console.error(rows.at(-1));
+      console.error(stageRows.at(-1));
       console.error(`  drop -> read reply ${b.dropToReadReply.toFixed(0)} ms, -> run reply `
         + `${b.dropToRunReply.toFixed(0)} ms (worker compute ${b.workerMs.toFixed(0)} ms: Delaunay `
         + `${b.delaunayMs.toFixed(0)}, reconstruct ${b.reconstructMs.toFixed(0)}), `
@@ -153,3 +186,8 @@ try {
 console.log('| points | native CLI s (CPU s) | drop -> points shown s | drop -> filled mesh shown s (browser CPU s) | worker compute s | browser / native: wall (CPU) | triangles | holes filled/found | long tasks: all / >100 ms / longest ms | software WebGL | core: build threads | load avg |');
 console.log('|---|---|---|---|---|---|---|---|---|---|---|---|');
 for (const r of rows) console.log(r);
+console.log('');
+console.log('Stage times, native / browser s (browser/native):');
+console.log(`| points | ${kStageNames.join(' | ')} | core: build threads |`);
+console.log(`|---|${kStageNames.map(() => '---|').join('')}---|`);
+for (const r of stageRows) console.log(r);

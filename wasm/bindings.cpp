@@ -475,6 +475,7 @@ val reconstructJs(val positions, val options) {
     o.set("boundarySamples", val(static_cast<double>(r.boundarySamples)));
     o.set("msPoles", val(r.msPoles));
     o.set("msCocone", val(r.msCocone));
+    o.set("msBoundary", val(r.msBoundary));
     o.set("msManifold", val(r.msManifold));
     o.set("msTotal", val(r.msTotal));
     return o;

@@ -167,6 +167,9 @@ export interface ReconstructResult {
   boundarySamples: number;
   msPoles: number;
   msCocone: number;
+  /** boundary filtering (detectBoundarySamples + dropBoundaryFacets) */
+  msBoundary: number;
+  /** manifold extraction, gap closing and the advancing front */
   msManifold: number;
   msTotal: number;
 }

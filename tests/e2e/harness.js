@@ -28,8 +28,13 @@ export async function startPreview() {
   return { server, url: `http://127.0.0.1:${address.port}/` };
 }
 
+// CRUSTFILL_CHROMIUM_FLAGS adds flags for a diagnosis run of the benchmarks
+// (space separated, e.g. `--js-flags=--no-liftoff` to compile the wasm with
+// TurboFan up front, docs/benchmarks.md "Browser", session 6); the tests
+// never set it.
 export function launchBrowser() {
-  return chromium.launch({ executablePath: '/usr/bin/chromium', args: kChromiumArgs });
+  const extra = (process.env.CRUSTFILL_CHROMIUM_FLAGS || '').split(' ').filter(Boolean);
+  return chromium.launch({ executablePath: '/usr/bin/chromium', args: [...kChromiumArgs, ...extra] });
 }
 
 /** Waits until body[data-state] is one of `states`; returns it. */
