@@ -73,6 +73,10 @@ const kStatRows = [
   ['holes-boundary', 'Boundaries', (s) => s.holesBoundary],
   ['boundary-samples', 'Boundary samples', (s) => s.boundarySamples],
   ['delaunay-ms', 'Delaunay ms', (s) => s.delaunayMs],
+  ['poles-ms', 'Poles ms', (s) => s.polesMs],
+  ['cocone-ms', 'Cocone ms', (s) => s.coconeMs],
+  ['boundary-ms', 'Boundary filter ms', (s) => s.boundaryMs],
+  ['manifold-ms', 'Manifold + front ms', (s) => s.manifoldMs],
   ['reconstruct-ms', 'Reconstruct ms', (s) => s.reconstructMs],
   ['fill-ms', 'Fill ms', (s) => s.fillMs],
   ['total-ms', 'Total ms', (s) => s.totalMs],
@@ -226,10 +230,14 @@ export function createChrome(doc) {
       for (const b of exports) b.disabled = busy;
       if (!busy) progress.classList.remove('active');
     },
+    // Touches the DOM only when what it shows changes: every change is a
+    // frame to lay out and paint while the run computes.
     setProgress(stageName, fraction) {
       progress.classList.add('active');
-      bar.style.width = `${Math.round(Math.max(0, Math.min(1, fraction)) * 100)}%`;
-      stage.textContent = `${stageName} ${Math.round(fraction * 100)}%`;
+      const width = `${Math.round(Math.max(0, Math.min(1, fraction)) * 100)}%`;
+      const text = `${stageName} ${Math.round(fraction * 100)}%`;
+      if (bar.style.width !== width) bar.style.width = width;
+      if (stage.textContent !== text) stage.textContent = text;
     },
     showError(text) {
       message.textContent = text;

@@ -38,7 +38,14 @@ export const Reply = Object.freeze({
   Progress: 'progress',
 });
 
-const kProgressIntervalMs = 50;
+// Every progress event makes the page lay out, paint and composite a frame
+// (the bar and its text), on the cores the run uses: at 50 ms, with the bar's
+// width transition, the page drew 34 frames a second through a 200k run
+// (1.25 s of the main thread's CPU and about as much again in the compositor
+// and the GPU process over a 12.9 s run, loaded trace; docs/benchmarks.md
+// "Browser", session 6). Four events a second still move the bar smoothly
+// enough for runs of seconds to minutes.
+const kProgressIntervalMs = 250;
 
 export function createState() {
   return {
@@ -193,7 +200,9 @@ function runPipeline(core, state, msg, emit, now, strategyOverride) {
     const key = optionsKey(reconOptions);
     if (state.recon === null || state.reconKey !== key) {
       state.recon = null;
+      const tCall = now();
       state.recon = core.reconstruct(positions, { ...reconOptions, progress });
+      state.recon.callMs = now() - tCall;
       state.reconKey = key;
       stagesRun.push('reconstruct');
     }
@@ -230,9 +239,15 @@ function runPipeline(core, state, msg, emit, now, strategyOverride) {
     finiteTets: recon ? recon.delaunay.finiteTets : 0,
     polesMs: recon ? recon.msPoles : 0,
     coconeMs: recon ? recon.msCocone : 0,
+    boundaryMs: recon ? recon.msBoundary : 0,
     manifoldMs: recon ? recon.msManifold : 0,
     reconstructMs: recon ? recon.msTotal : 0,
+    // The binding's call, its copies in and out included (reconstructMs is
+    // the core's own time): the difference is what the JS <-> heap
+    // conversions cost (docs/benchmarks.md, "Browser", session 6).
+    reconstructCallMs: recon ? recon.callMs : 0,
     fillMs: tEnd - tFill,
+    fillCoreMs: fill.ms,
     totalMs: tEnd - t0,
     stagesRun,
     strategy: fillOptions.strategy ?? 'neighbours',
