@@ -127,22 +127,23 @@ describe('crustfill page', () => {
       return;
     }
     await demoSettled();
-    // 220k doubles (5.3 MB, over the page's 4 MB preview size); the second
-    // file repeats every point once, so the core merges them and its points
-    // are not the renderer's.
+    // 260k doubles (6.2 MB, over the page's 4 MB preview size, and more
+    // points than the page waits for before a run, below which the core
+    // reads the file at once); the second file repeats every point once, so
+    // the core merges them and its points are not the renderer's.
     const plyOf = (xyz) => {
       const n = xyz.length / 3;
       const header = Buffer.from('ply\nformat binary_little_endian 1.0\n'
         + `element vertex ${n}\nproperty double x\nproperty double y\nproperty double z\nend_header\n`);
       return Buffer.concat([header, Buffer.from(xyz.buffer, xyz.byteOffset, xyz.byteLength)]);
     };
-    const sphere = fibonacciSphere(220000);
+    const sphere = fibonacciSphere(260000);
     const twice = new Float64Array(2 * sphere.length);
     twice.set(sphere);
     twice.set(sphere, sphere.length);
     for (const [name, xyz, points, fate] of [
-      ['big-sphere.ply', sphere, '220000', 'kept'],
-      ['twice.ply', twice, '220000', 'replaced'],
+      ['big-sphere.ply', sphere, '260000', 'kept'],
+      ['twice.ply', twice, '260000', 'replaced'],
     ]) {
       await page.evaluate(() => performance.clearMarks());
       await page.setInputFiles('[data-testid=file-input]',

@@ -5,6 +5,7 @@
 // (docs/embedding.md).
 import './style.css';
 import { demoPoints, kDemoName } from './demo.js';
+import { plyPointCount } from './ply-points.js';
 import { createChrome, createUi, kStrategies } from './ui.js';
 import { Viewer } from './viewer.js';
 import { CoreClient } from './worker/client.js';
@@ -189,8 +190,24 @@ const kWaitForPointsAbove = 250000;
 // soon as before (docs/benchmarks.md, "Browser", session 4). Below this size
 // the core's reply comes soon enough and a second read is not worth it;
 // above the upper bound the renderer's copy would add too much to the tab's
-// memory peak.
+// memory peak. Only clouds whose run waits for the points (more than
+// kWaitForPointsAbove, from the PLY header) take this path: for a smaller
+// one the wait for the renderer's frame delayed the run itself (200k
+// points, 4.6 MB: the core's read started 0.55 s after the drop instead of
+// at once, loaded; docs/benchmarks.md "Browser", session 6), and the core's
+// own reply puts its points on screen about as early.
 const kPreviewBytes = [4 * 2 ** 20, 256 * 2 ** 20];
+
+// Whether the renderer should draw this file's points before the core reads it.
+async function takesPreview(blob) {
+  if (blob.size <= kPreviewBytes[0] || blob.size > kPreviewBytes[1]) return false;
+  try {
+    const count = await plyPointCount(blob);
+    return count !== null && count > kWaitForPointsAbove;
+  } catch {
+    return false; // unreadable here: the core's read reports it
+  }
+}
 
 // Reads a file (a File or Blob) in the worker and shows its points.
 async function loadFile(blob, name) {
@@ -203,8 +220,7 @@ async function loadFile(blob, name) {
     if (!marked) performance.mark('crustfill:points-shown');
     marked = true;
   };
-  const preview = blob.size > kPreviewBytes[0] && blob.size <= kPreviewBytes[1]
-    ? viewer.preview(blob) : null;
+  const preview = (await takesPreview(blob)) ? viewer.preview(blob) : null;
   try {
     if (preview && (await whenShown(preview.shown)) === true) markShown();
     const reply = await client.request(Request.Read, { blob, name });

@@ -91,6 +91,17 @@ function allFinite(values) {
 }
 
 /**
+ * The vertex count of a binary little-endian PLY point cloud this reader
+ * takes, from its header alone, else null: the page asks before it hands a
+ * file to the renderer (main.js loadFile).
+ * @param {Blob} file
+ */
+export async function plyPointCount(file) {
+  const layout = plyPointLayout(new Uint8Array(await file.slice(0, kMaxHeaderBytes).arrayBuffer()));
+  return layout === null ? null : layout.count;
+}
+
+/**
  * The cloud as the core worker's read reply would carry it for display
  * ({points: float32 shifted by bounds.center, bounds}, bounds.js
  * displayInput), or null when the file is not one this reader takes.
