@@ -17,8 +17,12 @@ const corePromise = loadCore().then(({ core, build, note }) => {
   state.buildNote = note;
   return core;
 });
-// Before any request: the reader's warm-up (a failure shows up in handle()).
-let queue = corePromise.then(warmUpReader, () => {});
+// Before any request: the reader's and the fill's warm-ups (a failure shows
+// up in handle()).
+let queue = corePromise.then((core) => {
+  warmUpReader(core);
+  warmUpFill(core);
+}, () => {});
 
 // Reads a small generated binary PLY (float and double coordinates) a few
 // times at startup. Wasm has no on-stack replacement: the first call of a
@@ -48,6 +52,48 @@ function warmUpReader(core) {
     } finally {
       core._free(address);
     }
+  }
+}
+
+// Fills the holes of a generated torus mesh (20000 triangles, three holes
+// of 16, 32 and 56 border edges) three times at startup, for the reason the
+// reader is warmed up: the fill's passes over all the faces (validation,
+// edge index, loop tracing) are each entered once per call, and the demo's
+// mesh (3.6k triangles) leaves them in V8's baseline code, so the first
+// dropped cloud's fill ran there (200k points: 0.33-0.40 s in the browser
+// against 0.12-0.16 s with every function compiled optimized up front,
+// Chromium `--js-flags=--no-liftoff,--no-wasm-lazy-compilation`, loaded;
+// docs/benchmarks.md "Browser", session 6). 0.14 s for the three calls in
+// Node 20 here (loaded), before the demo runs.
+function warmUpFill(core) {
+  const nu = 160;
+  const nv = 64;
+  const positions = new Float64Array(3 * nu * nv);
+  for (let i = 0; i < nu; ++i) {
+    const u = (2 * Math.PI * i) / nu;
+    for (let j = 0; j < nv; ++j) {
+      const v = (2 * Math.PI * j) / nv;
+      const c = 1 + 0.4 * Math.cos(v);
+      positions.set([c * Math.cos(u), c * Math.sin(u), 0.4 * Math.sin(v)], 3 * (i * nv + j));
+    }
+  }
+  // Grid cells left out: three rectangles of 4x4, 8x8 and 20x8 cells.
+  const holes = [[10, 10, 4, 4], [60, 20, 8, 8], [110, 30, 20, 8]];
+  const inHole = (i, j) => holes.some(([i0, j0, di, dj]) => i >= i0 && i < i0 + di && j >= j0 && j < j0 + dj);
+  const tri = [];
+  const at = (i, j) => (i % nu) * nv + (j % nv);
+  for (let i = 0; i < nu; ++i) {
+    for (let j = 0; j < nv; ++j) {
+      if (inHole(i, j)) continue;
+      // Counter-clockwise seen from outside (docs/data-structures.md).
+      tri.push(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1));
+    }
+  }
+  const triangles = Uint32Array.from(tri);
+  try {
+    for (let k = 0; k < 3; ++k) core.fillHoles(positions, triangles, { maxHoleEdges: 400 });
+  } catch {
+    // only a warm-up: a real fill reports its own errors
   }
 }
 
