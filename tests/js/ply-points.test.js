@@ -5,7 +5,7 @@
 import assert from 'node:assert/strict';
 import { before, describe, test } from 'node:test';
 import { displayInput } from '../../web/src/bounds.js';
-import { plyPointLayout, readPlyPoints } from '../../web/src/ply-points.js';
+import { plyPointCount, plyPointLayout, readPlyPoints } from '../../web/src/ply-points.js';
 import { loadCore } from './load-core.js';
 
 // A binary little-endian PLY whose vertex records hold `props` ([type, name]),
@@ -107,6 +107,17 @@ describe('ply-points: the render worker\'s fast path', () => {
     const empty = binaryPly(xyz, doubles,
       { extra: 'element face 0\r\nproperty list uchar int vertex_indices\r\n' });
     assert.notEqual(await readPlyPoints(new Blob([empty])), null);
+  });
+
+  test('plyPointCount: the header\'s vertex count for a cloud it takes, else null', async () => {
+    const doubles = [['double', 'x'], ['double', 'y'], ['double', 'z']];
+    assert.equal(await plyPointCount(new Blob([binaryPly(cloud(50), doubles)])), 50);
+    // From the header alone: a short file still has its count (the core reports it).
+    assert.equal(await plyPointCount(new Blob([binaryPly(cloud(50), doubles).subarray(0, 500)])), 50);
+    const mesh = binaryPly(cloud(50), doubles,
+      { extra: 'element face 2\r\nproperty list uchar int vertex_indices\r\n' });
+    assert.equal(await plyPointCount(new Blob([mesh])), null);
+    assert.equal(await plyPointCount(new Blob([new TextEncoder().encode('0 0 0\n')])), null);
   });
 
   test('plyPointLayout: where x, y, z are in a record', () => {

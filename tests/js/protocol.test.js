@@ -28,7 +28,7 @@ function fakeCore() {
         positions: xyz.slice(), triangles: triangles.slice(), poleNormals: new Float32Array(xyz.length),
         leftOut: new Uint32Array(0), leftOutReason: new Uint8Array(0),
         delaunay: { ms: 1, finiteTets: 5 }, boundarySamples: 0, msPoles: 1, msCocone: 1,
-        msManifold: 1, msTotal: 4, candidateTriangles: 10,
+        msBoundary: 0.5, msManifold: 1, msTotal: 4, candidateTriangles: 10,
       };
     },
     fillHoles(xyz, tri, options) {
@@ -206,6 +206,25 @@ describe('protocol handler (stand-in core)', () => {
     assert.deepEqual([...loops.offsets], [0, 4]);
     assert.deepEqual(loops.outcome, ['boundary']);
   });
+  test('run stats: every stage time of the core, and the calls\' times around them', () => {
+    const core = fakeCore();
+    const state = createState();
+    send(core, state, { type: Request.SetInput, id: 1, positions: cube().positions });
+    const { message } = send(core, state, { type: Request.Run, id: 2 });
+    const s = message.stats;
+    assert.deepEqual([s.delaunayMs, s.polesMs, s.coconeMs, s.boundaryMs, s.manifoldMs, s.reconstructMs],
+      [1, 1, 1, 0.5, 1, 4]);
+    assert.equal(s.fillCoreMs, 0.1);
+    // send()'s clock advances 100 ms a reading (progress events read it too):
+    // both calls took time, and inside the run's total.
+    assert.ok(s.reconstructCallMs >= 100 && s.fillMs >= 100, JSON.stringify(s));
+    assert.ok(s.reconstructCallMs + s.fillMs <= s.totalMs, JSON.stringify(s));
+    // A fill-only re-run reports the kept reconstruction's call.
+    const again = send(core, state, { type: Request.Run, id: 3, fill: { strategy: 'angle' } });
+    assert.deepEqual(again.message.stats.stagesRun, ['fill']);
+    assert.equal(again.message.stats.reconstructCallMs, s.reconstructCallMs);
+  });
+
   test('progress events carry the request id and stage, throttled per stage', () => {
     const core = fakeCore();
     const state = createState();
