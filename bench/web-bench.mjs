@@ -15,7 +15,8 @@
 // Both sides fill holes of up to kMaxHoleEdges edges (the CLI flag and the
 // page's URL parameter): the three removed patches have 78-82 border edges
 // at 200k points and more at 1M, above the default 50, and the measured task
-// is the filled mesh.
+// is the filled mesh. A second table gives each stage's time, native (the
+// CLI's --stats) against the page's (its stats panel), see stageTimes.
 //   node bench/web-bench.mjs [40k,200k,1m]
 import { spawnSync } from 'node:child_process';
 import { existsSync, readdirSync, readFileSync } from 'node:fs';
