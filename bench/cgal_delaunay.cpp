@@ -1,14 +1,18 @@
 // CGAL peer for the Delaunay benchmark: Delaunay_triangulation_3 with the
 // Epick kernel and range insertion (which spatially sorts), on the same .bin
-// files as bench/delaunay_bench.cpp. Prints the same key=value fields.
-//   cgal_delaunay in.bin
+// files as bench/delaunay_bench.cpp. Prints the same key=value fields, timed
+// the same way: the construction alone, one untimed warm-up, then the median
+// of CRUSTFILL_BENCH_REPEAT timed runs (default 5; 0: one run, no warm-up).
+//   cgal_delaunay in.bin [validate]
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <vector>
 
@@ -34,16 +38,37 @@ int main(int argc, char** argv) {
   rusage u;
   getrusage(RUSAGE_SELF, &u);
   long before = u.ru_maxrss * 1024L;
-  std::clock_t c0 = std::clock();
-  auto t0 = std::chrono::steady_clock::now();
-  Dt dt(pts.begin(), pts.end());
-  double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  double cpuMs = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC;
+  const char* rep = std::getenv("CRUSTFILL_BENCH_REPEAT");
+  const int repeat = std::max(0, rep ? std::atoi(rep) : 5), runs = repeat > 0 ? repeat : 1;
+  std::vector<double> cpu, wall;
+  size_t finite = 0, infinite = 0;
+  int valid = -1;
+  for (int run = repeat > 0 ? 0 : 1; run <= runs; ++run) {  // run 0: warm-up, not timed
+    std::clock_t c0 = std::clock();
+    auto t0 = std::chrono::steady_clock::now();
+    Dt dt(pts.begin(), pts.end());
+    double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    double cpuMs = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC;
+    if (run > 0) cpu.push_back(cpuMs), wall.push_back(ms);
+    finite = size_t(dt.number_of_finite_cells());
+    infinite = size_t(dt.number_of_cells()) - finite;
+    if (argc > 2 && run == runs) valid = int(dt.is_valid());
+    // dt's destructor runs here, outside the timed part, as the output
+    // TetMesh's does in delaunay_bench (ours frees its builder's scratch
+    // inside delaunay3d, so inside its timing).
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const size_t m = v.size() / 2;
+    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+  };
   getrusage(RUSAGE_SELF, &u);
-  std::printf("n=%llu ms=%.1f cpums=%.1f finite=%zu infinite=%zu peak=%ld before=%ld valid=%d\n",
-              (unsigned long long)n, ms, cpuMs, size_t(dt.number_of_finite_cells()),
-              size_t(dt.number_of_cells() - dt.number_of_finite_cells()), u.ru_maxrss * 1024L,
-              before, argc > 2 ? int(dt.is_valid()) : -1);
+  std::printf(
+      "n=%llu ms=%.2f cpums=%.2f min_ms=%.2f min_cpums=%.2f runs=%d finite=%zu infinite=%zu "
+      "peak=%ld before=%ld valid=%d\n",
+      (unsigned long long)n, median(wall), median(cpu), *std::min_element(wall.begin(), wall.end()),
+      *std::min_element(cpu.begin(), cpu.end()), runs, finite, infinite, u.ru_maxrss * 1024L,
+      before, valid);
   return 0;
 }

@@ -6,8 +6,11 @@
 //   delaunay_bench run in.bin                       triangulate, print one line
 //
 // .bin: uint64 n, then n*3 little-endian doubles. `run` prints key=value
-// pairs: n, ms (triangulation only), finite and infinite tets, predicate
-// stage counts, and peak memory (native: getrusage maxrss; wasm: heap size).
+// pairs: n, ms and cpums (wall and CPU milliseconds of delaunay3d alone: the
+// median of CRUSTFILL_BENCH_REPEAT timed runs, default 5, after one untimed
+// warm-up; 0: one run, no warm-up), min_ms and min_cpums (the smallest),
+// runs, finite and infinite tets, predicate stage counts of one run, and peak
+// memory (native: getrusage maxrss; wasm: heap size).
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -160,6 +163,20 @@ double cpuMs() {
 #endif
 }
 
+// CRUSTFILL_BENCH_REPEAT: timed runs after the warm-up (default 5); 0 is one
+// run without warm-up.
+int benchRepeat() {
+  const char* s = std::getenv("CRUSTFILL_BENCH_REPEAT");
+  const int n = s ? std::atoi(s) : 5;
+  return n < 0 ? 0 : n;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -199,18 +216,28 @@ int main(int argc, char** argv) {
       return 1;
     }
     long before = peakBytes();
+    // One untimed warm-up run (page faults of the first allocations, caches,
+    // and under Node the JIT's tier-up), then the median of `runs` timed
+    // ones, as bench/cgal_delaunay.cpp times CGAL; repeat 0: one run, no
+    // warm-up (for callgrind and perf record: one triangulation per profile).
+    const int repeat = benchRepeat(), runs = repeat > 0 ? repeat : 1;
     crustfill::TetMesh tets;
     crustfill::DelaunayStats st;
-    double c0 = cpuMs();
-    auto t0 = std::chrono::steady_clock::now();
-    crustfill::Result r =
-        crustfill::delaunay3d(xyz.data(), xyz.size() / 3, crustfill::DelaunayOptions(), tets, &st);
-    double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    double cpuMsUsed = cpuMs() - c0;
-    if (!r.ok()) {
-      std::fprintf(stderr, "delaunay3d failed: %s\n", r.message.c_str());
-      return 1;
+    std::vector<double> cpu, wall;
+    for (int run = repeat > 0 ? 0 : 1; run <= runs; ++run) {
+      tets = crustfill::TetMesh();
+      double c0 = cpuMs();
+      auto t0 = std::chrono::steady_clock::now();
+      crustfill::Result r = crustfill::delaunay3d(xyz.data(), xyz.size() / 3,
+                                                  crustfill::DelaunayOptions(), tets, &st);
+      double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      double cpuMsUsed = cpuMs() - c0;
+      if (!r.ok()) {
+        std::fprintf(stderr, "delaunay3d failed: %s\n", r.message.c_str());
+        return 1;
+      }
+      if (run > 0) cpu.push_back(cpuMsUsed), wall.push_back(ms);
     }
     long peak = peakBytes();
     // A checksum of the output arrays (tetrahedron order included), to see
@@ -220,10 +247,12 @@ int main(int argc, char** argv) {
       for (uint32_t x : *a) hash = (hash ^ x) * 0x100000001b3ull;
     }
     std::printf(
-        "n=%zu ms=%.1f cpums=%.1f finite=%zu infinite=%zu peak=%ld before=%ld "
+        "n=%zu ms=%.2f cpums=%.2f min_ms=%.2f min_cpums=%.2f runs=%d finite=%zu infinite=%zu "
+        "peak=%ld before=%ld "
         "orient=%llu/%llu/%llu/%llu "
         "insphere=%llu/%llu/%llu/%llu/%llu sos=%llu maxcavity=%zu hash=%016llx\n",
-        xyz.size() / 3, ms, cpuMsUsed, st.finiteTets, st.infiniteTets, peak, before,
+        xyz.size() / 3, median(wall), median(cpu), *std::min_element(wall.begin(), wall.end()),
+        *std::min_element(cpu.begin(), cpu.end()), runs, st.finiteTets, st.infiniteTets, peak, before,
         (unsigned long long)st.orientCalls, (unsigned long long)st.orientStatic,
         (unsigned long long)st.orientDynamic, (unsigned long long)st.orientExact,
         (unsigned long long)st.insphereCalls, (unsigned long long)st.insphereStatic,

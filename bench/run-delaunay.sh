@@ -8,10 +8,15 @@
 #                                                   browser bench's cloud, about 95% of them kept)
 #   CRUSTFILL_BENCH_WASM=0                          skip the wasm runs
 #   CRUSTFILL_DATA=path                             real scans (default ../shared/data)
-# Times: CPU seconds of the triangulation only (clock(); the machine is
-# shared, so wall time is noisier), wasm: wall / CPU seconds under Node (CPU:
-# process.cpuUsage, all of Node's threads). wasm/native: the ratio of the
-# wall times, then of the CPU times.
+#   CRUSTFILL_BENCH_REPEAT=5                        timed runs per input of at most 200,000
+#                                                   points, after one untimed warm-up (0: one
+#                                                   run, no warm-up)
+#   CRUSTFILL_BENCH_REPEAT_LARGE=1                  the same for larger inputs
+# Times: CPU milliseconds of the triangulation only (clock(); the machine is
+# shared, so wall time is noisier), the median of the timed runs inside one
+# process for ours and CGAL alike (column "runs"); wasm: wall / CPU seconds
+# under Node (CPU: process.cpuUsage, all of Node's threads), timed the same
+# way. wasm/native: the ratio of the wall times, then of the CPU times.
 # Memory: peak resident bytes of the whole process per input point (native,
 # getrusage maxrss, input included), wasm heap size per point.
 set -euo pipefail
@@ -75,12 +80,19 @@ fi
 
 field() { sed -n "s/.* $1=\([^ ]*\).*/\1/p; s/^$1=\([^ ]*\).*/\1/p" <<<"$2" | head -1; }
 
-echo "| input | points | ours native (CPU s) | Mpts/s | bytes/pt | ours wasm (wall / CPU s) | wasm/native (wall / CPU) | CGAL (CPU s) | CGAL bytes/pt | ours/CGAL throughput | finite tets ours / CGAL | orient static/dynamic/exact | insphere static/dynamic/double-word/exact (SoS) |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| input | points | runs | ours native (CPU ms) | Mpts/s | bytes/pt | ours wasm (wall / CPU s) | wasm/native (wall / CPU) | CGAL (CPU ms) | CGAL bytes/pt | ours/CGAL throughput | finite tets ours / CGAL | orient static/dynamic/exact | insphere static/dynamic/double-word/exact (SoS) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for f in "${inputs[@]}"; do
   name="$(basename "${f%.bin}")"
+  # The point count from the file's header (uint64 little endian).
+  npts="$(od -An -tu8 -N8 "$f" | tr -d ' ')"
+  rep="${CRUSTFILL_BENCH_REPEAT:-5}"
+  [ "$npts" -le 200000 ] || rep="${CRUSTFILL_BENCH_REPEAT_LARGE:-1}"
+  export CRUSTFILL_BENCH_REPEAT="$rep"
   ours="$("$out/delaunay_bench" run "$f")"
   cgal="$("$out/cgal_delaunay" "$f")"
+  runs="$(field runs "$ours")"
+  [ "$runs" = "$(field runs "$cgal")" ] || runs="$runs / $(field runs "$cgal")"
   n="$(field n "$ours")"
   oc="$(field cpums "$ours")"
   cc="$(field cpums "$cgal")"
@@ -108,10 +120,10 @@ for f in "${inputs[@]}"; do
   pct() { awk -v a="$1" -v b="$2" 'BEGIN{ if (b > 0) printf "%.1f%%", 100*a/b; else printf "-" }'; }
   agree="$of / $cf"
   [ "$of" = "$cf" ] || agree="$agree (differ)"
-  printf "| %s | %s | %.2f | %.2f | %s | %s | %s | %.2f | %s | %.2fx | %s | %s / %s / %s | %s / %s / %s / %s (%s) |\n" \
-    "$name" "$n" "$(awk -v m="$oc" 'BEGIN{print m/1000}')" \
+  printf "| %s | %s | %s | %.1f | %.2f | %s | %s | %s | %.1f | %s | %.2fx | %s | %s / %s / %s | %s / %s / %s / %s (%s) |\n" \
+    "$name" "$n" "$runs" "$oc" \
     "$(awk -v m="$oc" -v n="$n" 'BEGIN{print n/m/1000}')" "$obp" "$wcol" "$wrat" \
-    "$(awk -v m="$cc" 'BEGIN{print m/1000}')" "$cbp" \
+    "$cc" "$cbp" \
     "$(awk -v a="$cc" -v b="$oc" 'BEGIN{print a/b}')" "$agree" \
     "$(pct "$oS" "$oCalls")" "$(pct "$oD" "$oCalls")" "$(pct "$oE" "$oCalls")" \
     "$(pct "$iS" "$iCalls")" "$(pct "$iD" "$iCalls")" "$(pct "$iW" "$iCalls")" "$(pct "$iE" "$iCalls")" "$sos"
