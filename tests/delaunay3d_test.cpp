@@ -12,6 +12,7 @@
 
 #include "crustfill/crustfill.h"
 #include "predicates.h"
+#include "spatial_sort.h"
 
 using namespace crustfill;
 
@@ -380,6 +381,88 @@ TEST(Delaunay3d, ProgressIsReportedAndCanCancel) {
   Result r = delaunay3d(xyz.data(), 20000, options, tets);
   EXPECT_EQ(r.status, Status::Cancelled);
   EXPECT_TRUE(tets.tetVerts.empty());
+}
+
+// J. Skilling, "Programming the Hilbert curve" (2004): AxesToTranspose for 3
+// axes of 21 bits, then the transposed bits interleaved (X[0] most
+// significant in each triple). A transcription of the paper's loop, the
+// reference for hilbertIndex's state machine.
+static uint64_t skillingHilbert(uint32_t x0, uint32_t x1, uint32_t x2) {
+  uint32_t x[3] = {x0, x1, x2};
+  const uint32_t m = 1u << 20;
+  for (uint32_t q = m; q > 1; q >>= 1) {
+    const uint32_t p = q - 1;
+    for (int i = 0; i < 3; ++i) {
+      if (x[i] & q) {
+        x[0] ^= p;
+      } else {
+        const uint32_t t = (x[0] ^ x[i]) & p;
+        x[0] ^= t;
+        x[i] ^= t;
+      }
+    }
+  }
+  x[1] ^= x[0];
+  x[2] ^= x[1];
+  uint32_t t = 0;
+  for (uint32_t q = m; q > 1; q >>= 1) {
+    if (x[2] & q) t ^= q - 1;
+  }
+  for (uint32_t& v : x) v ^= t;
+  uint64_t key = 0;
+  for (int b = 20; b >= 0; --b) {
+    for (int i = 0; i < 3; ++i) key = key << 1 | ((x[i] >> b) & 1);
+  }
+  return key;
+}
+
+TEST(SpatialSort, HilbertIndexIsSkillingsTransform) {
+  std::mt19937_64 rng(7);
+  auto check = [](uint32_t a, uint32_t b, uint32_t c) {
+    const uint32_t cell[3] = {a, b, c};
+    ASSERT_EQ(hilbertIndex(cell), skillingHilbert(a, b, c)) << a << " " << b << " " << c;
+  };
+  for (int i = 0; i < 200000; ++i) {
+    check(uint32_t(rng() >> 43), uint32_t(rng() >> 43), uint32_t(rng() >> 43));
+  }
+  // Corners, edges and single bits of the grid.
+  const uint32_t top = (1u << 21) - 1;
+  for (uint32_t a : {0u, 1u, top, top - 1, 1u << 20, (1u << 20) - 1}) {
+    for (uint32_t b : {0u, 1u, top, 1u << 20}) {
+      for (uint32_t c : {0u, top, 1u << 19, 12345u}) check(a, b, c);
+    }
+  }
+}
+
+// The Hilbert property at several scales: the 8^3 cells of an aligned
+// block, in key order, make a path of face neighbours (consecutive keys
+// within a block of 512 differ by 1 at the finest scale).
+TEST(SpatialSort, HilbertIndexVisitsAlignedBlocksAsAPathOfNeighbours) {
+  std::mt19937_64 rng(11);
+  for (int shift : {0, 5, 18}) {
+    for (int block = 0; block < 20; ++block) {
+      uint32_t base[3];
+      for (uint32_t& b : base) b = uint32_t(rng() >> 43) >> (shift + 3) << (shift + 3);
+      std::vector<std::pair<uint64_t, std::array<uint32_t, 3>>> cells;
+      for (uint32_t i = 0; i < 8; ++i) {
+        for (uint32_t j = 0; j < 8; ++j) {
+          for (uint32_t k = 0; k < 8; ++k) {
+            const uint32_t c[3] = {base[0] | i << shift, base[1] | j << shift, base[2] | k << shift};
+            cells.push_back({hilbertIndex(c), {i, j, k}});
+          }
+        }
+      }
+      std::sort(cells.begin(), cells.end());
+      for (size_t n = 1; n < cells.size(); ++n) {
+        int dist = 0;
+        for (int a = 0; a < 3; ++a) {
+          dist += std::abs(int(cells[n].second[a]) - int(cells[n - 1].second[a]));
+        }
+        ASSERT_EQ(dist, 1) << "shift " << shift << " block " << block << " step " << n;
+        if (shift == 0) ASSERT_EQ(cells[n].first, cells[n - 1].first + 1);
+      }
+    }
+  }
 }
 
 TEST(ValidateTetMesh, DetectsBrokenMeshes) {

@@ -48,6 +48,7 @@
 #include "crustfill/crustfill.h"
 #include "debug_assert.h"
 #include "predicates.h"
+#include "prefault.h"
 #include "spatial_sort.h"
 #include "tet_mesh.h"
 
@@ -113,10 +114,13 @@ std::string pointName(size_t i) {
 // Index of the first point with the same coordinates (-0 equals +0), by an
 // open-addressing hash table. O(n) expected.
 size_t mergeDuplicates(const double* xyz, size_t n, std::vector<uint32_t>& rep) {
-  rep.resize(n);
+  resizePrefaulted(rep, n);
   size_t cap = 16;
   while (cap < 2 * n) cap *= 2;
-  std::vector<uint32_t> table(cap, kInfiniteVertex);
+  std::vector<uint32_t> table;
+  table.reserve(cap);
+  prefault(table.data(), table.data() + cap);
+  table.assign(cap, kInfiniteVertex);
   size_t merged = 0;
   for (size_t i = 0; i < n; ++i) {
     const double* p = xyz + 3 * i;
@@ -191,8 +195,10 @@ class Builder {
   void reserve(size_t numPoints) {
     numPoints_ = numPoints;
     // The infinite vertex is numbered at the last entry.
+    localId_.reserve(numPoints + 1);
+    prefault(localId_.data(), localId_.data() + numPoints + 1);
     localId_.assign(numPoints + 1, kNoLocal);
-    edgeByLocal_.resize(kLocalStride * kLocalStride);
+    resizePrefaulted(edgeByLocal_, kLocalStride * kLocalStride);
     size_t tets = numPoints * 7 + 64;
     verts_.reserve(4 * tets);
     nbrs_.reserve(4 * tets);
@@ -438,8 +444,8 @@ class Builder {
       reserved = want;
     }
     size_t grown = std::min(numSlots_ + 16384, reserved);
-    verts_.resize(4 * grown);
-    nbrs_.resize(4 * grown);
+    resizePrefaulted(verts_, 4 * grown);
+    resizePrefaulted(nbrs_, 4 * grown);
   }
 
   bool sameFace(uint32_t s, int fs, uint32_t u, int fu) const {
@@ -632,6 +638,7 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
   size_t merged = mergeDuplicates(xyz, numPoints, rep);
   std::vector<uint32_t> order;
   order.reserve(numPoints - merged);
+  prefault(order.data(), order.data() + (numPoints - merged));
   for (size_t i = 0; i < numPoints; ++i) {
     if (rep[i] == i) order.push_back(uint32_t(i));
   }
@@ -674,7 +681,8 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
   // (the walk, the cavity and the predicates read the coordinates of nearby
   // points), instead of scattered rows of the input. compact() maps the ids
   // back to input indices.
-  std::vector<double> sorted(3 * numDistinct);
+  std::vector<double> sorted;
+  resizePrefaulted(sorted, 3 * numDistinct);
   for (size_t i = 0; i < numDistinct; ++i) {
     std::memcpy(&sorted[3 * i], tet::point(xyz, order[i]), 3 * sizeof(double));
   }

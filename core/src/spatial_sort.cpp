@@ -15,6 +15,8 @@
 #include <cmath>
 #include <utility>
 
+#include "prefault.h"
+
 namespace crustfill {
 namespace {
 
@@ -30,33 +32,84 @@ uint64_t splitMix64(uint64_t& state) {
   return z ^ (z >> 31);
 }
 
-// Skilling's AxesToTranspose for 3 axes, then the bits interleaved from the
-// most significant: x[0] holds the top bit of each triple. Branch-free (the
-// tested bits are random, so branches on them mispredict half the time).
-uint64_t hilbertFromCells(uint32_t x[3]) {
-  const uint32_t m = 1u << (kBits - 1);
-  for (uint32_t q = m; q > 1; q >>= 1) {
-    uint32_t p = q - 1;
-    for (int i = 0; i < 3; ++i) {
-      // Bit q of x[i] set: invert the low bits of x[0]; else exchange the
-      // low bits of x[0] and x[i] (nothing for i = 0).
-      uint32_t set = 0u - ((x[i] & q) >> __builtin_ctz(q));
-      uint32_t t = (x[0] ^ x[i]) & p & ~set;
-      x[0] ^= (p & set) | t;
-      x[i] ^= t;
+// Skilling's AxesToTranspose for 3 axes, run as a finite-state machine, one
+// level (one bit of each axis) per step from the most significant; the same
+// keys as the transform itself (tests/delaunay3d_test.cpp compares them with
+// a transcription of Skilling's loop), at a third of its instructions
+// (callgrind: 1,100 -> 350 per point with the quantization; the loop was 7%
+// of the Delaunay's instructions on a 21k-point scan).
+//
+// Why a state machine: at level Q the loop inverts the bits below Q of X[0]
+// or exchanges them with those of X[i], depending on bit Q of each X[i]; bit
+// Q itself is final once the levels above are done. So after the levels
+// above, the lower bits of transposed axis i are those of input axis perm[i],
+// inverted when flip bit i is set: a state (perm, flip), 6 x 8 of them. At a
+// level, x[i] = (bit of input axis perm[i]) ^ flip[i] are the transposed bits,
+// and the loop body applied to (perm, flip) gives the next state. The Gray
+// code (X[1] ^= X[0], X[2] ^= X[1]) is per level, and the final inversion by
+// t flips a level's three bits when the Gray-coded X[2] bits of the levels
+// above have odd parity.
+struct HilbertFsm {
+  // [state * 8 + octant], octant bit k = the level's bit of axis k:
+  // next state * 8 | the level's digit (X[0] << 2 | X[1] << 1 | X[2]).
+  // State = ((perm[0] * 3 + perm[1]) * 8 + flip bits) * 2 + parity, the
+  // parity of the Gray-coded X[2] bits above (the final inversion by t).
+  uint16_t step[144 * 8];
+};
+
+constexpr HilbertFsm makeHilbertFsm() {
+  HilbertFsm m{};
+  for (int p0 = 0; p0 < 3; ++p0) {
+    for (int p1 = 0; p1 < 3; ++p1) {
+      if (p1 == p0) continue;
+      for (int flips = 0; flips < 16; ++flips) {
+        const int state = (p0 * 3 + p1) * 16 + flips;
+        const int parity = flips & 1;
+        for (int octant = 0; octant < 8; ++octant) {
+          int perm[3] = {p0, p1, 3 - p0 - p1};
+          int flip[3] = {(flips >> 1) & 1, (flips >> 2) & 1, (flips >> 3) & 1};
+          int x[3] = {0, 0, 0};
+          for (int i = 0; i < 3; ++i) x[i] = ((octant >> perm[i]) & 1) ^ flip[i];
+          for (int i = 0; i < 3; ++i) {
+            if (x[i]) {
+              flip[0] ^= 1;  // invert the lower bits of X[0]
+            } else {         // exchange the lower bits of X[0] and X[i]
+              const int tp = perm[0], tf = flip[0];
+              perm[0] = perm[i], flip[0] = flip[i];
+              perm[i] = tp, flip[i] = tf;
+            }
+          }
+          const int g0 = x[0], g1 = x[1] ^ g0, g2 = x[2] ^ g1;  // Gray code
+          const int digit = (g0 << 2 | g1 << 1 | g2) ^ (parity ? 7 : 0);
+          const int next = (perm[0] * 3 + perm[1]) * 16 +
+                           ((flip[0] | flip[1] << 1 | flip[2] << 2) << 1 | (parity ^ g2));
+          m.step[state * 8 + octant] = uint16_t(next * 8 | digit);
+        }
+      }
     }
   }
-  x[1] ^= x[0];
-  x[2] ^= x[1];
-  uint32_t t = 0;
-  for (uint32_t q = m; q > 1; q >>= 1) {
-    t ^= (q - 1) & (0u - ((x[2] & q) >> __builtin_ctz(q)));
-  }
-  for (int i = 0; i < 3; ++i) x[i] ^= t;
-  return spreadBits(x[0]) << 2 | spreadBits(x[1]) << 1 | spreadBits(x[2]);
+  return m;
 }
 
+constexpr HilbertFsm kHilbertFsm = makeHilbertFsm();
+constexpr uint32_t kHilbertStart = (0 * 3 + 1) * 16;  // perm = identity, no flips, parity 0
+
 }  // namespace
+
+uint64_t hilbertIndex(const uint32_t cell[3]) {
+  // All levels' octants at once: bits 3b, 3b + 1, 3b + 2 hold level b of
+  // axes 0, 1, 2 (level 20, the first, at bits 60-62).
+  uint64_t octants = spreadBits(cell[0]) | spreadBits(cell[1]) << 1 | spreadBits(cell[2]) << 2;
+  uint32_t at = kHilbertStart * 8;  // state * 8
+  uint64_t key = 0;
+  for (int b = 0; b < kBits; ++b) {
+    const uint32_t e = kHilbertFsm.step[at + uint32_t(octants >> 60)];
+    octants = (octants << 3) & 0x7FFFFFFFFFFFFFFFull;
+    key = key << 3 | (e & 7);
+    at = e & ~7u;
+  }
+  return key;
+}
 
 uint64_t hilbertKey(const double* p, const double* lo, const double* invExtent) {
   uint32_t cell[3];
@@ -64,7 +117,7 @@ uint64_t hilbertKey(const double* p, const double* lo, const double* invExtent) 
     double f = (p[k] - lo[k]) * invExtent[k] * double(kMaxCell);
     cell[k] = f <= 0.0 ? 0u : (f >= double(kMaxCell) ? kMaxCell : uint32_t(f));
   }
-  return hilbertFromCells(cell);
+  return hilbertIndex(cell);
 }
 
 void brioSort(const double* xyz, std::vector<uint32_t>& ids, uint64_t seed) {
@@ -86,7 +139,8 @@ void brioSort(const double* xyz, std::vector<uint32_t>& ids, uint64_t seed) {
 
   // Keys first, in the order of ids (usually increasing input indices, so the
   // coordinates are read sequentially), then the shuffle of the keyed pairs.
-  std::vector<std::pair<uint64_t, uint32_t>> keyed(n);
+  std::vector<std::pair<uint64_t, uint32_t>> keyed;
+  resizePrefaulted(keyed, n);
   for (size_t i = 0; i < n; ++i) {
     keyed[i] = {hilbertKey(xyz + 3 * size_t(ids[i]), lo, invExtent), ids[i]};
   }

@@ -20,6 +20,12 @@ inline uint64_t spreadBits(uint64_t x) {
   return x;
 }
 
+// 3D Hilbert index of a cell of the 2^21 grid (cell[k] < 2^21), as J.
+// Skilling's AxesToTranspose followed by the interleaving of the transposed
+// bits (X[0] most significant in each triple): a 63-bit key along which
+// consecutive cells are face neighbours.
+uint64_t hilbertIndex(const uint32_t cell[3]);
+
 // 3D Hilbert index of a point quantized to 21 bits per axis inside the box
 // [lo, hi] (63-bit key; nearby keys are nearby points).
 uint64_t hilbertKey(const double* p, const double* lo, const double* invExtent);
