@@ -44,6 +44,9 @@
 #include <new>
 #include <string>
 #include <vector>
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+#include <emmintrin.h>
+#endif
 
 #include "crustfill/crustfill.h"
 #include "debug_assert.h"
@@ -466,21 +469,24 @@ class Builder {
   }
   void setFlag(uint32_t t, FlagSlot slot) { verts_[4 * size_t(t) + slot] |= kFlag; }
 
-  // Whether one of the four vertex entries is the infinite vertex (flags
-  // ignored), without a branch per entry.
-  static bool isInfinite(const uint32_t* v) {
-    return ((v[0] & kVertexMask) == kBuilderInfinite) | ((v[1] & kVertexMask) == kBuilderInfinite) |
-           ((v[2] & kVertexMask) == kBuilderInfinite) | ((v[3] & kVertexMask) == kBuilderInfinite);
+  // Bit i set when local vertex i of the entries v is the infinite vertex
+  // (flags ignored: kBuilderInfinite with the flag bit or-ed in is all ones).
+  // One compare of the four entries at once where SSE2 is there: the test
+  // runs for every tetrahedron tested or walked through, and on inputs whose
+  // points all lie on the hull (radar, sphere) a third of those are infinite;
+  // a loop over the entries mispredicted on the infinite vertex's position.
+  static int infiniteMask(const uint32_t* v) {
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+    const __m128i x = _mm_or_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(v)),
+                                   _mm_set1_epi32(int(kFlag)));
+    return _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(x, _mm_set1_epi32(-1))));
+#else
+    return int((v[0] | kFlag) == ~0u) | int((v[1] | kFlag) == ~0u) << 1 |
+           int((v[2] | kFlag) == ~0u) << 2 | int((v[3] | kFlag) == ~0u) << 3;
+#endif
   }
 
-  // Local position of the infinite vertex in t, or -1.
-  int infiniteAt(uint32_t t) const {
-    const uint32_t* v = &verts_[4 * size_t(t)];
-    for (int i = 0; i < 4; ++i) {
-      if ((v[i] & kVertexMask) == kBuilderInfinite) return i;
-    }
-    return -1;
-  }
+  static bool isInfinite(const uint32_t* v) { return infiniteMask(v) != 0; }
 
   int orientFace(uint32_t t, int f, const double* p) const {
     const uint32_t* v = &verts_[4 * t];
@@ -494,8 +500,9 @@ class Builder {
   }
 
   bool inConflict(uint32_t t, const double* p) const {
-    if (!isInfinite(&verts_[4 * size_t(t)])) return finiteInConflict(t, p);
-    int k = infiniteAt(t);
+    const int inf = infiniteMask(&verts_[4 * size_t(t)]);
+    if (!inf) return finiteInConflict(t, p);
+    const int k = __builtin_ctz(unsigned(inf));
     int o = orientFace(t, k, p);
     if (o != 0) return o > 0;
     return finiteInConflict(tetOfRef(nbrs_[faceRef(t, k)]), p);
@@ -507,8 +514,8 @@ class Builder {
   uint32_t locate(const double* p) {
     uint32_t t = last_, prev = kNoTet;
     for (;;) {
-      if (isInfinite(&verts_[4 * size_t(t)])) {
-        int k = infiniteAt(t);
+      if (const int inf = infiniteMask(&verts_[4 * size_t(t)])) {
+        const int k = __builtin_ctz(unsigned(inf));
         if (orientFace(t, k, p) > 0) return t;
         prev = t;
         t = tetOfRef(nbrs_[faceRef(t, k)]);
