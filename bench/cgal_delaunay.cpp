@@ -16,6 +16,8 @@
 #include <ctime>
 #include <vector>
 
+#include "bench_repeat.h"
+
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Dt = CGAL::Delaunay_triangulation_3<Kernel>;
 
@@ -38,11 +40,11 @@ int main(int argc, char** argv) {
   rusage u;
   getrusage(RUSAGE_SELF, &u);
   long before = u.ru_maxrss * 1024L;
-  const char* rep = std::getenv("CRUSTFILL_BENCH_REPEAT");
-  const int repeat = std::max(0, rep ? std::atoi(rep) : 5), runs = repeat > 0 ? repeat : 1;
+  const int repeat = benchRepeat(), runs = repeat > 0 ? repeat : 1;
   std::vector<double> cpu, wall;
   size_t finite = 0, infinite = 0;
   int valid = -1;
+  long peak = -1;  // maxrss after the first construction, dt alive (as delaunay_bench)
   for (int run = repeat > 0 ? 0 : 1; run <= runs; ++run) {  // run 0: warm-up, not timed
     std::clock_t c0 = std::clock();
     auto t0 = std::chrono::steady_clock::now();
@@ -51,6 +53,7 @@ int main(int argc, char** argv) {
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     double cpuMs = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC;
     if (run > 0) cpu.push_back(cpuMs), wall.push_back(ms);
+    if (peak < 0) getrusage(RUSAGE_SELF, &u), peak = u.ru_maxrss * 1024L;
     finite = size_t(dt.number_of_finite_cells());
     infinite = size_t(dt.number_of_cells()) - finite;
     if (argc > 2 && run == runs) valid = int(dt.is_valid());
@@ -58,17 +61,11 @@ int main(int argc, char** argv) {
     // TetMesh's does in delaunay_bench (ours frees its builder's scratch
     // inside delaunay3d, so inside its timing).
   }
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const size_t m = v.size() / 2;
-    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-  };
-  getrusage(RUSAGE_SELF, &u);
   std::printf(
       "n=%llu ms=%.2f cpums=%.2f min_ms=%.2f min_cpums=%.2f runs=%d finite=%zu infinite=%zu "
       "peak=%ld before=%ld valid=%d\n",
       (unsigned long long)n, median(wall), median(cpu), *std::min_element(wall.begin(), wall.end()),
-      *std::min_element(cpu.begin(), cpu.end()), runs, finite, infinite, u.ru_maxrss * 1024L,
-      before, valid);
+      *std::min_element(cpu.begin(), cpu.end()), runs, finite, infinite, peak, before,
+      valid);
   return 0;
 }

@@ -10,7 +10,9 @@
 // median of CRUSTFILL_BENCH_REPEAT timed runs, default 5, after one untimed
 // warm-up; 0: one run, no warm-up), min_ms and min_cpums (the smallest),
 // runs, finite and infinite tets, predicate stage counts of one run, and peak
-// memory (native: getrusage maxrss; wasm: heap size).
+// memory (native: getrusage maxrss; wasm: heap size) right after the first
+// run, output included: the repeats can raise the process's maximum by heap
+// fragmentation (1M cube: 272 -> 276 MB), which one triangulation never sees.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -26,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_repeat.h"
 #include "crustfill/crustfill.h"
 
 #ifdef __EMSCRIPTEN__
@@ -163,20 +166,6 @@ double cpuMs() {
 #endif
 }
 
-// CRUSTFILL_BENCH_REPEAT: timed runs after the warm-up (default 5); 0 is one
-// run without warm-up.
-int benchRepeat() {
-  const char* s = std::getenv("CRUSTFILL_BENCH_REPEAT");
-  const int n = s ? std::atoi(s) : 5;
-  return n < 0 ? 0 : n;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -224,6 +213,7 @@ int main(int argc, char** argv) {
     crustfill::TetMesh tets;
     crustfill::DelaunayStats st;
     std::vector<double> cpu, wall;
+    long peak = -1;  // after the first run: what one cold run needs (see the header)
     for (int run = repeat > 0 ? 0 : 1; run <= runs; ++run) {
       tets = crustfill::TetMesh();
       double c0 = cpuMs();
@@ -238,8 +228,8 @@ int main(int argc, char** argv) {
         return 1;
       }
       if (run > 0) cpu.push_back(cpuMsUsed), wall.push_back(ms);
+      if (peak < 0) peak = peakBytes();
     }
-    long peak = peakBytes();
     // A checksum of the output arrays (tetrahedron order included), to see
     // that a change of the builder left its output identical.
     uint64_t hash = 0xcbf29ce484222325ull;

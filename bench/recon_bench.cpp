@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_repeat.h"
 #include "crustfill/crustfill.h"
 #include "surface_samplers.h"
 
@@ -104,20 +105,6 @@ void printSurface(const crustfill::Mesh& m, const std::string& truth) {
                   (hi[2] - lo[2]) * (hi[2] - lo[2]));
     std::printf(" dist=%.5f", worst / diag);
   }
-}
-
-// CRUSTFILL_BENCH_REPEAT: timed runs after the warm-up (default 5); 0 is one
-// run without warm-up (for callgrind: one reconstruction per profile).
-int benchRepeat() {
-  const char* s = std::getenv("CRUSTFILL_BENCH_REPEAT");
-  const int n = s ? std::atoi(s) : 5;
-  return n < 0 ? 0 : n;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
 bool readPoints(const char* path, crustfill::Mesh& m, bool faces) {
