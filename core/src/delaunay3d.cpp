@@ -44,10 +44,14 @@
 #include <new>
 #include <string>
 #include <vector>
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+#include <emmintrin.h>
+#endif
 
 #include "crustfill/crustfill.h"
 #include "debug_assert.h"
 #include "predicates.h"
+#include "prefault.h"
 #include "spatial_sort.h"
 #include "tet_mesh.h"
 
@@ -113,10 +117,13 @@ std::string pointName(size_t i) {
 // Index of the first point with the same coordinates (-0 equals +0), by an
 // open-addressing hash table. O(n) expected.
 size_t mergeDuplicates(const double* xyz, size_t n, std::vector<uint32_t>& rep) {
-  rep.resize(n);
+  resizePrefaulted(rep, n);
   size_t cap = 16;
   while (cap < 2 * n) cap *= 2;
-  std::vector<uint32_t> table(cap, kInfiniteVertex);
+  std::vector<uint32_t> table;
+  table.reserve(cap);
+  prefault(table.data(), table.data() + cap);
+  table.assign(cap, kInfiniteVertex);
   size_t merged = 0;
   for (size_t i = 0; i < n; ++i) {
     const double* p = xyz + 3 * i;
@@ -191,8 +198,10 @@ class Builder {
   void reserve(size_t numPoints) {
     numPoints_ = numPoints;
     // The infinite vertex is numbered at the last entry.
+    localId_.reserve(numPoints + 1);
+    prefault(localId_.data(), localId_.data() + numPoints + 1);
     localId_.assign(numPoints + 1, kNoLocal);
-    edgeByLocal_.resize(kLocalStride * kLocalStride);
+    resizePrefaulted(edgeByLocal_, kLocalStride * kLocalStride);
     size_t tets = numPoints * 7 + 64;
     verts_.reserve(4 * tets);
     nbrs_.reserve(4 * tets);
@@ -438,8 +447,8 @@ class Builder {
       reserved = want;
     }
     size_t grown = std::min(numSlots_ + 16384, reserved);
-    verts_.resize(4 * grown);
-    nbrs_.resize(4 * grown);
+    resizePrefaulted(verts_, 4 * grown);
+    resizePrefaulted(nbrs_, 4 * grown);
   }
 
   bool sameFace(uint32_t s, int fs, uint32_t u, int fu) const {
@@ -460,21 +469,24 @@ class Builder {
   }
   void setFlag(uint32_t t, FlagSlot slot) { verts_[4 * size_t(t) + slot] |= kFlag; }
 
-  // Whether one of the four vertex entries is the infinite vertex (flags
-  // ignored), without a branch per entry.
-  static bool isInfinite(const uint32_t* v) {
-    return ((v[0] & kVertexMask) == kBuilderInfinite) | ((v[1] & kVertexMask) == kBuilderInfinite) |
-           ((v[2] & kVertexMask) == kBuilderInfinite) | ((v[3] & kVertexMask) == kBuilderInfinite);
+  // Bit i set when local vertex i of the entries v is the infinite vertex
+  // (flags ignored: kBuilderInfinite with the flag bit or-ed in is all ones).
+  // One compare of the four entries at once where SSE2 is there: the test
+  // runs for every tetrahedron tested or walked through, and on inputs whose
+  // points all lie on the hull (radar, sphere) a third of those are infinite;
+  // a loop over the entries mispredicted on the infinite vertex's position.
+  static int infiniteMask(const uint32_t* v) {
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+    const __m128i x = _mm_or_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(v)),
+                                   _mm_set1_epi32(int(kFlag)));
+    return _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(x, _mm_set1_epi32(-1))));
+#else
+    return int((v[0] | kFlag) == ~0u) | int((v[1] | kFlag) == ~0u) << 1 |
+           int((v[2] | kFlag) == ~0u) << 2 | int((v[3] | kFlag) == ~0u) << 3;
+#endif
   }
 
-  // Local position of the infinite vertex in t, or -1.
-  int infiniteAt(uint32_t t) const {
-    const uint32_t* v = &verts_[4 * size_t(t)];
-    for (int i = 0; i < 4; ++i) {
-      if ((v[i] & kVertexMask) == kBuilderInfinite) return i;
-    }
-    return -1;
-  }
+  static bool isInfinite(const uint32_t* v) { return infiniteMask(v) != 0; }
 
   int orientFace(uint32_t t, int f, const double* p) const {
     const uint32_t* v = &verts_[4 * t];
@@ -488,8 +500,9 @@ class Builder {
   }
 
   bool inConflict(uint32_t t, const double* p) const {
-    if (!isInfinite(&verts_[4 * size_t(t)])) return finiteInConflict(t, p);
-    int k = infiniteAt(t);
+    const int inf = infiniteMask(&verts_[4 * size_t(t)]);
+    if (!inf) return finiteInConflict(t, p);
+    const int k = __builtin_ctz(unsigned(inf));
     int o = orientFace(t, k, p);
     if (o != 0) return o > 0;
     return finiteInConflict(tetOfRef(nbrs_[faceRef(t, k)]), p);
@@ -501,8 +514,8 @@ class Builder {
   uint32_t locate(const double* p) {
     uint32_t t = last_, prev = kNoTet;
     for (;;) {
-      if (isInfinite(&verts_[4 * size_t(t)])) {
-        int k = infiniteAt(t);
+      if (const int inf = infiniteMask(&verts_[4 * size_t(t)])) {
+        const int k = __builtin_ctz(unsigned(inf));
         if (orientFace(t, k, p) > 0) return t;
         prev = t;
         t = tetOfRef(nbrs_[faceRef(t, k)]);
@@ -632,6 +645,7 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
   size_t merged = mergeDuplicates(xyz, numPoints, rep);
   std::vector<uint32_t> order;
   order.reserve(numPoints - merged);
+  prefault(order.data(), order.data() + (numPoints - merged));
   for (size_t i = 0; i < numPoints; ++i) {
     if (rep[i] == i) order.push_back(uint32_t(i));
   }
@@ -674,7 +688,8 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
   // (the walk, the cavity and the predicates read the coordinates of nearby
   // points), instead of scattered rows of the input. compact() maps the ids
   // back to input indices.
-  std::vector<double> sorted(3 * numDistinct);
+  std::vector<double> sorted;
+  resizePrefaulted(sorted, 3 * numDistinct);
   for (size_t i = 0; i < numDistinct; ++i) {
     std::memcpy(&sorted[3 * i], tet::point(xyz, order[i]), 3 * sizeof(double));
   }
