@@ -2,10 +2,27 @@
 # to JS errors only (bindings.cpp). One build serves the browser main thread,
 # Web Workers and Node 20 (see docs/toolchain.md); a second build dir with
 # CRUSTFILL_WASM_THREADS=ON gives the threaded core-mt for isolated pages.
+# Link-time optimization (-flto on every object and at the link): LLVM then
+# optimizes the core and the bindings as one unit (orient3d's filter inlined
+# into the insertion, fewer calls). On the bench's Delaunay (bench/run-delaunay.sh,
+# same flags), under V8's default tiering: 3-4% fewer instructions on the 100k
+# cube and a 47k-point torus, 7% with TurboFan only; docs/benchmarks.md
+# "Session 6: the wasm Delaunay's throughput".
+set(CRUSTFILL_WASM_CXX_FLAGS -fexceptions -msimd128 -flto)
+# wasm-opt (binaryen 108) inlines every function that has a single caller,
+# whatever its size and LLVM's noinline: Builder::insert (called per point)
+# became part of insertRange (called per progress step). V8 (Node, Chrome)
+# runs a function in its baseline compiler (Liftoff) until it is hot and never
+# switches a running call to the optimized code, so hot code merged into a
+# rarely entered function stays unoptimized longer, and the larger function
+# compiles longer. The option below keeps LLVM's inlining decisions: 4-6%
+# fewer instructions under V8's default tiering on the bench's 100k cube and
+# 47k torus, on top of -flto (same benchmarks entry).
+set(CRUSTFILL_WASM_OPT_FLAGS -sBINARYEN_EXTRA_PASSES=--one-caller-inline-max-function-size=0)
 set(CRUSTFILL_WASM_FLAGS
   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createCore
   -sENVIRONMENT=web,worker -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB
-  -sEXPORTED_FUNCTIONS=_malloc,_free -fexceptions -msimd128 --bind)
+  -sEXPORTED_FUNCTIONS=_malloc,_free ${CRUSTFILL_WASM_CXX_FLAGS} ${CRUSTFILL_WASM_OPT_FLAGS} --bind)
 
 option(CRUSTFILL_WASM_THREADS
   "Build only the threaded module core-mt (-pthread; needs its own build dir, since every object of the core must be compiled with -pthread)" OFF)
@@ -27,12 +44,12 @@ if(CRUSTFILL_WASM_THREADS)
   # re-fetched by the generated code (the -Wpthreads-mem-growth warning).
   set(CRUSTFILL_WASM_POOL
     "Math.max(1,Math.min(navigator.hardwareConcurrency||1,${CRUSTFILL_WASM_MAX_THREADS})-1)")
-  target_compile_options(crustfill PRIVATE -fexceptions -msimd128 -pthread)
+  target_compile_options(crustfill PRIVATE ${CRUSTFILL_WASM_CXX_FLAGS} -pthread)
   target_compile_definitions(crustfill PRIVATE CRUSTFILL_WASM_MAX_THREADS=${CRUSTFILL_WASM_MAX_THREADS})
   add_executable(core_wasm_mt bindings.cpp)
   target_link_libraries(core_wasm_mt PRIVATE crustfill)
   target_include_directories(core_wasm_mt PRIVATE ${PROJECT_SOURCE_DIR}/core/src) # parallel.h: threads()
-  target_compile_options(core_wasm_mt PRIVATE -fexceptions -msimd128 -pthread)
+  target_compile_options(core_wasm_mt PRIVATE ${CRUSTFILL_WASM_CXX_FLAGS} -pthread)
   target_compile_definitions(core_wasm_mt PRIVATE CRUSTFILL_WASM_MAX_THREADS=${CRUSTFILL_WASM_MAX_THREADS})
   target_link_options(core_wasm_mt PRIVATE ${CRUSTFILL_WASM_FLAGS} -pthread -Wno-pthreads-mem-growth
     "-sPTHREAD_POOL_SIZE=${CRUSTFILL_WASM_POOL}" -sPTHREAD_POOL_SIZE_STRICT=2)
@@ -48,12 +65,12 @@ endif()
 # The core itself is compiled with exceptions too, so a std::bad_alloc thrown
 # deep in a stage unwinds its frames (destructors run) up to the binding that
 # reports it; and with SIMD, which LLVM autovectorizes (TOOLCHAIN: 3x on loops).
-target_compile_options(crustfill PRIVATE -fexceptions -msimd128)
+target_compile_options(crustfill PRIVATE ${CRUSTFILL_WASM_CXX_FLAGS})
 
 add_executable(core_wasm bindings.cpp)
 target_link_libraries(core_wasm PRIVATE crustfill)
 target_include_directories(core_wasm PRIVATE ${PROJECT_SOURCE_DIR}/core/src) # parallel.h: threads()
-target_compile_options(core_wasm PRIVATE -fexceptions -msimd128)
+target_compile_options(core_wasm PRIVATE ${CRUSTFILL_WASM_CXX_FLAGS})
 target_link_options(core_wasm PRIVATE ${CRUSTFILL_WASM_FLAGS})
 set_target_properties(core_wasm PROPERTIES OUTPUT_NAME core SUFFIX ".mjs")
 
@@ -62,7 +79,7 @@ set_target_properties(core_wasm PROPERTIES OUTPUT_NAME core SUFFIX ".mjs")
 add_executable(core_wasm_single bindings.cpp)
 target_link_libraries(core_wasm_single PRIVATE crustfill)
 target_include_directories(core_wasm_single PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
-target_compile_options(core_wasm_single PRIVATE -fexceptions -msimd128)
+target_compile_options(core_wasm_single PRIVATE ${CRUSTFILL_WASM_CXX_FLAGS})
 target_link_options(core_wasm_single PRIVATE ${CRUSTFILL_WASM_FLAGS} -sSINGLE_FILE=1)
 set_target_properties(core_wasm_single PROPERTIES OUTPUT_NAME core-single SUFFIX ".mjs")
 add_custom_command(TARGET core_wasm POST_BUILD
