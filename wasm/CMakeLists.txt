@@ -2,22 +2,21 @@
 # to JS errors only (bindings.cpp). One build serves the browser main thread,
 # Web Workers and Node 20 (see docs/toolchain.md); a second build dir with
 # CRUSTFILL_WASM_THREADS=ON gives the threaded core-mt for isolated pages.
-# Link-time optimization (-flto on every object and at the link): LLVM then
-# optimizes the core and the bindings as one unit (orient3d's filter inlined
-# into the insertion, fewer calls). On the bench's Delaunay (bench/run-delaunay.sh,
-# same flags), under V8's default tiering: 3-4% fewer instructions on the 100k
-# cube and a 47k-point torus, 7% with TurboFan only; docs/benchmarks.md
-# "Session 6: the wasm Delaunay's throughput".
+
+# Link-time optimization (-flto on every object and at the link): LLVM
+# optimizes the core and the bindings as one unit. And wasm-opt (binaryen 108)
+# would inline every function that has a single caller, whatever its size and
+# LLVM's noinline: Builder::insert (called per point) became part of
+# insertRange (called per progress step). V8 (Node, Chrome) runs a function in
+# its baseline compiler (Liftoff) until it is hot and never switches a running
+# call to optimized code, so hot code merged into a rarely entered function
+# stays unoptimized longer, and the larger function compiles longer; the
+# option below keeps LLVM's inlining decisions. Both together, instructions of
+# the bench's Delaunay (bench/run-delaunay.sh, same flags) under V8's default
+# tiering: 100k cube -7.5%, 47k torus -5.8%, 100k sphere +1.2% (-flto alone:
+# -2.9%, -2.4%, +8.3%); docs/benchmarks.md, "Session 6: the wasm Delaunay's
+# tiering and code generation".
 set(CRUSTFILL_WASM_CXX_FLAGS -fexceptions -msimd128 -flto)
-# wasm-opt (binaryen 108) inlines every function that has a single caller,
-# whatever its size and LLVM's noinline: Builder::insert (called per point)
-# became part of insertRange (called per progress step). V8 (Node, Chrome)
-# runs a function in its baseline compiler (Liftoff) until it is hot and never
-# switches a running call to the optimized code, so hot code merged into a
-# rarely entered function stays unoptimized longer, and the larger function
-# compiles longer. The option below keeps LLVM's inlining decisions: 4-6%
-# fewer instructions under V8's default tiering on the bench's 100k cube and
-# 47k torus, on top of -flto (same benchmarks entry).
 set(CRUSTFILL_WASM_OPT_FLAGS -sBINARYEN_EXTRA_PASSES=--one-caller-inline-max-function-size=0)
 set(CRUSTFILL_WASM_FLAGS
   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createCore
