@@ -26,6 +26,10 @@ out=bench/out
 mkdir -p "$out"
 sizes="${CRUSTFILL_BENCH_SIZES:-100000 1000000 2000000}"
 data="${CRUSTFILL_DATA:-../shared/data}"
+# The caller's repeat counts, read once: the loop below exports the one it
+# chose for each input to the drivers.
+repSmall="${CRUSTFILL_BENCH_REPEAT:-5}"
+repLarge="${CRUSTFILL_BENCH_REPEAT_LARGE:-1}"
 
 lib=build/native/core/libcrustfill.a
 [ -f "$lib" ] || bash scripts/build.sh native >/dev/null
@@ -88,8 +92,8 @@ for f in "${inputs[@]}"; do
   name="$(basename "${f%.bin}")"
   # The point count from the file's header (uint64 little endian).
   npts="$(od -An -tu8 -N8 "$f" | tr -d ' ')"
-  rep="${CRUSTFILL_BENCH_REPEAT:-5}"
-  [ "$npts" -le 200000 ] || rep="${CRUSTFILL_BENCH_REPEAT_LARGE:-1}"
+  rep="$repSmall"
+  [ "$npts" -le 200000 ] || rep="$repLarge"
   export CRUSTFILL_BENCH_REPEAT="$rep"
   ours="$("$out/delaunay_bench" run "$f")"
   cgal="$("$out/cgal_delaunay" "$f")"
