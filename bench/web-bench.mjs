@@ -8,8 +8,10 @@
 // browser's CPU time is that of all its processes (page, workers, GPU process
 // with the software rasterizer, browser) from the drop to the page's 'done',
 // read from /proc: on a loaded machine the CPU ratio is the steadier one.
-// "core" is the build the core worker ran and its threads (threaded core-mt
-// under vite preview's COOP/COEP); CRUSTFILL_WEB_PAGE=single opens
+// "core" is the build the core worker ran and its threads (under vite
+// preview's COOP/COEP the threaded core-mt from 3 logical cores on, else the
+// universal build; CRUSTFILL_WEB_CORE=threaded|universal passes the page's
+// core= parameter to force one); CRUSTFILL_WEB_PAGE=single opens
 // dist/crustfill.html from file:// instead, which runs the universal
 // single-threaded build (for an A/B of the two builds in one session).
 // Both sides fill holes of up to kMaxHoleEdges edges (the CLI flag and the
@@ -151,7 +153,8 @@ const single = process.env.CRUSTFILL_WEB_PAGE === 'single';
 const { server, url } = single
   ? { server: { close: async () => {} }, url: pathToFileURL(`${kRepo}dist/crustfill.html`).href }
   : await startPreview();
-const pageUrl = `${url}${url.includes('?') ? '&' : '?'}maxHoleEdges=${kMaxHoleEdges}`;
+const forceCore = process.env.CRUSTFILL_WEB_CORE ? `&core=${process.env.CRUSTFILL_WEB_CORE}` : '';
+const pageUrl = `${url}${url.includes('?') ? '&' : '?'}maxHoleEdges=${kMaxHoleEdges}${forceCore}`;
 const browser = await launchBrowser();
 const repeat = Number(process.env.CRUSTFILL_WEB_REPEAT || 1);
 const rows = [];

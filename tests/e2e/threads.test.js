@@ -1,6 +1,7 @@
 // The two core builds in the page: served with COOP/COEP (vite preview of
 // dist/) the page is cross-origin isolated and the core worker runs the
-// threaded core-mt on min(navigator.hardwareConcurrency, 8) threads; the
+// threaded core-mt on min(navigator.hardwareConcurrency, 8) threads (by
+// default only with 3 or more logical cores; `core=threaded` forces it); the
 // single-file build from file:// cannot be isolated and runs the universal
 // core.mjs on one. The same cloud must give byte-identical exported meshes
 // in both (parallel.h splits every pass the same way).
@@ -64,8 +65,8 @@ describe('threaded and universal core builds', () => {
   let threaded;
   let universal;
 
-  test('served with COOP/COEP, the core worker runs core-mt on more than one thread', async (t) => {
-    threaded = await runCloud(url);
+  test('served with COOP/COEP and core=threaded, the core worker runs core-mt on more than one thread', async (t) => {
+    threaded = await runCloud(`${url}?core=threaded`);
     assert.equal(threaded.isolated, true, 'vite preview sends COOP/COEP');
     assert.equal(threaded.core, 'threaded');
     const expected = Math.min(threaded.cores, 8);
@@ -99,10 +100,28 @@ describe('threaded and universal core builds', () => {
     try {
       const errors = [];
       page.on('pageerror', (e) => errors.push(e.message));
-      await page.goto(`http://127.0.0.1:${dev.httpServer.address().port}/`);
-      const state = await waitForState(page, ['done', 'error'], 120000);
+      const base = `http://127.0.0.1:${dev.httpServer.address().port}/`;
+      await page.goto(`${base}?core=threaded`);
+      let state = await waitForState(page, ['done', 'error'], 120000);
       assert.equal(state, 'done', await readError(page));
       assert.equal(await page.evaluate(() => document.body.dataset.coreBuild), 'threaded');
+      // Without the parameter: threaded from 3 logical cores on, else universal
+      // with a note that says why.
+      await page.goto(base);
+      state = await waitForState(page, ['done', 'error'], 120000);
+      assert.equal(state, 'done', await readError(page));
+      const chosen = await page.evaluate(() => ({
+        build: document.body.dataset.coreBuild,
+        note: document.body.dataset.coreNote,
+        cores: navigator.hardwareConcurrency,
+      }));
+      assert.equal(chosen.build, chosen.cores >= 3 ? 'threaded' : 'universal');
+      if (chosen.build === 'universal') assert.match(chosen.note, /logical cores/);
+      // core=universal wins over isolation.
+      await page.goto(`${base}?core=universal`);
+      state = await waitForState(page, ['done', 'error'], 120000);
+      assert.equal(state, 'done', await readError(page));
+      assert.equal(await page.evaluate(() => document.body.dataset.coreBuild), 'universal');
       assert.deepEqual(errors, []);
     } finally {
       await page.close();

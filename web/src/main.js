@@ -21,7 +21,10 @@ const viewer = new Viewer(document.getElementById('view'));
 const sourceLine = document.querySelector('[data-role=source]');
 // After a cancel the worker is new: the client gives it the input back
 // before anything else (the file again, or the points).
-const client = new CoreClient(spawnCoreWorker, {
+// `core=threaded|universal` forces the core build (load-core.js); anything
+// else leaves the choice to the worker.
+const coreParam = ['threaded', 'universal'].includes(params.get('core')) ? params.get('core') : '';
+const client = new CoreClient(() => spawnCoreWorker(coreParam), {
   restore: () => (input ? [input.blob
     ? [Request.Read, { blob: input.blob, name: input.name }]
     : [Request.SetInput, input]] : []),
@@ -400,6 +403,9 @@ async function start() {
   try {
     if (params.has('strategy')) ui.setFillValue('strategy', params.get('strategy'));
     if (params.has('maxHoleEdges')) ui.setFillValue('maxHoleEdges', params.get('maxHoleEdges'));
+    if (params.has('core') && !coreParam) {
+      throw new Error(`core must be threaded or universal, not "${params.get('core')}"`);
+    }
   } catch (e) {
     chrome.showError(`URL parameter: ${e.message}`);
   }

@@ -12,7 +12,8 @@ import { loadCore } from './load-core.js';
 import { createState, handleMessage, Reply } from './protocol.js';
 
 const state = createState();
-const corePromise = loadCore().then(({ core, build, note }) => {
+const forced = /(?:^| )core=(threaded|universal)$/.exec(self.name || '');
+const corePromise = loadCore({ force: forced ? forced[1] : '' }).then(({ core, build, note }) => {
   state.build = build;
   state.buildNote = note;
   return core;

@@ -3,8 +3,11 @@
 import CoreWorker from './core.worker.js?worker&inline';
 import RenderWorker from './render.worker.js?worker&inline';
 
-export function spawnCoreWorker() {
-  return new CoreWorker({ name: 'crustfill-core' });
+// `core` ('threaded' | 'universal' | '') forces a core build (load-core.js);
+// it travels in the worker's name, the one thing a worker has before its
+// first message.
+export function spawnCoreWorker(core = '') {
+  return new CoreWorker({ name: core ? `crustfill-core core=${core}` : 'crustfill-core' });
 }
 
 export function spawnRenderWorker() {
