@@ -378,6 +378,18 @@ TEST(ReconstructHard, SphereWithASparseBand) {
 // It does not close such a large hole (measured: 35 of 181 cap samples taken
 // in, 2 loops left): from a clean rim the 2x growth limit stops it early;
 // large holes are for the hole filling.
+
+// The triangles of `m` without a vertex above z = zMin: a hole around the pole.
+std::vector<uint32_t> withoutPolarCap(const Mesh& m, double zMin) {
+  std::vector<uint32_t> cut;
+  for (size_t f = 0; f < m.numTriangles(); ++f) {
+    bool inCap = false;
+    for (int i = 0; i < 3; ++i) inCap = inCap || m.xyz[3 * size_t(m.tri[3 * f + i]) + 2] > zMin;
+    if (!inCap) cut.insert(cut.end(), &m.tri[3 * f], &m.tri[3 * f] + 3);
+  }
+  return cut;
+}
+
 TEST(AdvancingFront, GrowsIntoAHoleCutIntoASphere) {
   REQUIRE_DELAUNAY();
   SampledSurface s = testing::sampleSphere(0.06, 24);
@@ -385,16 +397,9 @@ TEST(AdvancingFront, GrowsIntoAHoleCutIntoASphere) {
   ASSERT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r).ok());
   ASSERT_TRUE(inspect(r.mesh).closed);
   // Cut out the triangles with a vertex in a polar cap.
-  std::vector<uint32_t> cut;
-  for (size_t f = 0; f < r.mesh.numTriangles(); ++f) {
-    bool inCap = false;
-    for (int i = 0; i < 3; ++i)
-      inCap = inCap || r.mesh.xyz[3 * size_t(r.mesh.tri[3 * f + i]) + 2] > 0.8;
-    if (!inCap) cut.insert(cut.end(), &r.mesh.tri[3 * f], &r.mesh.tri[3 * f] + 3);
-  }
   Mesh m;
   m.xyz = s.xyz;
-  m.tri = cut;
+  m.tri = withoutPolarCap(r.mesh, 0.8);
   const SurfaceReport before = inspect(m);
   ASSERT_EQ(before.boundaryLoopSizes.size(), 1u);
   const size_t capSamples = s.numPoints() - before.usedVertices;
@@ -437,13 +442,8 @@ TEST(AdvancingFront, SameResultWithTheCallersRanks) {
   SampledSurface s = testing::sampleSphere(0.07, 9);
   ReconstructResult r;
   ASSERT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r).ok());
-  std::vector<uint32_t> cut;  // a hole around the pole, for the front to grow into
-  for (size_t f = 0; f < r.mesh.numTriangles(); ++f) {
-    bool inCap = false;
-    for (int i = 0; i < 3; ++i)
-      inCap = inCap || r.mesh.xyz[3 * size_t(r.mesh.tri[3 * f + i]) + 2] > 0.7;
-    if (!inCap) cut.insert(cut.end(), &r.mesh.tri[3 * f], &r.mesh.tri[3 * f] + 3);
-  }
+  // A hole around the pole, for the front to grow into.
+  const std::vector<uint32_t> cut = withoutPolarCap(r.mesh, 0.7);
   TetMesh tets;
   ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
   const std::vector<uint8_t> boundary(s.numPoints(), 0);

@@ -121,9 +121,7 @@ size_t mergeDuplicates(const double* xyz, size_t n, std::vector<uint32_t>& rep) 
   size_t cap = 16;
   while (cap < 2 * n) cap *= 2;
   std::vector<uint32_t> table;
-  table.reserve(cap);
-  prefault(table.data(), table.data() + cap);
-  table.assign(cap, kInfiniteVertex);
+  assignPrefaulted(table, cap, kInfiniteVertex);
   size_t merged = 0;
   for (size_t i = 0; i < n; ++i) {
     const double* p = xyz + 3 * i;
@@ -198,9 +196,7 @@ class Builder {
   void reserve(size_t numPoints) {
     numPoints_ = numPoints;
     // The infinite vertex is numbered at the last entry.
-    localId_.reserve(numPoints + 1);
-    prefault(localId_.data(), localId_.data() + numPoints + 1);
-    localId_.assign(numPoints + 1, kNoLocal);
+    assignPrefaulted(localId_, numPoints + 1, kNoLocal);
     resizePrefaulted(edgeByLocal_, kLocalStride * kLocalStride);
     size_t tets = numPoints * 7 + 64;
     verts_.reserve(4 * tets);

@@ -44,4 +44,14 @@ void resizePrefaulted(std::vector<T>& v, size_t n) {
   v.resize(n);
 }
 
+// v.assign(n, value) with its pages populated first.
+template <class T>
+void assignPrefaulted(std::vector<T>& v, size_t n,
+                      const typename std::vector<T>::value_type& value) {
+  v.clear();
+  v.reserve(n);
+  prefault(v.data(), v.data() + n);
+  v.assign(n, value);
+}
+
 }  // namespace crustfill

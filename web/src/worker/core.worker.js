@@ -9,11 +9,10 @@
 // build when the page is cross-origin isolated, else the universal one
 // (load-core.js); init's reply says which, and with how many threads.
 import { loadCore } from './load-core.js';
-import { createState, handleMessage, Reply } from './protocol.js';
+import { createState, forcedCoreOf, handleMessage, Reply } from './protocol.js';
 
 const state = createState();
-const forced = /(?:^| )core=(threaded|universal)$/.exec(self.name || '');
-const corePromise = loadCore({ force: forced ? forced[1] : '' }).then(({ core, build, note }) => {
+const corePromise = loadCore({ force: forcedCoreOf(self.name) }).then(({ core, build, note }) => {
   state.build = build;
   state.buildNote = note;
   return core;

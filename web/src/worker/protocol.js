@@ -11,6 +11,19 @@
 // or results it keeps no reference to: keptMesh), so its cache stays intact.
 import { displayInput } from '../bounds.js';
 
+// The core worker's name. It carries a forced core build ('threaded' |
+// 'universal', the page's `core=` URL parameter; load-core.js): the one
+// thing a worker has before its first message.
+export function coreWorkerName(core = '') {
+  return core ? `crustfill-core core=${core}` : 'crustfill-core';
+}
+
+// The core build forced by a worker name from coreWorkerName, else ''.
+export function forcedCoreOf(name) {
+  const m = /(?:^| )core=(threaded|universal)$/.exec(name || '');
+  return m ? m[1] : '';
+}
+
 /** Requests the page sends. */
 export const Request = Object.freeze({
   // -> {version, memory, threads, build: 'threaded'|'universal', buildNote}

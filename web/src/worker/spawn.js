@@ -2,12 +2,11 @@
 // build aliases this module to spawn-inline.js.
 import CoreWorker from './core.worker.js?worker';
 import RenderWorker from './render.worker.js?worker';
+import { coreWorkerName } from './protocol.js';
 
-// `core` ('threaded' | 'universal' | '') forces a core build (load-core.js);
-// it travels in the worker's name, the one thing a worker has before its
-// first message.
+// `core` ('threaded' | 'universal' | '') forces a core build (coreWorkerName).
 export function spawnCoreWorker(core = '') {
-  return new CoreWorker({ name: core ? `crustfill-core core=${core}` : 'crustfill-core' });
+  return new CoreWorker({ name: coreWorkerName(core) });
 }
 
 export function spawnRenderWorker() {
