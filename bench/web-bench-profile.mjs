@@ -1,7 +1,10 @@
 // Where the page's main thread spends its time during one browser-bench run:
 // a Chrome trace (CDP Tracing) of a file dropped on the page, reduced to the
 // main thread's tasks over 50 ms and, inside each, the trace events that took
-// the most of it (script calls, GPU waits, paint, compositing). Prints text.
+// the most of it (script calls, GPU waits, paint, compositing), then every
+// thread's tasks from the drop to the points on screen, from the drop to the
+// core's read reply and from the run's reply to the filled mesh on screen.
+// Prints text.
 //   node bench/web-bench-profile.mjs [40k|200k|1m] [trace.json]
 // CRUSTFILL_PROFILE_UNTIL=points stops at the points on screen (then cancels).
 import { writeFileSync } from 'node:fs';
@@ -114,13 +117,14 @@ function summarize(events) {
   return lines.join('\n');
 }
 
-// From the drop to the points on screen, every thread's tasks over 10 ms
+// Between two of the page's marks (the drop and the points on screen, or the
+// run's reply and the filled mesh on screen), every thread's tasks over 10 ms
 // (page, core and render workers, GPU process), each with the events that
-// took the most of it, and the page's marks: where the "points shown" time goes.
-function pointsTimeline(events) {
-  const start = events.find((e) => e.name === 'crustfill:file-start');
-  const shown = events.find((e) => e.name === 'crustfill:points-shown');
-  if (!start || !shown) return 'no points-shown mark in the trace';
+// took the most of it, and the page's marks: where that interval's time goes.
+function timeline(events, title, from, to) {
+  const start = events.findLast((e) => e.name === from);
+  const shown = events.findLast((e) => e.name === to);
+  if (!start || !shown) return `no ${from} / ${to} marks in the trace`;
   const t0 = start.ts;
   const t1 = shown.ts;
   const ms = (us) => (us / 1000).toFixed(1);
@@ -128,7 +132,7 @@ function pointsTimeline(events) {
   for (const e of events) {
     if (e.ph === 'M' && e.name === 'thread_name') names.set(`${e.pid}:${e.tid}`, e.args.name);
   }
-  const lines = [`points timeline: ${ms(t1 - t0)} ms from the drop to the points on screen`];
+  const lines = [`${title}: ${ms(t1 - t0)} ms from ${from} to ${to}`];
   for (const e of events) {
     if (e.name.startsWith('crustfill:') && e.ts >= t0 && e.ts <= t1) {
       lines.push(`  mark +${ms(e.ts - t0)} ms ${e.name}`);
@@ -175,7 +179,9 @@ try {
   console.log(`${label} (${cloud.points} points): state ${marks.state}, points shown at `
     + `${marks.points.toFixed(0)} ms, filled mesh shown at ${marks.rendered.toFixed(0)} ms`);
   console.log(summarize(events));
-  console.log(pointsTimeline(events));
+  console.log(timeline(events, 'points timeline', 'crustfill:file-start', 'crustfill:points-shown'));
+  console.log(timeline(events, 'read timeline', 'crustfill:file-start', 'crustfill:read-reply'));
+  console.log(timeline(events, 'result timeline', 'crustfill:run-reply', 'crustfill:rendered'));
 } finally {
   await browser.close();
   await server.close();

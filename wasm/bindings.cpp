@@ -2,6 +2,9 @@
 // geometry here. Every output is copied out of the wasm heap (.slice()), so
 // JavaScript owns what it receives and no view survives a call. Only free
 // functions are bound: JS never holds a C++ object that would need .delete().
+// The one state kept between calls is the kept base (reconstructKept,
+// keepMesh, fillKept, releaseKept below): a mesh the heap holds so that
+// repeated fills of it copy nothing in; JS sees it only through copies.
 //
 // Inputs are copied into C++ vectors with one TypedArray.prototype.set on a
 // view of the vector (the "malloc + HEAPF64.set" recipe of TOOLCHAIN.md done
@@ -21,7 +24,9 @@
 #include <emscripten/heap.h>
 #include <emscripten/val.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <new>
 #include <string>
@@ -438,47 +443,58 @@ val delaunayJs(val positions, val options) {
   });
 }
 
+// The body of reconstruct and reconstructKept: runs the reconstruction and
+// returns its fields; `withPositions` false leaves out the vertices (the
+// input points, crustfill.h) and `keep`, if set, receives the mesh.
+val reconstructOut(const char* fn, const val& positions, const val& options, bool withPositions,
+                   Mesh* keep) {
+  ReconstructOptions ro;
+  OptionReader opts(fn, options,
+                    {"coconeAngle", "boundaryRatio", "boundaryNormalAngle", "undersampledEdgeFactor",
+                     "filterBoundaries",
+                     "closeGaps", "keepGenus", "progress",
+                     "threads"});
+  opts.number("coconeAngle", ro.coconeAngle);
+  opts.number("boundaryRatio", ro.boundaryRatio);
+  opts.number("boundaryNormalAngle", ro.boundaryNormalAngle);
+  opts.number("undersampledEdgeFactor", ro.undersampledEdgeFactor);
+  opts.flag("filterBoundaries", ro.filterBoundaries);
+  opts.flag("closeGaps", ro.closeGaps);
+  opts.flag("keepGenus", ro.keepGenus);
+  uint32_t threads = ro.threads;
+  opts.count("threads", threads);  // capped by resolveThreads (1 without -pthread)
+  ro.threads = threads;
+  ro.progress = opts.progress();
+  ReconstructResult r;
+  {
+    const std::vector<double> xyz = positionsIn(fn, positions);
+    check(reconstruct(xyz.data(), xyz.size() / 3, ro, r));
+  }
+  std::vector<uint8_t> reasons(r.leftOutReason.size());
+  for (size_t i = 0; i < reasons.size(); ++i) {
+    reasons[i] = static_cast<uint8_t>(r.leftOutReason[i]);
+  }
+  val o = val::object();
+  if (withPositions) o.set("positions", copyOut(r.mesh.xyz));
+  o.set("triangles", copyOut(r.mesh.tri));
+  o.set("poleNormals", copyOut(r.poleNormals));
+  o.set("leftOut", copyOut(r.leftOut));
+  o.set("leftOutReason", copyOut(reasons));
+  o.set("delaunay", delaunayStatsOut(r.delaunay));
+  o.set("candidateTriangles", val(static_cast<double>(r.candidateTriangles)));
+  o.set("boundarySamples", val(static_cast<double>(r.boundarySamples)));
+  o.set("msPoles", val(r.msPoles));
+  o.set("msCocone", val(r.msCocone));
+  o.set("msBoundary", val(r.msBoundary));
+  o.set("msManifold", val(r.msManifold));
+  o.set("msTotal", val(r.msTotal));
+  if (keep != nullptr) *keep = std::move(r.mesh);
+  return o;
+}
+
 val reconstructJs(val positions, val options) {
   return guarded(lengthOf(positions) / 3.0 * kBytesPerPointReconstruct, [&]() {
-    ReconstructOptions ro;
-    OptionReader opts("reconstruct", options,
-                      {"coconeAngle", "boundaryRatio", "boundaryNormalAngle", "undersampledEdgeFactor",
-                       "filterBoundaries",
-                       "closeGaps", "keepGenus", "progress",
-                       "threads"});
-    opts.number("coconeAngle", ro.coconeAngle);
-    opts.number("boundaryRatio", ro.boundaryRatio);
-    opts.number("boundaryNormalAngle", ro.boundaryNormalAngle);
-    opts.number("undersampledEdgeFactor", ro.undersampledEdgeFactor);
-    opts.flag("filterBoundaries", ro.filterBoundaries);
-    opts.flag("closeGaps", ro.closeGaps);
-    opts.flag("keepGenus", ro.keepGenus);
-    uint32_t threads = ro.threads;
-    opts.count("threads", threads);  // capped by resolveThreads (1 without -pthread)
-    ro.threads = threads;
-    ro.progress = opts.progress();
-    const std::vector<double> xyz = positionsIn("reconstruct", positions);
-    ReconstructResult r;
-    check(reconstruct(xyz.data(), xyz.size() / 3, ro, r));
-    std::vector<uint8_t> reasons(r.leftOutReason.size());
-    for (size_t i = 0; i < reasons.size(); ++i) {
-      reasons[i] = static_cast<uint8_t>(r.leftOutReason[i]);
-    }
-    val o = val::object();
-    o.set("positions", copyOut(r.mesh.xyz));
-    o.set("triangles", copyOut(r.mesh.tri));
-    o.set("poleNormals", copyOut(r.poleNormals));
-    o.set("leftOut", copyOut(r.leftOut));
-    o.set("leftOutReason", copyOut(reasons));
-    o.set("delaunay", delaunayStatsOut(r.delaunay));
-    o.set("candidateTriangles", val(static_cast<double>(r.candidateTriangles)));
-    o.set("boundarySamples", val(static_cast<double>(r.boundarySamples)));
-    o.set("msPoles", val(r.msPoles));
-    o.set("msCocone", val(r.msCocone));
-    o.set("msBoundary", val(r.msBoundary));
-    o.set("msManifold", val(r.msManifold));
-    o.set("msTotal", val(r.msTotal));
-    return o;
+    return reconstructOut("reconstruct", positions, options, true, nullptr);
   });
 }
 
@@ -492,59 +508,148 @@ val traceHolesJs(val positions, val triangles) {
   });
 }
 
+// FillOptions from a JS options object (fn names the entry point in errors).
+FillOptions fillOptionsIn(const char* fn, const val& options) {
+  FillOptions fo;
+  OptionReader opts(fn, options,
+                    {"strategy", "maxHoleEdges", "holeAngleLimit", "boundaryAngleLimit",
+                     "improveBoundaries", "refine", "fair", "fairWeights",
+                     "minWeightMaxEdges", "progress"});
+  std::string strategy = fillStrategyName(fo.strategy);
+  opts.text("strategy", strategy);
+  if (!parseFillStrategy(strategy, fo.strategy)) {
+    fail(Status::InvalidArgument, std::string(fn) + ": unknown strategy '" + strategy +
+                                      "' (angle, length, neighbours, minweight, none)");
+  }
+  opts.count("maxHoleEdges", fo.maxHoleEdges);
+  opts.number("holeAngleLimit", fo.holeAngleLimit);
+  opts.number("boundaryAngleLimit", fo.boundaryAngleLimit);
+  opts.flag("improveBoundaries", fo.improveBoundaries);
+  opts.flag("refine", fo.refine);
+  opts.flag("fair", fo.fair);
+  std::string weights = fo.fairWeights == FairWeights::Uniform ? "uniform" : "cotangent";
+  opts.text("fairWeights", weights);
+  if (weights != "uniform" && weights != "cotangent") {
+    fail(Status::InvalidArgument,
+         std::string(fn) + ": unknown fairWeights '" + weights + "' (uniform, cotangent)");
+  }
+  fo.fairWeights = weights == "uniform" ? FairWeights::Uniform : FairWeights::Cotangent;
+  opts.count("minWeightMaxEdges", fo.minWeightMaxEdges);
+  fo.progress = opts.progress();
+  return fo;
+}
+
+// A fill's loops, hole reports, counts and time (both fill entry points).
+val fillReportOut(const FillResult& r) {
+  val holes = val::array();
+  for (const HoleReport& h : r.holes) {
+    val ho = val::object();
+    ho.set("edges", val(h.edges));
+    ho.set("strategy", val(std::string(fillStrategyName(h.strategy))));
+    ho.set("outcome", val(std::string(holeOutcomeName(h.outcome))));
+    ho.set("trianglesAdded", val(h.trianglesAdded));
+    ho.set("ms", val(h.ms));
+    holes.call<void>("push", ho);
+  }
+  val o = val::object();
+  o.set("loops", loopsOut(r.loops));
+  o.set("holes", holes);
+  o.set("found", val(static_cast<double>(r.found)));
+  o.set("filled", val(static_cast<double>(r.filled)));
+  o.set("partial", val(static_cast<double>(r.partial)));
+  o.set("boundary", val(static_cast<double>(r.boundary)));
+  o.set("ms", val(r.ms));
+  return o;
+}
+
 val fillHolesJs(val positions, val triangles, val options) {
   return guarded(lengthOf(triangles) / 3.0 * kBytesPerTriangleMesh, [&]() {
-    FillOptions fo;
-    OptionReader opts("fillHoles", options,
-                      {"strategy", "maxHoleEdges", "holeAngleLimit", "boundaryAngleLimit",
-                       "improveBoundaries", "refine", "fair", "fairWeights",
-                       "minWeightMaxEdges", "progress"});
-    std::string strategy = fillStrategyName(fo.strategy);
-    opts.text("strategy", strategy);
-    if (!parseFillStrategy(strategy, fo.strategy)) {
-      fail(Status::InvalidArgument, "fillHoles: unknown strategy '" + strategy +
-                                        "' (angle, length, neighbours, minweight, none)");
-    }
-    opts.count("maxHoleEdges", fo.maxHoleEdges);
-    opts.number("holeAngleLimit", fo.holeAngleLimit);
-    opts.number("boundaryAngleLimit", fo.boundaryAngleLimit);
-    opts.flag("improveBoundaries", fo.improveBoundaries);
-    opts.flag("refine", fo.refine);
-    opts.flag("fair", fo.fair);
-    std::string weights = fo.fairWeights == FairWeights::Uniform ? "uniform" : "cotangent";
-    opts.text("fairWeights", weights);
-    if (weights != "uniform" && weights != "cotangent") {
-      fail(Status::InvalidArgument,
-           "fillHoles: unknown fairWeights '" + weights + "' (uniform, cotangent)");
-    }
-    fo.fairWeights = weights == "uniform" ? FairWeights::Uniform : FairWeights::Cotangent;
-    opts.count("minWeightMaxEdges", fo.minWeightMaxEdges);
-    fo.progress = opts.progress();
+    const FillOptions fo = fillOptionsIn("fillHoles", options);
     const std::vector<double> xyz = positionsIn("fillHoles", positions);
     const std::vector<uint32_t> tri = trianglesIn("fillHoles", triangles);
     FillResult r;
     check(fillHoles(xyz.data(), xyz.size() / 3, tri.data(), tri.size() / 3, fo, r));
-    val holes = val::array();
-    for (const HoleReport& h : r.holes) {
-      val ho = val::object();
-      ho.set("edges", val(h.edges));
-      ho.set("strategy", val(std::string(fillStrategyName(h.strategy))));
-      ho.set("outcome", val(std::string(holeOutcomeName(h.outcome))));
-      ho.set("trianglesAdded", val(h.trianglesAdded));
-      ho.set("ms", val(h.ms));
-      holes.call<void>("push", ho);
-    }
-    val o = val::object();
+    val o = fillReportOut(r);
     o.set("positions", copyOut(r.mesh.xyz));
     o.set("triangles", copyOut(r.mesh.tri));
     o.set("patchOf", copyOut(r.patchOf));
-    o.set("loops", loopsOut(r.loops));
-    o.set("holes", holes);
-    o.set("found", val(static_cast<double>(r.found)));
-    o.set("filled", val(static_cast<double>(r.filled)));
-    o.set("partial", val(static_cast<double>(r.partial)));
-    o.set("boundary", val(static_cast<double>(r.boundary)));
-    o.set("ms", val(r.ms));
+    return o;
+  });
+}
+
+// ---------------------------------------------------------------------------
+// The kept base
+// ---------------------------------------------------------------------------
+
+// The mesh the worker fills again on every fill option change (four times
+// for compare): the reconstruction, or an input mesh. Held here, a fill
+// copies nothing in, and since the fill's input is a bit-identical prefix of
+// its output (crustfill.h, fillHoles) the reply copies out only what the fill
+// added; through fillHoles each fill of 1M points copied 46 MB into the heap
+// and 54 MB out (docs/benchmarks.md, "Browser", session 7).
+Mesh& keptBase() {
+  static Mesh mesh;
+  return mesh;
+}
+
+void releaseKeptJs() { keptBase() = Mesh(); }
+
+// reconstruct, keeping the mesh as the base; the reply has no positions (the
+// vertices are the input points, crustfill.h). The previous base is freed
+// first, so it is not in the heap during the run.
+val reconstructKeptJs(val positions, val options) {
+  releaseKeptJs();
+  return guarded(lengthOf(positions) / 3.0 * kBytesPerPointReconstruct, [&]() {
+    return reconstructOut("reconstructKept", positions, options, false, &keptBase());
+  });
+}
+
+// Copies a triangle mesh in as the base (the fill validates it).
+val keepMeshJs(val positions, val triangles) {
+  releaseKeptJs();
+  return guarded(lengthOf(triangles) / 3.0 * kBytesPerTriangleMesh, [&]() {
+    Mesh mesh;
+    mesh.xyz = positionsIn("keepMesh", positions);
+    mesh.tri = trianglesIn("keepMesh", triangles);
+    keptBase() = std::move(mesh);
+    return val::undefined();
+  });
+}
+
+// Copies out v[from, end).
+template <typename T>
+val copyOutFrom(const std::vector<T>& v, size_t from) {
+  const size_t n = v.size() > from ? v.size() - from : 0;
+  return val(typed_memory_view(n, v.data() + from)).call<val>("slice");
+}
+
+// fillHoles of the kept base. Returns fillHoles' report with, in place of
+// the whole mesh, what the fill appended to the base: addedPositions (the
+// coordinates of new vertices, numbered from baseVertices on), addedTriangles
+// and addedPatchOf (the faces after the base's baseTriangles, and their hole
+// id + 1; the base's own faces are 0).
+val fillKeptJs(val options) {
+  const Mesh& base = keptBase();
+  return guarded(static_cast<double>(base.numTriangles()) * kBytesPerTriangleMesh, [&]() {
+    const FillOptions fo = fillOptionsIn("fillKept", options);
+    if (base.numVertices() == 0) {
+      fail(Status::InvalidArgument, "fillKept: no kept mesh (reconstructKept or keepMesh first)");
+    }
+    FillResult r;
+    check(fillHoles(base.xyz.data(), base.numVertices(), base.tri.data(), base.numTriangles(), fo,
+                    r));
+    // The contract this reply relies on; a violation would draw a wrong mesh.
+    const bool prefix =
+        r.mesh.xyz.size() >= base.xyz.size() && r.mesh.tri.size() >= base.tri.size() &&
+        std::equal(base.tri.begin(), base.tri.end(), r.mesh.tri.begin()) &&
+        std::memcmp(base.xyz.data(), r.mesh.xyz.data(), base.xyz.size() * sizeof(double)) == 0;
+    if (!prefix) fail(Status::InvalidMesh, "fillKept: the fill changed its input mesh");
+    val o = fillReportOut(r);
+    o.set("baseVertices", val(static_cast<double>(base.numVertices())));
+    o.set("baseTriangles", val(static_cast<double>(base.numTriangles())));
+    o.set("addedPositions", copyOutFrom(r.mesh.xyz, base.xyz.size()));
+    o.set("addedTriangles", copyOutFrom(r.mesh.tri, base.tri.size()));
+    o.set("addedPatchOf", copyOutFrom(r.patchOf, base.numTriangles()));
     return o;
   });
 }
@@ -582,6 +687,10 @@ EMSCRIPTEN_BINDINGS(crustfill) {
   emscripten::function("reconstruct", &reconstructJs);
   emscripten::function("traceHoles", &traceHolesJs);
   emscripten::function("fillHoles", &fillHolesJs);
+  emscripten::function("reconstructKept", &reconstructKeptJs);
+  emscripten::function("keepMesh", &keepMeshJs);
+  emscripten::function("fillKept", &fillKeptJs);
+  emscripten::function("releaseKept", &releaseKeptJs);
   emscripten::function("memoryInfo", &memoryInfoJs);
   emscripten::function("threads", &threadsJs);
   emscripten::function("heapBytes", &heapBytesJs);

@@ -5,7 +5,9 @@
  * Every function is a free function: nothing returned needs `.delete()`.
  * Inputs are copied into the wasm heap for the call, and every output is a
  * fresh JavaScript-owned copy, so no view into the heap survives a call and
- * heap growth never detaches a result.
+ * heap growth never detaches a result. The one thing the module keeps
+ * between calls is the kept base (`reconstructKept` / `keepMesh`, filled by
+ * `fillKept`, freed by `releaseKept` or the next of those two calls).
  *
  * Every failure throws an `Error` whose message is the core's message and
  * whose `status` is the core's status name (see {@link CoreStatus}). A stage
@@ -222,6 +224,21 @@ export interface FillResult {
   ms: number;
 }
 
+/**
+ * `fillKept`'s result: a FillResult whose mesh is the kept base followed by
+ * what the fill appended (the base is a bit-identical prefix of the fill's
+ * mesh): vertex `baseVertices + i` is addedPositions[3i..3i+2], face
+ * `baseTriangles + j` is addedTriangles[3j..3j+2] with patch addedPatchOf[j]
+ * (the base's own faces have patch 0).
+ */
+export interface KeptFillResult extends Omit<FillResult, 'positions' | 'triangles' | 'patchOf'> {
+  baseVertices: number;
+  baseTriangles: number;
+  addedPositions: Float64Array;
+  addedTriangles: Uint32Array;
+  addedPatchOf: Uint32Array;
+}
+
 export interface CrustfillModule {
   /** Module version, "major.minor.patch". */
   version(): string;
@@ -263,6 +280,26 @@ export interface CrustfillModule {
 
   /** Cocone reconstruction of a point cloud. */
   reconstruct(positions: PositionsIn, options: ReconstructOptions | undefined): ReconstructResult;
+
+  /**
+   * reconstruct, keeping its mesh in the module as the base `fillKept`
+   * fills. The result has no `positions`: the vertices are the input points.
+   * The previous base is freed first.
+   */
+  reconstructKept(positions: PositionsIn, options: ReconstructOptions | undefined):
+    Omit<ReconstructResult, 'positions'>;
+
+  /** Copies a triangle mesh in as the base `fillKept` fills (freeing the previous one). */
+  keepMesh(positions: PositionsIn, triangles: TrianglesIn): void;
+
+  /**
+   * fillHoles of the kept base: nothing is copied in, and only what the fill
+   * appended is copied out. Throws `'invalid-argument'` when no base is kept.
+   */
+  fillKept(options: FillOptions | undefined): KeptFillResult;
+
+  /** Frees the kept base (fillKept then throws until a new one is kept). */
+  releaseKept(): void;
 
   /** Boundary loops, each along border halfedges (hole on the right). */
   traceHoles(positions: PositionsIn, triangles: TrianglesIn): Uint32Array[];

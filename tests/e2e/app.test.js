@@ -234,6 +234,42 @@ describe('crustfill page', () => {
     assert.ok(Math.abs(paintedAfter - paintedBefore) < 0.01, 'the previous mesh is still shown');
   });
 
+  // The failure: a cancel pressed while a big file's points were being drawn
+  // (the page 'running', the core's read answered) restarted the worker,
+  // and then the run started anyway, on the fresh worker, for its full length.
+  test('cancel while a big file\'s points are drawn starts no run', async (t) => {
+    if (!built.read || !pipelineBuilt()) {
+      t.diagnostic('readers or reconstruction not built: no run to keep from starting');
+      return;
+    }
+    await page.goto(url);
+    await demoSettled();
+    const runs = await page.evaluate(() => Number(document.body.dataset.runs));
+    // Cancel as soon as the core's read reply is marked: the page is then
+    // waiting for the renderer's frame of the points (over 250k of them).
+    await page.evaluate(() => {
+      new PerformanceObserver((list) => {
+        if (list.getEntries().some((e) => e.name === 'crustfill:read-reply')) {
+          document.querySelector('[data-testid=cancel]').click();
+        }
+      }).observe({ type: 'mark' });
+    });
+    const xyz = fibonacciSphere(260000);
+    const header = Buffer.from('ply\nformat binary_little_endian 1.0\n'
+      + `element vertex ${xyz.length / 3}\nproperty double x\nproperty double y\nproperty double z\nend_header\n`);
+    await page.setInputFiles('[data-testid=file-input]', {
+      name: 'cancelled.ply', mimeType: 'application/octet-stream',
+      buffer: Buffer.concat([header, Buffer.from(xyz.buffer, xyz.byteOffset, xyz.byteLength)]),
+    });
+    await page.waitForFunction(() => performance.getEntriesByName('crustfill:read-reply').length > 0);
+    const state = await waitForState(page, ['ready', 'done'], 5000);
+    assert.match(await readError(page), /Cancelled/);
+    await page.waitForTimeout(1000);
+    assert.equal(await page.evaluate(() => document.body.dataset.state), state, 'no run started since');
+    assert.equal(await page.evaluate(() => Number(document.body.dataset.runs)), runs);
+    assert.equal((await readStats(page)).points, '260000', 'the input stays');
+  });
+
   test('cancel stops a large run and the page stays usable', async (t) => {
     await page.goto(url);
     await demoSettled();

@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { before, describe, test } from 'node:test';
 import { loadCore } from './load-core.js';
 import {
-  cube, edgeUse, fibonacciSphere, openCube, randomCube, toAsciiPly, toOff, toXyz,
+  cappedSphere, cube, edgeUse, fibonacciSphere, openCube, randomCube, toAsciiPly, toOff, toXyz,
 } from './shapes.js';
 import { callStage, stageError } from './stage.js';
 
@@ -356,5 +356,69 @@ describe('hole tracing and filling', () => {
     assert.equal(r.value.filled, 0);
     assert.equal(r.value.boundary, 1);
     assert.equal(r.value.holes[0].outcome, 'boundary');
+  });
+});
+
+// The kept base: fillKept of what reconstructKept or keepMesh kept is the
+// fillHoles of the same mesh, returned as what the fill appended.
+describe('the kept base (reconstructKept, keepMesh, fillKept)', () => {
+  function joined(base, added) {
+    const out = new base.constructor(base.length + added.length);
+    out.set(base);
+    out.set(added, base.length);
+    return out;
+  }
+  test('fillKept after reconstructKept is fillHoles after reconstruct, as what was appended', (t) => {
+    const pts = cappedSphere();
+    const r = callStage(t, () => core.reconstruct(pts, {}));
+    if (!r) return;
+    const rec = r.value;
+    const kept = core.reconstructKept(pts, {});
+    assert.equal(kept.positions, undefined, 'the vertices are the input points: not copied out');
+    assert.deepEqual([...kept.triangles], [...rec.triangles]);
+    assert.deepEqual([...kept.poleNormals], [...rec.poleNormals]);
+    for (const strategy of ['neighbours', 'minweight']) {
+      const whole = core.fillHoles(rec.positions, rec.triangles, { strategy, maxHoleEdges: 400 });
+      assert.ok(whole.filled >= 1, 'the cap is a hole that gets filled');
+      const stages = [];
+      const fill = core.fillKept({ strategy, maxHoleEdges: 400, progress: (s) => { stages.push(s); } });
+      assert.ok(stages.includes('fill'), 'progress reaches the callback');
+      assert.equal(fill.baseVertices, pts.length / 3);
+      assert.equal(fill.baseTriangles, rec.triangles.length / 3);
+      assert.deepEqual([...joined(rec.positions, fill.addedPositions)], [...whole.positions]);
+      assert.deepEqual([...joined(rec.triangles, fill.addedTriangles)], [...whole.triangles]);
+      const basePatch = new Uint32Array(rec.triangles.length / 3);
+      assert.deepEqual([...joined(basePatch, fill.addedPatchOf)], [...whole.patchOf]);
+      assert.deepEqual([fill.found, fill.filled, fill.partial, fill.boundary],
+        [whole.found, whole.filled, whole.partial, whole.boundary]);
+      assert.deepEqual(fill.loops.map((l) => [...l]), whole.loops.map((l) => [...l]));
+      assert.deepEqual(fill.holes.map((h) => h.outcome), whole.holes.map((h) => h.outcome));
+    }
+    core.releaseKept();
+  });
+  test('keepMesh: new vertices of a refined fill come back as addedPositions', (t) => {
+    const { positions, triangles } = openCube();
+    const r = callStage(t, () => core.fillHoles(positions, triangles, { refine: true, fair: true }));
+    if (!r) return;
+    core.keepMesh(positions, triangles);
+    const fill = core.fillKept({ refine: true, fair: true });
+    assert.deepEqual([...joined(positions, fill.addedPositions)], [...r.value.positions]);
+    assert.deepEqual([...joined(triangles, fill.addedTriangles)], [...r.value.triangles]);
+    // A second fill of the same kept mesh, another strategy: the base is unchanged.
+    const again = core.fillKept({ strategy: 'angle' });
+    assert.equal(again.baseTriangles, triangles.length / 3);
+    assert.equal(again.addedPositions.length, 0);
+    core.releaseKept();
+  });
+  test('fillKept with nothing kept, after releaseKept or a failed reconstructKept, is an error', (t) => {
+    const { positions, triangles } = openCube();
+    core.keepMesh(positions, triangles);
+    core.releaseKept();
+    throwsCore(() => core.fillKept({}), 'invalid-argument', /no kept mesh/);
+    core.keepMesh(positions, triangles);
+    const failed = stageError(t, () => core.reconstructKept(new Float64Array(6), {}));
+    if (!failed) return;
+    throwsCore(() => core.fillKept({}), 'invalid-argument', /no kept mesh/);
+    throwsCore(() => core.fillKept({ strategy: 'best' }), 'invalid-argument', /fillKept: unknown strategy/);
   });
 });

@@ -8,14 +8,17 @@ import {
   createState, handleMessage, Reply, Request, transferListOf, vertexNormals,
 } from '../../web/src/worker/protocol.js';
 import { loadCore } from './load-core.js';
-import { cube, openCube } from './shapes.js';
+import { cappedSphere, cube, openCube } from './shapes.js';
 
 // A stand-in core: reconstruct returns the cube, fillHoles closes nothing but
-// reports one loop; every call is recorded.
+// reports one loop; every call is recorded. The kept base (reconstructKept /
+// keepMesh, fillKept) behaves as the binding's: fillKept fills what was kept
+// and returns only what the fill appended.
 function fakeCore() {
   const calls = [];
   const { positions, triangles } = openCube();
-  return {
+  let kept = null;
+  const core = {
     calls,
     version: () => '9.9.9',
     memoryInfo: () => ({ maxBytes: 4 * 2 ** 30, heapBytes: 2 ** 24 }),
@@ -41,6 +44,30 @@ function fakeCore() {
         found: 1, filled: 0, partial: 0, boundary: 1, ms: 0.1,
       };
     },
+    reconstructKept(xyz, options) {
+      kept = null;
+      const { positions: p, ...r } = core.reconstruct(xyz, options);
+      kept = { positions: p, triangles: r.triangles.slice() };
+      return r;
+    },
+    keepMesh(xyz, tri) {
+      calls.push(['keepMesh']);
+      kept = { positions: Float64Array.from(xyz), triangles: Uint32Array.from(tri) };
+    },
+    releaseKept() {
+      kept = null;
+    },
+    fillKept(options) {
+      if (kept === null) throw new Error('fillKept: no kept mesh');
+      const { positions: p, triangles: t, patchOf, ...r } = core.fillHoles(kept.positions,
+        kept.triangles, options);
+      const nv = kept.positions.length;
+      const nt = kept.triangles.length;
+      return {
+        ...r, baseVertices: nv / 3, baseTriangles: nt / 3, addedPositions: p.slice(nv),
+        addedTriangles: t.slice(nt), addedPatchOf: patchOf.slice(nt / 3),
+      };
+    },
     writeMesh: (xyz, tri, format) => new TextEncoder().encode(`${format}:${xyz.length}:${tri.length}`),
     inspectSurface: (xyz, tri) => ({ vertices: xyz.length / 3, faces: tri.length / 3 }),
     readMesh(bytes, name) {
@@ -52,6 +79,7 @@ function fakeCore() {
       return { positions: positions.slice(), triangles: new Uint32Array(0), report: { pointsRead: 8 } };
     },
   };
+  return core;
 }
 
 function send(core, state, msg) {
@@ -146,8 +174,11 @@ describe('protocol handler (stand-in core)', () => {
     send(core, state, { type: Request.SetInput, id: 1, positions, triangles });
     const { message } = send(core, state, { type: Request.Run, id: 2, fill: { strategy: 'angle' } });
     assert.deepEqual(message.stats.stagesRun, ['fill']);
-    assert.deepEqual(core.calls.map((c) => c[0]), ['fillHoles']);
+    assert.deepEqual(core.calls.map((c) => c[0]), ['keepMesh', 'fillHoles']);
     assert.equal(message.stats.points, 8);
+    send(core, state, { type: Request.Run, id: 3, fill: { strategy: 'length' } });
+    assert.deepEqual(core.calls.map((c) => c[0]), ['keepMesh', 'fillHoles', 'fillHoles'],
+      'the kept mesh is filled again without a new copy');
     assert.equal(message.stats.holesFound, 1);
     assert.equal(message.stats.holesBoundary, 1);
   });
@@ -156,27 +187,29 @@ describe('protocol handler (stand-in core)', () => {
     const state = createState();
     send(core, state, { type: Request.SetInput, id: 1, positions: cube().positions });
     const { message, transfer } = send(core, state, { type: Request.Run, id: 2 });
-    const buffers = [message.mesh.positions, message.mesh.triangles, message.mesh.patchOf,
-      message.mesh.normals, message.loops.vertices, message.loops.offsets, message.poleNormals].map((a) => a.buffer);
+    const buffers = [message.mesh.triangles, message.mesh.patchOf, message.mesh.normals,
+      message.mesh.addedPositions, message.loops.vertices, message.loops.offsets,
+      message.poleNormals].map((a) => a.buffer);
     assert.equal(transfer.length, buffers.length);
     for (const b of buffers) assert.ok(transfer.includes(b));
+    assert.equal(message.mesh.positions, undefined, 'the input\'s positions stay with the page');
     // Transferring them must not detach what the worker keeps.
-    assert.notEqual(message.mesh.positions.buffer, state.last.positions.buffer);
-    assert.notEqual(message.mesh.positions.buffer, state.input.positions.buffer);
+    assert.notEqual(message.mesh.triangles.buffer, state.last.triangles.buffer);
+    assert.notEqual(message.mesh.triangles.buffer, state.recon.triangles.buffer);
     assert.notEqual(message.poleNormals.buffer, state.recon.poleNormals.buffer);
     structuredClone(message, { transfer });
     assert.equal(state.last.positions.length, 24, 'the cache survives the transfer');
   });
-  test('the kept mesh is the base plus the patch faces, or a copy when the fill changed the base', () => {
+  test('the kept mesh is the base plus the patch faces and new vertices; the reply has what was added', () => {
     const core = fakeCore();
     const { triangles } = openCube();
     const patch = [4, 5, 6, 4, 6, 7];
-    let moved = false;
-    core.fillHoles = (xyz, tri) => {
-      const positions = xyz.slice();
-      if (moved) positions[0] += 1;
+    let added = [];
+    const fillHoles = core.fillHoles;
+    core.fillHoles = (xyz, tri, options) => {
+      fillHoles(xyz, tri, options);
       return {
-        positions, triangles: Uint32Array.from([...tri, ...patch]),
+        positions: Float64Array.from([...xyz, ...added]), triangles: Uint32Array.from([...tri, ...patch]),
         patchOf: Uint32Array.from([...new Array(tri.length / 3).fill(0), 1, 1]),
         loops: [], holes: [], found: 1, filled: 1, partial: 0, boundary: 0, ms: 0.1,
       };
@@ -184,18 +217,24 @@ describe('protocol handler (stand-in core)', () => {
     const state = createState();
     send(core, state, { type: Request.SetInput, id: 1, positions: cube().positions });
     const { message, transfer } = send(core, state, { type: Request.Run, id: 2 });
+    assert.deepEqual([...message.mesh.triangles], [...triangles, ...patch]);
+    assert.deepEqual([...message.mesh.patchOf], [...new Array(triangles.length / 3).fill(0), 1, 1]);
+    assert.equal(message.mesh.addedPositions.length, 0);
+    assert.equal(message.mesh.normals.length, 24);
     structuredClone(message, { transfer }); // detaches every reply array
-    assert.equal(state.last.positions, state.recon.positions, 'the same vertices: the base is kept');
+    assert.equal(state.last.positions, state.input.positions, 'no new vertex: the input\'s are kept');
     assert.deepEqual([...state.last.triangles], [...triangles, ...patch]);
     const exported = send(core, state, { type: Request.Export, id: 3, format: 'ply' }).message;
     assert.equal(new TextDecoder().decode(exported.bytes), `ply:24:${triangles.length + 6}`);
-    moved = true;
+    added = [0.5, 0.5, 2];
     const second = send(core, state, { type: Request.Run, id: 4, fill: { strategy: 'angle' } });
     assert.deepEqual(second.message.stats.stagesRun, ['fill']);
-    assert.notEqual(state.last.positions, state.recon.positions, 'moved vertices: a copy is kept');
-    assert.equal(state.last.positions[0], state.recon.positions[0] + 1);
+    assert.deepEqual([...second.message.mesh.addedPositions], added);
+    assert.equal(second.message.mesh.normals.length, 27, 'normals for the new vertex too');
     structuredClone(second.message, { transfer: second.transfer });
-    assert.equal(state.last.positions.length, 24);
+    assert.equal(state.last.positions.length, 27);
+    assert.deepEqual([...state.last.positions.slice(24)], added);
+    assert.equal(state.input.positions.length, 24, 'the input is not changed');
   });
   test('loops are packed as vertices + offsets with one outcome each', () => {
     const core = fakeCore();
@@ -307,6 +346,28 @@ describe('protocol handler (wasm module)', () => {
     assert.ok(['too-few-points', 'not-implemented', 'invalid-argument'].includes(message.status),
       message.status);
     assert.ok(message.message.length > 0);
+  });
+  test('a run\'s reply is fillHoles of reconstruct, without the input\'s positions', () => {
+    const pts = cappedSphere();
+    const rec = core.reconstruct(pts, {});
+    const state = createState();
+    send(core, state, { type: Request.SetInput, id: 1, positions: pts });
+    for (const [id, strategy] of [[2, 'neighbours'], [3, 'angle']]) {
+      const whole = core.fillHoles(rec.positions, rec.triangles, { strategy });
+      const { message } = send(core, state, { type: Request.Run, id, fill: { strategy } });
+      assert.equal(message.type, Reply.Result, message.message);
+      assert.ok(message.stats.holesFilled >= 1);
+      assert.equal(message.mesh.positions, undefined);
+      assert.equal(message.mesh.addedPositions.length, whole.positions.length - pts.length);
+      assert.deepEqual([...message.mesh.triangles], [...whole.triangles]);
+      assert.deepEqual([...message.mesh.patchOf], [...whole.patchOf]);
+      assert.deepEqual([...state.last.triangles], [...whole.triangles]);
+      assert.deepEqual([...state.last.positions], [...whole.positions]);
+    }
+    // A new input frees the kept base: the next run reconstructs again.
+    send(core, state, { type: Request.SetInput, id: 4, positions: pts });
+    const again = send(core, state, { type: Request.Run, id: 5 }).message;
+    assert.deepEqual(again.stats.stagesRun, ['reconstruct', 'fill']);
   });
   test('an unreadable file becomes an error reply naming the file', () => {
     const state = createState();

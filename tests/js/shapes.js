@@ -24,6 +24,18 @@ export function fibonacciSphere(n, radius = 1) {
 }
 
 /** n points uniform in the unit cube. */
+// A sphere with a cap of samples removed: its reconstruction has one hole
+// (21 edges with these defaults; with 1500 samples the advancing front
+// closes the cap).
+export function cappedSphere(n = 3000, capZ = 0.85) {
+  const all = fibonacciSphere(n);
+  const kept = [];
+  for (let i = 0; i < all.length; i += 3) {
+    if (all[i + 2] < capZ) kept.push(all[i], all[i + 1], all[i + 2]);
+  }
+  return Float64Array.from(kept);
+}
+
 export function randomCube(n, seed = 7) {
   const rnd = lcg(seed);
   return Float64Array.from({ length: 3 * n }, rnd);

@@ -27,8 +27,30 @@ export function pointsGeometry(points, diagonal) {
 }
 
 /**
+ * The position attribute of a run's mesh, whose vertices are the input's
+ * points followed by the fill's new ones (protocol.js runPipeline).
+ * @param inputPositions the input cloud's position attribute (float32,
+ *   shifted by origin: pointsGeometry)
+ * @param added float64 xyz of the vertices after them
+ * @returns with nothing added, the input's own attribute, so the GPU holds
+ *   the vertices once (1M points: 12 MB less to upload for the filled
+ *   mesh's frame); meshGeometry marks a geometry that shares it.
+ */
+export function resultPositions(inputPositions, added, origin) {
+  if (added.length === 0) return inputPositions;
+  const base = inputPositions.array;
+  const out = new Float32Array(base.length + added.length);
+  out.set(base);
+  out.set(shifted(added, origin), base.length);
+  return new BufferAttribute(out, 3);
+}
+
+/**
  * A triangle mesh whose index lists the input faces first (group 0) and the
  * filled patches after them (group 1), so each gets its own material.
+ * @param positions float64 xyz (shifted by origin here), or a position
+ *   attribute already shifted (resultPositions); a geometry over another
+ *   geometry's attribute has userData.sharedPosition (disposeGeometry)
  * @param patchOf #F: 0 for an input face, hole id + 1 for a patch face
  * @param normals #V*3 unit vertex normals (computed by the worker), or
  *   undefined to compute them here
@@ -58,17 +80,32 @@ export function meshGeometry(positions, triangles, patchOf, origin, normals) {
     }
   }
   const g = new BufferGeometry();
-  g.setAttribute('position', new BufferAttribute(shifted(positions, origin), 3));
+  const shared = positions.isBufferAttribute === true;
+  const position = shared ? positions : new BufferAttribute(shifted(positions, origin), 3);
+  g.setAttribute('position', position);
+  g.userData.sharedPosition = shared;
   g.setIndex(new BufferAttribute(index, 1));
   g.addGroup(0, (numFaces - numPatch) * 3, 0);
   g.addGroup((numFaces - numPatch) * 3, numPatch * 3, 1);
-  if (normals && normals.length === positions.length) {
+  if (normals && normals.length === position.array.length) {
     g.setAttribute('normal', new BufferAttribute(normals, 3));
   } else {
     g.computeVertexNormals();
   }
-  setBoundingSphere(g, positions, origin);
+  if (shared) setBoundingSphere(g, position.array, [0, 0, 0]);
+  else setBoundingSphere(g, positions, origin);
   return g;
+}
+
+/**
+ * Disposes a geometry, but not a position attribute it shares (meshGeometry
+ * over resultPositions): three.js would delete that buffer on the GPU while
+ * the input's points still draw from it (their vertex array object keeps
+ * the deleted buffer; WebGLBindingStates compares attributes, not buffers).
+ */
+export function disposeGeometry(g) {
+  if (g.userData.sharedPosition) g.deleteAttribute('position');
+  g.dispose();
 }
 
 /**

@@ -34,6 +34,7 @@ const client = new CoreClient(() => spawnCoreWorker(coreParam), {
 // {positions, triangles, name} for points from the demo or a host page.
 let input = null;
 let lastResult = null; // the last run's reply (its arrays now belong to the viewer)
+let cancels = 0; // cancel presses so far (loadFile checks it)
 let rerunQueued = false;
 
 const ui = createUi(document.querySelector('.panel'), {
@@ -138,7 +139,12 @@ async function run() {
     });
     performance.mark('crustfill:run-reply');
     lastResult = { stats: reply.stats };
-    if (hosts.size > 0) tellHosts(resultForHost(reply.stats, reply.mesh));
+    // The reply's mesh has no positions (the renderer has the input's): a
+    // host gets the whole mesh, copied by the worker right after the run.
+    if (hosts.size > 0) {
+      client.request(Request.Mesh).then((mesh) => tellHosts(resultForHost(reply.stats, mesh)),
+        (e) => tellHosts({ type: 'crustfill:error', message: e.message, status: e.status }));
+    }
     const shown = viewer.setResult(reply);
     ui.setStats(reply.stats);
     // 'done' once the filled mesh is on screen (bench/web-bench.mjs reads the mark).
@@ -186,7 +192,7 @@ async function loadPoints(positions, name, triangles = new Uint32Array(0)) {
 const kWaitForPointsAbove = 250000;
 
 // Files above this size are read by the render worker first, which draws
-// their points (viewer.preview); the core worker's read starts once that
+// their points (viewer.preview); the core worker's parse starts once that
 // frame is on screen (or the renderer did not take the file), so software
 // WebGL's frame does not share the two cores with the core's parse, and the
 // run, which for a big cloud waits for that frame anyway, starts about as
@@ -225,8 +231,24 @@ async function loadFile(blob, name) {
   };
   const preview = (await takesPreview(blob)) ? viewer.preview(blob) : null;
   try {
-    if (preview && (await whenShown(preview.shown)) === true) markShown();
-    const reply = await client.request(Request.Read, { blob, name });
+    // With a preview the core worker streams the file into its heap while
+    // the renderer reads and draws it, and parses it once that frame is on
+    // screen (the go on `parseAfter`): the parse does not share the cores
+    // with software WebGL's frame, and the read reply comes a stream sooner
+    // (docs/benchmarks.md, "Browser", session 7).
+    const go = preview ? new MessageChannel() : null;
+    const read = go
+      ? client.request(Request.Read, { blob, name, parseAfter: go.port2 }, { transfer: [go.port2] })
+      : client.request(Request.Read, { blob, name });
+    read.catch(() => {}); // awaited below, after the preview
+    if (preview) {
+      try {
+        if ((await whenShown(preview.shown)) === true) markShown();
+      } finally {
+        go.port1.postMessage('parse'); // the worker closes the channel
+      }
+    }
+    const reply = await read;
     performance.mark('crustfill:read-reply');
     // For a big cloud the caller's run starts once the points are on screen:
     // without a GPU that frame is rasterized on the CPU the run would share
@@ -235,9 +257,17 @@ async function loadFile(blob, name) {
     // short and the wait would be a tenth of the run (0.35-0.7 s of 4-6 s at
     // 40k), so it runs at once (docs/benchmarks.md, "Browser").
     const count = reply.points.length / 3; // before the viewer takes the array
+    const cancelsBefore = cancels;
     const shown = whenShown(useInput({ blob, name }, reply, preview ? preview.token : undefined))
       .then(markShown);
     if (count > kWaitForPointsAbove) await shown;
+    if (cancels !== cancelsBefore) {
+      // Cancel pressed while the points were drawn: the run it would stop
+      // does not start (the input stays, Run starts it).
+      chrome.showNotice('Cancelled.');
+      chrome.setState('ready');
+      return false;
+    }
     chrome.setState('ready');
   } catch (e) {
     // The core's verdict on the file stands: its points leave the view.
@@ -323,7 +353,10 @@ async function compare() {
 
 const q = (sel) => document.querySelector(sel);
 q('[data-testid=run]').addEventListener('click', () => run());
-q('[data-testid=cancel]').addEventListener('click', () => client.cancel());
+q('[data-testid=cancel]').addEventListener('click', () => {
+  cancels += 1;
+  client.cancel();
+});
 q('[data-action=compare]').addEventListener('click', () => compare());
 q('[data-action=fit]').addEventListener('click', () => viewer.fit());
 for (const format of ['ply', 'obj', 'stl', 'glb']) {

@@ -56,7 +56,7 @@ import {
 } from 'three';
 import { GLTFExporter } from 'three/examples/jsm/exporters/GLTFExporter.js';
 import {
-  loopsGeometry, meshGeometry, normalsGeometry, pointsGeometry,
+  disposeGeometry, loopsGeometry, meshGeometry, normalsGeometry, pointsGeometry, resultPositions,
 } from './geometry.js';
 import { fitView, viewportsOf } from './layout.js';
 import { readPlyPoints } from './ply-points.js';
@@ -79,7 +79,7 @@ const kLoopColors = {
 // points, drawn by every scene until the input changes).
 function disposeObject(object) {
   object.traverse((o) => {
-    if (o.geometry && !o.userData.sharedGeometry) o.geometry.dispose();
+    if (o.geometry && !o.userData.sharedGeometry) disposeGeometry(o.geometry);
     const m = o.material;
     if (Array.isArray(m)) m.forEach((x) => x.dispose());
     else if (m) m.dispose();
@@ -342,10 +342,19 @@ export class RenderCore {
       for (const name of ['surface', 'wireframe', 'loops', 'normals']) target.replace(name, null);
       return;
     }
-    // A result's positions are the core's float64; a mesh input's are the points.
+    // A run's mesh has no positions: its vertices are the input's points
+    // (drawn from this.input, already shifted) and then addedPositions
+    // (protocol.js runPipeline). A partial result's positions are the core's
+    // float64; a mesh input's are the points.
     const origin = result.shifted ? [0, 0, 0] : this.origin;
-    const geometry = meshGeometry(result.mesh.positions, result.mesh.triangles,
-      result.mesh.patchOf, origin, result.mesh.normals);
+    const mesh = result.mesh;
+    const ofInput = mesh.positions === undefined;
+    const positionsIn = ofInput
+      ? resultPositions(this.input.points.getAttribute('position'), mesh.addedPositions, origin)
+      : mesh.positions;
+    const geometry = meshGeometry(positionsIn, mesh.triangles, mesh.patchOf, origin, mesh.normals);
+    const loopPositions = ofInput ? geometry.getAttribute('position').array : mesh.positions;
+    const loopOrigin = ofInput ? [0, 0, 0] : origin;
     const flat = o.shading === 'flat';
     target.replace('surface', new Mesh(geometry, [
       this.surfaceMaterial(kSurfaceColor, flat), this.surfaceMaterial(kPatchColor, flat),
@@ -356,7 +365,7 @@ export class RenderCore {
     target.replace('wireframe', wire);
     if (result.loops && result.loops.offsets.length > 1) {
       const lines = new LineSegments(
-        loopsGeometry(result.mesh.positions, result.loops, origin,
+        loopsGeometry(loopPositions, result.loops, loopOrigin,
           (outcome) => kLoopColors[outcome] || kLoopColors.boundary),
         new LineBasicMaterial({ vertexColors: true, depthTest: false, transparent: true }),
       );

@@ -3,7 +3,8 @@
 // came (each is a synchronous wasm call; progress events go out while it
 // runs). A read may carry the file itself (`blob`, a File or Blob): its bytes
 // are streamed straight into the wasm heap here and parsed there
-// (readMeshAt), so a big file never passes through the page's main thread
+// (readMeshAt), once a message arrives on its `parseAfter` port if it has
+// one (a MessagePort, transferred), so a big file never passes through the page's main thread
 // and never exists as a whole in a JS ArrayBuffer too (1M points: 23 MB of
 // fresh memory less, docs/benchmarks.md "Browser"). The core is the threaded
 // build when the page is cross-origin isolated, else the universal one
@@ -91,9 +92,13 @@ function warmUpFill(core) {
   }
   const triangles = Uint32Array.from(tri);
   try {
-    for (let k = 0; k < 3; ++k) core.fillHoles(positions, triangles, { maxHoleEdges: 400 });
+    // The runs' own path: a kept base filled again (protocol.js runPipeline).
+    core.keepMesh(positions, triangles);
+    for (let k = 0; k < 3; ++k) core.fillKept({ maxHoleEdges: 400 });
   } catch {
     // only a warm-up: a real fill reports its own errors
+  } finally {
+    core.releaseKept();
   }
 }
 
@@ -111,10 +116,13 @@ async function handle(msg) {
     return;
   }
   if (msg && typeof msg === 'object' && msg.blob instanceof Blob) {
-    const { blob, ...rest } = msg;
+    const { blob, parseAfter, ...rest } = msg;
     let at;
     try {
       at = await streamIntoHeap(core, blob);
+      // The page's go (main.js loadFile): the bytes are in while the render
+      // worker draws its preview of the file, the parse waits for that frame.
+      if (parseAfter instanceof MessagePort) await firstMessage(parseAfter);
     } catch (e) {
       self.postMessage({
         type: Reply.Error, id: msg.id, request: msg.type,
@@ -131,6 +139,16 @@ async function handle(msg) {
     return;
   }
   reply(core, msg);
+}
+
+// Resolves with the first message on `port`, then closes it.
+function firstMessage(port) {
+  return new Promise((resolve) => {
+    port.onmessage = (event) => {
+      port.close();
+      resolve(event.data);
+    };
+  });
 }
 
 function reply(core, request) {

@@ -9,6 +9,8 @@
 // the hole filling (never the Delaunay). Arrays in replies are listed in the
 // transfer list and never share a buffer with what the worker keeps (copies,
 // or results it keeps no reference to: keptMesh), so its cache stays intact.
+// The core keeps the base of the fills (reconstructKept / keepMesh), and a
+// run's mesh goes out without the input's positions (runPipeline).
 import { displayInput } from '../bounds.js';
 
 // The core worker's name. It carries a forced core build ('threaded' |
@@ -63,8 +65,9 @@ const kProgressIntervalMs = 250;
 export function createState() {
   return {
     input: null, // {positions: Float64Array, triangles: Uint32Array, name}
-    recon: null, // reconstruct() result for input with reconKey
+    recon: null, // reconstructKept() result for input with reconKey
     reconKey: '',
+    keptFor: null, // the input whose base (reconstruction or mesh) the core keeps
     last: null, // {positions, triangles, patchOf}: the mesh shown on the page
     build: 'universal', // which core build runs (core.worker.js sets it)
     buildNote: '',
@@ -197,7 +200,56 @@ function coreOptions(options, what) {
   return rest;
 }
 
+// The base the core keeps for fillKept (its reconstruction, or the input
+// mesh), made if the kept one is not this input's. Returns the base
+// {positions, triangles} as JS holds it.
+function keptBase(core, state, msg, progress, now, stagesRun) {
+  const { positions, triangles } = state.input;
+  if (triangles.length > 0) {
+    if (state.keptFor !== state.input) {
+      state.keptFor = null;
+      core.keepMesh(positions, triangles);
+      state.keptFor = state.input;
+    }
+    return state.input;
+  }
+  const reconOptions = coreOptions(msg.reconstruct, 'reconstruct');
+  const key = optionsKey(reconOptions);
+  if (state.recon === null || state.reconKey !== key || state.keptFor !== state.input) {
+    state.recon = null;
+    state.keptFor = null;
+    const tCall = now();
+    state.recon = core.reconstructKept(positions, { ...reconOptions, progress });
+    state.recon.callMs = now() - tCall;
+    state.reconKey = key;
+    state.keptFor = state.input;
+    stagesRun.push('reconstruct');
+  }
+  // The reconstruction's vertices are the input points (crustfill.h).
+  return { positions, triangles: state.recon.triangles };
+}
+
+// The filled mesh from the base and what fillKept appended to it:
+// {positions, triangles, patchOf} (positions is the base's own array when
+// the fill added no vertex; triangles and patchOf are fresh).
+function filledMesh(base, fill) {
+  let positions = base.positions;
+  if (fill.addedPositions.length > 0) {
+    positions = new Float64Array(base.positions.length + fill.addedPositions.length);
+    positions.set(base.positions);
+    positions.set(fill.addedPositions, base.positions.length);
+  }
+  const triangles = new Uint32Array(base.triangles.length + fill.addedTriangles.length);
+  triangles.set(base.triangles);
+  triangles.set(fill.addedTriangles, base.triangles.length);
+  const patchOf = new Uint32Array(triangles.length / 3);
+  patchOf.set(fill.addedPatchOf, base.triangles.length / 3);
+  return { positions, triangles, patchOf };
+}
+
 // Runs (reconstruct if the input is a cloud and its options changed) + fill.
+// The core keeps the base between runs (fillKept), so a fill copies none of
+// it into the heap and gets back only the faces (and vertices) it added.
 function runPipeline(core, state, msg, emit, now, strategyOverride) {
   ensure(state.input !== null, 'no input: send read or set-input first');
   const progress = progressEmitter(msg.id, emit, now);
@@ -205,28 +257,13 @@ function runPipeline(core, state, msg, emit, now, strategyOverride) {
   const stagesRun = [];
   const { positions, triangles } = state.input;
   const isMesh = triangles.length > 0;
-  let base;
-  if (isMesh) {
-    base = { positions, triangles };
-  } else {
-    const reconOptions = coreOptions(msg.reconstruct, 'reconstruct');
-    const key = optionsKey(reconOptions);
-    if (state.recon === null || state.reconKey !== key) {
-      state.recon = null;
-      const tCall = now();
-      state.recon = core.reconstruct(positions, { ...reconOptions, progress });
-      state.recon.callMs = now() - tCall;
-      state.reconKey = key;
-      stagesRun.push('reconstruct');
-    }
-    base = state.recon;
-  }
+  const base = keptBase(core, state, msg, progress, now, stagesRun);
   const fillOptions = coreOptions(msg.fill, 'fill');
   if (strategyOverride !== undefined) fillOptions.strategy = strategyOverride;
   const tFill = now();
   let fill;
   try {
-    fill = core.fillHoles(base.positions, base.triangles, { ...fillOptions, progress });
+    fill = core.fillKept({ ...fillOptions, progress });
   } catch (e) {
     // Keep what was made (the reconstruction) so the page can still show it.
     if (!isMesh && stagesRun.length > 0) {
@@ -237,11 +274,12 @@ function runPipeline(core, state, msg, emit, now, strategyOverride) {
   stagesRun.push('fill');
   const tEnd = now();
   const recon = isMesh ? null : state.recon;
+  const mesh = filledMesh(base, fill);
   const stats = {
     points: positions.length / 3,
     inputTriangles: triangles.length / 3,
     reconstructedTriangles: recon ? recon.triangles.length / 3 : 0,
-    triangles: fill.triangles.length / 3,
+    triangles: mesh.triangles.length / 3,
     holesFound: fill.found,
     holesFilled: fill.filled,
     holesPartial: fill.partial,
@@ -268,12 +306,17 @@ function runPipeline(core, state, msg, emit, now, strategyOverride) {
   };
   return {
     stats,
+    // The reply's mesh has no positions: its first vertices are the input's,
+    // which the page has (read and set-input replies), and addedPositions
+    // the fill's new ones after them (docs/embedding.md has the host API's
+    // full mesh). What the worker keeps of it: keptMesh.
     mesh: {
-      positions: fill.positions,
-      triangles: fill.triangles,
-      patchOf: fill.patchOf,
-      normals: vertexNormals(fill.positions, fill.triangles),
+      triangles: mesh.triangles,
+      patchOf: mesh.patchOf,
+      normals: vertexNormals(mesh.positions, mesh.triangles),
+      addedPositions: fill.addedPositions.slice(),
     },
+    kept: keptMesh(base, mesh.positions, fill.addedTriangles),
     loops: packLoops(fill.loops, fill.holes),
     holes: fill.holes,
     poleNormals: recon ? recon.poleNormals.slice() : new Float32Array(0),
@@ -286,30 +329,12 @@ function meshReply(positions, triangles, patchOf, normals = vertexNormals(positi
   };
 }
 
-// Bit-for-bit equality of two typed arrays of the same type.
-function sameBits(a, b) {
-  if (a.length !== b.length) return false;
-  const words = (v) => new Uint32Array(v.buffer, v.byteOffset, v.byteLength / 4);
-  const x = a.BYTES_PER_ELEMENT % 4 === 0 ? words(a) : a;
-  const y = b.BYTES_PER_ELEMENT % 4 === 0 ? words(b) : b;
-  for (let i = 0; i < x.length; ++i) if (x[i] !== y[i]) return false;
-  return true;
-}
-
-// What the worker keeps of a run's mesh for export, inspect and mesh. The
-// reply transfers the result's own arrays, so nothing kept may share their
-// buffers. The fill returns the base's vertices (the reconstruction's, or the
-// input mesh's) and the base's faces followed by its patches; when it did
-// (checked bit for bit), the kept mesh refers to the base and holds only the
-// patch faces, joined on first use, so the reply needs no copy of its two
-// largest arrays (1M points: 46 MB of fresh memory, docs/benchmarks.md "Browser").
-function keptMesh(base, mesh) {
-  const positions = sameBits(mesh.positions, base.positions) ? base.positions : mesh.positions.slice();
+// What the worker keeps of a run's mesh for export, inspect and mesh: the
+// base's arrays (or the filled positions, when the fill added vertices) and
+// the patch faces, joined on first use. The reply transfers its own arrays,
+// none of which this shares (1M points: no 46 MB copy for the reply).
+function keptMesh(base, positions, patches) {
   const n = base.triangles.length;
-  if (!(mesh.triangles.length >= n && sameBits(mesh.triangles.subarray(0, n), base.triangles))) {
-    return { positions, triangles: mesh.triangles.slice() };
-  }
-  const patches = mesh.triangles.slice(n);
   let triangles = patches.length === 0 ? base.triangles : null;
   return {
     positions,
@@ -324,11 +349,13 @@ function keptMesh(base, mesh) {
   };
 }
 
-function setInput(state, positions, triangles, name) {
+function setInput(core, state, positions, triangles, name) {
   state.input = { positions, triangles, name };
   state.recon = null;
   state.reconKey = '';
   state.last = null;
+  state.keptFor = null;
+  core.releaseKept();
 }
 
 const handlers = {
@@ -353,7 +380,7 @@ const handlers = {
         : new Uint8Array(msg.bytes);
       mesh = core.readMesh(bytes, msg.name, msg.options ?? {});
     }
-    setInput(state, mesh.positions, mesh.triangles, msg.name);
+    setInput(core, state, mesh.positions, mesh.triangles, msg.name);
     return { ...displayInput(mesh.positions), triangles: mesh.triangles.slice(), report: mesh.report };
   },
 
@@ -375,22 +402,24 @@ const handlers = {
       ensure(triangles[i] < positions.length / 3,
         `set-input: triangle index ${triangles[i]} at ${i} is out of range`);
     }
-    setInput(state, positions, triangles, msg.name ?? 'points');
+    setInput(core, state, positions, triangles, msg.name ?? 'points');
     return { ...displayInput(positions), triangles: triangles.slice() };
   },
 
   [Request.Run](core, state, msg, emit, now) {
-    const r = runPipeline(core, state, msg, emit, now);
-    // runPipeline's base: the input mesh, or the (kept) reconstruction.
-    const base = state.input.triangles.length > 0 ? state.input : state.recon;
-    state.last = keptMesh(base, r.mesh);
-    return r;
+    const { kept, ...reply } = runPipeline(core, state, msg, emit, now);
+    state.last = kept;
+    return reply;
   },
 
   [Request.Compare](core, state, msg, emit, now) {
     ensure(Array.isArray(msg.strategies) && msg.strategies.length > 0,
       'compare: strategies must be a non-empty array of strategy names');
-    const results = msg.strategies.map((s) => runPipeline(core, state, msg, emit, now, s));
+    const results = msg.strategies.map((s) => {
+      const { kept, ...result } = runPipeline(core, state, msg, emit, now, s);
+      void kept; // compare changes no kept result (export shows the last run's)
+      return result;
+    });
     return { results };
   },
 
