@@ -5,6 +5,7 @@ import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 import { CoreClient, CoreError } from '../../web/src/worker/client.js';
 import { createState, handleMessage, Request } from '../../web/src/worker/protocol.js';
+import { withKeptBase } from './fake-core.js';
 
 // A Worker look-alike: answers each message on a later macrotask, like a real
 // worker, unless `hold` is set (then it never answers: a long run).
@@ -37,7 +38,7 @@ function fakeWorkerFactory(core) {
   return { spawn, workers };
 }
 
-const core = {
+const core = withKeptBase({
   version: () => '1.2.3',
   readMesh: () => ({ positions: new Float64Array(9), triangles: new Uint32Array(0), report: {} }),
   memoryInfo: () => ({ maxBytes: 1, heapBytes: 1 }),
@@ -57,7 +58,7 @@ const core = {
       found: 0, filled: 0, partial: 0, boundary: 0, ms: 0,
     };
   },
-};
+});
 
 // A client whose worker has answered init and then holds every request:
 // the state of a long run in flight.

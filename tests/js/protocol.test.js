@@ -7,18 +7,17 @@ import { before, describe, test } from 'node:test';
 import {
   createState, handleMessage, Reply, Request, transferListOf, vertexNormals,
 } from '../../web/src/worker/protocol.js';
+import { withKeptBase } from './fake-core.js';
 import { loadCore } from './load-core.js';
 import { cappedSphere, cube, openCube } from './shapes.js';
 
 // A stand-in core: reconstruct returns the cube, fillHoles closes nothing but
-// reports one loop; every call is recorded. The kept base (reconstructKept /
-// keepMesh, fillKept) behaves as the binding's: fillKept fills what was kept
-// and returns only what the fill appended.
+// reports one loop; every call is recorded; the kept base as the binding's
+// (fake-core.js).
 function fakeCore() {
   const calls = [];
   const { positions, triangles } = openCube();
-  let kept = null;
-  const core = {
+  const core = withKeptBase({
     calls,
     version: () => '9.9.9',
     memoryInfo: () => ({ maxBytes: 4 * 2 ** 30, heapBytes: 2 ** 24 }),
@@ -44,30 +43,6 @@ function fakeCore() {
         found: 1, filled: 0, partial: 0, boundary: 1, ms: 0.1,
       };
     },
-    reconstructKept(xyz, options) {
-      kept = null;
-      const { positions: p, ...r } = core.reconstruct(xyz, options);
-      kept = { positions: p, triangles: r.triangles.slice() };
-      return r;
-    },
-    keepMesh(xyz, tri) {
-      calls.push(['keepMesh']);
-      kept = { positions: Float64Array.from(xyz), triangles: Uint32Array.from(tri) };
-    },
-    releaseKept() {
-      kept = null;
-    },
-    fillKept(options) {
-      if (kept === null) throw new Error('fillKept: no kept mesh');
-      const { positions: p, triangles: t, patchOf, ...r } = core.fillHoles(kept.positions,
-        kept.triangles, options);
-      const nv = kept.positions.length;
-      const nt = kept.triangles.length;
-      return {
-        ...r, baseVertices: nv / 3, baseTriangles: nt / 3, addedPositions: p.slice(nv),
-        addedTriangles: t.slice(nt), addedPatchOf: patchOf.slice(nt / 3),
-      };
-    },
     writeMesh: (xyz, tri, format) => new TextEncoder().encode(`${format}:${xyz.length}:${tri.length}`),
     inspectSurface: (xyz, tri) => ({ vertices: xyz.length / 3, faces: tri.length / 3 }),
     readMesh(bytes, name) {
@@ -78,7 +53,7 @@ function fakeCore() {
       }
       return { positions: positions.slice(), triangles: new Uint32Array(0), report: { pointsRead: 8 } };
     },
-  };
+  });
   return core;
 }
 
