@@ -81,6 +81,12 @@ namespace crustfill {
 namespace {
 
 constexpr uint32_t kNone = 0xFFFFFFFFu;
+// Intersection tests of closeSlits answered by scans of all faces before
+// the face grid is built: a scan costs ~40 instructions per face, the
+// build ~800 (callgrind on hippo2.ply and blobby.xyz), so eight scans cost
+// less than half a build, and the grid comes as soon as more tests may
+// follow.
+constexpr size_t kSlitScans = 8;
 
 // Directed edge (a << 32 | b) -> halfedge, open addressing with linear
 // probing (the front looks edges up far more often than it changes them).
@@ -191,8 +197,12 @@ struct Front {
   // live face at every used vertex, both rebuilt at the start of grow().
   std::vector<uint32_t> comp, vertFace;
   mutable std::vector<uint32_t> parent;  // path halving in findComp
-  FaceGrid grid;           // faces [0, gridFaces) for closeSlits' intersection tests
+  // closeSlits' intersection tests: scans of the live faces (slitScans of
+  // them so far) until a grid is built over faces [0, gridFaces).
+  FaceGrid grid;
+  bool gridBuilt = false;
   uint32_t gridFaces = 0;
+  size_t slitScans = 0;
   double cosTurn = 0, cosCloseTurn = 0, cosEarTurn = 0, cosFrozenEarTurn = 0;
 
   struct Entry {
@@ -907,15 +917,42 @@ struct Front {
   size_t closeSlits() {
     const auto loops = shortLoops(options.slitLoop);
     if (loops.empty()) return 0;
-    // One grid for all rounds: built at the first call, then the faces
-    // added since are inserted (dead faces are skipped by the queries).
+    // Intersection candidates: while the tests this call can make (at most
+    // maxTests for a loop of n edges) keep the total within kSlitScans,
+    // each test scans the live faces (box overlap, then the exact test);
+    // otherwise the grid is built, once, and kept for all rounds, the faces
+    // added since inserted. Both give the same answer (whether any live face
+    // intersects), so the output does not depend on which is used. Most
+    // scans see a handful of tests (hippo2.ply: 2 over 8,500 faces), where
+    // the grid's build was 6.6 M instructions and a scan is ~0.35 M.
+    auto maxTests = [](size_t n) { return n == 3 ? 1 : n == 4 ? 4 : n * (n - 2); };
+    size_t bound = 0;
+    for (const auto& loop : loops) bound += maxTests(loop.size());
     const uint32_t numFaces = uint32_t(tri.size() / 3);
-    if (gridFaces == 0) {
+    if (!gridBuilt && slitScans + bound > kSlitScans) {
       grid.build(xyz, tri.data(), numFaces, 0, 2 * size_t(numFaces));
+      gridBuilt = true;
       gridFaces = numFaces;
     }
-    for (; gridFaces < numFaces; ++gridFaces)
-      if (!dead[gridFaces]) grid.insert(xyz, tri.data(), gridFaces);
+    if (gridBuilt)
+      for (; gridFaces < numFaces; ++gridFaces)
+        if (!dead[gridFaces]) grid.insert(xyz, tri.data(), gridFaces);
+    auto meetsMesh = [&](const uint32_t* v) {
+      const Box3 box = faceBox(xyz, v);
+      bool hit = false;
+      if (!gridBuilt) {
+        ++slitScans;
+        const uint32_t faces = uint32_t(tri.size() / 3);
+        for (uint32_t id = 0; id < faces && !hit; ++id)
+          hit = !dead[id] && boxesOverlap(box, faceBox(xyz, &tri[3 * size_t(id)])) &&
+                facesIntersect(xyz, v, &tri[3 * size_t(id)]);
+        return hit;
+      }
+      grid.query(box, [&](uint32_t id) {
+        if (!hit && !dead[id] && facesIntersect(xyz, v, &tri[3 * size_t(id)])) hit = true;
+      });
+      return hit;
+    };
     // Not degenerate, no fold beyond maxCloseTurn against a neighbour across
     // its edges, no intersection with a live triangle.
     auto fits = [&](uint32_t p, uint32_t q, uint32_t r) {
@@ -929,15 +966,14 @@ struct Front {
         if (faceNormalOk[g / 3] && n[0] * nG[0] + n[1] * nG[1] + n[2] * nG[2] < cosCloseTurn)
           return false;
       }
-      bool hit = false;
-      grid.query(faceBox(xyz, v), [&](uint32_t id) {
-        if (!hit && !dead[id] && facesIntersect(xyz, v, &tri[3 * size_t(id)])) hit = true;
-      });
-      return !hit;
+      return !meetsMesh(v);
     };
     auto add = [&](uint32_t p, uint32_t q, uint32_t r) {
-      grid.insert(xyz, tri.data(), addTriangle(p, q, r));
-      ++gridFaces;
+      const uint32_t f = addTriangle(p, q, r);
+      if (gridBuilt) {
+        grid.insert(xyz, tri.data(), f);
+        ++gridFaces;
+      }
     };
     size_t numAdded = 0;
     for (const auto& loop : loops) {
@@ -973,8 +1009,10 @@ struct Front {
   // Takes back the newest triangle (closeSlits' last one: also in the grid).
   void undoLast() {
     const uint32_t f = uint32_t(tri.size() / 3 - 1);
-    grid.removeLast(xyz, tri.data(), f);
-    --gridFaces;
+    if (gridBuilt) {
+      grid.removeLast(xyz, tri.data(), f);
+      --gridFaces;
+    }
     removeTriangle(f);
     tri.resize(3 * size_t(f));
     twin.resize(tri.size());
