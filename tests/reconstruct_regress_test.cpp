@@ -321,5 +321,33 @@ TEST(ReconstructRegress, FrontOptionsKeepACleanManifold) {
   }
 }
 
+// The slits' intersection tests scan the faces while they are few and use
+// a face grid beyond (FrontOptions::slitScans): either way the same answers,
+// so the same triangles, and the slits really are closed here (the output
+// without slit closing differs).
+TEST(ReconstructRegress, SlitClosingSameWithFaceScansAndGrid) {
+  const testing::SampledSurface s = testing::sampleNoisySphere(0.04, 0.03, 32);
+  Extracted e;
+  ASSERT_TRUE(extracted(s, e));
+  std::vector<uint32_t> reference;
+  for (size_t scans : {size_t(0), size_t(8), size_t(1) << 30}) {
+    SCOPED_TRACE(scans);
+    FrontOptions o;
+    o.slitScans = scans;
+    std::vector<uint32_t> tri = e.tri;
+    advanceFront(e.rn.local.data(), e.rn.tets, e.boundary, o, tri);
+    expectCleanFront(e, tri, inspectLocal(e, tri));
+    if (reference.empty())
+      reference = tri;
+    else
+      EXPECT_EQ(tri, reference);
+  }
+  FrontOptions noSlits;
+  noSlits.closeSlits = false;
+  std::vector<uint32_t> open = e.tri;
+  advanceFront(e.rn.local.data(), e.rn.tets, e.boundary, noSlits, open);
+  EXPECT_NE(open, reference) << "no slit was closed: the test sees neither path";
+}
+
 }  // namespace
 }  // namespace crustfill

@@ -81,12 +81,6 @@ namespace crustfill {
 namespace {
 
 constexpr uint32_t kNone = 0xFFFFFFFFu;
-// Intersection tests of closeSlits answered by scans of all faces before
-// the face grid is built: a scan costs ~40 instructions per face, the
-// build ~800 (callgrind on hippo2.ply and blobby.xyz), so eight scans cost
-// less than half a build, and the grid comes as soon as more tests may
-// follow.
-constexpr size_t kSlitScans = 8;
 
 // Directed edge (a << 32 | b) -> halfedge, open addressing with linear
 // probing (the front looks edges up far more often than it changes them).
@@ -197,12 +191,12 @@ struct Front {
   // live face at every used vertex, both rebuilt at the start of grow().
   std::vector<uint32_t> comp, vertFace;
   mutable std::vector<uint32_t> parent;  // path halving in findComp
-  // closeSlits' intersection tests: scans of the live faces (slitScans of
+  // closeSlits' intersection tests: scans of the live faces (scansDone of
   // them so far) until a grid is built over faces [0, gridFaces).
   FaceGrid grid;
   bool gridBuilt = false;
   uint32_t gridFaces = 0;
-  size_t slitScans = 0;
+  size_t scansDone = 0;
   double cosTurn = 0, cosCloseTurn = 0, cosEarTurn = 0, cosFrozenEarTurn = 0;
 
   struct Entry {
@@ -918,7 +912,8 @@ struct Front {
     const auto loops = shortLoops(options.slitLoop);
     if (loops.empty()) return 0;
     // Intersection candidates: while the tests this call can make (at most
-    // maxTests for a loop of n edges) keep the total within kSlitScans,
+    // maxTests for a loop of n edges) keep the total within
+    // options.slitScans,
     // each test scans the live faces (box overlap, then the exact test);
     // otherwise the grid is built, once, and kept for all rounds, the faces
     // added since inserted. Both give the same answer (whether any live face
@@ -929,7 +924,7 @@ struct Front {
     size_t bound = 0;
     for (const auto& loop : loops) bound += maxTests(loop.size());
     const uint32_t numFaces = uint32_t(tri.size() / 3);
-    if (!gridBuilt && slitScans + bound > kSlitScans) {
+    if (!gridBuilt && scansDone + bound > options.slitScans) {
       grid.build(xyz, tri.data(), numFaces, 0, 2 * size_t(numFaces));
       gridBuilt = true;
       gridFaces = numFaces;
@@ -941,7 +936,7 @@ struct Front {
       const Box3 box = faceBox(xyz, v);
       bool hit = false;
       if (!gridBuilt) {
-        ++slitScans;
+        ++scansDone;
         const uint32_t faces = uint32_t(tri.size() / 3);
         for (uint32_t id = 0; id < faces && !hit; ++id)
           hit = !dead[id] && boxesOverlap(box, faceBox(xyz, &tri[3 * size_t(id)])) &&

@@ -240,6 +240,12 @@ struct FrontOptions {
   // these intersect nothing (not necessarily Delaunay facets).
   bool closeSlits = true;
   uint32_t slitLoop = 4;  // 5-6 measured: the loops left are sharp folds, no gain
+  // The slits' intersection tests scan all faces while there are at most
+  // this many of them in all; beyond, a face grid answers them (the same
+  // answers). A scan costs ~40 instructions per face, the grid's build
+  // ~800 (callgrind, hippo2.ply and blobby.xyz): 8 scans cost less than half
+  // a build, and most scans need 1-7 tests.
+  size_t slitScans = 8;
   // Rounds of growing; between two, the triangles along loops of at most
   // foldLoop edges are removed where that keeps the surface manifold.
   uint32_t rounds = 8;
