@@ -237,7 +237,8 @@ bool extracted(const testing::SampledSurface& s, Extracted& e) {
     return false;
   const BoundaryOptions bOptions;
   detectBoundarySamples(xyz, e.rn.tets, poles, cands, bOptions, e.boundary);
-  dropBoundaryFacets(xyz, e.rn.tets, e.boundary, bOptions.maxEdgeFactor, cands.facets);
+  std::vector<double> nearest2;
+  dropBoundaryFacets(xyz, e.rn.tets, e.boundary, bOptions.maxEdgeFactor, cands.facets, nearest2);
   ManifoldSurface surface;
   if (!extractManifold(xyz, e.rn.tets, e.rn.order.numFinite, cands.facets, e.boundary, ExtractOptions(), StageProgress(),
                        surface))

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <set>
 
@@ -452,6 +453,55 @@ TEST(AdvancingFront, SameResultWithTheCallersRanks) {
   const size_t addedOwn = advanceFront(s.xyz.data(), tets, boundary, FrontOptions(), own);
   const size_t addedGiven =
       advanceFront(s.xyz.data(), tets, boundary, FrontOptions(), given, std::move(rank));
+  EXPECT_GT(addedOwn, 0u);
+  EXPECT_EQ(addedOwn, addedGiven);
+  EXPECT_EQ(own, given);
+}
+
+// nearestNeighbour2 (the boundary filter's spacing, handed on to the front)
+// is the squared distance to the true nearest sample: the nearest-neighbour
+// graph is a subgraph of the Delaunay graph. Checked against a brute-force
+// scan on a terrain (open, so many edges are also hull edges).
+TEST(BoundaryStage, NearestNeighbourIsTheTrueNearestSample) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleTerrain(0.05);
+  TetMesh tets;
+  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
+  std::vector<double> nearest2;
+  nearestNeighbour2(s.xyz.data(), tets, nearest2);
+  ASSERT_EQ(nearest2.size(), s.numPoints());
+  for (size_t p = 0; p < s.numPoints(); ++p) {
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t q = 0; q < s.numPoints(); ++q) {
+      if (q == p) continue;
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double d = s.xyz[3 * p + k] - s.xyz[3 * q + k];
+        d2 += d * d;
+      }
+      best = std::min(best, d2);
+    }
+    ASSERT_DOUBLE_EQ(nearest2[p], best) << "point " << p;
+  }
+}
+
+// reconstruct hands the boundary filter's spacing pass to the front: the
+// front's result must be the same as when it computes the spacing itself.
+TEST(AdvancingFront, SameResultWithTheCallersSpacing) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleSphere(0.07, 9);
+  ReconstructResult r;
+  ASSERT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r).ok());
+  const std::vector<uint32_t> cut = withoutPolarCap(r.mesh, 0.7);
+  TetMesh tets;
+  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
+  const std::vector<uint8_t> boundary(s.numPoints(), 0);
+  std::vector<uint32_t> own = cut, given = cut;
+  std::vector<double> nearest2;
+  nearestNeighbour2(s.xyz.data(), tets, nearest2);
+  const size_t addedOwn = advanceFront(s.xyz.data(), tets, boundary, FrontOptions(), own);
+  const size_t addedGiven = advanceFront(s.xyz.data(), tets, boundary, FrontOptions(), given,
+                                         std::vector<uint32_t>(), std::move(nearest2));
   EXPECT_GT(addedOwn, 0u);
   EXPECT_EQ(addedOwn, addedGiven);
   EXPECT_EQ(own, given);

@@ -170,6 +170,7 @@ struct Front {
   std::vector<uint8_t> smallLoop;  // #F*3, 1 for a border halfedge on a short loop
 
   std::vector<uint32_t> rank;       // #P lexicographic rank of the point
+  std::vector<double> nearest2;     // #P nearestNeighbour2, given or computed in build()
   std::vector<double> spacing;      // #P nearest-neighbour distance
   std::vector<uint32_t> oneTet;     // #P a tetrahedron with the vertex
   std::vector<uint32_t> useCount;   // #P triangles at the vertex
@@ -262,37 +263,16 @@ struct Front {
   void build() {
     const size_t numPoints = tets.numPoints;
     if (rank.size() != numPoints) lexicographicRanks(xyz, numPoints, rank);
-    std::vector<double> nearest2(numPoints, std::numeric_limits<double>::infinity());
+    if (nearest2.size() != numPoints) nearestNeighbour2(xyz, tets, nearest2);
     oneTet.assign(numPoints, kNone);
-    // Minima are exact, so taking each vertex's minimum over its three edges
-    // of a finite tetrahedron first gives the same values as edge by edge
-    // (with 4 stores per tetrahedron instead of 12).
     for (size_t t = 0; t < tets.numTets(); ++t) {
       const uint32_t* v = &tets.tetVerts[4 * t];
-      if (isInfiniteTet(tets, t)) {
-        for (int i = 0; i < 4; ++i) {
-          if (v[i] == kInfiniteVertex) continue;
-          oneTet[v[i]] = uint32_t(t);
-          for (int j = i + 1; j < 4; ++j) {
-            if (v[j] == kInfiniteVertex) continue;
-            const double d2 = dist2(v[i], v[j]);
-            nearest2[v[i]] = std::min(nearest2[v[i]], d2);
-            nearest2[v[j]] = std::min(nearest2[v[j]], d2);
-          }
-        }
-        continue;
-      }
-      const double d01 = dist2(v[0], v[1]), d02 = dist2(v[0], v[2]), d03 = dist2(v[0], v[3]);
-      const double d12 = dist2(v[1], v[2]), d13 = dist2(v[1], v[3]), d23 = dist2(v[2], v[3]);
-      const double m[4] = {std::min(d01, std::min(d02, d03)), std::min(d01, std::min(d12, d13)),
-                           std::min(d02, std::min(d12, d23)), std::min(d03, std::min(d13, d23))};
-      for (int i = 0; i < 4; ++i) {
-        oneTet[v[i]] = uint32_t(t);
-        nearest2[v[i]] = std::min(nearest2[v[i]], m[i]);
-      }
+      for (int i = 0; i < 4; ++i)
+        if (v[i] != kInfiniteVertex) oneTet[v[i]] = uint32_t(t);
     }
     spacing.resize(numPoints);
     for (size_t p = 0; p < numPoints; ++p) spacing[p] = std::sqrt(nearest2[p]);
+    std::vector<double>().swap(nearest2);
     const size_t numFaces = tri.size() / 3;
     added.assign(numFaces, 0);
     dead.assign(numFaces, 0);
@@ -1118,11 +1098,12 @@ struct Front {
 
 size_t advanceFront(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
                     const FrontOptions& options, std::vector<uint32_t>& tri,
-                    std::vector<uint32_t>&& rank) {
+                    std::vector<uint32_t>&& rank, std::vector<double>&& nearest2) {
   if (tri.empty()) return 0;
   Front front(xyz, tets, options, boundary, tri);
   if (!front.buildEdges()) return 0;
   front.rank = std::move(rank);
+  front.nearest2 = std::move(nearest2);
   front.build();
   return front.run();
 }

@@ -63,23 +63,6 @@ double longestEdge2(const double* xyz, const uint32_t* v) {
   return std::max({dist2(xyz, v[0], v[1]), dist2(xyz, v[1], v[2]), dist2(xyz, v[2], v[0])});
 }
 
-// Squared nearest-neighbour distance of every sample along Delaunay edges:
-// the local sampling density. O(T).
-std::vector<double> nearestNeighbour2(const double* xyz, const TetMesh& tets) {
-  std::vector<double> nearest2(tets.numPoints, std::numeric_limits<double>::infinity());
-  for (size_t t = 0; t < tets.numTets(); ++t) {
-    if (tets.isInfinite(t)) continue;
-    const uint32_t* v = &tets.tetVerts[4 * t];
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) {
-        const double d2 = dist2(xyz, v[i], v[j]);
-        nearest2[v[i]] = std::min(nearest2[v[i]], d2);
-        nearest2[v[j]] = std::min(nearest2[v[j]], d2);
-      }
-  }
-  return nearest2;
-}
-
 // Is the candidate with vertices v longer than `factor` times the largest
 // spacing of its vertices (`spacing2`, squared, per sample)? Both rules of
 // this file: the uniformity test with the candidate spacing, and
@@ -206,13 +189,44 @@ void detectBoundarySamples(const double* xyz, const TetMesh& tets, const Poles& 
                          options.maxEdgeFactor, boundary);
 }
 
+void nearestNeighbour2(const double* xyz, const TetMesh& tets, std::vector<double>& nearest2) {
+  nearest2.assign(tets.numPoints, std::numeric_limits<double>::infinity());
+  // Minima are exact, so taking each vertex's minimum over its three edges
+  // of a finite tetrahedron first gives the same values as edge by edge
+  // (with 4 stores per tetrahedron instead of 12). The finite edges of the
+  // infinite tetrahedra are hull edges, also edges of finite tetrahedra,
+  // so they change nothing where there are finite tetrahedra.
+  for (size_t t = 0; t < tets.numTets(); ++t) {
+    const uint32_t* v = &tets.tetVerts[4 * t];
+    if (isInfiniteTet(tets, t)) {
+      for (int i = 0; i < 4; ++i) {
+        if (v[i] == kInfiniteVertex) continue;
+        for (int j = i + 1; j < 4; ++j) {
+          if (v[j] == kInfiniteVertex) continue;
+          const double d2 = dist2(xyz, v[i], v[j]);
+          nearest2[v[i]] = std::min(nearest2[v[i]], d2);
+          nearest2[v[j]] = std::min(nearest2[v[j]], d2);
+        }
+      }
+      continue;
+    }
+    const double d01 = dist2(xyz, v[0], v[1]), d02 = dist2(xyz, v[0], v[2]),
+                 d03 = dist2(xyz, v[0], v[3]);
+    const double d12 = dist2(xyz, v[1], v[2]), d13 = dist2(xyz, v[1], v[3]),
+                 d23 = dist2(xyz, v[2], v[3]);
+    const double m[4] = {std::min(d01, std::min(d02, d03)), std::min(d01, std::min(d12, d13)),
+                         std::min(d02, std::min(d12, d23)), std::min(d03, std::min(d13, d23))};
+    for (int i = 0; i < 4; ++i) nearest2[v[i]] = std::min(nearest2[v[i]], m[i]);
+  }
+}
+
 size_t dropBoundaryFacets(const double* xyz, const TetMesh& tets,
                           const std::vector<uint8_t>& boundary, double maxEdgeFactor,
-                          std::vector<uint32_t>& facets) {
+                          std::vector<uint32_t>& facets, std::vector<double>& nearest2) {
   // The O(T) spacing pass only when a candidate has one or two flagged
   // vertices (none on a closed, well-sampled surface: 36 M instructions of
   // the 20k torus's 627 M after the Delaunay).
-  std::vector<double> nearest2;
+  nearest2.clear();
   size_t kept = 0;
   for (uint32_t key : facets) {
     uint32_t v[3];
@@ -221,7 +235,7 @@ size_t dropBoundaryFacets(const double* xyz, const TetMesh& tets,
     // Three flagged vertices, or large against the local spacing: spans an opening.
     bool drop = numBoundary == 3;
     if (numBoundary == 1 || numBoundary == 2) {
-      if (nearest2.empty()) nearest2 = nearestNeighbour2(xyz, tets);
+      if (nearest2.empty()) nearestNeighbour2(xyz, tets, nearest2);
       drop = spansOpening(xyz, nearest2, maxEdgeFactor, v);
     }
     if (!drop) facets[kept++] = key;

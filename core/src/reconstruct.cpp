@@ -133,6 +133,7 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
   t0 = Clock::now();
   if (progress && !progress("boundary", 0.0)) return cancelled("boundary");
   std::vector<uint8_t> boundary(numLocal, 0);
+  std::vector<double> nearest2;  // the spacing pass, shared with the front
   if (options.filterBoundaries) {
     BoundaryOptions bOptions;
     bOptions.ratio = options.boundaryRatio;
@@ -140,7 +141,7 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
     bOptions.undersampledEdgeFactor = options.undersampledEdgeFactor;
     detectBoundarySamples(lxyz, tets, poles, cands, bOptions, boundary);
     out.boundaryFacetsDropped =
-        dropBoundaryFacets(lxyz, tets, boundary, bOptions.maxEdgeFactor, cands.facets);
+        dropBoundaryFacets(lxyz, tets, boundary, bOptions.maxEdgeFactor, cands.facets, nearest2);
   }
   for (uint8_t b : boundary) out.boundarySamples += b;
   std::vector<double>().swap(cands.radius);
@@ -163,7 +164,8 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
     FrontOptions fOptions;
     fOptions.keepGenus = options.keepGenus;
     surface.gapTriangles +=
-        advanceFront(lxyz, tets, boundary, fOptions, surface.tri, std::move(surface.rank));
+        advanceFront(lxyz, tets, boundary, fOptions, surface.tri, std::move(surface.rank),
+                     std::move(nearest2));
   }
   std::vector<uint32_t>().swap(surface.rank);
   tets = TetMesh();

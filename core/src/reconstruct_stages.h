@@ -143,10 +143,16 @@ void detectBoundarySamples(const double* xyz, const TetMesh& tets, const Poles& 
 // Removes the candidates whose three vertices are all boundary samples, and
 // those with a boundary vertex whose longest edge is above `maxEdgeFactor`
 // times the largest nearest-neighbour distance of their vertices. Returns
-// how many were removed. O(T).
+// how many were removed. O(T). `nearest2` gets nearestNeighbour2 when the
+// rule needed it (a candidate with one or two boundary vertices), else is
+// left empty: the advancing front takes it instead of computing it again.
 size_t dropBoundaryFacets(const double* xyz, const TetMesh& tets,
                           const std::vector<uint8_t>& boundary, double maxEdgeFactor,
-                          std::vector<uint32_t>& facets);
+                          std::vector<uint32_t>& facets, std::vector<double>& nearest2);
+// Squared distance of every sample to its nearest neighbour along Delaunay
+// edges (#P; +inf for a point in no tetrahedron): the local spacing of the
+// boundary filtering and of the advancing front. O(T).
+void nearestNeighbour2(const double* xyz, const TetMesh& tets, std::vector<double>& nearest2);
 
 // --- manifold_extract.cpp ---------------------------------------------------
 
@@ -258,10 +264,12 @@ struct FrontOptions {
 // its border with other Delaunay facets, best first, keeping it an oriented
 // 2-manifold (docs/reconstruction.md). Returns the number of triangles added.
 // `rank`: lexicographicRanks of the points when the caller has them (moved
-// from, the same values the front would compute), else empty.
+// from, the same values the front would compute), else empty; `nearest2`
+// the same for nearestNeighbour2 (dropBoundaryFacets' output).
 size_t advanceFront(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
                     const FrontOptions& options, std::vector<uint32_t>& tri,
-                    std::vector<uint32_t>&& rank = std::vector<uint32_t>());
+                    std::vector<uint32_t>&& rank = std::vector<uint32_t>(),
+                    std::vector<double>&& nearest2 = std::vector<double>());
 
 // --- reconstruct.cpp ----------------------------------------------------------
 
