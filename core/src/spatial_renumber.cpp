@@ -108,8 +108,12 @@ void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
     for (size_t p = 0; p < numPoints; ++p)
       order.fromInput[p] = order.fromInput[tets.representative[p]];
   std::vector<uint32_t>().swap(tets.representative);
-  parallelFor(threads, tets.tetVerts.size(), [&](size_t, size_t b, size_t e) {
-    for (size_t i = b; i < e; ++i) {
+  // Split by tetrahedra (4 vertices each), not by vertex slots: at ~5
+  // instructions a slot, 32,768 slots (parallel.h's threshold) are about
+  // 50 us, less than a thread's start; every scan above ~1,300 points
+  // started a thread here for it (hippo2.ply: the only one of its run).
+  parallelFor(threads, tets.numTets(), [&](size_t, size_t b, size_t e) {
+    for (size_t i = 4 * b; i < 4 * e; ++i) {
       uint32_t& v = tets.tetVerts[i];
       if (v != kInfiniteVertex) v = order.fromInput[v];
     }
