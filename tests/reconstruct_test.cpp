@@ -461,7 +461,10 @@ TEST(AdvancingFront, SameResultWithTheCallersRanks) {
 // nearestNeighbour2 (the boundary filter's spacing, handed on to the front)
 // is the squared distance to the true nearest sample: the nearest-neighbour
 // graph is a subgraph of the Delaunay graph. Checked against a brute-force
-// scan on a terrain (open, so many edges are also hull edges).
+// scan on a terrain (open, so many edges are also hull edges), and so is
+// nearestNeighbourAt2, the same value from the tetrahedra around one sample
+// (dropBoundaryFacets' path when few samples are flagged), from every
+// tetrahedron of a sample's star as the start.
 TEST(BoundaryStage, NearestNeighbourIsTheTrueNearestSample) {
   REQUIRE_DELAUNAY();
   SampledSurface s = testing::sampleTerrain(0.05);
@@ -483,6 +486,16 @@ TEST(BoundaryStage, NearestNeighbourIsTheTrueNearestSample) {
     }
     ASSERT_DOUBLE_EQ(nearest2[p], best) << "point " << p;
   }
+  std::vector<uint8_t> seen(tets.numTets(), 0);
+  std::vector<uint32_t> stack, star;
+  for (uint32_t t = 0; t < tets.numTets(); ++t)
+    for (int i = 0; i < 4; ++i) {
+      const uint32_t p = tets.tetVerts[4 * size_t(t) + i];
+      if (p == kInfiniteVertex) continue;
+      ASSERT_EQ(nearestNeighbourAt2(s.xyz.data(), tets, p, t, seen, stack, star), nearest2[p])
+          << "point " << p << " from tet " << t;
+    }
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 0), std::ptrdiff_t(seen.size()));
 }
 
 // reconstruct hands the boundary filter's spacing pass to the front: the

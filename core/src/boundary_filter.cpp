@@ -220,13 +220,52 @@ void nearestNeighbour2(const double* xyz, const TetMesh& tets, std::vector<doubl
   }
 }
 
+double nearestNeighbourAt2(const double* xyz, const TetMesh& tets, uint32_t p, uint32_t tet,
+                           std::vector<uint8_t>& seen, std::vector<uint32_t>& stack,
+                           std::vector<uint32_t>& star) {
+  double best = std::numeric_limits<double>::infinity();
+  star.assign(1, tet);
+  stack.assign(1, tet);
+  seen[tet] = 1;
+  while (!stack.empty()) {
+    const uint32_t t = stack.back();
+    stack.pop_back();
+    const uint32_t* v = &tets.tetVerts[4 * size_t(t)];
+    for (int i = 0; i < 4; ++i) {
+      if (v[i] == p) continue;
+      if (v[i] != kInfiniteVertex) best = std::min(best, dist2(xyz, p, v[i]));
+      // The facet opposite v[i] contains p: across it the star goes on.
+      const uint32_t n = tets.tetNeighbors[4 * size_t(t) + i];
+      if (!seen[n]) {
+        seen[n] = 1;
+        star.push_back(n);
+        stack.push_back(n);
+      }
+    }
+  }
+  for (uint32_t t : star) seen[t] = 0;
+  return best;
+}
+
 size_t dropBoundaryFacets(const double* xyz, const TetMesh& tets,
                           const std::vector<uint8_t>& boundary, double maxEdgeFactor,
                           std::vector<uint32_t>& facets, std::vector<double>& nearest2) {
-  // The O(T) spacing pass only when a candidate has one or two flagged
-  // vertices (none on a closed, well-sampled surface: 36 M instructions of
-  // the 20k torus's 627 M after the Delaunay).
+  // The spacing only when a candidate has one or two flagged vertices (none
+  // on a closed, well-sampled surface: 36 M instructions of the 20k
+  // torus's 627 M after the Delaunay). With few flagged samples (at most
+  // 1/64 of them: kitten.xyz 14 of 5,210) it is computed per sample from
+  // the tetrahedra around it, when first needed (~1,300 instructions a
+  // sample; the whole pass is ~800 per sample); otherwise the whole pass,
+  // which the front takes over. The front makes its own pass when it runs
+  // after a per-sample filter (radar.xyz, 54 flagged: +1 M; kitten's
+  // extraction is closed, no front: -3.5 M; callgrind).
   nearest2.clear();
+  size_t flagged = 0;
+  for (uint8_t b : boundary) flagged += b;
+  const bool perSample = flagged <= tets.numPoints / 64;
+  std::vector<double> own;  // per sample: squared spacing, -1 until computed
+  std::vector<uint8_t> seen;
+  std::vector<uint32_t> stack, star;
   size_t kept = 0;
   for (uint32_t key : facets) {
     uint32_t v[3];
@@ -235,8 +274,15 @@ size_t dropBoundaryFacets(const double* xyz, const TetMesh& tets,
     // Three flagged vertices, or large against the local spacing: spans an opening.
     bool drop = numBoundary == 3;
     if (numBoundary == 1 || numBoundary == 2) {
-      if (nearest2.empty()) nearestNeighbour2(xyz, tets, nearest2);
-      drop = spansOpening(xyz, nearest2, maxEdgeFactor, v);
+      if (!perSample) {
+        if (nearest2.empty()) nearestNeighbour2(xyz, tets, nearest2);
+        drop = spansOpening(xyz, nearest2, maxEdgeFactor, v);
+      } else {
+        if (own.empty()) own.assign(tets.numPoints, -1.0), seen.assign(tets.numTets(), 0);
+        for (uint32_t u : v)
+          if (own[u] < 0) own[u] = nearestNeighbourAt2(xyz, tets, u, key / 4, seen, stack, star);
+        drop = spansOpening(xyz, own, maxEdgeFactor, v);
+      }
     }
     if (!drop) facets[kept++] = key;
   }

@@ -144,8 +144,10 @@ void detectBoundarySamples(const double* xyz, const TetMesh& tets, const Poles& 
 // those with a boundary vertex whose longest edge is above `maxEdgeFactor`
 // times the largest nearest-neighbour distance of their vertices. Returns
 // how many were removed. O(T). `nearest2` gets nearestNeighbour2 when the
-// rule needed it (a candidate with one or two boundary vertices), else is
-// left empty: the advancing front takes it instead of computing it again.
+// rule needed it (a candidate with one or two boundary vertices) and more
+// than 1/64 of the samples are boundary samples, else is left empty (the
+// few needed are computed one by one): the advancing front takes it
+// instead of computing it again.
 size_t dropBoundaryFacets(const double* xyz, const TetMesh& tets,
                           const std::vector<uint8_t>& boundary, double maxEdgeFactor,
                           std::vector<uint32_t>& facets, std::vector<double>& nearest2);
@@ -153,6 +155,11 @@ size_t dropBoundaryFacets(const double* xyz, const TetMesh& tets,
 // edges (#P; +inf for a point in no tetrahedron): the local spacing of the
 // boundary filtering and of the advancing front. O(T).
 void nearestNeighbour2(const double* xyz, const TetMesh& tets, std::vector<double>& nearest2);
+// nearestNeighbour2's value for one sample p, from the tetrahedra around it
+// (`tet` has p; `seen` #T zeros, left so; `stack`, `star` scratch). O(star).
+double nearestNeighbourAt2(const double* xyz, const TetMesh& tets, uint32_t p, uint32_t tet,
+                           std::vector<uint8_t>& seen, std::vector<uint32_t>& stack,
+                           std::vector<uint32_t>& star);
 
 // --- manifold_extract.cpp ---------------------------------------------------
 
