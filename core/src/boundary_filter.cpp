@@ -41,7 +41,10 @@
 // the ratio test tolerates (such samples are flagged and left out); sampling
 // that is not locally uniform: where the density changes by more than
 // `undersampledEdgeFactor` within one triangle, the rule takes the change
-// for a hole (on hippo2.ply it opens two such places, docs/benchmarks.md).
+// for a hole (on hippo2.ply it opens two such places, docs/benchmarks.md:
+// there a single-view scan's patches are separated by depth jumps 16-21
+// mean edges wide with no sample in them, which AFSR spans by walls seen
+// edge-on; docs/reconstruction.md).
 #include <algorithm>
 #include <cmath>
 #include <limits>
