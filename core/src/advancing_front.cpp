@@ -170,6 +170,7 @@ struct Front {
   std::vector<uint8_t> smallLoop;  // #F*3, 1 for a border halfedge on a short loop
 
   std::vector<uint32_t> rank;       // #P lexicographic rank of the point
+  std::vector<double> nearest2;     // #P nearestNeighbour2, given or computed in build()
   std::vector<double> spacing;      // #P nearest-neighbour distance
   std::vector<uint32_t> oneTet;     // #P a tetrahedron with the vertex
   std::vector<uint32_t> useCount;   // #P triangles at the vertex
@@ -191,8 +192,12 @@ struct Front {
   // live face at every used vertex, both rebuilt at the start of grow().
   std::vector<uint32_t> comp, vertFace;
   mutable std::vector<uint32_t> parent;  // path halving in findComp
-  FaceGrid grid;           // faces [0, gridFaces) for closeSlits' intersection tests
+  // closeSlits' intersection tests: scans of the live faces (scansDone of
+  // them so far) until a grid is built over faces [0, gridFaces).
+  FaceGrid grid;
+  bool gridBuilt = false;
   uint32_t gridFaces = 0;
+  size_t scansDone = 0;
   double cosTurn = 0, cosCloseTurn = 0, cosEarTurn = 0, cosFrozenEarTurn = 0;
 
   struct Entry {
@@ -258,37 +263,16 @@ struct Front {
   void build() {
     const size_t numPoints = tets.numPoints;
     if (rank.size() != numPoints) lexicographicRanks(xyz, numPoints, rank);
-    std::vector<double> nearest2(numPoints, std::numeric_limits<double>::infinity());
+    if (nearest2.size() != numPoints) nearestNeighbour2(xyz, tets, nearest2);
     oneTet.assign(numPoints, kNone);
-    // Minima are exact, so taking each vertex's minimum over its three edges
-    // of a finite tetrahedron first gives the same values as edge by edge
-    // (with 4 stores per tetrahedron instead of 12).
     for (size_t t = 0; t < tets.numTets(); ++t) {
       const uint32_t* v = &tets.tetVerts[4 * t];
-      if (isInfiniteTet(tets, t)) {
-        for (int i = 0; i < 4; ++i) {
-          if (v[i] == kInfiniteVertex) continue;
-          oneTet[v[i]] = uint32_t(t);
-          for (int j = i + 1; j < 4; ++j) {
-            if (v[j] == kInfiniteVertex) continue;
-            const double d2 = dist2(v[i], v[j]);
-            nearest2[v[i]] = std::min(nearest2[v[i]], d2);
-            nearest2[v[j]] = std::min(nearest2[v[j]], d2);
-          }
-        }
-        continue;
-      }
-      const double d01 = dist2(v[0], v[1]), d02 = dist2(v[0], v[2]), d03 = dist2(v[0], v[3]);
-      const double d12 = dist2(v[1], v[2]), d13 = dist2(v[1], v[3]), d23 = dist2(v[2], v[3]);
-      const double m[4] = {std::min(d01, std::min(d02, d03)), std::min(d01, std::min(d12, d13)),
-                           std::min(d02, std::min(d12, d23)), std::min(d03, std::min(d13, d23))};
-      for (int i = 0; i < 4; ++i) {
-        oneTet[v[i]] = uint32_t(t);
-        nearest2[v[i]] = std::min(nearest2[v[i]], m[i]);
-      }
+      for (int i = 0; i < 4; ++i)
+        if (v[i] != kInfiniteVertex) oneTet[v[i]] = uint32_t(t);
     }
     spacing.resize(numPoints);
     for (size_t p = 0; p < numPoints; ++p) spacing[p] = std::sqrt(nearest2[p]);
+    std::vector<double>().swap(nearest2);
     const size_t numFaces = tri.size() / 3;
     added.assign(numFaces, 0);
     dead.assign(numFaces, 0);
@@ -907,15 +891,54 @@ struct Front {
   size_t closeSlits() {
     const auto loops = shortLoops(options.slitLoop);
     if (loops.empty()) return 0;
-    // One grid for all rounds: built at the first call, then the faces
-    // added since are inserted (dead faces are skipped by the queries).
+    // Intersection candidates: while the tests this call can make (at most
+    // maxTests for a loop of n edges) keep the total within
+    // options.slitScans,
+    // each test scans the live faces (box overlap, then the exact test);
+    // otherwise the grid is built, once, and kept for all rounds, the faces
+    // added since inserted. Both give the same answer (whether any live face
+    // intersects), so the output does not depend on which is used. Most
+    // scans see a handful of tests (hippo2.ply: 2 over 8,500 faces), where
+    // the grid's build was 6.6 M instructions and a scan is ~0.35 M.
+    auto maxTests = [](size_t n) { return n == 3 ? 1 : n == 4 ? 4 : n * (n - 2); };
+    size_t bound = 0;
+    for (const auto& loop : loops) bound += maxTests(loop.size());
     const uint32_t numFaces = uint32_t(tri.size() / 3);
-    if (gridFaces == 0) {
+    if (!gridBuilt && scansDone + bound > options.slitScans) {
       grid.build(xyz, tri.data(), numFaces, 0, 2 * size_t(numFaces));
+      gridBuilt = true;
       gridFaces = numFaces;
     }
-    for (; gridFaces < numFaces; ++gridFaces)
-      if (!dead[gridFaces]) grid.insert(xyz, tri.data(), gridFaces);
+    if (gridBuilt)
+      for (; gridFaces < numFaces; ++gridFaces)
+        if (!dead[gridFaces]) grid.insert(xyz, tri.data(), gridFaces);
+    auto meetsMesh = [&](const uint32_t* v) {
+      const Box3 box = faceBox(xyz, v);
+      bool hit = false;
+      if (!gridBuilt) {
+        ++scansDone;
+        const uint32_t faces = uint32_t(tri.size() / 3);
+        // Box overlap one axis at a time (boxesOverlap's comparisons): most
+        // faces are far away on the first axis already.
+        auto boxMeets = [&](const uint32_t* f) {
+          for (int k = 0; k < 3; ++k) {
+            const double a = xyz[3 * size_t(f[0]) + k], b = xyz[3 * size_t(f[1]) + k],
+                         c = xyz[3 * size_t(f[2]) + k];
+            if (std::max(a, std::max(b, c)) < box.lo[k] || box.hi[k] < std::min(a, std::min(b, c)))
+              return false;
+          }
+          return true;
+        };
+        for (uint32_t id = 0; id < faces && !hit; ++id)
+          hit = !dead[id] && boxMeets(&tri[3 * size_t(id)]) &&
+                facesIntersect(xyz, v, &tri[3 * size_t(id)]);
+        return hit;
+      }
+      grid.query(box, [&](uint32_t id) {
+        if (!hit && !dead[id] && facesIntersect(xyz, v, &tri[3 * size_t(id)])) hit = true;
+      });
+      return hit;
+    };
     // Not degenerate, no fold beyond maxCloseTurn against a neighbour across
     // its edges, no intersection with a live triangle.
     auto fits = [&](uint32_t p, uint32_t q, uint32_t r) {
@@ -929,15 +952,14 @@ struct Front {
         if (faceNormalOk[g / 3] && n[0] * nG[0] + n[1] * nG[1] + n[2] * nG[2] < cosCloseTurn)
           return false;
       }
-      bool hit = false;
-      grid.query(faceBox(xyz, v), [&](uint32_t id) {
-        if (!hit && !dead[id] && facesIntersect(xyz, v, &tri[3 * size_t(id)])) hit = true;
-      });
-      return !hit;
+      return !meetsMesh(v);
     };
     auto add = [&](uint32_t p, uint32_t q, uint32_t r) {
-      grid.insert(xyz, tri.data(), addTriangle(p, q, r));
-      ++gridFaces;
+      const uint32_t f = addTriangle(p, q, r);
+      if (gridBuilt) {
+        grid.insert(xyz, tri.data(), f);
+        ++gridFaces;
+      }
     };
     size_t numAdded = 0;
     for (const auto& loop : loops) {
@@ -973,8 +995,10 @@ struct Front {
   // Takes back the newest triangle (closeSlits' last one: also in the grid).
   void undoLast() {
     const uint32_t f = uint32_t(tri.size() / 3 - 1);
-    grid.removeLast(xyz, tri.data(), f);
-    --gridFaces;
+    if (gridBuilt) {
+      grid.removeLast(xyz, tri.data(), f);
+      --gridFaces;
+    }
     removeTriangle(f);
     tri.resize(3 * size_t(f));
     twin.resize(tri.size());
@@ -1085,11 +1109,12 @@ struct Front {
 
 size_t advanceFront(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
                     const FrontOptions& options, std::vector<uint32_t>& tri,
-                    std::vector<uint32_t>&& rank) {
+                    std::vector<uint32_t>&& rank, std::vector<double>&& nearest2) {
   if (tri.empty()) return 0;
   Front front(xyz, tets, options, boundary, tri);
   if (!front.buildEdges()) return 0;
   front.rank = std::move(rank);
+  front.nearest2 = std::move(nearest2);
   front.build();
   return front.run();
 }

@@ -41,7 +41,10 @@
 // the ratio test tolerates (such samples are flagged and left out); sampling
 // that is not locally uniform: where the density changes by more than
 // `undersampledEdgeFactor` within one triangle, the rule takes the change
-// for a hole (on hippo2.ply it opens two such places, docs/benchmarks.md).
+// for a hole (on hippo2.ply it opens two such places, docs/benchmarks.md:
+// there a single-view scan's patches are separated by depth jumps 16-21
+// mean edges wide with no sample in them, which AFSR spans by walls seen
+// edge-on; docs/reconstruction.md).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -61,23 +64,6 @@ double dist2(const double* xyz, uint32_t a, uint32_t b) {
 
 double longestEdge2(const double* xyz, const uint32_t* v) {
   return std::max({dist2(xyz, v[0], v[1]), dist2(xyz, v[1], v[2]), dist2(xyz, v[2], v[0])});
-}
-
-// Squared nearest-neighbour distance of every sample along Delaunay edges:
-// the local sampling density. O(T).
-std::vector<double> nearestNeighbour2(const double* xyz, const TetMesh& tets) {
-  std::vector<double> nearest2(tets.numPoints, std::numeric_limits<double>::infinity());
-  for (size_t t = 0; t < tets.numTets(); ++t) {
-    if (tets.isInfinite(t)) continue;
-    const uint32_t* v = &tets.tetVerts[4 * t];
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) {
-        const double d2 = dist2(xyz, v[i], v[j]);
-        nearest2[v[i]] = std::min(nearest2[v[i]], d2);
-        nearest2[v[j]] = std::min(nearest2[v[j]], d2);
-      }
-  }
-  return nearest2;
 }
 
 // Is the candidate with vertices v longer than `factor` times the largest
@@ -206,13 +192,83 @@ void detectBoundarySamples(const double* xyz, const TetMesh& tets, const Poles& 
                          options.maxEdgeFactor, boundary);
 }
 
+void nearestNeighbour2(const double* xyz, const TetMesh& tets, std::vector<double>& nearest2) {
+  nearest2.assign(tets.numPoints, std::numeric_limits<double>::infinity());
+  // Minima are exact, so taking each vertex's minimum over its three edges
+  // of a finite tetrahedron first gives the same values as edge by edge
+  // (with 4 stores per tetrahedron instead of 12). The finite edges of the
+  // infinite tetrahedra are hull edges, also edges of finite tetrahedra,
+  // so they change nothing where there are finite tetrahedra.
+  for (size_t t = 0; t < tets.numTets(); ++t) {
+    const uint32_t* v = &tets.tetVerts[4 * t];
+    if (isInfiniteTet(tets, t)) {
+      for (int i = 0; i < 4; ++i) {
+        if (v[i] == kInfiniteVertex) continue;
+        for (int j = i + 1; j < 4; ++j) {
+          if (v[j] == kInfiniteVertex) continue;
+          const double d2 = dist2(xyz, v[i], v[j]);
+          nearest2[v[i]] = std::min(nearest2[v[i]], d2);
+          nearest2[v[j]] = std::min(nearest2[v[j]], d2);
+        }
+      }
+      continue;
+    }
+    const double d01 = dist2(xyz, v[0], v[1]), d02 = dist2(xyz, v[0], v[2]),
+                 d03 = dist2(xyz, v[0], v[3]);
+    const double d12 = dist2(xyz, v[1], v[2]), d13 = dist2(xyz, v[1], v[3]),
+                 d23 = dist2(xyz, v[2], v[3]);
+    const double m[4] = {std::min(d01, std::min(d02, d03)), std::min(d01, std::min(d12, d13)),
+                         std::min(d02, std::min(d12, d23)), std::min(d03, std::min(d13, d23))};
+    for (int i = 0; i < 4; ++i) nearest2[v[i]] = std::min(nearest2[v[i]], m[i]);
+  }
+}
+
+double nearestNeighbourAt2(const double* xyz, const TetMesh& tets, uint32_t p, uint32_t tet,
+                           std::vector<uint8_t>& seen, std::vector<uint32_t>& stack,
+                           std::vector<uint32_t>& star) {
+  double best = std::numeric_limits<double>::infinity();
+  star.assign(1, tet);
+  stack.assign(1, tet);
+  seen[tet] = 1;
+  while (!stack.empty()) {
+    const uint32_t t = stack.back();
+    stack.pop_back();
+    const uint32_t* v = &tets.tetVerts[4 * size_t(t)];
+    for (int i = 0; i < 4; ++i) {
+      if (v[i] == p) continue;
+      if (v[i] != kInfiniteVertex) best = std::min(best, dist2(xyz, p, v[i]));
+      // The facet opposite v[i] contains p: across it the star goes on.
+      const uint32_t n = tets.tetNeighbors[4 * size_t(t) + i];
+      if (!seen[n]) {
+        seen[n] = 1;
+        star.push_back(n);
+        stack.push_back(n);
+      }
+    }
+  }
+  for (uint32_t t : star) seen[t] = 0;
+  return best;
+}
+
 size_t dropBoundaryFacets(const double* xyz, const TetMesh& tets,
                           const std::vector<uint8_t>& boundary, double maxEdgeFactor,
-                          std::vector<uint32_t>& facets) {
-  // The O(T) spacing pass only when a candidate has one or two flagged
-  // vertices (none on a closed, well-sampled surface: 36 M instructions of
-  // the 20k torus's 627 M after the Delaunay).
-  std::vector<double> nearest2;
+                          std::vector<uint32_t>& facets, std::vector<double>& nearest2) {
+  // The spacing only when a candidate has one or two flagged vertices (none
+  // on a closed, well-sampled surface: 36 M instructions of the 20k
+  // torus's 627 M after the Delaunay). With few flagged samples (at most
+  // 1/64 of them: kitten.xyz 14 of 5,210) it is computed per sample from
+  // the tetrahedra around it, when first needed (~1,300 instructions a
+  // sample; the whole pass is ~800 per sample); otherwise the whole pass,
+  // which the front takes over. The front makes its own pass when it runs
+  // after a per-sample filter (radar.xyz, 54 flagged: +1 M; kitten's
+  // extraction is closed, no front: -3.5 M; callgrind).
+  nearest2.clear();
+  size_t flagged = 0;
+  for (uint8_t b : boundary) flagged += b;
+  const bool perSample = flagged <= tets.numPoints / 64;
+  std::vector<double> own;  // per sample: squared spacing, -1 until computed
+  std::vector<uint8_t> seen;
+  std::vector<uint32_t> stack, star;
   size_t kept = 0;
   for (uint32_t key : facets) {
     uint32_t v[3];
@@ -221,8 +277,15 @@ size_t dropBoundaryFacets(const double* xyz, const TetMesh& tets,
     // Three flagged vertices, or large against the local spacing: spans an opening.
     bool drop = numBoundary == 3;
     if (numBoundary == 1 || numBoundary == 2) {
-      if (nearest2.empty()) nearest2 = nearestNeighbour2(xyz, tets);
-      drop = spansOpening(xyz, nearest2, maxEdgeFactor, v);
+      if (!perSample) {
+        if (nearest2.empty()) nearestNeighbour2(xyz, tets, nearest2);
+        drop = spansOpening(xyz, nearest2, maxEdgeFactor, v);
+      } else {
+        if (own.empty()) own.assign(tets.numPoints, -1.0), seen.assign(tets.numTets(), 0);
+        for (uint32_t u : v)
+          if (own[u] < 0) own[u] = nearestNeighbourAt2(xyz, tets, u, key / 4, seen, stack, star);
+        drop = spansOpening(xyz, own, maxEdgeFactor, v);
+      }
     }
     if (!drop) facets[kept++] = key;
   }

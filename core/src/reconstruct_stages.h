@@ -143,10 +143,23 @@ void detectBoundarySamples(const double* xyz, const TetMesh& tets, const Poles& 
 // Removes the candidates whose three vertices are all boundary samples, and
 // those with a boundary vertex whose longest edge is above `maxEdgeFactor`
 // times the largest nearest-neighbour distance of their vertices. Returns
-// how many were removed. O(T).
+// how many were removed. O(T). `nearest2` gets nearestNeighbour2 when the
+// rule needed it (a candidate with one or two boundary vertices) and more
+// than 1/64 of the samples are boundary samples, else is left empty (the
+// few needed are computed one by one): the advancing front takes it
+// instead of computing it again.
 size_t dropBoundaryFacets(const double* xyz, const TetMesh& tets,
                           const std::vector<uint8_t>& boundary, double maxEdgeFactor,
-                          std::vector<uint32_t>& facets);
+                          std::vector<uint32_t>& facets, std::vector<double>& nearest2);
+// Squared distance of every sample to its nearest neighbour along Delaunay
+// edges (#P; +inf for a point in no tetrahedron): the local spacing of the
+// boundary filtering and of the advancing front. O(T).
+void nearestNeighbour2(const double* xyz, const TetMesh& tets, std::vector<double>& nearest2);
+// nearestNeighbour2's value for one sample p, from the tetrahedra around it
+// (`tet` has p; `seen` #T zeros, left so; `stack`, `star` scratch). O(star).
+double nearestNeighbourAt2(const double* xyz, const TetMesh& tets, uint32_t p, uint32_t tet,
+                           std::vector<uint8_t>& seen, std::vector<uint32_t>& stack,
+                           std::vector<uint32_t>& star);
 
 // --- manifold_extract.cpp ---------------------------------------------------
 
@@ -240,6 +253,12 @@ struct FrontOptions {
   // these intersect nothing (not necessarily Delaunay facets).
   bool closeSlits = true;
   uint32_t slitLoop = 4;  // 5-6 measured: the loops left are sharp folds, no gain
+  // The slits' intersection tests scan all faces while there are at most
+  // this many of them in all; beyond, a face grid answers them (the same
+  // answers). A scan costs ~40 instructions per face, the grid's build
+  // ~800 (callgrind, hippo2.ply and blobby.xyz): 8 scans cost less than half
+  // a build, and most scans need 1-7 tests.
+  size_t slitScans = 8;
   // Rounds of growing; between two, the triangles along loops of at most
   // foldLoop edges are removed where that keeps the surface manifold.
   uint32_t rounds = 8;
@@ -252,10 +271,12 @@ struct FrontOptions {
 // its border with other Delaunay facets, best first, keeping it an oriented
 // 2-manifold (docs/reconstruction.md). Returns the number of triangles added.
 // `rank`: lexicographicRanks of the points when the caller has them (moved
-// from, the same values the front would compute), else empty.
+// from, the same values the front would compute), else empty; `nearest2`
+// the same for nearestNeighbour2 (dropBoundaryFacets' output).
 size_t advanceFront(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
                     const FrontOptions& options, std::vector<uint32_t>& tri,
-                    std::vector<uint32_t>&& rank = std::vector<uint32_t>());
+                    std::vector<uint32_t>&& rank = std::vector<uint32_t>(),
+                    std::vector<double>&& nearest2 = std::vector<double>());
 
 // --- reconstruct.cpp ----------------------------------------------------------
 
