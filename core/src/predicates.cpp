@@ -1072,10 +1072,36 @@ struct InsphereFloat {
   double det;
 };
 
-// Pairs of doubles (SSE2 on x86-64, simd128 in wasm; plain doubles
-// elsewhere). Lane-wise IEEE operations: each lane rounds like the scalar
-// expression it stands for.
+// Pairs of doubles. Lane-wise IEEE operations: each lane rounds like the
+// scalar expression it stands for, so both forms below give the same bits.
+// SSE2 vectors on x86-64 (plain doubles on targets without vectors). In
+// WebAssembly two scalar doubles: V8's code for the simd128 form (a lane
+// insert per pair built from two loads, a lane extract per stored
+// difference, shuffles for swapLanes) made the whole bench process run
+// 10% more instructions on the 100k cube and the 47k torus, where this
+// static filter decides nearly every insphere call, and 4% more on the
+// 100k sphere (docs/benchmarks.md, "Session 7: the wasm Delaunay against
+// native, function by function").
+#if defined(__wasm__)
+struct V2 {
+  double lane[2];
+  double operator[](int i) const { return lane[i]; }
+};
+inline V2 operator+(V2 a, V2 b) {
+  return V2{{a.lane[0] + b.lane[0], a.lane[1] + b.lane[1]}};
+}
+inline V2 operator-(V2 a, V2 b) {
+  return V2{{a.lane[0] - b.lane[0], a.lane[1] - b.lane[1]}};
+}
+inline V2 operator*(V2 a, V2 b) {
+  return V2{{a.lane[0] * b.lane[0], a.lane[1] * b.lane[1]}};
+}
+inline V2 operator-(V2 a, double b) {
+  return V2{{a.lane[0] - b, a.lane[1] - b}};
+}
+#else
 typedef double V2 __attribute__((vector_size(16)));
+#endif
 
 inline V2 swapLanes(V2 v) {
   return V2{v[1], v[0]};
