@@ -12,10 +12,13 @@
 // runs, finite and infinite tets, predicate stage counts of one run, and peak
 // memory (native: getrusage maxrss; wasm: heap size) right after the first
 // run, output included: the repeats can raise the process's maximum by heap
-// fragmentation (1M cube: 272 -> 276 MB), which one triangulation never sees.
+// fragmentation (1M cube: 272 -> 276 MB), which one triangulation never sees;
+// hash= (the output arrays as they are) and tetset= (the set of tetrahedra,
+// order-independent; see tetSetHash).
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -166,6 +169,33 @@ double cpuMs() {
 #endif
 }
 
+// A checksum of the SET of oriented tetrahedra, infinite ones included,
+// independent of the order of the tetrahedra and of the rotation of each one's
+// vertices: a change that only reorders the output (another walk, another
+// cavity search order) keeps it, hash= does not. Each tetrahedron's vertices
+// are sorted, and when the sort was an odd permutation the last two are
+// swapped: two listings of a tetrahedron give the same tuple exactly when they
+// differ by an even permutation (the same orientation). The neighbours follow
+// from the set, so they are not hashed.
+uint64_t tetSetHash(const crustfill::TetMesh& tets) {
+  std::vector<std::array<uint32_t, 4>> all(tets.numTets());
+  for (size_t t = 0; t < all.size(); ++t) {
+    std::array<uint32_t, 4>& k = all[t];
+    for (int i = 0; i < 4; ++i) k[i] = tets.tetVerts[4 * t + i];
+    bool odd = false;
+    for (int i = 1; i < 4; ++i) {  // insertion sort, counting the swaps' parity
+      for (int j = i; j > 0 && k[j - 1] > k[j]; --j) std::swap(k[j - 1], k[j]), odd = !odd;
+    }
+    if (odd) std::swap(k[2], k[3]);
+  }
+  std::sort(all.begin(), all.end());
+  uint64_t hash = 0xcbf29ce484222325ull;
+  for (const std::array<uint32_t, 4>& k : all) {
+    for (uint32_t x : k) hash = (hash ^ x) * 0x100000001b3ull;
+  }
+  return hash;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -236,11 +266,12 @@ int main(int argc, char** argv) {
     for (const std::vector<uint32_t>* a : {&tets.tetVerts, &tets.tetNeighbors}) {
       for (uint32_t x : *a) hash = (hash ^ x) * 0x100000001b3ull;
     }
+    const uint64_t setHash = tetSetHash(tets);
     std::printf(
         "n=%zu ms=%.2f cpums=%.2f min_ms=%.2f min_cpums=%.2f runs=%d finite=%zu infinite=%zu "
         "peak=%ld before=%ld "
         "orient=%llu/%llu/%llu/%llu "
-        "insphere=%llu/%llu/%llu/%llu/%llu sos=%llu maxcavity=%zu hash=%016llx\n",
+        "insphere=%llu/%llu/%llu/%llu/%llu sos=%llu maxcavity=%zu hash=%016llx tetset=%016llx\n",
         xyz.size() / 3, median(wall), median(cpu), *std::min_element(wall.begin(), wall.end()),
         *std::min_element(cpu.begin(), cpu.end()), runs, st.finiteTets, st.infiniteTets, peak, before,
         (unsigned long long)st.orientCalls, (unsigned long long)st.orientStatic,
@@ -248,7 +279,7 @@ int main(int argc, char** argv) {
         (unsigned long long)st.insphereCalls, (unsigned long long)st.insphereStatic,
         (unsigned long long)st.insphereDynamic, (unsigned long long)st.insphereDoubleWord,
         (unsigned long long)st.insphereExact, (unsigned long long)st.insphereSymbolic,
-        st.maxCavity, (unsigned long long)hash);
+        st.maxCavity, (unsigned long long)hash, (unsigned long long)setHash);
     return 0;
   }
   std::fprintf(stderr,

@@ -299,39 +299,108 @@ TEST(Delaunay3d, StatusesForInputsWithoutTetrahedralization) {
   EXPECT_TRUE(tets.tetVerts.empty());
 }
 
+namespace {
+
+// Triangulates xyz as given and in `trials` shuffled orders with other BRIO
+// seeds: every run validates exactly and gives the same finite tetrahedra.
+// Returns the reference run's mesh.
+TetMesh expectSameTetsForAnyOrder(const std::vector<double>& xyz, uint64_t shuffleSeed,
+                                  int trials) {
+  const size_t n = xyz.size() / 3;
+  std::vector<uint32_t> identity(n);
+  for (size_t i = 0; i < n; ++i) identity[i] = uint32_t(i);
+  TetMesh reference;
+  triangulateAndValidate(xyz, reference);
+  const std::set<Tet> expected = finiteTetSet(reference, identity);
+  std::mt19937_64 rng(shuffleSeed);
+  for (int trial = 0; trial < trials; ++trial) {
+    std::vector<uint32_t> perm = identity;  // permuted index -> original index
+    std::shuffle(perm.begin(), perm.end(), rng);
+    std::vector<double> permuted(3 * n);
+    for (size_t i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k) permuted[3 * i + k] = xyz[3 * perm[i] + k];
+    }
+    DelaunayOptions options;
+    options.seed = 1000 + trial;
+    TetMesh tets;
+    Result r = delaunay3d(permuted.data(), n, options, tets);
+    EXPECT_TRUE(r.ok()) << "trial " << trial << ": " << r.message;
+    if (!r.ok()) continue;
+    Result v = validateTetMesh(permuted.data(), n, tets, true);
+    EXPECT_TRUE(v.ok()) << "trial " << trial << ": " << v.message;
+    EXPECT_EQ(finiteTetSet(tets, perm), expected) << "trial " << trial;
+  }
+  return reference;
+}
+
+size_t hullFacets(const TetMesh& tets) {
+  size_t hull = 0;
+  for (size_t t = 0; t < tets.numTets(); ++t) hull += tets.isInfinite(t);
+  return hull;
+}
+
+}  // namespace
+
 // The perturbed DT is unique: any input order and any BRIO seed give the
 // same tetrahedra, also on the fully degenerate lattice.
 TEST(Delaunay3d, SameTetrahedraForAnyOrderAndSeed) {
   std::vector<double> base = lattice(9);
   std::vector<double> cloud = uniformCube(2000, 11);
   base.insert(base.end(), cloud.begin(), cloud.end());
-  const size_t n = base.size() / 3;
-  std::vector<uint32_t> identity(n);
-  for (size_t i = 0; i < n; ++i) identity[i] = uint32_t(i);
-  TetMesh reference;
-  triangulateAndValidate(base, reference);
-  std::set<Tet> expected = finiteTetSet(reference, identity);
+  expectSameTetsForAnyOrder(base, 12, 3);
+}
 
-  std::mt19937_64 rng(12);
-  for (int trial = 0; trial < 3; ++trial) {
-    std::vector<uint32_t> perm = identity;
-    std::shuffle(perm.begin(), perm.end(), rng);
-    std::vector<double> permuted(3 * n);
-    std::vector<uint32_t> back(n);  // permuted index -> original index
-    for (size_t i = 0; i < n; ++i) {
-      for (int k = 0; k < 3; ++k) permuted[3 * i + k] = base[3 * perm[i] + k];
-      back[i] = perm[i];
-    }
-    DelaunayOptions options;
-    options.seed = 1000 + trial;
-    TetMesh tets;
-    ASSERT_TRUE(delaunay3d(permuted.data(), n, options, tets).ok());
-    EXPECT_EQ(finiteTetSet(tets, back), expected) << "trial " << trial;
+// Inputs in convex position (points on a sphere, on a paraboloid cap like a
+// scanned half-shell): every point is outside the hull of the points before
+// it, so after the first few every walk starts on the hull and walks over
+// its facets (Builder::walkHull). Every point ends on the hull (2n - 4 hull
+// facets), the mesh validates exactly, and the tetrahedra do not depend on
+// the order.
+TEST(Delaunay3d, PointsInConvexPositionWalkOverTheHull) {
+  std::vector<double> sphere = onSphere(3000, 31);
+  TetMesh tets = expectSameTetsForAnyOrder(sphere, 32, 3);
+  EXPECT_EQ(hullFacets(tets), 2 * (sphere.size() / 3) - 4);
+
+  std::mt19937_64 rng(33);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> cap;
+  for (int i = 0; i < 2000; ++i) {
+    const double x = u(rng), y = u(rng);
+    cap.insert(cap.end(), {x, y, x * x + y * y});
   }
+  tets = expectSameTetsForAnyOrder(cap, 34, 3);
+  EXPECT_EQ(hullFacets(tets), 2 * (cap.size() / 3) - 4);
+  expectEulerRelations(tets);
+}
+
+// Walks that start on the hull but end inside: points on a sphere mixed with
+// points inside it (a run of points joining the hull, then one inside: the
+// hull walk stops on a facet that does not see it and the walk goes on
+// inside), and the surface of an integer lattice, whose hull facets are
+// coplanar by the hundred (points on a facet's plane: the facet test is
+// zero, the conflict is decided by the tetrahedron inside).
+TEST(Delaunay3d, WalksFromTheHullToPointsInsideAndOnCoplanarFacets) {
+  std::vector<double> mixed = onSphere(2000, 41);
+  std::vector<double> inside = uniformCube(2000, 42);
+  for (double& c : inside) c *= 0.5;
+  mixed.insert(mixed.end(), inside.begin(), inside.end());
+  TetMesh tets = expectSameTetsForAnyOrder(mixed, 43, 3);
+  EXPECT_EQ(hullFacets(tets), 2 * 2000u - 4);
+
+  std::vector<double> surface;
+  const std::vector<double> grid = lattice(12);
+  for (size_t i = 0; i < grid.size(); i += 3) {
+    const double* p = &grid[i];
+    bool onBoundary = false;
+    for (int k = 0; k < 3; ++k) onBoundary |= p[k] == 0.0 || p[k] == 11.0;
+    if (onBoundary) surface.insert(surface.end(), p, p + 3);
+  }
+  tets = expectSameTetsForAnyOrder(surface, 44, 3);
+  expectEulerRelations(tets);
 }
 
 // The builder links a new star through local numbers of the cavity
-// boundary's vertices (at most 254) and falls back to a hash of vertex pairs
+// boundary's vertices (at most 62) and falls back to a hash of vertex pairs
 // beyond. The centre of points on a sphere is in conflict with every finite
 // tetrahedron, so inserted after a few hundred of them its boundary has more
 // vertices than that; both paths must give the same, valid tetrahedralization.
@@ -358,7 +427,8 @@ TEST(Delaunay3d, CavityWithMoreBoundaryVerticesThanLocalNumbers) {
       EXPECT_EQ(finiteTetSet(tets, identity), expected) << "seed " << seed;
     }
   }
-  // A boundary with at most 254 vertices has at most 2 * 254 - 4 faces.
+  // Far more tetrahedra than a boundary of 62 (or 254, the limit before
+  // session 7) vertices has faces (2 * 62 - 4).
   EXPECT_GT(largest, 2 * 254u);
 }
 

@@ -97,10 +97,23 @@ constexpr StarFace kStarFace[4][3] = {
     {{0, 2, 1}, {1, 0, 2}, {2, 1, 0}},
 };
 
+// Consecutive points joining the hull after which the next walk starts on
+// the hull (Builder::insert).
+constexpr uint32_t kHullStartRun = 2;
+
 // Local numbers of the cavity boundary's vertices (one byte per point, kNoLocal
-// when unnumbered); a boundary with more vertices links through the hash.
+// when unnumbered): 0..kMaxLocal-1, the star table's entry for the pair (x, y)
+// at x * kLocalStride + y. A boundary with more vertices links through the
+// hash; the vertices it leaves unnumbered (kNoLocal) write past the rows in
+// use, where nothing reads: the table has kStarTableSize entries, up to the
+// pair (kNoLocal, kNoLocal). The rows of a
+// typical cavity span 2-5 KB (4-20 KB with the stride of 256 of session 5,
+// a 4 KB page per row in use): more than 63 boundary vertices are rare (100k
+// sphere 54 of 100k insertions, radar 6 of 21k, the 100k cube none).
 constexpr uint8_t kNoLocal = 0xFF;
-constexpr size_t kLocalStride = 256;
+constexpr size_t kLocalStride = 64;
+constexpr uint32_t kMaxLocal = kLocalStride - 1;
+constexpr size_t kStarTableSize = size_t(kNoLocal) * kLocalStride + kNoLocal + 1;
 
 // kEdgeWithout[f][k]: the two local vertices other than f and k (k != f).
 constexpr uint8_t kEdgeWithout[4][4][2] = {
@@ -197,7 +210,7 @@ class Builder {
     numPoints_ = numPoints;
     // The infinite vertex is numbered at the last entry.
     assignPrefaulted(localId_, numPoints + 1, kNoLocal);
-    resizePrefaulted(edgeByLocal_, kLocalStride * kLocalStride);
+    resizePrefaulted(edgeByLocal_, kStarTableSize);
     size_t tets = numPoints * 7 + 64;
     verts_.reserve(4 * tets);
     nbrs_.reserve(4 * tets);
@@ -231,6 +244,11 @@ class Builder {
       }
     }
     last_ = t0;
+    // The first tetrahedron's centroid (rounded) is inside every later hull,
+    // which only grows: the hull walk's centre of projection.
+    for (int k = 0; k < 3; ++k) {
+      interior_[k] = 0.25 * (pt(a)[k] + pt(b)[k] + pt(c)[k] + pt(d)[k]);
+    }
   }
 
   // Out of line on purpose: this function holds no object with a
@@ -300,7 +318,11 @@ class Builder {
     // edgeByLocal_[x, y] by the local numbers of x and y; the neighbour's
     // face holds y -> x. Every entry read was written by this insertion (the
     // boundary is a closed surface), so the table is never cleared.
-    uint32_t lastFinite = kNoTet;
+    uint32_t lastFinite = kNoTet, lastInfinite = kNoTet;
+    // p is outside the hull when the walk ended in an infinite tetrahedron
+    // (the facet sees p); then one of the new infinite ones is looked for.
+    const bool outside = isInfinite(&verts[4 * size_t(t0)]);
+    bool seekInfinite = outside;
     uint32_t numLocal = 0;
     uint32_t* edges = edgeByLocal_.data();
     for (BoundaryFace& b : boundary_) {
@@ -313,7 +335,7 @@ class Builder {
       for (int j = 0; j < 3; ++j) {
         const uint32_t u = b.v[kFaceVertex[b.f][j]];
         uint8_t& l = localId_[std::min<size_t>(u, localId_.size() - 1)];
-        if (l == kNoLocal && numLocal < kNoLocal) {
+        if (l == kNoLocal && numLocal < kMaxLocal) {
           l = uint8_t(numLocal++);
           localVerts_.push(u);
         }
@@ -322,17 +344,22 @@ class Builder {
       for (const StarFace& e : kStarFace[b.f]) {
         edges[b.local[e.x] * kLocalStride + b.local[e.y]] = faceRef(n, e.k);
       }
-      if (lastFinite == kNoTet && !isInfinite(v)) lastFinite = n;
+      if (lastFinite == kNoTet && !isInfinite(v)) {
+        lastFinite = n;
+      } else if (seekInfinite && isInfinite(v)) {
+        lastInfinite = n;
+        seekInfinite = false;
+      }
     }
-    if (numLocal < kNoLocal) {
+    if (numLocal < kMaxLocal) {
       for (const BoundaryFace& b : boundary_) {
         for (const StarFace& e : kStarFace[b.f]) {
           nbrs_[faceRef(b.tet, e.k)] = edges[b.local[e.y] * kLocalStride + b.local[e.x]];
         }
       }
     } else {
-      // More than 254 boundary vertices (a point that sees much of a large
-      // hull, or a centre of cospherical points): link by vertex pairs.
+      // More than kMaxLocal - 1 boundary vertices (a point that sees much of
+      // a large hull, or a centre of cospherical points): link by vertex pairs.
       prepareEdgeTable(boundary_.size());
       for (const BoundaryFace& b : boundary_) {
         for (int k = 0; k < 4; ++k) {
@@ -345,7 +372,16 @@ class Builder {
     }
     for (uint32_t u : localVerts_) localId_[std::min<size_t>(u, localId_.size() - 1)] = kNoLocal;
     localVerts_.clear();
-    last_ = lastFinite != kNoTet ? lastFinite : tetOfRef(boundary_.back().outside);
+    // After a run of points that joined the hull the next walk starts on the
+    // hull (see locate()): on inputs in convex position (radar, points on a
+    // sphere) the next point is outside too, near this one's new hull facets.
+    // A single point outside is no sign: on the other scans the next point
+    // was then mostly inside, and the walk from the hull longer (v-fandisk
+    // +5% instructions when every such point started the next walk there).
+    outsideRun_ = outside ? outsideRun_ + 1 : 0;
+    last_ = lastInfinite != kNoTet && outsideRun_ >= kHullStartRun ? lastInfinite
+            : lastFinite != kNoTet ? lastFinite
+                                   : tetOfRef(boundary_.back().outside);
     maxCavity_ = std::max(maxCavity_, cavity_.size());
   }
 
@@ -507,8 +543,18 @@ class Builder {
   // Visibility walk: cross a face only when p is strictly beyond it. Ends in
   // a finite tetrahedron containing p (closed), which is in conflict since p
   // is not one of its vertices, or in an infinite one whose facet sees p.
+  // From an infinite tetrahedron it first walks over the hull (walkHull()),
+  // and enters the interior only where that walk stops on a facet that does
+  // not see p.
   uint32_t locate(const double* p) {
     uint32_t t = last_, prev = kNoTet;
+    if (const int inf = infiniteMask(&verts_[4 * size_t(t)])) {
+      int k = __builtin_ctz(unsigned(inf));
+      t = walkHull(t, k, p);
+      if (orientFace(t, k, p) > 0) return t;
+      prev = t;
+      t = tetOfRef(nbrs_[faceRef(t, k)]);
+    }
     for (;;) {
       if (const int inf = infiniteMask(&verts_[4 * size_t(t)])) {
         const int k = __builtin_ctz(unsigned(inf));
@@ -533,6 +579,61 @@ class Builder {
       }
       if (!moved) return t;
     }
+  }
+
+  // Walk over the hull's facets (the infinite tetrahedra) toward p, from the
+  // infinite tetrahedron t with the infinite vertex at local k. Returns the
+  // first one whose facet sees p (orient3d > 0), or the one where the walk
+  // stops; k is updated to its infinite vertex. The walk is a visibility walk
+  // in the central projection of the hull from interior_, a point strictly
+  // inside it: the cone from interior_ over a facet holds the points that
+  // project into it, and a point outside the hull that lies in a facet's cone
+  // sees that facet (the segment from interior_ leaves the hull through it).
+  // Replacing the infinite vertex of t by interior_ gives a negatively
+  // oriented tetrahedron (interior_ is behind the facet), so p is beyond the
+  // plane through interior_ and the hull edge of face j when orient3d of that
+  // face with p is positive: then cross to the infinite tetrahedron across j,
+  // which has the same plane. Only the walk's path depends on these tests,
+  // never the output: locate() still returns a tetrahedron in conflict by
+  // the tests above (a facet that sees p, or the walk's end inside). The
+  // projection's triangulation is not Delaunay, so like any visibility walk
+  // it could cycle; the random face order and a step limit (then the
+  // interior walk takes over) bound it.
+  //
+  // Why: on inputs in convex position (radar, points on a sphere) every point
+  // is outside the hull built so far, and the interior walk from the last
+  // finite tetrahedron crossed 8.3 tetrahedra and 13.5 orient3d per point
+  // to reach the hull (session 6).
+  uint32_t walkHull(uint32_t t, int& k, const double* p) {
+    constexpr int kMaxSteps = 1024;
+    uint32_t prev = kNoTet;
+    for (int step = 0; step < kMaxSteps; ++step) {
+      if (orientFace(t, k, p) > 0) return t;
+      const uint32_t* v = &verts_[4 * size_t(t)];
+      rng_ = rng_ * 6364136223846793005ull + 1442695040888963407ull;
+      const int first = int(rng_ >> 62);
+      bool moved = false;
+      for (int i = 0; i < 4; ++i) {
+        const int j = (first + i) & 3;
+        if (j == k) continue;
+        const uint32_t u = tetOfRef(nbrs_[faceRef(t, j)]);
+        if (u == prev) continue;
+        const double* q[3];
+        for (int m = 0; m < 3; ++m) {
+          const int l = kFaceVertex[j][m];
+          q[m] = l == k ? interior_ : pt(v[l]);
+        }
+        if (orient3d(q[0], q[1], q[2], p) > 0) {
+          prev = t;
+          t = u;
+          k = __builtin_ctz(unsigned(infiniteMask(&verts_[4 * size_t(u)])));
+          moved = true;
+          break;
+        }
+      }
+      if (!moved) return t;
+    }
+    return t;
   }
 
   // Edge table for linking the new tetrahedra around p: each edge of the
@@ -578,6 +679,7 @@ class Builder {
   const double* xyz_;
   double boxBound_;   // insphere's semi-static bound for the input's bounding box
   double centre_[3];  // the box centre: insphere's lifts relative to it (stage 2b)
+  double interior_[3] = {0, 0, 0};  // inside every hull (start()): walkHull()'s centre
   std::vector<uint32_t>& verts_;
   std::vector<uint32_t>& nbrs_;
   Stack<uint32_t> free_;
@@ -590,6 +692,7 @@ class Builder {
   std::vector<size_t> usedSlots_;
   size_t edgeMask_ = 0;
   uint32_t last_ = 0;
+  uint32_t outsideRun_ = 0;  // consecutive points that joined the hull
   uint64_t rng_ = 0x853c49e6748fea9bull;
   size_t maxCavity_ = 0;
   uint32_t touchSink_ = 0;  // keeps the touch loads (never read)
@@ -646,7 +749,8 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
     if (rep[i] == i) order.push_back(uint32_t(i));
   }
   // The representatives are recomputed after the insertions (the same
-  // deterministic pass), so they do not add to the peak memory.
+  // deterministic pass, or none when there were no duplicates), so they do
+  // not add to the peak memory.
   std::vector<uint32_t>().swap(rep);
   const size_t numDistinct = order.size();
   if (numDistinct < 4) {
@@ -715,7 +819,15 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
   std::vector<double>().swap(sorted);
   builder.compact(order);
   std::vector<uint32_t>().swap(order);
-  mergeDuplicates(xyz, numPoints, out.representative);
+  if (merged > 0) {
+    mergeDuplicates(xyz, numPoints, out.representative);
+  } else {
+    // No duplicates (most inputs): every point represents itself, without
+    // the second hashing pass and its table (8 MB of fresh pages at 1M
+    // points, which this VM maps at ~10 us each on first touch).
+    resizePrefaulted(out.representative, numPoints);
+    for (size_t i = 0; i < numPoints; ++i) out.representative[i] = uint32_t(i);
+  }
   out.numPoints = numPoints;
   if (options.progress) options.progress("delaunay", 1.0);
 
