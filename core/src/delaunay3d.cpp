@@ -97,10 +97,6 @@ constexpr StarFace kStarFace[4][3] = {
     {{0, 2, 1}, {1, 0, 2}, {2, 1, 0}},
 };
 
-// Consecutive points joining the hull after which the next walk starts on
-// the hull (Builder::insert).
-constexpr uint32_t kHullStartRun = 2;
-
 // Local numbers of the cavity boundary's vertices (one byte per point, kNoLocal
 // when unnumbered): 0..kMaxLocal-1, the star table's entry for the pair (x, y)
 // at x * kLocalStride + y. A boundary with more vertices links through the
@@ -321,8 +317,7 @@ class Builder {
     uint32_t lastFinite = kNoTet, lastInfinite = kNoTet;
     // p is outside the hull when the walk ended in an infinite tetrahedron
     // (the facet sees p); then one of the new infinite ones is looked for.
-    const bool outside = isInfinite(&verts[4 * size_t(t0)]);
-    bool seekInfinite = outside;
+    bool seekInfinite = isInfinite(&verts[4 * size_t(t0)]);
     uint32_t numLocal = 0;
     uint32_t* edges = edgeByLocal_.data();
     for (BoundaryFace& b : boundary_) {
@@ -372,14 +367,12 @@ class Builder {
     }
     for (uint32_t u : localVerts_) localId_[std::min<size_t>(u, localId_.size() - 1)] = kNoLocal;
     localVerts_.clear();
-    // After a run of points that joined the hull the next walk starts on the
-    // hull (see locate()): on inputs in convex position (radar, points on a
-    // sphere) the next point is outside too, near this one's new hull facets.
-    // A single point outside is no sign: on the other scans the next point
-    // was then mostly inside, and the walk from the hull longer (v-fandisk
-    // +5% instructions when every such point started the next walk there).
-    outsideRun_ = outside ? outsideRun_ + 1 : 0;
-    last_ = lastInfinite != kNoTet && outsideRun_ >= kHullStartRun ? lastInfinite
+    // After a point outside the hull the next walk starts on the hull (see
+    // locate()): on inputs in convex position (radar, points on a sphere) the
+    // next point is outside too, near this one's new hull facets. (Waiting
+    // for a run of two such points changed the other scans' instructions by
+    // 0.2% or less, either way.)
+    last_ = lastInfinite != kNoTet ? lastInfinite
             : lastFinite != kNoTet ? lastFinite
                                    : tetOfRef(boundary_.back().outside);
     maxCavity_ = std::max(maxCavity_, cavity_.size());
@@ -551,7 +544,7 @@ class Builder {
     if (const int inf = infiniteMask(&verts_[4 * size_t(t)])) {
       int k = __builtin_ctz(unsigned(inf));
       t = walkHull(t, k, p);
-      if (orientFace(t, k, p) > 0) return t;
+      if (k < 0) return t;
       prev = t;
       t = tetOfRef(nbrs_[faceRef(t, k)]);
     }
@@ -583,12 +576,14 @@ class Builder {
 
   // Walk over the hull's facets (the infinite tetrahedra) toward p, from the
   // infinite tetrahedron t with the infinite vertex at local k. Returns the
-  // first one whose facet sees p (orient3d > 0), or the one where the walk
-  // stops; k is updated to its infinite vertex. The walk is a visibility walk
-  // in the central projection of the hull from interior_, a point strictly
-  // inside it: the cone from interior_ over a facet holds the points that
-  // project into it, and a point outside the hull that lies in a facet's cone
-  // sees that facet (the segment from interior_ leaves the hull through it).
+  // first one whose facet sees p (orient3d > 0), with k set to -1, or the one
+  // where the walk stops, with k set to its infinite vertex. The walk is a
+  // visibility walk in the central projection of the hull from interior_, a
+  // point strictly inside it: the cone from interior_ over a facet holds the
+  // points that project into it, and a point outside the hull that lies in a
+  // facet's cone sees that facet (the segment from interior_ leaves the hull
+  // through it). Sources: O. Devillers, S. Pion, M. Teillaud, "Walking in a
+  // triangulation" (the visibility walk and its termination by randomness).
   // Replacing the infinite vertex of t by interior_ gives a negatively
   // oriented tetrahedron (interior_ is behind the facet), so p is beyond the
   // plane through interior_ and the hull edge of face j when orient3d of that
@@ -608,7 +603,10 @@ class Builder {
     constexpr int kMaxSteps = 1024;
     uint32_t prev = kNoTet;
     for (int step = 0; step < kMaxSteps; ++step) {
-      if (orientFace(t, k, p) > 0) return t;
+      if (orientFace(t, k, p) > 0) {
+        k = -1;
+        return t;
+      }
       const uint32_t* v = &verts_[4 * size_t(t)];
       rng_ = rng_ * 6364136223846793005ull + 1442695040888963407ull;
       const int first = int(rng_ >> 62);
@@ -692,7 +690,6 @@ class Builder {
   std::vector<size_t> usedSlots_;
   size_t edgeMask_ = 0;
   uint32_t last_ = 0;
-  uint32_t outsideRun_ = 0;  // consecutive points that joined the hull
   uint64_t rng_ = 0x853c49e6748fea9bull;
   size_t maxCavity_ = 0;
   uint32_t touchSink_ = 0;  // keeps the touch loads (never read)
