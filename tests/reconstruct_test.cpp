@@ -436,26 +436,34 @@ TEST(AdvancingFront, LeavesAClosedSurfaceUnchanged) {
   EXPECT_EQ(tri, r.mesh.tri);
 }
 
-// reconstruct passes the extraction's ranks to the front instead of letting
-// it compute them again: the result must be the same either way.
-TEST(AdvancingFront, SameResultWithTheCallersRanks) {
-  REQUIRE_DELAUNAY();
+// The front on a reconstructed sphere with a hole cut around its pole, run
+// by itself and with what `given` hands it (reconstruct passes values its
+// earlier stages computed anyway): both runs must add the same triangles.
+template <class Given>
+void expectSameFrontWith(Given given) {
   SampledSurface s = testing::sampleSphere(0.07, 9);
   ReconstructResult r;
   ASSERT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r).ok());
-  // A hole around the pole, for the front to grow into.
-  const std::vector<uint32_t> cut = withoutPolarCap(r.mesh, 0.7);
   TetMesh tets;
   ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
   const std::vector<uint8_t> boundary(s.numPoints(), 0);
-  std::vector<uint32_t> own = cut, given = cut, rank;
-  lexicographicRanks(s.xyz.data(), s.numPoints(), rank);
+  std::vector<uint32_t> own = withoutPolarCap(r.mesh, 0.7), other = own;
   const size_t addedOwn = advanceFront(s.xyz.data(), tets, boundary, FrontOptions(), own);
-  const size_t addedGiven =
-      advanceFront(s.xyz.data(), tets, boundary, FrontOptions(), given, std::move(rank));
+  const size_t addedOther = given(s, tets, boundary, other);
   EXPECT_GT(addedOwn, 0u);
-  EXPECT_EQ(addedOwn, addedGiven);
-  EXPECT_EQ(own, given);
+  EXPECT_EQ(addedOwn, addedOther);
+  EXPECT_EQ(own, other);
+}
+
+// The extraction's ranks, instead of the front computing them again.
+TEST(AdvancingFront, SameResultWithTheCallersRanks) {
+  REQUIRE_DELAUNAY();
+  expectSameFrontWith([](const SampledSurface& s, const TetMesh& tets,
+                         const std::vector<uint8_t>& boundary, std::vector<uint32_t>& tri) {
+    std::vector<uint32_t> rank;
+    lexicographicRanks(s.xyz.data(), s.numPoints(), rank);
+    return advanceFront(s.xyz.data(), tets, boundary, FrontOptions(), tri, std::move(rank));
+  });
 }
 
 // nearestNeighbour2 (the boundary filter's spacing, handed on to the front)
@@ -498,26 +506,16 @@ TEST(BoundaryStage, NearestNeighbourIsTheTrueNearestSample) {
   EXPECT_EQ(std::count(seen.begin(), seen.end(), 0), std::ptrdiff_t(seen.size()));
 }
 
-// reconstruct hands the boundary filter's spacing pass to the front: the
-// front's result must be the same as when it computes the spacing itself.
+// The boundary filter's spacing pass, instead of the front's own.
 TEST(AdvancingFront, SameResultWithTheCallersSpacing) {
   REQUIRE_DELAUNAY();
-  SampledSurface s = testing::sampleSphere(0.07, 9);
-  ReconstructResult r;
-  ASSERT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), ReconstructOptions(), r).ok());
-  const std::vector<uint32_t> cut = withoutPolarCap(r.mesh, 0.7);
-  TetMesh tets;
-  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
-  const std::vector<uint8_t> boundary(s.numPoints(), 0);
-  std::vector<uint32_t> own = cut, given = cut;
-  std::vector<double> nearest2;
-  nearestNeighbour2(s.xyz.data(), tets, nearest2);
-  const size_t addedOwn = advanceFront(s.xyz.data(), tets, boundary, FrontOptions(), own);
-  const size_t addedGiven = advanceFront(s.xyz.data(), tets, boundary, FrontOptions(), given,
-                                         std::vector<uint32_t>(), std::move(nearest2));
-  EXPECT_GT(addedOwn, 0u);
-  EXPECT_EQ(addedOwn, addedGiven);
-  EXPECT_EQ(own, given);
+  expectSameFrontWith([](const SampledSurface& s, const TetMesh& tets,
+                         const std::vector<uint8_t>& boundary, std::vector<uint32_t>& tri) {
+    std::vector<double> nearest2;
+    nearestNeighbour2(s.xyz.data(), tets, nearest2);
+    return advanceFront(s.xyz.data(), tets, boundary, FrontOptions(), tri, std::vector<uint32_t>(),
+                        std::move(nearest2));
+  });
 }
 
 TEST(Reconstruct, SameTrianglesForAPermutedInput) {
