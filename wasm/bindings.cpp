@@ -258,9 +258,16 @@ class OptionReader {
 // Outputs: C++ -> JS (always copies)
 // ---------------------------------------------------------------------------
 
+// Copies out v[from, end).
+template <typename T>
+val copyOutFrom(const std::vector<T>& v, size_t from) {
+  const size_t n = v.size() > from ? v.size() - from : 0;
+  return val(typed_memory_view(n, v.data() + from)).call<val>("slice");
+}
+
 template <typename T>
 val copyOut(const std::vector<T>& v) {
-  return val(typed_memory_view(v.size(), v.data())).call<val>("slice");
+  return copyOutFrom(v, 0);
 }
 
 val loopsOut(const std::vector<std::vector<uint32_t>>& loops) {
@@ -614,13 +621,6 @@ val keepMeshJs(val positions, val triangles) {
     keptBase() = std::move(mesh);
     return val::undefined();
   });
-}
-
-// Copies out v[from, end).
-template <typename T>
-val copyOutFrom(const std::vector<T>& v, size_t from) {
-  const size_t n = v.size() > from ? v.size() - from : 0;
-  return val(typed_memory_view(n, v.data() + from)).call<val>("slice");
 }
 
 // fillHoles of the kept base. Returns fillHoles' report with, in place of

@@ -918,19 +918,8 @@ struct Front {
       if (!gridBuilt) {
         ++scansDone;
         const uint32_t faces = uint32_t(tri.size() / 3);
-        // Box overlap one axis at a time (boxesOverlap's comparisons): most
-        // faces are far away on the first axis already.
-        auto boxMeets = [&](const uint32_t* f) {
-          for (int k = 0; k < 3; ++k) {
-            const double a = xyz[3 * size_t(f[0]) + k], b = xyz[3 * size_t(f[1]) + k],
-                         c = xyz[3 * size_t(f[2]) + k];
-            if (std::max(a, std::max(b, c)) < box.lo[k] || box.hi[k] < std::min(a, std::min(b, c)))
-              return false;
-          }
-          return true;
-        };
         for (uint32_t id = 0; id < faces && !hit; ++id)
-          hit = !dead[id] && boxMeets(&tri[3 * size_t(id)]) &&
+          hit = !dead[id] && boxesOverlap(box, faceBox(xyz, &tri[3 * size_t(id)])) &&
                 facesIntersect(xyz, v, &tri[3 * size_t(id)]);
         return hit;
       }

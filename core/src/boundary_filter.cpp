@@ -196,23 +196,12 @@ void nearestNeighbour2(const double* xyz, const TetMesh& tets, std::vector<doubl
   nearest2.assign(tets.numPoints, std::numeric_limits<double>::infinity());
   // Minima are exact, so taking each vertex's minimum over its three edges
   // of a finite tetrahedron first gives the same values as edge by edge
-  // (with 4 stores per tetrahedron instead of 12). The finite edges of the
-  // infinite tetrahedra are hull edges, also edges of finite tetrahedra,
-  // so they change nothing where there are finite tetrahedra.
+  // (with 4 stores per tetrahedron instead of 12). The infinite tetrahedra
+  // add nothing: their finite edges are hull edges, each also an edge of the
+  // finite tetrahedron across its hull facet.
   for (size_t t = 0; t < tets.numTets(); ++t) {
+    if (isInfiniteTet(tets, t)) continue;
     const uint32_t* v = &tets.tetVerts[4 * t];
-    if (isInfiniteTet(tets, t)) {
-      for (int i = 0; i < 4; ++i) {
-        if (v[i] == kInfiniteVertex) continue;
-        for (int j = i + 1; j < 4; ++j) {
-          if (v[j] == kInfiniteVertex) continue;
-          const double d2 = dist2(xyz, v[i], v[j]);
-          nearest2[v[i]] = std::min(nearest2[v[i]], d2);
-          nearest2[v[j]] = std::min(nearest2[v[j]], d2);
-        }
-      }
-      continue;
-    }
     const double d01 = dist2(xyz, v[0], v[1]), d02 = dist2(xyz, v[0], v[2]),
                  d03 = dist2(xyz, v[0], v[3]);
     const double d12 = dist2(xyz, v[1], v[2]), d13 = dist2(xyz, v[1], v[3]),

@@ -42,6 +42,7 @@
 #include <cmath>
 #include <cstring>
 #include <new>
+#include <numeric>
 #include <string>
 #include <vector>
 #if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
@@ -823,7 +824,7 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
     // the second hashing pass and its table (8 MB of fresh pages at 1M
     // points, which this VM maps at ~10 us each on first touch).
     resizePrefaulted(out.representative, numPoints);
-    for (size_t i = 0; i < numPoints; ++i) out.representative[i] = uint32_t(i);
+    std::iota(out.representative.begin(), out.representative.end(), 0u);
   }
   out.numPoints = numPoints;
   if (options.progress) options.progress("delaunay", 1.0);
