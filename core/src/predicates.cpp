@@ -1063,15 +1063,6 @@ int orient3d(const double* a, const double* b, const double* c, const double* d)
 
 namespace {
 
-// The float evaluation of insphere's determinant (Shewchuk's expression):
-// differences to e, 2x2 minors, 3x3 minors, lifts, det. The filter stages
-// bound the error of exactly these operations.
-struct InsphereFloat {
-  double q[4][3];  // p_i - e
-  double lift[4];
-  double det;
-};
-
 // Pairs of doubles. Lane-wise IEEE operations: each lane rounds like the
 // scalar expression it stands for, so both forms below give the same bits.
 // SSE2 vectors on x86-64 (plain doubles on targets without vectors). In
@@ -1107,6 +1098,29 @@ inline V2 swapLanes(V2 v) {
   return V2{v[1], v[0]};
 }
 
+// The float evaluation of insphere's determinant (Shewchuk's expression):
+// differences to e, 2x2 minors, 3x3 minors, lifts, det. The filter stages
+// bound the error of exactly these operations. The differences and lifts
+// stay in their lane pairs, (a, c) and (b, d): the first bound decides
+// nearly every call on well-spread points, and with the rows p_i - e and
+// the lifts stored as arrays up front every call paid their ~20 shuffles and
+// stores (kitten: 23 instructions of the 133 per call).
+struct InsphereFloat {
+  V2 xe, xo, ye, yo, ze, zo;  // coordinate k of p_i - e, points (a, c) and (b, d)
+  V2 liftE, liftO;            // |p_i - e|^2, the same lanes
+  double det;
+  // The rows p_i - e, i = a, b, c, d.
+  void differences(double q[4][3]) const {
+    for (int i = 0; i < 2; ++i) {
+      q[2 * i][0] = xe[i], q[2 * i][1] = ye[i], q[2 * i][2] = ze[i];
+      q[2 * i + 1][0] = xo[i], q[2 * i + 1][1] = yo[i], q[2 * i + 1][2] = zo[i];
+    }
+  }
+  void lifts(double lift[4]) const {
+    for (int i = 0; i < 2; ++i) lift[2 * i] = liftE[i], lift[2 * i + 1] = liftO[i];
+  }
+};
+
 inline InsphereFloat insphereFloat(const double* a, const double* b, const double* c,
                                    const double* d, const double* e) {
   InsphereFloat t;
@@ -1131,11 +1145,8 @@ inline InsphereFloat insphereFloat(const double* a, const double* b, const doubl
   // which is our negative one. (l3 abc - l2 dab) + (l1 cda - l0 bcd).
   V2 half = swapLanes(liftO) * abcCda - swapLanes(liftE) * swapLanes(bcdDab);
   t.det = half[0] + half[1];
-  for (int i = 0; i < 2; ++i) {
-    t.q[2 * i][0] = xe[i], t.q[2 * i][1] = ye[i], t.q[2 * i][2] = ze[i];
-    t.q[2 * i + 1][0] = xo[i], t.q[2 * i + 1][1] = yo[i], t.q[2 * i + 1][2] = zo[i];
-    t.lift[2 * i] = liftE[i], t.lift[2 * i + 1] = liftO[i];
-  }
+  t.xe = xe, t.xo = xo, t.ye = ye, t.yo = yo, t.ze = ze, t.zo = zo;
+  t.liftE = liftE, t.liftO = liftO;
   return t;
 }
 
@@ -1186,16 +1197,18 @@ inline int insphereFiltered(const double* a, const double* b, const double* c, c
   const InsphereFloat t = insphereFloat(a, b, c, d, e);
   if (t.det > boxBound) return ++cnt.insphereStatic, -1;
   if (-t.det > boxBound) return ++cnt.insphereStatic, 1;
-  auto extent = [&](int k) {
-    return max4(std::fabs(t.q[0][k]), std::fabs(t.q[1][k]), std::fabs(t.q[2][k]),
-                std::fabs(t.q[3][k]));
+  // The largest |p_i - e| per axis, in the order a, b, c, d (lanes 0, then 1).
+  auto extent = [](V2 u, V2 v) {
+    return max4(std::fabs(u[0]), std::fabs(v[0]), std::fabs(u[1]), std::fabs(v[1]));
   };
-  double mx = extent(0), my = extent(1), mz = extent(2);
+  double mx = extent(t.xe, t.xo), my = extent(t.ye, t.yo), mz = extent(t.ze, t.zo);
   double maxLift = mx * mx + my * my + mz * mz;
   double staticBound = kIspStatic * (mx * my * mz * maxLift);
   if (t.det > staticBound) return ++cnt.insphereStatic, -1;
   if (-t.det > staticBound) return ++cnt.insphereStatic, 1;
-  return insphereBeyondStatic(a, b, c, d, e, t.det, t.lift, centre);
+  double lift[4];
+  t.lifts(lift);
+  return insphereBeyondStatic(a, b, c, d, e, t.det, lift, centre);
 }
 }  // namespace
 
@@ -1305,19 +1318,21 @@ int insphereDoubleWordStage(const double* a, const double* b, const double* c, c
                             const double* e, bool allowFma) {
   const InsphereFloat t = insphereFloat(a, b, c, d, e);
   const double* p[4] = {a, b, c, d};
-  double mp[4];
-  minorPermanents(t.q, mp);
-  return -insphereLaterStages(p, e, t.q, mp, inspherePermanent(mp, t.lift), kOrigin, 2, allowFma) /
-         2;
+  double q[4][3], lift[4], mp[4];
+  t.differences(q);
+  t.lifts(lift);
+  minorPermanents(q, mp);
+  return -insphereLaterStages(p, e, q, mp, inspherePermanent(mp, lift), kOrigin, 2, allowFma) / 2;
 }
 
 int insphereCentredStage(const double* a, const double* b, const double* c, const double* d,
                          const double* e, const double* centre, bool allowFma) {
   const InsphereFloat t = insphereFloat(a, b, c, d, e);
   const double* p[4] = {a, b, c, d};
-  double mp[4];
-  minorPermanents(t.q, mp);
-  return -insphereLaterStages(p, e, t.q, mp, 0.0, centre, 1, allowFma);
+  double q[4][3], mp[4];
+  t.differences(q);
+  minorPermanents(q, mp);
+  return -insphereLaterStages(p, e, q, mp, 0.0, centre, 1, allowFma);
 }
 
 double orient3dAccurate(const double* a, const double* b, const double* c, const double* d) {
