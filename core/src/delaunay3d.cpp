@@ -185,9 +185,23 @@ class Stack {
   T* begin() { return buf_.data(); }
   T* end() { return buf_.data() + n_; }
   T& back() { return buf_[n_ - 1]; }
+  // Room for k more pushes without growing (for pushIf and top).
+  void reserveMore(size_t k) {
+    if (n_ + k > buf_.size()) grow(n_ + k);
+  }
+  // The entry the next push writes (within reserveMore's room).
+  T& top() { return buf_[n_]; }
+  // Keeps top() when keep is true; without a branch (within reserveMore's room).
+  void pushIf(bool keep) { n_ += size_t(keep); }
+  void pushIf(const T& x, bool keep) {
+    buf_[n_] = x;
+    n_ += size_t(keep);
+  }
 
  private:
-  __attribute__((noinline)) void grow() { buf_.resize(std::max<size_t>(64, 2 * buf_.size())); }
+  __attribute__((noinline)) void grow(size_t atLeast = 0) {
+    buf_.resize(std::max({size_t(64), 2 * buf_.size(), atLeast}));
+  }
   std::vector<T> buf_;
   size_t n_ = 0;
 };
@@ -280,27 +294,45 @@ class Builder {
         const uint32_t* next = nbrs + 4 * size_t(cavity_[i + 1]);
         for (int f = 0; f < 4; ++f) touched += touch(verts + 4 * size_t(tetOfRef(next[f])));
       }
+      // The faces whose neighbour is not in the cavity yet, as a bit mask
+      // from the four flags at once, then a loop over its bits; the
+      // bookkeeping of a tested neighbour (into the cavity, or marked outside
+      // with a boundary face) is done without branching on the test's
+      // answer. A test of each face's flag mispredicted ~0.8 times per face
+      // (kitten: 64 of the 132 mispredictions per point were in this loop):
+      // which neighbours are already in the cavity follows no pattern.
+      // The faces are still visited in increasing order, so the cavity and
+      // its boundary come out in the same order as one test per face.
       const uint32_t* vt = verts + 4 * size_t(t);
+      const uint32_t* nt = nbrs + 4 * size_t(t);
+      uint32_t row[4];  // t's vertices without the flags: each boundary face's start
+      for (int j = 0; j < 4; ++j) row[j] = vt[j] & kVertexMask;
+      unsigned inCavity = 0, known = 0;  // of the neighbours: in the cavity, known outside
       for (int f = 0; f < 4; ++f) {
-        uint32_t ref = nbrs[4 * size_t(t) + f];
-        uint32_t* vu = verts + 4 * size_t(tetOfRef(ref));
-        if (vu[kInCavity] & kFlag) continue;
-        if (!(vu[kOutside] & kFlag)) {
-          if (inConflict(tetOfRef(ref), p)) {
-            vu[kInCavity] |= kFlag;
-            cavity_.push(tetOfRef(ref));
-            touched += touch(nbrs + ref - faceOfRef(ref));
-            continue;
-          }
-          vu[kOutside] |= kFlag;
-          touched_.push(tetOfRef(ref));
+        const uint32_t* vu = verts + 4 * size_t(tetOfRef(nt[f]));
+        inCavity |= (vu[kInCavity] >> 31) << f;
+        known |= (vu[kOutside] >> 31) << f;
+      }
+      cavity_.reserveMore(4);
+      touched_.reserveMore(4);
+      boundary_.reserveMore(4);
+      for (unsigned todo = inCavity ^ 0xFu; todo != 0; todo &= todo - 1) {
+        const int f = __builtin_ctz(todo);
+        const uint32_t ref = nt[f], u = tetOfRef(ref);
+        bool conflict = false;
+        if (!((known >> f) & 1)) {
+          conflict = inConflict(u, p);
+          verts[4 * size_t(u) + (conflict ? kInCavity : kOutside)] |= kFlag;
+          cavity_.pushIf(u, conflict);
+          touched_.pushIf(u, !conflict);
+          touched += touch(nbrs + 4 * size_t(u));  // needed only if it joined; no branch
         }
-        BoundaryFace b;
-        for (int j = 0; j < 4; ++j) b.v[j] = vt[j] & kVertexMask;
+        BoundaryFace& b = boundary_.top();
+        std::memcpy(b.v, row, sizeof row);
         b.v[f] = pi;
-        b.f = uint8_t(f);
+        b.f = uint16_t(f);
         b.outside = ref;
-        boundary_.push(b);
+        boundary_.pushIf(!conflict);
       }
     }
     touchSink_ += touched;
@@ -319,23 +351,44 @@ class Builder {
     // p is outside the hull when the walk ended in an infinite tetrahedron
     // (the facet sees p); then one of the new infinite ones is looked for.
     bool seekInfinite = isInfinite(&verts[4 * size_t(t0)]);
+    // The slots first, in newTet()'s order (the freed cavity's, last freed
+    // first, then fresh ones): two loops instead of newTet()'s test of the
+    // free list per face, which mispredicted once per insertion where the
+    // list ran dry; and no allocation below, so the writes go through raw
+    // pointers (the byte stores of the local numbers would otherwise make
+    // the compiler reload every vector's data pointer after each one).
+    BoundaryFace* const faces = boundary_.begin();
+    const size_t numFaces = boundary_.size();
+    const size_t reused = std::min(free_.size(), numFaces);
+    for (size_t i = 0; i < reused; ++i) faces[i].tet = free_.pop();
+    for (size_t i = reused; i < numFaces; ++i) faces[i].tet = newSlot();
+    verts = verts_.data();
+    uint32_t* const nbrsOut = nbrs_.data();
+    uint8_t* const localId = localId_.data();
+    const uint32_t lastId = uint32_t(localId_.size() - 1);  // the infinite vertex's entry
     uint32_t numLocal = 0;
     uint32_t* edges = edgeByLocal_.data();
-    for (BoundaryFace& b : boundary_) {
-      uint32_t n = newTet();
-      b.tet = n;
-      uint32_t* v = &verts_[4 * n];
-      for (int i = 0; i < 4; ++i) v[i] = b.v[i];
-      nbrs_[faceRef(n, b.f)] = b.outside;
-      nbrs_[b.outside] = faceRef(n, b.f);
+    for (size_t i = 0; i < numFaces; ++i) {
+      BoundaryFace& b = faces[i];
+      const uint32_t n = b.tet;
+      uint32_t* v = verts + 4 * size_t(n);
+      for (int k = 0; k < 4; ++k) v[k] = b.v[k];
+      nbrsOut[faceRef(n, b.f)] = b.outside;
+      nbrsOut[b.outside] = faceRef(n, b.f);
+      // A vertex met for the first time gets the next local number, without
+      // a branch: a sixth of the tests are first meetings, in no pattern the
+      // predictor learns (kitten: 14 mispredictions per point on this test).
       for (int j = 0; j < 3; ++j) {
-        const uint32_t u = b.v[kFaceVertex[b.f][j]];
-        uint8_t& l = localId_[std::min<size_t>(u, localId_.size() - 1)];
-        if (l == kNoLocal && numLocal < kMaxLocal) {
-          l = uint8_t(numLocal++);
-          localVerts_.push(u);
-        }
-        b.local[kFaceVertex[b.f][j]] = l;
+        const int at = kFaceVertex[b.f][j];
+        const uint32_t u = b.v[at];
+        uint8_t* l = localId + std::min(u, lastId);
+        const uint32_t cur = *l;
+        const uint32_t fresh = uint32_t(cur == kNoLocal) & uint32_t(numLocal < kMaxLocal);
+        localVerts_[numLocal] = u;  // kept when fresh (numLocal advances)
+        const uint32_t id = fresh ? numLocal : cur;
+        *l = uint8_t(id);
+        numLocal += fresh;
+        b.local[at] = uint8_t(id);
       }
       for (const StarFace& e : kStarFace[b.f]) {
         edges[b.local[e.x] * kLocalStride + b.local[e.y]] = faceRef(n, e.k);
@@ -348,16 +401,18 @@ class Builder {
       }
     }
     if (numLocal < kMaxLocal) {
-      for (const BoundaryFace& b : boundary_) {
+      for (size_t i = 0; i < numFaces; ++i) {
+        const BoundaryFace& b = faces[i];
         for (const StarFace& e : kStarFace[b.f]) {
-          nbrs_[faceRef(b.tet, e.k)] = edges[b.local[e.y] * kLocalStride + b.local[e.x]];
+          nbrsOut[faceRef(b.tet, e.k)] = edges[b.local[e.y] * kLocalStride + b.local[e.x]];
         }
       }
     } else {
       // More than kMaxLocal - 1 boundary vertices (a point that sees much of
       // a large hull, or a centre of cospherical points): link by vertex pairs.
-      prepareEdgeTable(boundary_.size());
-      for (const BoundaryFace& b : boundary_) {
+      prepareEdgeTable(numFaces);
+      for (size_t i = 0; i < numFaces; ++i) {
+        const BoundaryFace& b = faces[i];
         for (int k = 0; k < 4; ++k) {
           if (k == b.f) continue;
           const uint8_t* e = kEdgeWithout[b.f][k];
@@ -366,8 +421,7 @@ class Builder {
       }
       clearEdgeTable();
     }
-    for (uint32_t u : localVerts_) localId_[std::min<size_t>(u, localId_.size() - 1)] = kNoLocal;
-    localVerts_.clear();
+    for (uint32_t i = 0; i < numLocal; ++i) localId[std::min(localVerts_[i], lastId)] = kNoLocal;
     // After a point outside the hull the next walk starts on the hull (see
     // locate()): on inputs in convex position (radar, points on a sphere) the
     // next point is outside too, near this one's new hull facets. (Waiting
@@ -424,7 +478,8 @@ class Builder {
     uint32_t v[4];     // the new tetrahedron: the cavity tet with p at f
     uint32_t outside;  // face reference of the neighbour outside the cavity
     uint32_t tet;      // the new tetrahedron
-    uint8_t f;
+    uint16_t f;        // not a byte: byte stores may alias anything, so the
+                       // search would reload its pointers after each one
     uint8_t local[4];  // local numbers of v (not at f)
   };
 
@@ -442,11 +497,12 @@ class Builder {
 #endif
   }
 
-  uint32_t newTet() {
-    if (!free_.empty()) {
-      uint32_t t = free_.pop();
-      return t;  // the caller overwrites the vertices, clearing the flags
-    }
+  // A slot for a tetrahedron: the last freed one, else a fresh one. The
+  // caller overwrites the vertices, clearing the flags.
+  uint32_t newTet() { return free_.empty() ? newSlot() : free_.pop(); }
+
+  // A fresh slot at the end of the arrays.
+  uint32_t newSlot() {
     if (4 * numSlots_ == verts_.size()) growArrays();
     return uint32_t(numSlots_++);
   }
@@ -682,7 +738,8 @@ class Builder {
   std::vector<uint32_t>& verts_;
   std::vector<uint32_t>& nbrs_;
   Stack<uint32_t> free_;
-  Stack<uint32_t> cavity_, touched_, localVerts_;
+  Stack<uint32_t> cavity_, touched_;
+  uint32_t localVerts_[kMaxLocal + 1];  // the numbered vertices by local number (one spare write)
   std::vector<uint8_t> localId_;       // per point (and the infinite vertex, last)
   std::vector<uint32_t> edgeByLocal_;  // face reference by local numbers (x, y)
   Stack<BoundaryFace> boundary_;
