@@ -970,6 +970,15 @@ inline double max3(double a, double b, double c) {
   return m > c ? m : c;
 }
 
+// -1 for x > 0, +1 for x < 0 (the caller has x != 0, not NaN): Shewchuk's
+// sign of a determinant turned into ours, from the sign bit, so without a
+// branch (g++ turns 1 - 2 * (x > 0) back into one).
+inline int signOpposite(double x) {
+  uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  return int(bits >> 63) * 2 - 1;
+}
+
 inline double max4(double a, double b, double c, double d) {
   double m = a > b ? a : b;
   double n = c > d ? c : d;
@@ -1195,8 +1204,13 @@ inline int insphereFiltered(const double* a, const double* b, const double* c, c
   PredicateCounters& cnt = tCounters;
   ++cnt.insphereCalls;
   const InsphereFloat t = insphereFloat(a, b, c, d, e);
-  if (t.det > boxBound) return ++cnt.insphereStatic, -1;
-  if (-t.det > boxBound) return ++cnt.insphereStatic, 1;
+  // Decided: the sign as data, not as a branch. Whether a tetrahedron is in
+  // conflict is a coin toss to the branch predictor (kitten: 18 of the 71
+  // mispredictions per point were this sign test), while whether this bound
+  // decides is nearly always yes; delaunay3d's cavity search then uses the
+  // answer without branching on it. (|det| > bound, det not NaN: det is one
+  // of det > bound, -det > bound.)
+  if (std::fabs(t.det) > boxBound) return ++cnt.insphereStatic, signOpposite(t.det);
   // The largest |p_i - e| per axis, in the order a, b, c, d (lanes 0, then 1).
   auto extent = [](V2 u, V2 v) {
     return max4(std::fabs(u[0]), std::fabs(v[0]), std::fabs(u[1]), std::fabs(v[1]));
@@ -1204,8 +1218,7 @@ inline int insphereFiltered(const double* a, const double* b, const double* c, c
   double mx = extent(t.xe, t.xo), my = extent(t.ye, t.yo), mz = extent(t.ze, t.zo);
   double maxLift = mx * mx + my * my + mz * mz;
   double staticBound = kIspStatic * (mx * my * mz * maxLift);
-  if (t.det > staticBound) return ++cnt.insphereStatic, -1;
-  if (-t.det > staticBound) return ++cnt.insphereStatic, 1;
+  if (std::fabs(t.det) > staticBound) return ++cnt.insphereStatic, signOpposite(t.det);
   double lift[4];
   t.lifts(lift);
   return insphereBeyondStatic(a, b, c, d, e, t.det, lift, centre);
