@@ -83,20 +83,28 @@ constexpr uint32_t kVertexMask = 0x7FFFFFFFu;
 constexpr uint32_t kBuilderInfinite = 0x7FFFFFFFu;
 enum FlagSlot : int { kInCavity = 0, kOutside = 1, kFree = 2 };
 
-// kStarFace[f][j], j < 3: the faces k != f of a tetrahedron with p at local
-// vertex f, and for each the directed edge x -> y that face k = (f, x, y)
-// holds after f in its cyclic order (kFaceVertex). The tetrahedron across
-// face k lists the same three vertices in the opposite cyclic order, so when
-// it has p at its own local f it holds y -> x.
-struct StarFace {
-  uint8_t k, x, y;
-};
-constexpr StarFace kStarFace[4][3] = {
-    {{1, 2, 3}, {2, 3, 1}, {3, 1, 2}},
-    {{0, 3, 2}, {2, 0, 3}, {3, 2, 0}},
-    {{0, 1, 3}, {1, 3, 0}, {3, 0, 1}},
-    {{0, 2, 1}, {1, 0, 2}, {2, 1, 0}},
-};
+// The star's faces around p: a new tetrahedron has p at local vertex f and
+// the boundary face's vertices a_m = kFaceVertex[f][m]; its face k = a_m is
+// (f, x, y) with the directed edge x -> y = a_(m+2) -> a_(m+1) (indices mod
+// 3) after f in that face's cyclic order (kFaceVertex[k]), checked below.
+// The tetrahedron across face k lists the same three vertices in the
+// opposite cyclic order, so when it has p at its own local f it holds y -> x.
+// As one rule for every f, the linking needs no table per f: the local
+// numbers of a_0, a_1, a_2 stay in registers.
+constexpr bool starRuleHolds() {
+  for (int f = 0; f < 4; ++f) {
+    for (int m = 0; m < 3; ++m) {
+      const int k = kFaceVertex[f][m], x = kFaceVertex[f][(m + 2) % 3],
+                y = kFaceVertex[f][(m + 1) % 3];
+      const int* face = kFaceVertex[k];
+      int at = 0;
+      while (face[at] != f) ++at;
+      if (face[(at + 1) % 3] != x || face[(at + 2) % 3] != y) return false;
+    }
+  }
+  return true;
+}
+static_assert(starRuleHolds(), "the star's edge rule of kFaceVertex");
 
 // Local numbers of the cavity boundary's vertices (one byte per point, kNoLocal
 // when unnumbered): 0..kMaxLocal-1, the star table's entry for the pair (x, y)
@@ -378,21 +386,27 @@ class Builder {
       // A vertex met for the first time gets the next local number, without
       // a branch: a sixth of the tests are first meetings, in no pattern the
       // predictor learns (kitten: 14 mispredictions per point on this test).
-      for (int j = 0; j < 3; ++j) {
-        const int at = kFaceVertex[b.f][j];
-        const uint32_t u = b.v[at];
+      const int* a = kFaceVertex[b.f];
+      uint32_t local[3];  // of a_0, a_1, a_2
+      for (int m = 0; m < 3; ++m) {
+        const uint32_t u = b.v[a[m]];
         uint8_t* l = localId + std::min(u, lastId);
         const uint32_t cur = *l;
         const uint32_t fresh = uint32_t(cur == kNoLocal) & uint32_t(numLocal < kMaxLocal);
         localVerts_[numLocal] = u;  // kept when fresh (numLocal advances)
-        const uint32_t id = fresh ? numLocal : cur;
-        *l = uint8_t(id);
+        local[m] = fresh ? numLocal : cur;
+        *l = uint8_t(local[m]);
         numLocal += fresh;
-        b.local[at] = uint8_t(id);
       }
-      for (const StarFace& e : kStarFace[b.f]) {
-        edges[b.local[e.x] * kLocalStride + b.local[e.y]] = faceRef(n, e.k);
-      }
+      // Face a_m holds a_(m+2) -> a_(m+1) (starRuleHolds); its neighbour
+      // around p writes the reverse pair, read back in the second loop.
+      const uint32_t r = faceRef(n, 0);
+      edges[local[2] * kLocalStride + local[1]] = r + uint32_t(a[0]);
+      edges[local[0] * kLocalStride + local[2]] = r + uint32_t(a[1]);
+      edges[local[1] * kLocalStride + local[0]] = r + uint32_t(a[2]);
+      b.across[0] = uint16_t(local[1] * kLocalStride + local[2]);
+      b.across[1] = uint16_t(local[2] * kLocalStride + local[0]);
+      b.across[2] = uint16_t(local[0] * kLocalStride + local[1]);
       if (lastFinite == kNoTet && !isInfinite(v)) {
         lastFinite = n;
       } else if (seekInfinite && isInfinite(v)) {
@@ -403,9 +417,9 @@ class Builder {
     if (numLocal < kMaxLocal) {
       for (size_t i = 0; i < numFaces; ++i) {
         const BoundaryFace& b = faces[i];
-        for (const StarFace& e : kStarFace[b.f]) {
-          nbrsOut[faceRef(b.tet, e.k)] = edges[b.local[e.y] * kLocalStride + b.local[e.x]];
-        }
+        const int* a = kFaceVertex[b.f];
+        uint32_t* nb = nbrsOut + 4 * size_t(b.tet);
+        for (int m = 0; m < 3; ++m) nb[a[m]] = edges[b.across[m]];
       }
     } else {
       // More than kMaxLocal - 1 boundary vertices (a point that sees much of
@@ -480,7 +494,7 @@ class Builder {
     uint32_t tet;      // the new tetrahedron
     uint16_t f;        // not a byte: byte stores may alias anything, so the
                        // search would reload its pointers after each one
-    uint8_t local[4];  // local numbers of v (not at f)
+    uint16_t across[3];  // star table entry of the neighbour across face kFaceVertex[f][m]
   };
 
   // A prefetch of the cache line at x. WebAssembly has no prefetch

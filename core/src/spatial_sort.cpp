@@ -94,6 +94,46 @@ constexpr HilbertFsm makeHilbertFsm() {
 constexpr HilbertFsm kHilbertFsm = makeHilbertFsm();
 constexpr uint32_t kHilbertStart = (0 * 3 + 1) * 16;  // perm = identity, no flips, parity 0
 
+using Keyed = std::pair<uint64_t, uint32_t>;
+
+// Sorts a[0..n) as std::sort does (by key, then id; the pairs are distinct),
+// using tmp[0..n) as scratch: a least-significant-digit radix sort of the
+// keys, 8 bits per pass, skipping the passes whose digit all keys share;
+// then each run of equal keys (points in one cell of the 2^21 grid, rare)
+// sorted by id. Why: std::sort's comparisons of Hilbert keys are coin tosses
+// to the branch predictor (kitten: 44k mispredictions, 8 per point, and 4% of
+// the Delaunay's instructions); the passes here do not branch on the data.
+void sortKeyed(Keyed* a, size_t n, Keyed* tmp) {
+  if (n < 64) {
+    std::sort(a, a + n);
+    return;
+  }
+  constexpr int kDigits = 8;
+  uint32_t count[kDigits][256] = {};
+  for (size_t i = 0; i < n; ++i) {
+    const uint64_t k = a[i].first;
+    for (int d = 0; d < kDigits; ++d) ++count[d][(k >> (8 * d)) & 0xFF];
+  }
+  Keyed* from = a;
+  Keyed* to = tmp;
+  for (int d = 0; d < kDigits; ++d) {
+    const uint64_t digit0 = (from[0].first >> (8 * d)) & 0xFF;
+    if (count[d][digit0] == n) continue;  // one digit for all: the pass keeps the order
+    uint32_t at[256];
+    uint32_t sum = 0;
+    for (int b = 0; b < 256; ++b) at[b] = sum, sum += count[d][b];
+    for (size_t i = 0; i < n; ++i) to[at[(from[i].first >> (8 * d)) & 0xFF]++] = from[i];
+    std::swap(from, to);
+  }
+  if (from != a) std::copy(from, from + n, a);
+  for (size_t i = 0; i + 1 < n;) {
+    size_t j = i + 1;
+    while (j < n && a[j].first == a[i].first) ++j;
+    if (j - i > 1) std::sort(a + i, a + j);
+    i = j;
+  }
+}
+
 }  // namespace
 
 uint64_t hilbertIndex(const uint32_t cell[3]) {
@@ -139,7 +179,7 @@ void brioSort(const double* xyz, std::vector<uint32_t>& ids, uint64_t seed) {
 
   // Keys first, in the order of ids (usually increasing input indices, so the
   // coordinates are read sequentially), then the shuffle of the keyed pairs.
-  std::vector<std::pair<uint64_t, uint32_t>> keyed;
+  std::vector<Keyed> keyed;
   resizePrefaulted(keyed, n);
   for (size_t i = 0; i < n; ++i) {
     keyed[i] = {hilbertKey(xyz + 3 * size_t(ids[i]), lo, invExtent), ids[i]};
@@ -154,10 +194,17 @@ void brioSort(const double* xyz, std::vector<uint32_t>& ids, uint64_t seed) {
   for (size_t e = n; e > kFirstRound; e /= 2) ends.push_back(e);
   ends.push_back(std::min(n, kFirstRound));
   std::reverse(ends.begin(), ends.end());
+  // Scratch for the largest round (the last, about half of the points).
+  size_t largest = 0;
+  for (size_t k = 0, b = 0; k < ends.size(); ++k) {
+    if (ends[k] > b) largest = std::max(largest, ends[k] - b), b = ends[k];
+  }
+  std::vector<Keyed> scratch;
+  resizePrefaulted(scratch, largest);
   size_t begin = 0;
   for (size_t e : ends) {
     if (e <= begin) continue;
-    std::sort(keyed.begin() + begin, keyed.begin() + e);
+    sortKeyed(keyed.data() + begin, e - begin, scratch.data());
     begin = e;
   }
   for (size_t i = 0; i < n; ++i) ids[i] = keyed[i].second;
