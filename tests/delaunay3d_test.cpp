@@ -535,6 +535,60 @@ TEST(SpatialSort, HilbertIndexVisitsAlignedBlocksAsAPathOfNeighbours) {
   }
 }
 
+// brioSort's rounds (sizes n - n/2, n/2 - n/4, ... after a first round of
+// at most 128) are each in increasing (hilbertKey, id) order, and together a
+// permutation of the ids: the order std::sort gave before the radix sort.
+// Clusters of points closer than a grid cell (extent / 2^21) share a key,
+// so the ties by id are exercised; a separate far point makes the keys
+// differ in their top digits only between clusters.
+TEST(SpatialSort, BrioRoundsAreInKeyThenIdOrder) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> xyz;
+  for (int c = 0; c < 700; ++c) {
+    const double base[3] = {u(rng), u(rng), u(rng)};
+    const int members = 1 + int(rng() % 6);
+    for (int m = 0; m < members; ++m) {
+      for (int k = 0; k < 3; ++k) xyz.push_back(base[k] + 1e-9 * double(m));
+    }
+  }
+  xyz.insert(xyz.end(), {50.0, 50.0, 50.0});
+  const size_t n = xyz.size() / 3;
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = xyz[k];
+  for (size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], xyz[3 * i + k]);
+      hi[k] = std::max(hi[k], xyz[3 * i + k]);
+    }
+  }
+  const double inv = 1.0 / std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  const double invExtent[3] = {inv, inv, inv};
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    std::vector<uint32_t> ids(n);
+    for (size_t i = 0; i < n; ++i) ids[i] = uint32_t(i);
+    brioSort(xyz.data(), ids, seed);
+    std::vector<uint32_t> sorted = ids;
+    std::sort(sorted.begin(), sorted.end());
+    for (size_t i = 0; i < n; ++i) ASSERT_EQ(sorted[i], i);
+    std::vector<size_t> ends;
+    for (size_t e = n; e > 128; e /= 2) ends.push_back(e);
+    ends.push_back(std::min<size_t>(n, 128));
+    std::reverse(ends.begin(), ends.end());
+    size_t begin = 0, ties = 0;
+    for (size_t e : ends) {
+      for (size_t i = begin + 1; i < e; ++i) {
+        const uint64_t a = hilbertKey(&xyz[3 * size_t(ids[i - 1])], lo, invExtent);
+        const uint64_t b = hilbertKey(&xyz[3 * size_t(ids[i])], lo, invExtent);
+        ASSERT_TRUE(a < b || (a == b && ids[i - 1] < ids[i])) << "seed " << seed << " at " << i;
+        ties += a == b;
+      }
+      begin = e;
+    }
+    EXPECT_GT(ties, 100u);  // the clusters' shared keys did meet inside rounds
+  }
+}
+
 TEST(ValidateTetMesh, DetectsBrokenMeshes) {
   std::vector<double> xyz = uniformCube(500, 14);
   TetMesh good;
