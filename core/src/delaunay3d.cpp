@@ -611,32 +611,39 @@ class Builder {
   // and enters the interior only where that walk stops on a facet that does
   // not see p.
   uint32_t locate(const double* p) {
-    uint32_t t = last_, prev = kNoTet;
+    uint32_t t = last_;
+    // The faces of t the walk may leave by: all but the one it came in by.
+    // The tests then run over these bits in the random order, instead of a
+    // test per face for the way back (which mispredicted: its position in
+    // the random order is random; kitten 3.6 per point). Same faces, same
+    // order, same walk.
+    unsigned open = 0xFu;
+    auto enter = [&](uint32_t ref) {
+      t = tetOfRef(ref);
+      open = 0xFu ^ (1u << faceOfRef(ref));
+    };
     if (const int inf = infiniteMask(&verts_[4 * size_t(t)])) {
       int k = __builtin_ctz(unsigned(inf));
       t = walkHull(t, k, p);
       if (k < 0) return t;
-      prev = t;
-      t = tetOfRef(nbrs_[faceRef(t, k)]);
+      enter(nbrs_[faceRef(t, k)]);
     }
     for (;;) {
       if (const int inf = infiniteMask(&verts_[4 * size_t(t)])) {
         const int k = __builtin_ctz(unsigned(inf));
         if (orientFace(t, k, p) > 0) return t;
-        prev = t;
-        t = tetOfRef(nbrs_[faceRef(t, k)]);
+        enter(nbrs_[faceRef(t, k)]);
         continue;
       }
       rng_ = rng_ * 6364136223846793005ull + 1442695040888963407ull;
-      int first = int(rng_ >> 62);
+      const int first = int(rng_ >> 62);
+      // Bit j: face (first + j) & 3 (open rotated right by first).
+      unsigned order = ((open >> first) | (open << (4 - first))) & 0xFu;
       bool moved = false;
-      for (int j = 0; j < 4; ++j) {
-        int f = (first + j) & 3;
-        uint32_t u = tetOfRef(nbrs_[faceRef(t, f)]);
-        if (u == prev) continue;
+      for (; order != 0; order &= order - 1) {
+        const int f = (__builtin_ctz(order) + first) & 3;
         if (orientFace(t, f, p) < 0) {
-          prev = t;
-          t = u;
+          enter(nbrs_[faceRef(t, f)]);
           moved = true;
           break;
         }
