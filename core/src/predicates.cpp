@@ -1065,8 +1065,10 @@ int orient3d(const double* a, const double* b, const double* c, const double* d)
   double my = max3(std::fabs(t.ady), std::fabs(t.bdy), std::fabs(t.cdy));
   double mz = max3(std::fabs(t.adz), std::fabs(t.bdz), std::fabs(t.cdz));
   double staticBound = kO3dStatic * (mx * my * mz);
-  if (t.det > staticBound) return ++cnt.orientStatic, -1;
-  if (-t.det > staticBound) return ++cnt.orientStatic, 1;
+  // The sign as data, as in insphere: callers that branch on it (the walks)
+  // pay the misprediction there, the conflict test of an infinite
+  // tetrahedron uses it without a branch.
+  if (std::fabs(t.det) > staticBound) return ++cnt.orientStatic, signOpposite(t.det);
   return orient3dBeyondStatic(a, b, c, d);
 }
 
