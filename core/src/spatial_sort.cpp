@@ -177,10 +177,24 @@ void brioSort(const double* xyz, std::vector<uint32_t>& ids, uint64_t seed) {
   double inv = extent > 0.0 ? 1.0 / extent : 0.0;
   double invExtent[3] = {inv, inv, inv};
 
+  // Round boundaries: n, n/2, n/4, ... down to kFirstRound.
+  std::vector<size_t> ends;
+  for (size_t e = n; e > kFirstRound; e /= 2) ends.push_back(e);
+  ends.push_back(std::min(n, kFirstRound));
+  std::reverse(ends.begin(), ends.end());
+  // The radix sort's scratch for the largest round (the last, about half of
+  // the points) at the end of the same allocation: a second block (8 bytes
+  // per point) raised the peak of the 1M cube's whole run by as much
+  // (272.0 -> 278.9 MB: it changed where the allocator put later blocks).
+  size_t largest = 0;
+  for (size_t k = 0, b = 0; k < ends.size(); ++k) {
+    if (ends[k] > b) largest = std::max(largest, ends[k] - b), b = ends[k];
+  }
+
   // Keys first, in the order of ids (usually increasing input indices, so the
   // coordinates are read sequentially), then the shuffle of the keyed pairs.
   std::vector<Keyed> keyed;
-  resizePrefaulted(keyed, n);
+  resizePrefaulted(keyed, n + largest);
   for (size_t i = 0; i < n; ++i) {
     keyed[i] = {hilbertKey(xyz + 3 * size_t(ids[i]), lo, invExtent), ids[i]};
   }
@@ -189,22 +203,11 @@ void brioSort(const double* xyz, std::vector<uint32_t>& ids, uint64_t seed) {
     size_t j = size_t(splitMix64(state) % uint64_t(i + 1));
     std::swap(keyed[i], keyed[j]);
   }
-  // Round boundaries: n, n/2, n/4, ... down to kFirstRound.
-  std::vector<size_t> ends;
-  for (size_t e = n; e > kFirstRound; e /= 2) ends.push_back(e);
-  ends.push_back(std::min(n, kFirstRound));
-  std::reverse(ends.begin(), ends.end());
-  // Scratch for the largest round (the last, about half of the points).
-  size_t largest = 0;
-  for (size_t k = 0, b = 0; k < ends.size(); ++k) {
-    if (ends[k] > b) largest = std::max(largest, ends[k] - b), b = ends[k];
-  }
-  std::vector<Keyed> scratch;
-  resizePrefaulted(scratch, largest);
+  Keyed* const scratch = keyed.data() + n;
   size_t begin = 0;
   for (size_t e : ends) {
     if (e <= begin) continue;
-    sortKeyed(keyed.data() + begin, e - begin, scratch.data());
+    sortKeyed(keyed.data() + begin, e - begin, scratch);
     begin = e;
   }
   for (size_t i = 0; i < n; ++i) ids[i] = keyed[i].second;
