@@ -83,20 +83,28 @@ constexpr uint32_t kVertexMask = 0x7FFFFFFFu;
 constexpr uint32_t kBuilderInfinite = 0x7FFFFFFFu;
 enum FlagSlot : int { kInCavity = 0, kOutside = 1, kFree = 2 };
 
-// kStarFace[f][j], j < 3: the faces k != f of a tetrahedron with p at local
-// vertex f, and for each the directed edge x -> y that face k = (f, x, y)
-// holds after f in its cyclic order (kFaceVertex). The tetrahedron across
-// face k lists the same three vertices in the opposite cyclic order, so when
-// it has p at its own local f it holds y -> x.
-struct StarFace {
-  uint8_t k, x, y;
-};
-constexpr StarFace kStarFace[4][3] = {
-    {{1, 2, 3}, {2, 3, 1}, {3, 1, 2}},
-    {{0, 3, 2}, {2, 0, 3}, {3, 2, 0}},
-    {{0, 1, 3}, {1, 3, 0}, {3, 0, 1}},
-    {{0, 2, 1}, {1, 0, 2}, {2, 1, 0}},
-};
+// The star's faces around p: a new tetrahedron has p at local vertex f and
+// the boundary face's vertices a_m = kFaceVertex[f][m]; its face k = a_m is
+// (f, x, y) with the directed edge x -> y = a_(m+2) -> a_(m+1) (indices mod
+// 3) after f in that face's cyclic order (kFaceVertex[k]), checked below.
+// The tetrahedron across face k lists the same three vertices in the
+// opposite cyclic order, so when it has p at its own local f it holds y -> x.
+// As one rule for every f, the linking needs no table per f: the local
+// numbers of a_0, a_1, a_2 stay in registers.
+constexpr bool starRuleHolds() {
+  for (int f = 0; f < 4; ++f) {
+    for (int m = 0; m < 3; ++m) {
+      const int k = kFaceVertex[f][m], x = kFaceVertex[f][(m + 2) % 3],
+                y = kFaceVertex[f][(m + 1) % 3];
+      const int* face = kFaceVertex[k];
+      int at = 0;
+      while (face[at] != f) ++at;
+      if (face[(at + 1) % 3] != x || face[(at + 2) % 3] != y) return false;
+    }
+  }
+  return true;
+}
+static_assert(starRuleHolds(), "the star's edge rule of kFaceVertex");
 
 // Local numbers of the cavity boundary's vertices (one byte per point, kNoLocal
 // when unnumbered): 0..kMaxLocal-1, the star table's entry for the pair (x, y)
@@ -185,9 +193,23 @@ class Stack {
   T* begin() { return buf_.data(); }
   T* end() { return buf_.data() + n_; }
   T& back() { return buf_[n_ - 1]; }
+  // Room for k more pushes without growing (for pushIf and top).
+  void reserveMore(size_t k) {
+    if (n_ + k > buf_.size()) grow(n_ + k);
+  }
+  // The entry the next push writes (within reserveMore's room).
+  T& top() { return buf_[n_]; }
+  // Keeps top() when keep is true; without a branch (within reserveMore's room).
+  void pushIf(bool keep) { n_ += size_t(keep); }
+  void pushIf(const T& x, bool keep) {
+    buf_[n_] = x;
+    n_ += size_t(keep);
+  }
 
  private:
-  __attribute__((noinline)) void grow() { buf_.resize(std::max<size_t>(64, 2 * buf_.size())); }
+  __attribute__((noinline)) void grow(size_t atLeast = 0) {
+    buf_.resize(std::max({size_t(64), 2 * buf_.size(), atLeast}));
+  }
   std::vector<T> buf_;
   size_t n_ = 0;
 };
@@ -280,27 +302,45 @@ class Builder {
         const uint32_t* next = nbrs + 4 * size_t(cavity_[i + 1]);
         for (int f = 0; f < 4; ++f) touched += touch(verts + 4 * size_t(tetOfRef(next[f])));
       }
+      // The faces whose neighbour is not in the cavity yet, as a bit mask
+      // from the four flags at once, then a loop over its bits; the
+      // bookkeeping of a tested neighbour (into the cavity, or marked outside
+      // with a boundary face) is done without branching on the test's
+      // answer. A test of each face's flag mispredicted ~0.8 times per face
+      // (kitten: 64 of the 132 mispredictions per point were in this loop):
+      // which neighbours are already in the cavity follows no pattern.
+      // The faces are still visited in increasing order, so the cavity and
+      // its boundary come out in the same order as one test per face.
       const uint32_t* vt = verts + 4 * size_t(t);
+      const uint32_t* nt = nbrs + 4 * size_t(t);
+      uint32_t row[4];  // t's vertices without the flags: each boundary face's start
+      for (int j = 0; j < 4; ++j) row[j] = vt[j] & kVertexMask;
+      unsigned inCavity = 0, known = 0;  // of the neighbours: in the cavity, known outside
       for (int f = 0; f < 4; ++f) {
-        uint32_t ref = nbrs[4 * size_t(t) + f];
-        uint32_t* vu = verts + 4 * size_t(tetOfRef(ref));
-        if (vu[kInCavity] & kFlag) continue;
-        if (!(vu[kOutside] & kFlag)) {
-          if (inConflict(tetOfRef(ref), p)) {
-            vu[kInCavity] |= kFlag;
-            cavity_.push(tetOfRef(ref));
-            touched += touch(nbrs + ref - faceOfRef(ref));
-            continue;
-          }
-          vu[kOutside] |= kFlag;
-          touched_.push(tetOfRef(ref));
+        const uint32_t* vu = verts + 4 * size_t(tetOfRef(nt[f]));
+        inCavity |= (vu[kInCavity] >> 31) << f;
+        known |= (vu[kOutside] >> 31) << f;
+      }
+      cavity_.reserveMore(4);
+      touched_.reserveMore(4);
+      boundary_.reserveMore(4);
+      for (unsigned todo = inCavity ^ 0xFu; todo != 0; todo &= todo - 1) {
+        const int f = __builtin_ctz(todo);
+        const uint32_t ref = nt[f], u = tetOfRef(ref);
+        bool conflict = false;
+        if (!((known >> f) & 1)) {
+          conflict = inConflict(u, p);
+          verts[4 * size_t(u) + (conflict ? kInCavity : kOutside)] |= kFlag;
+          cavity_.pushIf(u, conflict);
+          touched_.pushIf(u, !conflict);
+          touched += touch(nbrs + 4 * size_t(u));  // needed only if it joined; no branch
         }
-        BoundaryFace b;
-        for (int j = 0; j < 4; ++j) b.v[j] = vt[j] & kVertexMask;
+        BoundaryFace& b = boundary_.top();
+        std::memcpy(b.v, row, sizeof row);
         b.v[f] = pi;
-        b.f = uint8_t(f);
+        b.f = uint16_t(f);
         b.outside = ref;
-        boundary_.push(b);
+        boundary_.pushIf(!conflict);
       }
     }
     touchSink_ += touched;
@@ -319,27 +359,54 @@ class Builder {
     // p is outside the hull when the walk ended in an infinite tetrahedron
     // (the facet sees p); then one of the new infinite ones is looked for.
     bool seekInfinite = isInfinite(&verts[4 * size_t(t0)]);
+    // The slots first, in newTet()'s order (the freed cavity's, last freed
+    // first, then fresh ones): two loops instead of newTet()'s test of the
+    // free list per face, which mispredicted once per insertion where the
+    // list ran dry; and no allocation below, so the writes go through raw
+    // pointers (the byte stores of the local numbers would otherwise make
+    // the compiler reload every vector's data pointer after each one).
+    BoundaryFace* const faces = boundary_.begin();
+    const size_t numFaces = boundary_.size();
+    const size_t reused = std::min(free_.size(), numFaces);
+    for (size_t i = 0; i < reused; ++i) faces[i].tet = free_.pop();
+    for (size_t i = reused; i < numFaces; ++i) faces[i].tet = newSlot();
+    verts = verts_.data();
+    uint32_t* const nbrsOut = nbrs_.data();
+    uint8_t* const localId = localId_.data();
+    const uint32_t lastId = uint32_t(localId_.size() - 1);  // the infinite vertex's entry
     uint32_t numLocal = 0;
     uint32_t* edges = edgeByLocal_.data();
-    for (BoundaryFace& b : boundary_) {
-      uint32_t n = newTet();
-      b.tet = n;
-      uint32_t* v = &verts_[4 * n];
-      for (int i = 0; i < 4; ++i) v[i] = b.v[i];
-      nbrs_[faceRef(n, b.f)] = b.outside;
-      nbrs_[b.outside] = faceRef(n, b.f);
-      for (int j = 0; j < 3; ++j) {
-        const uint32_t u = b.v[kFaceVertex[b.f][j]];
-        uint8_t& l = localId_[std::min<size_t>(u, localId_.size() - 1)];
-        if (l == kNoLocal && numLocal < kMaxLocal) {
-          l = uint8_t(numLocal++);
-          localVerts_.push(u);
-        }
-        b.local[kFaceVertex[b.f][j]] = l;
+    for (size_t i = 0; i < numFaces; ++i) {
+      BoundaryFace& b = faces[i];
+      const uint32_t n = b.tet;
+      uint32_t* v = verts + 4 * size_t(n);
+      for (int k = 0; k < 4; ++k) v[k] = b.v[k];
+      nbrsOut[faceRef(n, b.f)] = b.outside;
+      nbrsOut[b.outside] = faceRef(n, b.f);
+      // A vertex met for the first time gets the next local number, without
+      // a branch: a sixth of the tests are first meetings, in no pattern the
+      // predictor learns (kitten: 14 mispredictions per point on this test).
+      const int* a = kFaceVertex[b.f];
+      uint32_t local[3];  // of a_0, a_1, a_2
+      for (int m = 0; m < 3; ++m) {
+        const uint32_t u = b.v[a[m]];
+        uint8_t* l = localId + std::min(u, lastId);
+        const uint32_t cur = *l;
+        const uint32_t fresh = uint32_t(cur == kNoLocal) & uint32_t(numLocal < kMaxLocal);
+        localVerts_[numLocal] = u;  // kept when fresh (numLocal advances)
+        local[m] = fresh ? numLocal : cur;
+        *l = uint8_t(local[m]);
+        numLocal += fresh;
       }
-      for (const StarFace& e : kStarFace[b.f]) {
-        edges[b.local[e.x] * kLocalStride + b.local[e.y]] = faceRef(n, e.k);
-      }
+      // Face a_m holds a_(m+2) -> a_(m+1) (starRuleHolds); its neighbour
+      // around p writes the reverse pair, read back in the second loop.
+      const uint32_t r = faceRef(n, 0);
+      edges[local[2] * kLocalStride + local[1]] = r + uint32_t(a[0]);
+      edges[local[0] * kLocalStride + local[2]] = r + uint32_t(a[1]);
+      edges[local[1] * kLocalStride + local[0]] = r + uint32_t(a[2]);
+      b.across[0] = uint16_t(local[1] * kLocalStride + local[2]);
+      b.across[1] = uint16_t(local[2] * kLocalStride + local[0]);
+      b.across[2] = uint16_t(local[0] * kLocalStride + local[1]);
       if (lastFinite == kNoTet && !isInfinite(v)) {
         lastFinite = n;
       } else if (seekInfinite && isInfinite(v)) {
@@ -348,16 +415,18 @@ class Builder {
       }
     }
     if (numLocal < kMaxLocal) {
-      for (const BoundaryFace& b : boundary_) {
-        for (const StarFace& e : kStarFace[b.f]) {
-          nbrs_[faceRef(b.tet, e.k)] = edges[b.local[e.y] * kLocalStride + b.local[e.x]];
-        }
+      for (size_t i = 0; i < numFaces; ++i) {
+        const BoundaryFace& b = faces[i];
+        const int* a = kFaceVertex[b.f];
+        uint32_t* nb = nbrsOut + 4 * size_t(b.tet);
+        for (int m = 0; m < 3; ++m) nb[a[m]] = edges[b.across[m]];
       }
     } else {
       // More than kMaxLocal - 1 boundary vertices (a point that sees much of
       // a large hull, or a centre of cospherical points): link by vertex pairs.
-      prepareEdgeTable(boundary_.size());
-      for (const BoundaryFace& b : boundary_) {
+      prepareEdgeTable(numFaces);
+      for (size_t i = 0; i < numFaces; ++i) {
+        const BoundaryFace& b = faces[i];
         for (int k = 0; k < 4; ++k) {
           if (k == b.f) continue;
           const uint8_t* e = kEdgeWithout[b.f][k];
@@ -366,8 +435,7 @@ class Builder {
       }
       clearEdgeTable();
     }
-    for (uint32_t u : localVerts_) localId_[std::min<size_t>(u, localId_.size() - 1)] = kNoLocal;
-    localVerts_.clear();
+    for (uint32_t i = 0; i < numLocal; ++i) localId[std::min(localVerts_[i], lastId)] = kNoLocal;
     // After a point outside the hull the next walk starts on the hull (see
     // locate()): on inputs in convex position (radar, points on a sphere) the
     // next point is outside too, near this one's new hull facets. (Waiting
@@ -424,8 +492,9 @@ class Builder {
     uint32_t v[4];     // the new tetrahedron: the cavity tet with p at f
     uint32_t outside;  // face reference of the neighbour outside the cavity
     uint32_t tet;      // the new tetrahedron
-    uint8_t f;
-    uint8_t local[4];  // local numbers of v (not at f)
+    uint16_t f;        // not a byte: byte stores may alias anything, so the
+                       // search would reload its pointers after each one
+    uint16_t across[3];  // star table entry of the neighbour across face kFaceVertex[f][m]
   };
 
   // A prefetch of the cache line at x. WebAssembly has no prefetch
@@ -442,11 +511,12 @@ class Builder {
 #endif
   }
 
-  uint32_t newTet() {
-    if (!free_.empty()) {
-      uint32_t t = free_.pop();
-      return t;  // the caller overwrites the vertices, clearing the flags
-    }
+  // A slot for a tetrahedron: the last freed one, else a fresh one. The
+  // caller overwrites the vertices, clearing the flags.
+  uint32_t newTet() { return free_.empty() ? newSlot() : free_.pop(); }
+
+  // A fresh slot at the end of the arrays.
+  uint32_t newSlot() {
     if (4 * numSlots_ == verts_.size()) growArrays();
     return uint32_t(numSlots_++);
   }
@@ -541,32 +611,39 @@ class Builder {
   // and enters the interior only where that walk stops on a facet that does
   // not see p.
   uint32_t locate(const double* p) {
-    uint32_t t = last_, prev = kNoTet;
+    uint32_t t = last_;
+    // The faces of t the walk may leave by: all but the one it came in by.
+    // The tests then run over these bits in the random order, instead of a
+    // test per face for the way back (which mispredicted: its position in
+    // the random order is random; kitten 3.6 per point). Same faces, same
+    // order, same walk.
+    unsigned open = 0xFu;
+    auto enter = [&](uint32_t ref) {
+      t = tetOfRef(ref);
+      open = 0xFu ^ (1u << faceOfRef(ref));
+    };
     if (const int inf = infiniteMask(&verts_[4 * size_t(t)])) {
       int k = __builtin_ctz(unsigned(inf));
       t = walkHull(t, k, p);
       if (k < 0) return t;
-      prev = t;
-      t = tetOfRef(nbrs_[faceRef(t, k)]);
+      enter(nbrs_[faceRef(t, k)]);
     }
     for (;;) {
       if (const int inf = infiniteMask(&verts_[4 * size_t(t)])) {
         const int k = __builtin_ctz(unsigned(inf));
         if (orientFace(t, k, p) > 0) return t;
-        prev = t;
-        t = tetOfRef(nbrs_[faceRef(t, k)]);
+        enter(nbrs_[faceRef(t, k)]);
         continue;
       }
       rng_ = rng_ * 6364136223846793005ull + 1442695040888963407ull;
-      int first = int(rng_ >> 62);
+      const int first = int(rng_ >> 62);
+      // Bit j: face (first + j) & 3 (open rotated right by first).
+      unsigned order = ((open >> first) | (open << (4 - first))) & 0xFu;
       bool moved = false;
-      for (int j = 0; j < 4; ++j) {
-        int f = (first + j) & 3;
-        uint32_t u = tetOfRef(nbrs_[faceRef(t, f)]);
-        if (u == prev) continue;
+      for (; order != 0; order &= order - 1) {
+        const int f = (__builtin_ctz(order) + first) & 3;
         if (orientFace(t, f, p) < 0) {
-          prev = t;
-          t = u;
+          enter(nbrs_[faceRef(t, f)]);
           moved = true;
           break;
         }
@@ -682,7 +759,8 @@ class Builder {
   std::vector<uint32_t>& verts_;
   std::vector<uint32_t>& nbrs_;
   Stack<uint32_t> free_;
-  Stack<uint32_t> cavity_, touched_, localVerts_;
+  Stack<uint32_t> cavity_, touched_;
+  uint32_t localVerts_[kMaxLocal + 1];  // the numbered vertices by local number (one spare write)
   std::vector<uint8_t> localId_;       // per point (and the infinite vertex, last)
   std::vector<uint32_t> edgeByLocal_;  // face reference by local numbers (x, y)
   Stack<BoundaryFace> boundary_;

@@ -970,6 +970,15 @@ inline double max3(double a, double b, double c) {
   return m > c ? m : c;
 }
 
+// -1 for x > 0, +1 for x < 0 (the caller has x != 0, not NaN): Shewchuk's
+// sign of a determinant turned into ours, from the sign bit, so without a
+// branch (g++ turns 1 - 2 * (x > 0) back into one).
+inline int signOpposite(double x) {
+  uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  return int(bits >> 63) * 2 - 1;
+}
+
 inline double max4(double a, double b, double c, double d) {
   double m = a > b ? a : b;
   double n = c > d ? c : d;
@@ -1056,21 +1065,14 @@ int orient3d(const double* a, const double* b, const double* c, const double* d)
   double my = max3(std::fabs(t.ady), std::fabs(t.bdy), std::fabs(t.cdy));
   double mz = max3(std::fabs(t.adz), std::fabs(t.bdz), std::fabs(t.cdz));
   double staticBound = kO3dStatic * (mx * my * mz);
-  if (t.det > staticBound) return ++cnt.orientStatic, -1;
-  if (-t.det > staticBound) return ++cnt.orientStatic, 1;
+  // The sign as data, as in insphere: callers that branch on it (the walks)
+  // pay the misprediction there, the conflict test of an infinite
+  // tetrahedron uses it without a branch.
+  if (std::fabs(t.det) > staticBound) return ++cnt.orientStatic, signOpposite(t.det);
   return orient3dBeyondStatic(a, b, c, d);
 }
 
 namespace {
-
-// The float evaluation of insphere's determinant (Shewchuk's expression):
-// differences to e, 2x2 minors, 3x3 minors, lifts, det. The filter stages
-// bound the error of exactly these operations.
-struct InsphereFloat {
-  double q[4][3];  // p_i - e
-  double lift[4];
-  double det;
-};
 
 // Pairs of doubles. Lane-wise IEEE operations: each lane rounds like the
 // scalar expression it stands for, so both forms below give the same bits.
@@ -1107,6 +1109,29 @@ inline V2 swapLanes(V2 v) {
   return V2{v[1], v[0]};
 }
 
+// The float evaluation of insphere's determinant (Shewchuk's expression):
+// differences to e, 2x2 minors, 3x3 minors, lifts, det. The filter stages
+// bound the error of exactly these operations. The differences and lifts
+// stay in their lane pairs, (a, c) and (b, d): the first bound decides
+// nearly every call on well-spread points, and with the rows p_i - e and
+// the lifts stored as arrays up front every call paid their ~20 shuffles and
+// stores (kitten: 23 instructions of the 133 per call).
+struct InsphereFloat {
+  V2 xe, xo, ye, yo, ze, zo;  // coordinate k of p_i - e, points (a, c) and (b, d)
+  V2 liftE, liftO;            // |p_i - e|^2, the same lanes
+  double det;
+  // The rows p_i - e, i = a, b, c, d.
+  void differences(double q[4][3]) const {
+    for (int i = 0; i < 2; ++i) {
+      q[2 * i][0] = xe[i], q[2 * i][1] = ye[i], q[2 * i][2] = ze[i];
+      q[2 * i + 1][0] = xo[i], q[2 * i + 1][1] = yo[i], q[2 * i + 1][2] = zo[i];
+    }
+  }
+  void lifts(double lift[4]) const {
+    for (int i = 0; i < 2; ++i) lift[2 * i] = liftE[i], lift[2 * i + 1] = liftO[i];
+  }
+};
+
 inline InsphereFloat insphereFloat(const double* a, const double* b, const double* c,
                                    const double* d, const double* e) {
   InsphereFloat t;
@@ -1131,11 +1156,8 @@ inline InsphereFloat insphereFloat(const double* a, const double* b, const doubl
   // which is our negative one. (l3 abc - l2 dab) + (l1 cda - l0 bcd).
   V2 half = swapLanes(liftO) * abcCda - swapLanes(liftE) * swapLanes(bcdDab);
   t.det = half[0] + half[1];
-  for (int i = 0; i < 2; ++i) {
-    t.q[2 * i][0] = xe[i], t.q[2 * i][1] = ye[i], t.q[2 * i][2] = ze[i];
-    t.q[2 * i + 1][0] = xo[i], t.q[2 * i + 1][1] = yo[i], t.q[2 * i + 1][2] = zo[i];
-    t.lift[2 * i] = liftE[i], t.lift[2 * i + 1] = liftO[i];
-  }
+  t.xe = xe, t.xo = xo, t.ye = ye, t.yo = yo, t.ze = ze, t.zo = zo;
+  t.liftE = liftE, t.liftO = liftO;
   return t;
 }
 
@@ -1184,18 +1206,24 @@ inline int insphereFiltered(const double* a, const double* b, const double* c, c
   PredicateCounters& cnt = tCounters;
   ++cnt.insphereCalls;
   const InsphereFloat t = insphereFloat(a, b, c, d, e);
-  if (t.det > boxBound) return ++cnt.insphereStatic, -1;
-  if (-t.det > boxBound) return ++cnt.insphereStatic, 1;
-  auto extent = [&](int k) {
-    return max4(std::fabs(t.q[0][k]), std::fabs(t.q[1][k]), std::fabs(t.q[2][k]),
-                std::fabs(t.q[3][k]));
+  // Decided: the sign as data, not as a branch. Whether a tetrahedron is in
+  // conflict is a coin toss to the branch predictor (kitten: 18 of the 71
+  // mispredictions per point were this sign test), while whether this bound
+  // decides is nearly always yes; delaunay3d's cavity search then uses the
+  // answer without branching on it. (|det| > bound, det not NaN: det is one
+  // of det > bound, -det > bound.)
+  if (std::fabs(t.det) > boxBound) return ++cnt.insphereStatic, signOpposite(t.det);
+  // The largest |p_i - e| per axis, in the order a, b, c, d (lanes 0, then 1).
+  auto extent = [](V2 u, V2 v) {
+    return max4(std::fabs(u[0]), std::fabs(v[0]), std::fabs(u[1]), std::fabs(v[1]));
   };
-  double mx = extent(0), my = extent(1), mz = extent(2);
+  double mx = extent(t.xe, t.xo), my = extent(t.ye, t.yo), mz = extent(t.ze, t.zo);
   double maxLift = mx * mx + my * my + mz * mz;
   double staticBound = kIspStatic * (mx * my * mz * maxLift);
-  if (t.det > staticBound) return ++cnt.insphereStatic, -1;
-  if (-t.det > staticBound) return ++cnt.insphereStatic, 1;
-  return insphereBeyondStatic(a, b, c, d, e, t.det, t.lift, centre);
+  if (std::fabs(t.det) > staticBound) return ++cnt.insphereStatic, signOpposite(t.det);
+  double lift[4];
+  t.lifts(lift);
+  return insphereBeyondStatic(a, b, c, d, e, t.det, lift, centre);
 }
 }  // namespace
 
@@ -1305,19 +1333,21 @@ int insphereDoubleWordStage(const double* a, const double* b, const double* c, c
                             const double* e, bool allowFma) {
   const InsphereFloat t = insphereFloat(a, b, c, d, e);
   const double* p[4] = {a, b, c, d};
-  double mp[4];
-  minorPermanents(t.q, mp);
-  return -insphereLaterStages(p, e, t.q, mp, inspherePermanent(mp, t.lift), kOrigin, 2, allowFma) /
-         2;
+  double q[4][3], lift[4], mp[4];
+  t.differences(q);
+  t.lifts(lift);
+  minorPermanents(q, mp);
+  return -insphereLaterStages(p, e, q, mp, inspherePermanent(mp, lift), kOrigin, 2, allowFma) / 2;
 }
 
 int insphereCentredStage(const double* a, const double* b, const double* c, const double* d,
                          const double* e, const double* centre, bool allowFma) {
   const InsphereFloat t = insphereFloat(a, b, c, d, e);
   const double* p[4] = {a, b, c, d};
-  double mp[4];
-  minorPermanents(t.q, mp);
-  return -insphereLaterStages(p, e, t.q, mp, 0.0, centre, 1, allowFma);
+  double q[4][3], mp[4];
+  t.differences(q);
+  minorPermanents(q, mp);
+  return -insphereLaterStages(p, e, q, mp, 0.0, centre, 1, allowFma);
 }
 
 double orient3dAccurate(const double* a, const double* b, const double* c, const double* d) {
