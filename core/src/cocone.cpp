@@ -113,47 +113,34 @@ bool segmentMeetsCocone(const double* p, const double* n, double sin2, const dou
   return meetsCocone(p, n, sin2, c, d, dot(d, d), isRay, farthest2);
 }
 
-bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFinite,
-                           const std::vector<double>& centers, const Poles& poles,
-                           double coconeAngle, unsigned threads, const StageProgress& progress,
-                           CoconeCandidates& out) {
-  const double sin2 = std::sin(coconeAngle) * std::sin(coconeAngle);
-  // Squared radii while scanning (the square root is monotone). Chunk c > 0
-  // keeps its own (8 B per point), merged by max after the scan: max is
-  // exact, so the result does not depend on the split. (An atomic max on
-  // the shared array cost 1.5x the CPU per tet: locked instructions stall
-  // the prefetched loads.)
-  std::vector<double>& radius2 = out.radius;
-  radius2.assign(tets.numPoints, 0.0);
-  const size_t chunks = chunksFor(threads, numFinite);
-  std::vector<std::vector<double>> radiusOf(chunks - 1);
-  for (auto& r : radiusOf) r.assign(tets.numPoints, 0.0);
-  // Chunk c's candidates; chunk 0 writes into out.facets. The chunks are
-  // ranges of increasing tets, so their concatenation is sorted.
-  std::vector<std::vector<uint32_t>> more(chunks - 1);
-  out.facets.clear();
-  // At most one candidate per finite facet; reserved pages stay unmapped
-  // until used, so over-reserving costs address space only.
-  const size_t perChunk = (4 * numFinite + (tets.numTets() - numFinite)) / 2 / chunks + 1;
-  out.facets.reserve((4 * numFinite + (tets.numTets() - numFinite)) / 2 + 1);
-  for (auto& m : more) m.reserve(perChunk + perChunk / 4);
-  std::atomic<bool> stop(false);
-  auto scan = [&](size_t chunk, size_t begin, size_t end) {
-    std::vector<uint32_t>& facets = chunk == 0 ? out.facets : more[chunk - 1];
-    double* r2 = chunk == 0 ? radius2.data() : radiusOf[chunk - 1].data();
-    const size_t tick = std::max<size_t>((end - begin) / 100, 4096);
-    for (size_t t = begin, nextTick = begin; t < end; ++t) {
-      if (t == nextTick) {
-        // Only the calling thread reports (the callback need not be thread-safe).
-        if (chunk == 0 && progress && !progress(double(t - begin) / double(end - begin)))
-          stop = true;
-        if (stop.load(std::memory_order_relaxed)) return;
-        nextTick += tick;
-      }
+namespace {
+
+// The facet scan over a range of tetrahedra, one call per block of kBlock.
+// In wasm, V8 runs a function first as Liftoff code and moves it to TurboFan
+// once it has used its budget, but a call already running keeps its code
+// (no on-stack replacement): the whole scan in one call ran in Liftoff
+// to the end. Blocks let every block after the first few run optimized;
+// natively they cost one call per kBlock tetrahedra. Same facets in the
+// same order, same radii: the blocks only cut the loop.
+struct CoconeScan {
+  static constexpr size_t kBlock = 2048;
+  const double* xyz;
+  const TetMesh& tets;
+  size_t numFinite;
+  const std::vector<double>& centers;
+  const Poles& poles;
+  double sin2;
+
+  // Tets [begin, end) of a chunk that ends at chunkEnd (the prefetch stays
+  // inside the chunk); candidates appended to `facets`, squared radii
+  // maximised into r2.
+  __attribute__((noinline)) void run(size_t begin, size_t end, size_t chunkEnd,
+                                     std::vector<uint32_t>& facets, double* r2) const {
+    for (size_t t = begin; t < end; ++t) {
       // The neighbours' centres and the vertices' poles are scattered loads
       // (cache misses at 1M points); request them a few tets ahead.
       constexpr size_t kAhead = 16;
-      if (t + kAhead < end) {
+      if (t + kAhead < chunkEnd) {
         const uint32_t* an = &tets.tetNeighbors[4 * (t + kAhead)];
         const uint32_t* av = &tets.tetVerts[4 * (t + kAhead)];
         for (int i = 0; i < 4; ++i) {
@@ -194,6 +181,53 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
         // infinite, hence after all finite tets.
         if (all) facets.push_back(key);
       }
+    }
+  }
+};
+
+}  // namespace
+
+bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFinite,
+                           const std::vector<double>& centers, const Poles& poles,
+                           double coconeAngle, unsigned threads, const StageProgress& progress,
+                           CoconeCandidates& out) {
+  const double sin2 = std::sin(coconeAngle) * std::sin(coconeAngle);
+  // Squared radii while scanning (the square root is monotone). Chunk c > 0
+  // keeps its own (8 B per point), merged by max after the scan: max is
+  // exact, so the result does not depend on the split. (An atomic max on
+  // the shared array cost 1.5x the CPU per tet: locked instructions stall
+  // the prefetched loads.)
+  std::vector<double>& radius2 = out.radius;
+  radius2.assign(tets.numPoints, 0.0);
+  const size_t chunks = chunksFor(threads, numFinite);
+  std::vector<std::vector<double>> radiusOf(chunks - 1);
+  for (auto& r : radiusOf) r.assign(tets.numPoints, 0.0);
+  // Chunk c's candidates; chunk 0 writes into out.facets. The chunks are
+  // ranges of increasing tets, so their concatenation is sorted.
+  std::vector<std::vector<uint32_t>> more(chunks - 1);
+  out.facets.clear();
+  // At most one candidate per finite facet; reserved pages stay unmapped
+  // until used, so over-reserving costs address space only.
+  const size_t perChunk = (4 * numFinite + (tets.numTets() - numFinite)) / 2 / chunks + 1;
+  out.facets.reserve((4 * numFinite + (tets.numTets() - numFinite)) / 2 + 1);
+  for (auto& m : more) m.reserve(perChunk + perChunk / 4);
+  std::atomic<bool> stop(false);
+  const CoconeScan scanner{xyz, tets, numFinite, centers, poles, sin2};
+  auto scan = [&](size_t chunk, size_t begin, size_t end) {
+    std::vector<uint32_t>& facets = chunk == 0 ? out.facets : more[chunk - 1];
+    double* r2 = chunk == 0 ? radius2.data() : radiusOf[chunk - 1].data();
+    const size_t tick = std::max<size_t>((end - begin) / 100, 4096);
+    for (size_t t = begin, nextTick = begin; t < end;) {
+      if (t == nextTick) {
+        // Only the calling thread reports (the callback need not be thread-safe).
+        if (chunk == 0 && progress && !progress(double(t - begin) / double(end - begin)))
+          stop = true;
+        if (stop.load(std::memory_order_relaxed)) return;
+        nextTick += tick;
+      }
+      const size_t blockEnd = std::min({end, nextTick, t + CoconeScan::kBlock});
+      scanner.run(t, blockEnd, end, facets, r2);
+      t = blockEnd;
     }
   };
   parallelChunks(threads, numFinite, chunks, scan);
