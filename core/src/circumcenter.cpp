@@ -101,8 +101,10 @@ void finiteCircumcenters(const double* xyz, const TetMesh& tets, size_t numFinit
                          std::vector<double>& centers, unsigned threads) {
   centers.resize(3 * numFinite);
   parallelFor(threads, numFinite, [&](size_t, size_t begin, size_t end) {
-    for (size_t t = begin; t < end; ++t)
-      finiteCircumcenter(xyz, &tets.tetVerts[4 * t], false, &centers[3 * t]);
+    forEachBlock(begin, end, [&](size_t b, size_t e) CRUSTFILL_OUT_OF_LINE {
+      for (size_t t = b; t < e; ++t)
+        finiteCircumcenter(xyz, &tets.tetVerts[4 * t], false, &centers[3 * t]);
+    });
   });
 }
 

@@ -115,15 +115,11 @@ bool segmentMeetsCocone(const double* p, const double* n, double sin2, const dou
 
 namespace {
 
-// The facet scan over a range of tetrahedra, one call per block of kBlock.
-// In wasm, V8 runs a function first as Liftoff code and moves it to TurboFan
-// once it has used its budget, but a call already running keeps its code
-// (no on-stack replacement): the whole scan in one call ran in Liftoff
-// to the end. Blocks let every block after the first few run optimized;
-// natively they cost one call per kBlock tetrahedra. Same facets in the
+// The facet scan over a range of tetrahedra, one out-of-line call per block
+// of at most kTierBlock (forEachBlock in reconstruct_stages.h says why: in
+// one call, the whole scan ran as Liftoff code in wasm). Same facets in the
 // same order, same radii: the blocks only cut the loop.
 struct CoconeScan {
-  static constexpr size_t kBlock = 2048;
   const double* xyz;
   const TetMesh& tets;
   size_t numFinite;
@@ -134,8 +130,8 @@ struct CoconeScan {
   // Tets [begin, end) of a chunk that ends at chunkEnd (the prefetch stays
   // inside the chunk); candidates appended to `facets`, squared radii
   // maximised into r2.
-  __attribute__((noinline)) void run(size_t begin, size_t end, size_t chunkEnd,
-                                     std::vector<uint32_t>& facets, double* r2) const {
+  CRUSTFILL_OUT_OF_LINE void run(size_t begin, size_t end, size_t chunkEnd,
+                                 std::vector<uint32_t>& facets, double* r2) const {
     for (size_t t = begin; t < end; ++t) {
       // The neighbours' centres and the vertices' poles are scattered loads
       // (cache misses at 1M points); request them a few tets ahead.
@@ -225,7 +221,7 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
         if (stop.load(std::memory_order_relaxed)) return;
         nextTick += tick;
       }
-      const size_t blockEnd = std::min({end, nextTick, t + CoconeScan::kBlock});
+      const size_t blockEnd = std::min({end, nextTick, t + kTierBlock});
       scanner.run(t, blockEnd, end, facets, r2);
       t = blockEnd;
     }

@@ -58,6 +58,24 @@ inline uint64_t orderedKey(double v) {
   return (b >> 63) ? ~b : b | (uint64_t(1) << 63);
 }
 
+// Long passes entered once, cut into blocks. In wasm, V8 first runs a
+// function as Liftoff (baseline) code and recompiles it with TurboFan once
+// it has used its budget, but a call already running keeps its code (no
+// on-stack replacement for wasm): a loop entered once ran unoptimized to its
+// end. forEachBlock(begin, end, fn) calls fn(b, e) on consecutive ranges of
+// at most kTierBlock items, in order; with fn a lambda marked
+// CRUSTFILL_OUT_OF_LINE (its body one function of its own, called once per
+// block) the blocks after the first few run as TurboFan code. The same
+// items in the same order: the output does not change, and natively a block
+// costs one call (docs/benchmarks.md, "Session 8: ... wasm").
+#define CRUSTFILL_OUT_OF_LINE __attribute__((noinline))
+constexpr size_t kTierBlock = 2048;
+template <class Fn>
+inline void forEachBlock(size_t begin, size_t end, Fn&& fn) {
+  for (size_t b = begin; b < end; b += kTierBlock)
+    fn(b, end - b < kTierBlock ? end : b + kTierBlock);
+}
+
 // Inline test for an infinite tetrahedron (TetMesh::isInfinite is out of line).
 inline bool isInfiniteTet(const TetMesh& tets, size_t t) {
   const uint32_t* v = &tets.tetVerts[4 * t];

@@ -112,11 +112,15 @@ void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
   // instructions a slot, 32,768 slots (parallel.h's threshold) are about
   // 50 us, less than a thread's start; every scan above ~1,300 points
   // started a thread here for it (hippo2.ply: the only one of its run).
-  parallelFor(threads, tets.numTets(), [&](size_t, size_t b, size_t e) {
-    for (size_t i = 4 * b; i < 4 * e; ++i) {
-      uint32_t& v = tets.tetVerts[i];
-      if (v != kInfiniteVertex) v = order.fromInput[v];
-    }
+  // Every per-tetrahedron pass here runs in forEachBlock's blocks (wasm
+  // tiering, reconstruct_stages.h); the same stores in the same order.
+  parallelFor(threads, tets.numTets(), [&](size_t, size_t begin, size_t end) {
+    forEachBlock(begin, end, [&](size_t b, size_t e) CRUSTFILL_OUT_OF_LINE {
+      for (size_t i = 4 * b; i < 4 * e; ++i) {
+        uint32_t& v = tets.tetVerts[i];
+        if (v != kInfiniteVertex) v = order.fromInput[v];
+      }
+    });
   });
   tets.numPoints = numLocal;
 
@@ -133,25 +137,33 @@ void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
                        v[2] == kInfiniteVertex || v[3] == kInfiniteVertex;
       return size_t(m) + (inf ? numLocal : 0);
     };
-    for (size_t t = 0; t < numTets; ++t) ++offset[bucket(t) + 1];
+    forEachBlock(0, numTets, [&](size_t b, size_t e) CRUSTFILL_OUT_OF_LINE {
+      for (size_t t = b; t < e; ++t) ++offset[bucket(t) + 1];
+    });
     for (size_t b = 0; b < 2 * numLocal; ++b) offset[b + 1] += offset[b];
     order.numFinite = offset[numLocal];
-    for (size_t t = 0; t < numTets; ++t) newTet[t] = offset[bucket(t)]++;
+    forEachBlock(0, numTets, [&](size_t b, size_t e) CRUSTFILL_OUT_OF_LINE {
+      for (size_t t = b; t < e; ++t) newTet[t] = offset[bucket(t)]++;
+    });
   }
   // Scatter into new arrays: independent stores overlap their cache misses,
   // where an in-place permutation walks a dependent chain. The neighbours go
   // into the old vertex array, whose pages are already mapped.
   // newTet is a permutation, so the threads' stores never meet.
   std::vector<uint32_t> spare(4 * numTets);
-  parallelFor(threads, numTets, [&](size_t, size_t b, size_t e) {
-    for (size_t t = b; t < e; ++t)
-      for (int k = 0; k < 4; ++k) spare[4 * size_t(newTet[t]) + k] = tets.tetVerts[4 * t + k];
+  parallelFor(threads, numTets, [&](size_t, size_t begin, size_t end) {
+    forEachBlock(begin, end, [&](size_t b, size_t e) CRUSTFILL_OUT_OF_LINE {
+      for (size_t t = b; t < e; ++t)
+        for (int k = 0; k < 4; ++k) spare[4 * size_t(newTet[t]) + k] = tets.tetVerts[4 * t + k];
+    });
   });
   tets.tetVerts.swap(spare);
-  parallelFor(threads, numTets, [&](size_t, size_t b, size_t e) {
-    for (size_t t = b; t < e; ++t)
-      for (int k = 0; k < 4; ++k)
-        spare[4 * size_t(newTet[t]) + k] = newTet[tets.tetNeighbors[4 * t + k]];
+  parallelFor(threads, numTets, [&](size_t, size_t begin, size_t end) {
+    forEachBlock(begin, end, [&](size_t b, size_t e) CRUSTFILL_OUT_OF_LINE {
+      for (size_t t = b; t < e; ++t)
+        for (int k = 0; k < 4; ++k)
+          spare[4 * size_t(newTet[t]) + k] = newTet[tets.tetNeighbors[4 * t + k]];
+    });
   });
   tets.tetNeighbors.swap(spare);
 }

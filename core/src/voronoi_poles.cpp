@@ -73,8 +73,11 @@ void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinit
     tetOf[c - 1].assign(numPoints, kNoTet);
   }
   parallelChunks(threads, numFinite, chunks, [&](size_t c, size_t b, size_t e) {
-    farthestVertices(xyz, tets, centers, b, e, c == 0 ? best.data() : bestOf[c - 1].data(),
-                     c == 0 ? bestTet.data() : tetOf[c - 1].data());
+    double* bst = c == 0 ? best.data() : bestOf[c - 1].data();
+    uint32_t* bt = c == 0 ? bestTet.data() : tetOf[c - 1].data();
+    forEachBlock(b, e, [&](size_t b0, size_t e0) CRUSTFILL_OUT_OF_LINE {
+      farthestVertices(xyz, tets, centers, b0, e0, bst, bt);
+    });
   });
   for (size_t c = 1; c < chunks; ++c) {
     const double* ob = bestOf[c - 1].data();
@@ -126,21 +129,23 @@ void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinit
   for (size_t c = 1; c < chunks; ++c) bestOf[c - 1].assign(numPoints, 0.0);
   parallelChunks(threads, numFinite, chunks, [&](size_t c, size_t b, size_t e) {
     double* bst = c == 0 ? best.data() : bestOf[c - 1].data();
-    for (size_t t = b; t < e; ++t) {
-      const uint32_t* tv = &tets.tetVerts[4 * t];
-      const double* cc = &centers[3 * t];
-      for (int i = 0; i < 4; ++i) {
-        const uint32_t v = tv[i];
-        const double* dir = &out.direction[3 * size_t(v)];
-        // A zero direction is exactly the no-pole case (best[v] < 0), read
-        // from an array no thread writes here.
-        if (dir[0] == 0 && dir[1] == 0 && dir[2] == 0) continue;
-        const double* pp = xyz + 3 * size_t(v);
-        const double d[3] = {cc[0] - pp[0], cc[1] - pp[1], cc[2] - pp[2]};
-        if (d[0] * dir[0] + d[1] * dir[1] + d[2] * dir[2] >= 0) continue;
-        bst[v] = std::max(bst[v], d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    forEachBlock(b, e, [&](size_t b0, size_t e0) CRUSTFILL_OUT_OF_LINE {
+      for (size_t t = b0; t < e0; ++t) {
+        const uint32_t* tv = &tets.tetVerts[4 * t];
+        const double* cc = &centers[3 * t];
+        for (int i = 0; i < 4; ++i) {
+          const uint32_t v = tv[i];
+          const double* dir = &out.direction[3 * size_t(v)];
+          // A zero direction is exactly the no-pole case (best[v] < 0), read
+          // from an array no thread writes here.
+          if (dir[0] == 0 && dir[1] == 0 && dir[2] == 0) continue;
+          const double* pp = xyz + 3 * size_t(v);
+          const double d[3] = {cc[0] - pp[0], cc[1] - pp[1], cc[2] - pp[2]};
+          if (d[0] * dir[0] + d[1] * dir[1] + d[2] * dir[2] >= 0) continue;
+          bst[v] = std::max(bst[v], d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        }
       }
-    }
+    });
   });
   mergeMaxInto(threads, best, bestOf);
   parallelFor(threads, numPoints, [&](size_t, size_t b, size_t e) {
