@@ -613,6 +613,81 @@ TEST(CoconeStage, PolesAndRadiiSameForEveryThreadCount) {
   }
 }
 
+// The scan shares each vertex's apex terms among the facets of a
+// tetrahedron and runs in forEachBlock's blocks: its candidates and radii
+// must be those of one segmentMeetsCocone per facet and vertex, bit for bit.
+TEST(CoconeStage, ScanMatchesOneTestPerFacetAndVertex) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleNoisySphere(0.03, 0.01);
+  TetMesh tets;
+  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
+  std::vector<double> local;
+  LocalOrder order;
+  renumberForLocality(s.xyz.data(), s.numPoints(), tets, local, order);
+  std::vector<double> centers;
+  finiteCircumcenters(local.data(), tets, order.numFinite, centers);
+  ASSERT_GT(order.numFinite, 4 * kTierBlock);
+  Poles poles;
+  computeVoronoiPoles(local.data(), tets, order.numFinite, centers, 1, poles);
+  const double angle = 0.39269908169872414, sin2 = std::sin(angle) * std::sin(angle);
+  std::vector<uint32_t> facets;
+  std::vector<double> radius(tets.numPoints, 0.0);
+  size_t hullFacets = 0;
+  for (size_t t = 0; t < order.numFinite; ++t)
+    for (uint32_t lv = 0; lv < 4; ++lv) {
+      const uint32_t nb = tets.tetNeighbors[4 * t + lv];
+      const bool ray = nb >= order.numFinite;
+      if (!ray && nb < t) continue;
+      hullFacets += ray;
+      double d[3];
+      if (ray)
+        hullFacetNormal(local.data(), &tets.tetVerts[4 * size_t(nb)], d);
+      else
+        for (int k = 0; k < 3; ++k) d[k] = centers[3 * size_t(nb) + k] - centers[3 * t + k];
+      bool all = true;
+      for (uint32_t i = 0; i < 4; ++i) {
+        if (i == lv) continue;
+        const uint32_t v = tets.tetVerts[4 * t + i];
+        double far2;
+        if (segmentMeetsCocone(&local[3 * size_t(v)], &poles.direction[3 * size_t(v)], sin2,
+                               &centers[3 * t], d, ray, far2))
+          radius[v] = std::max(radius[v], far2);
+        else
+          all = false;
+      }
+      if (all) facets.push_back(uint32_t(4 * t + lv));
+    }
+  for (double& r : radius) r = std::sqrt(r);
+  EXPECT_GT(hullFacets, 0u);
+  EXPECT_GT(facets.size(), s.numPoints());
+  for (unsigned threads : {1u, 2u}) {
+    CoconeCandidates c;
+    ASSERT_TRUE(selectCoconeTriangles(local.data(), tets, order.numFinite, centers, poles, angle,
+                                      threads, StageProgress(), c));
+    EXPECT_EQ(c.facets, facets) << threads << " threads";
+    ASSERT_EQ(c.radius.size(), radius.size());
+    EXPECT_EQ(std::memcmp(c.radius.data(), radius.data(), radius.size() * sizeof(double)), 0);
+  }
+}
+
+// forEachBlock cuts a range into consecutive blocks of at most kTierBlock,
+// in order, covering it once (an empty range gives no call).
+TEST(ReconstructStages, ForEachBlockCoversTheRangeInOrder) {
+  for (size_t begin : {size_t(0), size_t(5)})
+    for (size_t n : {size_t(0), size_t(1), kTierBlock, kTierBlock + 1, 3 * kTierBlock + 7}) {
+      size_t next = begin, calls = 0;
+      forEachBlock(begin, begin + n, [&](size_t b, size_t e) {
+        EXPECT_EQ(b, next);
+        EXPECT_GT(e, b);
+        EXPECT_LE(e - b, kTierBlock);
+        next = e;
+        ++calls;
+      });
+      EXPECT_EQ(next, begin + n);
+      EXPECT_EQ(calls, (n + kTierBlock - 1) / kTierBlock);
+    }
+}
+
 TEST(Reconstruct, DuplicatesAreLeftOutAsDuplicates) {
   REQUIRE_DELAUNAY();
   SampledSurface s = testing::sampleSphere(0.08);
