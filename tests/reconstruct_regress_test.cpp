@@ -85,15 +85,22 @@ TEST(ReconstructRegress, RadixSortMatchesAStableSortOnOrderedDoubleKeys) {
     const double v = (double(next() % 2001) - 1000.0) * 0.125;  // many ties, -0 and +0
     items.push_back({orderedKey(i % 7 == 0 ? -0.0 * v : v), i});
   }
-  for (uint32_t i = 0; i < 5000; ++i) items.push_back({0xabcd000000000000ull | (next() & 0xfff), 20000 + i});
-  std::vector<KeyedIndex> expected = items;
-  std::stable_sort(expected.begin(), expected.end(),
-                   [](const KeyedIndex& a, const KeyedIndex& b) { return a.key < b.key; });
-  radixSortByKey(items);
-  ASSERT_EQ(items.size(), expected.size());
-  for (size_t i = 0; i < items.size(); ++i) {
-    ASSERT_EQ(items[i].key, expected[i].key) << i;
-    ASSERT_EQ(items[i].index, expected[i].index) << i;
+  for (uint32_t i = 0; i < 5000; ++i)
+    items.push_back({0xabcd000000000000ull | (next() & 0xfff), 20000 + i});
+  // All of them, and short runs from both kinds of keys (below 512 items
+  // the sort is a comparison sort).
+  for (size_t n : {items.size(), size_t(511), size_t(512), size_t(300)}) {
+    std::vector<KeyedIndex> some(items.begin(), items.begin() + std::ptrdiff_t(n / 2));
+    some.insert(some.end(), items.end() - std::ptrdiff_t(n - n / 2), items.end());
+    std::vector<KeyedIndex> expected = some;
+    std::stable_sort(expected.begin(), expected.end(),
+                     [](const KeyedIndex& a, const KeyedIndex& b) { return a.key < b.key; });
+    radixSortByKey(some);
+    ASSERT_EQ(some.size(), expected.size());
+    for (size_t i = 0; i < some.size(); ++i) {
+      ASSERT_EQ(some[i].key, expected[i].key) << n << " items, " << i;
+      ASSERT_EQ(some[i].index, expected[i].index) << n << " items, " << i;
+    }
   }
   // orderedKey keeps the order of doubles, and -0 == +0.
   EXPECT_EQ(orderedKey(-0.0), orderedKey(0.0));
@@ -232,16 +239,16 @@ bool extracted(const testing::SampledSurface& s, Extracted& e) {
   Poles poles;
   computeVoronoiPoles(xyz, e.rn.tets, e.rn.order.numFinite, centers, 1, poles);
   CoconeCandidates cands;
-  if (!selectCoconeTriangles(xyz, e.rn.tets, e.rn.order.numFinite, centers, poles, 0.39269908169872414,
-                             1, StageProgress(), cands))
+  if (!selectCoconeTriangles(xyz, e.rn.tets, e.rn.order.numFinite, centers, poles,
+                             0.39269908169872414, 1, StageProgress(), cands))
     return false;
   const BoundaryOptions bOptions;
   detectBoundarySamples(xyz, e.rn.tets, poles, cands, bOptions, e.boundary);
   std::vector<double> nearest2;
   dropBoundaryFacets(xyz, e.rn.tets, e.boundary, bOptions.maxEdgeFactor, cands.facets, nearest2);
   ManifoldSurface surface;
-  if (!extractManifold(xyz, e.rn.tets, e.rn.order.numFinite, cands.facets, e.boundary, ExtractOptions(), StageProgress(),
-                       surface))
+  if (!extractManifold(xyz, e.rn.tets, e.rn.order.numFinite, cands.facets, e.boundary,
+                       ExtractOptions(), StageProgress(), surface))
     return false;
   e.tri = surface.tri;
   return true;
@@ -249,14 +256,15 @@ bool extracted(const testing::SampledSurface& s, Extracted& e) {
 
 SurfaceReport inspectLocal(const Extracted& e, const std::vector<uint32_t>& tri) {
   SurfaceReport rep;
-  EXPECT_TRUE(inspectSurface(e.rn.local.data(), e.rn.order.toInput.size(), tri.data(),
-                             tri.size() / 3, rep)
-                  .ok());
+  EXPECT_TRUE(
+      inspectSurface(e.rn.local.data(), e.rn.order.toInput.size(), tri.data(), tri.size() / 3, rep)
+          .ok());
   return rep;
 }
 
 // A clean oriented manifold without self-intersections, as every front result.
-void expectCleanFront(const Extracted& e, const std::vector<uint32_t>& tri, const SurfaceReport& r) {
+void expectCleanFront(const Extracted& e, const std::vector<uint32_t>& tri,
+                      const SurfaceReport& r) {
   EXPECT_TRUE(r.manifold);
   EXPECT_TRUE(r.oriented);
   EXPECT_EQ(r.degenerateFaces, 0u);

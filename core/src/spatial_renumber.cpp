@@ -46,6 +46,13 @@ uint64_t mortonKey(const double* p, const double* lo, double scale) {
 }  // namespace
 
 void radixSortByKey(std::vector<KeyedIndex>& items) {
+  // A few hundred items: a comparison sort (stable, so the same order) costs
+  // less than clearing and summing the 2048 counters of each digit.
+  if (items.size() < 512) {
+    std::stable_sort(items.begin(), items.end(),
+                     [](const KeyedIndex& a, const KeyedIndex& b) { return a.key < b.key; });
+    return;
+  }
   uint64_t all = ~uint64_t(0), any = 0;
   for (const KeyedIndex& it : items) all &= it.key, any |= it.key;
   constexpr int kBits = 11;
