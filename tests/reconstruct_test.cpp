@@ -613,9 +613,9 @@ TEST(CoconeStage, PolesAndRadiiSameForEveryThreadCount) {
   }
 }
 
-// The scan shares each vertex's apex terms among the facets of a
-// tetrahedron and runs in forEachBlock's blocks: its candidates and radii
-// must be those of one segmentMeetsCocone per facet and vertex, bit for bit.
+// The scan runs in blocks of kTierBlock tetrahedra (one out-of-line call
+// each) with its progress ticks between them: its candidates and radii must
+// be those of one segmentMeetsCocone per facet and vertex, bit for bit.
 TEST(CoconeStage, ScanMatchesOneTestPerFacetAndVertex) {
   REQUIRE_DELAUNAY();
   SampledSurface s = testing::sampleNoisySphere(0.03, 0.01);

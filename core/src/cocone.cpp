@@ -36,33 +36,18 @@ inline double dot(const double* a, const double* b) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-// The terms of the test that depend only on the sample p (pole vector n)
-// and the segment's start c: u = c - p, u.n, |u|^2 and f(0) (below). All the
-// facets a tetrahedron scans start at its circumcentre, so each of its
-// vertices needs them once, not once per facet.
-struct Apex {
-  double u[3], un, uu, cc;
-};
-inline void apexTerms(const double* p, const double* n, double sin2, const double* c, Apex& ap) {
-  for (int k = 0; k < 3; ++k) ap.u[k] = c[k] - p[k];
-  ap.un = dot(ap.u, n);
-  ap.uu = dot(ap.u, ap.u);
-  ap.cc = ap.un * ap.un - sin2 * ap.uu;
-}
-
-// segmentMeetsCocone with the apex terms and dd = |d|^2 given: the three
-// vertices of a facet share the dual edge, so the facet loop computes it once.
-inline bool meetsCocone(const Apex& ap, const double* n, double sin2, const double* d, double dd,
-                        bool isRay, double& farthest2) {
+// segmentMeetsCocone with dd = |d|^2 given: the three vertices of a facet
+// share the dual edge, so the facet loop computes it once.
+inline bool meetsCocone(const double* p, const double* n, double sin2, const double* c,
+                        const double* d, double dd, bool isRay, double& farthest2) {
   // With u = c - p, the point c + t d is in the band iff
   //   f(t) = ((u + t d).n)^2 - sin2 |u + t d|^2 <= 0,
   // f(t) = A t^2 + 2 B t + C. The squared distance to p is convex in t, so its
   // maximum over {f <= 0} within the domain is at an end of an interval: a
   // domain end inside the band or a root of f.
-  const double* u = ap.u;
-  const double un = ap.un, uu = ap.uu, cc = ap.cc;
-  const double dn = dot(d, n), ud = dot(u, d);
-  const double a = dn * dn - sin2 * dd, b = un * dn - sin2 * ud;
+  const double u[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
+  const double un = dot(u, n), dn = dot(d, n), uu = dot(u, u), ud = dot(u, d);
+  const double a = dn * dn - sin2 * dd, b = un * dn - sin2 * ud, cc = un * un - sin2 * uu;
   // f convex or linear (a >= 0), positive at t = 0 and not decreasing there
   // (b >= 0): f > 0 for every t >= 0, no point of the edge is in the band.
   // The branches below reach the same answer from these signs alone: t = 0
@@ -125,9 +110,7 @@ inline bool meetsCocone(const Apex& ap, const double* n, double sin2, const doub
 
 bool segmentMeetsCocone(const double* p, const double* n, double sin2, const double* c,
                         const double* d, bool isRay, double& farthest2) {
-  Apex ap;
-  apexTerms(p, n, sin2, c, ap);
-  return meetsCocone(ap, n, sin2, d, dot(d, d), isRay, farthest2);
+  return meetsCocone(p, n, sin2, c, d, dot(d, d), isRay, farthest2);
 }
 
 namespace {
@@ -162,26 +145,15 @@ struct CoconeScan {
         }
       }
       const uint32_t* tv = &tets.tetVerts[4 * t];
-      const uint32_t* tn = &tets.tetNeighbors[4 * t];
-      // Each finite facet once: from its finite side when it is a hull
-      // facet, else from the tet with the smaller index (the smaller key).
-      unsigned scanned = 0;
-      for (uint32_t lv = 0; lv < 4; ++lv)
-        if (tn[lv] >= numFinite || tn[lv] > t) scanned |= 1u << lv;
-      if (scanned == 0) continue;
-      // Dual Voronoi edges: c + s d, s in [0, 1], or a ray for a hull facet.
-      const double* c = &centers[3 * t];
-      // The apex terms of every vertex on a scanned facet (all four unless
-      // a single facet is scanned).
-      Apex apex[4];
-      for (uint32_t i = 0; i < 4; ++i)
-        if (scanned & ~(1u << i))
-          apexTerms(xyz + 3 * size_t(tv[i]), &poles.direction[3 * size_t(tv[i])], sin2, c, apex[i]);
       for (uint32_t lv = 0; lv < 4; ++lv) {
-        if (!(scanned >> lv & 1)) continue;
         const uint32_t key = uint32_t(4 * t + lv);
-        const uint32_t nb = tn[lv];
+        const uint32_t nb = tets.tetNeighbors[key];
         const bool nbInf = nb >= numFinite;
+        // Each finite facet once: from its finite side when it is a hull
+        // facet, else from the tet with the smaller index (the smaller key).
+        if (!nbInf && nb < t) continue;
+        // Dual Voronoi edge: c + s d, s in [0, 1], or a ray for a hull facet.
+        const double* c = &centers[3 * t];
         double d[3];
         if (nbInf) {
           hullFacetNormal(xyz, &tets.tetVerts[4 * size_t(nb)], d);
@@ -194,7 +166,8 @@ struct CoconeScan {
           if (i == lv) continue;
           const uint32_t v = tv[i];
           double far2;
-          if (meetsCocone(apex[i], &poles.direction[3 * size_t(v)], sin2, d, dd, nbInf, far2)) {
+          if (meetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d, dd,
+                          nbInf, far2)) {
             r2[v] = std::max(r2[v], far2);
           } else {
             all = false;
