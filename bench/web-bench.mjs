@@ -19,6 +19,8 @@
 // at 200k points and more at 1M, above the default 50, and the measured task
 // is the filled mesh. A second table gives each stage's time, native (the
 // CLI's --stats) against the page's (its stats panel), see stageTimes.
+// CRUSTFILL_WEB_THREAD_CPU=1 prints, for each run, every browser thread's CPU
+// seconds per stage (browserThreads below).
 //   node bench/web-bench.mjs [40k,200k,1m]
 import { spawnSync } from 'node:child_process';
 import { existsSync, readdirSync, readFileSync } from 'node:fs';
@@ -95,6 +97,100 @@ function treeCpuSeconds(root) {
   return total / 100; // USER_HZ
 }
 
+// CRUSTFILL_WEB_THREAD_CPU=1: the browser's CPU seconds per thread and per
+// stage. Every thread of the browser's processes, as `type:name` (the
+// process's --type, the thread's comm; Chromium names every worker thread
+// "DedicatedWorker", so they are told apart by their CPU), is sampled from
+// /proc when the page's progress line names a new stage (polled every
+// 100 ms: a tiny script on the page's main thread, which the other rows do
+// not run), and the samples' differences are printed per stage. What it
+// shows that the wall times cannot on the loaded machine: how much CPU the
+// core worker's thread and the threaded core's pool worker spend in each
+// stage, and what the page, the render worker and the GPU process take meanwhile.
+const kThreadCpu = process.env.CRUSTFILL_WEB_THREAD_CPU === '1';
+
+function browserThreads(root) {
+  const out = new Map(); // "pid/tid" -> {name, ticks}
+  for (const pid of readdirSync('/proc').filter((d) => /^\d+$/.test(d))) {
+    try {
+      let p = Number(pid);
+      let below = false;
+      for (let k = 0; k < 8 && p > 1; ++k) {
+        const st = readFileSync(`/proc/${p}/stat`, 'utf8');
+        p = Number(st.slice(st.lastIndexOf(')') + 2).split(' ')[1]);
+        if (p === root) {
+          below = true;
+          break;
+        }
+      }
+      if (!below) continue;
+      const type = (/--type=([\w-]+)/.exec(readFileSync(`/proc/${pid}/cmdline`, 'utf8')) || [0, 'browser'])[1];
+      for (const tid of readdirSync(`/proc/${pid}/task`)) {
+        const st = readFileSync(`/proc/${pid}/task/${tid}/stat`, 'utf8');
+        const name = st.slice(st.indexOf('(') + 1, st.lastIndexOf(')'));
+        const f = st.slice(st.lastIndexOf(')') + 2).split(' ');
+        out.set(`${pid}/${tid}`, { name: `${type}:${name}`, ticks: Number(f[11]) + Number(f[12]) });
+      }
+    } catch {
+      // the process or thread ended meanwhile
+    }
+  }
+  return out;
+}
+
+// Samples browserThreads at every stage change until `done` resolves.
+function sampleStages(page, done) {
+  const samples = [{ stage: 'drop', t: performance.now(), threads: browserThreads(process.pid) }];
+  let finished = false;
+  done.then(() => {
+    finished = true;
+  }, () => {
+    finished = true;
+  });
+  const loop = (async () => {
+    let last = 'drop';
+    while (!finished) {
+      let stage = last;
+      try {
+        stage = await page.evaluate(() => {
+          const text = document.querySelector('.progress .stage')?.textContent || '';
+          return text.replace(/ \d+%$/, '').replace(/^reading .*/, 'reading');
+        });
+      } catch {
+        break;
+      }
+      if (stage !== last) {
+        samples.push({ stage, t: performance.now(), threads: browserThreads(process.pid) });
+        last = stage;
+      }
+      await new Promise((r) => setTimeout(r, 100));
+    }
+  })();
+  return async () => {
+    await loop;
+    samples.push({ stage: 'end', t: performance.now(), threads: browserThreads(process.pid) });
+    return samples;
+  };
+}
+
+// Per stage: wall s, then the threads' CPU s (those over 0.05 s in the run).
+function printStageThreads(samples) {
+  const first = samples[0].threads;
+  const last = samples.at(-1).threads;
+  const total = new Map();
+  for (const [k, v] of last) total.set(k, v.ticks - (first.get(k)?.ticks ?? 0));
+  const keys = [...total].filter(([, t]) => t >= 5).sort((a, b) => b[1] - a[1]).map(([k]) => k);
+  const label = (k) => `${last.get(k).name}#${k.split('/')[1]}`;
+  console.error(`  thread CPU s per stage (wall s first): ${keys.map(label).join(', ')}`);
+  for (let i = 0; i + 1 < samples.length; ++i) {
+    const a = samples[i];
+    const b = samples[i + 1];
+    const cells = keys.map((k) => (((b.threads.get(k)?.ticks ?? 0) - (a.threads.get(k)?.ticks ?? 0)) / 100).toFixed(2));
+    console.error(`    ${a.stage}: ${((b.t - a.t) / 1000).toFixed(2)} | ${cells.join(' ')}`);
+  }
+  console.error(`    all: ${((samples.at(-1).t - samples[0].t) / 1000).toFixed(2)} | ${keys.map((k) => (total.get(k) / 100).toFixed(2)).join(' ')}`);
+}
+
 async function browserRun(browser, url, path) {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   await page.addInitScript(() => {
@@ -109,10 +205,13 @@ async function browserRun(browser, url, path) {
   const runs = await page.evaluate(() => Number(document.body.dataset.runs));
   const cpu0 = treeCpuSeconds(process.pid);
   await page.setInputFiles('[data-testid=file-input]', path);
-  await page.waitForFunction((n) => Number(document.body.dataset.runs) > n
+  const finished = page.waitForFunction((n) => Number(document.body.dataset.runs) > n
     && performance.getEntriesByName('crustfill:rendered').length > 1, runs,
   { timeout: 20 * 60000, polling: 200 });
+  const stageSamples = kThreadCpu ? sampleStages(page, finished) : null;
+  await finished;
   const cpuSeconds = treeCpuSeconds(process.pid) - cpu0;
+  if (stageSamples) printStageThreads(await stageSamples());
   const r = await page.evaluate(() => {
     const at = (name) => performance.getEntriesByName(name).at(-1).startTime;
     const start = at('crustfill:file-start');
