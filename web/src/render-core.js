@@ -16,10 +16,11 @@
 //   {type: 'preview', token, file}                     a File the core worker reads
 //       too: its points drawn at once if ply-points.js takes it (fast path)
 //   {type: 'drop-preview', token}                      the core refused the file
-//   {type: 'input', seq, points, triangles, bounds, token?}  a new cloud (or
-//       mesh): points float32, shifted by bounds.center (bounds.js
+//   {type: 'input', seq, points, triangles, bounds, token?, camera?}  a new
+//       cloud (or mesh): points float32, shifted by bounds.center (bounds.js
 //       displayInput); with the preview's token, the preview is kept (no new
-//       frame) when its points are these, bit for bit
+//       frame) when its points are these, bit for bit; camera: as a 'camera'
+//       message's fields, taken before the input
 //   {type: 'result', seq, result}                      {mesh, loops?, poleNormals?}
 //   {type: 'compare', seq, results}                    one viewport per result
 //   {type: 'exit-compare'}
@@ -175,13 +176,7 @@ export class RenderCore {
         break;
       case 'camera':
         // The same camera again (fit after a preview framed it): no frame.
-        if (this.sameCamera(msg)) return;
-        this.camera.position.fromArray(msg.position);
-        this.camera.quaternion.fromArray(msg.quaternion);
-        this.target.fromArray(msg.target);
-        this.camera.near = msg.near;
-        this.camera.far = msg.far;
-        this.camera.fov = msg.fov;
+        if (!this.setCamera(msg)) return;
         break;
       case 'options':
         this.setOptions(msg.options);
@@ -195,10 +190,20 @@ export class RenderCore {
         if (!this.preview) return;
         this.clearPreview();
         break; // draws what was there before
-      case 'input':
-        if (this.adoptPreview(msg)) return;
+      case 'input': {
+        // The camera that frames the new input comes with it: as a message
+        // of its own it got a frame of the old scene between the two (the
+        // worker's animation frame ran between the messages), one whole
+        // software-rasterized frame more per input, on the cores the run
+        // uses (40k points: 0.37 s of it; docs/benchmarks.md "Browser", session 8).
+        const moved = msg.camera !== undefined && this.setCamera(msg.camera);
+        if (this.adoptPreview(msg)) {
+          if (moved) this.requestFrame();
+          return;
+        }
         this.setInput(msg.points, msg.triangles, msg.bounds);
         break;
+      }
       case 'result':
         this.exitCompare();
         if (this.input) this.fillScene(this.single, msg.result);
@@ -224,6 +229,19 @@ export class RenderCore {
     }
     if (msg.seq !== undefined) this.pendingSeqs.push(msg.seq);
     this.requestFrame();
+  }
+
+  // Takes the camera of a 'camera' message (or an input's); false if it is
+  // the one in use already.
+  setCamera(msg) {
+    if (this.sameCamera(msg)) return false;
+    this.camera.position.fromArray(msg.position);
+    this.camera.quaternion.fromArray(msg.quaternion);
+    this.target.fromArray(msg.target);
+    this.camera.near = msg.near;
+    this.camera.far = msg.far;
+    this.camera.fov = msg.fov;
+    return true;
   }
 
   sameCamera(msg) {

@@ -31,7 +31,11 @@ export class Viewer {
     this.camera = new PerspectiveCamera(40, 1, 0.001, 1000);
     this.controls = new OrbitControls(this.camera, this.canvas);
     this.controls.enableDamping = true;
-    this.controls.addEventListener('change', () => this.sendCamera());
+    // fit() sends its camera itself (setInput: inside the input message).
+    this.fitting = false;
+    this.controls.addEventListener('change', () => {
+      if (!this.fitting) this.sendCamera();
+    });
 
     this.diagonal = 1;
     this.labels = []; // compare view: one label per panel
@@ -139,8 +143,12 @@ export class Viewer {
   }
 
   sendCamera() {
+    this.post(this.cameraMessage());
+  }
+
+  cameraMessage() {
     const c = this.camera;
-    this.post({
+    return {
       type: 'camera',
       position: c.position.toArray(),
       quaternion: c.quaternion.toArray(),
@@ -148,7 +156,7 @@ export class Viewer {
       near: c.near,
       far: c.far,
       fov: c.fov,
-    });
+    };
   }
 
   /** Kept for callers that changed nothing drawn: frames are drawn on demand. */
@@ -211,8 +219,8 @@ export class Viewer {
     this.diagonal = bounds.diagonal;
     if (token !== undefined) this.previews.delete(token);
     this.removeLabels();
-    this.fit();
-    return this.sendData({ type: 'input', points, triangles, bounds, token },
+    this.fit({ send: false });
+    return this.sendData({ type: 'input', points, triangles, bounds, token, camera: this.cameraMessage() },
       transferListOf([points, triangles]));
   }
 
@@ -228,16 +236,24 @@ export class Viewer {
     return this.sendData({ type: 'options', options: { ...options } });
   }
 
-  /** Frames the whole input from a three-quarter view. */
-  fit() {
+  /**
+   * Frames the whole input from a three-quarter view; `send: false` leaves
+   * sending the camera to the caller (setInput).
+   */
+  fit({ send = true } = {}) {
     const view = fitView(this.diagonal, this.camera.fov);
     this.camera.near = view.near;
     this.camera.far = view.far;
     this.camera.position.fromArray(view.position);
     this.controls.target.fromArray(view.target);
     this.camera.updateProjectionMatrix();
-    this.controls.update();
-    this.sendCamera();
+    this.fitting = true;
+    try {
+      this.controls.update();
+    } finally {
+      this.fitting = false;
+    }
+    if (send) this.sendCamera();
   }
 
   /**

@@ -15,7 +15,10 @@ import { createThreadedCore } from './core-mt.js';
 // threaded 52.0-58.9 s (mean 56.0, five runs) against universal 47.5-53.3 s
 // (mean 50.7, three), 200k a tie (means 7.8 / 7.6 s), and the threaded
 // runs used more CPU (1M: 64.9 against 58.4 s in one A/B pair);
-// docs/benchmarks.md "Browser". `force` ('threaded' | 'universal', the page's `core=` URL
+// docs/benchmarks.md "Browser". Per thread (session 8, loaded), the threaded
+// build's one-thread stages cost no more CPU than the universal build's,
+// and its second thread takes 4.5-5 s of CPU off the core thread at 1M
+// (poles and cocone only): a gain only when a core is free for it. `force` ('threaded' | 'universal', the page's `core=` URL
 // parameter) overrides that choice; threaded still needs isolation.
 const kMinCoresForThreads = 3;
 
