@@ -195,7 +195,8 @@ export class RenderCore {
         // of its own it got a frame of the old scene between the two (the
         // worker's animation frame ran between the messages), one whole
         // software-rasterized frame more per input, on the cores the run
-        // uses (40k points: 0.37 s of it; docs/benchmarks.md "Browser", session 8).
+        // uses (40k points: 0.37 s of the render worker's wall time, loaded;
+        // docs/benchmarks.md "Browser", session 8).
         const moved = msg.camera !== undefined && this.setCamera(msg.camera);
         if (this.adoptPreview(msg)) {
           if (moved) this.requestFrame();
