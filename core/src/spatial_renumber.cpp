@@ -53,26 +53,9 @@ void radixSortByKey(std::vector<KeyedIndex>& items) {
                      [](const KeyedIndex& a, const KeyedIndex& b) { return a.key < b.key; });
     return;
   }
-  uint64_t all = ~uint64_t(0), any = 0;
-  for (const KeyedIndex& it : items) all &= it.key, any |= it.key;
-  constexpr int kBits = 11;
-  constexpr uint64_t kMask = (uint64_t(1) << kBits) - 1;
-  std::vector<KeyedIndex> spare;
-  std::vector<uint32_t> count(size_t(kMask) + 1);
-  for (int shift = 0; shift < 64; shift += kBits) {
-    if ((((all ^ any) >> shift) & kMask) == 0) continue;
-    spare.resize(items.size());
-    std::fill(count.begin(), count.end(), 0);
-    for (const KeyedIndex& it : items) ++count[(it.key >> shift) & kMask];
-    uint32_t sum = 0;
-    for (uint32_t& c : count) {
-      const uint32_t n = c;
-      c = sum;
-      sum += n;
-    }
-    for (const KeyedIndex& it : items) spare[count[(it.key >> shift) & kMask]++] = it;
-    items.swap(spare);
-  }
+  std::vector<KeyedIndex> spare(items.size());
+  radixSortStable<11>(items.data(), items.size(), spare.data(),
+                      [](const KeyedIndex& it) { return it.key; });
 }
 
 void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,

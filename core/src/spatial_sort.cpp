@@ -97,35 +97,17 @@ constexpr uint32_t kHilbertStart = (0 * 3 + 1) * 16;  // perm = identity, no fli
 using Keyed = std::pair<uint64_t, uint32_t>;
 
 // Sorts a[0..n) as std::sort does (by key, then id; the pairs are distinct),
-// using tmp[0..n) as scratch: a least-significant-digit radix sort of the
-// keys, 8 bits per pass, skipping the passes whose digit all keys share;
-// then each run of equal keys (points in one cell of the 2^21 grid, rare)
-// sorted by id. Why: std::sort's comparisons of Hilbert keys are coin tosses
+// using tmp[0..n) as scratch: the radix sort of the keys (8-bit digits), then
+// each run of equal keys (points in one cell of the 2^21 grid, rare) sorted
+// by id. Why not std::sort: its comparisons of Hilbert keys are coin tosses
 // to the branch predictor (kitten: 44k mispredictions, 8 per point, and 4% of
-// the Delaunay's instructions); the passes here do not branch on the data.
+// the Delaunay's instructions).
 void sortKeyed(Keyed* a, size_t n, Keyed* tmp) {
   if (n < 64) {
     std::sort(a, a + n);
     return;
   }
-  constexpr int kDigits = 8;
-  uint32_t count[kDigits][256] = {};
-  for (size_t i = 0; i < n; ++i) {
-    const uint64_t k = a[i].first;
-    for (int d = 0; d < kDigits; ++d) ++count[d][(k >> (8 * d)) & 0xFF];
-  }
-  Keyed* from = a;
-  Keyed* to = tmp;
-  for (int d = 0; d < kDigits; ++d) {
-    const uint64_t digit0 = (from[0].first >> (8 * d)) & 0xFF;
-    if (count[d][digit0] == n) continue;  // one digit for all: the pass keeps the order
-    uint32_t at[256];
-    uint32_t sum = 0;
-    for (int b = 0; b < 256; ++b) at[b] = sum, sum += count[d][b];
-    for (size_t i = 0; i < n; ++i) to[at[(from[i].first >> (8 * d)) & 0xFF]++] = from[i];
-    std::swap(from, to);
-  }
-  if (from != a) std::copy(from, from + n, a);
+  radixSortStable<8>(a, n, tmp, [](const Keyed& k) { return k.first; });
   for (size_t i = 0; i + 1 < n;) {
     size_t j = i + 1;
     while (j < n && a[j].first == a[i].first) ++j;
