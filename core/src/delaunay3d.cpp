@@ -208,9 +208,27 @@ class Builder {
     // The infinite vertex is numbered at the last entry.
     assignPrefaulted(localId_, numPoints + 1, kNoLocal);
     resizePrefaulted(edgeByLocal_, kStarTableSize);
-    size_t tets = numPoints * 7 + 64;
+    size_t tets = initialTetReservation(numPoints);
     verts_.reserve(4 * tets);
     nbrs_.reserve(4 * tets);
+  }
+
+  // Tetrahedron slots reserved before the first insertion: 7 per point,
+  // enough for uniform points (cube 6.75 with the infinite ones, sphere
+  // 5.02). Natively the pages of a reservation are only mapped when written,
+  // so an oversized one costs nothing and one that is outgrown early (the
+  // probe in growArrays) is cheap to leave. Under Emscripten the heap never
+  // shrinks and a freed block stays a hole of the wasm memory: the 7 per point
+  // that the 951k torus outgrew (21.7 per point) remained a 213 MB hole beside
+  // the final arrays. There, from kProbeMinPoints on, only the probe's rounds
+  // (about 1/32 of the points, plus one chunk of growth) are reserved, and the
+  // probe reserves the rest once.
+  static size_t initialTetReservation(size_t numPoints) {
+    size_t all = numPoints * 7 + 64;
+#ifdef __EMSCRIPTEN__
+    if (numPoints >= kProbeMinPoints) return std::min(all, numPoints * 7 / 32 + 65536);
+#endif
+    return all;
   }
 
   // The first tetrahedron (a, b, c, d), orient3d > 0, and its four infinite
@@ -454,20 +472,25 @@ class Builder {
   // Grows the arrays in chunks (no per-tet vector bookkeeping). Within the
   // reservation growing costs no copy, so small chunks keep the touched
   // (resident) memory close to what is used. Beyond it a reallocation holds
-  // two copies at once, so the count so far is extrapolated to all points
-  // (the tetrahedra per point stay about constant over the BRIO rounds), plus
-  // a quarter: usually the last reallocation (growth by 1/8 is the floor, 4x
-  // the cap). The torus of bench/run-delaunay.sh (~20 tetrahedra per point
-  // against the 7 reserved) took nine reallocations by 1/8 before, 5% of its
-  // time in memmove; now one, and a 15% lower peak (152 -> 130 MB at 190k).
+  // two copies at once, so it is done early, when the arrays are small: the
+  // probe (probedReservation) predicts the final count from the first BRIO
+  // rounds. When the prediction falls short, the count so far is extrapolated
+  // to all points plus a quarter (growth by 1/8 is the floor, 4x the cap).
+  // The torus of bench/run-delaunay.sh (~20 tetrahedra per point against the
+  // 7 reserved) took nine reallocations by 1/8 in session 6, then one at a
+  // third of the points (213 MB copied at 951k points); with the probe one
+  // at 1/32 of the points (15 MB).
   __attribute__((noinline)) void growArrays() {
     size_t reserved = verts_.capacity() / 4;
-    if (numSlots_ >= reserved) {
-      size_t want = numSlots_ + std::max<size_t>(4096, numSlots_ / 8);
+    size_t want = std::max(reserved, probedReservation(reserved));
+    if (numSlots_ >= want) {
+      want = numSlots_ + std::max<size_t>(4096, numSlots_ / 8);
       if (inserted_ > 0) {
         double extrapolated = double(numSlots_) * double(numPoints_) / double(inserted_) * 1.25;
         want = std::max(want, size_t(std::min(extrapolated, 4.0 * double(numSlots_))));
       }
+    }
+    if (want > reserved) {
       verts_.reserve(4 * want);
       nbrs_.reserve(4 * want);
       reserved = want;
@@ -476,6 +499,47 @@ class Builder {
     resizePrefaulted(verts_, 4 * grown);
     resizePrefaulted(nbrs_, 4 * grown);
   }
+
+  // Inputs from which the probe runs (smaller ones have too few growArrays
+  // calls, one per 16384 slots, before a quarter of their points).
+  static constexpr size_t kProbeMinPoints = size_t(1) << 16;
+
+  // The tetrahedra per point (slots so far / points inserted) of the BRIO
+  // order grow about linearly in the log of the points inserted: on the
+  // torus 11.2, 12.5, 13.9, 15.3, 16.4, 17.5, 18.6, 19.7 at 1.5k, 3.9k, 8k,
+  // 17k, 35k, 70k, 141k, 283k of 951k points (21.7 at the end), on the cube
+  // 6.59 ... 6.75, on the sphere 5.02 throughout. So the ratio is sampled
+  // twice, at the first calls from 1/256 and from 1/32 of the points (and at
+  // least two doublings apart), and extended to all points along that slope,
+  // plus one more doubling's growth and 2%: torus 951k 23.4 per point, 190k
+  // 19.7 (19.1 at the end), cube 7.05, sphere 5.12. Called once per
+  // growArrays; returns the slots to reserve when the prediction exceeds
+  // `reserved`, else 0. Capped at twice the ratio so far per point, where
+  // the fallback of growArrays takes over.
+  size_t probedReservation(size_t reserved) {
+    if (probe_.done || numPoints_ < kProbeMinPoints || inserted_ == 0) return 0;
+    if (probe_.inserted == 0) {
+      if (inserted_ >= numPoints_ / 256) probe_.inserted = inserted_, probe_.slots = numSlots_;
+      return 0;
+    }
+    if (inserted_ < std::max(numPoints_ / 32, 4 * probe_.inserted)) return 0;
+    probe_.done = true;
+    if (4 * inserted_ > numPoints_) return 0;  // too late to save much
+    double before = double(probe_.slots) / double(probe_.inserted);
+    double now = double(numSlots_) / double(inserted_);
+    double slope =
+        std::max(0.0, (now - before) / std::log2(double(inserted_) / double(probe_.inserted)));
+    double perPoint = now + slope * std::log2(double(numPoints_) / double(inserted_));
+    if (perPoint * double(numPoints_) <= double(reserved)) return 0;
+    perPoint = std::min((perPoint + slope) * 1.02, 2.0 * now);
+    return size_t(perPoint * double(numPoints_)) + 64;
+  }
+
+  struct Probe {
+    size_t inserted = 0, slots = 0;  // the first sample (0: not taken yet)
+    bool done = false;
+  };
+  Probe probe_;
 
   bool sameFace(uint32_t s, int fs, uint32_t u, int fu) const {
     uint32_t a[3], b[3];
