@@ -510,7 +510,7 @@ class Builder {
   // 17k, 35k, 70k, 141k, 283k of 951k points (21.7 at the end), on the cube
   // 6.59 ... 6.75, on the sphere 5.02 throughout. So the ratio is sampled
   // twice, at the first calls from 1/256 and from 1/32 of the points (and at
-  // least two doublings apart), and extended to all points along that slope,
+  // least two doublings apart, or one when the reservation is full), and extended to all points along that slope,
   // plus one more doubling's growth and 2%: torus 951k 23.4 per point, 190k
   // 19.7 (19.1 at the end), cube 7.05, sphere 5.12. Called once per
   // growArrays; returns the slots to reserve when the prediction exceeds
@@ -522,7 +522,14 @@ class Builder {
       if (inserted_ >= numPoints_ / 256) probe_.inserted = inserted_, probe_.slots = numSlots_;
       return 0;
     }
-    if (inserted_ < std::max(numPoints_ / 32, 4 * probe_.inserted)) return 0;
+    // The second sample; earlier when the reservation is full (under
+    // Emscripten it holds only the probe's rounds, which the torus outgrows
+    // at 1/53 of its points), so the probe, not the fallback, reallocates.
+    const bool full = numSlots_ >= reserved;
+    if (inserted_ < std::max(numPoints_ / 32, 4 * probe_.inserted) &&
+        !(full && inserted_ >= 2 * probe_.inserted)) {
+      return 0;
+    }
     probe_.done = true;
     if (4 * inserted_ > numPoints_) return 0;  // too late to save much
     double before = double(probe_.slots) / double(probe_.inserted);
