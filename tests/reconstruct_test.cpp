@@ -581,18 +581,30 @@ TEST(Reconstruct, SameOutputForEveryThreadCount) {
   }
 }
 
+// The noisy test sphere through the Delaunay, the renumbering and the
+// circumcentres: the inputs of the pole and cocone stages.
+struct StageInputs {
+  SampledSurface s;
+  TetMesh tets;
+  std::vector<double> local;
+  LocalOrder order;
+  std::vector<double> centers;
+};
+bool noisySphereStageInputs(StageInputs& in) {
+  in.s = testing::sampleNoisySphere(0.03, 0.01);
+  if (!delaunay3d(in.s.xyz.data(), in.s.numPoints(), DelaunayOptions(), in.tets).ok()) return false;
+  renumberForLocality(in.s.xyz.data(), in.s.numPoints(), in.tets, in.local, in.order);
+  finiteCircumcenters(in.local.data(), in.tets, in.order.numFinite, in.centers);
+  return true;
+}
+
 // The same for the stage outputs that the result does not show (pole
 // heights, cocone radii), compared bit for bit.
 TEST(CoconeStage, PolesAndRadiiSameForEveryThreadCount) {
   REQUIRE_DELAUNAY();
-  SampledSurface s = testing::sampleNoisySphere(0.03, 0.01);
-  TetMesh tets;
-  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
-  std::vector<double> local;
-  LocalOrder order;
-  renumberForLocality(s.xyz.data(), s.numPoints(), tets, local, order);
-  std::vector<double> centers;
-  finiteCircumcenters(local.data(), tets, order.numFinite, centers);
+  StageInputs in;
+  ASSERT_TRUE(noisySphereStageInputs(in));
+  auto& [s, tets, local, order, centers] = in;
   ASSERT_GE(order.numFinite, kMinParallelItems);
   Poles p[3];
   CoconeCandidates c[3];
@@ -618,14 +630,9 @@ TEST(CoconeStage, PolesAndRadiiSameForEveryThreadCount) {
 // be those of one segmentMeetsCocone per facet and vertex, bit for bit.
 TEST(CoconeStage, ScanMatchesOneTestPerFacetAndVertex) {
   REQUIRE_DELAUNAY();
-  SampledSurface s = testing::sampleNoisySphere(0.03, 0.01);
-  TetMesh tets;
-  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
-  std::vector<double> local;
-  LocalOrder order;
-  renumberForLocality(s.xyz.data(), s.numPoints(), tets, local, order);
-  std::vector<double> centers;
-  finiteCircumcenters(local.data(), tets, order.numFinite, centers);
+  StageInputs in;
+  ASSERT_TRUE(noisySphereStageInputs(in));
+  auto& [s, tets, local, order, centers] = in;
   ASSERT_GT(order.numFinite, 4 * kTierBlock);
   Poles poles;
   computeVoronoiPoles(local.data(), tets, order.numFinite, centers, 1, poles);
