@@ -70,30 +70,42 @@ function stageTimes(t) {
 }
 const kStageNames = ['delaunay', 'poles', 'cocone', 'manifold', 'rest', 'fill', 'outside'];
 
-// user + sys seconds of every live process below `root` (Linux /proc); here
-// the browser playwright started, whose processes are this one's children.
-function treeCpuSeconds(root) {
+// The fields of a /proc stat line after the command name (f[1]: the parent
+// pid, f[11] + f[12]: user + sys ticks).
+function statFields(stat) {
+  return stat.slice(stat.lastIndexOf(')') + 2).split(' ');
+}
+
+// pid -> user + sys ticks of every live process below `root` (Linux /proc);
+// here the browser playwright started, whose processes are this one's children.
+function processesBelow(root) {
   const parent = new Map();
   const ticks = new Map();
   for (const pid of readdirSync('/proc').filter((d) => /^\d+$/.test(d))) {
     try {
-      const stat = readFileSync(`/proc/${pid}/stat`, 'utf8');
-      const f = stat.slice(stat.lastIndexOf(')') + 2).split(' ');
+      const f = statFields(readFileSync(`/proc/${pid}/stat`, 'utf8'));
       parent.set(Number(pid), Number(f[1]));
       ticks.set(Number(pid), Number(f[11]) + Number(f[12]));
     } catch {
       // the process ended meanwhile
     }
   }
-  let total = 0;
+  const below = new Map();
   for (const [pid, t] of ticks) {
     for (let p = parent.get(pid) ?? 0; p > 1; p = parent.get(p) ?? 0) {
       if (p === root) {
-        total += t;
+        below.set(pid, t);
         break;
       }
     }
   }
+  return below;
+}
+
+// user + sys seconds of every live process below `root`.
+function treeCpuSeconds(root) {
+  let total = 0;
+  for (const t of processesBelow(root).values()) total += t;
   return total / 100; // USER_HZ
 }
 
@@ -111,24 +123,13 @@ const kThreadCpu = process.env.CRUSTFILL_WEB_THREAD_CPU === '1';
 
 function browserThreads(root) {
   const out = new Map(); // "pid/tid" -> {name, ticks}
-  for (const pid of readdirSync('/proc').filter((d) => /^\d+$/.test(d))) {
+  for (const pid of processesBelow(root).keys()) {
     try {
-      let p = Number(pid);
-      let below = false;
-      for (let k = 0; k < 8 && p > 1; ++k) {
-        const st = readFileSync(`/proc/${p}/stat`, 'utf8');
-        p = Number(st.slice(st.lastIndexOf(')') + 2).split(' ')[1]);
-        if (p === root) {
-          below = true;
-          break;
-        }
-      }
-      if (!below) continue;
       const type = (/--type=([\w-]+)/.exec(readFileSync(`/proc/${pid}/cmdline`, 'utf8')) || [0, 'browser'])[1];
       for (const tid of readdirSync(`/proc/${pid}/task`)) {
         const st = readFileSync(`/proc/${pid}/task/${tid}/stat`, 'utf8');
         const name = st.slice(st.indexOf('(') + 1, st.lastIndexOf(')'));
-        const f = st.slice(st.lastIndexOf(')') + 2).split(' ');
+        const f = statFields(st);
         out.set(`${pid}/${tid}`, { name: `${type}:${name}`, ticks: Number(f[11]) + Number(f[12]) });
       }
     } catch {
