@@ -41,6 +41,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <new>
 #include <numeric>
 #include <string>
@@ -229,7 +230,11 @@ class Builder {
     numPoints_ = numPoints;
     // The infinite vertex is numbered at the last entry.
     assignPrefaulted(localId_, numPoints + 1, kNoLocal);
-    resizePrefaulted(edgeByLocal_, kStarTableSize);
+    // Not initialised, not prefaulted: every entry read was written by the
+    // same insertion (insert()), and a typical cavity writes the first rows
+    // only (2-5 KB of the 65 KB), so only those pages are ever mapped. The
+    // zeroing resize had written all 65 KB on every call.
+    edgeByLocal_.reset(new uint32_t[kStarTableSize]);
     size_t tets = initialTetReservation(numPoints);
     verts_.reserve(4 * tets);
     nbrs_.reserve(4 * tets);
@@ -268,16 +273,18 @@ class Builder {
       // Swapping two facet vertices flips the facet: outside is positive.
       std::swap(w[kFaceVertex[f][0]], w[kFaceVertex[f][1]]);
     }
-    // Link the five tetrahedra by matching their faces (20 faces, once).
-    uint32_t all[5] = {t0, inf[0], inf[1], inf[2], inf[3]};
-    for (uint32_t s : all) {
-      for (int fs = 0; fs < 4; ++fs) {
-        for (uint32_t u : all) {
-          if (u == s) continue;
-          for (int fu = 0; fu < 4; ++fu) {
-            if (sameFace(s, fs, u, fu)) nbrs_[faceRef(s, fs)] = faceRef(u, fu);
-          }
-        }
+    // Link the five tetrahedra. Their five vertices are a, b, c, d and the
+    // infinite one, each tetrahedron has four of them, so any two share
+    // exactly one face: the one opposite the vertex that the other lacks.
+    // (Matching all 20 faces by sorted vertex triples took 133k instructions
+    // and 1.3k mispredicted branches, a third of the fixed costs on the
+    // 325-point half scan.)
+    const uint32_t all[5] = {t0, inf[0], inf[1], inf[2], inf[3]};
+    for (int i = 0; i < 5; ++i) {
+      for (int j = i + 1; j < 5; ++j) {
+        const int fs = vertexNotIn(all[i], all[j]), fu = vertexNotIn(all[j], all[i]);
+        nbrs_[faceRef(all[i], fs)] = faceRef(all[j], fu);
+        nbrs_[faceRef(all[j], fu)] = faceRef(all[i], fs);
       }
     }
     last_ = t0;
@@ -393,7 +400,7 @@ class Builder {
     uint8_t* const localId = localId_.data();
     const uint32_t lastId = uint32_t(localId_.size() - 1);  // the infinite vertex's entry
     uint32_t numLocal = 0;
-    uint32_t* edges = edgeByLocal_.data();
+    uint32_t* edges = edgeByLocal_.get();
     for (size_t i = 0; i < numFaces; ++i) {
       BoundaryFace& b = faces[i];
       const uint32_t n = b.tet;
@@ -618,15 +625,14 @@ class Builder {
   };
   Probe probe_;
 
-  bool sameFace(uint32_t s, int fs, uint32_t u, int fu) const {
-    uint32_t a[3], b[3];
-    for (int i = 0; i < 3; ++i) {
-      a[i] = verts_[4 * s + kFaceVertex[fs][i]];
-      b[i] = verts_[4 * u + kFaceVertex[fu][i]];
-    }
-    std::sort(a, a + 3);
-    std::sort(b, b + 3);
-    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+  // The local index of the vertex of s that u does not have (start(): the
+  // two tetrahedra share the other three).
+  int vertexNotIn(uint32_t s, uint32_t u) const {
+    const uint32_t* vs = &verts_[4 * size_t(s)];
+    const uint32_t* vu = &verts_[4 * size_t(u)];
+    int i = 0;
+    while (i < 3 && (vs[i] == vu[0] || vs[i] == vu[1] || vs[i] == vu[2] || vs[i] == vu[3])) ++i;
+    return i;
   }
 
   const double* pt(uint32_t v) const { return tet::point(xyz_, v & kVertexMask); }
@@ -833,7 +839,7 @@ class Builder {
   Stack<uint32_t> cavity_, touched_;
   uint32_t localVerts_[kMaxLocal + 1];  // the numbered vertices by local number (one spare write)
   std::vector<uint8_t> localId_;       // per point (and the infinite vertex, last)
-  std::vector<uint32_t> edgeByLocal_;  // face reference by local numbers (x, y)
+  std::unique_ptr<uint32_t[]> edgeByLocal_;  // face reference by local numbers (x, y)
   Stack<BoundaryFace> boundary_;
   std::vector<uint64_t> edgeKeys_;
   std::vector<uint32_t> edgeRefs_;
