@@ -549,6 +549,108 @@ TEST(Predicates, Orient3dIntegerPathDecidesCoplanarAndNearCoplanarPoints) {
   EXPECT_GT(integerUsed, 3900);
 }
 
+// Points with 60-bit integer spans: small x and y (units of 1), z near
+// +-2^60 (multiples of 2^8), d = b + c - a exactly on the plane of a, b, c,
+// then moved by one unit in the last place of z (2^8) or not at all. orient3d
+// is linear in d, so the exact sign is that of the step times the z
+// component of (b - a) x (c - a), which is small and computed exactly here.
+// The differences to d span 60 bits, so the integer stage takes them with
+// the full 192-bit determinant (products of 62-bit differences and 125-bit
+// minors, both signs, carries between the limbs); doubles get many signs
+// wrong.
+TEST(Predicates, Orient3dIntegerPathOnSixtyBitSpansMatchesConstructedSigns) {
+  std::mt19937_64 rng(31);
+  std::uniform_int_distribution<int64_t> xy(-(1 << 20), 1 << 20), zStep(0, int64_t(1) << 50);
+  std::uniform_int_distribution<int> step(-1, 1);
+  const PredicateCounters before = predicateCounters();
+  int naiveWrong = 0, zeros = 0;
+  const int kIters = 20000;
+  for (int iter = 0; iter < kIters; ++iter) {
+    const double zSign = iter % 2 ? 1.0 : -1.0;
+    int64_t k[4][3];  // z in units of 2^8
+    for (int i = 0; i < 3; ++i) {
+      k[i][0] = xy(rng), k[i][1] = xy(rng);
+      k[i][2] = (int64_t(1) << 52) + zStep(rng);  // 2^60 + m 2^8, m < 2^50
+    }
+    const int s = step(rng);
+    for (int c = 0; c < 3; ++c) k[3][c] = k[1][c] + k[2][c] - k[0][c];
+    k[3][2] += s;  // below 2^53 units: a double
+    double p[4][3];
+    for (int i = 0; i < 4; ++i) {
+      p[i][0] = double(k[i][0]);
+      p[i][1] = double(k[i][1]);
+      p[i][2] = zSign * std::ldexp(double(k[i][2]), 8);
+    }
+    const I128 crossZ = I128(k[1][0] - k[0][0]) * (k[2][1] - k[0][1]) -
+                        I128(k[1][1] - k[0][1]) * (k[2][0] - k[0][0]);
+    const int expected = int(zSign) * s * sign128(crossZ);
+    ASSERT_EQ(orient3dExactInteger(p[0], p[1], p[2], p[3]), expected) << iter;
+    ASSERT_EQ(orient3dExactExpansion(p[0], p[1], p[2], p[3]), expected) << iter;
+    ASSERT_EQ(orient3d(p[0], p[1], p[2], p[3]), expected) << iter;
+    ASSERT_EQ(orient3d(p[1], p[0], p[2], p[3]), -expected) << iter;
+    zeros += expected == 0;
+    naiveWrong += signD(orient3dFast(p[0], p[1], p[2], p[3])) != expected;
+  }
+  const uint64_t exactCalls = predicateCounters().orientExact - before.orientExact;
+  EXPECT_GT(exactCalls, uint64_t(kIters));  // of the 2 * kIters orient3d calls
+  EXPECT_GT(zeros, kIters / 4);
+  EXPECT_GT(naiveWrong, kIters / 10);
+}
+
+// Vertices on both sides of the origin whose differences are not doubles:
+// x and y of about 2^9 to 2^10 in units of 2^-43 (53-bit coordinates whose
+// differences need 54 bits), z below 2^8 in the same unit, d = b + c - a
+// (exact by construction in integers), moved by one unit in z or not. The
+// integer stage then works from the coordinates (62-bit spans of
+// differences of 61-bit integers), and its signs must be the constructed ones.
+TEST(Predicates, Orient3dIntegerPathFromCoordinatesWhenDifferencesAreInexact) {
+  std::mt19937_64 rng(32);
+  std::uniform_int_distribution<int64_t> mag(int64_t(1) << 52, (int64_t(1) << 53) - 1),
+      zUnits(-(int64_t(1) << 50), int64_t(1) << 50);
+  std::uniform_int_distribution<int> step(-1, 1);
+  const double unit = std::ldexp(1.0, -43);
+  int inexact = 0, naiveWrong = 0, checked = 0;
+  for (int iter = 0; iter < 20000; ++iter) {
+    int64_t k[4][3];
+    for (int i = 0; i < 3; ++i) {
+      for (int c = 0; c < 2; ++c) k[i][c] = (rng() & 1 ? 1 : -1) * mag(rng);
+      k[i][2] = zUnits(rng);
+    }
+    for (int c = 0; c < 3; ++c) k[3][c] = k[1][c] + k[2][c] - k[0][c];
+    const int s = step(rng);
+    k[3][2] += s;
+    // d must be a double in the same unit: at most 53 bits.
+    if (std::llabs(k[3][0]) >= (int64_t(1) << 53) || std::llabs(k[3][1]) >= (int64_t(1) << 53)) {
+      continue;
+    }
+    double p[4][3];
+    for (int i = 0; i < 4; ++i)
+      for (int c = 0; c < 3; ++c) p[i][c] = double(k[i][c]) * unit;  // exact
+    for (int i = 0; i < 3; ++i) {
+      for (int c = 0; c < 3; ++c) {
+        const int64_t diff = k[i][c] - k[3][c];
+        const int64_t odd = diff == 0 ? 0 : diff >> __builtin_ctzll(uint64_t(diff));
+        if (std::llabs(odd) >= (int64_t(1) << 53)) {
+          ++inexact;
+          i = 3;
+          break;
+        }
+      }
+    }
+    const I128 crossZ = I128(k[1][0] - k[0][0]) * (k[2][1] - k[0][1]) -
+                        I128(k[1][1] - k[0][1]) * (k[2][0] - k[0][0]);
+    const int expected = s * sign128(crossZ);
+    ASSERT_EQ(orient3dExactInteger(p[0], p[1], p[2], p[3]), expected) << iter;
+    ASSERT_EQ(orient3dExactExpansion(p[0], p[1], p[2], p[3]), expected) << iter;
+    ASSERT_EQ(orient3d(p[0], p[1], p[2], p[3]), expected) << iter;
+    naiveWrong += signD(orient3dFast(p[0], p[1], p[2], p[3])) != expected;
+    ++checked;
+  }
+  EXPECT_GT(checked, 5000);
+  EXPECT_GT(inexact, checked / 2);
+  EXPECT_GT(naiveWrong, checked / 4);
+}
+
 TEST(Predicates, SwapsFlipTheSign) {
   std::mt19937_64 rng(5);
   std::uniform_int_distribution<int> coord(-3, 3);  // many exact ties

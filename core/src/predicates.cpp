@@ -45,7 +45,8 @@
 //      the determinant in 384-bit (coordinates below 2^62) or 768-bit
 //      (below 2^124) two's complement limbs; this answers nearly every exact
 //      call on surface samples and lattices in a few hundred nanoseconds.
-//      orient3d likewise in 256-bit limbs and orient2d in 128-bit integers
+//      orient3d likewise in 192 bits (three 64-bit limbs, no branches) and
+//      orient2d in 128-bit integers
 //      (coplanar faces of CAD models, where the determinant is exactly zero).
 //      Otherwise: the determinant of the
 //      exact differences (each a two-component expansion) as a
@@ -552,68 +553,84 @@ inline int bitLength(int64_t m) {
   return 64 - __builtin_clzll(u);
 }
 
+// The values v[0..count) as integers below 2^bits in units of one power of
+// two, when there is one: with 2^E <= max |v_i| < 2^(E+1), when every v_i is
+// a multiple of 2^(E+1-bits), i.e. an integer after scaling by 2^(bits-1-E)
+// (a power of two, so the scaling is exact). This is the condition "the
+// highest bit of any value is within `bits` binades of the lowest set bit of
+// all" (the unit 2^(E+1-bits) is at most that lowest set bit exactly when
+// the span fits), tested without a branch per value: session 8's form, a
+// mantissa and exponent split with a count of trailing zeros per value and
+// a branch on each, took 577 instructions per exact orient3d call on
+// v-fandisk. False when all are zero (callers handle that before) or the
+// largest is below 2^-900 (outside the supported range anyway).
+template <int Count>
+bool scaledIntegers(const double (&v)[Count], int bits, int64_t (&out)[Count]) {
+  double largest = 0.0;
+  for (int i = 0; i < Count; ++i) {
+    const double size = std::fabs(v[i]);
+    largest = size > largest ? size : largest;  // (std::fmax is a libm call)
+  }
+  uint64_t b;
+  std::memcpy(&b, &largest, sizeof b);
+  // 2^(bits - 1 - E) with E = biased - 1023, a normal double for these
+  // ranges (bits <= 62, largest in [2^-900, 2^1024)).
+  const int biased = int(b >> 52);
+  if (biased < 1023 - 900) return false;
+  const uint64_t scaleBits = uint64_t(1023 + bits - 1 - (biased - 1023)) << 52;
+  double scale;
+  std::memcpy(&scale, &scaleBits, sizeof scale);
+  bool integral = true;
+  for (int i = 0; i < Count; ++i) {
+    const double x = v[i] * scale;  // |x| < 2^bits
+    const int64_t m = int64_t(x);
+    integral &= double(m) == x;
+    out[i] = m;
+  }
+  return integral;
+}
+
 // The differences p_i - e as integers below 2^62 in units of a common power
 // of two, or false. First from the exact differences (when the highest bit of
 // any of them is within 62 binades of the lowest set bit of all), else from
 // the 15 coordinates themselves (integers below 2^61 in units of their lowest
 // set bit; the differences then subtract
 // exactly in 64 bits): big tetrahedra whose vertices straddle the origin give
-// inexact differences but coordinates of similar binades.
+// inexact differences but coordinates of similar binades (v-fandisk: a fifth
+// of its exact orient3d calls).
 template <int N>
 bool integerDifferences(const double* const p[N], const double* e, I128 q[N][3]) {
-  int64_t mant[N + 1][3];
-  int exps[N + 1][3];
-  int minExp = 1 << 20;
-  bool exactDiffs = true;
-  for (int i = 0; i < N && exactDiffs; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      double x, y;
-      twoDiff(p[i][k], e[k], x, y);
-      if (y != 0.0) {
-        exactDiffs = false;
-        break;
-      }
-      oddMantissa(x, mant[i][k], exps[i][k]);
-      if (mant[i][k] != 0 && exps[i][k] < minExp) minExp = exps[i][k];
-    }
-  }
-  if (exactDiffs) {
-    bool fits = true;
-    for (int i = 0; i < N && fits; ++i) {
-      for (int k = 0; k < 3; ++k) {
-        int64_t m = mant[i][k];
-        int shift = exps[i][k] - minExp;
-        // |q| = |m| 2^shift < 2^62: the magnitude decides, not the mantissa
-        // width (surface samples: differences of 2^-7 with lowest bits at
-        // 2^-60 fit, though their odd mantissas span more than 9 binades).
-        if (m != 0 && shift + bitLength(m) > 62) {
-          fits = false;
-          break;
-        }
-        q[i][k] = m == 0 ? 0 : I128(m) * (int64_t(1) << shift);
-      }
-    }
-    if (fits) return true;
-  }
-  minExp = 1 << 20;
-  for (int i = 0; i <= N; ++i) {
-    const double* pi = i < N ? p[i] : e;
-    for (int k = 0; k < 3; ++k) {
-      oddMantissa(pi[k], mant[i][k], exps[i][k]);
-      if (mant[i][k] != 0 && exps[i][k] < minExp) minExp = exps[i][k];
-    }
-  }
-  int64_t coord[N + 1][3];
-  for (int i = 0; i <= N; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      int64_t m = mant[i][k];
-      int shift = exps[i][k] - minExp;
-      if (m != 0 && shift + bitLength(m) > 61) return false;  // |coord| < 2^61
-      coord[i][k] = m == 0 ? 0 : m * (int64_t(1) << shift);
-    }
-  }
+  double x[3 * N];
+  int64_t m[3 * N];
+  bool exact = true, zero = true;
   for (int i = 0; i < N; ++i) {
-    for (int k = 0; k < 3; ++k) q[i][k] = I128(coord[i][k] - coord[N][k]);
+    for (int k = 0; k < 3; ++k) {
+      double tail;
+      twoDiff(p[i][k], e[k], x[3 * i + k], tail);
+      exact &= tail == 0.0;
+      zero &= x[3 * i + k] == 0.0;
+    }
+  }
+  if (exact && zero) {
+    for (int i = 0; i < N; ++i) q[i][0] = q[i][1] = q[i][2] = 0;
+    return true;
+  }
+  if (exact && scaledIntegers(x, 62, m)) {
+    for (int i = 0; i < N; ++i) {
+      for (int k = 0; k < 3; ++k) q[i][k] = I128(m[3 * i + k]);
+    }
+    return true;
+  }
+  // The coordinates, not all zero (the points differ from e or exact would
+  // have held with zero differences).
+  double coords[3 * (N + 1)];
+  int64_t c[3 * (N + 1)];
+  for (int i = 0; i <= N; ++i) {
+    for (int k = 0; k < 3; ++k) coords[3 * i + k] = i < N ? p[i][k] : e[k];
+  }
+  if (!scaledIntegers(coords, 61, c)) return false;
+  for (int i = 0; i < N; ++i) {
+    for (int k = 0; k < 3; ++k) q[i][k] = I128(c[3 * i + k] - c[3 * N + k]);
   }
   return true;
 }
@@ -648,18 +665,36 @@ bool orient2dExactInteger(const double* a, const double* b, const double* c, int
 // Sign of Shewchuk's orient3d determinant in integer arithmetic, or false
 // when the inputs do not fit (the same conditions as the insphere path):
 // differences below 2^62, 2x2 minors below 2^125, the determinant below
-// 2^189 in 256-bit limbs. Coplanar faces of CAD models and lattices end
-// here, where the determinant is exactly zero and the filters cannot help.
+// 2^189. Coplanar faces of CAD models and lattices end here, where the
+// determinant is exactly zero and the filters cannot help.
+//
+// The determinant q0z m12 + q1z m20 + q2z m01 in 192 bits without a branch:
+// each product z m as hi 2^64 + lo, lo its unsigned low limb (with m = mh
+// 2^64 + ml: z ml below 2^126 and z mh below 2^123 in __int128), the three low
+// limbs summed with their carries into the high part. The 256-bit limbs
+// with a negation per sign (mulSmall) took 78 instructions and 1.6
+// mispredicted branches per product on v-fandisk.
 bool orient3dExactInteger(const double* a, const double* b, const double* c, const double* d,
                           int& sign) {
   const double* p[3] = {a, b, c};
   I128 q[3][3];
   if (!integerDifferences<3>(p, d, q)) return false;
-  auto minor2 = [&](int i, int j) { return q[i][0] * q[j][1] - q[j][0] * q[i][1]; };
-  Wide4 det = intAdd(
-      intAdd(mulSmall(int64_t(q[0][2]), minor2(1, 2)), mulSmall(int64_t(q[1][2]), minor2(2, 0))),
-      mulSmall(int64_t(q[2][2]), minor2(0, 1)));
-  sign = intSign(det);
+  auto minor2 = [&](int i, int j) {
+    return I128(int64_t(q[i][0])) * int64_t(q[j][1]) - I128(int64_t(q[j][0])) * int64_t(q[i][1]);
+  };
+  const I128 m[3] = {minor2(1, 2), minor2(2, 0), minor2(0, 1)};
+  I128 hi = 0;
+  U128 lo = 0;
+  for (int i = 0; i < 3; ++i) {
+    const I128 z = I128(int64_t(q[i][2]));
+    const I128 low = z * I128(uint64_t(U128(m[i])));  // z ml
+    const I128 high = z * I128(int64_t(m[i] >> 64));  // z mh
+    lo += uint64_t(U128(low));
+    hi += high + (low >> 64);  // the arithmetic shift: low = (low >> 64) 2^64 + its low limb
+  }
+  hi += I128(lo >> 64);
+  const int highSign = int(hi > 0) - int(hi < 0);
+  sign = highSign != 0 ? highSign : int(uint64_t(lo) != 0);
   return true;
 }
 
