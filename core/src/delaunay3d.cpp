@@ -572,7 +572,20 @@ class Builder {
       nbrs_.reserve(4 * want);
       reserved = want;
     }
+    // The next chunk, but not past what the remaining points need at the
+    // rate so far plus a quarter (and at least 1024 slots): the chunk's
+    // pages are touched (prefaulted and zeroed) whether used or not, and a
+    // fresh page costs 15-17 us on the benchmark VM even after
+    // MADV_POPULATE_WRITE (shadow paging; 0.5 us for a second touch). The
+    // last chunk had run to the reservation: kitten 2,877 slots (92 KB) past
+    // the 33,657 used, half 873 of 2,339 (when inserted_ is still 0, the
+    // reservation is the estimate).
     size_t grown = std::min(numSlots_ + 16384, reserved);
+    if (inserted_ > 0 && numPoints_ > inserted_) {
+      const double rate = double(numSlots_) / double(inserted_);
+      const double rest = rate * double(numPoints_ - inserted_) * 1.25 + 1024.0;
+      if (rest < double(grown - numSlots_)) grown = numSlots_ + size_t(rest);
+    }
     resizePrefaulted(verts_, 4 * grown);
     resizePrefaulted(nbrs_, 4 * grown);
   }
