@@ -161,6 +161,72 @@ bool hasBorder(const std::vector<uint32_t>& tri) {
   return false;
 }
 
+// closeSlits' index of the live faces for its intersection tests: the faces
+// of box extent at most `reach` by the cell of their first corner (CornerGrid,
+// intersect.h; a face whose box overlaps a query box B then has that corner
+// in B grown by reach), the wider ones and those added since the build in
+// lists visited by every query. One corner cell per face is a fifth of the
+// instructions of FaceGrid's build, which lists a face in every cell its box
+// meets (noisy sphere 20k: 30.5 M for 39.7k faces, for 47 queries). The
+// index only proposes faces: the exact test decides, so the answer (does a
+// live face intersect?) is the same as a scan's.
+class SlitIndex {
+ public:
+  // Indexes the faces [0, numFaces) that are not dead.
+  void build(const double* xyz, const std::vector<uint32_t>& tri, const std::vector<uint8_t>& dead,
+             uint32_t numFaces) {
+    std::vector<double> extent(numFaces, 0.0);
+    double sum = 0, scale = 0;
+    size_t live = 0;
+    for (uint32_t f = 0; f < numFaces; ++f) {
+      if (dead[f]) continue;
+      const Box3 b = faceBox(xyz, &tri[3 * size_t(f)]);
+      for (int k = 0; k < 3; ++k) {
+        extent[f] = std::max(extent[f], b.hi[k] - b.lo[k]);
+        scale = std::max({scale, std::abs(b.lo[k]), std::abs(b.hi[k])});
+      }
+      sum += extent[f];
+      ++live;
+    }
+    // Two mean extents, as FaceGrid's cell. Queries grow their box by 1.5
+    // reach: half a reach of margin over the rounding of the growth and of
+    // the extents, which the guard keeps far above an ulp of the
+    // coordinates (else every face is in the visited list).
+    reach_ = live ? 2 * sum / double(live) : 0;
+    const bool usable = reach_ > 1e-9 * scale && std::isfinite(reach_);
+    std::vector<uint32_t> near;
+    wide_.clear();
+    later_.clear();
+    for (uint32_t f = 0; f < numFaces; ++f) {
+      if (dead[f]) continue;
+      (usable && extent[f] <= reach_ ? near : wide_).push_back(f);
+    }
+    corners_.build(xyz, tri.data(), near.data(), near.size(), usable ? reach_ : 1.0);
+    built_ = numFaces;
+  }
+  // A face added after build (ids increase); undoLast takes the newest back.
+  void add(uint32_t id) { later_.push_back(id); }
+  void undoLast() { later_.pop_back(); }
+  // Added faces outnumber a quarter of the indexed ones: worth a new build.
+  bool stale() const { return later_.size() > 1024 + built_ / 4; }
+  // visit(id) for every indexed face whose box may overlap `box`, and more
+  // (dead faces included; possibly twice).
+  template <class Visit>
+  void query(const Box3& box, Visit&& visit) const {
+    for (uint32_t id : wide_) visit(id);
+    for (uint32_t id : later_) visit(id);
+    Box3 grown = box;
+    for (int k = 0; k < 3; ++k) grown.lo[k] -= 1.5 * reach_, grown.hi[k] += 1.5 * reach_;
+    corners_.query(grown, visit);
+  }
+
+ private:
+  CornerGrid corners_;
+  std::vector<uint32_t> wide_, later_;
+  double reach_ = 0;
+  uint32_t built_ = 0;
+};
+
 struct Front {
   const double* xyz;
   const TetMesh& tets;
@@ -177,6 +243,12 @@ struct Front {
   std::vector<uint32_t> borderOut;  // #P outgoing border halfedges (fans)
   EdgeTable edges;                  // directed edge -> halfedge 3f+i
   std::vector<uint32_t> twin;       // #F*3 opposite halfedge, kNone on the border
+  // Every halfedge that became a border halfedge (twin kNone) since the last
+  // collectBorder, besides those on the border then; stale entries (no
+  // longer border, dead, or beyond the faces after undoLast) and repeats
+  // are dropped by collectBorder. The per-round passes over the border then
+  // cost O(border) instead of O(#F*3).
+  mutable std::vector<uint32_t> borderList;
   std::vector<uint8_t> added;       // #F, 1 for triangles of this stage
   std::vector<uint8_t> dead;        // #F, 1 for removed triangles (until compact)
   std::vector<uint8_t> touched;     // #P, changed since the last seeding
@@ -193,8 +265,8 @@ struct Front {
   std::vector<uint32_t> comp, vertFace;
   mutable std::vector<uint32_t> parent;  // path halving in findComp
   // closeSlits' intersection tests: scans of the live faces (scansDone of
-  // them so far) until a grid is built over faces [0, gridFaces).
-  FaceGrid grid;
+  // them so far) until an index is built; faces [0, gridFaces) are in it.
+  SlitIndex grid;
   bool gridBuilt = false;
   uint32_t gridFaces = 0;
   size_t scansDone = 0;
@@ -288,6 +360,9 @@ struct Front {
     cosCloseTurn = std::cos(options.maxCloseTurn);
     cosEarTurn = std::cos(options.maxEarTurn);
     cosFrozenEarTurn = std::cos(options.frozenEarTurn);
+    borderList.clear();
+    for (uint32_t he = 0; he < twin.size(); ++he)
+      if (twin[he] == kNone) borderList.push_back(he);
   }
 
   // Unit normal of (p, q, r), computed on the vertices in rank order so that
@@ -561,14 +636,22 @@ struct Front {
 
   // Origin -> border halfedge in borderAt (#P, kNone for no border; one
   // per vertex once the surface is manifold); returns the origins, whose
-  // entries the next call resets (no per-call hash map).
+  // entries the next call resets (no per-call hash map). Afterwards
+  // borderList holds exactly the border halfedges, in increasing order.
   mutable std::vector<uint32_t> borderAt, borderOrigins;
   const std::vector<uint32_t>& collectBorder() const {
     if (borderAt.empty()) borderAt.assign(tets.numPoints, kNone);
     for (uint32_t v : borderOrigins) borderAt[v] = kNone;
     borderOrigins.clear();
-    for (uint32_t he = 0; he < tri.size(); ++he) {
-      if (twin[he] != kNone || dead[he / 3]) continue;
+    // The list entries still on the border, once each, in increasing order:
+    // the halfedges a pass over all of them would see, in its order.
+    size_t kept = 0;
+    for (const uint32_t he : borderList)
+      if (he < tri.size() && twin[he] == kNone && !dead[he / 3]) borderList[kept++] = he;
+    borderList.resize(kept);
+    std::sort(borderList.begin(), borderList.end());
+    borderList.erase(std::unique(borderList.begin(), borderList.end()), borderList.end());
+    for (const uint32_t he : borderList) {
       const uint32_t o = tri[he];
       if (borderAt[o] == kNone) borderOrigins.push_back(o);
       borderAt[o] = he;
@@ -632,7 +715,7 @@ struct Front {
     if (g != kNone)
       --borderOut[v];
     else
-      ++borderOut[u];
+      ++borderOut[u], borderList.push_back(he);
   }
   void removeEdge(uint32_t u, uint32_t v) {
     const uint32_t he = edgeAt(u, v);
@@ -641,7 +724,7 @@ struct Front {
     if (he != kNone) twin[he] = kNone;
     if (g != kNone) twin[g] = kNone;
     if (g != kNone)
-      ++borderOut[v];
+      ++borderOut[v], borderList.push_back(g);
     else
       --borderOut[u];
   }
@@ -674,19 +757,20 @@ struct Front {
     }
   }
 
+  std::vector<uint32_t> seeds;  // grow's scratch
   // Grows the front from every border halfedge until no candidate is left.
   void grow() {
     markSmallLoops();
     labelComponents();
     // After the first round only the border near what changed is seeded:
-    // elsewhere the last round left no admissible candidate.
-    const uint32_t numFaces0 = uint32_t(tri.size() / 3);
-    for (uint32_t f = 0; f < numFaces0; ++f)
-      for (uint32_t i = 0; i < 3; ++i) {
-        const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3];
-        if (!dead[f] && (seedAll || touched[a] || touched[b]) && twin[3 * f + i] == kNone)
-          push(3 * f + i);
-      }
+    // elsewhere the last round left no admissible candidate. markSmallLoops
+    // left the border halfedges in borderList, in increasing order (a copy:
+    // push does not change the border, but the list is the front's).
+    seeds.assign(borderList.begin(), borderList.end());
+    for (const uint32_t he : seeds) {
+      const uint32_t a = tri[he], b = tri[nextHe(he)];
+      if (seedAll || touched[a] || touched[b]) push(he);
+    }
     std::fill(touched.begin(), touched.end(), 0);
     seedAll = false;
     while (!queue.empty()) {
@@ -905,13 +989,15 @@ struct Front {
     for (const auto& loop : loops) bound += maxTests(loop.size());
     const uint32_t numFaces = uint32_t(tri.size() / 3);
     if (!gridBuilt && scansDone + bound > options.slitScans) {
-      grid.build(xyz, tri.data(), numFaces, 0, 2 * size_t(numFaces));
+      grid.build(xyz, tri, dead, numFaces);
       gridBuilt = true;
       gridFaces = numFaces;
     }
-    if (gridBuilt)
+    if (gridBuilt) {
       for (; gridFaces < numFaces; ++gridFaces)
-        if (!dead[gridFaces]) grid.insert(xyz, tri.data(), gridFaces);
+        if (!dead[gridFaces]) grid.add(gridFaces);
+      if (grid.stale()) grid.build(xyz, tri, dead, numFaces);
+    }
     auto meetsMesh = [&](const uint32_t* v) {
       const Box3 box = faceBox(xyz, v);
       bool hit = false;
@@ -924,7 +1010,9 @@ struct Front {
         return hit;
       }
       grid.query(box, [&](uint32_t id) {
-        if (!hit && !dead[id] && facesIntersect(xyz, v, &tri[3 * size_t(id)])) hit = true;
+        if (!hit && !dead[id] && boxesOverlap(box, faceBox(xyz, &tri[3 * size_t(id)])) &&
+            facesIntersect(xyz, v, &tri[3 * size_t(id)]))
+          hit = true;
       });
       return hit;
     };
@@ -946,7 +1034,7 @@ struct Front {
     auto add = [&](uint32_t p, uint32_t q, uint32_t r) {
       const uint32_t f = addTriangle(p, q, r);
       if (gridBuilt) {
-        grid.insert(xyz, tri.data(), f);
+        grid.add(f);
         ++gridFaces;
       }
     };
@@ -985,7 +1073,7 @@ struct Front {
   void undoLast() {
     const uint32_t f = uint32_t(tri.size() / 3 - 1);
     if (gridBuilt) {
-      grid.removeLast(xyz, tri.data(), f);
+      grid.undoLast();
       --gridFaces;
     }
     removeTriangle(f);
