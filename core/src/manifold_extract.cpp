@@ -874,11 +874,15 @@ size_t orientComponents(const double* xyz, size_t numPoints,
 // unused or reached through an edge of its fan), its normal is within
 // `maxTurn` of T's, and its longest edge is at most `maxGrowth` times T's.
 // Among the facets around ab, the flattest continuation wins. Border edges
-// are visited in rank order, new border edges after them.
+// are visited in rank order, new border edges after them. `borderFlags`, when
+// given, are the vertex repair's flags for `tri` (RepairState::kBorder where an
+// edge at the vertex has other than two faces): a halfedge from a vertex
+// without that flag has two faces, so the search for border edges asks about
+// the halfedges from flagged vertices only (on hippo2.ply a tenth of them).
 size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
                  const std::vector<uint32_t>& rank, const ExtractOptions& options,
-                 std::vector<uint32_t>& tri, std::vector<uint32_t>& triComp,
-                 std::vector<uint32_t>& triFront) {
+                 const std::vector<uint8_t>* borderFlags, std::vector<uint32_t>& tri,
+                 std::vector<uint32_t>& triComp, std::vector<uint32_t>& triFront) {
   const size_t numPoints = tets.numPoints;
   // Triangles per vertex: CSR for the initial ones, lists for added ones.
   std::vector<uint32_t> offset(numPoints + 1, 0), around;
@@ -943,8 +947,10 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
   std::vector<uint32_t> work;
   for (uint32_t f = 0; f < tri.size() / 3; ++f)
     for (int i = 0; i < 3; ++i) {
+      const uint32_t a = tri[3 * f + i];
+      if (borderFlags && !((*borderFlags)[a] & RepairState::kBorder)) continue;
       bool same;
-      if (atEdge(tri[3 * f + i], tri[3 * f + (i + 1) % 3], same) == 1) work.push_back(3 * f + i);
+      if (atEdge(a, tri[3 * f + (i + 1) % 3], same) == 1) work.push_back(3 * f + i);
     }
   {
     // Sorted with the keys beside them (computed once; each border edge has
@@ -1148,7 +1154,10 @@ bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
   // Without a border edge gap closing has nothing to do.
   if (options.closeGaps && border) {
     const size_t numFaces0 = out.tri.size() / 3;
-    out.gapTriangles = closeGaps(xyz, tets, boundary, rank, options, out.tri, triComp, triFront);
+    // The flags are those of out.tri unless the repair stopped at its round
+    // limit (then it asks for a check of all vertices next time).
+    out.gapTriangles = closeGaps(xyz, tets, boundary, rank, options,
+                                 repair.all ? nullptr : &repair.flags, out.tri, triComp, triFront);
     // Only the vertices of the added faces can have several fans now.
     for (size_t k = 3 * numFaces0; k < out.tri.size(); ++k) repair.touch(out.tri[k]);
     if (out.gapTriangles > 0)
