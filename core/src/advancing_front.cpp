@@ -249,6 +249,7 @@ struct Front {
   // are dropped by collectBorder. The per-round passes over the border then
   // cost O(border) instead of O(#F*3).
   mutable std::vector<uint32_t> borderList;
+  mutable std::vector<uint64_t> borderBits;  // collectBorder's scratch, all zero between calls
   std::vector<uint8_t> added;       // #F, 1 for triangles of this stage
   std::vector<uint8_t> dead;        // #F, 1 for removed triangles (until compact)
   std::vector<uint8_t> touched;     // #P, changed since the last seeding
@@ -644,13 +645,19 @@ struct Front {
     for (uint32_t v : borderOrigins) borderAt[v] = kNone;
     borderOrigins.clear();
     // The list entries still on the border, once each, in increasing order:
-    // the halfedges a pass over all of them would see, in its order.
-    size_t kept = 0;
+    // the halfedges a pass over all of them would see, in its order. A
+    // bitmap over the halfedges sorts them and drops repeats (a sort of the
+    // list cost more than the old pass on blobby.xyz, where the front adds
+    // half of the surface); its words are cleared again as they are read.
+    borderBits.resize((tri.size() + 63) / 64, 0);
     for (const uint32_t he : borderList)
-      if (he < tri.size() && twin[he] == kNone && !dead[he / 3]) borderList[kept++] = he;
-    borderList.resize(kept);
-    std::sort(borderList.begin(), borderList.end());
-    borderList.erase(std::unique(borderList.begin(), borderList.end()), borderList.end());
+      if (he < tri.size() && twin[he] == kNone && !dead[he / 3])
+        borderBits[he / 64] |= uint64_t(1) << (he % 64);
+    borderList.clear();
+    for (size_t w = 0; w < borderBits.size(); ++w)
+      for (uint64_t bits = borderBits[w]; bits != 0; bits &= bits - 1)
+        borderList.push_back(uint32_t(64 * w + size_t(__builtin_ctzll(bits))));
+    std::fill(borderBits.begin(), borderBits.end(), 0);
     for (const uint32_t he : borderList) {
       const uint32_t o = tri[he];
       if (borderAt[o] == kNone) borderOrigins.push_back(o);
