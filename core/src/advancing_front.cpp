@@ -731,7 +731,7 @@ struct Front {
     if (he != kNone) twin[he] = kNone;
     if (g != kNone) twin[g] = kNone;
     if (g != kNone)
-      ++borderOut[v], borderList.push_back(g);
+      ++borderOut[v], borderList.push_back(g), lostNeighbour.push_back(g / 3);
     else
       --borderOut[u];
   }
@@ -938,37 +938,65 @@ struct Front {
     return numFaces > numFaces0 ? numFaces - numFaces0 : 0;
   }
 
+  // Faces that lost a neighbour across an edge (removeEdge) since the last
+  // removeDebris, which looks at all faces only the first time.
+  std::vector<uint32_t> lostNeighbour;
+  bool debrisAll = true;
+
   // Drops the face-connected components of fewer than
   // options.minComponentTriangles triangles (what the pinch removal cut
   // off), as the extraction does with its own debris. Returns how many
   // triangles went, added ones counted.
+  // After the first call every component has at least that many triangles,
+  // and the front's triangles are all glued to one (a continuation across a
+  // border edge, a slit fan across its loop's edges), so a component can
+  // only fall below it by losing triangles: it then holds a face that lost a
+  // neighbour (lostNeighbour). Only those faces' components are searched,
+  // each until it has the limit's worth of triangles or reaches one that
+  // has (an earlier search that stopped: the small ones are gone). The
+  // components dropped are the same; the order they go in changes no state
+  // the front reads (counts, flags, the edge table's contents).
   size_t removeDebris() {
     const uint32_t numFaces = uint32_t(tri.size() / 3);
-    std::vector<uint32_t> label(numFaces, kNone), members, stack;
+    std::vector<uint32_t> label(numFaces, kNone), members, stack, seeds;
+    const bool all = debrisAll;
+    debrisAll = false;
+    seeds.swap(lostNeighbour);
+    const size_t numSeeds = all ? numFaces : seeds.size();
+    const size_t minSize = options.minComponentTriangles;
     size_t removed = 0;
-    for (uint32_t f0 = 0; f0 < numFaces; ++f0) {
-      if (dead[f0] || label[f0] != kNone) continue;
+    for (size_t s = 0; s < numSeeds; ++s) {
+      const uint32_t f0 = all ? uint32_t(s) : seeds[s];
+      if (f0 >= numFaces || dead[f0] || label[f0] != kNone) continue;
       members.clear();
       label[f0] = f0;
       stack.assign(1, f0);
-      while (!stack.empty()) {
+      bool large = false;
+      while (!stack.empty() && !large) {
         const uint32_t f = stack.back();
         stack.pop_back();
         members.push_back(f);
+        if (!all && members.size() >= minSize) large = true;
         for (int i = 0; i < 3; ++i) {
           const uint32_t g = twin[3 * f + i];
-          if (g != kNone && label[g / 3] == kNone) {
+          if (g == kNone) continue;
+          if (label[g / 3] == kNone) {
             label[g / 3] = f0;
             stack.push_back(g / 3);
+          } else if (label[g / 3] != f0) {
+            large = true;  // another search's faces: a large component
           }
         }
       }
-      if (members.size() >= options.minComponentTriangles) continue;
+      if (large || members.size() >= minSize) continue;
       for (uint32_t f : members) {
         removed += added[f];
         removeTriangle(f);
       }
     }
+    // This call's removals were of whole components: no live face lost a
+    // neighbour.
+    lostNeighbour.clear();
     return removed;
   }
 
