@@ -466,6 +466,130 @@ TEST(AdvancingFront, SameResultWithTheCallersRanks) {
   });
 }
 
+// Sizes of the edge-connected components of a triangle list (faces sharing
+// an edge in either direction are joined).
+std::vector<size_t> componentSizes(const std::vector<uint32_t>& tri) {
+  const size_t numFaces = tri.size() / 3;
+  std::vector<size_t> parent(numFaces);
+  std::iota(parent.begin(), parent.end(), size_t(0));
+  auto find = [&](size_t f) {
+    while (parent[f] != f) f = parent[f] = parent[parent[f]];
+    return f;
+  };
+  std::vector<std::pair<uint64_t, size_t>> edges;
+  for (size_t k = 0; k < tri.size(); ++k) {
+    const uint32_t a = tri[k], b = tri[k % 3 == 2 ? k - 2 : k + 1];
+    edges.push_back({(uint64_t(std::min(a, b)) << 32) | std::max(a, b), k / 3});
+  }
+  std::sort(edges.begin(), edges.end());
+  for (size_t k = 1; k < edges.size(); ++k)
+    if (edges[k].first == edges[k - 1].first)
+      parent[find(edges[k].second)] = find(edges[k - 1].second);
+  std::vector<size_t> count(numFaces, 0), sizes;
+  for (size_t f = 0; f < numFaces; ++f) ++count[find(f)];
+  for (size_t c : count)
+    if (c > 0) sizes.push_back(c);
+  return sizes;
+}
+
+// The slit closing's intersection tests give the same answers from scans
+// of all faces and from the face index (FrontOptions::slitScans picks one),
+// so the front's surface is the same either way; on the extraction of the
+// hard random spheres, where the front closes slits (the only triangles
+// that need not be Delaunay facets) and removes debris in several rounds:
+// no component it leaves is below minComponentTriangles.
+TEST(AdvancingFront, SlitIndexAndScansGiveTheSameSurface) {
+  REQUIRE_DELAUNAY();
+  const std::vector<SampledSurface> inputs = {
+      randomSphere(
+          5000, 0.005, [](double) { return 1.0; }, 22),
+      randomSphere(
+          9000, 0.0, [](double z) { return 0.02 + 0.98 * (z + 1) * (z + 1) / 4; }, 21),
+      randomSphere(
+          8000, 0.01, [](double) { return 1.0; }, 31)};
+  size_t slitClosers = 0, added = 0;
+  for (const SampledSurface& s : inputs) {
+    ReconstructOptions off;
+    off.closeGaps = false;
+    ReconstructResult plain;
+    ASSERT_TRUE(reconstruct(s.xyz.data(), s.numPoints(), off, plain).ok());
+    TetMesh tets;
+    ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
+    const std::vector<uint8_t> boundary(s.numPoints(), 0);
+    FrontOptions scans, index;
+    scans.slitScans = std::numeric_limits<size_t>::max();
+    index.slitScans = 0;
+    std::vector<uint32_t> byScans = plain.mesh.tri, byIndex = plain.mesh.tri;
+    const size_t addedScans = advanceFront(s.xyz.data(), tets, boundary, scans, byScans);
+    const size_t addedIndex = advanceFront(s.xyz.data(), tets, boundary, index, byIndex);
+    added += addedIndex;
+    EXPECT_EQ(addedScans, addedIndex);
+    EXPECT_EQ(byScans, byIndex);
+    Mesh m;
+    m.xyz = s.xyz;
+    m.tri = byIndex;
+    slitClosers += countNonDelaunayTriangles(s.xyz, m);
+    const SurfaceReport t = inspect(m);
+    EXPECT_EQ(t.nonManifoldEdges, 0u);
+    EXPECT_EQ(t.nonManifoldVertices, 0u);
+    EXPECT_TRUE(t.oriented);
+    EXPECT_EQ(countSelfIntersections(m.xyz.data(), m.numVertices(), m.tri.data(),
+                                     m.numTriangles()),
+              0u);
+    for (size_t size : componentSizes(byIndex)) EXPECT_GE(size, index.minComponentTriangles);
+  }
+  EXPECT_GT(added, 0u);
+  EXPECT_GT(slitClosers, 0u) << "no input made the front close a slit";
+}
+
+// The slit closing's face index (SlitIndex) must propose every live face
+// whose box overlaps a query box: small faces (by their corner cell), wide
+// ones, faces added after the build, not those taken back; on a soup of
+// small and some long triangles far from the origin.
+TEST(AdvancingFront, SlitIndexProposesEveryFaceOverlappingABox) {
+  testing::SampleRng rng(41);
+  const size_t numFaces = 3000, numLater = 100, numUndone = 10;
+  std::vector<double> xyz;
+  std::vector<uint32_t> tri;
+  std::vector<uint8_t> dead(numFaces, 0);
+  for (size_t f = 0; f < numFaces; ++f) {
+    double p[3];
+    for (double& x : p) x = 1000 + rng.uniform();
+    xyz.insert(xyz.end(), p, p + 3);
+    const bool wide = rng.uniform() < 0.05;
+    for (int corner = 0; corner < 2; ++corner)
+      for (int k = 0; k < 3; ++k)
+        xyz.push_back(wide ? 1000 + rng.uniform() : p[k] + rng.uniform(-0.02, 0.02));
+    for (uint32_t i = 0; i < 3; ++i) tri.push_back(uint32_t(3 * f + i));
+    dead[f] = rng.uniform() < 0.1 ? 1 : 0;
+  }
+  SlitIndex index;
+  index.build(xyz.data(), tri, dead, uint32_t(numFaces - numLater));
+  for (size_t f = numFaces - numLater; f < numFaces; ++f) index.add(uint32_t(f));
+  for (size_t k = 0; k < numUndone; ++k) index.undoLast();
+  const size_t numIndexed = numFaces - numUndone;
+  size_t overlaps = 0;
+  for (int q = 0; q < 300; ++q) {
+    Box3 box;
+    for (int k = 0; k < 3; ++k) {
+      const double c = 1000 + rng.uniform(), h = rng.uniform(0, 0.03);
+      box.lo[k] = c - h;
+      box.hi[k] = c + h;
+    }
+    std::vector<uint8_t> seen(numFaces, 0);
+    index.query(box, [&](uint32_t id) {
+      ASSERT_LT(id, numIndexed);
+      seen[id] = 1;
+    });
+    for (size_t f = 0; f < numIndexed; ++f) {
+      if (dead[f] || !boxesOverlap(box, faceBox(xyz.data(), &tri[3 * f]))) continue;
+      ++overlaps;
+      EXPECT_TRUE(seen[f]) << "query " << q << " face " << f;
+    }
+  }
+  EXPECT_GT(overlaps, 300u);
+}
+
 // nearestNeighbour2 (the boundary filter's spacing, handed on to the front)
 // is the squared distance to the true nearest sample: the nearest-neighbour
 // graph is a subgraph of the Delaunay graph. Checked against a brute-force

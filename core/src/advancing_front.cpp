@@ -78,6 +78,38 @@
 
 namespace crustfill {
 
+void SlitIndex::build(const double* xyz, const std::vector<uint32_t>& tri,
+                      const std::vector<uint8_t>& dead, uint32_t numFaces) {
+  std::vector<double> extent(numFaces, 0.0);
+  double sum = 0, scale = 0;
+  size_t live = 0;
+  for (uint32_t f = 0; f < numFaces; ++f) {
+    if (dead[f]) continue;
+    const Box3 b = faceBox(xyz, &tri[3 * size_t(f)]);
+    for (int k = 0; k < 3; ++k) {
+      extent[f] = std::max(extent[f], b.hi[k] - b.lo[k]);
+      scale = std::max({scale, std::abs(b.lo[k]), std::abs(b.hi[k])});
+    }
+    sum += extent[f];
+    ++live;
+  }
+  // Two mean extents, as FaceGrid's cell. Queries grow their box by 1.5
+  // reach: half a reach of margin over the rounding of the growth and of
+  // the extents, which the guard keeps far above an ulp of the
+  // coordinates (else every face is in the visited list).
+  reach_ = live ? 2 * sum / double(live) : 0;
+  const bool usable = reach_ > 1e-9 * scale && std::isfinite(reach_);
+  std::vector<uint32_t> near;
+  wide_.clear();
+  later_.clear();
+  for (uint32_t f = 0; f < numFaces; ++f) {
+    if (dead[f]) continue;
+    (usable && extent[f] <= reach_ ? near : wide_).push_back(f);
+  }
+  corners_.build(xyz, tri.data(), near.data(), near.size(), usable ? reach_ : 1.0);
+  built_ = numFaces;
+}
+
 namespace {
 
 constexpr uint32_t kNone = 0xFFFFFFFFu;
@@ -160,72 +192,6 @@ bool hasBorder(const std::vector<uint32_t>& tri) {
   }
   return false;
 }
-
-// closeSlits' index of the live faces for its intersection tests: the faces
-// of box extent at most `reach` by the cell of their first corner (CornerGrid,
-// intersect.h; a face whose box overlaps a query box B then has that corner
-// in B grown by reach), the wider ones and those added since the build in
-// lists visited by every query. One corner cell per face is a fifth of the
-// instructions of FaceGrid's build, which lists a face in every cell its box
-// meets (noisy sphere 20k: 30.5 M for 39.7k faces, for 47 queries). The
-// index only proposes faces: the exact test decides, so the answer (does a
-// live face intersect?) is the same as a scan's.
-class SlitIndex {
- public:
-  // Indexes the faces [0, numFaces) that are not dead.
-  void build(const double* xyz, const std::vector<uint32_t>& tri, const std::vector<uint8_t>& dead,
-             uint32_t numFaces) {
-    std::vector<double> extent(numFaces, 0.0);
-    double sum = 0, scale = 0;
-    size_t live = 0;
-    for (uint32_t f = 0; f < numFaces; ++f) {
-      if (dead[f]) continue;
-      const Box3 b = faceBox(xyz, &tri[3 * size_t(f)]);
-      for (int k = 0; k < 3; ++k) {
-        extent[f] = std::max(extent[f], b.hi[k] - b.lo[k]);
-        scale = std::max({scale, std::abs(b.lo[k]), std::abs(b.hi[k])});
-      }
-      sum += extent[f];
-      ++live;
-    }
-    // Two mean extents, as FaceGrid's cell. Queries grow their box by 1.5
-    // reach: half a reach of margin over the rounding of the growth and of
-    // the extents, which the guard keeps far above an ulp of the
-    // coordinates (else every face is in the visited list).
-    reach_ = live ? 2 * sum / double(live) : 0;
-    const bool usable = reach_ > 1e-9 * scale && std::isfinite(reach_);
-    std::vector<uint32_t> near;
-    wide_.clear();
-    later_.clear();
-    for (uint32_t f = 0; f < numFaces; ++f) {
-      if (dead[f]) continue;
-      (usable && extent[f] <= reach_ ? near : wide_).push_back(f);
-    }
-    corners_.build(xyz, tri.data(), near.data(), near.size(), usable ? reach_ : 1.0);
-    built_ = numFaces;
-  }
-  // A face added after build (ids increase); undoLast takes the newest back.
-  void add(uint32_t id) { later_.push_back(id); }
-  void undoLast() { later_.pop_back(); }
-  // Added faces outnumber a quarter of the indexed ones: worth a new build.
-  bool stale() const { return later_.size() > 1024 + built_ / 4; }
-  // visit(id) for every indexed face whose box may overlap `box`, and more
-  // (dead faces included; possibly twice).
-  template <class Visit>
-  void query(const Box3& box, Visit&& visit) const {
-    for (uint32_t id : wide_) visit(id);
-    for (uint32_t id : later_) visit(id);
-    Box3 grown = box;
-    for (int k = 0; k < 3; ++k) grown.lo[k] -= 1.5 * reach_, grown.hi[k] += 1.5 * reach_;
-    corners_.query(grown, visit);
-  }
-
- private:
-  CornerGrid corners_;
-  std::vector<uint32_t> wide_, later_;
-  double reach_ = 0;
-  uint32_t built_ = 0;
-};
 
 struct Front {
   const double* xyz;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "crustfill/crustfill.h"
+#include "intersect.h"
 
 namespace crustfill {
 
@@ -272,10 +273,11 @@ struct FrontOptions {
   bool closeSlits = true;
   uint32_t slitLoop = 4;  // 5-6 measured: the loops left are sharp folds, no gain
   // The slits' intersection tests scan all faces while there are at most
-  // this many of them in all; beyond, a face grid answers them (the same
-  // answers). A scan costs ~40 instructions per face, the grid's build
-  // ~800 (callgrind, hippo2.ply and blobby.xyz): 8 scans cost less than half
-  // a build, and most scans need 1-7 tests.
+  // this many of them in all; beyond, a face index (SlitIndex) answers them
+  // (the same answers). A scan costs ~40 instructions per face; FaceGrid's
+  // build cost ~800 (callgrind, hippo2.ply and blobby.xyz), the index's
+  // ~200 (noisy sphere 20k, session 9): 8 scans cost about 1.6 builds, and
+  // most runs need 1-7 tests in all.
   size_t slitScans = 8;
   // Rounds of growing; between two, the triangles along loops of at most
   // foldLoop edges are removed where that keeps the surface manifold.
@@ -285,6 +287,44 @@ struct FrontOptions {
   // again in later rounds.
   uint32_t banLoop = 4;
 };
+
+// closeSlits' index of the live faces for its intersection tests: the faces
+// of box extent at most `reach` by the cell of their first corner (CornerGrid,
+// intersect.h; a face whose box overlaps a query box B then has that corner
+// in B grown by reach), the wider ones and those added since the build in
+// lists visited by every query. One corner cell per face is a fifth of the
+// instructions of FaceGrid's build, which lists a face in every cell its box
+// meets (noisy sphere 20k: 30.5 M for 39.7k faces, for 47 queries). The
+// index only proposes faces: the exact test decides, so the answer (does a
+// live face intersect?) is the same as a scan's.
+class SlitIndex {
+ public:
+  // Indexes the faces [0, numFaces) of `tri` that are not dead.
+  void build(const double* xyz, const std::vector<uint32_t>& tri, const std::vector<uint8_t>& dead,
+             uint32_t numFaces);
+  // A face added after build (ids increase); undoLast takes the newest back.
+  void add(uint32_t id) { later_.push_back(id); }
+  void undoLast() { later_.pop_back(); }
+  // Added faces outnumber a quarter of the indexed ones: worth a new build.
+  bool stale() const { return later_.size() > 1024 + built_ / 4; }
+  // visit(id) for every indexed face whose box may overlap `box`, and more
+  // (dead faces included; possibly twice).
+  template <class Visit>
+  void query(const Box3& box, Visit&& visit) const {
+    for (uint32_t id : wide_) visit(id);
+    for (uint32_t id : later_) visit(id);
+    Box3 grown = box;
+    for (int k = 0; k < 3; ++k) grown.lo[k] -= 1.5 * reach_, grown.hi[k] += 1.5 * reach_;
+    corners_.query(grown, visit);
+  }
+
+ private:
+  CornerGrid corners_;
+  std::vector<uint32_t> wide_, later_;
+  double reach_ = 0;
+  uint32_t built_ = 0;
+};
+
 // Grows the oriented manifold `tri` (#F*3, Delaunay facets of `tets`) from
 // its border with other Delaunay facets, best first, keeping it an oriented
 // 2-manifold (docs/reconstruction.md). Returns the number of triangles added.
