@@ -806,6 +806,7 @@ struct Front {
     addEdge(q, r, 3 * nf + 1);
     addEdge(r, p, 3 * nf + 2);
     for (uint32_t v : {p, q, r}) ++useCount[v], touched[v] = 1;
+    if (!faceHead.empty()) listFace(nf);
     return nf;
   }
   void removeTriangle(uint32_t f) {
@@ -1078,6 +1079,11 @@ struct Front {
       --gridFaces;
     }
     removeTriangle(f);
+    if (!faceHead.empty())  // its nodes are the newest, at the heads of its vertices' lists
+      for (int i = 2; i >= 0; --i) {
+        faceHead[tri[3 * size_t(f) + i]] = faceNodes.back().second;
+        faceNodes.pop_back();
+      }
     tri.resize(3 * size_t(f));
     twin.resize(tri.size());
     added.pop_back();
@@ -1099,6 +1105,20 @@ struct Front {
     tri.resize(3 * kept);
   }
 
+  // The faces at each vertex, for removePinches: per-vertex lists (newest
+  // first) built at its first call with a pinch and kept up to date by
+  // addTriangle and undoLast; dead faces stay listed. (Built per call, as
+  // a CSR over all faces, they cost O(#F) a round.)
+  std::vector<uint32_t> faceHead;                          // #P, node or kNone
+  std::vector<std::pair<uint32_t, uint32_t>> faceNodes;  // (face, next node)
+  void listFace(uint32_t f) {
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t v = tri[3 * size_t(f) + i];
+      faceNodes.push_back({f, faceHead[v]});
+      faceHead[v] = uint32_t(faceNodes.size() - 1);
+    }
+  }
+
   // At every vertex left with several fans, keeps the fan that holds
   // extracted triangles (or, without any, the largest) and removes the added
   // triangles of the others; repeated while removals leave new pinches. The
@@ -1108,12 +1128,9 @@ struct Front {
     for (uint32_t v = 0; v < borderOut.size(); ++v)
       if (borderOut[v] > 1) work.push_back(v);
     if (work.empty()) return 0;
-    std::vector<uint32_t> offset(borderOut.size() + 1, 0), around(tri.size());
-    for (uint32_t v : tri) ++offset[v + 1];
-    for (size_t p = 0; p + 1 < offset.size(); ++p) offset[p + 1] += offset[p];
-    {
-      std::vector<uint32_t> fill(offset.begin(), offset.end() - 1);
-      for (size_t k = 0; k < tri.size(); ++k) around[fill[tri[k]]++] = uint32_t(k / 3);
+    if (faceHead.empty()) {
+      faceHead.assign(tets.numPoints, kNone);
+      for (uint32_t f = 0; f < tri.size() / 3; ++f) listFace(f);
     }
     size_t removed = 0;
     std::vector<uint32_t> faces, fan, stack, size, original;  // scratch, reused per vertex
@@ -1123,8 +1140,9 @@ struct Front {
       work.pop_back();
       if (borderOut[v] <= 1) continue;
       faces.clear();
-      for (uint32_t k = offset[v]; k < offset[v + 1]; ++k)
-        if (!dead[around[k]]) faces.push_back(around[k]);
+      for (uint32_t n = faceHead[v]; n != kNone; n = faceNodes[n].second)
+        if (!dead[faceNodes[n].first]) faces.push_back(faceNodes[n].first);
+      std::sort(faces.begin(), faces.end());  // in face order, as a pass over the faces lists them
       // Fans: triangles at v joined across their edges at v.
       fan.assign(faces.size(), kNone);
       size.clear();
