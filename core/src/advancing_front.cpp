@@ -228,9 +228,15 @@ struct Front {
   std::vector<uint8_t> faceNormalOk; // #F, 0 for a degenerate face
   // Components of the surface during one grow(): union-find over face
   // labels (comp[f] is a face's label, parent the forest over labels) and a
-  // live face at every used vertex, both rebuilt at the start of grow().
-  std::vector<uint32_t> comp, vertFace;
+  // live face at every used vertex, both rebuilt in each grow() when a rule
+  // first asks (ensureComponents; without keepGenus most rounds never do).
+  mutable std::vector<uint32_t> comp, vertFace;
   mutable std::vector<uint32_t> parent;  // path halving in findComp
+  // Until then: the faces grow() started with (compFaces) and its joins so
+  // far, in order (pendingJoins: new face, face it continues).
+  mutable bool compPending = false;
+  mutable uint32_t compFaces = 0;
+  mutable std::vector<std::pair<uint32_t, uint32_t>> pendingJoins;
   // closeSlits' intersection tests: scans of the live faces (scansDone of
   // them so far) until an index is built; faces [0, gridFaces) are in it.
   SlitIndex grid;
@@ -407,17 +413,20 @@ struct Front {
   // options.pinchSteps edges either way (farther counts as another loop:
   // whole loops of thousands of edges per candidate would cost too much).
   bool joinKeepsGenus(uint32_t in, uint32_t out) const {
+    ensureComponents();
     if (findComp(comp[in / 3]) != findComp(comp[out / 3])) return true;
     return loopReaches(out, in) || loopReaches(in, out);
   }
   // Is w (used, not glued) on another component than he's face?
   bool joinsComponents(uint32_t he, uint32_t w) const {
+    ensureComponents();
     return vertFace[w] != kNone && findComp(comp[vertFace[w]]) != findComp(comp[he / 3]);
   }
   // A pinch of w onto border halfedge he is only useful if w's fans can be
   // joined later without a handle: w on another component, or near on
   // he's loop.
   bool pinchKeepsGenus(uint32_t he, uint32_t w) const {
+    ensureComponents();
     if (vertFace[w] == kNone || joinsComponents(he, w)) return true;
     uint32_t fwd = he, back = he;
     for (uint32_t step = 0; step < options.pinchSteps; ++step) {
@@ -702,9 +711,21 @@ struct Front {
       --borderOut[u];
   }
 
-  // Component labels of the live faces and a live face per used vertex.
-  void labelComponents() {
-    const uint32_t numFaces = uint32_t(tri.size() / 3);
+  // The labels grow() would have had from its start: those of its first
+  // faces, then its joins in the order it made them. Exact: grow() only
+  // adds faces, so the old faces' twins among themselves are those of its
+  // start, and a face's twins to older faces those of when it was added.
+  void ensureComponents() const {
+    if (!compPending) return;
+    compPending = false;
+    labelComponents(compFaces);
+    for (const auto& [nf, f] : pendingJoins) joinComponents(nf, f);
+    pendingJoins.clear();
+  }
+
+  // Component labels of the live faces among [0, numFaces) (joined only
+  // across twins within them) and a live face of them per used vertex.
+  void labelComponents(uint32_t numFaces) const {
     comp.assign(numFaces, kNone);
     vertFace.assign(tets.numPoints, kNone);
     parent.clear();
@@ -721,7 +742,7 @@ struct Front {
         for (int i = 0; i < 3; ++i) {
           vertFace[tri[3 * f + i]] = f;
           const uint32_t g = twin[3 * f + i];
-          if (g != kNone && comp[g / 3] == kNone) {
+          if (g != kNone && g / 3 < numFaces && comp[g / 3] == kNone) {
             comp[g / 3] = id;
             stack.push_back(g / 3);
           }
@@ -734,7 +755,9 @@ struct Front {
   // Grows the front from every border halfedge until no candidate is left.
   void grow() {
     markSmallLoops();
-    labelComponents();
+    compPending = true;
+    compFaces = uint32_t(tri.size() / 3);
+    pendingJoins.clear();
     // After the first round only the border near what changed is seeded:
     // elsewhere the last round left no admissible candidate. markSmallLoops
     // left the border halfedges in borderList, in increasing order (a copy:
@@ -767,7 +790,10 @@ struct Front {
         }
       }
       const uint32_t nf = addTriangle(b, a, e.w, e.tet);
-      joinComponents(nf, f);
+      if (compPending)
+        pendingJoins.push_back({nf, f});
+      else
+        joinComponents(nf, f);
       const uint8_t small = smallLoop[e.he];
       for (uint32_t k : {3 * nf + 1, 3 * nf + 2}) {
         smallLoop[k] = small;
@@ -779,13 +805,15 @@ struct Front {
   // New face nf continues face f: same label, merged with the labels of
   // the faces it is glued to (sharing a vertex only does not join: a
   // pinch's fans are apart until a join glues them).
-  void joinComponents(uint32_t nf, uint32_t f) {
+  // Only the twins in older faces count: those nf was glued to when added
+  // (ensureComponents replays this later, when nf may have newer twins).
+  void joinComponents(uint32_t nf, uint32_t f) const {
     comp.resize(tri.size() / 3, kNone);
     const uint32_t c = findComp(comp[f]);
     comp[nf] = c;
     for (int i = 0; i < 3; ++i) {
       const uint32_t g = twin[3 * nf + i];
-      if (g != kNone && g / 3 != nf) parent[findComp(comp[g / 3])] = c;
+      if (g != kNone && g / 3 < nf) parent[findComp(comp[g / 3])] = c;
       const uint32_t v = tri[3 * nf + i];
       if (vertFace[v] == kNone) vertFace[v] = nf;
     }
