@@ -1158,6 +1158,8 @@ struct Front {
     if (work.empty()) return 0;
     if (faceHead.empty()) {
       faceHead.assign(tets.numPoints, kNone);
+      // Room for a quarter more faces: no doubling of the largest array here.
+      faceNodes.reserve(tri.size() + tri.size() / 4);
       for (uint32_t f = 0; f < tri.size() / 3; ++f) listFace(f);
     }
     size_t removed = 0;
