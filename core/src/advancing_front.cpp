@@ -1133,10 +1133,13 @@ struct Front {
     tri.resize(3 * kept);
   }
 
-  // The faces at each vertex, for removePinches: per-vertex lists (newest
-  // first) built at its first call with a pinch and kept up to date by
-  // addTriangle and undoLast; dead faces stay listed. (Built per call, as
-  // a CSR over all faces, they cost O(#F) a round.)
+  // The faces at each vertex, for removePinches: a CSR of the faces there
+  // at its first call with a pinch (faceOffset, faceAround; the memory of
+  // the CSR it used to build per call, O(#F) a round) and per-vertex lists
+  // (newest first) of the faces added since, kept up to date by addTriangle
+  // and undoLast (which only takes back faces added after the CSR: those of
+  // the closeSlits call it is in); dead faces stay listed.
+  std::vector<uint32_t> faceOffset, faceAround;            // #P+1, #F*3 at the build
   std::vector<uint32_t> faceHead;                          // #P, node or kNone
   std::vector<std::pair<uint32_t, uint32_t>> faceNodes;  // (face, next node)
   void listFace(uint32_t f) {
@@ -1157,10 +1160,13 @@ struct Front {
       if (borderOut[v] > 1) work.push_back(v);
     if (work.empty()) return 0;
     if (faceHead.empty()) {
+      faceOffset.assign(tets.numPoints + 1, 0);
+      for (uint32_t v : tri) ++faceOffset[v + 1];
+      for (size_t p = 0; p < tets.numPoints; ++p) faceOffset[p + 1] += faceOffset[p];
+      faceAround.resize(tri.size());
+      faceHead.assign(faceOffset.begin(), faceOffset.end() - 1);  // as the fill positions
+      for (size_t k = 0; k < tri.size(); ++k) faceAround[faceHead[tri[k]]++] = uint32_t(k / 3);
       faceHead.assign(tets.numPoints, kNone);
-      // Room for a quarter more faces: no doubling of the largest array here.
-      faceNodes.reserve(tri.size() + tri.size() / 4);
-      for (uint32_t f = 0; f < tri.size() / 3; ++f) listFace(f);
     }
     size_t removed = 0;
     std::vector<uint32_t> faces, fan, stack, size, original;  // scratch, reused per vertex
@@ -1170,6 +1176,8 @@ struct Front {
       work.pop_back();
       if (borderOut[v] <= 1) continue;
       faces.clear();
+      for (uint32_t k = faceOffset[v]; k < faceOffset[v + 1]; ++k)
+        if (!dead[faceAround[k]]) faces.push_back(faceAround[k]);
       for (uint32_t n = faceHead[v]; n != kNone; n = faceNodes[n].second)
         if (!dead[faceNodes[n].first]) faces.push_back(faceNodes[n].first);
       std::sort(faces.begin(), faces.end());  // in face order, as a pass over the faces lists them
