@@ -78,6 +78,38 @@
 
 namespace crustfill {
 
+void SlitIndex::build(const double* xyz, const std::vector<uint32_t>& tri,
+                      const std::vector<uint8_t>& dead, uint32_t numFaces) {
+  std::vector<double> extent(numFaces, 0.0);
+  double sum = 0, scale = 0;
+  size_t live = 0;
+  for (uint32_t f = 0; f < numFaces; ++f) {
+    if (dead[f]) continue;
+    const Box3 b = faceBox(xyz, &tri[3 * size_t(f)]);
+    for (int k = 0; k < 3; ++k) {
+      extent[f] = std::max(extent[f], b.hi[k] - b.lo[k]);
+      scale = std::max({scale, std::abs(b.lo[k]), std::abs(b.hi[k])});
+    }
+    sum += extent[f];
+    ++live;
+  }
+  // Two mean extents, as FaceGrid's cell. Queries grow their box by 1.5
+  // reach: half a reach of margin over the rounding of the growth and of
+  // the extents, which the guard keeps far above an ulp of the
+  // coordinates (else every face is in the visited list).
+  reach_ = live ? 2 * sum / double(live) : 0;
+  const bool usable = reach_ > 1e-9 * scale && std::isfinite(reach_);
+  std::vector<uint32_t> near;
+  wide_.clear();
+  later_.clear();
+  for (uint32_t f = 0; f < numFaces; ++f) {
+    if (dead[f]) continue;
+    (usable && extent[f] <= reach_ ? near : wide_).push_back(f);
+  }
+  corners_.build(xyz, tri.data(), near.data(), near.size(), usable ? reach_ : 1.0);
+  built_ = numFaces;
+}
+
 namespace {
 
 constexpr uint32_t kNone = 0xFFFFFFFFu;
@@ -177,6 +209,13 @@ struct Front {
   std::vector<uint32_t> borderOut;  // #P outgoing border halfedges (fans)
   EdgeTable edges;                  // directed edge -> halfedge 3f+i
   std::vector<uint32_t> twin;       // #F*3 opposite halfedge, kNone on the border
+  // Every halfedge that became a border halfedge (twin kNone) since the last
+  // collectBorder, besides those on the border then; stale entries (no
+  // longer border, dead, or beyond the faces after undoLast) and repeats
+  // are dropped by collectBorder. The per-round passes over the border then
+  // cost O(border) instead of O(#F*3).
+  mutable std::vector<uint32_t> borderList;
+  mutable std::vector<uint64_t> borderBits;  // collectBorder's scratch, all zero between calls
   std::vector<uint8_t> added;       // #F, 1 for triangles of this stage
   std::vector<uint8_t> dead;        // #F, 1 for removed triangles (until compact)
   std::vector<uint8_t> touched;     // #P, changed since the last seeding
@@ -189,12 +228,18 @@ struct Front {
   std::vector<uint8_t> faceNormalOk; // #F, 0 for a degenerate face
   // Components of the surface during one grow(): union-find over face
   // labels (comp[f] is a face's label, parent the forest over labels) and a
-  // live face at every used vertex, both rebuilt at the start of grow().
-  std::vector<uint32_t> comp, vertFace;
+  // live face at every used vertex, both rebuilt in each grow() when a rule
+  // first asks (ensureComponents; without keepGenus most rounds never do).
+  mutable std::vector<uint32_t> comp, vertFace;
   mutable std::vector<uint32_t> parent;  // path halving in findComp
+  // Until then: the faces grow() started with (compFaces) and its joins so
+  // far, in order (pendingJoins: new face, face it continues).
+  mutable bool compPending = false;
+  mutable uint32_t compFaces = 0;
+  mutable std::vector<std::pair<uint32_t, uint32_t>> pendingJoins;
   // closeSlits' intersection tests: scans of the live faces (scansDone of
-  // them so far) until a grid is built over faces [0, gridFaces).
-  FaceGrid grid;
+  // them so far) until an index is built; faces [0, gridFaces) are in it.
+  SlitIndex grid;
   bool gridBuilt = false;
   uint32_t gridFaces = 0;
   size_t scansDone = 0;
@@ -288,6 +333,9 @@ struct Front {
     cosCloseTurn = std::cos(options.maxCloseTurn);
     cosEarTurn = std::cos(options.maxEarTurn);
     cosFrozenEarTurn = std::cos(options.frozenEarTurn);
+    borderList.clear();
+    for (uint32_t he = 0; he < twin.size(); ++he)
+      if (twin[he] == kNone) borderList.push_back(he);
   }
 
   // Unit normal of (p, q, r), computed on the vertices in rank order so that
@@ -365,17 +413,20 @@ struct Front {
   // options.pinchSteps edges either way (farther counts as another loop:
   // whole loops of thousands of edges per candidate would cost too much).
   bool joinKeepsGenus(uint32_t in, uint32_t out) const {
+    ensureComponents();
     if (findComp(comp[in / 3]) != findComp(comp[out / 3])) return true;
     return loopReaches(out, in) || loopReaches(in, out);
   }
   // Is w (used, not glued) on another component than he's face?
   bool joinsComponents(uint32_t he, uint32_t w) const {
+    ensureComponents();
     return vertFace[w] != kNone && findComp(comp[vertFace[w]]) != findComp(comp[he / 3]);
   }
   // A pinch of w onto border halfedge he is only useful if w's fans can be
   // joined later without a handle: w on another component, or near on
   // he's loop.
   bool pinchKeepsGenus(uint32_t he, uint32_t w) const {
+    ensureComponents();
     if (vertFace[w] == kNone || joinsComponents(he, w)) return true;
     uint32_t fwd = he, back = he;
     for (uint32_t step = 0; step < options.pinchSteps; ++step) {
@@ -561,14 +612,28 @@ struct Front {
 
   // Origin -> border halfedge in borderAt (#P, kNone for no border; one
   // per vertex once the surface is manifold); returns the origins, whose
-  // entries the next call resets (no per-call hash map).
+  // entries the next call resets (no per-call hash map). Afterwards
+  // borderList holds exactly the border halfedges, in increasing order.
   mutable std::vector<uint32_t> borderAt, borderOrigins;
   const std::vector<uint32_t>& collectBorder() const {
     if (borderAt.empty()) borderAt.assign(tets.numPoints, kNone);
     for (uint32_t v : borderOrigins) borderAt[v] = kNone;
     borderOrigins.clear();
-    for (uint32_t he = 0; he < tri.size(); ++he) {
-      if (twin[he] != kNone || dead[he / 3]) continue;
+    // The list entries still on the border, once each, in increasing order:
+    // the halfedges a pass over all of them would see, in its order. A
+    // bitmap over the halfedges sorts them and drops repeats (a sort of the
+    // list cost more than the old pass on blobby.xyz, where the front adds
+    // half of the surface); its words are cleared again as they are read.
+    borderBits.resize((tri.size() + 63) / 64, 0);
+    for (const uint32_t he : borderList)
+      if (he < tri.size() && twin[he] == kNone && !dead[he / 3])
+        borderBits[he / 64] |= uint64_t(1) << (he % 64);
+    borderList.clear();
+    for (size_t w = 0; w < borderBits.size(); ++w)
+      for (uint64_t bits = borderBits[w]; bits != 0; bits &= bits - 1)
+        borderList.push_back(uint32_t(64 * w + size_t(__builtin_ctzll(bits))));
+    std::fill(borderBits.begin(), borderBits.end(), 0);
+    for (const uint32_t he : borderList) {
       const uint32_t o = tri[he];
       if (borderAt[o] == kNone) borderOrigins.push_back(o);
       borderAt[o] = he;
@@ -632,7 +697,7 @@ struct Front {
     if (g != kNone)
       --borderOut[v];
     else
-      ++borderOut[u];
+      ++borderOut[u], borderList.push_back(he);
   }
   void removeEdge(uint32_t u, uint32_t v) {
     const uint32_t he = edgeAt(u, v);
@@ -641,14 +706,26 @@ struct Front {
     if (he != kNone) twin[he] = kNone;
     if (g != kNone) twin[g] = kNone;
     if (g != kNone)
-      ++borderOut[v];
+      ++borderOut[v], borderList.push_back(g), lostNeighbour.push_back(g / 3);
     else
       --borderOut[u];
   }
 
-  // Component labels of the live faces and a live face per used vertex.
-  void labelComponents() {
-    const uint32_t numFaces = uint32_t(tri.size() / 3);
+  // The labels grow() would have had from its start: those of its first
+  // faces, then its joins in the order it made them. Exact: grow() only
+  // adds faces, so the old faces' twins among themselves are those of its
+  // start, and a face's twins to older faces those of when it was added.
+  void ensureComponents() const {
+    if (!compPending) return;
+    compPending = false;
+    labelComponents(compFaces);
+    for (const auto& [nf, f] : pendingJoins) joinComponents(nf, f);
+    pendingJoins.clear();
+  }
+
+  // Component labels of the live faces among [0, numFaces) (joined only
+  // across twins within them) and a live face of them per used vertex.
+  void labelComponents(uint32_t numFaces) const {
     comp.assign(numFaces, kNone);
     vertFace.assign(tets.numPoints, kNone);
     parent.clear();
@@ -665,7 +742,7 @@ struct Front {
         for (int i = 0; i < 3; ++i) {
           vertFace[tri[3 * f + i]] = f;
           const uint32_t g = twin[3 * f + i];
-          if (g != kNone && comp[g / 3] == kNone) {
+          if (g != kNone && g / 3 < numFaces && comp[g / 3] == kNone) {
             comp[g / 3] = id;
             stack.push_back(g / 3);
           }
@@ -674,19 +751,22 @@ struct Front {
     }
   }
 
+  std::vector<uint32_t> seeds;  // grow's scratch
   // Grows the front from every border halfedge until no candidate is left.
   void grow() {
     markSmallLoops();
-    labelComponents();
+    compPending = true;
+    compFaces = uint32_t(tri.size() / 3);
+    pendingJoins.clear();
     // After the first round only the border near what changed is seeded:
-    // elsewhere the last round left no admissible candidate.
-    const uint32_t numFaces0 = uint32_t(tri.size() / 3);
-    for (uint32_t f = 0; f < numFaces0; ++f)
-      for (uint32_t i = 0; i < 3; ++i) {
-        const uint32_t a = tri[3 * f + i], b = tri[3 * f + (i + 1) % 3];
-        if (!dead[f] && (seedAll || touched[a] || touched[b]) && twin[3 * f + i] == kNone)
-          push(3 * f + i);
-      }
+    // elsewhere the last round left no admissible candidate. markSmallLoops
+    // left the border halfedges in borderList, in increasing order (a copy:
+    // push does not change the border, but the list is the front's).
+    seeds.assign(borderList.begin(), borderList.end());
+    for (const uint32_t he : seeds) {
+      const uint32_t a = tri[he], b = tri[nextHe(he)];
+      if (seedAll || touched[a] || touched[b]) push(he);
+    }
     std::fill(touched.begin(), touched.end(), 0);
     seedAll = false;
     while (!queue.empty()) {
@@ -710,7 +790,10 @@ struct Front {
         }
       }
       const uint32_t nf = addTriangle(b, a, e.w, e.tet);
-      joinComponents(nf, f);
+      if (compPending)
+        pendingJoins.push_back({nf, f});
+      else
+        joinComponents(nf, f);
       const uint8_t small = smallLoop[e.he];
       for (uint32_t k : {3 * nf + 1, 3 * nf + 2}) {
         smallLoop[k] = small;
@@ -722,13 +805,15 @@ struct Front {
   // New face nf continues face f: same label, merged with the labels of
   // the faces it is glued to (sharing a vertex only does not join: a
   // pinch's fans are apart until a join glues them).
-  void joinComponents(uint32_t nf, uint32_t f) {
+  // Only the twins in older faces count: those nf was glued to when added
+  // (ensureComponents replays this later, when nf may have newer twins).
+  void joinComponents(uint32_t nf, uint32_t f) const {
     comp.resize(tri.size() / 3, kNone);
     const uint32_t c = findComp(comp[f]);
     comp[nf] = c;
     for (int i = 0; i < 3; ++i) {
       const uint32_t g = twin[3 * nf + i];
-      if (g != kNone && g / 3 != nf) parent[findComp(comp[g / 3])] = c;
+      if (g != kNone && g / 3 < nf) parent[findComp(comp[g / 3])] = c;
       const uint32_t v = tri[3 * nf + i];
       if (vertFace[v] == kNone) vertFace[v] = nf;
     }
@@ -749,6 +834,7 @@ struct Front {
     addEdge(q, r, 3 * nf + 1);
     addEdge(r, p, 3 * nf + 2);
     for (uint32_t v : {p, q, r}) ++useCount[v], touched[v] = 1;
+    if (!faceHead.empty()) listFace(nf);
     return nf;
   }
   void removeTriangle(uint32_t f) {
@@ -847,37 +933,65 @@ struct Front {
     return numFaces > numFaces0 ? numFaces - numFaces0 : 0;
   }
 
+  // Faces that lost a neighbour across an edge (removeEdge) since the last
+  // removeDebris, which looks at all faces only the first time.
+  std::vector<uint32_t> lostNeighbour;
+  bool debrisAll = true;
+
   // Drops the face-connected components of fewer than
   // options.minComponentTriangles triangles (what the pinch removal cut
   // off), as the extraction does with its own debris. Returns how many
   // triangles went, added ones counted.
+  // After the first call every component has at least that many triangles,
+  // and the front's triangles are all glued to one (a continuation across a
+  // border edge, a slit fan across its loop's edges), so a component can
+  // only fall below it by losing triangles: it then holds a face that lost a
+  // neighbour (lostNeighbour). Only those faces' components are searched,
+  // each until it has the limit's worth of triangles or reaches one that
+  // has (an earlier search that stopped: the small ones are gone). The
+  // components dropped are the same; the order they go in changes no state
+  // the front reads (counts, flags, the edge table's contents).
   size_t removeDebris() {
     const uint32_t numFaces = uint32_t(tri.size() / 3);
-    std::vector<uint32_t> label(numFaces, kNone), members, stack;
+    std::vector<uint32_t> label(numFaces, kNone), members, stack, seeds;
+    const bool all = debrisAll;
+    debrisAll = false;
+    seeds.swap(lostNeighbour);
+    const size_t numSeeds = all ? numFaces : seeds.size();
+    const size_t minSize = options.minComponentTriangles;
     size_t removed = 0;
-    for (uint32_t f0 = 0; f0 < numFaces; ++f0) {
-      if (dead[f0] || label[f0] != kNone) continue;
+    for (size_t s = 0; s < numSeeds; ++s) {
+      const uint32_t f0 = all ? uint32_t(s) : seeds[s];
+      if (f0 >= numFaces || dead[f0] || label[f0] != kNone) continue;
       members.clear();
       label[f0] = f0;
       stack.assign(1, f0);
-      while (!stack.empty()) {
+      bool large = false;
+      while (!stack.empty() && !large) {
         const uint32_t f = stack.back();
         stack.pop_back();
         members.push_back(f);
+        if (!all && members.size() >= minSize) large = true;
         for (int i = 0; i < 3; ++i) {
           const uint32_t g = twin[3 * f + i];
-          if (g != kNone && label[g / 3] == kNone) {
+          if (g == kNone) continue;
+          if (label[g / 3] == kNone) {
             label[g / 3] = f0;
             stack.push_back(g / 3);
+          } else if (label[g / 3] != f0) {
+            large = true;  // another search's faces: a large component
           }
         }
       }
-      if (members.size() >= options.minComponentTriangles) continue;
+      if (large || members.size() >= minSize) continue;
       for (uint32_t f : members) {
         removed += added[f];
         removeTriangle(f);
       }
     }
+    // This call's removals were of whole components: no live face lost a
+    // neighbour.
+    lostNeighbour.clear();
     return removed;
   }
 
@@ -905,13 +1019,15 @@ struct Front {
     for (const auto& loop : loops) bound += maxTests(loop.size());
     const uint32_t numFaces = uint32_t(tri.size() / 3);
     if (!gridBuilt && scansDone + bound > options.slitScans) {
-      grid.build(xyz, tri.data(), numFaces, 0, 2 * size_t(numFaces));
+      grid.build(xyz, tri, dead, numFaces);
       gridBuilt = true;
       gridFaces = numFaces;
     }
-    if (gridBuilt)
+    if (gridBuilt) {
       for (; gridFaces < numFaces; ++gridFaces)
-        if (!dead[gridFaces]) grid.insert(xyz, tri.data(), gridFaces);
+        if (!dead[gridFaces]) grid.add(gridFaces);
+      if (grid.stale()) grid.build(xyz, tri, dead, numFaces);
+    }
     auto meetsMesh = [&](const uint32_t* v) {
       const Box3 box = faceBox(xyz, v);
       bool hit = false;
@@ -924,7 +1040,9 @@ struct Front {
         return hit;
       }
       grid.query(box, [&](uint32_t id) {
-        if (!hit && !dead[id] && facesIntersect(xyz, v, &tri[3 * size_t(id)])) hit = true;
+        if (!hit && !dead[id] && boxesOverlap(box, faceBox(xyz, &tri[3 * size_t(id)])) &&
+            facesIntersect(xyz, v, &tri[3 * size_t(id)]))
+          hit = true;
       });
       return hit;
     };
@@ -946,7 +1064,7 @@ struct Front {
     auto add = [&](uint32_t p, uint32_t q, uint32_t r) {
       const uint32_t f = addTriangle(p, q, r);
       if (gridBuilt) {
-        grid.insert(xyz, tri.data(), f);
+        grid.add(f);
         ++gridFaces;
       }
     };
@@ -985,10 +1103,15 @@ struct Front {
   void undoLast() {
     const uint32_t f = uint32_t(tri.size() / 3 - 1);
     if (gridBuilt) {
-      grid.removeLast(xyz, tri.data(), f);
+      grid.undoLast();
       --gridFaces;
     }
     removeTriangle(f);
+    if (!faceHead.empty())  // its nodes are the newest, at the heads of its vertices' lists
+      for (int i = 2; i >= 0; --i) {
+        faceHead[tri[3 * size_t(f) + i]] = faceNodes.back().second;
+        faceNodes.pop_back();
+      }
     tri.resize(3 * size_t(f));
     twin.resize(tri.size());
     added.pop_back();
@@ -1010,6 +1133,23 @@ struct Front {
     tri.resize(3 * kept);
   }
 
+  // The faces at each vertex, for removePinches: a CSR of the faces there
+  // at its first call with a pinch (faceOffset, faceAround; the memory of
+  // the CSR it used to build per call, O(#F) a round) and per-vertex lists
+  // (newest first) of the faces added since, kept up to date by addTriangle
+  // and undoLast (which only takes back faces added after the CSR: those of
+  // the closeSlits call it is in); dead faces stay listed.
+  std::vector<uint32_t> faceOffset, faceAround;            // #P+1, #F*3 at the build
+  std::vector<uint32_t> faceHead;                          // #P, node or kNone
+  std::vector<std::pair<uint32_t, uint32_t>> faceNodes;  // (face, next node)
+  void listFace(uint32_t f) {
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t v = tri[3 * size_t(f) + i];
+      faceNodes.push_back({f, faceHead[v]});
+      faceHead[v] = uint32_t(faceNodes.size() - 1);
+    }
+  }
+
   // At every vertex left with several fans, keeps the fan that holds
   // extracted triangles (or, without any, the largest) and removes the added
   // triangles of the others; repeated while removals leave new pinches. The
@@ -1019,12 +1159,14 @@ struct Front {
     for (uint32_t v = 0; v < borderOut.size(); ++v)
       if (borderOut[v] > 1) work.push_back(v);
     if (work.empty()) return 0;
-    std::vector<uint32_t> offset(borderOut.size() + 1, 0), around(tri.size());
-    for (uint32_t v : tri) ++offset[v + 1];
-    for (size_t p = 0; p + 1 < offset.size(); ++p) offset[p + 1] += offset[p];
-    {
-      std::vector<uint32_t> fill(offset.begin(), offset.end() - 1);
-      for (size_t k = 0; k < tri.size(); ++k) around[fill[tri[k]]++] = uint32_t(k / 3);
+    if (faceHead.empty()) {
+      faceOffset.assign(tets.numPoints + 1, 0);
+      for (uint32_t v : tri) ++faceOffset[v + 1];
+      for (size_t p = 0; p < tets.numPoints; ++p) faceOffset[p + 1] += faceOffset[p];
+      faceAround.resize(tri.size());
+      faceHead.assign(faceOffset.begin(), faceOffset.end() - 1);  // as the fill positions
+      for (size_t k = 0; k < tri.size(); ++k) faceAround[faceHead[tri[k]]++] = uint32_t(k / 3);
+      faceHead.assign(tets.numPoints, kNone);
     }
     size_t removed = 0;
     std::vector<uint32_t> faces, fan, stack, size, original;  // scratch, reused per vertex
@@ -1034,8 +1176,11 @@ struct Front {
       work.pop_back();
       if (borderOut[v] <= 1) continue;
       faces.clear();
-      for (uint32_t k = offset[v]; k < offset[v + 1]; ++k)
-        if (!dead[around[k]]) faces.push_back(around[k]);
+      for (uint32_t k = faceOffset[v]; k < faceOffset[v + 1]; ++k)
+        if (!dead[faceAround[k]]) faces.push_back(faceAround[k]);
+      for (uint32_t n = faceHead[v]; n != kNone; n = faceNodes[n].second)
+        if (!dead[faceNodes[n].first]) faces.push_back(faceNodes[n].first);
+      std::sort(faces.begin(), faces.end());  // in face order, as a pass over the faces lists them
       // Fans: triangles at v joined across their edges at v.
       fan.assign(faces.size(), kNone);
       size.clear();
