@@ -4,14 +4,19 @@
 //   delaunay_bench generate cube|sphere|torus N out.bin   fixed-seed input file
 //   delaunay_bench convert in.xyz|in.off out.bin    vertices of a data file
 //   delaunay_bench run in.bin                       triangulate, print one line
+//   delaunay_bench serve in.bin                     the same, samples on command
 //
-// .bin: uint64 n, then n*3 little-endian doubles. `run` prints key=value
-// pairs: n, ms and cpums (wall and CPU milliseconds of delaunay3d alone: the
-// median of CRUSTFILL_BENCH_REPEAT timed runs, default 5, after one untimed
-// warm-up; 0: one run, no warm-up), min_ms and min_cpums (the smallest),
-// runs, finite and infinite tets, predicate stage counts of one run, and peak
-// memory (native: getrusage maxrss; wasm: heap size) right after the first
-// run, output included: the repeats can raise the process's maximum by heap
+// .bin: uint64 n, then n*3 little-endian doubles. Timing (bench_repeat.h, the
+// same procedure as bench/cgal_delaunay.cpp's): an untimed warm-up, then
+// samples of k runs of delaunay3d alone. `run` takes CRUSTFILL_BENCH_REPEAT
+// samples (0: one run, no warm-up); `serve` takes them one at a time when
+// bench/run-delaunay.sh asks, alternating with CGAL's. The last line has
+// key=value pairs: n, cpums and ms (CPU and wall milliseconds per run, the
+// median of the samples), min_cpums and min_ms (the smallest), runs
+// (samples), reps (runs per sample), warmup (untimed runs), finite and
+// infinite tets, predicate stage counts of one run, and peak memory (native:
+// getrusage maxrss; wasm: heap size) right after the first run, output
+// included: the repeats can raise the process's maximum by heap
 // fragmentation (1M cube: 272 -> 276 MB), which one triangulation never sees;
 // hash= (the output arrays as they are) and tetset= (the set of tetrahedra,
 // order-independent; see tetSetHash).
@@ -19,13 +24,11 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -35,7 +38,6 @@
 #include "crustfill/crustfill.h"
 
 #ifdef __EMSCRIPTEN__
-#include <emscripten/em_asm.h>
 #include <emscripten/heap.h>
 #endif
 
@@ -155,20 +157,6 @@ long peakBytes() {
 #endif
 }
 
-// CPU milliseconds of the process. Under Node, clock() is wall time, so the
-// wasm build asks Node (user + system of all its threads, which includes
-// the background compilation of the module).
-double cpuMs() {
-#ifdef __EMSCRIPTEN__
-  return EM_ASM_DOUBLE({
-    const u = process.cpuUsage();
-    return (u.user + u.system) / 1000;
-  });
-#else
-  return 1000.0 * double(std::clock()) / CLOCKS_PER_SEC;
-#endif
-}
-
 // A checksum of the SET of oriented tetrahedra, infinite ones included,
 // independent of the order of the tetrahedra and of the rotation of each one's
 // vertices: a change that only reorders the output (another walk, another
@@ -228,37 +216,36 @@ int main(int argc, char** argv) {
     }
     return writeBin(argv[3], xyz) ? 0 : 1;
   }
-  if (argc >= 3 && std::strcmp(argv[1], "run") == 0) {
+  const bool serve = argc >= 3 && std::strcmp(argv[1], "serve") == 0;
+  if (argc >= 3 && (serve || std::strcmp(argv[1], "run") == 0)) {
     std::vector<double> xyz;
     if (!readBin(argv[2], xyz)) {
       std::fprintf(stderr, "cannot read %s\n", argv[2]);
       return 1;
     }
     long before = peakBytes();
-    // One untimed warm-up run (page faults of the first allocations, caches,
-    // and under Node the JIT's tier-up), then the median of `runs` timed
-    // ones, as bench/cgal_delaunay.cpp times CGAL; repeat 0: one run, no
-    // warm-up (for callgrind and perf record: one triangulation per profile).
-    const int repeat = benchRepeat(), runs = repeat > 0 ? repeat : 1;
+    // Timed as bench/cgal_delaunay.cpp times CGAL (bench_repeat.h): the
+    // triangulation alone; the previous output is freed before the clock
+    // starts, as CGAL's triangulation is destroyed after its clock stops.
     crustfill::TetMesh tets;
     crustfill::DelaunayStats st;
-    std::vector<double> cpu, wall;
     long peak = -1;  // after the first run: what one cold run needs (see the header)
-    for (int run = repeat > 0 ? 0 : 1; run <= runs; ++run) {
-      tets = crustfill::TetMesh();
-      double c0 = cpuMs();
-      auto t0 = std::chrono::steady_clock::now();
-      crustfill::Result r = crustfill::delaunay3d(xyz.data(), xyz.size() / 3,
-                                                  crustfill::DelaunayOptions(), tets, &st);
-      double ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      double cpuMsUsed = cpuMs() - c0;
-      if (!r.ok()) {
-        std::fprintf(stderr, "delaunay3d failed: %s\n", r.message.c_str());
-        return 1;
-      }
-      if (run > 0) cpu.push_back(cpuMsUsed), wall.push_back(ms);
-      if (peak < 0) peak = peakBytes();
+    std::string error;
+    const BenchSamples samples = benchMeasure(
+        [&]() {
+          tets = crustfill::TetMesh();
+          const BenchTime t0 = benchStart();
+          crustfill::Result r = crustfill::delaunay3d(xyz.data(), xyz.size() / 3,
+                                                      crustfill::DelaunayOptions(), tets, &st);
+          BenchTime t = benchSince(t0);
+          if (!r.ok()) error = r.message, t.cpuMs = -1;
+          if (peak < 0) peak = peakBytes();
+          return t;
+        },
+        serve);
+    if (!error.empty() || samples.cpuMs.empty()) {
+      std::fprintf(stderr, "delaunay3d failed: %s\n", error.c_str());
+      return 1;
     }
     // A checksum of the output arrays (tetrahedron order included), to see
     // that a change of the builder left its output identical.
@@ -267,13 +254,13 @@ int main(int argc, char** argv) {
       for (uint32_t x : *a) hash = (hash ^ x) * 0x100000001b3ull;
     }
     const uint64_t setHash = tetSetHash(tets);
+    std::printf("n=%zu ", xyz.size() / 3);
+    benchPrintTimes(samples, "cpums", "ms", "min_cpums", "min_ms");
     std::printf(
-        "n=%zu ms=%.2f cpums=%.2f min_ms=%.2f min_cpums=%.2f runs=%d finite=%zu infinite=%zu "
-        "peak=%ld before=%ld "
+        " finite=%zu infinite=%zu peak=%ld before=%ld "
         "orient=%llu/%llu/%llu/%llu "
         "insphere=%llu/%llu/%llu/%llu/%llu sos=%llu maxcavity=%zu hash=%016llx tetset=%016llx\n",
-        xyz.size() / 3, median(wall), median(cpu), *std::min_element(wall.begin(), wall.end()),
-        *std::min_element(cpu.begin(), cpu.end()), runs, st.finiteTets, st.infiniteTets, peak, before,
+        st.finiteTets, st.infiniteTets, peak, before,
         (unsigned long long)st.orientCalls, (unsigned long long)st.orientStatic,
         (unsigned long long)st.orientDynamic, (unsigned long long)st.orientExact,
         (unsigned long long)st.insphereCalls, (unsigned long long)st.insphereStatic,
@@ -283,7 +270,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::fprintf(stderr,
-               "usage: delaunay_bench generate cube|sphere|torus N out.bin | convert in out.bin | run "
-               "in.bin\n");
+               "usage: delaunay_bench generate cube|sphere|torus N out.bin | convert in out.bin | "
+               "run|serve in.bin\n");
   return 2;
 }

@@ -2,27 +2,30 @@
 //
 //   recon_bench generate sphere|torus|noisy-sphere N out.xyz   fixed-seed sample
 //   recon_bench run in.xyz|in.ply [truth]   reconstruct, print one line
+//   recon_bench serve in.xyz|in.ply [truth] the same, samples on command
 //   recon_bench inspect mesh.off [truth]    statistics of another tool's mesh
 //
 // `truth` names the analytic surface a generated file was sampled from
 // (sphere, torus, noisy-sphere); the line then includes the largest distance
 // from a triangle centroid to it, relative to the bounding-box diagonal.
-// Printed key=value pairs: n, cpu_ms and wall_ms (whole reconstruction,
-// Delaunay included: the median of CRUSTFILL_BENCH_REPEAT timed runs, default
-// 5, after one untimed warm-up run; 0: one run, no warm-up), timed as bench/cgal_afsr.cpp times AFSR),
-// cpu_min_ms and wall_min_ms (the smallest of them), runs, triangles, loops,
-// components, manifold, closed, genus, used (fraction of the points used as
-// vertices), dist, and peak memory (getrusage maxrss of the whole process,
-// input included) in bytes per point.
+// Timing (bench_repeat.h, the same procedure as bench/cgal_afsr.cpp's): an
+// untimed warm-up, then samples of k whole reconstructions (Delaunay
+// included); `run` takes CRUSTFILL_BENCH_REPEAT samples (0: one run, no
+// warm-up), `serve` takes them one at a time when bench/run-recon.sh asks,
+// alternating with AFSR's. Printed key=value pairs: n, cpu_ms and wall_ms
+// (per run, the median of the samples), cpu_min_ms and wall_min_ms (the
+// smallest), runs (samples), reps (runs per sample), warmup (untimed runs),
+// triangles, loops, components, manifold, closed, genus, used (fraction of
+// the points used as vertices), dist (of the last run's mesh), and peak
+// memory (getrusage maxrss of the whole process, input included, right after
+// the first run) in bytes per point.
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <functional>
 #include <string>
 #include <vector>
@@ -126,7 +129,8 @@ int main(int argc, char** argv) {
       std::fprintf(f, "%.17g %.17g %.17g\n", xyz[i], xyz[i + 1], xyz[i + 2]);
     return std::fclose(f) == 0 ? 0 : 1;
   }
-  if (argc >= 3 && std::strcmp(argv[1], "run") == 0) {
+  const bool serve = argc >= 3 && std::strcmp(argv[1], "serve") == 0;
+  if (argc >= 3 && (serve || std::strcmp(argv[1], "run") == 0)) {
     crustfill::Mesh in;
     if (!readPoints(argv[2], in, false)) return 1;
     const std::string truth = argc >= 4 ? argv[3] : "";
@@ -135,30 +139,29 @@ int main(int argc, char** argv) {
     // CRUSTFILL_THREADS=N sets ReconstructOptions::threads (default 0: all
     // cores). cpu_ms counts the CPU time of every thread.
     if (const char* t = std::getenv("CRUSTFILL_THREADS")) options.threads = unsigned(std::atoi(t));
-    // One warm-up run (page faults of the first allocations, cold caches),
-    // then the median of `runs` timed ones; AFSR is timed the same way.
-    const int repeat = benchRepeat(), runs = repeat > 0 ? repeat : 1;
-    std::vector<double> cpu, wall;
+    // Timed as bench/cgal_afsr.cpp times AFSR (bench_repeat.h): from the
+    // points in memory to the mesh in memory; the previous result is freed
+    // before the clock starts.
     crustfill::Result r;
-    for (int run = repeat > 0 ? 0 : 1; run <= runs; ++run) {
-      res = crustfill::ReconstructResult();
-      std::clock_t c0 = std::clock();
-      auto t0 = std::chrono::steady_clock::now();
-      r = crustfill::reconstruct(in.xyz.data(), in.numVertices(), options, res);
-      const double wallMs =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      const double cpuMs = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC;
-      if (!r.ok()) break;
-      if (run > 0) cpu.push_back(cpuMs), wall.push_back(wallMs);
-    }
-    if (!r.ok()) {
+    long peak = -1;  // after the first run: what one reconstruction needs
+    const BenchSamples samples = benchMeasure(
+        [&]() {
+          res = crustfill::ReconstructResult();
+          const BenchTime t0 = benchStart();
+          r = crustfill::reconstruct(in.xyz.data(), in.numVertices(), options, res);
+          BenchTime t = benchSince(t0);
+          if (peak < 0) peak = peakBytes();
+          if (!r.ok()) t.cpuMs = -1;
+          return t;
+        },
+        serve);
+    if (!r.ok() || samples.cpuMs.empty()) {
       std::printf("error=\"%s\"\n", r.message.c_str());
       return 1;
     }
-    const long peak = peakBytes();
-    std::printf("n=%zu cpu_ms=%.2f wall_ms=%.2f cpu_min_ms=%.2f wall_min_ms=%.2f runs=%d delaunay_ms=%.1f",
-                in.numVertices(), median(cpu), median(wall), *std::min_element(cpu.begin(), cpu.end()),
-                *std::min_element(wall.begin(), wall.end()), runs, res.delaunay.ms);
+    std::printf("n=%zu ", in.numVertices());
+    benchPrintTimes(samples, "cpu_ms", "wall_ms", "cpu_min_ms", "wall_min_ms");
+    std::printf(" delaunay_ms=%.1f", res.delaunay.ms);
     printSurface(res.mesh, truth);
     std::printf(" bytes_per_point=%.0f\n", double(peak) / double(in.numVertices()));
     return 0;
@@ -173,7 +176,7 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr,
                "usage: recon_bench generate sphere|torus|noisy-sphere N out.xyz\n"
-               "       recon_bench run in.xyz [truth]\n"
+               "       recon_bench run|serve in.xyz [truth]\n"
                "       recon_bench inspect mesh.off [truth]\n");
   return 2;
 }

@@ -8,17 +8,34 @@
 #                                                   browser bench's cloud, about 95% of them kept)
 #   CRUSTFILL_BENCH_WASM=0                          skip the wasm runs
 #   CRUSTFILL_DATA=path                             real scans (default ../shared/data)
-#   CRUSTFILL_BENCH_REPEAT=5                        timed runs per input of at most 200,000
-#                                                   points, after one untimed warm-up (0: one
-#                                                   run, no warm-up)
+#   CRUSTFILL_BENCH_REPEAT=7                        rounds per input of at most 200,000 points
+#                                                   (0: one run per tool, no warm-up, no rounds)
 #   CRUSTFILL_BENCH_REPEAT_LARGE=1                  the same for larger inputs
-# Times: CPU milliseconds of the triangulation only (clock(); the machine is
-# shared, so wall time is noisier), the median of the timed runs inside one
-# process for ours and CGAL alike (column "runs"); wasm: wall / CPU seconds
-# under Node (CPU: process.cpuUsage, all of Node's threads), timed the same
-# way. wasm/native: the ratio of the wall times, then of the CPU times.
-# Memory: peak resident bytes of the whole process per input point (native,
-# getrusage maxrss, input included), wasm heap size per point.
+#   CRUSTFILL_BENCH_MIN_MS=100                      least CPU ms of a sample and of the warm-up
+#   CRUSTFILL_BENCH_KEEP_HEAP=0                     glibc's default heap trimming for all tools
+#                                                   (default 1: every tool keeps its heap, below)
+# Procedure, the same for every tool (bench/bench_repeat.h, bench/lib-interleave.sh): the
+# three programs (ours native, CGAL, ours wasm) run at the same time, each in its own
+# process with the input in memory, and each first does its untimed warm-up (at least two
+# runs and CRUSTFILL_BENCH_MIN_MS of CPU). A sample of a tool is k consecutive runs with k
+# = ceil(MIN_MS / its last warm-up run), so every sample lasts ~MIN_MS or one run,
+# whichever is longer, and gives the time per run. Then the rounds: each round takes one
+# sample of each tool, one tool at a time (the others wait), in the order ours, CGAL, wasm
+# in odd rounds and wasm, CGAL, ours in even ones, so a slow phase of the shared machine
+# falls on all of them.
+# Times: CPU milliseconds per run of the triangulation alone (clock(), the process; the
+# machine is shared, so wall time is noisier), the median over the rounds; wasm: wall / CPU
+# seconds under Node (CPU: process.cpuUsage, all of Node's threads). Ratios: the median of
+# the per-round ratios (CGAL / ours CPU time = ours/CGAL throughput; native / wasm wall,
+# then CPU, time) with their range over the rounds in parentheses (min-max). Column "runs":
+# rounds x runs per sample, ours / CGAL / wasm.
+# Memory: peak resident bytes of the whole process per input point after the first run
+# (native, getrusage maxrss, input included), wasm heap size per point. Heap: glibc gives
+# freed memory back to the kernel (trimming, munmap of large chunks), so a warm run faults
+# its memory in again: ~1000 faults per run for ours and ~1800 for CGAL on radar.xyz, 5.8k
+# and 11.6k on the 100k cube, 10-20 us each on this VM. As in bench/run-recon.sh, every
+# tool runs with trimming and mmap raised out of the way, so each is timed with its memory
+# warm (the wasm heap is never given back anyway).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/env.sh
@@ -28,8 +45,13 @@ sizes="${CRUSTFILL_BENCH_SIZES:-100000 1000000 2000000}"
 data="${CRUSTFILL_DATA:-../shared/data}"
 # The caller's repeat counts, read once: the loop below exports the one it
 # chose for each input to the drivers.
-repSmall="${CRUSTFILL_BENCH_REPEAT:-5}"
+repSmall="${CRUSTFILL_BENCH_REPEAT:-7}"
 repLarge="${CRUSTFILL_BENCH_REPEAT_LARGE:-1}"
+
+source bench/lib-interleave.sh
+if [ "${CRUSTFILL_BENCH_KEEP_HEAP:-1}" != 0 ]; then
+  export GLIBC_TUNABLES="${GLIBC_TUNABLES:+$GLIBC_TUNABLES:}glibc.malloc.trim_threshold=268435456:glibc.malloc.mmap_threshold=67108864"
+fi
 
 lib=build/native/core/libcrustfill.a
 [ -f "$lib" ] || bash scripts/build.sh native >/dev/null
@@ -86,7 +108,41 @@ fi
 
 field() { sed -n "s/.* $1=\([^ ]*\).*/\1/p; s/^$1=\([^ ]*\).*/\1/p" <<<"$2" | head -1; }
 
-echo "| input | points | runs | ours native (CPU ms) | Mpts/s | bytes/pt | ours wasm (wall / CPU s) | wasm/native (wall / CPU) | CGAL (CPU ms) | CGAL bytes/pt | ours/CGAL throughput | finite tets ours / CGAL | orient static/dynamic/exact | insphere static/dynamic/double-word/exact (SoS) |"
+# One input: the tools in rounds (lib-interleave.sh); with repeat 0 one run of
+# each, one after the other, no warm-up. Sets ours, cgal, w (summary lines,
+# empty when the tool failed) and the TOOL_CPU / TOOL_WALL lists.
+measure() {  # file rounds
+  local f="$1" rounds="$2" names=(ours cgal)
+  if [ "$rounds" = 0 ]; then
+    export CRUSTFILL_BENCH_REPEAT=0
+    ours="$("$out/delaunay_bench" run "$f")"
+    cgal="$("$out/cgal_delaunay" run "$f")"
+    w=""
+    [ "$wasm" = 1 ] && { w="$(node --no-experimental-fetch "$out/delaunay_bench_wasm.js" run "$f" 2>&1)" || w="failed $w"; }
+    TOOL_CPU[ours]="$(field cpums "$ours")" TOOL_CPU[cgal]="$(field cpums "$cgal")"
+    TOOL_WALL[ours]="$(field ms "$ours")" TOOL_WALL[wasm]="$(field ms "$w")" TOOL_CPU[wasm]="$(field cpums "$w")"
+    return 0
+  fi
+  tool_start ours "$out/delaunay_bench" serve "$f" || true
+  tool_start cgal "$out/cgal_delaunay" serve "$f" || true
+  if [ "$wasm" = 1 ]; then
+    tool_start wasm node --no-experimental-fetch "$out/delaunay_bench_wasm.js" serve "$f" || true
+    names+=(wasm)
+  fi
+  tools_rounds "$rounds" "${names[@]}"
+  for t in "${names[@]}"; do tool_end "$t"; done
+  ours="${TOOL_LAST[ours]}"
+  cgal="${TOOL_LAST[cgal]}"
+  w=""
+  if [ "$wasm" = 1 ]; then
+    w="${TOOL_LAST[wasm]}"
+    [ -n "$w" ] || w="failed $(cat "$BENCH_TMP/wasm.err")"
+  fi
+  [ -n "$ours" ] || { echo "delaunay_bench failed on $f: $(cat "$BENCH_TMP/ours.err")" >&2; return 1; }
+  [ -n "$cgal" ] || { echo "cgal_delaunay failed on $f: $(cat "$BENCH_TMP/cgal.err")" >&2; return 1; }
+}
+
+echo "| input | points | runs (rounds x runs: ours / CGAL / wasm) | ours native (CPU ms) | Mpts/s | bytes/pt | ours wasm (wall / CPU s) | wasm/native (wall / CPU; median of rounds, min-max) | CGAL (CPU ms) | CGAL bytes/pt | ours/CGAL throughput (median of rounds, min-max) | finite tets ours / CGAL | orient static/dynamic/exact | insphere static/dynamic/double-word/exact (SoS) |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for f in "${inputs[@]}"; do
   name="$(basename "${f%.bin}")"
@@ -94,11 +150,9 @@ for f in "${inputs[@]}"; do
   npts="$(od -An -tu8 -N8 "$f" | tr -d ' ')"
   rep="$repSmall"
   [ "$npts" -le 200000 ] || rep="$repLarge"
-  export CRUSTFILL_BENCH_REPEAT="$rep"
-  ours="$("$out/delaunay_bench" run "$f")"
-  cgal="$("$out/cgal_delaunay" "$f")"
-  runs="$(field runs "$ours")"
-  [ "$runs" = "$(field runs "$cgal")" ] || runs="$runs / $(field runs "$cgal")"
+  measure "$f" "$rep" || continue
+  runs="$(field runs "$ours") x $(field reps "$ours") / $(field runs "$cgal") x $(field reps "$cgal")"
+  [ "$wasm" = 1 ] && runs="$runs / $(field runs "$w") x $(field reps "$w")"
   n="$(field n "$ours")"
   oc="$(field cpums "$ours")"
   cc="$(field cpums "$cgal")"
@@ -109,13 +163,12 @@ for f in "${inputs[@]}"; do
   wcol="-"
   wrat="-"
   if [ "$wasm" = 1 ]; then
-    if w="$(node --no-experimental-fetch "$out/delaunay_bench_wasm.js" run "$f" 2>&1)"; then
+    if [ -n "$(field cpums "$w")" ]; then
       wms="$(field ms "$w")"
       wcpu="$(field cpums "$w")"
       wbp="$(awk -v p="$(field peak "$w")" -v n="$n" 'BEGIN{printf "%.0f", p/n}')"
       wcol="$(awk -v m="$wms" -v c="$wcpu" -v b="$wbp" 'BEGIN{printf "%.2f / %.2f (heap %s B/pt)", m/1000, c/1000, b}')"
-      wrat="$(awk -v w="$wms" -v o="$(field ms "$ours")" -v wc="$wcpu" -v oc="$(field cpums "$ours")" \
-        'BEGIN{printf "%.2fx / %.2fx", o/w, oc/wc}')"
+      wrat="$(ratio_cell "${TOOL_WALL[ours]}" "${TOOL_WALL[wasm]}") / $(ratio_cell "${TOOL_CPU[ours]}" "${TOOL_CPU[wasm]}")"
     else
       wcol="failed ($(grep -o 'Aborted([^)]*)\|RuntimeError[^.]*' <<<"$w" | head -1))"
     fi
@@ -126,11 +179,11 @@ for f in "${inputs[@]}"; do
   pct() { awk -v a="$1" -v b="$2" 'BEGIN{ if (b > 0) printf "%.1f%%", 100*a/b; else printf "-" }'; }
   agree="$of / $cf"
   [ "$of" = "$cf" ] || agree="$agree (differ)"
-  printf "| %s | %s | %s | %.1f | %.2f | %s | %s | %s | %.1f | %s | %.2fx | %s | %s / %s / %s | %s / %s / %s / %s (%s) |\n" \
+  printf "| %s | %s | %s | %.1f | %.2f | %s | %s | %s | %.1f | %s | %s | %s | %s / %s / %s | %s / %s / %s / %s (%s) |\n" \
     "$name" "$n" "$runs" "$oc" \
     "$(awk -v m="$oc" -v n="$n" 'BEGIN{print n/m/1000}')" "$obp" "$wcol" "$wrat" \
     "$cc" "$cbp" \
-    "$(awk -v a="$cc" -v b="$oc" 'BEGIN{print a/b}')" "$agree" \
+    "$(ratio_cell "${TOOL_CPU[cgal]}" "${TOOL_CPU[ours]}")" "$agree" \
     "$(pct "$oS" "$oCalls")" "$(pct "$oD" "$oCalls")" "$(pct "$oE" "$oCalls")" \
     "$(pct "$iS" "$iCalls")" "$(pct "$iD" "$iCalls")" "$(pct "$iW" "$iCalls")" "$(pct "$iE" "$iCalls")" "$sos"
 done

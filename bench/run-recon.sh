@@ -7,19 +7,30 @@
 #   CRUSTFILL_DATA=path          real scans (default ../shared/data; skipped when absent)
 #   CRUSTFILL_BENCH_BIG=1000000  size of the large generated set (0 skips it)
 #   CRUSTFILL_THREADS=N          ReconstructOptions::threads for ours (default 0: all cores)
-#   CRUSTFILL_BENCH_REPEAT=N     timed runs per tool and file (default 5; the large
-#                                set is run once, without warm-up)
+#   CRUSTFILL_BENCH_REPEAT=N     rounds per file (default 7; 0: one run per tool, no
+#                                warm-up; the large set is run once, without warm-up)
+#   CRUSTFILL_BENCH_MIN_MS=100   least CPU ms of a sample and of the warm-up
 #   CRUSTFILL_BENCH_KEEP_HEAP=0  run both tools with glibc's default heap trimming
 #                                (default 1: both keep their heap between runs, below)
-# Times: CPU and wall seconds of the whole reconstruction (ours: Delaunay
-# included; AFSR: its own Delaunay included), timed the same way for both
-# (from the points in memory to the triangles in memory): one untimed warm-up
-# run, then the median of N timed runs. CPU is clock() (all threads); the
-# machine is shared, so wall time is noisier. Memory: peak resident bytes of
-# the whole process per input point (getrusage maxrss, input included).
-# Both meshes are inspected by crustfill's inspectSurface, so the columns mean
-# the same for both; dist is the largest centroid distance to the true
-# surface over the bounding-box diagonal, for generated sets.
+# Procedure, the same for both tools (bench/bench_repeat.h, bench/lib-interleave.sh):
+# both programs run at the same time, each in its own process with the points read into
+# memory, and each first does its untimed warm-up (at least two runs and MIN_MS of CPU). A
+# sample is k consecutive runs, k = ceil(MIN_MS / the tool's last warm-up run), and gives
+# the time per run. Each round takes one sample of ours, then one of AFSR (odd rounds) or
+# AFSR then ours (even rounds), one tool at a time, so a slow phase of the shared machine
+# falls on both.
+# Times: CPU and wall seconds per run of the whole reconstruction (ours: Delaunay
+# included; AFSR: its own Delaunay included), from the points in memory to the triangles
+# in memory, the median over the rounds. CPU is clock() (the process, all threads: ours
+# runs CRUSTFILL_THREADS threads, AFSR one); the machine is shared, so wall time is
+# noisier. Column "ours/AFSR CPU": the median of the per-round ratios of the CPU times,
+# with their range over the rounds (min-max); "runs": rounds x runs per sample. Memory:
+# peak resident bytes of the whole process per input point right after the first run
+# (getrusage maxrss, input included; the later runs can raise the maximum by heap
+# fragmentation, ours by up to 11% on the 20k torus, which one run never sees).
+# Both meshes (the last run's) are inspected by crustfill's inspectSurface, so the columns
+# mean the same for both; dist is the largest centroid distance to the true surface over
+# the bounding-box diagonal, for generated sets.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/env.sh
@@ -27,6 +38,8 @@ out=bench/out
 mkdir -p "$out"
 data="${CRUSTFILL_DATA:-../shared/data}"
 big="${CRUSTFILL_BENCH_BIG:-1000000}"
+
+source bench/lib-interleave.sh
 
 lib=build/native/core/libcrustfill.a
 [ -f "$lib" ] || bash scripts/build.sh native >/dev/null
@@ -53,36 +66,51 @@ fi
 
 field() { sed -n "s/.*\\b$1=\\([^ ]*\\).*/\\1/p" <<<"$2"; }
 
-echo "| input | points | tool | cpu s | wall s | loops | components | manifold | closed | genus | used | dist/diag | bytes/point |"
-echo "|---|---:|---|---:|---:|---:|---:|---|---|---:|---:|---:|---:|"
-row() {  # name file truth
-  local name="$1" file="$2" truth="$3" ours afsr stats
-  local repeat="${CRUSTFILL_BENCH_REPEAT:-5}"
+echo "| input | points | tool | cpu s | wall s | loops | components | manifold | closed | genus | used | dist/diag | bytes/point | runs | ours/AFSR CPU (median of rounds, min-max) |"
+echo "|---|---:|---|---:|---:|---:|---:|---|---|---:|---:|---:|---:|---|---|"
+row() {  # name file truth [ours-only]
+  local name="$1" file="$2" truth="$3" ours afsr stats ratio="-"
+  local repeat="${CRUSTFILL_BENCH_REPEAT:-7}"
   [ "${4:-}" = "ours-only" ] && repeat=0  # the large set: one run, no warm-up
-  ours="$(CRUSTFILL_BENCH_REPEAT="$repeat" "$out/recon_bench" run "$file" $truth 2>&1 || true)"
-  if [ -n "$(field error "$ours")" ] || [ -z "$(field n "$ours")" ]; then
-    echo "| $name | | crustfill | error: ${ours//|/ } | | | | | | | | | |"
+  if [ "$repeat" = 0 ]; then
+    ours="$(CRUSTFILL_BENCH_REPEAT=0 "$out/recon_bench" run "$file" $truth 2>&1 || true)"
+    afsr=""
+    [ "${4:-}" = "ours-only" ] ||
+      afsr="$(CRUSTFILL_BENCH_REPEAT=0 "$out/cgal_afsr" run "$file" "$out/afsr.off" 2>&1 || true)"
+    ratio="$(ratio_cell "$(field cpu_ms "$ours")" "$(field cpu_ms "$afsr")")"
   else
-    printf "| %s | %s | crustfill | %.4f | %.4f | %s | %s | %s | %s | %s | %s | %s | %s |\n" "$name" \
+    tool_start ours "$out/recon_bench" serve "$file" $truth || true
+    tool_start afsr "$out/cgal_afsr" serve "$file" "$out/afsr.off" || true
+    tools_rounds "$repeat" ours afsr
+    tool_end ours
+    tool_end afsr
+    ours="${TOOL_LAST[ours]}"
+    [ -n "$ours" ] || ours="error=$(tr '\n' ' ' <"$BENCH_TMP/ours.err")"
+    afsr="${TOOL_LAST[afsr]}"
+    ratio="$(ratio_cell "${TOOL_CPU[ours]}" "${TOOL_CPU[afsr]}")"
+  fi
+  if [ -n "$(field error "$ours")" ] || [ -z "$(field n "$ours")" ] || [ -z "$(field cpu_ms "$ours")" ]; then
+    echo "| $name | | crustfill | error: ${ours//|/ } | | | | | | | | | | | |"
+  else
+    printf "| %s | %s | crustfill | %.4f | %.4f | %s | %s | %s | %s | %s | %s | %s | %s | %s x %s | |\n" "$name" \
       "$(field n "$ours")" "$(bc -l <<<"$(field cpu_ms "$ours") / 1000")" \
       "$(bc -l <<<"$(field wall_ms "$ours") / 1000")" "$(field loops "$ours")" \
       "$(field components "$ours")" "$(field manifold "$ours")" "$(field closed "$ours")" \
       "$(field genus "$ours")" "$(field used "$ours")" "$(field dist "$ours")" \
-      "$(field bytes_per_point "$ours")"
+      "$(field bytes_per_point "$ours")" "$(field runs "$ours")" "$(field reps "$ours")"
   fi
   [ "${4:-}" = "ours-only" ] && return 0
-  afsr="$("$out/cgal_afsr" "$file" "$out/afsr.off" 2>&1 || true)"
   if [ -z "$(field cpu_ms "$afsr")" ]; then
-    echo "| $name | | CGAL AFSR | error | | | | | | | | | |"
+    echo "| $name | | CGAL AFSR | error | | | | | | | | | | | |"
     return 0
   fi
   stats="$("$out/recon_bench" inspect "$out/afsr.off" $truth 2>&1 || true)"
-  printf "| %s | %s | CGAL AFSR | %.4f | %.4f | %s | %s | %s | %s | %s | %s | %s | %s |\n" "$name" \
+  printf "| %s | %s | CGAL AFSR | %.4f | %.4f | %s | %s | %s | %s | %s | %s | %s | %s | %s x %s | %s |\n" "$name" \
     "$(field n "$afsr")" "$(bc -l <<<"$(field cpu_ms "$afsr") / 1000")" \
     "$(bc -l <<<"$(field wall_ms "$afsr") / 1000")" "$(field loops "$stats")" \
     "$(field components "$stats")" "$(field manifold "$stats")" "$(field closed "$stats")" \
     "$(field genus "$stats")" "$(field used "$stats")" "$(field dist "$stats")" \
-    "$(field bytes_per_point "$afsr")"
+    "$(field bytes_per_point "$afsr")" "$(field runs "$afsr")" "$(field reps "$afsr")" "$ratio"
 }
 
 for set in "sphere 20000" "torus 20000" "noisy-sphere 20000"; do
