@@ -12,8 +12,8 @@
 #                                                   (0: one run per tool, no warm-up, no rounds)
 #   CRUSTFILL_BENCH_REPEAT_LARGE=1                  the same for larger inputs
 #   CRUSTFILL_BENCH_MIN_MS=100                      least CPU ms of a sample and of the warm-up
-#   CRUSTFILL_BENCH_KEEP_HEAP=0                     glibc's default heap trimming for all tools
-#                                                   (default 1: every tool keeps its heap, below)
+#   CRUSTFILL_BENCH_KEEP_HEAP=1                     every tool keeps its heap between runs
+#                                                   (default 0: glibc's defaults for all, below)
 # Procedure, the same for every tool (bench/bench_repeat.h, bench/lib-interleave.sh): the
 # three programs (ours native, CGAL, ours wasm) run at the same time, each in its own
 # process with the input in memory, and each first does its untimed warm-up (at least two
@@ -30,12 +30,16 @@
 # then CPU, time) with their range over the rounds in parentheses (min-max). Column "runs":
 # rounds x runs per sample, ours / CGAL / wasm.
 # Memory: peak resident bytes of the whole process per input point after the first run
-# (native, getrusage maxrss, input included), wasm heap size per point. Heap: glibc gives
-# freed memory back to the kernel (trimming, munmap of large chunks), so a warm run faults
-# its memory in again: ~1000 faults per run for ours and ~1800 for CGAL on radar.xyz, 5.8k
-# and 11.6k on the 100k cube, 10-20 us each on this VM. As in bench/run-recon.sh, every
-# tool runs with trimming and mmap raised out of the way, so each is timed with its memory
-# warm (the wasm heap is never given back anyway).
+# (native, getrusage maxrss, input included), wasm heap size per point. Heap: with glibc's
+# defaults, freed large blocks go back to the kernel (trimming, munmap), so every run of
+# either native tool faults its memory in again, as one run in a fresh process does: ~1000
+# faults per run for ours (which populates its arrays with one madvise each, core/src/
+# prefault.h) and ~1800 for CGAL on radar.xyz, 5.8k and 11.6k on the 100k cube, 10-20 us
+# each on this VM. That is the same for both tools, so it stays the default;
+# CRUSTFILL_BENCH_KEEP_HEAP=1 raises the trim and mmap thresholds for every tool (as
+# bench/run-recon.sh does by default, where AFSR's small blocks stayed warm and ours did
+# not) and times all of them with their memory warm: CGAL gains more (docs/benchmarks.md,
+# session 9). The wasm heap is never given back either way.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/env.sh
@@ -49,7 +53,7 @@ repSmall="${CRUSTFILL_BENCH_REPEAT:-7}"
 repLarge="${CRUSTFILL_BENCH_REPEAT_LARGE:-1}"
 
 source bench/lib-interleave.sh
-if [ "${CRUSTFILL_BENCH_KEEP_HEAP:-1}" != 0 ]; then
+if [ "${CRUSTFILL_BENCH_KEEP_HEAP:-0}" != 0 ]; then
   export GLIBC_TUNABLES="${GLIBC_TUNABLES:+$GLIBC_TUNABLES:}glibc.malloc.trim_threshold=268435456:glibc.malloc.mmap_threshold=67108864"
 fi
 
