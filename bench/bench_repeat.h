@@ -14,7 +14,7 @@
 //     time per run (the sum of the k runs' times / k), so a 0.4 ms input is
 //     measured over ~100 ms, not over one 0.4 ms run of timer and scheduler
 //     noise; an input of 100 ms or more has k = 1.
-//  3. Timed samples: CRUSTFILL_BENCH_REPEAT (default 5). In `serve` mode the
+//  3. Timed samples: CRUSTFILL_BENCH_REPEAT (default 7). In `serve` mode the
 //     samples are taken one at a time on command (a line "sample" on stdin, a
 //     line "sample cpums=.. ms=.." back), so bench/run-*.sh can alternate
 //     the tools' samples (ours, CGAL, CGAL, ours, ...) while both processes
@@ -59,9 +59,10 @@ inline int benchEnvInt(const char* name, int fallback) {
 #endif
 }
 
-// CRUSTFILL_BENCH_REPEAT: timed samples after the warm-up (default 5); 0 is
-// one run without warm-up (for callgrind and perf record: one run per profile).
-inline int benchRepeat() { return std::max(0, benchEnvInt("CRUSTFILL_BENCH_REPEAT", 5)); }
+// CRUSTFILL_BENCH_REPEAT: timed samples after the warm-up (default 7, as the
+// rounds of bench/run-*.sh); 0 is one run without warm-up (for callgrind and
+// perf record: one run per profile).
+inline int benchRepeat() { return std::max(0, benchEnvInt("CRUSTFILL_BENCH_REPEAT", 7)); }
 
 // CRUSTFILL_BENCH_MIN_MS: the least CPU time of the warm-up and of a sample.
 inline double benchMinSampleMs() {

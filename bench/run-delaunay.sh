@@ -47,8 +47,8 @@ out=bench/out
 mkdir -p "$out"
 sizes="${CRUSTFILL_BENCH_SIZES:-100000 1000000 2000000}"
 data="${CRUSTFILL_DATA:-../shared/data}"
-# The caller's repeat counts, read once: the loop below exports the one it
-# chose for each input to the drivers.
+# The caller's repeat counts (rounds), read once: measure() below gets the
+# one chosen for each input.
 repSmall="${CRUSTFILL_BENCH_REPEAT:-7}"
 repLarge="${CRUSTFILL_BENCH_REPEAT_LARGE:-1}"
 
