@@ -51,7 +51,7 @@ if [ "${CRUSTFILL_BENCH_WASM:-1}" = 1 ] && command -v em++ >/dev/null 2>&1; then
   echo '{"type":"commonjs"}' >"$out/package.json"
   # The flags of the shipped module (wasm/CMakeLists.txt): SIMD, exceptions,
   # -flto, wasm-opt keeping LLVM's inlining.
-  em++ -O3 -std=c++17 -ffp-contract=off -msimd128 -fexceptions -flto -Icore/include -Icore/src \
+  em++ -O3 -std=c++17 -ffp-contract=off -msimd128 -fwasm-exceptions -flto -Icore/include -Icore/src \
     core/src/predicates.cpp core/src/spatial_sort.cpp core/src/delaunay3d.cpp \
     bench/delaunay_bench.cpp -o "$out/delaunay_bench_wasm.js" \
     -sENVIRONMENT=node -sNODERAWFS=1 -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB \

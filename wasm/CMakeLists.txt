@@ -16,7 +16,7 @@
 # tiering: 100k cube -7.5%, 47k torus -5.8%, 100k sphere +1.2% (-flto alone:
 # -2.9%, -2.4%, +8.3%); docs/benchmarks.md, "Session 6: the wasm Delaunay's
 # tiering and code generation".
-set(CRUSTFILL_WASM_CXX_FLAGS -fexceptions -msimd128 -flto)
+set(CRUSTFILL_WASM_CXX_FLAGS -fwasm-exceptions -msimd128 -flto)
 set(CRUSTFILL_WASM_OPT_FLAGS -sBINARYEN_EXTRA_PASSES=--one-caller-inline-max-function-size=0)
 set(CRUSTFILL_WASM_FLAGS
   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createCore

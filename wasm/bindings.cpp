@@ -12,14 +12,17 @@
 //
 // Errors: a failed Result becomes `throw new Error(message)` with
 // `error.status` set to statusName(). The throw happens only after every C++
-// object of the call has been destroyed, because a JS exception unwinds wasm
-// frames without running destructors. std::bad_alloc (malloc failure under
-// -fexceptions) becomes an "out-of-memory" Error that says how much the input
-// needs and how much the browser allows.
+// object of the call has been destroyed, so the JS exception leaves no wasm
+// frame to unwind. std::bad_alloc (malloc failure; the module is built with
+// -fwasm-exceptions, wasm/CMakeLists.txt) becomes an "out-of-memory" Error
+// that says how much the input needs and how much the browser allows; no C++
+// exception escapes a binding (it would reach JS as a WebAssembly.Exception).
+// A progress callback that throws unwinds the core with its destructors run
+// (wasm exception handling runs the cleanups for a JS exception too: under
+// the former -fexceptions it leaked the call's memory), and the callback's
+// own exception reaches the caller.
 //
-// Not supported: 64-bit seeds above 2^53 (JS numbers), progress callbacks that
-// throw (a throw from the callback unwinds the core without cleanup, leaking
-// that run's memory: callbacks must catch their own errors).
+// Not supported: 64-bit seeds above 2^53 (JS numbers).
 #include <emscripten/bind.h>
 #include <emscripten/heap.h>
 #include <emscripten/val.h>

@@ -45,8 +45,9 @@ export type TrianglesIn = Uint32Array | Int32Array | number[];
 /**
  * Progress callback: the stage name ("delaunay", "poles", ...) and a fraction
  * in [0, 1] of it. Returning `false` cancels the call (it throws with status
- * `'cancelled'`). It must not throw: an exception thrown from the callback
- * unwinds the core without cleanup and leaks that call's memory.
+ * `'cancelled'`). An exception thrown from the callback stops the call too
+ * and reaches the caller as it was thrown (not as a core `Error`); the call's
+ * memory is freed either way.
  */
 export type Progress = (stage: string, fraction: number) => boolean | void;
 

@@ -254,6 +254,29 @@ describe('Delaunay', () => {
     assert.equal(r.value.status, 'cancelled');
   });
 });
+  test('a progress callback that throws leaks no memory of the call it stops', () => {
+    // Under -fexceptions a JS exception unwound the core's frames without
+    // their destructors: every such call left its Delaunay and stage arrays
+    // in the heap (40k-point torus: +44-46 MB per call). Stopped in the
+    // manifold stage, after the Delaunay and the poles have allocated.
+    const pts = fibonacciSphere(20000);
+    const stop = new Error('stopped by the callback');
+    const heap = [core.memoryInfo().heapBytes];
+    for (let k = 0; k < 4; ++k) {
+      assert.throws(() => core.reconstruct(pts, {
+        progress: (stage) => {
+          if (stage === 'manifold') throw stop;
+        },
+      }), (e) => e === stop);
+      heap.push(core.memoryInfo().heapBytes);
+    }
+    // The first call may grow the heap to its working set; the later ones
+    // reuse what it freed, where a leak would add about as much again each.
+    const workingSet = Math.max(heap[1] - heap[0], 2 ** 20);
+    assert.ok(heap[4] - heap[2] < workingSet / 2,
+      `heap MB per call: ${heap.map((h) => (h / 2 ** 20).toFixed(1)).join(', ')}`);
+    assert.ok(core.reconstruct(pts, {}).triangles.length > 0, 'the module works afterwards');
+  });
 
 describe('reconstruction', () => {
   test('the threads option is taken and changes no triangle', (t) => {
