@@ -36,6 +36,9 @@
 #include <utility>
 #include <vector>
 
+#include <malloc.h>  // mallinfo: the allocator's free bytes
+#include <unistd.h>  // sbrk: the heap's break
+
 #include "crustfill/crustfill.h"
 #include "parallel.h"  // resolveThreads: what threads() reports
 
@@ -83,6 +86,29 @@ std::string outOfMemoryMessage(double bytesNeeded) {
          " MB; the browser allows " + std::to_string(static_cast<long long>(allowed)) +
          " MB (the wasm heap had grown to " + std::to_string(static_cast<long long>(inUse)) +
          " MB)";
+}
+
+// The heap a reconstruction of n points will use at least: kBytesPerPointReserve
+// * n more than is in use (its peak on the web bench's tori, 40k and 200k
+// points, is ~1.6 KB per point). The wasm memory grows in steps of at most
+// 20% or 96 MB as the stages allocate (Emscripten's emscripten_resize_heap),
+// each a memory.grow and new JS views: a fresh 190k-point run grew it 6
+// times (90-424 ms of wall time in the grows, Node 20, loaded), and 3 times
+// (43-79 ms) with this reservation first, to the same final size (303 MB;
+// docs/benchmarks.md "Browser", session 9). Growing maps no page (each is
+// mapped, and costs its fault, when a stage first writes it), so an estimate
+// above the need costs address space only; a refusal leaves the growth to
+// the allocations, as before.
+constexpr double kBytesPerPointReserve = 1200.0;
+
+void reserveHeap(double bytes) {
+  const double have = static_cast<double>(emscripten_get_heap_size());
+  // In use: the break less what the allocator holds free below it (which a
+  // run reuses before it grows the heap: a second file after a first).
+  const double used = static_cast<double>(reinterpret_cast<uintptr_t>(sbrk(0))) -
+                      static_cast<double>(static_cast<unsigned>(mallinfo().fordblks));
+  const double want = std::min(used + bytes, static_cast<double>(emscripten_get_heap_max()));
+  if (want > have) emscripten_resize_heap(static_cast<size_t>(want));
 }
 
 // Runs body() and converts every C++ failure into a JS Error thrown after
@@ -478,6 +504,7 @@ val reconstructOut(const char* fn, const val& positions, const val& options, boo
   ReconstructResult r;
   {
     const std::vector<double> xyz = positionsIn(fn, positions);
+    reserveHeap(static_cast<double>(xyz.size() / 3) * kBytesPerPointReserve);
     check(reconstruct(xyz.data(), xyz.size() / 3, ro, r));
   }
   std::vector<uint8_t> reasons(r.leftOutReason.size());
