@@ -547,12 +547,6 @@ void oddMantissa(double d, int64_t& mant, int& exp) {
   mant = (bits >> 63) ? -int64_t(m) : int64_t(m);
 }
 
-// Number of bits of |m| (0 < |m| < 2^63).
-inline int bitLength(int64_t m) {
-  uint64_t u = m < 0 ? uint64_t(0) - uint64_t(m) : uint64_t(m);
-  return 64 - __builtin_clzll(u);
-}
-
 // The values v[0..count) as integers below 2^bits in units of one power of
 // two, when there is one: with 2^E <= max |v_i| < 2^(E+1), when every v_i is
 // a multiple of 2^(E+1-bits), i.e. an integer after scaling by 2^(bits-1-E)
@@ -641,22 +635,21 @@ bool integerDifferences(const double* const p[N], const double* e, I128 q[N][3])
 // false. Collinear points of CAD faces and grids end here.
 bool orient2dExactInteger(const double* a, const double* b, const double* c, int& sign) {
   const double in[4][2] = {{a[0], c[0]}, {a[1], c[1]}, {b[0], c[0]}, {b[1], c[1]}};
-  int64_t mant[4];
-  int exps[4];
-  int minExp = 1 << 20;
+  double x[4];
+  bool zero = true;
   for (int i = 0; i < 4; ++i) {
-    double x, tail;
-    twoDiff(in[i][0], in[i][1], x, tail);
+    double tail;
+    twoDiff(in[i][0], in[i][1], x[i], tail);
     if (tail != 0.0) return false;
-    oddMantissa(x, mant[i], exps[i]);
-    if (mant[i] != 0 && exps[i] < minExp) minExp = exps[i];
+    zero &= x[i] == 0.0;
   }
-  I128 q[4];
-  for (int i = 0; i < 4; ++i) {
-    int shift = exps[i] - minExp;
-    if (mant[i] != 0 && shift + bitLength(mant[i]) > 62) return false;
-    q[i] = mant[i] == 0 ? 0 : I128(mant[i]) * (int64_t(1) << shift);
+  if (zero) {
+    sign = 0;
+    return true;
   }
+  int64_t m[4];
+  if (!scaledIntegers(x, 62, m)) return false;
+  const I128 q[4] = {m[0], m[1], m[2], m[3]};
   I128 det = q[0] * q[3] - q[1] * q[2];
   sign = det > 0 ? 1 : (det < 0 ? -1 : 0);
   return true;
