@@ -15,7 +15,22 @@
 # (space-separated, one value per round). A tool whose process fails is marked
 # in TOOL_FAILED[NAME] and left out of the later rounds; its stderr is in
 # "$BENCH_TMP/NAME.err".
+#
+# Every tool of a bench runs pinned to the same one CPU (taskset), so the
+# tools compare on the same core: unpinned, the scheduler kept each idle-
+# waiting tool on its own vCPU of this VM, and the ours/CGAL ratio of a scan
+# moved by up to 1.4x between runs minutes apart (blobby 2.30-3.21x in three
+# runs) while pinned runs agreed within 10% (2.21-2.33x; docs/benchmarks.md,
+# session 10). CRUSTFILL_BENCH_CPU=N picks the CPU (default: the last one
+# this shell may run on), =none leaves placement to the scheduler. A tool
+# pinned so sees one CPU: ours resolves threads = 0 to the affinity mask
+# (core/src/parallel.h), so it runs on one thread, as CGAL does.
 BENCH_TMP="$(mktemp -d)"
+BENCH_CPU="${CRUSTFILL_BENCH_CPU:-$(sed -n 's/^Cpus_allowed_list:[[:space:]]*//p' /proc/self/status 2>/dev/null | tr ',-' '\n\n' | tail -n 1)}"
+BENCH_PIN=()
+if [ -n "$BENCH_CPU" ] && [ "$BENCH_CPU" != none ] && command -v taskset >/dev/null 2>&1; then
+  BENCH_PIN=(taskset -c "$BENCH_CPU")
+fi
 trap 'rm -rf "$BENCH_TMP"' EXIT
 declare -A TOOL_PID TOOL_IN TOOL_OUT TOOL_CPU TOOL_WALL TOOL_LAST TOOL_FAILED
 
@@ -24,7 +39,7 @@ tool_start() {
   shift
   rm -f "$BENCH_TMP/$name.in" "$BENCH_TMP/$name.out"
   mkfifo "$BENCH_TMP/$name.in" "$BENCH_TMP/$name.out"
-  "$@" <"$BENCH_TMP/$name.in" >"$BENCH_TMP/$name.out" 2>"$BENCH_TMP/$name.err" &
+  "${BENCH_PIN[@]}" "$@" <"$BENCH_TMP/$name.in" >"$BENCH_TMP/$name.out" 2>"$BENCH_TMP/$name.err" &
   TOOL_PID[$name]=$!
   exec {fd}>"$BENCH_TMP/$name.in"
   TOOL_IN[$name]=$fd

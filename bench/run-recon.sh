@@ -6,7 +6,9 @@
 # `scripts/build.sh native`.
 #   CRUSTFILL_DATA=path          real scans (default ../shared/data; skipped when absent)
 #   CRUSTFILL_BENCH_BIG=1000000  size of the large generated set (0 skips it)
-#   CRUSTFILL_THREADS=N          ReconstructOptions::threads for ours (default 0: all cores)
+#   CRUSTFILL_THREADS=N          ReconstructOptions::threads for ours (default 0: the CPUs it may
+#                                run on, so one: the timed tools are pinned to one CPU, as in
+#                                bench/lib-interleave.sh; the large set runs unpinned, on all)
 #   CRUSTFILL_BENCH_REPEAT=N     rounds per file (default 7; 0: one run per tool, no
 #                                warm-up; the large set is run once, without warm-up)
 #   CRUSTFILL_BENCH_MIN_MS=100   least CPU ms of a sample and of the warm-up

@@ -4,6 +4,9 @@
 // inputs (random, non-uniform, noisy samples) with and without the advancing
 // front; the front alone on a cut sphere.
 #include <gtest/gtest.h>
+#if defined(__linux__)
+#include <sched.h>
+#endif
 
 #include <algorithm>
 #include <array>
@@ -704,6 +707,29 @@ TEST(Reconstruct, SameOutputForEveryThreadCount) {
               0);
   }
 }
+
+#if defined(__linux__)
+// threads = 0 means the CPUs the process may run on, not all online CPUs: a
+// run under `taskset -c N` (the benches pin their tools so) must not start
+// two threads on one CPU. Pins the calling thread (sched_getaffinity(0) and
+// resolveThreads read the calling thread's mask) and restores it.
+TEST(Parallel, ZeroThreadsMeansTheCpusOfTheAffinityMask) {
+  cpu_set_t saved;
+  ASSERT_EQ(sched_getaffinity(0, sizeof saved, &saved), 0);
+  EXPECT_EQ(resolveThreads(0), unsigned(CPU_COUNT(&saved)));
+  int first = 0;
+  while (!CPU_ISSET(first, &saved)) ++first;
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(first, &one);
+  ASSERT_EQ(sched_setaffinity(0, sizeof one, &one), 0);
+  const unsigned pinned = resolveThreads(0);
+  const unsigned asked = resolveThreads(3);
+  ASSERT_EQ(sched_setaffinity(0, sizeof saved, &saved), 0);
+  EXPECT_EQ(pinned, 1u);
+  EXPECT_EQ(asked, 3u);  // an explicit count is taken as it is
+}
+#endif
 
 // The noisy test sphere through the Delaunay, the renumbering and the
 // circumcentres: the inputs of the pole and cocone stages.

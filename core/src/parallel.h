@@ -33,13 +33,19 @@
 #define CRUSTFILL_PARALLEL_THREADS 1
 #include <thread>
 #endif
+#if defined(__linux__) && !defined(__EMSCRIPTEN__)
+#include <sched.h>
+#endif
 #if defined(__EMSCRIPTEN_PTHREADS__) && !defined(CRUSTFILL_WASM_MAX_THREADS)
 #error "the pthread wasm build sets CRUSTFILL_WASM_MAX_THREADS (wasm/CMakeLists.txt)"
 #endif
 
 namespace crustfill {
 
-// Threads to use for a request of `threads` (0 = hardware concurrency).
+// Threads to use for a request of `threads` (0 = every CPU the calling thread
+// may run on: on Linux the CPUs of its affinity mask, so `taskset` and a
+// container's CPU set are honoured, where hardware_concurrency() counts all
+// online CPUs; elsewhere hardware_concurrency()).
 inline unsigned resolveThreads(unsigned threads) {
 #if defined(__EMSCRIPTEN_PTHREADS__)
   // hardware_concurrency() is navigator.hardwareConcurrency here. The pool
@@ -53,7 +59,13 @@ inline unsigned resolveThreads(unsigned threads) {
   (void)threads;
   return 1;
 #else
-  if (threads == 0) threads = std::thread::hardware_concurrency();
+  if (threads != 0) return threads;
+#if defined(__linux__)
+  cpu_set_t allowed;
+  if (sched_getaffinity(0, sizeof allowed, &allowed) == 0 && CPU_COUNT(&allowed) > 0)
+    return unsigned(CPU_COUNT(&allowed));
+#endif
+  threads = std::thread::hardware_concurrency();
   return threads == 0 ? 1 : threads;
 #endif
 }

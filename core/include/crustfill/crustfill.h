@@ -317,11 +317,13 @@ struct ReconstructOptions {
   bool keepGenus = false;
   // Threads for the per-tetrahedron and per-point passes after the Delaunay
   // (renumbering, circumcentres, poles, cocone test, the extraction's vertex
-  // repair and component search, output normals); 0 = hardware concurrency.
-  // The result is bit-identical for every value. The Delaunay, the walk and
-  // the advancing front stay on one thread. Ignored in the wasm build, which has no
-  // threads (the page would need COOP/COEP headers, which the static site and
-  // file:// cannot send), so the UI has no such setting.
+  // repair and component search, output normals); 0 = every CPU the process
+  // may run on (Linux: its affinity mask, so `taskset` is honoured). The
+  // result is bit-identical for every value. The Delaunay, the walk and the
+  // advancing front stay on one thread. Ignored by the universal wasm build
+  // (no threads); the threaded core-mt, which the page uses when it is
+  // cross-origin isolated, takes min(navigator.hardwareConcurrency, its pool)
+  // for 0. The UI has no such setting.
   unsigned threads = 0;
   // Stages reported: "delaunay", "poles", "cocone", "boundary", "manifold".
   ProgressFn progress;
