@@ -12,6 +12,8 @@
 #                                                   (0: one run per tool, no warm-up, no rounds)
 #   CRUSTFILL_BENCH_REPEAT_LARGE=1                  the same for larger inputs
 #   CRUSTFILL_BENCH_MIN_MS=100                      least CPU ms of a sample and of the warm-up
+#   CRUSTFILL_BENCH_CPU=N                           the one CPU every timed tool is pinned to (default
+#                                                   the last allowed; none: no pinning)
 #   CRUSTFILL_BENCH_KEEP_HEAP=1                     every tool keeps its heap between runs
 #                                                   (default 0: glibc's defaults for all, below)
 # Procedure, the same for every tool (bench/bench_repeat.h, bench/lib-interleave.sh): the
@@ -22,7 +24,8 @@
 # whichever is longer, and gives the time per run. Then the rounds: each round takes one
 # sample of each tool, one tool at a time (the others wait), in the order ours, CGAL, wasm
 # in odd rounds and wasm, CGAL, ours in even ones, so a slow phase of the shared machine
-# falls on all of them.
+# falls on all of them. All three are pinned to the same CPU (bench/lib-interleave.sh,
+# CRUSTFILL_BENCH_CPU).
 # Times: CPU milliseconds per run of the triangulation alone (clock(), the process; the
 # machine is shared, so wall time is noisier), the median over the rounds; wasm: wall / CPU
 # seconds under Node (CPU: process.cpuUsage, all of Node's threads). Ratios: the median of

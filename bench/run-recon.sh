@@ -12,6 +12,8 @@
 #   CRUSTFILL_BENCH_REPEAT=N     rounds per file (default 7; 0: one run per tool, no
 #                                warm-up; the large set is run once, without warm-up)
 #   CRUSTFILL_BENCH_MIN_MS=100   least CPU ms of a sample and of the warm-up
+#   CRUSTFILL_BENCH_CPU=N        the one CPU both timed tools are pinned to (default the last
+#                                allowed; none: no pinning)
 #   CRUSTFILL_BENCH_KEEP_HEAP=0  run both tools with glibc's default heap trimming
 #                                (default 1: both keep their heap between runs, below)
 # Procedure, the same for both tools (bench/bench_repeat.h, bench/lib-interleave.sh):
