@@ -10,7 +10,7 @@
 #   CRUSTFILL_DATA=path                             real scans (default ../shared/data)
 #   CRUSTFILL_BENCH_REPEAT=7                        rounds per input of at most 200,000 points
 #                                                   (0: one run per tool, no warm-up, no rounds)
-#   CRUSTFILL_BENCH_REPEAT_LARGE=1                  the same for larger inputs
+#   CRUSTFILL_BENCH_REPEAT_LARGE=3                  the same for larger inputs (1 until session 9)
 #   CRUSTFILL_BENCH_MIN_MS=100                      least CPU ms of a sample and of the warm-up
 #   CRUSTFILL_BENCH_CPU=N                           the one CPU every timed tool is pinned to (default
 #                                                   the last allowed; none: no pinning)
@@ -53,7 +53,7 @@ data="${CRUSTFILL_DATA:-../shared/data}"
 # The caller's repeat counts (rounds), read once: measure() below gets the
 # one chosen for each input.
 repSmall="${CRUSTFILL_BENCH_REPEAT:-7}"
-repLarge="${CRUSTFILL_BENCH_REPEAT_LARGE:-1}"
+repLarge="${CRUSTFILL_BENCH_REPEAT_LARGE:-3}"
 
 source bench/lib-interleave.sh
 if [ "${CRUSTFILL_BENCH_KEEP_HEAP:-0}" != 0 ]; then
