@@ -685,10 +685,17 @@ val fillKeptJs(val options) {
 }
 
 // {maxBytes, heapBytes}: what the out-of-memory message quotes.
+// breakBytes and freeBytes say how much of the heap the allocator has taken
+// (the break: every page below it has been written once, and a fresh one
+// costs a kernel fault on its first write) and how much of that it holds
+// free for the next allocations (mallinfo, a walk over its chunks: not for
+// a hot loop). bench/web-stage-faults.mjs reads them at each stage.
 val memoryInfoJs() {
   val o = val::object();
   o.set("maxBytes", val(static_cast<double>(emscripten_get_heap_max())));
   o.set("heapBytes", val(static_cast<double>(emscripten_get_heap_size())));
+  o.set("breakBytes", val(static_cast<double>(reinterpret_cast<uintptr_t>(sbrk(0)))));
+  o.set("freeBytes", val(static_cast<double>(static_cast<unsigned>(mallinfo().fordblks))));
   return o;
 }
 

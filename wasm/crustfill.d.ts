@@ -309,8 +309,10 @@ export interface CrustfillModule {
   fillHoles(positions: PositionsIn, triangles: TrianglesIn,
     options: FillOptions | undefined): FillResult;
 
-  /** The heap limit and current size that the out-of-memory message quotes. */
-  memoryInfo(): { maxBytes: number; heapBytes: number };
+  /** The heap limit and current size that the out-of-memory message quotes;
+   *  the allocator's break (the heap's high-water mark: the pages below it
+   *  have been written) and the bytes it holds free below the break. */
+  memoryInfo(): { maxBytes: number; heapBytes: number; breakBytes: number; freeBytes: number };
 
   /** Threads the threaded passes use by default: 1 in the universal build
    *  (core.mjs), min(navigator.hardwareConcurrency, 8) in core-mt.mjs. */

@@ -91,6 +91,8 @@ describe('argument checking at the binding', () => {
     const m = core.memoryInfo();
     assert.ok(m.maxBytes >= 2 ** 31 && m.maxBytes <= 2 ** 32, `maxBytes ${m.maxBytes}`);
     assert.ok(m.heapBytes > 0 && m.heapBytes <= m.maxBytes);
+    assert.ok(m.breakBytes > 0 && m.breakBytes <= m.heapBytes, `breakBytes ${m.breakBytes}`);
+    assert.ok(m.freeBytes >= 0 && m.freeBytes < m.breakBytes, `freeBytes ${m.freeBytes}`);
   });
 });
 
