@@ -31,6 +31,7 @@ crustfill_add_test(delaunay3d_test delaunay3d_test.cpp)
 # --- reconstruction ---
 crustfill_add_test(reconstruct_test reconstruct_test.cpp)
 crustfill_add_test(reconstruct_regress_test reconstruct_regress_test.cpp)
+crustfill_add_test(renumber_storage_test renumber_storage_test.cpp)
 crustfill_add_test(recon_holes_test recon_holes_test.cpp)
 
 # --- hole tracing and filling ---

@@ -99,6 +99,9 @@ void tetCircumcenters(const double* xyz, const TetMesh& tets, std::vector<double
 
 void finiteCircumcenters(const double* xyz, const TetMesh& tets, size_t numFinite,
                          std::vector<double>& centers, unsigned threads) {
+  // Keeps the block when `centers` already has this size (the storage
+  // renumberForLocality hands over, spatial_renumber.h): every value is
+  // written below.
   centers.resize(3 * numFinite);
   parallelFor(threads, numFinite, [&](size_t, size_t begin, size_t end) {
     forEachBlock(begin, end, [&](size_t b, size_t e) CRUSTFILL_OUT_OF_LINE {

@@ -27,6 +27,7 @@
 
 #include "parallel.h"
 #include "reconstruct_stages.h"
+#include "spatial_renumber.h"
 #include "vec3.h"
 
 namespace crustfill {
@@ -107,15 +108,18 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
 
   // Every stage runs in the local order (spatial_renumber.cpp); only the
   // result goes back to input indices. The time counts as poles.
+  // The circumcentres are written into the block the renumbering scattered
+  // the tetrahedra into (spatial_renumber.h): its pages have been written
+  // once already, where a block of their own would be fresh pages.
   auto t0 = Clock::now();
   std::vector<double> localXyz;
   LocalOrder order;
-  renumberForLocality(xyz, numPoints, tets, localXyz, order, options.threads);
+  std::vector<double> centers;
+  renumberForLocality(xyz, numPoints, tets, localXyz, order, options.threads, centers);
   const double* lxyz = localXyz.data();
   const size_t numLocal = order.toInput.size();
 
   Poles poles;
-  std::vector<double> centers;
   finiteCircumcenters(lxyz, tets, order.numFinite, centers, options.threads);
   computeVoronoiPoles(lxyz, tets, order.numFinite, centers, options.threads, poles);
   out.msPoles = msSince(t0);

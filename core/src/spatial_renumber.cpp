@@ -11,7 +11,9 @@
 // sorted by their smallest new vertex, finite ones first. Consecutive
 // tetrahedra then touch nearby points, and a tetrahedron's neighbours are
 // near it in memory. The reorder needs half the mesh's size on top of it (one
-// array and the map).
+// array and the map); the array is the storage the circumcentres take next
+// (spatial_renumber.h), so that their pages are not written for the first
+// time a second time.
 //
 // Only the numbering changes: the tetrahedra, their adjacency and their
 // orientation (the local order of each tetrahedron's vertices) are kept, so
@@ -25,8 +27,10 @@
 #include <algorithm>
 #include <utility>
 
+#include <cstring>
+
 #include "parallel.h"
-#include "reconstruct_stages.h"
+#include "spatial_renumber.h"
 #include "spatial_sort.h"
 
 namespace crustfill {
@@ -60,6 +64,13 @@ void radixSortByKey(std::vector<KeyedIndex>& items) {
 
 void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
                          std::vector<double>& localXyz, LocalOrder& order, unsigned threads) {
+  std::vector<double> storage;
+  renumberForLocality(xyz, numPoints, tets, localXyz, order, threads, storage);
+}
+
+void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
+                         std::vector<double>& localXyz, LocalOrder& order, unsigned threads,
+                         std::vector<double>& storage) {
   const bool hasRep = !tets.representative.empty();
   auto isRep = [&](size_t p) { return !hasRep || tets.representative[p] == p; };
 
@@ -136,26 +147,46 @@ void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
       for (size_t t = b; t < e; ++t) newTet[t] = offset[bucket(t)]++;
     });
   }
-  // Scatter into new arrays: independent stores overlap their cache misses,
-  // where an in-place permutation walks a dependent chain. The neighbours go
-  // into the old vertex array, whose pages are already mapped.
+  // Scatter, not permute in place: independent stores overlap their cache
+  // misses, where an in-place permutation walks a dependent chain. The
+  // vertices go into `storage` (sized for the circumcentres that come next,
+  // and at least 4 words a tetrahedron), the neighbours into the old vertex
+  // array, whose pages are already mapped, and the new vertices are copied
+  // into the old neighbour array: the only pages written for the first time
+  // here are those the circumcentres then overwrite (a fresh scatter target
+  // was 16 bytes a tetrahedron of first writes, and in wasm, whose memory
+  // faults each fresh 4 KiB page on its first write and cannot be populated
+  // ahead, the poles stage's largest cost after the Delaunay; docs/
+  // benchmarks.md, "Browser", session 10). The copy is a sequential pass.
   // newTet is a permutation, so the threads' stores never meet.
-  std::vector<uint32_t> spare(4 * numTets);
+  storage.resize(std::max(3 * order.numFinite, 2 * numTets));
+  // The words of the scatter live in storage's doubles until the copy reads
+  // them back; nothing reads them as doubles (resize below keeps them, and
+  // finiteCircumcenters overwrites every value before it is read).
+  typedef uint32_t __attribute__((may_alias)) Word;
+  Word* scattered = reinterpret_cast<Word*>(storage.data());
   parallelFor(threads, numTets, [&](size_t, size_t begin, size_t end) {
     forEachBlock(begin, end, [&](size_t b, size_t e) CRUSTFILL_OUT_OF_LINE {
       for (size_t t = b; t < e; ++t)
-        for (int k = 0; k < 4; ++k) spare[4 * size_t(newTet[t]) + k] = tets.tetVerts[4 * t + k];
+        for (int k = 0; k < 4; ++k) scattered[4 * size_t(newTet[t]) + k] = tets.tetVerts[4 * t + k];
     });
   });
-  tets.tetVerts.swap(spare);
+  std::vector<uint32_t>& nbrs = tets.tetVerts;  // its vertices are in storage now
   parallelFor(threads, numTets, [&](size_t, size_t begin, size_t end) {
     forEachBlock(begin, end, [&](size_t b, size_t e) CRUSTFILL_OUT_OF_LINE {
       for (size_t t = b; t < e; ++t)
         for (int k = 0; k < 4; ++k)
-          spare[4 * size_t(newTet[t]) + k] = newTet[tets.tetNeighbors[4 * t + k]];
+          nbrs[4 * size_t(newTet[t]) + k] = newTet[tets.tetNeighbors[4 * t + k]];
     });
   });
-  tets.tetNeighbors.swap(spare);
+  std::vector<uint32_t>& verts = tets.tetNeighbors;  // read to its end above
+  parallelFor(threads, numTets, [&](size_t, size_t begin, size_t end) {
+    std::memcpy(&verts[4 * begin], reinterpret_cast<const unsigned char*>(storage.data()) +
+                                       16 * begin,
+                16 * (end - begin));
+  });
+  tets.tetVerts.swap(tets.tetNeighbors);
+  storage.resize(3 * order.numFinite);
 }
 
 // A radix sort on the key of x, then each run of equal x sorted by (y, z,
