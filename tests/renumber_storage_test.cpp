@@ -54,7 +54,7 @@ void expectSameRenumbering(const std::vector<double>& xyz) {
   for (size_t t = 0; t < handed.numTets(); ++t)
     EXPECT_EQ(isInfiniteTet(handed, t), t >= handedOrder.numFinite) << "tet " << t;
 
-  ASSERT_EQ(storage.size(), 3 * handedOrder.numFinite);
+  ASSERT_GE(storage.capacity(), 3 * handedOrder.numFinite);
   const double* block = storage.data();
   finiteCircumcenters(handedLocal.data(), handed, handedOrder.numFinite, storage);
   EXPECT_EQ(storage.data(), block) << "finiteCircumcenters moved the handed-over block";

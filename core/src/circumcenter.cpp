@@ -99,7 +99,7 @@ void tetCircumcenters(const double* xyz, const TetMesh& tets, std::vector<double
 
 void finiteCircumcenters(const double* xyz, const TetMesh& tets, size_t numFinite,
                          std::vector<double>& centers, unsigned threads) {
-  // Keeps the block when `centers` already has this size (the storage
+  // Keeps the block when `centers` has the capacity (the storage
   // renumberForLocality hands over, spatial_renumber.h): every value is
   // written below.
   centers.resize(3 * numFinite);

@@ -29,6 +29,11 @@
 
 #include <cstring>
 
+#if defined(__linux__) && !defined(__EMSCRIPTEN__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
 #include "parallel.h"
 #include "spatial_renumber.h"
 #include "spatial_sort.h"
@@ -36,6 +41,24 @@
 namespace crustfill {
 
 namespace {
+
+// Gives the whole pages of v's capacity beyond its size back to the kernel
+// (natively on Linux; elsewhere nothing happens). The Delaunay's arrays keep
+// the capacity of its reservation, and the pages of its last growth chunk
+// and of its free slots, written when they were prefaulted, stay resident
+// after its compaction: 8-9 MB of the 1M-point sphere's peak. The next write
+// there, if any, maps a zeroed page; nothing reads beyond size() unwritten.
+template <class T>
+void releaseUnusedCapacity(std::vector<T>& v) {
+#if defined(__linux__) && !defined(__EMSCRIPTEN__) && defined(MADV_DONTNEED)
+  static const uintptr_t page = uintptr_t(sysconf(_SC_PAGESIZE));
+  const uintptr_t b = (uintptr_t(v.data() + v.size()) + page - 1) & ~(page - 1);
+  const uintptr_t e = uintptr_t(v.data() + v.capacity()) & ~(page - 1);
+  if (e > b) madvise(reinterpret_cast<void*>(b), e - b, MADV_DONTNEED);
+#else
+  (void)v;
+#endif
+}
 
 uint64_t mortonKey(const double* p, const double* lo, double scale) {
   uint64_t key = 0;
@@ -159,10 +182,15 @@ void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
   // ahead, the poles stage's largest cost after the Delaunay; docs/
   // benchmarks.md, "Browser", session 10). The copy is a sequential pass.
   // newTet is a permutation, so the threads' stores never meet.
-  storage.resize(std::max(3 * order.numFinite, 2 * numTets));
+  // Reserved for the centres, written only as far as the scatter needs (the
+  // rest is first written by finiteCircumcenters, as before: the peak of
+  // pages in use is not raised here).
+  storage.clear();
+  storage.reserve(std::max(3 * order.numFinite, 2 * numTets));
+  storage.resize(2 * numTets);
   // The words of the scatter live in storage's doubles until the copy reads
-  // them back; nothing reads them as doubles (resize below keeps them, and
-  // finiteCircumcenters overwrites every value before it is read).
+  // them back; nothing reads them as doubles (finiteCircumcenters writes
+  // every value before it is read).
   typedef uint32_t __attribute__((may_alias)) Word;
   Word* scattered = reinterpret_cast<Word*>(storage.data());
   parallelFor(threads, numTets, [&](size_t, size_t begin, size_t end) {
@@ -186,7 +214,9 @@ void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
                 16 * (end - begin));
   });
   tets.tetVerts.swap(tets.tetNeighbors);
-  storage.resize(3 * order.numFinite);
+  // Both arrays are the Delaunay's (the old code freed one of them).
+  releaseUnusedCapacity(tets.tetVerts);
+  releaseUnusedCapacity(tets.tetNeighbors);
 }
 
 // A radix sort on the key of x, then each run of equal x sorted by (y, z,
