@@ -20,7 +20,7 @@
 // is the filled mesh. A second table gives each stage's time, native (the
 // CLI's --stats) against the page's (its stats panel), see stageTimes.
 // CRUSTFILL_WEB_THREAD_CPU=1 prints, for each run, every browser thread's CPU
-// seconds per stage (browserThreads below).
+// seconds and minor page faults per stage (browserThreads below).
 //   node bench/web-bench.mjs [40k,200k,1m]
 import { spawnSync } from 'node:child_process';
 import { existsSync, readdirSync, readFileSync } from 'node:fs';
@@ -130,7 +130,9 @@ function browserThreads(root) {
         const st = readFileSync(`/proc/${pid}/task/${tid}/stat`, 'utf8');
         const name = st.slice(st.indexOf('(') + 1, st.lastIndexOf(')'));
         const f = statFields(st);
-        out.set(`${pid}/${tid}`, { name: `${type}:${name}`, ticks: Number(f[11]) + Number(f[12]) });
+        out.set(`${pid}/${tid}`, {
+          name: `${type}:${name}`, ticks: Number(f[11]) + Number(f[12]), faults: Number(f[7]),
+        });
       }
     } catch {
       // the process or thread ended meanwhile
@@ -174,7 +176,9 @@ function sampleStages(page, done) {
   };
 }
 
-// Per stage: wall s, then the threads' CPU s (those over 0.05 s in the run).
+// Per stage: wall s, then the threads' CPU s (those over 0.05 s in the run)
+// and their minor page faults (stat field 10: in the core worker nearly all
+// are first writes of fresh wasm pages, one kernel trap per 4 KiB page).
 function printStageThreads(samples) {
   const first = samples[0].threads;
   const last = samples.at(-1).threads;
@@ -187,7 +191,8 @@ function printStageThreads(samples) {
     const a = samples[i];
     const b = samples[i + 1];
     const cells = keys.map((k) => (((b.threads.get(k)?.ticks ?? 0) - (a.threads.get(k)?.ticks ?? 0)) / 100).toFixed(2));
-    console.error(`    ${a.stage}: ${((b.t - a.t) / 1000).toFixed(2)} | ${cells.join(' ')}`);
+    const faults = keys.map((k) => (b.threads.get(k)?.faults ?? 0) - (a.threads.get(k)?.faults ?? 0));
+    console.error(`    ${a.stage}: ${((b.t - a.t) / 1000).toFixed(2)} | ${cells.join(' ')} | faults ${faults.join(' ')}`);
   }
   console.error(`    all: ${((samples.at(-1).t - samples[0].t) / 1000).toFixed(2)} | ${keys.map((k) => (total.get(k) / 100).toFixed(2)).join(' ')}`);
 }

@@ -13,7 +13,8 @@
 // load.
 //   node bench/web-stage-faults.mjs FILE.ply [RUNS] [COREDIR ...]
 // COREDIR holds core.mjs and core.wasm (default web/src/wasm). Prints a
-// Markdown table, one row per run.
+// Markdown table, one row per run. CRUSTFILL_TWICE=1 reconstructs once before
+// the measured run, in the same instance.
 import { spawnSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { readFileSync } from 'node:fs';
@@ -55,6 +56,11 @@ async function child(file, coreDir) {
     }
     return true;
   };
+  if (process.env.CRUSTFILL_TWICE === '1') {
+    // The figures of a second run in the same instance (its pages written once).
+    core.reconstructKept(mesh.positions, {});
+    marks.length = 0;
+  }
   const recon = core.reconstructKept(mesh.positions, { progress });
   mark('fill');
   const fill = core.fillKept({ maxHoleEdges: 400 });
