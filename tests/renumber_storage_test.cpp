@@ -80,7 +80,8 @@ TEST(RenumberStorage, SameRenumberingWhenTheBlockIsLargerThanTheCentres) {
 TEST(RenumberStorage, SameRenumberingWithMergedDuplicates) {
   std::vector<double> xyz = testing::sampleSphere(0.15).xyz;
   const size_t n = xyz.size() / 3;
-  for (size_t p = 0; p < n; p += 7) xyz.insert(xyz.end(), {xyz[3 * p], xyz[3 * p + 1], xyz[3 * p + 2]});
+  for (size_t p = 0; p < n; p += 7)
+    xyz.insert(xyz.end(), {xyz[3 * p], xyz[3 * p + 1], xyz[3 * p + 2]});
   expectSameRenumbering(xyz);
 }
 

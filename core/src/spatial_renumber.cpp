@@ -11,9 +11,9 @@
 // sorted by their smallest new vertex, finite ones first. Consecutive
 // tetrahedra then touch nearby points, and a tetrahedron's neighbours are
 // near it in memory. The reorder needs half the mesh's size on top of it (one
-// array and the map); the array is the storage the circumcentres take next
-// (spatial_renumber.h), so that their pages are not written for the first
-// time a second time.
+// array and the map); the array is the block the circumcentres take next
+// (spatial_renumber.h), so the scatter writes no page that the circumcentres
+// would not write anyway.
 //
 // Only the numbering changes: the tetrahedra, their adjacency and their
 // orientation (the local order of each tetrahedron's vertices) are kept, so
@@ -25,9 +25,8 @@
 // shapes and on 5 of the 8 bench scans (CGAL's sample data); on the noisy ones the
 // differences are smaller than those a shuffled input already caused).
 #include <algorithm>
-#include <utility>
-
 #include <cstring>
+#include <utility>
 
 #if defined(__linux__) && !defined(__EMSCRIPTEN__)
 #include <sys/mman.h>
@@ -46,8 +45,10 @@ namespace {
 // (natively on Linux; elsewhere nothing happens). The Delaunay's arrays keep
 // the capacity of its reservation, and the pages of its last growth chunk
 // and of its free slots, written when they were prefaulted, stay resident
-// after its compaction: 8-9 MB of the 1M-point sphere's peak. The next write
-// there, if any, maps a zeroed page; nothing reads beyond size() unwritten.
+// after its compaction (with both arrays kept, the 1M-point sphere's peak
+// RSS was ~2 MB above the old code's without this; docs/benchmarks.md,
+// "Browser", session 10). The next write there, if any, maps a zeroed page;
+// nothing reads beyond size() unwritten.
 template <class T>
 void releaseUnusedCapacity(std::vector<T>& v) {
 #if defined(__linux__) && !defined(__EMSCRIPTEN__) && defined(MADV_DONTNEED)
@@ -172,19 +173,18 @@ void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
   }
   // Scatter, not permute in place: independent stores overlap their cache
   // misses, where an in-place permutation walks a dependent chain. The
-  // vertices go into `storage` (sized for the circumcentres that come next,
-  // and at least 4 words a tetrahedron), the neighbours into the old vertex
-  // array, whose pages are already mapped, and the new vertices are copied
-  // into the old neighbour array: the only pages written for the first time
-  // here are those the circumcentres then overwrite (a fresh scatter target
-  // was 16 bytes a tetrahedron of first writes, and in wasm, whose memory
-  // faults each fresh 4 KiB page on its first write and cannot be populated
-  // ahead, the poles stage's largest cost after the Delaunay; docs/
-  // benchmarks.md, "Browser", session 10). The copy is a sequential pass.
-  // newTet is a permutation, so the threads' stores never meet.
-  // Reserved for the centres, written only as far as the scatter needs (the
-  // rest is first written by finiteCircumcenters, as before: the peak of
-  // pages in use is not raised here).
+  // vertices go into `storage`, the neighbours into the old vertex array,
+  // whose pages are already mapped, and the new vertices are then copied
+  // into the old neighbour array (a sequential pass): the only pages written
+  // for the first time here are pages the circumcentres then overwrite. A
+  // fresh scatter target was 16 bytes a tetrahedron of first writes; in wasm,
+  // whose memory faults each fresh 4 KiB page on its first write and cannot
+  // be populated ahead, they were the poles stage's largest cost after the
+  // Delaunay (docs/benchmarks.md, "Browser", session 10). `storage` is
+  // reserved for the centres (at least 16 bytes a tetrahedron) and written
+  // only as far as the scatter needs: the rest is first written by
+  // finiteCircumcenters, as before, so the peak of pages in use is not
+  // raised here. newTet is a permutation, so the threads' stores never meet.
   storage.clear();
   storage.reserve(std::max(3 * order.numFinite, 2 * numTets));
   storage.resize(2 * numTets);
@@ -208,10 +208,11 @@ void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
     });
   });
   std::vector<uint32_t>& verts = tets.tetNeighbors;  // read to its end above
+  constexpr size_t kTetBytes = 4 * sizeof(uint32_t);
   parallelFor(threads, numTets, [&](size_t, size_t begin, size_t end) {
-    std::memcpy(&verts[4 * begin], reinterpret_cast<const unsigned char*>(storage.data()) +
-                                       16 * begin,
-                16 * (end - begin));
+    std::memcpy(&verts[4 * begin],
+                reinterpret_cast<const unsigned char*>(storage.data()) + kTetBytes * begin,
+                kTetBytes * (end - begin));
   });
   tets.tetVerts.swap(tets.tetNeighbors);
   // Both arrays are the Delaunay's (the old code freed one of them).
