@@ -89,8 +89,10 @@ std::string outOfMemoryMessage(double bytesNeeded) {
 }
 
 // The heap a reconstruction of n points will use at least: kBytesPerPointReserve
-// * n more than is in use (its peak on the web bench's tori, 40k and 200k
-// points, is ~1.6 KB per point). The wasm memory grows in steps of at most
+// * n more than is in use (its peak, the allocator's break, on the web bench's
+// tori of 40k / 200k / 1M points: 1.52 / 1.43 / 1.61 KB per point since the
+// renumbering hands its scatter's block to the circumcentres, 1.66 / 1.59 /
+// 1.79 before; session 10). The wasm memory grows in steps of at most
 // 20% or 96 MB as the stages allocate (Emscripten's emscripten_resize_heap),
 // each a memory.grow and new JS views: a fresh 190k-point run grew it 6
 // times (90-424 ms of wall time in the grows, Node 20, loaded), and 3 times
