@@ -11,7 +11,9 @@
 // sorted by their smallest new vertex, finite ones first. Consecutive
 // tetrahedra then touch nearby points, and a tetrahedron's neighbours are
 // near it in memory. The reorder needs half the mesh's size on top of it (one
-// array and the map).
+// array and the map); the array is the block the circumcentres take next
+// (spatial_renumber.h), so the scatter writes no page that the circumcentres
+// would not write anyway.
 //
 // Only the numbering changes: the tetrahedra, their adjacency and their
 // orientation (the local order of each tetrahedron's vertices) are kept, so
@@ -23,15 +25,41 @@
 // shapes and on 5 of the 8 bench scans (CGAL's sample data); on the noisy ones the
 // differences are smaller than those a shuffled input already caused).
 #include <algorithm>
+#include <cstring>
 #include <utility>
 
+#if defined(__linux__) && !defined(__EMSCRIPTEN__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
 #include "parallel.h"
-#include "reconstruct_stages.h"
+#include "spatial_renumber.h"
 #include "spatial_sort.h"
 
 namespace crustfill {
 
 namespace {
+
+// Gives the whole pages of v's capacity beyond its size back to the kernel
+// (natively on Linux; elsewhere nothing happens). The Delaunay's arrays keep
+// the capacity of its reservation, and the pages of its last growth chunk
+// and of its free slots, written when they were prefaulted, stay resident
+// after its compaction (with both arrays kept, the 1M-point sphere's peak
+// RSS was ~2 MB above the old code's without this; docs/benchmarks.md,
+// "Browser", session 10). The next write there, if any, maps a zeroed page;
+// nothing reads beyond size() unwritten.
+template <class T>
+void releaseUnusedCapacity(std::vector<T>& v) {
+#if defined(__linux__) && !defined(__EMSCRIPTEN__) && defined(MADV_DONTNEED)
+  static const uintptr_t page = uintptr_t(sysconf(_SC_PAGESIZE));
+  const uintptr_t b = (uintptr_t(v.data() + v.size()) + page - 1) & ~(page - 1);
+  const uintptr_t e = uintptr_t(v.data() + v.capacity()) & ~(page - 1);
+  if (e > b) madvise(reinterpret_cast<void*>(b), e - b, MADV_DONTNEED);
+#else
+  (void)v;
+#endif
+}
 
 uint64_t mortonKey(const double* p, const double* lo, double scale) {
   uint64_t key = 0;
@@ -60,6 +88,13 @@ void radixSortByKey(std::vector<KeyedIndex>& items) {
 
 void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
                          std::vector<double>& localXyz, LocalOrder& order, unsigned threads) {
+  std::vector<double> storage;
+  renumberForLocality(xyz, numPoints, tets, localXyz, order, threads, storage);
+}
+
+void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
+                         std::vector<double>& localXyz, LocalOrder& order, unsigned threads,
+                         std::vector<double>& storage) {
   const bool hasRep = !tets.representative.empty();
   auto isRep = [&](size_t p) { return !hasRep || tets.representative[p] == p; };
 
@@ -136,26 +171,53 @@ void renumberForLocality(const double* xyz, size_t numPoints, TetMesh& tets,
       for (size_t t = b; t < e; ++t) newTet[t] = offset[bucket(t)]++;
     });
   }
-  // Scatter into new arrays: independent stores overlap their cache misses,
-  // where an in-place permutation walks a dependent chain. The neighbours go
-  // into the old vertex array, whose pages are already mapped.
-  // newTet is a permutation, so the threads' stores never meet.
-  std::vector<uint32_t> spare(4 * numTets);
+  // Scatter, not permute in place: independent stores overlap their cache
+  // misses, where an in-place permutation walks a dependent chain. The
+  // vertices go into `storage`, the neighbours into the old vertex array,
+  // whose pages are already mapped, and the new vertices are then copied
+  // into the old neighbour array (a sequential pass): the only pages written
+  // for the first time here are pages the circumcentres then overwrite. A
+  // fresh scatter target was 16 bytes a tetrahedron of first writes; in wasm,
+  // whose memory faults each fresh 4 KiB page on its first write and cannot
+  // be populated ahead, they were the poles stage's largest cost after the
+  // Delaunay (docs/benchmarks.md, "Browser", session 10). `storage` is
+  // reserved for the centres (at least 16 bytes a tetrahedron) and written
+  // only as far as the scatter needs: the rest is first written by
+  // finiteCircumcenters, as before, so the peak of pages in use is not
+  // raised here. newTet is a permutation, so the threads' stores never meet.
+  storage.clear();
+  storage.reserve(std::max(3 * order.numFinite, 2 * numTets));
+  storage.resize(2 * numTets);
+  // The words of the scatter live in storage's doubles until the copy reads
+  // them back; nothing reads them as doubles (finiteCircumcenters writes
+  // every value before it is read).
+  typedef uint32_t __attribute__((may_alias)) Word;
+  Word* scattered = reinterpret_cast<Word*>(storage.data());
   parallelFor(threads, numTets, [&](size_t, size_t begin, size_t end) {
     forEachBlock(begin, end, [&](size_t b, size_t e) CRUSTFILL_OUT_OF_LINE {
       for (size_t t = b; t < e; ++t)
-        for (int k = 0; k < 4; ++k) spare[4 * size_t(newTet[t]) + k] = tets.tetVerts[4 * t + k];
+        for (int k = 0; k < 4; ++k) scattered[4 * size_t(newTet[t]) + k] = tets.tetVerts[4 * t + k];
     });
   });
-  tets.tetVerts.swap(spare);
+  std::vector<uint32_t>& nbrs = tets.tetVerts;  // its vertices are in storage now
   parallelFor(threads, numTets, [&](size_t, size_t begin, size_t end) {
     forEachBlock(begin, end, [&](size_t b, size_t e) CRUSTFILL_OUT_OF_LINE {
       for (size_t t = b; t < e; ++t)
         for (int k = 0; k < 4; ++k)
-          spare[4 * size_t(newTet[t]) + k] = newTet[tets.tetNeighbors[4 * t + k]];
+          nbrs[4 * size_t(newTet[t]) + k] = newTet[tets.tetNeighbors[4 * t + k]];
     });
   });
-  tets.tetNeighbors.swap(spare);
+  std::vector<uint32_t>& verts = tets.tetNeighbors;  // read to its end above
+  constexpr size_t kTetBytes = 4 * sizeof(uint32_t);
+  parallelFor(threads, numTets, [&](size_t, size_t begin, size_t end) {
+    std::memcpy(&verts[4 * begin],
+                reinterpret_cast<const unsigned char*>(storage.data()) + kTetBytes * begin,
+                kTetBytes * (end - begin));
+  });
+  tets.tetVerts.swap(tets.tetNeighbors);
+  // Both arrays are the Delaunay's (the old code freed one of them).
+  releaseUnusedCapacity(tets.tetVerts);
+  releaseUnusedCapacity(tets.tetNeighbors);
 }
 
 // A radix sort on the key of x, then each run of equal x sorted by (y, z,
