@@ -110,15 +110,18 @@ static_assert(starRuleHolds(), "the star's edge rule of kFaceVertex");
 // Local numbers of the cavity boundary's vertices (one byte per point, kNoLocal
 // when unnumbered): 0..kMaxLocal-1, the star table's entry for the pair (x, y)
 // at x * kLocalStride + y. A boundary with more vertices links through the
-// hash; the vertices it leaves unnumbered (kNoLocal) write past the rows in
-// use, where nothing reads: the table has kStarTableSize entries, up to the
-// pair (kNoLocal, kNoLocal). The rows of a
-// typical cavity span 2-5 KB (4-20 KB with the stride of 256 of session 5,
-// a 4 KB page per row in use): more than 63 boundary vertices are rare (100k
-// sphere 54 of 100k insertions, radar 6 of 21k, the 100k cube none).
-constexpr uint8_t kNoLocal = 0xFF;
+// hash; the vertices it leaves unnumbered keep kNoLocal = kMaxLocal, the last
+// row and column, where nothing reads: the table has kStarTableSize entries,
+// up to the pair (kNoLocal, kNoLocal), 16 KB. (kNoLocal was 0xFF until session
+// 10, which made the table 65 KB: on the 325-point half scan that took the
+// heap's top over glibc's trim threshold, so every run gave its pages back
+// and faulted them in again, ~0.05 of its 0.35 ms.) The rows of a typical
+// cavity span 2-5 KB (4-20 KB with the stride of 256 of session 5, a 4 KB page
+// per row in use): more than 63 boundary vertices are rare (100k sphere 54 of
+// 100k insertions, radar 6 of 21k, the 100k cube none).
 constexpr size_t kLocalStride = 64;
 constexpr uint32_t kMaxLocal = kLocalStride - 1;
+constexpr uint8_t kNoLocal = uint8_t(kMaxLocal);
 constexpr size_t kStarTableSize = size_t(kNoLocal) * kLocalStride + kNoLocal + 1;
 
 // kEdgeWithout[f][k]: the two local vertices other than f and k (k != f).
@@ -506,9 +509,15 @@ class Builder {
     verts_.resize(4 * live);
     nbrs_.resize(4 * live);
     for (uint32_t& r : nbrs_) r = tetOfRef(r);
+    // Without a branch on the infinite vertex, which mispredicted on inputs
+    // with many hull facets (half: 741 of its 14.7k mispredictions): the
+    // lookup is clamped to be safe for it, and kInfiniteVertex is all ones,
+    // so or-ing the all-ones mask of "infinite" selects it.
+    static_assert(kInfiniteVertex == ~0u, "the mask selects kInfiniteVertex");
+    const uint32_t lastId = uint32_t(inputIndex.size() - 1);
     for (uint32_t& v : verts_) {
       CRUSTFILL_DEBUG_ASSERT((v & kFlag) == 0 || v == kBuilderInfinite);
-      v = v == kBuilderInfinite ? kInfiniteVertex : inputIndex[v];
+      v = inputIndex[std::min(v, lastId)] | (0u - uint32_t(v == kBuilderInfinite));
     }
   }
 
@@ -1002,13 +1011,16 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
     *stats = DelaunayStats();
     stats->points = numPoints;
     stats->duplicatesMerged = merged;
-    for (size_t t = 0; t < out.numTets(); ++t) {
-      if (out.isInfinite(t)) {
-        ++stats->infiniteTets;
-      } else {
-        ++stats->finiteTets;
-      }
+    // Counted without a branch per tetrahedron (a test per tetrahedron
+    // mispredicted on inputs with many hull facets: half 712 times).
+    const uint32_t* v = out.tetVerts.data();
+    size_t infinite = 0;
+    for (size_t t = 0; t < out.numTets(); ++t, v += 4) {
+      infinite += size_t((v[0] == kInfiniteVertex) | (v[1] == kInfiniteVertex) |
+                         (v[2] == kInfiniteVertex) | (v[3] == kInfiniteVertex));
     }
+    stats->infiniteTets = infinite;
+    stats->finiteTets = out.numTets() - infinite;
     stats->orientCalls = c.orientCalls - countersBefore.orientCalls;
     stats->orientStatic = c.orientStatic - countersBefore.orientStatic;
     stats->orientDynamic = c.orientDynamic - countersBefore.orientDynamic;
