@@ -540,7 +540,10 @@ TEST(SpatialSort, HilbertIndexVisitsAlignedBlocksAsAPathOfNeighbours) {
 // permutation of the ids: the order std::sort gave before the radix sort.
 // Clusters of points closer than a grid cell (extent / 2^21) share a key,
 // so the ties by id are exercised; a separate far point makes the keys
-// differ in their top digits only between clusters.
+// differ in their top digits only between clusters. Every other cluster is
+// spread over 1e-4 instead: its points share brioSort's first, shorter key
+// prefixes (cells of extent / 2^10 at this size) but not their whole keys,
+// so the re-sort of those runs by the whole keys is exercised too.
 TEST(SpatialSort, BrioRoundsAreInKeyThenIdOrder) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -548,8 +551,9 @@ TEST(SpatialSort, BrioRoundsAreInKeyThenIdOrder) {
   for (int c = 0; c < 700; ++c) {
     const double base[3] = {u(rng), u(rng), u(rng)};
     const int members = 1 + int(rng() % 6);
+    const double spacing = c % 2 == 0 ? 1e-9 : 1e-4;
     for (int m = 0; m < members; ++m) {
-      for (int k = 0; k < 3; ++k) xyz.push_back(base[k] + 1e-9 * double(m));
+      for (int k = 0; k < 3; ++k) xyz.push_back(base[k] + spacing * double(m * (k + 1)));
     }
   }
   xyz.insert(xyz.end(), {50.0, 50.0, 50.0});
@@ -575,17 +579,19 @@ TEST(SpatialSort, BrioRoundsAreInKeyThenIdOrder) {
     for (size_t e = n; e > 128; e /= 2) ends.push_back(e);
     ends.push_back(std::min<size_t>(n, 128));
     std::reverse(ends.begin(), ends.end());
-    size_t begin = 0, ties = 0;
+    size_t begin = 0, ties = 0, near = 0;
     for (size_t e : ends) {
       for (size_t i = begin + 1; i < e; ++i) {
         const uint64_t a = hilbertKey(&xyz[3 * size_t(ids[i - 1])], lo, invExtent);
         const uint64_t b = hilbertKey(&xyz[3 * size_t(ids[i])], lo, invExtent);
         ASSERT_TRUE(a < b || (a == b && ids[i - 1] < ids[i])) << "seed " << seed << " at " << i;
         ties += a == b;
+        near += a != b && (a >> 33) == (b >> 33);  // a shared 10-level prefix
       }
       begin = e;
     }
     EXPECT_GT(ties, 100u);  // the clusters' shared keys did meet inside rounds
+    EXPECT_GT(near, 100u);  // and so did keys with a shared prefix
   }
 }
 

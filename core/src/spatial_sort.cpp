@@ -98,33 +98,36 @@ using Keyed = std::pair<uint64_t, uint32_t>;
 
 // Sorts a[0..n) as std::sort does (by key, then id; the pairs are distinct),
 // using tmp[0..n) as scratch: the radix sort of the keys (8-bit digits), then
-// each run of equal keys (points in one cell of the 2^21 grid, rare) sorted
-// by id. Why not std::sort: its comparisons of Hilbert keys are coin tosses
-// to the branch predictor (kitten: 44k mispredictions, 8 per point, and 4% of
-// the Delaunay's instructions).
-void sortKeyed(Keyed* a, size_t n, Keyed* tmp) {
+// each run of equal keys (points in one cell, rare) handed to fixRun(begin,
+// end), which sorts it (by id, or by longer keys first: brioSort). Why not
+// std::sort: its comparisons of Hilbert keys are coin tosses to the branch
+// predictor (kitten: 44k mispredictions, 8 per point, and 4% of the
+// Delaunay's instructions).
+template <class FixRun>
+void sortKeyed(Keyed* a, size_t n, Keyed* tmp, FixRun fixRun) {
   if (n < 64) {
     std::sort(a, a + n);
-    return;
+  } else {
+    radixSortStable<8>(a, n, tmp, [](const Keyed& k) { return k.first; });
   }
-  radixSortStable<8>(a, n, tmp, [](const Keyed& k) { return k.first; });
   for (size_t i = 0; i + 1 < n;) {
     size_t j = i + 1;
     while (j < n && a[j].first == a[i].first) ++j;
-    if (j - i > 1) std::sort(a + i, a + j);
+    if (j - i > 1) fixRun(a + i, a + j);
     i = j;
   }
 }
 
-}  // namespace
-
-uint64_t hilbertIndex(const uint32_t cell[3]) {
+// The digits of the first `levels` levels of hilbertIndex(cell), i.e.
+// hilbertIndex(cell) >> 3 * (kBits - levels): the state machine runs from the
+// most significant level, so a prefix of the key costs only its levels.
+uint64_t hilbertPrefix(const uint32_t cell[3], int levels) {
   // All levels' octants at once: bits 3b, 3b + 1, 3b + 2 hold level b of
   // axes 0, 1, 2 (level 20, the first, at bits 60-62).
   uint64_t octants = spreadBits(cell[0]) | spreadBits(cell[1]) << 1 | spreadBits(cell[2]) << 2;
   uint32_t at = kHilbertStart * 8;  // state * 8
   uint64_t key = 0;
-  for (int b = 0; b < kBits; ++b) {
+  for (int b = 0; b < levels; ++b) {
     const uint32_t e = kHilbertFsm.step[at + uint32_t(octants >> 60)];
     octants = (octants << 3) & 0x7FFFFFFFFFFFFFFFull;
     key = key << 3 | (e & 7);
@@ -133,12 +136,31 @@ uint64_t hilbertIndex(const uint32_t cell[3]) {
   return key;
 }
 
-uint64_t hilbertKey(const double* p, const double* lo, const double* invExtent) {
-  uint32_t cell[3];
+void quantize(const double* p, const double* lo, const double* invExtent, uint32_t cell[3]) {
   for (int k = 0; k < 3; ++k) {
     double f = (p[k] - lo[k]) * invExtent[k] * double(kMaxCell);
     cell[k] = f <= 0.0 ? 0u : (f >= double(kMaxCell) ? kMaxCell : uint32_t(f));
   }
+}
+
+// Levels of the keys that brioSort sorts first: enough for the cells of
+// that level to hold about one point each (2^levels >= 16 sqrt(n): points on
+// a surface; points filling a volume need fewer), at most all 21.
+int prefixLevels(size_t n) {
+  int levels = 4;
+  while (levels < kBits && (uint64_t(1) << (2 * (levels - 4))) < uint64_t(n)) ++levels;
+  return levels;
+}
+
+}  // namespace
+
+uint64_t hilbertIndex(const uint32_t cell[3]) {
+  return hilbertPrefix(cell, kBits);
+}
+
+uint64_t hilbertKey(const double* p, const double* lo, const double* invExtent) {
+  uint32_t cell[3];
+  quantize(p, lo, invExtent, cell);
   return hilbertIndex(cell);
 }
 
@@ -175,10 +197,19 @@ void brioSort(const double* xyz, std::vector<uint32_t>& ids, uint64_t seed) {
 
   // Keys first, in the order of ids (usually increasing input indices, so the
   // coordinates are read sequentially), then the shuffle of the keyed pairs.
+  // The keys are prefixes of hilbertKey (prefixLevels of its 21 levels):
+  // a prefix orders two points as the whole key does unless the two share
+  // it, and each run of pairs that share one inside a sorted round is then
+  // sorted again by the whole keys (and the ids). So the order is the one of
+  // the whole keys, for fewer levels of the state machine per point and
+  // fewer digit passes of the radix sort (half.xyz, 325 points: 9 levels).
+  const int levels = prefixLevels(n);
   std::vector<Keyed> keyed;
   resizePrefaulted(keyed, n + largest);
   for (size_t i = 0; i < n; ++i) {
-    keyed[i] = {hilbertKey(xyz + 3 * size_t(ids[i]), lo, invExtent), ids[i]};
+    uint32_t cell[3];
+    quantize(xyz + 3 * size_t(ids[i]), lo, invExtent, cell);
+    keyed[i] = {hilbertPrefix(cell, levels), ids[i]};
   }
   uint64_t state = seed;
   for (size_t i = n - 1; i > 0; --i) {
@@ -189,7 +220,14 @@ void brioSort(const double* xyz, std::vector<uint32_t>& ids, uint64_t seed) {
   size_t begin = 0;
   for (size_t e : ends) {
     if (e <= begin) continue;
-    sortKeyed(keyed.data() + begin, e - begin, scratch);
+    sortKeyed(keyed.data() + begin, e - begin, scratch, [&](Keyed* b, Keyed* end) {
+      if (levels < kBits) {
+        for (Keyed* k = b; k != end; ++k) {
+          k->first = hilbertKey(xyz + 3 * size_t(k->second), lo, invExtent);
+        }
+      }
+      std::sort(b, end);
+    });
     begin = e;
   }
   for (size_t i = 0; i < n; ++i) ids[i] = keyed[i].second;

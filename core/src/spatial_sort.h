@@ -72,7 +72,8 @@ uint64_t hilbertKey(const double* p, const double* lo, const double* invExtent);
 // Reorders `ids` (indices of points in xyz) in place: a reproducible shuffle
 // from `seed`, then rounds of geometrically growing size (the last holds
 // about half of the points), each sorted by hilbertKey. O(n) after the keys
-// (a radix sort; ties by the ids, as std::sort of (key, id) pairs).
+// (a radix sort of key prefixes, then the rare runs that share a prefix by
+// the whole keys; ties by the ids, as std::sort of (key, id) pairs).
 void brioSort(const double* xyz, std::vector<uint32_t>& ids, uint64_t seed);
 
 }  // namespace crustfill
