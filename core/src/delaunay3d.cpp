@@ -201,6 +201,11 @@ class Stack {
   void reserveMore(size_t k) {
     if (n_ + k > buf_.size()) grow(n_ + k);
   }
+  // Room for `total` entries in all without growing.
+  void reserve(size_t total) {
+    if (total > buf_.size()) grow(total);
+  }
+  size_t capacity() const { return buf_.size(); }
   // The entry the next push writes (within reserveMore's room).
   T& top() { return buf_[n_]; }
   // Keeps top() when keep is true; without a branch (within reserveMore's room).
@@ -324,7 +329,20 @@ class Builder {
     // time under Node on the quiet machine (10-20% in loaded runs), 100k
     // cube no clear change.
     uint32_t touched = 0;  // the touch loads' sum (see touch())
+    // Room in the three stacks, checked once per cavity tetrahedron: each
+    // tetrahedron pushes at most four entries on each, so before the i-th
+    // they hold at most 4 i + 1 (the cavity: t0 and up to four per
+    // tetrahedron) and 4 i + 5 entries leave room for its pushes and top().
+    // (Three reserveMore calls per tetrahedron were 2.5% of kitten's
+    // instructions.)
+    size_t room = std::min({cavity_.capacity(), touched_.capacity(), boundary_.capacity()});
     for (size_t i = 0; i < cavity_.size(); ++i) {
+      if (4 * i + 5 > room) {
+        cavity_.reserve(8 * i + 8);
+        touched_.reserve(8 * i + 8);
+        boundary_.reserve(8 * i + 8);
+        room = std::min({cavity_.capacity(), touched_.capacity(), boundary_.capacity()});
+      }
       uint32_t t = cavity_[i];
       if (i + 1 < cavity_.size()) {
         const uint32_t* next = nbrs + 4 * size_t(cavity_[i + 1]);
@@ -349,9 +367,6 @@ class Builder {
         inCavity |= (vu[kInCavity] >> 31) << f;
         known |= (vu[kOutside] >> 31) << f;
       }
-      cavity_.reserveMore(4);
-      touched_.reserveMore(4);
-      boundary_.reserveMore(4);
       for (unsigned todo = inCavity ^ 0xFu; todo != 0; todo &= todo - 1) {
         const int f = __builtin_ctz(todo);
         const uint32_t ref = nt[f], u = tetOfRef(ref);
