@@ -329,6 +329,9 @@ class Builder {
     // time under Node on the quiet machine (10-20% in loaded runs), 100k
     // cube no clear change.
     uint32_t touched = 0;  // the touch loads' sum (see touch())
+    uint8_t* const localId = localId_.data();
+    const uint32_t lastId = uint32_t(localId_.size() - 1);  // the infinite vertex's entry
+    uint32_t numLocal = 0;
     // Room in the three stacks, checked once per cavity tetrahedron: each
     // tetrahedron pushes at most four entries on each, so before the i-th
     // they hold at most 4 i + 1 (the cavity: t0 and up to four per
@@ -361,6 +364,25 @@ class Builder {
       const uint32_t* nt = nbrs + 4 * size_t(t);
       uint32_t row[4];  // t's vertices without the flags: each boundary face's start
       for (int j = 0; j < 4; ++j) row[j] = vt[j] & kVertexMask;
+      // t's vertices get their local numbers for the star here: they are
+      // the vertices of the cavity's boundary (no vertex lies inside a
+      // cavity), and the numbering is a chain of dependent loads and stores
+      // (a vertex's entry is read right after a face before wrote it) that
+      // here runs beside the predicates' arithmetic; in the star's loop it
+      // was the critical path (half: a sixth of insert's time in perf on
+      // the three lines of the numbering). A vertex met for the first time
+      // gets the next number, without a branch: a sixth of the tests are
+      // first meetings, in no pattern the predictor learns (kitten: 14
+      // mispredictions per point on this test).
+      for (int j = 0; j < 4; ++j) {
+        const uint32_t u = row[j];
+        uint8_t* l = localId + std::min(u, lastId);
+        const uint32_t cur = *l;
+        const uint32_t fresh = uint32_t(cur == kNoLocal) & uint32_t(numLocal < kMaxLocal);
+        localVerts_[numLocal] = u;  // kept when fresh (numLocal advances)
+        *l = uint8_t(fresh ? numLocal : cur);
+        numLocal += fresh;
+      }
       unsigned inCavity = 0, known = 0;  // of the neighbours: in the cavity, known outside
       for (int f = 0; f < 4; ++f) {
         const uint32_t* vu = verts + 4 * size_t(tetOfRef(nt[f]));
@@ -415,9 +437,6 @@ class Builder {
     for (size_t i = reused; i < numFaces; ++i) faces[i].tet = newSlot();
     verts = verts_.data();
     uint32_t* const nbrsOut = nbrs_.data();
-    uint8_t* const localId = localId_.data();
-    const uint32_t lastId = uint32_t(localId_.size() - 1);  // the infinite vertex's entry
-    uint32_t numLocal = 0;
     uint32_t* edges = edgeByLocal_.get();
     for (size_t i = 0; i < numFaces; ++i) {
       BoundaryFace& b = faces[i];
@@ -426,21 +445,10 @@ class Builder {
       for (int k = 0; k < 4; ++k) v[k] = b.v[k];
       nbrsOut[faceRef(n, b.f)] = b.outside;
       nbrsOut[b.outside] = faceRef(n, b.f);
-      // A vertex met for the first time gets the next local number, without
-      // a branch: a sixth of the tests are first meetings, in no pattern the
-      // predictor learns (kitten: 14 mispredictions per point on this test).
+      // The face's local numbers (given in the cavity search).
       const int* a = kFaceVertex[b.f];
       uint32_t local[3];  // of a_0, a_1, a_2
-      for (int m = 0; m < 3; ++m) {
-        const uint32_t u = b.v[a[m]];
-        uint8_t* l = localId + std::min(u, lastId);
-        const uint32_t cur = *l;
-        const uint32_t fresh = uint32_t(cur == kNoLocal) & uint32_t(numLocal < kMaxLocal);
-        localVerts_[numLocal] = u;  // kept when fresh (numLocal advances)
-        local[m] = fresh ? numLocal : cur;
-        *l = uint8_t(local[m]);
-        numLocal += fresh;
-      }
+      for (int m = 0; m < 3; ++m) local[m] = localId[std::min(b.v[a[m]], lastId)];
       // Face a_m holds a_(m+2) -> a_(m+1) (starRuleHolds); its neighbour
       // around p writes the reverse pair, read back in the second loop.
       const uint32_t r = faceRef(n, 0);
