@@ -395,7 +395,11 @@ class Builder {
         bool conflict = false;
         if (!((known >> f) & 1)) {
           conflict = inConflict(u, p);
-          verts[4 * size_t(u) + (conflict ? kInCavity : kOutside)] |= kFlag;
+          // Both flag words are written, the answer in the values: a store
+          // whose address waited for the predicate kept the loads of the
+          // next tetrahedra's flags (often u's) from going ahead of it.
+          verts[4 * size_t(u) + kInCavity] |= uint32_t(conflict) << 31;
+          verts[4 * size_t(u) + kOutside] |= uint32_t(!conflict) << 31;
           cavity_.pushIf(u, conflict);
           touched_.pushIf(u, !conflict);
           touched += touch(nbrs + 4 * size_t(u));  // needed only if it joined; no branch
