@@ -110,15 +110,18 @@ static_assert(starRuleHolds(), "the star's edge rule of kFaceVertex");
 // Local numbers of the cavity boundary's vertices (one byte per point, kNoLocal
 // when unnumbered): 0..kMaxLocal-1, the star table's entry for the pair (x, y)
 // at x * kLocalStride + y. A boundary with more vertices links through the
-// hash; the vertices it leaves unnumbered (kNoLocal) write past the rows in
-// use, where nothing reads: the table has kStarTableSize entries, up to the
-// pair (kNoLocal, kNoLocal). The rows of a
-// typical cavity span 2-5 KB (4-20 KB with the stride of 256 of session 5,
-// a 4 KB page per row in use): more than 63 boundary vertices are rare (100k
-// sphere 54 of 100k insertions, radar 6 of 21k, the 100k cube none).
-constexpr uint8_t kNoLocal = 0xFF;
+// hash; the vertices it leaves unnumbered keep kNoLocal = kMaxLocal, the last
+// row and column, where nothing reads: the table has kStarTableSize entries,
+// up to the pair (kNoLocal, kNoLocal), 16 KB. (kNoLocal was 0xFF until session
+// 10, which made the table 65 KB: on the 325-point half scan that took the
+// heap's top over glibc's trim threshold, so every run gave its pages back
+// and faulted them in again, ~0.05 of its 0.35 ms.) The rows of a typical
+// cavity span 2-5 KB (4-20 KB with the stride of 256 of session 5, a 4 KB page
+// per row in use): more than 63 boundary vertices are rare (100k sphere 54 of
+// 100k insertions, radar 6 of 21k, the 100k cube none).
 constexpr size_t kLocalStride = 64;
 constexpr uint32_t kMaxLocal = kLocalStride - 1;
+constexpr uint8_t kNoLocal = uint8_t(kMaxLocal);
 constexpr size_t kStarTableSize = size_t(kNoLocal) * kLocalStride + kNoLocal + 1;
 
 // kEdgeWithout[f][k]: the two local vertices other than f and k (k != f).
@@ -198,6 +201,11 @@ class Stack {
   void reserveMore(size_t k) {
     if (n_ + k > buf_.size()) grow(n_ + k);
   }
+  // Room for `total` entries in all without growing.
+  void reserve(size_t total) {
+    if (total > buf_.size()) grow(total);
+  }
+  size_t capacity() const { return buf_.size(); }
   // The entry the next push writes (within reserveMore's room).
   T& top() { return buf_[n_]; }
   // Keeps top() when keep is true; without a branch (within reserveMore's room).
@@ -321,7 +329,23 @@ class Builder {
     // time under Node on the quiet machine (10-20% in loaded runs), 100k
     // cube no clear change.
     uint32_t touched = 0;  // the touch loads' sum (see touch())
+    uint8_t* const localId = localId_.data();
+    const uint32_t lastId = uint32_t(localId_.size() - 1);  // the infinite vertex's entry
+    uint32_t numLocal = 0;
+    // Room in the three stacks, checked once per cavity tetrahedron: each
+    // tetrahedron pushes at most four entries on each, so before the i-th
+    // they hold at most 4 i + 1 (the cavity: t0 and up to four per
+    // tetrahedron) and 4 i + 5 entries leave room for its pushes and top().
+    // (Three reserveMore calls per tetrahedron were 2.5% of kitten's
+    // instructions.)
+    size_t room = std::min({cavity_.capacity(), touched_.capacity(), boundary_.capacity()});
     for (size_t i = 0; i < cavity_.size(); ++i) {
+      if (4 * i + 5 > room) {
+        cavity_.reserve(8 * i + 8);
+        touched_.reserve(8 * i + 8);
+        boundary_.reserve(8 * i + 8);
+        room = std::min({cavity_.capacity(), touched_.capacity(), boundary_.capacity()});
+      }
       uint32_t t = cavity_[i];
       if (i + 1 < cavity_.size()) {
         const uint32_t* next = nbrs + 4 * size_t(cavity_[i + 1]);
@@ -340,22 +364,42 @@ class Builder {
       const uint32_t* nt = nbrs + 4 * size_t(t);
       uint32_t row[4];  // t's vertices without the flags: each boundary face's start
       for (int j = 0; j < 4; ++j) row[j] = vt[j] & kVertexMask;
+      // t's vertices get their local numbers for the star here: they are
+      // the vertices of the cavity's boundary (no vertex lies inside a
+      // cavity), and the numbering is a chain of dependent loads and stores
+      // (a vertex's entry is read right after a face before wrote it) that
+      // here runs beside the predicates' arithmetic; in the star's loop it
+      // was the critical path (half: a sixth of insert's time in perf on
+      // the three lines of the numbering). A vertex met for the first time
+      // gets the next number, without a branch: a sixth of the tests are
+      // first meetings, in no pattern the predictor learns (kitten: 14
+      // mispredictions per point on this test).
+      for (int j = 0; j < 4; ++j) {
+        const uint32_t u = row[j];
+        uint8_t* l = localId + std::min(u, lastId);
+        const uint32_t cur = *l;
+        const uint32_t fresh = uint32_t(cur == kNoLocal) & uint32_t(numLocal < kMaxLocal);
+        localVerts_[numLocal] = u;  // kept when fresh (numLocal advances)
+        *l = uint8_t(fresh ? numLocal : cur);
+        numLocal += fresh;
+      }
       unsigned inCavity = 0, known = 0;  // of the neighbours: in the cavity, known outside
       for (int f = 0; f < 4; ++f) {
         const uint32_t* vu = verts + 4 * size_t(tetOfRef(nt[f]));
         inCavity |= (vu[kInCavity] >> 31) << f;
         known |= (vu[kOutside] >> 31) << f;
       }
-      cavity_.reserveMore(4);
-      touched_.reserveMore(4);
-      boundary_.reserveMore(4);
       for (unsigned todo = inCavity ^ 0xFu; todo != 0; todo &= todo - 1) {
         const int f = __builtin_ctz(todo);
         const uint32_t ref = nt[f], u = tetOfRef(ref);
         bool conflict = false;
         if (!((known >> f) & 1)) {
           conflict = inConflict(u, p);
-          verts[4 * size_t(u) + (conflict ? kInCavity : kOutside)] |= kFlag;
+          // Both flag words are written, the answer in the values: a store
+          // whose address waited for the predicate kept the loads of the
+          // next tetrahedra's flags (often u's) from going ahead of it.
+          verts[4 * size_t(u) + kInCavity] |= uint32_t(conflict) << 31;
+          verts[4 * size_t(u) + kOutside] |= uint32_t(!conflict) << 31;
           cavity_.pushIf(u, conflict);
           touched_.pushIf(u, !conflict);
           touched += touch(nbrs + 4 * size_t(u));  // needed only if it joined; no branch
@@ -397,9 +441,6 @@ class Builder {
     for (size_t i = reused; i < numFaces; ++i) faces[i].tet = newSlot();
     verts = verts_.data();
     uint32_t* const nbrsOut = nbrs_.data();
-    uint8_t* const localId = localId_.data();
-    const uint32_t lastId = uint32_t(localId_.size() - 1);  // the infinite vertex's entry
-    uint32_t numLocal = 0;
     uint32_t* edges = edgeByLocal_.get();
     for (size_t i = 0; i < numFaces; ++i) {
       BoundaryFace& b = faces[i];
@@ -408,21 +449,10 @@ class Builder {
       for (int k = 0; k < 4; ++k) v[k] = b.v[k];
       nbrsOut[faceRef(n, b.f)] = b.outside;
       nbrsOut[b.outside] = faceRef(n, b.f);
-      // A vertex met for the first time gets the next local number, without
-      // a branch: a sixth of the tests are first meetings, in no pattern the
-      // predictor learns (kitten: 14 mispredictions per point on this test).
+      // The face's local numbers (given in the cavity search).
       const int* a = kFaceVertex[b.f];
       uint32_t local[3];  // of a_0, a_1, a_2
-      for (int m = 0; m < 3; ++m) {
-        const uint32_t u = b.v[a[m]];
-        uint8_t* l = localId + std::min(u, lastId);
-        const uint32_t cur = *l;
-        const uint32_t fresh = uint32_t(cur == kNoLocal) & uint32_t(numLocal < kMaxLocal);
-        localVerts_[numLocal] = u;  // kept when fresh (numLocal advances)
-        local[m] = fresh ? numLocal : cur;
-        *l = uint8_t(local[m]);
-        numLocal += fresh;
-      }
+      for (int m = 0; m < 3; ++m) local[m] = localId[std::min(b.v[a[m]], lastId)];
       // Face a_m holds a_(m+2) -> a_(m+1) (starRuleHolds); its neighbour
       // around p writes the reverse pair, read back in the second loop.
       const uint32_t r = faceRef(n, 0);
@@ -506,9 +536,15 @@ class Builder {
     verts_.resize(4 * live);
     nbrs_.resize(4 * live);
     for (uint32_t& r : nbrs_) r = tetOfRef(r);
+    // Without a branch on the infinite vertex, which mispredicted on inputs
+    // with many hull facets (half: 741 of its 14.7k mispredictions): the
+    // lookup is clamped to be safe for it, and kInfiniteVertex is all ones,
+    // so or-ing the all-ones mask of "infinite" selects it.
+    static_assert(kInfiniteVertex == ~0u, "the mask selects kInfiniteVertex");
+    const uint32_t lastId = uint32_t(inputIndex.size() - 1);
     for (uint32_t& v : verts_) {
       CRUSTFILL_DEBUG_ASSERT((v & kFlag) == 0 || v == kBuilderInfinite);
-      v = v == kBuilderInfinite ? kInfiniteVertex : inputIndex[v];
+      v = inputIndex[std::min(v, lastId)] | (0u - uint32_t(v == kBuilderInfinite));
     }
   }
 
@@ -1002,13 +1038,16 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
     *stats = DelaunayStats();
     stats->points = numPoints;
     stats->duplicatesMerged = merged;
-    for (size_t t = 0; t < out.numTets(); ++t) {
-      if (out.isInfinite(t)) {
-        ++stats->infiniteTets;
-      } else {
-        ++stats->finiteTets;
-      }
+    // Counted without a branch per tetrahedron (a test per tetrahedron
+    // mispredicted on inputs with many hull facets: half 712 times).
+    const uint32_t* v = out.tetVerts.data();
+    size_t infinite = 0;
+    for (size_t t = 0; t < out.numTets(); ++t, v += 4) {
+      infinite += size_t((v[0] == kInfiniteVertex) | (v[1] == kInfiniteVertex) |
+                         (v[2] == kInfiniteVertex) | (v[3] == kInfiniteVertex));
     }
+    stats->infiniteTets = infinite;
+    stats->finiteTets = out.numTets() - infinite;
     stats->orientCalls = c.orientCalls - countersBefore.orientCalls;
     stats->orientStatic = c.orientStatic - countersBefore.orientStatic;
     stats->orientDynamic = c.orientDynamic - countersBefore.orientDynamic;
