@@ -945,5 +945,73 @@ TEST(CoconeStage, SegmentMeetsCocone) {
   EXPECT_NEAR(far2, 1 + zEdge * zEdge, 1e-12);
 }
 
+// The interval test against a long-double reference on random segments,
+// many of them with both ends outside the band (where the early exits
+// answer without roots): a miss exactly when no t in [0, 1] has f(t) <= 0,
+// and the farthest point's squared distance where it meets. Cases within
+// rounding of the band's edge (|min f| tiny against the coefficients) are
+// left out: either answer is right there.
+TEST(CoconeStage, SegmentMeetsCoconeMatchesReference) {
+  const double sin2 = std::pow(std::sin(3.14159265358979 / 8), 2);
+  uint64_t state = 12345;
+  auto uniform = [&]() {  // [-1, 1)
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) / double(uint64_t(1) << 52) - 1.0;
+  };
+  int checked = 0, misses = 0, hits = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double p[3] = {uniform(), uniform(), uniform()};
+    double n[3] = {uniform(), uniform(), uniform()};
+    const double nl = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (nl < 0.1) continue;
+    for (double& x : n) x /= nl;
+    const double scaleC = trial % 3 == 0 ? 0.01 : 1.0;  // some short segments
+    const double c[3] = {uniform(), uniform(), uniform()};
+    const double d[3] = {scaleC * uniform(), scaleC * uniform(), scaleC * uniform()};
+    double far2 = -1;
+    const bool hit = segmentMeetsCocone(p, n, sin2, c, d, false, far2);
+    // f(t) = ((u + t d).n)^2 - sin2 |u + t d|^2, u = c - p, in long double.
+    using L = long double;
+    const L u[3] = {L(c[0]) - p[0], L(c[1]) - p[1], L(c[2]) - p[2]};
+    const L un = u[0] * n[0] + u[1] * n[1] + u[2] * n[2];
+    const L dn = L(d[0]) * n[0] + L(d[1]) * n[1] + L(d[2]) * n[2];
+    const L uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+    const L ud = u[0] * d[0] + u[1] * d[1] + u[2] * d[2];
+    const L dd = L(d[0]) * d[0] + L(d[1]) * d[1] + L(d[2]) * d[2];
+    const L A = dn * dn - sin2 * dd, B = un * dn - sin2 * ud, C = un * un - sin2 * uu;
+    auto f = [&](L t) { return (A * t + 2 * B) * t + C; };
+    auto dist2 = [&](L t) { return uu + 2 * t * ud + t * t * dd; };
+    // The points of [0, 1] where f may change sign: the ends, the roots.
+    std::vector<L> ts = {0, 1};
+    const L disc = B * B - A * C;
+    if (std::abs(A) > 0 && disc >= 0) {
+      ts.push_back((-B - std::sqrt(disc)) / A);
+      ts.push_back((-B + std::sqrt(disc)) / A);
+    } else if (A == 0 && B != 0) {
+      ts.push_back(-C / (2 * B));
+    }
+    L minF = std::min(f(0), f(1));
+    if (std::abs(A) > 0 && -B / A > 0 && -B / A < 1) minF = std::min(minF, f(-B / A));
+    const L coef = std::abs(A) + std::abs(B) + std::abs(C);
+    if (std::abs(minF) < 1e-9L * coef) continue;  // within rounding of the edge
+    ++checked;
+    if (minF > 0) {
+      ++misses;
+      EXPECT_FALSE(hit) << "trial " << trial;
+      EXPECT_EQ(far2, 0.0) << "trial " << trial;
+      continue;
+    }
+    ++hits;
+    EXPECT_TRUE(hit) << "trial " << trial;
+    L best = 0;  // over the ends in the band and the roots in [0, 1]
+    for (size_t k = 0; k < ts.size(); ++k)
+      if (ts[k] >= 0 && ts[k] <= 1 && (k >= 2 || f(ts[k]) <= 0)) best = std::max(best, dist2(ts[k]));
+    EXPECT_NEAR(far2, double(best), 1e-7 * (1 + double(best))) << "trial " << trial;
+  }
+  EXPECT_GT(misses, 1000);
+  EXPECT_GT(hits, 1000);
+  EXPECT_GT(checked, 15000);
+}
+
 }  // namespace
 }  // namespace crustfill

@@ -63,6 +63,27 @@ inline bool meetsCocone(const double* p, const double* n, double sin2, const dou
     farthest2 = 0;
     return false;
   }
+  // The same for a segment where f is positive at both ends (cc > 0,
+  // f(1) = a + 2b + cc > 0) and has no minimum inside (0, 1): concave or
+  // linear (a <= 0), or falling all along it (vertex -b/a >= 1: b <= -a).
+  // Then f > 0 on [0, 1] for these coefficients, and the margin on f(1)
+  // keeps every root the code below computes out of [0, 1] despite its
+  // rounding: f(1) = (1 - r)(a (1 + r) + 2b) for a root r, so a root
+  // within 1 + delta of 1 has |f(1)| <= 3 delta scale; f(1) > 1e-6 scale
+  // puts the roots beyond 1 + 3e-7, far beyond the relative error of the
+  // computed roots (a few ulps without cancellation; below 5e-8 where
+  // b^2 - a cc cancels, which needs a > 0); a near-double root with
+  // b^2 < a cc computed the other way lies at the vertex, beyond 1.001.
+  // A linear f (|a| tiny) has its root cc / 2|b| > 1 by the same margin.
+  // The magnitude bounds exclude overflow and underflow to -0 as above.
+  // So this exit returns the same bits; 38% of the vertex tests of
+  // blobby.xyz and 57% of v-fandisk.xyz's leave here instead of computing
+  // roots (the first exit takes 16% and 22%).
+  if (!isRay && cc > 1e-140 && cc < 1e140 && std::abs(a) < 1e140 && std::abs(b) < 1e140 &&
+      (a <= 0 || b <= -a) && a + 2 * b + cc > 1e-6 * (std::abs(a) + std::abs(b) + cc)) {
+    farthest2 = 0;
+    return false;
+  }
   const double tMax = isRay ? std::numeric_limits<double>::infinity() : 1.0;
   auto dist2 = [&](double t) { return uu + 2 * t * ud + t * t * dd; };
   bool hit = false;
@@ -115,6 +136,9 @@ bool segmentMeetsCocone(const double* p, const double* n, double sin2, const dou
 
 namespace {
 
+// Local indices of the facet opposite local vertex lv, increasing.
+constexpr uint8_t kFacetLocal[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+
 // The facet scan over a range of tetrahedra, one out-of-line call per block
 // of at most kTierBlock (forEachBlock in reconstruct_stages.h says why: in
 // one call, the whole scan ran as Liftoff code in wasm). Same facets in the
@@ -162,9 +186,11 @@ struct CoconeScan {
         }
         const double dd = dot(d, d);
         bool all = true;
-        for (uint32_t i = 0; i < 4; ++i) {
-          if (i == lv) continue;
-          const uint32_t v = tv[i];
+        // The facet's three vertices in increasing local index, as a
+        // fixed-count loop (a skip of lv inside a loop of four was a
+        // branch mispredicted on every other facet).
+        for (int j = 0; j < 3; ++j) {
+          const uint32_t v = tv[kFacetLocal[lv][j]];
           double far2;
           if (meetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d, dd,
                           nbInf, far2)) {
