@@ -1013,5 +1013,41 @@ TEST(CoconeStage, SegmentMeetsCoconeMatchesReference) {
   EXPECT_GT(checked, 15000);
 }
 
+// The facet helpers (selects and XORs, no loops of branches) against the
+// definitions, on every facet of a noisy sphere's tetrahedralization,
+// infinite tets included: localIndex finds each vertex where it is and
+// reports a vertex of another tet absent; oppositeFacetKey gives the
+// neighbour's facet with the same vertices, and back; fourthVertex the
+// vertex off a facet.
+TEST(FacetHelpers, MatchDefinitionsOnEveryFacet) {
+  REQUIRE_DELAUNAY();
+  SampledSurface s = testing::sampleSphere(0.08);
+  for (size_t i = 0; i < s.xyz.size(); ++i) s.xyz[i] *= 1 + 0.01 * std::sin(double(7 * i));
+  TetMesh tets;
+  ASSERT_TRUE(delaunay3d(s.xyz.data(), s.numPoints(), DelaunayOptions(), tets).ok());
+  ASSERT_GT(tets.numTets(), 1000u);
+  for (uint32_t t = 0; t < tets.numTets(); ++t) {
+    const uint32_t* tv = &tets.tetVerts[4 * size_t(t)];
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(localIndex(tets, t, tv[i]), i);
+    const uint32_t* other = &tets.tetVerts[4 * size_t((t + 1) % tets.numTets())];
+    for (int i = 0; i < 4; ++i)
+      if (std::find(tv, tv + 4, other[i]) == tv + 4) EXPECT_EQ(localIndex(tets, t, other[i]), 4);
+    for (uint32_t lv = 0; lv < 4; ++lv) {
+      const uint32_t key = 4 * t + lv;
+      std::array<uint32_t, 3> f;
+      facetVertices(tets, key, f.data());
+      EXPECT_EQ(fourthVertex(tv, f[0], f[1], f[2]), tv[lv]);
+      const uint32_t opp = oppositeFacetKey(tets, key);
+      ASSERT_EQ(opp / 4, tets.tetNeighbors[key]);
+      std::array<uint32_t, 3> g;
+      facetVertices(tets, opp, g.data());
+      std::sort(f.begin(), f.end());
+      std::sort(g.begin(), g.end());
+      EXPECT_EQ(f, g) << "tet " << t << " facet " << lv;
+      EXPECT_EQ(oppositeFacetKey(tets, opp), key);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace crustfill

@@ -341,15 +341,18 @@ struct Front {
   // Unit normal of (p, q, r), computed on the vertices in rank order so that
   // it does not depend on which vertex comes first. False when degenerate.
   bool normal(uint32_t p, uint32_t q, uint32_t r, double* n, double* length = nullptr) const {
+    // Sorted by rank; the orientation flips with the parity of the
+    // inversions (what a sort's swaps count). Each vertex goes to the slot
+    // of its rank's position: no branch on the ranks (data, mispredicted
+    // in one call of two). A repeated vertex (equal ranks) leaves the slots
+    // holding p, q, r in some order, degenerate as the triangle is.
+    const uint32_t r0 = rank[p], r1 = rank[q], r2 = rank[r];
+    const int i01 = r0 > r1, i02 = r0 > r2, i12 = r1 > r2;
     uint32_t s[3] = {p, q, r};
-    bool flip = false;
-    // Sort the three by rank, counting swaps for the orientation.
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2 - i; ++j)
-        if (rank[s[j]] > rank[s[j + 1]]) {
-          std::swap(s[j], s[j + 1]);
-          flip = !flip;
-        }
+    s[i01 + i02] = p;
+    s[1 - i01 + i12] = q;
+    s[2 - i02 - i12] = r;
+    const bool flip = (i01 + i02 + i12) & 1;
     const double l = crossAt(pt(s[0]), pt(s[1]), pt(s[2]), n);
     if (!(l > 0)) return false;
     if (length) *length = l;
@@ -517,16 +520,27 @@ struct Front {
     uint32_t p = kNone;
     for (int k = 0; k < 4 && p == kNone; ++k)
       if (tv[k] != a && tv[k] != b) p = tv[k];
+    // When the start holds a and b, so does every tet of the turn (each is
+    // entered across a face with a and b): q is then the vertex other than
+    // a, b and p, an XOR and a select instead of a loop of branches on the
+    // vertices (mispredicted about once per tet). Otherwise (a face that is
+    // no Delaunay facet) the loop below, as it always was.
+    const bool holdsEdge = localIndex(tets, start, a) < 4 && localIndex(tets, start, b) < 4;
     for (size_t guard = 0; guard < 1024; ++guard) {
       tv = &tets.tetVerts[4 * size_t(cur)];
       uint32_t q = kNone;
       int lp = 4;
-      for (int k = 0; k < 4; ++k) {
-        if (tv[k] == a || tv[k] == b) continue;
-        if (tv[k] == p)
-          lp = k;
-        else
-          q = tv[k];
+      if (holdsEdge) {
+        lp = localIndex(tets, cur, p);
+        q = fourthVertex(tv, a, b, p);
+      } else {
+        for (int k = 0; k < 4; ++k) {
+          if (tv[k] == a || tv[k] == b) continue;
+          if (tv[k] == p)
+            lp = k;
+          else
+            q = tv[k];
+        }
       }
       if (lp == 4 || q == kNone) break;
       if (q != kInfiniteVertex && q != x) {

@@ -513,12 +513,12 @@ struct Extractor {
       bool passed = false;
       for (size_t guard = 0; guard < tets.numTets() + 1; ++guard) {
         const uint32_t* tv = &tets.tetVerts[4 * size_t(cur)];
-        // The exit face holds a, b and w (w may be the infinite vertex).
-        uint32_t w = kNone;
-        int numOthers = 0;
-        for (int i = 0; i < 4; ++i)
-          if (i != exitLv && tv[i] != a && tv[i] != b) w = tv[i], ++numOthers;
-        CRUSTFILL_DEBUG_ASSERT(numOthers == 1);
+        // The exit face holds a, b and w (w may be the infinite vertex): the
+        // tet's vertex other than a, b and tv[exitLv] (every tet of the turn
+        // holds edge ab).
+        CRUSTFILL_DEBUG_ASSERT(exitLv < 4 && localIndex(tets, cur, a) < 4 &&
+                               localIndex(tets, cur, b) < 4 && tv[exitLv] != a && tv[exitLv] != b);
+        const uint32_t w = fourthVertex(tv, a, b, tv[exitLv]);
         if (aliveMask[cur] >> exitLv & 1) {
           const uint32_t id = findCandidate(uint32_t(4 * cur + exitLv));
           if (id == c) break;  // a full turn

@@ -346,28 +346,35 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
 
 // --- shared facet helpers (manifold_extract.cpp) -----------------------------
 
-// Local index in tet t of vertex v, or 4 when absent.
+// Local index in tet t of vertex v (its first, were it repeated), or 4 when
+// absent. Selects, not an early return: where v sits is data, and a branch
+// on it was mispredicted about every other call in the front's and the
+// walk's turns around an edge.
 inline int localIndex(const TetMesh& tets, uint32_t t, uint32_t v) {
   const uint32_t* tv = &tets.tetVerts[4 * size_t(t)];
-  for (int i = 0; i < 4; ++i)
-    if (tv[i] == v) return i;
-  return 4;
+  int i = 4;
+  i = tv[3] == v ? 3 : i;
+  i = tv[2] == v ? 2 : i;
+  i = tv[1] == v ? 1 : i;
+  i = tv[0] == v ? 0 : i;
+  return i;
 }
-// The key of the same facet seen from the neighbouring tet.
+// The one vertex of a tet outside three of its vertices a, b, c: the XOR of
+// its four with theirs (the vertices of a tet are distinct).
+inline uint32_t fourthVertex(const uint32_t* tv, uint32_t a, uint32_t b, uint32_t c) {
+  return tv[0] ^ tv[1] ^ tv[2] ^ tv[3] ^ a ^ b ^ c;
+}
+// The key of the same facet seen from the neighbouring tet: the neighbour's
+// vertex that is not on the shared facet, the XOR of its four vertices with
+// the facet's three (those of tet t but tv[lv]).
 inline uint32_t oppositeFacetKey(const TetMesh& tets, uint32_t key) {
-  uint32_t t = key / 4, lv = key % 4;
-  uint32_t nb = tets.tetNeighbors[key];
-  // The neighbour's vertex that is not on the shared facet.
+  const uint32_t t = key / 4, lv = key % 4;
+  const uint32_t nb = tets.tetNeighbors[key];
   const uint32_t* tv = &tets.tetVerts[4 * size_t(t)];
   const uint32_t* nv = &tets.tetVerts[4 * size_t(nb)];
-  for (int j = 0; j < 4; ++j) {
-    uint32_t v = nv[j];
-    bool shared = false;
-    for (int i = 0; i < 4; ++i)
-      if (uint32_t(i) != lv && tv[i] == v) shared = true;
-    if (!shared) return 4 * nb + uint32_t(j);
-  }
-  return key;  // unreachable in a valid TetMesh
+  const uint32_t facetXor = tv[0] ^ tv[1] ^ tv[2] ^ tv[3] ^ tv[lv];
+  const int j = localIndex(tets, nb, nv[0] ^ nv[1] ^ nv[2] ^ nv[3] ^ facetXor);
+  return j < 4 ? 4 * nb + uint32_t(j) : key;  // j == 4: not a valid TetMesh
 }
 // The three vertices of facet `key` (4 * t + lv: the facet of tet t opposite
 // its local vertex lv), in tet order.
