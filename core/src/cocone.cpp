@@ -169,13 +169,19 @@ struct CoconeScan {
         }
       }
       const uint32_t* tv = &tets.tetVerts[4 * t];
-      for (uint32_t lv = 0; lv < 4; ++lv) {
+      const uint32_t* tn = &tets.tetNeighbors[4 * t];
+      // Each finite facet once: from its finite side when it is a hull
+      // facet, else from the tet with the smaller index (the smaller key).
+      // The facets to scan as a mask, visited in increasing lv: a branch
+      // per facet on the neighbour's index was mispredicted one time in two.
+      uint32_t todo = 0;
+      for (uint32_t lv = 0; lv < 4; ++lv)
+        todo |= uint32_t(tn[lv] >= numFinite || tn[lv] > t) << lv;
+      for (; todo != 0; todo &= todo - 1) {
+        const uint32_t lv = uint32_t(__builtin_ctz(todo));
         const uint32_t key = uint32_t(4 * t + lv);
-        const uint32_t nb = tets.tetNeighbors[key];
+        const uint32_t nb = tn[lv];
         const bool nbInf = nb >= numFinite;
-        // Each finite facet once: from its finite side when it is a hull
-        // facet, else from the tet with the smaller index (the smaller key).
-        if (!nbInf && nb < t) continue;
         // Dual Voronoi edge: c + s d, s in [0, 1], or a ray for a hull facet.
         const double* c = &centers[3 * t];
         double d[3];
@@ -188,16 +194,15 @@ struct CoconeScan {
         bool all = true;
         // The facet's three vertices in increasing local index, as a
         // fixed-count loop (a skip of lv inside a loop of four was a
-        // branch mispredicted on every other facet).
+        // branch mispredicted on every other facet). A miss leaves far2 at
+        // 0, so the max keeps r2[v] (>= 0) without a branch on the answer.
         for (int j = 0; j < 3; ++j) {
           const uint32_t v = tv[kFacetLocal[lv][j]];
           double far2;
-          if (meetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d, dd,
-                          nbInf, far2)) {
-            r2[v] = std::max(r2[v], far2);
-          } else {
-            all = false;
-          }
+          const bool hit = meetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2,
+                                       c, d, dd, nbInf, far2);
+          r2[v] = std::max(r2[v], far2);
+          all = all && hit;
         }
         // The canonical key is `key`: the neighbour has a larger index, or is
         // infinite, hence after all finite tets.
