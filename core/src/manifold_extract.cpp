@@ -160,8 +160,11 @@ struct Extractor {
     }
   }
 
+  // All three compared, one answer: the scans of a vertex's candidates ask
+  // this of each, and a branch per vertex compared was mispredicted often.
   bool contains(uint32_t c, uint32_t v) const {
-    return candVerts[3 * c] == v || candVerts[3 * c + 1] == v || candVerts[3 * c + 2] == v;
+    const uint32_t* u = &candVerts[3 * size_t(c)];
+    return (u[0] == v) | (u[1] == v) | (u[2] == v);
   }
 
   // Oriented vertices of surface triangle c.
@@ -245,12 +248,12 @@ struct Extractor {
     return l > 0 ? (n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2]) / l : -1;
   }
 
+  // The vertex of candidate c other than a and b, which are both in c (every
+  // caller passes an edge of c): the XOR of the three with a and b.
   uint32_t thirdVertex(uint32_t c, uint32_t a, uint32_t b) const {
-    for (int i = 0; i < 3; ++i) {
-      uint32_t v = candVerts[3 * c + i];
-      if (v != a && v != b) return v;
-    }
-    return kNone;
+    const uint32_t* u = &candVerts[3 * size_t(c)];
+    CRUSTFILL_DEBUG_ASSERT(contains(c, a) && contains(c, b) && a != b);
+    return u[0] ^ u[1] ^ u[2] ^ a ^ b;
   }
 
   mutable std::vector<double> wStore;  // isSharp's projected third vertices
@@ -390,7 +393,10 @@ struct Extractor {
   // Slot e of edge {a, b} in candidate k (candVerts e and e + 1).
   int edgeSlot(uint32_t k, uint32_t a, uint32_t b) const {
     const uint32_t* u = &candVerts[3 * size_t(k)];
-    const int third = (u[0] != a && u[0] != b) ? 0 : (u[1] != a && u[1] != b) ? 1 : 2;
+    // The slot of the vertex other than a and b, by arithmetic on the
+    // comparisons (no branch on them): 0 when u0 is it, else 1 or 2.
+    const int off0 = (u[0] != a) & (u[0] != b), off1 = (u[1] != a) & (u[1] != b);
+    const int third = (1 - off0) * (2 - off1);
     return (third + 1) % 3;
   }
 
