@@ -417,8 +417,8 @@ struct Extractor {
       ++count;
       uint32_t s[3];
       surfTri(c, s);
-      for (int i = 0; i < 3; ++i)
-        if (s[i] == a && s[(i + 1) % 3] == b) sameDir = true;
+      sameDir = sameDir | ((s[0] == a) & (s[1] == b)) | ((s[1] == a) & (s[2] == b)) |
+                ((s[2] == a) & (s[0] == b));
     }
     return count;
   }
@@ -911,16 +911,17 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
   auto atEdge = [&](uint32_t a, uint32_t b, bool& sameDir) {
     int count = 0;
     sameDir = false;
+    // Per triangle at a, whether it runs a -> b or b -> a (not both: its
+    // vertices are distinct), from all six comparisons at once rather than
+    // a branch on each (mispredicted often: which slot holds a is data).
     forEachTri(a, [&](uint32_t f) {
       const uint32_t* t = &tri[3 * size_t(f)];
-      for (int i = 0; i < 3; ++i) {
-        if (t[i] == a && t[(i + 1) % 3] == b) {
-          ++count;
-          sameDir = true;
-        } else if (t[i] == b && t[(i + 1) % 3] == a) {
-          ++count;
-        }
-      }
+      const bool ab = ((t[0] == a) & (t[1] == b)) | ((t[1] == a) & (t[2] == b)) |
+                      ((t[2] == a) & (t[0] == b));
+      const bool ba = ((t[0] == b) & (t[1] == a)) | ((t[1] == b) & (t[2] == a)) |
+                      ((t[2] == b) & (t[0] == a));
+      count += int(ab) + int(ba);
+      sameDir = sameDir | ab;
     });
     return count;
   };
