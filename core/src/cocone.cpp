@@ -59,10 +59,10 @@ inline bool meetsCocone(const double* p, const double* n, double sin2, const dou
   // (which `t >= 0` would take), so this exit returns the same bits; it only
   // skips the square root and the divisions. Most dual edges of the
   // tetrahedra inside a closed surface leave here.
-  if (cc > 1e-140 && cc < 1e140 && b >= 0 && b < 1e140 && a >= 0 && a < 1e140) {
-    farthest2 = 0;
-    return false;
-  }
+  // (The conditions of both exits are combined with & and |, all of them
+  // evaluated: one branch on the answer, not a chain of branches on data.)
+  const bool ccOk = (cc > 1e-140) & (cc < 1e140);
+  const bool firstExit = ccOk & (b >= 0) & (b < 1e140) & (a >= 0) & (a < 1e140);
   // The same for a segment where f is positive at both ends (cc > 0,
   // f(1) = a + 2b + cc > 0) and has no minimum inside (0, 1): concave or
   // linear (a <= 0), or falling all along it (vertex -b/a >= 1: b <= -a).
@@ -79,8 +79,10 @@ inline bool meetsCocone(const double* p, const double* n, double sin2, const dou
   // So this exit returns the same bits; 38% of the vertex tests of
   // blobby.xyz and 57% of v-fandisk.xyz's leave here instead of computing
   // roots (the first exit takes 16% and 22%).
-  if (!isRay && cc > 1e-140 && cc < 1e140 && std::abs(a) < 1e140 && std::abs(b) < 1e140 &&
-      (a <= 0 || b <= -a) && a + 2 * b + cc > 1e-6 * (std::abs(a) + std::abs(b) + cc)) {
+  const bool secondExit = !isRay & ccOk & (std::abs(a) < 1e140) & (std::abs(b) < 1e140) &
+                          ((a <= 0) | (b <= -a)) &
+                          (a + 2 * b + cc > 1e-6 * (std::abs(a) + std::abs(b) + cc));
+  if (firstExit | secondExit) {
     farthest2 = 0;
     return false;
   }
