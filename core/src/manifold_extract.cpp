@@ -221,12 +221,17 @@ struct Extractor {
 
   // Alive candidates containing edge {a, b}, in increasing index.
   void candidatesAtEdge(uint32_t a, uint32_t b, std::vector<uint32_t>& out) const {
-    out.clear();
     fewerFirst(a, b);
+    // Every candidate of a is written, the count advanced only for those on
+    // the edge (no branch on the answer, as in surfaceAtEdge).
+    out.resize(vOffset[a + 1] - vOffset[a]);
+    size_t n = 0;
     for (uint32_t k = vOffset[a]; k < vOffset[a + 1]; ++k) {
-      uint32_t c = vCands[k];
-      if (alive(c) && contains(c, b)) out.push_back(c);
+      const uint32_t c = vCands[k];
+      out[n] = c;
+      n += alive(c) & contains(c, b);
     }
+    out.resize(n);
   }
 
   // Cosine of the angle between the normals of (a, b, x) and (b, a, w).
@@ -409,11 +414,14 @@ struct Extractor {
     numAlive = 0;
     uint32_t u = a, v = b;
     fewerFirst(u, v);
+    // Whether each candidate of u is an alive one on the edge is counted,
+    // not branched on (data: mispredicted on about one candidate in five);
+    // the rare surface ones branch.
     for (uint32_t k = vOffset[u]; k < vOffset[u + 1]; ++k) {
-      uint32_t c = vCands[k];
-      if (!alive(c) || !contains(c, v)) continue;
-      ++numAlive;
-      if (!inSurf(c)) continue;
+      const uint32_t c = vCands[k];
+      const bool on = alive(c) & contains(c, v);
+      numAlive += int(on);
+      if (!(on & inSurf(c))) continue;
       ++count;
       uint32_t s[3];
       surfTri(c, s);
