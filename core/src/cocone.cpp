@@ -59,7 +59,30 @@ inline bool meetsCocone(const double* p, const double* n, double sin2, const dou
   // (which `t >= 0` would take), so this exit returns the same bits; it only
   // skips the square root and the divisions. Most dual edges of the
   // tetrahedra inside a closed surface leave here.
-  if (cc > 1e-140 && cc < 1e140 && b >= 0 && b < 1e140 && a >= 0 && a < 1e140) {
+  // (The conditions of both exits are combined with & and |, all of them
+  // evaluated: one branch on the answer, not a chain of branches on data.)
+  const bool ccOk = (cc > 1e-140) & (cc < 1e140);
+  const bool firstExit = ccOk & (b >= 0) & (b < 1e140) & (a >= 0) & (a < 1e140);
+  // The same for a segment where f is positive at both ends (cc > 0,
+  // f(1) = a + 2b + cc > 0) and has no minimum inside (0, 1): concave or
+  // linear (a <= 0), or falling all along it (vertex -b/a >= 1: b <= -a).
+  // Then f > 0 on [0, 1] for these coefficients, and the margin on f(1)
+  // keeps every root the code below computes out of [0, 1] despite its
+  // rounding: f(1) = (1 - r)(a (1 + r) + 2b) for a root r, so a root
+  // within 1 + delta of 1 has |f(1)| <= 3 delta scale; f(1) > 1e-6 scale
+  // puts the roots beyond 1 + 3e-7, far beyond the relative error of the
+  // computed roots (a few ulps without cancellation; below 5e-8 where
+  // b^2 - a cc cancels, which needs a > 0); a near-double root with
+  // b^2 < a cc computed the other way lies at the vertex, beyond 1.001.
+  // A linear f (|a| tiny) has its root cc / 2|b| > 1 by the same margin.
+  // The magnitude bounds exclude overflow and underflow to -0 as above.
+  // So this exit returns the same bits; 38% of the vertex tests of
+  // blobby.xyz and 57% of v-fandisk.xyz's leave here instead of computing
+  // roots (the first exit takes 16% and 22%).
+  const bool secondExit = !isRay & ccOk & (std::abs(a) < 1e140) & (std::abs(b) < 1e140) &
+                          ((a <= 0) | (b <= -a)) &
+                          (a + 2 * b + cc > 1e-6 * (std::abs(a) + std::abs(b) + cc));
+  if (firstExit | secondExit) {
     farthest2 = 0;
     return false;
   }
@@ -115,6 +138,9 @@ bool segmentMeetsCocone(const double* p, const double* n, double sin2, const dou
 
 namespace {
 
+// Local indices of the facet opposite local vertex lv, increasing.
+constexpr uint8_t kFacetLocal[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+
 // The facet scan over a range of tetrahedra, one out-of-line call per block
 // of at most kTierBlock (forEachBlock in reconstruct_stages.h says why: in
 // one call, the whole scan ran as Liftoff code in wasm). Same facets in the
@@ -145,13 +171,19 @@ struct CoconeScan {
         }
       }
       const uint32_t* tv = &tets.tetVerts[4 * t];
-      for (uint32_t lv = 0; lv < 4; ++lv) {
+      const uint32_t* tn = &tets.tetNeighbors[4 * t];
+      // Each finite facet once: from its finite side when it is a hull
+      // facet, else from the tet with the smaller index (the smaller key).
+      // The facets to scan as a mask, visited in increasing lv: a branch
+      // per facet on the neighbour's index was mispredicted one time in two.
+      uint32_t todo = 0;
+      for (uint32_t lv = 0; lv < 4; ++lv)
+        todo |= uint32_t(tn[lv] >= numFinite || tn[lv] > t) << lv;
+      for (; todo != 0; todo &= todo - 1) {
+        const uint32_t lv = uint32_t(__builtin_ctz(todo));
         const uint32_t key = uint32_t(4 * t + lv);
-        const uint32_t nb = tets.tetNeighbors[key];
+        const uint32_t nb = tn[lv];
         const bool nbInf = nb >= numFinite;
-        // Each finite facet once: from its finite side when it is a hull
-        // facet, else from the tet with the smaller index (the smaller key).
-        if (!nbInf && nb < t) continue;
         // Dual Voronoi edge: c + s d, s in [0, 1], or a ray for a hull facet.
         const double* c = &centers[3 * t];
         double d[3];
@@ -162,16 +194,17 @@ struct CoconeScan {
         }
         const double dd = dot(d, d);
         bool all = true;
-        for (uint32_t i = 0; i < 4; ++i) {
-          if (i == lv) continue;
-          const uint32_t v = tv[i];
+        // The facet's three vertices in increasing local index, as a
+        // fixed-count loop (a skip of lv inside a loop of four was a
+        // branch mispredicted on every other facet). A miss leaves far2 at
+        // 0, so the max keeps r2[v] (>= 0) without a branch on the answer.
+        for (int j = 0; j < 3; ++j) {
+          const uint32_t v = tv[kFacetLocal[lv][j]];
           double far2;
-          if (meetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d, dd,
-                          nbInf, far2)) {
-            r2[v] = std::max(r2[v], far2);
-          } else {
-            all = false;
-          }
+          const bool hit = meetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2,
+                                       c, d, dd, nbInf, far2);
+          r2[v] = std::max(r2[v], far2);
+          all = all && hit;
         }
         // The canonical key is `key`: the neighbour has a larger index, or is
         // infinite, hence after all finite tets.

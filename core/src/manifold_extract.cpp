@@ -160,8 +160,11 @@ struct Extractor {
     }
   }
 
+  // All three compared, one answer: the scans of a vertex's candidates ask
+  // this of each, and a branch per vertex compared was mispredicted often.
   bool contains(uint32_t c, uint32_t v) const {
-    return candVerts[3 * c] == v || candVerts[3 * c + 1] == v || candVerts[3 * c + 2] == v;
+    const uint32_t* u = &candVerts[3 * size_t(c)];
+    return (u[0] == v) | (u[1] == v) | (u[2] == v);
   }
 
   // Oriented vertices of surface triangle c.
@@ -218,12 +221,17 @@ struct Extractor {
 
   // Alive candidates containing edge {a, b}, in increasing index.
   void candidatesAtEdge(uint32_t a, uint32_t b, std::vector<uint32_t>& out) const {
-    out.clear();
     fewerFirst(a, b);
+    // Every candidate of a is written, the count advanced only for those on
+    // the edge (no branch on the answer, as in surfaceAtEdge).
+    out.resize(vOffset[a + 1] - vOffset[a]);
+    size_t n = 0;
     for (uint32_t k = vOffset[a]; k < vOffset[a + 1]; ++k) {
-      uint32_t c = vCands[k];
-      if (alive(c) && contains(c, b)) out.push_back(c);
+      const uint32_t c = vCands[k];
+      out[n] = c;
+      n += alive(c) & contains(c, b);
     }
+    out.resize(n);
   }
 
   // Cosine of the angle between the normals of (a, b, x) and (b, a, w).
@@ -245,12 +253,12 @@ struct Extractor {
     return l > 0 ? (n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2]) / l : -1;
   }
 
+  // The vertex of candidate c other than a and b, which are both in c (every
+  // caller passes an edge of c): the XOR of the three with a and b.
   uint32_t thirdVertex(uint32_t c, uint32_t a, uint32_t b) const {
-    for (int i = 0; i < 3; ++i) {
-      uint32_t v = candVerts[3 * c + i];
-      if (v != a && v != b) return v;
-    }
-    return kNone;
+    const uint32_t* u = &candVerts[3 * size_t(c)];
+    CRUSTFILL_DEBUG_ASSERT(contains(c, a) && contains(c, b) && a != b);
+    return u[0] ^ u[1] ^ u[2] ^ a ^ b;
   }
 
   mutable std::vector<double> wStore;  // isSharp's projected third vertices
@@ -390,7 +398,10 @@ struct Extractor {
   // Slot e of edge {a, b} in candidate k (candVerts e and e + 1).
   int edgeSlot(uint32_t k, uint32_t a, uint32_t b) const {
     const uint32_t* u = &candVerts[3 * size_t(k)];
-    const int third = (u[0] != a && u[0] != b) ? 0 : (u[1] != a && u[1] != b) ? 1 : 2;
+    // The slot of the vertex other than a and b, by arithmetic on the
+    // comparisons (no branch on them): 0 when u0 is it, else 1 or 2.
+    const int off0 = (u[0] != a) & (u[0] != b), off1 = (u[1] != a) & (u[1] != b);
+    const int third = (1 - off0) * (2 - off1);
     return (third + 1) % 3;
   }
 
@@ -403,16 +414,19 @@ struct Extractor {
     numAlive = 0;
     uint32_t u = a, v = b;
     fewerFirst(u, v);
+    // Whether each candidate of u is an alive one on the edge is counted,
+    // not branched on (data: mispredicted on about one candidate in five);
+    // the rare surface ones branch.
     for (uint32_t k = vOffset[u]; k < vOffset[u + 1]; ++k) {
-      uint32_t c = vCands[k];
-      if (!alive(c) || !contains(c, v)) continue;
-      ++numAlive;
-      if (!inSurf(c)) continue;
+      const uint32_t c = vCands[k];
+      const bool on = alive(c) & contains(c, v);
+      numAlive += int(on);
+      if (!(on & inSurf(c))) continue;
       ++count;
       uint32_t s[3];
       surfTri(c, s);
-      for (int i = 0; i < 3; ++i)
-        if (s[i] == a && s[(i + 1) % 3] == b) sameDir = true;
+      sameDir = sameDir | ((s[0] == a) & (s[1] == b)) | ((s[1] == a) & (s[2] == b)) |
+                ((s[2] == a) & (s[0] == b));
     }
     return count;
   }
@@ -513,12 +527,12 @@ struct Extractor {
       bool passed = false;
       for (size_t guard = 0; guard < tets.numTets() + 1; ++guard) {
         const uint32_t* tv = &tets.tetVerts[4 * size_t(cur)];
-        // The exit face holds a, b and w (w may be the infinite vertex).
-        uint32_t w = kNone;
-        int numOthers = 0;
-        for (int i = 0; i < 4; ++i)
-          if (i != exitLv && tv[i] != a && tv[i] != b) w = tv[i], ++numOthers;
-        CRUSTFILL_DEBUG_ASSERT(numOthers == 1);
+        // The exit face holds a, b and w (w may be the infinite vertex): the
+        // tet's vertex other than a, b and tv[exitLv] (every tet of the turn
+        // holds edge ab).
+        CRUSTFILL_DEBUG_ASSERT(exitLv < 4 && localIndex(tets, cur, a) < 4 &&
+                               localIndex(tets, cur, b) < 4 && tv[exitLv] != a && tv[exitLv] != b);
+        const uint32_t w = fourthVertex(tv, a, b, tv[exitLv]);
         if (aliveMask[cur] >> exitLv & 1) {
           const uint32_t id = findCandidate(uint32_t(4 * cur + exitLv));
           if (id == c) break;  // a full turn
@@ -905,16 +919,17 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
   auto atEdge = [&](uint32_t a, uint32_t b, bool& sameDir) {
     int count = 0;
     sameDir = false;
+    // Per triangle at a, whether it runs a -> b or b -> a (not both: its
+    // vertices are distinct), from all six comparisons at once rather than
+    // a branch on each (mispredicted often: which slot holds a is data).
     forEachTri(a, [&](uint32_t f) {
       const uint32_t* t = &tri[3 * size_t(f)];
-      for (int i = 0; i < 3; ++i) {
-        if (t[i] == a && t[(i + 1) % 3] == b) {
-          ++count;
-          sameDir = true;
-        } else if (t[i] == b && t[(i + 1) % 3] == a) {
-          ++count;
-        }
-      }
+      const bool ab = ((t[0] == a) & (t[1] == b)) | ((t[1] == a) & (t[2] == b)) |
+                      ((t[2] == a) & (t[0] == b));
+      const bool ba = ((t[0] == b) & (t[1] == a)) | ((t[1] == b) & (t[2] == a)) |
+                      ((t[2] == b) & (t[0] == a));
+      count += int(ab) + int(ba);
+      sameDir = sameDir | ab;
     });
     return count;
   };
