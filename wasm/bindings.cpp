@@ -103,12 +103,20 @@ std::string outOfMemoryMessage(double bytesNeeded) {
 // the allocations, as before.
 constexpr double kBytesPerPointReserve = 1200.0;
 
+// The allocator's break (every page below it has been written once) and the
+// bytes it holds free below it (mallinfo walks its chunks: not for a hot loop).
+double heapBreakBytes() {
+  return static_cast<double>(reinterpret_cast<uintptr_t>(sbrk(0)));
+}
+double allocatorFreeBytes() {
+  return static_cast<double>(static_cast<unsigned>(mallinfo().fordblks));
+}
+
 void reserveHeap(double bytes) {
   const double have = static_cast<double>(emscripten_get_heap_size());
   // In use: the break less what the allocator holds free below it (which a
   // run reuses before it grows the heap: a second file after a first).
-  const double used = static_cast<double>(reinterpret_cast<uintptr_t>(sbrk(0))) -
-                      static_cast<double>(static_cast<unsigned>(mallinfo().fordblks));
+  const double used = heapBreakBytes() - allocatorFreeBytes();
   const double want = std::min(used + bytes, static_cast<double>(emscripten_get_heap_max()));
   if (want > have) emscripten_resize_heap(static_cast<size_t>(want));
 }
@@ -696,8 +704,8 @@ val memoryInfoJs() {
   val o = val::object();
   o.set("maxBytes", val(static_cast<double>(emscripten_get_heap_max())));
   o.set("heapBytes", val(static_cast<double>(emscripten_get_heap_size())));
-  o.set("breakBytes", val(static_cast<double>(reinterpret_cast<uintptr_t>(sbrk(0)))));
-  o.set("freeBytes", val(static_cast<double>(static_cast<unsigned>(mallinfo().fordblks))));
+  o.set("breakBytes", val(heapBreakBytes()));
+  o.set("freeBytes", val(allocatorFreeBytes()));
   return o;
 }
 

@@ -197,18 +197,14 @@ class Stack {
   T* begin() { return buf_.data(); }
   T* end() { return buf_.data() + n_; }
   T& back() { return buf_[n_ - 1]; }
-  // Room for k more pushes without growing (for pushIf and top).
-  void reserveMore(size_t k) {
-    if (n_ + k > buf_.size()) grow(n_ + k);
-  }
-  // Room for `total` entries in all without growing.
+  // Room for `total` entries in all without growing (for pushIf and top).
   void reserve(size_t total) {
     if (total > buf_.size()) grow(total);
   }
   size_t capacity() const { return buf_.size(); }
-  // The entry the next push writes (within reserveMore's room).
+  // The entry the next push writes (within reserve's room).
   T& top() { return buf_[n_]; }
-  // Keeps top() when keep is true; without a branch (within reserveMore's room).
+  // Keeps top() when keep is true; without a branch (within reserve's room).
   void pushIf(bool keep) { n_ += size_t(keep); }
   void pushIf(const T& x, bool keep) {
     buf_[n_] = x;
@@ -336,7 +332,7 @@ class Builder {
     // tetrahedron pushes at most four entries on each, so before the i-th
     // they hold at most 4 i + 1 (the cavity: t0 and up to four per
     // tetrahedron) and 4 i + 5 entries leave room for its pushes and top().
-    // (Three reserveMore calls per tetrahedron were 2.5% of kitten's
+    // (Three room checks per tetrahedron were 2.5% of kitten's
     // instructions.)
     size_t room = std::min({cavity_.capacity(), touched_.capacity(), boundary_.capacity()});
     for (size_t i = 0; i < cavity_.size(); ++i) {
