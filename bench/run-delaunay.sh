@@ -32,8 +32,10 @@
 # the per-round ratios (CGAL / ours CPU time = ours/CGAL throughput; native / wasm wall,
 # then CPU, time) with their range over the rounds in parentheses (min-max). Column "runs":
 # rounds x runs per sample, ours / CGAL / wasm.
-# Memory: peak resident bytes of the whole process per input point after the first run
-# (native, getrusage maxrss, input included), wasm heap size per point. Heap: with glibc's
+# Memory: peak resident bytes per input point after the first run (native, getrusage
+# maxrss), as "process / triangulation": the whole process (input, runtime and output
+# included), then the triangulation's own (the peak minus the maximum before it, when
+# the input was read: what delaunay3d or CGAL's constructor adds); wasm heap size per point. Heap: with glibc's
 # defaults, freed large blocks go back to the kernel (trimming, munmap), so every run of
 # either native tool faults its memory in again, as one run in a fresh process does: ~1000
 # faults per run for ours (which populates its arrays with one madvise each, core/src/
@@ -88,7 +90,20 @@ if [ "${CRUSTFILL_BENCH_WASM:-1}" = 1 ] && command -v em++ >/dev/null 2>&1; then
   wasm=1
 fi
 
+# The scans first: in session 10's quiet run A (docs/benchmarks.md) the scans
+# came right after the 2M and 951k inputs and both tools ran 30-60% slower on
+# them than two minutes later, CGAL and ours unevenly (half 1.86x there, 2.22x
+# in the scans-only runs B and C); small inputs before the large ones keep the
+# large runs' aftermath off the millisecond timings.
 inputs=()
+if [ -d "$data" ]; then
+  for f in "$data"/points/*.xyz; do
+    [ -e "$f" ] || continue
+    b="$out/scan-$(basename "${f%.*}").bin"
+    [ -f "$b" ] || "$out/delaunay_bench" convert "$f" "$b" || continue
+    inputs+=("$b")
+  done
+fi
 for n in $sizes; do
   for kind in cube sphere; do
     f="$out/$kind-$n.bin"
@@ -104,14 +119,6 @@ for n in ${CRUSTFILL_BENCH_TORUS-200000 1000000}; do
   [ -f "$f" ] || "$out/delaunay_bench" generate torus "$n" "$f"
   inputs+=("$f")
 done
-if [ -d "$data" ]; then
-  for f in "$data"/points/*.xyz; do
-    [ -e "$f" ] || continue
-    b="$out/scan-$(basename "${f%.*}").bin"
-    [ -f "$b" ] || "$out/delaunay_bench" convert "$f" "$b" || continue
-    inputs+=("$b")
-  done
-fi
 
 field() { sed -n "s/.* $1=\([^ ]*\).*/\1/p; s/^$1=\([^ ]*\).*/\1/p" <<<"$2" | head -1; }
 
@@ -149,7 +156,7 @@ measure() {  # file rounds
   [ -n "$cgal" ] || { echo "cgal_delaunay failed on $f: $(cat "$BENCH_TMP/cgal.err")" >&2; return 1; }
 }
 
-echo "| input | points | runs (rounds x runs: ours / CGAL / wasm) | ours native (CPU ms) | Mpts/s | bytes/pt | ours wasm (wall / CPU s) | wasm/native (wall / CPU; median of rounds, min-max) | CGAL (CPU ms) | CGAL bytes/pt | ours/CGAL throughput (median of rounds, min-max) | finite tets ours / CGAL | orient static/dynamic/exact | insphere static/dynamic/double-word/exact (SoS) |"
+echo "| input | points | runs (rounds x runs: ours / CGAL / wasm) | ours native (CPU ms) | Mpts/s | bytes/pt (process / triangulation) | ours wasm (wall / CPU s) | wasm/native (wall / CPU; median of rounds, min-max) | CGAL (CPU ms) | CGAL bytes/pt (process / triangulation) | ours/CGAL throughput (median of rounds, min-max) | finite tets ours / CGAL | orient static/dynamic/exact | insphere static/dynamic/double-word/exact (SoS) |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for f in "${inputs[@]}"; do
   name="$(basename "${f%.bin}")"
@@ -165,8 +172,10 @@ for f in "${inputs[@]}"; do
   cc="$(field cpums "$cgal")"
   of="$(field finite "$ours")"
   cf="$(field finite "$cgal")"
-  obp="$(awk -v p="$(field peak "$ours")" -v n="$n" 'BEGIN{printf "%.0f", p/n}')"
-  cbp="$(awk -v p="$(field peak "$cgal")" -v n="$n" 'BEGIN{printf "%.0f", p/n}')"
+  perPoint() { awk -v p="$(field peak "$1")" -v b="$(field before "$1")" -v n="$n" \
+    'BEGIN{printf "%.0f / %.0f", p/n, (p-b)/n}'; }
+  obp="$(perPoint "$ours")"
+  cbp="$(perPoint "$cgal")"
   wcol="-"
   wrat="-"
   if [ "$wasm" = 1 ]; then
