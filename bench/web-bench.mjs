@@ -9,7 +9,7 @@
 // with the software rasterizer, browser) from the drop to the page's 'done',
 // read from /proc: on a loaded machine the CPU ratio is the steadier one.
 // "core" is the build the core worker ran and its threads (under vite
-// preview's COOP/COEP the threaded core-mt from 3 logical cores on, else the
+// preview's COOP/COEP the threaded core-mt from 2 logical cores on, else the
 // universal build; CRUSTFILL_WEB_CORE=threaded|universal passes the page's
 // core= parameter to force one); CRUSTFILL_WEB_PAGE=single opens
 // dist/crustfill.html from file:// instead, which runs the universal
@@ -131,7 +131,8 @@ function browserThreads(root) {
         const name = st.slice(st.indexOf('(') + 1, st.lastIndexOf(')'));
         const f = statFields(st);
         out.set(`${pid}/${tid}`, {
-          name: `${type}:${name}`, ticks: Number(f[11]) + Number(f[12]), faults: Number(f[7]),
+          name: `${type}:${name}`, ticks: Number(f[11]) + Number(f[12]), sys: Number(f[12]),
+          faults: Number(f[7]),
         });
       }
     } catch {
@@ -176,9 +177,10 @@ function sampleStages(page, done) {
   };
 }
 
-// Per stage: wall s, then the threads' CPU s (those over 0.05 s in the run)
-// and their minor page faults (stat field 10: in the core worker nearly all
-// are first writes of fresh wasm pages, one kernel trap per 4 KiB page).
+// Per stage: wall s, then the threads' CPU s (those over 0.05 s in the run),
+// their minor page faults (stat field 10: in the core worker nearly all are
+// first writes of fresh wasm pages, one kernel trap per 4 KiB page) and
+// their system CPU s (field 15, the kernel's share: mostly those traps).
 function printStageThreads(samples) {
   const first = samples[0].threads;
   const last = samples.at(-1).threads;
@@ -192,7 +194,9 @@ function printStageThreads(samples) {
     const b = samples[i + 1];
     const cells = keys.map((k) => (((b.threads.get(k)?.ticks ?? 0) - (a.threads.get(k)?.ticks ?? 0)) / 100).toFixed(2));
     const faults = keys.map((k) => (b.threads.get(k)?.faults ?? 0) - (a.threads.get(k)?.faults ?? 0));
-    console.error(`    ${a.stage}: ${((b.t - a.t) / 1000).toFixed(2)} | ${cells.join(' ')} | faults ${faults.join(' ')}`);
+    const sys = keys.map((k) => (((b.threads.get(k)?.sys ?? 0) - (a.threads.get(k)?.sys ?? 0)) / 100).toFixed(2));
+    console.error(`    ${a.stage}: ${((b.t - a.t) / 1000).toFixed(2)} | ${cells.join(' ')} | faults ${faults.join(' ')}`
+      + ` | sys ${sys.join(' ')}`);
   }
   console.error(`    all: ${((samples.at(-1).t - samples[0].t) / 1000).toFixed(2)} | ${keys.map((k) => (total.get(k) / 100).toFixed(2)).join(' ')}`);
 }

@@ -36,13 +36,15 @@ if(CRUSTFILL_WASM_THREADS)
   # script): the same bindings with the passes of parallel.h on std::thread.
   # The pool is created with the module, before any call: a pthread can only
   # start on a worker that has loaded, and loading needs the event loop that
-  # a synchronous reconstruct() holds (TOOLCHAIN.md "pthreads"). One worker
-  # fewer than threads: the calling thread runs chunk 0. POOL_SIZE_STRICT=2
+  # a synchronous reconstruct() holds (TOOLCHAIN.md "pthreads"). As many
+  # workers as threads: the calling thread runs chunk 0 of a pass, and one
+  # worker writes the run's fresh pages ahead of it (bindings.cpp
+  # PageToucher). POOL_SIZE_STRICT=2
   # turns a thread beyond the pool into an error instead of a hang. Shared
   # memory can grow (to 4 GB, as the universal build); JS views of it are
   # re-fetched by the generated code (the -Wpthreads-mem-growth warning).
   set(CRUSTFILL_WASM_POOL
-    "Math.max(1,Math.min(navigator.hardwareConcurrency||1,${CRUSTFILL_WASM_MAX_THREADS})-1)")
+    "Math.max(1,Math.min(navigator.hardwareConcurrency||1,${CRUSTFILL_WASM_MAX_THREADS}))")
   target_compile_options(crustfill PRIVATE ${CRUSTFILL_WASM_CXX_FLAGS} -pthread)
   target_compile_definitions(crustfill PRIVATE CRUSTFILL_WASM_MAX_THREADS=${CRUSTFILL_WASM_MAX_THREADS})
   add_executable(core_wasm_mt bindings.cpp)

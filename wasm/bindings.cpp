@@ -31,10 +31,14 @@
 #include <cmath>
 #include <cstring>
 #include <cstdint>
+#include <memory>
 #include <new>
 #include <string>
 #include <utility>
 #include <vector>
+#if defined(__EMSCRIPTEN_PTHREADS__)
+#include <thread>
+#endif
 
 #include <malloc.h>  // mallinfo: the allocator's free bytes
 #include <unistd.h>  // sbrk: the heap's break
@@ -120,6 +124,62 @@ void reserveHeap(double bytes) {
   const double want = std::min(used + bytes, static_cast<double>(emscripten_get_heap_max()));
   if (want > have) emscripten_resize_heap(static_cast<size_t>(want));
 }
+
+#if defined(__EMSCRIPTEN_PTHREADS__)
+// The threaded core (core-mt) writes the pages a reconstruction is about to
+// take from above the break once, on a pool thread of their own, while the
+// caller's thread runs the Delaunay: each page's first write is a kernel
+// trap (~10 us on the bench VM; a 190k-point run takes ~60k of them, most in
+// the Delaunay and the poles stage, docs/benchmarks.md "Browser", sessions 9
+// and 10), and a page cannot ask V8 for huge pages or MADV_POPULATE_WRITE
+// (what the native build does, core/src/prefault.h). Each page gets an
+// atomic OR of 0 into its first word: a write access that changes no value
+// and, being one indivisible read-modify-write, loses no store the run
+// makes to the same word meanwhile (fresh heap memory is zero, and
+// dlmalloc clears what calloc returns from it anyway). Pages go in address
+// order from the break, where the allocator takes fresh memory first, so
+// the toucher, at tens of microseconds a page, keeps ahead of the
+// Delaunay's growth. It costs the pages' traps once, on another core: a
+// gain only where one is free, and resident memory for the estimate's pages
+// a run does not reach (at most kBytesPerPointReserve a point in all). The
+// pool has a worker for it (wasm/CMakeLists.txt); it is joined when the call
+// ends.
+class PageToucher {
+ public:
+  PageToucher(uintptr_t begin, uintptr_t end) {
+    constexpr uintptr_t kPage = 4096;
+    begin = (begin + kPage - 1) & ~(kPage - 1);
+    if (end <= begin + kPage) return;
+    try {
+      thread_ = std::thread([begin, end]() {
+        for (uintptr_t p = begin; p + sizeof(uint32_t) <= end; p += kPage) {
+          __atomic_fetch_or(reinterpret_cast<volatile uint32_t*>(p), 0u, __ATOMIC_RELAXED);
+        }
+      });
+    } catch (...) {
+      // no pool worker free: the run's own writes fault as before
+    }
+  }
+  ~PageToucher() {
+    if (thread_.joinable()) thread_.join();
+  }
+  PageToucher(const PageToucher&) = delete;
+  PageToucher& operator=(const PageToucher&) = delete;
+
+ private:
+  std::thread thread_;
+};
+
+// Touches the fresh pages of a run that takes `bytes` more than is in use:
+// reserveHeap's estimate less what the allocator holds free below the break
+// (a second file reuses the first's memory before it takes fresh pages).
+std::unique_ptr<PageToucher> touchAhead(double bytes) {
+  const double from = heapBreakBytes();
+  const double fresh = std::max(0.0, bytes - allocatorFreeBytes());
+  const double to = std::min(from + fresh, static_cast<double>(emscripten_get_heap_size()));
+  return std::make_unique<PageToucher>(static_cast<uintptr_t>(from), static_cast<uintptr_t>(to));
+}
+#endif
 
 // Runs body() and converts every C++ failure into a JS Error thrown after
 // body's objects are gone. `bytesNeeded` feeds the out-of-memory message.
@@ -514,7 +574,11 @@ val reconstructOut(const char* fn, const val& positions, const val& options, boo
   ReconstructResult r;
   {
     const std::vector<double> xyz = positionsIn(fn, positions);
-    reserveHeap(static_cast<double>(xyz.size() / 3) * kBytesPerPointReserve);
+    const double reserve = static_cast<double>(xyz.size() / 3) * kBytesPerPointReserve;
+    reserveHeap(reserve);
+#if defined(__EMSCRIPTEN_PTHREADS__)
+    const auto toucher = touchAhead(reserve);
+#endif
     check(reconstruct(xyz.data(), xyz.size() / 3, ro, r));
   }
   std::vector<uint8_t> reasons(r.leftOutReason.size());

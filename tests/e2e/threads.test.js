@@ -1,7 +1,7 @@
 // The two core builds in the page: served with COOP/COEP (vite preview of
 // dist/) the page is cross-origin isolated and the core worker runs the
 // threaded core-mt on min(navigator.hardwareConcurrency, 8) threads (by
-// default only with 3 or more logical cores; `core=threaded` forces it); the
+// default with 2 or more logical cores; `core=threaded` forces it); the
 // single-file build from file:// cannot be isolated and runs the universal
 // core.mjs on one. The same cloud must give byte-identical exported meshes
 // in both (parallel.h splits every pass the same way).
@@ -105,7 +105,7 @@ describe('threaded and universal core builds', () => {
       let state = await waitForState(page, ['done', 'error'], 120000);
       assert.equal(state, 'done', await readError(page));
       assert.equal(await page.evaluate(() => document.body.dataset.coreBuild), 'threaded');
-      // Without the parameter: threaded from 3 logical cores on, else universal
+      // Without the parameter: threaded from 2 logical cores on, else universal
       // with a note that says why.
       await page.goto(base);
       state = await waitForState(page, ['done', 'error'], 120000);
@@ -115,8 +115,8 @@ describe('threaded and universal core builds', () => {
         note: document.body.dataset.coreNote,
         cores: navigator.hardwareConcurrency,
       }));
-      assert.equal(chosen.build, chosen.cores >= 3 ? 'threaded' : 'universal');
-      if (chosen.build === 'universal') assert.match(chosen.note, /logical cores/);
+      assert.equal(chosen.build, chosen.cores >= 2 ? 'threaded' : 'universal');
+      if (chosen.build === 'universal') assert.match(chosen.note, /logical core/);
       // core=universal wins over isolation.
       await page.goto(`${base}?core=universal`);
       state = await waitForState(page, ['done', 'error'], 120000);

@@ -8,19 +8,21 @@ import createCore from '../wasm/core.mjs';
 import { createThreadedCore } from './core-mt.js';
 
 //
-// With two logical cores or fewer the universal build runs even when the
-// page is isolated: a second wasm thread then competes with the page, the
-// render worker and the GPU process for the same two cores. On the 2-vCPU
-// bench machine, quiet runs of sessions 5 and 6, worker compute: 1M points
-// threaded 52.0-58.9 s (mean 56.0, five runs) against universal 47.5-53.3 s
-// (mean 50.7, three), 200k a tie (means 7.8 / 7.6 s), and the threaded
-// runs used more CPU (1M: 64.9 against 58.4 s in one A/B pair);
-// docs/benchmarks.md "Browser". Per thread (session 8, loaded), the threaded
-// build's one-thread stages cost no more CPU than the universal build's,
-// and its second thread takes 4.5-5 s of CPU off the core thread at 1M
-// (poles and cocone only): a gain only when a core is free for it. `force` ('threaded' | 'universal', the page's `core=` URL
-// parameter) overrides that choice; threaded still needs isolation.
-const kMinCoresForThreads = 3;
+// With one logical core the universal build runs even when the page is
+// isolated: a second wasm thread would only take turns with the first. From
+// two on the threaded build runs, as the native CLI does on the same
+// machine (two threads on the 2-vCPU bench VM): its second thread takes the
+// poles' and the cocone's second halves, and a pool worker of its own writes
+// the run's fresh heap pages ahead of the core thread (wasm/bindings.cpp
+// PageToucher), which took the core thread's first-write faults of a
+// 190k-point run from ~50k to ~2.5k (docs/benchmarks.md "Browser", session
+// 11). Until session 11 the threshold was 3 logical cores: without the
+// toucher, in the quiet runs of sessions 5 and 6, the threaded build was the
+// slower one at 1M points on that VM (worker compute 52.0-58.9 s against
+// 47.5-53.3 s; 200k a tie). `force` ('threaded' | 'universal', the page's
+// `core=` URL parameter) overrides that choice; threaded still needs
+// isolation.
+const kMinCoresForThreads = 2;
 
 /**
  * @param {{isolated?: boolean, cores?: number, force?: string}} [options]
@@ -38,7 +40,7 @@ export async function loadCore({
   } else if (force === 'universal') {
     note = 'the page asked for it (core=universal)';
   } else if (isolated && force !== 'threaded' && cores < kMinCoresForThreads) {
-    note = `${cores} logical cores: a second thread would compete with the page and its rendering`;
+    note = `${cores} logical core: a second thread would only take turns with the first`;
   } else if (isolated) {
     try {
       return { core: await createThreadedCore(), build: 'threaded', note: '' };

@@ -1,0 +1,62 @@
+// The threaded core's page toucher (wasm/bindings.cpp PageToucher) writes
+// each fresh heap page once with an atomic OR of 0. Its first build did
+// nothing: LLVM folds an idempotent relaxed read-modify-write whose result
+// is unused into an atomic load, and a load maps no page for writing (in
+// the browser the core thread's first-write faults stayed the same, 28k in
+// a 190k-point Delaunay; docs/benchmarks.md "Browser", session 11). The
+// volatile access keeps the RMW: i32.atomic.rmw.or (0xFE 0x33) with the
+// 4-byte alignment and offset 0 must be in core-mt.wasm's code section.
+// The universal build has no threads, so no toucher and no such instruction.
+import assert from 'node:assert/strict';
+import { existsSync } from 'node:fs';
+import { readFile } from 'node:fs/promises';
+import { test } from 'node:test';
+
+const kWasmDir = new URL('../../web/src/wasm/', import.meta.url);
+
+// The bytes of a module's code section (id 10).
+function codeSection(bytes) {
+  let at = 8; // magic and version
+  const leb = () => {
+    let value = 0;
+    let shift = 0;
+    for (;;) {
+      const b = bytes[at++];
+      value += (b & 0x7f) * 2 ** shift;
+      shift += 7;
+      if (b < 0x80) return value;
+    }
+  };
+  while (at < bytes.length) {
+    const id = bytes[at++];
+    const size = leb();
+    if (id === 10) return bytes.subarray(at, at + size);
+    at += size;
+  }
+  return new Uint8Array(0);
+}
+
+function countOf(haystack, needle) {
+  let n = 0;
+  for (let i = haystack.indexOf(needle[0]); i >= 0; i = haystack.indexOf(needle[0], i + 1)) {
+    if (needle.every((b, k) => haystack[i + k] === b)) n += 1;
+  }
+  return n;
+}
+
+const kRmwOrAligned = [0xfe, 0x33, 0x02, 0x00]; // i32.atomic.rmw.or align=4 offset=0
+
+test('the page toucher\'s atomic OR of 0 is not folded into a load (core-mt.wasm)', {
+  skip: existsSync(new URL('core-mt.wasm', kWasmDir)) ? false : 'core-mt.wasm not built',
+}, async () => {
+  const code = codeSection(await readFile(new URL('core-mt.wasm', kWasmDir)));
+  assert.ok(code.length > 0, 'core-mt.wasm has a code section');
+  assert.ok(countOf(code, kRmwOrAligned) >= 1,
+    'no i32.atomic.rmw.or in core-mt.wasm: the toucher would touch no page');
+});
+
+test('the universal core has no toucher (no atomics)', async () => {
+  const code = codeSection(await readFile(new URL('core.wasm', kWasmDir)));
+  assert.ok(code.length > 0);
+  assert.equal(countOf(code, kRmwOrAligned), 0);
+});
