@@ -16,7 +16,18 @@
 # tiering: 100k cube -7.5%, 47k torus -5.8%, 100k sphere +1.2% (-flto alone:
 # -2.9%, -2.4%, +8.3%); docs/benchmarks.md, "Session 6: the wasm Delaunay's
 # tiering and code generation".
+#
+# Exceptions: wasm exception handling in the universal build; Emscripten's
+# JS-based exceptions (-fexceptions) in the threaded one, because with
+# -pthread this toolchain's wasm exception handling never selects a catch
+# clause: `try { throw E{}; } catch (const E&) {}` escapes to JS as a
+# WebAssembly.Exception (Emscripten 3.1.6, with and without -flto), so every
+# core error of core-mt reached the page as "[object WebAssembly.Exception]"
+# (docs/benchmarks.md "Browser", session 11; tests/e2e/threads.test.js).
 set(CRUSTFILL_WASM_CXX_FLAGS -fwasm-exceptions -msimd128 -flto)
+if(CRUSTFILL_WASM_THREADS)
+  set(CRUSTFILL_WASM_CXX_FLAGS -fexceptions -msimd128 -flto)
+endif()
 set(CRUSTFILL_WASM_OPT_FLAGS -sBINARYEN_EXTRA_PASSES=--one-caller-inline-max-function-size=0)
 set(CRUSTFILL_WASM_FLAGS
   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createCore

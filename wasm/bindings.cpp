@@ -20,7 +20,11 @@
 // A progress callback that throws unwinds the core with its destructors run
 // (wasm exception handling runs the cleanups for a JS exception too: under
 // the former -fexceptions it leaked the call's memory), and the callback's
-// own exception reaches the caller.
+// own exception reaches the caller. The threaded core-mt is built with
+// -fexceptions instead (wasm exception handling does not catch there with
+// -pthread, wasm/CMakeLists.txt): the same errors, but a throwing progress
+// callback leaks the call's memory (the page never throws from one: it
+// cancels by terminating the worker).
 //
 // Not supported: 64-bit seeds above 2^53 (JS numbers).
 #include <emscripten/bind.h>

@@ -89,6 +89,28 @@ describe('threaded and universal core builds', () => {
     assert.ok(universal.ply.equals(threaded.ply), 'the exported PLY files are byte-identical');
   });
 
+  // Regression: core-mt was built with wasm exception handling, which with
+  // -pthread never catches in this toolchain (wasm/CMakeLists.txt), so every
+  // core error reached the page as "[object WebAssembly.Exception]".
+  test('the threaded core reports a read error as the core\'s message, not a WebAssembly.Exception', async () => {
+    const page = await browser.newPage({ viewport: { width: 800, height: 600 } });
+    try {
+      await page.goto(`${url}?core=threaded`);
+      assert.equal(await waitForState(page, ['done', 'error']), 'done', await readError(page));
+      assert.equal(await page.evaluate(() => document.body.dataset.coreBuild), 'threaded');
+      const header = 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n';
+      const state = await nextRun(page, () => page.setInputFiles('input[type=file][data-testid=file-input]',
+        { name: 'no-y.ply', mimeType: 'application/octet-stream', buffer: Buffer.from(`${header}1\n2\n3\n`) }));
+      assert.equal(state, 'error');
+      const message = await readError(page);
+      assert.doesNotMatch(message, /WebAssembly\.Exception/);
+      assert.match(message, /no-y\.ply/);
+      assert.match(message, /property 'y'/);
+    } finally {
+      await page.close();
+    }
+  });
+
   test('the dev server (npm start) is isolated too and serves core-mt as built', async () => {
     const dev = await createServer({
       configFile: `${kRepo}web/vite.config.js`,
