@@ -386,7 +386,7 @@ export class RenderCore {
       const lines = new LineSegments(
         loopsGeometry(loopPositions, result.loops, loopOrigin,
           (outcome) => kLoopColors[outcome] || kLoopColors.boundary),
-        new LineBasicMaterial({ vertexColors: true, depthTest: false, transparent: true }),
+        loopsMaterial(),
       );
       lines.renderOrder = 2;
       lines.visible = o.loops;
@@ -420,7 +420,9 @@ export class RenderCore {
   // in the render worker in each of 4 traces without this, in 1 of 7 with
   // it; docs/benchmarks.md "Browser", session 4). This scene's materials,
   // one per program the scenes use with the default view options, are never
-  // disposed and are compiled here, before any input.
+  // disposed and are compiled here, before any input. The boundary loops'
+  // program too: every result with a loop draws it, and before session 11
+  // the first result of each new input linked it again.
   keepPrograms() {
     const s = new ResultScene();
     const xyz = new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]);
@@ -428,6 +430,9 @@ export class RenderCore {
     const mesh = meshGeometry(xyz, new Uint32Array([0, 1, 2]), new Uint32Array(1), [0, 0, 0]);
     s.scene.add(new Mesh(mesh, [this.surfaceMaterial(kSurfaceColor, false)]));
     s.scene.add(new Mesh(mesh, wireMaterial()));
+    const loops = { vertices: new Uint32Array([0, 1, 2]), offsets: new Uint32Array([0, 3]), outcome: ['boundary'] };
+    s.scene.add(new LineSegments(loopsGeometry(xyz, loops, [0, 0, 0], () => kLoopColors.boundary),
+      loopsMaterial()));
     this.renderer.compile(s.scene, this.camera);
     this.keeper = s;
   }
@@ -515,6 +520,10 @@ export class RenderCore {
     if (this.input) this.input.points.dispose();
     this.renderer.dispose();
   }
+}
+
+function loopsMaterial() {
+  return new LineBasicMaterial({ vertexColors: true, depthTest: false, transparent: true });
 }
 
 function wireMaterial() {
