@@ -133,21 +133,25 @@ void reserveHeap(double bytes) {
 // The threaded core (core-mt) writes the pages a reconstruction is about to
 // take from above the break once, on a pool thread of their own, while the
 // caller's thread runs the Delaunay: each page's first write is a kernel
-// trap (~10 us on the bench VM; a 190k-point run takes ~60k of them, most in
-// the Delaunay and the poles stage, docs/benchmarks.md "Browser", sessions 9
-// and 10), and a page cannot ask V8 for huge pages or MADV_POPULATE_WRITE
-// (what the native build does, core/src/prefault.h). Each page gets an
-// atomic OR of 0 into its first word: a write access that changes no value
-// and, being one indivisible read-modify-write, loses no store the run
-// makes to the same word meanwhile (fresh heap memory is zero, and
-// dlmalloc clears what calloc returns from it anyway). Pages go in address
-// order from the break, where the allocator takes fresh memory first, so
-// the toucher, at tens of microseconds a page, keeps ahead of the
-// Delaunay's growth. It costs the pages' traps once, on another core: a
-// gain only where one is free, and resident memory for the estimate's pages
-// a run does not reach (at most kBytesPerPointReserve a point in all). The
-// pool has a worker for it (wasm/CMakeLists.txt); it is joined when the call
-// ends.
+// trap (a 190k-point run took ~50k of them on the core thread in the
+// Delaunay and the poles stage, ~2 us of system CPU each on the bench VM,
+// docs/benchmarks.md "Browser", sessions 10 and 11), and a page cannot ask
+// V8 for huge pages or MADV_POPULATE_WRITE (what the native build does,
+// core/src/prefault.h). Each page gets an atomic OR of 0 into its first
+// word: a write access that changes no value and, being one indivisible
+// read-modify-write, loses no store the run makes to the same word
+// meanwhile (fresh heap memory is zero, and dlmalloc clears what calloc
+// returns from it anyway). The access is volatile: LLVM folds an idempotent
+// relaxed RMW whose result is unused into a load, which maps no page for
+// writing (tests/js/page-toucher.test.js). Pages go in address order from
+// the break, where the allocator takes fresh memory first, so the toucher
+// (53k pages in ~0.35 s there) keeps ahead of the Delaunay's growth. It
+// must not call anything proxied to the calling thread (stdio is), which is
+// busy in the run until it joins. It costs the pages' traps once, on
+// another core: a gain only where one is free, and resident memory for the
+// estimate's pages a run does not reach (at most kBytesPerPointReserve a
+// point in all). The pool has a worker for it (wasm/CMakeLists.txt); it is
+// joined when the call ends.
 class PageToucher {
  public:
   PageToucher(uintptr_t begin, uintptr_t end) {

@@ -12,16 +12,17 @@ import { createThreadedCore } from './core-mt.js';
 // isolated: a second wasm thread would only take turns with the first. From
 // two on the threaded build runs, as the native CLI does on the same
 // machine (two threads on the 2-vCPU bench VM): its second thread takes the
-// poles' and the cocone's second halves, and a pool worker of its own writes
-// the run's fresh heap pages ahead of the core thread (wasm/bindings.cpp
+// poles' and the cocone's second halves (200k points: 0.7 s of the core
+// thread's CPU, loaded), and a pool worker of its own writes the run's
+// fresh heap pages ahead of the core thread (wasm/bindings.cpp
 // PageToucher), which took the core thread's first-write faults of a
-// 190k-point run from ~50k to ~2.5k (docs/benchmarks.md "Browser", session
-// 11). Until session 11 the threshold was 3 logical cores: without the
-// toucher, in the quiet runs of sessions 5 and 6, the threaded build was the
-// slower one at 1M points on that VM (worker compute 52.0-58.9 s against
-// 47.5-53.3 s; 200k a tie). `force` ('threaded' | 'universal', the page's
-// `core=` URL parameter) overrides that choice; threaded still needs
-// isolation.
+// 190k-point run's Delaunay and poles stage from ~50k to ~2.5k
+// (docs/benchmarks.md "Browser", session 11). Until session 11 the
+// threshold was 3 logical cores: without the toucher, in the quiet runs of
+// sessions 5 and 6, the threaded build was the slower one at 1M points on
+// that VM (worker compute 52.0-58.9 s against 47.5-53.3 s; 200k a tie).
+// `force` ('threaded' | 'universal', the page's `core=` URL parameter)
+// overrides that choice; threaded still needs isolation.
 const kMinCoresForThreads = 2;
 
 /**
