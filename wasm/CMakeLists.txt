@@ -16,7 +16,18 @@
 # tiering: 100k cube -7.5%, 47k torus -5.8%, 100k sphere +1.2% (-flto alone:
 # -2.9%, -2.4%, +8.3%); docs/benchmarks.md, "Session 6: the wasm Delaunay's
 # tiering and code generation".
+#
+# Exceptions: wasm exception handling in the universal build; Emscripten's
+# JS-based exceptions (-fexceptions) in the threaded one, because with
+# -pthread this toolchain's wasm exception handling never selects a catch
+# clause: `try { throw E{}; } catch (const E&) {}` escapes to JS as a
+# WebAssembly.Exception (Emscripten 3.1.6, with and without -flto), so every
+# core error of core-mt reached the page as "[object WebAssembly.Exception]"
+# (docs/benchmarks.md "Browser", session 11; tests/e2e/threads.test.js).
 set(CRUSTFILL_WASM_CXX_FLAGS -fwasm-exceptions -msimd128 -flto)
+if(CRUSTFILL_WASM_THREADS)
+  set(CRUSTFILL_WASM_CXX_FLAGS -fexceptions -msimd128 -flto)
+endif()
 set(CRUSTFILL_WASM_OPT_FLAGS -sBINARYEN_EXTRA_PASSES=--one-caller-inline-max-function-size=0)
 set(CRUSTFILL_WASM_FLAGS
   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createCore
@@ -36,13 +47,15 @@ if(CRUSTFILL_WASM_THREADS)
   # script): the same bindings with the passes of parallel.h on std::thread.
   # The pool is created with the module, before any call: a pthread can only
   # start on a worker that has loaded, and loading needs the event loop that
-  # a synchronous reconstruct() holds (TOOLCHAIN.md "pthreads"). One worker
-  # fewer than threads: the calling thread runs chunk 0. POOL_SIZE_STRICT=2
+  # a synchronous reconstruct() holds (TOOLCHAIN.md "pthreads"). As many
+  # workers as threads: the calling thread runs chunk 0 of a pass, and one
+  # worker writes the run's fresh pages ahead of it (bindings.cpp
+  # PageToucher). POOL_SIZE_STRICT=2
   # turns a thread beyond the pool into an error instead of a hang. Shared
   # memory can grow (to 4 GB, as the universal build); JS views of it are
   # re-fetched by the generated code (the -Wpthreads-mem-growth warning).
   set(CRUSTFILL_WASM_POOL
-    "Math.max(1,Math.min(navigator.hardwareConcurrency||1,${CRUSTFILL_WASM_MAX_THREADS})-1)")
+    "Math.max(1,Math.min(navigator.hardwareConcurrency||1,${CRUSTFILL_WASM_MAX_THREADS}))")
   target_compile_options(crustfill PRIVATE ${CRUSTFILL_WASM_CXX_FLAGS} -pthread)
   target_compile_definitions(crustfill PRIVATE CRUSTFILL_WASM_MAX_THREADS=${CRUSTFILL_WASM_MAX_THREADS})
   add_executable(core_wasm_mt bindings.cpp)

@@ -1,7 +1,7 @@
 // The two core builds in the page: served with COOP/COEP (vite preview of
 // dist/) the page is cross-origin isolated and the core worker runs the
 // threaded core-mt on min(navigator.hardwareConcurrency, 8) threads (by
-// default only with 3 or more logical cores; `core=threaded` forces it); the
+// default with 2 or more logical cores; `core=threaded` forces it); the
 // single-file build from file:// cannot be isolated and runs the universal
 // core.mjs on one. The same cloud must give byte-identical exported meshes
 // in both (parallel.h splits every pass the same way).
@@ -89,6 +89,28 @@ describe('threaded and universal core builds', () => {
     assert.ok(universal.ply.equals(threaded.ply), 'the exported PLY files are byte-identical');
   });
 
+  // Regression: core-mt was built with wasm exception handling, which with
+  // -pthread never catches in this toolchain (wasm/CMakeLists.txt), so every
+  // core error reached the page as "[object WebAssembly.Exception]".
+  test('the threaded core reports a read error as the core\'s message, not a WebAssembly.Exception', async () => {
+    const page = await browser.newPage({ viewport: { width: 800, height: 600 } });
+    try {
+      await page.goto(`${url}?core=threaded`);
+      assert.equal(await waitForState(page, ['done', 'error']), 'done', await readError(page));
+      assert.equal(await page.evaluate(() => document.body.dataset.coreBuild), 'threaded');
+      const header = 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n';
+      const state = await nextRun(page, () => page.setInputFiles('input[type=file][data-testid=file-input]',
+        { name: 'no-y.ply', mimeType: 'application/octet-stream', buffer: Buffer.from(`${header}1\n2\n3\n`) }));
+      assert.equal(state, 'error');
+      const message = await readError(page);
+      assert.doesNotMatch(message, /WebAssembly\.Exception/);
+      assert.match(message, /no-y\.ply/);
+      assert.match(message, /property 'y'/);
+    } finally {
+      await page.close();
+    }
+  });
+
   test('the dev server (npm start) is isolated too and serves core-mt as built', async () => {
     const dev = await createServer({
       configFile: `${kRepo}web/vite.config.js`,
@@ -105,7 +127,7 @@ describe('threaded and universal core builds', () => {
       let state = await waitForState(page, ['done', 'error'], 120000);
       assert.equal(state, 'done', await readError(page));
       assert.equal(await page.evaluate(() => document.body.dataset.coreBuild), 'threaded');
-      // Without the parameter: threaded from 3 logical cores on, else universal
+      // Without the parameter: threaded from 2 logical cores on, else universal
       // with a note that says why.
       await page.goto(base);
       state = await waitForState(page, ['done', 'error'], 120000);
@@ -115,8 +137,8 @@ describe('threaded and universal core builds', () => {
         note: document.body.dataset.coreNote,
         cores: navigator.hardwareConcurrency,
       }));
-      assert.equal(chosen.build, chosen.cores >= 3 ? 'threaded' : 'universal');
-      if (chosen.build === 'universal') assert.match(chosen.note, /logical cores/);
+      assert.equal(chosen.build, chosen.cores >= 2 ? 'threaded' : 'universal');
+      if (chosen.build === 'universal') assert.match(chosen.note, /logical core/);
       // core=universal wins over isolation.
       await page.goto(`${base}?core=universal`);
       state = await waitForState(page, ['done', 'error'], 120000);
