@@ -56,8 +56,9 @@
 // of them intersect except in a shared vertex or edge. Geometry is computed
 // on the vertices in lexicographic order and ties are broken by that order,
 // so the result does not depend on the input order. Cost: per candidate
-// evaluation one walk around an edge (k tetrahedra), lookups in an
-// open-addressing edge table only for edges not yet in a face (a face's
+// evaluation one walk around an edge (k tetrahedra), lookups of a vertex's
+// outgoing edges (a row of 8 per vertex, an open-addressing table beyond)
+// only for edges not yet in a face (a face's
 // opposite halfedge is kept in `twin`, its normal cached); O(E k log E) for
 // E evaluations, about twice the triangles added. Per round O(F) for the
 // loop marking, components, pinch and debris passes; the slit grid is built
@@ -69,6 +70,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <queue>
 
@@ -115,8 +117,7 @@ namespace {
 constexpr uint32_t kNone = 0xFFFFFFFFu;
 
 // Directed edge (a << 32 | b) -> halfedge, open addressing with linear
-// probing (the front looks edges up far more often than it changes them).
-// At most 3/4 full: half full measured fewer instructions but twice the
+// probing: VertexEdges' edges beyond a vertex's row. At most 3/4 full: half full measured fewer instructions but twice the
 // fresh pages, and a page fault costs more than the probes it saves
 // (benchmarks.md, session 5).
 class EdgeTable {
@@ -174,6 +175,89 @@ class EdgeTable {
   size_t used_ = 0;  // slots not empty (live or tombstones)
 };
 
+// Directed edge a -> b -> halfedge, for the front's many lookups: up to
+// kSlots outgoing edges of each vertex in a row of its own (targets, then
+// halfedges), the rest of a vertex's edges in an EdgeTable. A lookup
+// compares the kSlots targets of a at once (selects, no branch on the
+// answer) and probes the table only for a vertex with edges there (its
+// overflow count; a surface vertex has kSlots triangles or fewer but at a
+// few irregular samples and pinches). The hash table alone missed the L1
+// cache on almost every lookup on blobby.xyz (a random slot per query;
+// 219k of the front's 746k simulated read misses) and mispredicted its
+// probe loop's exits (230k); the rows are those of vertices near each other
+// in the local order, as the queries are. 8 slots x 8 B = 64 B per point,
+// less than the table's 2-4 slots of 12 B per halfedge that it replaces.
+// The contents are those of one table of all edges (an insert of an edge
+// present replaces its halfedge), so every answer is the same.
+class VertexEdges {
+ public:
+  static constexpr uint32_t kSlots = 8;
+  void reserve(size_t numPoints) {
+    // One 64-byte row per vertex (kSlots targets, then their halfedges),
+    // rows aligned to cache lines.
+    rows_.assign(2 * kSlots * numPoints + 15, kNone);
+    base_ = rows_.data();
+    while (reinterpret_cast<uintptr_t>(base_) % 64 != 0) ++base_;
+    overflow_.assign(numPoints, 0);
+    table_.reserve(0);
+  }
+  uint32_t find(uint32_t a, uint32_t b) const {
+    const uint32_t* t = row(a);
+    const uint32_t* h = t + kSlots;
+    // Masks, not a select per slot (which g++ made a branch per slot): at
+    // most one slot holds b; r is its halfedge, or all ones (kNone).
+    uint32_t found = 0, value = 0;
+    for (uint32_t k = 0; k < kSlots; ++k) {
+      const uint32_t m = 0u - uint32_t(t[k] == b);
+      found |= m;
+      value |= h[k] & m;
+    }
+    uint32_t r = value | ~found;
+    if (overflow_[a] != 0 && r == kNone) r = table_.find(key(a, b));
+    return r;
+  }
+  void insert(uint32_t a, uint32_t b, uint32_t value) {
+    uint32_t* t = row(a);
+    for (uint32_t k = 0; k < kSlots; ++k)
+      if (t[k] == b) {
+        t[kSlots + k] = value;
+        return;
+      }
+    if (overflow_[a] != 0 && table_.find(key(a, b)) != kNone) {
+      table_.insert(key(a, b), value);
+      return;
+    }
+    for (uint32_t k = 0; k < kSlots; ++k)
+      if (t[k] == kNone) {
+        t[k] = b;
+        t[kSlots + k] = value;
+        return;
+      }
+    table_.insert(key(a, b), value);
+    ++overflow_[a];
+  }
+  void erase(uint32_t a, uint32_t b) {
+    uint32_t* t = row(a);
+    for (uint32_t k = 0; k < kSlots; ++k)
+      if (t[k] == b) {
+        t[k] = kNone;
+        return;
+      }
+    if (overflow_[a] != 0 && table_.find(key(a, b)) != kNone) {
+      table_.erase(key(a, b));
+      --overflow_[a];
+    }
+  }
+
+ private:
+  static uint64_t key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
+  uint32_t* row(uint32_t a) const { return base_ + 2 * kSlots * size_t(a); }
+  std::vector<uint32_t> rows_;    // rows from base_; a target kNone is a free slot
+  uint32_t* base_ = nullptr;
+  std::vector<uint32_t> overflow_;  // #P, edges of the vertex in table_
+  EdgeTable table_;
+};
+
 // True when some edge of `tri` has one triangle: sorted undirected keys,
 // each twice on a closed surface. 8 bytes per halfedge, released on return
 // (less than the front's tables, which a closed result does not need).
@@ -207,7 +291,7 @@ struct Front {
   std::vector<uint32_t> oneTet;     // #P a tetrahedron with the vertex
   std::vector<uint32_t> useCount;   // #P triangles at the vertex
   std::vector<uint32_t> borderOut;  // #P outgoing border halfedges (fans)
-  EdgeTable edges;                  // directed edge -> halfedge 3f+i
+  VertexEdges edges;                // directed edge -> halfedge 3f+i
   std::vector<uint32_t> twin;       // #F*3 opposite halfedge, kNone on the border
   // Every halfedge that became a border halfedge (twin kNone) since the last
   // collectBorder, besides those on the border then; stale entries (no
@@ -261,9 +345,8 @@ struct Front {
         std::vector<uint32_t>& tr)
       : xyz(x), tets(t), options(o), boundary(b), tri(tr) {}
 
-  static uint64_t edgeKey(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
-  bool hasEdge(uint32_t a, uint32_t b) const { return edges.find(edgeKey(a, b)) != kNone; }
-  uint32_t edgeAt(uint32_t a, uint32_t b) const { return edges.find(edgeKey(a, b)); }
+  bool hasEdge(uint32_t a, uint32_t b) const { return edges.find(a, b) != kNone; }
+  uint32_t edgeAt(uint32_t a, uint32_t b) const { return edges.find(a, b); }
   const double* pt(uint32_t v) const { return xyz + 3 * size_t(v); }
   double dist2(uint32_t a, uint32_t b) const {
     const double* p = pt(a);
@@ -281,10 +364,10 @@ struct Front {
     useCount.assign(numPoints, 0);
     borderOut.assign(numPoints, 0);
     const size_t numFaces = tri.size() / 3;
-    edges.reserve(tri.size() + tri.size() / 4);
+    edges.reserve(numPoints);
     for (uint32_t f = 0; f < numFaces; ++f)
       for (int i = 0; i < 3; ++i) {
-        edges.insert(edgeKey(tri[3 * f + i], tri[3 * f + (i + 1) % 3]), 3 * f + uint32_t(i));
+        edges.insert(tri[3 * f + i], tri[3 * f + (i + 1) % 3], 3 * f + uint32_t(i));
         ++useCount[tri[3 * f + i]];
       }
     // Per halfedge the table holds (the last of repeated directed edges, as
@@ -704,7 +787,7 @@ struct Front {
   }
 
   void addEdge(uint32_t u, uint32_t v, uint32_t he) {
-    edges.insert(edgeKey(u, v), he);
+    edges.insert(u, v, he);
     const uint32_t g = edgeAt(v, u);
     twin[he] = g;
     if (g != kNone) twin[g] = he;
@@ -715,7 +798,7 @@ struct Front {
   }
   void removeEdge(uint32_t u, uint32_t v) {
     const uint32_t he = edgeAt(u, v);
-    edges.erase(edgeKey(u, v));
+    edges.erase(u, v);
     const uint32_t g = he == kNone ? kNone : twin[he];
     if (he != kNone) twin[he] = kNone;
     if (g != kNone) twin[g] = kNone;
