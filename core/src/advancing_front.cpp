@@ -826,27 +826,37 @@ struct Front {
     comp.assign(numFaces, kNone);
     vertFace.assign(tets.numPoints, kNone);
     parent.clear();
-    std::vector<uint32_t> stack;
+    // A depth-first search with the pushes counted, not branched on: about
+    // one twin in two is labelled already (a coin for the predictor). Every
+    // twin is written above the top, which moves past the unlabelled ones
+    // only; a face is pushed once, so numFaces + 1 entries suffice. A twin
+    // that is none or among later faces reads as f itself (labelled), and
+    // the label written is the min of the old one and id, the largest so
+    // far: kNone becomes id, a label stays. Same pushes in the same order.
+    std::vector<uint32_t>& stack = compStack;
+    stack.resize(size_t(numFaces) + 1);
     for (uint32_t f0 = 0; f0 < numFaces; ++f0) {
       if (dead[f0] || comp[f0] != kNone) continue;
       const uint32_t id = uint32_t(parent.size());
       parent.push_back(id);
       comp[f0] = id;
-      stack.assign(1, f0);
-      while (!stack.empty()) {
-        const uint32_t f = stack.back();
-        stack.pop_back();
+      size_t top = 0;
+      stack[top++] = f0;
+      while (top != 0) {
+        const uint32_t f = stack[--top];
         for (int i = 0; i < 3; ++i) {
           vertFace[tri[3 * f + i]] = f;
           const uint32_t g = twin[3 * f + i];
-          if (g != kNone && g / 3 < numFaces && comp[g / 3] == kNone) {
-            comp[g / 3] = id;
-            stack.push_back(g / 3);
-          }
+          const uint32_t gf = g == kNone || g / 3 >= numFaces ? f : g / 3;
+          const bool take = comp[gf] == kNone;
+          comp[gf] = std::min(comp[gf], id);
+          stack[top] = gf;
+          top += take;
         }
       }
     }
   }
+  mutable std::vector<uint32_t> compStack;  // labelComponents' scratch
 
   std::vector<uint32_t> seeds;  // grow's scratch
   // Grows the front from every border halfedge until no candidate is left.
