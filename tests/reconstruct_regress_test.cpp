@@ -330,6 +330,65 @@ TEST(ReconstructRegress, FrontOptionsKeepACleanManifold) {
   }
 }
 
+// The front keeps up to 8 outgoing edges of a vertex in a row of its own and
+// the rest in a hash table (advancing_front.cpp, VertexEdges). The poles of
+// a latitude-longitude sphere have 32 triangles each, so most of their edges
+// are in the table: a lookup that missed them would see the pole's edges as
+// absent and add triangles over them. A wedge cut from a pole's fan must
+// come back smaller or closed, and the result a clean manifold.
+TEST(ReconstructRegress, FrontFindsTheEdgesOfVerticesWithManyTriangles) {
+  testing::SampledSurface s;
+  const int numLon = 32, numLat = 16;
+  const double pi = 3.14159265358979323846;
+  for (int pole = -1; pole <= 1; pole += 2) s.xyz.insert(s.xyz.end(), {0.0, 0.0, double(pole)});
+  for (int i = 1; i < numLat; ++i)
+    for (int j = 0; j < numLon; ++j) {
+      const double theta = pi * i / numLat, phi = 2 * pi * (j + 0.5 * (i % 2)) / numLon;
+      s.xyz.insert(s.xyz.end(),
+                   {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                    std::cos(theta)});
+    }
+  Extracted e;
+  ASSERT_TRUE(extracted(s, e));
+  const SurfaceReport whole = inspectLocal(e, e.tri);
+  ASSERT_EQ(whole.boundaryLoopSizes.size(), 0u);
+  // The poles' valence: more than a row holds.
+  std::vector<uint32_t> valence(e.rn.order.toInput.size(), 0);
+  for (uint32_t v : e.tri) ++valence[v];
+  ASSERT_GT(*std::max_element(valence.begin(), valence.end()), 16u);
+  // Cut a wedge of the north pole's fan (the triangles there whose centroid
+  // has phi in [0, 1.2)): the front closes it with the pole's edges.
+  std::vector<uint32_t> cut;
+  const double* xyz = e.rn.local.data();
+  for (size_t f = 0; f < e.tri.size() / 3; ++f) {
+    bool pole = false;
+    double c[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+      const double* p = xyz + 3 * size_t(e.tri[3 * f + k]);
+      pole = pole || p[2] == 1.0;
+      for (int d = 0; d < 3; ++d) c[d] += p[d];
+    }
+    const double phi = std::atan2(c[1], c[0]);
+    if (!(pole && phi >= 0 && phi < 1.2))
+      cut.insert(cut.end(), e.tri.begin() + long(3 * f), e.tri.begin() + long(3 * f + 3));
+  }
+  ASSERT_LT(cut.size(), e.tri.size() - 9);
+  const SurfaceReport open = inspectLocal(e, cut);
+  ASSERT_EQ(open.boundaryLoopSizes.size(), 1u);
+  std::vector<uint32_t> tri = cut;
+  EXPECT_GT(advanceFront(xyz, e.rn.tets, e.boundary, FrontOptions(), tri), 0u);
+  const SurfaceReport r = inspectLocal(e, tri);
+  expectCleanFront(e, tri, r);
+  // Closed, or a shorter loop (the front leaves what it cannot close well).
+  size_t border = 0;
+  for (size_t n : r.boundaryLoopSizes) border += n;
+  EXPECT_LE(r.boundaryLoopSizes.size(), 1u);
+  EXPECT_LT(border, open.boundaryLoopSizes[0]);
+  EXPECT_EQ(r.components, 1u);
+  EXPECT_EQ(r.genus, 0);
+  EXPECT_GT(tri.size(), cut.size());
+}
+
 // The slits' intersection tests scan the faces while they are few and use
 // a face grid beyond (FrontOptions::slitScans): either way the same answers,
 // so the same triangles, and the slits really are closed here (the output

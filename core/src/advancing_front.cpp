@@ -216,25 +216,27 @@ class VertexEdges {
     if (overflow_[a] != 0 && r == kNone) r = table_.find(key(a, b));
     return r;
   }
-  void insert(uint32_t a, uint32_t b, uint32_t value) {
+  // Returns whether a -> b was there (its halfedge is replaced).
+  bool insert(uint32_t a, uint32_t b, uint32_t value) {
     uint32_t* t = row(a);
     for (uint32_t k = 0; k < kSlots; ++k)
       if (t[k] == b) {
         t[kSlots + k] = value;
-        return;
+        return true;
       }
     if (overflow_[a] != 0 && table_.find(key(a, b)) != kNone) {
       table_.insert(key(a, b), value);
-      return;
+      return true;
     }
     for (uint32_t k = 0; k < kSlots; ++k)
       if (t[k] == kNone) {
         t[k] = b;
         t[kSlots + k] = value;
-        return;
+        return false;
       }
     table_.insert(key(a, b), value);
     ++overflow_[a];
+    return false;
   }
   void erase(uint32_t a, uint32_t b) {
     uint32_t* t = row(a);
@@ -365,22 +367,21 @@ struct Front {
     borderOut.assign(numPoints, 0);
     const size_t numFaces = tri.size() / 3;
     edges.reserve(numPoints);
+    bool repeated = false;  // a directed edge inserted twice
     for (uint32_t f = 0; f < numFaces; ++f)
       for (int i = 0; i < 3; ++i) {
-        edges.insert(tri[3 * f + i], tri[3 * f + (i + 1) % 3], 3 * f + uint32_t(i));
+        repeated |= edges.insert(tri[3 * f + i], tri[3 * f + (i + 1) % 3], 3 * f + uint32_t(i));
         ++useCount[tri[3 * f + i]];
       }
     // Per halfedge the table holds (the last of repeated directed edges, as
     // a pass over the table's entries would see them): no pass over the
-    // whole table, which is larger.
+    // whole table, which is larger. Without repeats every halfedge is its
+    // edge's (no lookup to tell).
     twin.assign(tri.size(), kNone);
-    bool repeated = false, border = false;
+    bool border = false;
     for (uint32_t he = 0; he < tri.size(); ++he) {
       const uint32_t a = tri[he], b = tri[nextHe(he)];
-      if (edgeAt(a, b) != he) {
-        repeated = true;
-        continue;
-      }
+      if (repeated && edgeAt(a, b) != he) continue;
       twin[he] = edgeAt(b, a);
       if (twin[he] == kNone) ++borderOut[a], border = true;
     }
