@@ -56,8 +56,9 @@
 // of them intersect except in a shared vertex or edge. Geometry is computed
 // on the vertices in lexicographic order and ties are broken by that order,
 // so the result does not depend on the input order. Cost: per candidate
-// evaluation one walk around an edge (k tetrahedra), lookups in an
-// open-addressing edge table only for edges not yet in a face (a face's
+// evaluation one walk around an edge (k tetrahedra), lookups of a vertex's
+// outgoing edges (a row of 8 per vertex, an open-addressing table beyond)
+// only for edges not yet in a face (a face's
 // opposite halfedge is kept in `twin`, its normal cached); O(E k log E) for
 // E evaluations, about twice the triangles added. Per round O(F) for the
 // loop marking, components, pinch and debris passes; the slit grid is built
@@ -69,6 +70,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <queue>
 
@@ -115,8 +117,7 @@ namespace {
 constexpr uint32_t kNone = 0xFFFFFFFFu;
 
 // Directed edge (a << 32 | b) -> halfedge, open addressing with linear
-// probing (the front looks edges up far more often than it changes them).
-// At most 3/4 full: half full measured fewer instructions but twice the
+// probing: VertexEdges' edges beyond a vertex's row. At most 3/4 full: half full measured fewer instructions but twice the
 // fresh pages, and a page fault costs more than the probes it saves
 // (benchmarks.md, session 5).
 class EdgeTable {
@@ -174,6 +175,91 @@ class EdgeTable {
   size_t used_ = 0;  // slots not empty (live or tombstones)
 };
 
+// Directed edge a -> b -> halfedge, for the front's many lookups: up to
+// kSlots outgoing edges of each vertex in a row of its own (targets, then
+// halfedges), the rest of a vertex's edges in an EdgeTable. A lookup
+// compares the kSlots targets of a at once (selects, no branch on the
+// answer) and probes the table only for a vertex with edges there (its
+// overflow count; a surface vertex has kSlots triangles or fewer but at a
+// few irregular samples and pinches). The hash table alone missed the L1
+// cache on almost every lookup on blobby.xyz (a random slot per query;
+// 219k of the front's 746k simulated read misses) and mispredicted its
+// probe loop's exits (230k); the rows are those of vertices near each other
+// in the local order, as the queries are. 8 slots x 8 B = 64 B per point,
+// less than the table's 2-4 slots of 12 B per halfedge that it replaces.
+// The contents are those of one table of all edges (an insert of an edge
+// present replaces its halfedge), so every answer is the same.
+class VertexEdges {
+ public:
+  static constexpr uint32_t kSlots = 8;
+  void reserve(size_t numPoints) {
+    // One 64-byte row per vertex (kSlots targets, then their halfedges),
+    // rows aligned to cache lines.
+    rows_.assign(2 * kSlots * numPoints + 15, kNone);
+    base_ = rows_.data();
+    while (reinterpret_cast<uintptr_t>(base_) % 64 != 0) ++base_;
+    overflow_.assign(numPoints, 0);
+    table_.reserve(0);
+  }
+  uint32_t find(uint32_t a, uint32_t b) const {
+    const uint32_t* t = row(a);
+    const uint32_t* h = t + kSlots;
+    // Masks, not a select per slot (which g++ made a branch per slot): at
+    // most one slot holds b; r is its halfedge, or all ones (kNone).
+    uint32_t found = 0, value = 0;
+    for (uint32_t k = 0; k < kSlots; ++k) {
+      const uint32_t m = 0u - uint32_t(t[k] == b);
+      found |= m;
+      value |= h[k] & m;
+    }
+    uint32_t r = value | ~found;
+    if (overflow_[a] != 0 && r == kNone) r = table_.find(key(a, b));
+    return r;
+  }
+  // Returns whether a -> b was there (its halfedge is replaced).
+  bool insert(uint32_t a, uint32_t b, uint32_t value) {
+    uint32_t* t = row(a);
+    for (uint32_t k = 0; k < kSlots; ++k)
+      if (t[k] == b) {
+        t[kSlots + k] = value;
+        return true;
+      }
+    if (overflow_[a] != 0 && table_.find(key(a, b)) != kNone) {
+      table_.insert(key(a, b), value);
+      return true;
+    }
+    for (uint32_t k = 0; k < kSlots; ++k)
+      if (t[k] == kNone) {
+        t[k] = b;
+        t[kSlots + k] = value;
+        return false;
+      }
+    table_.insert(key(a, b), value);
+    ++overflow_[a];
+    return false;
+  }
+  void erase(uint32_t a, uint32_t b) {
+    uint32_t* t = row(a);
+    for (uint32_t k = 0; k < kSlots; ++k)
+      if (t[k] == b) {
+        t[k] = kNone;
+        return;
+      }
+    if (overflow_[a] != 0 && table_.find(key(a, b)) != kNone) {
+      table_.erase(key(a, b));
+      --overflow_[a];
+    }
+  }
+
+ private:
+  static uint64_t key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
+  uint32_t* row(uint32_t a) const { return base_ + 2 * kSlots * size_t(a); }
+  std::vector<uint32_t> rows_;    // rows from base_; a target kNone is a free slot
+  uint32_t* base_ = nullptr;
+  std::vector<uint32_t> overflow_;  // #P, edges of the vertex in table_
+  EdgeTable table_;
+};
+
 // True when some edge of `tri` has one triangle: sorted undirected keys,
 // each twice on a closed surface. 8 bytes per halfedge, released on return
 // (less than the front's tables, which a closed result does not need).
@@ -207,7 +293,7 @@ struct Front {
   std::vector<uint32_t> oneTet;     // #P a tetrahedron with the vertex
   std::vector<uint32_t> useCount;   // #P triangles at the vertex
   std::vector<uint32_t> borderOut;  // #P outgoing border halfedges (fans)
-  EdgeTable edges;                  // directed edge -> halfedge 3f+i
+  VertexEdges edges;                // directed edge -> halfedge 3f+i
   std::vector<uint32_t> twin;       // #F*3 opposite halfedge, kNone on the border
   // Every halfedge that became a border halfedge (twin kNone) since the last
   // collectBorder, besides those on the border then; stale entries (no
@@ -261,9 +347,8 @@ struct Front {
         std::vector<uint32_t>& tr)
       : xyz(x), tets(t), options(o), boundary(b), tri(tr) {}
 
-  static uint64_t edgeKey(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
-  bool hasEdge(uint32_t a, uint32_t b) const { return edges.find(edgeKey(a, b)) != kNone; }
-  uint32_t edgeAt(uint32_t a, uint32_t b) const { return edges.find(edgeKey(a, b)); }
+  bool hasEdge(uint32_t a, uint32_t b) const { return edges.find(a, b) != kNone; }
+  uint32_t edgeAt(uint32_t a, uint32_t b) const { return edges.find(a, b); }
   const double* pt(uint32_t v) const { return xyz + 3 * size_t(v); }
   double dist2(uint32_t a, uint32_t b) const {
     const double* p = pt(a);
@@ -281,23 +366,22 @@ struct Front {
     useCount.assign(numPoints, 0);
     borderOut.assign(numPoints, 0);
     const size_t numFaces = tri.size() / 3;
-    edges.reserve(tri.size() + tri.size() / 4);
+    edges.reserve(numPoints);
+    bool repeated = false;  // a directed edge inserted twice
     for (uint32_t f = 0; f < numFaces; ++f)
       for (int i = 0; i < 3; ++i) {
-        edges.insert(edgeKey(tri[3 * f + i], tri[3 * f + (i + 1) % 3]), 3 * f + uint32_t(i));
+        repeated |= edges.insert(tri[3 * f + i], tri[3 * f + (i + 1) % 3], 3 * f + uint32_t(i));
         ++useCount[tri[3 * f + i]];
       }
     // Per halfedge the table holds (the last of repeated directed edges, as
     // a pass over the table's entries would see them): no pass over the
-    // whole table, which is larger.
+    // whole table, which is larger. Without repeats every halfedge is its
+    // edge's (no lookup to tell).
     twin.assign(tri.size(), kNone);
-    bool repeated = false, border = false;
+    bool border = false;
     for (uint32_t he = 0; he < tri.size(); ++he) {
       const uint32_t a = tri[he], b = tri[nextHe(he)];
-      if (edgeAt(a, b) != he) {
-        repeated = true;
-        continue;
-      }
+      if (repeated && edgeAt(a, b) != he) continue;
       twin[he] = edgeAt(b, a);
       if (twin[he] == kNone) ++borderOut[a], border = true;
     }
@@ -704,7 +788,7 @@ struct Front {
   }
 
   void addEdge(uint32_t u, uint32_t v, uint32_t he) {
-    edges.insert(edgeKey(u, v), he);
+    edges.insert(u, v, he);
     const uint32_t g = edgeAt(v, u);
     twin[he] = g;
     if (g != kNone) twin[g] = he;
@@ -715,7 +799,7 @@ struct Front {
   }
   void removeEdge(uint32_t u, uint32_t v) {
     const uint32_t he = edgeAt(u, v);
-    edges.erase(edgeKey(u, v));
+    edges.erase(u, v);
     const uint32_t g = he == kNone ? kNone : twin[he];
     if (he != kNone) twin[he] = kNone;
     if (g != kNone) twin[g] = kNone;
@@ -743,27 +827,37 @@ struct Front {
     comp.assign(numFaces, kNone);
     vertFace.assign(tets.numPoints, kNone);
     parent.clear();
-    std::vector<uint32_t> stack;
+    // A depth-first search with the pushes counted, not branched on: about
+    // one twin in two is labelled already (a coin for the predictor). Every
+    // twin is written above the top, which moves past the unlabelled ones
+    // only; a face is pushed once, so numFaces + 1 entries suffice. A twin
+    // that is none or among later faces reads as f itself (labelled), and
+    // the label written is the min of the old one and id, the largest so
+    // far: kNone becomes id, a label stays. Same pushes in the same order.
+    std::vector<uint32_t>& stack = compStack;
+    stack.resize(size_t(numFaces) + 1);
     for (uint32_t f0 = 0; f0 < numFaces; ++f0) {
       if (dead[f0] || comp[f0] != kNone) continue;
       const uint32_t id = uint32_t(parent.size());
       parent.push_back(id);
       comp[f0] = id;
-      stack.assign(1, f0);
-      while (!stack.empty()) {
-        const uint32_t f = stack.back();
-        stack.pop_back();
+      size_t top = 0;
+      stack[top++] = f0;
+      while (top != 0) {
+        const uint32_t f = stack[--top];
         for (int i = 0; i < 3; ++i) {
           vertFace[tri[3 * f + i]] = f;
           const uint32_t g = twin[3 * f + i];
-          if (g != kNone && g / 3 < numFaces && comp[g / 3] == kNone) {
-            comp[g / 3] = id;
-            stack.push_back(g / 3);
-          }
+          const uint32_t gf = g == kNone || g / 3 >= numFaces ? f : g / 3;
+          const bool take = comp[gf] == kNone;
+          comp[gf] = std::min(comp[gf], id);
+          stack[top] = gf;
+          top += take;
         }
       }
     }
   }
+  mutable std::vector<uint32_t> compStack;  // labelComponents' scratch
 
   std::vector<uint32_t> seeds;  // grow's scratch
   // Grows the front from every border halfedge until no candidate is left.
