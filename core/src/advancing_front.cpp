@@ -336,9 +336,18 @@ struct Front {
     std::array<uint32_t, 3> key;  // ranks of the facet's vertices, sorted
     uint32_t he, w;
     uint32_t tet;                           // a tetrahedron with the facet
-    bool operator<(const Entry& o) const {  // priority_queue pops the largest
+    // A total order: priority_queue pops the largest, and entries that tie
+    // would come out in an order of the library's heap (the same facet is
+    // often the best of two border halfedges with the same score): libc++
+    // (wasm) and libstdc++ (native) then added the same triangles in other
+    // orders, and on sphere_20k.xyz other triangles (tests/js/
+    // native-parity.test.js, "tied front entries"). Ties go to the lower
+    // halfedge, then the lower tetrahedron.
+    bool operator<(const Entry& o) const {
       if (score != o.score) return score > o.score;
-      return key > o.key;
+      if (key != o.key) return key > o.key;
+      if (he != o.he) return he > o.he;
+      return tet > o.tet;
     }
   };
   std::priority_queue<Entry> queue;

@@ -11,7 +11,7 @@ import { join } from 'node:path';
 import { after, before, describe, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
 import { loadCore } from './load-core.js';
-import { fibonacciSphere, openCube, randomCube, toOff, toXyz } from './shapes.js';
+import { fibonacciSphere, noisySphere, openCube, randomCube, toOff, toXyz } from './shapes.js';
 
 const kCli = fileURLToPath(new URL('../../build/native/cli/crustfill', import.meta.url));
 let core;
@@ -130,6 +130,29 @@ describe('native CLI and wasm give the same outputs', () => {
     const bytes = core.writeMesh(rec.positions, rec.triangles, 'ply', {});
     assert.ok(Buffer.from(bytes).equals(readFileSync(out)), 'reconstructed meshes differ');
   });
+
+  // Regression (session 11): the advancing front's queue ordered its entries
+  // by score and facet only; the same facet proposed from two border
+  // halfedges with the same score then came out in the order of the
+  // library's heap, which libc++ (wasm) and libstdc++ (native) build
+  // differently: the same triangles in other orders on these clouds (and
+  // other triangles on sphere_20k.xyz). Three noisy spheres, all three
+  // different before the fix.
+  for (const [n, seed] of [[3000, 2], [3000, 3], [4000, 1]]) {
+    test(`reconstruct --fill none, tied front entries (noisy sphere ${n}, seed ${seed}): identical mesh`, (t) => {
+      const pts = noisySphere(n, 0.02, seed);
+      const input = file(`noisy-${n}-${seed}.xyz`, toXyz(pts));
+      const out = join(dir, `noisy-${n}-${seed}.ply`);
+      const native = cli('reconstruct', input, '-o', out, '--fill', 'none', '--quiet');
+      const rec = bothOrNeither(t, native, () => {
+        const m = core.readMesh(new Uint8Array(readFileSync(input)), 'noisy.xyz', {});
+        return core.reconstruct(m.positions, {});
+      });
+      if (!rec) return;
+      const bytes = core.writeMesh(rec.positions, rec.triangles, 'ply', {});
+      assert.ok(Buffer.from(bytes).equals(readFileSync(out)), 'reconstructed meshes differ');
+    });
+  }
 
   for (const strategy of ['angle', 'length', 'neighbours', 'minweight']) {
     test(`fill --fill ${strategy}: identical mesh`, (t) => {

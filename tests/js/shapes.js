@@ -23,6 +23,17 @@ export function fibonacciSphere(n, radius = 1) {
   return out;
 }
 
+/**
+ * fibonacciSphere(n) with every coordinate moved by up to +-noise (uniform,
+ * lcg(seed)): a noisy scan, where the advancing front closes many gaps.
+ */
+export function noisySphere(n, noise, seed) {
+  const rnd = lcg(seed);
+  const out = fibonacciSphere(n);
+  for (let i = 0; i < out.length; ++i) out[i] += noise * (2 * rnd() - 1);
+  return out;
+}
+
 /** n points uniform in the unit cube. */
 // A sphere with a cap of samples removed: its reconstruction has one hole
 // (21 edges with these defaults; with 1500 samples the advancing front
