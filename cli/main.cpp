@@ -92,6 +92,8 @@ const char* kHelp =
     "  --no-improve-boundaries    leave boundaries (loops longer than N) alone\n"
     "  --refine                   refine the filled patches\n"
     "  --fair                     fair the filled patches\n"
+    "  --fair-weights W           cotangent|uniform: the fairing's Laplacian (default\n"
+    "                             cotangent)\n"
     "  --minweight-max-edges N    minweight falls back to ear cutting above N edges\n"
     "                             (default 200)\n"
     "\n"
@@ -258,6 +260,16 @@ Args parseArgs(int argc, char** argv) {
     } else if (arg == "--fair") {
       takes(kWithFill);
       a.fill.fair = true;
+    } else if (arg == "--fair-weights") {
+      takes(kWithFill);
+      const std::string s = valueOf();
+      if (s == "cotangent") {
+        a.fill.fairWeights = FairWeights::Cotangent;
+      } else if (s == "uniform") {
+        a.fill.fairWeights = FairWeights::Uniform;
+      } else {
+        throw UsageError{"--fair-weights expects cotangent|uniform, got '" + s + "'"};
+      }
     } else if (arg == "--minweight-max-edges") {
       takes(kWithFill);
       a.fill.minWeightMaxEdges = parseCount(arg, valueOf(), 3);

@@ -238,7 +238,7 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(r.status, 0);
   for (const char* option :
        {"--fill", "--max-hole-edges", "--stats", "--quiet", "--validate", "--cocone-angle",
-        "--hole-angle-limit", "--boundary-angle-limit", "--refine", "--fair", "--drop-nonfinite",
+        "--hole-angle-limit", "--boundary-angle-limit", "--refine", "--fair", "--fair-weights", "--drop-nonfinite",
         "--ascii", "--threads", "--undersampled-edge-factor", "reconstruct", "fill", "delaunay",
         "inspect", "convert"})
     EXPECT_NE(r.out.find(option), std::string::npos) << option;

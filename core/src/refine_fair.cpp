@@ -29,10 +29,16 @@
 // Not supported: fairing without refinement moves nothing (the plain patch
 // has no interior vertex); holes that visit a vertex twice are refined but the
 // fairing treats them like any other.
+// Eigen without its SIMD kernels: SSE2 natively and none in wasm summed the
+// solver's products in other orders, so the faired vertices differed in
+// their last bits between the two builds (tests/js/native-parity.test.js,
+// "fair"). The systems are one patch's interior vertices: small.
+#define EIGEN_DONT_VECTORIZE
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
 #include <array>
 #include <cmath>
+#include <algorithm>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -185,8 +191,22 @@ bool fairPatch(PatchMesh& m, const std::vector<Face>& patch, const HolePolygon& 
       const uint32_t a = t[i], b = t[(i + 1) % 3], c = t[(i + 2) % 3];
       double wt = 1.0;
       if (weights == FairWeights::Cotangent) {
-        const double ang = angleAt(m.point(a), m.point(c), m.point(b));
-        wt = 0.5 * std::cos(ang) / std::max(std::sin(ang), 1e-12);
+        // cot of the angle at c = (u . v) / |u x v|, with |u x v| at least
+        // 1e-12 |u| |v| (sin >= 1e-12): arithmetic and sqrt only, which
+        // IEEE rounds alike everywhere, where cos and sin of atan2's angle
+        // took libm's last bits (glibc natively, musl in wasm).
+        const double* pa = m.point(a);
+        const double* pb = m.point(b);
+        const double* pc = m.point(c);
+        const double u[3] = {pa[0] - pc[0], pa[1] - pc[1], pa[2] - pc[2]};
+        const double v[3] = {pb[0] - pc[0], pb[1] - pc[1], pb[2] - pc[2]};
+        const double x[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                             u[0] * v[1] - u[1] * v[0]};
+        const double dot = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+        const double sinTimes = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+        const double lengths = std::sqrt((u[0] * u[0] + u[1] * u[1] + u[2] * u[2]) *
+                                         (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+        wt = 0.5 * dot / std::max(sinTimes, 1e-12 * lengths);
       }
       w[directedKey(a, b)] += wt;
       w[directedKey(b, a)] += wt;
@@ -203,8 +223,14 @@ bool fairPatch(PatchMesh& m, const std::vector<Face>& patch, const HolePolygon& 
   // the weight sum, and keeping their signs, is what follows the curvature
   // (holes_bench, minweight + refine + fair: sphere-holes 6.6e-6 -> 3.6e-6,
   // torus-holes 8.6e-6 -> 4.9e-6 of the diagonal).
+  // In key order, not the hash table's: the ring's column numbers and each
+  // row's order (hence the solver's sums) would follow the library's buckets,
+  // and the wasm build (libc++) faired to other coordinates than the native
+  // one (libstdc++; tests/js/native-parity.test.js, "fair").
+  std::vector<std::pair<uint64_t, double>> byKey(w.begin(), w.end());
+  std::sort(byKey.begin(), byKey.end());
   std::vector<std::vector<std::pair<int, double>>> rowsOfL(static_cast<size_t>(numRows));
-  for (const auto& [key, wt] : w) {
+  for (const auto& [key, wt] : byKey) {
     const uint32_t a = uint32_t(key >> 32), b = uint32_t(key & 0xFFFFFFFFu);
     auto it = col.find(a);
     if (it == col.end() || it->second >= numRows) continue;

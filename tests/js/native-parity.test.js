@@ -168,6 +168,39 @@ describe('native CLI and wasm give the same outputs', () => {
     });
   }
 
+  // Regression (session 11): the fairing's cotangent weights came from libm's
+  // cos and sin (glibc natively, musl in wasm), its ring columns from a hash
+  // table's order and its solver's sums from Eigen's SIMD kernels (SSE2
+  // natively), so the faired vertices differed in their last bits between
+  // the builds (up to 1.2e-15 on blobby_3cc.off). A sphere with holes cut
+  // around six of its samples, filled, refined and faired.
+  for (const weights of ['cotangent', 'uniform']) {
+    test(`fill --refine --fair (${weights} weights): identical mesh`, (t) => {
+      const sphere = core.reconstruct(fibonacciSphere(1500), {});
+      const p = sphere.positions;
+      const centres = [0, 250, 500, 750, 1000, 1250];
+      const radius = [0.12, 0.16, 0.2, 0.14, 0.18, 0.22];
+      const tri = [];
+      for (let f = 0; f < sphere.triangles.length; f += 3) {
+        const v = sphere.triangles[f];
+        const cut = centres.some((c, k) =>
+          Math.hypot(p[3 * v] - p[3 * c], p[3 * v + 1] - p[3 * c + 1], p[3 * v + 2] - p[3 * c + 2]) < radius[k]);
+        if (!cut) tri.push(sphere.triangles[f], sphere.triangles[f + 1], sphere.triangles[f + 2]);
+      }
+      const input = file(`holes-${weights}.off`, toOff(p, tri));
+      const out = join(dir, `holes-${weights}.ply`);
+      const native = cli('fill', input, '-o', out, '--refine', '--fair', '--fair-weights', weights, '--quiet');
+      const fill = bothOrNeither(t, native, () => {
+        const m = core.readMesh(new Uint8Array(readFileSync(input)), 'holes.off', {});
+        return core.fillHoles(m.positions, m.triangles, { refine: true, fair: true, fairWeights: weights });
+      });
+      if (!fill) return;
+      assert.ok(fill.positions.length > p.length, 'the refinement added no vertex to fair');
+      const bytes = core.writeMesh(fill.positions, fill.triangles, 'ply', {});
+      assert.ok(Buffer.from(bytes).equals(readFileSync(out)), 'faired meshes differ');
+    });
+  }
+
   test('reconstruct + fill (defaults) on an undersampled sphere: identical mesh and counts', (t) => {
     // A sphere with a cap removed: reconstruction leaves a hole, filling closes it.
     const all = fibonacciSphere(1200);
