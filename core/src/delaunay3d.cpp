@@ -303,12 +303,27 @@ class Builder {
   // destructor, so under Emscripten's JS exceptions (-fexceptions) its calls
   // into the predicates are plain calls. Inlined into triangulate(), whose
   // vectors need cleanup, every predicate call became an invoke_* round trip
-  // through JavaScript.
+  // through JavaScript. Its three parts, the walk, the cavity search and the
+  // star, are out of line too, so that a profile (perf natively, V8's
+  // --perf-basic-prof or --cpu-prof in wasm) gives each its own time: on
+  // the 190k torus the search is 2.8x native's time in wasm, the walk 1.4x,
+  // the star 1.6x (docs/benchmarks.md, session 11). The three calls per point
+  // cost 0.2% more instructions natively, none in wasm (47k torus).
   __attribute__((noinline)) void insert(uint32_t pi) {
     const double* p = tet::point(xyz_, pi);
     inserted_ = pi;
-    uint32_t t0 = locate(p);
+    const uint32_t t0 = locate(p);
     CRUSTFILL_DEBUG_ASSERT(inConflict(t0, p));
+    const uint32_t numLocal = searchCavity(t0, pi);
+    buildStar(t0, numLocal);
+  }
+
+  // The cavity of p = point pi from t0, in conflict with it (cavity_, its
+  // boundary faces in boundary_, the tested tetrahedra outside it in
+  // touched_), with the boundary's vertices numbered (localId_, localVerts_);
+  // returns how many were numbered.
+  __attribute__((noinline)) uint32_t searchCavity(uint32_t t0, uint32_t pi) {
+    const double* p = tet::point(xyz_, pi);
     cavity_.clear();
     boundary_.clear();
     touched_.clear();
@@ -410,6 +425,15 @@ class Builder {
     }
     touchSink_ += touched;
     for (uint32_t u : touched_) verts[4 * size_t(u) + kOutside] &= kVertexMask;
+    return numLocal;
+  }
+
+  // Replaces the cavity found by searchCavity() from t0 by the star of its
+  // point, numLocal boundary vertices numbered.
+  __attribute__((noinline)) void buildStar(uint32_t t0, uint32_t numLocal) {
+    uint32_t* verts = verts_.data();
+    uint8_t* const localId = localId_.data();
+    const uint32_t lastId = uint32_t(localId_.size() - 1);  // the infinite vertex's entry
     for (uint32_t t : cavity_) {
       setFlag(t, kFree);
       free_.push(t);
@@ -732,7 +756,7 @@ class Builder {
   // From an infinite tetrahedron it first walks over the hull (walkHull()),
   // and enters the interior only where that walk stops on a facet that does
   // not see p.
-  uint32_t locate(const double* p) {
+  __attribute__((noinline)) uint32_t locate(const double* p) {
     uint32_t t = last_;
     // The faces of t the walk may leave by: all but the one it came in by.
     // The tests then run over these bits in the random order, instead of a

@@ -854,6 +854,48 @@ inline double inspherePermanent(const double mp[4], const double lift[4]) {
   return mp[0] * lift[0] + mp[1] * lift[1] + mp[2] * lift[2] + mp[3] * lift[3];
 }
 
+// squaredDistance of insphereCentredT without FMA (Dekker's products) for
+// p[0..3], two points at a time in the lanes of a vector: the same IEEE
+// operations in the same order per lane, so the same bits as four scalar
+// calls. WebAssembly has no FMA, and on the sphere inputs this stage decides
+// most insphere calls (1M sphere: 64%); in f64x2 its 12 exact squares take
+// the operations of 6 (100k sphere: 1.1% fewer instructions in the whole
+// Node process). Where FMA is there, two operations per square make pairs
+// moot. e's square stays scalar (a third lane pair would be half empty).
+typedef double Pair __attribute__((vector_size(16)));
+
+inline void squaredDistancePairs(const double* const p[4], const double* o, double h[4],
+                                 double l[4]) {
+  for (int pair = 0; pair < 2; ++pair) {
+    const double* x0 = p[2 * pair];
+    const double* x1 = p[2 * pair + 1];
+    const Pair splitter = {kSplitter, kSplitter}, two = {2.0, 2.0};
+    Pair sh[3], low = {0.0, 0.0};
+    for (int k = 0; k < 3; ++k) {
+      const Pair x = {x0[k], x1[k]}, c = {o[k], o[k]};
+      // twoDiff(x, c, ah, al)
+      const Pair ah = x - c;
+      const Pair bv = x - ah, av = ah + bv, br = bv - c, ar = x - av;
+      const Pair al = ar + br;
+      // split(ah), then twoProductSplit(ah, ah): sh[k] + sl = ah^2
+      const Pair big = splitter * ah, abig = big - ah, hi = big - abig, lo = ah - hi;
+      sh[k] = ah * ah;
+      const Pair err1 = sh[k] - hi * hi, err2 = err1 - lo * hi, err3 = err2 - hi * lo;
+      const Pair sl = lo * lo - err3;
+      low = low + (sl + two * ah * al);
+    }
+    // twoSum(sh0, sh1, h1, e1), twoSum(h1, sh2, h, e2)
+    const Pair h1 = sh[0] + sh[1];
+    Pair bv = h1 - sh[0], av = h1 - bv;
+    const Pair e1 = (sh[0] - av) + (sh[1] - bv);
+    const Pair hh = h1 + sh[2];
+    bv = hh - h1, av = hh - bv;
+    const Pair e2 = (h1 - av) + (sh[2] - bv);
+    const Pair ll = low + (e1 + e2);
+    for (int j = 0; j < 2; ++j) h[2 * pair + j] = hh[j], l[2 * pair + j] = ll[j];
+  }
+}
+
 // Stage 2b of insphere: the same determinant with the lift column
 // |p_i - e|^2 replaced by r_i = |p_i - o|^2 - |e - o|^2, for a centre o of
 // the caller's choice. Subtracting row e from the 5x5 lifted determinant
@@ -908,13 +950,18 @@ __attribute__((always_inline)) inline int insphereCentredT(const double* const p
   };
   double he, le;
   squaredDistance(e, he, le);
+  double h[4], l[4];
+  if constexpr (kFma) {
+    for (int i = 0; i < 4; ++i) squaredDistance(p[i], h[i], l[i]);
+  } else {
+    squaredDistancePairs(p, o, h, l);
+  }
   double r[4], s[4];
   for (int i = 0; i < 4; ++i) {
-    double hi, li, dh, dl;
-    squaredDistance(p[i], hi, li);
-    twoDiff(hi, he, dh, dl);
-    r[i] = dh + (dl + (li - le));
-    s[i] = hi + he;
+    double dh, dl;
+    twoDiff(h[i], he, dh, dl);
+    r[i] = dh + (dl + (l[i] - le));
+    s[i] = h[i] + he;
   }
   auto minor2 = [&](int i, int j) { return q[i][0] * q[j][1] - q[j][0] * q[i][1]; };
   double ab = minor2(0, 1), bc = minor2(1, 2), cd = minor2(2, 3), da = minor2(3, 0),
@@ -1301,6 +1348,16 @@ __attribute__((noinline)) int insphereTie(const double* a, const double* b, cons
 }
 }  // namespace
 
+// Under WebAssembly (the module and the bench are built with -flto) inlined
+// into its caller, delaunay3d's cavity search, where the first bound decides
+// nearly every call on well-spread points (the 190k torus: 99.4%): V8's wasm
+// calls keep no value in a register for the caller, so the search stored the
+// values it keeps live around each call and reloaded them after it (47k
+// torus: 3.5% fewer instructions in the whole Node process, 100k sphere
+// 1.1%). Natively the call stays (no LTO).
+#if defined(__wasm__)
+__attribute__((always_inline))
+#endif
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
                 const double* e, double boxBound, const double* centre) {
   int s = insphereFiltered(a, b, c, d, e, boxBound, centre);
