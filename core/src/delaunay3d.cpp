@@ -399,18 +399,6 @@ class Builder {
         const uint32_t* vu = verts + 4 * size_t(tetOfRef(nt[f]));
         inCavity |= (vu[kInCavity] >> 31) << f;
         known |= (vu[kOutside] >> 31) << f;
-#ifdef __EMSCRIPTEN__
-        // In wasm the touch of a neighbour's references goes here, before
-        // the predicates, not after its test as the native prefetch: a touch
-        // is a load, and one that misses holds up the retirement of all
-        // that follows it, which a prefetch never does (perf on the 190k
-        // torus: a third of the search's samples sat on the touch after the
-        // test). Issued here it overlaps the conflict tests (190k torus, 7
-        // alternated pinned rounds: 6 faster, -7% median; 100k sphere no
-        // change). Neighbours already in the cavity get it too (their lines
-        // are in cache).
-        touched += touch(nbrs + 4 * size_t(tetOfRef(nt[f])));
-#endif
       }
       for (unsigned todo = inCavity ^ 0xFu; todo != 0; todo &= todo - 1) {
         const int f = __builtin_ctz(todo);
@@ -425,9 +413,7 @@ class Builder {
           verts[4 * size_t(u) + kOutside] |= uint32_t(!conflict) << 31;
           cavity_.pushIf(u, conflict);
           touched_.pushIf(u, !conflict);
-#ifndef __EMSCRIPTEN__
           touched += touch(nbrs + 4 * size_t(u));  // needed only if it joined; no branch
-#endif
         }
         BoundaryFace& b = boundary_.top();
         std::memcpy(b.v, row, sizeof row);
