@@ -117,9 +117,9 @@ namespace {
 constexpr uint32_t kNone = 0xFFFFFFFFu;
 
 // Directed edge (a << 32 | b) -> halfedge, open addressing with linear
-// probing: VertexEdges' edges beyond a vertex's row. At most 3/4 full: half full measured fewer instructions but twice the
-// fresh pages, and a page fault costs more than the probes it saves
-// (benchmarks.md, session 5).
+// probing: VertexEdges' edges beyond a vertex's row. At most 3/4 full: half
+// full measured fewer instructions but twice the fresh pages, and a page
+// fault costs more than the probes it saves (benchmarks.md, session 5).
 class EdgeTable {
  public:
   void reserve(size_t n) {

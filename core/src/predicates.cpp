@@ -107,32 +107,39 @@ inline void fastTwoSum(double a, double b, double& x, double& y) {
   y = b - bv;
 }
 
-inline void twoSum(double a, double b, double& x, double& y) {
+// twoSum, diffTail, twoDiff, split and twoProductSplit take doubles or pairs
+// of them (GCC vector types, lane-wise IEEE operations: each lane rounds as
+// the scalar call would), for squaredDistancePairs.
+template <class T>
+inline void twoSum(T a, T b, T& x, T& y) {
   x = a + b;
-  double bv = x - a;
-  double av = x - bv;
-  double br = b - bv;
-  double ar = a - av;
+  T bv = x - a;
+  T av = x - bv;
+  T br = b - bv;
+  T ar = a - av;
   y = ar + br;
 }
 
 // The rounding error of x = fl(a - b): a - b = x + diffTail(a, b, x) exactly.
-inline double diffTail(double a, double b, double x) {
-  double bv = a - x;
-  double av = x + bv;
-  double br = bv - b;
-  double ar = a - av;
+template <class T>
+inline T diffTail(T a, T b, T x) {
+  T bv = a - x;
+  T av = x + bv;
+  T br = bv - b;
+  T ar = a - av;
   return ar + br;
 }
 
-inline void twoDiff(double a, double b, double& x, double& y) {
+template <class T>
+inline void twoDiff(T a, T b, T& x, T& y) {
   x = a - b;
   y = diffTail(a, b, x);
 }
 
-inline void split(double a, double& hi, double& lo) {
-  double c = kSplitter * a;
-  double abig = c - a;
+template <class T>
+inline void split(T a, T& hi, T& lo) {
+  T c = kSplitter * a;
+  T abig = c - a;
   hi = c - abig;
   lo = a - hi;
 }
@@ -148,12 +155,12 @@ inline void twoProductPresplit(double a, double b, double bhi, double blo, doubl
 }
 
 // a * b = x + y exactly, both factors already split (Dekker).
-inline void twoProductSplit(double a, double ahi, double alo, double b, double bhi, double blo,
-                            double& x, double& y) {
+template <class T>
+inline void twoProductSplit(T a, T ahi, T alo, T b, T bhi, T blo, T& x, T& y) {
   x = a * b;
-  double err1 = x - ahi * bhi;
-  double err2 = err1 - alo * bhi;
-  double err3 = err2 - ahi * blo;
+  T err1 = x - ahi * bhi;
+  T err2 = err1 - alo * bhi;
+  T err3 = err2 - ahi * blo;
   y = alo * blo - err3;
 }
 
@@ -869,28 +876,18 @@ inline void squaredDistancePairs(const double* const p[4], const double* o, doub
   for (int pair = 0; pair < 2; ++pair) {
     const double* x0 = p[2 * pair];
     const double* x1 = p[2 * pair + 1];
-    const Pair splitter = {kSplitter, kSplitter}, two = {2.0, 2.0};
     Pair sh[3], low = {0.0, 0.0};
     for (int k = 0; k < 3; ++k) {
       const Pair x = {x0[k], x1[k]}, c = {o[k], o[k]};
-      // twoDiff(x, c, ah, al)
-      const Pair ah = x - c;
-      const Pair bv = x - ah, av = ah + bv, br = bv - c, ar = x - av;
-      const Pair al = ar + br;
-      // split(ah), then twoProductSplit(ah, ah): sh[k] + sl = ah^2
-      const Pair big = splitter * ah, abig = big - ah, hi = big - abig, lo = ah - hi;
-      sh[k] = ah * ah;
-      const Pair err1 = sh[k] - hi * hi, err2 = err1 - lo * hi, err3 = err2 - hi * lo;
-      const Pair sl = lo * lo - err3;
-      low = low + (sl + two * ah * al);
+      Pair ah, al, hi, lo, sl;
+      twoDiff(x, c, ah, al);
+      split(ah, hi, lo);
+      twoProductSplit(ah, hi, lo, ah, hi, lo, sh[k], sl);
+      low += sl + 2.0 * ah * al;
     }
-    // twoSum(sh0, sh1, h1, e1), twoSum(h1, sh2, h, e2)
-    const Pair h1 = sh[0] + sh[1];
-    Pair bv = h1 - sh[0], av = h1 - bv;
-    const Pair e1 = (sh[0] - av) + (sh[1] - bv);
-    const Pair hh = h1 + sh[2];
-    bv = hh - h1, av = hh - bv;
-    const Pair e2 = (h1 - av) + (sh[2] - bv);
+    Pair h1, e1, hh, e2;
+    twoSum(sh[0], sh[1], h1, e1);
+    twoSum(h1, sh[2], hh, e2);
     const Pair ll = low + (e1 + e2);
     for (int j = 0; j < 2; ++j) h[2 * pair + j] = hh[j], l[2 * pair + j] = ll[j];
   }
