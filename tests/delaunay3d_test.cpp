@@ -13,6 +13,7 @@
 #include "crustfill/crustfill.h"
 #include "predicates.h"
 #include "spatial_sort.h"
+#include "tet_mesh.h"
 
 using namespace crustfill;
 
@@ -100,6 +101,19 @@ std::vector<double> lattice(int n, double spacing = 1.0, double offset = 0.0) {
         xyz.push_back(offset + k * spacing);
       }
   return xyz;
+}
+
+// The points of lattice(n) on its bounding cube's faces.
+std::vector<double> latticeSurface(int n) {
+  std::vector<double> surface;
+  const std::vector<double> grid = lattice(n);
+  for (size_t i = 0; i < grid.size(); i += 3) {
+    const double* p = &grid[i];
+    bool onBoundary = false;
+    for (int k = 0; k < 3; ++k) onBoundary |= p[k] == 0.0 || p[k] == double(n - 1);
+    if (onBoundary) surface.insert(surface.end(), p, p + 3);
+  }
+  return surface;
 }
 
 }  // namespace
@@ -387,15 +401,7 @@ TEST(Delaunay3d, WalksFromTheHullToPointsInsideAndOnCoplanarFacets) {
   TetMesh tets = expectSameTetsForAnyOrder(mixed, 43, 3);
   EXPECT_EQ(hullFacets(tets), 2 * 2000u - 4);
 
-  std::vector<double> surface;
-  const std::vector<double> grid = lattice(12);
-  for (size_t i = 0; i < grid.size(); i += 3) {
-    const double* p = &grid[i];
-    bool onBoundary = false;
-    for (int k = 0; k < 3; ++k) onBoundary |= p[k] == 0.0 || p[k] == 11.0;
-    if (onBoundary) surface.insert(surface.end(), p, p + 3);
-  }
-  tets = expectSameTetsForAnyOrder(surface, 44, 3);
+  tets = expectSameTetsForAnyOrder(latticeSurface(12), 44, 3);
   expectEulerRelations(tets);
 }
 
@@ -430,6 +436,68 @@ TEST(Delaunay3d, CavityWithMoreBoundaryVerticesThanLocalNumbers) {
   // Far more tetrahedra than a boundary of 62 (or 254, the limit before
   // session 7) vertices has faces (2 * 62 - 4).
   EXPECT_GT(largest, 2 * 254u);
+}
+
+// The builder's two layouts of its tetrahedra (delaunay3d.cpp: TetArrays,
+// natively, and TetRecords, in wasm) must give the same mesh bit for bit:
+// the same arrays (so the same tetrahedron order and neighbours), the same
+// representatives and statistics. Inputs that exercise every path the
+// layouts differ in: growth of the buffers in chunks and by reallocation
+// (a torus sampled on rings, ~18 tetrahedra per point against the 7
+// reserved, moves its records to a new allocation), the walk over the hull
+// (sphere), points inside the hull and on coplanar hull facets, a cavity
+// linked by the pair hash (a sphere's centre), duplicates, and the
+// compaction's odd and even counts.
+TEST(Delaunay3d, TetRecordsAndTetArraysGiveTheSameMesh) {
+  std::vector<std::vector<double>> inputs;
+  inputs.push_back(uniformCube(20000, 51));
+  inputs.push_back(onSphere(5000, 52));
+  std::vector<double> torus;
+  for (int i = 0; i < 160; ++i) {
+    for (int j = 0; j < 120; ++j) {
+      const double a = 2 * M_PI * i / 160, b = 2 * M_PI * j / 120;
+      const double r = 1.0 + 0.3 * std::cos(b);
+      torus.insert(torus.end(), {r * std::cos(a), r * std::sin(a), 0.3 * std::sin(b)});
+    }
+  }
+  inputs.push_back(torus);
+  std::vector<double> mixed = onSphere(1500, 53);
+  std::vector<double> inside = uniformCube(1500, 54);
+  for (double& c : inside) c *= 0.5;
+  mixed.insert(mixed.end(), inside.begin(), inside.end());
+  mixed.insert(mixed.end(), {0.0, 0.0, 0.0});
+  inputs.push_back(mixed);
+  inputs.push_back(latticeSurface(10));
+  std::vector<double> dup = uniformCube(3001, 55);
+  dup.insert(dup.end(), dup.begin(), dup.begin() + 3 * 500);
+  inputs.push_back(dup);
+  inputs.push_back(uniformCube(5, 56));
+  inputs.push_back(uniformCube(6, 57));
+  size_t oddCounts = 0, evenCounts = 0;
+  for (size_t c = 0; c < inputs.size(); ++c) {
+    const std::vector<double>& xyz = inputs[c];
+    const size_t n = xyz.size() / 3;
+    TetMesh arrays, records;
+    DelaunayStats sa, sr;
+    ASSERT_TRUE(tet::delaunay3dWithLayout(xyz.data(), n, DelaunayOptions(), arrays, &sa, false).ok());
+    ASSERT_TRUE(tet::delaunay3dWithLayout(xyz.data(), n, DelaunayOptions(), records, &sr, true).ok());
+    Result v = validateTetMesh(xyz.data(), n, records, true);
+    EXPECT_TRUE(v.ok()) << "input " << c << ": " << v.message;
+    EXPECT_EQ(records.tetVerts, arrays.tetVerts) << "input " << c;
+    EXPECT_EQ(records.tetNeighbors, arrays.tetNeighbors) << "input " << c;
+    EXPECT_EQ(records.representative, arrays.representative) << "input " << c;
+    EXPECT_EQ(records.numPoints, arrays.numPoints);
+    EXPECT_EQ(sr.finiteTets, sa.finiteTets);
+    EXPECT_EQ(sr.infiniteTets, sa.infiniteTets);
+    EXPECT_EQ(sr.duplicatesMerged, sa.duplicatesMerged);
+    EXPECT_EQ(sr.maxCavity, sa.maxCavity);
+    EXPECT_EQ(sr.insphereCalls, sa.insphereCalls);
+    EXPECT_EQ(sr.orientCalls, sa.orientCalls);
+    (arrays.numTets() % 2 ? oddCounts : evenCounts) += 1;
+  }
+  // Both parities of the final count, for the conversion of the records.
+  EXPECT_GT(oddCounts, 0u);
+  EXPECT_GT(evenCounts, 0u);
 }
 
 TEST(Delaunay3d, ProgressIsReportedAndCanCancel) {

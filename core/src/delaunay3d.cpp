@@ -75,7 +75,8 @@ using tet::tetOfRef;
 constexpr size_t kMaxPoints = 100000000;
 
 // Inside the builder the top bit of a vertex entry is a flag, so the state of
-// a tetrahedron costs no memory and shares the cache line of its vertices:
+// a tetrahedron costs no memory and shares the cache line of its vertices
+// (and, in the builder's records below, of its neighbours):
 // bit 31 of vertex 0 = in the cavity, of vertex 1 = tested, not in conflict,
 // of vertex 2 = free slot. Vertex ids are below 2^31 - 1 (kMaxPoints) and the
 // infinite vertex is kBuilderInfinite until compaction.
@@ -219,16 +220,66 @@ class Stack {
   size_t n_ = 0;
 };
 
+// The builder's two layouts of its tetrahedra. Both give the same slots, so
+// the same output (tests/delaunay3d_test.cpp compares them); each has four
+// vertex entries (with the flags) and four neighbours' face references per
+// tetrahedron, and two buffers that compact() leaves as the TetMesh's
+// tetVerts and tetNeighbors:
+//
+// TetArrays, natively: those two arrays from the start. A visit reads a
+// line of each, the second one prefetched.
+//
+// TetRecords, in wasm: one record of 8 words per tetrahedron, the vertices
+// then the neighbours, 32 bytes aligned to 32, so a visit (the flags, the
+// vertices, then the neighbours of a tetrahedron that joins the cavity)
+// touches one cache line. WebAssembly has no prefetch, and with two arrays
+// most of the cavity search's time in wasm was the wait on the second line
+// (docs/benchmarks.md, sessions 11 and 12: 190k torus 17% less CPU time
+// under Node with records). The records of even tetrahedra fill one buffer
+// and those of odd ones the other, so the conversion to the two arrays is in
+// place (compact()): the second half of even record k (the neighbours of
+// 2k) trades places with the first half of odd record k (the vertices of
+// 2k + 1), and each buffer is then its array; the peak memory is that of the
+// two arrays. The price is a select of the buffer on every access, on the
+// path of the search's dependent loads: natively, where the prefetch hides
+// the second line, records ran 7-11% slower (100k sphere, 190k torus).
+struct TetArrays {
+  static constexpr bool kRecords = false;
+  uint32_t* verts;  // 4 t .. 4 t + 3: tetrahedron t's vertex entries
+  uint32_t* nbrs;   // 4 t + f: the face reference across face f of t
+  uint32_t* vertsOf(uint32_t t) const { return verts + 4 * size_t(t); }
+  uint32_t* nbrsOf(uint32_t t) const { return nbrs + 4 * size_t(t); }
+  // The vertex entries of the tetrahedron of face reference r (4 t + f).
+  uint32_t* vertsOfRef(uint32_t r) const { return verts + size_t(r & ~3u); }
+  // The neighbour entry of face reference r.
+  uint32_t& nbr(uint32_t r) const { return nbrs[r]; }
+};
+
+struct TetRecords {
+  static constexpr bool kRecords = true;
+  uint32_t* even;  // the first record (32-byte aligned) of each buffer
+  uint32_t* odd;
+  uint32_t* vertsOf(uint32_t t) const { return ((t & 1) ? odd : even) + 8 * size_t(t >> 1); }
+  uint32_t* nbrsOf(uint32_t t) const { return vertsOf(t) + 4; }
+  uint32_t* vertsOfRef(uint32_t r) const { return ((r & 4) ? odd : even) + size_t(r & ~7u); }
+  // vertsOfRef(r) + 4 + faceOfRef(r).
+  uint32_t& nbr(uint32_t r) const { return ((r & 4) ? odd : even)[size_t(r & ~4u) + 4]; }
+};
+
+template <class Tets>
 class Builder {
  public:
-  // xyz: the points, all inside the box [lo, hi] (for insphere's semi-static bound).
-  Builder(const double* xyz, const double* lo, const double* hi, std::vector<uint32_t>& verts,
-          std::vector<uint32_t>& nbrs)
+  // xyz: the points, all inside the box [lo, hi] (for insphere's semi-static
+  // bound). even, odd: the two buffers of Tets (TetArrays: the vertices and
+  // the neighbours), left as the TetMesh's tetVerts and tetNeighbors by
+  // compact().
+  Builder(const double* xyz, const double* lo, const double* hi, std::vector<uint32_t>& even,
+          std::vector<uint32_t>& odd)
       : xyz_(xyz),
         boxBound_(insphereBoxBound(lo, hi)),
         centre_{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])},
-        verts_(verts),
-        nbrs_(nbrs) {}
+        even_(even),
+        odd_(odd) {}
 
   void reserve(size_t numPoints) {
     numPoints_ = numPoints;
@@ -239,9 +290,9 @@ class Builder {
     // only (2-5 KB of the 65 KB), so only those pages are ever mapped. The
     // zeroing resize had written all 65 KB on every call.
     edgeByLocal_.reset(new uint32_t[kStarTableSize]);
-    size_t tets = initialTetReservation(numPoints);
-    verts_.reserve(4 * tets);
-    nbrs_.reserve(4 * tets);
+    const size_t words = bufferWords(initialTetReservation(numPoints));
+    reserveBuffer(even_, evenPad_, words, 0);
+    reserveBuffer(odd_, oddPad_, words, 0);
   }
 
   // Tetrahedron slots reserved before the first insertion: 7 per point,
@@ -266,13 +317,13 @@ class Builder {
   // neighbours.
   void start(uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
     uint32_t t0 = newTet();
-    uint32_t* v = &verts_[4 * t0];
-    v[0] = a, v[1] = b, v[2] = c, v[3] = d;
     uint32_t inf[4];
+    for (int f = 0; f < 4; ++f) inf[f] = newTet();
+    uint32_t* v = tets_.vertsOf(t0);
+    v[0] = a, v[1] = b, v[2] = c, v[3] = d;
     for (int f = 0; f < 4; ++f) {
-      inf[f] = newTet();
-      uint32_t* w = &verts_[4 * inf[f]];
-      for (int i = 0; i < 4; ++i) w[i] = verts_[4 * t0 + i];
+      uint32_t* w = tets_.vertsOf(inf[f]);
+      for (int i = 0; i < 4; ++i) w[i] = v[i];
       w[f] = kBuilderInfinite;
       // Swapping two facet vertices flips the facet: outside is positive.
       std::swap(w[kFaceVertex[f][0]], w[kFaceVertex[f][1]]);
@@ -287,8 +338,8 @@ class Builder {
     for (int i = 0; i < 5; ++i) {
       for (int j = i + 1; j < 5; ++j) {
         const int fs = vertexNotIn(all[i], all[j]), fu = vertexNotIn(all[j], all[i]);
-        nbrs_[faceRef(all[i], fs)] = faceRef(all[j], fu);
-        nbrs_[faceRef(all[j], fu)] = faceRef(all[i], fs);
+        tets_.nbr(faceRef(all[i], fs)) = faceRef(all[j], fu);
+        tets_.nbr(faceRef(all[j], fu)) = faceRef(all[i], fs);
       }
     }
     last_ = t0;
@@ -330,10 +381,10 @@ class Builder {
     cavity_.push(t0);
     setFlag(t0, kInCavity);
     // No tetrahedron is allocated during the search: raw pointers stay valid.
-    uint32_t* verts = verts_.data();
-    const uint32_t* nbrs = nbrs_.data();
+    const Tets tets = tets_;
     // Prefetches: a tetrahedron's neighbour references when it joins the
-    // cavity, its neighbours' vertex entries (the flags) one tetrahedron
+    // cavity (TetArrays; TetRecords have them on the line of the flags, read
+    // already), its neighbours' vertex entries (the flags) one tetrahedron
     // ahead of its turn in the queue; the cube's search otherwise waits on
     // these loads (perf: the flag test after the load took 13% of insert).
     // In wasm they are touch loads (see touch()): 190k torus 2-8% less wall
@@ -359,8 +410,8 @@ class Builder {
       }
       uint32_t t = cavity_[i];
       if (i + 1 < cavity_.size()) {
-        const uint32_t* next = nbrs + 4 * size_t(cavity_[i + 1]);
-        for (int f = 0; f < 4; ++f) touched += touch(verts + 4 * size_t(tetOfRef(next[f])));
+        const uint32_t* next = tets.nbrsOf(cavity_[i + 1]);
+        for (int f = 0; f < 4; ++f) touched += touch(tets.vertsOfRef(next[f]));
       }
       // The faces whose neighbour is not in the cavity yet, as a bit mask
       // from the four flags at once, then a loop over its bits; the
@@ -371,8 +422,8 @@ class Builder {
       // which neighbours are already in the cavity follows no pattern.
       // The faces are still visited in increasing order, so the cavity and
       // its boundary come out in the same order as one test per face.
-      const uint32_t* vt = verts + 4 * size_t(t);
-      const uint32_t* nt = nbrs + 4 * size_t(t);
+      const uint32_t* vt = tets.vertsOf(t);
+      const uint32_t* nt = Tets::kRecords ? vt + 4 : tets.nbrsOf(t);
       uint32_t row[4];  // t's vertices without the flags: each boundary face's start
       for (int j = 0; j < 4; ++j) row[j] = vt[j] & kVertexMask;
       // t's vertices get their local numbers for the star here: they are
@@ -395,8 +446,9 @@ class Builder {
         numLocal += fresh;
       }
       unsigned inCavity = 0, known = 0;  // of the neighbours: in the cavity, known outside
+      uint32_t* nv[4];                    // the neighbours' vertex entries
       for (int f = 0; f < 4; ++f) {
-        const uint32_t* vu = verts + 4 * size_t(tetOfRef(nt[f]));
+        uint32_t* vu = nv[f] = tets.vertsOfRef(nt[f]);
         inCavity |= (vu[kInCavity] >> 31) << f;
         known |= (vu[kOutside] >> 31) << f;
       }
@@ -405,15 +457,17 @@ class Builder {
         const uint32_t ref = nt[f], u = tetOfRef(ref);
         bool conflict = false;
         if (!((known >> f) & 1)) {
-          conflict = inConflict(u, p);
+          uint32_t* vu = nv[f];
+          conflict = inConflict(tets, u, vu, p);
           // Both flag words are written, the answer in the values: a store
           // whose address waited for the predicate kept the loads of the
           // next tetrahedra's flags (often u's) from going ahead of it.
-          verts[4 * size_t(u) + kInCavity] |= uint32_t(conflict) << 31;
-          verts[4 * size_t(u) + kOutside] |= uint32_t(!conflict) << 31;
+          vu[kInCavity] |= uint32_t(conflict) << 31;
+          vu[kOutside] |= uint32_t(!conflict) << 31;
           cavity_.pushIf(u, conflict);
           touched_.pushIf(u, !conflict);
-          touched += touch(nbrs + 4 * size_t(u));  // needed only if it joined; no branch
+          // Needed only if it joined; no branch.
+          if (!Tets::kRecords) touched += touch(tets.nbrsOf(u));
         }
         BoundaryFace& b = boundary_.top();
         std::memcpy(b.v, row, sizeof row);
@@ -424,14 +478,13 @@ class Builder {
       }
     }
     touchSink_ += touched;
-    for (uint32_t u : touched_) verts[4 * size_t(u) + kOutside] &= kVertexMask;
+    for (uint32_t u : touched_) tets.vertsOf(u)[kOutside] &= kVertexMask;
     return numLocal;
   }
 
   // Replaces the cavity found by searchCavity() from t0 by the star of its
   // point, numLocal boundary vertices numbered.
   __attribute__((noinline)) void buildStar(uint32_t t0, uint32_t numLocal) {
-    uint32_t* verts = verts_.data();
     uint8_t* const localId = localId_.data();
     const uint32_t lastId = uint32_t(localId_.size() - 1);  // the infinite vertex's entry
     for (uint32_t t : cavity_) {
@@ -447,7 +500,7 @@ class Builder {
     uint32_t lastFinite = kNoTet, lastInfinite = kNoTet;
     // p is outside the hull when the walk ended in an infinite tetrahedron
     // (the facet sees p); then one of the new infinite ones is looked for.
-    bool seekInfinite = isInfinite(&verts[4 * size_t(t0)]);
+    bool seekInfinite = isInfinite(tets_.vertsOf(t0));
     // The slots first, in newTet()'s order (the freed cavity's, last freed
     // first, then fresh ones): two loops instead of newTet()'s test of the
     // free list per face, which mispredicted once per insertion where the
@@ -459,16 +512,15 @@ class Builder {
     const size_t reused = std::min(free_.size(), numFaces);
     for (size_t i = 0; i < reused; ++i) faces[i].tet = free_.pop();
     for (size_t i = reused; i < numFaces; ++i) faces[i].tet = newSlot();
-    verts = verts_.data();
-    uint32_t* const nbrsOut = nbrs_.data();
+    const Tets tets = tets_;
     uint32_t* edges = edgeByLocal_.get();
     for (size_t i = 0; i < numFaces; ++i) {
       BoundaryFace& b = faces[i];
       const uint32_t n = b.tet;
-      uint32_t* v = verts + 4 * size_t(n);
+      uint32_t* v = tets.vertsOf(n);
       for (int k = 0; k < 4; ++k) v[k] = b.v[k];
-      nbrsOut[faceRef(n, b.f)] = b.outside;
-      nbrsOut[b.outside] = faceRef(n, b.f);
+      (Tets::kRecords ? v + 4 : tets.nbrsOf(n))[b.f] = b.outside;
+      tets.nbr(b.outside) = faceRef(n, b.f);
       // The face's local numbers (given in the cavity search).
       const int* a = kFaceVertex[b.f];
       uint32_t local[3];  // of a_0, a_1, a_2
@@ -493,7 +545,7 @@ class Builder {
       for (size_t i = 0; i < numFaces; ++i) {
         const BoundaryFace& b = faces[i];
         const int* a = kFaceVertex[b.f];
-        uint32_t* nb = nbrsOut + 4 * size_t(b.tet);
+        uint32_t* nb = tets.nbrsOf(b.tet);
         for (int m = 0; m < 3; ++m) nb[a[m]] = edges[b.across[m]];
       }
     } else {
@@ -532,37 +584,65 @@ class Builder {
 
   size_t maxCavity() const { return maxCavity_; }
 
-  // Moves the live tetrahedra to the front, then turns face references into
-  // tetrahedron indices and builder vertex ids (positions in the insertion
-  // order) into input indices, inputIndex[id]. In place: no second copy of
-  // the mesh at the peak.
+  // Moves the live tetrahedra to the front, converts TetRecords to the two
+  // arrays of the TetMesh (the even buffer becomes the vertices, the odd one
+  // the neighbours), then turns face references into tetrahedron
+  // indices and builder vertex ids (positions in the insertion order) into
+  // input indices, inputIndex[id]. In place: no second copy of the mesh at
+  // the peak.
   void compact(const std::vector<uint32_t>& inputIndex) {
     size_t live = numSlots_;
     size_t hole = 0;
+    const Tets tets = tets_;
     for (;;) {
       while (hole < live && !hasFlag(uint32_t(hole), kFree)) ++hole;
       while (live > hole && hasFlag(uint32_t(live - 1), kFree)) --live;
       if (hole >= live) break;
       uint32_t from = uint32_t(live - 1), to = uint32_t(hole);
+      const uint32_t *a = tets.vertsOf(from), *an = tets.nbrsOf(from);
+      uint32_t *b = tets.vertsOf(to), *bn = tets.nbrsOf(to);
       for (int f = 0; f < 4; ++f) {
-        verts_[faceRef(to, f)] = verts_[faceRef(from, f)];
-        uint32_t r = nbrs_[faceRef(from, f)];
-        nbrs_[faceRef(to, f)] = r;
-        nbrs_[r] = faceRef(to, f);
+        b[f] = a[f];
+        const uint32_t r = an[f];
+        bn[f] = r;
+        tets.nbr(r) = faceRef(to, f);
       }
       setFlag(from, kFree);
       --live;
     }
-    verts_.resize(4 * live);
-    nbrs_.resize(4 * live);
-    for (uint32_t& r : nbrs_) r = tetOfRef(r);
+    // Even record k holds (v(2k), n(2k)), odd record k (v(2k+1), n(2k+1)):
+    // the arrays' entries 8k..8k+7 are (v(2k), v(2k+1)) and (n(2k), n(2k+1)).
+    // The records start at the buffers' alignment pads, at or after the
+    // arrays' starts, so a pass in increasing k reads each record before any
+    // write reaches it. Past an odd count, odd record k's words are never
+    // read later (the arrays end at 4 * live).
+    if constexpr (Tets::kRecords) {
+      uint32_t* const ev = even_.data();
+      uint32_t* const od = odd_.data();
+      for (size_t k = 0; 2 * k < live; ++k) {
+        uint32_t e[8], o[8];
+        std::memcpy(e, tets.even + 8 * k, sizeof e);
+        std::memcpy(o, tets.odd + 8 * k, sizeof o);
+        std::memcpy(ev + 8 * k, e, 4 * sizeof(uint32_t));
+        std::memcpy(ev + 8 * k + 4, o, 4 * sizeof(uint32_t));
+        std::memcpy(od + 8 * k, e + 4, 4 * sizeof(uint32_t));
+        std::memcpy(od + 8 * k + 4, o + 4, 4 * sizeof(uint32_t));
+      }
+    }
+    std::vector<uint32_t>& verts = even_;
+    std::vector<uint32_t>& nbrs = odd_;
+    verts.resize(4 * live);
+    nbrs.resize(4 * live);
+    tets_ = Tets{nullptr, nullptr};
+    numSlots_ = slotCapacity_ = 0;  // the builder holds no tetrahedra now
+    for (uint32_t& r : nbrs) r = tetOfRef(r);
     // Without a branch on the infinite vertex, which mispredicted on inputs
     // with many hull facets (half: 741 of its 14.7k mispredictions): the
     // lookup is clamped to be safe for it, and kInfiniteVertex is all ones,
     // so or-ing the all-ones mask of "infinite" selects it.
     static_assert(kInfiniteVertex == ~0u, "the mask selects kInfiniteVertex");
     const uint32_t lastId = uint32_t(inputIndex.size() - 1);
-    for (uint32_t& v : verts_) {
+    for (uint32_t& v : verts) {
       CRUSTFILL_DEBUG_ASSERT((v & kFlag) == 0 || v == kBuilderInfinite);
       v = inputIndex[std::min(v, lastId)] | (0u - uint32_t(v == kBuilderInfinite));
     }
@@ -598,8 +678,40 @@ class Builder {
 
   // A fresh slot at the end of the arrays.
   uint32_t newSlot() {
-    if (4 * numSlots_ == verts_.size()) growArrays();
+    if (numSlots_ == slotCapacity_) growArrays();
     return uint32_t(numSlots_++);
+  }
+
+  // A buffer with room for `slots` tetrahedra. TetArrays: 4 words each;
+  // TetRecords: half of them rounded up, 8 words each, and 8 words for the
+  // alignment pad.
+  static size_t bufferWords(size_t slots) {
+    return Tets::kRecords ? 8 * ((slots + 1) / 2) + 8 : 4 * slots;
+  }
+  // The tetrahedra that two buffers of `words` words each hold (TetRecords:
+  // an even count).
+  static size_t bufferSlots(size_t words) {
+    if (!Tets::kRecords) return words / 4;
+    return words < 8 ? 0 : 2 * ((words - 8) / 8);
+  }
+  // Words from v.data() to its first 32-byte aligned word (TetRecords; 0
+  // for TetArrays).
+  static size_t alignmentPad(const std::vector<uint32_t>& v) {
+    if (!Tets::kRecords) return 0;
+    return ((32 - (uintptr_t(v.data()) & 31)) & 31) / sizeof(uint32_t);
+  }
+  // Reserves `words` in buffer v, whose `records` records of 8 words
+  // (TetArrays: 4 tetrahedra) start at its pad of `pad` words, and moves
+  // them to the pad of the new allocation, which may differ from the old
+  // one's.
+  static void reserveBuffer(std::vector<uint32_t>& v, size_t& pad, size_t words,
+                            size_t records) {
+    v.reserve(words);
+    const size_t newPad = alignmentPad(v);
+    if (newPad != pad && records > 0) {
+      std::memmove(v.data() + newPad, v.data() + pad, 8 * records * sizeof(uint32_t));
+    }
+    pad = newPad;
   }
 
   // Grows the arrays in chunks (no per-tet vector bookkeeping). Within the
@@ -614,7 +726,7 @@ class Builder {
   // third of the points (213 MB copied at 951k points); with the probe one
   // at 1/32 of the points (15 MB).
   __attribute__((noinline)) void growArrays() {
-    size_t reserved = verts_.capacity() / 4;
+    size_t reserved = bufferSlots(std::min(even_.capacity(), odd_.capacity()));
     size_t want = std::max(reserved, probedReservation(reserved));
     if (numSlots_ >= want) {
       want = numSlots_ + std::max<size_t>(4096, numSlots_ / 8);
@@ -624,9 +736,10 @@ class Builder {
       }
     }
     if (want > reserved) {
-      verts_.reserve(4 * want);
-      nbrs_.reserve(4 * want);
-      reserved = want;
+      const size_t records = slotCapacity_ / 2;
+      reserveBuffer(even_, evenPad_, bufferWords(want), records);
+      reserveBuffer(odd_, oddPad_, bufferWords(want), records);
+      reserved = bufferSlots(std::min(even_.capacity(), odd_.capacity()));
     }
     // The next chunk, but not past what the remaining points need at the
     // rate so far plus a quarter (and at least 1024 slots): the chunk's
@@ -642,8 +755,10 @@ class Builder {
       const double rest = rate * double(numPoints_ - inserted_) * 1.25 + 1024.0;
       if (rest < double(grown - numSlots_)) grown = numSlots_ + size_t(rest);
     }
-    resizePrefaulted(verts_, 4 * grown);
-    resizePrefaulted(nbrs_, 4 * grown);
+    resizePrefaulted(even_, bufferWords(grown));
+    resizePrefaulted(odd_, bufferWords(grown));
+    slotCapacity_ = bufferSlots(std::min(even_.size(), odd_.size()));
+    tets_ = Tets{even_.data() + evenPad_, odd_.data() + oddPad_};
   }
 
   // Inputs from which the probe runs (smaller ones have too few growArrays
@@ -697,8 +812,8 @@ class Builder {
   // The local index of the vertex of s that u does not have (start(): the
   // two tetrahedra share the other three).
   int vertexNotIn(uint32_t s, uint32_t u) const {
-    const uint32_t* vs = &verts_[4 * size_t(s)];
-    const uint32_t* vu = &verts_[4 * size_t(u)];
+    const uint32_t* vs = tets_.vertsOf(s);
+    const uint32_t* vu = tets_.vertsOf(u);
     int i = 0;
     while (i < 3 && (vs[i] == vu[0] || vs[i] == vu[1] || vs[i] == vu[2] || vs[i] == vu[3])) ++i;
     return i;
@@ -707,9 +822,9 @@ class Builder {
   const double* pt(uint32_t v) const { return tet::point(xyz_, v & kVertexMask); }
 
   bool hasFlag(uint32_t t, FlagSlot slot) const {
-    return (verts_[4 * size_t(t) + slot] & kFlag) != 0;
+    return (tets_.vertsOf(t)[slot] & kFlag) != 0;
   }
-  void setFlag(uint32_t t, FlagSlot slot) { verts_[4 * size_t(t) + slot] |= kFlag; }
+  void setFlag(uint32_t t, FlagSlot slot) { tets_.vertsOf(t)[slot] |= kFlag; }
 
   // Bit i set when local vertex i of the entries v is the infinite vertex
   // (flags ignored: kBuilderInfinite with the flag bit or-ed in is all ones).
@@ -731,23 +846,30 @@ class Builder {
   static bool isInfinite(const uint32_t* v) { return infiniteMask(v) != 0; }
 
   int orientFace(uint32_t t, int f, const double* p) const {
-    const uint32_t* v = &verts_[4 * t];
+    return orientFace(tets_.vertsOf(t), f, p);
+  }
+  // The same for the vertex entries v.
+  int orientFace(const uint32_t* v, int f, const double* p) const {
     return orient3d(pt(v[kFaceVertex[f][0]]), pt(v[kFaceVertex[f][1]]), pt(v[kFaceVertex[f][2]]),
                     p);
   }
 
-  bool finiteInConflict(uint32_t t, const double* p) const {
-    const uint32_t* v = &verts_[4 * t];
+  // The tetrahedron of vertex entries v against p.
+  bool finiteInConflict(const uint32_t* v, const double* p) const {
     return insphereSoS(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p, boxBound_, centre_) > 0;
   }
 
-  bool inConflict(uint32_t t, const double* p) const {
-    const int inf = infiniteMask(&verts_[4 * size_t(t)]);
-    if (!inf) return finiteInConflict(t, p);
+  // Tetrahedron t, of vertex entries v, against p.
+  bool inConflict(const Tets& tets, uint32_t t, const uint32_t* v, const double* p) const {
+    const int inf = infiniteMask(v);
+    if (!inf) return finiteInConflict(v, p);
     const int k = __builtin_ctz(unsigned(inf));
-    int o = orientFace(t, k, p);
+    int o = orientFace(v, k, p);
     if (o != 0) return o > 0;
-    return finiteInConflict(tetOfRef(nbrs_[faceRef(t, k)]), p);
+    return finiteInConflict(tets.vertsOfRef(tets.nbrsOf(t)[k]), p);
+  }
+  bool inConflict(uint32_t t, const double* p) const {
+    return inConflict(tets_, t, tets_.vertsOf(t), p);
   }
 
   // Visibility walk: cross a face only when p is strictly beyond it. Ends in
@@ -768,17 +890,19 @@ class Builder {
       t = tetOfRef(ref);
       open = 0xFu ^ (1u << faceOfRef(ref));
     };
-    if (const int inf = infiniteMask(&verts_[4 * size_t(t)])) {
+    if (const int inf = infiniteMask(tets_.vertsOf(t))) {
       int k = __builtin_ctz(unsigned(inf));
       t = walkHull(t, k, p);
       if (k < 0) return t;
-      enter(nbrs_[faceRef(t, k)]);
+      enter(tets_.nbrsOf(t)[k]);
     }
     for (;;) {
-      if (const int inf = infiniteMask(&verts_[4 * size_t(t)])) {
+      const uint32_t* v = tets_.vertsOf(t);
+      const uint32_t* n = Tets::kRecords ? v + 4 : tets_.nbrsOf(t);
+      if (const int inf = infiniteMask(v)) {
         const int k = __builtin_ctz(unsigned(inf));
-        if (orientFace(t, k, p) > 0) return t;
-        enter(nbrs_[faceRef(t, k)]);
+        if (orientFace(v, k, p) > 0) return t;
+        enter(n[k]);
         continue;
       }
       rng_ = rng_ * 6364136223846793005ull + 1442695040888963407ull;
@@ -788,8 +912,8 @@ class Builder {
       bool moved = false;
       for (; order != 0; order &= order - 1) {
         const int f = (__builtin_ctz(order) + first) & 3;
-        if (orientFace(t, f, p) < 0) {
-          enter(nbrs_[faceRef(t, f)]);
+        if (orientFace(v, f, p) < 0) {
+          enter(n[f]);
           moved = true;
           break;
         }
@@ -831,14 +955,15 @@ class Builder {
         k = -1;
         return t;
       }
-      const uint32_t* v = &verts_[4 * size_t(t)];
+      const uint32_t* v = tets_.vertsOf(t);
+      const uint32_t* n = Tets::kRecords ? v + 4 : tets_.nbrsOf(t);
       rng_ = rng_ * 6364136223846793005ull + 1442695040888963407ull;
       const int first = int(rng_ >> 62);
       bool moved = false;
       for (int i = 0; i < 4; ++i) {
         const int j = (first + i) & 3;
         if (j == k) continue;
-        const uint32_t u = tetOfRef(nbrs_[faceRef(t, j)]);
+        const uint32_t u = tetOfRef(n[j]);
         if (u == prev) continue;
         const double* q[3];
         for (int m = 0; m < 3; ++m) {
@@ -848,7 +973,7 @@ class Builder {
         if (orient3d(q[0], q[1], q[2], p) > 0) {
           prev = t;
           t = u;
-          k = __builtin_ctz(unsigned(infiniteMask(&verts_[4 * size_t(u)])));
+          k = __builtin_ctz(unsigned(infiniteMask(tets_.vertsOf(u))));
           moved = true;
           break;
         }
@@ -883,8 +1008,8 @@ class Builder {
       }
       if (k == key) {
         uint32_t other = edgeRefs_[slot];
-        nbrs_[ref] = other;
-        nbrs_[other] = ref;
+        tets_.nbr(ref) = other;
+        tets_.nbr(other) = ref;
         return;
       }
       slot = (slot + 1) & edgeMask_;
@@ -902,8 +1027,11 @@ class Builder {
   double boxBound_;   // insphere's semi-static bound for the input's bounding box
   double centre_[3];  // the box centre: insphere's lifts relative to it (stage 2b)
   double interior_[3] = {0, 0, 0};  // inside every hull (start()): walkHull()'s centre
-  std::vector<uint32_t>& verts_;
-  std::vector<uint32_t>& nbrs_;
+  std::vector<uint32_t>& even_;  // the two buffers (Tets)
+  std::vector<uint32_t>& odd_;
+  size_t evenPad_ = 0, oddPad_ = 0;  // words before each buffer's first record
+  Tets tets_ = {nullptr, nullptr};   // the tetrahedra, updated when the buffers grow
+  size_t slotCapacity_ = 0;          // tetrahedra the buffers' sizes hold
   Stack<uint32_t> free_;
   Stack<uint32_t> cavity_, touched_;
   uint32_t localVerts_[kMaxLocal + 1];  // the numbered vertices by local number (one spare write)
@@ -930,6 +1058,7 @@ Result fail(TetMesh& out, Status s, std::string msg) {
 
 }  // namespace
 
+template <class Tets>
 static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOptions& options,
                           TetMesh& out, DelaunayStats* stats) {
   auto startTime = std::chrono::steady_clock::now();
@@ -1023,7 +1152,7 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
       hi[k] = std::max(hi[k], sorted[3 * i + k]);
     }
   }
-  Builder builder(sorted.data(), lo, hi, out.tetVerts, out.tetNeighbors);
+  Builder<Tets> builder(sorted.data(), lo, hi, out.tetVerts, out.tetNeighbors);
   builder.reserve(numDistinct);
   builder.start(0, 1, 2, 3);
   const size_t progressStep = std::max<size_t>(numDistinct / 200, 4096);
@@ -1088,14 +1217,21 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
 
 // std::vector reports allocation failure by throwing; nothing leaves the
 // core as an exception.
-Result delaunay3d(const double* xyz, size_t numPoints, const DelaunayOptions& options, TetMesh& out,
-                  DelaunayStats* stats) {
+Result tet::delaunay3dWithLayout(const double* xyz, size_t numPoints,
+                                 const DelaunayOptions& options, TetMesh& out,
+                                 DelaunayStats* stats, bool records) {
   try {
-    return triangulate(xyz, numPoints, options, out, stats);
+    return records ? triangulate<TetRecords>(xyz, numPoints, options, out, stats)
+                   : triangulate<TetArrays>(xyz, numPoints, options, out, stats);
   } catch (const std::bad_alloc&) {
     return fail(out, Status::OutOfMemory,
                 "delaunay3d: out of memory for " + std::to_string(numPoints) + " points");
   }
+}
+
+Result delaunay3d(const double* xyz, size_t numPoints, const DelaunayOptions& options, TetMesh& out,
+                  DelaunayStats* stats) {
+  return tet::delaunay3dWithLayout(xyz, numPoints, options, out, stats, tet::kRecordsByDefault);
 }
 
 }  // namespace crustfill

@@ -48,4 +48,17 @@ inline const double* point(const double* xyz, uint32_t v) {
   return xyz + 3 * size_t(v);
 }
 
+// delaunay3d() with the layout of the builder's tetrahedra chosen
+// (delaunay3d.cpp, TetArrays and TetRecords): records (true) or two arrays.
+// Both give the same output bit for bit; delaunay3d() takes
+// kRecordsByDefault, records in wasm only (docs/benchmarks.md, session 12).
+// For the tests that compare the two.
+#ifdef __wasm__
+constexpr bool kRecordsByDefault = true;
+#else
+constexpr bool kRecordsByDefault = false;
+#endif
+Result delaunay3dWithLayout(const double* xyz, size_t numPoints, const DelaunayOptions& options,
+                            TetMesh& out, DelaunayStats* stats, bool records);
+
 }  // namespace crustfill::tet
