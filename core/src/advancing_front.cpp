@@ -73,6 +73,9 @@
 #include <cstdint>
 #include <limits>
 #include <queue>
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+#include <emmintrin.h>
+#endif
 
 #include "intersect.h"
 #include "reconstruct_stages.h"
@@ -192,6 +195,7 @@ class EdgeTable {
 class VertexEdges {
  public:
   static constexpr uint32_t kSlots = 8;
+  static_assert(kSlots == 8, "slotsHolding compares two groups of four slots");
   void reserve(size_t numPoints) {
     // One 64-byte row per vertex (kSlots targets, then their halfedges),
     // rows aligned to cache lines.
@@ -203,48 +207,42 @@ class VertexEdges {
   }
   uint32_t find(uint32_t a, uint32_t b) const {
     const uint32_t* t = row(a);
-    const uint32_t* h = t + kSlots;
-    // Masks, not a select per slot (which g++ made a branch per slot): at
-    // most one slot holds b; r is its halfedge, or all ones (kNone).
-    uint32_t found = 0, value = 0;
-    for (uint32_t k = 0; k < kSlots; ++k) {
-      const uint32_t m = 0u - uint32_t(t[k] == b);
-      found |= m;
-      value |= h[k] & m;
-    }
-    uint32_t r = value | ~found;
+    // At most one slot holds b: its halfedge, or all ones (kNone) when none
+    // does (slot 0's halfedge or-ed with the mask of "none"), no branch on
+    // the answer.
+    const uint32_t m = slotsHolding(t, b);
+    uint32_t r = t[kSlots + (uint32_t(__builtin_ctz(m | (1u << kSlots))) & (kSlots - 1))] |
+                 (0u - uint32_t(m == 0));
     if (overflow_[a] != 0 && r == kNone) r = table_.find(key(a, b));
     return r;
   }
   // Returns whether a -> b was there (its halfedge is replaced).
   bool insert(uint32_t a, uint32_t b, uint32_t value) {
     uint32_t* t = row(a);
-    for (uint32_t k = 0; k < kSlots; ++k)
-      if (t[k] == b) {
-        t[kSlots + k] = value;
-        return true;
-      }
+    if (const uint32_t m = slotsHolding(t, b)) {
+      t[kSlots + uint32_t(__builtin_ctz(m))] = value;
+      return true;
+    }
     if (overflow_[a] != 0 && table_.find(key(a, b)) != kNone) {
       table_.insert(key(a, b), value);
       return true;
     }
-    for (uint32_t k = 0; k < kSlots; ++k)
-      if (t[k] == kNone) {
-        t[k] = b;
-        t[kSlots + k] = value;
-        return false;
-      }
+    if (const uint32_t free = slotsHolding(t, kNone)) {  // the first free slot
+      const uint32_t k = uint32_t(__builtin_ctz(free));
+      t[k] = b;
+      t[kSlots + k] = value;
+      return false;
+    }
     table_.insert(key(a, b), value);
     ++overflow_[a];
     return false;
   }
   void erase(uint32_t a, uint32_t b) {
     uint32_t* t = row(a);
-    for (uint32_t k = 0; k < kSlots; ++k)
-      if (t[k] == b) {
-        t[k] = kNone;
-        return;
-      }
+    if (const uint32_t m = slotsHolding(t, b)) {
+      t[__builtin_ctz(m)] = kNone;
+      return;
+    }
     if (overflow_[a] != 0 && table_.find(key(a, b)) != kNone) {
       table_.erase(key(a, b));
       --overflow_[a];
@@ -254,6 +252,24 @@ class VertexEdges {
  private:
   static uint64_t key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
   uint32_t* row(uint32_t a) const { return base_ + 2 * kSlots * size_t(a); }
+  // Bit k set when target slot k of row t holds x. With SSE2 two compares
+  // of four slots and their sign masks (a lookup was ~74 instructions with
+  // g++'s code for the scalar loop, most of the front's 7.5 M in find on
+  // blobby.xyz); the scan of the slots in order otherwise (wasm: no SSE2).
+  static uint32_t slotsHolding(const uint32_t* t, uint32_t x) {
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+    const __m128i xx = _mm_set1_epi32(int(x));
+    const __m128i lo = _mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(t)), xx);
+    const __m128i hi =
+        _mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(t + 4)), xx);
+    return uint32_t(_mm_movemask_ps(_mm_castsi128_ps(lo))) |
+           uint32_t(_mm_movemask_ps(_mm_castsi128_ps(hi))) << 4;
+#else
+    uint32_t m = 0;
+    for (uint32_t k = 0; k < kSlots; ++k) m |= uint32_t(t[k] == x) << k;
+    return m;
+#endif
+  }
   std::vector<uint32_t> rows_;    // rows from base_; a target kNone is a free slot
   uint32_t* base_ = nullptr;
   std::vector<uint32_t> overflow_;  // #P, edges of the vertex in table_

@@ -347,17 +347,16 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
 // --- shared facet helpers (manifold_extract.cpp) -----------------------------
 
 // Local index in tet t of vertex v (its first, were it repeated), or 4 when
-// absent. Selects, not an early return: where v sits is data, and a branch
-// on it was mispredicted about every other call in the front's and the
-// walk's turns around an edge.
+// absent. No branch on where v sits (data: a branch on it was mispredicted
+// about every other call in the front's and the walk's turns around an
+// edge): the four comparisons as a mask, bit 4 set for "absent", and its
+// lowest set bit. (Written as four selects, g++ 12 compiled them into
+// branches: 72k of blobby.xyz's 1.39 M mispredictions after the Delaunay.)
 inline int localIndex(const TetMesh& tets, uint32_t t, uint32_t v) {
   const uint32_t* tv = &tets.tetVerts[4 * size_t(t)];
-  int i = 4;
-  i = tv[3] == v ? 3 : i;
-  i = tv[2] == v ? 2 : i;
-  i = tv[1] == v ? 1 : i;
-  i = tv[0] == v ? 0 : i;
-  return i;
+  const uint32_t m = uint32_t(tv[0] == v) | uint32_t(tv[1] == v) << 1 |
+                     uint32_t(tv[2] == v) << 2 | uint32_t(tv[3] == v) << 3 | 16u;
+  return __builtin_ctz(m);
 }
 // The one vertex of a tet outside three of its vertices a, b, c: the XOR of
 // its four with theirs (the vertices of a tet are distinct).
@@ -378,11 +377,15 @@ inline uint32_t oppositeFacetKey(const TetMesh& tets, uint32_t key) {
 }
 // The three vertices of facet `key` (4 * t + lv: the facet of tet t opposite
 // its local vertex lv), in tet order.
+// A table of the local indices, not a skip of lv in a loop of four (a branch
+// on lv, mispredicted on every other facet: 32k on blobby.xyz).
 inline void facetVertices(const TetMesh& tets, uint32_t key, uint32_t* v) {
-  const uint32_t t = key / 4, lv = key % 4;
-  uint32_t k = 0;
-  for (uint32_t i = 0; i < 4; ++i)
-    if (i != lv) v[k++] = tets.tetVerts[4 * size_t(t) + i];
+  static constexpr uint8_t kLocal[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  const uint32_t* tv = &tets.tetVerts[4 * size_t(key / 4)];
+  const uint8_t* l = kLocal[key % 4];
+  v[0] = tv[l[0]];
+  v[1] = tv[l[1]];
+  v[2] = tv[l[2]];
 }
 inline uint32_t canonicalFacetKey(const TetMesh& tets, uint32_t key) {
   uint32_t other = oppositeFacetKey(tets, key);
