@@ -465,7 +465,9 @@ struct Front {
     const double l = crossAt(pt(s[0]), pt(s[1]), pt(s[2]), n);
     if (!(l > 0)) return false;
     if (length) *length = l;
-    const double s1 = (flip ? -1.0 : 1.0) / l;
+    // The sign as arithmetic (exactly -1 or 1): g++ made the select a
+    // branch on the parity, mispredicted 19k times on blobby.xyz.
+    const double s1 = (1.0 - 2.0 * double(flip)) / l;
     for (int k = 0; k < 3; ++k) n[k] *= s1;
     return true;
   }
