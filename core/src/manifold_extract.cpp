@@ -215,8 +215,13 @@ struct Extractor {
   // The end of edge {a, b} with fewer candidates first: each vertex's
   // candidates are listed in increasing index (build), so the candidates on
   // the edge come in the same order from either end.
+  // (A swap by a mask, not a branch on the counts: 21k mispredictions on
+  // v-fandisk.xyz.)
   void fewerFirst(uint32_t& a, uint32_t& b) const {
-    if (vOffset[b + 1] - vOffset[b] < vOffset[a + 1] - vOffset[a]) std::swap(a, b);
+    const uint32_t m = 0u - uint32_t(vOffset[b + 1] - vOffset[b] < vOffset[a + 1] - vOffset[a]);
+    const uint32_t d = (a ^ b) & m;
+    a ^= d;
+    b ^= d;
   }
 
   // Alive candidates containing edge {a, b}, in increasing index.
@@ -414,20 +419,26 @@ struct Extractor {
     numAlive = 0;
     uint32_t u = a, v = b;
     fewerFirst(u, v);
-    // Whether each candidate of u is an alive one on the edge is counted,
-    // not branched on (data: mispredicted on about one candidate in five);
-    // the rare surface ones branch.
+    // Whether each candidate of u is an alive one on the edge, and a
+    // surface one, is counted, not branched on (data: mispredicted on about
+    // one candidate in five; the branch on the surface ones, 108k times on
+    // v-fandisk.xyz). The direction is that of the oriented triangle
+    // (surfTri): (u0, u1, u2), or (u0, u2, u1) when flipped; a candidate on
+    // the edge runs a -> b in one of the two orders and b -> a in the other.
+    bool dir = false;
     for (uint32_t k = vOffset[u]; k < vOffset[u + 1]; ++k) {
       const uint32_t c = vCands[k];
-      const bool on = alive(c) & contains(c, v);
+      const uint32_t* w = &candVerts[3 * size_t(c)];
+      const uint8_t st = state[c];
+      const bool on = ((st & kAlive) != 0) & ((w[0] == v) | (w[1] == v) | (w[2] == v));
       numAlive += int(on);
-      if (!(on & inSurf(c))) continue;
-      ++count;
-      uint32_t s[3];
-      surfTri(c, s);
-      sameDir = sameDir | ((s[0] == a) & (s[1] == b)) | ((s[1] == a) & (s[2] == b)) |
-                ((s[2] == a) & (s[0] == b));
+      const bool surf = on & ((st & kInSurf) != 0);
+      count += int(surf);
+      const bool ab = ((w[0] == a) & (w[1] == b)) | ((w[1] == a) & (w[2] == b)) |
+                      ((w[2] == a) & (w[0] == b));
+      dir = dir | (surf & (ab != ((st & kFlipped) != 0)));
     }
+    sameDir = dir;
     return count;
   }
 
@@ -589,13 +600,15 @@ struct VertexFans {
   }
   uint32_t face(uint32_t s) const { return corners[s] / 3; }
   // The vertices after and before v in the face of corner slot s.
+  // (Arithmetic on k % 3, not a select: g++ made it a branch, 59k
+  // mispredictions on v-fandisk.xyz.)
   uint32_t next(uint32_t s) const {
     const uint32_t k = corners[s];
-    return tri[k % 3 == 2 ? k - 2 : k + 1];
+    return tri[k + 1 - 3 * uint32_t(k % 3 == 2)];
   }
   uint32_t prev(uint32_t s) const {
     const uint32_t k = corners[s];
-    return tri[k % 3 == 0 ? k + 2 : k - 1];
+    return tri[k - 1 + 3 * uint32_t(k % 3 == 0)];
   }
   // Scratch of one thread: the neighbours of one vertex's slots (local
   // copies, so the quadratic scans below stay in registers and L1) and a
@@ -639,18 +652,18 @@ struct VertexFans {
       const uint32_t x = sc.nx[j];
       const uint32_t* nx = sc.nx.data();
       const uint32_t* pv = sc.pv.data();
-      uint32_t nn = 0, np = 0;
+      // The sum of the slots r with pv[r] == x is that slot when np == 1
+      // (no search loop after the counts: its exit was mispredicted 38k
+      // times on v-fandisk.xyz).
+      uint32_t nn = 0, np = 0, join = 0;
       for (uint32_t r = 0; r < k; ++r) {
         nn += nx[r] == x;
         np += pv[r] == x;
+        join += r & (0u - uint32_t(pv[r] == x));
       }
       if (nn + np != 2) border = true;
       if (nn != 1) nextRepeats = true;
-      if (nn == 1 && np == 1) {
-        uint32_t join = 0;
-        while (pv[join] != x) ++join;
-        sc.group[sc.findGroup(j)] = sc.findGroup(join);
-      }
+      if (nn == 1 && np == 1) sc.group[sc.findGroup(j)] = sc.findGroup(join);
     }
     if (border || !nextRepeats) return border;
     for (uint32_t j = 0; j < k; ++j) {
@@ -839,7 +852,8 @@ size_t orientComponents(const double* xyz, size_t numPoints,
             for (uint32_t r = 0; r < k; ++r) {
               const int on = (nx[r] == x) + (pv[r] == x);
               n += on;
-              if (on && r != j) other = r;
+              const uint32_t m = 0u - uint32_t((on != 0) & (r != j));  // no branch
+              other = (other & ~m) | (r & m);
             }
             if (n != 2 || other == k) continue;
             pairs[c].push_back({vf.face(begin + j), vf.face(begin + other)});
