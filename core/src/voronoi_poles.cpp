@@ -18,6 +18,8 @@
 // unit normals is used); poles of merged duplicates (they get a zero vector).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "parallel.h"
 #include "reconstruct_stages.h"
@@ -25,6 +27,17 @@
 namespace crustfill {
 
 namespace {
+
+uint64_t doubleBits(double x) {
+  uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+double bitsToDouble(uint64_t b) {
+  double x;
+  std::memcpy(&x, &b, sizeof x);
+  return x;
+}
 
 // Farthest finite Voronoi vertex of each point over tets [begin, end): the
 // first one in tet order on ties (strict >).
@@ -38,10 +51,12 @@ void farthestVertices(const double* xyz, const TetMesh& tets, const std::vector<
       const double* pp = xyz + 3 * size_t(v);
       const double d[3] = {c[0] - pp[0], c[1] - pp[1], c[2] - pp[2]};
       const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-      if (d2 > best[v]) {
-        best[v] = d2;
-        bestTet[v] = uint32_t(t);
-      }
+      // Stores of the old or the new values by masks, not a branch on the
+      // comparison (data: 15k mispredictions on blobby.xyz; g++ 12 made
+      // selects written as ?: a branch again); the same values.
+      const uint64_t m = 0 - uint64_t(d2 > best[v]);
+      best[v] = bitsToDouble((doubleBits(d2) & m) | (doubleBits(best[v]) & ~m));
+      bestTet[v] = (uint32_t(t) & uint32_t(m)) | (bestTet[v] & ~uint32_t(m));
     }
   }
 }
@@ -123,8 +138,8 @@ void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinit
   }
   // Pass 2: the negative pole, the farthest Voronoi vertex on the other side.
   // Chunk c > 0 again into its own array (pass 1's), merged by max: max is
-  // exact, so the split does not matter; a point without a pole (best -1) is
-  // never written and gets max(-1, 0) = 0, height 0 as before. (An atomic max
+  // exact, so the split does not matter; a point without a pole (best -1)
+  // is written 0 only, or merged with max(-1, 0) = 0: height 0. (An atomic max
   // on `best` cost more CPU than the second thread saved.)
   for (size_t c = 1; c < chunks; ++c) bestOf[c - 1].assign(numPoints, 0.0);
   parallelChunks(threads, numFinite, chunks, [&](size_t c, size_t b, size_t e) {
@@ -136,13 +151,17 @@ void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinit
         for (int i = 0; i < 4; ++i) {
           const uint32_t v = tv[i];
           const double* dir = &out.direction[3 * size_t(v)];
-          // A zero direction is exactly the no-pole case (best[v] < 0), read
-          // from an array no thread writes here.
-          if (dir[0] == 0 && dir[1] == 0 && dir[2] == 0) continue;
           const double* pp = xyz + 3 * size_t(v);
           const double d[3] = {cc[0] - pp[0], cc[1] - pp[1], cc[2] - pp[2]};
-          if (d[0] * dir[0] + d[1] * dir[1] + d[2] * dir[2] >= 0) continue;
-          bst[v] = std::max(bst[v], d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+          // Every vertex is written, with 0 (which the max keeps or turns
+          // into the height 0 of a point without a pole) where the Voronoi
+          // vertex is not on the far side: no branch on the side (data:
+          // 33k mispredictions on blobby.xyz). A point without a pole has a
+          // zero direction, so its dot product is 0 and it gets 0, the
+          // height it had when it was skipped.
+          const uint64_t far = 0 - uint64_t(!(d[0] * dir[0] + d[1] * dir[1] + d[2] * dir[2] >= 0));
+          const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+          bst[v] = std::max(bst[v], bitsToDouble(doubleBits(d2) & far));  // d2 or +0
         }
       }
     });
