@@ -181,8 +181,8 @@ class EdgeTable {
 // Directed edge a -> b -> halfedge, for the front's many lookups: up to
 // kSlots outgoing edges of each vertex in a row of its own (targets, then
 // halfedges), the rest of a vertex's edges in an EdgeTable. A lookup
-// compares the kSlots targets of a at once (selects, no branch on the
-// answer) and probes the table only for a vertex with edges there (its
+// compares the kSlots targets of a at once (slotsHolding: a bit mask, no
+// branch on the answer) and probes the table only for a vertex with edges there (its
 // overflow count; a surface vertex has kSlots triangles or fewer but at a
 // few irregular samples and pinches). The hash table alone missed the L1
 // cache on almost every lookup on blobby.xyz (a random slot per query;
