@@ -417,5 +417,27 @@ TEST(ReconstructRegress, SlitClosingSameWithFaceScansAndGrid) {
   EXPECT_NE(open, reference) << "no slit was closed: the test sees neither path";
 }
 
+// Failure: the front's turn around a border edge stopped at the infinite
+// vertex (kInfiniteVertex has kNone's value), so on an edge of the convex
+// hull it saw only the candidates on one side of the infinite vertex, the
+// side of whichever tetrahedron of the face it started from: the result
+// depended on the tetrahedra's numbering, and candidates on the other side
+// were never proposed. Starting every turn from the face's other
+// tetrahedron must give the same triangles.
+TEST(ReconstructRegress, FrontTurnSeesTheCandidatesPastTheInfiniteVertex) {
+  for (const uint32_t seed : {31u, 32u, 33u}) {
+    const testing::SampledSurface s = testing::sampleNoisySphere(0.04, 0.03, seed);
+    Extracted e;
+    ASSERT_TRUE(extracted(s, e));
+    std::vector<uint32_t> one = e.tri, other = e.tri;
+    advanceFront(e.rn.local.data(), e.rn.tets, e.boundary, FrontOptions(), one);
+    FrontOptions o;
+    o.turnFromOtherSide = true;
+    advanceFront(e.rn.local.data(), e.rn.tets, e.boundary, o, other);
+    EXPECT_EQ(one, other) << "seed " << seed;
+    expectCleanFront(e, one, inspectLocal(e, one));
+  }
+}
+
 }  // namespace
 }  // namespace crustfill

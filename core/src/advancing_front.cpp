@@ -620,8 +620,15 @@ struct Front {
     // Every candidate needs b->a absent; a->b's halfedge is the same for all.
     if (hasEdge(b, a)) return false;
     const uint32_t ab = edgeAt(a, b);
-    const uint32_t start = tetWithFace(f);
+    uint32_t start = tetWithFace(f);
     if (start == kNone) return false;
+    if (options.turnFromOtherSide) {
+      if (localIndex(tets, start, x) < 4) {  // start holds the whole face
+        const uint32_t* sv = &tets.tetVerts[4 * size_t(start)];
+        for (uint32_t k = 0; k < 4; ++k)
+          if (sv[k] != a && sv[k] != b && sv[k] != x) start = tets.tetNeighbors[4 * size_t(start) + k];
+      }
+    }
     bool found = false;
     // Turn around ab: in tet cur, leave through the face opposite `p` (one
     // of the two vertices other than a and b); the other one, q, is a
@@ -653,7 +660,11 @@ struct Front {
             q = tv[k];
         }
       }
-      if (lp == 4 || q == kNone) break;
+      // In the holdsEdge case q is always a vertex, the infinite one
+      // included (== kNone): the turn goes on past it, so a hull edge sees
+      // the candidates on both sides of the infinite vertex whichever
+      // tetrahedron it starts from.
+      if (lp == 4 || (!holdsEdge && q == kNone)) break;
       if (q != kInfiniteVertex && q != x) {
         Entry e;  // Entry's operator< means "popped later"
         if (evaluate(a, b, q, ab, cur, 4 * cur + uint32_t(lp), nT, longestT2, he, e) &&

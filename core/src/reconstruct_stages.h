@@ -286,6 +286,9 @@ struct FrontOptions {
   // Facets removed along loops of at most this many edges are not taken
   // again in later rounds.
   uint32_t banLoop = 4;
+  // For tests: each turn around a border edge starts from the other
+  // tetrahedron of its face. The front's result must not depend on it.
+  bool turnFromOtherSide = false;
 };
 
 // closeSlits' index of the live faces for its intersection tests: the faces
