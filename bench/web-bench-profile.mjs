@@ -7,6 +7,8 @@
 // Prints text.
 //   node bench/web-bench-profile.mjs [40k|200k|1m] [trace.json]
 // CRUSTFILL_PROFILE_UNTIL=points stops at the points on screen (then cancels).
+// CRUSTFILL_PROFILE_CATEGORIES adds trace categories (comma separated, e.g.
+// v8.wasm for the wasm compile jobs on the renderer's thread pool).
 import { writeFileSync } from 'node:fs';
 import { launchBrowser, startPreview } from '../tests/e2e/harness.js';
 import { writeClouds } from './web-bench-data.mjs';
@@ -19,6 +21,7 @@ const tracePath = process.argv[3];
 const kCategories = [
   'devtools.timeline', 'disabled-by-default-devtools.timeline', 'blink.user_timing', 'v8.execute',
   'toplevel', 'gpu', 'cc', 'viz', 'blink', 'loading', 'disabled-by-default-devtools.timeline.frame',
+  ...(process.env.CRUSTFILL_PROFILE_CATEGORIES || '').split(',').filter(Boolean),
 ].join(',');
 
 async function traceRun(browser, url, path) {

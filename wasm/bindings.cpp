@@ -48,6 +48,7 @@
 #include <unistd.h>  // sbrk: the heap's break
 
 #include "crustfill/crustfill.h"
+#include "facing.h"    // partsEnclosePositiveVolume: fillKept's enclosesVolume
 #include "parallel.h"  // resolveThreads: what threads() reports
 
 using emscripten::typed_memory_view;
@@ -739,7 +740,11 @@ val keepMeshJs(val positions, val triangles) {
 // the whole mesh, what the fill appended to the base: addedPositions (the
 // coordinates of new vertices, numbered from baseVertices on), addedTriangles
 // and addedPatchOf (the faces after the base's baseTriangles, and their hole
-// id + 1; the base's own faces are 0).
+// id + 1; the base's own faces are 0). And enclosesVolume: with every
+// traced loop filled (found == filled), whether each connected part of the
+// filled mesh encloses a positive volume (facing.h), else false; the page
+// draws only front faces of a closed reconstruction that passes
+// (web/src/render-core.js). 1-2 passes over the faces, only then.
 val fillKeptJs(val options) {
   const Mesh& base = keptBase();
   return guarded(static_cast<double>(base.numTriangles()) * kBytesPerTriangleMesh, [&]() {
@@ -762,6 +767,11 @@ val fillKeptJs(val options) {
     o.set("addedPositions", copyOutFrom(r.mesh.xyz, base.xyz.size()));
     o.set("addedTriangles", copyOutFrom(r.mesh.tri, base.tri.size()));
     o.set("addedPatchOf", copyOutFrom(r.patchOf, base.numTriangles()));
+    o.set("enclosesVolume",
+          val(r.found == r.filled && partsEnclosePositiveVolume(r.mesh.xyz.data(),
+                                                                r.mesh.numVertices(),
+                                                                r.mesh.tri.data(),
+                                                                r.mesh.numTriangles())));
     return o;
   });
 }

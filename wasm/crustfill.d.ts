@@ -230,7 +230,11 @@ export interface FillResult {
  * what the fill appended (the base is a bit-identical prefix of the fill's
  * mesh): vertex `baseVertices + i` is addedPositions[3i..3i+2], face
  * `baseTriangles + j` is addedTriangles[3j..3j+2] with patch addedPatchOf[j]
- * (the base's own faces have patch 0).
+ * (the base's own faces have patch 0). `enclosesVolume`: every traced loop
+ * was filled (`found === filled`) and each connected part of the filled mesh
+ * encloses a positive signed volume; for a reconstruction (an oriented
+ * manifold) that means closed with its faces looking outwards, so a camera
+ * outside it sees only front faces. Meaningless for an unoriented base.
  */
 export interface KeptFillResult extends Omit<FillResult, 'positions' | 'triangles' | 'patchOf'> {
   baseVertices: number;
@@ -238,6 +242,7 @@ export interface KeptFillResult extends Omit<FillResult, 'positions' | 'triangle
   addedPositions: Float64Array;
   addedTriangles: Uint32Array;
   addedPatchOf: Uint32Array;
+  enclosesVolume: boolean;
 }
 
 export interface CrustfillModule {

@@ -421,6 +421,35 @@ describe('the kept base (reconstructKept, keepMesh, fillKept)', () => {
     }
     core.releaseKept();
   });
+  // The page draws only front faces where this is true (render-core.js), so
+  // an inside-out part or an unfilled hole must make it false.
+  test('enclosesVolume: true only when every hole is filled and every part faces outwards', (t) => {
+    const pts = cappedSphere();
+    const r = callStage(t, () => core.reconstructKept(pts, {}));
+    if (!r) return;
+    const filled = core.fillKept({ maxHoleEdges: 400 });
+    assert.ok(filled.found >= 1 && filled.filled === filled.found);
+    assert.equal(filled.enclosesVolume, true);
+    const mesh = core.inspectSurface(joined(pts, filled.addedPositions),
+      joined(r.value.triangles, filled.addedTriangles));
+    assert.ok(mesh.closed && mesh.oriented, 'what the page culls is closed and oriented');
+    const open = core.fillKept({ maxHoleEdges: 3 });
+    assert.ok(open.filled < open.found);
+    assert.equal(open.enclosesVolume, false, 'a hole left open');
+    // Two cubes, the second inside out: one part with a negative volume.
+    const a = cube();
+    const b = cube();
+    const positions = joined(a.positions, b.positions.map((x) => x + 3));
+    const flipped = new Uint32Array(b.triangles.length);
+    for (let f = 0; f < flipped.length; f += 3) {
+      flipped.set([b.triangles[f] + 8, b.triangles[f + 2] + 8, b.triangles[f + 1] + 8], f);
+    }
+    core.keepMesh(positions, joined(a.triangles, flipped));
+    assert.equal(core.fillKept({}).enclosesVolume, false, 'a part turned inside out');
+    core.keepMesh(positions, joined(a.triangles, b.triangles.map((v) => v + 8)));
+    assert.equal(core.fillKept({}).enclosesVolume, true, 'both parts outwards');
+    core.releaseKept();
+  });
   test('keepMesh: new vertices of a refined fill come back as addedPositions', (t) => {
     const { positions, triangles } = openCube();
     const r = callStage(t, () => core.fillHoles(positions, triangles, { refine: true, fair: true }));

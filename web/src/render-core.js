@@ -41,6 +41,7 @@ import {
   Color,
   DirectionalLight,
   DoubleSide,
+  FrontSide,
   HemisphereLight,
   LineBasicMaterial,
   LineSegments,
@@ -77,13 +78,15 @@ const kLoopColors = {
 };
 
 // Disposes what `object` owns: not a geometry marked shared (the input's
-// points, drawn by every scene until the input changes).
+// points, drawn by every scene until the input changes); every material set
+// an object switches between (userData.materialSets, the surface's sides).
 function disposeObject(object) {
   object.traverse((o) => {
     if (o.geometry && !o.userData.sharedGeometry) disposeGeometry(o.geometry);
-    const m = o.material;
-    if (Array.isArray(m)) m.forEach((x) => x.dispose());
-    else if (m) m.dispose();
+    for (const m of o.userData.materialSets || [o.material]) {
+      if (Array.isArray(m)) m.forEach((x) => x.dispose());
+      else if (m) m.dispose();
+    }
   });
 }
 
@@ -119,6 +122,10 @@ class ResultScene {
     this.scene.add(this.light.target);
     this.parts = {}; // name -> Object3D
     this.result = null; // what it shows, to rebuild it on an option change
+    // The surface's materials: both sides drawn, and front faces only for
+    // a closed mesh facing outwards seen from outside (render() picks).
+    this.doubleSided = null;
+    this.frontOnly = null;
   }
 
   replace(name, object) {
@@ -133,6 +140,21 @@ class ResultScene {
   clear() {
     for (const name of Object.keys(this.parts)) this.replace(name, null);
     this.result = null;
+    this.doubleSided = null;
+    this.frontOnly = null;
+  }
+
+  // The surface's materials for this frame: front faces only when that
+  // draws the same picture: the mesh is closed and faces outwards
+  // (RenderCore.fillScene), and the camera, its near plane included, is
+  // outside the surface's bounding sphere (inside it, or with the near plane
+  // cutting the surface open, back faces can be seen).
+  chooseSides(camera) {
+    const surface = this.parts.surface;
+    if (!surface || !this.frontOnly) return;
+    const sphere = surface.geometry.boundingSphere;
+    const outside = camera.position.distanceTo(sphere.center) > sphere.radius + 2 * camera.near;
+    surface.material = outside ? this.frontOnly : this.doubleSided;
   }
 }
 
@@ -353,6 +375,8 @@ export class RenderCore {
     const o = this.options;
     const positions = this.input.positions; // float32, shifted by this.origin
     target.result = result;
+    target.doubleSided = null;
+    target.frontOnly = null;
     const points = this.pointsObject(this.input.points, this.diagonal, positions.length / 3,
       Boolean(result));
     points.visible = o.points || !result;
@@ -375,9 +399,25 @@ export class RenderCore {
     const loopPositions = ofInput ? geometry.getAttribute('position').array : mesh.positions;
     const loopOrigin = ofInput ? [0, 0, 0] : origin;
     const flat = o.shading === 'flat';
-    target.replace('surface', new Mesh(geometry, [
-      this.surfaceMaterial(kSurfaceColor, flat), this.surfaceMaterial(kPatchColor, flat),
-    ]));
+    const sided = (side) => [
+      this.surfaceMaterial(kSurfaceColor, flat, side), this.surfaceMaterial(kPatchColor, flat, side),
+    ];
+    const surface = new Mesh(geometry, sided(DoubleSide));
+    surface.userData.materialSets = [surface.material];
+    target.replace('surface', surface);
+    target.doubleSided = surface.material;
+    // Front faces only for a closed mesh whose every part faces outwards
+    // (protocol.js `closedOutward`): seen from outside, every ray enters
+    // each part through a front face before it can meet a back face, so
+    // the picture is the one both sides give (but for a few silhouette
+    // pixels where a back face won the depth tie: 92 of 745k at 40k
+    // points), at 55-60% of the frame's cost under software WebGL, which
+    // rasterizes back faces too and drops their pixels in the depth test
+    // (docs/benchmarks.md "Browser", session 12).
+    if (mesh.closedOutward === true) {
+      target.frontOnly = sided(FrontSide);
+      surface.userData.materialSets.push(target.frontOnly);
+    }
     // The wireframe shares the surface's geometry (both are replaced together).
     const wire = new Mesh(geometry, wireMaterial());
     wire.visible = o.wireframe;
@@ -404,9 +444,9 @@ export class RenderCore {
     }
   }
 
-  surfaceMaterial(color, flatShading) {
+  surfaceMaterial(color, flatShading, side = DoubleSide) {
     const common = {
-      side: DoubleSide, flatShading, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
+      side, flatShading, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
     };
     return this.software
       ? new MeshLambertMaterial({ ...common, color })
@@ -422,13 +462,16 @@ export class RenderCore {
   // one per program the scenes use with the default view options, are never
   // disposed and are compiled here, before any input. The boundary loops'
   // program too: every result with a loop draws it, and before session 11
-  // the first result of each new input linked it again.
+  // the first result of each new input linked it again. And the surface's
+  // front-faces-only program (ResultScene.chooseSides): each side setting
+  // is a program of its own.
   keepPrograms() {
     const s = new ResultScene();
     const xyz = new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]);
     s.scene.add(this.pointsObject(pointsGeometry(xyz, 1), 1, 3, false));
     const mesh = meshGeometry(xyz, new Uint32Array([0, 1, 2]), new Uint32Array(1), [0, 0, 0]);
     s.scene.add(new Mesh(mesh, [this.surfaceMaterial(kSurfaceColor, false)]));
+    s.scene.add(new Mesh(mesh, [this.surfaceMaterial(kSurfaceColor, false, FrontSide)]));
     s.scene.add(new Mesh(mesh, wireMaterial()));
     const loops = { vertices: new Uint32Array([0, 1, 2]), offsets: new Uint32Array([0, 3]), outcome: ['boundary'] };
     s.scene.add(new LineSegments(loopsGeometry(xyz, loops, [0, 0, 0], () => kLoopColors.boundary),
@@ -491,6 +534,7 @@ export class RenderCore {
       const v = ports[i];
       this.camera.aspect = v.width / Math.max(1, v.height);
       this.camera.updateProjectionMatrix();
+      s.chooseSides(this.camera);
       // Headlight: the key light follows the camera.
       s.light.position.copy(this.camera.position);
       s.light.target.position.copy(this.target);
@@ -507,7 +551,9 @@ export class RenderCore {
   async exportGlb() {
     const surface = this.single.parts.surface;
     if (!surface) throw new Error('nothing to export yet: run the reconstruction first');
+    // Both sides, as drawn from anywhere (glTF's doubleSided).
     const mesh = surface.clone();
+    mesh.material = this.single.doubleSided;
     mesh.position.set(this.origin[0], this.origin[1], this.origin[2]);
     mesh.updateMatrixWorld(true);
     return new GLTFExporter().parseAsync(mesh, { binary: true });

@@ -315,6 +315,14 @@ function runPipeline(core, state, msg, emit, now, strategyOverride) {
       patchOf: mesh.patchOf,
       normals: vertexNormals(mesh.positions, mesh.triangles),
       addedPositions: fill.addedPositions.slice(),
+      // Closed, one orientation throughout, every part facing outwards, so
+      // the renderer draws front faces only (render-core.js): a
+      // reconstruction is an oriented manifold (crustfill.h), every boundary
+      // edge is in exactly one traced loop, a filled loop's patch keeps the
+      // orientation and adds no non-manifold edge, and the core checked the
+      // parts' volumes (fillKept's enclosesVolume, wasm/facing.h). A mesh
+      // input's orientation is the user's: never marked.
+      closedOutward: !isMesh && fill.enclosesVolume === true,
     },
     kept: keptMesh(base, mesh.positions, fill.addedTriangles),
     loops: packLoops(fill.loops, fill.holes),
