@@ -1,5 +1,6 @@
 # The core compiled to WebAssembly with embind. Thin: conversions and status
-# to JS errors only (bindings.cpp). One build serves the browser main thread,
+# to JS errors only (bindings.cpp), plus the page's one display check
+# (facing.cpp: which way a result's parts face). One build serves the browser main thread,
 # Web Workers and Node 20 (see docs/toolchain.md); a second build dir with
 # CRUSTFILL_WASM_THREADS=ON gives the threaded core-mt for isolated pages.
 
