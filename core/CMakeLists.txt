@@ -14,6 +14,7 @@ set(CRUSTFILL_SRCS
   src/io_stl.cpp
   src/mesh_io.cpp
   src/inspect.cpp
+  src/enclosed_volume.cpp
 
   # --- predicates and Delaunay ---
   src/predicates.cpp

@@ -299,3 +299,44 @@ TEST(Inspect, ZeroAreaFacesAreDegenerateExactly) {
   Result v = validate(m, SurfaceRequirements());
   EXPECT_NE(v.message.find("2 degenerate faces"), std::string::npos) << v.message;
 }
+
+// partsEnclosePositiveVolume decides the page's culling: front faces only
+// for a closed mesh whose parts all face outwards.
+TEST(Inspect, PartsEnclosePositiveVolume) {
+  auto encloses = [](const Mesh& m) {
+    return partsEnclosePositiveVolume(m.xyz.data(), m.numVertices(), m.tri.data(),
+                                      m.numTriangles());
+  };
+  auto flipped = [](Mesh m) {
+    for (size_t f = 0; f < m.numTriangles(); ++f) std::swap(m.tri[3 * f + 1], m.tri[3 * f + 2]);
+    return m;
+  };
+  auto shifted = [](const Mesh& a, const Mesh& b, double dx) {  // a and b, b moved by dx
+    Mesh m = a;
+    const uint32_t base = uint32_t(a.numVertices());
+    for (size_t v = 0; v < b.numVertices(); ++v)
+      m.xyz.insert(m.xyz.end(), {b.xyz[3 * v] + dx, b.xyz[3 * v + 1], b.xyz[3 * v + 2]});
+    for (uint32_t i : b.tri) m.tri.push_back(base + i);
+    return m;
+  };
+  const Mesh sphere = makeIcosphere(2), cube = makeCube(4), torus = makeTorus();
+  EXPECT_TRUE(encloses(sphere));
+  EXPECT_TRUE(encloses(cube));
+  EXPECT_TRUE(encloses(torus));
+  EXPECT_FALSE(encloses(flipped(sphere)));
+  EXPECT_TRUE(encloses(shifted(sphere, cube, 5.0)));
+  EXPECT_FALSE(encloses(shifted(sphere, flipped(cube), 5.0))) << "one part inside out";
+  // A sphere in a larger one, both outwards: the inner one is a second part
+  // with its own positive volume (no nesting is judged).
+  Mesh big = makeIcosphere(2, 3.0);
+  EXPECT_TRUE(encloses(shifted(big, sphere, 0.0)));
+  Mesh extra = sphere;  // a vertex no face uses is no part
+  extra.xyz.insert(extra.xyz.end(), {9.0, 9.0, 9.0});
+  EXPECT_TRUE(encloses(extra));
+  Mesh none;
+  EXPECT_FALSE(encloses(none));
+  Mesh flat;  // two triangles back to back: zero volume
+  flat.xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  flat.tri = {0, 1, 2, 0, 2, 1};
+  EXPECT_FALSE(encloses(flat));
+}

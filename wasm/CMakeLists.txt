@@ -1,6 +1,5 @@
 # The core compiled to WebAssembly with embind. Thin: conversions and status
-# to JS errors only (bindings.cpp), plus the page's one display check
-# (facing.cpp: which way a result's parts face). One build serves the browser main thread,
+# to JS errors only (bindings.cpp). One build serves the browser main thread,
 # Web Workers and Node 20 (see docs/toolchain.md); a second build dir with
 # CRUSTFILL_WASM_THREADS=ON gives the threaded core-mt for isolated pages.
 
@@ -59,7 +58,7 @@ if(CRUSTFILL_WASM_THREADS)
     "Math.max(1,Math.min(navigator.hardwareConcurrency||1,${CRUSTFILL_WASM_MAX_THREADS}))")
   target_compile_options(crustfill PRIVATE ${CRUSTFILL_WASM_CXX_FLAGS} -pthread)
   target_compile_definitions(crustfill PRIVATE CRUSTFILL_WASM_MAX_THREADS=${CRUSTFILL_WASM_MAX_THREADS})
-  add_executable(core_wasm_mt bindings.cpp facing.cpp)
+  add_executable(core_wasm_mt bindings.cpp)
   target_link_libraries(core_wasm_mt PRIVATE crustfill)
   target_include_directories(core_wasm_mt PRIVATE ${PROJECT_SOURCE_DIR}/core/src) # parallel.h: threads()
   target_compile_options(core_wasm_mt PRIVATE ${CRUSTFILL_WASM_CXX_FLAGS} -pthread)
@@ -80,7 +79,7 @@ endif()
 # reports it; and with SIMD, which LLVM autovectorizes (TOOLCHAIN: 3x on loops).
 target_compile_options(crustfill PRIVATE ${CRUSTFILL_WASM_CXX_FLAGS})
 
-add_executable(core_wasm bindings.cpp facing.cpp)
+add_executable(core_wasm bindings.cpp)
 target_link_libraries(core_wasm PRIVATE crustfill)
 target_include_directories(core_wasm PRIVATE ${PROJECT_SOURCE_DIR}/core/src) # parallel.h: threads()
 target_compile_options(core_wasm PRIVATE ${CRUSTFILL_WASM_CXX_FLAGS})
@@ -89,7 +88,7 @@ set_target_properties(core_wasm PROPERTIES OUTPUT_NAME core SUFFIX ".mjs")
 
 # The same module with the wasm embedded, for the single-file page that works
 # from file:// (TOOLCHAIN: SINGLE_FILE + inline iife worker).
-add_executable(core_wasm_single bindings.cpp facing.cpp)
+add_executable(core_wasm_single bindings.cpp)
 target_link_libraries(core_wasm_single PRIVATE crustfill)
 target_include_directories(core_wasm_single PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_compile_options(core_wasm_single PRIVATE ${CRUSTFILL_WASM_CXX_FLAGS})

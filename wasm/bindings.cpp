@@ -48,7 +48,6 @@
 #include <unistd.h>  // sbrk: the heap's break
 
 #include "crustfill/crustfill.h"
-#include "facing.h"    // partsEnclosePositiveVolume: fillKept's enclosesVolume
 #include "parallel.h"  // resolveThreads: what threads() reports
 
 using emscripten::typed_memory_view;
@@ -742,7 +741,7 @@ val keepMeshJs(val positions, val triangles) {
 // and addedPatchOf (the faces after the base's baseTriangles, and their hole
 // id + 1; the base's own faces are 0). And enclosesVolume: with every
 // traced loop filled (found == filled), whether each connected part of the
-// filled mesh encloses a positive volume (facing.h), else false; the page
+// filled mesh encloses a positive volume (crustfill.h), else false; the page
 // draws only front faces of a closed reconstruction that passes
 // (web/src/render-core.js). 1-2 passes over the faces, only then.
 val fillKeptJs(val options) {

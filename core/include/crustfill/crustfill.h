@@ -198,6 +198,20 @@ size_t countSelfIntersections(const double* xyz, size_t numVertices,
                               const uint32_t* tri, size_t numTriangles,
                               std::vector<uint32_t>* pairs = nullptr);
 
+// Whether every connected part of the mesh (vertices joined by triangle
+// edges) encloses a positive signed volume: the sum over its triangles
+// (a, b, c) of (a - p) . ((b - p) x (c - p)), p one vertex of the part, is
+// above 1e-9 of the sum of the terms' magnitudes, so rounding cannot pass a
+// flat or inside-out part. For a closed, consistently oriented mesh this
+// says that its faces look outwards, so a camera outside it sees front faces
+// only (the page's choice of culling, web/src/render-core.js); a display
+// decision in floating point, not a predicate: it decides no topology. On an
+// open or unoriented mesh the answer means nothing (inspectSurface tells
+// which it is). False without triangles. O(V + F) time, 4 bytes a vertex and
+// 16 a part; indices must be below numVertices and 2^31.
+bool partsEnclosePositiveVolume(const double* xyz, size_t numVertices, const uint32_t* tri,
+                                size_t numTriangles);
+
 // ---------------------------------------------------------------------------
 // Delaunay tetrahedralization (core/src/delaunay3d.cpp)
 // ---------------------------------------------------------------------------

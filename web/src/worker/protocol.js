@@ -320,7 +320,7 @@ function runPipeline(core, state, msg, emit, now, strategyOverride) {
       // reconstruction is an oriented manifold (crustfill.h), every boundary
       // edge is in exactly one traced loop, a filled loop's patch keeps the
       // orientation and adds no non-manifold edge, and the core checked the
-      // parts' volumes (fillKept's enclosesVolume, wasm/facing.h). A mesh
+      // parts' volumes (fillKept's enclosesVolume, partsEnclosePositiveVolume in crustfill.h). A mesh
       // input's orientation is the user's: never marked.
       closedOutward: !isMesh && fill.enclosesVolume === true,
     },

@@ -1,12 +1,14 @@
+// partsEnclosePositiveVolume (crustfill.h): which way a mesh's parts face.
 // Union-find with path halving over the vertices (Tarjan, "Efficiency of a
 // good but not linear set union algorithm", JACM 1975), then one pass over
 // the faces summing each part's signed volume (the divergence theorem: six
 // times the volume enclosed by a closed oriented surface is the sum of its
 // faces' triple products). Not supported: deciding closedness or
-// orientation; see facing.h.
-#include "facing.h"
+// orientation; see crustfill.h.
+#include "crustfill/crustfill.h"
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace crustfill {
@@ -43,6 +45,7 @@ bool partsEnclosePositiveVolume(const double* xyz, size_t numVertices, const uin
     return (r & kRootBit ? r : parent[r]) & ~kRootBit;
   };
   std::vector<double> volume(numParts, 0.0), magnitude(numParts, 0.0);
+  std::vector<uint8_t> hasFaces(numParts, 0);  // unused vertices are parts without faces
   for (size_t f = 0; f < numTriangles; ++f) {
     const uint32_t part = partOf(tri[3 * f]);
     const double* p = xyz + 3 * size_t(rootOf[part]);
@@ -54,11 +57,12 @@ bool partsEnclosePositiveVolume(const double* xyz, size_t numVertices, const uin
     const double cx = c[0] - p[0], cy = c[1] - p[1], cz = c[2] - p[2];
     const double term =
         ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
+    hasFaces[part] = 1;
     volume[part] += term;
     magnitude[part] += std::fabs(term);
   }
   for (size_t k = 0; k < numParts; ++k) {
-    if (magnitude[k] > 0 && !(volume[k] > 1e-9 * magnitude[k])) return false;
+    if (hasFaces[k] && !(volume[k] > 1e-9 * magnitude[k])) return false;  // flat: 0 > 0 fails
   }
   return true;
 }
