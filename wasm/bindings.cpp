@@ -628,12 +628,15 @@ val traceHolesJs(val positions, val triangles) {
 }
 
 // FillOptions from a JS options object (fn names the entry point in errors).
-FillOptions fillOptionsIn(const char* fn, const val& options) {
+// facing (fillKept only): also reads options.facing, the binding's own flag.
+FillOptions fillOptionsIn(const char* fn, const val& options, bool* facing = nullptr) {
   FillOptions fo;
-  OptionReader opts(fn, options,
-                    {"strategy", "maxHoleEdges", "holeAngleLimit", "boundaryAngleLimit",
-                     "improveBoundaries", "refine", "fair", "fairWeights",
-                     "minWeightMaxEdges", "progress"});
+  std::vector<std::string> known = {"strategy", "maxHoleEdges", "holeAngleLimit",
+                                    "boundaryAngleLimit", "improveBoundaries", "refine", "fair",
+                                    "fairWeights", "minWeightMaxEdges", "progress"};
+  if (facing) known.push_back("facing");
+  OptionReader opts(fn, options, std::move(known));
+  if (facing) opts.flag("facing", *facing);
   std::string strategy = fillStrategyName(fo.strategy);
   opts.text("strategy", strategy);
   if (!parseFillStrategy(strategy, fo.strategy)) {
@@ -739,15 +742,17 @@ val keepMeshJs(val positions, val triangles) {
 // the whole mesh, what the fill appended to the base: addedPositions (the
 // coordinates of new vertices, numbered from baseVertices on), addedTriangles
 // and addedPatchOf (the faces after the base's baseTriangles, and their hole
-// id + 1; the base's own faces are 0). And enclosesVolume: with every
-// traced loop filled (found == filled), whether each connected part of the
-// filled mesh encloses a positive volume (crustfill.h), else false; the page
-// draws only front faces of a closed reconstruction that passes
-// (web/src/render-core.js). 1-2 passes over the faces, only then.
+// id + 1; the base's own faces are 0). And enclosesVolume: asked for by
+// options.facing (false otherwise) and with every traced loop filled (found
+// == filled), whether each connected part of the filled mesh encloses a
+// positive volume (crustfill.h); the page asks for a reconstruction's and
+// draws only front faces of one that passes (web/src/render-core.js). 1-2
+// passes over the faces, only then (25-30 ms at 200k points).
 val fillKeptJs(val options) {
   const Mesh& base = keptBase();
   return guarded(static_cast<double>(base.numTriangles()) * kBytesPerTriangleMesh, [&]() {
-    const FillOptions fo = fillOptionsIn("fillKept", options);
+    bool facing = false;
+    const FillOptions fo = fillOptionsIn("fillKept", options, &facing);
     if (base.numVertices() == 0) {
       fail(Status::InvalidArgument, "fillKept: no kept mesh (reconstructKept or keepMesh first)");
     }
@@ -767,7 +772,7 @@ val fillKeptJs(val options) {
     o.set("addedTriangles", copyOutFrom(r.mesh.tri, base.tri.size()));
     o.set("addedPatchOf", copyOutFrom(r.patchOf, base.numTriangles()));
     o.set("enclosesVolume",
-          val(r.found == r.filled && partsEnclosePositiveVolume(r.mesh.xyz.data(),
+          val(facing && r.found == r.filled && partsEnclosePositiveVolume(r.mesh.xyz.data(),
                                                                 r.mesh.numVertices(),
                                                                 r.mesh.tri.data(),
                                                                 r.mesh.numTriangles())));

@@ -230,7 +230,8 @@ export interface FillResult {
  * what the fill appended (the base is a bit-identical prefix of the fill's
  * mesh): vertex `baseVertices + i` is addedPositions[3i..3i+2], face
  * `baseTriangles + j` is addedTriangles[3j..3j+2] with patch addedPatchOf[j]
- * (the base's own faces have patch 0). `enclosesVolume`: every traced loop
+ * (the base's own faces have patch 0). `enclosesVolume` (false unless the
+ * options ask with `facing: true`): every traced loop
  * was filled (`found === filled`) and each connected part of the filled mesh
  * encloses a positive signed volume; for a reconstruction (an oriented
  * manifold) that means closed with its faces looking outwards, so a camera
@@ -302,7 +303,7 @@ export interface CrustfillModule {
    * fillHoles of the kept base: nothing is copied in, and only what the fill
    * appended is copied out. Throws `'invalid-argument'` when no base is kept.
    */
-  fillKept(options: FillOptions | undefined): KeptFillResult;
+  fillKept(options: (FillOptions & { facing?: boolean }) | undefined): KeptFillResult;
 
   /** Frees the kept base (fillKept then throws until a new one is kept). */
   releaseKept(): void;

@@ -622,12 +622,9 @@ struct Front {
     const uint32_t ab = edgeAt(a, b);
     uint32_t start = tetWithFace(f);
     if (start == kNone) return false;
-    if (options.turnFromOtherSide) {
-      if (localIndex(tets, start, x) < 4) {  // start holds the whole face
-        const uint32_t* sv = &tets.tetVerts[4 * size_t(start)];
-        for (uint32_t k = 0; k < 4; ++k)
-          if (sv[k] != a && sv[k] != b && sv[k] != x) start = tets.tetNeighbors[4 * size_t(start) + k];
-      }
+    if (options.turnFromOtherSide && localIndex(tets, start, x) < 4) {  // start holds the face
+      const uint32_t d = fourthVertex(&tets.tetVerts[4 * size_t(start)], a, b, x);
+      start = tets.tetNeighbors[4 * size_t(start) + localIndex(tets, start, d)];
     }
     bool found = false;
     // Turn around ab: in tet cur, leave through the face opposite `p` (one
@@ -659,12 +656,12 @@ struct Front {
           else
             q = tv[k];
         }
+        if (q == kNone) break;  // no other vertex (kInfiniteVertex is kNone too)
       }
-      // In the holdsEdge case q is always a vertex, the infinite one
-      // included (== kNone): the turn goes on past it, so a hull edge sees
-      // the candidates on both sides of the infinite vertex whichever
-      // tetrahedron it starts from.
-      if (lp == 4 || (!holdsEdge && q == kNone)) break;
+      // With holdsEdge q is always a vertex, the infinite one included: the
+      // turn goes on past it, so a hull edge sees the candidates on both
+      // sides of the infinite vertex whichever tetrahedron it starts from.
+      if (lp == 4) break;
       if (q != kInfiniteVertex && q != x) {
         Entry e;  // Entry's operator< means "popped later"
         if (evaluate(a, b, q, ab, cur, 4 * cur + uint32_t(lp), nT, longestT2, he, e) &&

@@ -427,13 +427,14 @@ describe('the kept base (reconstructKept, keepMesh, fillKept)', () => {
     const pts = cappedSphere();
     const r = callStage(t, () => core.reconstructKept(pts, {}));
     if (!r) return;
-    const filled = core.fillKept({ maxHoleEdges: 400 });
+    const filled = core.fillKept({ maxHoleEdges: 400, facing: true });
     assert.ok(filled.found >= 1 && filled.filled === filled.found);
     assert.equal(filled.enclosesVolume, true);
+    assert.equal(core.fillKept({ maxHoleEdges: 400 }).enclosesVolume, false, 'not asked for');
     const mesh = core.inspectSurface(joined(pts, filled.addedPositions),
       joined(r.value.triangles, filled.addedTriangles));
     assert.ok(mesh.closed && mesh.oriented, 'what the page culls is closed and oriented');
-    const open = core.fillKept({ maxHoleEdges: 3 });
+    const open = core.fillKept({ maxHoleEdges: 3, facing: true });
     assert.ok(open.filled < open.found);
     assert.equal(open.enclosesVolume, false, 'a hole left open');
     // Two cubes, the second inside out: one part with a negative volume.
@@ -445,9 +446,9 @@ describe('the kept base (reconstructKept, keepMesh, fillKept)', () => {
       flipped.set([b.triangles[f] + 8, b.triangles[f + 2] + 8, b.triangles[f + 1] + 8], f);
     }
     core.keepMesh(positions, joined(a.triangles, flipped));
-    assert.equal(core.fillKept({}).enclosesVolume, false, 'a part turned inside out');
+    assert.equal(core.fillKept({ facing: true }).enclosesVolume, false, 'a part turned inside out');
     core.keepMesh(positions, joined(a.triangles, b.triangles.map((v) => v + 8)));
-    assert.equal(core.fillKept({}).enclosesVolume, true, 'both parts outwards');
+    assert.equal(core.fillKept({ facing: true }).enclosesVolume, true, 'both parts outwards');
     core.releaseKept();
   });
   test('keepMesh: new vertices of a refined fill come back as addedPositions', (t) => {

@@ -263,7 +263,8 @@ function runPipeline(core, state, msg, emit, now, strategyOverride) {
   const tFill = now();
   let fill;
   try {
-    fill = core.fillKept({ ...fillOptions, progress });
+    // The facing check only where its answer is used (closedOutward below).
+    fill = core.fillKept({ ...fillOptions, progress, facing: !isMesh });
   } catch (e) {
     // Keep what was made (the reconstruction) so the page can still show it.
     if (!isMesh && stagesRun.length > 0) {
@@ -320,8 +321,9 @@ function runPipeline(core, state, msg, emit, now, strategyOverride) {
       // reconstruction is an oriented manifold (crustfill.h), every boundary
       // edge is in exactly one traced loop, a filled loop's patch keeps the
       // orientation and adds no non-manifold edge, and the core checked the
-      // parts' volumes (fillKept's enclosesVolume, partsEnclosePositiveVolume in crustfill.h). A mesh
-      // input's orientation is the user's: never marked.
+      // parts' volumes (fillKept's enclosesVolume, partsEnclosePositiveVolume
+      // in crustfill.h). A mesh input's orientation is the user's: never
+      // marked.
       closedOutward: !isMesh && fill.enclosesVolume === true,
     },
     kept: keptMesh(base, mesh.positions, fill.addedTriangles),
