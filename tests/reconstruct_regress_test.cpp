@@ -230,6 +230,7 @@ struct Extracted {
   Renumbered rn;
   std::vector<uint8_t> boundary;
   std::vector<uint32_t> tri;
+  std::vector<uint32_t> tet;  // ManifoldSurface::tet
 };
 bool extracted(const testing::SampledSurface& s, Extracted& e) {
   if (!renumbered(s, e.rn)) return false;
@@ -251,6 +252,7 @@ bool extracted(const testing::SampledSurface& s, Extracted& e) {
                        ExtractOptions(), StageProgress(), surface))
     return false;
   e.tri = surface.tri;
+  e.tet = surface.tet;
   return true;
 }
 
@@ -436,6 +438,36 @@ TEST(ReconstructRegress, FrontTurnSeesTheCandidatesPastTheInfiniteVertex) {
     advanceFront(e.rn.local.data(), e.rn.tets, e.boundary, o, other);
     EXPECT_EQ(one, other) << "seed " << seed;
     expectCleanFront(e, one, inspectLocal(e, one));
+  }
+}
+
+// The extraction hands the front a tetrahedron per face (the side it came
+// from), so that the front needs no search of a vertex's star per face. Each
+// must have its face as a facet, and the front's triangles must be those it
+// finds from its own searches (a different tetrahedron of the same face:
+// the turns see the whole ring of each edge either way).
+TEST(ReconstructRegress, FrontGivenTheExtractionsTetrahedraAddsTheSameTriangles) {
+  for (const uint32_t seed : {31u, 32u, 33u}) {
+    const testing::SampledSurface s = testing::sampleNoisySphere(0.04, 0.03, seed);
+    Extracted e;
+    ASSERT_TRUE(extracted(s, e));
+    ASSERT_EQ(e.tet.size(), e.tri.size() / 3) << "seed " << seed;
+    for (size_t f = 0; f < e.tet.size(); ++f) {
+      ASSERT_LT(e.tet[f], e.rn.tets.numTets());
+      for (int k = 0; k < 3; ++k)
+        ASSERT_LT(localIndex(e.rn.tets, e.tet[f], e.tri[3 * f + k]), 4)
+            << "seed " << seed << " face " << f;
+    }
+    std::vector<uint32_t> searched = e.tri, handed = e.tri;
+    const size_t nSearched =
+        advanceFront(e.rn.local.data(), e.rn.tets, e.boundary, FrontOptions(), searched);
+    std::vector<uint32_t> tet = e.tet;
+    const size_t nHanded =
+        advanceFront(e.rn.local.data(), e.rn.tets, e.boundary, FrontOptions(), handed,
+                     std::vector<uint32_t>(), std::vector<double>(), std::move(tet));
+    EXPECT_GT(nSearched, 0u) << "seed " << seed;
+    EXPECT_EQ(nSearched, nHanded) << "seed " << seed;
+    EXPECT_EQ(searched, handed) << "seed " << seed;
   }
 }
 

@@ -306,7 +306,7 @@ struct Front {
   std::vector<uint32_t> rank;       // #P lexicographic rank of the point
   std::vector<double> nearest2;     // #P nearestNeighbour2, given or computed in build()
   std::vector<double> spacing;      // #P nearest-neighbour distance
-  std::vector<uint32_t> oneTet;     // #P a tetrahedron with the vertex
+  mutable std::vector<uint32_t> oneTet;  // #P a tetrahedron with the vertex, see tetWithFace
   std::vector<uint32_t> useCount;   // #P triangles at the vertex
   std::vector<uint32_t> borderOut;  // #P outgoing border halfedges (fans)
   VertexEdges edges;                // directed edge -> halfedge 3f+i
@@ -323,7 +323,7 @@ struct Front {
   std::vector<uint8_t> touched;     // #P, changed since the last seeding
   bool seedAll = true;
   mutable std::vector<uint32_t> faceTet;         // #F, see tetWithFace
-  mutable std::vector<uint32_t> stamp, scratch;  // #T visit marks of tetWithFace
+  mutable std::vector<uint32_t> stamp, scratch;  // #T visit marks of tetWithFace (when first needed)
   mutable uint32_t stampId = 0;
   std::vector<uint8_t> banned;       // #T*4 facet keys (both sides) banned from later rounds
   std::vector<double> faceNormal;    // #F*3 unit normals (rank order), see normal()
@@ -418,12 +418,6 @@ struct Front {
     const size_t numPoints = tets.numPoints;
     if (rank.size() != numPoints) lexicographicRanks(xyz, numPoints, rank);
     if (nearest2.size() != numPoints) nearestNeighbour2(xyz, tets, nearest2);
-    oneTet.assign(numPoints, kNone);
-    for (size_t t = 0; t < tets.numTets(); ++t) {
-      const uint32_t* v = &tets.tetVerts[4 * t];
-      for (int i = 0; i < 4; ++i)
-        if (v[i] != kInfiniteVertex) oneTet[v[i]] = uint32_t(t);
-    }
     spacing.resize(numPoints);
     for (size_t p = 0; p < numPoints; ++p) spacing[p] = std::sqrt(nearest2[p]);
     std::vector<double>().swap(nearest2);
@@ -434,9 +428,8 @@ struct Front {
     faceNormalOk.resize(numFaces);
     for (uint32_t f = 0; f < numFaces; ++f)
       faceNormalOk[f] = normal(tri[3 * f], tri[3 * f + 1], tri[3 * f + 2], &faceNormal[3 * size_t(f)]);
-    faceTet.assign(numFaces, kNone);
+    if (faceTet.size() != numFaces) faceTet.assign(numFaces, kNone);
     touched.assign(numPoints, 0);
-    stamp.assign(tets.numTets(), 0);
     banned.assign(4 * tets.numTets(), 0);
     cosTurn = std::cos(options.maxTurn);
     cosCloseTurn = std::cos(options.maxCloseTurn);
@@ -580,6 +573,11 @@ struct Front {
 
   // A tetrahedron with all of face f's vertices (one with its first two
   // when f is no Delaunay facet), cached per face; kNone if none is found.
+  // The extraction's faces and the front's own Delaunay facets come with
+  // one (faceTet); the star search is for the slit closers' faces and for
+  // callers that give none, and its per-point and per-tetrahedron arrays
+  // are built at its first call (one pass over all tetrahedra, which most
+  // runs then never make).
   uint32_t tetWithFace(uint32_t f) const {
     const uint32_t* v = &tri[3 * size_t(f)];
     auto has = [&](uint32_t t, int n) {
@@ -588,6 +586,15 @@ struct Front {
       return true;
     };
     if (faceTet[f] != kNone && has(faceTet[f], 2)) return faceTet[f];
+    if (oneTet.empty()) {
+      oneTet.assign(tets.numPoints, kNone);
+      for (size_t t = 0; t < tets.numTets(); ++t) {
+        const uint32_t* tv = &tets.tetVerts[4 * t];
+        for (int i = 0; i < 4; ++i)
+          if (tv[i] != kInfiniteVertex) oneTet[tv[i]] = uint32_t(t);
+      }
+      stamp.assign(tets.numTets(), 0);
+    }
     // Search the star of v[0] (tetrahedra through it, across faces with it).
     if (++stampId == 0) std::fill(stamp.begin(), stamp.end(), 0), stampId = 1;
     uint32_t withEdge = kNone;
@@ -1386,12 +1393,14 @@ struct Front {
 
 size_t advanceFront(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
                     const FrontOptions& options, std::vector<uint32_t>& tri,
-                    std::vector<uint32_t>&& rank, std::vector<double>&& nearest2) {
+                    std::vector<uint32_t>&& rank, std::vector<double>&& nearest2,
+                    std::vector<uint32_t>&& faceTet) {
   if (tri.empty()) return 0;
   Front front(xyz, tets, options, boundary, tri);
   if (!front.buildEdges()) return 0;
   front.rank = std::move(rank);
   front.nearest2 = std::move(nearest2);
+  front.faceTet = std::move(faceTet);
   front.build();
   return front.run();
 }

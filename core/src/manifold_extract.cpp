@@ -810,11 +810,13 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
 // and turns the components that no hull facet seeded (triFromHull 0 for all
 // their triangles) to a positive enclosed volume. Faces are connected across
 // edges with exactly two faces, whatever their orientation. Returns the
-// number of triangles dropped.
+// number of triangles dropped. `triTet`, when given, is #F per-face values
+// kept beside the faces (compacted as `tri` is).
 // `vf` is rebuilt unless it holds the fans of `tri` already.
 size_t orientComponents(const double* xyz, size_t numPoints,
                         const std::vector<uint32_t>& triFromHull, size_t minTriangles,
-                        unsigned threads, VertexFans& vf, std::vector<uint32_t>& tri) {
+                        unsigned threads, VertexFans& vf, std::vector<uint32_t>& tri,
+                        std::vector<uint32_t>* triTet) {
   const size_t numFaces = tri.size() / 3;
   std::vector<uint32_t> parent(numFaces);
   for (size_t f = 0; f < numFaces; ++f) parent[f] = uint32_t(f);
@@ -889,9 +891,11 @@ size_t orientComponents(const double* xyz, size_t numPoints,
     tri[3 * kept] = a;
     tri[3 * kept + 1] = turn ? c : b;
     tri[3 * kept + 2] = turn ? b : c;
+    if (triTet) (*triTet)[kept] = (*triTet)[f];
     ++kept;
   }
   tri.resize(3 * kept);
+  if (triTet) triTet->resize(kept);
   return numFaces - kept;
 }
 
@@ -1194,16 +1198,19 @@ bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
       out.rejected += repairVertices(tets.numPoints, out.tri, triComp, triFront, rank,
                                      options.threads, fans, repair, border);
   }
-  std::vector<uint32_t>().swap(triFront);
   repair = RepairState();
   // Dropping whole components leaves a closed surface closed.
   out.hasBorder = border;
-  if (options.closeGaps && border)
+  const bool front = options.closeGaps && border;
+  if (front) {
     out.rank = std::move(rank);  // for the advancing front
-  else
+  } else {
     std::vector<uint32_t>().swap(rank);
+    std::vector<uint32_t>().swap(triFront);
+  }
   out.rejected += orientComponents(xyz, tets.numPoints, triComp, options.minComponentTriangles,
-                                   options.threads, fans, out.tri);
+                                   options.threads, fans, out.tri, front ? &triFront : nullptr);
+  out.tet = std::move(triFront);
   if (progress && !progress(1.0)) return false;
   return true;
 }

@@ -169,9 +169,10 @@ Result reconstructFromTets(const double* xyz, size_t numPoints, TetMesh& tets,
     fOptions.keepGenus = options.keepGenus;
     surface.gapTriangles +=
         advanceFront(lxyz, tets, boundary, fOptions, surface.tri, std::move(surface.rank),
-                     std::move(nearest2));
+                     std::move(nearest2), std::move(surface.tet));
   }
   std::vector<uint32_t>().swap(surface.rank);
+  std::vector<uint32_t>().swap(surface.tet);
   tets = TetMesh();
   out.prunedTriangles = surface.pruned;
   out.rejectedTriangles = surface.rejected;

@@ -216,6 +216,10 @@ struct ManifoldSurface {
   // #P lexicographicRanks of the points, kept for advanceFront when
   // hasBorder and closeGaps (empty otherwise): the front needs the same ranks.
   std::vector<uint32_t> rank;
+  // #F, when hasBorder and closeGaps (empty otherwise): a tetrahedron that
+  // has triangle f as a facet (the one on the side the walk or the gap
+  // closing came from), for advanceFront's turns around f's edges.
+  std::vector<uint32_t> tet;
 };
 // Sharp-edge pruning (an edge whose consecutive candidates leave a gap above
 // 3pi/2), then a walk from the convex hull that adds, across each surface
@@ -333,11 +337,15 @@ class SlitIndex {
 // 2-manifold (docs/reconstruction.md). Returns the number of triangles added.
 // `rank`: lexicographicRanks of the points when the caller has them (moved
 // from, the same values the front would compute), else empty; `nearest2`
-// the same for nearestNeighbour2 (dropBoundaryFacets' output).
+// the same for nearestNeighbour2 (dropBoundaryFacets' output); `faceTet`
+// #F tetrahedra with face f of `tri` as a facet (ManifoldSurface::tet),
+// else empty (then the front searches the stars of the faces' vertices).
+// The result does not depend on which tetrahedron of a face is given.
 size_t advanceFront(const double* xyz, const TetMesh& tets, const std::vector<uint8_t>& boundary,
                     const FrontOptions& options, std::vector<uint32_t>& tri,
                     std::vector<uint32_t>&& rank = std::vector<uint32_t>(),
-                    std::vector<double>&& nearest2 = std::vector<double>());
+                    std::vector<double>&& nearest2 = std::vector<double>(),
+                    std::vector<uint32_t>&& faceTet = std::vector<uint32_t>());
 
 // --- reconstruct.cpp ----------------------------------------------------------
 
