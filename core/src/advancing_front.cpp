@@ -77,6 +77,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "debug_assert.h"
 #include "intersect.h"
 #include "reconstruct_stages.h"
 #include "vec3.h"
@@ -577,15 +578,23 @@ struct Front {
   // one (faceTet); the star search is for the slit closers' faces and for
   // callers that give none, and its per-point and per-tetrahedron arrays
   // are built at its first call (one pass over all tetrahedra, which most
-  // runs then never make).
+  // runs then never make). A cached tetrahedron holds its face (each one
+  // stored is checked or comes from a turn around one of its edges), so it
+  // is returned unchecked: one inline load per turn.
   uint32_t tetWithFace(uint32_t f) const {
+    const uint32_t t = faceTet[f];
+    CRUSTFILL_DEBUG_ASSERT(t == kNone || (localIndex(tets, t, tri[3 * size_t(f)]) < 4 &&
+                                          localIndex(tets, t, tri[3 * size_t(f) + 1]) < 4 &&
+                                          localIndex(tets, t, tri[3 * size_t(f) + 2]) < 4));
+    return t != kNone ? t : searchTetWithFace(f);
+  }
+  CRUSTFILL_OUT_OF_LINE uint32_t searchTetWithFace(uint32_t f) const {
     const uint32_t* v = &tri[3 * size_t(f)];
     auto has = [&](uint32_t t, int n) {
       for (int k = 0; k < n; ++k)
         if (localIndex(tets, t, v[k]) == 4) return false;
       return true;
     };
-    if (faceTet[f] != kNone && has(faceTet[f], 2)) return faceTet[f];
     if (oneTet.empty()) {
       oneTet.assign(tets.numPoints, kNone);
       for (size_t t = 0; t < tets.numTets(); ++t) {
