@@ -324,7 +324,7 @@ struct Front {
   std::vector<uint8_t> touched;     // #P, changed since the last seeding
   bool seedAll = true;
   mutable std::vector<uint32_t> faceTet;         // #F, see tetWithFace
-  mutable std::vector<uint32_t> stamp, scratch;  // #T visit marks of tetWithFace (when first needed)
+  mutable std::vector<uint32_t> stamp, scratch;  // #T visit marks of tetWithFace (built at need)
   mutable uint32_t stampId = 0;
   std::vector<uint8_t> banned;       // #T*4 facet keys (both sides) banned from later rounds
   std::vector<double> faceNormal;    // #F*3 unit normals (rank order), see normal()
