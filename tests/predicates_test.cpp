@@ -512,6 +512,69 @@ TEST(Predicates, BoxBoundGivesTheSameAnswersInsideTheBox) {
   EXPECT_GT(nearTies, 100) << nearTies;  // inputs where the float sign is wrong were tested
 }
 
+// The adaptive stage order (InsphereContext) must never change an answer:
+// with the per-call static bound skipped, the calls it would have decided go
+// to the dynamic stages, which must give the same sign; near-cospherical
+// calls and exact ties (lattice points on a sphere) go on to the later
+// stages and SoS as before. The schedule must switch to skipping after a run
+// of misses on sphere samples, and back when the skip calls are spent.
+TEST(Predicates, AdaptiveStageOrderGivesTheSameAnswers) {
+  std::mt19937_64 rng(47);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double lo[3] = {-1.0, -1.0, -1.0}, hi[3] = {1.0, 1.0, 1.0};
+  InsphereContext context;
+  context.boxBound = insphereBoxBound(lo, hi);
+  context.centre[0] = context.centre[1] = context.centre[2] = 0.0;
+  // A point of the sphere of radius 0.9 about the centre (up to rounding),
+  // a point of the box, or a lattice point of the sphere x^2+y^2+z^2 = 9
+  // scaled by 1/4 (exact ties among five of them).
+  const double lattice[][3] = {{3, 0, 0}, {0, 3, 0}, {0, 0, 3}, {-3, 0, 0}, {0, -3, 0},
+                               {0, 0, -3}, {2, 2, 1}, {2, 1, 2}, {1, 2, 2}, {-2, 2, 1},
+                               {2, -2, 1}, {2, 2, -1}, {-1, -2, 2}, {-2, -1, -2}};
+  auto draw = [&](int kind, double* q) {
+    if (kind == 0) {
+      double g[3] = {normal(rng), normal(rng), normal(rng)};
+      double n = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+      for (int k = 0; k < 3; ++k) q[k] = 0.9 * g[k] / n;
+    } else if (kind == 1) {
+      for (int k = 0; k < 3; ++k) q[k] = lo[k] + (hi[k] - lo[k]) * unit(rng);
+    } else {
+      const double* l = lattice[rng() % 14];
+      for (int k = 0; k < 3; ++k) q[k] = 0.25 * l[k];
+    }
+  };
+  int skipped = 0, dynamicWhileSkipping = 0, ties = 0, phases = 0;
+  bool wasSkipping = false;
+  for (int iter = 0; iter < 60000; ++iter) {
+    // Phases of 3000 calls: sphere samples (the schedule starts skipping),
+    // box points, lattice ties, mixed.
+    const int phase = (iter / 3000) % 4;
+    double p[5][3];
+    for (auto& q : p) draw(phase == 3 ? int(rng() % 3) : phase, q);
+    const bool skipping = context.skip != 0;
+    if (skipping && !wasSkipping) ++phases;
+    wasSkipping = skipping;
+    PredicateCounters before = predicateCounters();
+    const int adaptive = insphereSoS(p[0], p[1], p[2], p[3], p[4], context);
+    const PredicateCounters& after = predicateCounters();
+    if (skipping) {
+      ++skipped;
+      dynamicWhileSkipping += int(after.insphereDynamic > before.insphereDynamic);
+    }
+    ties += int(after.insphereSymbolic > before.insphereSymbolic);
+    ASSERT_EQ(adaptive, insphereSoS(p[0], p[1], p[2], p[3], p[4], context.boxBound,
+                                    context.centre))
+        << "iteration " << iter;
+    const int exact = insphereExactExpansion(p[0], p[1], p[2], p[3], p[4]);
+    if (exact != 0) ASSERT_EQ(adaptive, exact) << "iteration " << iter;
+  }
+  EXPECT_GT(skipped, 10000);
+  EXPECT_GT(dynamicWhileSkipping, 5000);
+  EXPECT_GT(phases, 3);  // it left the skipping and came back to it
+  EXPECT_GT(ties, 100);
+}
+
 // Coplanar faces of CAD models make orient3d exactly zero, where only the
 // exact stage can answer; the integer evaluation must take them (and give
 // the same signs as the expansion arithmetic next to them).

@@ -276,10 +276,11 @@ class Builder {
   Builder(const double* xyz, const double* lo, const double* hi, std::vector<uint32_t>& even,
           std::vector<uint32_t>& odd)
       : xyz_(xyz),
-        boxBound_(insphereBoxBound(lo, hi)),
-        centre_{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])},
         even_(even),
-        odd_(odd) {}
+        odd_(odd) {
+    insphere_.boxBound = insphereBoxBound(lo, hi);
+    for (int k = 0; k < 3; ++k) insphere_.centre[k] = 0.5 * (lo[k] + hi[k]);
+  }
 
   void reserve(size_t numPoints) {
     numPoints_ = numPoints;
@@ -856,7 +857,7 @@ class Builder {
 
   // The tetrahedron of vertex entries v against p.
   bool finiteInConflict(const uint32_t* v, const double* p) const {
-    return insphereSoS(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p, boxBound_, centre_) > 0;
+    return insphereSoS(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p, insphere_) > 0;
   }
 
   // Tetrahedron t, of vertex entries v, against p.
@@ -1024,8 +1025,9 @@ class Builder {
   static constexpr uint64_t kEmptyKey = ~uint64_t(0);
 
   const double* xyz_;
-  double boxBound_;   // insphere's semi-static bound for the input's bounding box
-  double centre_[3];  // the box centre: insphere's lifts relative to it (stage 2b)
+  // insphere's semi-static bound for the input's bounding box, the box centre
+  // (stage 2b's lifts are relative to it) and the run's adaptive stage order.
+  mutable InsphereContext insphere_;
   double interior_[3] = {0, 0, 0};  // inside every hull (start()): walkHull()'s centre
   std::vector<uint32_t>& even_;  // the two buffers (Tets)
   std::vector<uint32_t>& odd_;

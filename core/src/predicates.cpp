@@ -21,7 +21,10 @@
 //      (K * mx * my * mz, times the largest squared length for insphere);
 //      for insphere, first with the same bound of the input's bounding box
 //      when the caller has one (insphereBoxBound, once per run: no per-call
-//      maxima; it decides nearly every call on well-spread points);
+//      maxima; it decides nearly every call on well-spread points). With an
+//      InsphereContext (delaunay3d) the per-call bound is skipped while it
+//      keeps failing (sphere samples: predicates.h); the calls it would
+//      have decided then go to stage 2, whose bound is the tighter one;
 //   2. dynamic filter: the same evaluation compared with Shewchuk's stage-A
 //      bound on the permanent (sum of absolute values of the terms), which is
 //      tighter when the terms are unbalanced;
@@ -1233,19 +1236,26 @@ inline InsphereFloat insphereFloat(const double* a, const double* b, const doubl
   return t;
 }
 
+int insphereTie(const double* a, const double* b, const double* c, const double* d,
+                const double* e);
+
 // Stages 2 to 4 of insphere, out of line so that the static filter keeps
 // its values in registers (it decides nearly every call on well-spread
-// points). It hands over only the determinant and the lifts; the
+// points). It takes only the determinant and the lifts (in registers); the
 // differences and the minors' products are formed again here (the same
 // operations, so the same values): handing over the whole evaluation by
 // reference made the static filter store its 39 values on every call.
+// kSoS: an exact tie is broken by insphereTie here, so the static filter's
+// call is its last act (natively a jump: the filter saves no register).
+template <bool kSoS>
 __attribute__((noinline)) int insphereBeyondStatic(const double* a, const double* b,
                                                    const double* c, const double* d,
-                                                   const double* e, double det,
-                                                   const double (&lift)[4],
+                                                   const double* e, double det, double lift0,
+                                                   double lift1, double lift2, double lift3,
                                                    const double* centre) {
   PredicateCounters& cnt = tCounters;
   const double* p[4] = {a, b, c, d};
+  const double lift[4] = {lift0, lift1, lift2, lift3};
   double q[4][3];
   for (int i = 0; i < 4; ++i) {
     for (int k = 0; k < 3; ++k) q[i][k] = p[i][k] - e[k];
@@ -1261,10 +1271,13 @@ __attribute__((noinline)) int insphereBeyondStatic(const double* a, const double
   if (later != 0) return ++cnt.insphereDoubleWord, -later / 2;
   ++cnt.insphereExact;
   int integerSign;
-  if (insphereExactInteger(a, b, c, d, e, integerSign)) return -integerSign;
-  if (insphereExactBig(a, b, c, d, e, integerSign)) return -integerSign;
-  Arena& ar = arena();
-  return -signOf(insphereExactShewchuk(ar, a, b, c, d, e));
+  if (!insphereExactInteger(a, b, c, d, e, integerSign) &&
+      !insphereExactBig(a, b, c, d, e, integerSign)) {
+    Arena& ar = arena();
+    integerSign = signOf(insphereExactShewchuk(ar, a, b, c, d, e));
+  }
+  if (kSoS && integerSign == 0) return insphereTie(a, b, c, d, e);
+  return -integerSign;
 }
 
 constexpr double kOrigin[3] = {0.0, 0.0, 0.0};
@@ -1272,9 +1285,12 @@ constexpr double kOrigin[3] = {0.0, 0.0, 0.0};
 
 namespace {
 // insphere with an optional first bound, boxBound (see insphereBoxBound;
-// +infinity when there is none), and the centre of stage 2b.
+// +infinity when there is none), and the centre of stage 2b. kAdaptive: the
+// per-call static bound is skipped as `schedule` says (InsphereContext).
+template <bool kAdaptive, bool kSoS>
 inline int insphereFiltered(const double* a, const double* b, const double* c, const double* d,
-                            const double* e, double boxBound, const double* centre) {
+                            const double* e, double boxBound, const double* centre,
+                            InsphereContext* schedule) {
   PredicateCounters& cnt = tCounters;
   ++cnt.insphereCalls;
   const InsphereFloat t = insphereFloat(a, b, c, d, e);
@@ -1285,22 +1301,32 @@ inline int insphereFiltered(const double* a, const double* b, const double* c, c
   // answer without branching on it. (|det| > bound, det not NaN: det is one
   // of det > bound, -det > bound.)
   if (std::fabs(t.det) > boxBound) return ++cnt.insphereStatic, signOpposite(t.det);
-  // The largest |p_i - e| per axis, in the order a, b, c, d (lanes 0, then 1).
-  auto extent = [](V2 u, V2 v) {
-    return max4(std::fabs(u[0]), std::fabs(v[0]), std::fabs(u[1]), std::fabs(v[1]));
-  };
-  double mx = extent(t.xe, t.xo), my = extent(t.ye, t.yo), mz = extent(t.ze, t.zo);
-  double maxLift = mx * mx + my * my + mz * mz;
-  double staticBound = kIspStatic * (mx * my * mz * maxLift);
-  if (std::fabs(t.det) > staticBound) return ++cnt.insphereStatic, signOpposite(t.det);
-  double lift[4];
-  t.lifts(lift);
-  return insphereBeyondStatic(a, b, c, d, e, t.det, lift, centre);
+  if (kAdaptive && schedule->skip != 0) {
+    --schedule->skip;
+  } else {
+    // The largest |p_i - e| per axis, in the order a, b, c, d (lanes 0, then 1).
+    auto extent = [](V2 u, V2 v) {
+      return max4(std::fabs(u[0]), std::fabs(v[0]), std::fabs(u[1]), std::fabs(v[1]));
+    };
+    double mx = extent(t.xe, t.xo), my = extent(t.ye, t.yo), mz = extent(t.ze, t.zo);
+    double maxLift = mx * mx + my * my + mz * mz;
+    double staticBound = kIspStatic * (mx * my * mz * maxLift);
+    if (std::fabs(t.det) > staticBound) {
+      if (kAdaptive) schedule->misses = 0;
+      return ++cnt.insphereStatic, signOpposite(t.det);
+    }
+    if (kAdaptive && ++schedule->misses == kInsphereMissesToSkip) {
+      schedule->misses = 0;
+      schedule->skip = kInsphereSkipCalls;
+    }
+  }
+  return insphereBeyondStatic<kSoS>(a, b, c, d, e, t.det, t.liftE[0], t.liftO[0], t.liftE[1],
+                                    t.liftO[1], centre);
 }
 }  // namespace
 
 int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
-  return insphereFiltered(a, b, c, d, e, HUGE_VAL, kOrigin);
+  return insphereFiltered<false, false>(a, b, c, d, e, HUGE_VAL, kOrigin, nullptr);
 }
 
 // For five points in the box, |fl(p_k - e_k)| <= fl(hi_k - lo_k) on each
@@ -1357,9 +1383,15 @@ __attribute__((always_inline))
 #endif
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
                 const double* e, double boxBound, const double* centre) {
-  int s = insphereFiltered(a, b, c, d, e, boxBound, centre);
-  if (s != 0) return s;
-  return insphereTie(a, b, c, d, e);
+  return insphereFiltered<false, true>(a, b, c, d, e, boxBound, centre, nullptr);
+}
+
+#if defined(__wasm__)
+__attribute__((always_inline))
+#endif
+int insphereSoS(const double* a, const double* b, const double* c, const double* d,
+                const double* e, InsphereContext& context) {
+  return insphereFiltered<true, true>(a, b, c, d, e, context.boxBound, context.centre, &context);
 }
 
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,

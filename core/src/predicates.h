@@ -23,6 +23,7 @@
 // independent of the input order. The rule is documented in predicates.cpp.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace crustfill {
@@ -62,6 +63,32 @@ double insphereBoxBound(const double* lo, const double* hi);
 // depends on it. The overloads without it use the origin.
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
                 const double* e, double boxBound, const double* centre);
+
+// The same for a run of related calls (e.g. one delaunay3d run), with an
+// adaptive stage order whose state the context holds (not shared between
+// threads): boxBound and centre as above. On samples of a sphere about the
+// centre the per-call static bound fails on nearly every call (1M sphere:
+// 98.4% of the calls go on to the dynamic stages). So after
+// kInsphereMissesToSkip calls in a row that neither the box bound nor the
+// per-call bound decided, the next kInsphereSkipCalls calls that the box
+// bound does not decide skip the per-call bound and go straight to the
+// dynamic stages; then it is tried again. (32 and 4096 moved 11k of radar's
+// static decisions, 3% of its calls, to the dynamic stage; 64 and 1024 none,
+// and still skip 94% of the 100k sphere's per-call bounds.) Every stage answers only when
+// it is certain, so the answer is that of the overloads above; only which
+// stage decides (predicateCounters) differs. One reference instead of the
+// three arguments keeps every argument in a register (x86-64 SysV: six
+// integer ones).
+struct InsphereContext {
+  double boxBound = HUGE_VAL;
+  double centre[3] = {0.0, 0.0, 0.0};
+  uint32_t misses = 0;  // consecutive calls whose per-call static bound failed
+  uint32_t skip = 0;    // calls left that skip it
+};
+constexpr uint32_t kInsphereMissesToSkip = 64;
+constexpr uint32_t kInsphereSkipCalls = 1024;
+int insphereSoS(const double* a, const double* b, const double* c, const double* d,
+                const double* e, InsphereContext& context);
 
 // Stage 2b alone, for tests: insphere's sign when it decides, else 0
 // (allowFma as for insphereDoubleWordStage).
