@@ -478,6 +478,31 @@ export class RenderCore {
       loopsMaterial()));
     this.renderer.compile(s.scene, this.camera);
     this.keeper = s;
+    // Drawn once, in the first frame (render): see drawKeeper.
+    this.keeperDrawn = false;
+  }
+
+  // Draws the kept programs' objects once into the canvas's corner pixel,
+  // just before the first frame's scenes overwrite it (their viewports clear
+  // it), so that the picture is that frame's. Compiling a program links it
+  // in GL only; a software rasterizer builds its machine code for a
+  // program and pipeline state (the side setting among them) at the first
+  // draw call that uses them: without this the first closed result, whose
+  // front-faces-only program no earlier frame had drawn (the demo's bunny is
+  // open), paid for that code in its own frame (40k points: run reply ->
+  // filled mesh on screen 232-373 ms for a page's first dropped cloud,
+  // 136-166 ms for the same cloud dropped again, loaded; docs/benchmarks.md
+  // "Browser", session 13).
+  drawKeeper() {
+    if (this.keeperDrawn) return;
+    this.keeperDrawn = true;
+    const camera = new PerspectiveCamera(40, 1, 0.1, 10);
+    camera.position.set(1 / 3, 1 / 3, 2); // the triangle's centroid in the middle of the pixel
+    camera.lookAt(1 / 3, 1 / 3, 0);
+    camera.updateMatrixWorld();
+    this.renderer.setViewport(0, 0, 1, 1);
+    this.renderer.setScissor(0, 0, 1, 1);
+    this.renderer.render(this.keeper.scene, camera);
   }
 
   // The cloud's Points over a geometry shared with other scenes.
@@ -530,6 +555,7 @@ export class RenderCore {
     let scenes = this.panels.length > 0 ? this.panels : [this.single];
     if (this.preview) scenes = [this.preview.scene];
     const ports = viewportsOf(width, height, scenes === this.panels ? this.panels.length : 1);
+    this.drawKeeper();
     scenes.forEach((s, i) => {
       const v = ports[i];
       this.camera.aspect = v.width / Math.max(1, v.height);
