@@ -10,7 +10,7 @@
 // build when the page is cross-origin isolated, else the universal one
 // (load-core.js); init's reply says which, and with how many threads.
 import { loadCore } from './load-core.js';
-import { createState, forcedCoreOf, handleMessage, Reply } from './protocol.js';
+import { createState, forcedCoreOf, handleMessage, Reply, vertexNormals } from './protocol.js';
 
 const state = createState();
 const corePromise = loadCore({ force: forcedCoreOf(self.name) }).then(({ core, build, note }) => {
@@ -18,11 +18,13 @@ const corePromise = loadCore({ force: forcedCoreOf(self.name) }).then(({ core, b
   state.buildNote = note;
   return core;
 });
-// Before any request: the reader's and the fill's warm-ups (a failure shows
+// Before any request: the reader's, the fill's and the normals' warm-ups (a failure shows
 // up in handle()).
 let queue = corePromise.then((core) => {
   warmUpReader(core);
-  warmUpFill(core);
+  const torus = warmUpTorus();
+  warmUpFill(core, torus);
+  warmUpNormals(torus);
 }, () => {});
 
 // Reads a small generated binary PLY (float and double coordinates) a few
@@ -56,17 +58,9 @@ function warmUpReader(core) {
   }
 }
 
-// Fills the holes of a generated torus mesh (20000 triangles, three holes
-// of 16, 32 and 56 border edges) three times at startup, for the reason the
-// reader is warmed up: the fill's passes over all the faces (validation,
-// edge index, loop tracing) are each entered once per call, and the demo's
-// mesh (3.6k triangles) leaves them in V8's baseline code, so the first
-// dropped cloud's fill ran there (200k points: 0.33-0.40 s in the browser
-// against 0.12-0.16 s with every function compiled optimized up front,
-// Chromium `--js-flags=--no-liftoff,--no-wasm-lazy-compilation`, loaded;
-// docs/benchmarks.md "Browser", session 6). 0.14 s for the three calls in
-// Node 20 here (loaded), before the demo runs.
-function warmUpFill(core) {
+// A generated torus mesh for the warm-ups below: 10240 vertices, 20000
+// triangles, three holes of 16, 32 and 56 border edges.
+function warmUpTorus() {
   const nu = 160;
   const nv = 64;
   const positions = new Float64Array(3 * nu * nv);
@@ -90,7 +84,19 @@ function warmUpFill(core) {
       tri.push(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1));
     }
   }
-  const triangles = Uint32Array.from(tri);
+  return { positions, triangles: Uint32Array.from(tri) };
+}
+
+// Fills the holes of the warm-up torus three times at startup, for the reason the
+// reader is warmed up: the fill's passes over all the faces (validation,
+// edge index, loop tracing) are each entered once per call, and the demo's
+// mesh (3.6k triangles) leaves them in V8's baseline code, so the first
+// dropped cloud's fill ran there (200k points: 0.33-0.40 s in the browser
+// against 0.12-0.16 s with every function compiled optimized up front,
+// Chromium `--js-flags=--no-liftoff,--no-wasm-lazy-compilation`, loaded;
+// docs/benchmarks.md "Browser", session 6). 0.14 s for the three calls in
+// Node 20 here (loaded), before the demo runs.
+function warmUpFill(core, { positions, triangles }) {
   try {
     // The runs' own path: a kept base filled again (protocol.js runPipeline).
     core.keepMesh(positions, triangles);
@@ -100,6 +106,18 @@ function warmUpFill(core) {
   } finally {
     core.releaseKept();
   }
+}
+
+// Computes the warm-up torus's vertex normals four times at startup, for
+// the reader's reason: every run's reply computes its mesh's normals once
+// (protocol.js vertexNormals), and the demo's mesh (3.6k triangles) left
+// that loop in V8's baseline tiers, so the first dropped cloud's normals
+// were computed there, on the way from the fill's end to the reply (40k
+// points: 17-39 ms in the page, loaded; Node 20, the 40k torus's mesh: 100
+// ms cold, 23 ms after this warm-up, 9-25 ms warm; docs/benchmarks.md
+// "Browser", session 13).
+function warmUpNormals({ positions, triangles }) {
+  for (let k = 0; k < 4; ++k) vertexNormals(positions, triangles);
 }
 
 async function handle(msg) {
