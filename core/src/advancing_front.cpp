@@ -218,25 +218,26 @@ class VertexEdges {
     return r;
   }
   // Returns whether a -> b was there (its halfedge is replaced).
+  // The row's cases inline, the table's out of line: in the threaded wasm
+  // build (Emscripten's JS exceptions, wasm/CMakeLists.txt) every call that
+  // may throw from a frame with destructors goes through a JS invoke_
+  // trampoline, and the whole insert was one such call per halfedge (228k
+  // at 40k points in the boundary and manifold stages).
   bool insert(uint32_t a, uint32_t b, uint32_t value) {
     uint32_t* t = row(a);
     if (const uint32_t m = slotsHolding(t, b)) {
       t[kSlots + uint32_t(__builtin_ctz(m))] = value;
       return true;
     }
-    if (overflow_[a] != 0 && table_.find(key(a, b)) != kNone) {
-      table_.insert(key(a, b), value);
-      return true;
+    if (overflow_[a] == 0) {
+      if (const uint32_t free = slotsHolding(t, kNone)) {  // the first free slot
+        const uint32_t k = uint32_t(__builtin_ctz(free));
+        t[k] = b;
+        t[kSlots + k] = value;
+        return false;
+      }
     }
-    if (const uint32_t free = slotsHolding(t, kNone)) {  // the first free slot
-      const uint32_t k = uint32_t(__builtin_ctz(free));
-      t[k] = b;
-      t[kSlots + k] = value;
-      return false;
-    }
-    table_.insert(key(a, b), value);
-    ++overflow_[a];
-    return false;
+    return insertSlow(a, b, value);
   }
   void erase(uint32_t a, uint32_t b) {
     uint32_t* t = row(a);
@@ -253,6 +254,24 @@ class VertexEdges {
  private:
   static uint64_t key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
   uint32_t* row(uint32_t a) const { return base_ + 2 * kSlots * size_t(a); }
+  // insert's cases that may touch the table: b not in a's row, and a with
+  // edges in the table or no free slot.
+  __attribute__((noinline)) bool insertSlow(uint32_t a, uint32_t b, uint32_t value) {
+    uint32_t* t = row(a);
+    if (overflow_[a] != 0 && table_.find(key(a, b)) != kNone) {
+      table_.insert(key(a, b), value);
+      return true;
+    }
+    if (const uint32_t free = slotsHolding(t, kNone)) {  // the first free slot
+      const uint32_t k = uint32_t(__builtin_ctz(free));
+      t[k] = b;
+      t[kSlots + k] = value;
+      return false;
+    }
+    table_.insert(key(a, b), value);
+    ++overflow_[a];
+    return false;
+  }
   // Bit k set when target slot k of row t holds x. With SSE2 two compares
   // of four slots and their sign masks (a lookup was ~74 instructions with
   // g++'s code for the scalar loop, most of the front's 7.5 M in find on

@@ -227,16 +227,20 @@ struct Extractor {
   // Alive candidates containing edge {a, b}, in increasing index.
   void candidatesAtEdge(uint32_t a, uint32_t b, std::vector<uint32_t>& out) const {
     fewerFirst(a, b);
-    // Every candidate of a is written, the count advanced only for those on
-    // the edge (no branch on the answer, as in surfaceAtEdge).
-    out.resize(vOffset[a + 1] - vOffset[a]);
+    // Every candidate of a is copied, the count advanced only for those on
+    // the edge (no branch on the answer, as in surfaceAtEdge). assign and
+    // the shrinking erase run inline within the capacity: a resize that
+    // grows the vector calls __append, which the threaded wasm build
+    // (Emscripten's JS exceptions, wasm/CMakeLists.txt) reaches through a JS
+    // invoke_ trampoline (114k calls at 40k points).
+    out.assign(vCands.begin() + vOffset[a], vCands.begin() + vOffset[a + 1]);
     size_t n = 0;
-    for (uint32_t k = vOffset[a]; k < vOffset[a + 1]; ++k) {
-      const uint32_t c = vCands[k];
+    for (size_t k = 0; k < out.size(); ++k) {
+      const uint32_t c = out[k];
       out[n] = c;
       n += alive(c) & contains(c, b);
     }
-    out.resize(n);
+    out.erase(out.begin() + n, out.end());
   }
 
   // Cosine of the angle between the normals of (a, b, x) and (b, a, w).
