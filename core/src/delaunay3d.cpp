@@ -249,6 +249,9 @@ struct TetArrays {
   uint32_t* nbrs;   // 4 t + f: the face reference across face f of t
   uint32_t* vertsOf(uint32_t t) const { return verts + 4 * size_t(t); }
   uint32_t* nbrsOf(uint32_t t) const { return nbrs + 4 * size_t(t); }
+  // The same, given v = vertsOf(t) (TetRecords derive it from v).
+  uint32_t* nbrsOf(uint32_t t, uint32_t* /*v*/) const { return nbrsOf(t); }
+  const uint32_t* nbrsOf(uint32_t t, const uint32_t* /*v*/) const { return nbrsOf(t); }
   // The vertex entries of the tetrahedron of face reference r (4 t + f).
   uint32_t* vertsOfRef(uint32_t r) const { return verts + size_t(r & ~3u); }
   // The neighbour entry of face reference r.
@@ -261,6 +264,8 @@ struct TetRecords {
   uint32_t* odd;
   uint32_t* vertsOf(uint32_t t) const { return ((t & 1) ? odd : even) + 8 * size_t(t >> 1); }
   uint32_t* nbrsOf(uint32_t t) const { return vertsOf(t) + 4; }
+  uint32_t* nbrsOf(uint32_t /*t*/, uint32_t* v) const { return v + 4; }
+  const uint32_t* nbrsOf(uint32_t /*t*/, const uint32_t* v) const { return v + 4; }
   uint32_t* vertsOfRef(uint32_t r) const { return ((r & 4) ? odd : even) + size_t(r & ~7u); }
   // vertsOfRef(r) + 4 + faceOfRef(r).
   uint32_t& nbr(uint32_t r) const { return ((r & 4) ? odd : even)[size_t(r & ~4u) + 4]; }
@@ -424,7 +429,7 @@ class Builder {
       // The faces are still visited in increasing order, so the cavity and
       // its boundary come out in the same order as one test per face.
       const uint32_t* vt = tets.vertsOf(t);
-      const uint32_t* nt = Tets::kRecords ? vt + 4 : tets.nbrsOf(t);
+      const uint32_t* nt = tets.nbrsOf(t, vt);
       uint32_t row[4];  // t's vertices without the flags: each boundary face's start
       for (int j = 0; j < 4; ++j) row[j] = vt[j] & kVertexMask;
       // t's vertices get their local numbers for the star here: they are
@@ -520,7 +525,7 @@ class Builder {
       const uint32_t n = b.tet;
       uint32_t* v = tets.vertsOf(n);
       for (int k = 0; k < 4; ++k) v[k] = b.v[k];
-      (Tets::kRecords ? v + 4 : tets.nbrsOf(n))[b.f] = b.outside;
+      tets.nbrsOf(n, v)[b.f] = b.outside;
       tets.nbr(b.outside) = faceRef(n, b.f);
       // The face's local numbers (given in the cavity search).
       const int* a = kFaceVertex[b.f];
@@ -899,7 +904,7 @@ class Builder {
     }
     for (;;) {
       const uint32_t* v = tets_.vertsOf(t);
-      const uint32_t* n = Tets::kRecords ? v + 4 : tets_.nbrsOf(t);
+      const uint32_t* n = tets_.nbrsOf(t, v);
       if (const int inf = infiniteMask(v)) {
         const int k = __builtin_ctz(unsigned(inf));
         if (orientFace(v, k, p) > 0) return t;
@@ -957,7 +962,7 @@ class Builder {
         return t;
       }
       const uint32_t* v = tets_.vertsOf(t);
-      const uint32_t* n = Tets::kRecords ? v + 4 : tets_.nbrsOf(t);
+      const uint32_t* n = tets_.nbrsOf(t, v);
       rng_ = rng_ * 6364136223846793005ull + 1442695040888963407ull;
       const int first = int(rng_ >> 62);
       bool moved = false;
