@@ -1,9 +1,8 @@
 // partsEnclosePositiveVolume (crustfill.h): which way a mesh's parts face.
-// Union-find with path halving over the vertices (Tarjan, "Efficiency of a
-// good but not linear set union algorithm", JACM 1975), then one pass over
-// the faces summing each part's signed volume (the divergence theorem: six
-// times the volume enclosed by a closed oriented surface is the sum of its
-// faces' triple products). Not supported: deciding closedness or
+// The parts by union-find over the vertices (union_find.h), then one pass
+// over the faces summing each part's signed volume (the divergence theorem:
+// six times the volume enclosed by a closed oriented surface is the sum of
+// its faces' triple products). Not supported: deciding closedness or
 // orientation; see crustfill.h.
 #include "crustfill/crustfill.h"
 
@@ -11,44 +10,35 @@
 #include <cstdint>
 #include <vector>
 
+#include "union_find.h"
+
 namespace crustfill {
 
 bool partsEnclosePositiveVolume(const double* xyz, size_t numVertices, const uint32_t* tri,
                                 size_t numTriangles) {
   if (numTriangles == 0) return false;
-  std::vector<uint32_t> parent(numVertices);
-  for (size_t v = 0; v < numVertices; ++v) parent[v] = static_cast<uint32_t>(v);
-  auto find = [&parent](uint32_t v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
+  UnionFind parts(numVertices);
   for (size_t f = 0; f < numTriangles; ++f) {
-    const uint32_t a = find(tri[3 * f]);
-    const uint32_t b = find(tri[3 * f + 1]);
-    const uint32_t c = find(tri[3 * f + 2]);
-    if (b != a) parent[b] = a;
-    if (c != a && c != b) parent[c] = a;
+    parts.unite(tri[3 * f], tri[3 * f + 1]);
+    parts.unite(tri[3 * f], tri[3 * f + 2]);
   }
-  // Every vertex straight to its root (find compresses the paths it
-  // walks), then the roots numbered: a root holds kRootBit | its part.
-  for (size_t v = 0; v < numVertices; ++v) parent[v] = find(static_cast<uint32_t>(v));
-  constexpr uint32_t kRootBit = 0x80000000u;  // indices stay below 2^31 (wasm32 heap)
+  // The parts with faces, numbered in the order their first face comes;
+  // each sums its terms about its root (its smallest vertex), so that the
+  // terms are small for a part far from the origin.
+  constexpr uint32_t kNoPart = ~0u;
+  std::vector<uint32_t> partOfRoot(numVertices, kNoPart);
   std::vector<uint32_t> rootOf;
-  for (size_t v = 0; v < numVertices; ++v) {
-    if (parent[v] != v) continue;
-    parent[v] = kRootBit | static_cast<uint32_t>(rootOf.size());
-    rootOf.push_back(static_cast<uint32_t>(v));
-  }
-  const size_t numParts = rootOf.size();
-  auto partOf = [&parent](uint32_t v) {
-    const uint32_t r = parent[v];
-    return (r & kRootBit ? r : parent[r]) & ~kRootBit;
-  };
-  std::vector<double> volume(numParts, 0.0), magnitude(numParts, 0.0);
-  std::vector<uint8_t> hasFaces(numParts, 0);  // unused vertices are parts without faces
+  std::vector<double> volume, magnitude;
   for (size_t f = 0; f < numTriangles; ++f) {
-    const uint32_t part = partOf(tri[3 * f]);
-    const double* p = xyz + 3 * size_t(rootOf[part]);
+    const uint32_t root = parts.find(tri[3 * f]);
+    uint32_t& part = partOfRoot[root];
+    if (part == kNoPart) {
+      part = static_cast<uint32_t>(rootOf.size());
+      rootOf.push_back(root);
+      volume.push_back(0.0);
+      magnitude.push_back(0.0);
+    }
+    const double* p = xyz + 3 * size_t(root);
     const double* a = xyz + 3 * size_t(tri[3 * f]);
     const double* b = xyz + 3 * size_t(tri[3 * f + 1]);
     const double* c = xyz + 3 * size_t(tri[3 * f + 2]);
@@ -57,12 +47,11 @@ bool partsEnclosePositiveVolume(const double* xyz, size_t numVertices, const uin
     const double cx = c[0] - p[0], cy = c[1] - p[1], cz = c[2] - p[2];
     const double term =
         ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
-    hasFaces[part] = 1;
     volume[part] += term;
     magnitude[part] += std::fabs(term);
   }
-  for (size_t k = 0; k < numParts; ++k) {
-    if (hasFaces[k] && !(volume[k] > 1e-9 * magnitude[k])) return false;  // flat: 0 > 0 fails
+  for (size_t k = 0; k < rootOf.size(); ++k) {
+    if (!(volume[k] > 1e-9 * magnitude[k])) return false;  // flat: 0 > 0 fails
   }
   return true;
 }

@@ -17,7 +17,6 @@
 // components, fans, boundary, Euler characteristic); every other face does,
 // zero-area faces and duplicates included.
 #include <algorithm>
-#include <numeric>
 #include <string>
 #include <vector>
 
@@ -25,29 +24,10 @@
 #include "halfedge.h"
 #include "input_checks.h"
 #include "predicates.h"
+#include "union_find.h"
 
 namespace crustfill {
 namespace {
-
-class UnionFind {
- public:
-  explicit UnionFind(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0u); }
-  uint32_t find(uint32_t x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-  void unite(uint32_t a, uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<uint32_t> parent_;
-};
 
 bool hasRepeatedIndex(const uint32_t* t) {
   return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];

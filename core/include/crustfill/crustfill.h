@@ -207,8 +207,8 @@ size_t countSelfIntersections(const double* xyz, size_t numVertices,
 // only (the page's choice of culling, web/src/render-core.js); a display
 // decision in floating point, not a predicate: it decides no topology. On an
 // open or unoriented mesh the answer means nothing (inspectSurface tells
-// which it is). False without triangles. O(V + F) time, 4 bytes a vertex and
-// 16 a part; indices must be below numVertices and 2^31.
+// which it is). False without triangles. O(V + F) time, 8 bytes a vertex and
+// 20 a part; indices must be below numVertices.
 bool partsEnclosePositiveVolume(const double* xyz, size_t numVertices, const uint32_t* tri,
                                 size_t numTriangles);
 
