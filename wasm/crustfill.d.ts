@@ -236,6 +236,9 @@ export interface FillResult {
  * encloses a positive signed volume; for a reconstruction (an oriented
  * manifold) that means closed with its faces looking outwards, so a camera
  * outside it sees only front faces. Meaningless for an unoriented base.
+ * `normals` (only with `normals: true` in the options): the filled mesh's
+ * area-weighted unit vertex normals, #V*3 float32 (zero for a vertex in no
+ * face), bit for bit what web/src/worker/protocol.js `vertexNormals` gives.
  */
 export interface KeptFillResult extends Omit<FillResult, 'positions' | 'triangles' | 'patchOf'> {
   baseVertices: number;
@@ -244,6 +247,7 @@ export interface KeptFillResult extends Omit<FillResult, 'positions' | 'triangle
   addedTriangles: Uint32Array;
   addedPatchOf: Uint32Array;
   enclosesVolume: boolean;
+  normals?: Float32Array;
 }
 
 export interface CrustfillModule {
@@ -303,7 +307,8 @@ export interface CrustfillModule {
    * fillHoles of the kept base: nothing is copied in, and only what the fill
    * appended is copied out. Throws `'invalid-argument'` when no base is kept.
    */
-  fillKept(options: (FillOptions & { facing?: boolean }) | undefined): KeptFillResult;
+  fillKept(options: (FillOptions & { facing?: boolean; normals?: boolean }) | undefined):
+    KeptFillResult;
 
   /** Frees the kept base (fillKept then throws until a new one is kept). */
   releaseKept(): void;

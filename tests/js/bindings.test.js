@@ -7,6 +7,7 @@ import { loadCore } from './load-core.js';
 import {
   cappedSphere, cube, edgeUse, fibonacciSphere, openCube, randomCube, toAsciiPly, toOff, toXyz,
 } from './shapes.js';
+import { vertexNormals } from '../../web/src/worker/protocol.js';
 import { callStage, stageError } from './stage.js';
 
 let core;
@@ -449,6 +450,26 @@ describe('the kept base (reconstructKept, keepMesh, fillKept)', () => {
     assert.equal(core.fillKept({ facing: true }).enclosesVolume, false, 'a part turned inside out');
     core.keepMesh(positions, joined(a.triangles, b.triangles.map((v) => v + 8)));
     assert.equal(core.fillKept({ facing: true }).enclosesVolume, true, 'both parts outwards');
+    core.releaseKept();
+  });
+  // The page draws the core's normals in place of protocol.js's (the run's
+  // reply), so they must be the JS function's bits, new vertices included.
+  test('fillKept normals: the bits of protocol.js vertexNormals of the filled mesh', (t) => {
+    const pts = cappedSphere();
+    const r = callStage(t, () => core.reconstructKept(pts, {}));
+    if (!r) return;
+    const fill = core.fillKept({ maxHoleEdges: 400, normals: true });
+    assert.ok(fill.filled >= 1);
+    const want = vertexNormals(joined(pts, fill.addedPositions),
+      joined(r.value.triangles, fill.addedTriangles));
+    assert.ok(fill.normals instanceof Float32Array);
+    assert.deepEqual(new Uint32Array(fill.normals.buffer), new Uint32Array(want.buffer));
+    assert.equal(core.fillKept({ maxHoleEdges: 400 }).normals, undefined, 'not asked for');
+    const refined = core.fillKept({ maxHoleEdges: 400, refine: true, fair: true, normals: true });
+    assert.ok(refined.addedPositions.length > 0, 'the refined fill adds vertices');
+    const refinedWant = vertexNormals(joined(pts, refined.addedPositions),
+      joined(r.value.triangles, refined.addedTriangles));
+    assert.deepEqual(new Uint32Array(refined.normals.buffer), new Uint32Array(refinedWant.buffer));
     core.releaseKept();
   });
   test('keepMesh: new vertices of a refined fill come back as addedPositions', (t) => {

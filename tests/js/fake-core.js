@@ -1,8 +1,12 @@
+import { vertexNormals } from '../../web/src/worker/protocol.js';
+
 // The wasm module's kept base (reconstructKept, keepMesh, fillKept,
 // releaseKept: wasm/crustfill.d.ts) for a stand-in core that has only
 // reconstruct and fillHoles: fillKept fills what was kept through
 // core.fillHoles (looked up at each call, so a test may replace it) and
-// returns only what the fill appended, as the binding does.
+// returns only what the fill appended, as the binding does, with the filled
+// mesh's normals when asked (options.normals: the binding's are the bits of
+// protocol.js vertexNormals, bindings.test.js).
 export function withKeptBase(core) {
   let kept = null;
   return Object.assign(core, {
@@ -28,6 +32,7 @@ export function withKeptBase(core) {
       return {
         ...r, baseVertices: nv / 3, baseTriangles: nt / 3, addedPositions: positions.slice(nv),
         addedTriangles: triangles.slice(nt), addedPatchOf: patchOf.slice(nt / 3),
+        ...(options && options.normals ? { normals: vertexNormals(positions, triangles) } : {}),
       };
     },
   });

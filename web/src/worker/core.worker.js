@@ -10,7 +10,7 @@
 // build when the page is cross-origin isolated, else the universal one
 // (load-core.js); init's reply says which, and with how many threads.
 import { loadCore } from './load-core.js';
-import { createState, forcedCoreOf, handleMessage, Reply, vertexNormals } from './protocol.js';
+import { createState, forcedCoreOf, handleMessage, Reply } from './protocol.js';
 
 const state = createState();
 const corePromise = loadCore({ force: forcedCoreOf(self.name) }).then(({ core, build, note }) => {
@@ -18,13 +18,11 @@ const corePromise = loadCore({ force: forcedCoreOf(self.name) }).then(({ core, b
   state.buildNote = note;
   return core;
 });
-// Before any request: the reader's, the fill's and the normals' warm-ups (a failure shows
+// Before any request: the reader's and the fill's warm-ups (a failure shows
 // up in handle()).
 let queue = corePromise.then((core) => {
   warmUpReader(core);
-  const torus = warmUpTorus();
-  warmUpFill(core, torus);
-  warmUpNormals(torus);
+  warmUpFill(core, warmUpTorus());
 }, () => {});
 
 // Reads a small generated binary PLY (float and double coordinates) a few
@@ -58,7 +56,7 @@ function warmUpReader(core) {
   }
 }
 
-// A generated torus mesh for the warm-ups below: 10240 vertices, 20000
+// A generated torus mesh for the fill's warm-up: 10240 vertices, 20000
 // triangles, three holes of 16, 32 and 56 border edges.
 function warmUpTorus() {
   const nu = 160;
@@ -95,29 +93,19 @@ function warmUpTorus() {
 // against 0.12-0.16 s with every function compiled optimized up front,
 // Chromium `--js-flags=--no-liftoff,--no-wasm-lazy-compilation`, loaded;
 // docs/benchmarks.md "Browser", session 6). 0.14 s for the three calls in
-// Node 20 here (loaded), before the demo runs.
+// Node 20 here (loaded), before the demo runs. With the run's vertex normals
+// (bindings.cpp vertexNormals, one loop over the faces, entered once per
+// run) and its facing check.
 function warmUpFill(core, { positions, triangles }) {
   try {
     // The runs' own path: a kept base filled again (protocol.js runPipeline).
     core.keepMesh(positions, triangles);
-    for (let k = 0; k < 3; ++k) core.fillKept({ maxHoleEdges: 400 });
+    for (let k = 0; k < 3; ++k) core.fillKept({ maxHoleEdges: 400, facing: true, normals: true });
   } catch {
     // only a warm-up: a real fill reports its own errors
   } finally {
     core.releaseKept();
   }
-}
-
-// Computes the warm-up torus's vertex normals four times at startup, for
-// the reader's reason: every run's reply computes its mesh's normals once
-// (protocol.js vertexNormals), and the demo's mesh (3.6k triangles) left
-// that loop in V8's baseline tiers, so the first dropped cloud's normals
-// were computed there, on the way from the fill's end to the reply (40k
-// points: 17-39 ms in the page, loaded; Node 20, the 40k torus's mesh: 100
-// ms cold, 23 ms after this warm-up, 9-25 ms warm; docs/benchmarks.md
-// "Browser", session 13).
-function warmUpNormals({ positions, triangles }) {
-  for (let k = 0; k < 4; ++k) vertexNormals(positions, triangles);
 }
 
 async function handle(msg) {

@@ -138,8 +138,10 @@ function packLoops(loops, holes) {
 
 /**
  * Area-weighted vertex normals (#V*3, unit length; zero for unused
- * vertices), computed here so the page's main thread does not spend the
- * time on large meshes.
+ * vertices), computed in the worker so the page's main thread does not
+ * spend the time on large meshes. A run's reply takes the core's, the same
+ * bits (fillKept's `normals`, wasm/bindings.cpp); this one serves the
+ * partial result of a failed fill.
  */
 export function vertexNormals(positions, triangles) {
   // One pass over the faces and one over the vertices, no allocation in the
@@ -263,8 +265,12 @@ function runPipeline(core, state, msg, emit, now, strategyOverride) {
   const tFill = now();
   let fill;
   try {
-    // The facing check only where its answer is used (closedOutward below).
-    fill = core.fillKept({ ...fillOptions, progress, facing: !isMesh });
+    // The facing check only where its answer is used (closedOutward below);
+    // the filled mesh's vertex normals from the core, whose heap holds it
+    // (bindings.cpp vertexNormals: the bits of this file's vertexNormals, a
+    // fraction of its time: 1.9M triangles in 90-160 ms of JS;
+    // docs/benchmarks.md "Browser", session 14).
+    fill = core.fillKept({ ...fillOptions, progress, facing: !isMesh, normals: true });
   } catch (e) {
     // Keep what was made (the reconstruction) so the page can still show it.
     if (!isMesh && stagesRun.length > 0) {
@@ -314,7 +320,7 @@ function runPipeline(core, state, msg, emit, now, strategyOverride) {
     mesh: {
       triangles: mesh.triangles,
       patchOf: mesh.patchOf,
-      normals: vertexNormals(mesh.positions, mesh.triangles),
+      normals: fill.normals,
       addedPositions: fill.addedPositions.slice(),
       // Closed, one orientation throughout, every part facing outwards, so
       // the renderer draws front faces only (render-core.js): a
