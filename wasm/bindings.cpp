@@ -827,12 +827,24 @@ val fillKeptJs(val options) {
     o.set("addedPositions", copyOutFrom(r.mesh.xyz, base.xyz.size()));
     o.set("addedTriangles", copyOutFrom(r.mesh.tri, base.tri.size()));
     o.set("addedPatchOf", copyOutFrom(r.patchOf, base.numTriangles()));
-    o.set("enclosesVolume",
-          val(facing && r.found == r.filled && partsEnclosePositiveVolume(r.mesh.xyz.data(),
-                                                                r.mesh.numVertices(),
-                                                                r.mesh.tri.data(),
-                                                                r.mesh.numTriangles())));
-    if (normals) o.set("normals", copyOut(vertexNormals(r.mesh)));
+    // The facing check and the normals read the filled mesh and write their
+    // own results: in core-mt the two run on two threads at once for a big
+    // mesh (chunksFor's threshold), else one after the other.
+    const bool checkFacing = facing && r.found == r.filled;
+    bool encloses = false;
+    std::vector<float> vn;
+    const bool both = checkFacing && normals && chunksFor(0, r.mesh.numTriangles()) > 1;
+    parallelChunks(0, 2, both ? 2 : 1, [&](size_t, size_t begin, size_t end) {
+      for (size_t job = begin; job < end; ++job) {
+        if (job == 0 && checkFacing) {
+          encloses = partsEnclosePositiveVolume(r.mesh.xyz.data(), r.mesh.numVertices(),
+                                                r.mesh.tri.data(), r.mesh.numTriangles());
+        }
+        if (job == 1 && normals) vn = vertexNormals(r.mesh);
+      }
+    });
+    o.set("enclosesVolume", val(encloses));
+    if (normals) o.set("normals", copyOut(vn));
     return o;
   });
 }
