@@ -387,6 +387,26 @@ TEST(Delaunay3d, PointsInConvexPositionWalkOverTheHull) {
   expectEulerRelations(tets);
 }
 
+// On sphere samples stage 2b decides most insphere calls, and the builder
+// then forms every point's |p - centre|^2 once (Builder::
+// cacheCentredSquares) after the first 4096 insertions. Two spheres in a row
+// with different box centres (a square left from the first run's points or
+// centre would answer wrongly in the second): each mesh validates exactly,
+// does not depend on the order (the squares start at other points), and
+// stage 2b decided more calls than there are points (so the squares were
+// in use).
+TEST(Delaunay3d, SphereSamplesDecidedWithTheirCentredSquares) {
+  std::vector<double> first = onSphere(12000, 61);
+  std::vector<double> second = first;
+  for (size_t i = 0; i < second.size(); ++i) second[i] = 0.25 * second[i] + double(i % 3) + 0.5;
+  for (const std::vector<double>* xyz : {&first, &second}) {
+    const uint64_t centredBefore = predicateCounters().insphereCentred;
+    TetMesh tets = expectSameTetsForAnyOrder(*xyz, 62, 2);
+    EXPECT_GT(predicateCounters().insphereCentred - centredBefore, 3 * xyz->size() / 3);
+    EXPECT_EQ(hullFacets(tets), 2 * (xyz->size() / 3) - 4);
+  }
+}
+
 // Walks that start on the hull but end inside: points on a sphere mixed with
 // points inside it (a run of points joining the hull, then one inside: the
 // hull walk stops on a facet that does not see it and the walk goes on

@@ -447,6 +447,93 @@ TEST(Predicates, CentredStageDecidesOnlyWithTheExactSign) {
   EXPECT_GT(perturbedDecided, 1000);
 }
 
+// Stage 2b with the squares read from the context (insphereCentredSquares)
+// must decide exactly the calls it decides when it forms them, with the same
+// signs: a square rounded to one double (its low word dropped), one of
+// another point (a wrong row), or rows about two centres (some left from an
+// earlier one; all five about any one centre would give the same
+// determinant) moves the lifts r_i of near-cospherical points by about their
+// own size, so some decisions change; this fails on each of the three. The
+// points: samples of a sphere about the context's centre in clusters of
+// five (the cospherical calls the stage exists for), and integer points of
+// a sphere (exact ties the stage must hand over).
+TEST(Predicates, CentredStageWithTheContextsSquaresDecidesAsWithout) {
+  std::mt19937_64 rng(53);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  InsphereContext context;
+  const double centre[3] = {0.375, -1.25, 2.5};
+  for (int k = 0; k < 3; ++k) context.centre[k] = centre[k];
+  const int clusters = 4000;
+  std::vector<double> xyz;
+  for (int c = 0; c < clusters; ++c) {
+    double dir[3] = {normal(rng), normal(rng), normal(rng)};
+    const double spread = std::pow(10.0, -3.0 * unit(rng));
+    for (int i = 0; i < 5; ++i) {
+      double g[3], n2 = 0.0;
+      for (int k = 0; k < 3; ++k) g[k] = dir[k] + spread * normal(rng), n2 += g[k] * g[k];
+      const double n = std::sqrt(n2);
+      for (int k = 0; k < 3; ++k) xyz.push_back(centre[k] + 0.75 * g[k] / n);
+    }
+  }
+  const size_t lattice = xyz.size() / 3;
+  for (int x = -46; x <= 46; ++x)
+    for (int y = -46; y <= 46; ++y)
+      for (int z = -46; z <= 46; ++z)
+        if (x * x + y * y + z * z == 2125) {
+          const int l[3] = {x, y, z};
+          for (int k = 0; k < 3; ++k) xyz.push_back(centre[k] + std::ldexp(double(l[k]), -6));
+        }
+  const size_t n = xyz.size() / 3;
+  ASSERT_GT(n - lattice, 100u);
+  std::vector<double> squares(2 * n, std::nan(""));
+  insphereCentredSquares(context, xyz.data(), n, squares.data());
+  ASSERT_EQ(context.points, xyz.data());
+  ASSERT_EQ(context.squares, squares.data());
+  for (double v : squares) ASSERT_FALSE(std::isnan(v));
+  auto exactSign = [](const double* const* p) {
+    int s = insphereExactWideInteger(p[0], p[1], p[2], p[3], p[4]);
+    return s != 2 ? s : insphereExactExpansion(p[0], p[1], p[2], p[3], p[4]);
+  };
+  int decided = 0, ties = 0, lowWordsUsed = 0;
+  for (int iter = 0; iter < 200000; ++iter) {
+    const double* p[5];
+    if (iter % 10 == 9) {
+      for (auto& q : p) q = &xyz[3 * (lattice + rng() % (n - lattice))];
+    } else {
+      const size_t c = rng() % clusters;
+      for (int i = 0; i < 5; ++i) p[i] = &xyz[3 * (5 * c + i)];
+      std::swap(p[rng() % 5], p[4]);
+    }
+    for (bool fma : {true, false}) {
+      const int cached = insphereCentredStage(p[0], p[1], p[2], p[3], p[4], context, fma);
+      const int formed = insphereCentredStage(p[0], p[1], p[2], p[3], p[4], centre, fma);
+      ASSERT_EQ(cached, formed) << "iteration " << iter << " fma " << fma;
+      if (!fma || cached == 0) continue;
+      ++decided;
+      ASSERT_EQ(cached, exactSign(p)) << "iteration " << iter;
+    }
+    if (iter % 10 == 9 && exactSign(p) == 0) ++ties;
+  }
+  // The low words matter here: without them most decisions would move.
+  for (size_t i = 0; i < n; ++i) lowWordsUsed += int(squares[2 * i + 1] != 0.0);
+  EXPECT_GT(decided, 150000);
+  EXPECT_GT(ties, 1000);
+  EXPECT_GT(lowWordsUsed, int(n / 2));
+
+  // The same calls through insphereSoS: the context's squares change no
+  // answer of the overload without them.
+  context.boxBound = HUGE_VAL;
+  for (int iter = 0; iter < 20000; ++iter) {
+    const size_t c = rng() % clusters;
+    const double* p[5];
+    for (int i = 0; i < 5; ++i) p[i] = &xyz[3 * (5 * c + i)];
+    ASSERT_EQ(insphereSoS(p[0], p[1], p[2], p[3], p[4], context),
+              insphereSoS(p[0], p[1], p[2], p[3], p[4], HUGE_VAL, centre))
+        << "iteration " << iter;
+  }
+}
+
 // The double-word stage forms its exact products by hardware FMA where the
 // CPU has it and by Dekker's splitting otherwise; both give the same
 // product terms, so the stage must decide the same calls with the same

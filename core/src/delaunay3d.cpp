@@ -590,6 +590,23 @@ class Builder {
 
   size_t maxCavity() const { return maxCavity_; }
 
+  // Stage 2b's |p - centre|^2 of every point, formed once
+  // (insphereCentredSquares) instead of five times per call that reaches
+  // the stage. The caller turns it on once the stage has decided more calls
+  // than points were inserted (spheres: about 11 per point; cubes, the torus
+  // and the scans: never), so the 16 B per point are spent only where the
+  // stage runs: the 1M cube keeps its 246 B/pt.
+  bool hasCentredSquares() const { return centredSquares_ != nullptr; }
+  void cacheCentredSquares() {
+    centredSquares_.reset(new double[2 * numPoints_]);
+    prefault(centredSquares_.get(), centredSquares_.get() + 2 * numPoints_);
+    insphereCentredSquares(insphere_, xyz_, numPoints_, centredSquares_.get());
+  }
+  void releaseCentredSquares() {
+    insphere_.points = insphere_.squares = nullptr;
+    centredSquares_.reset();
+  }
+
   // Moves the live tetrahedra to the front, converts TetRecords to the two
   // arrays of the TetMesh (the even buffer becomes the vertices, the odd one
   // the neighbours), then turns face references into tetrahedron
@@ -1033,6 +1050,7 @@ class Builder {
   // insphere's semi-static bound for the input's bounding box, the box centre
   // (stage 2b's lifts are relative to it) and the run's adaptive stage order.
   mutable InsphereContext insphere_;
+  std::unique_ptr<double[]> centredSquares_;  // insphere_.squares, when set
   double interior_[3] = {0, 0, 0};  // inside every hull (start()): walkHull()'s centre
   std::vector<uint32_t>& even_;  // the two buffers (Tets)
   std::vector<uint32_t>& odd_;
@@ -1173,7 +1191,12 @@ static Result triangulate(const double* xyz, size_t numPoints, const DelaunayOpt
     size_t end = std::min(numDistinct, (i / progressStep + 1) * progressStep);
     builder.insertRange(i, end);
     i = end;
+    if (!builder.hasCentredSquares() &&
+        predicateCounters().insphereCentred - countersBefore.insphereCentred >= end) {
+      builder.cacheCentredSquares();
+    }
   }
+  builder.releaseCentredSquares();
   std::vector<double>().swap(sorted);
   builder.compact(order);
   std::vector<uint32_t>().swap(order);

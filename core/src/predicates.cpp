@@ -34,7 +34,10 @@
 //      doubles, with its own proven bound (insphereCentredT). Points on a
 //      sphere about o make every r_i tiny, so this decides nearly all the
 //      calls that stages 1 and 2 leave on sphere samples, in about a third of
-//      stage 3's instructions; counted as dynamic (and in insphereCentred);
+//      stage 3's instructions; counted as dynamic (and in insphereCentred).
+//      With the context's squares (insphereCentredSquares: delaunay3d once
+//      the stage has decided more calls than points were inserted) the
+//      |p_i - o|^2 are read, the same bits, not formed again;
 //   3. insphere only, when the differences to e are exact doubles (nearby
 //      points; checked): the same expression in double-word arithmetic,
 //      compared with a proven bound of 2^-100 times the permanent (exact
@@ -864,7 +867,35 @@ inline double inspherePermanent(const double mp[4], const double lift[4]) {
   return mp[0] * lift[0] + mp[1] * lift[1] + mp[2] * lift[2] + mp[3] * lift[3];
 }
 
-// squaredDistance of insphereCentredT without FMA (Dekker's products) for
+// |x - o|^2 as the double word h + l, for stage 2b (insphereCentredT, where
+// its error is bounded).
+template <bool kFma>
+inline void centredSquare(const double* x, const double* o, double& h, double& l) {
+  double sh[3], low = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    double ah, al;
+    twoDiff(x[k], o[k], ah, al);
+    Factor f = factor<kFma>(ah);
+    double sl;
+    exactProduct<kFma>(f, f, sh[k], sl);
+    low += sl + 2.0 * ah * al;
+  }
+  double h1, e1, e2;
+  twoSum(sh[0], sh[1], h1, e1);
+  twoSum(h1, sh[2], h, e2);
+  l = low + (e1 + e2);
+}
+
+// The double word of x = context.points + 3 i in context.squares: i = (x -
+// points) / 3, a division without remainder, so the product by the inverse
+// of 3 modulo 2^w (w = the bits of size_t) is exact.
+inline const double* squareOf(const InsphereContext& context, const double* x) {
+  constexpr size_t kInverse3 = ~size_t(0) / 3 * 2 + 1;
+  static_assert(size_t(3 * kInverse3) == 1, "the inverse of 3");
+  return context.squares + 2 * (size_t(x - context.points) * kInverse3);
+}
+
+// centredSquare without FMA (Dekker's products) for
 // p[0..3], two points at a time in the lanes of a vector: the same IEEE
 // operations in the same order per lane, so the same bits as four scalar
 // calls. WebAssembly has no FMA, and on the sphere inputs this stage decides
@@ -928,33 +959,32 @@ inline void squaredDistancePairs(const double* const p[4], const double* o, doub
 // The constants below add a margin (> 1e-3 relative) for the roundings of
 // the bound itself. Returns Shewchuk's sign, or 0 when the stage cannot
 // decide.
+//
+// With context.squares the five double words are read from there
+// (insphereCentredSquares formed them with centredSquare, the same
+// operations, so the same bits): no exact square on the call's path.
 template <bool kFma>
 __attribute__((always_inline)) inline int insphereCentredT(const double* const p[4],
                                                            const double* e, const double q[4][3],
-                                                           const double mp[4], const double* o) {
-  // |X - o|^2 as the double word h + l.
-  auto squaredDistance = [&](const double* x, double& h, double& l) {
-    double sh[3], low = 0.0;
-    for (int k = 0; k < 3; ++k) {
-      double ah, al;
-      twoDiff(x[k], o[k], ah, al);
-      Factor f = factor<kFma>(ah);
-      double sl;
-      exactProduct<kFma>(f, f, sh[k], sl);
-      low += sl + 2.0 * ah * al;
-    }
-    double h1, e1, e2;
-    twoSum(sh[0], sh[1], h1, e1);
-    twoSum(h1, sh[2], h, e2);
-    l = low + (e1 + e2);
-  };
+                                                           const double mp[4],
+                                                           const InsphereContext& context) {
   double he, le;
-  squaredDistance(e, he, le);
   double h[4], l[4];
-  if constexpr (kFma) {
-    for (int i = 0; i < 4; ++i) squaredDistance(p[i], h[i], l[i]);
+  if (context.squares != nullptr) {
+    const double* se = squareOf(context, e);
+    he = se[0], le = se[1];
+    for (int i = 0; i < 4; ++i) {
+      const double* si = squareOf(context, p[i]);
+      h[i] = si[0], l[i] = si[1];
+    }
   } else {
-    squaredDistancePairs(p, o, h, l);
+    const double* o = context.centre;
+    centredSquare<kFma>(e, o, he, le);
+    if constexpr (kFma) {
+      for (int i = 0; i < 4; ++i) centredSquare<kFma>(p[i], o, h[i], l[i]);
+    } else {
+      squaredDistancePairs(p, o, h, l);
+    }
   }
   double r[4], s[4];
   for (int i = 0; i < 4; ++i) {
@@ -993,9 +1023,10 @@ __attribute__((always_inline)) inline int insphereLaterStagesT(const double* con
                                                                const double q[4][3],
                                                                const double mp[4],
                                                                double permanent,
-                                                               const double* centre, int stages) {
+                                                               const InsphereContext& context,
+                                                               int stages) {
   if (stages & 1) {
-    int s = insphereCentredT<kFma>(p, e, q, mp, centre);
+    int s = insphereCentredT<kFma>(p, e, q, mp, context);
     if (s != 0) return s;
   }
   if (stages & 2) return 2 * insphereDoubleWordT<kFma>(p, e, q, permanent);
@@ -1008,16 +1039,16 @@ __attribute__((always_inline)) inline int insphereLaterStagesT(const double* con
 // of exactProduct). WebAssembly has no FMA instruction: Dekker's products.
 #if defined(__FMA__) || defined(__aarch64__)
 int insphereLaterStages(const double* const p[4], const double* e, const double q[4][3],
-                        const double mp[4], double permanent, const double* centre,
+                        const double mp[4], double permanent, const InsphereContext& context,
                         int stages, bool allowFma = true) {
-  if (!allowFma) return insphereLaterStagesT<false>(p, e, q, mp, permanent, centre, stages);
-  return insphereLaterStagesT<true>(p, e, q, mp, permanent, centre, stages);
+  if (!allowFma) return insphereLaterStagesT<false>(p, e, q, mp, permanent, context, stages);
+  return insphereLaterStagesT<true>(p, e, q, mp, permanent, context, stages);
 }
 #elif defined(__x86_64__) && defined(__GNUC__)
 __attribute__((target("fma"), noinline)) int insphereLaterStagesFma(
     const double* const p[4], const double* e, const double q[4][3], const double mp[4],
-    double permanent, const double* centre, int stages) {
-  return insphereLaterStagesT<true>(p, e, q, mp, permanent, centre, stages);
+    double permanent, const InsphereContext& context, int stages) {
+  return insphereLaterStagesT<true>(p, e, q, mp, permanent, context, stages);
 }
 
 bool cpuHasFma() {
@@ -1026,17 +1057,17 @@ bool cpuHasFma() {
 }
 
 int insphereLaterStages(const double* const p[4], const double* e, const double q[4][3],
-                        const double mp[4], double permanent, const double* centre,
+                        const double mp[4], double permanent, const InsphereContext& context,
                         int stages, bool allowFma = true) {
   static const bool hasFma = cpuHasFma();
-  if (hasFma && allowFma) return insphereLaterStagesFma(p, e, q, mp, permanent, centre, stages);
-  return insphereLaterStagesT<false>(p, e, q, mp, permanent, centre, stages);
+  if (hasFma && allowFma) return insphereLaterStagesFma(p, e, q, mp, permanent, context, stages);
+  return insphereLaterStagesT<false>(p, e, q, mp, permanent, context, stages);
 }
 #else
 int insphereLaterStages(const double* const p[4], const double* e, const double q[4][3],
-                        const double mp[4], double permanent, const double* centre,
+                        const double mp[4], double permanent, const InsphereContext& context,
                         int stages, bool /*allowFma*/ = true) {
-  return insphereLaterStagesT<false>(p, e, q, mp, permanent, centre, stages);
+  return insphereLaterStagesT<false>(p, e, q, mp, permanent, context, stages);
 }
 #endif
 
@@ -1252,7 +1283,7 @@ __attribute__((noinline)) int insphereBeyondStatic(const double* a, const double
                                                    const double* c, const double* d,
                                                    const double* e, double det, double lift0,
                                                    double lift1, double lift2, double lift3,
-                                                   const double* centre) {
+                                                   const InsphereContext& context) {
   PredicateCounters& cnt = tCounters;
   const double* p[4] = {a, b, c, d};
   const double lift[4] = {lift0, lift1, lift2, lift3};
@@ -1266,7 +1297,7 @@ __attribute__((noinline)) int insphereBeyondStatic(const double* a, const double
   double bound = kIspBoundA * permanent;
   if (det > bound) return ++cnt.insphereDynamic, -1;
   if (-det > bound) return ++cnt.insphereDynamic, 1;
-  int later = insphereLaterStages(p, e, q, mp, permanent, centre, 3);
+  int later = insphereLaterStages(p, e, q, mp, permanent, context, 3);
   if (later == 1 || later == -1) return ++cnt.insphereDynamic, ++cnt.insphereCentred, -later;
   if (later != 0) return ++cnt.insphereDoubleWord, -later / 2;
   ++cnt.insphereExact;
@@ -1280,16 +1311,18 @@ __attribute__((noinline)) int insphereBeyondStatic(const double* a, const double
   return -integerSign;
 }
 
-constexpr double kOrigin[3] = {0.0, 0.0, 0.0};
+// Stage 2b about the origin, no squares: the overloads without a context.
+const InsphereContext kOriginContext{};
 }  // namespace
 
 namespace {
 // insphere with an optional first bound, boxBound (see insphereBoxBound;
-// +infinity when there is none), and the centre of stage 2b. kAdaptive: the
-// per-call static bound is skipped as `schedule` says (InsphereContext).
+// +infinity when there is none), and stage 2b's centre and squares in
+// `centred`. kAdaptive: the per-call static bound is skipped as `schedule`
+// says (InsphereContext).
 template <bool kAdaptive, bool kSoS>
 inline int insphereFiltered(const double* a, const double* b, const double* c, const double* d,
-                            const double* e, double boxBound, const double* centre,
+                            const double* e, double boxBound, const InsphereContext& centred,
                             InsphereContext* schedule) {
   PredicateCounters& cnt = tCounters;
   ++cnt.insphereCalls;
@@ -1321,12 +1354,12 @@ inline int insphereFiltered(const double* a, const double* b, const double* c, c
     }
   }
   return insphereBeyondStatic<kSoS>(a, b, c, d, e, t.det, t.liftE[0], t.liftO[0], t.liftE[1],
-                                    t.liftO[1], centre);
+                                    t.liftO[1], centred);
 }
 }  // namespace
 
 int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
-  return insphereFiltered<false, false>(a, b, c, d, e, HUGE_VAL, kOrigin, nullptr);
+  return insphereFiltered<false, false>(a, b, c, d, e, HUGE_VAL, kOriginContext, nullptr);
 }
 
 // For five points in the box, |fl(p_k - e_k)| <= fl(hi_k - lo_k) on each
@@ -1383,7 +1416,9 @@ __attribute__((always_inline))
 #endif
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
                 const double* e, double boxBound, const double* centre) {
-  return insphereFiltered<false, true>(a, b, c, d, e, boxBound, centre, nullptr);
+  InsphereContext centred;
+  for (int k = 0; k < 3; ++k) centred.centre[k] = centre[k];
+  return insphereFiltered<false, true>(a, b, c, d, e, boxBound, centred, nullptr);
 }
 
 #if defined(__wasm__)
@@ -1391,17 +1426,17 @@ __attribute__((always_inline))
 #endif
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
                 const double* e, InsphereContext& context) {
-  return insphereFiltered<true, true>(a, b, c, d, e, context.boxBound, context.centre, &context);
+  return insphereFiltered<true, true>(a, b, c, d, e, context.boxBound, context, &context);
 }
 
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
                 const double* e) {
-  return insphereSoS(a, b, c, d, e, HUGE_VAL, kOrigin);
+  return insphereFiltered<false, true>(a, b, c, d, e, HUGE_VAL, kOriginContext, nullptr);
 }
 
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
                 const double* e, double boxBound) {
-  return insphereSoS(a, b, c, d, e, boxBound, kOrigin);
+  return insphereFiltered<false, true>(a, b, c, d, e, boxBound, kOriginContext, nullptr);
 }
 
 double orient3dFast(const double* a, const double* b, const double* c, const double* d) {
@@ -1451,17 +1486,35 @@ int insphereDoubleWordStage(const double* a, const double* b, const double* c, c
   t.differences(q);
   t.lifts(lift);
   minorPermanents(q, mp);
-  return -insphereLaterStages(p, e, q, mp, inspherePermanent(mp, lift), kOrigin, 2, allowFma) / 2;
+  return -insphereLaterStages(p, e, q, mp, inspherePermanent(mp, lift), kOriginContext, 2,
+                              allowFma) /
+         2;
 }
 
 int insphereCentredStage(const double* a, const double* b, const double* c, const double* d,
-                         const double* e, const double* centre, bool allowFma) {
+                         const double* e, const InsphereContext& context, bool allowFma) {
   const InsphereFloat t = insphereFloat(a, b, c, d, e);
   const double* p[4] = {a, b, c, d};
   double q[4][3], mp[4];
   t.differences(q);
   minorPermanents(q, mp);
-  return -insphereLaterStages(p, e, q, mp, 0.0, centre, 1, allowFma);
+  return -insphereLaterStages(p, e, q, mp, 0.0, context, 1, allowFma);
+}
+
+int insphereCentredStage(const double* a, const double* b, const double* c, const double* d,
+                         const double* e, const double* centre, bool allowFma) {
+  InsphereContext centred;
+  for (int k = 0; k < 3; ++k) centred.centre[k] = centre[k];
+  return insphereCentredStage(a, b, c, d, e, centred, allowFma);
+}
+
+void insphereCentredSquares(InsphereContext& context, const double* xyz, size_t n,
+                            double* squares) {
+  for (size_t i = 0; i < n; ++i) {
+    centredSquare<false>(xyz + 3 * i, context.centre, squares[2 * i], squares[2 * i + 1]);
+  }
+  context.points = xyz;
+  context.squares = squares;
 }
 
 double orient3dAccurate(const double* a, const double* b, const double* c, const double* d) {

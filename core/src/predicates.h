@@ -24,6 +24,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 namespace crustfill {
@@ -79,21 +80,41 @@ int insphereSoS(const double* a, const double* b, const double* c, const double*
 // stage decides (predicateCounters) differs. One reference instead of the
 // three arguments keeps every argument in a register (x86-64 SysV: six
 // integer ones).
+//
+// squares (optional, see insphereCentredSquares): stage 2b's |p - centre|^2
+// of every point p = points + 3 i as the double word (squares[2 i],
+// squares[2 i + 1]), the bits the stage would compute, so that it reads them
+// instead of forming five exact squares per call. With squares set, every
+// point passed to insphereSoS with this context must be one of those rows.
 struct InsphereContext {
   double boxBound = HUGE_VAL;
   double centre[3] = {0.0, 0.0, 0.0};
   uint32_t misses = 0;  // consecutive calls whose per-call static bound failed
   uint32_t skip = 0;    // calls left that skip it
+  const double* points = nullptr;
+  const double* squares = nullptr;
 };
 constexpr uint32_t kInsphereMissesToSkip = 64;
 constexpr uint32_t kInsphereSkipCalls = 1024;
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
                 const double* e, InsphereContext& context);
 
+// Fills squares[0 .. 2 n) with |p_i - context.centre|^2 of the points
+// xyz[3 i .. 3 i + 2], i < n, as stage 2b forms them (a double word each,
+// the same bits with or without FMA), and sets context.points = xyz and
+// context.squares = squares (the caller keeps both alive while it uses the
+// context). On sphere samples stage 2b decides most calls (1M sphere: 64%)
+// and each such call formed the squares of its five points again.
+void insphereCentredSquares(InsphereContext& context, const double* xyz, size_t n,
+                            double* squares);
+
 // Stage 2b alone, for tests: insphere's sign when it decides, else 0
 // (allowFma as for insphereDoubleWordStage).
 int insphereCentredStage(const double* a, const double* b, const double* c, const double* d,
                          const double* e, const double* centre, bool allowFma);
+// The same with the context's centre and, when it has them, its squares.
+int insphereCentredStage(const double* a, const double* b, const double* c, const double* d,
+                         const double* e, const InsphereContext& context, bool allowFma);
 
 // Non-robust float evaluation of orient3d's determinant (not a sign decision).
 double orient3dFast(const double* a, const double* b, const double* c, const double* d);
