@@ -15,6 +15,7 @@ set(CRUSTFILL_SRCS
   src/mesh_io.cpp
   src/inspect.cpp
   src/enclosed_volume.cpp
+  src/vertex_normals.cpp
 
   # --- predicates and Delaunay ---
   src/predicates.cpp

@@ -340,3 +340,47 @@ TEST(Inspect, PartsEnclosePositiveVolume) {
   flat.tri = {0, 1, 2, 0, 2, 1};
   EXPECT_FALSE(encloses(flat));
 }
+
+// vertexNormals: unit length, along the radius on a sphere, zero where no
+// face is or where the faces cancel, and the same for a moved copy.
+TEST(Inspect, VertexNormals) {
+  auto normalsOf = [](const Mesh& m) {
+    return vertexNormals(m.xyz.data(), m.numVertices(), m.tri.data(), m.numTriangles());
+  };
+  Mesh sphere = makeIcosphere(3);
+  sphere.xyz.insert(sphere.xyz.end(), {5.0, 5.0, 5.0});  // in no face
+  const std::vector<float> n = normalsOf(sphere);
+  ASSERT_EQ(n.size(), 3 * sphere.numVertices());
+  for (size_t v = 0; v + 1 < sphere.numVertices(); ++v) {
+    const double x = n[3 * v], y = n[3 * v + 1], z = n[3 * v + 2];
+    EXPECT_NEAR(std::sqrt(x * x + y * y + z * z), 1.0, 1e-6) << v;
+    const double* p = &sphere.xyz[3 * v];
+    const double r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    EXPECT_GT((x * p[0] + y * p[1] + z * p[2]) / r, 0.999) << "outward along the radius, " << v;
+  }
+  const size_t last = sphere.numVertices() - 1;
+  EXPECT_EQ(n[3 * last], 0.0f);
+  EXPECT_EQ(n[3 * last + 1], 0.0f);
+  EXPECT_EQ(n[3 * last + 2], 0.0f);
+  // Inside a cube's face every face around a vertex is coplanar: the normal
+  // is that face's axis, pointing out.
+  const Mesh cube = makeCube(4);
+  const std::vector<float> c = normalsOf(cube);
+  size_t inside = 0;
+  for (size_t v = 0; v < cube.numVertices(); ++v) {
+    const double* p = &cube.xyz[3 * v];
+    int onSide = -1, sides = 0;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(std::abs(p[k]) - 1.0) < 1e-12) onSide = k, ++sides;
+    }
+    if (sides != 1) continue;  // an edge or a corner of the cube
+    ++inside;
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(c[3 * v + k], k == onSide ? float(p[k]) : 0.0f) << v;
+  }
+  EXPECT_EQ(inside, 6u * 9u);
+  Mesh flat;  // two triangles back to back cancel
+  flat.xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  flat.tri = {0, 1, 2, 0, 2, 1};
+  for (float x : normalsOf(flat)) EXPECT_EQ(x, 0.0f);
+  EXPECT_TRUE(vertexNormals(nullptr, 0, nullptr, 0).empty());
+}

@@ -742,56 +742,6 @@ val keepMeshJs(val positions, val triangles) {
   });
 }
 
-// Area-weighted unit vertex normals of m as float32 (#V*3; zero for a vertex
-// in no face, or whose faces' normals cancel), the same bits as
-// web/src/worker/protocol.js vertexNormals computes in JS: each face's cross
-// product in double, added into the float32 sums (each sum rounded to float
-// after every addition, as `+=` on a Float32Array does), then each sum
-// divided by its length in double. Wasm has no fused multiply-add, so the
-// products round as JS's do. Here rather than in JS since the filled mesh is
-// in the heap already: the page's normals of 1.9M triangles took 90-160 ms of
-// JS in Node, on the way from the fill's end to the run's reply
-// (docs/benchmarks.md "Browser", session 14).
-std::vector<float> vertexNormals(const Mesh& m) {
-  std::vector<float> out(m.xyz.size(), 0.0f);
-  const double* p = m.xyz.data();
-  const uint32_t* t = m.tri.data();
-  const auto add = [&out](size_t at, double x) {
-    out[at] = static_cast<float>(static_cast<double>(out[at]) + x);
-  };
-  for (size_t f = 0; f < m.tri.size(); f += 3) {
-    const size_t a = 3 * size_t(t[f]);
-    const size_t b = 3 * size_t(t[f + 1]);
-    const size_t c = 3 * size_t(t[f + 2]);
-    const double ux = p[b] - p[a];
-    const double uy = p[b + 1] - p[a + 1];
-    const double uz = p[b + 2] - p[a + 2];
-    const double vx = p[c] - p[a];
-    const double vy = p[c + 1] - p[a + 1];
-    const double vz = p[c + 2] - p[a + 2];
-    const double nx = uy * vz - uz * vy;
-    const double ny = uz * vx - ux * vz;
-    const double nz = ux * vy - uy * vx;
-    for (const size_t v : {a, b, c}) {
-      add(v, nx);
-      add(v + 1, ny);
-      add(v + 2, nz);
-    }
-  }
-  for (size_t v = 0; v < out.size(); v += 3) {
-    const double x = out[v];
-    const double y = out[v + 1];
-    const double z = out[v + 2];
-    const double len = std::sqrt(x * x + y * y + z * z);
-    if (len > 0) {
-      out[v] = static_cast<float>(x / len);
-      out[v + 1] = static_cast<float>(y / len);
-      out[v + 2] = static_cast<float>(z / len);
-    }
-  }
-  return out;
-}
-
 // fillHoles of the kept base. Returns fillHoles' report with, in place of
 // the whole mesh, what the fill appended to the base: addedPositions (the
 // coordinates of new vertices, numbered from baseVertices on), addedTriangles
@@ -802,7 +752,11 @@ std::vector<float> vertexNormals(const Mesh& m) {
 // positive volume (crustfill.h); the page asks for a reconstruction's and
 // draws only front faces of one that passes (web/src/render-core.js). 1-2
 // passes over the faces, only then (25-30 ms at 200k points). And normals,
-// with options.normals: vertexNormals of the filled mesh (Float32Array).
+// with options.normals: the core's vertexNormals of the filled mesh
+// (Float32Array, the bits of web/src/worker/protocol.js vertexNormals),
+// computed here since the filled mesh is in the heap already: the page's JS
+// normals of 1.9M triangles took 90-160 ms on the way from the fill's end to
+// the run's reply (docs/benchmarks.md "Browser", session 14).
 val fillKeptJs(val options) {
   const Mesh& base = keptBase();
   return guarded(static_cast<double>(base.numTriangles()) * kBytesPerTriangleMesh, [&]() {
@@ -840,7 +794,10 @@ val fillKeptJs(val options) {
           encloses = partsEnclosePositiveVolume(r.mesh.xyz.data(), r.mesh.numVertices(),
                                                 r.mesh.tri.data(), r.mesh.numTriangles());
         }
-        if (job == 1 && normals) vn = vertexNormals(r.mesh);
+        if (job == 1 && normals) {
+          vn = vertexNormals(r.mesh.xyz.data(), r.mesh.numVertices(), r.mesh.tri.data(),
+                             r.mesh.numTriangles());
+        }
       }
     });
     o.set("enclosesVolume", val(encloses));

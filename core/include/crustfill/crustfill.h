@@ -212,6 +212,15 @@ size_t countSelfIntersections(const double* xyz, size_t numVertices,
 bool partsEnclosePositiveVolume(const double* xyz, size_t numVertices, const uint32_t* tri,
                                 size_t numTriangles);
 
+// Area-weighted unit vertex normals for display, #V*3 floats: the sum of the
+// cross products of a vertex's faces, scaled to unit length (zero for a
+// vertex in no face, or whose faces' normals cancel). Float32 sums rounded
+// after every addition, so native, wasm and the page's JS fallback
+// (web/src/worker/protocol.js) give the same bits. O(V + F) time; indices
+// must be below numVertices.
+std::vector<float> vertexNormals(const double* xyz, size_t numVertices, const uint32_t* tri,
+                                 size_t numTriangles);
+
 // ---------------------------------------------------------------------------
 // Delaunay tetrahedralization (core/src/delaunay3d.cpp)
 // ---------------------------------------------------------------------------

@@ -94,8 +94,8 @@ function warmUpTorus() {
 // Chromium `--js-flags=--no-liftoff,--no-wasm-lazy-compilation`, loaded;
 // docs/benchmarks.md "Browser", session 6). 0.14 s for the three calls in
 // Node 20 here (loaded), before the demo runs. With the run's vertex normals
-// (bindings.cpp vertexNormals, one loop over the faces, entered once per
-// run) and its facing check.
+// (the core's vertexNormals, crustfill.h: one loop over the faces, entered
+// once per run) and its facing check.
 function warmUpFill(core, { positions, triangles }) {
   try {
     // The runs' own path: a kept base filled again (protocol.js runPipeline).

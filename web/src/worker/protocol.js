@@ -140,7 +140,7 @@ function packLoops(loops, holes) {
  * Area-weighted vertex normals (#V*3, unit length; zero for unused
  * vertices), computed in the worker so the page's main thread does not
  * spend the time on large meshes. A run's reply takes the core's, the same
- * bits (fillKept's `normals`, wasm/bindings.cpp); this one serves the
+ * bits (fillKept's `normals`: crustfill.h vertexNormals); this one serves the
  * partial result of a failed fill.
  */
 export function vertexNormals(positions, triangles) {
@@ -267,7 +267,7 @@ function runPipeline(core, state, msg, emit, now, strategyOverride) {
   try {
     // The facing check only where its answer is used (closedOutward below);
     // the filled mesh's vertex normals from the core, whose heap holds it
-    // (bindings.cpp vertexNormals: the bits of this file's vertexNormals, a
+    // (crustfill.h vertexNormals: the bits of this file's vertexNormals, a
     // fraction of its time: 1.9M triangles in 90-160 ms of JS;
     // docs/benchmarks.md "Browser", session 14).
     fill = core.fillKept({ ...fillOptions, progress, facing: !isMesh, normals: true });
