@@ -109,6 +109,14 @@ struct Extractor {
   std::vector<uint32_t> rank;             // #P lexicographic rank of the point
   std::vector<uint8_t> vertexUsed;        // #P
   double walkTurnCos = -1;                // cos(ExtractOptions::walkMaxTurn)
+  // The walk's edges (buildEdges, after pruning): an id per edge of the
+  // alive candidates, and per edge the surface triangles on it by direction
+  // and whether it has more than one alive candidate.
+  std::vector<uint32_t> candEdge;  // #C*3: id of edge slot e (candVerts e, e+1); alive ones only
+  std::vector<uint8_t> edgeState;  // #E: the kEdge* fields below
+  static constexpr uint8_t kEdgeFwd = 1;      // count of surface triangles running lo -> hi
+  static constexpr uint8_t kEdgeBwd = 8;      // count of those running hi -> lo
+  static constexpr uint8_t kEdgeShared = 64;  // more than one alive candidate on the edge
 
   Extractor(const double* x, const TetMesh& t, size_t nf, const std::vector<uint32_t>& f)
       : xyz(x), tets(t), facets(f), numFinite(nf) {}
@@ -122,6 +130,8 @@ struct Extractor {
     std::vector<uint32_t>().swap(firstCand);
     std::vector<uint32_t>().swap(hullCand);
     std::vector<uint8_t>().swap(vertexUsed);
+    std::vector<uint32_t>().swap(candEdge);
+    std::vector<uint8_t>().swap(edgeState);
   }
 
   bool alive(uint32_t c) const { return state[c] & kAlive; }
@@ -414,36 +424,70 @@ struct Extractor {
     return (third + 1) % 3;
   }
 
-  // Surface triangles on edge {a, b}; `sameDir` is set when one of them runs
-  // a -> b. `numAlive` counts the alive candidates on the edge (surface ones
-  // included: only alive candidates join) from the same scan.
-  int surfaceAtEdge(uint32_t a, uint32_t b, bool& sameDir, int& numAlive) const {
-    int count = 0;
-    sameDir = false;
-    numAlive = 0;
-    uint32_t u = a, v = b;
-    fewerFirst(u, v);
-    // Whether each candidate of u is an alive one on the edge, and a
-    // surface one, is counted, not branched on (data: mispredicted on about
-    // one candidate in five; the branch on the surface ones, 108k times on
-    // v-fandisk.xyz). The direction is that of the oriented triangle
-    // (surfTri): (u0, u1, u2), or (u0, u2, u1) when flipped; a candidate on
-    // the edge runs a -> b in one of the two orders and b -> a in the other.
-    bool dir = false;
-    for (uint32_t k = vOffset[u]; k < vOffset[u + 1]; ++k) {
-      const uint32_t c = vCands[k];
-      const uint32_t* w = &candVerts[3 * size_t(c)];
-      const uint8_t st = state[c];
-      const bool on = ((st & kAlive) != 0) & ((w[0] == v) | (w[1] == v) | (w[2] == v));
-      numAlive += int(on);
-      const bool surf = on & ((st & kInSurf) != 0);
-      count += int(surf);
-      const bool ab = ((w[0] == a) & (w[1] == b)) | ((w[1] == a) & (w[2] == b)) |
-                      ((w[2] == a) & (w[0] == b));
-      dir = dir | (surf & (ab != ((st & kFlipped) != 0)));
+  // Numbers the edges of the alive candidates (after pruning; the walk
+  // neither prunes nor revives). Each edge gets its id at its smaller
+  // vertex u, from u's candidates: lastId[v] is the id of edge {u, v} when
+  // it is at least the first id given at u. The per-vertex candidate lists
+  // are released: the walk reads the edges instead. Before, the walk asked
+  // each of its edges (one per edge turned around, two per candidate met)
+  // by a scan of a vertex's candidates (docs/reconstruction.md, "Session 14").
+  void buildEdges() {
+    const size_t numPoints = tets.numPoints;
+    candEdge.assign(3 * numCand, kNone);
+    std::vector<uint32_t> lastId(numPoints, kNone);
+    std::vector<uint8_t> count(3 * numCand + 1, 0);  // alive candidates per edge, up to 2
+    uint32_t numEdges = 0;
+    for (uint32_t u = 0; u < numPoints; ++u) {
+      const uint32_t first = numEdges;
+      for (uint32_t k = vOffset[u]; k < vOffset[u + 1]; ++k) {
+        const uint32_t c = vCands[k];
+        if (!alive(c)) continue;
+        const uint32_t* w = &candVerts[3 * size_t(c)];
+        // u's slot j: the edges at u are slot j (u -> w[j+1]) and slot j+2
+        // (w[j+2] -> u). Whether the other end is above u (a coin: one
+        // edge of u in two) and whether the edge has an id yet are masks,
+        // not branches.
+        const uint32_t j = uint32_t(w[1] == u) + 2 * uint32_t(w[2] == u);
+        const uint32_t jn = j + 1 - 3 * uint32_t(j == 2), jp = j + 2 - 3 * uint32_t(j != 0);
+        const uint32_t slots[2] = {j, jp}, ends[2] = {w[jn], w[jp]};
+        for (int s = 0; s < 2; ++s) {
+          const uint32_t v = ends[s];
+          const uint32_t take = 0u - uint32_t(v > u);
+          const uint32_t old = lastId[v];
+          // An id below `first` is of an edge at an earlier vertex (kNone
+          // wraps above every count).
+          const uint32_t known = 0u - uint32_t(old - first < numEdges - first);
+          const uint32_t id = (old & known) | (numEdges & ~known);
+          lastId[v] = (id & take) | (old & ~take);
+          uint32_t& slot = candEdge[3 * size_t(c) + slots[s]];
+          slot = (id & take) | (slot & ~take);
+          numEdges += take & ~known & 1u;
+          count[id] = uint8_t(count[id] + (take & uint32_t(count[id] < 2)));
+        }
+      }
     }
-    sameDir = dir;
-    return count;
+    edgeState.resize(numEdges);
+    for (uint32_t id = 0; id < numEdges; ++id) edgeState[id] = count[id] > 1 ? kEdgeShared : 0;
+    std::vector<uint32_t>().swap(vOffset);
+    std::vector<uint32_t>().swap(vCands);
+  }
+
+  // Surface triangles on edge `id` = {a, b} (buildEdges); `sameDir` is set
+  // when one of them runs a -> b, `shared` when the edge has more than one
+  // alive candidate (surface ones included: only alive candidates join).
+  int surfaceAtEdge(uint32_t id, uint32_t a, uint32_t b, bool& sameDir, bool& shared) const {
+    const uint32_t st = edgeState[id];
+    const uint32_t fwd = st & 7, bwd = (st >> 3) & 7;
+    // a -> b runs lo -> hi when a < b: the count of that direction, by a
+    // mask rather than a select.
+    const uint32_t m = 0u - uint32_t(a < b);
+    sameDir = ((fwd & m) | (bwd & ~m)) != 0;
+    shared = (st & kEdgeShared) != 0;
+    return int(fwd + bwd);
+  }
+  // The id of edge {a, b} of candidate c.
+  uint32_t edgeOf(uint32_t c, uint32_t a, uint32_t b) const {
+    return candEdge[3 * size_t(c) + edgeSlot(c, a, b)];
   }
 
   // Puts candidate c in the surface oriented (v0, v1, v2), its front side
@@ -456,6 +500,13 @@ struct Extractor {
         (v0 == u[0] && v1 == u[1]) || (v0 == u[1] && v1 == u[2]) || (v0 == u[2] && v1 == u[0]);
     uint8_t s = uint8_t(state[c] | kInSurf);
     if (!same) s |= kFlipped;
+    // Slot e runs u_e -> u_e+1, or the other way when flipped.
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t p = u[e], q = u[(e + 1) % 3];
+      const uint32_t id = candEdge[3 * size_t(c) + e];
+      CRUSTFILL_DEBUG_ASSERT(id != kNone && (edgeState[id] & 7) + (edgeState[id] >> 3 & 7) < 2);
+      edgeState[id] = uint8_t(edgeState[id] + (((p < q) == same) ? kEdgeFwd : kEdgeBwd));
+    }
     if (frontTetIndex != facets[c] / 4) s |= kFrontNb;
     if (fromHull) s |= kFromHull;
     state[c] = s;
@@ -526,9 +577,8 @@ struct Extractor {
       prefetchTurn(queue, head);
       const uint32_t c = queue[head].c, a = queue[head].a, b = queue[head].b;
       const uint32_t x = thirdVertex(c, a, b);
-      bool sameDir;
-      int numAlive;
-      if (surfaceAtEdge(a, b, sameDir, numAlive) >= 2) continue;
+      bool sameDir, shared;
+      if (surfaceAtEdge(edgeOf(c, a, b), a, b, sameDir, shared) >= 2) continue;
       // Turn around ab through the tets on T's front side.
       uint32_t cur = frontTet(c);
       int exitLv = localIndex(tets, cur, x);
@@ -552,15 +602,14 @@ struct Extractor {
           const uint32_t id = findCandidate(uint32_t(4 * cur + exitLv));
           if (id == c) break;  // a full turn
           // New triangle (b, a, w): halfedges b->a, a->w, w->b.
-          bool dir1, dir2;
-          int alive1, alive2;
-          const int n1 = surfaceAtEdge(a, w, dir1, alive1);
-          const int n2 = surfaceAtEdge(w, b, dir2, alive2);
+          bool dir1, dir2, shared1, shared2;
+          const int n1 = surfaceAtEdge(edgeOf(id, a, w), a, w, dir1, shared1);
+          const int n2 = surfaceAtEdge(edgeOf(id, w, b), w, b, dir2, shared2);
           const bool fits = !inSurf(id) && n1 < 2 && n2 < 2 && !(n1 == 1 && dir1) &&
                             !(n2 == 1 && dir2) && turnCos(a, b, x, w) >= walkTurnCos;
           if (fits) {
             // Not a fin: another alive candidate shares one of its new edges.
-            if (alive1 > 1 || alive2 > 1) {
+            if (shared1 || shared2) {
               found = id, foundTet = cur, foundW = w;
               break;
             }
@@ -1105,6 +1154,7 @@ bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
   for (uint32_t v : ex.candVerts) out.hadCandidate[v] = 1;
   if (!ex.prune(progress, out.pruned)) return false;
 
+  ex.buildEdges();
   const size_t numCand = ex.numCand;
   ex.vertexUsed.assign(tets.numPoints, 0);
 
