@@ -435,7 +435,6 @@ struct Extractor {
     const size_t numPoints = tets.numPoints;
     candEdge.assign(3 * numCand, kNone);
     std::vector<uint32_t> lastId(numPoints, kNone);
-    std::vector<uint8_t> count(3 * numCand + 1, 0);  // alive candidates per edge, up to 2
     uint32_t numEdges = 0;
     for (uint32_t u = 0; u < numPoints; ++u) {
       const uint32_t first = numEdges;
@@ -462,14 +461,21 @@ struct Extractor {
           uint32_t& slot = candEdge[3 * size_t(c) + slots[s]];
           slot = (id & take) | (slot & ~take);
           numEdges += take & ~known & 1u;
-          count[id] = uint8_t(count[id] + (take & uint32_t(count[id] < 2)));
         }
       }
     }
-    edgeState.resize(numEdges);
-    for (uint32_t id = 0; id < numEdges; ++id) edgeState[id] = count[id] > 1 ? kEdgeShared : 0;
+    // The lists go before the counts come: the extraction's working set is
+    // the peak of a large closed run (1M points), so nothing more is held
+    // at once than before.
+    std::vector<uint32_t>().swap(lastId);
     std::vector<uint32_t>().swap(vOffset);
     std::vector<uint32_t>().swap(vCands);
+    // Alive candidates per edge, counted up to 2 (kNone slots are dead
+    // candidates'), then whether there are two.
+    edgeState.assign(numEdges, 0);
+    for (const uint32_t id : candEdge)
+      if (id != kNone) edgeState[id] = uint8_t(edgeState[id] + (edgeState[id] < 2));
+    for (uint8_t& st : edgeState) st = st > 1 ? kEdgeShared : 0;
   }
 
   // Surface triangles on edge `id` = {a, b} (buildEdges); `sameDir` is set
