@@ -109,11 +109,13 @@ struct Extractor {
   std::vector<uint32_t> rank;             // #P lexicographic rank of the point
   std::vector<uint8_t> vertexUsed;        // #P
   double walkTurnCos = -1;                // cos(ExtractOptions::walkMaxTurn)
-  // The walk's edges (buildEdges, after pruning): an id per edge of the
-  // alive candidates, and per edge the surface triangles on it by direction
-  // and whether it has more than one alive candidate.
-  std::vector<uint32_t> candEdge;  // #C*3: id of edge slot e (candVerts e, e+1); alive ones only
-  std::vector<uint8_t> edgeState;  // #E: the kEdge* fields below
+  // The candidates' edges (buildEdges): an id per edge, the candidates on
+  // each (for the pruning), and for the walk, per edge the surface
+  // triangles on it by direction and whether it has more than one alive
+  // candidate (prepareWalk).
+  std::vector<uint32_t> candEdge;  // #C*3: id of edge slot e (candVerts e, e+1)
+  std::vector<uint32_t> edgeOffset, edgeCands;  // candidates per edge, CSR (pruning only)
+  std::vector<uint8_t> edgeState;  // #E: the kEdge* fields below (the walk)
   static constexpr uint8_t kEdgeFwd = 1;      // count of surface triangles running lo -> hi
   static constexpr uint8_t kEdgeBwd = 8;      // count of those running hi -> lo
   static constexpr uint8_t kEdgeShared = 64;  // more than one alive candidate on the edge
@@ -131,6 +133,8 @@ struct Extractor {
     std::vector<uint32_t>().swap(hullCand);
     std::vector<uint8_t>().swap(vertexUsed);
     std::vector<uint32_t>().swap(candEdge);
+    std::vector<uint32_t>().swap(edgeOffset);
+    std::vector<uint32_t>().swap(edgeCands);
     std::vector<uint8_t>().swap(edgeState);
   }
 
@@ -159,17 +163,6 @@ struct Extractor {
     return k;
   }
 
-  void setAlive(uint32_t c, bool on) {
-    state[c] = on ? uint8_t(state[c] | kAlive) : uint8_t(state[c] & ~kAlive);
-    const uint32_t keys[2] = {facets[c], oppositeFacetKey(tets, facets[c])};
-    for (uint32_t key : keys) {
-      if (on)
-        aliveMask[key / 4] |= uint8_t(1u << (key % 4));
-      else
-        aliveMask[key / 4] &= uint8_t(~(1u << (key % 4)));
-    }
-  }
-
   // All three compared, one answer: the scans of a vertex's candidates ask
   // this of each, and a branch per vertex compared was mispredicted often.
   bool contains(uint32_t c, uint32_t v) const {
@@ -194,61 +187,38 @@ struct Extractor {
     const size_t numPoints = tets.numPoints;
     candVerts.resize(3 * numCand);
     state.assign(numCand, 0);
-    aliveMask.assign(tets.numTets(), 0);
     vOffset.assign(numPoints + 1, 0);
     hullCand.assign(tets.numTets() - numFinite, kNone);
     for (size_t c = 0; c < numCand; ++c) {
-      const uint32_t key = facets[c], t = key / 4, lv = key % 4;
-      CRUSTFILL_DEBUG_ASSERT(t < numFinite);
+      const uint32_t key = facets[c];
+      CRUSTFILL_DEBUG_ASSERT(key / 4 < numFinite);
       facetVertices(tets, key, &candVerts[3 * c]);
       for (int i = 0; i < 3; ++i) ++vOffset[candVerts[3 * c + i] + 1];
       state[c] = kAlive;
       const uint32_t other = oppositeFacetKey(tets, key);
-      aliveMask[t] |= uint8_t(1u << lv);
-      aliveMask[other / 4] |= uint8_t(1u << (other % 4));
       if (other / 4 >= numFinite) hullCand[other / 4 - numFinite] = uint32_t(c);
     }
     for (size_t p = 0; p < numPoints; ++p) vOffset[p + 1] += vOffset[p];
-    firstCand.assign(numFinite + 1, 0);
-    for (uint32_t key : facets) ++firstCand[key / 4 + 1];
-    for (size_t t = 0; t < numFinite; ++t) firstCand[t + 1] += firstCand[t];
     vCands.resize(vOffset[numPoints]);
     std::vector<uint32_t> fill(vOffset.begin(), vOffset.end() - 1);
     for (size_t c = 0; c < numCand; ++c)
       for (int i = 0; i < 3; ++i) vCands[fill[candVerts[3 * c + i]]++] = uint32_t(c);
-
-    // Lexicographic ranks make every choice below independent of the input
-    // order of the points.
-    lexicographicRanks(xyz, numPoints, rank);
   }
 
-  // The end of edge {a, b} with fewer candidates first: each vertex's
-  // candidates are listed in increasing index (build), so the candidates on
-  // the edge come in the same order from either end.
-  // (A swap by a mask, not a branch on the counts: 21k mispredictions on
-  // v-fandisk.xyz.)
-  void fewerFirst(uint32_t& a, uint32_t& b) const {
-    const uint32_t m = 0u - uint32_t(vOffset[b + 1] - vOffset[b] < vOffset[a + 1] - vOffset[a]);
-    const uint32_t d = (a ^ b) & m;
-    a ^= d;
-    b ^= d;
-  }
-
-  // Alive candidates containing edge {a, b}, in increasing index.
-  void candidatesAtEdge(uint32_t a, uint32_t b, std::vector<uint32_t>& out) const {
-    fewerFirst(a, b);
-    // Every candidate of a is copied, the count advanced only for those on
-    // the edge (no branch on the answer, as in surfaceAtEdge). assign and
-    // the shrinking erase run inline within the capacity: a resize that
-    // grows the vector calls __append, which the threaded wasm build
-    // (Emscripten's JS exceptions, wasm/CMakeLists.txt) reaches through a JS
-    // invoke_ trampoline (114k calls at 40k points).
-    out.assign(vCands.begin() + vOffset[a], vCands.begin() + vOffset[a + 1]);
+  // Alive candidates on edge `id` (buildEdges), in increasing index.
+  void candidatesOnEdge(uint32_t id, std::vector<uint32_t>& out) const {
+    // Every candidate on the edge is copied, the count advanced only for
+    // the alive ones (no branch on the answer). assign and the shrinking
+    // erase run inline within the capacity: a resize that grows the vector
+    // calls __append, which the threaded wasm build (Emscripten's JS
+    // exceptions, wasm/CMakeLists.txt) reaches through a JS invoke_
+    // trampoline (114k calls at 40k points).
+    out.assign(edgeCands.begin() + edgeOffset[id], edgeCands.begin() + edgeOffset[id + 1]);
     size_t n = 0;
     for (size_t k = 0; k < out.size(); ++k) {
       const uint32_t c = out[k];
       out[n] = c;
-      n += alive(c) & contains(c, b);
+      n += alive(c);
     }
     out.erase(out.begin() + n, out.end());
   }
@@ -384,7 +354,7 @@ struct Extractor {
       for (int e = 0; e < 3 && alive(c); ++e) {
         if (state[c] & (kEdgeKept << e)) continue;
         const uint32_t a = candVerts[3 * c + e], b = candVerts[3 * c + (e + 1) % 3];
-        candidatesAtEdge(a, b, around);
+        candidatesOnEdge(candEdge[3 * size_t(c) + e], around);
         bool settled;
         if (!isSharp(a, b, around, angles, settled)) {
           // Each edge is then tested once, not once per candidate on it.
@@ -393,13 +363,13 @@ struct Extractor {
           continue;
         }
         for (uint32_t k : around) {
-          setAlive(k, false);
+          state[k] &= uint8_t(~kAlive);
           ++pruned;
         }
         for (uint32_t k : around)
           for (int f = 0; f < 3; ++f) {
             const uint32_t x = candVerts[3 * k + f], y = candVerts[3 * k + (f + 1) % 3];
-            candidatesAtEdge(x, y, neighbours);
+            candidatesOnEdge(candEdge[3 * size_t(k) + f], neighbours);
             for (uint32_t n : neighbours) {
               state[n] &= uint8_t(~(kEdgeKept << edgeSlot(n, x, y)));
               if (!queued[n]) {
@@ -424,13 +394,13 @@ struct Extractor {
     return (third + 1) % 3;
   }
 
-  // Numbers the edges of the alive candidates (after pruning; the walk
-  // neither prunes nor revives). Each edge gets its id at its smaller
-  // vertex u, from u's candidates: lastId[v] is the id of edge {u, v} when
-  // it is at least the first id given at u. The per-vertex candidate lists
-  // are released: the walk reads the edges instead. Before, the walk asked
-  // each of its edges (one per edge turned around, two per candidate met)
-  // by a scan of a vertex's candidates (docs/reconstruction.md, "Session 14").
+  // Numbers the candidates' edges and lists the candidates on each, in
+  // increasing index; the per-vertex candidate lists are then released.
+  // Each edge gets its id at its smaller vertex u, from u's candidates:
+  // lastId[v] is the id of edge {u, v} when it is at least the first id
+  // given at u. Before, the pruning and the walk asked each edge by a scan
+  // of one end's candidates (the walk once per edge it turned around and
+  // twice per candidate it met; docs/reconstruction.md, "Session 14").
   void buildEdges() {
     const size_t numPoints = tets.numPoints;
     candEdge.assign(3 * numCand, kNone);
@@ -440,7 +410,6 @@ struct Extractor {
       const uint32_t first = numEdges;
       for (uint32_t k = vOffset[u]; k < vOffset[u + 1]; ++k) {
         const uint32_t c = vCands[k];
-        if (!alive(c)) continue;
         const uint32_t* w = &candVerts[3 * size_t(c)];
         // u's slot j: the edges at u are slot j (u -> w[j+1]) and slot j+2
         // (w[j+2] -> u). Whether the other end is above u (a coin: one
@@ -464,18 +433,55 @@ struct Extractor {
         }
       }
     }
-    // The lists go before the counts come: the extraction's working set is
-    // the peak of a large closed run (1M points), so nothing more is held
-    // at once than before.
+    // The vertex lists go before the edge lists come: the extraction's
+    // working set is the peak of a large closed run (1M points).
     std::vector<uint32_t>().swap(lastId);
     std::vector<uint32_t>().swap(vOffset);
     std::vector<uint32_t>().swap(vCands);
-    // Alive candidates per edge, counted up to 2 (kNone slots are dead
-    // candidates'), then whether there are two.
+    // The offsets serve as the fill cursors (no copy of them: this is the
+    // extraction's largest moment): starts, advanced to the ends, which are
+    // the next lists' starts, so one shift gives the starts back.
+    edgeOffset.assign(size_t(numEdges) + 1, 0);
+    for (const uint32_t id : candEdge) ++edgeOffset[id];
+    for (uint32_t id = 0, sum = 0; id <= numEdges; ++id) {
+      const uint32_t n = edgeOffset[id];
+      edgeOffset[id] = sum;
+      sum += n;
+    }
+    edgeCands.resize(candEdge.size());
+    for (size_t k = 0; k < candEdge.size(); ++k) edgeCands[edgeOffset[candEdge[k]]++] = uint32_t(k / 3);
+    for (uint32_t id = numEdges; id > 0; --id) edgeOffset[id] = edgeOffset[id - 1];
+    edgeOffset[0] = 0;
+  }
+
+  // After pruning, what the walk reads: whether each edge has more than one
+  // alive candidate (the edge lists are released), the alive facets and
+  // the candidates by tetrahedron, and the ranks (built only now: 9 B per
+  // tetrahedron and 4 B per point that the pruning, the extraction's peak
+  // on a large closed run, need not hold).
+  void prepareWalk() {
+    const size_t numEdges = edgeOffset.size() - 1;
     edgeState.assign(numEdges, 0);
-    for (const uint32_t id : candEdge)
-      if (id != kNone) edgeState[id] = uint8_t(edgeState[id] + (edgeState[id] < 2));
-    for (uint8_t& st : edgeState) st = st > 1 ? kEdgeShared : 0;
+    for (size_t id = 0; id < numEdges; ++id) {
+      uint32_t n = 0;
+      for (uint32_t k = edgeOffset[id]; k < edgeOffset[id + 1]; ++k) n += alive(edgeCands[k]);
+      edgeState[id] = n > 1 ? kEdgeShared : 0;
+    }
+    std::vector<uint32_t>().swap(edgeOffset);
+    std::vector<uint32_t>().swap(edgeCands);
+    firstCand.assign(numFinite + 1, 0);
+    for (uint32_t key : facets) ++firstCand[key / 4 + 1];
+    for (size_t t = 0; t < numFinite; ++t) firstCand[t + 1] += firstCand[t];
+    aliveMask.assign(tets.numTets(), 0);
+    for (size_t c = 0; c < numCand; ++c) {
+      if (!alive(uint32_t(c))) continue;
+      const uint32_t key = facets[c], other = oppositeFacetKey(tets, key);
+      aliveMask[key / 4] |= uint8_t(1u << (key % 4));
+      aliveMask[other / 4] |= uint8_t(1u << (other % 4));
+    }
+    // Lexicographic ranks make every choice below independent of the input
+    // order of the points.
+    lexicographicRanks(xyz, tets.numPoints, rank);
   }
 
   // Surface triangles on edge `id` = {a, b} (buildEdges); `sameDir` is set
@@ -1158,9 +1164,9 @@ bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
   out = ManifoldSurface();
   out.hadCandidate.assign(tets.numPoints, 0);
   for (uint32_t v : ex.candVerts) out.hadCandidate[v] = 1;
-  if (!ex.prune(progress, out.pruned)) return false;
-
   ex.buildEdges();
+  if (!ex.prune(progress, out.pruned)) return false;
+  ex.prepareWalk();
   const size_t numCand = ex.numCand;
   ex.vertexUsed.assign(tets.numPoints, 0);
 
