@@ -387,11 +387,17 @@ struct Extractor {
   // Slot e of edge {a, b} in candidate k (candVerts e and e + 1).
   int edgeSlot(uint32_t k, uint32_t a, uint32_t b) const {
     const uint32_t* u = &candVerts[3 * size_t(k)];
-    // The slot of the vertex other than a and b, by arithmetic on the
-    // comparisons (no branch on them): 0 when u0 is it, else 1 or 2.
+    // The slot opposite the vertex other than a and b, by arithmetic on the
+    // comparisons (no branch on them): 1 when u0 is that vertex, 2 when u1
+    // is, else 0.
     const int off0 = (u[0] != a) & (u[0] != b), off1 = (u[1] != a) & (u[1] != b);
-    const int third = (1 - off0) * (2 - off1);
-    return (third + 1) % 3;
+    return off0 + 2 * off1;
+  }
+  // The id of the edge of candidate c opposite its vertex z: slot 1 when z
+  // is u0, 2 when it is u1, else 0 (as edgeSlot, from one vertex known).
+  uint32_t edgeOpposite(uint32_t c, uint32_t z) const {
+    const uint32_t* u = &candVerts[3 * size_t(c)];
+    return candEdge[3 * size_t(c) + uint32_t(u[0] == z) + 2 * uint32_t(u[1] == z)];
   }
 
   // Numbers the candidates' edges and lists the candidates on each, in
@@ -497,10 +503,6 @@ struct Extractor {
     shared = (st & kEdgeShared) != 0;
     return int(fwd + bwd);
   }
-  // The id of edge {a, b} of candidate c.
-  uint32_t edgeOf(uint32_t c, uint32_t a, uint32_t b) const {
-    return candEdge[3 * size_t(c) + edgeSlot(c, a, b)];
-  }
 
   // Puts candidate c in the surface oriented (v0, v1, v2), its front side
   // facing tet frontTetIndex.
@@ -590,7 +592,7 @@ struct Extractor {
       const uint32_t c = queue[head].c, a = queue[head].a, b = queue[head].b;
       const uint32_t x = thirdVertex(c, a, b);
       bool sameDir, shared;
-      if (surfaceAtEdge(edgeOf(c, a, b), a, b, sameDir, shared) >= 2) continue;
+      if (surfaceAtEdge(edgeOpposite(c, x), a, b, sameDir, shared) >= 2) continue;
       // Turn around ab through the tets on T's front side.
       uint32_t cur = frontTet(c);
       int exitLv = localIndex(tets, cur, x);
@@ -615,8 +617,8 @@ struct Extractor {
           if (id == c) break;  // a full turn
           // New triangle (b, a, w): halfedges b->a, a->w, w->b.
           bool dir1, dir2, shared1, shared2;
-          const int n1 = surfaceAtEdge(edgeOf(id, a, w), a, w, dir1, shared1);
-          const int n2 = surfaceAtEdge(edgeOf(id, w, b), w, b, dir2, shared2);
+          const int n1 = surfaceAtEdge(edgeOpposite(id, b), a, w, dir1, shared1);
+          const int n2 = surfaceAtEdge(edgeOpposite(id, a), w, b, dir2, shared2);
           const bool fits = !inSurf(id) && n1 < 2 && n2 < 2 && !(n1 == 1 && dir1) &&
                             !(n2 == 1 && dir2) && turnCos(a, b, x, w) >= walkTurnCos;
           if (fits) {
