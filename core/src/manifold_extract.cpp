@@ -41,6 +41,9 @@
 //    the walk from wrapping around the rim of a sheet onto a close parallel
 //    sheet); the next candidate around the edge is tried, and an edge with
 //    none becomes a boundary edge.
+//    The candidates' edges are numbered once (buildEdges) and the pruning
+//    and the walk read them by id: the candidates on an edge, and the
+//    surface triangles on it by direction.
 // 3. Vertex repair. A vertex whose triangles form several fans keeps its
 //    largest fan; the others are removed (repeated until none is left).
 // 4. Gap closing with other Delaunay facets (closeGaps below).
@@ -163,8 +166,7 @@ struct Extractor {
     return k;
   }
 
-  // All three compared, one answer: the scans of a vertex's candidates ask
-  // this of each, and a branch per vertex compared was mispredicted often.
+  // Whether candidate c has vertex v (the debug checks), all three compared.
   bool contains(uint32_t c, uint32_t v) const {
     const uint32_t* u = &candVerts[3 * size_t(c)];
     return (u[0] == v) | (u[1] == v) | (u[2] == v);
