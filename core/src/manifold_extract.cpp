@@ -41,6 +41,9 @@
 //    the walk from wrapping around the rim of a sheet onto a close parallel
 //    sheet); the next candidate around the edge is tried, and an edge with
 //    none becomes a boundary edge.
+//    The candidates' edges are numbered once (buildEdges) and the pruning
+//    and the walk read them by id: the candidates on an edge, and the
+//    surface triangles on it by direction.
 // 3. Vertex repair. A vertex whose triangles form several fans keeps its
 //    largest fan; the others are removed (repeated until none is left).
 // 4. Gap closing with other Delaunay facets (closeGaps below).
@@ -109,6 +112,16 @@ struct Extractor {
   std::vector<uint32_t> rank;             // #P lexicographic rank of the point
   std::vector<uint8_t> vertexUsed;        // #P
   double walkTurnCos = -1;                // cos(ExtractOptions::walkMaxTurn)
+  // The candidates' edges (buildEdges): an id per edge, the candidates on
+  // each (for the pruning), and for the walk, per edge the surface
+  // triangles on it by direction and whether it has more than one alive
+  // candidate (prepareWalk).
+  std::vector<uint32_t> candEdge;  // #C*3: id of edge slot e (candVerts e, e+1)
+  std::vector<uint32_t> edgeOffset, edgeCands;  // candidates per edge, CSR (pruning only)
+  std::vector<uint8_t> edgeState;  // #E: the kEdge* fields below (the walk)
+  static constexpr uint8_t kEdgeFwd = 1;      // count of surface triangles running lo -> hi
+  static constexpr uint8_t kEdgeBwd = 8;      // count of those running hi -> lo
+  static constexpr uint8_t kEdgeShared = 64;  // more than one alive candidate on the edge
 
   Extractor(const double* x, const TetMesh& t, size_t nf, const std::vector<uint32_t>& f)
       : xyz(x), tets(t), facets(f), numFinite(nf) {}
@@ -122,6 +135,10 @@ struct Extractor {
     std::vector<uint32_t>().swap(firstCand);
     std::vector<uint32_t>().swap(hullCand);
     std::vector<uint8_t>().swap(vertexUsed);
+    std::vector<uint32_t>().swap(candEdge);
+    std::vector<uint32_t>().swap(edgeOffset);
+    std::vector<uint32_t>().swap(edgeCands);
+    std::vector<uint8_t>().swap(edgeState);
   }
 
   bool alive(uint32_t c) const { return state[c] & kAlive; }
@@ -149,19 +166,7 @@ struct Extractor {
     return k;
   }
 
-  void setAlive(uint32_t c, bool on) {
-    state[c] = on ? uint8_t(state[c] | kAlive) : uint8_t(state[c] & ~kAlive);
-    const uint32_t keys[2] = {facets[c], oppositeFacetKey(tets, facets[c])};
-    for (uint32_t key : keys) {
-      if (on)
-        aliveMask[key / 4] |= uint8_t(1u << (key % 4));
-      else
-        aliveMask[key / 4] &= uint8_t(~(1u << (key % 4)));
-    }
-  }
-
-  // All three compared, one answer: the scans of a vertex's candidates ask
-  // this of each, and a branch per vertex compared was mispredicted often.
+  // Whether candidate c has vertex v (the debug checks), all three compared.
   bool contains(uint32_t c, uint32_t v) const {
     const uint32_t* u = &candVerts[3 * size_t(c)];
     return (u[0] == v) | (u[1] == v) | (u[2] == v);
@@ -184,61 +189,38 @@ struct Extractor {
     const size_t numPoints = tets.numPoints;
     candVerts.resize(3 * numCand);
     state.assign(numCand, 0);
-    aliveMask.assign(tets.numTets(), 0);
     vOffset.assign(numPoints + 1, 0);
     hullCand.assign(tets.numTets() - numFinite, kNone);
     for (size_t c = 0; c < numCand; ++c) {
-      const uint32_t key = facets[c], t = key / 4, lv = key % 4;
-      CRUSTFILL_DEBUG_ASSERT(t < numFinite);
+      const uint32_t key = facets[c];
+      CRUSTFILL_DEBUG_ASSERT(key / 4 < numFinite);
       facetVertices(tets, key, &candVerts[3 * c]);
       for (int i = 0; i < 3; ++i) ++vOffset[candVerts[3 * c + i] + 1];
       state[c] = kAlive;
       const uint32_t other = oppositeFacetKey(tets, key);
-      aliveMask[t] |= uint8_t(1u << lv);
-      aliveMask[other / 4] |= uint8_t(1u << (other % 4));
       if (other / 4 >= numFinite) hullCand[other / 4 - numFinite] = uint32_t(c);
     }
     for (size_t p = 0; p < numPoints; ++p) vOffset[p + 1] += vOffset[p];
-    firstCand.assign(numFinite + 1, 0);
-    for (uint32_t key : facets) ++firstCand[key / 4 + 1];
-    for (size_t t = 0; t < numFinite; ++t) firstCand[t + 1] += firstCand[t];
     vCands.resize(vOffset[numPoints]);
     std::vector<uint32_t> fill(vOffset.begin(), vOffset.end() - 1);
     for (size_t c = 0; c < numCand; ++c)
       for (int i = 0; i < 3; ++i) vCands[fill[candVerts[3 * c + i]]++] = uint32_t(c);
-
-    // Lexicographic ranks make every choice below independent of the input
-    // order of the points.
-    lexicographicRanks(xyz, numPoints, rank);
   }
 
-  // The end of edge {a, b} with fewer candidates first: each vertex's
-  // candidates are listed in increasing index (build), so the candidates on
-  // the edge come in the same order from either end.
-  // (A swap by a mask, not a branch on the counts: 21k mispredictions on
-  // v-fandisk.xyz.)
-  void fewerFirst(uint32_t& a, uint32_t& b) const {
-    const uint32_t m = 0u - uint32_t(vOffset[b + 1] - vOffset[b] < vOffset[a + 1] - vOffset[a]);
-    const uint32_t d = (a ^ b) & m;
-    a ^= d;
-    b ^= d;
-  }
-
-  // Alive candidates containing edge {a, b}, in increasing index.
-  void candidatesAtEdge(uint32_t a, uint32_t b, std::vector<uint32_t>& out) const {
-    fewerFirst(a, b);
-    // Every candidate of a is copied, the count advanced only for those on
-    // the edge (no branch on the answer, as in surfaceAtEdge). assign and
-    // the shrinking erase run inline within the capacity: a resize that
-    // grows the vector calls __append, which the threaded wasm build
-    // (Emscripten's JS exceptions, wasm/CMakeLists.txt) reaches through a JS
-    // invoke_ trampoline (114k calls at 40k points).
-    out.assign(vCands.begin() + vOffset[a], vCands.begin() + vOffset[a + 1]);
+  // Alive candidates on edge `id` (buildEdges), in increasing index.
+  void candidatesOnEdge(uint32_t id, std::vector<uint32_t>& out) const {
+    // Every candidate on the edge is copied, the count advanced only for
+    // the alive ones (no branch on the answer). assign and the shrinking
+    // erase run inline within the capacity: a resize that grows the vector
+    // calls __append, which the threaded wasm build (Emscripten's JS
+    // exceptions, wasm/CMakeLists.txt) reaches through a JS invoke_
+    // trampoline (114k calls at 40k points).
+    out.assign(edgeCands.begin() + edgeOffset[id], edgeCands.begin() + edgeOffset[id + 1]);
     size_t n = 0;
     for (size_t k = 0; k < out.size(); ++k) {
       const uint32_t c = out[k];
       out[n] = c;
-      n += alive(c) & contains(c, b);
+      n += alive(c);
     }
     out.erase(out.begin() + n, out.end());
   }
@@ -374,7 +356,7 @@ struct Extractor {
       for (int e = 0; e < 3 && alive(c); ++e) {
         if (state[c] & (kEdgeKept << e)) continue;
         const uint32_t a = candVerts[3 * c + e], b = candVerts[3 * c + (e + 1) % 3];
-        candidatesAtEdge(a, b, around);
+        candidatesOnEdge(candEdge[3 * size_t(c) + e], around);
         bool settled;
         if (!isSharp(a, b, around, angles, settled)) {
           // Each edge is then tested once, not once per candidate on it.
@@ -383,13 +365,13 @@ struct Extractor {
           continue;
         }
         for (uint32_t k : around) {
-          setAlive(k, false);
+          state[k] &= uint8_t(~kAlive);
           ++pruned;
         }
         for (uint32_t k : around)
           for (int f = 0; f < 3; ++f) {
             const uint32_t x = candVerts[3 * k + f], y = candVerts[3 * k + (f + 1) % 3];
-            candidatesAtEdge(x, y, neighbours);
+            candidatesOnEdge(candEdge[3 * size_t(k) + f], neighbours);
             for (uint32_t n : neighbours) {
               state[n] &= uint8_t(~(kEdgeKept << edgeSlot(n, x, y)));
               if (!queued[n]) {
@@ -407,43 +389,121 @@ struct Extractor {
   // Slot e of edge {a, b} in candidate k (candVerts e and e + 1).
   int edgeSlot(uint32_t k, uint32_t a, uint32_t b) const {
     const uint32_t* u = &candVerts[3 * size_t(k)];
-    // The slot of the vertex other than a and b, by arithmetic on the
-    // comparisons (no branch on them): 0 when u0 is it, else 1 or 2.
+    // The slot opposite the vertex other than a and b, by arithmetic on the
+    // comparisons (no branch on them): 1 when u0 is that vertex, 2 when u1
+    // is, else 0.
     const int off0 = (u[0] != a) & (u[0] != b), off1 = (u[1] != a) & (u[1] != b);
-    const int third = (1 - off0) * (2 - off1);
-    return (third + 1) % 3;
+    return off0 + 2 * off1;
+  }
+  // The id of the edge of candidate c opposite its vertex z: slot 1 when z
+  // is u0, 2 when it is u1, else 0 (as edgeSlot, from one vertex known).
+  uint32_t edgeOpposite(uint32_t c, uint32_t z) const {
+    const uint32_t* u = &candVerts[3 * size_t(c)];
+    return candEdge[3 * size_t(c) + uint32_t(u[0] == z) + 2 * uint32_t(u[1] == z)];
   }
 
-  // Surface triangles on edge {a, b}; `sameDir` is set when one of them runs
-  // a -> b. `numAlive` counts the alive candidates on the edge (surface ones
-  // included: only alive candidates join) from the same scan.
-  int surfaceAtEdge(uint32_t a, uint32_t b, bool& sameDir, int& numAlive) const {
-    int count = 0;
-    sameDir = false;
-    numAlive = 0;
-    uint32_t u = a, v = b;
-    fewerFirst(u, v);
-    // Whether each candidate of u is an alive one on the edge, and a
-    // surface one, is counted, not branched on (data: mispredicted on about
-    // one candidate in five; the branch on the surface ones, 108k times on
-    // v-fandisk.xyz). The direction is that of the oriented triangle
-    // (surfTri): (u0, u1, u2), or (u0, u2, u1) when flipped; a candidate on
-    // the edge runs a -> b in one of the two orders and b -> a in the other.
-    bool dir = false;
-    for (uint32_t k = vOffset[u]; k < vOffset[u + 1]; ++k) {
-      const uint32_t c = vCands[k];
-      const uint32_t* w = &candVerts[3 * size_t(c)];
-      const uint8_t st = state[c];
-      const bool on = ((st & kAlive) != 0) & ((w[0] == v) | (w[1] == v) | (w[2] == v));
-      numAlive += int(on);
-      const bool surf = on & ((st & kInSurf) != 0);
-      count += int(surf);
-      const bool ab = ((w[0] == a) & (w[1] == b)) | ((w[1] == a) & (w[2] == b)) |
-                      ((w[2] == a) & (w[0] == b));
-      dir = dir | (surf & (ab != ((st & kFlipped) != 0)));
+  // Numbers the candidates' edges and lists the candidates on each, in
+  // increasing index; the per-vertex candidate lists are then released.
+  // Each edge gets its id at its smaller vertex u, from u's candidates:
+  // lastId[v] is the id of edge {u, v} when it is at least the first id
+  // given at u. Before, the pruning and the walk asked each edge by a scan
+  // of one end's candidates (the walk once per edge it turned around and
+  // twice per candidate it met; docs/reconstruction.md, "Session 14").
+  void buildEdges() {
+    const size_t numPoints = tets.numPoints;
+    candEdge.assign(3 * numCand, kNone);
+    std::vector<uint32_t> lastId(numPoints, kNone);
+    uint32_t numEdges = 0;
+    for (uint32_t u = 0; u < numPoints; ++u) {
+      const uint32_t first = numEdges;
+      for (uint32_t k = vOffset[u]; k < vOffset[u + 1]; ++k) {
+        const uint32_t c = vCands[k];
+        const uint32_t* w = &candVerts[3 * size_t(c)];
+        // u's slot j: the edges at u are slot j (u -> w[j+1]) and slot j+2
+        // (w[j+2] -> u). Whether the other end is above u (a coin: one
+        // edge of u in two) and whether the edge has an id yet are masks,
+        // not branches.
+        const uint32_t j = uint32_t(w[1] == u) + 2 * uint32_t(w[2] == u);
+        const uint32_t jn = j + 1 - 3 * uint32_t(j == 2), jp = j + 2 - 3 * uint32_t(j != 0);
+        const uint32_t slots[2] = {j, jp}, ends[2] = {w[jn], w[jp]};
+        for (int s = 0; s < 2; ++s) {
+          const uint32_t v = ends[s];
+          const uint32_t take = 0u - uint32_t(v > u);
+          const uint32_t old = lastId[v];
+          // An id below `first` is of an edge at an earlier vertex (kNone
+          // wraps above every count).
+          const uint32_t known = 0u - uint32_t(old - first < numEdges - first);
+          const uint32_t id = (old & known) | (numEdges & ~known);
+          lastId[v] = (id & take) | (old & ~take);
+          uint32_t& slot = candEdge[3 * size_t(c) + slots[s]];
+          slot = (id & take) | (slot & ~take);
+          numEdges += take & ~known & 1u;
+        }
+      }
     }
-    sameDir = dir;
-    return count;
+    // The vertex lists go before the edge lists come: the extraction's
+    // working set is the peak of a large closed run (1M points).
+    std::vector<uint32_t>().swap(lastId);
+    std::vector<uint32_t>().swap(vOffset);
+    std::vector<uint32_t>().swap(vCands);
+    // The offsets serve as the fill cursors (no copy of them: this is the
+    // extraction's largest moment): starts, advanced to the ends, which are
+    // the next lists' starts, so one shift gives the starts back.
+    edgeOffset.assign(size_t(numEdges) + 1, 0);
+    for (const uint32_t id : candEdge) ++edgeOffset[id];
+    for (uint32_t id = 0, sum = 0; id <= numEdges; ++id) {
+      const uint32_t n = edgeOffset[id];
+      edgeOffset[id] = sum;
+      sum += n;
+    }
+    edgeCands.resize(candEdge.size());
+    for (size_t k = 0; k < candEdge.size(); ++k) edgeCands[edgeOffset[candEdge[k]]++] = uint32_t(k / 3);
+    for (uint32_t id = numEdges; id > 0; --id) edgeOffset[id] = edgeOffset[id - 1];
+    edgeOffset[0] = 0;
+  }
+
+  // After pruning, what the walk reads: whether each edge has more than one
+  // alive candidate (the edge lists are released), the alive facets and
+  // the candidates by tetrahedron, and the ranks (built only now: 9 B per
+  // tetrahedron and 4 B per point that the pruning, the extraction's peak
+  // on a large closed run, need not hold).
+  void prepareWalk() {
+    const size_t numEdges = edgeOffset.size() - 1;
+    edgeState.assign(numEdges, 0);
+    for (size_t id = 0; id < numEdges; ++id) {
+      uint32_t n = 0;
+      for (uint32_t k = edgeOffset[id]; k < edgeOffset[id + 1]; ++k) n += alive(edgeCands[k]);
+      edgeState[id] = n > 1 ? kEdgeShared : 0;
+    }
+    std::vector<uint32_t>().swap(edgeOffset);
+    std::vector<uint32_t>().swap(edgeCands);
+    firstCand.assign(numFinite + 1, 0);
+    for (uint32_t key : facets) ++firstCand[key / 4 + 1];
+    for (size_t t = 0; t < numFinite; ++t) firstCand[t + 1] += firstCand[t];
+    aliveMask.assign(tets.numTets(), 0);
+    for (size_t c = 0; c < numCand; ++c) {
+      if (!alive(uint32_t(c))) continue;
+      const uint32_t key = facets[c], other = oppositeFacetKey(tets, key);
+      aliveMask[key / 4] |= uint8_t(1u << (key % 4));
+      aliveMask[other / 4] |= uint8_t(1u << (other % 4));
+    }
+    // Lexicographic ranks make every choice below independent of the input
+    // order of the points.
+    lexicographicRanks(xyz, tets.numPoints, rank);
+  }
+
+  // Surface triangles on edge `id` = {a, b} (buildEdges); `sameDir` is set
+  // when one of them runs a -> b, `shared` when the edge has more than one
+  // alive candidate (surface ones included: only alive candidates join).
+  int surfaceAtEdge(uint32_t id, uint32_t a, uint32_t b, bool& sameDir, bool& shared) const {
+    const uint32_t st = edgeState[id];
+    const uint32_t fwd = st & 7, bwd = (st >> 3) & 7;
+    // a -> b runs lo -> hi when a < b: the count of that direction, by a
+    // mask rather than a select.
+    const uint32_t m = 0u - uint32_t(a < b);
+    sameDir = ((fwd & m) | (bwd & ~m)) != 0;
+    shared = (st & kEdgeShared) != 0;
+    return int(fwd + bwd);
   }
 
   // Puts candidate c in the surface oriented (v0, v1, v2), its front side
@@ -456,6 +516,13 @@ struct Extractor {
         (v0 == u[0] && v1 == u[1]) || (v0 == u[1] && v1 == u[2]) || (v0 == u[2] && v1 == u[0]);
     uint8_t s = uint8_t(state[c] | kInSurf);
     if (!same) s |= kFlipped;
+    // Slot e runs u_e -> u_e+1, or the other way when flipped.
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t p = u[e], q = u[(e + 1) % 3];
+      const uint32_t id = candEdge[3 * size_t(c) + e];
+      CRUSTFILL_DEBUG_ASSERT(id != kNone && (edgeState[id] & 7) + (edgeState[id] >> 3 & 7) < 2);
+      edgeState[id] = uint8_t(edgeState[id] + (((p < q) == same) ? kEdgeFwd : kEdgeBwd));
+    }
     if (frontTetIndex != facets[c] / 4) s |= kFrontNb;
     if (fromHull) s |= kFromHull;
     state[c] = s;
@@ -526,9 +593,8 @@ struct Extractor {
       prefetchTurn(queue, head);
       const uint32_t c = queue[head].c, a = queue[head].a, b = queue[head].b;
       const uint32_t x = thirdVertex(c, a, b);
-      bool sameDir;
-      int numAlive;
-      if (surfaceAtEdge(a, b, sameDir, numAlive) >= 2) continue;
+      bool sameDir, shared;
+      if (surfaceAtEdge(edgeOpposite(c, x), a, b, sameDir, shared) >= 2) continue;
       // Turn around ab through the tets on T's front side.
       uint32_t cur = frontTet(c);
       int exitLv = localIndex(tets, cur, x);
@@ -552,15 +618,14 @@ struct Extractor {
           const uint32_t id = findCandidate(uint32_t(4 * cur + exitLv));
           if (id == c) break;  // a full turn
           // New triangle (b, a, w): halfedges b->a, a->w, w->b.
-          bool dir1, dir2;
-          int alive1, alive2;
-          const int n1 = surfaceAtEdge(a, w, dir1, alive1);
-          const int n2 = surfaceAtEdge(w, b, dir2, alive2);
+          bool dir1, dir2, shared1, shared2;
+          const int n1 = surfaceAtEdge(edgeOpposite(id, b), a, w, dir1, shared1);
+          const int n2 = surfaceAtEdge(edgeOpposite(id, a), w, b, dir2, shared2);
           const bool fits = !inSurf(id) && n1 < 2 && n2 < 2 && !(n1 == 1 && dir1) &&
                             !(n2 == 1 && dir2) && turnCos(a, b, x, w) >= walkTurnCos;
           if (fits) {
             // Not a fin: another alive candidate shares one of its new edges.
-            if (alive1 > 1 || alive2 > 1) {
+            if (shared1 || shared2) {
               found = id, foundTet = cur, foundW = w;
               break;
             }
@@ -1103,8 +1168,9 @@ bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
   out = ManifoldSurface();
   out.hadCandidate.assign(tets.numPoints, 0);
   for (uint32_t v : ex.candVerts) out.hadCandidate[v] = 1;
+  ex.buildEdges();
   if (!ex.prune(progress, out.pruned)) return false;
-
+  ex.prepareWalk();
   const size_t numCand = ex.numCand;
   ex.vertexUsed.assign(tets.numPoints, 0);
 
