@@ -205,6 +205,9 @@ class Stack {
   size_t capacity() const { return buf_.size(); }
   // The entry the next push writes (within reserve's room).
   T& top() { return buf_[n_]; }
+  // Sets the size to n (within reserve's room), for a caller that pushed
+  // through begin() with its own count (see searchCavity()).
+  void setSize(size_t n) { n_ = n; }
   // Keeps top() when keep is true; without a branch (within reserve's room).
   void pushIf(bool keep) { n_ += size_t(keep); }
   void pushIf(const T& x, bool keep) {
@@ -406,17 +409,38 @@ class Builder {
     // tetrahedron) and 4 i + 5 entries leave room for its pushes and top().
     // (Three room checks per tetrahedron were 2.5% of kitten's
     // instructions.)
-    size_t room = std::min({cavity_.capacity(), touched_.capacity(), boundary_.capacity()});
-    for (size_t i = 0; i < cavity_.size(); ++i) {
-      if (4 * i + 5 > room) {
+    //
+    // The three stacks are pushed through local top pointers (cur: the next
+    // cavity tetrahedron to visit), their sizes stored back after the loop;
+    // limit is the first cur at which the room is grown. Kept in the
+    // members, the stacks' pointers and sizes were reloaded after every
+    // store that may alias them (the byte stores of the numbering, the
+    // boundary face's memcpy) and after every call out of line; tops
+    // instead of a base and a count keep one register per stack (base and
+    // count made g++ spill: +0.7% instructions on the 100k cube).
+    uint32_t* cur = cavity_.begin();
+    uint32_t* cavTop = cur + 1;
+    uint32_t* tchTop = touched_.begin();
+    BoundaryFace* bndTop = boundary_.begin();
+    auto limitOf = [&](uint32_t* base) {
+      const size_t room = std::min({cavity_.capacity(), touched_.capacity(), boundary_.capacity()});
+      return base + (room < 5 ? 0 : (room - 5) / 4 + 1);
+    };
+    uint32_t* limit = limitOf(cur);
+    for (; cur < cavTop; ++cur) {
+      if (cur >= limit) {
+        const size_t i = size_t(cur - cavity_.begin()), nc = size_t(cavTop - cavity_.begin());
+        const size_t nt = size_t(tchTop - touched_.begin()), nb = size_t(bndTop - boundary_.begin());
         cavity_.reserve(8 * i + 8);
         touched_.reserve(8 * i + 8);
         boundary_.reserve(8 * i + 8);
-        room = std::min({cavity_.capacity(), touched_.capacity(), boundary_.capacity()});
+        cur = cavity_.begin() + i, cavTop = cavity_.begin() + nc;
+        tchTop = touched_.begin() + nt, bndTop = boundary_.begin() + nb;
+        limit = limitOf(cavity_.begin());
       }
-      uint32_t t = cavity_[i];
-      if (i + 1 < cavity_.size()) {
-        const uint32_t* next = tets.nbrsOf(cavity_[i + 1]);
+      uint32_t t = *cur;
+      if (cur + 1 < cavTop) {
+        const uint32_t* next = tets.nbrsOf(cur[1]);
         for (int f = 0; f < 4; ++f) touched += touch(tets.vertsOfRef(next[f]));
       }
       // The faces whose neighbour is not in the cavity yet, as a bit mask
@@ -470,19 +494,24 @@ class Builder {
           // next tetrahedra's flags (often u's) from going ahead of it.
           vu[kInCavity] |= uint32_t(conflict) << 31;
           vu[kOutside] |= uint32_t(!conflict) << 31;
-          cavity_.pushIf(u, conflict);
-          touched_.pushIf(u, !conflict);
+          *cavTop = u;
+          cavTop += conflict;
+          *tchTop = u;
+          tchTop += !conflict;
           // Needed only if it joined; no branch.
           if (!Tets::kRecords) touched += touch(tets.nbrsOf(u));
         }
-        BoundaryFace& b = boundary_.top();
+        BoundaryFace& b = *bndTop;
         std::memcpy(b.v, row, sizeof row);
         b.v[f] = pi;
         b.f = uint16_t(f);
         b.outside = ref;
-        boundary_.pushIf(!conflict);
+        bndTop += !conflict;
       }
     }
+    cavity_.setSize(size_t(cavTop - cavity_.begin()));
+    touched_.setSize(size_t(tchTop - touched_.begin()));
+    boundary_.setSize(size_t(bndTop - boundary_.begin()));
     touchSink_ += touched;
     for (uint32_t u : touched_) tets.vertsOf(u)[kOutside] &= kVertexMask;
     return numLocal;
