@@ -198,22 +198,15 @@ class Stack {
   T* begin() { return buf_.data(); }
   T* end() { return buf_.data() + n_; }
   T& back() { return buf_[n_ - 1]; }
-  // Room for `total` entries in all without growing (for pushIf and top).
+  // Room for `total` entries in all without growing (keeps the entries up
+  // to the capacity, not only the first size(): see setSize).
   void reserve(size_t total) {
     if (total > buf_.size()) grow(total);
   }
   size_t capacity() const { return buf_.size(); }
-  // The entry the next push writes (within reserve's room).
-  T& top() { return buf_[n_]; }
-  // Sets the size to n (within reserve's room), for a caller that pushed
-  // through begin() with its own count (see searchCavity()).
+  // Sets the size to n (within reserve's room), for a caller that wrote
+  // the entries through begin() with its own top pointer (searchCavity()).
   void setSize(size_t n) { n_ = n; }
-  // Keeps top() when keep is true; without a branch (within reserve's room).
-  void pushIf(bool keep) { n_ += size_t(keep); }
-  void pushIf(const T& x, bool keep) {
-    buf_[n_] = x;
-    n_ += size_t(keep);
-  }
 
  private:
   __attribute__((noinline)) void grow(size_t atLeast = 0) {
@@ -406,7 +399,8 @@ class Builder {
     // Room in the three stacks, checked once per cavity tetrahedron: each
     // tetrahedron pushes at most four entries on each, so before the i-th
     // they hold at most 4 i + 1 (the cavity: t0 and up to four per
-    // tetrahedron) and 4 i + 5 entries leave room for its pushes and top().
+    // tetrahedron) and 4 i + 5 entries leave room for its pushes (a top entry
+    // is written before the test that keeps it).
     // (Three room checks per tetrahedron were 2.5% of kitten's
     // instructions.)
     //
