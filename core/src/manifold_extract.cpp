@@ -985,46 +985,55 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
                  const std::vector<uint8_t>* borderFlags, std::vector<uint32_t>& tri,
                  std::vector<uint32_t>& triComp, std::vector<uint32_t>& triFront) {
   const size_t numPoints = tets.numPoints;
-  // Triangles per vertex: CSR for the initial ones, lists for added ones.
-  std::vector<uint32_t> offset(numPoints + 1, 0), around;
+  // Per vertex a, the other two vertices of each triangle at a as the pair
+  // (the one after a, the one before a): CSR for the initial triangles, lists
+  // for added ones. Faces are only appended here, so the pairs stay valid, and
+  // an edge's count and direction need two compares per triangle at a instead
+  // of a search of the triangle for a and b.
+  struct Ends {
+    uint32_t next, prev;
+  };
+  std::vector<uint32_t> offset(numPoints + 1, 0);
+  std::vector<Ends> around;
   for (uint32_t v : tri) ++offset[v + 1];
   for (size_t p = 0; p < numPoints; ++p) offset[p + 1] += offset[p];
   around.resize(offset[numPoints]);
   {
     std::vector<uint32_t> fill(offset.begin(), offset.end() - 1);
-    for (size_t k = 0; k < tri.size(); ++k) around[fill[tri[k]]++] = uint32_t(k / 3);
+    for (size_t f = 0; f < tri.size() / 3; ++f) {
+      const uint32_t* t = &tri[3 * f];
+      around[fill[t[0]]++] = {t[1], t[2]};
+      around[fill[t[1]]++] = {t[2], t[0]};
+      around[fill[t[2]]++] = {t[0], t[1]};
+    }
   }
   // Added triangles per vertex: singly linked lists (head per vertex; the
   // visiting order does not matter to the counts below).
-  std::vector<uint32_t> addedHead(numPoints, kNone);
-  std::vector<std::pair<uint32_t, uint32_t>> addedNodes;  // (face, next node)
-  auto forEachTri = [&](uint32_t v, auto&& fn) {
-    for (uint32_t k = offset[v]; k < offset[v + 1]; ++k) fn(around[k]);
-    for (uint32_t n = addedHead[v]; n != kNone; n = addedNodes[n].second) fn(addedNodes[n].first);
+  struct AddedNode {
+    Ends ends;
+    uint32_t next;
   };
-  // Triangles on edge {a, b}; sameDir when one runs a -> b.
+  std::vector<uint32_t> addedHead(numPoints, kNone);
+  std::vector<AddedNode> addedNodes;
+  // Triangles on edge {a, b}; sameDir when one runs a -> b (not both ways in
+  // one triangle: its vertices are distinct).
   auto atEdge = [&](uint32_t a, uint32_t b, bool& sameDir) {
     int count = 0;
-    sameDir = false;
-    // Per triangle at a, whether it runs a -> b or b -> a (not both: its
-    // vertices are distinct), from all six comparisons at once rather than
-    // a branch on each (mispredicted often: which slot holds a is data).
-    forEachTri(a, [&](uint32_t f) {
-      const uint32_t* t = &tri[3 * size_t(f)];
-      const bool ab = ((t[0] == a) & (t[1] == b)) | ((t[1] == a) & (t[2] == b)) |
-                      ((t[2] == a) & (t[0] == b));
-      const bool ba = ((t[0] == b) & (t[1] == a)) | ((t[1] == b) & (t[2] == a)) |
-                      ((t[2] == b) & (t[0] == a));
-      count += int(ab) + int(ba);
-      sameDir = sameDir | ab;
-    });
+    bool ab = false;
+    for (uint32_t k = offset[a]; k < offset[a + 1]; ++k) {
+      const bool fwd = around[k].next == b;
+      count += int(fwd) + int(around[k].prev == b);
+      ab = ab | fwd;
+    }
+    for (uint32_t n = addedHead[a]; n != kNone; n = addedNodes[n].next) {
+      const bool fwd = addedNodes[n].ends.next == b;
+      count += int(fwd) + int(addedNodes[n].ends.prev == b);
+      ab = ab | fwd;
+    }
+    sameDir = ab;
     return count;
   };
-  auto used = [&](uint32_t v) {
-    bool any = false;
-    forEachTri(v, [&](uint32_t) { any = true; });
-    return any;
-  };
+  auto used = [&](uint32_t v) { return offset[v] < offset[v + 1] || addedHead[v] != kNone; };
   auto normal = [&](uint32_t a, uint32_t b, uint32_t c, double* n) {
     const double l = crossAt(xyz + 3 * size_t(a), xyz + 3 * size_t(b), xyz + 3 * size_t(c), n);
     if (l > 0)
@@ -1144,9 +1153,10 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
     tri.insert(tri.end(), {b, a, bestW});
     triComp.push_back(triComp[f]);
     triFront.push_back(bestTet);
-    for (uint32_t v : {a, b, bestW}) {
-      addedNodes.push_back({nf, addedHead[v]});
-      addedHead[v] = uint32_t(addedNodes.size() - 1);
+    const uint32_t t[3] = {b, a, bestW};
+    for (int i = 0; i < 3; ++i) {
+      addedNodes.push_back({{t[(i + 1) % 3], t[(i + 2) % 3]}, addedHead[t[i]]});
+      addedHead[t[i]] = uint32_t(addedNodes.size() - 1);
     }
     ++numAdded;
     work.push_back(3 * nf + 1);
