@@ -1064,21 +1064,16 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
       if (atEdge(a, tri[3 * f + (i + 1) % 3], same) == 1) work.push_back(3 * f + i);
     }
   {
-    // Sorted with the keys beside them (computed once; each border edge has
-    // one key, so the order is the same as with the keys in the comparison).
-    struct Keyed {
-      std::pair<uint32_t, uint32_t> key;
-      uint32_t e;
-    };
-    std::vector<Keyed> keyed(work.size());
+    // Sorted by (lower rank, higher rank) in one 64-bit key: each border
+    // edge has one key, so the radix sort gives the comparison sort's order.
+    std::vector<KeyedIndex> keyed(work.size());
     for (size_t k = 0; k < work.size(); ++k) {
       const uint32_t e = work[k];
       const uint32_t a = rank[tri[e]], b = rank[tri[3 * (e / 3) + (e % 3 + 1) % 3]];
-      keyed[k] = {{std::min(a, b), std::max(a, b)}, e};
+      keyed[k] = {uint64_t(std::min(a, b)) << 32 | std::max(a, b), e};
     }
-    std::sort(keyed.begin(), keyed.end(),
-              [](const Keyed& x, const Keyed& y) { return x.key < y.key; });
-    for (size_t k = 0; k < work.size(); ++k) work[k] = keyed[k].e;
+    radixSortByKey(keyed);
+    for (size_t k = 0; k < work.size(); ++k) work[k] = keyed[k].index;
   }
   // Length of the boundary loop of every border halfedge: short loops are
   // holes and get closed even between boundary samples.
