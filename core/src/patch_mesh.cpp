@@ -164,10 +164,13 @@ void PatchMesh::buildInputGrids() {
   small.reserve(numFaces);
   for (size_t f = 0; f < numFaces; ++f) {
     const uint32_t* t = he_.tri + 3 * f;
-    if (extentOf(faceBox(p, t)) > reach_)
-      bigTri_.insert(bigTri_.end(), t, t + 3);
-    else
+    // Three push_backs, not a range insert: under core-mt's -fexceptions the
+    // out-of-line insert is a JS invoke_ trampoline per face (23k at 200k).
+    if (extentOf(faceBox(p, t)) > reach_) {
+      for (int i = 0; i < 3; ++i) bigTri_.push_back(t[i]);
+    } else {
       small.push_back(uint32_t(f));
+    }
   }
   bigGrid_.build(p, bigTri_.data(), bigTri_.size() / 3);
   // Cells of 2.5 reach_: a query grown by reach_ spans two or three cells
