@@ -48,6 +48,8 @@
 #include <vector>
 #if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
 #include <emmintrin.h>
+#elif defined(__wasm_simd128__)
+#include <wasm_simd128.h>
 #endif
 
 #include "crustfill/crustfill.h"
@@ -878,11 +880,16 @@ class Builder {
   // runs for every tetrahedron tested or walked through, and on inputs whose
   // points all lie on the hull (radar, sphere) a third of those are infinite;
   // a loop over the entries mispredicted on the infinite vertex's position.
+  // In wasm the same by i32x4.bitmask (V8: one movmskps): LLVM turned the
+  // portable form into a compare, four lane extracts and three selects.
   static int infiniteMask(const uint32_t* v) {
 #if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
     const __m128i x = _mm_or_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(v)),
                                    _mm_set1_epi32(int(kFlag)));
     return _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(x, _mm_set1_epi32(-1))));
+#elif defined(__wasm_simd128__)
+    const v128_t x = wasm_v128_or(wasm_v128_load(v), wasm_i32x4_splat(int32_t(kFlag)));
+    return int(wasm_i32x4_bitmask(wasm_i32x4_eq(x, wasm_i32x4_splat(-1))));
 #else
     return int((v[0] | kFlag) == ~0u) | int((v[1] | kFlag) == ~0u) << 1 |
            int((v[2] | kFlag) == ~0u) << 2 | int((v[3] | kFlag) == ~0u) << 3;
