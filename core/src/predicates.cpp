@@ -88,6 +88,9 @@
 #include <vector>
 
 #include "debug_assert.h"
+#if defined(__wasm_simd128__)
+#include <wasm_simd128.h>
+#endif
 
 namespace crustfill {
 namespace {
@@ -1071,9 +1074,22 @@ int insphereLaterStages(const double* const p[4], const double* e, const double 
 }
 #endif
 
+// a > b ? a : b. In WebAssembly as f64x2.pmax(b, a) on splats, lane 0:
+// pmax(z1, z2) is z1 < z2 ? z2 : z1, the same select (NaN and signed zeros
+// included), and V8 compiles it to one maxpd, while it compiled the scalar
+// select to a compare and a branch, which mispredicts on values in no order
+// (the static filters' extents: orient3d's three per call, two of them
+// branches after LLVM paired x and y).
+inline double maxOf(double a, double b) {
+#if defined(__wasm_simd128__)
+  return wasm_f64x2_extract_lane(wasm_f64x2_pmax(wasm_f64x2_splat(b), wasm_f64x2_splat(a)), 0);
+#else
+  return a > b ? a : b;
+#endif
+}
+
 inline double max3(double a, double b, double c) {
-  double m = a > b ? a : b;
-  return m > c ? m : c;
+  return maxOf(maxOf(a, b), c);
 }
 
 // -1 for x > 0, +1 for x < 0 (the caller has x != 0, not NaN): Shewchuk's
@@ -1086,9 +1102,7 @@ inline int signOpposite(double x) {
 }
 
 inline double max4(double a, double b, double c, double d) {
-  double m = a > b ? a : b;
-  double n = c > d ? c : d;
-  return m > n ? m : n;
+  return maxOf(maxOf(a, b), maxOf(c, d));
 }
 
 }  // namespace
