@@ -182,6 +182,40 @@ TEST(Predicates, Orient3dNearCoplanarMatchesExact) {
   EXPECT_GT(zeros, 1000);
 }
 
+// orient3d's static bound takes the largest |p_i - d| of each axis
+// (predicates.cpp, max3; in wasm f64x2.pmax). Here a is large on one axis and
+// b on another, c is on the plane through d, a and b up to the rounding of
+// its coordinates, so the determinant is rounding noise of the size the
+// bound covers, and on each axis the largest difference comes from a, b or c
+// as s and t fall (and from each argument position, by the rotations): a
+// bound from any smaller extent would decide the noise as a sign.
+TEST(Predicates, Orient3dStaticBoundTakesTheLargestExtentOfEachAxis) {
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const uint64_t staticBefore = predicateCounters().orientStatic;
+  int calls = 0;
+  for (int iter = 0; iter < 20000; ++iter) {
+    const int x = iter % 3, y = (iter + 1) % 3;  // a's and b's large axes
+    double a[3], b[3], c[3], d[3];
+    for (int k = 0; k < 3; ++k) {
+      d[k] = unit(rng);
+      a[k] = unit(rng) * (k == x ? 1e6 : 1.0);
+      b[k] = unit(rng) * (k == y ? 1e6 : 1.0);
+    }
+    const double s = unit(rng), t = unit(rng);
+    for (int k = 0; k < 3; ++k) c[k] = d[k] + s * (a[k] - d[k]) + t * (b[k] - d[k]);
+    const double* q[3] = {a, b, c};
+    for (int r = 0; r < 3; ++r) {
+      const double *u = q[r], *v = q[(r + 1) % 3], *w = q[(r + 2) % 3];
+      ASSERT_EQ(orient3d(u, v, w, d), orient3dExactExpansion(u, v, w, d)) << iter << " " << r;
+      ++calls;
+    }
+  }
+  // The noise is below the bound, so the static stage leaves nearly every
+  // call to the later ones: it is the bound's size that these calls test.
+  EXPECT_LT(predicateCounters().orientStatic - staticBefore, uint64_t(calls) / 100);
+}
+
 // Flat, nearly cocircular slivers: four integer points on a circle of radius
 // 5k in the plane z = 0 (Pythagorean triples), one lifted by 1, and a fifth
 // point on or next to the circle.

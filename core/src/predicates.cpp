@@ -18,7 +18,9 @@
 // Every sign is decided in up to five stages, each counted in predicateCounters():
 //   1. static filter: the determinant is evaluated in doubles and compared
 //      with a bound built from the largest coordinate differences only
-//      (K * mx * my * mz, times the largest squared length for insphere);
+//      (K * mx * my * mz, times the largest squared length for insphere;
+//      in WebAssembly the maxima are f64x2.pmax, the same selects without
+//      V8's branches: maxOf);
 //      for insphere, first with the same bound of the input's bounding box
 //      when the caller has one (insphereBoxBound, once per run: no per-call
 //      maxima; it decides nearly every call on well-spread points). With an
