@@ -1183,8 +1183,23 @@ int orient3d(const double* a, const double* b, const double* c, const double* d)
   PredicateCounters& cnt = tCounters;
   ++cnt.orientCalls;
   const Orient3dFloat t = orient3dFloat(a, b, c, d);
+#if defined(__wasm_simd128__)
+  // The x and y extents in the lanes of one f64x2 per point (one load, one
+  // subtraction, one abs, the two maxima as maxOf's pmax): the same
+  // operations as the scalar lines, so the same bits. LLVM's own code for
+  // those lines splatted each magnitude for maxOf (Node: -1.5% instructions
+  // on the 100k cube, 1.02-1.08x faster on radar, the torus, v-fandisk and
+  // the 100k cube).
+  const v128_t dxy = wasm_v128_load(d);
+  const v128_t ad = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(a), dxy));
+  const v128_t bd = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(b), dxy));
+  const v128_t cd = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(c), dxy));
+  const v128_t mxy = wasm_f64x2_pmax(cd, wasm_f64x2_pmax(bd, ad));
+  double mx = wasm_f64x2_extract_lane(mxy, 0), my = wasm_f64x2_extract_lane(mxy, 1);
+#else
   double mx = max3(std::fabs(t.adx), std::fabs(t.bdx), std::fabs(t.cdx));
   double my = max3(std::fabs(t.ady), std::fabs(t.bdy), std::fabs(t.cdy));
+#endif
   double mz = max3(std::fabs(t.adz), std::fabs(t.bdz), std::fabs(t.cdz));
   double staticBound = kO3dStatic * (mx * my * mz);
   // The sign as data, as in insphere: callers that branch on it (the walks)
