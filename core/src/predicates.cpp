@@ -18,7 +18,9 @@
 // Every sign is decided in up to five stages, each counted in predicateCounters():
 //   1. static filter: the determinant is evaluated in doubles and compared
 //      with a bound built from the largest coordinate differences only
-//      (K * mx * my * mz, times the largest squared length for insphere);
+//      (K * mx * my * mz, times the largest squared length for insphere;
+//      in WebAssembly the maxima are f64x2.pmax, the same selects without
+//      V8's branches: maxOf);
 //      for insphere, first with the same bound of the input's bounding box
 //      when the caller has one (insphereBoxBound, once per run: no per-call
 //      maxima; it decides nearly every call on well-spread points). With an
@@ -88,6 +90,9 @@
 #include <vector>
 
 #include "debug_assert.h"
+#if defined(__wasm_simd128__)
+#include <wasm_simd128.h>
+#endif
 
 namespace crustfill {
 namespace {
@@ -1071,9 +1076,22 @@ int insphereLaterStages(const double* const p[4], const double* e, const double 
 }
 #endif
 
+// a > b ? a : b. In WebAssembly as f64x2.pmax(b, a) on splats, lane 0:
+// pmax(z1, z2) is z1 < z2 ? z2 : z1, the same select (NaN and signed zeros
+// included), and V8 compiles it to one maxpd, while it compiled the scalar
+// select to a compare and a branch, which mispredicts on values in no order
+// (the static filters' extents: orient3d's three per call, two of them
+// branches after LLVM paired x and y).
+inline double maxOf(double a, double b) {
+#if defined(__wasm_simd128__)
+  return wasm_f64x2_extract_lane(wasm_f64x2_pmax(wasm_f64x2_splat(b), wasm_f64x2_splat(a)), 0);
+#else
+  return a > b ? a : b;
+#endif
+}
+
 inline double max3(double a, double b, double c) {
-  double m = a > b ? a : b;
-  return m > c ? m : c;
+  return maxOf(maxOf(a, b), c);
 }
 
 // -1 for x > 0, +1 for x < 0 (the caller has x != 0, not NaN): Shewchuk's
@@ -1086,9 +1104,7 @@ inline int signOpposite(double x) {
 }
 
 inline double max4(double a, double b, double c, double d) {
-  double m = a > b ? a : b;
-  double n = c > d ? c : d;
-  return m > n ? m : n;
+  return maxOf(maxOf(a, b), maxOf(c, d));
 }
 
 }  // namespace
@@ -1167,8 +1183,23 @@ int orient3d(const double* a, const double* b, const double* c, const double* d)
   PredicateCounters& cnt = tCounters;
   ++cnt.orientCalls;
   const Orient3dFloat t = orient3dFloat(a, b, c, d);
+#if defined(__wasm_simd128__)
+  // The x and y extents in the lanes of one f64x2 per point (one load, one
+  // subtraction, one abs, the two maxima as maxOf's pmax): the same
+  // operations as the scalar lines, so the same bits. LLVM's own code for
+  // those lines splatted each magnitude for maxOf (Node: -1.5% instructions
+  // on the 100k cube, 1.02-1.08x faster on radar, the torus, v-fandisk and
+  // the 100k cube).
+  const v128_t dxy = wasm_v128_load(d);
+  const v128_t ad = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(a), dxy));
+  const v128_t bd = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(b), dxy));
+  const v128_t cd = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(c), dxy));
+  const v128_t mxy = wasm_f64x2_pmax(cd, wasm_f64x2_pmax(bd, ad));
+  double mx = wasm_f64x2_extract_lane(mxy, 0), my = wasm_f64x2_extract_lane(mxy, 1);
+#else
   double mx = max3(std::fabs(t.adx), std::fabs(t.bdx), std::fabs(t.cdx));
   double my = max3(std::fabs(t.ady), std::fabs(t.bdy), std::fabs(t.cdy));
+#endif
   double mz = max3(std::fabs(t.adz), std::fabs(t.bdz), std::fabs(t.cdz));
   double staticBound = kO3dStatic * (mx * my * mz);
   // The sign as data, as in insphere: callers that branch on it (the walks)
