@@ -945,6 +945,74 @@ TEST(CoconeStage, SegmentMeetsCocone) {
   EXPECT_NEAR(far2, 1 + zEdge * zEdge, 1e-12);
 }
 
+// The facet scan decides a segment by selects after the quick exits
+// (segmentMeetsCoconeBySelects), every root computed and masked: the same
+// answer and the same bits of far2 as the chain of branches of
+// segmentMeetsCocone. Small integer coordinates with sin2 = 1/2 make the
+// coefficients exact, so the degenerate branches are met (a == 0, b == 0, a
+// zero discriminant and q == 0, an end exactly on the band's edge), then
+// random segments and huge or tiny ones (the exits' magnitude bounds).
+TEST(CoconeStage, SelectsMatchTheChainBitForBit) {
+  uint64_t state = 987654321;
+  auto next = [&]() {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return state >> 11;
+  };
+  auto uniform = [&]() { return double(next()) / double(uint64_t(1) << 52) - 1.0; };
+  int hits = 0, misses = 0, linear = 0, doubleRoot = 0;
+  for (int trial = 0; trial < 60000; ++trial) {
+    double p[3], n[3], c[3], d[3], sin2;
+    const int kind = trial % 3;
+    if (kind == 0) {
+      sin2 = 0.5;
+      const double axes[3][3] = {{0, 0, 1}, {0, 1, 0}, {1, 0, 0}};
+      for (int k = 0; k < 3; ++k) {
+        p[k] = double(int(next() % 5) - 2);
+        n[k] = axes[trial % 9 / 3][k];
+        c[k] = double(int(next() % 5) - 2);
+        d[k] = double(int(next() % 5) - 2);
+      }
+    } else {
+      sin2 = std::pow(std::sin(0.1 + 1.3 * (uniform() + 1) / 2), 2);
+      const double scale = kind == 1 ? 1.0 : std::pow(10.0, double(int(next() % 301) - 150));
+      double nl = 0;
+      for (int k = 0; k < 3; ++k) {
+        p[k] = scale * uniform();
+        n[k] = uniform();
+        nl += n[k] * n[k];
+        c[k] = scale * uniform();
+        d[k] = scale * uniform() * (next() % 4 == 0 ? 1e-3 : 1.0);
+      }
+      nl = std::sqrt(nl);
+      if (nl < 0.1) continue;
+      for (double& x : n) x /= nl;
+    }
+    double far2 = -1, far2s = -2;
+    const bool hit = segmentMeetsCocone(p, n, sin2, c, d, false, far2);
+    const bool hitS = segmentMeetsCoconeBySelects(p, n, sin2, c, d, far2s);
+    ASSERT_EQ(hit, hitS) << "trial " << trial;
+    ASSERT_EQ(std::memcmp(&far2, &far2s, sizeof far2), 0)
+        << "trial " << trial << ": " << far2 << " against " << far2s;
+    (hit ? hits : misses) += 1;
+    if (kind == 0) {
+      // The coefficients, exact here (as in cocone.cpp, u = c - p).
+      const double u[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
+      const double dn = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
+      const double un = u[0] * n[0] + u[1] * n[1] + u[2] * n[2];
+      const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      const double ud = u[0] * d[0] + u[1] * d[1] + u[2] * d[2];
+      const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+      const double a = dn * dn - sin2 * dd, b = un * dn - sin2 * ud, cc = un * un - sin2 * uu;
+      linear += a == 0 && b != 0;
+      doubleRoot += a != 0 && b == 0 && cc == 0;
+    }
+  }
+  EXPECT_GT(hits, 10000);
+  EXPECT_GT(misses, 10000);
+  EXPECT_GT(linear, 100);
+  EXPECT_GT(doubleRoot, 100);
+}
+
 // The interval test against a long-double reference on random segments,
 // many of them with both ends outside the band (where the early exits
 // answer without roots): a miss exactly when no t in [0, 1] has f(t) <= 0,

@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "debug_assert.h"
@@ -38,8 +39,15 @@ inline double dot(const double* a, const double* b) {
 
 // segmentMeetsCocone with dd = |d|^2 given: the three vertices of a facet
 // share the dual edge, so the facet loop computes it once.
-inline bool meetsCocone(const double* p, const double* n, double sin2, const double* c,
-                        const double* d, double dd, bool isRay, double& farthest2) {
+// The coefficients of the band test of one vertex and one dual edge, and
+// whether one of the quick exits below decides it (a miss, far2 = 0).
+struct BandTest {
+  double a, b, cc, uu, ud;
+  bool exits;
+};
+
+inline BandTest bandTest(const double* p, const double* n, double sin2, const double* c,
+                         const double* d, double dd, bool isRay) {
   // With u = c - p, the point c + t d is in the band iff
   //   f(t) = ((u + t d).n)^2 - sin2 |u + t d|^2 <= 0,
   // f(t) = A t^2 + 2 B t + C. The squared distance to p is convex in t, so its
@@ -82,10 +90,19 @@ inline bool meetsCocone(const double* p, const double* n, double sin2, const dou
   const bool secondExit = !isRay & ccOk & (std::abs(a) < 1e140) & (std::abs(b) < 1e140) &
                           ((a <= 0) | (b <= -a)) &
                           (a + 2 * b + cc > 1e-6 * (std::abs(a) + std::abs(b) + cc));
-  if (firstExit | secondExit) {
+  return {a, b, cc, uu, ud, bool(firstExit | secondExit)};
+}
+
+// The reference form of the roots' part (rays and the public
+// segmentMeetsCocone): a chain of branches on the coefficients.
+inline bool meetsCocone(const double* p, const double* n, double sin2, const double* c,
+                        const double* d, double dd, bool isRay, double& farthest2) {
+  const BandTest bt = bandTest(p, n, sin2, c, d, dd, isRay);
+  if (bt.exits) {
     farthest2 = 0;
     return false;
   }
+  const double a = bt.a, b = bt.b, cc = bt.cc, uu = bt.uu, ud = bt.ud;
   const double tMax = isRay ? std::numeric_limits<double>::infinity() : 1.0;
   auto dist2 = [&](double t) { return uu + 2 * t * ud + t * t * dd; };
   bool hit = false;
@@ -129,11 +146,79 @@ inline bool meetsCocone(const double* p, const double* n, double sin2, const dou
   return hit;
 }
 
+// x where m holds, else +0, without a branch.
+inline double keepIf(bool m, double x) {
+  uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  bits &= uint64_t(0) - uint64_t(m);
+  std::memcpy(&x, &bits, sizeof x);
+  return x;
+}
+
+// -x where m holds, else x, without a branch (negation flips the sign bit,
+// for every x).
+inline double flipSignIf(bool m, double x) {
+  uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  bits ^= uint64_t(m) << 63;
+  std::memcpy(&x, &bits, sizeof x);
+  return x;
+}
+
+// meetsCocone's roots' part for a segment (t in [0, 1]) whose band test did
+// not exit, as selects: every candidate t is computed (the square root and
+// the three quotients; the ones the chain would not reach may be inf or NaN
+// and are masked), each taken where the chain takes it. The same
+// expressions, so the same bits: farthest2 is the max of the same squared
+// distances (max is exact and its order does not matter here: it starts at
+// +0, so a -0 is absorbed, and a NaN operand never replaces it, as in
+// `take`). In the chain these tests were coin flips (about 150k of blobby's
+// 213k cocone mispredictions after the exit).
+inline bool segmentRoots(const BandTest& bt, double dd, double& farthest2) {
+  const double a = bt.a, b = bt.b, cc = bt.cc, uu = bt.uu, ud = bt.ud;
+  auto dist2 = [&](double t) { return uu + 2 * t * ud + t * t * dd; };
+  const bool at0 = cc <= 0, at1 = a + 2 * b + cc <= 0;
+  const double scale = std::abs(a) + std::abs(b) + std::abs(cc);
+  const bool roots = scale > 0;
+  const bool linear = std::abs(a) <= 1e-14 * scale;
+  const double tl = -cc / (2 * b);
+  const bool takeL = roots & linear & (b != 0) & (tl >= 0) & (tl <= 1.0);
+  const double disc = b * b - a * cc;
+  // The chain goes on when !(disc < 0), but a NaN disc gives NaN roots,
+  // which it never takes: the same as stopping. The square root of +0 in
+  // place of a negative or NaN disc keeps std::sqrt off its errno call.
+  const bool quad = roots & !linear & (disc >= 0);
+  const double s = std::sqrt(keepIf(disc >= 0, disc));
+  // b >= 0 ? s : -s, as a flip of the sign bit.
+  const double q = -(b + flipSignIf(!(b >= 0), s));
+  const double t1 = q / a, t2 = cc / q;
+  const bool q0 = q == 0;
+  const bool take1 = quad & !q0 & (t1 >= 0) & (t1 <= 1.0);
+  const bool take2 = quad & !q0 & (t2 >= 0) & (t2 <= 1.0);
+  const bool takeD = quad & q0;  // the double root at t = 0
+  double f = 0;
+  f = std::max(f, keepIf(at0 | takeD, dist2(0.0)));
+  f = std::max(f, keepIf(at1, dist2(1.0)));
+  f = std::max(f, keepIf(takeL, dist2(tl)));
+  f = std::max(f, keepIf(take1, dist2(t1)));
+  f = std::max(f, keepIf(take2, dist2(t2)));
+  farthest2 = f;
+  return at0 | at1 | takeL | take1 | take2 | takeD;
+}
+
 }  // namespace
 
 bool segmentMeetsCocone(const double* p, const double* n, double sin2, const double* c,
                         const double* d, bool isRay, double& farthest2) {
   return meetsCocone(p, n, sin2, c, d, dot(d, d), isRay, farthest2);
+}
+
+bool segmentMeetsCoconeBySelects(const double* p, const double* n, double sin2, const double* c,
+                                 const double* d, double& farthest2) {
+  const double dd = dot(d, d);
+  const BandTest bt = bandTest(p, n, sin2, c, d, dd, false);
+  farthest2 = 0;
+  return !bt.exits && segmentRoots(bt, dd, farthest2);
 }
 
 namespace {
@@ -158,6 +243,29 @@ struct CoconeScan {
   // maximised into r2.
   CRUSTFILL_OUT_OF_LINE void run(size_t begin, size_t end, size_t chunkEnd,
                                  std::vector<uint32_t>& facets, double* r2) const {
+    for (size_t t = begin; t < end; t += kGroup)
+      runGroup(t, std::min(end, t + kGroup), chunkEnd, facets, r2);
+  }
+
+  // The scan in three passes over a group of tets, so that no branch
+  // depends on the data (each was a coin flip in one loop: the facets of a
+  // tet, a vertex test's exit, the roots' tests, the candidate's push):
+  // the group's facets as a list of keys; each facet's three band tests,
+  // the ones that do not exit appended to a list; that list's roots as
+  // selects. Same facets in the same order, same radii (max is exact).
+  static constexpr size_t kGroup = 32;
+  struct Pending {
+    BandTest bt;
+    double dd;
+    uint32_t v, facet;  // the vertex; the facet's place in the group's list
+  };
+
+  void runGroup(size_t begin, size_t end, size_t chunkEnd, std::vector<uint32_t>& facets,
+                double* r2) const {
+    // Each finite facet once: from its finite side when it is a hull
+    // facet, else from the tet with the smaller index (the smaller key).
+    uint32_t keys[4 * kGroup];
+    size_t numKeys = 0;
     for (size_t t = begin; t < end; ++t) {
       // The neighbours' centres and the vertices' poles are scattered loads
       // (cache misses at 1M points); request them a few tets ahead.
@@ -170,47 +278,78 @@ struct CoconeScan {
           __builtin_prefetch(&poles.direction[3 * size_t(av[i])]);
         }
       }
-      const uint32_t* tv = &tets.tetVerts[4 * t];
       const uint32_t* tn = &tets.tetNeighbors[4 * t];
-      // Each finite facet once: from its finite side when it is a hull
-      // facet, else from the tet with the smaller index (the smaller key).
-      // The facets to scan as a mask, visited in increasing lv: a branch
-      // per facet on the neighbour's index was mispredicted one time in two.
-      uint32_t todo = 0;
-      for (uint32_t lv = 0; lv < 4; ++lv)
-        todo |= uint32_t(tn[lv] >= numFinite || tn[lv] > t) << lv;
-      for (; todo != 0; todo &= todo - 1) {
-        const uint32_t lv = uint32_t(__builtin_ctz(todo));
-        const uint32_t key = uint32_t(4 * t + lv);
-        const uint32_t nb = tn[lv];
-        const bool nbInf = nb >= numFinite;
-        // Dual Voronoi edge: c + s d, s in [0, 1], or a ray for a hull facet.
-        const double* c = &centers[3 * t];
-        double d[3];
-        if (nbInf) {
-          hullFacetNormal(xyz, &tets.tetVerts[4 * size_t(nb)], d);
-        } else {
-          for (int i = 0; i < 3; ++i) d[i] = centers[3 * size_t(nb) + i] - c[i];
-        }
+      for (uint32_t lv = 0; lv < 4; ++lv) {
+        keys[numKeys] = uint32_t(4 * t + lv);
+        numKeys += tn[lv] >= numFinite || tn[lv] > t;
+      }
+    }
+    // A facet is a candidate when none of its three tests exits and the
+    // roots of the others all hit. A test that exits is a miss with far2 =
+    // 0, which leaves r2 as it is.
+    bool candidate[4 * kGroup];
+    Pending pending[3 * 4 * kGroup];
+    size_t numPending = 0;
+    for (size_t k = 0; k < numKeys; ++k) {
+      const size_t t = keys[k] >> 2;
+      const uint32_t lv = keys[k] & 3;
+      const uint32_t* tv = &tets.tetVerts[4 * t];
+      const uint32_t nb = tets.tetNeighbors[4 * t + lv];
+      // Dual Voronoi edge: c + s d, s in [0, 1], or a ray for a hull facet.
+      const double* c = &centers[3 * t];
+      double d[3];
+      if (nb >= numFinite) {
+        // A ray (hull facets are few): the reference test, in place.
+        hullFacetNormal(xyz, &tets.tetVerts[4 * size_t(nb)], d);
         const double dd = dot(d, d);
         bool all = true;
-        // The facet's three vertices in increasing local index, as a
-        // fixed-count loop (a skip of lv inside a loop of four was a
-        // branch mispredicted on every other facet). A miss leaves far2 at
-        // 0, so the max keeps r2[v] (>= 0) without a branch on the answer.
         for (int j = 0; j < 3; ++j) {
           const uint32_t v = tv[kFacetLocal[lv][j]];
           double far2;
           const bool hit = meetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2,
-                                       c, d, dd, nbInf, far2);
+                                       c, d, dd, true, far2);
           r2[v] = std::max(r2[v], far2);
-          all = all && hit;
+          all &= hit;
         }
-        // The canonical key is `key`: the neighbour has a larger index, or is
-        // infinite, hence after all finite tets.
-        if (all) facets.push_back(key);
+        candidate[k] = all;
+        continue;
       }
+      for (int i = 0; i < 3; ++i) d[i] = centers[3 * size_t(nb) + i] - c[i];
+      const double dd = dot(d, d);
+      bool none = true;
+      // The facet's three vertices in increasing local index.
+      for (int j = 0; j < 3; ++j) {
+        const uint32_t v = tv[kFacetLocal[lv][j]];
+        Pending& e = pending[numPending];
+        e.bt = bandTest(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d, dd,
+                        false);
+        e.dd = dd;
+        e.v = v;
+        e.facet = uint32_t(k);
+        numPending += !e.bt.exits;
+        none &= !e.bt.exits;
+      }
+      candidate[k] = none;
     }
+    for (size_t i = 0; i < numPending; ++i) {
+      const Pending& e = pending[i];
+      double far2;
+      const bool hit = segmentRoots(e.bt, e.dd, far2);
+      r2[e.v] = std::max(r2[e.v], far2);
+      candidate[e.facet] &= hit;
+    }
+    // The keys ascend (t ascends, then lv): appended in order. The
+    // candidates are written over a list as long as the group's facets
+    // and the list cut back to them.
+    const size_t old = facets.size();
+    facets.resize(old + numKeys);
+    uint32_t* out = facets.data() + old;
+    size_t n = 0;
+    for (size_t k = 0; k < numKeys; ++k) {
+      out[n] = keys[k];
+      n += candidate[k];
+    }
+    facets.resize(old + n);
   }
 };
 

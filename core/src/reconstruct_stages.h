@@ -139,6 +139,10 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
 // (+inf when unbounded).
 bool segmentMeetsCocone(const double* p, const double* n, double sin2, const double* c,
                         const double* d, bool isRay, double& farthest2);
+// The same for a segment, by the selects the facet scan uses after the
+// quick exits (cocone.cpp): the same bits, for tests.
+bool segmentMeetsCoconeBySelects(const double* p, const double* n, double sin2, const double* c,
+                                 const double* d, double& farthest2);
 
 // --- boundary_filter.cpp ----------------------------------------------------
 
