@@ -214,7 +214,10 @@ class VertexEdges {
     const uint32_t m = slotsHolding(t, b);
     uint32_t r = t[kSlots + (uint32_t(__builtin_ctz(m | (1u << kSlots))) & (kSlots - 1))] |
                  (0u - uint32_t(m == 0));
-    if (overflow_[a] != 0 && r == kNone) r = table_.find(key(a, b));
+    // One branch on both conditions (with && each was its own, 13k of
+    // blobby's mispredictions): the table only for a vertex with edges in it
+    // and b not in the row.
+    if ((overflow_[a] != 0) & (r == kNone)) r = table_.find(key(a, b));
     return r;
   }
   // Returns whether a -> b was there (its halfedge is replaced).
