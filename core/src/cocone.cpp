@@ -249,10 +249,15 @@ struct CoconeScan {
 
   // The scan in three passes over a group of tets, so that no branch
   // depends on the data (each was a coin flip in one loop: the facets of a
-  // tet, a vertex test's exit, the roots' tests, the candidate's push):
-  // the group's facets as a list of keys; each facet's three band tests,
-  // the ones that do not exit appended to a list; that list's roots as
-  // selects. Same facets in the same order, same radii (max is exact).
+  // tet, whether a facet is on the hull, a vertex test's exit, the roots'
+  // tests, the candidate's push): the group's facets as a list of keys,
+  // with the places of the inner ones and of the hull ones; each inner
+  // facet's three band tests, the ones that do not exit appended to a list;
+  // that list's roots as selects; then the hull facets by the reference
+  // test (a ray's test that does not exit is often decided by its
+  // unbounded part, which the chain finds before any root: as selects the
+  // rays cost more than their branches, 1.05 -> 1.32 M instructions on
+  // half.xyz). Same facets in the same order, same radii (max is exact).
   static constexpr size_t kGroup = 32;
   struct Pending {
     BandTest bt;
@@ -260,28 +265,48 @@ struct CoconeScan {
     uint32_t v, facet;  // the vertex; the facet's place in the group's list
   };
 
+  // Facet key 4 t + lv: the tet, the local index, the tet's vertices, the
+  // neighbour across the facet.
+  struct FacetRef {
+    size_t t;
+    uint32_t lv;
+    const uint32_t* tv;
+    uint32_t nb;
+  };
+  FacetRef facetOf(uint32_t key) const {
+    const size_t t = key >> 2;
+    const uint32_t lv = key & 3;
+    return {t, lv, &tets.tetVerts[4 * t], tets.tetNeighbors[4 * t + lv]};
+  }
+
   void runGroup(size_t begin, size_t end, size_t chunkEnd, std::vector<uint32_t>& facets,
                 double* r2) const {
     // Each finite facet once: from its finite side when it is a hull
     // facet, else from the tet with the smaller index (the smaller key).
-    uint32_t keys[4 * kGroup];
-    size_t numKeys = 0;
+    uint32_t keys[4 * kGroup], inner[4 * kGroup], hull[4 * kGroup];
+    size_t numKeys = 0, numInner = 0, numHull = 0;
     for (size_t t = begin; t < end; ++t) {
       // The neighbours' centres and the vertices' poles are scattered loads
-      // (cache misses at 1M points); request them a few tets ahead.
+      // (cache misses at 1M points); request them a few tets ahead (for an
+      // infinite neighbour, a finite centre: no branch on which).
       constexpr size_t kAhead = 16;
       if (t + kAhead < chunkEnd) {
         const uint32_t* an = &tets.tetNeighbors[4 * (t + kAhead)];
         const uint32_t* av = &tets.tetVerts[4 * (t + kAhead)];
         for (int i = 0; i < 4; ++i) {
-          if (an[i] < numFinite) __builtin_prefetch(&centers[3 * size_t(an[i])]);
+          __builtin_prefetch(&centers[3 * std::min<size_t>(an[i], numFinite - 1)]);
           __builtin_prefetch(&poles.direction[3 * size_t(av[i])]);
         }
       }
       const uint32_t* tn = &tets.tetNeighbors[4 * t];
       for (uint32_t lv = 0; lv < 4; ++lv) {
+        const bool ray = tn[lv] >= numFinite;
+        const bool listed = ray | (tn[lv] > t);
         keys[numKeys] = uint32_t(4 * t + lv);
-        numKeys += tn[lv] >= numFinite || tn[lv] > t;
+        inner[numInner] = hull[numHull] = uint32_t(numKeys);
+        numInner += listed & !ray;
+        numHull += ray;
+        numKeys += listed;
       }
     }
     // A facet is a candidate when none of its three tests exits and the
@@ -290,31 +315,13 @@ struct CoconeScan {
     bool candidate[4 * kGroup];
     Pending pending[3 * 4 * kGroup];
     size_t numPending = 0;
-    for (size_t k = 0; k < numKeys; ++k) {
-      const size_t t = keys[k] >> 2;
-      const uint32_t lv = keys[k] & 3;
-      const uint32_t* tv = &tets.tetVerts[4 * t];
-      const uint32_t nb = tets.tetNeighbors[4 * t + lv];
-      // Dual Voronoi edge: c + s d, s in [0, 1], or a ray for a hull facet.
+    for (size_t i = 0; i < numInner; ++i) {
+      const uint32_t k = inner[i];
+      const auto [t, lv, tv, nb] = facetOf(keys[k]);
+      // Dual Voronoi edge: c + s d, s in [0, 1].
       const double* c = &centers[3 * t];
       double d[3];
-      if (nb >= numFinite) {
-        // A ray (hull facets are few): the reference test, in place.
-        hullFacetNormal(xyz, &tets.tetVerts[4 * size_t(nb)], d);
-        const double dd = dot(d, d);
-        bool all = true;
-        for (int j = 0; j < 3; ++j) {
-          const uint32_t v = tv[kFacetLocal[lv][j]];
-          double far2;
-          const bool hit = meetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2,
-                                       c, d, dd, true, far2);
-          r2[v] = std::max(r2[v], far2);
-          all &= hit;
-        }
-        candidate[k] = all;
-        continue;
-      }
-      for (int i = 0; i < 3; ++i) d[i] = centers[3 * size_t(nb) + i] - c[i];
+      for (int j = 0; j < 3; ++j) d[j] = centers[3 * size_t(nb) + j] - c[j];
       const double dd = dot(d, d);
       bool none = true;
       // The facet's three vertices in increasing local index.
@@ -325,7 +332,7 @@ struct CoconeScan {
                         false);
         e.dd = dd;
         e.v = v;
-        e.facet = uint32_t(k);
+        e.facet = k;
         numPending += !e.bt.exits;
         none &= !e.bt.exits;
       }
@@ -337,6 +344,25 @@ struct CoconeScan {
       const bool hit = segmentRoots(e.bt, e.dd, far2);
       r2[e.v] = std::max(r2[e.v], far2);
       candidate[e.facet] &= hit;
+    }
+    // Hull facets: the ray from the finite circumcentre along the outward
+    // normal, the reference test in place.
+    for (size_t i = 0; i < numHull; ++i) {
+      const uint32_t k = hull[i];
+      const auto [t, lv, tv, nb] = facetOf(keys[k]);
+      double d[3];
+      hullFacetNormal(xyz, &tets.tetVerts[4 * size_t(nb)], d);
+      const double dd = dot(d, d);
+      bool all = true;
+      for (int j = 0; j < 3; ++j) {
+        const uint32_t v = tv[kFacetLocal[lv][j]];
+        double far2;
+        const bool hit = meetsCocone(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2,
+                                     &centers[3 * t], d, dd, true, far2);
+        r2[v] = std::max(r2[v], far2);
+        all &= hit;
+      }
+      candidate[k] = all;
     }
     // The keys ascend (t ascends, then lv): appended in order. The
     // candidates are written over a list as long as the group's facets
