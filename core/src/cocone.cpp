@@ -247,7 +247,7 @@ struct CoconeScan {
       runGroup(t, std::min(end, t + kGroup), chunkEnd, facets, r2);
   }
 
-  // The scan in three passes over a group of tets, so that no branch
+  // The scan in passes over a group of tets, so that no branch
   // depends on the data (each was a coin flip in one loop: the facets of a
   // tet, whether a facet is on the hull, a vertex test's exit, the roots'
   // tests, the candidate's push): the group's facets as a list of keys,
