@@ -61,6 +61,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+#include <emmintrin.h>
+#endif
 
 #include "debug_assert.h"
 #include "parallel.h"
@@ -689,12 +692,48 @@ struct VertexFans {
       return s;
     }
   };
-  // Loads the neighbours of v's slots into sc.nx/sc.pv; returns their number.
+  // The width of the scans below for a vertex of at most kWide slots: they
+  // run over kWide slots, those past the vertex's padded with kNone (no
+  // vertex), so their loops have a fixed trip count and no exit to
+  // mispredict (the variable counts, 4-8 on a surface, were ~30k of
+  // blobby.xyz's extraction mispredictions).
+  static constexpr uint32_t kWide = 8;
+  // Bit r set when t[r] == x, r < kWide. With SSE2 two compares of four
+  // slots and their sign masks; the scan in order otherwise (wasm).
+  static uint32_t slotsEqual(const uint32_t* t, uint32_t x) {
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+    static_assert(kWide == 8, "two groups of four slots");
+    const __m128i xx = _mm_set1_epi32(int(x));
+    const __m128i lo = _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t)), xx);
+    const __m128i hi =
+        _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t + 4)), xx);
+    return uint32_t(_mm_movemask_ps(_mm_castsi128_ps(lo))) |
+           uint32_t(_mm_movemask_ps(_mm_castsi128_ps(hi))) << 4;
+#else
+    uint32_t m = 0;
+    for (uint32_t r = 0; r < kWide; ++r) m |= uint32_t(t[r] == x) << r;
+    return m;
+#endif
+  }
+  // Loads the neighbours of v's slots into sc.nx/sc.pv; returns their number
+  // k. When 1 <= k <= kWide, entries [k, kWide) are kNone.
   uint32_t gather(uint32_t v, Scratch& sc) const {
-    const uint32_t begin = offset[v], end = offset[v + 1];
-    if (sc.nx.size() < end - begin) sc.nx.resize(end - begin), sc.pv.resize(end - begin);
+    const uint32_t begin = offset[v], end = offset[v + 1], k = end - begin;
+    if (sc.nx.size() < std::max(k, kWide)) sc.nx.resize(std::max(k, kWide)), sc.pv.resize(std::max(k, kWide));
+    if (k - 1 < kWide) {
+      // Slots past the vertex's read slot `begin` again (a valid one) and
+      // store kNone: masks, not a branch (as selects g++ made them a branch
+      // per slot, mispredicted where the vertex's slots end).
+      for (uint32_t s = 0; s < kWide; ++s) {
+        const uint32_t in = 0u - uint32_t(s < k);  // all ones for the vertex's slots
+        const uint32_t t = begin + (s & in);
+        sc.nx[s] = next(t) | ~in;
+        sc.pv[s] = prev(t) | ~in;
+      }
+      return k;
+    }
     for (uint32_t s = begin; s < end; ++s) sc.nx[s - begin] = next(s), sc.pv[s - begin] = prev(s);
-    return end - begin;
+    return k;
   }
   // Groups the slots of v into fans (sc.group, indices relative to
   // offset[v]): faces joined across an edge {v, x} that has exactly these two
@@ -704,9 +743,15 @@ struct VertexFans {
   // manifold).
   bool fans(uint32_t v, Scratch& sc) const {
     const uint32_t k = gather(v, sc);
-    if (sc.group.size() < k) sc.group.resize(k);
+    return k - 1 < kWide ? fansOf<true>(k, sc) : fansOf<false>(k, sc);
+  }
+  // fans after gather; Wide: 1 <= k <= kWide, the scans over kWide slots.
+  template <bool Wide>
+  static bool fansOf(uint32_t k, Scratch& sc) {
+    const uint32_t width = Wide ? kWide : k;
+    if (sc.group.size() < width) sc.group.resize(width);
     bool border = false;
-    for (uint32_t j = 0; j < k; ++j) sc.group[j] = j;
+    for (uint32_t j = 0; j < width; ++j) sc.group[j] = j;
     // An edge {v, y} with y only among the pv (never a next vertex) is
     // counted below only when some next vertex repeats: if every next vertex
     // is distinct and on two faces, the k next vertices account for all 2k
@@ -725,10 +770,19 @@ struct VertexFans {
       // (no search loop after the counts: its exit was mispredicted 38k
       // times on v-fandisk.xyz).
       uint32_t nn = 0, np = 0, join = 0;
-      for (uint32_t r = 0; r < k; ++r) {
-        nn += nx[r] == x;
-        np += pv[r] == x;
-        join += r & (0u - uint32_t(pv[r] == x));
+      if (Wide) {
+        // The same counts from the slots' masks; join the lowest slot with
+        // pv == x (the sum's value when np == 1, the only case it is used).
+        const uint32_t mn = slotsEqual(nx, x), mp = slotsEqual(pv, x);
+        nn = uint32_t(__builtin_popcount(mn));
+        np = uint32_t(__builtin_popcount(mp));
+        join = uint32_t(__builtin_ctz(mp | (1u << kWide)));
+      } else {
+        for (uint32_t r = 0; r < k; ++r) {
+          nn += nx[r] == x;
+          np += pv[r] == x;
+          join += r & (0u - uint32_t(pv[r] == x));
+        }
       }
       if (nn + np != 2) border = true;
       if (nn != 1) nextRepeats = true;
@@ -738,7 +792,11 @@ struct VertexFans {
     for (uint32_t j = 0; j < k; ++j) {
       const uint32_t y = sc.pv[j];
       int m = 0;
-      for (uint32_t r = 0; r < k; ++r) m += (sc.nx[r] == y) + (sc.pv[r] == y);
+      if (Wide)
+        m = __builtin_popcount(slotsEqual(sc.nx.data(), y)) +
+            __builtin_popcount(slotsEqual(sc.pv.data(), y));
+      else
+        for (uint32_t r = 0; r < k; ++r) m += (sc.nx[r] == y) + (sc.pv[r] == y);
       if (m != 2) return true;
     }
     return false;
@@ -914,17 +972,27 @@ size_t orientComponents(const double* xyz, size_t numPoints,
           const uint32_t k = vf.gather(uint32_t(v), sc[c]);
           const uint32_t* nx = sc[c].nx.data();
           const uint32_t* pv = sc[c].pv.data();
+          const bool wide = k - 1 < VertexFans::kWide;
           for (uint32_t j = 0; j < k; ++j) {
-            // Edge {v, x} with two faces: slot j's and the one other slot on it.
+            // Edge {v, x} with two faces: slot j's and the one other slot on it
+            // (the last r != j with x as a neighbour).
             const uint32_t x = nx[j];
             if (x < v) continue;
             int n = 0;
             uint32_t other = k;
-            for (uint32_t r = 0; r < k; ++r) {
-              const int on = (nx[r] == x) + (pv[r] == x);
-              n += on;
-              const uint32_t m = 0u - uint32_t((on != 0) & (r != j));  // no branch
-              other = (other & ~m) | (r & m);
+            if (wide) {
+              // The same from the slots' masks (gather's kNone padding).
+              const uint32_t mn = VertexFans::slotsEqual(nx, x), mp = VertexFans::slotsEqual(pv, x);
+              n = __builtin_popcount(mn) + __builtin_popcount(mp);
+              const uint32_t on = (mn | mp) & ~(1u << j);
+              other = on != 0 ? 31 - uint32_t(__builtin_clz(on | 1u)) : k;
+            } else {
+              for (uint32_t r = 0; r < k; ++r) {
+                const int on = (nx[r] == x) + (pv[r] == x);
+                n += on;
+                const uint32_t m = 0u - uint32_t((on != 0) & (r != j));  // no branch
+                other = (other & ~m) | (r & m);
+              }
             }
             if (n != 2 || other == k) continue;
             pairs[c].push_back({vf.face(begin + j), vf.face(begin + other)});
