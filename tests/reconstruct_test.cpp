@@ -1117,5 +1117,89 @@ TEST(FacetHelpers, MatchDefinitionsOnEveryFacet) {
   }
 }
 
+// The vertex repairs' fans: the scans over 8 padded slots (gather's kNone
+// padding, counts from compare masks) group a vertex's slots and flag its
+// border exactly as the scans over its own slots, on hand-made fans (a
+// closed fan of 8 slots, a bowtie of two closed fans, a fan with an edge of
+// three faces' worth of repeats) and on 20k random sets of 1-10 triangles at
+// vertex 0 (half of them closed fans, some with a triangle flipped or left
+// out, half random triangles over neighbours 1-10; faces not at 0 too).
+TEST(ManifoldStage, WideFanScansMatchTheScansOverTheSlots) {
+  auto sameFans = [](const std::vector<uint32_t>& tri, size_t numPoints, uint32_t v) {
+    std::vector<uint32_t> wide, narrow;
+    const bool bw = vertexFansForTest(tri, numPoints, v, true, wide);
+    const bool bn = vertexFansForTest(tri, numPoints, v, false, narrow);
+    if (bw != bn || wide.size() != narrow.size()) return false;
+    for (size_t s = 0; s < wide.size(); ++s)
+      for (size_t t = 0; t < wide.size(); ++t)
+        if ((wide[s] == wide[t]) != (narrow[s] == narrow[t])) return false;
+    return true;
+  };
+  auto groups = [](const std::vector<uint32_t>& fan) {
+    return std::set<uint32_t>(fan.begin(), fan.end()).size();
+  };
+  std::vector<uint32_t> fan;
+  // A closed fan of 8 triangles around 0 (neighbours 1-8): one fan, no border.
+  std::vector<uint32_t> closed;
+  for (uint32_t i = 0; i < 8; ++i) closed.insert(closed.end(), {0, 1 + i, 1 + (i + 1) % 8});
+  EXPECT_FALSE(vertexFansForTest(closed, 9, 0, true, fan));
+  EXPECT_EQ(groups(fan), 1u);
+  EXPECT_TRUE(sameFans(closed, 9, 0));
+  // A bowtie: two closed fans of 4 at 0 (neighbours 1-4 and 5-8): two fans.
+  std::vector<uint32_t> bowtie;
+  for (uint32_t i = 0; i < 4; ++i) bowtie.insert(bowtie.end(), {0, 1 + i, 1 + (i + 1) % 4});
+  for (uint32_t i = 0; i < 4; ++i) bowtie.insert(bowtie.end(), {0, 5 + i, 5 + (i + 1) % 4});
+  EXPECT_FALSE(vertexFansForTest(bowtie, 9, 0, true, fan));
+  EXPECT_EQ(groups(fan), 2u);
+  EXPECT_TRUE(sameFans(bowtie, 9, 0));
+  // Open: the closed fan less one triangle: one fan, a border.
+  std::vector<uint32_t> open(closed.begin(), closed.end() - 3);
+  EXPECT_TRUE(vertexFansForTest(open, 9, 0, true, fan));
+  EXPECT_EQ(groups(fan), 1u);
+  uint64_t state = 12345;
+  auto next = [&](uint32_t n) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return uint32_t((state >> 33) % n);
+  };
+  size_t borders = 0, several = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::vector<uint32_t> tri;
+    if (trial % 2 == 0) {
+      const uint32_t numAt = 1 + next(10);
+      for (uint32_t f = 0; f < numAt; ++f) {
+        const uint32_t a = 1 + next(7);
+        uint32_t b = 1 + next(7);
+        if (b == a) b = 1 + b % 7;
+        if (next(2)) tri.insert(tri.end(), {0, a, b});
+        else tri.insert(tri.end(), {b, 0, a});
+      }
+    } else {
+      // One or two closed fans of 3-5 triangles (the second's neighbours
+      // may repeat the first's), sometimes one triangle flipped or left out.
+      const uint32_t numFans = 1 + next(2);
+      uint32_t first = 1;
+      for (uint32_t g = 0; g < numFans; ++g) {
+        const uint32_t m = 3 + next(3);
+        for (uint32_t i = 0; i < m; ++i) {
+          const uint32_t a = first + i, b = first + (i + 1) % m;
+          if (next(8) == 0) continue;
+          if (next(8) == 0) tri.insert(tri.end(), {0, b, a});
+          else tri.insert(tri.end(), {0, a, b});
+        }
+        first = 1 + next(m + 1);  // the next fan may share neighbours
+      }
+      if (tri.empty()) tri.insert(tri.end(), {0, 1, 2});
+    }
+    for (uint32_t f = next(3); f > 0; --f) tri.insert(tri.end(), {1, 2, 3});
+    ASSERT_TRUE(sameFans(tri, 12, 0)) << "trial " << trial;
+    borders += vertexFansForTest(tri, 12, 0, true, fan);
+    several += groups(fan) > 1;
+  }
+  // Both outcomes occur in the random sets (the test sees both paths' cases).
+  EXPECT_GT(borders, 1000u);
+  EXPECT_LT(borders, 18000u);
+  EXPECT_GT(several, 1000u);
+}
+
 }  // namespace
 }  // namespace crustfill

@@ -1231,6 +1231,19 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
 }
 }  // namespace
 
+bool vertexFansForTest(const std::vector<uint32_t>& tri, size_t numPoints, uint32_t v, bool wide,
+                       std::vector<uint32_t>& fan) {
+  VertexFans vf;
+  vf.build(tri, numPoints);
+  VertexFans::Scratch sc;
+  const uint32_t k = vf.gather(v, sc);
+  const bool border = wide && k - 1 < VertexFans::kWide ? VertexFans::fansOf<true>(k, sc)
+                                                        : VertexFans::fansOf<false>(k, sc);
+  fan.resize(k);
+  for (uint32_t s = 0; s < k; ++s) fan[s] = sc.findGroup(s);
+  return border;
+}
+
 bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
                      const std::vector<uint32_t>& facets, const std::vector<uint8_t>& boundary,
                      const ExtractOptions& options, const StageProgress& progress,

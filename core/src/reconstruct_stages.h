@@ -236,6 +236,13 @@ bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
                      const std::vector<uint32_t>& facets, const std::vector<uint8_t>& boundary,
                      const ExtractOptions& options, const StageProgress& progress,
                      ManifoldSurface& out);
+// The vertex repairs' fans of vertex v in the triangles `tri` (#F x 3), for
+// tests: fan[s] the root slot of slot s (v's corners in face order), returns
+// whether an edge at v has other than two faces. `wide`: the scans over 8
+// padded slots when v has at most 8 (what the repairs use), else the scans
+// over v's slots.
+bool vertexFansForTest(const std::vector<uint32_t>& tri, size_t numPoints, uint32_t v, bool wide,
+                       std::vector<uint32_t>& fan);
 
 // --- advancing_front.cpp ----------------------------------------------------
 
