@@ -1065,7 +1065,9 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
   std::vector<Ends> around;
   for (uint32_t v : tri) ++offset[v + 1];
   for (size_t p = 0; p < numPoints; ++p) offset[p + 1] += offset[p];
-  around.resize(offset[numPoints]);
+  // Padded by kWide entries of no vertex: atEdge reads kWide entries from a
+  // vertex's first one.
+  around.resize(offset[numPoints] + VertexFans::kWide, Ends{kNone, kNone});
   {
     std::vector<uint32_t> fill(offset.begin(), offset.end() - 1);
     for (size_t f = 0; f < tri.size() / 3; ++f) {
@@ -1088,10 +1090,23 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
   auto atEdge = [&](uint32_t a, uint32_t b, bool& sameDir) {
     int count = 0;
     bool ab = false;
-    for (uint32_t k = offset[a]; k < offset[a + 1]; ++k) {
-      const bool fwd = around[k].next == b;
-      count += int(fwd) + int(around[k].prev == b);
-      ab = ab | fwd;
+    const uint32_t begin = offset[a], numAt = offset[a + 1] - begin;
+    if (numAt <= VertexFans::kWide) {
+      // kWide entries (a fixed trip count: the loop's exit was ~19k of
+      // blobby.xyz's mispredictions), those past a's masked off.
+      static_assert(sizeof(Ends) == 2 * sizeof(uint32_t), "(next, prev) pairs");
+      const uint32_t* e = &around[begin].next;
+      // Bit 2r: entry r's next is b; bit 2r + 1: its prev.
+      const uint32_t on = (VertexFans::slotsEqual(e, b) | VertexFans::slotsEqual(e + 8, b) << 8) &
+                          ((1u << (2 * numAt)) - 1);
+      count = __builtin_popcount(on);
+      ab = (on & 0x5555u) != 0;
+    } else {
+      for (uint32_t k = begin; k < begin + numAt; ++k) {
+        const bool fwd = around[k].next == b;
+        count += int(fwd) + int(around[k].prev == b);
+        ab = ab | fwd;
+      }
     }
     for (uint32_t n = addedHead[a]; n != kNone; n = addedNodes[n].next) {
       const bool fwd = addedNodes[n].ends.next == b;
