@@ -695,8 +695,8 @@ struct VertexFans {
   // The width of the scans below for a vertex of at most kWide slots: they
   // run over kWide slots, those past the vertex's padded with kNone (no
   // vertex), so their loops have a fixed trip count and no exit to
-  // mispredict (the variable counts, 4-8 on a surface, were ~30k of
-  // blobby.xyz's extraction mispredictions).
+  // mispredict (with the variable counts, 4-8 on a surface, blobby.xyz's
+  // extraction had 279k mispredictions, with these 236k).
   static constexpr uint32_t kWide = 8;
   // Bit r set when t[r] == x, r < kWide. With SSE2 two compares of four
   // slots and their sign masks; the scan in order otherwise (wasm).
