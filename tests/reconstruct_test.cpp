@@ -1122,14 +1122,16 @@ TEST(FacetHelpers, MatchDefinitionsOnEveryFacet) {
 // border exactly as the scans over its own slots, on hand-made fans (a
 // closed fan of 8 slots, a bowtie of two closed fans, a fan with an edge of
 // three faces' worth of repeats) and on 20k random sets of 1-10 triangles at
-// vertex 0 (half of them closed fans, some with a triangle flipped or left
+// vertex 0 (the count of fans too; half of them closed fans, some with a triangle flipped or left
 // out, half random triangles over neighbours 1-10; faces not at 0 too).
 TEST(ManifoldStage, WideFanScansMatchTheScansOverTheSlots) {
   auto sameFans = [](const std::vector<uint32_t>& tri, size_t numPoints, uint32_t v) {
     std::vector<uint32_t> wide, narrow;
-    const bool bw = vertexFansForTest(tri, numPoints, v, true, wide);
-    const bool bn = vertexFansForTest(tri, numPoints, v, false, narrow);
-    if (bw != bn || wide.size() != narrow.size()) return false;
+    uint32_t fw = 0, fn = 0;
+    const bool bw = vertexFansForTest(tri, numPoints, v, true, wide, fw);
+    const bool bn = vertexFansForTest(tri, numPoints, v, false, narrow, fn);
+    if (bw != bn || wide.size() != narrow.size() || fw != fn) return false;
+    if (fw != std::set<uint32_t>(wide.begin(), wide.end()).size()) return false;
     for (size_t s = 0; s < wide.size(); ++s)
       for (size_t t = 0; t < wide.size(); ++t)
         if ((wide[s] == wide[t]) != (narrow[s] == narrow[t])) return false;
@@ -1139,22 +1141,24 @@ TEST(ManifoldStage, WideFanScansMatchTheScansOverTheSlots) {
     return std::set<uint32_t>(fan.begin(), fan.end()).size();
   };
   std::vector<uint32_t> fan;
+  uint32_t numFans = 0;
   // A closed fan of 8 triangles around 0 (neighbours 1-8): one fan, no border.
   std::vector<uint32_t> closed;
   for (uint32_t i = 0; i < 8; ++i) closed.insert(closed.end(), {0, 1 + i, 1 + (i + 1) % 8});
-  EXPECT_FALSE(vertexFansForTest(closed, 9, 0, true, fan));
+  EXPECT_FALSE(vertexFansForTest(closed, 9, 0, true, fan, numFans));
   EXPECT_EQ(groups(fan), 1u);
   EXPECT_TRUE(sameFans(closed, 9, 0));
   // A bowtie: two closed fans of 4 at 0 (neighbours 1-4 and 5-8): two fans.
   std::vector<uint32_t> bowtie;
   for (uint32_t i = 0; i < 4; ++i) bowtie.insert(bowtie.end(), {0, 1 + i, 1 + (i + 1) % 4});
   for (uint32_t i = 0; i < 4; ++i) bowtie.insert(bowtie.end(), {0, 5 + i, 5 + (i + 1) % 4});
-  EXPECT_FALSE(vertexFansForTest(bowtie, 9, 0, true, fan));
+  EXPECT_FALSE(vertexFansForTest(bowtie, 9, 0, true, fan, numFans));
   EXPECT_EQ(groups(fan), 2u);
+  EXPECT_EQ(numFans, 2u);
   EXPECT_TRUE(sameFans(bowtie, 9, 0));
   // Open: the closed fan less one triangle: one fan, a border.
   std::vector<uint32_t> open(closed.begin(), closed.end() - 3);
-  EXPECT_TRUE(vertexFansForTest(open, 9, 0, true, fan));
+  EXPECT_TRUE(vertexFansForTest(open, 9, 0, true, fan, numFans));
   EXPECT_EQ(groups(fan), 1u);
   uint64_t state = 12345;
   auto next = [&](uint32_t n) {
@@ -1192,7 +1196,7 @@ TEST(ManifoldStage, WideFanScansMatchTheScansOverTheSlots) {
     }
     for (uint32_t f = next(3); f > 0; --f) tri.insert(tri.end(), {1, 2, 3});
     ASSERT_TRUE(sameFans(tri, 12, 0)) << "trial " << trial;
-    borders += vertexFansForTest(tri, 12, 0, true, fan);
+    borders += vertexFansForTest(tri, 12, 0, true, fan, numFans);
     several += groups(fan) > 1;
   }
   // Both outcomes occur in the random sets (the test sees both paths' cases).

@@ -687,6 +687,7 @@ struct VertexFans {
   // union-find over them. It only grows (no per-vertex resize calls).
   struct Scratch {
     std::vector<uint32_t> nx, pv, group;
+    uint32_t numFans = 0;  // fans' count of groups (distinct roots) of the last vertex
     uint32_t findGroup(uint32_t s) {  // s relative to the vertex's first slot
       while (group[s] != s) s = group[s] = group[group[s]];
       return s;
@@ -757,6 +758,7 @@ struct VertexFans {
     // is distinct and on two faces, the k next vertices account for all 2k
     // slots' neighbours, so every edge at v has two faces.
     bool nextRepeats = false;
+    uint32_t joins = 0;  // unions of two groups
     for (uint32_t j = 0; j < k; ++j) {
       // One scan: the faces on edge {v, x}, and the slot whose face runs
       // x -> v (the only one to join when {v, x} has two faces).
@@ -786,8 +788,13 @@ struct VertexFans {
       }
       if (nn + np != 2) border = true;
       if (nn != 1) nextRepeats = true;
-      if (nn == 1 && np == 1) sc.group[sc.findGroup(j)] = sc.findGroup(join);
+      if (nn == 1 && np == 1) {
+        const uint32_t rj = sc.findGroup(j), rjoin = sc.findGroup(join);
+        sc.group[rj] = rjoin;
+        joins += rj != rjoin;
+      }
     }
+    sc.numFans = k - joins;
     if (border || !nextRepeats) return border;
     for (uint32_t j = 0; j < k; ++j) {
       const uint32_t y = sc.pv[j];
@@ -869,10 +876,9 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
         if (end == begin) continue;
         if (vf.fans(v, pt.sc)) rs.flags[v] = RepairState::kBorder;
         if (end - begin < 2) continue;
-        bool oneFan = true;
-        for (uint32_t s = begin + 1; s < end && oneFan; ++s)
-          oneFan = pt.sc.findGroup(s - begin) == pt.sc.findGroup(0);
-        if (oneFan) continue;
+        // One fan: all slots joined (fans counts the groups; no pass of
+        // findGroup over the slots).
+        if (pt.sc.numFans == 1) continue;
         pt.roots.clear();
         pt.size.clear();
         pt.key.clear();
@@ -1247,7 +1253,7 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
 }  // namespace
 
 bool vertexFansForTest(const std::vector<uint32_t>& tri, size_t numPoints, uint32_t v, bool wide,
-                       std::vector<uint32_t>& fan) {
+                       std::vector<uint32_t>& fan, uint32_t& numFans) {
   VertexFans vf;
   vf.build(tri, numPoints);
   VertexFans::Scratch sc;
@@ -1256,6 +1262,7 @@ bool vertexFansForTest(const std::vector<uint32_t>& tri, size_t numPoints, uint3
                                                         : VertexFans::fansOf<false>(k, sc);
   fan.resize(k);
   for (uint32_t s = 0; s < k; ++s) fan[s] = sc.findGroup(s);
+  numFans = sc.numFans;
   return border;
 }
 

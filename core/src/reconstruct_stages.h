@@ -240,9 +240,10 @@ bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
 // tests: fan[s] the root slot of slot s (v's corners in face order), returns
 // whether an edge at v has other than two faces. `wide`: the scans over 8
 // padded slots when v has at most 8 (what the repairs use), else the scans
-// over v's slots.
+// over v's slots. `numFans`: the count of fans that the scans kept (the
+// repairs' "one fan" test).
 bool vertexFansForTest(const std::vector<uint32_t>& tri, size_t numPoints, uint32_t v, bool wide,
-                       std::vector<uint32_t>& fan);
+                       std::vector<uint32_t>& fan, uint32_t& numFans);
 
 // --- advancing_front.cpp ----------------------------------------------------
 
