@@ -945,6 +945,74 @@ TEST(CoconeStage, SegmentMeetsCocone) {
   EXPECT_NEAR(far2, 1 + zEdge * zEdge, 1e-12);
 }
 
+// The facet scan decides a segment by selects after the quick exits
+// (segmentMeetsCoconeBySelects), every root computed and masked: the same
+// answer and the same bits of far2 as the chain of branches of
+// segmentMeetsCocone. Small integer coordinates with sin2 = 1/2 make the
+// coefficients exact, so the degenerate branches are met (a == 0, b == 0, a
+// zero discriminant and q == 0, an end exactly on the band's edge), then
+// random segments and huge or tiny ones (the exits' magnitude bounds).
+TEST(CoconeStage, SelectsMatchTheChainBitForBit) {
+  uint64_t state = 987654321;
+  auto next = [&]() {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return state >> 11;
+  };
+  auto uniform = [&]() { return double(next()) / double(uint64_t(1) << 52) - 1.0; };
+  int hits = 0, misses = 0, linear = 0, doubleRoot = 0;
+  for (int trial = 0; trial < 60000; ++trial) {
+    double p[3], n[3], c[3], d[3], sin2;
+    const int kind = trial % 3;
+    if (kind == 0) {
+      sin2 = 0.5;
+      const double axes[3][3] = {{0, 0, 1}, {0, 1, 0}, {1, 0, 0}};
+      for (int k = 0; k < 3; ++k) {
+        p[k] = double(int(next() % 5) - 2);
+        n[k] = axes[trial % 9 / 3][k];
+        c[k] = double(int(next() % 5) - 2);
+        d[k] = double(int(next() % 5) - 2);
+      }
+    } else {
+      sin2 = std::pow(std::sin(0.1 + 1.3 * (uniform() + 1) / 2), 2);
+      const double scale = kind == 1 ? 1.0 : std::pow(10.0, double(int(next() % 301) - 150));
+      double nl = 0;
+      for (int k = 0; k < 3; ++k) {
+        p[k] = scale * uniform();
+        n[k] = uniform();
+        nl += n[k] * n[k];
+        c[k] = scale * uniform();
+        d[k] = scale * uniform() * (next() % 4 == 0 ? 1e-3 : 1.0);
+      }
+      nl = std::sqrt(nl);
+      if (nl < 0.1) continue;
+      for (double& x : n) x /= nl;
+    }
+    double far2 = -1, far2s = -2;
+    const bool hit = segmentMeetsCocone(p, n, sin2, c, d, false, far2);
+    const bool hitS = segmentMeetsCoconeBySelects(p, n, sin2, c, d, far2s);
+    ASSERT_EQ(hit, hitS) << "trial " << trial;
+    ASSERT_EQ(std::memcmp(&far2, &far2s, sizeof far2), 0)
+        << "trial " << trial << ": " << far2 << " against " << far2s;
+    (hit ? hits : misses) += 1;
+    if (kind == 0) {
+      // The coefficients, exact here (as in cocone.cpp, u = c - p).
+      const double u[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
+      const double dn = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
+      const double un = u[0] * n[0] + u[1] * n[1] + u[2] * n[2];
+      const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      const double ud = u[0] * d[0] + u[1] * d[1] + u[2] * d[2];
+      const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+      const double a = dn * dn - sin2 * dd, b = un * dn - sin2 * ud, cc = un * un - sin2 * uu;
+      linear += a == 0 && b != 0;
+      doubleRoot += a != 0 && b == 0 && cc == 0;
+    }
+  }
+  EXPECT_GT(hits, 10000);
+  EXPECT_GT(misses, 10000);
+  EXPECT_GT(linear, 100);
+  EXPECT_GT(doubleRoot, 100);
+}
+
 // The interval test against a long-double reference on random segments,
 // many of them with both ends outside the band (where the early exits
 // answer without roots): a miss exactly when no t in [0, 1] has f(t) <= 0,
@@ -1047,6 +1115,94 @@ TEST(FacetHelpers, MatchDefinitionsOnEveryFacet) {
       EXPECT_EQ(oppositeFacetKey(tets, opp), key);
     }
   }
+}
+
+// The vertex repairs' fans: the scans over 8 padded slots (gather's kNone
+// padding, counts from compare masks) group a vertex's slots and flag its
+// border exactly as the scans over its own slots, on hand-made fans (a
+// closed fan of 8 slots, a bowtie of two closed fans, a fan with an edge of
+// three faces' worth of repeats) and on 20k random sets of 1-10 triangles at
+// vertex 0 (the count of fans too; half of them closed fans, some with a triangle flipped or left
+// out, half random triangles over neighbours 1-10; faces not at 0 too).
+TEST(ManifoldStage, WideFanScansMatchTheScansOverTheSlots) {
+  auto sameFans = [](const std::vector<uint32_t>& tri, size_t numPoints, uint32_t v) {
+    std::vector<uint32_t> wide, narrow;
+    uint32_t fw = 0, fn = 0;
+    const bool bw = vertexFansForTest(tri, numPoints, v, true, wide, fw);
+    const bool bn = vertexFansForTest(tri, numPoints, v, false, narrow, fn);
+    if (bw != bn || wide.size() != narrow.size() || fw != fn) return false;
+    if (fw != std::set<uint32_t>(wide.begin(), wide.end()).size()) return false;
+    for (size_t s = 0; s < wide.size(); ++s)
+      for (size_t t = 0; t < wide.size(); ++t)
+        if ((wide[s] == wide[t]) != (narrow[s] == narrow[t])) return false;
+    return true;
+  };
+  auto groups = [](const std::vector<uint32_t>& fan) {
+    return std::set<uint32_t>(fan.begin(), fan.end()).size();
+  };
+  std::vector<uint32_t> fan;
+  uint32_t numFans = 0;
+  // A closed fan of 8 triangles around 0 (neighbours 1-8): one fan, no border.
+  std::vector<uint32_t> closed;
+  for (uint32_t i = 0; i < 8; ++i) closed.insert(closed.end(), {0, 1 + i, 1 + (i + 1) % 8});
+  EXPECT_FALSE(vertexFansForTest(closed, 9, 0, true, fan, numFans));
+  EXPECT_EQ(groups(fan), 1u);
+  EXPECT_TRUE(sameFans(closed, 9, 0));
+  // A bowtie: two closed fans of 4 at 0 (neighbours 1-4 and 5-8): two fans.
+  std::vector<uint32_t> bowtie;
+  for (uint32_t i = 0; i < 4; ++i) bowtie.insert(bowtie.end(), {0, 1 + i, 1 + (i + 1) % 4});
+  for (uint32_t i = 0; i < 4; ++i) bowtie.insert(bowtie.end(), {0, 5 + i, 5 + (i + 1) % 4});
+  EXPECT_FALSE(vertexFansForTest(bowtie, 9, 0, true, fan, numFans));
+  EXPECT_EQ(groups(fan), 2u);
+  EXPECT_EQ(numFans, 2u);
+  EXPECT_TRUE(sameFans(bowtie, 9, 0));
+  // Open: the closed fan less one triangle: one fan, a border.
+  std::vector<uint32_t> open(closed.begin(), closed.end() - 3);
+  EXPECT_TRUE(vertexFansForTest(open, 9, 0, true, fan, numFans));
+  EXPECT_EQ(groups(fan), 1u);
+  uint64_t state = 12345;
+  auto next = [&](uint32_t n) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return uint32_t((state >> 33) % n);
+  };
+  size_t borders = 0, several = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::vector<uint32_t> tri;
+    if (trial % 2 == 0) {
+      const uint32_t numAt = 1 + next(10);
+      for (uint32_t f = 0; f < numAt; ++f) {
+        const uint32_t a = 1 + next(7);
+        uint32_t b = 1 + next(7);
+        if (b == a) b = 1 + b % 7;
+        if (next(2)) tri.insert(tri.end(), {0, a, b});
+        else tri.insert(tri.end(), {b, 0, a});
+      }
+    } else {
+      // One or two closed fans of 3-5 triangles (the second's neighbours
+      // may repeat the first's), sometimes one triangle flipped or left out.
+      const uint32_t numFans = 1 + next(2);
+      uint32_t first = 1;
+      for (uint32_t g = 0; g < numFans; ++g) {
+        const uint32_t m = 3 + next(3);
+        for (uint32_t i = 0; i < m; ++i) {
+          const uint32_t a = first + i, b = first + (i + 1) % m;
+          if (next(8) == 0) continue;
+          if (next(8) == 0) tri.insert(tri.end(), {0, b, a});
+          else tri.insert(tri.end(), {0, a, b});
+        }
+        first = 1 + next(m + 1);  // the next fan may share neighbours
+      }
+      if (tri.empty()) tri.insert(tri.end(), {0, 1, 2});
+    }
+    for (uint32_t f = next(3); f > 0; --f) tri.insert(tri.end(), {1, 2, 3});
+    ASSERT_TRUE(sameFans(tri, 12, 0)) << "trial " << trial;
+    borders += vertexFansForTest(tri, 12, 0, true, fan, numFans);
+    several += groups(fan) > 1;
+  }
+  // Both outcomes occur in the random sets (the test sees both paths' cases).
+  EXPECT_GT(borders, 1000u);
+  EXPECT_LT(borders, 18000u);
+  EXPECT_GT(several, 1000u);
 }
 
 }  // namespace

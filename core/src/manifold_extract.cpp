@@ -61,6 +61,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+#include <emmintrin.h>
+#endif
 
 #include "debug_assert.h"
 #include "parallel.h"
@@ -684,17 +687,54 @@ struct VertexFans {
   // union-find over them. It only grows (no per-vertex resize calls).
   struct Scratch {
     std::vector<uint32_t> nx, pv, group;
+    uint32_t numFans = 0;  // fans' count of groups (distinct roots) of the last vertex
     uint32_t findGroup(uint32_t s) {  // s relative to the vertex's first slot
       while (group[s] != s) s = group[s] = group[group[s]];
       return s;
     }
   };
-  // Loads the neighbours of v's slots into sc.nx/sc.pv; returns their number.
+  // The width of the scans below for a vertex of at most kWide slots: they
+  // run over kWide slots, those past the vertex's padded with kNone (no
+  // vertex), so their loops have a fixed trip count and no exit to
+  // mispredict (with the variable counts, 4-8 on a surface, blobby.xyz's
+  // extraction had 279k mispredictions, with these 236k).
+  static constexpr uint32_t kWide = 8;
+  // Bit r set when t[r] == x, r < kWide. With SSE2 two compares of four
+  // slots and their sign masks; the scan in order otherwise (wasm).
+  static uint32_t slotsEqual(const uint32_t* t, uint32_t x) {
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+    static_assert(kWide == 8, "two groups of four slots");
+    const __m128i xx = _mm_set1_epi32(int(x));
+    const __m128i lo = _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t)), xx);
+    const __m128i hi =
+        _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t + 4)), xx);
+    return uint32_t(_mm_movemask_ps(_mm_castsi128_ps(lo))) |
+           uint32_t(_mm_movemask_ps(_mm_castsi128_ps(hi))) << 4;
+#else
+    uint32_t m = 0;
+    for (uint32_t r = 0; r < kWide; ++r) m |= uint32_t(t[r] == x) << r;
+    return m;
+#endif
+  }
+  // Loads the neighbours of v's slots into sc.nx/sc.pv; returns their number
+  // k. When 1 <= k <= kWide, entries [k, kWide) are kNone.
   uint32_t gather(uint32_t v, Scratch& sc) const {
-    const uint32_t begin = offset[v], end = offset[v + 1];
-    if (sc.nx.size() < end - begin) sc.nx.resize(end - begin), sc.pv.resize(end - begin);
+    const uint32_t begin = offset[v], end = offset[v + 1], k = end - begin;
+    if (sc.nx.size() < std::max(k, kWide)) sc.nx.resize(std::max(k, kWide)), sc.pv.resize(std::max(k, kWide));
+    if (k - 1 < kWide) {
+      // Slots past the vertex's read slot `begin` again (a valid one) and
+      // store kNone: masks, not a branch (as selects g++ made them a branch
+      // per slot, mispredicted where the vertex's slots end).
+      for (uint32_t s = 0; s < kWide; ++s) {
+        const uint32_t in = 0u - uint32_t(s < k);  // all ones for the vertex's slots
+        const uint32_t t = begin + (s & in);
+        sc.nx[s] = next(t) | ~in;
+        sc.pv[s] = prev(t) | ~in;
+      }
+      return k;
+    }
     for (uint32_t s = begin; s < end; ++s) sc.nx[s - begin] = next(s), sc.pv[s - begin] = prev(s);
-    return end - begin;
+    return k;
   }
   // Groups the slots of v into fans (sc.group, indices relative to
   // offset[v]): faces joined across an edge {v, x} that has exactly these two
@@ -704,14 +744,21 @@ struct VertexFans {
   // manifold).
   bool fans(uint32_t v, Scratch& sc) const {
     const uint32_t k = gather(v, sc);
-    if (sc.group.size() < k) sc.group.resize(k);
+    return k - 1 < kWide ? fansOf<true>(k, sc) : fansOf<false>(k, sc);
+  }
+  // fans after gather; Wide: 1 <= k <= kWide, the scans over kWide slots.
+  template <bool Wide>
+  static bool fansOf(uint32_t k, Scratch& sc) {
+    const uint32_t width = Wide ? kWide : k;
+    if (sc.group.size() < width) sc.group.resize(width);
     bool border = false;
-    for (uint32_t j = 0; j < k; ++j) sc.group[j] = j;
+    for (uint32_t j = 0; j < width; ++j) sc.group[j] = j;
     // An edge {v, y} with y only among the pv (never a next vertex) is
     // counted below only when some next vertex repeats: if every next vertex
     // is distinct and on two faces, the k next vertices account for all 2k
     // slots' neighbours, so every edge at v has two faces.
     bool nextRepeats = false;
+    uint32_t joins = 0;  // unions of two groups
     for (uint32_t j = 0; j < k; ++j) {
       // One scan: the faces on edge {v, x}, and the slot whose face runs
       // x -> v (the only one to join when {v, x} has two faces).
@@ -725,20 +772,38 @@ struct VertexFans {
       // (no search loop after the counts: its exit was mispredicted 38k
       // times on v-fandisk.xyz).
       uint32_t nn = 0, np = 0, join = 0;
-      for (uint32_t r = 0; r < k; ++r) {
-        nn += nx[r] == x;
-        np += pv[r] == x;
-        join += r & (0u - uint32_t(pv[r] == x));
+      if (Wide) {
+        // The same counts from the slots' masks; join the lowest slot with
+        // pv == x (the sum's value when np == 1, the only case it is used).
+        const uint32_t mn = slotsEqual(nx, x), mp = slotsEqual(pv, x);
+        nn = uint32_t(__builtin_popcount(mn));
+        np = uint32_t(__builtin_popcount(mp));
+        join = uint32_t(__builtin_ctz(mp | (1u << kWide)));
+      } else {
+        for (uint32_t r = 0; r < k; ++r) {
+          nn += nx[r] == x;
+          np += pv[r] == x;
+          join += r & (0u - uint32_t(pv[r] == x));
+        }
       }
       if (nn + np != 2) border = true;
       if (nn != 1) nextRepeats = true;
-      if (nn == 1 && np == 1) sc.group[sc.findGroup(j)] = sc.findGroup(join);
+      if (nn == 1 && np == 1) {
+        const uint32_t rj = sc.findGroup(j), rjoin = sc.findGroup(join);
+        sc.group[rj] = rjoin;
+        joins += rj != rjoin;
+      }
     }
+    sc.numFans = k - joins;
     if (border || !nextRepeats) return border;
     for (uint32_t j = 0; j < k; ++j) {
       const uint32_t y = sc.pv[j];
       int m = 0;
-      for (uint32_t r = 0; r < k; ++r) m += (sc.nx[r] == y) + (sc.pv[r] == y);
+      if (Wide)
+        m = __builtin_popcount(slotsEqual(sc.nx.data(), y)) +
+            __builtin_popcount(slotsEqual(sc.pv.data(), y));
+      else
+        for (uint32_t r = 0; r < k; ++r) m += (sc.nx[r] == y) + (sc.pv[r] == y);
       if (m != 2) return true;
     }
     return false;
@@ -811,10 +876,9 @@ size_t repairVertices(size_t numPoints, std::vector<uint32_t>& tri, std::vector<
         if (end == begin) continue;
         if (vf.fans(v, pt.sc)) rs.flags[v] = RepairState::kBorder;
         if (end - begin < 2) continue;
-        bool oneFan = true;
-        for (uint32_t s = begin + 1; s < end && oneFan; ++s)
-          oneFan = pt.sc.findGroup(s - begin) == pt.sc.findGroup(0);
-        if (oneFan) continue;
+        // One fan: all slots joined (fans counts the groups; no pass of
+        // findGroup over the slots).
+        if (pt.sc.numFans == 1) continue;
         pt.roots.clear();
         pt.size.clear();
         pt.key.clear();
@@ -914,17 +978,27 @@ size_t orientComponents(const double* xyz, size_t numPoints,
           const uint32_t k = vf.gather(uint32_t(v), sc[c]);
           const uint32_t* nx = sc[c].nx.data();
           const uint32_t* pv = sc[c].pv.data();
+          const bool wide = k - 1 < VertexFans::kWide;
           for (uint32_t j = 0; j < k; ++j) {
-            // Edge {v, x} with two faces: slot j's and the one other slot on it.
+            // Edge {v, x} with two faces: slot j's and the one other slot on it
+            // (the last r != j with x as a neighbour).
             const uint32_t x = nx[j];
             if (x < v) continue;
             int n = 0;
             uint32_t other = k;
-            for (uint32_t r = 0; r < k; ++r) {
-              const int on = (nx[r] == x) + (pv[r] == x);
-              n += on;
-              const uint32_t m = 0u - uint32_t((on != 0) & (r != j));  // no branch
-              other = (other & ~m) | (r & m);
+            if (wide) {
+              // The same from the slots' masks (gather's kNone padding).
+              const uint32_t mn = VertexFans::slotsEqual(nx, x), mp = VertexFans::slotsEqual(pv, x);
+              n = __builtin_popcount(mn) + __builtin_popcount(mp);
+              const uint32_t on = (mn | mp) & ~(1u << j);
+              other = on != 0 ? 31 - uint32_t(__builtin_clz(on | 1u)) : k;
+            } else {
+              for (uint32_t r = 0; r < k; ++r) {
+                const int on = (nx[r] == x) + (pv[r] == x);
+                n += on;
+                const uint32_t m = 0u - uint32_t((on != 0) & (r != j));  // no branch
+                other = (other & ~m) | (r & m);
+              }
             }
             if (n != 2 || other == k) continue;
             pairs[c].push_back({vf.face(begin + j), vf.face(begin + other)});
@@ -997,7 +1071,9 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
   std::vector<Ends> around;
   for (uint32_t v : tri) ++offset[v + 1];
   for (size_t p = 0; p < numPoints; ++p) offset[p + 1] += offset[p];
-  around.resize(offset[numPoints]);
+  // Padded by kWide entries of no vertex: atEdge reads kWide entries from a
+  // vertex's first one.
+  around.resize(offset[numPoints] + VertexFans::kWide, Ends{kNone, kNone});
   {
     std::vector<uint32_t> fill(offset.begin(), offset.end() - 1);
     for (size_t f = 0; f < tri.size() / 3; ++f) {
@@ -1020,10 +1096,23 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
   auto atEdge = [&](uint32_t a, uint32_t b, bool& sameDir) {
     int count = 0;
     bool ab = false;
-    for (uint32_t k = offset[a]; k < offset[a + 1]; ++k) {
-      const bool fwd = around[k].next == b;
-      count += int(fwd) + int(around[k].prev == b);
-      ab = ab | fwd;
+    const uint32_t begin = offset[a], numAt = offset[a + 1] - begin;
+    if (numAt <= VertexFans::kWide) {
+      // kWide entries (a fixed trip count: the loop's exit was ~19k of
+      // blobby.xyz's mispredictions), those past a's masked off.
+      static_assert(sizeof(Ends) == 2 * sizeof(uint32_t), "(next, prev) pairs");
+      const uint32_t* e = &around[begin].next;
+      // Bit 2r: entry r's next is b; bit 2r + 1: its prev.
+      const uint32_t on = (VertexFans::slotsEqual(e, b) | VertexFans::slotsEqual(e + 8, b) << 8) &
+                          ((1u << (2 * numAt)) - 1);
+      count = __builtin_popcount(on);
+      ab = (on & 0x5555u) != 0;
+    } else {
+      for (uint32_t k = begin; k < begin + numAt; ++k) {
+        const bool fwd = around[k].next == b;
+        count += int(fwd) + int(around[k].prev == b);
+        ab = ab | fwd;
+      }
     }
     for (uint32_t n = addedHead[a]; n != kNone; n = addedNodes[n].next) {
       const bool fwd = addedNodes[n].ends.next == b;
@@ -1162,6 +1251,20 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
   return numAdded;
 }
 }  // namespace
+
+bool vertexFansForTest(const std::vector<uint32_t>& tri, size_t numPoints, uint32_t v, bool wide,
+                       std::vector<uint32_t>& fan, uint32_t& numFans) {
+  VertexFans vf;
+  vf.build(tri, numPoints);
+  VertexFans::Scratch sc;
+  const uint32_t k = vf.gather(v, sc);
+  const bool border = wide && k - 1 < VertexFans::kWide ? VertexFans::fansOf<true>(k, sc)
+                                                        : VertexFans::fansOf<false>(k, sc);
+  fan.resize(k);
+  for (uint32_t s = 0; s < k; ++s) fan[s] = sc.findGroup(s);
+  numFans = sc.numFans;
+  return border;
+}
 
 bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
                      const std::vector<uint32_t>& facets, const std::vector<uint8_t>& boundary,

@@ -139,6 +139,10 @@ bool selectCoconeTriangles(const double* xyz, const TetMesh& tets, size_t numFin
 // (+inf when unbounded).
 bool segmentMeetsCocone(const double* p, const double* n, double sin2, const double* c,
                         const double* d, bool isRay, double& farthest2);
+// The same for a segment, by the selects the facet scan uses after the
+// quick exits (cocone.cpp): the same bits, for tests.
+bool segmentMeetsCoconeBySelects(const double* p, const double* n, double sin2, const double* c,
+                                 const double* d, double& farthest2);
 
 // --- boundary_filter.cpp ----------------------------------------------------
 
@@ -232,6 +236,14 @@ bool extractManifold(const double* xyz, const TetMesh& tets, size_t numFinite,
                      const std::vector<uint32_t>& facets, const std::vector<uint8_t>& boundary,
                      const ExtractOptions& options, const StageProgress& progress,
                      ManifoldSurface& out);
+// The vertex repairs' fans of vertex v in the triangles `tri` (#F x 3), for
+// tests: fan[s] the root slot of slot s (v's corners in face order), returns
+// whether an edge at v has other than two faces. `wide`: the scans over 8
+// padded slots when v has at most 8 (what the repairs use), else the scans
+// over v's slots. `numFans`: the count of fans that the scans kept (the
+// repairs' "one fan" test).
+bool vertexFansForTest(const std::vector<uint32_t>& tri, size_t numPoints, uint32_t v, bool wide,
+                       std::vector<uint32_t>& fan, uint32_t& numFans);
 
 // --- advancing_front.cpp ----------------------------------------------------
 
