@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <random>
 #include <type_traits>
 #include <vector>
@@ -214,6 +215,37 @@ TEST(Predicates, Orient3dStaticBoundTakesTheLargestExtentOfEachAxis) {
   // The noise is below the bound, so the static stage leaves nearly every
   // call to the later ones: it is the bound's size that these calls test.
   EXPECT_LT(predicateCounters().orientStatic - staticBefore, uint64_t(calls) / 100);
+}
+
+// insphere's per-call static bound is built from the largest |p_i - e| of
+// each axis over all four points (predicates.cpp, insphereStaticBoundOf; in
+// wasm the x and y extents in f64x2 lanes). Each (point, axis) pair holds the
+// largest difference in turn, so a dropped point, lane or axis, or a minimum
+// for a maximum, changes the bound. The expected value is insphereBoxBound of
+// the box [0, m]: the same expression of the extents (m_k - 0 is exact).
+TEST(Predicates, InsphereStaticBoundTakesTheLargestExtentOfEachAxisBitForBit) {
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int iter = 0; iter < 24000; ++iter) {
+    const int big = iter % 12;  // point big / 3 is far on axis big % 3
+    double p[5][3];
+    for (int i = 0; i < 5; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        p[i][k] = unit(rng) * (i < 4 && i * 3 + k == big ? 1e3 : 1.0) + (iter & 1 ? 7.0 : 0.0);
+      }
+    }
+    const double lo[3] = {0.0, 0.0, 0.0};
+    double m[3] = {0.0, 0.0, 0.0};
+    for (int i = 0; i < 4; ++i) {
+      for (int k = 0; k < 3; ++k) m[k] = std::max(m[k], std::fabs(p[i][k] - p[4][k]));
+    }
+    const double expected = insphereBoxBound(lo, m);
+    const double got = insphereStaticBound(p[0], p[1], p[2], p[3], p[4]);
+    uint64_t expectedBits, gotBits;
+    std::memcpy(&expectedBits, &expected, sizeof expected);
+    std::memcpy(&gotBits, &got, sizeof got);
+    ASSERT_EQ(gotBits, expectedBits) << iter << " " << got << " " << expected;
+  }
 }
 
 // Flat, nearly cocircular slivers: four integer points on a circle of radius

@@ -20,7 +20,8 @@
 //      with a bound built from the largest coordinate differences only
 //      (K * mx * my * mz, times the largest squared length for insphere;
 //      in WebAssembly the maxima are f64x2.pmax, the same selects without
-//      V8's branches: maxOf);
+//      V8's branches: maxOf; the x and y extents of orient3d and of
+//      insphere's per-call bound in the lanes of one f64x2 per point);
 //      for insphere, first with the same bound of the input's bounding box
 //      when the caller has one (insphereBoxBound, once per run: no per-call
 //      maxima; it decides nearly every call on well-spread points). With an
@@ -1347,6 +1348,36 @@ const InsphereContext kOriginContext{};
 }  // namespace
 
 namespace {
+// Stage 1's per-call bound: kIspStatic times mx my mz and the largest squared
+// length, m_k the largest |p_i - e| on axis k in the order max4(a, b, c, d).
+inline double insphereStaticBoundOf(const double* a, const double* b, const double* c,
+                                    const double* d, const double* e, const InsphereFloat& t) {
+#if defined(__wasm_simd128__)
+  // The x and y extents in the lanes of one f64x2 per point, as orient3d's
+  // (one load, subtraction and abs per point, max4's two levels of pmax):
+  // the same operations as the scalar lines below, so the same bits. The
+  // scalar form spent a lane splat and an extract on each of max4's maxima.
+  const v128_t exy = wasm_v128_load(e);
+  const v128_t ae = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(a), exy));
+  const v128_t be = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(b), exy));
+  const v128_t ce = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(c), exy));
+  const v128_t de = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(d), exy));
+  const v128_t mxy = wasm_f64x2_pmax(wasm_f64x2_pmax(de, ce), wasm_f64x2_pmax(be, ae));
+  const double mx = wasm_f64x2_extract_lane(mxy, 0), my = wasm_f64x2_extract_lane(mxy, 1);
+  const double mz = max4(std::fabs(t.ze[0]), std::fabs(t.zo[0]), std::fabs(t.ze[1]),
+                         std::fabs(t.zo[1]));
+#else
+  (void)a, (void)b, (void)c, (void)d, (void)e;
+  // The largest |p_i - e| per axis, in the order a, b, c, d (lanes 0, then 1).
+  auto extent = [](V2 u, V2 v) {
+    return max4(std::fabs(u[0]), std::fabs(v[0]), std::fabs(u[1]), std::fabs(v[1]));
+  };
+  const double mx = extent(t.xe, t.xo), my = extent(t.ye, t.yo), mz = extent(t.ze, t.zo);
+#endif
+  const double maxLift = mx * mx + my * my + mz * mz;
+  return kIspStatic * (mx * my * mz * maxLift);
+}
+
 // insphere with an optional first bound, boxBound (see insphereBoxBound;
 // +infinity when there is none), and stage 2b's centre and squares in
 // `centred`. kAdaptive: the per-call static bound is skipped as `schedule`
@@ -1368,14 +1399,7 @@ inline int insphereFiltered(const double* a, const double* b, const double* c, c
   if (kAdaptive && schedule->skip != 0) {
     --schedule->skip;
   } else {
-    // The largest |p_i - e| per axis, in the order a, b, c, d (lanes 0, then 1).
-    auto extent = [](V2 u, V2 v) {
-      return max4(std::fabs(u[0]), std::fabs(v[0]), std::fabs(u[1]), std::fabs(v[1]));
-    };
-    double mx = extent(t.xe, t.xo), my = extent(t.ye, t.yo), mz = extent(t.ze, t.zo);
-    double maxLift = mx * mx + my * my + mz * mz;
-    double staticBound = kIspStatic * (mx * my * mz * maxLift);
-    if (std::fabs(t.det) > staticBound) {
+    if (std::fabs(t.det) > insphereStaticBoundOf(a, b, c, d, e, t)) {
       if (kAdaptive) schedule->misses = 0;
       return ++cnt.insphereStatic, signOpposite(t.det);
     }
@@ -1507,6 +1531,11 @@ int insphereExactWideInteger(const double* a, const double* b, const double* c, 
   int sign;
   if (!insphereExactBig(a, b, c, d, e, sign)) return 2;
   return -sign;
+}
+
+double insphereStaticBound(const double* a, const double* b, const double* c, const double* d,
+                           const double* e) {
+  return insphereStaticBoundOf(a, b, c, d, e, insphereFloat(a, b, c, d, e));
 }
 
 int insphereDoubleWordStage(const double* a, const double* b, const double* c, const double* d,

@@ -141,6 +141,11 @@ int insphereExactInteger(const double* a, const double* b, const double* c, cons
 int insphereExactWideInteger(const double* a, const double* b, const double* c, const double* d,
                              const double* e);
 
+// Stage 1's per-call bound of insphere alone, for tests: the static filter
+// decides when |det| exceeds it (in wasm with the x and y extents in lanes).
+double insphereStaticBound(const double* a, const double* b, const double* c, const double* d,
+                           const double* e);
+
 // The double-word stage of insphere alone, for tests: insphere's sign when
 // the stage decides, 0 when it cannot (inexact differences, or a determinant
 // within its bound). allowFma = false forces Dekker's products; true uses
