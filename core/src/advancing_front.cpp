@@ -73,13 +73,10 @@
 #include <cstdint>
 #include <limits>
 #include <queue>
-#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
-#include <emmintrin.h>
-#endif
-
 #include "debug_assert.h"
 #include "intersect.h"
 #include "reconstruct_stages.h"
+#include "slot_mask.h"
 #include "vec3.h"
 
 namespace crustfill {
@@ -196,7 +193,7 @@ class EdgeTable {
 class VertexEdges {
  public:
   static constexpr uint32_t kSlots = 8;
-  static_assert(kSlots == 8, "slotsHolding compares two groups of four slots");
+  static_assert(kSlots == 8, "slotsHolding compares a row of eight slots");
   void reserve(size_t numPoints) {
     // One 64-byte row per vertex (kSlots targets, then their halfedges),
     // rows aligned to cache lines.
@@ -275,24 +272,10 @@ class VertexEdges {
     ++overflow_[a];
     return false;
   }
-  // Bit k set when target slot k of row t holds x. With SSE2 two compares
-  // of four slots and their sign masks (a lookup was ~74 instructions with
-  // g++'s code for the scalar loop, most of the front's 7.5 M in find on
-  // blobby.xyz); the scan of the slots in order otherwise (wasm: no SSE2).
-  static uint32_t slotsHolding(const uint32_t* t, uint32_t x) {
-#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
-    const __m128i xx = _mm_set1_epi32(int(x));
-    const __m128i lo = _mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(t)), xx);
-    const __m128i hi =
-        _mm_cmpeq_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(t + 4)), xx);
-    return uint32_t(_mm_movemask_ps(_mm_castsi128_ps(lo))) |
-           uint32_t(_mm_movemask_ps(_mm_castsi128_ps(hi))) << 4;
-#else
-    uint32_t m = 0;
-    for (uint32_t k = 0; k < kSlots; ++k) m |= uint32_t(t[k] == x) << k;
-    return m;
-#endif
-  }
+  // The slots of row t that hold x as a bit mask (the rows are 64-byte
+  // aligned). A lookup by a scan was ~74 instructions with g++'s code for
+  // the scalar loop, most of the front's 7.5 M in find on blobby.xyz.
+  static uint32_t slotsHolding(const uint32_t* t, uint32_t x) { return slotsEqual8<true>(t, x); }
   std::vector<uint32_t> rows_;    // rows from base_; a target kNone is a free slot
   uint32_t* base_ = nullptr;
   std::vector<uint32_t> overflow_;  // #P, edges of the vertex in table_

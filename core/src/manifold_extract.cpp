@@ -61,13 +61,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
-#include <emmintrin.h>
-#endif
 
 #include "debug_assert.h"
 #include "parallel.h"
 #include "reconstruct_stages.h"
+#include "slot_mask.h"
 #include "vec3.h"
 
 namespace crustfill {
@@ -699,23 +697,7 @@ struct VertexFans {
   // mispredict (with the variable counts, 4-8 on a surface, blobby.xyz's
   // extraction had 279k mispredictions, with these 236k).
   static constexpr uint32_t kWide = 8;
-  // Bit r set when t[r] == x, r < kWide. With SSE2 two compares of four
-  // slots and their sign masks; the scan in order otherwise (wasm).
-  static uint32_t slotsEqual(const uint32_t* t, uint32_t x) {
-#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
-    static_assert(kWide == 8, "two groups of four slots");
-    const __m128i xx = _mm_set1_epi32(int(x));
-    const __m128i lo = _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t)), xx);
-    const __m128i hi =
-        _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t + 4)), xx);
-    return uint32_t(_mm_movemask_ps(_mm_castsi128_ps(lo))) |
-           uint32_t(_mm_movemask_ps(_mm_castsi128_ps(hi))) << 4;
-#else
-    uint32_t m = 0;
-    for (uint32_t r = 0; r < kWide; ++r) m |= uint32_t(t[r] == x) << r;
-    return m;
-#endif
-  }
+  static_assert(kWide == 8, "slotsEqual8 compares eight slots");
   // Loads the neighbours of v's slots into sc.nx/sc.pv; returns their number
   // k. When 1 <= k <= kWide, entries [k, kWide) are kNone.
   uint32_t gather(uint32_t v, Scratch& sc) const {
@@ -775,7 +757,7 @@ struct VertexFans {
       if (Wide) {
         // The same counts from the slots' masks; join the lowest slot with
         // pv == x (the sum's value when np == 1, the only case it is used).
-        const uint32_t mn = slotsEqual(nx, x), mp = slotsEqual(pv, x);
+        const uint32_t mn = slotsEqual8(nx, x), mp = slotsEqual8(pv, x);
         nn = uint32_t(__builtin_popcount(mn));
         np = uint32_t(__builtin_popcount(mp));
         join = uint32_t(__builtin_ctz(mp | (1u << kWide)));
@@ -800,8 +782,8 @@ struct VertexFans {
       const uint32_t y = sc.pv[j];
       int m = 0;
       if (Wide)
-        m = __builtin_popcount(slotsEqual(sc.nx.data(), y)) +
-            __builtin_popcount(slotsEqual(sc.pv.data(), y));
+        m = __builtin_popcount(slotsEqual8(sc.nx.data(), y)) +
+            __builtin_popcount(slotsEqual8(sc.pv.data(), y));
       else
         for (uint32_t r = 0; r < k; ++r) m += (sc.nx[r] == y) + (sc.pv[r] == y);
       if (m != 2) return true;
@@ -988,7 +970,7 @@ size_t orientComponents(const double* xyz, size_t numPoints,
             uint32_t other = k;
             if (wide) {
               // The same from the slots' masks (gather's kNone padding).
-              const uint32_t mn = VertexFans::slotsEqual(nx, x), mp = VertexFans::slotsEqual(pv, x);
+              const uint32_t mn = slotsEqual8(nx, x), mp = slotsEqual8(pv, x);
               n = __builtin_popcount(mn) + __builtin_popcount(mp);
               const uint32_t on = (mn | mp) & ~(1u << j);
               other = on != 0 ? 31 - uint32_t(__builtin_clz(on | 1u)) : k;
@@ -1103,7 +1085,7 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
       static_assert(sizeof(Ends) == 2 * sizeof(uint32_t), "(next, prev) pairs");
       const uint32_t* e = &around[begin].next;
       // Bit 2r: entry r's next is b; bit 2r + 1: its prev.
-      const uint32_t on = (VertexFans::slotsEqual(e, b) | VertexFans::slotsEqual(e + 8, b) << 8) &
+      const uint32_t on = (slotsEqual8(e, b) | slotsEqual8(e + 8, b) << 8) &
                           ((1u << (2 * numAt)) - 1);
       count = __builtin_popcount(on);
       ab = (on & 0x5555u) != 0;

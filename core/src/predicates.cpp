@@ -1091,6 +1091,14 @@ inline double maxOf(double a, double b) {
 #endif
 }
 
+#if defined(__wasm_simd128__)
+// (|p.x - o.x|, |p.y - o.y|) in the lanes of one f64x2, o's x and y given as
+// oxy: the scalar lines' subtraction and abs, so the same bits.
+inline v128_t absDiffXY(const double* p, v128_t oxy) {
+  return wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(p), oxy));
+}
+#endif
+
 inline double max3(double a, double b, double c) {
   return maxOf(maxOf(a, b), c);
 }
@@ -1192,9 +1200,9 @@ int orient3d(const double* a, const double* b, const double* c, const double* d)
   // on the 100k cube, 1.02-1.08x faster on radar, the torus, v-fandisk and
   // the 100k cube).
   const v128_t dxy = wasm_v128_load(d);
-  const v128_t ad = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(a), dxy));
-  const v128_t bd = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(b), dxy));
-  const v128_t cd = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(c), dxy));
+  const v128_t ad = absDiffXY(a, dxy);
+  const v128_t bd = absDiffXY(b, dxy);
+  const v128_t cd = absDiffXY(c, dxy);
   const v128_t mxy = wasm_f64x2_pmax(cd, wasm_f64x2_pmax(bd, ad));
   double mx = wasm_f64x2_extract_lane(mxy, 0), my = wasm_f64x2_extract_lane(mxy, 1);
 #else
@@ -1358,10 +1366,10 @@ inline double insphereStaticBoundOf(const double* a, const double* b, const doub
   // the same operations as the scalar lines below, so the same bits. The
   // scalar form spent a lane splat and an extract on each of max4's maxima.
   const v128_t exy = wasm_v128_load(e);
-  const v128_t ae = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(a), exy));
-  const v128_t be = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(b), exy));
-  const v128_t ce = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(c), exy));
-  const v128_t de = wasm_f64x2_abs(wasm_f64x2_sub(wasm_v128_load(d), exy));
+  const v128_t ae = absDiffXY(a, exy);
+  const v128_t be = absDiffXY(b, exy);
+  const v128_t ce = absDiffXY(c, exy);
+  const v128_t de = absDiffXY(d, exy);
   const v128_t mxy = wasm_f64x2_pmax(wasm_f64x2_pmax(de, ce), wasm_f64x2_pmax(be, ae));
   const double mx = wasm_f64x2_extract_lane(mxy, 0), my = wasm_f64x2_extract_lane(mxy, 1);
   const double mz = max4(std::fabs(t.ze[0]), std::fabs(t.zo[0]), std::fabs(t.ze[1]),

@@ -1,0 +1,36 @@
+// Equality masks over a row of eight 32-bit slots, for the reconstruction's
+// fixed-width per-vertex rows (the front's VertexEdges, the extraction's
+// padded fans and gap-closing pairs): one bit mask instead of a scan whose
+// exit would be a branch mispredicted where a row ends.
+#pragma once
+
+#include <cstdint>
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+#include <emmintrin.h>
+#endif
+
+namespace crustfill {
+
+// Bit r set when t[r] == x, r < 8. kAligned: t is 16-byte aligned (lets the
+// compares take their operand from memory). With SSE2 two compares of four
+// slots and their sign masks; the scan in order otherwise (wasm).
+template <bool kAligned = false>
+inline uint32_t slotsEqual8(const uint32_t* t, uint32_t x) {
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+  auto load = [](const uint32_t* p) {
+    const __m128i* q = reinterpret_cast<const __m128i*>(p);
+    return kAligned ? _mm_load_si128(q) : _mm_loadu_si128(q);
+  };
+  const __m128i xx = _mm_set1_epi32(int(x));
+  const __m128i lo = _mm_cmpeq_epi32(load(t), xx);
+  const __m128i hi = _mm_cmpeq_epi32(load(t + 4), xx);
+  return uint32_t(_mm_movemask_ps(_mm_castsi128_ps(lo))) |
+         uint32_t(_mm_movemask_ps(_mm_castsi128_ps(hi))) << 4;
+#else
+  uint32_t m = 0;
+  for (uint32_t r = 0; r < 8; ++r) m |= uint32_t(t[r] == x) << r;
+  return m;
+#endif
+}
+
+}  // namespace crustfill
