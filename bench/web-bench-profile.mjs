@@ -9,6 +9,8 @@
 // CRUSTFILL_PROFILE_UNTIL=points stops at the points on screen (then cancels).
 // CRUSTFILL_PROFILE_CATEGORIES adds trace categories (comma separated, e.g.
 // v8.wasm for the wasm compile jobs on the renderer's thread pool).
+// CRUSTFILL_WEB_CORE=threaded|universal forces the core build, as in
+// bench/web-bench.mjs.
 import { writeFileSync } from 'node:fs';
 import { launchBrowser, startPreview } from '../tests/e2e/harness.js';
 import { writeClouds } from './web-bench-data.mjs';
@@ -177,7 +179,8 @@ const { server, url } = await startPreview();
 const browser = await launchBrowser();
 try {
   // The same page parameters as bench/web-bench.mjs (holes of up to 400 edges filled).
-  const { events, marks } = await traceRun(browser, `${url}?maxHoleEdges=400`, cloud.path);
+  const core = process.env.CRUSTFILL_WEB_CORE ? `&core=${process.env.CRUSTFILL_WEB_CORE}` : '';
+  const { events, marks } = await traceRun(browser, `${url}?maxHoleEdges=400${core}`, cloud.path);
   if (tracePath) writeFileSync(tracePath, JSON.stringify({ traceEvents: events }));
   console.log(`${label} (${cloud.points} points): state ${marks.state}, points shown at `
     + `${marks.points.toFixed(0)} ms, filled mesh shown at ${marks.rendered.toFixed(0)} ms`);
