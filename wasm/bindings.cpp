@@ -137,13 +137,19 @@ void reserveHeap(double bytes) {
 // Delaunay and the poles stage, ~2 us of system CPU each on the bench VM,
 // docs/benchmarks.md "Browser", sessions 10 and 11), and a page cannot ask
 // V8 for huge pages or MADV_POPULATE_WRITE (what the native build does,
-// core/src/prefault.h). Each page gets an atomic OR of 0 into its first
+// core/src/prefault.h). Each page gets an atomic add of 0 into its first
 // word: a write access that changes no value and, being one indivisible
 // read-modify-write, loses no store the run makes to the same word
 // meanwhile (fresh heap memory is zero, and dlmalloc clears what calloc
-// returns from it anyway). The access is volatile: LLVM folds an idempotent
-// relaxed RMW whose result is unused into a load, which maps no page for
-// writing (tests/js/page-toucher.test.js). Pages go in address order from
+// returns from it anyway). An add, not an OR: V8 compiles i32.atomic.rmw.add
+// on x64 to one locked xadd, a single write access and so one fault a page,
+// where x64 has no fetch-or and i32.atomic.rmw.or becomes a load and a
+// cmpxchg loop: a read fault that maps the zero page, then the write's
+// copy-on-write fault (a 190k-point run: 106k faults for 53k pages, 0.26 s
+// of the toucher's CPU; docs/benchmarks.md "Browser", session 16). The
+// access is volatile: LLVM folds an idempotent relaxed RMW whose result is
+// unused into a load, which maps no page for writing
+// (tests/js/page-toucher.test.js). Pages go in address order from
 // the break, where the allocator takes fresh memory first, so the toucher
 // (53k pages in ~0.35 s there) keeps ahead of the Delaunay's growth. It
 // must not call anything proxied to the calling thread (stdio is), which is
@@ -161,7 +167,7 @@ class PageToucher {
     try {
       thread_ = std::thread([begin, end]() {
         for (uintptr_t p = begin; p + sizeof(uint32_t) <= end; p += kPage) {
-          __atomic_fetch_or(reinterpret_cast<volatile uint32_t*>(p), 0u, __ATOMIC_RELAXED);
+          __atomic_fetch_add(reinterpret_cast<volatile uint32_t*>(p), 0u, __ATOMIC_RELAXED);
         }
       });
     } catch (...) {
