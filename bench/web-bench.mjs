@@ -121,6 +121,13 @@ function treeCpuSeconds(root) {
 // stage, and what the page, the render worker and the GPU process take meanwhile.
 const kThreadCpu = process.env.CRUSTFILL_WEB_THREAD_CPU === '1';
 
+// CRUSTFILL_WEB_SETTLE_MS=N: wait N ms after the page is done (the demo on
+// screen) before the drop; a diagnosis of what the page's start leaves
+// running at the drop (V8's background tier-up of the demo's and warm-ups'
+// code). 0 by default: the drop comes right after the page is done, as in
+// every session's figures.
+const kSettleMs = Number(process.env.CRUSTFILL_WEB_SETTLE_MS || 0);
+
 function browserThreads(root) {
   const out = new Map(); // "pid/tid" -> {name, ticks}
   for (const pid of processesBelow(root).keys()) {
@@ -213,6 +220,7 @@ async function browserRun(browser, url, path) {
   await page.waitForFunction(() => ['done', 'error'].includes(document.body.dataset.state),
     null, { timeout: 120000 });
   const runs = await page.evaluate(() => Number(document.body.dataset.runs));
+  if (kSettleMs > 0) await page.waitForTimeout(kSettleMs);
   const cpu0 = treeCpuSeconds(process.pid);
   await page.setInputFiles('[data-testid=file-input]', path);
   const finished = page.waitForFunction((n) => Number(document.body.dataset.runs) > n
