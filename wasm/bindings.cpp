@@ -145,8 +145,9 @@ void reserveHeap(double bytes) {
 // on x64 to one locked xadd, a single write access and so one fault a page,
 // where x64 has no fetch-or and i32.atomic.rmw.or becomes a load and a
 // cmpxchg loop: a read fault that maps the zero page, then the write's
-// copy-on-write fault (a 190k-point run: 106k faults for 53k pages, 0.26 s
-// of the toucher's CPU; docs/benchmarks.md "Browser", session 16). The
+// copy-on-write fault (a 190k-point run: 106.7k faults for 53.4k pages and
+// 0.17-0.33 s of the toucher's CPU with the OR, 53.4k faults and 0.07-0.12 s
+// with the add; docs/benchmarks.md "Browser", session 16). The
 // access is volatile: LLVM folds an idempotent relaxed RMW whose result is
 // unused into a load, which maps no page for writing
 // (tests/js/page-toucher.test.js). Pages go in address order from
