@@ -9,8 +9,9 @@
 // CRUSTFILL_PROFILE_UNTIL=points stops at the points on screen (then cancels).
 // CRUSTFILL_PROFILE_CATEGORIES adds trace categories (comma separated, e.g.
 // v8.wasm for the wasm compile jobs on the renderer's thread pool).
-// CRUSTFILL_WEB_CORE=threaded|universal forces the core build, as in
-// bench/web-bench.mjs.
+// CRUSTFILL_WEB_CORE=threaded|universal forces the core build and
+// CRUSTFILL_WEB_SETTLE_MS=N waits N ms between the page's done and the
+// drop, as in bench/web-bench.mjs.
 import { writeFileSync } from 'node:fs';
 import { launchBrowser, startPreview } from '../tests/e2e/harness.js';
 import { writeClouds } from './web-bench-data.mjs';
@@ -33,6 +34,8 @@ async function traceRun(browser, url, path) {
   await page.waitForFunction(() => ['done', 'error'].includes(document.body.dataset.state),
     null, { timeout: 120000 });
   const runs = await page.evaluate(() => Number(document.body.dataset.runs));
+  const settleMs = Number(process.env.CRUSTFILL_WEB_SETTLE_MS || 0);
+  if (settleMs > 0) await page.waitForTimeout(settleMs);
   const cdp = await page.context().newCDPSession(page);
   const events = [];
   cdp.on('Tracing.dataCollected', (e) => events.push(...e.value));
