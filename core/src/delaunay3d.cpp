@@ -382,7 +382,10 @@ class Builder {
     cavity_.clear();
     boundary_.clear();
     touched_.clear();
-    cavity_.push(t0);
+    // The cavity holds face references 4 u + g: u joined through its face
+    // g, so all of u's vertices but vertex g are those of the tetrahedron
+    // it joined from (t0: its face 0, all four vertices numbered first).
+    cavity_.push(faceRef(t0, 0));
     setFlag(t0, kInCavity);
     // No tetrahedron is allocated during the search: raw pointers stay valid.
     const Tets tets = tets_;
@@ -398,6 +401,16 @@ class Builder {
     uint8_t* const localId = localId_.data();
     const uint32_t lastId = uint32_t(localId_.size() - 1);  // the infinite vertex's entry
     uint32_t numLocal = 0;
+    // Gives vertex u the next local number when it has none (see the loop).
+    auto number = [&](uint32_t u) {
+      uint8_t* l = localId + std::min(u, lastId);
+      const uint32_t had = *l;
+      const uint32_t fresh = uint32_t(had == kNoLocal) & uint32_t(numLocal < kMaxLocal);
+      localVerts_[numLocal] = u;  // kept when fresh (numLocal advances)
+      *l = uint8_t(fresh ? numLocal : had);
+      numLocal += fresh;
+    };
+    for (int j = 0; j < 4; ++j) number(tets_.vertsOf(t0)[j] & kVertexMask);
     // Room in the three stacks, checked once per cavity tetrahedron: each
     // tetrahedron pushes at most four entries on each, so before the i-th
     // they hold at most 4 i + 1 (the cavity: t0 and up to four per
@@ -434,9 +447,9 @@ class Builder {
         tchTop = touched_.begin() + nt, bndTop = boundary_.begin() + nb;
         limit = limitOf(cavity_.begin());
       }
-      uint32_t t = *cur;
+      const uint32_t t = tetOfRef(*cur);
       if (cur + 1 < cavTop) {
-        const uint32_t* next = tets.nbrsOf(cur[1]);
+        const uint32_t* next = tets.nbrsOf(tetOfRef(cur[1]));
         for (int f = 0; f < 4; ++f) touched += touch(tets.vertsOfRef(next[f]));
       }
       // The faces whose neighbour is not in the cavity yet, as a bit mask
@@ -458,19 +471,16 @@ class Builder {
       // (a vertex's entry is read right after a face before wrote it) that
       // here runs beside the predicates' arithmetic; in the star's loop it
       // was the critical path (half: a sixth of insert's time in perf on
-      // the three lines of the numbering). A vertex met for the first time
-      // gets the next number, without a branch: a sixth of the tests are
-      // first meetings, in no pattern the predictor learns (kitten: 14
+      // the three lines of the numbering). Only the vertex opposite the face
+      // t joined by can be new: the other three are vertices of the
+      // tetrahedron it joined from, numbered when that one was visited, so
+      // the numbers come out in the same order as when all four were
+      // numbered here (until session 16: 3 of every 4 lookups found a
+      // number; v-fandisk -3.3% instructions). A vertex met for the first
+      // time gets the next number, without a branch: a sixth of the tests
+      // are first meetings, in no pattern the predictor learns (kitten: 14
       // mispredictions per point on this test).
-      for (int j = 0; j < 4; ++j) {
-        const uint32_t u = row[j];
-        uint8_t* l = localId + std::min(u, lastId);
-        const uint32_t cur = *l;
-        const uint32_t fresh = uint32_t(cur == kNoLocal) & uint32_t(numLocal < kMaxLocal);
-        localVerts_[numLocal] = u;  // kept when fresh (numLocal advances)
-        *l = uint8_t(fresh ? numLocal : cur);
-        numLocal += fresh;
-      }
+      number(row[faceOfRef(*cur)]);
       unsigned inCavity = 0, known = 0;  // of the neighbours: in the cavity, known outside
       uint32_t* nv[4];                    // the neighbours' vertex entries
       for (int f = 0; f < 4; ++f) {
@@ -490,7 +500,7 @@ class Builder {
           // next tetrahedra's flags (often u's) from going ahead of it.
           vu[kInCavity] |= uint32_t(conflict) << 31;
           vu[kOutside] |= uint32_t(!conflict) << 31;
-          *cavTop = u;
+          *cavTop = ref;
           cavTop += conflict;
           *tchTop = u;
           tchTop += !conflict;
@@ -518,9 +528,9 @@ class Builder {
   __attribute__((noinline)) void buildStar(uint32_t t0, uint32_t numLocal) {
     uint8_t* const localId = localId_.data();
     const uint32_t lastId = uint32_t(localId_.size() - 1);  // the infinite vertex's entry
-    for (uint32_t t : cavity_) {
-      setFlag(t, kFree);
-      free_.push(t);
+    for (uint32_t r : cavity_) {
+      setFlag(tetOfRef(r), kFree);
+      free_.push(tetOfRef(r));
     }
     // The star: one new tetrahedron per boundary face, linked to the outside
     // across the face, and to its three neighbours around p by the boundary
@@ -919,7 +929,20 @@ class Builder {
     const int k = __builtin_ctz(unsigned(inf));
     int o = orientFace(v, k, p);
     if (o != 0) return o > 0;
-    return finiteInConflict(tets.vertsOfRef(tets.nbrsOf(t)[k]), p);
+    return onFacetInConflict(tets.vertsOfRef(tets.nbrsOf(t)[k]), p);
+  }
+  // p on the plane of an infinite tetrahedron's facet: the answer of the
+  // finite tetrahedron across it, of vertex entries w, from its flags when
+  // the search has tested it already (in the search they are its
+  // insphereSoS answer). The cavity search reaches an infinite tetrahedron
+  // mostly from that one (the only finite tetrahedron it shares a face
+  // with), in the cavity: on the coplanar hull facets of v-fandisk's CAD
+  // part 3 times per point, each an insphere call until session 16. Out of
+  // line: inlined, the search's own code grew (half +2.3% instructions).
+  __attribute__((noinline)) bool onFacetInConflict(const uint32_t* w, const double* p) const {
+    if (w[kInCavity] & kFlag) return true;
+    if (w[kOutside] & kFlag) return false;
+    return finiteInConflict(w, p);
   }
   bool inConflict(uint32_t t, const double* p) const {
     return inConflict(tets_, t, tets_.vertsOf(t), p);
@@ -1088,7 +1111,8 @@ class Builder {
   Tets tets_ = {nullptr, nullptr};   // the tetrahedra, updated when the buffers grow
   size_t slotCapacity_ = 0;          // tetrahedra the buffers' sizes hold
   Stack<uint32_t> free_;
-  Stack<uint32_t> cavity_, touched_;
+  Stack<uint32_t> cavity_;   // face references 4 u + g, u joined by its face g (searchCavity)
+  Stack<uint32_t> touched_;
   uint32_t localVerts_[kMaxLocal + 1];  // the numbered vertices by local number (one spare write)
   std::vector<uint8_t> localId_;       // per point (and the infinite vertex, last)
   std::unique_ptr<uint32_t[]> edgeByLocal_;  // face reference by local numbers (x, y)
