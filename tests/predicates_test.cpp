@@ -867,6 +867,54 @@ TEST(Predicates, Orient3dIntegerPathFromCoordinatesWhenDifferencesAreInexact) {
   EXPECT_GT(naiveWrong, checked / 4);
 }
 
+// Points in an axis plane (x, y or z = const, as the hull facets of CAD
+// parts: v-fandisk), the stage of orient3d that answers 0 when all four share
+// a coordinate: a, b, c nearly collinear in the plane, d far from them, then
+// d moved off the plane by one ulp or not (c on the line ab up to its
+// rounding, so off the plane the sign is that of a minor of a few ulps, or
+// 0 when c lands on the line). In the plane the answer must be 0
+// and counted exact; one ulp off must not be taken for it, and its sign must
+// be that of the expansion arithmetic, which the plain double determinant
+// often misses (the cancellation of the near-collinear minor).
+TEST(Predicates, PointsInAnAxisPlaneAreCoplanarAndOneUlpOffIsNot) {
+  std::mt19937_64 rng(33);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> step(-1, 1), axisOf(0, 2);
+  int naiveWrong = 0, offPlane = 0, inPlane = 0;
+  const PredicateCounters before = predicateCounters();
+  const int kIters = 20000;
+  for (int iter = 0; iter < kIters; ++iter) {
+    const int axis = axisOf(rng), u = (axis + 1) % 3, v = (axis + 2) % 3;
+    const double level = std::round(unit(rng) * 1e4) / 1e4;  // a decimal, as in CAD files
+    double p[4][3];
+    for (auto& q : p) q[axis] = level;
+    p[0][u] = unit(rng), p[0][v] = unit(rng);
+    p[1][u] = unit(rng), p[1][v] = unit(rng);
+    const double t = unit(rng);
+    // On the line through a and b up to the rounding of its coordinates.
+    for (int k : {u, v}) p[2][k] = p[0][k] + t * (p[1][k] - p[0][k]);
+    p[3][u] = 10 + unit(rng), p[3][v] = -10 - unit(rng);
+    const int s = step(rng);
+    if (s != 0) p[3][axis] = std::nextafter(level, s > 0 ? 2.0 : -1.0);
+    const int expected = orient3dExactExpansion(p[0], p[1], p[2], p[3]);
+    ASSERT_EQ(orient3d(p[0], p[1], p[2], p[3]), expected) << iter;
+    ASSERT_EQ(orient3d(p[1], p[0], p[2], p[3]), -expected) << iter;
+    ASSERT_EQ(orient3d(p[3], p[1], p[2], p[0]), -expected) << iter;
+    if (s == 0) {
+      ASSERT_EQ(expected, 0) << iter;
+      ++inPlane;
+    } else {
+      ++offPlane;
+      naiveWrong += signD(orient3dFast(p[0], p[1], p[2], p[3])) != expected;
+    }
+  }
+  // Each in-plane call (three per iteration) is decided by an exact stage.
+  EXPECT_GT(inPlane, kIters / 4);
+  EXPECT_GE(predicateCounters().orientExact - before.orientExact, uint64_t(3 * inPlane));
+  EXPECT_GT(offPlane, kIters / 2);
+  EXPECT_GT(naiveWrong, offPlane / 10);
+}
+
 TEST(Predicates, SwapsFlipTheSign) {
   std::mt19937_64 rng(5);
   std::uniform_int_distribution<int> coord(-3, 3);  // many exact ties

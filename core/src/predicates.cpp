@@ -56,7 +56,10 @@
 //      call on surface samples and lattices in a few hundred nanoseconds.
 //      orient3d likewise in 192 bits (three 64-bit limbs, no branches) and
 //      orient2d in 128-bit integers
-//      (coplanar faces of CAD models, where the determinant is exactly zero).
+//      (coplanar faces of CAD models, where the determinant is exactly zero);
+//      orient3d first answers 0 without arithmetic when the four points
+//      share a coordinate (an axis plane: shareACoordinate, 96% of
+//      v-fandisk's exact calls).
 //      Otherwise: the determinant of the
 //      exact differences (each a two-component expansion) as a
 //      zero-eliminated expansion, whose sign is that of its largest
@@ -1116,6 +1119,20 @@ inline double max4(double a, double b, double c, double d) {
   return maxOf(maxOf(a, b), maxOf(c, d));
 }
 
+// True when a, b, c, d have the same coordinate on one axis: they lie in a
+// plane x, y or z = const, so the differences to d have a zero column and
+// orient3d's determinant is exactly zero (a - d is 0 exactly when a = d).
+// Without a branch per point. The exact stage's common case on CAD parts,
+// whose hull facets lie in axis planes: 24,110 of v-fandisk's 25,050 exact
+// orient3d calls (session 16), each ~600 instructions in the integer stage.
+// (insphere's five points never share a coordinate in delaunay3d, whose
+// tetrahedra are proper.)
+inline bool shareACoordinate(const double* a, const double* b, const double* c, const double* d) {
+  bool same = false;
+  for (int k = 0; k < 3; ++k) same |= (a[k] == d[k]) & (b[k] == d[k]) & (c[k] == d[k]);
+  return same;
+}
+
 }  // namespace
 
 PredicateCounters& predicateCounters() {
@@ -1173,6 +1190,9 @@ inline Orient3dFloat orient3dFloat(const double* a, const double* b, const doubl
 __attribute__((noinline)) int orient3dBeyondStatic(const double* a, const double* b,
                                                    const double* c, const double* d) {
   PredicateCounters& cnt = tCounters;
+  // Points in an axis plane: the dynamic filter cannot decide them (the
+  // determinant and the permanent are both 0), stage 3 would find the 0.
+  if (shareACoordinate(a, b, c, d)) return ++cnt.orientExact, 0;
   const Orient3dFloat t = orient3dFloat(a, b, c, d);
   double permanent = (std::fabs(t.bdxcdy) + std::fabs(t.cdxbdy)) * std::fabs(t.adz) +
                      (std::fabs(t.cdxady) + std::fabs(t.adxcdy)) * std::fabs(t.bdz) +
