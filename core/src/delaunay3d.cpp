@@ -528,30 +528,36 @@ class Builder {
   __attribute__((noinline)) void buildStar(uint32_t t0, uint32_t numLocal) {
     uint8_t* const localId = localId_.data();
     const uint32_t lastId = uint32_t(localId_.size() - 1);  // the infinite vertex's entry
-    for (uint32_t r : cavity_) {
-      setFlag(tetOfRef(r), kFree);
-      free_.push(tetOfRef(r));
-    }
+    // Read before t0's slot is reused (see last_ below).
+    const bool seekInfinite = isInfinite(tets_.vertsOf(t0));
     // The star: one new tetrahedron per boundary face, linked to the outside
     // across the face, and to its three neighbours around p by the boundary
     // edges: each directed edge x -> y of a new face (p, x, y) is written to
     // edgeByLocal_[x, y] by the local numbers of x and y; the neighbour's
     // face holds y -> x. Every entry read was written by this insertion (the
     // boundary is a closed surface), so the table is never cleared.
-    uint32_t lastFinite = kNoTet, lastInfinite = kNoTet;
-    // p is outside the hull when the walk ended in an infinite tetrahedron
-    // (the facet sees p); then one of the new infinite ones is looked for.
-    bool seekInfinite = isInfinite(tets_.vertsOf(t0));
-    // The slots first, in newTet()'s order (the freed cavity's, last freed
-    // first, then fresh ones): two loops instead of newTet()'s test of the
-    // free list per face, which mispredicted once per insertion where the
-    // list ran dry; and no allocation below, so the writes go through raw
+    //
+    // The slots first, in newTet()'s order as if the cavity had been freed
+    // first (its tetrahedra, last freed first, then the free list's, then
+    // fresh ones): loops instead of newTet()'s test of the free list per
+    // face, which mispredicted once per insertion where the list ran dry;
+    // the cavity's slots taken directly (a push and a pop each until
+    // session 16), only those left over go to the free list, in the same
+    // order as before. No allocation below, so the writes go through raw
     // pointers (the byte stores of the local numbers would otherwise make
     // the compiler reload every vector's data pointer after each one).
     BoundaryFace* const faces = boundary_.begin();
     const size_t numFaces = boundary_.size();
-    const size_t reused = std::min(free_.size(), numFaces);
-    for (size_t i = 0; i < reused; ++i) faces[i].tet = free_.pop();
+    const uint32_t* const cavity = cavity_.begin();
+    const size_t numCavity = cavity_.size();
+    const size_t direct = std::min(numCavity, numFaces);
+    for (size_t i = 0; i < direct; ++i) faces[i].tet = tetOfRef(cavity[numCavity - 1 - i]);
+    for (size_t i = 0; i + direct < numCavity; ++i) {
+      setFlag(tetOfRef(cavity[i]), kFree);
+      free_.push(tetOfRef(cavity[i]));
+    }
+    const size_t reused = direct + std::min(free_.size(), numFaces - direct);
+    for (size_t i = direct; i < reused; ++i) faces[i].tet = free_.pop();
     for (size_t i = reused; i < numFaces; ++i) faces[i].tet = newSlot();
     const Tets tets = tets_;
     uint32_t* edges = edgeByLocal_.get();
@@ -575,12 +581,6 @@ class Builder {
       b.across[0] = uint16_t(local[1] * kLocalStride + local[2]);
       b.across[1] = uint16_t(local[2] * kLocalStride + local[0]);
       b.across[2] = uint16_t(local[0] * kLocalStride + local[1]);
-      if (lastFinite == kNoTet && !isInfinite(v)) {
-        lastFinite = n;
-      } else if (seekInfinite && isInfinite(v)) {
-        lastInfinite = n;
-        seekInfinite = false;
-      }
     }
     if (numLocal < kMaxLocal) {
       for (size_t i = 0; i < numFaces; ++i) {
@@ -608,10 +608,20 @@ class Builder {
     // locate()): on inputs in convex position (radar, points on a sphere) the
     // next point is outside too, near this one's new hull facets. (Waiting
     // for a run of two such points changed the other scans' instructions by
-    // 0.2% or less, either way.)
-    last_ = lastInfinite != kNoTet ? lastInfinite
-            : lastFinite != kNoTet ? lastFinite
-                                   : tetOfRef(boundary_.back().outside);
+    // 0.2% or less, either way.) p is outside the hull when the walk ended
+    // in an infinite tetrahedron (the facet sees p): then the walk starts at
+    // the first new infinite one, else at the first new finite one. Found
+    // after the star (until session 16 two tests per face in its loop).
+    last_ = kNoTet;
+    if (seekInfinite) {
+      for (size_t i = 0; i < numFaces && last_ == kNoTet; ++i) {
+        if (isInfinite(faces[i].v)) last_ = faces[i].tet;
+      }
+    }
+    for (size_t i = 0; i < numFaces && last_ == kNoTet; ++i) {
+      if (!isInfinite(faces[i].v)) last_ = faces[i].tet;
+    }
+    if (last_ == kNoTet) last_ = tetOfRef(boundary_.back().outside);
     maxCavity_ = std::max(maxCavity_, cavity_.size());
   }
 
