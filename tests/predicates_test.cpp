@@ -665,6 +665,43 @@ TEST(Predicates, BoxBoundGivesTheSameAnswersInsideTheBox) {
   EXPECT_GT(nearTies, 100) << nearTies;  // inputs where the float sign is wrong were tested
 }
 
+// The same for orient3d's box bound: points of the box, and points nearly on
+// the plane of three others (an affine combination of them, rounded), where
+// the float determinant is noise. A bound too small for the box shows up as
+// a wrong sign on the near-coplanar inputs; the box must decide most of the
+// well-spread calls.
+TEST(Predicates, Orient3dBoxBoundGivesTheSameAnswersInsideTheBox) {
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double lo[3] = {-1.0, -0.5, 2.0}, hi[3] = {1.5, 1.0, 3.0};
+  const double box = orient3dBoxBound(lo, hi);
+  int decidedByBox = 0, spread = 0, nearTies = 0;
+  for (int iter = 0; iter < 20000; ++iter) {
+    double p[4][3];
+    for (int i = 0; i < 3; ++i) {
+      for (int k = 0; k < 3; ++k) p[i][k] = lo[k] + (hi[k] - lo[k]) * unit(rng);
+    }
+    if (iter % 2 == 0) {
+      for (int k = 0; k < 3; ++k) p[3][k] = lo[k] + (hi[k] - lo[k]) * unit(rng);
+      ++spread;
+    } else {
+      // u a + v b + (1 - u - v) c with u, v in [0, 1/2]: inside the box.
+      const double u = 0.5 * unit(rng), v = 0.5 * unit(rng);
+      for (int k = 0; k < 3; ++k) p[3][k] = u * p[0][k] + v * p[1][k] + (1 - u - v) * p[2][k];
+    }
+    const PredicateCounters before = predicateCounters();
+    const int withBox = orient3d(p[0], p[1], p[2], p[3], box);
+    const bool byBox = predicateCounters().orientStatic > before.orientStatic;
+    decidedByBox += iter % 2 == 0 && byBox;
+    ASSERT_EQ(withBox, orient3d(p[0], p[1], p[2], p[3])) << iter;
+    const int exact = orient3dExactExpansion(p[0], p[1], p[2], p[3]);
+    ASSERT_EQ(withBox, exact) << iter;
+    if (iter % 2 == 1 && signD(orient3dFast(p[0], p[1], p[2], p[3])) != exact) ++nearTies;
+  }
+  EXPECT_GT(decidedByBox, spread * 9 / 10);
+  EXPECT_GT(nearTies, 500) << nearTies;  // inputs where the float sign is wrong were tested
+}
+
 // The adaptive stage order (InsphereContext) must never change an answer:
 // with the per-call static bound skipped, the calls it would have decided go
 // to the dynamic stages, which must give the same sign; near-cospherical

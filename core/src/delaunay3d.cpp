@@ -282,6 +282,7 @@ class Builder {
         even_(even),
         odd_(odd) {
     insphere_.boxBound = insphereBoxBound(lo, hi);
+    orientBoxBound_ = orient3dBoxBound(lo, hi);
     for (int k = 0; k < 3; ++k) insphere_.centre[k] = 0.5 * (lo[k] + hi[k]);
   }
 
@@ -924,7 +925,7 @@ class Builder {
   // The same for the vertex entries v.
   int orientFace(const uint32_t* v, int f, const double* p) const {
     return orient3d(pt(v[kFaceVertex[f][0]]), pt(v[kFaceVertex[f][1]]), pt(v[kFaceVertex[f][2]]),
-                    p);
+                    p, orientBoxBound_);
   }
 
   // The tetrahedron of vertex entries v against p.
@@ -1056,7 +1057,7 @@ class Builder {
           const int l = kFaceVertex[j][m];
           q[m] = l == k ? interior_ : pt(v[l]);
         }
-        if (orient3d(q[0], q[1], q[2], p) > 0) {
+        if (orient3d(q[0], q[1], q[2], p, orientBoxBound_) > 0) {
           prev = t;
           t = u;
           k = __builtin_ctz(unsigned(infiniteMask(tets_.vertsOf(u))));
@@ -1114,6 +1115,8 @@ class Builder {
   // (stage 2b's lifts are relative to it) and the run's adaptive stage order.
   mutable InsphereContext insphere_;
   std::unique_ptr<double[]> centredSquares_;  // insphere_.squares, when set
+  // orient3d's semi-static bound for the box (interior_ is in it too).
+  double orientBoxBound_ = 0.0;
   double interior_[3] = {0, 0, 0};  // inside every hull (start()): walkHull()'s centre
   std::vector<uint32_t>& even_;  // the two buffers (Tets)
   std::vector<uint32_t>& odd_;

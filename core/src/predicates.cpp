@@ -22,9 +22,10 @@
 //      in WebAssembly the maxima are f64x2.pmax, the same selects without
 //      V8's branches: maxOf; the x and y extents of orient3d and of
 //      insphere's per-call bound in the lanes of one f64x2 per point);
-//      for insphere, first with the same bound of the input's bounding box
-//      when the caller has one (insphereBoxBound, once per run: no per-call
-//      maxima; it decides nearly every call on well-spread points). With an
+//      first with the same bound of the input's bounding box when the
+//      caller has one (insphereBoxBound, orient3dBoxBound since session 16;
+//      once per run: no per-call maxima; it decides nearly every call on
+//      well-spread points). With an
 //      InsphereContext (delaunay3d) the per-call bound is skipped while it
 //      keeps failing (sphere samples: predicates.h); the calls it would
 //      have decided then go to stage 2, whose bound is the tighter one;
@@ -1208,10 +1209,16 @@ __attribute__((noinline)) int orient3dBeyondStatic(const double* a, const double
 }
 }  // namespace
 
-int orient3d(const double* a, const double* b, const double* c, const double* d) {
+// orient3d with an optional first bound (kBox: boxBound, see
+// orient3dBoxBound).
+namespace {
+template <bool kBox>
+inline int orient3dFiltered(const double* a, const double* b, const double* c, const double* d,
+                            double boxBound) {
   PredicateCounters& cnt = tCounters;
   ++cnt.orientCalls;
   const Orient3dFloat t = orient3dFloat(a, b, c, d);
+  if (kBox && std::fabs(t.det) > boxBound) return ++cnt.orientStatic, signOpposite(t.det);
 #if defined(__wasm_simd128__)
   // The x and y extents in the lanes of one f64x2 per point (one load, one
   // subtraction, one abs, the two maxima as maxOf's pmax): the same
@@ -1236,6 +1243,25 @@ int orient3d(const double* a, const double* b, const double* c, const double* d)
   // tetrahedron uses it without a branch.
   if (std::fabs(t.det) > staticBound) return ++cnt.orientStatic, signOpposite(t.det);
   return orient3dBeyondStatic(a, b, c, d);
+}
+}  // namespace
+
+int orient3d(const double* a, const double* b, const double* c, const double* d) {
+  return orient3dFiltered<false>(a, b, c, d, 0.0);
+}
+
+int orient3d(const double* a, const double* b, const double* c, const double* d,
+             double boxBound) {
+  return orient3dFiltered<true>(a, b, c, d, boxBound);
+}
+
+// As insphereBoxBound: for points in the box, |fl(p_k - d_k)| <=
+// fl(hi_k - lo_k), and the static bound is monotone in the extents, so the
+// box's is at least every call's. On well-spread points it decides nearly
+// every call (the differences of a call are a small part of the box, its
+// determinant far above kO3dStatic times the box volume).
+double orient3dBoxBound(const double* lo, const double* hi) {
+  return kO3dStatic * ((hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]));
 }
 
 namespace {

@@ -34,6 +34,15 @@ constexpr double kMaxCoordinate = 1e30;
 
 int orient2d(const double* a, const double* b, const double* c);
 int orient3d(const double* a, const double* b, const double* c, const double* d);
+// The same with a semi-static first stage, as insphereSoS's below:
+// boxBound = orient3dBoxBound(lo, hi) of a box that holds the four points
+// (the input's bounding box, once per run) bounds the float evaluation's
+// error for any four points in it, so calls whose determinant clears it skip
+// the per-call bound (its nine magnitudes and six maxima). The answer is the
+// same as without it.
+int orient3d(const double* a, const double* b, const double* c, const double* d,
+             double boxBound);
+double orient3dBoxBound(const double* lo, const double* hi);
 int insphere(const double* a, const double* b, const double* c, const double* d, const double* e);
 
 // Orientation in the plane obtained by dropping coordinate `axis` (0, 1 or 2):
