@@ -484,11 +484,28 @@ class Builder {
       number(row[faceOfRef(*cur)]);
       unsigned inCavity = 0, known = 0;  // of the neighbours: in the cavity, known outside
       uint32_t* nv[4];                    // the neighbours' vertex entries
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+      // The two flag words of each neighbour (entries kInCavity = 0 and
+      // kOutside = 1) in the lanes of two vectors, then each mask as the
+      // sign bits of one shuffle: 8 instructions for the 16 of four
+      // neighbours' shifts and ors (session 16: v-elephant -2.2% instructions).
+      static_assert(kInCavity == 0 && kOutside == 1, "the lanes of the flag words");
+      for (int f = 0; f < 4; ++f) nv[f] = tets.vertsOfRef(nt[f]);
+      const __m128 w01 = _mm_castsi128_ps(
+          _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(nv[0])),
+                             _mm_loadl_epi64(reinterpret_cast<const __m128i*>(nv[1]))));
+      const __m128 w23 = _mm_castsi128_ps(
+          _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(nv[2])),
+                             _mm_loadl_epi64(reinterpret_cast<const __m128i*>(nv[3]))));
+      inCavity = unsigned(_mm_movemask_ps(_mm_shuffle_ps(w01, w23, _MM_SHUFFLE(2, 0, 2, 0))));
+      known = unsigned(_mm_movemask_ps(_mm_shuffle_ps(w01, w23, _MM_SHUFFLE(3, 1, 3, 1))));
+#else
       for (int f = 0; f < 4; ++f) {
         uint32_t* vu = nv[f] = tets.vertsOfRef(nt[f]);
         inCavity |= (vu[kInCavity] >> 31) << f;
         known |= (vu[kOutside] >> 31) << f;
       }
+#endif
       for (unsigned todo = inCavity ^ 0xFu; todo != 0; todo &= todo - 1) {
         const int f = __builtin_ctz(todo);
         const uint32_t ref = nt[f], u = tetOfRef(ref);
