@@ -583,7 +583,7 @@ class Builder {
       BoundaryFace& b = faces[i];
       const uint32_t n = b.tet;
       uint32_t* v = tets.vertsOf(n);
-      for (int k = 0; k < 4; ++k) v[k] = b.v[k];
+      std::memcpy(v, b.v, sizeof b.v);  // one 16-byte move (the loop was four)
       tets.nbrsOf(n, v)[b.f] = b.outside;
       tets.nbr(b.outside) = faceRef(n, b.f);
       // The face's local numbers (given in the cavity search).
