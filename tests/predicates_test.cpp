@@ -665,6 +665,43 @@ TEST(Predicates, BoxBoundGivesTheSameAnswersInsideTheBox) {
   EXPECT_GT(nearTies, 100) << nearTies;  // inputs where the float sign is wrong were tested
 }
 
+// The same for orient3d's box bound: points of the box, and points nearly on
+// the plane of three others (an affine combination of them, rounded), where
+// the float determinant is noise. A bound too small for the box shows up as
+// a wrong sign on the near-coplanar inputs; the box must decide most of the
+// well-spread calls.
+TEST(Predicates, Orient3dBoxBoundGivesTheSameAnswersInsideTheBox) {
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double lo[3] = {-1.0, -0.5, 2.0}, hi[3] = {1.5, 1.0, 3.0};
+  const double box = orient3dBoxBound(lo, hi);
+  int decidedByBox = 0, spread = 0, nearTies = 0;
+  for (int iter = 0; iter < 20000; ++iter) {
+    double p[4][3];
+    for (int i = 0; i < 3; ++i) {
+      for (int k = 0; k < 3; ++k) p[i][k] = lo[k] + (hi[k] - lo[k]) * unit(rng);
+    }
+    if (iter % 2 == 0) {
+      for (int k = 0; k < 3; ++k) p[3][k] = lo[k] + (hi[k] - lo[k]) * unit(rng);
+      ++spread;
+    } else {
+      // u a + v b + (1 - u - v) c with u, v in [0, 1/2]: inside the box.
+      const double u = 0.5 * unit(rng), v = 0.5 * unit(rng);
+      for (int k = 0; k < 3; ++k) p[3][k] = u * p[0][k] + v * p[1][k] + (1 - u - v) * p[2][k];
+    }
+    const PredicateCounters before = predicateCounters();
+    const int withBox = orient3d(p[0], p[1], p[2], p[3], box);
+    const bool byBox = predicateCounters().orientStatic > before.orientStatic;
+    decidedByBox += iter % 2 == 0 && byBox;
+    ASSERT_EQ(withBox, orient3d(p[0], p[1], p[2], p[3])) << iter;
+    const int exact = orient3dExactExpansion(p[0], p[1], p[2], p[3]);
+    ASSERT_EQ(withBox, exact) << iter;
+    if (iter % 2 == 1 && signD(orient3dFast(p[0], p[1], p[2], p[3])) != exact) ++nearTies;
+  }
+  EXPECT_GT(decidedByBox, spread * 9 / 10);
+  EXPECT_GT(nearTies, 500) << nearTies;  // inputs where the float sign is wrong were tested
+}
+
 // The adaptive stage order (InsphereContext) must never change an answer:
 // with the per-call static bound skipped, the calls it would have decided go
 // to the dynamic stages, which must give the same sign; near-cospherical
@@ -865,6 +902,54 @@ TEST(Predicates, Orient3dIntegerPathFromCoordinatesWhenDifferencesAreInexact) {
   EXPECT_GT(checked, 5000);
   EXPECT_GT(inexact, checked / 2);
   EXPECT_GT(naiveWrong, checked / 4);
+}
+
+// Points in an axis plane (x, y or z = const, as the hull facets of CAD
+// parts: v-fandisk), the stage of orient3d that answers 0 when all four share
+// a coordinate: a, b, c nearly collinear in the plane, d far from them, then
+// d moved off the plane by one ulp or not (c on the line ab up to its
+// rounding, so off the plane the sign is that of a minor of a few ulps, or
+// 0 when c lands on the line). In the plane the answer must be 0
+// and counted exact; one ulp off must not be taken for it, and its sign must
+// be that of the expansion arithmetic, which the plain double determinant
+// often misses (the cancellation of the near-collinear minor).
+TEST(Predicates, PointsInAnAxisPlaneAreCoplanarAndOneUlpOffIsNot) {
+  std::mt19937_64 rng(33);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> step(-1, 1), axisOf(0, 2);
+  int naiveWrong = 0, offPlane = 0, inPlane = 0;
+  const PredicateCounters before = predicateCounters();
+  const int kIters = 20000;
+  for (int iter = 0; iter < kIters; ++iter) {
+    const int axis = axisOf(rng), u = (axis + 1) % 3, v = (axis + 2) % 3;
+    const double level = std::round(unit(rng) * 1e4) / 1e4;  // a decimal, as in CAD files
+    double p[4][3];
+    for (auto& q : p) q[axis] = level;
+    p[0][u] = unit(rng), p[0][v] = unit(rng);
+    p[1][u] = unit(rng), p[1][v] = unit(rng);
+    const double t = unit(rng);
+    // On the line through a and b up to the rounding of its coordinates.
+    for (int k : {u, v}) p[2][k] = p[0][k] + t * (p[1][k] - p[0][k]);
+    p[3][u] = 10 + unit(rng), p[3][v] = -10 - unit(rng);
+    const int s = step(rng);
+    if (s != 0) p[3][axis] = std::nextafter(level, s > 0 ? 2.0 : -1.0);
+    const int expected = orient3dExactExpansion(p[0], p[1], p[2], p[3]);
+    ASSERT_EQ(orient3d(p[0], p[1], p[2], p[3]), expected) << iter;
+    ASSERT_EQ(orient3d(p[1], p[0], p[2], p[3]), -expected) << iter;
+    ASSERT_EQ(orient3d(p[3], p[1], p[2], p[0]), -expected) << iter;
+    if (s == 0) {
+      ASSERT_EQ(expected, 0) << iter;
+      ++inPlane;
+    } else {
+      ++offPlane;
+      naiveWrong += signD(orient3dFast(p[0], p[1], p[2], p[3])) != expected;
+    }
+  }
+  // Each in-plane call (three per iteration) is decided by an exact stage.
+  EXPECT_GT(inPlane, kIters / 4);
+  EXPECT_GE(predicateCounters().orientExact - before.orientExact, uint64_t(3 * inPlane));
+  EXPECT_GT(offPlane, kIters / 2);
+  EXPECT_GT(naiveWrong, offPlane / 10);
 }
 
 TEST(Predicates, SwapsFlipTheSign) {

@@ -282,6 +282,7 @@ class Builder {
         even_(even),
         odd_(odd) {
     insphere_.boxBound = insphereBoxBound(lo, hi);
+    orientBoxBound_ = orient3dBoxBound(lo, hi);
     for (int k = 0; k < 3; ++k) insphere_.centre[k] = 0.5 * (lo[k] + hi[k]);
   }
 
@@ -382,7 +383,10 @@ class Builder {
     cavity_.clear();
     boundary_.clear();
     touched_.clear();
-    cavity_.push(t0);
+    // The cavity holds face references 4 u + g: u joined through its face
+    // g, so all of u's vertices but vertex g are those of the tetrahedron
+    // it joined from (t0: its face 0, all four vertices numbered first).
+    cavity_.push(faceRef(t0, 0));
     setFlag(t0, kInCavity);
     // No tetrahedron is allocated during the search: raw pointers stay valid.
     const Tets tets = tets_;
@@ -398,6 +402,16 @@ class Builder {
     uint8_t* const localId = localId_.data();
     const uint32_t lastId = uint32_t(localId_.size() - 1);  // the infinite vertex's entry
     uint32_t numLocal = 0;
+    // Gives vertex u the next local number when it has none (see the loop).
+    auto number = [&](uint32_t u) {
+      uint8_t* l = localId + std::min(u, lastId);
+      const uint32_t had = *l;
+      const uint32_t fresh = uint32_t(had == kNoLocal) & uint32_t(numLocal < kMaxLocal);
+      localVerts_[numLocal] = u;  // kept when fresh (numLocal advances)
+      *l = uint8_t(fresh ? numLocal : had);
+      numLocal += fresh;
+    };
+    for (int j = 0; j < 4; ++j) number(tets_.vertsOf(t0)[j] & kVertexMask);
     // Room in the three stacks, checked once per cavity tetrahedron: each
     // tetrahedron pushes at most four entries on each, so before the i-th
     // they hold at most 4 i + 1 (the cavity: t0 and up to four per
@@ -434,9 +448,9 @@ class Builder {
         tchTop = touched_.begin() + nt, bndTop = boundary_.begin() + nb;
         limit = limitOf(cavity_.begin());
       }
-      uint32_t t = *cur;
+      const uint32_t t = tetOfRef(*cur);
       if (cur + 1 < cavTop) {
-        const uint32_t* next = tets.nbrsOf(cur[1]);
+        const uint32_t* next = tets.nbrsOf(tetOfRef(cur[1]));
         for (int f = 0; f < 4; ++f) touched += touch(tets.vertsOfRef(next[f]));
       }
       // The faces whose neighbour is not in the cavity yet, as a bit mask
@@ -458,26 +472,40 @@ class Builder {
       // (a vertex's entry is read right after a face before wrote it) that
       // here runs beside the predicates' arithmetic; in the star's loop it
       // was the critical path (half: a sixth of insert's time in perf on
-      // the three lines of the numbering). A vertex met for the first time
-      // gets the next number, without a branch: a sixth of the tests are
-      // first meetings, in no pattern the predictor learns (kitten: 14
+      // the three lines of the numbering). Only the vertex opposite the face
+      // t joined by can be new: the other three are vertices of the
+      // tetrahedron it joined from, numbered when that one was visited, so
+      // the numbers come out in the same order as when all four were
+      // numbered here (until session 16: 3 of every 4 lookups found a
+      // number; v-fandisk -3.3% instructions). A vertex met for the first
+      // time gets the next number, without a branch: a sixth of the tests
+      // are first meetings, in no pattern the predictor learns (kitten: 14
       // mispredictions per point on this test).
-      for (int j = 0; j < 4; ++j) {
-        const uint32_t u = row[j];
-        uint8_t* l = localId + std::min(u, lastId);
-        const uint32_t cur = *l;
-        const uint32_t fresh = uint32_t(cur == kNoLocal) & uint32_t(numLocal < kMaxLocal);
-        localVerts_[numLocal] = u;  // kept when fresh (numLocal advances)
-        *l = uint8_t(fresh ? numLocal : cur);
-        numLocal += fresh;
-      }
+      number(row[faceOfRef(*cur)]);
       unsigned inCavity = 0, known = 0;  // of the neighbours: in the cavity, known outside
       uint32_t* nv[4];                    // the neighbours' vertex entries
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+      // The two flag words of each neighbour (entries kInCavity = 0 and
+      // kOutside = 1) in the lanes of two vectors, then each mask as the
+      // sign bits of one shuffle: 8 instructions for the 16 of four
+      // neighbours' shifts and ors (session 16: v-elephant -2.2% instructions).
+      static_assert(kInCavity == 0 && kOutside == 1, "the lanes of the flag words");
+      for (int f = 0; f < 4; ++f) nv[f] = tets.vertsOfRef(nt[f]);
+      const __m128 w01 = _mm_castsi128_ps(
+          _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(nv[0])),
+                             _mm_loadl_epi64(reinterpret_cast<const __m128i*>(nv[1]))));
+      const __m128 w23 = _mm_castsi128_ps(
+          _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(nv[2])),
+                             _mm_loadl_epi64(reinterpret_cast<const __m128i*>(nv[3]))));
+      inCavity = unsigned(_mm_movemask_ps(_mm_shuffle_ps(w01, w23, _MM_SHUFFLE(2, 0, 2, 0))));
+      known = unsigned(_mm_movemask_ps(_mm_shuffle_ps(w01, w23, _MM_SHUFFLE(3, 1, 3, 1))));
+#else
       for (int f = 0; f < 4; ++f) {
         uint32_t* vu = nv[f] = tets.vertsOfRef(nt[f]);
         inCavity |= (vu[kInCavity] >> 31) << f;
         known |= (vu[kOutside] >> 31) << f;
       }
+#endif
       for (unsigned todo = inCavity ^ 0xFu; todo != 0; todo &= todo - 1) {
         const int f = __builtin_ctz(todo);
         const uint32_t ref = nt[f], u = tetOfRef(ref);
@@ -490,7 +518,7 @@ class Builder {
           // next tetrahedra's flags (often u's) from going ahead of it.
           vu[kInCavity] |= uint32_t(conflict) << 31;
           vu[kOutside] |= uint32_t(!conflict) << 31;
-          *cavTop = u;
+          *cavTop = ref;
           cavTop += conflict;
           *tchTop = u;
           tchTop += !conflict;
@@ -518,30 +546,36 @@ class Builder {
   __attribute__((noinline)) void buildStar(uint32_t t0, uint32_t numLocal) {
     uint8_t* const localId = localId_.data();
     const uint32_t lastId = uint32_t(localId_.size() - 1);  // the infinite vertex's entry
-    for (uint32_t t : cavity_) {
-      setFlag(t, kFree);
-      free_.push(t);
-    }
+    // Read before t0's slot is reused (see last_ below).
+    const bool seekInfinite = isInfinite(tets_.vertsOf(t0));
     // The star: one new tetrahedron per boundary face, linked to the outside
     // across the face, and to its three neighbours around p by the boundary
     // edges: each directed edge x -> y of a new face (p, x, y) is written to
     // edgeByLocal_[x, y] by the local numbers of x and y; the neighbour's
     // face holds y -> x. Every entry read was written by this insertion (the
     // boundary is a closed surface), so the table is never cleared.
-    uint32_t lastFinite = kNoTet, lastInfinite = kNoTet;
-    // p is outside the hull when the walk ended in an infinite tetrahedron
-    // (the facet sees p); then one of the new infinite ones is looked for.
-    bool seekInfinite = isInfinite(tets_.vertsOf(t0));
-    // The slots first, in newTet()'s order (the freed cavity's, last freed
-    // first, then fresh ones): two loops instead of newTet()'s test of the
-    // free list per face, which mispredicted once per insertion where the
-    // list ran dry; and no allocation below, so the writes go through raw
+    //
+    // The slots first, in newTet()'s order as if the cavity had been freed
+    // first (its tetrahedra, last freed first, then the free list's, then
+    // fresh ones): loops instead of newTet()'s test of the free list per
+    // face, which mispredicted once per insertion where the list ran dry;
+    // the cavity's slots taken directly (a push and a pop each until
+    // session 16), only those left over go to the free list, in the same
+    // order as before. No allocation below, so the writes go through raw
     // pointers (the byte stores of the local numbers would otherwise make
     // the compiler reload every vector's data pointer after each one).
     BoundaryFace* const faces = boundary_.begin();
     const size_t numFaces = boundary_.size();
-    const size_t reused = std::min(free_.size(), numFaces);
-    for (size_t i = 0; i < reused; ++i) faces[i].tet = free_.pop();
+    const uint32_t* const cavity = cavity_.begin();
+    const size_t numCavity = cavity_.size();
+    const size_t direct = std::min(numCavity, numFaces);
+    for (size_t i = 0; i < direct; ++i) faces[i].tet = tetOfRef(cavity[numCavity - 1 - i]);
+    for (size_t i = 0; i + direct < numCavity; ++i) {
+      setFlag(tetOfRef(cavity[i]), kFree);
+      free_.push(tetOfRef(cavity[i]));
+    }
+    const size_t reused = direct + std::min(free_.size(), numFaces - direct);
+    for (size_t i = direct; i < reused; ++i) faces[i].tet = free_.pop();
     for (size_t i = reused; i < numFaces; ++i) faces[i].tet = newSlot();
     const Tets tets = tets_;
     uint32_t* edges = edgeByLocal_.get();
@@ -549,7 +583,7 @@ class Builder {
       BoundaryFace& b = faces[i];
       const uint32_t n = b.tet;
       uint32_t* v = tets.vertsOf(n);
-      for (int k = 0; k < 4; ++k) v[k] = b.v[k];
+      std::memcpy(v, b.v, sizeof b.v);  // one 16-byte move (the loop was four)
       tets.nbrsOf(n, v)[b.f] = b.outside;
       tets.nbr(b.outside) = faceRef(n, b.f);
       // The face's local numbers (given in the cavity search).
@@ -565,12 +599,6 @@ class Builder {
       b.across[0] = uint16_t(local[1] * kLocalStride + local[2]);
       b.across[1] = uint16_t(local[2] * kLocalStride + local[0]);
       b.across[2] = uint16_t(local[0] * kLocalStride + local[1]);
-      if (lastFinite == kNoTet && !isInfinite(v)) {
-        lastFinite = n;
-      } else if (seekInfinite && isInfinite(v)) {
-        lastInfinite = n;
-        seekInfinite = false;
-      }
     }
     if (numLocal < kMaxLocal) {
       for (size_t i = 0; i < numFaces; ++i) {
@@ -598,10 +626,20 @@ class Builder {
     // locate()): on inputs in convex position (radar, points on a sphere) the
     // next point is outside too, near this one's new hull facets. (Waiting
     // for a run of two such points changed the other scans' instructions by
-    // 0.2% or less, either way.)
-    last_ = lastInfinite != kNoTet ? lastInfinite
-            : lastFinite != kNoTet ? lastFinite
-                                   : tetOfRef(boundary_.back().outside);
+    // 0.2% or less, either way.) p is outside the hull when the walk ended
+    // in an infinite tetrahedron (the facet sees p): then the walk starts at
+    // the first new infinite one, else at the first new finite one. Found
+    // after the star (until session 16 two tests per face in its loop).
+    last_ = kNoTet;
+    if (seekInfinite) {
+      for (size_t i = 0; i < numFaces && last_ == kNoTet; ++i) {
+        if (isInfinite(faces[i].v)) last_ = faces[i].tet;
+      }
+    }
+    for (size_t i = 0; i < numFaces && last_ == kNoTet; ++i) {
+      if (!isInfinite(faces[i].v)) last_ = faces[i].tet;
+    }
+    if (last_ == kNoTet) last_ = tetOfRef(boundary_.back().outside);
     maxCavity_ = std::max(maxCavity_, cavity_.size());
   }
 
@@ -904,7 +942,7 @@ class Builder {
   // The same for the vertex entries v.
   int orientFace(const uint32_t* v, int f, const double* p) const {
     return orient3d(pt(v[kFaceVertex[f][0]]), pt(v[kFaceVertex[f][1]]), pt(v[kFaceVertex[f][2]]),
-                    p);
+                    p, orientBoxBound_);
   }
 
   // The tetrahedron of vertex entries v against p.
@@ -919,7 +957,20 @@ class Builder {
     const int k = __builtin_ctz(unsigned(inf));
     int o = orientFace(v, k, p);
     if (o != 0) return o > 0;
-    return finiteInConflict(tets.vertsOfRef(tets.nbrsOf(t)[k]), p);
+    return onFacetInConflict(tets.vertsOfRef(tets.nbrsOf(t)[k]), p);
+  }
+  // p on the plane of an infinite tetrahedron's facet: the answer of the
+  // finite tetrahedron across it, of vertex entries w, from its flags when
+  // the search has tested it already (in the search they are its
+  // insphereSoS answer). The cavity search reaches an infinite tetrahedron
+  // mostly from that one (the only finite tetrahedron it shares a face
+  // with), in the cavity: on the coplanar hull facets of v-fandisk's CAD
+  // part 3 times per point, each an insphere call until session 16. Out of
+  // line: inlined, the search's own code grew (half +2.3% instructions).
+  __attribute__((noinline)) bool onFacetInConflict(const uint32_t* w, const double* p) const {
+    if (w[kInCavity] & kFlag) return true;
+    if (w[kOutside] & kFlag) return false;
+    return finiteInConflict(w, p);
   }
   bool inConflict(uint32_t t, const double* p) const {
     return inConflict(tets_, t, tets_.vertsOf(t), p);
@@ -1023,7 +1074,7 @@ class Builder {
           const int l = kFaceVertex[j][m];
           q[m] = l == k ? interior_ : pt(v[l]);
         }
-        if (orient3d(q[0], q[1], q[2], p) > 0) {
+        if (orient3d(q[0], q[1], q[2], p, orientBoxBound_) > 0) {
           prev = t;
           t = u;
           k = __builtin_ctz(unsigned(infiniteMask(tets_.vertsOf(u))));
@@ -1081,6 +1132,8 @@ class Builder {
   // (stage 2b's lifts are relative to it) and the run's adaptive stage order.
   mutable InsphereContext insphere_;
   std::unique_ptr<double[]> centredSquares_;  // insphere_.squares, when set
+  // orient3d's semi-static bound for the box (interior_ is in it too).
+  double orientBoxBound_ = 0.0;
   double interior_[3] = {0, 0, 0};  // inside every hull (start()): walkHull()'s centre
   std::vector<uint32_t>& even_;  // the two buffers (Tets)
   std::vector<uint32_t>& odd_;
@@ -1088,7 +1141,8 @@ class Builder {
   Tets tets_ = {nullptr, nullptr};   // the tetrahedra, updated when the buffers grow
   size_t slotCapacity_ = 0;          // tetrahedra the buffers' sizes hold
   Stack<uint32_t> free_;
-  Stack<uint32_t> cavity_, touched_;
+  Stack<uint32_t> cavity_;   // face references 4 u + g, u joined by its face g (searchCavity)
+  Stack<uint32_t> touched_;
   uint32_t localVerts_[kMaxLocal + 1];  // the numbered vertices by local number (one spare write)
   std::vector<uint8_t> localId_;       // per point (and the infinite vertex, last)
   std::unique_ptr<uint32_t[]> edgeByLocal_;  // face reference by local numbers (x, y)
