@@ -653,15 +653,28 @@ struct Front {
     // vertex of the link of ab.
     uint32_t cur = start;
     const uint32_t* tv = &tets.tetVerts[4 * size_t(cur)];
-    uint32_t p = kNone;
-    for (int k = 0; k < 4 && p == kNone; ++k)
-      if (tv[k] != a && tv[k] != b) p = tv[k];
     // When the start holds a and b, so does every tet of the turn (each is
     // entered across a face with a and b): q is then the vertex other than
     // a, b and p, an XOR and a select instead of a loop of branches on the
     // vertices (mispredicted about once per tet). Otherwise (a face that is
     // no Delaunay facet) the loop below, as it always was.
     const bool holdsEdge = localIndex(tets, start, a) < 4 && localIndex(tets, start, b) < 4;
+    // When it also holds x (the face is a Delaunay facet, the start one of
+    // its tetrahedra), the turn leaves it first through the face opposite
+    // x: it then meets the link of ab in order from the start's fourth
+    // vertex and ends in the tetrahedron across (a, b, x), whose q is x,
+    // every other q a link vertex other than x. Its exit (the next
+    // tetrahedron is the start) then skips x too: one branch on the data
+    // where the other order has two (x's place in the turn, first or last
+    // by the start's vertex order, was a coin flip for the predictor: 13k
+    // of blobby.xyz's mispredictions, and the search for p 10k more).
+    // Entries are totally ordered (Entry::operator<) and evaluate's only
+    // state is the components' lazy labels, so the order in which the
+    // candidates come does not change the best one.
+    const bool fromX = holdsEdge && localIndex(tets, start, x) < 4;
+    uint32_t p = fromX ? x : kNone;
+    for (int k = 0; k < 4 && p == kNone; ++k)
+      if (tv[k] != a && tv[k] != b) p = tv[k];
     for (size_t guard = 0; guard < 1024; ++guard) {
       tv = &tets.tetVerts[4 * size_t(cur)];
       uint32_t q = kNone;
@@ -683,7 +696,9 @@ struct Front {
       // turn goes on past it, so a hull edge sees the candidates on both
       // sides of the infinite vertex whichever tetrahedron it starts from.
       if (lp == 4) break;
-      if (q != kInfiniteVertex && q != x) {
+      const uint32_t nb = tets.tetNeighbors[4 * size_t(cur) + lp];
+      if (fromX && nb == start) break;  // q is x
+      if (q != kInfiniteVertex && (fromX || q != x)) {
         Entry e;  // Entry's operator< means "popped later"
         if (evaluate(a, b, q, ab, cur, 4 * cur + uint32_t(lp), nT, longestT2, he, e) &&
             (!found || out < e)) {
@@ -691,7 +706,6 @@ struct Front {
           found = true;
         }
       }
-      const uint32_t nb = tets.tetNeighbors[4 * size_t(cur) + lp];
       p = q;
       cur = nb;
       if (cur == start) break;
@@ -797,10 +811,10 @@ struct Front {
 
   // Border halfedges between two boundary samples on a long loop are the
   // border of an open surface: the front does not cross them.
+  // One branch-free AND (as two branches, the first was mispredicted 9k
+  // times on blobby.xyz: boundary samples are scattered along the border).
   bool frozen(uint32_t he) const {
-    const uint32_t f = he / 3, i = he % 3;
-    if (!boundary[tri[3 * f + i]] || !boundary[tri[3 * f + (i + 1) % 3]]) return false;
-    return !smallLoop[he];
+    return (boundary[tri[he]] != 0) & (boundary[tri[nextHe(he)]] != 0) & (smallLoop[he] == 0);
   }
   // Across a frozen halfedge only unused samples may be taken in (the
   // border of an open surface has none beyond it; a hole between boundary
@@ -904,7 +918,10 @@ struct Front {
         for (int i = 0; i < 3; ++i) {
           vertFace[tri[3 * f + i]] = f;
           const uint32_t g = twin[3 * f + i];
-          const uint32_t gf = g == kNone || g / 3 >= numFaces ? f : g / 3;
+          // kNone / 3 is beyond any face count: one compare, as a mask (a
+          // select on it was a branch, 12k of blobby's mispredictions).
+          const uint32_t gq = g / 3, inside = 0u - uint32_t(gq < numFaces);
+          const uint32_t gf = (gq & inside) | (f & ~inside);
           const bool take = comp[gf] == kNone;
           comp[gf] = std::min(comp[gf], id);
           stack[top] = gf;
