@@ -20,6 +20,7 @@
 #include "crustfill/crustfill.h"
 #include "parallel.h"
 #include "reconstruct_stages.h"
+#include "slot_mask.h"
 #include "surface_samplers.h"
 
 namespace crustfill {
@@ -1114,6 +1115,21 @@ TEST(FacetHelpers, MatchDefinitionsOnEveryFacet) {
       EXPECT_EQ(f, g) << "tet " << t << " facet " << lv;
       EXPECT_EQ(oppositeFacetKey(tets, opp), key);
     }
+  }
+}
+
+// The extraction's counts of compare-mask bits (slot_mask.h: a bit-parallel
+// sum where there is no popcount instruction) against a count bit by bit,
+// over every 16-bit mask: each byte's count and the total.
+TEST(ManifoldStage, MaskBitCountsMatchACountOfTheBits) {
+  for (uint32_t m = 0; m < (1u << 16); ++m) {
+    uint32_t lo = 0, hi = 0;
+    for (uint32_t r = 0; r < 8; ++r) {
+      lo += (m >> r) & 1u;
+      hi += (m >> (8 + r)) & 1u;
+    }
+    ASSERT_EQ(byteBitCounts16(m), lo | hi << 8) << "mask " << m;
+    ASSERT_EQ(bitCount16(m), lo + hi) << "mask " << m;
   }
 }
 

@@ -758,8 +758,9 @@ struct VertexFans {
         // The same counts from the slots' masks; join the lowest slot with
         // pv == x (the sum's value when np == 1, the only case it is used).
         const uint32_t mn = slotsEqual8(nx, x), mp = slotsEqual8(pv, x);
-        nn = uint32_t(__builtin_popcount(mn));
-        np = uint32_t(__builtin_popcount(mp));
+        const uint32_t counts = byteBitCounts16(mn | mp << 8);
+        nn = counts & 0xFFu;
+        np = counts >> 8;
         join = uint32_t(__builtin_ctz(mp | (1u << kWide)));
       } else {
         for (uint32_t r = 0; r < k; ++r) {
@@ -782,8 +783,7 @@ struct VertexFans {
       const uint32_t y = sc.pv[j];
       int m = 0;
       if (Wide)
-        m = __builtin_popcount(slotsEqual8(sc.nx.data(), y)) +
-            __builtin_popcount(slotsEqual8(sc.pv.data(), y));
+        m = int(bitCount16(slotsEqual8(sc.nx.data(), y) | slotsEqual8(sc.pv.data(), y) << 8));
       else
         for (uint32_t r = 0; r < k; ++r) m += (sc.nx[r] == y) + (sc.pv[r] == y);
       if (m != 2) return true;
@@ -971,7 +971,7 @@ size_t orientComponents(const double* xyz, size_t numPoints,
             if (wide) {
               // The same from the slots' masks (gather's kNone padding).
               const uint32_t mn = slotsEqual8(nx, x), mp = slotsEqual8(pv, x);
-              n = __builtin_popcount(mn) + __builtin_popcount(mp);
+              n = int(bitCount16(mn | mp << 8));
               const uint32_t on = (mn | mp) & ~(1u << j);
               other = on != 0 ? 31 - uint32_t(__builtin_clz(on | 1u)) : k;
             } else {
@@ -1087,7 +1087,7 @@ size_t closeGaps(const double* xyz, const TetMesh& tets, const std::vector<uint8
       // Bit 2r: entry r's next is b; bit 2r + 1: its prev.
       const uint32_t on = (slotsEqual8(e, b) | slotsEqual8(e + 8, b) << 8) &
                           ((1u << (2 * numAt)) - 1);
-      count = __builtin_popcount(on);
+      count = int(bitCount16(on));
       ab = (on & 0x5555u) != 0;
     } else {
       for (uint32_t k = begin; k < begin + numAt; ++k) {

@@ -33,4 +33,29 @@ inline uint32_t slotsEqual8(const uint32_t* t, uint32_t x) {
 #endif
 }
 
+// The bits set in each of the two low bytes of m (m < 2^16): byte 0's count
+// in bits 0-7 of the result, byte 1's in bits 8-15. Without -mpopcnt (the
+// native build targets baseline x86-64) g++ compiles __builtin_popcount to a
+// call of libgcc's __popcountdi2: 1.4 M of blobby.xyz's instructions in the
+// extraction's scans, calls included. Here three steps of the bit-parallel
+// sum; one popcount per byte where the instruction exists (wasm's i32.popcnt).
+inline uint32_t byteBitCounts16(uint32_t m) {
+#if defined(__POPCNT__) || defined(__EMSCRIPTEN__)
+  return uint32_t(__builtin_popcount(m & 0xFFu)) | uint32_t(__builtin_popcount(m >> 8)) << 8;
+#else
+  m = m - ((m >> 1) & 0x5555u);
+  m = (m & 0x3333u) + ((m >> 2) & 0x3333u);
+  return (m + (m >> 4)) & 0x0F0Fu;
+#endif
+}
+// The bits set in m < 2^16.
+inline uint32_t bitCount16(uint32_t m) {
+#if defined(__POPCNT__) || defined(__EMSCRIPTEN__)
+  return uint32_t(__builtin_popcount(m));
+#else
+  const uint32_t c = byteBitCounts16(m);
+  return (c & 0xFFu) + (c >> 8);
+#endif
+}
+
 }  // namespace crustfill
