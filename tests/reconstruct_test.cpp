@@ -952,7 +952,10 @@ TEST(CoconeStage, SegmentMeetsCocone) {
 // segmentMeetsCocone. Small integer coordinates with sin2 = 1/2 make the
 // coefficients exact, so the degenerate branches are met (a == 0, b == 0, a
 // zero discriminant and q == 0, an end exactly on the band's edge), then
-// random segments and huge or tiny ones (the exits' magnitude bounds).
+// random segments and huge or tiny ones (the exits' magnitude bounds). The
+// scan computes the roots two segments at a time (SSE2 lanes): all of them
+// again in one batch, which pairs each with a neighbour of another kind (it
+// fails when a lane's compare is off by the equal case, checked by mutation).
 TEST(CoconeStage, SelectsMatchTheChainBitForBit) {
   uint64_t state = 987654321;
   auto next = [&]() {
@@ -961,6 +964,10 @@ TEST(CoconeStage, SelectsMatchTheChainBitForBit) {
   };
   auto uniform = [&]() { return double(next()) / double(uint64_t(1) << 52) - 1.0; };
   int hits = 0, misses = 0, linear = 0, doubleRoot = 0;
+  // Every segment again in one batch (segmentsMeetCoconeBySelects: the
+  // roots two at a time in SSE2 lanes, as in the scan): the same bits.
+  std::vector<double> batch, batchSin2, batchFar2;
+  std::vector<uint8_t> batchHit;
   for (int trial = 0; trial < 60000; ++trial) {
     double p[3], n[3], c[3], d[3], sin2;
     const int kind = trial % 3;
@@ -994,6 +1001,10 @@ TEST(CoconeStage, SelectsMatchTheChainBitForBit) {
     ASSERT_EQ(hit, hitS) << "trial " << trial;
     ASSERT_EQ(std::memcmp(&far2, &far2s, sizeof far2), 0)
         << "trial " << trial << ": " << far2 << " against " << far2s;
+    batch.insert(batch.end(), {p[0], p[1], p[2], n[0], n[1], n[2], c[0], c[1], c[2], d[0], d[1], d[2]});
+    batchSin2.push_back(sin2);
+    batchFar2.push_back(far2);
+    batchHit.push_back(hit);
     (hit ? hits : misses) += 1;
     if (kind == 0) {
       // The coefficients, exact here (as in cocone.cpp, u = c - p).
@@ -1007,6 +1018,23 @@ TEST(CoconeStage, SelectsMatchTheChainBitForBit) {
       linear += a == 0 && b != 0;
       doubleRoot += a != 0 && b == 0 && cc == 0;
     }
+  }
+  const size_t count = batchSin2.size();
+  std::vector<double> pp(3 * count), nn(3 * count), cc(3 * count), dd(3 * count), far2(count);
+  std::vector<uint8_t> hit(count);
+  for (size_t k = 0; k < count; ++k)
+    for (int j = 0; j < 3; ++j) {
+      pp[3 * k + j] = batch[12 * k + j];
+      nn[3 * k + j] = batch[12 * k + 3 + j];
+      cc[3 * k + j] = batch[12 * k + 6 + j];
+      dd[3 * k + j] = batch[12 * k + 9 + j];
+    }
+  segmentsMeetCoconeBySelects(count, pp.data(), nn.data(), batchSin2.data(), cc.data(), dd.data(),
+                              far2.data(), hit.data());
+  for (size_t k = 0; k < count; ++k) {
+    ASSERT_EQ(hit[k] != 0, batchHit[k] != 0) << "segment " << k << " of the batch";
+    ASSERT_EQ(std::memcmp(&far2[k], &batchFar2[k], sizeof(double)), 0)
+        << "segment " << k << " of the batch: " << far2[k] << " against " << batchFar2[k];
   }
   EXPECT_GT(hits, 10000);
   EXPECT_GT(misses, 10000);

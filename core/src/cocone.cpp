@@ -26,6 +26,10 @@
 #include <cstring>
 #include <limits>
 
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+#include <emmintrin.h>
+#endif
+
 #include "debug_assert.h"
 #include "parallel.h"
 #include "reconstruct_stages.h"
@@ -206,6 +210,76 @@ inline bool segmentRoots(const BandTest& bt, double dd, double& farthest2) {
   return at0 | at1 | takeL | take1 | take2 | takeD;
 }
 
+// The band tests that did not exit, as columns (structure of arrays), for
+// rootsBySelects.
+struct PendingRoots {
+  double *a, *b, *cc, *uu, *ud, *dd;
+};
+
+// segmentRoots for entries [0, n) of `in`: far2[i], and hit[i] 1 or 0. With
+// SSE2, two entries at a time in the lanes of __m128d: each operation is the
+// scalar one in each lane (IEEE add, mul, div and sqrt round per lane as
+// their scalar forms; compares give the same answers, NaN included; the
+// build has no FMA contraction), in the scalar code's order, so the bits
+// are segmentRoots'. The max is _mm_max_pd(y, f), (y > f) ? y : f, which is
+// std::max(f, y), (f < y) ? y : f. In blobby.xyz's scan the roots took ~9 M
+// of the stage's 30.8 M instructions, the square root and the three
+// divisions each a long-latency operation per entry. The scalar form (wasm,
+// and an odd last entry) is segmentRoots.
+void rootsBySelects(const PendingRoots& in, size_t n, double* far2, uint8_t* hit) {
+  size_t i = 0;
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+  const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0), two = _mm_set1_pd(2.0);
+  const __m128d sign = _mm_set1_pd(-0.0), tiny = _mm_set1_pd(1e-14);
+  auto abs = [&](__m128d x) { return _mm_andnot_pd(sign, x); };
+  auto both = [](__m128d x, __m128d y) { return _mm_and_pd(x, y); };
+  for (; i + 2 <= n; i += 2) {
+    const __m128d a = _mm_loadu_pd(in.a + i), b = _mm_loadu_pd(in.b + i);
+    const __m128d cc = _mm_loadu_pd(in.cc + i), uu = _mm_loadu_pd(in.uu + i);
+    const __m128d ud = _mm_loadu_pd(in.ud + i), dd = _mm_loadu_pd(in.dd + i);
+    auto dist2 = [&](__m128d t) {
+      return _mm_add_pd(_mm_add_pd(uu, _mm_mul_pd(_mm_mul_pd(two, t), ud)),
+                        _mm_mul_pd(_mm_mul_pd(t, t), dd));
+    };
+    auto within = [&](__m128d t) { return both(_mm_cmpge_pd(t, zero), _mm_cmple_pd(t, one)); };
+    const __m128d at0 = _mm_cmple_pd(cc, zero);
+    const __m128d at1 = _mm_cmple_pd(_mm_add_pd(_mm_add_pd(a, _mm_mul_pd(two, b)), cc), zero);
+    const __m128d scale = _mm_add_pd(_mm_add_pd(abs(a), abs(b)), abs(cc));
+    const __m128d roots = _mm_cmpgt_pd(scale, zero);
+    const __m128d linear = _mm_cmple_pd(abs(a), _mm_mul_pd(tiny, scale));
+    const __m128d tl = _mm_div_pd(_mm_xor_pd(cc, sign), _mm_mul_pd(two, b));
+    const __m128d takeL = both(both(both(roots, linear), _mm_cmpneq_pd(b, zero)), within(tl));
+    const __m128d disc = _mm_sub_pd(_mm_mul_pd(b, b), _mm_mul_pd(a, cc));
+    const __m128d discOk = _mm_cmpge_pd(disc, zero);
+    const __m128d quad = both(_mm_andnot_pd(linear, roots), discOk);
+    const __m128d s = _mm_sqrt_pd(both(discOk, disc));
+    const __m128d flip = both(_mm_cmpnge_pd(b, zero), sign);  // !(b >= 0)
+    const __m128d q = _mm_xor_pd(_mm_add_pd(b, _mm_xor_pd(s, flip)), sign);
+    const __m128d t1 = _mm_div_pd(q, a), t2 = _mm_div_pd(cc, q);
+    const __m128d q0 = _mm_cmpeq_pd(q, zero);
+    const __m128d take1 = both(_mm_andnot_pd(q0, quad), within(t1));
+    const __m128d take2 = both(_mm_andnot_pd(q0, quad), within(t2));
+    const __m128d takeD = both(quad, q0);
+    __m128d f = zero;
+    f = _mm_max_pd(both(_mm_or_pd(at0, takeD), dist2(zero)), f);
+    f = _mm_max_pd(both(at1, dist2(one)), f);
+    f = _mm_max_pd(both(takeL, dist2(tl)), f);
+    f = _mm_max_pd(both(take1, dist2(t1)), f);
+    f = _mm_max_pd(both(take2, dist2(t2)), f);
+    _mm_storeu_pd(far2 + i, f);
+    const __m128d any = _mm_or_pd(_mm_or_pd(_mm_or_pd(at0, at1), _mm_or_pd(takeL, take1)),
+                                  _mm_or_pd(take2, takeD));
+    const int m = _mm_movemask_pd(any);
+    hit[i] = uint8_t(m & 1);
+    hit[i + 1] = uint8_t(m >> 1);
+  }
+#endif
+  for (; i < n; ++i) {
+    const BandTest bt{in.a[i], in.b[i], in.cc[i], in.uu[i], in.ud[i], false};
+    hit[i] = uint8_t(segmentRoots(bt, in.dd[i], far2[i]));
+  }
+}
+
 }  // namespace
 
 bool segmentMeetsCocone(const double* p, const double* n, double sin2, const double* c,
@@ -215,10 +289,36 @@ bool segmentMeetsCocone(const double* p, const double* n, double sin2, const dou
 
 bool segmentMeetsCoconeBySelects(const double* p, const double* n, double sin2, const double* c,
                                  const double* d, double& farthest2) {
-  const double dd = dot(d, d);
-  const BandTest bt = bandTest(p, n, sin2, c, d, dd, false);
-  farthest2 = 0;
-  return !bt.exits && segmentRoots(bt, dd, farthest2);
+  uint8_t hit = 0;
+  segmentsMeetCoconeBySelects(1, p, n, &sin2, c, d, &farthest2, &hit);
+  return hit != 0;
+}
+
+void segmentsMeetCoconeBySelects(size_t count, const double* p, const double* n,
+                                 const double* sin2, const double* c, const double* d,
+                                 double* farthest2, uint8_t* hit) {
+  std::vector<double> col(6 * count), far2(count);
+  std::vector<uint8_t> rootHit(count);
+  std::vector<size_t> at;
+  const PendingRoots in{&col[0], &col[count], &col[2 * count], &col[3 * count], &col[4 * count],
+                        &col[5 * count]};
+  for (size_t k = 0; k < count; ++k) {
+    const double dd = dot(d + 3 * k, d + 3 * k);
+    const BandTest bt =
+        bandTest(p + 3 * k, n + 3 * k, sin2[k], c + 3 * k, d + 3 * k, dd, false);
+    farthest2[k] = 0;
+    hit[k] = 0;
+    if (bt.exits) continue;
+    const size_t i = at.size();
+    in.a[i] = bt.a, in.b[i] = bt.b, in.cc[i] = bt.cc, in.uu[i] = bt.uu, in.ud[i] = bt.ud;
+    in.dd[i] = dd;
+    at.push_back(k);
+  }
+  rootsBySelects(in, at.size(), far2.data(), rootHit.data());
+  for (size_t i = 0; i < at.size(); ++i) {
+    farthest2[at[i]] = far2[i];
+    hit[at[i]] = rootHit[i];
+  }
 }
 
 namespace {
@@ -253,17 +353,14 @@ struct CoconeScan {
   // tests, the candidate's push): the group's facets as a list of keys,
   // with the places of the inner ones and of the hull ones; each inner
   // facet's three band tests, the ones that do not exit appended to a list;
-  // that list's roots as selects; then the hull facets by the reference
+  // that list's roots as selects (rootsBySelects: two at a time in SSE2
+  // lanes, from the list's columns); then the hull facets by the reference
   // test (a ray's test that does not exit is often decided by its
   // unbounded part, which the chain finds before any root: as selects the
   // rays cost more than their branches, 1.05 -> 1.32 M instructions on
   // half.xyz). Same facets in the same order, same radii (max is exact).
   static constexpr size_t kGroup = 32;
-  struct Pending {
-    BandTest bt;
-    double dd;
-    uint32_t v, facet;  // the vertex; the facet's place in the group's list
-  };
+  static constexpr size_t kMaxPending = 3 * 4 * kGroup;
 
   // Facet key 4 t + lv: the tet, the local index, the tet's vertices, the
   // neighbour across the facet.
@@ -313,7 +410,12 @@ struct CoconeScan {
     // roots of the others all hit. A test that exits is a miss with far2 =
     // 0, which leaves r2 as it is.
     bool candidate[4 * kGroup];
-    Pending pending[3 * 4 * kGroup];
+    // The tests that do not exit: their coefficients as columns (one slot
+    // past the count is written by every test, a test that exits left
+    // there to be overwritten), their vertex and facet.
+    alignas(16) double col[6][kMaxPending];
+    const PendingRoots pend{col[0], col[1], col[2], col[3], col[4], col[5]};
+    uint32_t pendV[kMaxPending], pendFacet[kMaxPending];
     size_t numPending = 0;
     for (size_t i = 0; i < numInner; ++i) {
       const uint32_t k = inner[i];
@@ -327,23 +429,24 @@ struct CoconeScan {
       // The facet's three vertices in increasing local index.
       for (int j = 0; j < 3; ++j) {
         const uint32_t v = tv[kFacetLocal[lv][j]];
-        Pending& e = pending[numPending];
-        e.bt = bandTest(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d, dd,
-                        false);
-        e.dd = dd;
-        e.v = v;
-        e.facet = k;
-        numPending += !e.bt.exits;
-        none &= !e.bt.exits;
+        const BandTest bt = bandTest(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2,
+                                     c, d, dd, false);
+        const size_t at = numPending;
+        pend.a[at] = bt.a, pend.b[at] = bt.b, pend.cc[at] = bt.cc;
+        pend.uu[at] = bt.uu, pend.ud[at] = bt.ud, pend.dd[at] = dd;
+        pendV[at] = v;
+        pendFacet[at] = k;
+        numPending += !bt.exits;
+        none &= !bt.exits;
       }
       candidate[k] = none;
     }
+    alignas(16) double far2[kMaxPending];
+    uint8_t hit[kMaxPending];
+    rootsBySelects(pend, numPending, far2, hit);
     for (size_t i = 0; i < numPending; ++i) {
-      const Pending& e = pending[i];
-      double far2;
-      const bool hit = segmentRoots(e.bt, e.dd, far2);
-      r2[e.v] = std::max(r2[e.v], far2);
-      candidate[e.facet] &= hit;
+      r2[pendV[i]] = std::max(r2[pendV[i]], far2[i]);
+      candidate[pendFacet[i]] &= hit[i] != 0;
     }
     // Hull facets: the ray from the finite circumcentre along the outward
     // normal, the reference test in place.

@@ -143,6 +143,12 @@ bool segmentMeetsCocone(const double* p, const double* n, double sin2, const dou
 // quick exits (cocone.cpp): the same bits, for tests.
 bool segmentMeetsCoconeBySelects(const double* p, const double* n, double sin2, const double* c,
                                  const double* d, double& farthest2);
+// segmentMeetsCoconeBySelects for `count` segments (p, n, c, d: 3 doubles
+// each, one sin2 each), their roots in one batch as the scan's (two at a
+// time with SSE2), for tests.
+void segmentsMeetCoconeBySelects(size_t count, const double* p, const double* n,
+                                 const double* sin2, const double* c, const double* d,
+                                 double* farthest2, uint8_t* hit);
 
 // --- boundary_filter.cpp ----------------------------------------------------
 
