@@ -97,6 +97,54 @@ inline BandTest bandTest(const double* p, const double* n, double sin2, const do
   return {a, b, cc, uu, ud, bool(firstExit | secondExit)};
 }
 
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+// bandTest for two segments (isRay false) in the lanes of __m128d, lane 0
+// the first: vertex p, pole n, centre c and e = (d, dd) of each, sin2 of
+// each. The scalar expressions in their order in each lane (see
+// rootsBySelects), so the same coefficients and exits: bit 0 of `exits` the
+// first's, bit 1 the second's. About half of blobby.xyz's band tests'
+// instructions (~11.5 M in scalar form, the roots' as many).
+struct BandPair {
+  __m128d a, b, cc, uu, ud;
+  int exits;
+};
+inline BandPair bandTest2(const double* p0, const double* p1, const double* n0, const double* n1,
+                          const double* c0, const double* c1, const double* e0, const double* e1,
+                          __m128d sin2) {
+  auto lanes = [](const double* x0, const double* x1, int k) { return _mm_set_pd(x1[k], x0[k]); };
+  __m128d u[3], n[3], d[3];
+  for (int k = 0; k < 3; ++k) {
+    u[k] = _mm_sub_pd(lanes(c0, c1, k), lanes(p0, p1, k));
+    n[k] = lanes(n0, n1, k);
+    d[k] = lanes(e0, e1, k);
+  }
+  const __m128d dd = lanes(e0, e1, 3);
+  auto dot3 = [](const __m128d* x, const __m128d* y) {
+    return _mm_add_pd(_mm_add_pd(_mm_mul_pd(x[0], y[0]), _mm_mul_pd(x[1], y[1])),
+                      _mm_mul_pd(x[2], y[2]));
+  };
+  const __m128d un = dot3(u, n), dn = dot3(d, n), uu = dot3(u, u), ud = dot3(u, d);
+  const __m128d a = _mm_sub_pd(_mm_mul_pd(dn, dn), _mm_mul_pd(sin2, dd));
+  const __m128d b = _mm_sub_pd(_mm_mul_pd(un, dn), _mm_mul_pd(sin2, ud));
+  const __m128d cc = _mm_sub_pd(_mm_mul_pd(un, un), _mm_mul_pd(sin2, uu));
+  const __m128d zero = _mm_setzero_pd(), sign = _mm_set1_pd(-0.0);
+  const __m128d big = _mm_set1_pd(1e140), small = _mm_set1_pd(1e-140);
+  auto both = [](__m128d x, __m128d y) { return _mm_and_pd(x, y); };
+  const __m128d absA = _mm_andnot_pd(sign, a), absB = _mm_andnot_pd(sign, b);
+  const __m128d ccOk = both(_mm_cmpgt_pd(cc, small), _mm_cmplt_pd(cc, big));
+  const __m128d first =
+      both(both(ccOk, both(_mm_cmpge_pd(b, zero), _mm_cmplt_pd(b, big))),
+           both(_mm_cmpge_pd(a, zero), _mm_cmplt_pd(a, big)));
+  const __m128d f1 = _mm_add_pd(_mm_add_pd(a, _mm_mul_pd(_mm_set1_pd(2.0), b)), cc);
+  const __m128d margin = _mm_mul_pd(_mm_set1_pd(1e-6), _mm_add_pd(_mm_add_pd(absA, absB), cc));
+  const __m128d second =
+      both(both(ccOk, both(_mm_cmplt_pd(absA, big), _mm_cmplt_pd(absB, big))),
+           both(_mm_or_pd(_mm_cmple_pd(a, zero), _mm_cmple_pd(b, _mm_xor_pd(a, sign))),
+                _mm_cmpgt_pd(f1, margin)));
+  return {a, b, cc, uu, ud, _mm_movemask_pd(_mm_or_pd(first, second))};
+}
+#endif
+
 // The reference form of the roots' part (rays and the public
 // segmentMeetsCocone): a chain of branches on the coefficients.
 inline bool meetsCocone(const double* p, const double* n, double sin2, const double* c,
@@ -214,6 +262,24 @@ inline bool segmentRoots(const BandTest& bt, double dd, double& farthest2) {
 // rootsBySelects.
 struct PendingRoots {
   double *a, *b, *cc, *uu, *ud, *dd;
+  // Entry `at` from a scalar band test.
+  void put(size_t at, const BandTest& bt, double d2) const {
+    a[at] = bt.a, b[at] = bt.b, cc[at] = bt.cc, uu[at] = bt.uu, ud[at] = bt.ud, dd[at] = d2;
+  }
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+  // Entries at0 and at1 from the lanes of a pair (at1 == at0 when the first
+  // exits: the second's stores come after and replace it).
+  void put(size_t at0, size_t at1, const BandPair& bp, double dd0, double dd1) const {
+    const __m128d* x[5] = {&bp.a, &bp.b, &bp.cc, &bp.uu, &bp.ud};
+    double* col[5] = {a, b, cc, uu, ud};
+    for (int k = 0; k < 5; ++k) {
+      _mm_storel_pd(col[k] + at0, *x[k]);
+      _mm_storeh_pd(col[k] + at1, *x[k]);
+    }
+    dd[at0] = dd0;
+    dd[at1] = dd1;
+  }
+#endif
 };
 
 // segmentRoots for entries [0, n) of `in`: far2[i], and hit[i] 1 or 0. With
@@ -297,25 +363,41 @@ bool segmentMeetsCoconeBySelects(const double* p, const double* n, double sin2, 
 void segmentsMeetCoconeBySelects(size_t count, const double* p, const double* n,
                                  const double* sin2, const double* c, const double* d,
                                  double* farthest2, uint8_t* hit) {
-  std::vector<double> col(6 * count), far2(count);
-  std::vector<uint8_t> rootHit(count);
-  std::vector<size_t> at;
-  const PendingRoots in{&col[0], &col[count], &col[2 * count], &col[3 * count], &col[4 * count],
-                        &col[5 * count]};
+  // As the scan: the band tests in pairs (an odd last one alone), those
+  // that do not exit appended to columns, their roots in one batch.
+  std::vector<double> col(6 * (count + 1)), far2(count + 1), edge(4 * count);
+  std::vector<uint8_t> rootHit(count + 1);
+  std::vector<size_t> at(count + 1);
+  const PendingRoots in{&col[0],         &col[count + 1],     &col[2 * (count + 1)],
+                        &col[3 * (count + 1)], &col[4 * (count + 1)], &col[5 * (count + 1)]};
   for (size_t k = 0; k < count; ++k) {
-    const double dd = dot(d + 3 * k, d + 3 * k);
-    const BandTest bt =
-        bandTest(p + 3 * k, n + 3 * k, sin2[k], c + 3 * k, d + 3 * k, dd, false);
+    for (int j = 0; j < 3; ++j) edge[4 * k + j] = d[3 * k + j];
+    edge[4 * k + 3] = dot(d + 3 * k, d + 3 * k);
     farthest2[k] = 0;
     hit[k] = 0;
-    if (bt.exits) continue;
-    const size_t i = at.size();
-    in.a[i] = bt.a, in.b[i] = bt.b, in.cc[i] = bt.cc, in.uu[i] = bt.uu, in.ud[i] = bt.ud;
-    in.dd[i] = dd;
-    at.push_back(k);
   }
-  rootsBySelects(in, at.size(), far2.data(), rootHit.data());
-  for (size_t i = 0; i < at.size(); ++i) {
+  size_t numPending = 0, k = 0;
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+  for (; k + 2 <= count; k += 2) {
+    const BandPair bp =
+        bandTest2(p + 3 * k, p + 3 * k + 3, n + 3 * k, n + 3 * k + 3, c + 3 * k, c + 3 * k + 3,
+                  &edge[4 * k], &edge[4 * k + 4], _mm_set_pd(sin2[k + 1], sin2[k]));
+    const size_t at0 = numPending, at1 = at0 + size_t(!(bp.exits & 1));
+    in.put(at0, at1, bp, edge[4 * k + 3], edge[4 * k + 7]);
+    at[at0] = k;
+    at[at1] = k + 1;
+    numPending = at1 + size_t(!(bp.exits >> 1));
+  }
+#endif
+  for (; k < count; ++k) {
+    const BandTest bt =
+        bandTest(p + 3 * k, n + 3 * k, sin2[k], c + 3 * k, d + 3 * k, edge[4 * k + 3], false);
+    in.put(numPending, bt, edge[4 * k + 3]);
+    at[numPending] = k;
+    numPending += !bt.exits;
+  }
+  rootsBySelects(in, numPending, far2.data(), rootHit.data());
+  for (size_t i = 0; i < numPending; ++i) {
     farthest2[at[i]] = far2[i];
     hit[at[i]] = rootHit[i];
   }
@@ -417,29 +499,53 @@ struct CoconeScan {
     const PendingRoots pend{col[0], col[1], col[2], col[3], col[4], col[5]};
     uint32_t pendV[kMaxPending], pendFacet[kMaxPending];
     size_t numPending = 0;
+    // The inner facets' dual edges (c + s d, s in [0, 1]: e = (d, dd), c),
+    // then their vertex tests in order (inner facet i's three vertices in
+    // increasing local index are tests 3i to 3i + 2), two at a time.
+    double edge[4 * kGroup][4];
+    const double* edgeC[4 * kGroup];
+    uint32_t testV[3 * 4 * kGroup];
     for (size_t i = 0; i < numInner; ++i) {
       const uint32_t k = inner[i];
       const auto [t, lv, tv, nb] = facetOf(keys[k]);
-      // Dual Voronoi edge: c + s d, s in [0, 1].
       const double* c = &centers[3 * t];
-      double d[3];
-      for (int j = 0; j < 3; ++j) d[j] = centers[3 * size_t(nb) + j] - c[j];
-      const double dd = dot(d, d);
-      bool none = true;
-      // The facet's three vertices in increasing local index.
-      for (int j = 0; j < 3; ++j) {
-        const uint32_t v = tv[kFacetLocal[lv][j]];
-        const BandTest bt = bandTest(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2,
-                                     c, d, dd, false);
-        const size_t at = numPending;
-        pend.a[at] = bt.a, pend.b[at] = bt.b, pend.cc[at] = bt.cc;
-        pend.uu[at] = bt.uu, pend.ud[at] = bt.ud, pend.dd[at] = dd;
-        pendV[at] = v;
-        pendFacet[at] = k;
-        numPending += !bt.exits;
-        none &= !bt.exits;
-      }
-      candidate[k] = none;
+      for (int j = 0; j < 3; ++j) edge[i][j] = centers[3 * size_t(nb) + j] - c[j];
+      edge[i][3] = dot(edge[i], edge[i]);
+      edgeC[i] = c;
+      for (int j = 0; j < 3; ++j) testV[3 * i + j] = tv[kFacetLocal[lv][j]];
+      candidate[k] = true;
+    }
+    const size_t numTests = 3 * numInner;
+    size_t m = 0;
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+    const __m128d sin2s = _mm_set1_pd(sin2);
+    for (; m + 2 <= numTests; m += 2) {
+      const size_t i0 = m / 3, i1 = (m + 1) / 3;
+      const size_t v0 = testV[m], v1 = testV[m + 1];
+      const BandPair bp = bandTest2(xyz + 3 * v0, xyz + 3 * v1, &poles.direction[3 * v0],
+                                    &poles.direction[3 * v1], edgeC[i0], edgeC[i1], edge[i0],
+                                    edge[i1], sin2s);
+      const bool keep0 = !(bp.exits & 1), keep1 = !(bp.exits >> 1);
+      const size_t at0 = numPending, at1 = at0 + keep0;
+      pend.put(at0, at1, bp, edge[i0][3], edge[i1][3]);
+      pendV[at0] = uint32_t(v0);
+      pendV[at1] = uint32_t(v1);
+      pendFacet[at0] = inner[i0];
+      pendFacet[at1] = inner[i1];
+      numPending = at1 + keep1;
+      candidate[inner[i0]] &= keep0;
+      candidate[inner[i1]] &= keep1;
+    }
+#endif
+    for (; m < numTests; ++m) {
+      const size_t i = m / 3, v = testV[m];
+      const BandTest bt = bandTest(xyz + 3 * v, &poles.direction[3 * v], sin2, edgeC[i], edge[i],
+                                   edge[i][3], false);
+      pend.put(numPending, bt, edge[i][3]);
+      pendV[numPending] = uint32_t(v);
+      pendFacet[numPending] = inner[i];
+      numPending += !bt.exits;
+      candidate[inner[i]] &= !bt.exits;
     }
     alignas(16) double far2[kMaxPending];
     uint8_t hit[kMaxPending];
