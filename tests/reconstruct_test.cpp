@@ -776,6 +776,59 @@ TEST(CoconeStage, PolesAndRadiiSameForEveryThreadCount) {
   }
 }
 
+// The poles' two passes over the tetrahedra (two vertices of a tetrahedron
+// at a time in SSE2 lanes) against plain loops of their definitions, bit for
+// bit: the direction to the farthest Voronoi vertex (the first in tet order
+// on ties) of the samples off the hull, and the height, the distance to the
+// farthest Voronoi vertex on the other side.
+TEST(CoconeStage, PolesMatchAPlainScanOfTheTetrahedra) {
+  REQUIRE_DELAUNAY();
+  StageInputs in;
+  ASSERT_TRUE(noisySphereStageInputs(in));
+  auto& [s, tets, local, order, centers] = in;
+  Poles poles;
+  computeVoronoiPoles(local.data(), tets, order.numFinite, centers, 1, poles);
+  const size_t n = tets.numPoints;
+  std::vector<double> far2(n, -1.0), neg2(n, 0.0);
+  std::vector<uint32_t> farTet(n, kNoTet);
+  auto toCentre = [&](size_t t, uint32_t v, double* d) {
+    for (int k = 0; k < 3; ++k) d[k] = centers[3 * t + k] - local[3 * size_t(v) + k];
+    return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  };
+  for (size_t t = 0; t < order.numFinite; ++t)
+    for (int i = 0; i < 4; ++i) {
+      const uint32_t v = tets.tetVerts[4 * t + i];
+      double d[3];
+      const double d2 = toCentre(t, v, d);
+      if (d2 > far2[v]) far2[v] = d2, farTet[v] = uint32_t(t);
+    }
+  size_t inside = 0;
+  for (uint32_t v = 0; v < n; ++v) {
+    if (poles.onHull[v] || farTet[v] == kNoTet) continue;
+    double d[3];
+    toCentre(farTet[v], v, d);
+    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (int k = 0; k < 3; ++k) {
+      const double x = d[k] / len;
+      ASSERT_EQ(std::memcmp(&x, &poles.direction[3 * size_t(v) + k], sizeof x), 0) << "vertex " << v;
+    }
+    ++inside;
+  }
+  EXPECT_GT(inside, n / 2);
+  for (size_t t = 0; t < order.numFinite; ++t)
+    for (int i = 0; i < 4; ++i) {
+      const uint32_t v = tets.tetVerts[4 * t + i];
+      double d[3];
+      const double d2 = toCentre(t, v, d);
+      const double* dir = &poles.direction[3 * size_t(v)];
+      if (!(d[0] * dir[0] + d[1] * dir[1] + d[2] * dir[2] >= 0)) neg2[v] = std::max(neg2[v], d2);
+    }
+  for (uint32_t v = 0; v < n; ++v) {
+    const double h = neg2[v] > 0 ? std::sqrt(neg2[v]) : 0.0;
+    ASSERT_EQ(std::memcmp(&h, &poles.height[v], sizeof h), 0) << "vertex " << v;
+  }
+}
+
 // The scan runs in blocks of kTierBlock tetrahedra (one out-of-line call
 // each) with its progress ticks between them: its candidates and radii must
 // be those of one segmentMeetsCocone per facet and vertex, bit for bit.

@@ -21,6 +21,10 @@
 #include <cstdint>
 #include <cstring>
 
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+#include <emmintrin.h>
+#endif
+
 #include "parallel.h"
 #include "reconstruct_stages.h"
 
@@ -39,10 +43,58 @@ double bitsToDouble(uint64_t b) {
   return x;
 }
 
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+// Two vertices v0, v1 of a tet in the lanes of __m128d (lane 0 v0's): c - p
+// and its squared length, the scalar expressions in their order in each
+// lane, so the same bits. The four vertices of a tet are distinct, so its
+// two pairs' updates of per-vertex maxima do not overlap, and tet by tet
+// they come in the scalar loop's order.
+struct VertexPair {
+  __m128d d[3], d2;
+};
+inline VertexPair vertexPair(const double* xyz, const double* c, uint32_t v0, uint32_t v1) {
+  const double* p0 = xyz + 3 * size_t(v0);
+  const double* p1 = xyz + 3 * size_t(v1);
+  VertexPair r;
+  for (int k = 0; k < 3; ++k) r.d[k] = _mm_sub_pd(_mm_set1_pd(c[k]), _mm_set_pd(p1[k], p0[k]));
+  r.d2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(r.d[0], r.d[0]), _mm_mul_pd(r.d[1], r.d[1])),
+                    _mm_mul_pd(r.d[2], r.d[2]));
+  return r;
+}
+// f(t, v0, v1, pair) for the pairs (0, 1) and (2, 3) of tets [begin, end),
+// in order.
+template <class F>
+void forVertexPairs(const double* xyz, const TetMesh& tets, const std::vector<double>& centers,
+                    size_t begin, size_t end, F&& f) {
+  for (size_t t = begin; t < end; ++t) {
+    const uint32_t* tv = &tets.tetVerts[4 * t];
+    for (int i = 0; i < 4; i += 2)
+      f(t, tv[i], tv[i + 1], vertexPair(xyz, &centers[3 * t], tv[i], tv[i + 1]));
+  }
+}
+#endif
+
 // Farthest finite Voronoi vertex of each point over tets [begin, end): the
 // first one in tet order on ties (strict >).
 void farthestVertices(const double* xyz, const TetMesh& tets, const std::vector<double>& centers,
                       size_t begin, size_t end, double* best, uint32_t* bestTet) {
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+  // The loop below two vertices at a time (blobby.xyz: 2.85 M instructions
+  // in scalar form).
+  forVertexPairs(xyz, tets, centers, begin, end,
+                 [&](size_t t, uint32_t v0, uint32_t v1, const VertexPair& vp) {
+                   const __m128d old = _mm_set_pd(best[v1], best[v0]);
+                   const __m128d m = _mm_cmpgt_pd(vp.d2, old);
+                   const __m128d now = _mm_or_pd(_mm_and_pd(m, vp.d2), _mm_andnot_pd(m, old));
+                   _mm_storel_pd(best + v0, now);
+                   _mm_storeh_pd(best + v1, now);
+                   const int bits = _mm_movemask_pd(m);
+                   const uint32_t m0 = 0u - uint32_t(bits & 1), m1 = 0u - uint32_t(bits >> 1);
+                   bestTet[v0] = (uint32_t(t) & m0) | (bestTet[v0] & ~m0);
+                   bestTet[v1] = (uint32_t(t) & m1) | (bestTet[v1] & ~m1);
+                 });
+  return;
+#endif
   for (size_t t = begin; t < end; ++t) {
     const uint32_t* tv = &tets.tetVerts[4 * t];
     const double* c = &centers[3 * t];
@@ -145,6 +197,25 @@ void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinit
   parallelChunks(threads, numFinite, chunks, [&](size_t c, size_t b, size_t e) {
     double* bst = c == 0 ? best.data() : bestOf[c - 1].data();
     forEachBlock(b, e, [&](size_t b0, size_t e0) CRUSTFILL_OUT_OF_LINE {
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+      // The loop below two vertices at a time: the side's dot product and
+      // the max as _mm_max_pd(y, old), (y > old) ? y : old, std::max(old, y).
+      forVertexPairs(xyz, tets, centers, b0, e0,
+                     [&](size_t, uint32_t v0, uint32_t v1, const VertexPair& vp) {
+                       const double* n0 = &out.direction[3 * size_t(v0)];
+                       const double* n1 = &out.direction[3 * size_t(v1)];
+                       __m128d side = _mm_mul_pd(vp.d[0], _mm_set_pd(n1[0], n0[0]));
+                       side = _mm_add_pd(side, _mm_mul_pd(vp.d[1], _mm_set_pd(n1[1], n0[1])));
+                       side = _mm_add_pd(side, _mm_mul_pd(vp.d[2], _mm_set_pd(n1[2], n0[2])));
+                       // !(side >= 0)
+                       const __m128d far = _mm_cmpnge_pd(side, _mm_setzero_pd());
+                       const __m128d old = _mm_set_pd(bst[v1], bst[v0]);
+                       const __m128d now = _mm_max_pd(_mm_and_pd(far, vp.d2), old);
+                       _mm_storel_pd(bst + v0, now);
+                       _mm_storeh_pd(bst + v1, now);
+                     });
+      return;
+#endif
       for (size_t t = b0; t < e0; ++t) {
         const uint32_t* tv = &tets.tetVerts[4 * t];
         const double* cc = &centers[3 * t];
