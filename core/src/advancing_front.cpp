@@ -331,7 +331,12 @@ struct Front {
   mutable std::vector<uint32_t> faceTet;         // #F, see tetWithFace
   mutable std::vector<uint32_t> stamp, scratch;  // #T visit marks of tetWithFace (built at need)
   mutable uint32_t stampId = 0;
-  std::vector<uint8_t> banned;       // #T*4 facet keys (both sides) banned from later rounds
+  // Facet keys (both sides) banned from later rounds, one bit per key (#T*4
+  // bits): a byte per key was 84 KB on blobby.xyz, whose reads in evaluate
+  // missed the L1 cache 21k times.
+  std::vector<uint64_t> banned;
+  bool isBanned(uint32_t key) const { return (banned[key >> 6] >> (key & 63)) & 1; }
+  void setBanned(uint32_t key) { banned[key >> 6] |= uint64_t(1) << (key & 63); }
   std::vector<double> faceNormal;    // #F*3 unit normals (rank order), see normal()
   std::vector<uint8_t> faceNormalOk; // #F, 0 for a degenerate face
   // Components of the surface during one grow(): union-find over face
@@ -436,7 +441,7 @@ struct Front {
       faceNormalOk[f] = normal(tri[3 * f], tri[3 * f + 1], tri[3 * f + 2], &faceNormal[3 * size_t(f)]);
     if (faceTet.size() != numFaces) faceTet.assign(numFaces, kNone);
     touched.assign(numPoints, 0);
-    banned.assign(4 * tets.numTets(), 0);
+    banned.assign((4 * tets.numTets() + 63) / 64, 0);
     cosTurn = std::cos(options.maxTurn);
     cosCloseTurn = std::cos(options.maxCloseTurn);
     cosEarTurn = std::cos(options.maxEarTurn);
@@ -723,7 +728,8 @@ struct Front {
       const uint32_t u = tets.tetVerts[4 * size_t(t) + l];
       if (u == v[0] || u == v[1] || u == v[2]) continue;
       const uint32_t key = 4 * t + l;
-      banned[key] = banned[oppositeFacetKey(tets, key)] = 1;
+      setBanned(key);
+      setBanned(oppositeFacetKey(tets, key));
     }
   }
 
@@ -732,7 +738,7 @@ struct Front {
   // ones come first; each edge is looked up once.
   bool evaluate(uint32_t a, uint32_t b, uint32_t w, uint32_t ab, uint32_t tet, uint32_t facet,
                 const double* nT, double longestT2, uint32_t he, Entry& e) const {
-    if (banned[facet]) return false;
+    if (isBanned(facet)) return false;
     // Cheap refusals first: an edge already taken in this direction. An
     // unused w has no edge in the table.
     const bool wUsed = useCount[w] > 0;
