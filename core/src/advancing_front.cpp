@@ -820,7 +820,8 @@ struct Front {
   // One branch-free AND (as two branches, the first was mispredicted 9k
   // times on blobby.xyz: boundary samples are scattered along the border).
   bool frozen(uint32_t he) const {
-    return (boundary[tri[he]] != 0) & (boundary[tri[nextHe(he)]] != 0) & (smallLoop[he] == 0);
+    return (unsigned(boundary[tri[he]] != 0) & unsigned(boundary[tri[nextHe(he)]] != 0) &
+            unsigned(smallLoop[he] == 0)) != 0;
   }
   // Across a frozen halfedge only unused samples may be taken in (the
   // border of an open surface has none beyond it; a hole between boundary
