@@ -20,6 +20,7 @@
 #include "crustfill/crustfill.h"
 #include "parallel.h"
 #include "reconstruct_stages.h"
+#include "slot_mask.h"
 #include "surface_samplers.h"
 
 namespace crustfill {
@@ -775,6 +776,59 @@ TEST(CoconeStage, PolesAndRadiiSameForEveryThreadCount) {
   }
 }
 
+// The poles' two passes over the tetrahedra (two vertices of a tetrahedron
+// at a time in SSE2 lanes) against plain loops of their definitions, bit for
+// bit: the direction to the farthest Voronoi vertex (the first in tet order
+// on ties) of the samples off the hull, and the height, the distance to the
+// farthest Voronoi vertex on the other side.
+TEST(CoconeStage, PolesMatchAPlainScanOfTheTetrahedra) {
+  REQUIRE_DELAUNAY();
+  StageInputs in;
+  ASSERT_TRUE(noisySphereStageInputs(in));
+  auto& [s, tets, local, order, centers] = in;
+  Poles poles;
+  computeVoronoiPoles(local.data(), tets, order.numFinite, centers, 1, poles);
+  const size_t n = tets.numPoints;
+  std::vector<double> far2(n, -1.0), neg2(n, 0.0);
+  std::vector<uint32_t> farTet(n, kNoTet);
+  auto toCentre = [&](size_t t, uint32_t v, double* d) {
+    for (int k = 0; k < 3; ++k) d[k] = centers[3 * t + k] - local[3 * size_t(v) + k];
+    return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  };
+  for (size_t t = 0; t < order.numFinite; ++t)
+    for (int i = 0; i < 4; ++i) {
+      const uint32_t v = tets.tetVerts[4 * t + i];
+      double d[3];
+      const double d2 = toCentre(t, v, d);
+      if (d2 > far2[v]) far2[v] = d2, farTet[v] = uint32_t(t);
+    }
+  size_t inside = 0;
+  for (uint32_t v = 0; v < n; ++v) {
+    if (poles.onHull[v] || farTet[v] == kNoTet) continue;
+    double d[3];
+    toCentre(farTet[v], v, d);
+    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (int k = 0; k < 3; ++k) {
+      const double x = d[k] / len;
+      ASSERT_EQ(std::memcmp(&x, &poles.direction[3 * size_t(v) + k], sizeof x), 0) << "vertex " << v;
+    }
+    ++inside;
+  }
+  EXPECT_GT(inside, n / 2);
+  for (size_t t = 0; t < order.numFinite; ++t)
+    for (int i = 0; i < 4; ++i) {
+      const uint32_t v = tets.tetVerts[4 * t + i];
+      double d[3];
+      const double d2 = toCentre(t, v, d);
+      const double* dir = &poles.direction[3 * size_t(v)];
+      if (!(d[0] * dir[0] + d[1] * dir[1] + d[2] * dir[2] >= 0)) neg2[v] = std::max(neg2[v], d2);
+    }
+  for (uint32_t v = 0; v < n; ++v) {
+    const double h = neg2[v] > 0 ? std::sqrt(neg2[v]) : 0.0;
+    ASSERT_EQ(std::memcmp(&h, &poles.height[v], sizeof h), 0) << "vertex " << v;
+  }
+}
+
 // The scan runs in blocks of kTierBlock tetrahedra (one out-of-line call
 // each) with its progress ticks between them: its candidates and radii must
 // be those of one segmentMeetsCocone per facet and vertex, bit for bit.
@@ -951,7 +1005,10 @@ TEST(CoconeStage, SegmentMeetsCocone) {
 // segmentMeetsCocone. Small integer coordinates with sin2 = 1/2 make the
 // coefficients exact, so the degenerate branches are met (a == 0, b == 0, a
 // zero discriminant and q == 0, an end exactly on the band's edge), then
-// random segments and huge or tiny ones (the exits' magnitude bounds).
+// random segments and huge or tiny ones (the exits' magnitude bounds). The
+// scan computes the roots two segments at a time (SSE2 lanes): all of them
+// again in one batch, which pairs each with a neighbour of another kind (it
+// fails when a lane's compare is off by the equal case, checked by mutation).
 TEST(CoconeStage, SelectsMatchTheChainBitForBit) {
   uint64_t state = 987654321;
   auto next = [&]() {
@@ -960,6 +1017,10 @@ TEST(CoconeStage, SelectsMatchTheChainBitForBit) {
   };
   auto uniform = [&]() { return double(next()) / double(uint64_t(1) << 52) - 1.0; };
   int hits = 0, misses = 0, linear = 0, doubleRoot = 0;
+  // Every segment again in one batch (segmentsMeetCoconeBySelects: the
+  // roots two at a time in SSE2 lanes, as in the scan): the same bits.
+  std::vector<double> batch, batchSin2, batchFar2;
+  std::vector<uint8_t> batchHit;
   for (int trial = 0; trial < 60000; ++trial) {
     double p[3], n[3], c[3], d[3], sin2;
     const int kind = trial % 3;
@@ -993,6 +1054,10 @@ TEST(CoconeStage, SelectsMatchTheChainBitForBit) {
     ASSERT_EQ(hit, hitS) << "trial " << trial;
     ASSERT_EQ(std::memcmp(&far2, &far2s, sizeof far2), 0)
         << "trial " << trial << ": " << far2 << " against " << far2s;
+    batch.insert(batch.end(), {p[0], p[1], p[2], n[0], n[1], n[2], c[0], c[1], c[2], d[0], d[1], d[2]});
+    batchSin2.push_back(sin2);
+    batchFar2.push_back(far2);
+    batchHit.push_back(hit);
     (hit ? hits : misses) += 1;
     if (kind == 0) {
       // The coefficients, exact here (as in cocone.cpp, u = c - p).
@@ -1006,6 +1071,23 @@ TEST(CoconeStage, SelectsMatchTheChainBitForBit) {
       linear += a == 0 && b != 0;
       doubleRoot += a != 0 && b == 0 && cc == 0;
     }
+  }
+  const size_t count = batchSin2.size();
+  std::vector<double> pp(3 * count), nn(3 * count), cc(3 * count), dd(3 * count), far2(count);
+  std::vector<uint8_t> hit(count);
+  for (size_t k = 0; k < count; ++k)
+    for (int j = 0; j < 3; ++j) {
+      pp[3 * k + j] = batch[12 * k + j];
+      nn[3 * k + j] = batch[12 * k + 3 + j];
+      cc[3 * k + j] = batch[12 * k + 6 + j];
+      dd[3 * k + j] = batch[12 * k + 9 + j];
+    }
+  segmentsMeetCoconeBySelects(count, pp.data(), nn.data(), batchSin2.data(), cc.data(), dd.data(),
+                              far2.data(), hit.data());
+  for (size_t k = 0; k < count; ++k) {
+    ASSERT_EQ(hit[k] != 0, batchHit[k] != 0) << "segment " << k << " of the batch";
+    ASSERT_EQ(std::memcmp(&far2[k], &batchFar2[k], sizeof(double)), 0)
+        << "segment " << k << " of the batch: " << far2[k] << " against " << batchFar2[k];
   }
   EXPECT_GT(hits, 10000);
   EXPECT_GT(misses, 10000);
@@ -1114,6 +1196,21 @@ TEST(FacetHelpers, MatchDefinitionsOnEveryFacet) {
       EXPECT_EQ(f, g) << "tet " << t << " facet " << lv;
       EXPECT_EQ(oppositeFacetKey(tets, opp), key);
     }
+  }
+}
+
+// The extraction's counts of compare-mask bits (slot_mask.h: a bit-parallel
+// sum where there is no popcount instruction) against a count bit by bit,
+// over every 16-bit mask: each byte's count and the total.
+TEST(ManifoldStage, MaskBitCountsMatchACountOfTheBits) {
+  for (uint32_t m = 0; m < (1u << 16); ++m) {
+    uint32_t lo = 0, hi = 0;
+    for (uint32_t r = 0; r < 8; ++r) {
+      lo += (m >> r) & 1u;
+      hi += (m >> (8 + r)) & 1u;
+    }
+    ASSERT_EQ(byteBitCounts16(m), lo | hi << 8) << "mask " << m;
+    ASSERT_EQ(bitCount16(m), lo + hi) << "mask " << m;
   }
 }
 

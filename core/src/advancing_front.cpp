@@ -331,7 +331,12 @@ struct Front {
   mutable std::vector<uint32_t> faceTet;         // #F, see tetWithFace
   mutable std::vector<uint32_t> stamp, scratch;  // #T visit marks of tetWithFace (built at need)
   mutable uint32_t stampId = 0;
-  std::vector<uint8_t> banned;       // #T*4 facet keys (both sides) banned from later rounds
+  // Facet keys (both sides) banned from later rounds, one bit per key (#T*4
+  // bits): a byte per key was 84 KB on blobby.xyz, whose reads in evaluate
+  // missed the L1 cache 21k times.
+  std::vector<uint64_t> banned;
+  bool isBanned(uint32_t key) const { return (banned[key >> 6] >> (key & 63)) & 1; }
+  void setBanned(uint32_t key) { banned[key >> 6] |= uint64_t(1) << (key & 63); }
   std::vector<double> faceNormal;    // #F*3 unit normals (rank order), see normal()
   std::vector<uint8_t> faceNormalOk; // #F, 0 for a degenerate face
   // Components of the surface during one grow(): union-find over face
@@ -436,7 +441,7 @@ struct Front {
       faceNormalOk[f] = normal(tri[3 * f], tri[3 * f + 1], tri[3 * f + 2], &faceNormal[3 * size_t(f)]);
     if (faceTet.size() != numFaces) faceTet.assign(numFaces, kNone);
     touched.assign(numPoints, 0);
-    banned.assign(4 * tets.numTets(), 0);
+    banned.assign((4 * tets.numTets() + 63) / 64, 0);
     cosTurn = std::cos(options.maxTurn);
     cosCloseTurn = std::cos(options.maxCloseTurn);
     cosEarTurn = std::cos(options.maxEarTurn);
@@ -653,15 +658,28 @@ struct Front {
     // vertex of the link of ab.
     uint32_t cur = start;
     const uint32_t* tv = &tets.tetVerts[4 * size_t(cur)];
-    uint32_t p = kNone;
-    for (int k = 0; k < 4 && p == kNone; ++k)
-      if (tv[k] != a && tv[k] != b) p = tv[k];
     // When the start holds a and b, so does every tet of the turn (each is
     // entered across a face with a and b): q is then the vertex other than
     // a, b and p, an XOR and a select instead of a loop of branches on the
     // vertices (mispredicted about once per tet). Otherwise (a face that is
     // no Delaunay facet) the loop below, as it always was.
     const bool holdsEdge = localIndex(tets, start, a) < 4 && localIndex(tets, start, b) < 4;
+    // When it also holds x (the face is a Delaunay facet, the start one of
+    // its tetrahedra), the turn leaves it first through the face opposite
+    // x: it then meets the link of ab in order from the start's fourth
+    // vertex and ends in the tetrahedron across (a, b, x), whose q is x,
+    // every other q a link vertex other than x. Its exit (the next
+    // tetrahedron is the start) then skips x too: one branch on the data
+    // where the other order has two (x's place in the turn, first or last
+    // by the start's vertex order, was a coin flip for the predictor: 13k
+    // of blobby.xyz's mispredictions, and the search for p 10k more).
+    // Entries are totally ordered (Entry::operator<) and evaluate's only
+    // state is the components' lazy labels, so the order in which the
+    // candidates come does not change the best one.
+    const bool fromX = holdsEdge && localIndex(tets, start, x) < 4;
+    uint32_t p = fromX ? x : kNone;
+    for (int k = 0; k < 4 && p == kNone; ++k)
+      if (tv[k] != a && tv[k] != b) p = tv[k];
     for (size_t guard = 0; guard < 1024; ++guard) {
       tv = &tets.tetVerts[4 * size_t(cur)];
       uint32_t q = kNone;
@@ -683,7 +701,9 @@ struct Front {
       // turn goes on past it, so a hull edge sees the candidates on both
       // sides of the infinite vertex whichever tetrahedron it starts from.
       if (lp == 4) break;
-      if (q != kInfiniteVertex && q != x) {
+      const uint32_t nb = tets.tetNeighbors[4 * size_t(cur) + lp];
+      if (fromX && nb == start) break;  // q is x
+      if (q != kInfiniteVertex && (fromX || q != x)) {
         Entry e;  // Entry's operator< means "popped later"
         if (evaluate(a, b, q, ab, cur, 4 * cur + uint32_t(lp), nT, longestT2, he, e) &&
             (!found || out < e)) {
@@ -691,7 +711,6 @@ struct Front {
           found = true;
         }
       }
-      const uint32_t nb = tets.tetNeighbors[4 * size_t(cur) + lp];
       p = q;
       cur = nb;
       if (cur == start) break;
@@ -709,7 +728,8 @@ struct Front {
       const uint32_t u = tets.tetVerts[4 * size_t(t) + l];
       if (u == v[0] || u == v[1] || u == v[2]) continue;
       const uint32_t key = 4 * t + l;
-      banned[key] = banned[oppositeFacetKey(tets, key)] = 1;
+      setBanned(key);
+      setBanned(oppositeFacetKey(tets, key));
     }
   }
 
@@ -718,7 +738,7 @@ struct Front {
   // ones come first; each edge is looked up once.
   bool evaluate(uint32_t a, uint32_t b, uint32_t w, uint32_t ab, uint32_t tet, uint32_t facet,
                 const double* nT, double longestT2, uint32_t he, Entry& e) const {
-    if (banned[facet]) return false;
+    if (isBanned(facet)) return false;
     // Cheap refusals first: an edge already taken in this direction. An
     // unused w has no edge in the table.
     const bool wUsed = useCount[w] > 0;
@@ -797,10 +817,11 @@ struct Front {
 
   // Border halfedges between two boundary samples on a long loop are the
   // border of an open surface: the front does not cross them.
+  // One branch-free AND (as two branches, the first was mispredicted 9k
+  // times on blobby.xyz: boundary samples are scattered along the border).
   bool frozen(uint32_t he) const {
-    const uint32_t f = he / 3, i = he % 3;
-    if (!boundary[tri[3 * f + i]] || !boundary[tri[3 * f + (i + 1) % 3]]) return false;
-    return !smallLoop[he];
+    return (unsigned(boundary[tri[he]] != 0) & unsigned(boundary[tri[nextHe(he)]] != 0) &
+            unsigned(smallLoop[he] == 0)) != 0;
   }
   // Across a frozen halfedge only unused samples may be taken in (the
   // border of an open surface has none beyond it; a hole between boundary
@@ -904,7 +925,10 @@ struct Front {
         for (int i = 0; i < 3; ++i) {
           vertFace[tri[3 * f + i]] = f;
           const uint32_t g = twin[3 * f + i];
-          const uint32_t gf = g == kNone || g / 3 >= numFaces ? f : g / 3;
+          // kNone / 3 is beyond any face count: one compare, as a mask (a
+          // select on it was a branch, 12k of blobby's mispredictions).
+          const uint32_t gq = g / 3, inside = 0u - uint32_t(gq < numFaces);
+          const uint32_t gf = (gq & inside) | (f & ~inside);
           const bool take = comp[gf] == kNone;
           comp[gf] = std::min(comp[gf], id);
           stack[top] = gf;

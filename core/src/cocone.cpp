@@ -26,6 +26,10 @@
 #include <cstring>
 #include <limits>
 
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+#include <emmintrin.h>
+#endif
+
 #include "debug_assert.h"
 #include "parallel.h"
 #include "reconstruct_stages.h"
@@ -92,6 +96,54 @@ inline BandTest bandTest(const double* p, const double* n, double sin2, const do
                           (a + 2 * b + cc > 1e-6 * (std::abs(a) + std::abs(b) + cc));
   return {a, b, cc, uu, ud, bool(firstExit | secondExit)};
 }
+
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+// bandTest for two segments (isRay false) in the lanes of __m128d, lane 0
+// the first: vertex p, pole n, centre c and e = (d, dd) of each, sin2 of
+// each. The scalar expressions in their order in each lane (see
+// rootsBySelects), so the same coefficients and exits: bit 0 of `exits` the
+// first's, bit 1 the second's. About half of blobby.xyz's band tests'
+// instructions (~11.5 M in scalar form, the roots' as many).
+struct BandPair {
+  __m128d a, b, cc, uu, ud;
+  int exits;
+};
+inline BandPair bandTest2(const double* p0, const double* p1, const double* n0, const double* n1,
+                          const double* c0, const double* c1, const double* e0, const double* e1,
+                          __m128d sin2) {
+  auto lanes = [](const double* x0, const double* x1, int k) { return _mm_set_pd(x1[k], x0[k]); };
+  __m128d u[3], n[3], d[3];
+  for (int k = 0; k < 3; ++k) {
+    u[k] = _mm_sub_pd(lanes(c0, c1, k), lanes(p0, p1, k));
+    n[k] = lanes(n0, n1, k);
+    d[k] = lanes(e0, e1, k);
+  }
+  const __m128d dd = lanes(e0, e1, 3);
+  auto dot3 = [](const __m128d* x, const __m128d* y) {
+    return _mm_add_pd(_mm_add_pd(_mm_mul_pd(x[0], y[0]), _mm_mul_pd(x[1], y[1])),
+                      _mm_mul_pd(x[2], y[2]));
+  };
+  const __m128d un = dot3(u, n), dn = dot3(d, n), uu = dot3(u, u), ud = dot3(u, d);
+  const __m128d a = _mm_sub_pd(_mm_mul_pd(dn, dn), _mm_mul_pd(sin2, dd));
+  const __m128d b = _mm_sub_pd(_mm_mul_pd(un, dn), _mm_mul_pd(sin2, ud));
+  const __m128d cc = _mm_sub_pd(_mm_mul_pd(un, un), _mm_mul_pd(sin2, uu));
+  const __m128d zero = _mm_setzero_pd(), sign = _mm_set1_pd(-0.0);
+  const __m128d big = _mm_set1_pd(1e140), small = _mm_set1_pd(1e-140);
+  auto both = [](__m128d x, __m128d y) { return _mm_and_pd(x, y); };
+  const __m128d absA = _mm_andnot_pd(sign, a), absB = _mm_andnot_pd(sign, b);
+  const __m128d ccOk = both(_mm_cmpgt_pd(cc, small), _mm_cmplt_pd(cc, big));
+  const __m128d first =
+      both(both(ccOk, both(_mm_cmpge_pd(b, zero), _mm_cmplt_pd(b, big))),
+           both(_mm_cmpge_pd(a, zero), _mm_cmplt_pd(a, big)));
+  const __m128d f1 = _mm_add_pd(_mm_add_pd(a, _mm_mul_pd(_mm_set1_pd(2.0), b)), cc);
+  const __m128d margin = _mm_mul_pd(_mm_set1_pd(1e-6), _mm_add_pd(_mm_add_pd(absA, absB), cc));
+  const __m128d second =
+      both(both(ccOk, both(_mm_cmplt_pd(absA, big), _mm_cmplt_pd(absB, big))),
+           both(_mm_or_pd(_mm_cmple_pd(a, zero), _mm_cmple_pd(b, _mm_xor_pd(a, sign))),
+                _mm_cmpgt_pd(f1, margin)));
+  return {a, b, cc, uu, ud, _mm_movemask_pd(_mm_or_pd(first, second))};
+}
+#endif
 
 // The reference form of the roots' part (rays and the public
 // segmentMeetsCocone): a chain of branches on the coefficients.
@@ -206,6 +258,94 @@ inline bool segmentRoots(const BandTest& bt, double dd, double& farthest2) {
   return at0 | at1 | takeL | take1 | take2 | takeD;
 }
 
+// The band tests that did not exit, as columns (structure of arrays), for
+// rootsBySelects.
+struct PendingRoots {
+  double *a, *b, *cc, *uu, *ud, *dd;
+  // Entry `at` from a scalar band test.
+  void put(size_t at, const BandTest& bt, double d2) const {
+    a[at] = bt.a, b[at] = bt.b, cc[at] = bt.cc, uu[at] = bt.uu, ud[at] = bt.ud, dd[at] = d2;
+  }
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+  // Entries at0 and at1 from the lanes of a pair (at1 == at0 when the first
+  // exits: the second's stores come after and replace it).
+  void put(size_t at0, size_t at1, const BandPair& bp, double dd0, double dd1) const {
+    const __m128d* x[5] = {&bp.a, &bp.b, &bp.cc, &bp.uu, &bp.ud};
+    double* col[5] = {a, b, cc, uu, ud};
+    for (int k = 0; k < 5; ++k) {
+      _mm_storel_pd(col[k] + at0, *x[k]);
+      _mm_storeh_pd(col[k] + at1, *x[k]);
+    }
+    dd[at0] = dd0;
+    dd[at1] = dd1;
+  }
+#endif
+};
+
+// segmentRoots for entries [0, n) of `in`: far2[i], and hit[i] 1 or 0. With
+// SSE2, two entries at a time in the lanes of __m128d: each operation is the
+// scalar one in each lane (IEEE add, mul, div and sqrt round per lane as
+// their scalar forms; compares give the same answers, NaN included; the
+// build has no FMA contraction), in the scalar code's order, so the bits
+// are segmentRoots'. The max is _mm_max_pd(y, f), (y > f) ? y : f, which is
+// std::max(f, y), (f < y) ? y : f. In blobby.xyz's scan the roots took ~9 M
+// of the stage's 30.8 M instructions, the square root and the three
+// divisions each a long-latency operation per entry. The scalar form (wasm,
+// and an odd last entry) is segmentRoots.
+void rootsBySelects(const PendingRoots& in, size_t n, double* far2, uint8_t* hit) {
+  size_t i = 0;
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+  const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0), two = _mm_set1_pd(2.0);
+  const __m128d sign = _mm_set1_pd(-0.0), tiny = _mm_set1_pd(1e-14);
+  auto abs = [&](__m128d x) { return _mm_andnot_pd(sign, x); };
+  auto both = [](__m128d x, __m128d y) { return _mm_and_pd(x, y); };
+  for (; i + 2 <= n; i += 2) {
+    const __m128d a = _mm_loadu_pd(in.a + i), b = _mm_loadu_pd(in.b + i);
+    const __m128d cc = _mm_loadu_pd(in.cc + i), uu = _mm_loadu_pd(in.uu + i);
+    const __m128d ud = _mm_loadu_pd(in.ud + i), dd = _mm_loadu_pd(in.dd + i);
+    auto dist2 = [&](__m128d t) {
+      return _mm_add_pd(_mm_add_pd(uu, _mm_mul_pd(_mm_mul_pd(two, t), ud)),
+                        _mm_mul_pd(_mm_mul_pd(t, t), dd));
+    };
+    auto within = [&](__m128d t) { return both(_mm_cmpge_pd(t, zero), _mm_cmple_pd(t, one)); };
+    const __m128d at0 = _mm_cmple_pd(cc, zero);
+    const __m128d at1 = _mm_cmple_pd(_mm_add_pd(_mm_add_pd(a, _mm_mul_pd(two, b)), cc), zero);
+    const __m128d scale = _mm_add_pd(_mm_add_pd(abs(a), abs(b)), abs(cc));
+    const __m128d roots = _mm_cmpgt_pd(scale, zero);
+    const __m128d linear = _mm_cmple_pd(abs(a), _mm_mul_pd(tiny, scale));
+    const __m128d tl = _mm_div_pd(_mm_xor_pd(cc, sign), _mm_mul_pd(two, b));
+    const __m128d takeL = both(both(both(roots, linear), _mm_cmpneq_pd(b, zero)), within(tl));
+    const __m128d disc = _mm_sub_pd(_mm_mul_pd(b, b), _mm_mul_pd(a, cc));
+    const __m128d discOk = _mm_cmpge_pd(disc, zero);
+    const __m128d quad = both(_mm_andnot_pd(linear, roots), discOk);
+    const __m128d s = _mm_sqrt_pd(both(discOk, disc));
+    const __m128d flip = both(_mm_cmpnge_pd(b, zero), sign);  // !(b >= 0)
+    const __m128d q = _mm_xor_pd(_mm_add_pd(b, _mm_xor_pd(s, flip)), sign);
+    const __m128d t1 = _mm_div_pd(q, a), t2 = _mm_div_pd(cc, q);
+    const __m128d q0 = _mm_cmpeq_pd(q, zero);
+    const __m128d take1 = both(_mm_andnot_pd(q0, quad), within(t1));
+    const __m128d take2 = both(_mm_andnot_pd(q0, quad), within(t2));
+    const __m128d takeD = both(quad, q0);
+    __m128d f = zero;
+    f = _mm_max_pd(both(_mm_or_pd(at0, takeD), dist2(zero)), f);
+    f = _mm_max_pd(both(at1, dist2(one)), f);
+    f = _mm_max_pd(both(takeL, dist2(tl)), f);
+    f = _mm_max_pd(both(take1, dist2(t1)), f);
+    f = _mm_max_pd(both(take2, dist2(t2)), f);
+    _mm_storeu_pd(far2 + i, f);
+    const __m128d any = _mm_or_pd(_mm_or_pd(_mm_or_pd(at0, at1), _mm_or_pd(takeL, take1)),
+                                  _mm_or_pd(take2, takeD));
+    const int m = _mm_movemask_pd(any);
+    hit[i] = uint8_t(m & 1);
+    hit[i + 1] = uint8_t(m >> 1);
+  }
+#endif
+  for (; i < n; ++i) {
+    const BandTest bt{in.a[i], in.b[i], in.cc[i], in.uu[i], in.ud[i], false};
+    hit[i] = uint8_t(segmentRoots(bt, in.dd[i], far2[i]));
+  }
+}
+
 }  // namespace
 
 bool segmentMeetsCocone(const double* p, const double* n, double sin2, const double* c,
@@ -215,10 +355,52 @@ bool segmentMeetsCocone(const double* p, const double* n, double sin2, const dou
 
 bool segmentMeetsCoconeBySelects(const double* p, const double* n, double sin2, const double* c,
                                  const double* d, double& farthest2) {
-  const double dd = dot(d, d);
-  const BandTest bt = bandTest(p, n, sin2, c, d, dd, false);
-  farthest2 = 0;
-  return !bt.exits && segmentRoots(bt, dd, farthest2);
+  uint8_t hit = 0;
+  segmentsMeetCoconeBySelects(1, p, n, &sin2, c, d, &farthest2, &hit);
+  return hit != 0;
+}
+
+void segmentsMeetCoconeBySelects(size_t count, const double* p, const double* n,
+                                 const double* sin2, const double* c, const double* d,
+                                 double* farthest2, uint8_t* hit) {
+  // As the scan: the band tests in pairs (an odd last one alone), those
+  // that do not exit appended to columns, their roots in one batch.
+  std::vector<double> col(6 * (count + 1)), far2(count + 1), edge(4 * count);
+  std::vector<uint8_t> rootHit(count + 1);
+  std::vector<size_t> at(count + 1);
+  const PendingRoots in{&col[0],         &col[count + 1],     &col[2 * (count + 1)],
+                        &col[3 * (count + 1)], &col[4 * (count + 1)], &col[5 * (count + 1)]};
+  for (size_t k = 0; k < count; ++k) {
+    for (int j = 0; j < 3; ++j) edge[4 * k + j] = d[3 * k + j];
+    edge[4 * k + 3] = dot(d + 3 * k, d + 3 * k);
+    farthest2[k] = 0;
+    hit[k] = 0;
+  }
+  size_t numPending = 0, k = 0;
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+  for (; k + 2 <= count; k += 2) {
+    const BandPair bp =
+        bandTest2(p + 3 * k, p + 3 * k + 3, n + 3 * k, n + 3 * k + 3, c + 3 * k, c + 3 * k + 3,
+                  &edge[4 * k], &edge[4 * k + 4], _mm_set_pd(sin2[k + 1], sin2[k]));
+    const size_t at0 = numPending, at1 = at0 + size_t(!(bp.exits & 1));
+    in.put(at0, at1, bp, edge[4 * k + 3], edge[4 * k + 7]);
+    at[at0] = k;
+    at[at1] = k + 1;
+    numPending = at1 + size_t(!(bp.exits >> 1));
+  }
+#endif
+  for (; k < count; ++k) {
+    const BandTest bt =
+        bandTest(p + 3 * k, n + 3 * k, sin2[k], c + 3 * k, d + 3 * k, edge[4 * k + 3], false);
+    in.put(numPending, bt, edge[4 * k + 3]);
+    at[numPending] = k;
+    numPending += !bt.exits;
+  }
+  rootsBySelects(in, numPending, far2.data(), rootHit.data());
+  for (size_t i = 0; i < numPending; ++i) {
+    farthest2[at[i]] = far2[i];
+    hit[at[i]] = rootHit[i];
+  }
 }
 
 namespace {
@@ -253,17 +435,14 @@ struct CoconeScan {
   // tests, the candidate's push): the group's facets as a list of keys,
   // with the places of the inner ones and of the hull ones; each inner
   // facet's three band tests, the ones that do not exit appended to a list;
-  // that list's roots as selects; then the hull facets by the reference
+  // that list's roots as selects (rootsBySelects: two at a time in SSE2
+  // lanes, from the list's columns); then the hull facets by the reference
   // test (a ray's test that does not exit is often decided by its
   // unbounded part, which the chain finds before any root: as selects the
   // rays cost more than their branches, 1.05 -> 1.32 M instructions on
   // half.xyz). Same facets in the same order, same radii (max is exact).
   static constexpr size_t kGroup = 32;
-  struct Pending {
-    BandTest bt;
-    double dd;
-    uint32_t v, facet;  // the vertex; the facet's place in the group's list
-  };
+  static constexpr size_t kMaxPending = 3 * 4 * kGroup;
 
   // Facet key 4 t + lv: the tet, the local index, the tet's vertices, the
   // neighbour across the facet.
@@ -313,37 +492,67 @@ struct CoconeScan {
     // roots of the others all hit. A test that exits is a miss with far2 =
     // 0, which leaves r2 as it is.
     bool candidate[4 * kGroup];
-    Pending pending[3 * 4 * kGroup];
+    // The tests that do not exit: their coefficients as columns (one slot
+    // past the count is written by every test, a test that exits left
+    // there to be overwritten), their vertex and facet.
+    alignas(16) double col[6][kMaxPending];
+    const PendingRoots pend{col[0], col[1], col[2], col[3], col[4], col[5]};
+    uint32_t pendV[kMaxPending], pendFacet[kMaxPending];
     size_t numPending = 0;
+    // The inner facets' dual edges (c + s d, s in [0, 1]: e = (d, dd), c),
+    // then their vertex tests in order (inner facet i's three vertices in
+    // increasing local index are tests 3i to 3i + 2), two at a time.
+    double edge[4 * kGroup][4];
+    const double* edgeC[4 * kGroup];
+    uint32_t testV[3 * 4 * kGroup];
     for (size_t i = 0; i < numInner; ++i) {
       const uint32_t k = inner[i];
       const auto [t, lv, tv, nb] = facetOf(keys[k]);
-      // Dual Voronoi edge: c + s d, s in [0, 1].
       const double* c = &centers[3 * t];
-      double d[3];
-      for (int j = 0; j < 3; ++j) d[j] = centers[3 * size_t(nb) + j] - c[j];
-      const double dd = dot(d, d);
-      bool none = true;
-      // The facet's three vertices in increasing local index.
-      for (int j = 0; j < 3; ++j) {
-        const uint32_t v = tv[kFacetLocal[lv][j]];
-        Pending& e = pending[numPending];
-        e.bt = bandTest(xyz + 3 * size_t(v), &poles.direction[3 * size_t(v)], sin2, c, d, dd,
-                        false);
-        e.dd = dd;
-        e.v = v;
-        e.facet = k;
-        numPending += !e.bt.exits;
-        none &= !e.bt.exits;
-      }
-      candidate[k] = none;
+      for (int j = 0; j < 3; ++j) edge[i][j] = centers[3 * size_t(nb) + j] - c[j];
+      edge[i][3] = dot(edge[i], edge[i]);
+      edgeC[i] = c;
+      for (int j = 0; j < 3; ++j) testV[3 * i + j] = tv[kFacetLocal[lv][j]];
+      candidate[k] = true;
     }
+    const size_t numTests = 3 * numInner;
+    size_t m = 0;
+#if defined(__SSE2__) && !defined(__EMSCRIPTEN__)
+    const __m128d sin2s = _mm_set1_pd(sin2);
+    for (; m + 2 <= numTests; m += 2) {
+      const size_t i0 = m / 3, i1 = (m + 1) / 3;
+      const size_t v0 = testV[m], v1 = testV[m + 1];
+      const BandPair bp = bandTest2(xyz + 3 * v0, xyz + 3 * v1, &poles.direction[3 * v0],
+                                    &poles.direction[3 * v1], edgeC[i0], edgeC[i1], edge[i0],
+                                    edge[i1], sin2s);
+      const bool keep0 = !(bp.exits & 1), keep1 = !(bp.exits >> 1);
+      const size_t at0 = numPending, at1 = at0 + keep0;
+      pend.put(at0, at1, bp, edge[i0][3], edge[i1][3]);
+      pendV[at0] = uint32_t(v0);
+      pendV[at1] = uint32_t(v1);
+      pendFacet[at0] = inner[i0];
+      pendFacet[at1] = inner[i1];
+      numPending = at1 + keep1;
+      candidate[inner[i0]] &= keep0;
+      candidate[inner[i1]] &= keep1;
+    }
+#endif
+    for (; m < numTests; ++m) {
+      const size_t i = m / 3, v = testV[m];
+      const BandTest bt = bandTest(xyz + 3 * v, &poles.direction[3 * v], sin2, edgeC[i], edge[i],
+                                   edge[i][3], false);
+      pend.put(numPending, bt, edge[i][3]);
+      pendV[numPending] = uint32_t(v);
+      pendFacet[numPending] = inner[i];
+      numPending += !bt.exits;
+      candidate[inner[i]] &= !bt.exits;
+    }
+    alignas(16) double far2[kMaxPending];
+    uint8_t hit[kMaxPending];
+    rootsBySelects(pend, numPending, far2, hit);
     for (size_t i = 0; i < numPending; ++i) {
-      const Pending& e = pending[i];
-      double far2;
-      const bool hit = segmentRoots(e.bt, e.dd, far2);
-      r2[e.v] = std::max(r2[e.v], far2);
-      candidate[e.facet] &= hit;
+      r2[pendV[i]] = std::max(r2[pendV[i]], far2[i]);
+      candidate[pendFacet[i]] &= hit[i] != 0;
     }
     // Hull facets: the ray from the finite circumcentre along the outward
     // normal, the reference test in place.
