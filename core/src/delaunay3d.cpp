@@ -499,6 +499,24 @@ class Builder {
                              _mm_loadl_epi64(reinterpret_cast<const __m128i*>(nv[3]))));
       inCavity = unsigned(_mm_movemask_ps(_mm_shuffle_ps(w01, w23, _MM_SHUFFLE(2, 0, 2, 0))));
       known = unsigned(_mm_movemask_ps(_mm_shuffle_ps(w01, w23, _MM_SHUFFLE(3, 1, 3, 1))));
+#elif defined(__wasm__)
+      // wasm (little-endian): each neighbour's two flag words as one i64
+      // load, kInCavity's flag at bit 31 and kOutside's at bit 63; one shift
+      // and one and move them to bits f and 32 + f, and the two masks are the
+      // halves of the or. V8 (x64, one register per i64): 4 loads, 4 shifts,
+      // 4 ands with their 64-bit constants, 3 ors and a shift, where the form
+      // below was 8 loads, 8 shifts, 6 ands and 6 ors (session 16: Node's
+      // instructions on the 100k cube -0.2%; the SIMD forms were slower).
+      static_assert(kInCavity == 0 && kOutside == 1, "the halves of the flag words");
+      uint64_t both = 0;
+      for (int f = 0; f < 4; ++f) {
+        uint32_t* vu = nv[f] = tets.vertsOfRef(nt[f]);
+        uint64_t w;
+        std::memcpy(&w, vu, sizeof w);
+        both |= (w >> (31 - f)) & (0x100000001ull << f);
+      }
+      inCavity = uint32_t(both);
+      known = uint32_t(both >> 32);
 #else
       for (int f = 0; f < 4; ++f) {
         uint32_t* vu = nv[f] = tets.vertsOfRef(nt[f]);
