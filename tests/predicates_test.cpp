@@ -708,6 +708,8 @@ TEST(Predicates, Orient3dBoxBoundGivesTheSameAnswersInsideTheBox) {
 // calls and exact ties (lattice points on a sphere) go on to the later
 // stages and SoS as before. The schedule must switch to skipping after a run
 // of misses on sphere samples, and back when the skip calls are spent.
+// insphereSoSPositive, on a second context in step with the first, must be
+// insphereSoS > 0 on every call and take the same stages.
 TEST(Predicates, AdaptiveStageOrderGivesTheSameAnswers) {
   std::mt19937_64 rng(47);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -716,6 +718,8 @@ TEST(Predicates, AdaptiveStageOrderGivesTheSameAnswers) {
   InsphereContext context;
   context.boxBound = insphereBoxBound(lo, hi);
   context.centre[0] = context.centre[1] = context.centre[2] = 0.0;
+  InsphereContext positiveContext = context;
+  int positive = 0;
   // A point of the sphere of radius 0.9 about the centre (up to rounding),
   // a point of the box, or a lattice point of the sphere x^2+y^2+z^2 = 9
   // scaled by 1/4 (exact ties among five of them).
@@ -753,6 +757,16 @@ TEST(Predicates, AdaptiveStageOrderGivesTheSameAnswers) {
       dynamicWhileSkipping += int(after.insphereDynamic > before.insphereDynamic);
     }
     ties += int(after.insphereSymbolic > before.insphereSymbolic);
+    const PredicateCounters counted = after;
+    const bool isPositive = insphereSoSPositive(p[0], p[1], p[2], p[3], p[4], positiveContext);
+    ASSERT_EQ(isPositive, adaptive > 0) << "iteration " << iter;
+    positive += int(isPositive);
+    const PredicateCounters& again = predicateCounters();
+    ASSERT_EQ(again.insphereStatic - counted.insphereStatic,
+              counted.insphereStatic - before.insphereStatic) << "iteration " << iter;
+    ASSERT_EQ(again.insphereSymbolic - counted.insphereSymbolic,
+              counted.insphereSymbolic - before.insphereSymbolic) << "iteration " << iter;
+    ASSERT_EQ(positiveContext.skip, context.skip) << "iteration " << iter;
     ASSERT_EQ(adaptive, insphereSoS(p[0], p[1], p[2], p[3], p[4], context.boxBound,
                                     context.centre))
         << "iteration " << iter;
@@ -763,6 +777,8 @@ TEST(Predicates, AdaptiveStageOrderGivesTheSameAnswers) {
   EXPECT_GT(dynamicWhileSkipping, 5000);
   EXPECT_GT(phases, 3);  // it left the skipping and came back to it
   EXPECT_GT(ties, 100);
+  EXPECT_GT(positive, 10000);  // both answers
+  EXPECT_LT(positive, 50000);
 }
 
 // Coplanar faces of CAD models make orient3d exactly zero, where only the

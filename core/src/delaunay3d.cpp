@@ -965,7 +965,7 @@ class Builder {
 
   // The tetrahedron of vertex entries v against p.
   bool finiteInConflict(const uint32_t* v, const double* p) const {
-    return insphereSoS(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p, insphere_) > 0;
+    return insphereSoSPositive(pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3]), p, insphere_);
   }
 
   // Tetrahedron t, of vertex entries v, against p.

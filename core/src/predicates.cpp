@@ -91,6 +91,7 @@
 #include <cstddef>
 #include <cstring>
 #include <memory>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -1436,10 +1437,19 @@ inline double insphereStaticBoundOf(const double* a, const double* b, const doub
 // +infinity when there is none), and stage 2b's centre and squares in
 // `centred`. kAdaptive: the per-call static bound is skipped as `schedule`
 // says (InsphereContext).
-template <bool kAdaptive, bool kSoS>
-inline int insphereFiltered(const double* a, const double* b, const double* c, const double* d,
-                            const double* e, double boxBound, const InsphereContext& centred,
-                            InsphereContext* schedule) {
+// kPositive: the answer as the bool answer > 0 (insphereSoSPositive).
+template <bool kAdaptive, bool kSoS, bool kPositive = false>
+inline std::conditional_t<kPositive, bool, int> insphereFiltered(
+    const double* a, const double* b, const double* c, const double* d, const double* e,
+    double boxBound, const InsphereContext& centred, InsphereContext* schedule) {
+  // The static stages' answer: signOpposite(det), or whether it is +1.
+  auto decided = [](double det) -> std::conditional_t<kPositive, bool, int> {
+    if constexpr (kPositive) {
+      return signOpposite(det) > 0;
+    } else {
+      return signOpposite(det);
+    }
+  };
   PredicateCounters& cnt = tCounters;
   ++cnt.insphereCalls;
   const InsphereFloat t = insphereFloat(a, b, c, d, e);
@@ -1449,21 +1459,26 @@ inline int insphereFiltered(const double* a, const double* b, const double* c, c
   // decides is nearly always yes; delaunay3d's cavity search then uses the
   // answer without branching on it. (|det| > bound, det not NaN: det is one
   // of det > bound, -det > bound.)
-  if (std::fabs(t.det) > boxBound) return ++cnt.insphereStatic, signOpposite(t.det);
+  if (std::fabs(t.det) > boxBound) return ++cnt.insphereStatic, decided(t.det);
   if (kAdaptive && schedule->skip != 0) {
     --schedule->skip;
   } else {
     if (std::fabs(t.det) > insphereStaticBoundOf(a, b, c, d, e, t)) {
       if (kAdaptive) schedule->misses = 0;
-      return ++cnt.insphereStatic, signOpposite(t.det);
+      return ++cnt.insphereStatic, decided(t.det);
     }
     if (kAdaptive && ++schedule->misses == kInsphereMissesToSkip) {
       schedule->misses = 0;
       schedule->skip = kInsphereSkipCalls;
     }
   }
-  return insphereBeyondStatic<kSoS>(a, b, c, d, e, t.det, t.liftE[0], t.liftO[0], t.liftE[1],
-                                    t.liftO[1], centred);
+  const int s = insphereBeyondStatic<kSoS>(a, b, c, d, e, t.det, t.liftE[0], t.liftO[0],
+                                           t.liftE[1], t.liftO[1], centred);
+  if constexpr (kPositive) {
+    return s > 0;
+  } else {
+    return s;
+  }
 }
 }  // namespace
 
@@ -1536,6 +1551,14 @@ __attribute__((always_inline))
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
                 const double* e, InsphereContext& context) {
   return insphereFiltered<true, true>(a, b, c, d, e, context.boxBound, context, &context);
+}
+
+#if defined(__wasm__)
+__attribute__((always_inline))
+#endif
+bool insphereSoSPositive(const double* a, const double* b, const double* c, const double* d,
+                         const double* e, InsphereContext& context) {
+  return insphereFiltered<true, true, true>(a, b, c, d, e, context.boxBound, context, &context);
 }
 
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,

@@ -107,6 +107,12 @@ constexpr uint32_t kInsphereMissesToSkip = 64;
 constexpr uint32_t kInsphereSkipCalls = 1024;
 int insphereSoS(const double* a, const double* b, const double* c, const double* d,
                 const double* e, InsphereContext& context);
+// insphereSoS(a, b, c, d, e, context) > 0, the same calls and counters. The
+// cavity search asks only this; in wasm (inlined there) insphereSoS's +-1
+// from the sign bit was rebuilt and compared after the join of its stages'
+// returns (V8: 7 instructions per call, against a shift for the bool).
+bool insphereSoSPositive(const double* a, const double* b, const double* c, const double* d,
+                         const double* e, InsphereContext& context);
 
 // Fills squares[0 .. 2 n) with |p_i - context.centre|^2 of the points
 // xyz[3 i .. 3 i + 2], i < n, as stage 2b forms them (a double word each,
