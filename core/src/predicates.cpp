@@ -1442,12 +1442,12 @@ template <bool kAdaptive, bool kSoS, bool kPositive = false>
 inline std::conditional_t<kPositive, bool, int> insphereFiltered(
     const double* a, const double* b, const double* c, const double* d, const double* e,
     double boxBound, const InsphereContext& centred, InsphereContext* schedule) {
-  // The static stages' answer: signOpposite(det), or whether it is +1.
-  auto decided = [](double det) -> std::conditional_t<kPositive, bool, int> {
+  // A stage's sign s as the answer: s, or whether it is +1.
+  auto answer = [](int s) -> std::conditional_t<kPositive, bool, int> {
     if constexpr (kPositive) {
-      return signOpposite(det) > 0;
+      return s > 0;
     } else {
-      return signOpposite(det);
+      return s;
     }
   };
   PredicateCounters& cnt = tCounters;
@@ -1459,26 +1459,21 @@ inline std::conditional_t<kPositive, bool, int> insphereFiltered(
   // decides is nearly always yes; delaunay3d's cavity search then uses the
   // answer without branching on it. (|det| > bound, det not NaN: det is one
   // of det > bound, -det > bound.)
-  if (std::fabs(t.det) > boxBound) return ++cnt.insphereStatic, decided(t.det);
+  if (std::fabs(t.det) > boxBound) return ++cnt.insphereStatic, answer(signOpposite(t.det));
   if (kAdaptive && schedule->skip != 0) {
     --schedule->skip;
   } else {
     if (std::fabs(t.det) > insphereStaticBoundOf(a, b, c, d, e, t)) {
       if (kAdaptive) schedule->misses = 0;
-      return ++cnt.insphereStatic, decided(t.det);
+      return ++cnt.insphereStatic, answer(signOpposite(t.det));
     }
     if (kAdaptive && ++schedule->misses == kInsphereMissesToSkip) {
       schedule->misses = 0;
       schedule->skip = kInsphereSkipCalls;
     }
   }
-  const int s = insphereBeyondStatic<kSoS>(a, b, c, d, e, t.det, t.liftE[0], t.liftO[0],
-                                           t.liftE[1], t.liftO[1], centred);
-  if constexpr (kPositive) {
-    return s > 0;
-  } else {
-    return s;
-  }
+  return answer(insphereBeyondStatic<kSoS>(a, b, c, d, e, t.det, t.liftE[0], t.liftO[0],
+                                           t.liftE[1], t.liftO[1], centred));
 }
 }  // namespace
 

@@ -93,8 +93,7 @@ void farthestVertices(const double* xyz, const TetMesh& tets, const std::vector<
                    bestTet[v0] = (uint32_t(t) & m0) | (bestTet[v0] & ~m0);
                    bestTet[v1] = (uint32_t(t) & m1) | (bestTet[v1] & ~m1);
                  });
-  return;
-#endif
+#else
   for (size_t t = begin; t < end; ++t) {
     const uint32_t* tv = &tets.tetVerts[4 * t];
     const double* c = &centers[3 * t];
@@ -111,6 +110,7 @@ void farthestVertices(const double* xyz, const TetMesh& tets, const std::vector<
       bestTet[v] = (uint32_t(t) & uint32_t(m)) | (bestTet[v] & ~uint32_t(m));
     }
   }
+#endif
 }
 
 // At most this many chunks for pass 1: each chunk after the first holds
@@ -214,8 +214,7 @@ void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinit
                        _mm_storel_pd(bst + v0, now);
                        _mm_storeh_pd(bst + v1, now);
                      });
-      return;
-#endif
+#else
       for (size_t t = b0; t < e0; ++t) {
         const uint32_t* tv = &tets.tetVerts[4 * t];
         const double* cc = &centers[3 * t];
@@ -235,6 +234,7 @@ void computeVoronoiPoles(const double* xyz, const TetMesh& tets, size_t numFinit
           bst[v] = std::max(bst[v], bitsToDouble(doubleBits(d2) & far));  // d2 or +0
         }
       }
+#endif
     });
   });
   mergeMaxInto(threads, best, bestOf);
